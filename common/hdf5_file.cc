@@ -1,0 +1,137 @@
+#include "common/hdf5_file.h"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace granscale
+{
+  namespace
+  {
+    void check(herr_t status, const std::string &what)
+    {
+      if (status < 0)
+        throw std::runtime_error("HDF5 error: " + what);
+    }
+  } // namespace
+
+  Hdf5File::Hdf5File(const std::string &path)
+    : path_(path)
+    , tmp_path_(path + ".tmp")
+  {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors become exceptions below
+    file_ = H5Fcreate(tmp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file_ < 0)
+      throw std::runtime_error("cannot create HDF5 file " + tmp_path_);
+  }
+
+  Hdf5File::~Hdf5File()
+  {
+    if (file_ >= 0)
+      {
+        H5Fclose(file_);
+        std::remove(tmp_path_.c_str());
+      }
+  }
+
+  void Hdf5File::write_raw(const std::string &dataset, const void *data, std::int64_t type, int rank,
+                           const unsigned long long *dims)
+  {
+    hsize_t d[2] = {dims[0], rank > 1 ? dims[1] : 1};
+    const hid_t space = H5Screate_simple(rank, d, nullptr);
+    const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    const hid_t set = H5Dcreate2(file_, dataset.c_str(), type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    H5Pclose(lcpl);
+    if (set < 0)
+      {
+        H5Sclose(space);
+        throw std::runtime_error("cannot create dataset " + dataset + " in " + path_);
+      }
+    if (d[0] * d[1] > 0)
+      check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
+    H5Dclose(set);
+    H5Sclose(space);
+  }
+
+  void Hdf5File::write(const std::string &dataset, const std::vector<double> &values)
+  {
+    const unsigned long long dims[1] = {values.size()};
+    write_raw(dataset, values.data(), H5T_NATIVE_DOUBLE, 1, dims);
+  }
+
+  void Hdf5File::write(const std::string &dataset, const std::vector<double> &values, std::size_t rows,
+                       std::size_t cols)
+  {
+    if (rows * cols != values.size())
+      throw std::invalid_argument("dataset " + dataset + ": size does not match its shape");
+    const unsigned long long dims[2] = {rows, cols};
+    write_raw(dataset, values.data(), H5T_NATIVE_DOUBLE, 2, dims);
+  }
+
+  void Hdf5File::write(const std::string &dataset, const std::vector<std::int64_t> &values)
+  {
+    const unsigned long long dims[1] = {values.size()};
+    write_raw(dataset, values.data(), H5T_NATIVE_INT64, 1, dims);
+  }
+
+  namespace
+  {
+    template <class Writer>
+    void with_attribute(hid_t file, const std::string &object, const std::string &name, hid_t type, hid_t space,
+                        Writer writer)
+    {
+      const hid_t obj = H5Oopen(file, object.c_str(), H5P_DEFAULT);
+      if (obj < 0)
+        throw std::runtime_error("HDF5: no object " + object + " for attribute " + name);
+      const hid_t attr = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+      if (attr < 0)
+        {
+          H5Oclose(obj);
+          throw std::runtime_error("HDF5: cannot create attribute " + name + " on " + object);
+        }
+      writer(attr);
+      H5Aclose(attr);
+      H5Oclose(obj);
+    }
+  } // namespace
+
+  void Hdf5File::attribute(const std::string &object, const std::string &name, double value)
+  {
+    const hid_t space = H5Screate(H5S_SCALAR);
+    with_attribute(file_, object, name, H5T_NATIVE_DOUBLE, space,
+                   [&](hid_t a) { check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), name); });
+    H5Sclose(space);
+  }
+
+  void Hdf5File::attribute(const std::string &object, const std::string &name, std::int64_t value)
+  {
+    const hid_t space = H5Screate(H5S_SCALAR);
+    with_attribute(file_, object, name, H5T_NATIVE_INT64, space,
+                   [&](hid_t a) { check(H5Awrite(a, H5T_NATIVE_INT64, &value), name); });
+    H5Sclose(space);
+  }
+
+  void Hdf5File::attribute(const std::string &object, const std::string &name, const std::string &value)
+  {
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, value.size() + 1);
+    H5Tset_strpad(type, H5T_STR_NULLTERM);
+    with_attribute(file_, object, name, type, space,
+                   [&](hid_t a) { check(H5Awrite(a, type, value.c_str()), name); });
+    H5Tclose(type);
+    H5Sclose(space);
+  }
+
+  void Hdf5File::close()
+  {
+    if (file_ < 0)
+      return;
+    check(H5Fclose(file_), "closing " + tmp_path_);
+    file_ = -1;
+    if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0)
+      throw std::runtime_error("cannot rename " + tmp_path_ + " to " + path_);
+  }
+} // namespace granscale

@@ -1,0 +1,44 @@
+// A thin RAII wrapper over the HDF5 C API for what granscale writes:
+// double and integer datasets of rank 1 or 2 addressed by path (groups are
+// created on the way), and scalar attributes.  Files are written to a
+// temporary name and renamed on close(), so a crashed run never leaves a
+// truncated file under the final name.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace granscale
+{
+  class Hdf5File
+  {
+  public:
+    /// Create (truncate) `path`.
+    explicit Hdf5File(const std::string &path);
+    ~Hdf5File();
+    Hdf5File(const Hdf5File &) = delete;
+    Hdf5File &operator=(const Hdf5File &) = delete;
+
+    /// 1-D dataset of doubles.
+    void write(const std::string &dataset, const std::vector<double> &values);
+    /// 2-D dataset (rows x cols, row major) of doubles.
+    void write(const std::string &dataset, const std::vector<double> &values, std::size_t rows, std::size_t cols);
+    /// 1-D dataset of 64-bit integers.
+    void write(const std::string &dataset, const std::vector<std::int64_t> &values);
+
+    /// Attributes on an existing object (group or dataset) or on "/".
+    void attribute(const std::string &object, const std::string &name, double value);
+    void attribute(const std::string &object, const std::string &name, std::int64_t value);
+    void attribute(const std::string &object, const std::string &name, const std::string &value);
+
+    /// Flush, close and move the file to its final name.
+    void close();
+
+  private:
+    void write_raw(const std::string &dataset, const void *data, std::int64_t type, int rank,
+                   const unsigned long long *dims);
+    std::string path_, tmp_path_;
+    std::int64_t file_ = -1;
+  };
+} // namespace granscale

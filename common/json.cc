@@ -1,0 +1,99 @@
+#include "common/json.h"
+
+#include "common/files.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace granscale
+{
+  namespace
+  {
+    std::string number(double x)
+    {
+      if (!std::isfinite(x))
+        return "null";
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%.17g", x);
+      return buffer;
+    }
+    std::string quoted(const std::string &s)
+    {
+      std::string out = "\"";
+      for (char c : s)
+        {
+          switch (c)
+            {
+              case '"':
+                out += "\\\"";
+                break;
+              case '\\':
+                out += "\\\\";
+                break;
+              case '\n':
+                out += "\\n";
+                break;
+              case '\t':
+                out += "\\t";
+                break;
+              default:
+                if (static_cast<unsigned char>(c) < 0x20)
+                  {
+                    char b[8];
+                    std::snprintf(b, sizeof b, "\\u%04x", c);
+                    out += b;
+                  }
+                else
+                  out += c;
+            }
+        }
+      return out + "\"";
+    }
+  } // namespace
+
+  void JsonObject::put(const std::string &key, Value value)
+  {
+    for (auto &entry : entries_)
+      if (entry.first == key)
+        {
+          entry.second = std::move(value);
+          return;
+        }
+    entries_.emplace_back(key, std::move(value));
+  }
+
+  std::string JsonObject::str(int indent) const
+  {
+    const std::string pad(indent + 2, ' ');
+    std::ostringstream out;
+    out << "{\n";
+    for (std::size_t e = 0; e < entries_.size(); ++e)
+      {
+        out << pad << quoted(entries_[e].first) << ": ";
+        const Value &v = entries_[e].second;
+        if (auto d = std::get_if<double>(&v))
+          out << number(*d);
+        else if (auto i = std::get_if<std::int64_t>(&v))
+          out << *i;
+        else if (auto s = std::get_if<std::string>(&v))
+          out << quoted(*s);
+        else if (auto b = std::get_if<bool>(&v))
+          out << (*b ? "true" : "false");
+        else if (auto a = std::get_if<std::vector<double>>(&v))
+          {
+            out << "[";
+            for (std::size_t k = 0; k < a->size(); ++k)
+              out << (k ? ", " : "") << number((*a)[k]);
+            out << "]";
+          }
+        else if (auto o = std::get_if<JsonObject>(&v))
+          out << o->str(indent + 2);
+        out << (e + 1 < entries_.size() ? ",\n" : "\n");
+      }
+    out << std::string(indent, ' ') << "}";
+    return out.str();
+  }
+
+  void JsonObject::write(const std::string &path) const { write_file_atomically(path, str() + "\n"); }
+} // namespace granscale

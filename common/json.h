@@ -1,0 +1,37 @@
+// A minimal writer for the flat summary.json files: an ordered list of keys
+// with numbers, strings, booleans or arrays of numbers.  Non-finite numbers
+// are written as null (JSON has no NaN).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace granscale
+{
+  class JsonObject
+  {
+  public:
+    using Value = std::variant<double, std::int64_t, std::string, bool, std::vector<double>, JsonObject>;
+
+    void set(const std::string &key, double value) { put(key, value); }
+    void set(const std::string &key, int value) { put(key, std::int64_t(value)); }
+    void set(const std::string &key, std::int64_t value) { put(key, value); }
+    void set(const std::string &key, std::uint64_t value) { put(key, static_cast<std::int64_t>(value)); }
+    void set(const std::string &key, const std::string &value) { put(key, value); }
+    void set(const std::string &key, const char *value) { put(key, std::string(value)); }
+    void set(const std::string &key, bool value) { put(key, value); }
+    void set(const std::string &key, const std::vector<double> &value) { put(key, value); }
+    void set(const std::string &key, const JsonObject &value) { put(key, value); }
+
+    std::string str(int indent = 0) const;
+    /// Write atomically (temporary file, then rename).
+    void write(const std::string &path) const;
+
+  private:
+    void put(const std::string &key, Value value);
+    std::vector<std::pair<std::string, Value>> entries_;
+  };
+} // namespace granscale

@@ -1,0 +1,837 @@
+// Implementation of the event-driven engine; see engine.h and docs/design.md.
+#include "particles/engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+namespace granscale::particles
+{
+  namespace
+  {
+    constexpr double infinity = std::numeric_limits<double>::infinity();
+
+    constexpr int ipow3(int d) { return d == 0 ? 1 : 3 * ipow3(d - 1); }
+
+    // Binary (de)serialisation of trivially copyable values and vectors.
+    struct BinaryWriter
+    {
+      std::ostream &out;
+      template <class T>
+      void operator()(const T &value)
+      {
+        static_assert(std::is_trivially_copyable_v<T>);
+        out.write(reinterpret_cast<const char *>(&value), sizeof(T));
+      }
+      template <class T>
+      void operator()(const std::vector<T> &values)
+      {
+        static_assert(std::is_trivially_copyable_v<T>);
+        const std::uint64_t n = values.size();
+        out.write(reinterpret_cast<const char *>(&n), sizeof(n));
+        out.write(reinterpret_cast<const char *>(values.data()), n * sizeof(T));
+      }
+    };
+    struct BinaryReader
+    {
+      std::istream &in;
+      template <class T>
+      void operator()(T &value)
+      {
+        static_assert(std::is_trivially_copyable_v<T>);
+        in.read(reinterpret_cast<char *>(&value), sizeof(T));
+        if (!in)
+          throw std::runtime_error("checkpoint is truncated");
+      }
+      template <class T>
+      void operator()(std::vector<T> &values)
+      {
+        std::uint64_t n = 0;
+        (*this)(n);
+        if (n > (std::uint64_t(1) << 36))
+          throw std::runtime_error("checkpoint is corrupt (array size)");
+        values.resize(n);
+        in.read(reinterpret_cast<char *>(values.data()), n * sizeof(T));
+        if (!in)
+          throw std::runtime_error("checkpoint is truncated");
+      }
+    };
+    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650001ULL; // "gscale" v1
+  } // namespace
+
+  template <int dim, class Forcing>
+  Engine<dim, Forcing>::Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing)
+    : settings_(settings)
+    , box_(box)
+    , forcing_(std::move(forcing))
+  {
+    if (settings.n < 1)
+      throw std::invalid_argument("the number of particles must be at least 1");
+    if (!(settings.diameter > 0))
+      throw std::invalid_argument("the diameter must be positive");
+    if (!(settings.restitution > 0 && settings.restitution <= 1))
+      throw std::invalid_argument("the restitution must lie in (0, 1]");
+    sigma2_ = settings.diameter * settings.diameter;
+    const double density = settings.n / volume();
+    const double wanted = std::max(settings.diameter, std::pow(settings.cell_occupancy / density, 1.0 / dim));
+    std::int64_t total = 1;
+    for (int k = 0; k < dim; ++k)
+      {
+        if (box[k] < 3.0 * settings.diameter)
+          throw std::invalid_argument("every side of the periodic box must be at least 3 diameters");
+        n_cells_[k] = std::max(3, static_cast<int>(std::floor(box[k] / wanted)));
+        // never let a cell be narrower than a diameter
+        while (box[k] / n_cells_[k] < settings.diameter)
+          --n_cells_[k];
+        cell_size_[k] = box[k] / n_cells_[k];
+        total *= n_cells_[k];
+      }
+    if (total > (std::int64_t(1) << 31) - 1)
+      throw std::invalid_argument("the cell grid is too large");
+    head_.assign(total, -1);
+    const int n = settings.n;
+    particles_.resize(n);
+    coords_.assign(std::size_t(n) * dim, 0);
+    next_.assign(n, -1);
+    prev_.assign(n, -1);
+    events_.resize(n);
+    candidates_.resize(n);
+    last_collision_.assign(n, -infinity);
+    ids_.resize(n);
+    for (int i = 0; i < n; ++i)
+      ids_[i] = i;
+    queue_.resize(n);
+    if constexpr (Forcing::active)
+      forcing_.initialize(n, now_);
+  }
+
+  template <int dim, class Forcing>
+  double Engine<dim, Forcing>::volume() const
+  {
+    double v = 1.0;
+    for (int k = 0; k < dim; ++k)
+      v *= box_[k];
+    return v;
+  }
+
+  template <int dim, class Forcing>
+  int Engine<dim, Forcing>::cell_index(const int *coord) const
+  {
+    int index = coord[0];
+    for (int k = 1; k < dim; ++k)
+      index = index * n_cells_[k] + coord[k];
+    return index;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::locate(const Vec<dim> &x, int *coord) const
+  {
+    for (int k = 0; k < dim; ++k)
+      {
+        int c = static_cast<int>(std::floor(x[k] / cell_size_[k]));
+        coord[k] = std::clamp(c, 0, n_cells_[k] - 1);
+      }
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::insert_in_cell(int i, int cell)
+  {
+    const int h = head_[cell];
+    next_[i] = h;
+    prev_[i] = -1;
+    if (h >= 0)
+      prev_[h] = i;
+    head_[cell] = i;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::remove_from_cell(int i, int cell)
+  {
+    if (prev_[i] >= 0)
+      next_[prev_[i]] = next_[i];
+    else
+      head_[cell] = next_[i];
+    if (next_[i] >= 0)
+      prev_[next_[i]] = prev_[i];
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::build_cells()
+  {
+    std::fill(head_.begin(), head_.end(), -1);
+    // insert in reverse so that each cell's list runs in increasing index order
+    for (int i = settings_.n - 1; i >= 0; --i)
+      insert_in_cell(i, cell_index(&coords_[std::size_t(i) * dim]));
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v)
+  {
+    const int n = settings_.n;
+    if (static_cast<int>(x.size()) != n || static_cast<int>(v.size()) != n)
+      throw std::invalid_argument("set_state: wrong number of particles");
+    for (int i = 0; i < n; ++i)
+      {
+        Particle<dim> &p = particles_[i];
+        for (int k = 0; k < dim; ++k)
+          {
+            double xk = x[i][k] - box_[k] * std::floor(x[i][k] / box_[k]);
+            if (xk >= box_[k])
+              xk = 0.0;
+            p.x[k] = xk;
+          }
+        p.v = v[i];
+        p.t = now_;
+        p.counter = 0;
+        locate(p.x, &coords_[std::size_t(i) * dim]);
+      }
+    build_cells();
+    recompute_sums();
+    const std::string problem = check_invariants_positions(1e-12);
+    if (!problem.empty())
+      throw std::invalid_argument("initial state: " + problem);
+    predict_all();
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::set_velocities(const std::vector<Vec<dim>> &v)
+  {
+    synchronize();
+    for (int i = 0; i < settings_.n; ++i)
+      {
+        particles_[i].v = v[i];
+        ++particles_[i].counter;
+      }
+    recompute_sums();
+    predict_all();
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::recompute_sums()
+  {
+    kinetic_tensor_ = Tensor2<dim>::zero();
+    total_momentum_ = Vec<dim>::zero();
+    for (const auto &p : particles_)
+      {
+        kinetic_tensor_.add_outer(1.0, p.v, p.v);
+        total_momentum_ += p.v;
+      }
+    kinetic_since_ = now_;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::predict_all()
+  {
+    std::vector<double> times(settings_.n);
+    for (int i = 0; i < settings_.n; ++i)
+      {
+        compute_event(i);
+        times[i] = events_[i].time;
+      }
+    queue_.build(times);
+  }
+
+  template <int dim, class Forcing>
+  Vec<dim> Engine<dim, Forcing>::position(int i) const
+  {
+    const Particle<dim> &p = particles_[i];
+    return axpy(p.x, now_ - p.t, p.v);
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::advance(int i)
+  {
+    Particle<dim> &p = particles_[i];
+    p.x = axpy(p.x, now_ - p.t, p.v);
+    p.t = now_;
+  }
+
+  template <int dim, class Forcing>
+  int Engine<dim, Forcing>::neighbour(const int *coord, const int *offset, Vec<dim> &shift) const
+  {
+    int index = 0;
+    for (int k = 0; k < dim; ++k)
+      {
+        int c = coord[k] + offset[k];
+        double s = 0.0;
+        if (c < 0)
+          {
+            c += n_cells_[k];
+            s = box_[k];
+          }
+        else if (c >= n_cells_[k])
+          {
+            c -= n_cells_[k];
+            s = -box_[k];
+          }
+        shift[k] = s;
+        index = index * n_cells_[k] + c;
+      }
+    return index;
+  }
+
+  // The hot loop: earliest collision of i with the particles of one cell.
+  template <int dim, class Forcing>
+  inline void Engine<dim, Forcing>::scan_cell(int i, const Vec<dim> &xi, const Vec<dim> &vi, int cell,
+                                             const Vec<dim> &shift, Candidate &best) const
+  {
+    const double s2 = sigma2_;
+    for (int j = head_[cell]; j >= 0; j = next_[j])
+      {
+        if (j == i)
+          continue;
+        const Particle<dim> &pj = particles_[j];
+        const double dtj = now_ - pj.t;
+        Vec<dim> dr, dv;
+        for (int k = 0; k < dim; ++k)
+          {
+            dr[k] = xi[k] - (pj.x[k] + pj.v[k] * dtj) + shift[k];
+            dv[k] = vi[k] - pj.v[k];
+          }
+        const double b = dot(dr, dv);
+        if (b >= 0.0)
+          continue;
+        const double c = dot(dr, dr) - s2;
+        // lower bound of the root, c / (-2b), rejects most pairs before the sqrt
+        if (c > 0.0 && c > -2.0 * b * (best.time - now_))
+          continue;
+        const double dv2 = dot(dv, dv);
+        const double disc = b * b - dv2 * c;
+        if (disc < 0.0)
+          continue;
+        const double dt = c <= 0.0 ? 0.0 : c / (-b + std::sqrt(disc));
+        const double t = now_ + dt;
+        if (t < best.time)
+          best = {t, j, pj.counter};
+      }
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::compute_event(int i)
+  {
+    const Particle<dim> &p = particles_[i];
+    const Vec<dim> xi = axpy(p.x, now_ - p.t, p.v);
+    const int *coord = &coords_[std::size_t(i) * dim];
+    Candidate best{infinity, -1, 0};
+    constexpr int n_neighbours = ipow3(dim);
+    for (int a = 0; a < n_neighbours; ++a)
+      {
+        int offset[dim];
+        int rest = a;
+        for (int k = 0; k < dim; ++k)
+          {
+            offset[k] = rest % 3 - 1;
+            rest /= 3;
+          }
+        Vec<dim> shift;
+        const int cell = neighbour(coord, offset, shift);
+        scan_cell(i, xi, p.v, cell, shift, best);
+      }
+    candidates_[i] = best;
+    finish_prediction(i, xi, best);
+  }
+
+  // Combine the collision candidate with the particle's own events.
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::finish_prediction(int i, const Vec<dim> &xi, const Candidate &best)
+  {
+    const Particle<dim> &p = particles_[i];
+    const int *coord = &coords_[std::size_t(i) * dim];
+    Event e{best.time, best.partner, best.partner_counter, EventKind::collision, 0};
+    if (best.partner < 0)
+      e.kind = EventKind::none;
+    for (int k = 0; k < dim; ++k)
+      {
+        const double vk = p.v[k];
+        double dt;
+        int code;
+        if (vk > 0.0)
+          {
+            dt = ((coord[k] + 1) * cell_size_[k] - xi[k]) / vk;
+            code = 2 * k + 1;
+          }
+        else if (vk < 0.0)
+          {
+            dt = (coord[k] * cell_size_[k] - xi[k]) / vk;
+            code = 2 * k;
+          }
+        else
+          continue;
+        const double t = now_ + std::max(dt, 0.0);
+        if (t < e.time)
+          {
+            e.time = t;
+            e.kind = EventKind::cell_crossing;
+            e.axis = static_cast<std::uint8_t>(code);
+          }
+      }
+    if constexpr (Forcing::active)
+      {
+        const double t = forcing_.next_kick(i);
+        if (t < e.time)
+          {
+            e.time = t;
+            e.kind = EventKind::kick;
+          }
+      }
+    events_[i] = e;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::predict(int i)
+  {
+    compute_event(i);
+    queue_.update(i, events_[i].time);
+  }
+
+  // After a crossing only the layer of cells the particle moved towards is
+  // new; the old candidate is still exact if its partner has not changed.
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::predict_after_crossing(int i, int axis_code)
+  {
+    Candidate best = candidates_[i];
+    if (best.partner >= 0 && particles_[best.partner].counter != best.partner_counter)
+      {
+        predict(i);
+        return;
+      }
+    const Particle<dim> &p = particles_[i];
+    const Vec<dim> xi = axpy(p.x, now_ - p.t, p.v);
+    const int *coord = &coords_[std::size_t(i) * dim];
+    const int axis = axis_code / 2;
+    const int towards = (axis_code % 2) ? 1 : -1;
+    constexpr int n_layer = ipow3(dim - 1);
+    for (int a = 0; a < n_layer; ++a)
+      {
+        int offset[dim];
+        int rest = a;
+        for (int k = 0; k < dim; ++k)
+          {
+            if (k == axis)
+              offset[k] = towards;
+            else
+              {
+                offset[k] = rest % 3 - 1;
+                rest /= 3;
+              }
+          }
+        Vec<dim> shift;
+        const int cell = neighbour(coord, offset, shift);
+        scan_cell(i, xi, p.v, cell, shift, best);
+      }
+    candidates_[i] = best;
+    finish_prediction(i, xi, best);
+    queue_.update(i, events_[i].time);
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::flush_kinetic_integral()
+  {
+    const double dt = now_ - kinetic_since_;
+    if (dt == 0.0)
+      return;
+    const double inv_mass = 1.0 / settings_.n;
+    Tensor2<dim> k = kinetic_tensor_;
+    k.add_outer(-inv_mass, total_momentum_, total_momentum_);
+    window_.kinetic_integral.add(dt, k);
+    window_.energy_integral += 0.5 * kinetic_tensor_.trace() * dt;
+    window_.duration += dt;
+    kinetic_since_ = now_;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::change_velocity(int i, const Vec<dim> &v_new)
+  {
+    Particle<dim> &p = particles_[i];
+    kinetic_tensor_.add_outer(-1.0, p.v, p.v);
+    kinetic_tensor_.add_outer(1.0, v_new, v_new);
+    total_momentum_ += v_new;
+    total_momentum_ -= p.v;
+    p.v = v_new;
+    ++p.counter;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::collide(int i, int j)
+  {
+    advance(i);
+    advance(j);
+    Particle<dim> &pi = particles_[i];
+    Particle<dim> &pj = particles_[j];
+    Vec<dim> dr = pi.x - pj.x;
+    for (int k = 0; k < dim; ++k)
+      dr[k] -= box_[k] * std::nearbyint(dr[k] / box_[k]);
+    const double distance = std::sqrt(norm_square(dr));
+    Vec<dim> normal = (1.0 / distance) * dr;
+    const double gn = dot(pi.v - pj.v, normal);
+
+    double alpha = settings_.restitution;
+    if (settings_.collapse_time > 0.0)
+      {
+        if (now_ - last_collision_[i] < settings_.collapse_time || now_ - last_collision_[j] < settings_.collapse_time)
+          alpha = 1.0;
+        last_collision_[i] = now_;
+        last_collision_[j] = now_;
+      }
+
+    // dv_i = -(1+alpha)/2 (g.n) n, dv_j = -dv_i  (m = 1)
+    const Vec<dim> dv = (-0.5 * (1.0 + alpha) * gn) * normal;
+    flush_kinetic_integral();
+    change_velocity(i, pi.v + dv);
+    change_velocity(j, pj.v - dv);
+
+    window_.collisional_virial.add_outer(1.0, dr, dv);
+    window_.energy_dissipated += 0.25 * (1.0 - alpha * alpha) * gn * gn;
+    ++window_.collisions;
+    ++counts_.collisions;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::cross_cell(int i, int axis_code)
+  {
+    const int axis = axis_code / 2;
+    int *coord = &coords_[std::size_t(i) * dim];
+    remove_from_cell(i, cell_index(coord));
+    if (axis_code % 2)
+      {
+        if (++coord[axis] == n_cells_[axis])
+          {
+            coord[axis] = 0;
+            particles_[i].x[axis] -= box_[axis];
+          }
+      }
+    else
+      {
+        if (--coord[axis] < 0)
+          {
+            coord[axis] = n_cells_[axis] - 1;
+            particles_[i].x[axis] += box_[axis];
+          }
+      }
+    insert_in_cell(i, cell_index(coord));
+    ++counts_.cell_crossings;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::kick(int i)
+  {
+    if constexpr (Forcing::active)
+      {
+        advance(i);
+        Vec<dim> v = particles_[i].v;
+        const double e_old = 0.5 * norm_square(v);
+        forcing_.kick(i, ids_[i], v);
+        flush_kinetic_integral();
+        window_.energy_injected += 0.5 * norm_square(v) - e_old;
+        change_velocity(i, v);
+        ++counts_.kicks;
+      }
+  }
+
+  template <int dim, class Forcing>
+  StopReason Engine<dim, Forcing>::run(double t_stop, std::uint64_t collision_limit)
+  {
+    while (true)
+      {
+        const int i = queue_.top();
+        const double t = queue_.top_time();
+        if (!(t < t_stop))
+          {
+            if (t_stop > now_)
+              now_ = t_stop;
+            return StopReason::time_reached;
+          }
+        now_ = t;
+        const Event e = events_[i];
+        switch (e.kind)
+          {
+            case EventKind::collision:
+              {
+                const int j = e.partner;
+                if (particles_[j].counter != e.partner_counter)
+                  {
+                    ++counts_.stale;
+                    predict(i);
+                    break;
+                  }
+                collide(i, j);
+                predict(i);
+                predict(j);
+                if (counts_.collisions >= collision_limit)
+                  return StopReason::collision_limit;
+                break;
+              }
+            case EventKind::cell_crossing:
+              cross_cell(i, e.axis);
+              predict_after_crossing(i, e.axis);
+              break;
+            case EventKind::kick:
+              kick(i);
+              predict(i);
+              break;
+            case EventKind::none:
+              // only reachable if the top event is at infinity
+              if (t_stop > now_)
+                now_ = t_stop;
+              return StopReason::time_reached;
+          }
+      }
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::synchronize()
+  {
+    flush_kinetic_integral();
+    const double dt = now_;
+    for (int i = 0; i < settings_.n; ++i)
+      {
+        advance(i);
+        particles_[i].t = 0.0;
+        events_[i].time -= dt;
+        candidates_[i].time -= dt;
+        last_collision_[i] -= dt;
+      }
+    queue_.shift(dt);
+    if constexpr (Forcing::active)
+      forcing_.shift(dt);
+    time_origin_ += dt;
+    now_ = 0.0;
+    recompute_sums();
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::sort_spatially()
+  {
+    const int n = settings_.n;
+    std::vector<int> order;
+    order.reserve(n);
+    for (std::size_t cell = 0; cell < head_.size(); ++cell)
+      for (int j = head_[cell]; j >= 0; j = next_[j])
+        order.push_back(j);
+    std::vector<int> inverse(n);
+    for (int k = 0; k < n; ++k)
+      inverse[order[k]] = k;
+
+    auto permute = [&](auto &values, std::size_t stride) {
+      auto copy = values;
+      for (int k = 0; k < n; ++k)
+        for (std::size_t s = 0; s < stride; ++s)
+          values[k * stride + s] = copy[std::size_t(order[k]) * stride + s];
+    };
+    permute(particles_, 1);
+    permute(coords_, dim);
+    permute(events_, 1);
+    permute(candidates_, 1);
+    permute(last_collision_, 1);
+    permute(ids_, 1);
+    for (int k = 0; k < n; ++k)
+      {
+        if (events_[k].partner >= 0)
+          events_[k].partner = inverse[events_[k].partner];
+        if (candidates_[k].partner >= 0)
+          candidates_[k].partner = inverse[candidates_[k].partner];
+      }
+    if constexpr (Forcing::active)
+      forcing_.permute(order);
+    build_cells();
+    std::vector<double> times(n);
+    for (int k = 0; k < n; ++k)
+      times[k] = events_[k].time;
+    queue_.build(times);
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::reset_window()
+  {
+    flush_kinetic_integral();
+    window_ = WindowSums<dim>();
+  }
+
+  template <int dim, class Forcing>
+  double Engine<dim, Forcing>::kinetic_energy() const
+  {
+    double e = 0.0;
+    for (const auto &p : particles_)
+      e += 0.5 * norm_square(p.v);
+    return e;
+  }
+
+  template <int dim, class Forcing>
+  Vec<dim> Engine<dim, Forcing>::momentum() const
+  {
+    Vec<dim> m = Vec<dim>::zero();
+    for (const auto &p : particles_)
+      m += p.v;
+    return m;
+  }
+
+  template <int dim, class Forcing>
+  double Engine<dim, Forcing>::temperature() const
+  {
+    const Vec<dim> m = momentum();
+    return (2.0 * kinetic_energy() - norm_square(m) / settings_.n) / (dim * settings_.n);
+  }
+
+  template <int dim, class Forcing>
+  std::string Engine<dim, Forcing>::check_invariants_positions(double tolerance) const
+  {
+    std::ostringstream problem;
+    const double limit = sigma2_ * (1.0 - tolerance);
+    for (int i = 0; i < settings_.n; ++i)
+      {
+        const Vec<dim> xi = position(i);
+        const int *coord = &coords_[std::size_t(i) * dim];
+        for (int k = 0; k < dim; ++k)
+          {
+            const double slack = tolerance * box_[k] + 1e-12;
+            if (xi[k] < coord[k] * cell_size_[k] - slack || xi[k] > (coord[k] + 1) * cell_size_[k] + slack)
+              {
+                problem << "particle " << ids_[i] << " is outside its cell along axis " << k;
+                return problem.str();
+              }
+          }
+        constexpr int n_neighbours = ipow3(dim);
+        for (int a = 0; a < n_neighbours; ++a)
+          {
+            int offset[dim];
+            int rest = a;
+            for (int k = 0; k < dim; ++k)
+              {
+                offset[k] = rest % 3 - 1;
+                rest /= 3;
+              }
+            Vec<dim> shift;
+            const int cell = neighbour(coord, offset, shift);
+            for (int j = head_[cell]; j >= 0; j = next_[j])
+              {
+                if (j <= i)
+                  continue;
+                const Vec<dim> dr = xi - position(j) + shift;
+                if (norm_square(dr) < limit)
+                  {
+                    problem << "particles " << ids_[i] << " and " << ids_[j] << " overlap: distance "
+                            << std::sqrt(norm_square(dr)) << " < diameter " << settings_.diameter;
+                    return problem.str();
+                  }
+              }
+          }
+      }
+    return {};
+  }
+
+  template <int dim, class Forcing>
+  std::string Engine<dim, Forcing>::check_invariants(double tolerance) const
+  {
+    std::string problem = check_invariants_positions(tolerance);
+    if (!problem.empty())
+      return problem;
+    if (!queue_.valid())
+      return "the event queue is not a heap";
+    for (int i = 0; i < settings_.n; ++i)
+      {
+        if (events_[i].time < now_ - 1e-12 * (1.0 + std::abs(now_)))
+          return "particle " + std::to_string(ids_[i]) + " has an event in the past";
+        if (queue_.time_of(i) != events_[i].time)
+          return "the queue key of particle " + std::to_string(ids_[i]) + " differs from its event";
+      }
+    return {};
+  }
+
+  template <int dim, class Forcing>
+  double Engine<dim, Forcing>::bytes_per_particle() const
+  {
+    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + 2 * sizeof(std::int32_t) + sizeof(Event) +
+                   sizeof(Candidate) + sizeof(double) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
+    bytes += head_.size() * sizeof(int) / double(settings_.n);
+    if constexpr (Forcing::active)
+      bytes += sizeof(double) + sizeof(std::uint64_t);
+    return bytes;
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::save(std::ostream &out) const
+  {
+    BinaryWriter w{out};
+    w(checkpoint_magic);
+    w(std::int32_t(dim));
+    w(settings_);
+    w(box_);
+    w(particles_);
+    w(coords_);
+    w(next_);
+    w(prev_);
+    w(head_);
+    w(events_);
+    w(candidates_);
+    w(last_collision_);
+    w(ids_);
+    queue_.save(w);
+    w(now_);
+    w(time_origin_);
+    w(kinetic_tensor_);
+    w(total_momentum_);
+    w(kinetic_since_);
+    w(window_);
+    w(counts_);
+    if constexpr (Forcing::active)
+      forcing_.save(w);
+    if (!out)
+      throw std::runtime_error("could not write the checkpoint");
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::load(std::istream &in)
+  {
+    BinaryReader r{in};
+    std::uint64_t magic = 0;
+    r(magic);
+    if (magic != checkpoint_magic)
+      throw std::runtime_error("not a granscale checkpoint (or a different version)");
+    std::int32_t d = 0;
+    r(d);
+    if (d != dim)
+      throw std::runtime_error("checkpoint has dimension " + std::to_string(d) + ", the run has " + std::to_string(dim));
+    EngineSettings s;
+    r(s);
+    if (s.n != settings_.n)
+      throw std::runtime_error("checkpoint has " + std::to_string(s.n) + " particles, the run has " +
+                               std::to_string(settings_.n));
+    settings_ = s;
+    Vec<dim> box;
+    r(box);
+    for (int k = 0; k < dim; ++k)
+      if (box[k] != box_[k])
+        throw std::runtime_error("checkpoint box differs from the run's box");
+    r(particles_);
+    r(coords_);
+    r(next_);
+    r(prev_);
+    r(head_);
+    r(events_);
+    r(candidates_);
+    r(last_collision_);
+    r(ids_);
+    queue_.load(r);
+    r(now_);
+    r(time_origin_);
+    r(kinetic_tensor_);
+    r(total_momentum_);
+    r(kinetic_since_);
+    r(window_);
+    r(counts_);
+    if constexpr (Forcing::active)
+      forcing_.load(r);
+  }
+
+  template class Engine<1, NoForcing>;
+  template class Engine<2, NoForcing>;
+  template class Engine<3, NoForcing>;
+  template class Engine<1, KramersBath<1>>;
+  template class Engine<2, KramersBath<2>>;
+  template class Engine<3, KramersBath<3>>;
+} // namespace granscale::particles

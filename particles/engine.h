@@ -1,0 +1,235 @@
+// The event-driven engine for smooth inelastic hard rods, disks and spheres.
+//
+// Design (see docs/design.md for the full story):
+//  - Delayed states: each particle stores (x, v, t), its position at its own
+//    last update time t.  Only the particles taking part in an event are
+//    advanced; everybody else is evaluated on the fly.
+//  - One scheduled event per particle in an indexed binary heap
+//    (`EventQueue`); stale collision events are detected with per-particle
+//    event counters and re-predicted when they surface (lazy invalidation).
+//  - Periodic cell grid with cells of side >= sigma; a cell crossing is an
+//    event of its own, so the neighbourhood of a particle is always the 3^d
+//    cells around its own.  Crossing a box face wraps the stored position.
+//  - Compile-time forcing policy (`NoForcing`, `KramersBath`): a scene
+//    without forcing compiles without it.
+//  - The clock is kept small: `synchronize()` advances every particle to the
+//    present and moves the time origin there, so time differences keep full
+//    precision in long runs.
+//  - Observables that change only at events are integrated exactly: the
+//    kinetic stress integral, the collisional virial from the impulses, the
+//    energy dissipated and injected.
+#pragma once
+
+#include "common/vec.h"
+#include "particles/event_queue.h"
+#include "particles/forcing.h"
+
+#include <cstdint>
+#include <iosfwd>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace granscale::particles
+{
+  enum class EventKind : std::uint8_t
+  {
+    none = 0,
+    collision = 1,
+    cell_crossing = 2,
+    kick = 3
+  };
+
+  template <int dim>
+  struct Particle
+  {
+    Vec<dim> x;            ///< position at time t (inside the stored cell up to round-off)
+    Vec<dim> v;            ///< velocity
+    double t;              ///< time of the last update of x
+    std::uint32_t counter; ///< incremented whenever v changes
+  };
+
+  struct Event
+  {
+    double time;
+    std::int32_t partner;          ///< other particle for a collision
+    std::uint32_t partner_counter; ///< partner's counter at prediction
+    EventKind kind;
+    std::uint8_t axis; ///< for a cell crossing: 2*dim_index + (direction > 0)
+  };
+
+  /// Counters and sums over the current measurement window.  The runner reads
+  /// them at each synchronisation and calls `Engine::reset_window()`.
+  template <int dim>
+  struct WindowSums
+  {
+    double duration = 0.0;             ///< simulated time covered
+    std::uint64_t collisions = 0;      ///< binary collisions
+    double energy_dissipated = 0.0;    ///< by collisions, > 0
+    double energy_injected = 0.0;      ///< net work of the forcing
+    Tensor2<dim> kinetic_integral{};   ///< integral of sum m (v-u)(x)(v-u) dt
+    Tensor2<dim> collisional_virial{}; ///< sum over collisions r_ij (x) dp_i
+    double energy_integral = 0.0;      ///< integral of total kinetic energy dt
+  };
+
+  struct EventCounts
+  {
+    std::uint64_t collisions = 0;
+    std::uint64_t cell_crossings = 0;
+    std::uint64_t kicks = 0;
+    std::uint64_t stale = 0; ///< invalidated collision predictions re-done
+    std::uint64_t events() const { return collisions + cell_crossings + kicks + stale; }
+  };
+
+  /// Best collision found for a particle, kept apart from its scheduled
+  /// event so that a cell crossing only needs to scan the new layer of cells.
+  struct Candidate
+  {
+    double time;
+    std::int32_t partner;
+    std::uint32_t partner_counter;
+  };
+
+  struct EngineSettings
+  {
+    int n = 0;
+    double diameter = 1.0;
+    double restitution = 1.0;
+    double collapse_time = 0.0; ///< TC model t_c; 0 disables it
+    /// Cells are at least one diameter wide and hold about this many
+    /// particles on average (larger cells at low density mean fewer crossings).
+    double cell_occupancy = 2.0;
+  };
+
+  enum class StopReason
+  {
+    time_reached,
+    collision_limit
+  };
+
+  template <int dim, class Forcing = NoForcing>
+  class Engine
+  {
+  public:
+    Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing = Forcing());
+
+    /// Install positions and velocities (all at time 0) and predict all events.
+    /// Throws std::invalid_argument on overlaps or positions outside the box.
+    void set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v);
+
+    /// Process events until the clock reaches `t_stop` (relative to the
+    /// current time origin) or `collision_limit` total collisions were done.
+    StopReason run(double t_stop, std::uint64_t collision_limit = std::numeric_limits<std::uint64_t>::max());
+
+    /// Advance all particles to the present and move the time origin there.
+    void synchronize();
+
+    /// Reorder particle storage along the cell grid, for cache locality.
+    /// Requires a synchronized state. Identities are kept in `ids()`.
+    void sort_spatially();
+
+    void reset_window();
+    const WindowSums<dim> &window() const { return window_; }
+    const EventCounts &counts() const { return counts_; }
+
+    /// Absolute simulated time.
+    double time() const { return time_origin_ + now_; }
+    /// Clock relative to the current origin.
+    double clock() const { return now_; }
+
+    int size() const { return settings_.n; }
+    const Vec<dim> &box() const { return box_; }
+    double volume() const;
+    const EngineSettings &settings() const { return settings_; }
+    void set_restitution(double r) { settings_.restitution = r; }
+    Forcing &forcing() { return forcing_; }
+
+    /// Position of particle i at the present (not stored).
+    Vec<dim> position(int i) const;
+    const Vec<dim> &velocity(int i) const { return particles_[i].v; }
+    std::uint64_t id(int i) const { return ids_[i]; }
+    const std::vector<std::uint64_t> &ids() const { return ids_; }
+
+    double kinetic_energy() const;
+    Vec<dim> momentum() const;
+    /// (sum m |v - u|^2) / (d N) with u the mean velocity.
+    double temperature() const;
+
+    /// Overwrite velocities (e.g. after melting); re-predicts everything.
+    void set_velocities(const std::vector<Vec<dim>> &v);
+
+    /// Exhaustive consistency check for tests: no overlaps (beyond a relative
+    /// round-off `tolerance`), every particle in its cell, the heap valid and
+    /// no event in the past. Returns an empty string or a description.
+    std::string check_invariants(double tolerance = 1e-9) const;
+
+    /// Bytes held per particle by the engine's arrays.
+    double bytes_per_particle() const;
+
+    /// Binary checkpoint of the complete dynamical state.
+    void save(std::ostream &out) const;
+    void load(std::istream &in);
+
+  private:
+    void predict(int i);
+    void compute_event(int i);
+    void recompute_sums();
+    std::string check_invariants_positions(double tolerance) const;
+    void predict_after_crossing(int i, int axis_code);
+    void finish_prediction(int i, const Vec<dim> &xi, const Candidate &best);
+    void scan_cell(int i, const Vec<dim> &xi, const Vec<dim> &vi, int cell, const Vec<dim> &shift, Candidate &best) const;
+    /// Neighbour cell of coord + offset with its periodic image shift.
+    int neighbour(const int *coord, const int *offset, Vec<dim> &shift) const;
+    void collide(int i, int j);
+    void cross_cell(int i, int axis_code);
+    void kick(int i);
+    void advance(int i);
+    void flush_kinetic_integral();
+    void change_velocity(int i, const Vec<dim> &v_new);
+
+    int cell_index(const int *coord) const;
+    void locate(const Vec<dim> &x, int *coord) const;
+    void insert_in_cell(int i, int cell);
+    void remove_from_cell(int i, int cell);
+    void build_cells();
+    void predict_all();
+
+    EngineSettings settings_;
+    Vec<dim> box_;
+    Forcing forcing_;
+
+    // cell grid
+    int n_cells_[dim];
+    double sigma2_;
+    double cell_size_[dim];
+    std::vector<int> head_;
+
+    // per-particle data
+    std::vector<Particle<dim>> particles_;
+    std::vector<std::int32_t> coords_; ///< dim cell coordinates per particle
+    std::vector<std::int32_t> next_, prev_;
+    std::vector<Event> events_;
+    std::vector<Candidate> candidates_;
+    std::vector<double> last_collision_; ///< for the TC model
+    std::vector<std::uint64_t> ids_;
+    EventQueue queue_;
+
+    double now_ = 0.0;
+    double time_origin_ = 0.0;
+
+    // running sums for the exact kinetic-stress integral
+    Tensor2<dim> kinetic_tensor_{}; ///< sum m v (x) v, current
+    Vec<dim> total_momentum_{};
+    double kinetic_since_ = 0.0; ///< time up to which the integral is done
+
+    WindowSums<dim> window_;
+    EventCounts counts_;
+  };
+
+  extern template class Engine<1, NoForcing>;
+  extern template class Engine<2, NoForcing>;
+  extern template class Engine<3, NoForcing>;
+  extern template class Engine<1, KramersBath<1>>;
+  extern template class Engine<2, KramersBath<2>>;
+  extern template class Engine<3, KramersBath<3>>;
+} // namespace granscale::particles

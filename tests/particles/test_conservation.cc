@@ -1,0 +1,48 @@
+// Elastic hard particles: energy and momentum are conserved to round-off
+// over at least 1e6 collisions, and no two particles ever overlap.
+#include "particles/engine.h"
+#include "particles/initial_state.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granscale;
+using namespace granscale::particles;
+
+namespace
+{
+  template <int dim>
+  void check_conservation(int n, double packing, std::uint64_t collisions)
+  {
+    const double volume = n * particle_volume(dim, 1.0) / packing;
+    Vec<dim> box;
+    for (int k = 0; k < dim; ++k)
+      box[k] = std::pow(volume, 1.0 / dim);
+    RandomStream rng(11);
+    EngineSettings settings;
+    settings.n = n;
+    Engine<dim> engine(settings, box);
+    engine.set_state(lattice_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
+    const double e0 = engine.kinetic_energy();
+    const double p_scale = std::sqrt(2.0 * e0); // |P| scale: sqrt(sum v^2)
+    ASSERT_EQ(engine.check_invariants(), "");
+    const int chunks = 50;
+    for (int c = 1; c <= chunks; ++c)
+      {
+        engine.run(1e300, collisions * c / chunks);
+        ASSERT_EQ(engine.check_invariants(), "") << "after " << engine.counts().collisions << " collisions";
+        engine.synchronize();
+        if (c % 10 == 0)
+          engine.sort_spatially();
+      }
+    EXPECT_GE(engine.counts().collisions, collisions);
+    EXPECT_LT(std::abs(engine.kinetic_energy() - e0) / e0, 1e-10);
+    const Vec<dim> p = engine.momentum();
+    EXPECT_LT(std::sqrt(norm_square(p)) / p_scale, 1e-10);
+  }
+} // namespace
+
+TEST(Conservation, ElasticDisks) { check_conservation<2>(2000, 0.4, 1000000); }
+TEST(Conservation, ElasticSpheres) { check_conservation<3>(2000, 0.3, 1000000); }
+TEST(Conservation, ElasticRods) { check_conservation<1>(500, 0.5, 200000); }

@@ -1,0 +1,36 @@
+// The event calendar against a brute-force minimum under random updates.
+#include "common/random.h"
+#include "particles/event_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+using granscale::RandomStream;
+using granscale::particles::EventQueue;
+
+TEST(EventQueue, AgreesWithBruteForceMinimum)
+{
+  const int n = 1000;
+  RandomStream rng(7);
+  std::vector<double> keys(n);
+  for (auto &k : keys)
+    k = rng.uniform();
+  EventQueue queue;
+  queue.build(keys);
+  ASSERT_TRUE(queue.valid());
+  for (int step = 0; step < 20000; ++step)
+    {
+      const int i = static_cast<int>(rng.uniform() * n);
+      keys[i] = rng.uniform() * 2.0;
+      queue.update(i, keys[i]);
+      const auto it = std::min_element(keys.begin(), keys.end());
+      ASSERT_EQ(queue.top_time(), *it);
+      ASSERT_EQ(keys[queue.top()], *it);
+    }
+  EXPECT_TRUE(queue.valid());
+  queue.shift(0.5);
+  EXPECT_TRUE(queue.valid());
+  EXPECT_DOUBLE_EQ(queue.top_time(), *std::min_element(keys.begin(), keys.end()) - 0.5);
+}
