@@ -1,0 +1,4 @@
+# Benchmarks are not tests: they print figures (see docs/performance.md).
+find_package(benchmark REQUIRED)
+add_executable(engine_benchmark engine_benchmark.cc)
+target_link_libraries(engine_benchmark PRIVATE granscale_particles benchmark::benchmark)

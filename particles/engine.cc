@@ -97,7 +97,6 @@ namespace granscale::particles
     const int n = settings.n;
     particles_.resize(n);
     coords_.assign(std::size_t(n) * dim, 0);
-    next_.assign(n, -1);
     prev_.assign(n, -1);
     events_.resize(n);
     candidates_.resize(n);
@@ -142,7 +141,7 @@ namespace granscale::particles
   void Engine<dim, Forcing>::insert_in_cell(int i, int cell)
   {
     const int h = head_[cell];
-    next_[i] = h;
+    particles_[i].next = h;
     prev_[i] = -1;
     if (h >= 0)
       prev_[h] = i;
@@ -152,12 +151,13 @@ namespace granscale::particles
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::remove_from_cell(int i, int cell)
   {
+    const int next = particles_[i].next;
     if (prev_[i] >= 0)
-      next_[prev_[i]] = next_[i];
+      particles_[prev_[i]].next = next;
     else
-      head_[cell] = next_[i];
-    if (next_[i] >= 0)
-      prev_[next_[i]] = prev_[i];
+      head_[cell] = next;
+    if (next >= 0)
+      prev_[next] = prev_[i];
   }
 
   template <int dim, class Forcing>
@@ -275,39 +275,81 @@ namespace granscale::particles
     return index;
   }
 
-  // The hot loop: earliest collision of i with the particles of one cell.
+  // The hot loop: earliest collision of i with the particles of a set of
+  // cells.  It runs in two passes.  The first walks the cell lists and only
+  // gathers indices; the second evaluates every gathered pair with the same
+  // straight-line code, whatever the pair does.  Whether a pair approaches,
+  // and how many particles a cell holds, are close to coin tosses, and
+  // branching on them costs a misprediction each time; computing the root
+  // for every pair and masking the misses is cheaper (measured: see
+  // docs/performance.md).
   template <int dim, class Forcing>
-  inline void Engine<dim, Forcing>::scan_cell(int i, const Vec<dim> &xi, const Vec<dim> &vi, int cell,
-                                             const Vec<dim> &shift, Candidate &best) const
+  inline void Engine<dim, Forcing>::scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells,
+                                              const Vec<dim> *shifts, int n_cells, Candidate &best) const
+  {
+    constexpr int batch = 64;
+    int gathered[batch];
+    int which[batch];
+    int count = 0;
+    for (int a = 0; a < n_cells; ++a)
+      for (int j = head_[cells[a]]; j >= 0; j = particles_[j].next)
+        {
+          gathered[count] = j;
+          which[count] = a;
+          if (++count == batch)
+            {
+              evaluate_pairs(i, xi, vi, gathered, which, count, shifts, best);
+              count = 0;
+            }
+        }
+    evaluate_pairs(i, xi, vi, gathered, which, count, shifts, best);
+  }
+
+  template <int dim, class Forcing>
+  inline void Engine<dim, Forcing>::evaluate_pairs(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *gathered,
+                                                  const int *which, int count, const Vec<dim> *shifts,
+                                                  Candidate &best) const
   {
     const double s2 = sigma2_;
-    for (int j = head_[cell]; j >= 0; j = next_[j])
+    const double now = now_;
+    double best_dt = best.time - now;
+    int best_k = -1;
+    for (int k = 0; k < count; ++k)
       {
-        if (j == i)
-          continue;
+        const int j = gathered[k];
         const Particle<dim> &pj = particles_[j];
-        const double dtj = now_ - pj.t;
+        const Vec<dim> &shift = shifts[which[k]];
+        const double dtj = now - pj.t;
         Vec<dim> dr, dv;
-        for (int k = 0; k < dim; ++k)
+        for (int d = 0; d < dim; ++d)
           {
-            dr[k] = xi[k] - (pj.x[k] + pj.v[k] * dtj) + shift[k];
-            dv[k] = vi[k] - pj.v[k];
+            dr[d] = xi[d] - (pj.x[d] + pj.v[d] * dtj) + shift[d];
+            dv[d] = vi[d] - pj.v[d];
           }
         const double b = dot(dr, dv);
         if (b >= 0.0)
           continue;
         const double c = dot(dr, dr) - s2;
         // lower bound of the root, c / (-2b), rejects most pairs before the sqrt
-        if (c > 0.0 && c > -2.0 * b * (best.time - now_))
+        if (c > -2.0 * b * best_dt)
           continue;
         const double dv2 = dot(dv, dv);
         const double disc = b * b - dv2 * c;
-        if (disc < 0.0)
+        if (disc < 0.0 || j == i)
           continue;
+        // smaller root, in the cancellation-free form c / (-b + sqrt(disc));
+        // an overlapping approaching pair (c <= 0, round-off) collides now
         const double dt = c <= 0.0 ? 0.0 : c / (-b + std::sqrt(disc));
-        const double t = now_ + dt;
-        if (t < best.time)
-          best = {t, j, pj.counter};
+        if (dt < best_dt)
+          {
+            best_dt = dt;
+            best_k = k;
+          }
+      }
+    if (best_k >= 0)
+      {
+        const int j = gathered[best_k];
+        best = {now + best_dt, j, particles_[j].counter};
       }
   }
 
@@ -319,6 +361,11 @@ namespace granscale::particles
     const int *coord = &coords_[std::size_t(i) * dim];
     Candidate best{infinity, -1, 0};
     constexpr int n_neighbours = ipow3(dim);
+    // First pass: find the neighbour cells and prefetch their first
+    // particles, so that the loads of the scan overlap instead of queueing
+    // behind one another (the scan is bound by memory latency, not flops).
+    int cells[n_neighbours];
+    Vec<dim> shifts[n_neighbours];
     for (int a = 0; a < n_neighbours; ++a)
       {
         int offset[dim];
@@ -328,10 +375,12 @@ namespace granscale::particles
             offset[k] = rest % 3 - 1;
             rest /= 3;
           }
-        Vec<dim> shift;
-        const int cell = neighbour(coord, offset, shift);
-        scan_cell(i, xi, p.v, cell, shift, best);
+        cells[a] = neighbour(coord, offset, shifts[a]);
+        const int first = head_[cells[a]];
+        if (first >= 0)
+          __builtin_prefetch(&particles_[first]);
       }
+    scan_cells(i, xi, p.v, cells, shifts, n_neighbours, best);
     candidates_[i] = best;
     finish_prediction(i, xi, best);
   }
@@ -406,6 +455,8 @@ namespace granscale::particles
     const int axis = axis_code / 2;
     const int towards = (axis_code % 2) ? 1 : -1;
     constexpr int n_layer = ipow3(dim - 1);
+    int cells[n_layer];
+    Vec<dim> shifts[n_layer];
     for (int a = 0; a < n_layer; ++a)
       {
         int offset[dim];
@@ -420,10 +471,9 @@ namespace granscale::particles
                 rest /= 3;
               }
           }
-        Vec<dim> shift;
-        const int cell = neighbour(coord, offset, shift);
-        scan_cell(i, xi, p.v, cell, shift, best);
+        cells[a] = neighbour(coord, offset, shifts[a]);
       }
+    scan_cells(i, xi, p.v, cells, shifts, n_layer, best);
     candidates_[i] = best;
     finish_prediction(i, xi, best);
     queue_.update(i, events_[i].time);
@@ -611,7 +661,7 @@ namespace granscale::particles
     std::vector<int> order;
     order.reserve(n);
     for (std::size_t cell = 0; cell < head_.size(); ++cell)
-      for (int j = head_[cell]; j >= 0; j = next_[j])
+      for (int j = head_[cell]; j >= 0; j = particles_[j].next)
         order.push_back(j);
     std::vector<int> inverse(n);
     for (int k = 0; k < n; ++k)
@@ -707,7 +757,7 @@ namespace granscale::particles
               }
             Vec<dim> shift;
             const int cell = neighbour(coord, offset, shift);
-            for (int j = head_[cell]; j >= 0; j = next_[j])
+            for (int j = head_[cell]; j >= 0; j = particles_[j].next)
               {
                 if (j <= i)
                   continue;
@@ -745,7 +795,7 @@ namespace granscale::particles
   template <int dim, class Forcing>
   double Engine<dim, Forcing>::bytes_per_particle() const
   {
-    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + 2 * sizeof(std::int32_t) + sizeof(Event) +
+    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) + sizeof(Event) +
                    sizeof(Candidate) + sizeof(double) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
     bytes += head_.size() * sizeof(int) / double(settings_.n);
     if constexpr (Forcing::active)
@@ -763,7 +813,6 @@ namespace granscale::particles
     w(box_);
     w(particles_);
     w(coords_);
-    w(next_);
     w(prev_);
     w(head_);
     w(events_);
@@ -809,7 +858,6 @@ namespace granscale::particles
         throw std::runtime_error("checkpoint box differs from the run's box");
     r(particles_);
     r(coords_);
-    r(next_);
     r(prev_);
     r(head_);
     r(events_);

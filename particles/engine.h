@@ -40,13 +40,16 @@ namespace granscale::particles
     kick = 3
   };
 
+  /// Hot per-particle data; in 3D exactly one cache line, aligned to it.
   template <int dim>
-  struct Particle
+  struct alignas(dim == 3 ? 64 : 16) Particle
   {
     Vec<dim> x;            ///< position at time t (inside the stored cell up to round-off)
     Vec<dim> v;            ///< velocity
     double t;              ///< time of the last update of x
     std::uint32_t counter; ///< incremented whenever v changes
+    std::int32_t next;     ///< next particle in the same cell (-1: none); kept here so
+                           ///< that walking a cell reads one cache line per particle
   };
 
   struct Event
@@ -98,7 +101,7 @@ namespace granscale::particles
     double collapse_time = 0.0; ///< TC model t_c; 0 disables it
     /// Cells are at least one diameter wide and hold about this many
     /// particles on average (larger cells at low density mean fewer crossings).
-    double cell_occupancy = 2.0;
+    double cell_occupancy = 0.5;
   };
 
   enum class StopReason
@@ -177,7 +180,10 @@ namespace granscale::particles
     std::string check_invariants_positions(double tolerance) const;
     void predict_after_crossing(int i, int axis_code);
     void finish_prediction(int i, const Vec<dim> &xi, const Candidate &best);
-    void scan_cell(int i, const Vec<dim> &xi, const Vec<dim> &vi, int cell, const Vec<dim> &shift, Candidate &best) const;
+    void scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells, const Vec<dim> *shifts,
+                    int n_cells, Candidate &best) const;
+    void evaluate_pairs(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *gathered, const int *which,
+                        int count, const Vec<dim> *shifts, Candidate &best) const;
     /// Neighbour cell of coord + offset with its periodic image shift.
     int neighbour(const int *coord, const int *offset, Vec<dim> &shift) const;
     void collide(int i, int j);
@@ -207,7 +213,7 @@ namespace granscale::particles
     // per-particle data
     std::vector<Particle<dim>> particles_;
     std::vector<std::int32_t> coords_; ///< dim cell coordinates per particle
-    std::vector<std::int32_t> next_, prev_;
+    std::vector<std::int32_t> prev_;
     std::vector<Event> events_;
     std::vector<Candidate> candidates_;
     std::vector<double> last_collision_; ///< for the TC model
