@@ -5,3 +5,9 @@ add_library(granscale_particles STATIC
 )
 target_include_directories(granscale_particles PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granscale_particles PUBLIC granscale_common)
+
+# Scene runners: set-up, sampling, checkpoints and output (HDF5, JSON).
+add_library(granscale_particle_scenes STATIC
+  homogeneous_scene.cc
+)
+target_link_libraries(granscale_particle_scenes PUBLIC granscale_particles granscale_hdf5)

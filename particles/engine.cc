@@ -703,6 +703,16 @@ namespace granscale::particles
   }
 
   template <int dim, class Forcing>
+  void Engine<dim, Forcing>::restart_clock()
+  {
+    synchronize();
+    time_origin_ = 0.0;
+    counts_ = EventCounts();
+    window_ = WindowSums<dim>();
+    std::fill(last_collision_.begin(), last_collision_.end(), -infinity);
+  }
+
+  template <int dim, class Forcing>
   double Engine<dim, Forcing>::kinetic_energy() const
   {
     double e = 0.0;

@@ -132,6 +132,9 @@ namespace granscale::particles
     void sort_spatially();
 
     void reset_window();
+    /// After an equilibration: synchronize, set the absolute time to zero and
+    /// clear all counters, sums and TC memories (the state is kept).
+    void restart_clock();
     const WindowSums<dim> &window() const { return window_; }
     const EventCounts &counts() const { return counts_; }
 

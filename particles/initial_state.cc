@@ -80,7 +80,7 @@ namespace granscale::particles
       {
         const double free_length = box[0] - n * diameter;
         if (free_length < 0)
-          throw std::runtime_error("the rods do not fit into the box");
+          throw std::invalid_argument("the rods do not fit into the box");
         std::vector<double> u(n);
         for (auto &value : u)
           value = rng.uniform() * free_length;
@@ -149,7 +149,7 @@ namespace granscale::particles
                   }
               }
             if (!placed)
-              throw std::runtime_error("random placement failed after 1000 attempts for particle " +
+              throw std::invalid_argument("random placement failed after 1000 attempts for particle " +
                                        std::to_string(i) + ": the packing fraction is too high for it, use a lattice");
           }
         return x;
@@ -240,7 +240,7 @@ namespace granscale::particles
           }
       }
     if (best < 0 || best_distance < diameter * (1.0 + 1e-9))
-      throw std::runtime_error("no lattice fits " + std::to_string(n) +
+      throw std::invalid_argument("no lattice fits " + std::to_string(n) +
                                " particles into the box without overlap: the packing fraction is too high");
     std::vector<Vec<dim>> sites = candidates[best];
     // random subset of n sites: partial Fisher-Yates shuffle

@@ -19,7 +19,7 @@ namespace granscale::particles
   /// sampling of hard rods on a ring (uniform gaps); in 2D and 3D random
   /// sequential addition with a cell grid, which fails with
   /// std::runtime_error if a particle cannot be placed in 1000 attempts
-  /// (use a lattice at such densities).
+  /// (use a lattice at such densities). Errors are std::invalid_argument.
   template <int dim>
   std::vector<Vec<dim>> random_positions(int n, const Vec<dim> &box, double diameter, RandomStream &rng);
 

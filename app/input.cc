@@ -1,0 +1,289 @@
+// Parameter declarations and checks for every scene; see input.h.
+#include "app/input.h"
+
+#include "common/files.h"
+#include "particles/homogeneous_scene.h"
+#include "particles/initial_state.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace granscale::app
+{
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+
+  namespace
+  {
+    /// deal.II messages span several lines; users get one.
+    std::string one_line(const std::string &text)
+    {
+      std::string out;
+      bool space = false;
+      for (char c : text)
+        {
+          if (c == '\n' || c == '\t' || c == ' ')
+            space = true;
+          else
+            {
+              if (space && !out.empty())
+                out += ' ';
+              out += c;
+              space = false;
+            }
+        }
+      return out;
+    }
+
+    std::string deal_message(const dealii::ExceptionBase &e)
+    {
+      std::ostringstream info;
+      e.print_info(info);
+      return one_line(info.str());
+    }
+
+    std::string selection(const std::vector<std::string> &names)
+    {
+      std::string s;
+      for (const auto &n : names)
+        s += (s.empty() ? "" : "|") + n;
+      return s;
+    }
+
+    /// A checked value: `where` is "file: entry 'Section/Name'".
+    struct Checker
+    {
+      std::string file;
+      [[noreturn]] void fail(const std::string &entry, const std::string &what) const
+      {
+        throw InputError(file + ": entry '" + entry + "' " + what);
+      }
+      void positive(const std::string &entry, double value) const
+      {
+        if (!(value > 0))
+          fail(entry, "must be positive (it is " + std::to_string(value) + ")");
+      }
+    };
+
+    void declare_common(ParameterHandler &prm)
+    {
+      prm.declare_entry("Scene", "homogeneous_driven", Patterns::Selection(selection(scene_names())),
+                        "Which scene to run. homogeneous_cooling: free cooling of a periodic gas (Haff's law). "
+                        "homogeneous_driven: the seed paper's randomly driven gas in a Kramers bath.");
+      prm.declare_entry("Dimension", "2", Patterns::Integer(1, 3),
+                        "Spatial dimension: 1 (rods), 2 (disks) or 3 (spheres).");
+      prm.declare_entry("Output directory", "output", Patterns::Anything(),
+                        "Directory for summary.json, output.h5, parameters.prm and checkpoints; "
+                        "overridden by --output on the command line.");
+    }
+
+    void declare_homogeneous(ParameterHandler &prm, bool driven)
+    {
+      prm.enter_subsection("Particles");
+      prm.declare_entry("Number of particles", "1000", Patterns::Integer(1), "N, at least 1.");
+      prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1),
+                        "Solid fraction nu = N V_d(sigma) / L^d, below close packing "
+                        "(1 in 1D, 0.9069 in 2D, 0.7405 in 3D). The box is a periodic cube.");
+      prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
+      prm.declare_entry("Restitution", "1", Patterns::Double(0, 1),
+                        "Normal restitution coefficient r in (0, 1]; 1 is elastic.");
+      prm.declare_entry("Collapse time", "0", Patterns::Double(0),
+                        "TC model (Luding and McNamara 1998): a collision of a particle that collided less than "
+                        "this time ago is elastic. 0 switches the model off.");
+      prm.declare_entry("Initial temperature", "1", Patterns::Double(0),
+                        "Temperature T0 > 0 of the initial Maxwellian (zero total momentum, exactly T0).");
+      prm.declare_entry("Initial placement", "auto", Patterns::Selection("auto|random|lattice"),
+                        "random: random sequential addition (exact uniform gaps in 1D); lattice: random subset of "
+                        "the densest fitting lattice sites; auto: random up to packing 0.4 (2D) or 0.25 (3D), "
+                        "lattice above, always random in 1D.");
+      prm.declare_entry("Melting collisions per particle", "10", Patterns::Double(0),
+                        "Elastic collisions per particle run before t = 0 to destroy the initial structure; the "
+                        "velocities are then drawn afresh. 0 skips melting.");
+      prm.leave_subsection();
+      if (driven)
+        {
+          prm.enter_subsection("Bath");
+          prm.declare_entry("Temperature", "1", Patterns::Double(0), "Bath temperature T_b > 0.");
+          prm.declare_entry("Damping time", "100", Patterns::Double(0),
+                            "Damping (decorrelation) time tau_b > 0 of the Kramers bath.");
+          prm.declare_entry("Kick interval fraction", "0.05", Patterns::Double(0, 1),
+                            "The bath acts as exact Ornstein-Uhlenbeck kicks every dt_kick = fraction * "
+                            "min(tau_b, Enskog mean free time at T_b); fraction in (0, 1].");
+          prm.leave_subsection();
+        }
+      prm.enter_subsection("Run");
+      prm.declare_entry("End time", "100", Patterns::Double(0), "Simulated time at which the run stops (> 0).");
+      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0),
+                        "Stop after this many binary collisions in total (may be written 1e9); 0 means no limit.");
+      prm.declare_entry("Transient", "0", Patterns::Double(0),
+                        "Samples that end before this time are left out of the averages in summary.json; "
+                        "must be smaller than the end time.");
+      prm.declare_entry("Sample interval", "1", Patterns::Double(0),
+                        "Simulated time between samples (> 0): each sample integrates the pressure and "
+                        "temperature exactly over its window.");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
+      prm.declare_entry("Checkpoint interval", "600", Patterns::Double(0),
+                        "Wall-clock seconds between checkpoints (written atomically to checkpoint.bin); "
+                        "0 writes one only at the end.");
+      prm.declare_entry("Restart from", "", Patterns::Anything(),
+                        "Checkpoint file to continue from; empty starts afresh. The physical set-up must be the "
+                        "same; the end time may be larger.");
+      prm.declare_entry("Snapshot interval", "0", Patterns::Double(0),
+                        "Simulated time between snapshots of positions and velocities (snapshot_NNNNNN.h5), "
+                        "rounded to sample times; 0 writes none.");
+      prm.declare_entry("Sort interval", "20", Patterns::Integer(0),
+                        "Samples between spatial re-sorts of the particle storage (cache locality); 0 never.");
+      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+      prm.leave_subsection();
+    }
+
+    void declare_scene(ParameterHandler &prm, const std::string &scene)
+    {
+      declare_common(prm);
+      if (scene == "homogeneous_cooling" || scene == "homogeneous_driven")
+        declare_homogeneous(prm, scene == "homogeneous_driven");
+      else
+        throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
+    }
+
+    particles::HomogeneousSceneSettings parse_homogeneous(ParameterHandler &prm, const std::string &file)
+    {
+      Checker check{file};
+      particles::HomogeneousSceneSettings s;
+      s.scene = prm.get("Scene");
+      s.dimension = prm.get_integer("Dimension");
+      prm.enter_subsection("Particles");
+      s.n = prm.get_integer("Number of particles");
+      s.packing_fraction = prm.get_double("Packing fraction");
+      s.diameter = prm.get_double("Diameter");
+      s.restitution = prm.get_double("Restitution");
+      s.collapse_time = prm.get_double("Collapse time");
+      s.initial_temperature = prm.get_double("Initial temperature");
+      s.placement = prm.get("Initial placement");
+      s.melting_collisions = prm.get_double("Melting collisions per particle");
+      prm.leave_subsection();
+      if (s.scene == "homogeneous_driven")
+        {
+          prm.enter_subsection("Bath");
+          s.bath_temperature = prm.get_double("Temperature");
+          s.damping_time = prm.get_double("Damping time");
+          s.kick_fraction = prm.get_double("Kick interval fraction");
+          prm.leave_subsection();
+          check.positive("Bath/Temperature", s.bath_temperature);
+          check.positive("Bath/Damping time", s.damping_time);
+          check.positive("Bath/Kick interval fraction", s.kick_fraction);
+        }
+      prm.enter_subsection("Run");
+      s.end_time = prm.get_double("End time");
+      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
+      s.transient = prm.get_double("Transient");
+      s.sample_interval = prm.get_double("Sample interval");
+      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      s.checkpoint_interval = prm.get_double("Checkpoint interval");
+      s.restart_from = prm.get("Restart from");
+      s.snapshot_interval = prm.get_double("Snapshot interval");
+      s.sort_interval = prm.get_integer("Sort interval");
+      s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+
+      // physical and logical checks that a pattern cannot express
+      const double close = particles::close_packing_fraction(s.dimension);
+      if (!(s.packing_fraction > 0) || s.packing_fraction >= close)
+        {
+          std::ostringstream o;
+          o << "= " << s.packing_fraction << " is impossible: it must lie in (0, " << std::setprecision(4) << close
+            << "), below close packing in " << s.dimension << "D";
+          check.fail("Particles/Packing fraction", o.str());
+        }
+      check.positive("Particles/Diameter", s.diameter);
+      check.positive("Particles/Restitution", s.restitution);
+      check.positive("Particles/Initial temperature", s.initial_temperature);
+      check.positive("Run/End time", s.end_time);
+      check.positive("Run/Sample interval", s.sample_interval);
+      if (s.transient >= s.end_time)
+        check.fail("Run/Transient", "= " + std::to_string(s.transient) +
+                                      " leaves nothing to average: it must be smaller than Run/End time = " +
+                                      std::to_string(s.end_time));
+      const double side =
+        std::pow(s.n * particles::particle_volume(s.dimension, s.diameter) / s.packing_fraction, 1.0 / s.dimension);
+      if (side < 3.0 * s.diameter)
+        {
+          std::ostringstream o;
+          o << "= " << s.n << " gives a periodic box side of " << side / s.diameter
+            << " diameters at this packing fraction; at least 3 are needed (more particles or a lower packing "
+               "fraction)";
+          check.fail("Particles/Number of particles", o.str());
+        }
+      if (!s.restart_from.empty() && !file_exists(s.restart_from))
+        check.fail("Run/Restart from", "names a checkpoint that does not exist: " + s.restart_from);
+      return s;
+    }
+
+    /// Parse `file` completely for its scene; throws InputError.
+    std::string read_scene(const std::string &file, ParameterHandler &prm)
+    {
+      if (!file_exists(file))
+        throw InputError(file + ": cannot open the parameter file (no such file)");
+      std::string scene;
+      try
+        {
+          ParameterHandler first;
+          declare_common(first);
+          first.parse_input(file, "", true);
+          scene = first.get("Scene");
+          declare_scene(prm, scene);
+          prm.parse_input(file);
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          throw InputError(deal_message(e) + " [allowed entries: granscale params " +
+                           (scene.empty() ? std::string("SCENE") : scene) + "]");
+        }
+      return scene;
+    }
+  } // namespace
+
+  const std::vector<std::string> &scene_names()
+  {
+    static const std::vector<std::string> names = {"homogeneous_cooling", "homogeneous_driven"};
+    return names;
+  }
+
+  void print_scene_parameters(const std::string &scene, std::ostream &out)
+  {
+    ParameterHandler prm;
+    declare_scene(prm, scene);
+    out << "# Parameters of scene '" << scene << "' (default, pattern, description)\n";
+    prm.print_parameters(out, ParameterHandler::OutputStyle(ParameterHandler::Description |
+                                                            ParameterHandler::KeepDeclarationOrder));
+  }
+
+  std::string run_parameter_file(const std::string &file, const std::string &output_dir)
+  {
+    ParameterHandler prm;
+    const std::string scene = read_scene(file, prm);
+    const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
+    particles::HomogeneousSceneSettings settings = parse_homogeneous(prm, file);
+    make_directories(dir);
+    {
+      std::ofstream out(dir + "/parameters.prm");
+      out << "# Complete parameters of this run as parsed from " << file << ", defaults included.\n";
+      prm.print_parameters(out, ParameterHandler::OutputStyle(ParameterHandler::PRM |
+                                                              ParameterHandler::KeepDeclarationOrder));
+    }
+    try
+      {
+        particles::run_homogeneous_scene(settings, dir);
+      }
+    catch (const std::invalid_argument &e)
+      {
+        throw InputError(file + ": " + e.what());
+      }
+    return dir;
+  }
+} // namespace granscale::app

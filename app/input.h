@@ -1,0 +1,31 @@
+// Reading .prm files into the plain settings structs of the libraries.
+//
+// Every entry is declared once, with its pattern and description, in the
+// declare_* functions of input.cc; `granscale params SCENE` prints exactly
+// these declarations, so the reference cannot drift from the code.  This is
+// the only place (with continuum/) that includes deal.II.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace granscale::app
+{
+  /// A user error in an input file: reported as one line, exit code 2.
+  class InputError : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
+
+  /// Names of the scenes `granscale run` accepts.
+  const std::vector<std::string> &scene_names();
+
+  /// Print every parameter of `scene` with default, pattern and description.
+  void print_scene_parameters(const std::string &scene, std::ostream &out);
+
+  /// Read `file`, run the scene it describes, write into `output_dir`
+  /// (the file's `Output directory` entry if empty).  Returns the output directory.
+  std::string run_parameter_file(const std::string &file, const std::string &output_dir);
+} // namespace granscale::app

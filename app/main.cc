@@ -1,0 +1,106 @@
+// granscale: the command-line driver.  A thin layer: it reads the command
+// line, hands the parameter file to app/input.cc, and turns errors into
+// one-line messages with documented exit codes (0 success, 1 run-time
+// failure, 2 bad input or usage).
+#include "app/input.h"
+
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+
+namespace
+{
+  const char *usage = R"(usage: granscale COMMAND [ARGS]
+
+Commands:
+  run FILE.prm [--output DIR]   run the scene described by FILE.prm; results go to DIR
+                                (default: the file's 'Output directory' entry)
+  params SCENE                  print every parameter of SCENE with its default,
+                                pattern and description
+  scenes                        list the scenes
+  --help, -h                    this text
+  --version                     version
+
+Exit codes: 0 success, 1 run-time failure, 2 bad input or usage.
+Outputs (summary.json, output.h5, parameters.prm) are described in docs/outputs.md.
+)";
+
+  int fail_usage(const std::string &message)
+  {
+    std::cerr << "granscale: " << message << "\n(run 'granscale --help' for usage)\n";
+    return 2;
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  using namespace granscale::app;
+  if (argc < 2)
+    return fail_usage("no command given");
+  const std::string command = argv[1];
+  try
+    {
+      if (command == "--help" || command == "-h" || command == "help")
+        {
+          std::cout << usage;
+          return 0;
+        }
+      if (command == "--version")
+        {
+          std::cout << "granscale 0.1.0\n";
+          return 0;
+        }
+      if (command == "scenes")
+        {
+          for (const auto &s : scene_names())
+            std::cout << s << "\n";
+          return 0;
+        }
+      if (command == "params")
+        {
+          if (argc != 3)
+            return fail_usage("'params' takes one scene name");
+          print_scene_parameters(argv[2], std::cout);
+          return 0;
+        }
+      if (command == "run")
+        {
+          std::string file, output;
+          for (int a = 2; a < argc; ++a)
+            {
+              const std::string arg = argv[a];
+              if (arg == "--output" || arg == "-o")
+                {
+                  if (a + 1 >= argc)
+                    return fail_usage("--output needs a directory");
+                  output = argv[++a];
+                }
+              else if (arg.rfind("--output=", 0) == 0)
+                output = arg.substr(9);
+              else if (!arg.empty() && arg[0] == '-')
+                return fail_usage("unknown option '" + arg + "'");
+              else if (file.empty())
+                file = arg;
+              else
+                return fail_usage("'run' takes one parameter file");
+            }
+          if (file.empty())
+            return fail_usage("'run' needs a parameter file");
+          const std::string dir = run_parameter_file(file, output);
+          std::cout << "results in " << dir << "/summary.json\n";
+          return 0;
+        }
+      return fail_usage("unknown command '" + command + "'");
+    }
+  catch (const InputError &e)
+    {
+      std::cerr << "granscale: error: " << e.what() << "\n";
+      return 2;
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "granscale: run-time failure: " << e.what() << "\n";
+      return 1;
+    }
+}

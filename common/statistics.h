@@ -1,0 +1,90 @@
+// Statistical helpers for time series of a stationary run.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace granscale
+{
+  struct Estimate
+  {
+    double mean = std::numeric_limits<double>::quiet_NaN();
+    double error = std::numeric_limits<double>::quiet_NaN(); ///< standard error of the mean
+    int blocks = 0;
+  };
+
+  /// Mean and its standard error from `n_blocks` equal consecutive blocks
+  /// (the block means are treated as independent: choose blocks longer than
+  /// the correlation time). Fewer than 2 blocks gives error = NaN.
+  inline Estimate block_average(const std::vector<double> &x, int n_blocks = 20)
+  {
+    Estimate e;
+    const int n = static_cast<int>(x.size());
+    if (n == 0)
+      return e;
+    double sum = 0.0;
+    for (double v : x)
+      sum += v;
+    e.mean = sum / n;
+    n_blocks = std::min(n_blocks, n);
+    if (n_blocks < 2)
+      return e;
+    const int size = n / n_blocks;
+    std::vector<double> means(n_blocks, 0.0);
+    for (int b = 0; b < n_blocks; ++b)
+      {
+        for (int k = 0; k < size; ++k)
+          means[b] += x[b * size + k];
+        means[b] /= size;
+      }
+    double m = 0.0;
+    for (double v : means)
+      m += v;
+    m /= n_blocks;
+    double var = 0.0;
+    for (double v : means)
+      var += (v - m) * (v - m);
+    var /= (n_blocks - 1);
+    e.error = std::sqrt(var / n_blocks);
+    e.blocks = n_blocks;
+    return e;
+  }
+
+  /// Least-squares line y = a + b x; returns slope b and its standard error
+  /// from the residuals (NaN with fewer than 3 points).
+  inline Estimate fit_slope(const std::vector<double> &x, const std::vector<double> &y)
+  {
+    Estimate e;
+    const std::size_t n = std::min(x.size(), y.size());
+    if (n < 2)
+      return e;
+    double sx = 0, sy = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        sx += x[k];
+        sy += y[k];
+      }
+    const double mx = sx / n, my = sy / n;
+    double sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        sxx += (x[k] - mx) * (x[k] - mx);
+        sxy += (x[k] - mx) * (y[k] - my);
+      }
+    e.mean = sxy / sxx;
+    if (n > 2)
+      {
+        double ss = 0;
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            const double r = y[k] - my - e.mean * (x[k] - mx);
+            ss += r * r;
+          }
+        e.error = std::sqrt(ss / (n - 2) / sxx);
+      }
+    e.blocks = static_cast<int>(n);
+    return e;
+  }
+} // namespace granscale

@@ -1,0 +1,561 @@
+// Runner of the homogeneous scenes: set-up, sampling loop, checkpoints,
+// output.  The engine does the dynamics; this file decides what is measured
+// and when, and writes it down.
+#include "particles/homogeneous_scene.h"
+
+#include "common/files.h"
+#include "common/hdf5_file.h"
+#include "common/json.h"
+#include "common/kinetic_theory.h"
+#include "common/progress.h"
+#include "common/statistics.h"
+#include "particles/engine.h"
+#include "particles/initial_state.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace granscale::particles
+{
+  namespace
+  {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+    /// Columns of the time series, in output order; documented in docs/outputs.md.
+    const std::vector<std::string> &series_columns()
+    {
+      static const std::vector<std::string> columns = {
+        "time",                  // absolute simulated time at the end of the window
+        "window",                // length of the window
+        "temperature",           // instantaneous, at the end of the window
+        "temperature_mean",      // time average over the window (kinetic integral)
+        "pressure",              // window average, kinetic + collisional
+        "pressure_kinetic",      //
+        "pressure_collisional",  //
+        "collisions",            // cumulative binary collisions
+        "collision_frequency",   // per particle, window average: 2 C_w / (N window)
+        "sonine_a2",             // instantaneous
+        "flatness",              // <v_x^4>/<v_x^2>^2, instantaneous, averaged over axes
+        "energy_injected",       // by the bath during the window
+        "energy_dissipated",     // by collisions during the window
+        "kinetic_energy",        // instantaneous
+        "collisions_per_particle" // cumulative 2 C / N
+      };
+      return columns;
+    }
+
+    struct Series
+    {
+      std::vector<std::vector<double>> columns;
+      std::vector<std::vector<double>> pressure_tensor; // per sample, dim*dim
+      Series() : columns(series_columns().size()) {}
+      std::size_t size() const { return columns[0].size(); }
+      std::vector<double> &operator[](const std::string &name)
+      {
+        const auto &names = series_columns();
+        const auto it = std::find(names.begin(), names.end(), name);
+        return columns[it - names.begin()];
+      }
+    };
+
+    std::uint64_t hash_settings(const HomogeneousSceneSettings &s)
+    {
+      // identifies the physical set-up a checkpoint belongs to
+      std::ostringstream o;
+      o.precision(17);
+      o << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
+        << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
+        << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed;
+      std::uint64_t h = 1469598103934665603ULL;
+      for (char c : o.str())
+        h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+      return h;
+    }
+
+    template <int dim>
+    Vec<dim> cubic_box(const HomogeneousSceneSettings &s)
+    {
+      const double volume = s.n * particle_volume(dim, s.diameter) / s.packing_fraction;
+      Vec<dim> box;
+      for (int k = 0; k < dim; ++k)
+        box[k] = std::pow(volume, 1.0 / dim);
+      return box;
+    }
+
+    template <int dim, class Forcing>
+    class Runner
+    {
+    public:
+      Runner(const HomogeneousSceneSettings &s, const std::string &dir, Forcing forcing)
+        : s_(s)
+        , dir_(dir)
+        , box_(cubic_box<dim>(s))
+        , engine_(engine_settings(s), box_, std::move(forcing))
+      {}
+
+      std::string run()
+      {
+        const auto wall_start = std::chrono::steady_clock::now();
+        if (s_.restart_from.empty())
+          initialize();
+        else
+          load_checkpoint(s_.restart_from);
+
+        Progress progress(s_.scene, 10.0, s_.quiet);
+        auto last_checkpoint = std::chrono::steady_clock::now();
+        const std::uint64_t collision_limit =
+          s_.max_collisions > 0 ? s_.max_collisions : std::numeric_limits<std::uint64_t>::max();
+        bool done = engine_.time() >= s_.end_time * (1 - 1e-12) || engine_.counts().collisions >= collision_limit;
+        while (!done)
+          {
+            const double window = std::min(s_.sample_interval, s_.end_time - engine_.time());
+            const StopReason reason = engine_.run(window, collision_limit);
+            engine_.synchronize();
+            record_sample();
+            ++samples_done_;
+            if (s_.sort_interval > 0 && samples_done_ % s_.sort_interval == 0)
+              engine_.sort_spatially();
+            if (s_.snapshot_interval > 0 && engine_.time() + 1e-9 * s_.sample_interval >= next_snapshot_)
+              {
+                write_snapshot();
+                next_snapshot_ += s_.snapshot_interval;
+              }
+            done = reason == StopReason::collision_limit || engine_.time() >= s_.end_time * (1 - 1e-12);
+            const auto now = std::chrono::steady_clock::now();
+            if (s_.checkpoint_interval > 0 &&
+                std::chrono::duration<double>(now - last_checkpoint).count() >= s_.checkpoint_interval)
+              {
+                write_checkpoint();
+                last_checkpoint = now;
+              }
+            const double elapsed = progress.elapsed();
+            char status[160];
+            std::snprintf(status, sizeof status, "t = %.4g / %.4g | %.3g collisions/s | T = %.4g", engine_.time(),
+                          s_.end_time, (engine_.counts().collisions - collisions_at_start_) / std::max(elapsed, 1e-9),
+                          engine_.temperature());
+            double fraction = engine_.time() / s_.end_time;
+            if (s_.max_collisions > 0)
+              fraction = std::max(fraction, double(engine_.counts().collisions) / s_.max_collisions);
+            progress.update(std::min(fraction, 1.0), status);
+          }
+        write_checkpoint();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        const JsonObject summary = make_summary(wall);
+        summary.write(dir_ + "/summary.json");
+        write_series();
+        progress.finish(std::to_string(engine_.counts().collisions) + " collisions");
+        return summary.str();
+      }
+
+    private:
+      static EngineSettings engine_settings(const HomogeneousSceneSettings &s)
+      {
+        EngineSettings e;
+        e.n = s.n;
+        e.diameter = s.diameter;
+        e.restitution = s.restitution;
+        e.collapse_time = s.collapse_time;
+        return e;
+      }
+
+      void initialize()
+      {
+        RandomStream rng(s_.seed, 0x1417ULL);
+        std::string placement = s_.placement;
+        if (placement == "auto")
+          placement = (dim == 1 || s_.packing_fraction <= (dim == 2 ? 0.4 : 0.25)) ? "random" : "lattice";
+        std::vector<Vec<dim>> x = placement == "random" ? random_positions<dim>(s_.n, box_, s_.diameter, rng)
+                                                        : lattice_positions<dim>(s_.n, box_, s_.diameter, rng);
+        engine_.set_state(x, maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
+        if (s_.melting_collisions > 0 && s_.n > 1)
+          {
+            // elastic melting of the initial structure, then fresh velocities
+            engine_.set_restitution(1.0);
+            engine_.run(std::numeric_limits<double>::infinity(),
+                        static_cast<std::uint64_t>(s_.melting_collisions * s_.n / 2.0));
+            engine_.synchronize();
+            engine_.sort_spatially();
+            engine_.set_restitution(s_.restitution);
+            engine_.set_velocities(maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
+          }
+        engine_.restart_clock();
+        engine_.reset_window();
+        next_snapshot_ = s_.snapshot_interval > 0 ? 0.0 : nan;
+        if (s_.snapshot_interval > 0)
+          {
+            write_snapshot();
+            next_snapshot_ = s_.snapshot_interval;
+          }
+      }
+
+      /// Velocity moments at the present: a2 and the flatness of one component.
+      void velocity_moments(double &a2, double &flatness) const
+      {
+        const Vec<dim> m = engine_.momentum();
+        const Vec<dim> u = (1.0 / s_.n) * m;
+        double s2 = 0, s4 = 0;
+        double c2[dim] = {}, c4[dim] = {};
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const Vec<dim> w = engine_.velocity(i) - u;
+            const double w2 = norm_square(w);
+            s2 += w2;
+            s4 += w2 * w2;
+            for (int k = 0; k < dim; ++k)
+              {
+                c2[k] += w[k] * w[k];
+                c4[k] += w[k] * w[k] * w[k] * w[k];
+              }
+          }
+        s2 /= s_.n;
+        s4 /= s_.n;
+        // a2 = d/(d+2) <w^4>/<w^2>^2 - 1
+        a2 = s2 > 0 ? double(dim) / (dim + 2) * s4 / (s2 * s2) - 1.0 : nan;
+        flatness = 0;
+        for (int k = 0; k < dim; ++k)
+          flatness += c2[k] > 0 ? (c4[k] / s_.n) / ((c2[k] / s_.n) * (c2[k] / s_.n)) : nan;
+        flatness /= dim;
+      }
+
+      void record_sample()
+      {
+        const WindowSums<dim> &w = engine_.window();
+        const double volume = engine_.volume();
+        const double duration = w.duration;
+        Tensor2<dim> p_kin = w.kinetic_integral, p_coll = w.collisional_virial;
+        double a2, flatness;
+        velocity_moments(a2, flatness);
+        const double scale = duration > 0 ? 1.0 / (volume * duration) : nan;
+        std::vector<double> tensor(dim * dim);
+        for (int a = 0; a < dim; ++a)
+          for (int b = 0; b < dim; ++b)
+            tensor[a * dim + b] = (p_kin.c[a][b] + p_coll.c[a][b]) * scale;
+        series_["time"].push_back(engine_.time());
+        series_["window"].push_back(duration);
+        series_["temperature"].push_back(engine_.temperature());
+        series_["temperature_mean"].push_back(duration > 0 ? p_kin.trace() / (dim * s_.n * duration) : nan);
+        series_["pressure_kinetic"].push_back(p_kin.trace() / dim * scale);
+        series_["pressure_collisional"].push_back(p_coll.trace() / dim * scale);
+        series_["pressure"].push_back((p_kin.trace() + p_coll.trace()) / dim * scale);
+        series_["collisions"].push_back(double(engine_.counts().collisions));
+        series_["collision_frequency"].push_back(duration > 0 ? 2.0 * w.collisions / (s_.n * duration) : nan);
+        series_["sonine_a2"].push_back(a2);
+        series_["flatness"].push_back(flatness);
+        series_["energy_injected"].push_back(w.energy_injected);
+        series_["energy_dissipated"].push_back(w.energy_dissipated);
+        series_["kinetic_energy"].push_back(engine_.kinetic_energy());
+        series_["collisions_per_particle"].push_back(2.0 * engine_.counts().collisions / s_.n);
+        series_.pressure_tensor.push_back(tensor);
+        engine_.reset_window();
+      }
+
+      /// Indices of the production samples (after the transient).
+      std::vector<std::size_t> production() const
+      {
+        std::vector<std::size_t> k;
+        const auto &t = series_.columns[0];
+        for (std::size_t i = 0; i < t.size(); ++i)
+          if (t[i] - series_.columns[1][i] >= s_.transient - 1e-12 * std::max(1.0, s_.transient))
+            k.push_back(i);
+        return k;
+      }
+
+      std::vector<double> pick(const std::string &name, const std::vector<std::size_t> &k)
+      {
+        std::vector<double> out;
+        const auto &col = series_[name];
+        for (auto i : k)
+          out.push_back(col[i]);
+        return out;
+      }
+
+      JsonObject make_summary(double wall)
+      {
+        const bool driven = Forcing::active;
+        const auto k = production();
+        const EventCounts c = engine_.counts();
+        const double volume = engine_.volume();
+        const double number_density = s_.n / volume;
+        JsonObject j;
+        j.set("scene", s_.scene);
+        j.set("dimension", dim);
+        j.set("N", s_.n);
+        j.set("packing_fraction", s_.packing_fraction);
+        j.set("restitution", s_.restitution);
+        j.set("collapse_time", s_.collapse_time);
+        j.set("box_length", box_[0]);
+        j.set("number_density", number_density);
+        j.set("seed", static_cast<std::uint64_t>(s_.seed));
+        j.set("collisions", c.collisions);
+        j.set("events", c.events());
+        j.set("cell_crossings", c.cell_crossings);
+        j.set("bath_kicks", c.kicks);
+        j.set("stale_predictions", c.stale);
+        j.set("simulated_time", engine_.time());
+        j.set("wall_seconds", wall);
+        const double run_collisions = double(c.collisions - collisions_at_start_);
+        j.set("collisions_per_second", wall > 0 ? run_collisions / wall : nan);
+        j.set("events_per_second", wall > 0 ? double(c.events() - events_at_start_) / wall : nan);
+        j.set("bytes_per_particle", engine_.bytes_per_particle());
+        j.set("production_samples", static_cast<int>(k.size()));
+        j.set("transient", s_.transient);
+
+        // Weighted window averages of rates are plain means here, because all
+        // production windows have the same length except possibly the last.
+        auto put = [&](const std::string &key, const Estimate &e) {
+          j.set(key, e.mean);
+          j.set(key + "_error", e.error);
+        };
+        const Estimate T = block_average(pick("temperature_mean", k));
+        const Estimate p = block_average(pick("pressure", k));
+        const Estimate pk = block_average(pick("pressure_kinetic", k));
+        const Estimate pc = block_average(pick("pressure_collisional", k));
+        const Estimate w = block_average(pick("collision_frequency", k));
+        const Estimate a2 = block_average(pick("sonine_a2", k));
+        const Estimate fl = block_average(pick("flatness", k));
+        // Z = p / (n T) per window, so that fluctuations of T cancel
+        std::vector<double> z;
+        for (auto i : k)
+          z.push_back(series_["pressure"][i] / (number_density * series_["temperature_mean"][i]));
+        const Estimate Z = block_average(z);
+        double injected = 0, dissipated = 0, production_time = 0;
+        for (auto i : k)
+          {
+            injected += series_["energy_injected"][i];
+            dissipated += series_["energy_dissipated"][i];
+            production_time += series_["window"][i];
+          }
+        if (driven || s_.scene != "homogeneous_cooling")
+          {
+            put("granular_temperature", T);
+            put("pressure", p);
+            put("pressure_kinetic", pk);
+            put("pressure_collisional", pc);
+            put("collision_frequency", w);
+          }
+        else
+          {
+            // free cooling is not stationary: headline values are those of the last window
+            const std::size_t last = series_.size() - 1;
+            j.set("granular_temperature", series_["temperature_mean"][last]);
+            j.set("granular_temperature_error", nan);
+            j.set("pressure", series_["pressure"][last]);
+            j.set("pressure_error", nan);
+            j.set("pressure_kinetic", series_["pressure_kinetic"][last]);
+            j.set("pressure_collisional", series_["pressure_collisional"][last]);
+            j.set("collision_frequency", series_["collision_frequency"][last]);
+            j.set("collision_frequency_error", nan);
+          }
+        put("compressibility_factor", Z);
+        put("sonine_a2", a2);
+        put("flatness", fl);
+        j.set("energy_injected", injected);
+        j.set("energy_dissipated", dissipated);
+        j.set("energy_injection_rate", production_time > 0 ? injected / (s_.n * production_time) : nan);
+        j.set("energy_dissipation_rate", production_time > 0 ? dissipated / (s_.n * production_time) : nan);
+
+        // kinetic-theory references at the measured state
+        const double nu = s_.packing_fraction;
+        j.set("contact_value_theory", kinetic_theory::contact_value(dim, nu));
+        j.set("compressibility_factor_enskog", kinetic_theory::compressibility_factor(dim, nu, s_.restitution));
+        if (std::isfinite(T.mean))
+          j.set("collision_frequency_enskog",
+                kinetic_theory::collision_frequency(dim, number_density, nu, T.mean, s_.diameter));
+        if constexpr (Forcing::active)
+          {
+            const double dt = engine_.forcing().interval();
+            j.set("bath_temperature", s_.bath_temperature);
+            j.set("damping_time", s_.damping_time);
+            j.set("kick_interval", dt);
+            j.set("temperature_ratio", T.mean / s_.bath_temperature);
+            j.set("temperature_ratio_error", T.error / s_.bath_temperature);
+            j.set("temperature_ratio_theory",
+                  kinetic_theory::kramers_steady_temperature(dim, number_density, nu, s_.restitution,
+                                                             s_.bath_temperature, s_.damping_time, dt) /
+                    s_.bath_temperature);
+            if (std::isfinite(a2.mean))
+              j.set("temperature_ratio_theory_sonine",
+                    kinetic_theory::kramers_steady_temperature(dim, number_density, nu, s_.restitution,
+                                                               s_.bath_temperature, s_.damping_time, dt, a2.mean) /
+                      s_.bath_temperature);
+            j.set("sonine_a2_theory_white_noise", kinetic_theory::sonine_a2_white_noise(dim, s_.restitution));
+          }
+        else
+          {
+            // Haff's law: slope of ln T against collisions per particle
+            std::vector<double> tau, lnT;
+            for (auto i : k)
+              {
+                tau.push_back(series_["collisions_per_particle"][i]);
+                lnT.push_back(std::log(series_["temperature"][i]));
+              }
+            const Estimate slope = fit_slope(tau, lnT);
+            put("haff_slope", slope);
+            const double a2_theory = kinetic_theory::sonine_a2_cooling(dim, s_.restitution);
+            j.set("sonine_a2_theory_cooling", a2_theory);
+            j.set("haff_slope_theory", kinetic_theory::haff_slope_per_collision(dim, s_.restitution, a2_theory));
+          }
+        return j;
+      }
+
+      void write_series()
+      {
+        Hdf5File h5(dir_ + "/output.h5");
+        const auto &names = series_columns();
+        for (std::size_t c = 0; c < names.size(); ++c)
+          h5.write("/timeseries/" + names[c], series_.columns[c]);
+        std::vector<double> flat;
+        for (const auto &t : series_.pressure_tensor)
+          flat.insert(flat.end(), t.begin(), t.end());
+        h5.write("/timeseries/pressure_tensor", flat, series_.pressure_tensor.size(), dim * dim);
+        h5.attribute("/", "scene", s_.scene);
+        h5.attribute("/", "dimension", std::int64_t(dim));
+        h5.attribute("/", "N", std::int64_t(s_.n));
+        h5.attribute("/", "box_length", box_[0]);
+        h5.attribute("/", "format", std::string("granscale particle time series v1 (docs/outputs.md)"));
+        h5.close();
+      }
+
+      void write_snapshot()
+      {
+        char name[64];
+        std::snprintf(name, sizeof name, "/snapshot_%06d.h5", snapshots_written_++);
+        std::vector<double> x(std::size_t(s_.n) * dim), v(std::size_t(s_.n) * dim);
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const std::uint64_t id = engine_.id(i);
+            const Vec<dim> xi = engine_.position(i);
+            for (int k = 0; k < dim; ++k)
+              {
+                x[id * dim + k] = xi[k];
+                v[id * dim + k] = engine_.velocity(i)[k];
+              }
+          }
+        Hdf5File h5(dir_ + name);
+        h5.write("/positions", x, s_.n, dim);
+        h5.write("/velocities", v, s_.n, dim);
+        h5.attribute("/", "time", engine_.time());
+        h5.attribute("/", "box_length", box_[0]);
+        h5.attribute("/", "diameter", s_.diameter);
+        h5.close();
+      }
+
+      void write_checkpoint()
+      {
+        std::ostringstream out(std::ios::binary);
+        const std::uint64_t h = hash_settings(s_);
+        out.write(reinterpret_cast<const char *>(&h), sizeof h);
+        auto put_vector = [&](const std::vector<double> &v) {
+          const std::uint64_t n = v.size();
+          out.write(reinterpret_cast<const char *>(&n), sizeof n);
+          out.write(reinterpret_cast<const char *>(v.data()), n * sizeof(double));
+        };
+        const std::uint64_t counters[3] = {samples_done_, std::uint64_t(snapshots_written_), 0};
+        out.write(reinterpret_cast<const char *>(counters), sizeof counters);
+        out.write(reinterpret_cast<const char *>(&next_snapshot_), sizeof next_snapshot_);
+        for (const auto &col : series_.columns)
+          put_vector(col);
+        std::vector<double> flat;
+        for (const auto &t : series_.pressure_tensor)
+          flat.insert(flat.end(), t.begin(), t.end());
+        put_vector(flat);
+        engine_.save(out);
+        write_file_atomically(dir_ + "/checkpoint.bin", out.str());
+      }
+
+      void load_checkpoint(const std::string &path)
+      {
+        std::ifstream in(path, std::ios::binary);
+        if (!in)
+          throw std::runtime_error("cannot open checkpoint " + path);
+        std::uint64_t h = 0;
+        in.read(reinterpret_cast<char *>(&h), sizeof h);
+        if (!in || h != hash_settings(s_))
+          throw std::runtime_error("checkpoint " + path +
+                                   " belongs to a different set-up (scene, particles, restitution, bath, sampling "
+                                   "or seed differ)");
+        std::uint64_t counters[3];
+        in.read(reinterpret_cast<char *>(counters), sizeof counters);
+        in.read(reinterpret_cast<char *>(&next_snapshot_), sizeof next_snapshot_);
+        samples_done_ = counters[0];
+        snapshots_written_ = static_cast<int>(counters[1]);
+        auto get_vector = [&](std::vector<double> &v) {
+          std::uint64_t n = 0;
+          in.read(reinterpret_cast<char *>(&n), sizeof n);
+          if (!in || n > (1ULL << 36))
+            throw std::runtime_error("checkpoint " + path + " is corrupt");
+          v.resize(n);
+          in.read(reinterpret_cast<char *>(v.data()), n * sizeof(double));
+        };
+        for (auto &col : series_.columns)
+          get_vector(col);
+        std::vector<double> flat;
+        get_vector(flat);
+        series_.pressure_tensor.clear();
+        for (std::size_t i = 0; i + dim * dim <= flat.size(); i += dim * dim)
+          series_.pressure_tensor.emplace_back(flat.begin() + i, flat.begin() + i + dim * dim);
+        if (!in)
+          throw std::runtime_error("checkpoint " + path + " is truncated");
+        engine_.load(in);
+        collisions_at_start_ = engine_.counts().collisions;
+        events_at_start_ = engine_.counts().events();
+      }
+
+      HomogeneousSceneSettings s_;
+      std::string dir_;
+      Vec<dim> box_;
+      Engine<dim, Forcing> engine_;
+      Series series_;
+      std::uint64_t samples_done_ = 0;
+      int snapshots_written_ = 0;
+      double next_snapshot_ = nan;
+      std::uint64_t collisions_at_start_ = 0, events_at_start_ = 0;
+    };
+
+    template <int dim>
+    std::string run_in_dimension(const HomogeneousSceneSettings &s, const std::string &dir)
+    {
+      if (s.scene == "homogeneous_driven")
+        {
+          Runner<dim, KramersBath<dim>> runner(
+            s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, kick_interval(s), s.seed));
+          return runner.run();
+        }
+      Runner<dim, NoForcing> runner(s, dir, NoForcing());
+      return runner.run();
+    }
+  } // namespace
+
+  double kick_interval(const HomogeneousSceneSettings &s)
+  {
+    const double volume = s.n * particle_volume(s.dimension, s.diameter) / s.packing_fraction;
+    const double omega =
+      kinetic_theory::collision_frequency(s.dimension, s.n / volume, s.packing_fraction, s.bath_temperature, s.diameter);
+    const double mean_free_time = 1.0 / omega;
+    return s.kick_fraction * std::min(s.damping_time, mean_free_time);
+  }
+
+  std::string run_homogeneous_scene(const HomogeneousSceneSettings &s, const std::string &output_dir)
+  {
+    if (s.scene != "homogeneous_driven" && s.scene != "homogeneous_cooling")
+      throw std::invalid_argument("unknown homogeneous scene '" + s.scene + "'");
+    make_directories(output_dir);
+    switch (s.dimension)
+      {
+        case 1:
+          return run_in_dimension<1>(s, output_dir);
+        case 2:
+          return run_in_dimension<2>(s, output_dir);
+        case 3:
+          return run_in_dimension<3>(s, output_dir);
+      }
+    throw std::invalid_argument("dimension must be 1, 2 or 3");
+  }
+} // namespace granscale::particles

@@ -1,0 +1,55 @@
+// The homogeneous particle scenes of the seed paper: free cooling
+// (`homogeneous_cooling`) and the randomly driven gas in a Kramers bath
+// (`homogeneous_driven`), in 1, 2 and 3 dimensions, periodic boundaries.
+//
+// This is plain data plus one function: the command-line driver fills the
+// settings from a .prm file (app/), tests fill them directly.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace granscale::particles
+{
+  struct HomogeneousSceneSettings
+  {
+    std::string scene = "homogeneous_driven"; ///< or "homogeneous_cooling"
+    int dimension = 2;
+
+    // particles
+    int n = 1000;
+    double packing_fraction = 0.1;
+    double diameter = 1.0;
+    double restitution = 1.0;
+    double collapse_time = 0.0; ///< TC model t_c (0: off)
+    double initial_temperature = 1.0;
+    std::string placement = "auto"; ///< auto | random | lattice
+    double melting_collisions = 10.0; ///< elastic collisions per particle before t = 0
+
+    // Kramers bath (homogeneous_driven only)
+    double bath_temperature = 1.0;
+    double damping_time = 100.0;
+    double kick_fraction = 0.05; ///< kick interval = fraction * min(tau_b, Enskog mean free time at T_b)
+
+    // run control
+    double end_time = 100.0;
+    std::uint64_t max_collisions = 0; ///< 0: no limit
+    double transient = 0.0;           ///< samples before this time are not averaged
+    double sample_interval = 1.0;
+    std::uint64_t seed = 1;
+    double checkpoint_interval = 0.0; ///< wall-clock seconds between checkpoints (0: only at the end)
+    std::string restart_from;         ///< checkpoint file to continue from ("" : fresh start)
+    double snapshot_interval = 0.0;   ///< simulated time between snapshots (0: none)
+    int sort_interval = 20;           ///< samples between spatial re-sorts of particle storage
+    bool quiet = false;
+  };
+
+  /// Kick interval that `settings` implies (needs the geometry for the mean free time).
+  double kick_interval(const HomogeneousSceneSettings &settings);
+
+  /// Run the scene and write into `output_dir`: summary.json, output.h5 (time
+  /// series), checkpoint.bin and, on request, snapshot_NNNNNN.h5.  Throws
+  /// std::invalid_argument for impossible settings, std::runtime_error for
+  /// I/O failures.  Returns the summary as JSON text.
+  std::string run_homogeneous_scene(const HomogeneousSceneSettings &settings, const std::string &output_dir);
+} // namespace granscale::particles
