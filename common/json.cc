@@ -10,7 +10,7 @@ namespace granscale
 {
   namespace
   {
-    std::string number(double x)
+    std::string format_number(double x)
     {
       if (!std::isfinite(x))
         return "null";
@@ -73,7 +73,7 @@ namespace granscale
         out << pad << quoted(entries_[e].first) << ": ";
         const Value &v = entries_[e].second;
         if (auto d = std::get_if<double>(&v))
-          out << number(*d);
+          out << format_number(*d);
         else if (auto i = std::get_if<std::int64_t>(&v))
           out << *i;
         else if (auto s = std::get_if<std::string>(&v))
@@ -84,7 +84,7 @@ namespace granscale
           {
             out << "[";
             for (std::size_t k = 0; k < a->size(); ++k)
-              out << (k ? ", " : "") << number((*a)[k]);
+              out << (k ? ", " : "") << format_number((*a)[k]);
             out << "]";
           }
         else if (auto o = std::get_if<JsonObject>(&v))
@@ -93,6 +93,28 @@ namespace granscale
       }
     out << std::string(indent, ' ') << "}";
     return out.str();
+  }
+
+  double JsonObject::number(const std::string &key) const
+  {
+    for (const auto &entry : entries_)
+      if (entry.first == key)
+        {
+          if (auto d = std::get_if<double>(&entry.second))
+            return *d;
+          if (auto i = std::get_if<std::int64_t>(&entry.second))
+            return static_cast<double>(*i);
+        }
+    return std::nan("");
+  }
+
+  std::string JsonObject::text(const std::string &key) const
+  {
+    for (const auto &entry : entries_)
+      if (entry.first == key)
+        if (auto s = std::get_if<std::string>(&entry.second))
+          return *s;
+    return {};
   }
 
   void JsonObject::write(const std::string &path) const { write_file_atomically(path, str() + "\n"); }

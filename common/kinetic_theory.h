@@ -32,6 +32,15 @@ namespace granscale::kinetic_theory
     return 1.0 + std::pow(2.0, dim - 1) * nu * contact_value(dim, nu) * 0.5 * (1.0 + alpha);
   }
 
+  /// Kolafa-Labik-Malijevsky equation of state of elastic hard spheres,
+  /// Z = (1 + eta + eta^2 - (2/3) eta^3 (1 + eta)) / (1 - eta)^3, accurate to
+  /// about 1e-4 in the fluid: the reference that exposes the 0.26 % error of
+  /// Carnahan-Starling at eta = 0.3.
+  inline double compressibility_factor_klm(double eta)
+  {
+    return (1.0 + eta + eta * eta - (2.0 / 3.0) * eta * eta * eta * (1.0 + eta)) / std::pow(1.0 - eta, 3);
+  }
+
   /// Enskog per-particle collision frequency at temperature T, diameter sigma.
   inline double collision_frequency(int dim, double number_density, double nu, double T, double sigma = 1.0)
   {

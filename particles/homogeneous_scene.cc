@@ -100,7 +100,7 @@ namespace granscale::particles
         , engine_(engine_settings(s), box_, std::move(forcing))
       {}
 
-      std::string run()
+      JsonObject run()
       {
         const auto wall_start = std::chrono::steady_clock::now();
         if (s_.restart_from.empty())
@@ -151,7 +151,7 @@ namespace granscale::particles
         summary.write(dir_ + "/summary.json");
         write_series();
         progress.finish(std::to_string(engine_.counts().collisions) + " collisions");
-        return summary.str();
+        return summary;
       }
 
     private:
@@ -332,7 +332,10 @@ namespace granscale::particles
             dissipated += series_["energy_dissipated"][i];
             production_time += series_["window"][i];
           }
-        if (driven || s_.scene != "homogeneous_cooling")
+        // free cooling is stationary only in the elastic limit
+        const bool stationary = driven || s_.restitution == 1.0;
+        j.set("stationary", stationary);
+        if (stationary)
           {
             put("granular_temperature", T);
             put("pressure", p);
@@ -342,7 +345,7 @@ namespace granscale::particles
           }
         else
           {
-            // free cooling is not stationary: headline values are those of the last window
+            // inelastic free cooling: headline values are those of the last window
             const std::size_t last = series_.size() - 1;
             j.set("granular_temperature", series_["temperature_mean"][last]);
             j.set("granular_temperature_error", nan);
@@ -520,7 +523,7 @@ namespace granscale::particles
     };
 
     template <int dim>
-    std::string run_in_dimension(const HomogeneousSceneSettings &s, const std::string &dir)
+    JsonObject run_in_dimension(const HomogeneousSceneSettings &s, const std::string &dir)
     {
       if (s.scene == "homogeneous_driven")
         {
@@ -542,7 +545,7 @@ namespace granscale::particles
     return s.kick_fraction * std::min(s.damping_time, mean_free_time);
   }
 
-  std::string run_homogeneous_scene(const HomogeneousSceneSettings &s, const std::string &output_dir)
+  JsonObject run_homogeneous_scene(const HomogeneousSceneSettings &s, const std::string &output_dir)
   {
     if (s.scene != "homogeneous_driven" && s.scene != "homogeneous_cooling")
       throw std::invalid_argument("unknown homogeneous scene '" + s.scene + "'");

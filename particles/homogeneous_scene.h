@@ -6,6 +6,8 @@
 // settings from a .prm file (app/), tests fill them directly.
 #pragma once
 
+#include "common/json.h"
+
 #include <cstdint>
 #include <string>
 
@@ -50,6 +52,6 @@ namespace granscale::particles
   /// Run the scene and write into `output_dir`: summary.json, output.h5 (time
   /// series), checkpoint.bin and, on request, snapshot_NNNNNN.h5.  Throws
   /// std::invalid_argument for impossible settings, std::runtime_error for
-  /// I/O failures.  Returns the summary as JSON text.
-  std::string run_homogeneous_scene(const HomogeneousSceneSettings &settings, const std::string &output_dir);
+  /// I/O failures.  Returns the summary.
+  JsonObject run_homogeneous_scene(const HomogeneousSceneSettings &settings, const std::string &output_dir);
 } // namespace granscale::particles

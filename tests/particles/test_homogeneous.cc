@@ -1,0 +1,294 @@
+// Physics of the homogeneous scenes against kinetic theory (shared/reference/
+// kinetic-theory.md sections 2-4).  Every tolerance is either the issue's
+// stated bound or three standard errors measured in the same run; the
+// measured numbers are printed so that docs/validation.md can quote them.
+#include "common/kinetic_theory.h"
+#include "particles/engine.h"
+#include "particles/homogeneous_scene.h"
+#include "particles/initial_state.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+using namespace granscale;
+using namespace granscale::particles;
+namespace kt = granscale::kinetic_theory;
+
+namespace
+{
+  std::string scratch(const std::string &name) { return testing::TempDir() + "granscale_" + name; }
+
+  HomogeneousSceneSettings elastic(int dim, int n, double nu, double end_time)
+  {
+    HomogeneousSceneSettings s;
+    s.scene = "homogeneous_cooling";
+    s.dimension = dim;
+    s.n = n;
+    s.packing_fraction = nu;
+    s.restitution = 1.0;
+    s.end_time = end_time;
+    s.transient = 0.05 * end_time;
+    s.sample_interval = end_time / 400;
+    s.quiet = true;
+    return s;
+  }
+
+  void report(const char *what, double measured, double error, double reference)
+  {
+    std::printf("[ measured ] %s: %.6g +- %.2g, reference %.6g, difference %+.3f %%\n", what, measured, error,
+                reference, 100.0 * (measured / reference - 1.0));
+  }
+} // namespace
+
+// Elastic hard disks at nu = 0.3: Z = p/(nT) against Henderson's 2.0638.
+TEST(EquationOfState, HardDisksAgainstHenderson)
+{
+  const JsonObject j = run_homogeneous_scene(elastic(2, 2000, 0.3, 400), scratch("eos2"));
+  const double z = j.number("compressibility_factor"), dz = j.number("compressibility_factor_error");
+  const double ref = kt::compressibility_factor(2, 0.3);
+  report("Z disks nu=0.3", z, dz, ref);
+  ASSERT_TRUE(std::isfinite(dz));
+  EXPECT_LT(std::abs(z - ref), 3 * dz);
+  EXPECT_LT(std::abs(z / ref - 1), 0.01);
+  // the exact kinetic + collisional split: kinetic part is n T
+  EXPECT_NEAR(j.number("pressure_kinetic") / (j.number("number_density") * j.number("granular_temperature")), 1.0,
+              1e-9);
+}
+
+// Elastic hard spheres at nu = 0.3: within 1 % of Carnahan-Starling, and
+// within the statistical error of the more accurate Kolafa-Labik-Malijevsky
+// value (CS itself is 0.26 % low here, which this run can resolve).
+TEST(EquationOfState, HardSpheresAgainstCarnahanStarling)
+{
+  const JsonObject j = run_homogeneous_scene(elastic(3, 2000, 0.3, 200), scratch("eos3"));
+  const double z = j.number("compressibility_factor"), dz = j.number("compressibility_factor_error");
+  const double cs = kt::compressibility_factor(3, 0.3), klm = kt::compressibility_factor_klm(0.3);
+  report("Z spheres nu=0.3 vs CS", z, dz, cs);
+  report("Z spheres nu=0.3 vs KLM", z, dz, klm);
+  ASSERT_TRUE(std::isfinite(dz));
+  EXPECT_LT(std::abs(z / cs - 1), 0.01);
+  EXPECT_LT(std::abs(z - klm), 3 * dz);
+}
+
+// Hard rods: Z = 1/(1 - nu) exactly.
+TEST(EquationOfState, HardRodsExact)
+{
+  const JsonObject j = run_homogeneous_scene(elastic(1, 500, 0.5, 200), scratch("eos1"));
+  const double z = j.number("compressibility_factor"), dz = j.number("compressibility_factor_error");
+  report("Z rods nu=0.5", z, dz, 2.0);
+  EXPECT_LT(std::abs(z - 2.0), 3 * dz);
+  EXPECT_LT(std::abs(z / 2.0 - 1), 0.01);
+}
+
+// Collision frequency of a dilute elastic gas against Enskog, within 2 %.
+TEST(CollisionFrequency, DiluteGasAgainstEnskog)
+{
+  struct Case
+  {
+    int dim;
+    int n;
+    double nu;
+    double end;
+  };
+  for (const Case c : {Case{2, 2000, 0.01, 2000}, Case{3, 2000, 0.01, 600}, Case{1, 500, 0.1, 2000}})
+    {
+      const JsonObject j =
+        run_homogeneous_scene(elastic(c.dim, c.n, c.nu, c.end), scratch("omega" + std::to_string(c.dim)));
+      const double w = j.number("collision_frequency"), dw = j.number("collision_frequency_error");
+      const double ref = j.number("collision_frequency_enskog");
+      char label[64];
+      std::snprintf(label, sizeof label, "collision frequency d=%d nu=%g", c.dim, c.nu);
+      report(label, w, dw, ref);
+      ASSERT_TRUE(std::isfinite(dw));
+      EXPECT_LT(std::abs(w / ref - 1), 0.02) << label;
+      EXPECT_LT(std::abs(w - ref), 3 * dw) << label;
+      EXPECT_LT(dw / ref, 0.005) << "too noisy to test 2 %";
+    }
+}
+
+// Haff's law in collisions per particle, dilute 2D gas.  System size: N =
+// 2000 at nu = 0.05 gives L = 177 sigma = 35 mean free paths; the shear mode
+// is unstable above L_c = 2 pi / (n sigma sqrt(pi (1 - r^2) / eta*)), 82 sigma
+// at r = 0.7, but it grows from thermal noise by less than a factor 2 over
+// the window tau in [1, 5] measured here (the first collision per particle
+// is left out while a2 develops from the Maxwellian start).  24 independent
+// runs give the slope to about 0.5 %.
+TEST(HaffLaw, DiluteDisksSlopePerCollision)
+{
+  const int n = 2000, runs = 24;
+  const double nu = 0.05;
+  const double side = std::sqrt(n * particle_volume(2, 1.0) / nu);
+  for (const double r : {0.9, 0.7})
+    {
+      double sum = 0, sum2 = 0;
+      for (int run = 0; run < runs; ++run)
+        {
+          RandomStream rng(1000 + run);
+          EngineSettings settings;
+          settings.n = n;
+          Engine<2> engine(settings, Vec<2>{{side, side}});
+          engine.set_state(random_positions<2>(n, engine.box(), 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
+          engine.run(std::numeric_limits<double>::infinity(), 5 * n); // elastic melting
+          engine.set_velocities(maxwellian_velocities<2>(n, 1.0, rng));
+          engine.set_restitution(r);
+          engine.restart_clock();
+          engine.run(std::numeric_limits<double>::infinity(), n / 2); // tau = 1
+          engine.synchronize();
+          const double t1 = engine.temperature(), tau1 = 2.0 * engine.counts().collisions / n;
+          engine.run(std::numeric_limits<double>::infinity(), 5 * n / 2); // tau = 5
+          engine.synchronize();
+          const double t2 = engine.temperature(), tau2 = 2.0 * engine.counts().collisions / n;
+          const double slope = std::log(t2 / t1) / (tau2 - tau1);
+          sum += slope;
+          sum2 += slope * slope;
+        }
+      const double mean = sum / runs;
+      const double error = std::sqrt((sum2 / runs - mean * mean) / (runs - 1));
+      const double theory = kt::haff_slope_per_collision(2, r, kt::sonine_a2_cooling(2, r));
+      char label[64];
+      std::snprintf(label, sizeof label, "Haff slope r=%g", r);
+      report(label, mean, error, theory);
+      EXPECT_LT(error / std::abs(theory), 0.01) << "the test is too noisy to mean anything";
+      EXPECT_LT(std::abs(mean / theory - 1), 0.03) << label;
+    }
+}
+
+// Kramers bath, dilute 2D gas: T_g / T_b against the energy balance (the
+// discrete-kick form, Maxwellian cooling rate), within 3 %; at r = 1 the
+// bath temperature exactly, within the statistical error.
+TEST(KramersBath, SteadyTemperatureAgainstEnergyBalance)
+{
+  for (const double r : {0.8, 1.0})
+    {
+      HomogeneousSceneSettings s;
+      s.scene = "homogeneous_driven";
+      s.dimension = 2;
+      s.n = 2000;
+      s.packing_fraction = 0.02;
+      s.restitution = r;
+      s.bath_temperature = 1.0;
+      s.damping_time = 10.0;
+      s.end_time = 400;
+      s.transient = 60;
+      s.sample_interval = 1;
+      s.quiet = true;
+      const JsonObject j = run_homogeneous_scene(s, scratch("bath"));
+      const double ratio = j.number("temperature_ratio"), error = j.number("temperature_ratio_error");
+      const double theory = j.number("temperature_ratio_theory");
+      char label[64];
+      std::snprintf(label, sizeof label, "T_g/T_b r=%g", r);
+      report(label, ratio, error, theory);
+      ASSERT_TRUE(std::isfinite(error));
+      EXPECT_LT(std::abs(ratio / theory - 1), 0.03) << label;
+      if (r == 1.0)
+        {
+          EXPECT_DOUBLE_EQ(theory, 1.0);
+          EXPECT_LT(std::abs(ratio - 1.0), 3 * error);
+        }
+      // energy balance of the steady state: what the bath puts in, collisions take out
+      const double in = j.number("energy_injected"), out = j.number("energy_dissipated");
+      if (r < 1)
+        EXPECT_LT(std::abs(in / out - 1), 0.05);
+    }
+}
+
+// The seed's strongly inelastic driven 2D gas, r = 0.1, tau_b = 100, mean
+// free time about 0.5 (nu = 0.3), with the TC model at t_c = 1e-3: 1e7
+// collisions without inelastic collapse.  A collapse shows up as a collision
+// rate orders of magnitude above the Enskog rate at T_b; the bound below is
+// 20 times that rate.  (Without the TC model, 2e6 collisions take 0.5 time
+// units of this gas at nu = 0.05: docs/design.md.)
+TEST(InelasticCollapse, SeedDrivenGasRunsTenMillionCollisions)
+{
+  const int n = 5000;
+  const double nu = 0.3;
+  const double side = std::sqrt(n * particle_volume(2, 1.0) / nu);
+  const double omega_bath = kt::collision_frequency(2, n / (side * side), nu, 1.0);
+  RandomStream rng(5);
+  EngineSettings settings;
+  settings.n = n;
+  settings.restitution = 0.1;
+  settings.collapse_time = 1e-3;
+  const double dt_kick = 0.5 / omega_bath;
+  Engine<2, KramersBath<2>> engine(settings, Vec<2>{{side, side}}, KramersBath<2>(1.0, 100.0, dt_kick, 5));
+  engine.set_state(lattice_positions<2>(n, engine.box(), 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
+  const std::uint64_t chunk = 1000000;
+  for (int c = 1; c <= 10; ++c)
+    {
+      const double t0 = engine.time();
+      engine.run(std::numeric_limits<double>::infinity(), chunk * c);
+      engine.synchronize();
+      const double rate = 2.0 * chunk / (n * (engine.time() - t0));
+      EXPECT_LT(rate, 20 * omega_bath) << "collapse in chunk " << c;
+      if (c % 5 == 0)
+        ASSERT_EQ(engine.check_invariants(), "");
+    }
+  EXPECT_EQ(engine.counts().collisions, 10 * chunk);
+  std::printf("[ measured ] seed gas: %.4g time units for 1e7 collisions, mean free time %.3g, T_g/T_b %.3g\n",
+              engine.time(), n * engine.time() / (2.0 * 10 * chunk), engine.temperature());
+}
+
+// A run continued from a checkpoint reaches bitwise the same state as the
+// uninterrupted run (the noise is a function of (seed, particle, kick), the
+// checkpoint holds the whole event calendar).
+TEST(Restart, CheckpointGivesBitwiseIdenticalContinuation)
+{
+  const int n = 400;
+  const double side = std::sqrt(n * particle_volume(2, 1.0) / 0.2);
+  auto make = [&]() {
+    EngineSettings settings;
+    settings.n = n;
+    settings.restitution = 0.8;
+    settings.collapse_time = 1e-4;
+    return Engine<2, KramersBath<2>>(settings, Vec<2>{{side, side}}, KramersBath<2>(1.0, 5.0, 0.05, 9));
+  };
+  RandomStream rng(3);
+  const auto x = random_positions<2>(n, Vec<2>{{side, side}}, 1.0, rng);
+  const auto v = maxwellian_velocities<2>(n, 1.0, rng);
+  auto a = make();
+  a.set_state(x, v);
+  auto b = make();
+  b.set_state(x, v);
+  for (int k = 0; k < 20; ++k)
+    {
+      a.run(5.0);
+      a.synchronize();
+      if (k % 7 == 6)
+        a.sort_spatially();
+    }
+  std::stringstream checkpoint;
+  for (int k = 0; k < 10; ++k)
+    {
+      b.run(5.0);
+      b.synchronize();
+      if (k % 7 == 6)
+        b.sort_spatially();
+    }
+  b.save(checkpoint);
+  auto c = make();
+  c.load(checkpoint);
+  for (int k = 10; k < 20; ++k)
+    {
+      c.run(5.0);
+      c.synchronize();
+      if (k % 7 == 6)
+        c.sort_spatially();
+    }
+  ASSERT_GT(a.counts().collisions, 10000u);
+  EXPECT_EQ(a.counts().collisions, c.counts().collisions);
+  EXPECT_EQ(a.counts().kicks, c.counts().kicks);
+  EXPECT_EQ(a.time(), c.time());
+  for (int i = 0; i < n; ++i)
+    {
+      ASSERT_EQ(a.id(i), c.id(i));
+      for (int k = 0; k < 2; ++k)
+        {
+          ASSERT_EQ(a.position(i)[k], c.position(i)[k]) << "particle " << i;
+          ASSERT_EQ(a.velocity(i)[k], c.velocity(i)[k]) << "particle " << i;
+        }
+    }
+}
