@@ -7,6 +7,10 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -55,6 +59,13 @@ namespace granscale::app
       return s;
     }
 
+    std::string format(double x)
+    {
+      std::ostringstream o;
+      o << x;
+      return o.str();
+    }
+
     /// A checked value: `where` is "file: entry 'Section/Name'".
     struct Checker
     {
@@ -66,7 +77,7 @@ namespace granscale::app
       void positive(const std::string &entry, double value) const
       {
         if (!(value > 0))
-          fail(entry, "must be positive (it is " + std::to_string(value) + ")");
+          fail(entry, "must be positive (it is " + format(value) + ")");
       }
     };
 
@@ -206,9 +217,9 @@ namespace granscale::app
       check.positive("Run/End time", s.end_time);
       check.positive("Run/Sample interval", s.sample_interval);
       if (s.transient >= s.end_time)
-        check.fail("Run/Transient", "= " + std::to_string(s.transient) +
+        check.fail("Run/Transient", "= " + format(s.transient) +
                                       " leaves nothing to average: it must be smaller than Run/End time = " +
-                                      std::to_string(s.end_time));
+                                      format(s.end_time));
       const double side =
         std::pow(s.n * particles::particle_volume(s.dimension, s.diameter) / s.packing_fraction, 1.0 / s.dimension);
       if (side < 3.0 * s.diameter)
@@ -254,13 +265,56 @@ namespace granscale::app
     return names;
   }
 
+  namespace
+  {
+    /// ParameterHandler mangles names in its tree: "_XX" stands for the byte 0xXX.
+    std::string demangle(const std::string &s)
+    {
+      std::string out;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (s[i] == '_' && i + 2 < s.size() + 0 && std::isxdigit(s[i + 1]) && std::isxdigit(s[i + 2]))
+          {
+            out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+          }
+        else
+          out += s[i];
+      return out;
+    }
+
+    void print_tree(const boost::property_tree::ptree &tree, const std::string &path, std::ostream &out)
+    {
+      for (const auto &child : tree)
+        {
+          const std::string name = demangle(child.first);
+          const auto &node = child.second;
+          if (node.get_child_optional("value"))
+            {
+              out << "  " << path << name << " = " << node.get<std::string>("default_value") << "\n"
+                  << "      pattern: " << node.get<std::string>("pattern_description") << "\n"
+                  << "      " << node.get<std::string>("documentation") << "\n";
+            }
+          else
+            {
+              out << "subsection " << path << name << "\n";
+              print_tree(node, path + name + "/", out);
+            }
+        }
+    }
+  } // namespace
+
   void print_scene_parameters(const std::string &scene, std::ostream &out)
   {
     ParameterHandler prm;
     declare_scene(prm, scene);
-    out << "# Parameters of scene '" << scene << "' (default, pattern, description)\n";
-    prm.print_parameters(out, ParameterHandler::OutputStyle(ParameterHandler::Description |
-                                                            ParameterHandler::KeepDeclarationOrder));
+    std::stringstream json;
+    prm.print_parameters(json, ParameterHandler::OutputStyle(ParameterHandler::JSON |
+                                                             ParameterHandler::KeepDeclarationOrder));
+    boost::property_tree::ptree tree;
+    boost::property_tree::read_json(json, tree);
+    out << "Parameters of scene '" << scene << "': entry = default, its pattern, its description.\n"
+        << "(A .prm file sets them as 'set Name = value' inside 'subsection ... end'.)\n\n";
+    print_tree(tree, "", out);
   }
 
   std::string run_parameter_file(const std::string &file, const std::string &output_dir)

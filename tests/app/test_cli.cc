@@ -1,0 +1,202 @@
+// The command line: malformed parameter files give one clear line naming the
+// file and the entry, and exit code 2; a good file runs and writes its
+// documented outputs; the parameters it writes back repeat the run exactly.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#ifndef GRANSCALE_BINARY
+#  error "GRANSCALE_BINARY must name the granscale executable"
+#endif
+
+namespace
+{
+  struct Result
+  {
+    int exit_code;
+    std::string stderr_text, stdout_text;
+  };
+
+  std::string dir() { return testing::TempDir() + "granscale_cli/"; }
+
+  Result run(const std::string &arguments)
+  {
+    const std::string err = dir() + "stderr.txt";
+    const std::string cmd = std::string(GRANSCALE_BINARY) + " " + arguments + " 2>" + err;
+    Result r;
+    FILE *pipe = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buffer;
+    while (std::fgets(buffer.data(), buffer.size(), pipe))
+      r.stdout_text += buffer.data();
+    const int status = pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream in(err);
+    std::stringstream s;
+    s << in.rdbuf();
+    r.stderr_text = s.str();
+    return r;
+  }
+
+  std::string write_prm(const std::string &name, const std::string &content)
+  {
+    const std::string path = dir() + name;
+    std::ofstream(path) << content;
+    return path;
+  }
+
+  const std::string good = R"(set Scene = homogeneous_driven
+set Dimension = 2
+subsection Particles
+  set Number of particles = 200
+  set Packing fraction = 0.1
+  set Restitution = 0.9
+end
+subsection Bath
+  set Damping time = 5
+end
+subsection Run
+  set End time = 20
+  set Transient = 5
+  set Quiet = true
+end
+)";
+
+  std::string replace(std::string text, const std::string &from, const std::string &to)
+  {
+    const auto pos = text.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    return text.replace(pos, from.size(), to);
+  }
+} // namespace
+
+class CliTest : public testing::Test
+{
+protected:
+  void SetUp() override { std::system(("mkdir -p " + dir()).c_str()); }
+};
+
+TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
+{
+  struct Case
+  {
+    const char *name;
+    std::string content;    // empty: the file is not created
+    std::string must_name;  // text the message must contain (entry or reason)
+  };
+  const Case cases[] = {
+    {"unknown_entry", replace(good, "set Restitution = 0.9", "set Restitutoin = 0.9"), "Restitutoin"},
+    {"out_of_range", replace(good, "set Restitution = 0.9", "set Restitution = 1.5"), "Restitution"},
+    {"zero_restitution", replace(good, "set Restitution = 0.9", "set Restitution = 0"), "Particles/Restitution"},
+    {"wrong_type", replace(good, "set Number of particles = 200", "set Number of particles = many"),
+     "Number of particles"},
+    {"no_particles", replace(good, "set Number of particles = 200", "set Number of particles = 0"),
+     "Number of particles"},
+    {"above_close_packing", replace(good, "set Packing fraction = 0.1", "set Packing fraction = 0.95"),
+     "Particles/Packing fraction"},
+    {"negative_time", replace(good, "set End time = 20", "set End time = -3"), "End time"},
+    {"transient_too_long", replace(good, "set Transient = 5", "set Transient = 30"), "Run/Transient"},
+    {"unknown_scene", replace(good, "homogeneous_driven", "homogenous_driven"), "Scene"},
+    {"unknown_subsection", replace(good, "subsection Bath", "subsection Bth"), "Bth"},
+    {"bath_in_cooling", replace(good, "homogeneous_driven", "homogeneous_cooling"), "Bath"},
+    {"dimension_four", replace(good, "set Dimension = 2", "set Dimension = 4"), "Dimension"},
+    {"box_too_small", replace(good, "set Number of particles = 200", "set Number of particles = 1"),
+     "Number of particles"},
+    {"missing_restart", replace(good, "set Quiet = true", "set Quiet = true\n  set Restart from = /nonexistent.bin"),
+     "Run/Restart from"},
+    {"missing_file", "", "cannot open"},
+  };
+  for (const Case &c : cases)
+    {
+      const std::string path = dir() + c.name + ".prm";
+      std::remove(path.c_str());
+      if (!c.content.empty())
+        write_prm(std::string(c.name) + ".prm", c.content);
+      const Result r = run("run " + path + " --output " + dir() + "out_" + c.name);
+      EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.stderr_text;
+      // exactly one line, naming the file and the entry
+      EXPECT_EQ(std::count(r.stderr_text.begin(), r.stderr_text.end(), '\n'), 1) << c.name << ": " << r.stderr_text;
+      EXPECT_NE(r.stderr_text.find(c.name), std::string::npos) << c.name << " (file name): " << r.stderr_text;
+      EXPECT_NE(r.stderr_text.find(c.must_name), std::string::npos) << c.name << ": " << r.stderr_text;
+      std::printf("[ message  ] %s", r.stderr_text.c_str());
+    }
+}
+
+TEST_F(CliTest, UsageErrorsExitWithTwo)
+{
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+  EXPECT_EQ(run("run").exit_code, 2);
+  EXPECT_EQ(run("params no_such_scene").exit_code, 2);
+  const Result help = run("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.stdout_text.find("params SCENE"), std::string::npos);
+}
+
+TEST_F(CliTest, ParamsListsEveryDeclaredEntry)
+{
+  const Result r = run("params homogeneous_driven");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  for (const char *entry : {"Number of particles", "Packing fraction", "Restitution", "Collapse time", "Damping time",
+                            "Kick interval fraction", "End time", "Checkpoint interval", "Seed"})
+    EXPECT_NE(r.stdout_text.find(entry), std::string::npos) << entry;
+  EXPECT_NE(r.stdout_text.find("Particles/Restitution = 1\n      pattern: [Double 0...1 (inclusive)]"),
+            std::string::npos)
+    << "defaults and patterns are printed:\n"
+    << r.stdout_text;
+}
+
+TEST_F(CliTest, RunWritesOutputsAndParametersRepeatTheRun)
+{
+  const std::string prm = write_prm("good.prm", good);
+  const Result first = run("run " + prm + " --output " + dir() + "good1");
+  ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
+  for (const char *file : {"summary.json", "output.h5", "parameters.prm", "checkpoint.bin"})
+    EXPECT_TRUE(std::ifstream(dir() + "good1/" + file).good()) << file;
+  const Result second = run("run " + dir() + "good1/parameters.prm --output " + dir() + "good2");
+  ASSERT_EQ(second.exit_code, 0) << second.stderr_text;
+  auto key = [&](const std::string &run_dir, const std::string &name) {
+    std::ifstream in(dir() + run_dir + "/summary.json");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.find("\"" + name + "\"") != std::string::npos)
+        return line;
+    return std::string("missing ") + name;
+  };
+  for (const char *name : {"collisions", "granular_temperature", "pressure", "sonine_a2", "energy_injected"})
+    EXPECT_EQ(key("good1", name), key("good2", name)) << name;
+  for (const char *name : {"scene", "dimension", "N", "collisions", "events", "simulated_time", "wall_seconds",
+                           "collisions_per_second", "granular_temperature", "pressure", "collision_frequency",
+                           "sonine_a2", "energy_injected", "energy_dissipated"})
+    EXPECT_EQ(key("good1", name).find("missing"), std::string::npos) << name;
+}
+
+TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
+{
+  const std::string full = write_prm("full.prm", replace(good, "set End time = 20", "set End time = 40"));
+  ASSERT_EQ(run("run " + full + " --output " + dir() + "full").exit_code, 0);
+  const std::string half = write_prm("half.prm", good);
+  ASSERT_EQ(run("run " + half + " --output " + dir() + "half").exit_code, 0);
+  const std::string rest =
+    write_prm("rest.prm", replace(replace(good, "set End time = 20", "set End time = 40"), "set Quiet = true",
+                                  "set Quiet = true\n  set Restart from = " + dir() + "half/checkpoint.bin"));
+  const Result r = run("run " + rest + " --output " + dir() + "rest");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  auto key = [&](const std::string &run_dir, const std::string &name) {
+    std::ifstream in(dir() + run_dir + "/summary.json");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.find("\"" + name + "\"") != std::string::npos)
+        return line;
+    return std::string("missing");
+  };
+  for (const char *name : {"collisions", "events", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
+                           "energy_injected", "energy_dissipated"})
+    EXPECT_EQ(key("full", name), key("rest", name)) << name;
+}
