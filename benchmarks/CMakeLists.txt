@@ -2,3 +2,5 @@
 find_package(benchmark REQUIRED)
 add_executable(engine_benchmark engine_benchmark.cc)
 target_link_libraries(engine_benchmark PRIVATE granscale_particles benchmark::benchmark)
+add_executable(engine_profile engine_profile.cc)
+target_link_libraries(engine_profile PRIVATE granscale_particles)

@@ -94,6 +94,7 @@ namespace granscale::particles
     if (total > (std::int64_t(1) << 31) - 1)
       throw std::invalid_argument("the cell grid is too large");
     head_.assign(total, -1);
+    build_neighbour_tables();
     const int n = settings.n;
     particles_.resize(n);
     coords_.assign(std::size_t(n) * dim, 0);
@@ -107,6 +108,43 @@ namespace granscale::particles
     queue_.resize(n);
     if constexpr (Forcing::active)
       forcing_.initialize(n, now_);
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::build_neighbour_tables()
+  {
+    auto linear = [&](const int *offset) {
+      int index = offset[0];
+      for (int k = 1; k < dim; ++k)
+        index = index * n_cells_[k] + offset[k];
+      return index;
+    };
+    for (int a = 0; a < ipow3(dim); ++a)
+      {
+        int rest = a;
+        for (int k = 0; k < dim; ++k)
+          {
+            full_offsets_[a][k] = rest % 3 - 1;
+            rest /= 3;
+          }
+        full_delta_[a] = linear(full_offsets_[a]);
+      }
+    for (int code = 0; code < 2 * dim; ++code)
+      for (int a = 0; a < ipow3(dim - 1); ++a)
+        {
+          int rest = a;
+          for (int k = 0; k < dim; ++k)
+            {
+              if (k == code / 2)
+                layer_offsets_[code][a][k] = (code % 2) ? 1 : -1;
+              else
+                {
+                  layer_offsets_[code][a][k] = rest % 3 - 1;
+                  rest /= 3;
+                }
+            }
+          layer_delta_[code][a] = linear(layer_offsets_[code][a]);
+        }
   }
 
   template <int dim, class Forcing>
@@ -275,82 +313,91 @@ namespace granscale::particles
     return index;
   }
 
-  // The hot loop: earliest collision of i with the particles of a set of
-  // cells.  It runs in two passes.  The first walks the cell lists and only
-  // gathers indices; the second evaluates every gathered pair with the same
-  // straight-line code, whatever the pair does.  Whether a pair approaches,
-  // and how many particles a cell holds, are close to coin tosses, and
-  // branching on them costs a misprediction each time; computing the root
-  // for every pair and masking the misses is cheaper (measured: see
-  // docs/performance.md).
+  // The hot loop: the two earliest collisions of i with the particles of a
+  // set of cells.  The second one lets a stale prediction be replaced
+  // without a new scan (see run()).  The lower bound of the root,
+  // c / (-2b), rejects most approaching pairs before the square root.
   template <int dim, class Forcing>
+  template <bool wraps>
   inline void Engine<dim, Forcing>::scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells,
-                                              const Vec<dim> *shifts, int n_cells, Candidate &best) const
-  {
-    constexpr int batch = 64;
-    int gathered[batch];
-    int which[batch];
-    int count = 0;
-    for (int a = 0; a < n_cells; ++a)
-      for (int j = head_[cells[a]]; j >= 0; j = particles_[j].next)
-        {
-          gathered[count] = j;
-          which[count] = a;
-          if (++count == batch)
-            {
-              evaluate_pairs(i, xi, vi, gathered, which, count, shifts, best);
-              count = 0;
-            }
-        }
-    evaluate_pairs(i, xi, vi, gathered, which, count, shifts, best);
-  }
-
-  template <int dim, class Forcing>
-  inline void Engine<dim, Forcing>::evaluate_pairs(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *gathered,
-                                                  const int *which, int count, const Vec<dim> *shifts,
-                                                  Candidate &best) const
+                                              const Vec<dim> *shifts, int n_cells, Candidates &best) const
   {
     const double s2 = sigma2_;
     const double now = now_;
-    double best_dt = best.time - now;
-    int best_k = -1;
-    for (int k = 0; k < count; ++k)
+    double dt1 = best.first.time - now, dt2 = best.second.time - now;
+    int j1 = -1, j2 = -1;
+    for (int a = 0; a < n_cells; ++a)
       {
-        const int j = gathered[k];
-        const Particle<dim> &pj = particles_[j];
-        const Vec<dim> &shift = shifts[which[k]];
-        const double dtj = now - pj.t;
-        Vec<dim> dr, dv;
-        for (int d = 0; d < dim; ++d)
+        const Vec<dim> &shift = shifts[a];
+        for (int j = head_[cells[a]]; j >= 0; j = particles_[j].next)
           {
-            dr[d] = xi[d] - (pj.x[d] + pj.v[d] * dtj) + shift[d];
-            dv[d] = vi[d] - pj.v[d];
-          }
-        const double b = dot(dr, dv);
-        if (b >= 0.0)
-          continue;
-        const double c = dot(dr, dr) - s2;
-        // lower bound of the root, c / (-2b), rejects most pairs before the sqrt
-        if (c > -2.0 * b * best_dt)
-          continue;
-        const double dv2 = dot(dv, dv);
-        const double disc = b * b - dv2 * c;
-        if (disc < 0.0 || j == i)
-          continue;
-        // smaller root, in the cancellation-free form c / (-b + sqrt(disc));
-        // an overlapping approaching pair (c <= 0, round-off) collides now
-        const double dt = c <= 0.0 ? 0.0 : c / (-b + std::sqrt(disc));
-        if (dt < best_dt)
-          {
-            best_dt = dt;
-            best_k = k;
+            const Particle<dim> &pj = particles_[j];
+            const double dtj = now - pj.t;
+            Vec<dim> dr, dv;
+            for (int d = 0; d < dim; ++d)
+              {
+                dr[d] = xi[d] - (pj.x[d] + pj.v[d] * dtj);
+                if constexpr (wraps)
+                  dr[d] += shift[d];
+                dv[d] = vi[d] - pj.v[d];
+              }
+            // One branch for both filters: approaching (b < 0) and able to
+            // beat the second candidate (lower bound c / (-2b) of the root).
+            // Most pairs fail one of them, so the branch is well predicted;
+            // two separate branches would mispredict on the coin toss of b.
+            const double b = dot(dr, dv);
+            const double c = dot(dr, dr) - s2;
+            if (!((b < 0.0) & (c <= -2.0 * b * dt2)))
+              continue;
+            const double disc = b * b - dot(dv, dv) * c;
+            if (disc < 0.0 || j == i)
+              continue;
+            // smaller root, in the cancellation-free form c / (-b + sqrt(disc));
+            // an approaching pair found overlapping by round-off collides now
+            const double dt = c <= 0.0 ? 0.0 : c / (-b + std::sqrt(disc));
+            if (dt < dt1)
+              {
+                dt2 = dt1;
+                j2 = j1;
+                if (j2 < 0)
+                  best.second = best.first;
+                dt1 = dt;
+                j1 = j;
+              }
+            else if (dt < dt2)
+              {
+                dt2 = dt;
+                j2 = j;
+              }
           }
       }
-    if (best_k >= 0)
+    if (j1 >= 0)
+      best.first = {now + dt1, j1, particles_[j1].counter};
+    if (j2 >= 0)
+      best.second = {now + dt2, j2, particles_[j2].counter};
+  }
+
+  // Cells around `coord` from a table of offsets.  Away from the box faces
+  // they are the cell plus precomputed linear deltas and need no image
+  // shift; only cells on a face take the slow path.  Returns whether any
+  // periodic image shift is non-zero.
+  template <int dim, class Forcing>
+  inline bool Engine<dim, Forcing>::neighbour_cells(const int *coord, const int *offsets, const int *deltas, int count,
+                                                   int *cells, Vec<dim> *shifts) const
+  {
+    bool interior = true;
+    for (int k = 0; k < dim; ++k)
+      interior &= (coord[k] > 0) & (coord[k] < n_cells_[k] - 1);
+    if (interior)
       {
-        const int j = gathered[best_k];
-        best = {now + best_dt, j, particles_[j].counter};
+        const int base = cell_index(coord);
+        for (int a = 0; a < count; ++a)
+          cells[a] = base + deltas[a];
+        return false;
       }
+    for (int a = 0; a < count; ++a)
+      cells[a] = neighbour(coord, offsets + a * dim, shifts[a]);
+    return true;
   }
 
   template <int dim, class Forcing>
@@ -359,30 +406,25 @@ namespace granscale::particles
     const Particle<dim> &p = particles_[i];
     const Vec<dim> xi = axpy(p.x, now_ - p.t, p.v);
     const int *coord = &coords_[std::size_t(i) * dim];
-    Candidate best{infinity, -1, 0};
+    Candidates best{{infinity, -1, 0}, {infinity, -1, 0}};
     constexpr int n_neighbours = ipow3(dim);
     // First pass: find the neighbour cells and prefetch their first
     // particles, so that the loads of the scan overlap instead of queueing
     // behind one another (the scan is bound by memory latency, not flops).
     int cells[n_neighbours];
     Vec<dim> shifts[n_neighbours];
+    const bool wraps = neighbour_cells(coord, full_offsets_[0], full_delta_, n_neighbours, cells, shifts);
     for (int a = 0; a < n_neighbours; ++a)
       {
-        int offset[dim];
-        int rest = a;
-        for (int k = 0; k < dim; ++k)
-          {
-            offset[k] = rest % 3 - 1;
-            rest /= 3;
-          }
-        cells[a] = neighbour(coord, offset, shifts[a]);
         const int first = head_[cells[a]];
-        if (first >= 0)
-          __builtin_prefetch(&particles_[first]);
+        __builtin_prefetch(&particles_[first & ~(first >> 31)]); // first, or 0 if empty: no branch
       }
-    scan_cells(i, xi, p.v, cells, shifts, n_neighbours, best);
+    if (wraps)
+      scan_cells<true>(i, xi, p.v, cells, shifts, n_neighbours, best);
+    else
+      scan_cells<false>(i, xi, p.v, cells, shifts, n_neighbours, best);
     candidates_[i] = best;
-    finish_prediction(i, xi, best);
+    finish_prediction(i, xi, best.first);
   }
 
   // Combine the collision candidate with the particle's own events.
@@ -438,44 +480,54 @@ namespace granscale::particles
     queue_.update(i, events_[i].time);
   }
 
+  // A stale collision event (its partner has changed since) is replaced by
+  // the second-best candidate of the same scan if that partner is still
+  // unchanged.  This is exact: every pair (i, k) with k unchanged collides no
+  // earlier than the second candidate, and a k that changed has re-predicted
+  // and scanned i itself, so its own event covers the pair.
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::repredict_stale(int i)
+  {
+    Candidates &best = candidates_[i];
+    const Candidate second = best.second;
+    if (second.partner >= 0 && particles_[second.partner].counter == second.partner_counter)
+      {
+        best.first = second;
+        best.second = {infinity, -1, 0};
+        const Particle<dim> &p = particles_[i];
+        finish_prediction(i, axpy(p.x, now_ - p.t, p.v), best.first);
+        queue_.update(i, events_[i].time);
+        return;
+      }
+    predict(i);
+  }
+
   // After a crossing only the layer of cells the particle moved towards is
   // new; the old candidate is still exact if its partner has not changed.
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::predict_after_crossing(int i, int axis_code)
   {
-    Candidate best = candidates_[i];
-    if (best.partner >= 0 && particles_[best.partner].counter != best.partner_counter)
+    Candidates best = candidates_[i];
+    if (best.first.partner >= 0 && particles_[best.first.partner].counter != best.first.partner_counter)
       {
         predict(i);
         return;
       }
+    if (best.second.partner >= 0 && particles_[best.second.partner].counter != best.second.partner_counter)
+      best.second = {infinity, -1, 0};
     const Particle<dim> &p = particles_[i];
     const Vec<dim> xi = axpy(p.x, now_ - p.t, p.v);
     const int *coord = &coords_[std::size_t(i) * dim];
     const int axis = axis_code / 2;
-    const int towards = (axis_code % 2) ? 1 : -1;
     constexpr int n_layer = ipow3(dim - 1);
     int cells[n_layer];
     Vec<dim> shifts[n_layer];
-    for (int a = 0; a < n_layer; ++a)
-      {
-        int offset[dim];
-        int rest = a;
-        for (int k = 0; k < dim; ++k)
-          {
-            if (k == axis)
-              offset[k] = towards;
-            else
-              {
-                offset[k] = rest % 3 - 1;
-                rest /= 3;
-              }
-          }
-        cells[a] = neighbour(coord, offset, shifts[a]);
-      }
-    scan_cells(i, xi, p.v, cells, shifts, n_layer, best);
+    if (neighbour_cells(coord, layer_offsets_[axis_code][0], layer_delta_[axis_code], n_layer, cells, shifts))
+      scan_cells<true>(i, xi, p.v, cells, shifts, n_layer, best);
+    else
+      scan_cells<false>(i, xi, p.v, cells, shifts, n_layer, best);
     candidates_[i] = best;
-    finish_prediction(i, xi, best);
+    finish_prediction(i, xi, best.first);
     queue_.update(i, events_[i].time);
   }
 
@@ -606,7 +658,7 @@ namespace granscale::particles
                 if (particles_[j].counter != e.partner_counter)
                   {
                     ++counts_.stale;
-                    predict(i);
+                    repredict_stale(i);
                     break;
                   }
                 collide(i, j);
@@ -643,7 +695,8 @@ namespace granscale::particles
         advance(i);
         particles_[i].t = 0.0;
         events_[i].time -= dt;
-        candidates_[i].time -= dt;
+        candidates_[i].first.time -= dt;
+        candidates_[i].second.time -= dt;
         last_collision_[i] -= dt;
       }
     queue_.shift(dt);
@@ -683,8 +736,9 @@ namespace granscale::particles
       {
         if (events_[k].partner >= 0)
           events_[k].partner = inverse[events_[k].partner];
-        if (candidates_[k].partner >= 0)
-          candidates_[k].partner = inverse[candidates_[k].partner];
+        for (Candidate *c : {&candidates_[k].first, &candidates_[k].second})
+          if (c->partner >= 0)
+            c->partner = inverse[c->partner];
       }
     if constexpr (Forcing::active)
       forcing_.permute(order);
@@ -806,7 +860,7 @@ namespace granscale::particles
   double Engine<dim, Forcing>::bytes_per_particle() const
   {
     double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) + sizeof(Event) +
-                   sizeof(Candidate) + sizeof(double) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
+                   sizeof(Candidates) + sizeof(double) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
     bytes += head_.size() * sizeof(int) / double(settings_.n);
     if constexpr (Forcing::active)
       bytes += sizeof(double) + sizeof(std::uint64_t);

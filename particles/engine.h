@@ -93,6 +93,12 @@ namespace granscale::particles
     std::uint32_t partner_counter;
   };
 
+  /// The two best collisions of the last scan of a particle.
+  struct Candidates
+  {
+    Candidate first, second;
+  };
+
   struct EngineSettings
   {
     int n = 0;
@@ -183,10 +189,13 @@ namespace granscale::particles
     std::string check_invariants_positions(double tolerance) const;
     void predict_after_crossing(int i, int axis_code);
     void finish_prediction(int i, const Vec<dim> &xi, const Candidate &best);
+    template <bool wraps>
     void scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells, const Vec<dim> *shifts,
-                    int n_cells, Candidate &best) const;
-    void evaluate_pairs(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *gathered, const int *which,
-                        int count, const Vec<dim> *shifts, Candidate &best) const;
+                    int n_cells, Candidates &best) const;
+    void repredict_stale(int i);
+    void build_neighbour_tables();
+    bool neighbour_cells(const int *coord, const int *offsets, const int *deltas, int count, int *cells,
+                         Vec<dim> *shifts) const;
     /// Neighbour cell of coord + offset with its periodic image shift.
     int neighbour(const int *coord, const int *offset, Vec<dim> &shift) const;
     void collide(int i, int j);
@@ -209,6 +218,14 @@ namespace granscale::particles
 
     // cell grid
     int n_cells_[dim];
+    // neighbour tables: offsets and linear index deltas of the 3^d cells
+    // around a cell, and of the layer entered by a crossing (per axis code)
+    static constexpr int n_full = dim == 1 ? 3 : (dim == 2 ? 9 : 27);
+    static constexpr int n_layer = n_full / 3;
+    int full_offsets_[n_full][dim];
+    int full_delta_[n_full];
+    int layer_offsets_[2 * dim][n_layer][dim];
+    int layer_delta_[2 * dim][n_layer];
     double sigma2_;
     double cell_size_[dim];
     std::vector<int> head_;
@@ -218,7 +235,7 @@ namespace granscale::particles
     std::vector<std::int32_t> coords_; ///< dim cell coordinates per particle
     std::vector<std::int32_t> prev_;
     std::vector<Event> events_;
-    std::vector<Candidate> candidates_;
+    std::vector<Candidates> candidates_;
     std::vector<double> last_collision_; ///< for the TC model
     std::vector<std::uint64_t> ids_;
     EventQueue queue_;

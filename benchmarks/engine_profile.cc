@@ -1,0 +1,64 @@
+// A fixed amount of engine work for instruction-level profiling:
+//   valgrind --tool=callgrind --collect-atstart=no --branch-sim=yes \
+//            --cache-sim=yes build/benchmarks/engine_profile DIM N PACKING COLLISIONS
+// Only the timed collisions are instrumented (the melting is not); without
+// valgrind it prints collisions per second of the same loop.
+#include "particles/engine.h"
+#include "particles/initial_state.h"
+
+#include <valgrind/callgrind.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+using namespace granscale;
+using namespace granscale::particles;
+
+template <int dim>
+void profile(int n, double packing, std::uint64_t collisions)
+{
+  const double volume = n * particle_volume(dim, 1.0) / packing;
+  Vec<dim> box;
+  for (int k = 0; k < dim; ++k)
+    box[k] = std::pow(volume, 1.0 / dim);
+  RandomStream rng(1);
+  EngineSettings settings;
+  settings.n = n;
+  Engine<dim> engine(settings, box);
+  engine.set_state(lattice_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
+  engine.run(std::numeric_limits<double>::infinity(), std::uint64_t(5) * n);
+  engine.synchronize();
+  engine.sort_spatially();
+  const EventCounts before = engine.counts();
+  const auto start = std::chrono::steady_clock::now();
+  CALLGRIND_START_INSTRUMENTATION;
+  engine.run(std::numeric_limits<double>::infinity(), before.collisions + collisions);
+  CALLGRIND_STOP_INSTRUMENTATION;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const EventCounts after = engine.counts();
+  std::printf("%dD N=%d packing=%g: %llu collisions, %.3g events/collision, %.3g collisions/s\n", dim, n, packing,
+              (unsigned long long)(after.collisions - before.collisions),
+              double(after.events() - before.events()) / (after.collisions - before.collisions),
+              (after.collisions - before.collisions) / seconds);
+}
+
+int main(int argc, char **argv)
+{
+  if (argc != 5)
+    {
+      std::fprintf(stderr, "usage: engine_profile DIM N PACKING COLLISIONS\n");
+      return 2;
+    }
+  const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]);
+  const double packing = std::atof(argv[3]);
+  const auto collisions = static_cast<std::uint64_t>(std::atof(argv[4]));
+  if (dim == 2)
+    profile<2>(n, packing, collisions);
+  else if (dim == 3)
+    profile<3>(n, packing, collisions);
+  else
+    profile<1>(n, packing, collisions);
+}
