@@ -1,6 +1,8 @@
 // Implementation of the event-driven engine; see engine.h and docs/design.md.
 #include "particles/engine.h"
 
+#include "particles/initial_state.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -93,12 +95,30 @@ namespace granscale::particles
       }
     if (total > (std::int64_t(1) << 31) - 1)
       throw std::invalid_argument("the cell grid is too large");
-    head_.assign(total, -1);
     build_neighbour_tables();
+    // Cell capacity: enough for the mean occupancy plus four standard
+    // deviations, never more than close packing allows; grown on overflow.
+    {
+      const double mean = double(settings.n) / double(total);
+      double cell_volume = 1.0, reach = 1.0;
+      for (int k = 0; k < dim; ++k)
+        {
+          cell_volume *= cell_size_[k];
+          reach *= cell_size_[k] + settings.diameter;
+        }
+      const double packing_bound = reach * close_packing_fraction(dim) / particle_volume(dim, settings.diameter);
+      const double guess = std::min(mean + 4.0 * std::sqrt(mean) + 3.0, std::floor(packing_bound));
+      cell_capacity_ = std::max(4, (static_cast<int>(std::ceil(guess)) + 3) / 4 * 4);
+      (void)cell_volume;
+    }
+    cell_count_.assign(total, 0);
+    cell_slots_.assign(std::size_t(total) * cell_capacity_, 0);
+    gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
+    gather_cell_.assign(gather_.size(), 0);
     const int n = settings.n;
     particles_.resize(n);
     coords_.assign(std::size_t(n) * dim, 0);
-    prev_.assign(n, -1);
+    slot_.assign(n, -1);
     events_.resize(n);
     candidates_.resize(n);
     last_collision_.assign(n, -infinity);
@@ -175,35 +195,48 @@ namespace granscale::particles
       }
   }
 
+  // Cells are fixed-capacity arrays of particle indices, so that the
+  // particles around a cell can be gathered with copies of constant length
+  // (no data-dependent branch per cell); removal moves the cell's last entry
+  // into the hole.  A full cell makes all cells larger (rare, O(cells)).
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::insert_in_cell(int i, int cell)
   {
-    const int h = head_[cell];
-    particles_[i].next = h;
-    prev_[i] = -1;
-    if (h >= 0)
-      prev_[h] = i;
-    head_[cell] = i;
+    if (cell_count_[cell] == cell_capacity_)
+      grow_cells();
+    const int m = cell_count_[cell]++;
+    cell_slots_[std::size_t(cell) * cell_capacity_ + m] = i;
+    slot_[i] = m;
   }
 
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::remove_from_cell(int i, int cell)
   {
-    const int next = particles_[i].next;
-    if (prev_[i] >= 0)
-      particles_[prev_[i]].next = next;
-    else
-      head_[cell] = next;
-    if (next >= 0)
-      prev_[next] = prev_[i];
+    int *slots = &cell_slots_[std::size_t(cell) * cell_capacity_];
+    const int last = slots[--cell_count_[cell]];
+    slots[slot_[i]] = last;
+    slot_[last] = slot_[i];
+  }
+
+  template <int dim, class Forcing>
+  void Engine<dim, Forcing>::grow_cells()
+  {
+    const int old_capacity = cell_capacity_;
+    cell_capacity_ += 4;
+    std::vector<std::int32_t> slots(cell_count_.size() * std::size_t(cell_capacity_), 0);
+    for (std::size_t cell = 0; cell < cell_count_.size(); ++cell)
+      for (int m = 0; m < cell_count_[cell]; ++m)
+        slots[cell * cell_capacity_ + m] = cell_slots_[cell * old_capacity + m];
+    cell_slots_.swap(slots);
+    gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
+    gather_cell_.assign(gather_.size(), 0);
   }
 
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::build_cells()
   {
-    std::fill(head_.begin(), head_.end(), -1);
-    // insert in reverse so that each cell's list runs in increasing index order
-    for (int i = settings_.n - 1; i >= 0; --i)
+    std::fill(cell_count_.begin(), cell_count_.end(), 0);
+    for (int i = 0; i < settings_.n; ++i)
       insert_in_cell(i, cell_index(&coords_[std::size_t(i) * dim]));
   }
 
@@ -320,17 +353,57 @@ namespace granscale::particles
   template <int dim, class Forcing>
   template <bool wraps>
   inline void Engine<dim, Forcing>::scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells,
-                                              const Vec<dim> *shifts, int n_cells, Candidates &best) const
+                                              const Vec<dim> *shifts, int n_cells, Candidates &best)
   {
+    // gather: copy whole cell arrays (constant length), advance by the count
+    const int capacity = cell_capacity_;
+    int *gathered = gather_.data();
+    std::uint8_t *from = gather_cell_.data();
+    int count = 0;
+    auto gather = [&](auto chunks) {
+      // `chunks` is a compile-time constant when known, so the copy unrolls
+      constexpr int fixed = decltype(chunks)::value;
+      const int n_chunks = fixed > 0 ? fixed : capacity / 4;
+      for (int a = 0; a < n_cells; ++a)
+        {
+          const int cell = cells[a];
+          const std::int32_t *slots = &cell_slots_[std::size_t(cell) * capacity];
+          for (int m = 0; m < n_chunks; ++m)
+            std::memcpy(gathered + count + 4 * m, slots + 4 * m, 4 * sizeof(std::int32_t));
+          if constexpr (wraps)
+            std::memset(from + count, a, capacity);
+          count += cell_count_[cell];
+        }
+    };
+    switch (capacity)
+      {
+        case 4:
+          gather(std::integral_constant<int, 1>());
+          break;
+        case 8:
+          gather(std::integral_constant<int, 2>());
+          break;
+        case 12:
+          gather(std::integral_constant<int, 3>());
+          break;
+        case 16:
+          gather(std::integral_constant<int, 4>());
+          break;
+        default:
+          gather(std::integral_constant<int, 0>());
+      }
+    for (int k = 0; k < count; ++k)
+      __builtin_prefetch(&particles_[gathered[k]]);
+
     const double s2 = sigma2_;
     const double now = now_;
     double dt1 = best.first.time - now, dt2 = best.second.time - now;
     int j1 = -1, j2 = -1;
-    for (int a = 0; a < n_cells; ++a)
-      {
-        const Vec<dim> &shift = shifts[a];
-        for (int j = head_[cells[a]]; j >= 0; j = particles_[j].next)
+    {
+        for (int k = 0; k < count; ++k)
           {
+            const int j = gathered[k];
+            const Vec<dim> &shift = shifts[wraps ? from[k] : 0];
             const Particle<dim> &pj = particles_[j];
             const double dtj = now - pj.t;
             Vec<dim> dr, dv;
@@ -408,17 +481,9 @@ namespace granscale::particles
     const int *coord = &coords_[std::size_t(i) * dim];
     Candidates best{{infinity, -1, 0}, {infinity, -1, 0}};
     constexpr int n_neighbours = ipow3(dim);
-    // First pass: find the neighbour cells and prefetch their first
-    // particles, so that the loads of the scan overlap instead of queueing
-    // behind one another (the scan is bound by memory latency, not flops).
     int cells[n_neighbours];
     Vec<dim> shifts[n_neighbours];
     const bool wraps = neighbour_cells(coord, full_offsets_[0], full_delta_, n_neighbours, cells, shifts);
-    for (int a = 0; a < n_neighbours; ++a)
-      {
-        const int first = head_[cells[a]];
-        __builtin_prefetch(&particles_[first & ~(first >> 31)]); // first, or 0 if empty: no branch
-      }
     if (wraps)
       scan_cells<true>(i, xi, p.v, cells, shifts, n_neighbours, best);
     else
@@ -713,9 +778,9 @@ namespace granscale::particles
     const int n = settings_.n;
     std::vector<int> order;
     order.reserve(n);
-    for (std::size_t cell = 0; cell < head_.size(); ++cell)
-      for (int j = head_[cell]; j >= 0; j = particles_[j].next)
-        order.push_back(j);
+    for (std::size_t cell = 0; cell < cell_count_.size(); ++cell)
+      for (int m = 0; m < cell_count_[cell]; ++m)
+        order.push_back(cell_slots_[cell * cell_capacity_ + m]);
     std::vector<int> inverse(n);
     for (int k = 0; k < n; ++k)
       inverse[order[k]] = k;
@@ -821,8 +886,9 @@ namespace granscale::particles
               }
             Vec<dim> shift;
             const int cell = neighbour(coord, offset, shift);
-            for (int j = head_[cell]; j >= 0; j = particles_[j].next)
+            for (int m = 0; m < cell_count_[cell]; ++m)
               {
+                const int j = cell_slots_[std::size_t(cell) * cell_capacity_ + m];
                 if (j <= i)
                   continue;
                 const Vec<dim> dr = xi - position(j) + shift;
@@ -859,9 +925,9 @@ namespace granscale::particles
   template <int dim, class Forcing>
   double Engine<dim, Forcing>::bytes_per_particle() const
   {
-    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) + sizeof(Event) +
+    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) /* slot */ + sizeof(Event) +
                    sizeof(Candidates) + sizeof(double) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
-    bytes += head_.size() * sizeof(int) / double(settings_.n);
+    bytes += cell_count_.size() * (cell_capacity_ + 1) * sizeof(std::int32_t) / double(settings_.n);
     if constexpr (Forcing::active)
       bytes += sizeof(double) + sizeof(std::uint64_t);
     return bytes;
@@ -877,8 +943,10 @@ namespace granscale::particles
     w(box_);
     w(particles_);
     w(coords_);
-    w(prev_);
-    w(head_);
+    w(slot_);
+    w(cell_capacity_);
+    w(cell_count_);
+    w(cell_slots_);
     w(events_);
     w(candidates_);
     w(last_collision_);
@@ -922,8 +990,12 @@ namespace granscale::particles
         throw std::runtime_error("checkpoint box differs from the run's box");
     r(particles_);
     r(coords_);
-    r(prev_);
-    r(head_);
+    r(slot_);
+    r(cell_capacity_);
+    r(cell_count_);
+    r(cell_slots_);
+    gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
+    gather_cell_.assign(gather_.size(), 0);
     r(events_);
     r(candidates_);
     r(last_collision_);

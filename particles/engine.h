@@ -48,8 +48,6 @@ namespace granscale::particles
     Vec<dim> v;            ///< velocity
     double t;              ///< time of the last update of x
     std::uint32_t counter; ///< incremented whenever v changes
-    std::int32_t next;     ///< next particle in the same cell (-1: none); kept here so
-                           ///< that walking a cell reads one cache line per particle
   };
 
   struct Event
@@ -191,7 +189,8 @@ namespace granscale::particles
     void finish_prediction(int i, const Vec<dim> &xi, const Candidate &best);
     template <bool wraps>
     void scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells, const Vec<dim> *shifts,
-                    int n_cells, Candidates &best) const;
+                    int n_cells, Candidates &best);
+    void grow_cells();
     void repredict_stale(int i);
     void build_neighbour_tables();
     bool neighbour_cells(const int *coord, const int *offsets, const int *deltas, int count, int *cells,
@@ -228,12 +227,16 @@ namespace granscale::particles
     int layer_delta_[2 * dim][n_layer];
     double sigma2_;
     double cell_size_[dim];
-    std::vector<int> head_;
+    int cell_capacity_ = 4;
+    std::vector<std::int32_t> cell_count_; ///< particles per cell
+    std::vector<std::int32_t> cell_slots_; ///< cell_capacity_ indices per cell
+    std::vector<std::int32_t> gather_;     ///< scratch: candidates of one prediction
+    std::vector<std::uint8_t> gather_cell_;
 
     // per-particle data
     std::vector<Particle<dim>> particles_;
     std::vector<std::int32_t> coords_; ///< dim cell coordinates per particle
-    std::vector<std::int32_t> prev_;
+    std::vector<std::int32_t> slot_; ///< position of each particle in its cell's array
     std::vector<Event> events_;
     std::vector<Candidates> candidates_;
     std::vector<double> last_collision_; ///< for the TC model

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace granscale::particles
@@ -22,16 +23,18 @@ namespace granscale::particles
   public:
     void resize(int n)
     {
-      heap_.resize(n);
+      n_ = n;
+      heap_.resize(n + 1);
       position_.resize(n);
       for (int i = 0; i < n; ++i)
         {
           heap_[i] = {0.0, i};
           position_[i] = i;
         }
+      heap_[n] = sentinel();
     }
 
-    int size() const { return static_cast<int>(heap_.size()); }
+    int size() const { return n_; }
     int top() const { return heap_[0].id; }
     double top_time() const { return heap_[0].time; }
     double time_of(int id) const { return heap_[position_[id]].time; }
@@ -52,10 +55,12 @@ namespace granscale::particles
     void build(const std::vector<double> &times)
     {
       const int n = static_cast<int>(times.size());
-      heap_.resize(n);
+      n_ = n;
+      heap_.resize(n + 1);
       position_.resize(n);
       for (int i = 0; i < n; ++i)
         heap_[i] = {times[i], i};
+      heap_[n] = sentinel();
       for (int pos = n / 2 - 1; pos >= 0; --pos)
         sift_down_no_index(pos);
       for (int pos = 0; pos < n; ++pos)
@@ -67,8 +72,8 @@ namespace granscale::particles
     /// keys equal, which does not matter for a min-heap.
     void shift(double dt)
     {
-      for (auto &node : heap_)
-        node.time -= dt;
+      for (int pos = 0; pos < n_; ++pos)
+        heap_[pos].time -= dt;
     }
 
     /// True if the heap property holds everywhere (for tests).
@@ -94,6 +99,7 @@ namespace granscale::particles
     {
       r(heap_);
       r(position_);
+      n_ = static_cast<int>(position_.size());
     }
 
     /// Bytes per entry.
@@ -122,17 +128,19 @@ namespace granscale::particles
       position_[node.id] = pos;
     }
 
+    // The smaller child is chosen without a branch (a coin toss that would be
+    // mispredicted half the time); the sentinel after the last node makes the
+    // right child always readable.
     void sift_down(int pos)
     {
-      const int n = size();
+      const int n = n_;
       const Node node = heap_[pos];
       while (true)
         {
           int child = 2 * pos + 1;
           if (child >= n)
             break;
-          if (child + 1 < n && heap_[child + 1].time < heap_[child].time)
-            ++child;
+          child += heap_[child + 1].time < heap_[child].time;
           if (node.time <= heap_[child].time)
             break;
           heap_[pos] = heap_[child];
@@ -145,15 +153,14 @@ namespace granscale::particles
 
     void sift_down_no_index(int pos)
     {
-      const int n = size();
+      const int n = n_;
       const Node node = heap_[pos];
       while (true)
         {
           int child = 2 * pos + 1;
           if (child >= n)
             break;
-          if (child + 1 < n && heap_[child + 1].time < heap_[child].time)
-            ++child;
+          child += heap_[child + 1].time < heap_[child].time;
           if (node.time <= heap_[child].time)
             break;
           heap_[pos] = heap_[child];
@@ -162,7 +169,10 @@ namespace granscale::particles
       heap_[pos] = node;
     }
 
-    std::vector<Node> heap_;
+    static Node sentinel() { return {std::numeric_limits<double>::infinity(), -1}; }
+
+    int n_ = 0;
+    std::vector<Node> heap_; ///< n_ nodes and a sentinel at +infinity
     std::vector<int> position_;
   };
 } // namespace granscale::particles
