@@ -30,8 +30,8 @@ namespace granscale::particles
         static_assert(std::is_trivially_copyable_v<T>);
         out.write(reinterpret_cast<const char *>(&value), sizeof(T));
       }
-      template <class T>
-      void operator()(const std::vector<T> &values)
+      template <class T, class A>
+      void operator()(const std::vector<T, A> &values)
       {
         static_assert(std::is_trivially_copyable_v<T>);
         const std::uint64_t n = values.size();
@@ -50,8 +50,8 @@ namespace granscale::particles
         if (!in)
           throw std::runtime_error("checkpoint is truncated");
       }
-      template <class T>
-      void operator()(std::vector<T> &values)
+      template <class T, class A>
+      void operator()(std::vector<T, A> &values)
       {
         std::uint64_t n = 0;
         (*this)(n);
@@ -119,9 +119,9 @@ namespace granscale::particles
     particles_.resize(n);
     coords_.assign(std::size_t(n) * dim, 0);
     slot_.assign(n, -1);
-    events_.resize(n);
-    candidates_.resize(n);
-    last_collision_.assign(n, -infinity);
+    records_.resize(n);
+    for (auto &r : records_)
+      r.last_collision = -infinity;
     ids_.resize(n);
     for (int i = 0; i < n; ++i)
       ids_[i] = i;
@@ -223,7 +223,7 @@ namespace granscale::particles
   {
     const int old_capacity = cell_capacity_;
     cell_capacity_ += 4;
-    std::vector<std::int32_t> slots(cell_count_.size() * std::size_t(cell_capacity_), 0);
+    LargeArray<std::int32_t> slots(cell_count_.size() * std::size_t(cell_capacity_), 0);
     for (std::size_t cell = 0; cell < cell_count_.size(); ++cell)
       for (int m = 0; m < cell_count_[cell]; ++m)
         slots[cell * cell_capacity_ + m] = cell_slots_[cell * old_capacity + m];
@@ -302,7 +302,7 @@ namespace granscale::particles
     for (int i = 0; i < settings_.n; ++i)
       {
         compute_event(i);
-        times[i] = events_[i].time;
+        times[i] = records_[i].event.time;
       }
     queue_.build(times);
   }
@@ -488,7 +488,7 @@ namespace granscale::particles
       scan_cells<true>(i, xi, p.v, cells, shifts, n_neighbours, best);
     else
       scan_cells<false>(i, xi, p.v, cells, shifts, n_neighbours, best);
-    candidates_[i] = best;
+    records_[i].candidates = best;
     finish_prediction(i, xi, best.first);
   }
 
@@ -535,14 +535,14 @@ namespace granscale::particles
             e.kind = EventKind::kick;
           }
       }
-    events_[i] = e;
+    records_[i].event = e;
   }
 
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::predict(int i)
   {
     compute_event(i);
-    queue_.update(i, events_[i].time);
+    queue_.update(i, records_[i].event.time);
   }
 
   // A stale collision event (its partner has changed since) is replaced by
@@ -553,7 +553,7 @@ namespace granscale::particles
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::repredict_stale(int i)
   {
-    Candidates &best = candidates_[i];
+    Candidates &best = records_[i].candidates;
     const Candidate second = best.second;
     if (second.partner >= 0 && particles_[second.partner].counter == second.partner_counter)
       {
@@ -561,7 +561,7 @@ namespace granscale::particles
         best.second = {infinity, -1, 0};
         const Particle<dim> &p = particles_[i];
         finish_prediction(i, axpy(p.x, now_ - p.t, p.v), best.first);
-        queue_.update(i, events_[i].time);
+        queue_.update(i, records_[i].event.time);
         return;
       }
     predict(i);
@@ -572,7 +572,7 @@ namespace granscale::particles
   template <int dim, class Forcing>
   void Engine<dim, Forcing>::predict_after_crossing(int i, int axis_code)
   {
-    Candidates best = candidates_[i];
+    Candidates best = records_[i].candidates;
     if (best.first.partner >= 0 && particles_[best.first.partner].counter != best.first.partner_counter)
       {
         predict(i);
@@ -591,9 +591,9 @@ namespace granscale::particles
       scan_cells<true>(i, xi, p.v, cells, shifts, n_layer, best);
     else
       scan_cells<false>(i, xi, p.v, cells, shifts, n_layer, best);
-    candidates_[i] = best;
+    records_[i].candidates = best;
     finish_prediction(i, xi, best.first);
-    queue_.update(i, events_[i].time);
+    queue_.update(i, records_[i].event.time);
   }
 
   template <int dim, class Forcing>
@@ -640,10 +640,10 @@ namespace granscale::particles
     double alpha = settings_.restitution;
     if (settings_.collapse_time > 0.0)
       {
-        if (now_ - last_collision_[i] < settings_.collapse_time || now_ - last_collision_[j] < settings_.collapse_time)
+        if (now_ - records_[i].last_collision < settings_.collapse_time || now_ - records_[j].last_collision < settings_.collapse_time)
           alpha = 1.0;
-        last_collision_[i] = now_;
-        last_collision_[j] = now_;
+        records_[i].last_collision = now_;
+        records_[j].last_collision = now_;
       }
 
     // dv_i = -(1+alpha)/2 (g.n) n, dv_j = -dv_i  (m = 1)
@@ -714,7 +714,7 @@ namespace granscale::particles
             return StopReason::time_reached;
           }
         now_ = t;
-        const Event e = events_[i];
+        const Event e = records_[i].event;
         switch (e.kind)
           {
             case EventKind::collision:
@@ -759,10 +759,10 @@ namespace granscale::particles
       {
         advance(i);
         particles_[i].t = 0.0;
-        events_[i].time -= dt;
-        candidates_[i].first.time -= dt;
-        candidates_[i].second.time -= dt;
-        last_collision_[i] -= dt;
+        records_[i].event.time -= dt;
+        records_[i].candidates.first.time -= dt;
+        records_[i].candidates.second.time -= dt;
+        records_[i].last_collision -= dt;
       }
     queue_.shift(dt);
     if constexpr (Forcing::active)
@@ -793,15 +793,13 @@ namespace granscale::particles
     };
     permute(particles_, 1);
     permute(coords_, dim);
-    permute(events_, 1);
-    permute(candidates_, 1);
-    permute(last_collision_, 1);
+    permute(records_, 1);
     permute(ids_, 1);
     for (int k = 0; k < n; ++k)
       {
-        if (events_[k].partner >= 0)
-          events_[k].partner = inverse[events_[k].partner];
-        for (Candidate *c : {&candidates_[k].first, &candidates_[k].second})
+        if (records_[k].event.partner >= 0)
+          records_[k].event.partner = inverse[records_[k].event.partner];
+        for (Candidate *c : {&records_[k].candidates.first, &records_[k].candidates.second})
           if (c->partner >= 0)
             c->partner = inverse[c->partner];
       }
@@ -810,7 +808,7 @@ namespace granscale::particles
     build_cells();
     std::vector<double> times(n);
     for (int k = 0; k < n; ++k)
-      times[k] = events_[k].time;
+      times[k] = records_[k].event.time;
     queue_.build(times);
   }
 
@@ -828,7 +826,8 @@ namespace granscale::particles
     time_origin_ = 0.0;
     counts_ = EventCounts();
     window_ = WindowSums<dim>();
-    std::fill(last_collision_.begin(), last_collision_.end(), -infinity);
+    for (auto &r : records_)
+      r.last_collision = -infinity;
   }
 
   template <int dim, class Forcing>
@@ -914,9 +913,9 @@ namespace granscale::particles
       return "the event queue is not a heap";
     for (int i = 0; i < settings_.n; ++i)
       {
-        if (events_[i].time < now_ - 1e-12 * (1.0 + std::abs(now_)))
+        if (records_[i].event.time < now_ - 1e-12 * (1.0 + std::abs(now_)))
           return "particle " + std::to_string(ids_[i]) + " has an event in the past";
-        if (queue_.time_of(i) != events_[i].time)
+        if (queue_.time_of(i) != records_[i].event.time)
           return "the queue key of particle " + std::to_string(ids_[i]) + " differs from its event";
       }
     return {};
@@ -925,8 +924,7 @@ namespace granscale::particles
   template <int dim, class Forcing>
   double Engine<dim, Forcing>::bytes_per_particle() const
   {
-    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) /* slot */ + sizeof(Event) +
-                   sizeof(Candidates) + sizeof(double) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
+    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) /* slot */ + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
     bytes += cell_count_.size() * (cell_capacity_ + 1) * sizeof(std::int32_t) / double(settings_.n);
     if constexpr (Forcing::active)
       bytes += sizeof(double) + sizeof(std::uint64_t);
@@ -947,9 +945,7 @@ namespace granscale::particles
     w(cell_capacity_);
     w(cell_count_);
     w(cell_slots_);
-    w(events_);
-    w(candidates_);
-    w(last_collision_);
+    w(records_);
     w(ids_);
     queue_.save(w);
     w(now_);
@@ -996,9 +992,7 @@ namespace granscale::particles
     r(cell_slots_);
     gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
     gather_cell_.assign(gather_.size(), 0);
-    r(events_);
-    r(candidates_);
-    r(last_collision_);
+    r(records_);
     r(ids_);
     queue_.load(r);
     r(now_);

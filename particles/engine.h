@@ -20,6 +20,7 @@
 //    energy dissipated and injected.
 #pragma once
 
+#include "common/huge_page_allocator.h"
 #include "common/vec.h"
 #include "particles/event_queue.h"
 #include "particles/forcing.h"
@@ -97,6 +98,16 @@ namespace granscale::particles
     Candidate first, second;
   };
 
+  /// Everything the event loop reads about a particle's schedule, in one
+  /// cache line: its event, its two best candidates and (TC model) the time
+  /// of its last collision.
+  struct alignas(64) EventRecord
+  {
+    Event event;
+    Candidates candidates;
+    double last_collision;
+  };
+
   struct EngineSettings
   {
     int n = 0;
@@ -113,6 +124,10 @@ namespace granscale::particles
     time_reached,
     collision_limit
   };
+
+  /// Storage of the large per-particle and per-cell arrays.
+  template <class T>
+  using LargeArray = std::vector<T, HugePageAllocator<T>>;
 
   template <int dim, class Forcing = NoForcing>
   class Engine
@@ -228,18 +243,16 @@ namespace granscale::particles
     double sigma2_;
     double cell_size_[dim];
     int cell_capacity_ = 4;
-    std::vector<std::int32_t> cell_count_; ///< particles per cell
-    std::vector<std::int32_t> cell_slots_; ///< cell_capacity_ indices per cell
+    LargeArray<std::int32_t> cell_count_; ///< particles per cell
+    LargeArray<std::int32_t> cell_slots_; ///< cell_capacity_ indices per cell
     std::vector<std::int32_t> gather_;     ///< scratch: candidates of one prediction
     std::vector<std::uint8_t> gather_cell_;
 
     // per-particle data
-    std::vector<Particle<dim>> particles_;
-    std::vector<std::int32_t> coords_; ///< dim cell coordinates per particle
-    std::vector<std::int32_t> slot_; ///< position of each particle in its cell's array
-    std::vector<Event> events_;
-    std::vector<Candidates> candidates_;
-    std::vector<double> last_collision_; ///< for the TC model
+    LargeArray<Particle<dim>> particles_;
+    LargeArray<std::int32_t> coords_; ///< dim cell coordinates per particle
+    LargeArray<std::int32_t> slot_; ///< position of each particle in its cell's array
+    LargeArray<EventRecord> records_;
     std::vector<std::uint64_t> ids_;
     EventQueue queue_;
 

@@ -12,6 +12,8 @@
 // Nodes store the key next to the id, so sifting touches one array only.
 #pragma once
 
+#include "common/huge_page_allocator.h"
+
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -172,7 +174,7 @@ namespace granscale::particles
     static Node sentinel() { return {std::numeric_limits<double>::infinity(), -1}; }
 
     int n_ = 0;
-    std::vector<Node> heap_; ///< n_ nodes and a sentinel at +infinity
-    std::vector<int> position_;
+    std::vector<Node, HugePageAllocator<Node>> heap_; ///< n_ nodes and a sentinel at +infinity
+    std::vector<int, HugePageAllocator<int>> position_;
   };
 } // namespace granscale::particles
