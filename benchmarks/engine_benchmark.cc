@@ -75,14 +75,28 @@ static void BM_Spheres(benchmark::State &state)
 }
 BENCHMARK(BM_Spheres)->ArgNames({"N", "phi%"})->Args({32000, 45})->Args({4000, 45})->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
-// The seed's strongly inelastic driven 2D gas: N = 5000, r = 0.1,
-// tau_b = 100, T_b = 1, packing fraction chosen so that the mean free time
-// at T_b is about 0.5 (2D Enskog), kick interval 0.025.
+// The seed's strongly inelastic driven 2D gas, as in the InelasticCollapse
+// test: N = 5000, r = 0.1, tau_b = 100, T_b = 1, packing fraction 0.3 (mean
+// free time about 0.5 in the steady state), TC model t_c = 1e-3, one kick
+// per particle every half Enskog mean free time at T_b.
 static void BM_SeedDrivenGas(benchmark::State &state)
 {
-  const double packing = 0.05;
-  run_case<2, KramersBath<2>>(state, 5000, packing, 0.1, KramersBath<2>(1.0, 100.0, 0.025, 3), 1e-4);
+  const double packing = 0.3;
+  const double n_density = packing / particle_volume(2, 1.0);
+  const double omega_bath = 2.0 * std::sqrt(M_PI) * n_density * (1 - 7 * packing / 16) /
+                            ((1 - packing) * (1 - packing)); // Enskog at T_b = 1
+  run_case<2, KramersBath<2>>(state, 5000, packing, 0.1, KramersBath<2>(1.0, 100.0, 0.5 / omega_bath, 3), 1e-3);
 }
 BENCHMARK(BM_SeedDrivenGas)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+// The price of a compiled-in policy that does nothing: the same elastic gas
+// with no forcing and with a Kramers bath that never kicks (interval 1e30).
+static void BM_PolicyCost_NoForcing(benchmark::State &state) { run_case<2>(state, 10000, 0.2, 1.0); }
+static void BM_PolicyCost_IdleBath(benchmark::State &state)
+{
+  run_case<2, KramersBath<2>>(state, 10000, 0.2, 1.0, KramersBath<2>(1.0, 1e300, 1e30, 3));
+}
+BENCHMARK(BM_PolicyCost_NoForcing)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PolicyCost_IdleBath)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 BENCHMARK_MAIN();

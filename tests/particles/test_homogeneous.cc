@@ -62,9 +62,13 @@ TEST(EquationOfState, HardDisksAgainstHenderson)
 // Elastic hard spheres at nu = 0.3: within 1 % of Carnahan-Starling, and
 // within the statistical error of the more accurate Kolafa-Labik-Malijevsky
 // value (CS itself is 0.26 % low here, which this run can resolve).
+// N = 8000: at N = 1000 and 2000 three seeds each gave Z 0.1 % above KLM
+// (3 standard errors), at N = 8000 not (docs/validation.md).
 TEST(EquationOfState, HardSpheresAgainstCarnahanStarling)
 {
-  const JsonObject j = run_homogeneous_scene(elastic(3, 2000, 0.3, 200), scratch("eos3"));
+  HomogeneousSceneSettings s = elastic(3, 8000, 0.3, 50);
+  s.transient = 2;
+  const JsonObject j = run_homogeneous_scene(s, scratch("eos3"));
   const double z = j.number("compressibility_factor"), dz = j.number("compressibility_factor_error");
   const double cs = kt::compressibility_factor(3, 0.3), klm = kt::compressibility_factor_klm(0.3);
   report("Z spheres nu=0.3 vs CS", z, dz, cs);
