@@ -177,6 +177,16 @@ TEST_F(CliTest, RunWritesOutputsAndParametersRepeatTheRun)
     EXPECT_EQ(key("good1", name).find("missing"), std::string::npos) << name;
 }
 
+TEST_F(CliTest, SnapshotsOnRequest)
+{
+  const std::string prm =
+    write_prm("snap.prm", replace(good, "set Quiet = true", "set Quiet = true\n  set Snapshot interval = 10"));
+  ASSERT_EQ(run("run " + prm + " --output " + dir() + "snap").exit_code, 0);
+  for (const char *file : {"snapshot_000000.h5", "snapshot_000001.h5", "snapshot_000002.h5"})
+    EXPECT_TRUE(std::ifstream(dir() + "snap/" + file).good()) << file;
+  EXPECT_FALSE(std::ifstream(dir() + "snap/snapshot_000003.h5").good());
+}
+
 TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
 {
   const std::string full = write_prm("full.prm", replace(good, "set End time = 20", "set End time = 40"));
