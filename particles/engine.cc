@@ -66,11 +66,13 @@ namespace granscale::particles
     constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650001ULL; // "gscale" v1
   } // namespace
 
-  template <int dim, class Forcing>
-  Engine<dim, Forcing>::Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing)
+  template <int dim, class Forcing, class Geometry>
+  Engine<dim, Forcing, Geometry>::Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing,
+                                         Geometry geometry)
     : settings_(settings)
     , box_(box)
     , forcing_(std::move(forcing))
+    , geometry_(std::move(geometry))
   {
     if (settings.n < 1)
       throw std::invalid_argument("the number of particles must be at least 1");
@@ -84,9 +86,14 @@ namespace granscale::particles
     std::int64_t total = 1;
     for (int k = 0; k < dim; ++k)
       {
-        if (box[k] < 3.0 * settings.diameter)
-          throw std::invalid_argument("every side of the periodic box must be at least 3 diameters");
-        n_cells_[k] = std::max(3, static_cast<int>(std::floor(box[k] / wanted)));
+        // a periodic side needs 3 cells so that no neighbour cell is counted
+        // twice; a walled side only needs room for one particle
+        const bool periodic = geometry_.periodic(k);
+        if (periodic && box[k] < 3.0 * settings.diameter)
+          throw std::invalid_argument("every periodic side of the box must be at least 3 diameters");
+        if (!periodic && box[k] < settings.diameter)
+          throw std::invalid_argument("every walled side of the box must be at least 1 diameter");
+        n_cells_[k] = std::max(periodic ? 3 : 1, static_cast<int>(std::floor(box[k] / wanted)));
         // never let a cell be narrower than a diameter
         while (box[k] / n_cells_[k] < settings.diameter)
           --n_cells_[k];
@@ -111,8 +118,10 @@ namespace granscale::particles
       cell_capacity_ = std::max(4, (static_cast<int>(std::ceil(guess)) + 3) / 4 * 4);
       (void)cell_volume;
     }
-    cell_count_.assign(total, 0);
-    cell_slots_.assign(std::size_t(total) * cell_capacity_, 0);
+    // one more cell than the grid: always empty, stands for the cells beyond a wall
+    dummy_cell_ = static_cast<int>(total);
+    cell_count_.assign(total + 1, 0);
+    cell_slots_.assign(std::size_t(total + 1) * cell_capacity_, 0);
     gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
     gather_cell_.assign(gather_.size(), 0);
     const int n = settings.n;
@@ -128,10 +137,12 @@ namespace granscale::particles
     queue_.resize(n);
     if constexpr (Forcing::active)
       forcing_.initialize(n, now_);
+    if constexpr (Geometry::has_walls)
+      wall_hits_.assign(n, 0);
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::build_neighbour_tables()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::build_neighbour_tables()
   {
     auto linear = [&](const int *offset) {
       int index = offset[0];
@@ -167,8 +178,8 @@ namespace granscale::particles
         }
   }
 
-  template <int dim, class Forcing>
-  double Engine<dim, Forcing>::volume() const
+  template <int dim, class Forcing, class Geometry>
+  double Engine<dim, Forcing, Geometry>::volume() const
   {
     double v = 1.0;
     for (int k = 0; k < dim; ++k)
@@ -176,8 +187,8 @@ namespace granscale::particles
     return v;
   }
 
-  template <int dim, class Forcing>
-  int Engine<dim, Forcing>::cell_index(const int *coord) const
+  template <int dim, class Forcing, class Geometry>
+  int Engine<dim, Forcing, Geometry>::cell_index(const int *coord) const
   {
     int index = coord[0];
     for (int k = 1; k < dim; ++k)
@@ -185,8 +196,8 @@ namespace granscale::particles
     return index;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::locate(const Vec<dim> &x, int *coord) const
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::locate(const Vec<dim> &x, int *coord) const
   {
     for (int k = 0; k < dim; ++k)
       {
@@ -199,8 +210,8 @@ namespace granscale::particles
   // particles around a cell can be gathered with copies of constant length
   // (no data-dependent branch per cell); removal moves the cell's last entry
   // into the hole.  A full cell makes all cells larger (rare, O(cells)).
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::insert_in_cell(int i, int cell)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::insert_in_cell(int i, int cell)
   {
     if (cell_count_[cell] == cell_capacity_)
       grow_cells();
@@ -209,8 +220,8 @@ namespace granscale::particles
     slot_[i] = m;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::remove_from_cell(int i, int cell)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::remove_from_cell(int i, int cell)
   {
     int *slots = &cell_slots_[std::size_t(cell) * cell_capacity_];
     const int last = slots[--cell_count_[cell]];
@@ -218,8 +229,8 @@ namespace granscale::particles
     slot_[last] = slot_[i];
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::grow_cells()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::grow_cells()
   {
     const int old_capacity = cell_capacity_;
     cell_capacity_ += 4;
@@ -232,16 +243,16 @@ namespace granscale::particles
     gather_cell_.assign(gather_.size(), 0);
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::build_cells()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::build_cells()
   {
     std::fill(cell_count_.begin(), cell_count_.end(), 0);
     for (int i = 0; i < settings_.n; ++i)
       insert_in_cell(i, cell_index(&coords_[std::size_t(i) * dim]));
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v)
   {
     const int n = settings_.n;
     if (static_cast<int>(x.size()) != n || static_cast<int>(v.size()) != n)
@@ -251,9 +262,16 @@ namespace granscale::particles
         Particle<dim> &p = particles_[i];
         for (int k = 0; k < dim; ++k)
           {
-            double xk = x[i][k] - box_[k] * std::floor(x[i][k] / box_[k]);
-            if (xk >= box_[k])
-              xk = 0.0;
+            double xk = x[i][k];
+            if (geometry_.periodic(k))
+              {
+                xk -= box_[k] * std::floor(xk / box_[k]);
+                if (xk >= box_[k])
+                  xk = 0.0;
+              }
+            else if (xk < 0.5 * settings_.diameter || xk > box_[k] - 0.5 * settings_.diameter)
+              throw std::invalid_argument("initial state: particle " + std::to_string(i) +
+                                          " is not between the walls along axis " + std::to_string(k));
             p.x[k] = xk;
           }
         p.v = v[i];
@@ -269,8 +287,8 @@ namespace granscale::particles
     predict_all();
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::set_velocities(const std::vector<Vec<dim>> &v)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::set_velocities(const std::vector<Vec<dim>> &v)
   {
     synchronize();
     for (int i = 0; i < settings_.n; ++i)
@@ -282,8 +300,8 @@ namespace granscale::particles
     predict_all();
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::recompute_sums()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::recompute_sums()
   {
     kinetic_tensor_ = Tensor2<dim>::zero();
     total_momentum_ = Vec<dim>::zero();
@@ -295,8 +313,8 @@ namespace granscale::particles
     kinetic_since_ = now_;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::predict_all()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::predict_all()
   {
     std::vector<double> times(settings_.n);
     for (int i = 0; i < settings_.n; ++i)
@@ -307,29 +325,61 @@ namespace granscale::particles
     queue_.build(times);
   }
 
-  template <int dim, class Forcing>
-  Vec<dim> Engine<dim, Forcing>::position(int i) const
+  template <int dim, class Forcing, class Geometry>
+  Vec<dim> Engine<dim, Forcing, Geometry>::position(int i) const
   {
     const Particle<dim> &p = particles_[i];
-    return axpy(p.x, now_ - p.t, p.v);
+    const double dt = now_ - p.t;
+    Vec<dim> x = axpy(p.x, dt, p.v);
+    if constexpr (Geometry::has_gravity)
+      x = axpy(x, 0.5 * dt * dt, geometry_.gravity);
+    return x;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::advance(int i)
+  template <int dim, class Forcing, class Geometry>
+  Vec<dim> Engine<dim, Forcing, Geometry>::velocity(int i) const
+  {
+    const Particle<dim> &p = particles_[i];
+    if constexpr (Geometry::has_gravity)
+      return axpy(p.v, now_ - p.t, geometry_.gravity);
+    else
+      return p.v;
+  }
+
+  // Free flight to the present.  Under gravity the flight is a parabola and
+  // the kinetic stress integral of the particle over it is added here, in
+  // closed form: int_0^T (v + g s)(x)(v + g s) ds.
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::advance(int i)
   {
     Particle<dim> &p = particles_[i];
-    p.x = axpy(p.x, now_ - p.t, p.v);
+    const double dt = now_ - p.t;
+    if constexpr (Geometry::has_gravity)
+      {
+        const Vec<dim> &g = geometry_.gravity;
+        Tensor2<dim> &k = window_.kinetic_integral;
+        k.add_outer(dt, p.v, p.v);
+        k.add_outer(0.5 * dt * dt, p.v, g);
+        k.add_outer(0.5 * dt * dt, g, p.v);
+        k.add_outer(dt * dt * dt / 3.0, g, g);
+        p.x = axpy(axpy(p.x, dt, p.v), 0.5 * dt * dt, g);
+        p.v = axpy(p.v, dt, g);
+      }
+    else
+      p.x = axpy(p.x, dt, p.v);
     p.t = now_;
   }
 
-  template <int dim, class Forcing>
-  int Engine<dim, Forcing>::neighbour(const int *coord, const int *offset, Vec<dim> &shift) const
+  template <int dim, class Forcing, class Geometry>
+  int Engine<dim, Forcing, Geometry>::neighbour(const int *coord, const int *offset, Vec<dim> &shift) const
   {
     int index = 0;
     for (int k = 0; k < dim; ++k)
       {
         int c = coord[k] + offset[k];
         double s = 0.0;
+        if (!geometry_.periodic(k) && (c < 0 || c >= n_cells_[k]))
+          return dummy_cell_; // beyond a wall: nobody there
         if (c < 0)
           {
             c += n_cells_[k];
@@ -350,9 +400,9 @@ namespace granscale::particles
   // set of cells.  The second one lets a stale prediction be replaced
   // without a new scan (see run()).  The lower bound of the root,
   // c / (-2b), rejects most approaching pairs before the square root.
-  template <int dim, class Forcing>
+  template <int dim, class Forcing, class Geometry>
   template <bool wraps>
-  inline void Engine<dim, Forcing>::scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells,
+  inline void Engine<dim, Forcing, Geometry>::scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells,
                                               const Vec<dim> *shifts, int n_cells, Candidates &best)
   {
     // gather: copy whole cell arrays (constant length), advance by the count
@@ -410,9 +460,15 @@ namespace granscale::particles
             for (int d = 0; d < dim; ++d)
               {
                 dr[d] = xi[d] - (pj.x[d] + pj.v[d] * dtj);
+                dv[d] = vi[d] - pj.v[d];
+                if constexpr (Geometry::has_gravity)
+                  {
+                    // both fall alike: only j's own flight time enters
+                    dr[d] -= 0.5 * geometry_.gravity[d] * dtj * dtj;
+                    dv[d] -= geometry_.gravity[d] * dtj;
+                  }
                 if constexpr (wraps)
                   dr[d] += shift[d];
-                dv[d] = vi[d] - pj.v[d];
               }
             // One branch for both filters: approaching (b < 0) and able to
             // beat the second candidate (lower bound c / (-2b) of the root).
@@ -454,8 +510,8 @@ namespace granscale::particles
   // they are the cell plus precomputed linear deltas and need no image
   // shift; only cells on a face take the slow path.  Returns whether any
   // periodic image shift is non-zero.
-  template <int dim, class Forcing>
-  inline bool Engine<dim, Forcing>::neighbour_cells(const int *coord, const int *offsets, const int *deltas, int count,
+  template <int dim, class Forcing, class Geometry>
+  inline bool Engine<dim, Forcing, Geometry>::neighbour_cells(const int *coord, const int *offsets, const int *deltas, int count,
                                                    int *cells, Vec<dim> *shifts) const
   {
     bool interior = true;
@@ -473,11 +529,12 @@ namespace granscale::particles
     return true;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::compute_event(int i)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::compute_event(int i)
   {
     const Particle<dim> &p = particles_[i];
-    const Vec<dim> xi = axpy(p.x, now_ - p.t, p.v);
+    const Vec<dim> xi = position(i);
+    const Vec<dim> vi = velocity(i);
     const int *coord = &coords_[std::size_t(i) * dim];
     Candidates best{{infinity, -1, 0}, {infinity, -1, 0}};
     constexpr int n_neighbours = ipow3(dim);
@@ -485,45 +542,57 @@ namespace granscale::particles
     Vec<dim> shifts[n_neighbours];
     const bool wraps = neighbour_cells(coord, full_offsets_[0], full_delta_, n_neighbours, cells, shifts);
     if (wraps)
-      scan_cells<true>(i, xi, p.v, cells, shifts, n_neighbours, best);
+      scan_cells<true>(i, xi, vi, cells, shifts, n_neighbours, best);
     else
-      scan_cells<false>(i, xi, p.v, cells, shifts, n_neighbours, best);
+      scan_cells<false>(i, xi, vi, cells, shifts, n_neighbours, best);
     records_[i].candidates = best;
-    finish_prediction(i, xi, best.first);
+    finish_prediction(i, xi, vi, best.first);
   }
 
   // Combine the collision candidate with the particle's own events.
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::finish_prediction(int i, const Vec<dim> &xi, const Candidate &best)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::finish_prediction(int i, const Vec<dim> &xi, const Vec<dim> &vi,
+                                                        const Candidate &best)
   {
-    const Particle<dim> &p = particles_[i];
     const int *coord = &coords_[std::size_t(i) * dim];
     Event e{best.time, best.partner, best.partner_counter, EventKind::collision, 0};
     if (best.partner < 0)
       e.kind = EventKind::none;
+    auto consider = [&](double dt, EventKind kind, int code) {
+      const double t = now_ + std::max(dt, 0.0);
+      if (t < e.time)
+        {
+          e.time = t;
+          e.kind = kind;
+          e.axis = static_cast<std::uint8_t>(code);
+        }
+    };
     for (int k = 0; k < dim; ++k)
       {
-        const double vk = p.v[k];
-        double dt;
-        int code;
-        if (vk > 0.0)
+        const double vk = vi[k];
+        if constexpr (!Geometry::has_gravity)
           {
-            dt = ((coord[k] + 1) * cell_size_[k] - xi[k]) / vk;
-            code = 2 * k + 1;
-          }
-        else if (vk < 0.0)
-          {
-            dt = (coord[k] * cell_size_[k] - xi[k]) / vk;
-            code = 2 * k;
+            if (vk > 0.0)
+              consider(((coord[k] + 1) * cell_size_[k] - xi[k]) / vk, EventKind::cell_crossing, 2 * k + 1);
+            else if (vk < 0.0)
+              consider((coord[k] * cell_size_[k] - xi[k]) / vk, EventKind::cell_crossing, 2 * k);
           }
         else
-          continue;
-        const double t = now_ + std::max(dt, 0.0);
-        if (t < e.time)
           {
-            e.time = t;
-            e.kind = EventKind::cell_crossing;
-            e.axis = static_cast<std::uint8_t>(code);
+            // parabolic flight: crossings of the cell faces, and the walls
+            // where the side is walled (the centre stops sigma/2 from them)
+            const double ak = geometry_.gravity[k];
+            const bool walled = !geometry_.periodic(k);
+            const double lower = coord[k] * cell_size_[k], upper = (coord[k] + 1) * cell_size_[k];
+            if (!(walled && coord[k] == n_cells_[k] - 1))
+              consider(time_to_plane(upper - xi[k], -vk, -ak), EventKind::cell_crossing, 2 * k + 1);
+            else
+              consider(time_to_plane(box_[k] - 0.5 * settings_.diameter - xi[k], -vk, -ak), EventKind::wall,
+                       2 * k + 1);
+            if (!(walled && coord[k] == 0))
+              consider(time_to_plane(xi[k] - lower, vk, ak), EventKind::cell_crossing, 2 * k);
+            else
+              consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
           }
       }
     if constexpr (Forcing::active)
@@ -538,8 +607,8 @@ namespace granscale::particles
     records_[i].event = e;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::predict(int i)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::predict(int i)
   {
     compute_event(i);
     queue_.update(i, records_[i].event.time);
@@ -550,8 +619,8 @@ namespace granscale::particles
   // unchanged.  This is exact: every pair (i, k) with k unchanged collides no
   // earlier than the second candidate, and a k that changed has re-predicted
   // and scanned i itself, so its own event covers the pair.
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::repredict_stale(int i)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::repredict_stale(int i)
   {
     Candidates &best = records_[i].candidates;
     const Candidate second = best.second;
@@ -559,8 +628,7 @@ namespace granscale::particles
       {
         best.first = second;
         best.second = {infinity, -1, 0};
-        const Particle<dim> &p = particles_[i];
-        finish_prediction(i, axpy(p.x, now_ - p.t, p.v), best.first);
+        finish_prediction(i, position(i), velocity(i), best.first);
         queue_.update(i, records_[i].event.time);
         return;
       }
@@ -569,8 +637,8 @@ namespace granscale::particles
 
   // After a crossing only the layer of cells the particle moved towards is
   // new; the old candidate is still exact if its partner has not changed.
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::predict_after_crossing(int i, int axis_code)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::predict_after_crossing(int i, int axis_code)
   {
     Candidates best = records_[i].candidates;
     if (best.first.partner >= 0 && particles_[best.first.partner].counter != best.first.partner_counter)
@@ -581,38 +649,44 @@ namespace granscale::particles
     if (best.second.partner >= 0 && particles_[best.second.partner].counter != best.second.partner_counter)
       best.second = {infinity, -1, 0};
     const Particle<dim> &p = particles_[i];
-    const Vec<dim> xi = axpy(p.x, now_ - p.t, p.v);
+    const Vec<dim> xi = position(i);
+    const Vec<dim> vi = velocity(i);
     const int *coord = &coords_[std::size_t(i) * dim];
     const int axis = axis_code / 2;
     constexpr int n_layer = ipow3(dim - 1);
     int cells[n_layer];
     Vec<dim> shifts[n_layer];
     if (neighbour_cells(coord, layer_offsets_[axis_code][0], layer_delta_[axis_code], n_layer, cells, shifts))
-      scan_cells<true>(i, xi, p.v, cells, shifts, n_layer, best);
+      scan_cells<true>(i, xi, vi, cells, shifts, n_layer, best);
     else
-      scan_cells<false>(i, xi, p.v, cells, shifts, n_layer, best);
+      scan_cells<false>(i, xi, vi, cells, shifts, n_layer, best);
     records_[i].candidates = best;
-    finish_prediction(i, xi, best.first);
+    finish_prediction(i, xi, vi, best.first);
     queue_.update(i, records_[i].event.time);
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::flush_kinetic_integral()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::flush_kinetic_integral()
   {
     const double dt = now_ - kinetic_since_;
     if (dt == 0.0)
       return;
-    const double inv_mass = 1.0 / settings_.n;
-    Tensor2<dim> k = kinetic_tensor_;
-    k.add_outer(-inv_mass, total_momentum_, total_momentum_);
-    window_.kinetic_integral.add(dt, k);
-    window_.energy_integral += 0.5 * kinetic_tensor_.trace() * dt;
+    if constexpr (!Geometry::has_gravity)
+      {
+        // velocities are constant between events: the integral is K dt
+        const double inv_mass = 1.0 / settings_.n;
+        Tensor2<dim> k = kinetic_tensor_;
+        k.add_outer(-inv_mass, total_momentum_, total_momentum_);
+        window_.kinetic_integral.add(dt, k);
+        window_.energy_integral += 0.5 * kinetic_tensor_.trace() * dt;
+      }
+    // (under gravity each particle adds its own flight integral in advance())
     window_.duration += dt;
     kinetic_since_ = now_;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::change_velocity(int i, const Vec<dim> &v_new)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::change_velocity(int i, const Vec<dim> &v_new)
   {
     Particle<dim> &p = particles_[i];
     kinetic_tensor_.add_outer(-1.0, p.v, p.v);
@@ -623,8 +697,8 @@ namespace granscale::particles
     ++p.counter;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::collide(int i, int j)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::collide(int i, int j)
   {
     advance(i);
     advance(j);
@@ -632,7 +706,8 @@ namespace granscale::particles
     Particle<dim> &pj = particles_[j];
     Vec<dim> dr = pi.x - pj.x;
     for (int k = 0; k < dim; ++k)
-      dr[k] -= box_[k] * std::nearbyint(dr[k] / box_[k]);
+      if (geometry_.periodic(k))
+        dr[k] -= box_[k] * std::nearbyint(dr[k] / box_[k]);
     const double distance = std::sqrt(norm_square(dr));
     Vec<dim> normal = (1.0 / distance) * dr;
     const double gn = dot(pi.v - pj.v, normal);
@@ -658,8 +733,8 @@ namespace granscale::particles
     ++counts_.collisions;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::cross_cell(int i, int axis_code)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::cross_cell(int i, int axis_code)
   {
     const int axis = axis_code / 2;
     int *coord = &coords_[std::size_t(i) * dim];
@@ -684,8 +759,8 @@ namespace granscale::particles
     ++counts_.cell_crossings;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::kick(int i)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::kick(int i)
   {
     if constexpr (Forcing::active)
       {
@@ -700,8 +775,59 @@ namespace granscale::particles
       }
   }
 
-  template <int dim, class Forcing>
-  StopReason Engine<dim, Forcing>::run(double t_stop, std::uint64_t collision_limit)
+  // A particle meets a wall.  The TC model applies to walls as to pairs.
+  // Resting-particle rule: under gravity towards the wall, a particle that
+  // would leave with a normal speed below v_rest = sqrt(2 |g_n| h_rest),
+  // h_rest = 1e-9 sigma, leaves with v_rest instead, so that a particle
+  // coming to rest on a floor (inelastic collapse against the wall) cannot
+  // stall the event loop; the energy this adds (at most m |g_n| h_rest per
+  // application) is booked as injected, and the applications are counted.
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::hit_wall(int i, int axis_code)
+  {
+    if constexpr (Geometry::has_walls)
+      {
+        advance(i);
+        const int k = axis_code / 2;
+        const bool upper = axis_code % 2;
+        const int inward = upper ? -1 : 1;
+        const Wall &wall = upper ? geometry_.upper[k] : geometry_.lower[k];
+        Particle<dim> &p = particles_[i];
+        p.x[k] = upper ? box_[k] - 0.5 * settings_.diameter : 0.5 * settings_.diameter; // no round-off drift
+        bool elastic = false;
+        if (settings_.collapse_time > 0.0)
+          {
+            elastic = now_ - records_[i].last_collision < settings_.collapse_time;
+            records_[i].last_collision = now_;
+          }
+        const Vec<dim> v = p.v;
+        Vec<dim> w = geometry_.bounce(wall, k, inward, v, ids_[i], wall_hits_[i]++, elastic);
+        const double pull = -inward * geometry_.gravity[k]; // > 0: gravity presses on this wall
+        if (pull > 0.0)
+          {
+            const double v_rest = std::sqrt(2.0 * pull * 1e-9 * settings_.diameter);
+            if (inward * w[k] < v_rest)
+              {
+                w[k] = inward * v_rest;
+                ++counts_.resting;
+              }
+          }
+        const double de = 0.5 * (norm_square(w) - norm_square(v));
+        flush_kinetic_integral();
+        if (wall.kind == Wall::Kind::thermal || de > 0.0)
+          window_.energy_injected += de;
+        else
+          window_.energy_dissipated -= de;
+        window_.wall_energy[axis_code] += de;
+        window_.wall_impulse[axis_code] += w[k] - v[k];
+        ++window_.wall_hits[axis_code];
+        change_velocity(i, w);
+        ++counts_.wall_hits;
+      }
+  }
+
+  template <int dim, class Forcing, class Geometry>
+  StopReason Engine<dim, Forcing, Geometry>::run(double t_stop, std::uint64_t collision_limit)
   {
     while (true)
       {
@@ -741,6 +867,11 @@ namespace granscale::particles
               kick(i);
               predict(i);
               break;
+            case EventKind::wall:
+              if constexpr (Geometry::has_walls)
+                hit_wall(i, e.axis);
+              predict(i);
+              break;
             case EventKind::none:
               // only reachable if the top event is at infinity
               if (t_stop > now_)
@@ -750,8 +881,8 @@ namespace granscale::particles
       }
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::synchronize()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::synchronize()
   {
     flush_kinetic_integral();
     const double dt = now_;
@@ -772,8 +903,8 @@ namespace granscale::particles
     recompute_sums();
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::sort_spatially()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::sort_spatially()
   {
     const int n = settings_.n;
     std::vector<int> order;
@@ -805,6 +936,8 @@ namespace granscale::particles
       }
     if constexpr (Forcing::active)
       forcing_.permute(order);
+    if constexpr (Geometry::has_walls)
+      permute(wall_hits_, 1);
     build_cells();
     std::vector<double> times(n);
     for (int k = 0; k < n; ++k)
@@ -812,15 +945,15 @@ namespace granscale::particles
     queue_.build(times);
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::reset_window()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::reset_window()
   {
     flush_kinetic_integral();
     window_ = WindowSums<dim>();
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::restart_clock()
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::restart_clock()
   {
     synchronize();
     time_origin_ = 0.0;
@@ -830,33 +963,33 @@ namespace granscale::particles
       r.last_collision = -infinity;
   }
 
-  template <int dim, class Forcing>
-  double Engine<dim, Forcing>::kinetic_energy() const
+  template <int dim, class Forcing, class Geometry>
+  double Engine<dim, Forcing, Geometry>::kinetic_energy() const
   {
     double e = 0.0;
-    for (const auto &p : particles_)
-      e += 0.5 * norm_square(p.v);
+    for (int i = 0; i < settings_.n; ++i)
+      e += 0.5 * norm_square(velocity(i));
     return e;
   }
 
-  template <int dim, class Forcing>
-  Vec<dim> Engine<dim, Forcing>::momentum() const
+  template <int dim, class Forcing, class Geometry>
+  Vec<dim> Engine<dim, Forcing, Geometry>::momentum() const
   {
     Vec<dim> m = Vec<dim>::zero();
-    for (const auto &p : particles_)
-      m += p.v;
+    for (int i = 0; i < settings_.n; ++i)
+      m += velocity(i);
     return m;
   }
 
-  template <int dim, class Forcing>
-  double Engine<dim, Forcing>::temperature() const
+  template <int dim, class Forcing, class Geometry>
+  double Engine<dim, Forcing, Geometry>::temperature() const
   {
     const Vec<dim> m = momentum();
     return (2.0 * kinetic_energy() - norm_square(m) / settings_.n) / (dim * settings_.n);
   }
 
-  template <int dim, class Forcing>
-  std::string Engine<dim, Forcing>::check_invariants_positions(double tolerance) const
+  template <int dim, class Forcing, class Geometry>
+  std::string Engine<dim, Forcing, Geometry>::check_invariants_positions(double tolerance) const
   {
     std::ostringstream problem;
     const double limit = sigma2_ * (1.0 - tolerance);
@@ -864,6 +997,16 @@ namespace granscale::particles
       {
         const Vec<dim> xi = position(i);
         const int *coord = &coords_[std::size_t(i) * dim];
+        for (int k = 0; k < dim; ++k)
+          if (!geometry_.periodic(k))
+            {
+              const double slack = tolerance * box_[k] + 1e-12;
+              if (xi[k] < 0.5 * settings_.diameter - slack || xi[k] > box_[k] - 0.5 * settings_.diameter + slack)
+                {
+                  problem << "particle " << ids_[i] << " is beyond a wall along axis " << k;
+                  return problem.str();
+                }
+            }
         for (int k = 0; k < dim; ++k)
           {
             const double slack = tolerance * box_[k] + 1e-12;
@@ -903,8 +1046,8 @@ namespace granscale::particles
     return {};
   }
 
-  template <int dim, class Forcing>
-  std::string Engine<dim, Forcing>::check_invariants(double tolerance) const
+  template <int dim, class Forcing, class Geometry>
+  std::string Engine<dim, Forcing, Geometry>::check_invariants(double tolerance) const
   {
     std::string problem = check_invariants_positions(tolerance);
     if (!problem.empty())
@@ -921,8 +1064,8 @@ namespace granscale::particles
     return {};
   }
 
-  template <int dim, class Forcing>
-  double Engine<dim, Forcing>::bytes_per_particle() const
+  template <int dim, class Forcing, class Geometry>
+  double Engine<dim, Forcing, Geometry>::bytes_per_particle() const
   {
     double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) /* slot */ + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
     bytes += cell_count_.size() * (cell_capacity_ + 1) * sizeof(std::int32_t) / double(settings_.n);
@@ -931,8 +1074,8 @@ namespace granscale::particles
     return bytes;
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::save(std::ostream &out) const
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::save(std::ostream &out) const
   {
     BinaryWriter w{out};
     w(checkpoint_magic);
@@ -957,12 +1100,14 @@ namespace granscale::particles
     w(counts_);
     if constexpr (Forcing::active)
       forcing_.save(w);
+    if constexpr (Geometry::has_walls)
+      w(wall_hits_);
     if (!out)
       throw std::runtime_error("could not write the checkpoint");
   }
 
-  template <int dim, class Forcing>
-  void Engine<dim, Forcing>::load(std::istream &in)
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::load(std::istream &in)
   {
     BinaryReader r{in};
     std::uint64_t magic = 0;
@@ -1004,8 +1149,13 @@ namespace granscale::particles
     r(counts_);
     if constexpr (Forcing::active)
       forcing_.load(r);
+    if constexpr (Geometry::has_walls)
+      r(wall_hits_);
   }
 
+  template class Engine<1, NoForcing, WalledBox<1>>;
+  template class Engine<2, NoForcing, WalledBox<2>>;
+  template class Engine<3, NoForcing, WalledBox<3>>;
   template class Engine<1, NoForcing>;
   template class Engine<2, NoForcing>;
   template class Engine<3, NoForcing>;

@@ -24,6 +24,7 @@
 #include "common/vec.h"
 #include "particles/event_queue.h"
 #include "particles/forcing.h"
+#include "particles/geometry.h"
 
 #include <cstdint>
 #include <iosfwd>
@@ -38,7 +39,8 @@ namespace granscale::particles
     none = 0,
     collision = 1,
     cell_crossing = 2,
-    kick = 3
+    kick = 3,
+    wall = 4
   };
 
   /// Hot per-particle data; in 3D exactly one cache line, aligned to it.
@@ -57,7 +59,7 @@ namespace granscale::particles
     std::int32_t partner;          ///< other particle for a collision
     std::uint32_t partner_counter; ///< partner's counter at prediction
     EventKind kind;
-    std::uint8_t axis; ///< for a cell crossing: 2*dim_index + (direction > 0)
+    std::uint8_t axis; ///< cell crossing or wall: 2*dim_index + (direction > 0)
   };
 
   /// Counters and sums over the current measurement window.  The runner reads
@@ -72,6 +74,10 @@ namespace granscale::particles
     Tensor2<dim> kinetic_integral{};   ///< integral of sum m (v-u)(x)(v-u) dt
     Tensor2<dim> collisional_virial{}; ///< sum over collisions r_ij (x) dp_i
     double energy_integral = 0.0;      ///< integral of total kinetic energy dt
+    /// walls (WalledBox only), index 2k (lower) and 2k+1 (upper) for axis k:
+    double wall_energy[6] = {};  ///< kinetic energy the wall gave to particles (negative: taken)
+    double wall_impulse[6] = {}; ///< momentum along +axis the wall gave to particles
+    std::uint64_t wall_hits[6] = {};
   };
 
   struct EventCounts
@@ -79,8 +85,10 @@ namespace granscale::particles
     std::uint64_t collisions = 0;
     std::uint64_t cell_crossings = 0;
     std::uint64_t kicks = 0;
-    std::uint64_t stale = 0; ///< invalidated collision predictions re-done
-    std::uint64_t events() const { return collisions + cell_crossings + kicks + stale; }
+    std::uint64_t wall_hits = 0;
+    std::uint64_t resting = 0; ///< wall hits where the resting-particle rule applied
+    std::uint64_t stale = 0;   ///< invalidated collision predictions re-done
+    std::uint64_t events() const { return collisions + cell_crossings + kicks + wall_hits + stale; }
   };
 
   /// Best collision found for a particle, kept apart from its scheduled
@@ -129,11 +137,12 @@ namespace granscale::particles
   template <class T>
   using LargeArray = std::vector<T, HugePageAllocator<T>>;
 
-  template <int dim, class Forcing = NoForcing>
+  template <int dim, class Forcing = NoForcing, class Geometry = PeriodicBox<dim>>
   class Engine
   {
   public:
-    Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing = Forcing());
+    Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing = Forcing(),
+           Geometry geometry = Geometry());
 
     /// Install positions and velocities (all at time 0) and predict all events.
     /// Throws std::invalid_argument on overlaps or positions outside the box.
@@ -171,7 +180,8 @@ namespace granscale::particles
 
     /// Position of particle i at the present (not stored).
     Vec<dim> position(int i) const;
-    const Vec<dim> &velocity(int i) const { return particles_[i].v; }
+    /// Velocity of particle i at the present.
+    Vec<dim> velocity(int i) const;
     std::uint64_t id(int i) const { return ids_[i]; }
     const std::vector<std::uint64_t> &ids() const { return ids_; }
 
@@ -201,7 +211,7 @@ namespace granscale::particles
     void recompute_sums();
     std::string check_invariants_positions(double tolerance) const;
     void predict_after_crossing(int i, int axis_code);
-    void finish_prediction(int i, const Vec<dim> &xi, const Candidate &best);
+    void finish_prediction(int i, const Vec<dim> &xi, const Vec<dim> &vi, const Candidate &best);
     template <bool wraps>
     void scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells, const Vec<dim> *shifts,
                     int n_cells, Candidates &best);
@@ -215,6 +225,7 @@ namespace granscale::particles
     void collide(int i, int j);
     void cross_cell(int i, int axis_code);
     void kick(int i);
+    void hit_wall(int i, int axis_code);
     void advance(int i);
     void flush_kinetic_integral();
     void change_velocity(int i, const Vec<dim> &v_new);
@@ -229,6 +240,9 @@ namespace granscale::particles
     EngineSettings settings_;
     Vec<dim> box_;
     Forcing forcing_;
+    Geometry geometry_;
+    int dummy_cell_ = 0; ///< an always-empty cell, neighbour of cells at a wall
+    LargeArray<std::uint64_t> wall_hits_; ///< per particle, for the thermal-wall noise (walls only)
 
     // cell grid
     int n_cells_[dim];
@@ -268,6 +282,9 @@ namespace granscale::particles
     EventCounts counts_;
   };
 
+  extern template class Engine<1, NoForcing, WalledBox<1>>;
+  extern template class Engine<2, NoForcing, WalledBox<2>>;
+  extern template class Engine<3, NoForcing, WalledBox<3>>;
   extern template class Engine<1, NoForcing>;
   extern template class Engine<2, NoForcing>;
   extern template class Engine<3, NoForcing>;

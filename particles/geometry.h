@@ -1,0 +1,104 @@
+// Geometry policies of the event-driven engine: what the box is made of.
+//
+// `PeriodicBox` is periodic in every direction with ballistic flight; the
+// engine compiled with it contains no wall or gravity code (`if constexpr`
+// on the flags below).  `WalledBox` adds a constant gravity vector
+// (parabolic flights) and, per direction, either periodic images or a pair of
+// walls at the box faces, each of a kind from `Wall`.
+#pragma once
+
+#include "common/random.h"
+#include "common/vec.h"
+
+#include <cmath>
+#include <cstdint>
+
+namespace granscale::particles
+{
+  /// A plane wall at a box face, acting on the particle centre at sigma/2 from it.
+  struct Wall
+  {
+    enum class Kind : std::uint8_t
+    {
+      flat,   ///< v_n' = -r_w v_n (r_w = 1: specular)
+      thermal ///< v_n' from the flux-weighted Maxwellian at T_w, tangential parts Gaussian of variance T_w
+    };
+    Kind kind = Kind::flat;
+    double restitution = 1.0; ///< r_w of a flat wall
+    double temperature = 1.0; ///< T_w of a thermal wall
+  };
+
+  template <int dim>
+  struct PeriodicBox
+  {
+    static constexpr bool has_walls = false;
+    static constexpr bool has_gravity = false;
+    bool periodic(int) const { return true; }
+  };
+
+  template <int dim>
+  struct WalledBox
+  {
+    static constexpr bool has_walls = true;
+    static constexpr bool has_gravity = true;
+
+    Vec<dim> gravity = Vec<dim>::zero();
+    bool is_periodic[dim];
+    Wall lower[dim], upper[dim]; ///< walls at x_k = 0 and x_k = L_k where not periodic
+    std::uint64_t seed = 0;      ///< for thermal walls
+
+    WalledBox()
+    {
+      for (int k = 0; k < dim; ++k)
+        is_periodic[k] = true;
+    }
+    bool periodic(int k) const { return is_periodic[k]; }
+
+    /// New velocity after particle `id` (its `hits`-th wall hit) meets `wall`
+    /// on axis k; `inward` is +1 for the lower wall, -1 for the upper one.
+    /// `alpha_override` forces an elastic flat bounce (TC model).
+    Vec<dim> bounce(const Wall &wall, int k, int inward, const Vec<dim> &v, std::uint64_t id, std::uint64_t hits,
+                    bool elastic) const
+    {
+      Vec<dim> w = v;
+      if (wall.kind == Wall::Kind::flat || elastic)
+        {
+          const double r = elastic ? 1.0 : wall.restitution;
+          w[k] = -r * v[k];
+          return w;
+        }
+      RandomStream rng(seed, 0x3a11ULL + 2 * id, hits * (dim + 2));
+      // flux-weighted Maxwellian: P(u) = (u/T) exp(-u^2 / 2T), u > 0
+      const double u = std::sqrt(-2.0 * wall.temperature * std::log(rng.uniform()));
+      const double s = std::sqrt(wall.temperature);
+      for (int d = 0; d < dim; ++d)
+        w[d] = d == k ? inward * u : s * rng.normal();
+      return w;
+    }
+  };
+
+  /// Earliest t >= 0 at which d + v t + a t^2 / 2 reaches 0 while moving
+  /// towards negative d (a particle at signed distance d from a plane, with
+  /// normal velocity v and normal acceleration a, both along +d); infinity
+  /// if never.  Cancellation-free roots; d <= 0 with v < 0 (round-off past
+  /// the plane while approaching) gives 0; a receding particle at d ~ 0 does
+  /// not count its own departure as a hit.
+  inline double time_to_plane(double d, double v, double a)
+  {
+    constexpr double never = std::numeric_limits<double>::infinity();
+    if (v < 0.0)
+      {
+        if (d <= 0.0)
+          return 0.0;
+        const double disc = v * v - 2.0 * a * d;
+        if (disc < 0.0)
+          return never; // turns around before reaching the plane (a > 0)
+        return 2.0 * d / (-v + std::sqrt(disc));
+      }
+    // receding or at rest: comes back only if pulled towards the plane
+    if (a >= 0.0)
+      return never;
+    const double disc = v * v - 2.0 * a * std::max(d, 0.0);
+    return (v + std::sqrt(disc)) / (-a);
+  }
+} // namespace granscale::particles
