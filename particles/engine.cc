@@ -778,7 +778,7 @@ namespace granscale::particles
   // A particle meets a wall.  The TC model applies to walls as to pairs.
   // Resting-particle rule: under gravity towards the wall, a particle that
   // would leave with a normal speed below v_rest = sqrt(2 |g_n| h_rest),
-  // h_rest = 1e-9 sigma, leaves with v_rest instead, so that a particle
+  // h_rest = `rest_height` sigma, leaves with v_rest instead, so that a particle
   // coming to rest on a floor (inelastic collapse against the wall) cannot
   // stall the event loop; the energy this adds (at most m |g_n| h_rest per
   // application) is booked as injected, and the applications are counted.
@@ -805,7 +805,7 @@ namespace granscale::particles
         const double pull = -inward * geometry_.gravity[k]; // > 0: gravity presses on this wall
         if (pull > 0.0)
           {
-            const double v_rest = std::sqrt(2.0 * pull * 1e-9 * settings_.diameter);
+            const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
             if (inward * w[k] < v_rest)
               {
                 w[k] = inward * v_rest;

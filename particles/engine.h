@@ -125,6 +125,10 @@ namespace granscale::particles
     /// Cells are at least one diameter wide and hold about this many
     /// particles on average (larger cells at low density mean fewer crossings).
     double cell_occupancy = 0.5;
+    /// Resting-particle rule (walls under gravity): a particle leaving a wall
+    /// it is pressed on by gravity leaves at least as fast as a fall from
+    /// this height, in diameters.
+    double rest_height = 1e-6;
   };
 
   enum class StopReason

@@ -1,0 +1,154 @@
+// Walls and gravity (WalledBox): elastic equilibrium in a gravitational field
+// between a thermal floor and a specular ceiling, and the event loop's
+// robustness when particles come to rest on an inelastic floor.
+#include "common/kinetic_theory.h"
+#include "common/statistics.h"
+#include "particles/engine.h"
+#include "particles/initial_state.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+using namespace granscale;
+using namespace granscale::particles;
+namespace kt = granscale::kinetic_theory;
+
+namespace
+{
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+
+  /// Excess chemical potential beta mu_ex of hard disks from Henderson's
+  /// equation of state: int_0^nu (Z - 1)/nu' dnu' + Z - 1 (Simpson's rule).
+  double excess_chemical_potential(double nu)
+  {
+    auto integrand = [](double x) { return x == 0.0 ? 2.0 : (kt::compressibility_factor(2, x) - 1.0) / x; };
+    const int m = 200;
+    double sum = integrand(0.0) + integrand(nu);
+    for (int k = 1; k < m; ++k)
+      sum += (k % 2 ? 4.0 : 2.0) * integrand(nu * k / m);
+    return sum * nu / (3.0 * m) + kt::compressibility_factor(2, nu) - 1.0;
+  }
+
+  WalledBox<2> bed(double g, Wall floor, Wall ceiling)
+  {
+    WalledBox<2> geometry;
+    geometry.gravity = Vec<2>{{0.0, -g}};
+    geometry.is_periodic[1] = false;
+    geometry.lower[1] = floor;
+    geometry.upper[1] = ceiling;
+    geometry.seed = 17;
+    return geometry;
+  }
+
+  /// Random non-overlapping positions between the walls of a 2D bed: placed
+  /// in a periodic box of height L_y - sigma (periodic distances never exceed
+  /// real ones, so no pair overlaps), then lifted by sigma/2.
+  std::vector<Vec<2>> place(int n, const Vec<2> &box, RandomStream &rng)
+  {
+    auto x = random_positions<2>(n, Vec<2>{{box[0], box[1] - 1.0}}, 1.0, rng);
+    for (auto &p : x)
+      p[1] += 0.5;
+    return x;
+  }
+} // namespace
+
+// r = 1 disks under gravity g, periodic in x, thermal floor at T_w = 1 and a
+// specular ceiling.  Equilibrium: T = T_w everywhere, and the density obeys
+// hydrostatic balance with the Henderson equation of state, which in local
+// form says ln n(y) + beta mu_ex(nu(y)) + beta m g y is constant.  The test
+// fits the slope of ln n + beta mu_ex against y in the bulk (3 to 25 sigma
+// above the floor, away from the wall layering) in each of 20 time blocks;
+// their mean must be -beta m g within three standard errors and 3 %.  With
+// the ideal-gas law instead (mu_ex = 0) the slope would be off by 40 % here.
+TEST(Walls, ElasticEquilibriumUnderGravity)
+{
+  const int n = 600;
+  const double g = 0.1, t_wall = 1.0;
+  const Vec<2> box{{30.0, 80.0}};
+  RandomStream rng(4);
+  Wall floor{Wall::Kind::thermal, 1.0, t_wall};
+  Wall ceiling{Wall::Kind::flat, 1.0, 1.0};
+  EngineSettings settings;
+  settings.n = n;
+  Engine<2, NoForcing, WalledBox<2>> engine(settings, box, NoForcing(), bed(g, floor, ceiling));
+  engine.set_state(place(n, box, rng), maxwellian_velocities<2>(n, t_wall, rng));
+  engine.run(200.0); // equilibrate: a few thermal times of the column
+  engine.synchronize();
+  ASSERT_EQ(engine.check_invariants(), "");
+
+  const double bin = 1.0;
+  const int bins = static_cast<int>(box[1] / bin);
+  const int blocks = 20, samples_per_block = 200;
+  const double interval = 0.5;
+  std::vector<double> slopes;
+  std::vector<double> temperatures;
+  for (int b = 0; b < blocks; ++b)
+    {
+      std::vector<double> count(bins, 0.0);
+      double kinetic = 0.0;
+      for (int s = 0; s < samples_per_block; ++s)
+        {
+          engine.run(interval);
+          engine.synchronize();
+          for (int i = 0; i < n; ++i)
+            {
+              const int k = std::min(bins - 1, static_cast<int>(engine.position(i)[1] / bin));
+              count[k] += 1.0;
+              kinetic += norm_square(engine.velocity(i));
+            }
+        }
+      temperatures.push_back(kinetic / (2.0 * n * samples_per_block));
+      std::vector<double> y, c;
+      for (int k = 3; k < 25; ++k)
+        {
+          const double density = count[k] / (samples_per_block * box[0] * bin);
+          if (density <= 0)
+            continue;
+          y.push_back((k + 0.5) * bin);
+          c.push_back(std::log(density) + excess_chemical_potential(density * M_PI / 4.0));
+        }
+      slopes.push_back(fit_slope(y, c).mean);
+    }
+  ASSERT_EQ(engine.check_invariants(), "");
+  const Estimate slope = block_average(slopes, blocks);
+  const Estimate temperature = block_average(temperatures, blocks);
+  const double expected = -g / t_wall;
+  std::printf("[ measured ] hydrostatic slope %.5g +- %.2g, expected %.5g (%+.2f %%); T %.5g +- %.2g, T_w %.3g; "
+              "%llu collisions, %llu wall hits\n",
+              slope.mean, slope.error, expected, 100 * (slope.mean / expected - 1), temperature.mean,
+              temperature.error, t_wall, (unsigned long long)engine.counts().collisions,
+              (unsigned long long)engine.counts().wall_hits);
+  EXPECT_LT(std::abs(slope.mean - expected), 3 * slope.error);
+  EXPECT_LT(std::abs(slope.mean / expected - 1), 0.03);
+  EXPECT_LT(std::abs(temperature.mean - t_wall), 3 * temperature.error);
+  EXPECT_LT(std::abs(temperature.mean - t_wall), 0.01);
+}
+
+// One inelastic disk dropped on an inelastic floor (r_w = 0.5) would bounce
+// infinitely often before t = 2 v0 / (g (1 - r_w)) (a Zeno sequence).  With
+// the resting-particle rule it bounces at the rest speed from then on, about
+// sqrt(g / (8 h_rest)) = 354 times per unit time for h_rest = 1e-6, g = 1.
+TEST(Walls, ParticleComingToRestOnAFloorDoesNotStall)
+{
+  EngineSettings settings;
+  settings.n = 1;
+  Engine<2, NoForcing, WalledBox<2>> engine(settings, Vec<2>{{4.0, 10.0}}, NoForcing(),
+                                           bed(1.0, Wall{Wall::Kind::flat, 0.5, 1.0}, Wall{}));
+  engine.set_state({Vec<2>{{2.0, 5.0}}}, {Vec<2>{{0.3, 0.0}}});
+  engine.run(100.0, 1000000);
+  engine.synchronize();
+  EXPECT_NEAR(engine.time(), 100.0, 1e-9);
+  const double expected_rate = std::sqrt(1.0 / (8.0 * settings.rest_height));
+  const double hits = double(engine.counts().wall_hits);
+  std::printf("[ measured ] resting disk: %.0f wall hits to t = 100 (%.0f per unit time at rest, rule: %.0f), "
+              "%llu rule applications, height %.3g\n",
+              hits, hits / 100.0, expected_rate, (unsigned long long)engine.counts().resting, engine.position(0)[1]);
+  EXPECT_GT(engine.counts().resting, 0u);
+  EXPECT_LT(hits, 1.2 * expected_rate * 100.0);
+  EXPECT_LT(engine.position(0)[1] - 0.5, 1e-5);
+  EXPECT_EQ(engine.check_invariants(), "");
+}
