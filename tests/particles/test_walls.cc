@@ -62,8 +62,8 @@ namespace
 // form says ln n(y) + beta mu_ex(nu(y)) + beta m g y is constant.  The test
 // fits the slope of ln n + beta mu_ex against y in the bulk (3 to 25 sigma
 // above the floor, away from the wall layering) in each of 20 time blocks;
-// their mean must be -beta m g within three standard errors and 3 %.  With
-// the ideal-gas law instead (mu_ex = 0) the slope would be off by 40 % here.
+// their mean must be -beta m g within three standard errors and 3 %.  Read
+// with the ideal-gas law instead (mu_ex = 0) the same profile fails.
 TEST(Walls, ElasticEquilibriumUnderGravity)
 {
   const int n = 600;
@@ -84,7 +84,7 @@ TEST(Walls, ElasticEquilibriumUnderGravity)
   const int bins = static_cast<int>(box[1] / bin);
   const int blocks = 20, samples_per_block = 200;
   const double interval = 0.5;
-  std::vector<double> slopes;
+  std::vector<double> slopes, ideal_slopes;
   std::vector<double> temperatures;
   for (int b = 0; b < blocks; ++b)
     {
@@ -102,7 +102,7 @@ TEST(Walls, ElasticEquilibriumUnderGravity)
             }
         }
       temperatures.push_back(kinetic / (2.0 * n * samples_per_block));
-      std::vector<double> y, c;
+      std::vector<double> y, c, c_ideal;
       for (int k = 3; k < 25; ++k)
         {
           const double density = count[k] / (samples_per_block * box[0] * bin);
@@ -110,8 +110,10 @@ TEST(Walls, ElasticEquilibriumUnderGravity)
             continue;
           y.push_back((k + 0.5) * bin);
           c.push_back(std::log(density) + excess_chemical_potential(density * M_PI / 4.0));
+          c_ideal.push_back(std::log(density));
         }
       slopes.push_back(fit_slope(y, c).mean);
+      ideal_slopes.push_back(fit_slope(y, c_ideal).mean);
     }
   ASSERT_EQ(engine.check_invariants(), "");
   const Estimate slope = block_average(slopes, blocks);
@@ -122,6 +124,11 @@ TEST(Walls, ElasticEquilibriumUnderGravity)
               slope.mean, slope.error, expected, 100 * (slope.mean / expected - 1), temperature.mean,
               temperature.error, t_wall, (unsigned long long)engine.counts().collisions,
               (unsigned long long)engine.counts().wall_hits);
+  // the test can tell equations of state apart: the ideal gas fails it
+  const Estimate ideal = block_average(ideal_slopes, blocks);
+  std::printf("[ measured ] same profile read with the ideal-gas law: slope %.5g (%+.1f %%)\n", ideal.mean,
+              100 * (ideal.mean / expected - 1));
+  EXPECT_GT(std::abs(ideal.mean - expected), 10 * slope.error);
   EXPECT_LT(std::abs(slope.mean - expected), 3 * slope.error);
   EXPECT_LT(std::abs(slope.mean / expected - 1), 0.03);
   EXPECT_LT(std::abs(temperature.mean - t_wall), 3 * temperature.error);
