@@ -20,10 +20,7 @@ using namespace granscale::particles;
 template <int dim>
 void profile(int n, double packing, std::uint64_t collisions)
 {
-  const double volume = n * particle_volume(dim, 1.0) / packing;
-  Vec<dim> box;
-  for (int k = 0; k < dim; ++k)
-    box[k] = std::pow(volume, 1.0 / dim);
+  const Vec<dim> box = periodic_cube<dim>(n, packing);
   RandomStream rng(1);
   EngineSettings settings;
   settings.n = n;

@@ -379,7 +379,10 @@ namespace granscale::particles
         int c = coord[k] + offset[k];
         double s = 0.0;
         if (!geometry_.periodic(k) && (c < 0 || c >= n_cells_[k]))
-          return dummy_cell_; // beyond a wall: nobody there
+          {
+            shift = Vec<dim>::zero();
+            return dummy_cell_; // beyond a wall: nobody there
+          }
         if (c < 0)
           {
             c += n_cells_[k];
@@ -532,7 +535,6 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry>
   void Engine<dim, Forcing, Geometry>::compute_event(int i)
   {
-    const Particle<dim> &p = particles_[i];
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
     const int *coord = &coords_[std::size_t(i) * dim];
@@ -648,11 +650,9 @@ namespace granscale::particles
       }
     if (best.second.partner >= 0 && particles_[best.second.partner].counter != best.second.partner_counter)
       best.second = {infinity, -1, 0};
-    const Particle<dim> &p = particles_[i];
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
     const int *coord = &coords_[std::size_t(i) * dim];
-    const int axis = axis_code / 2;
     constexpr int n_layer = ipow3(dim - 1);
     int cells[n_layer];
     Vec<dim> shifts[n_layer];

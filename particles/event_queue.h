@@ -64,7 +64,7 @@ namespace granscale::particles
         heap_[i] = {times[i], i};
       heap_[n] = sentinel();
       for (int pos = n / 2 - 1; pos >= 0; --pos)
-        sift_down_no_index(pos);
+        sift_down<false>(pos);
       for (int pos = 0; pos < n; ++pos)
         position_[heap_[pos].id] = pos;
     }
@@ -132,7 +132,9 @@ namespace granscale::particles
 
     // The smaller child is chosen without a branch (a coin toss that would be
     // mispredicted half the time); the sentinel after the last node makes the
-    // right child always readable.
+    // right child always readable.  `track` keeps position_ up to date on the
+    // way (build() fixes all positions at the end instead).
+    template <bool track = true>
     void sift_down(int pos)
     {
       const int n = n_;
@@ -146,29 +148,13 @@ namespace granscale::particles
           if (node.time <= heap_[child].time)
             break;
           heap_[pos] = heap_[child];
-          position_[heap_[pos].id] = pos;
+          if constexpr (track)
+            position_[heap_[pos].id] = pos;
           pos = child;
         }
       heap_[pos] = node;
-      position_[node.id] = pos;
-    }
-
-    void sift_down_no_index(int pos)
-    {
-      const int n = n_;
-      const Node node = heap_[pos];
-      while (true)
-        {
-          int child = 2 * pos + 1;
-          if (child >= n)
-            break;
-          child += heap_[child + 1].time < heap_[child].time;
-          if (node.time <= heap_[child].time)
-            break;
-          heap_[pos] = heap_[child];
-          pos = child;
-        }
-      heap_[pos] = node;
+      if constexpr (track)
+        position_[node.id] = pos;
     }
 
     static Node sentinel() { return {std::numeric_limits<double>::infinity(), -1}; }

@@ -79,16 +79,6 @@ namespace granscale::particles
       return h;
     }
 
-    template <int dim>
-    Vec<dim> cubic_box(const HomogeneousSceneSettings &s)
-    {
-      const double volume = s.n * particle_volume(dim, s.diameter) / s.packing_fraction;
-      Vec<dim> box;
-      for (int k = 0; k < dim; ++k)
-        box[k] = std::pow(volume, 1.0 / dim);
-      return box;
-    }
-
     template <int dim, class Forcing>
     class Runner
     {
@@ -96,7 +86,7 @@ namespace granscale::particles
       Runner(const HomogeneousSceneSettings &s, const std::string &dir, Forcing forcing)
         : s_(s)
         , dir_(dir)
-        , box_(cubic_box<dim>(s))
+        , box_(periodic_cube<dim>(s.n, s.packing_fraction, s.diameter))
         , engine_(engine_settings(s), box_, std::move(forcing))
       {}
 

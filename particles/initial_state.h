@@ -4,6 +4,7 @@
 #include "common/random.h"
 #include "common/vec.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,18 @@ namespace granscale::particles
 
   /// Volume (length, area) of one particle of diameter sigma.
   double particle_volume(int dim, double diameter);
+
+  /// Side lengths of the periodic cube that holds n particles of the given
+  /// diameter at the given packing fraction.
+  template <int dim>
+  Vec<dim> periodic_cube(int n, double packing_fraction, double diameter = 1.0)
+  {
+    Vec<dim> box;
+    const double side = std::pow(n * particle_volume(dim, diameter) / packing_fraction, 1.0 / dim);
+    for (int k = 0; k < dim; ++k)
+      box[k] = side;
+    return box;
+  }
 
   /// Random non-overlapping positions.  In 1D this is exact equilibrium
   /// sampling of hard rods on a ring (uniform gaps); in 2D and 3D random

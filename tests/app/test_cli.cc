@@ -68,6 +68,17 @@ subsection Run
 end
 )";
 
+  /// The line of `run_dir`/summary.json that holds `name`, or "missing NAME".
+  std::string summary_line(const std::string &run_dir, const std::string &name)
+  {
+    std::ifstream in(dir() + run_dir + "/summary.json");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.find("\"" + name + "\"") != std::string::npos)
+        return line;
+    return "missing " + name;
+  }
+
   std::string replace(std::string text, const std::string &from, const std::string &to)
   {
     const auto pos = text.find(from);
@@ -161,14 +172,7 @@ TEST_F(CliTest, RunWritesOutputsAndParametersRepeatTheRun)
     EXPECT_TRUE(std::ifstream(dir() + "good1/" + file).good()) << file;
   const Result second = run("run " + dir() + "good1/parameters.prm --output " + dir() + "good2");
   ASSERT_EQ(second.exit_code, 0) << second.stderr_text;
-  auto key = [&](const std::string &run_dir, const std::string &name) {
-    std::ifstream in(dir() + run_dir + "/summary.json");
-    std::string line;
-    while (std::getline(in, line))
-      if (line.find("\"" + name + "\"") != std::string::npos)
-        return line;
-    return std::string("missing ") + name;
-  };
+  const auto key = summary_line;
   for (const char *name : {"collisions", "granular_temperature", "pressure", "sonine_a2", "energy_injected"})
     EXPECT_EQ(key("good1", name), key("good2", name)) << name;
   for (const char *name : {"scene", "dimension", "N", "collisions", "events", "simulated_time", "wall_seconds",
@@ -198,14 +202,7 @@ TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
                                   "set Quiet = true\n  set Restart from = " + dir() + "half/checkpoint.bin"));
   const Result r = run("run " + rest + " --output " + dir() + "rest");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  auto key = [&](const std::string &run_dir, const std::string &name) {
-    std::ifstream in(dir() + run_dir + "/summary.json");
-    std::string line;
-    while (std::getline(in, line))
-      if (line.find("\"" + name + "\"") != std::string::npos)
-        return line;
-    return std::string("missing");
-  };
+  const auto key = summary_line;
   for (const char *name : {"collisions", "events", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
                            "energy_injected", "energy_dissipated"})
     EXPECT_EQ(key("full", name), key("rest", name)) << name;

@@ -17,10 +17,7 @@ namespace
   template <int dim>
   Vec<dim> cube(int n, double nu)
   {
-    Vec<dim> box;
-    for (int k = 0; k < dim; ++k)
-      box[k] = std::pow(n * particle_volume(dim, 1.0) / nu, 1.0 / dim);
-    return box;
+    return periodic_cube<dim>(n, nu);
   }
 
   template <int dim>
