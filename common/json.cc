@@ -104,6 +104,8 @@ namespace granscale
             return *d;
           if (auto i = std::get_if<std::int64_t>(&entry.second))
             return static_cast<double>(*i);
+          if (auto b = std::get_if<bool>(&entry.second))
+            return *b ? 1.0 : 0.0;
         }
     return std::nan("");
   }

@@ -27,7 +27,7 @@ namespace granscale
     void set(const std::string &key, const JsonObject &value) { put(key, value); }
 
     std::string str(int indent = 0) const;
-    /// Numeric value of `key` (integers converted); NaN if absent or not a number.
+    /// Numeric value of `key` (integers and booleans converted); NaN if absent or not a number.
     double number(const std::string &key) const;
     /// String value of `key`; empty if absent.
     std::string text(const std::string &key) const;

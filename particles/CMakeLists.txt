@@ -9,5 +9,6 @@ target_link_libraries(granscale_particles PUBLIC granscale_common)
 # Scene runners: set-up, sampling, checkpoints and output (HDF5, JSON).
 add_library(granscale_particle_scenes STATIC
   homogeneous_scene.cc
+  walled_scene.cc
 )
 target_link_libraries(granscale_particle_scenes PUBLIC granscale_particles granscale_hdf5)

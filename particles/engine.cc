@@ -801,7 +801,7 @@ namespace granscale::particles
             records_[i].last_collision = now_;
           }
         const Vec<dim> v = p.v;
-        Vec<dim> w = geometry_.bounce(wall, k, inward, v, ids_[i], wall_hits_[i]++, elastic);
+        Vec<dim> w = geometry_.bounce(wall, k, inward, v, ids_[i], wall_hits_[i]++, elastic, time());
         const double pull = -inward * geometry_.gravity[k]; // > 0: gravity presses on this wall
         if (pull > 0.0)
           {
@@ -814,7 +814,7 @@ namespace granscale::particles
           }
         const double de = 0.5 * (norm_square(w) - norm_square(v));
         flush_kinetic_integral();
-        if (wall.kind == Wall::Kind::thermal || de > 0.0)
+        if (wall.kind != Wall::Kind::flat || de > 0.0)
           window_.energy_injected += de;
         else
           window_.energy_dissipated -= de;

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace granscale::particles
 {
@@ -20,12 +21,15 @@ namespace granscale::particles
   {
     enum class Kind : std::uint8_t
     {
-      flat,   ///< v_n' = -r_w v_n (r_w = 1: specular)
-      thermal ///< v_n' from the flux-weighted Maxwellian at T_w, tangential parts Gaussian of variance T_w
+      flat,     ///< v_n' = -r_w v_n (r_w = 1: specular)
+      thermal,  ///< v_n' from the flux-weighted Maxwellian at T_w, tangential parts Gaussian of variance T_w
+      vibrating ///< the seed's zero-amplitude wall: v_n' = -r_w v_n + (1 + r_w) A w cos(w t)
     };
     Kind kind = Kind::flat;
-    double restitution = 1.0; ///< r_w of a flat wall
+    double restitution = 1.0; ///< r_w of a flat or vibrating wall
     double temperature = 1.0; ///< T_w of a thermal wall
+    double amplitude = 0.0;   ///< A of a vibrating wall
+    double frequency = 0.0;   ///< angular frequency w of a vibrating wall
   };
 
   template <int dim>
@@ -57,14 +61,27 @@ namespace granscale::particles
     /// New velocity after particle `id` (its `hits`-th wall hit) meets `wall`
     /// on axis k; `inward` is +1 for the lower wall, -1 for the upper one.
     /// `alpha_override` forces an elastic flat bounce (TC model).
+    /// `time` is the absolute time (for the vibrating wall's phase).  A
+    /// vibrating wall whose rule would not send the particle away (the wall
+    /// moving away faster than the particle comes) reflects it like a flat
+    /// wall of the same r_w.
     Vec<dim> bounce(const Wall &wall, int k, int inward, const Vec<dim> &v, std::uint64_t id, std::uint64_t hits,
-                    bool elastic) const
+                    bool elastic, double time) const
     {
       Vec<dim> w = v;
       if (wall.kind == Wall::Kind::flat || elastic)
         {
           const double r = elastic ? 1.0 : wall.restitution;
           w[k] = -r * v[k];
+          return w;
+        }
+      if (wall.kind == Wall::Kind::vibrating)
+        {
+          const double r = wall.restitution;
+          const double wall_velocity = inward * wall.amplitude * wall.frequency * std::cos(wall.frequency * time);
+          w[k] = -r * v[k] + (1.0 + r) * wall_velocity;
+          if (inward * w[k] <= 0.0)
+            w[k] = -r * v[k];
           return w;
         }
       RandomStream rng(seed, 0x3a11ULL + 2 * id, hits * (dim + 2));

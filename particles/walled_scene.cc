@@ -1,0 +1,373 @@
+// Runner of the walled scenes: set-up, sampling of profiles and wall fluxes,
+// output.  See walled_scene.h.
+#include "particles/walled_scene.h"
+
+#include "common/files.h"
+#include "common/hdf5_file.h"
+#include "common/progress.h"
+#include "common/statistics.h"
+#include "particles/engine.h"
+#include "particles/initial_state.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace granscale::particles
+{
+  namespace
+  {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+    template <int dim>
+    class WalledRunner
+    {
+    public:
+      using EngineType = Engine<dim, NoForcing, WalledBox<dim>>;
+      static constexpr int axis = dim - 1; ///< the walled axis
+
+      explicit WalledRunner(const WalledSceneSettings &s)
+        : s_(s)
+        , box_(make_box(s))
+        , engine_(engine_settings(s), box_, NoForcing(), geometry(s))
+        , bins_(std::max(1, static_cast<int>(std::ceil(s.height / s.profile_bin))))
+      {}
+
+      JsonObject run(const std::string &dir)
+      {
+        const auto wall_start = std::chrono::steady_clock::now();
+        initialize();
+        Progress progress(s_.scene, 10.0, s_.quiet);
+        const std::uint64_t limit =
+          s_.max_collisions > 0 ? s_.max_collisions : std::numeric_limits<std::uint64_t>::max();
+        bool done = false;
+        while (!done)
+          {
+            const double window = std::min(s_.sample_interval, s_.end_time - engine_.time());
+            const StopReason reason = engine_.run(window, limit);
+            engine_.synchronize();
+            sample();
+            if (++samples_ % 20 == 0)
+              engine_.sort_spatially();
+            done = reason == StopReason::collision_limit || engine_.time() >= s_.end_time * (1 - 1e-12);
+            char status[128];
+            std::snprintf(status, sizeof status, "t = %.4g / %.4g | T = %.4g", engine_.time(), s_.end_time,
+                          engine_.temperature());
+            progress.update(std::min(1.0, engine_.time() / s_.end_time), status);
+          }
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        const JsonObject summary = make_summary(wall);
+        make_directories(dir);
+        summary.write(dir + "/summary.json");
+        write_output(dir);
+        progress.finish(std::to_string(engine_.counts().collisions) + " collisions");
+        return summary;
+      }
+
+    private:
+      static Vec<dim> make_box(const WalledSceneSettings &s)
+      {
+        Vec<dim> box;
+        for (int k = 0; k < dim; ++k)
+          box[k] = k == axis ? s.height : s.width;
+        return box;
+      }
+      static EngineSettings engine_settings(const WalledSceneSettings &s)
+      {
+        EngineSettings e;
+        e.n = s.n;
+        e.diameter = s.diameter;
+        e.restitution = s.restitution;
+        e.collapse_time = s.collapse_time;
+        return e;
+      }
+      static WalledBox<dim> geometry(const WalledSceneSettings &s)
+      {
+        WalledBox<dim> g;
+        g.gravity[axis] = -s.gravity;
+        g.is_periodic[axis] = false;
+        g.lower[axis] = s.bottom;
+        g.upper[axis] = s.top;
+        g.seed = s.seed;
+        return g;
+      }
+
+      double cross_section() const
+      {
+        double a = 1.0;
+        for (int k = 0; k < dim; ++k)
+          if (k != axis)
+            a *= box_[k];
+        return a;
+      }
+
+      void initialize()
+      {
+        // place in a periodic box shrunk by sigma along the walled axis (no
+        // pair closer than sigma in it is closer in the real box), lifted by sigma/2
+        RandomStream rng(s_.seed, 0x1417ULL);
+        Vec<dim> inner = box_;
+        inner[axis] -= s_.diameter;
+        std::vector<Vec<dim>> x;
+        try
+          {
+            x = random_positions<dim>(s_.n, inner, s_.diameter, rng);
+          }
+        catch (const std::invalid_argument &)
+          {
+            x = lattice_positions<dim>(s_.n, inner, s_.diameter, rng);
+          }
+        for (auto &p : x)
+          p[axis] = std::clamp(p[axis], 0.0, inner[axis]) + 0.5 * s_.diameter;
+        engine_.set_state(x, maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
+        engine_.restart_clock();
+        engine_.reset_window();
+      }
+
+      void sample()
+      {
+        const WindowSums<dim> &w = engine_.window();
+        const int stride = 1 + dim + dim * dim;
+        std::vector<double> bins(std::size_t(bins_) * stride, 0.0);
+        double leftmost_energy = 0.0, lowest = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const Vec<dim> x = engine_.position(i), v = engine_.velocity(i);
+            const int b = std::clamp(static_cast<int>(x[axis] / s_.profile_bin), 0, bins_ - 1);
+            double *row = &bins[std::size_t(b) * stride];
+            row[0] += 1.0;
+            for (int a = 0; a < dim; ++a)
+              {
+                row[1 + a] += v[a];
+                for (int c = 0; c < dim; ++c)
+                  row[1 + dim + a * dim + c] += v[a] * v[c];
+              }
+            if (x[axis] < lowest)
+              {
+                lowest = x[axis];
+                leftmost_energy = 0.5 * norm_square(v);
+              }
+          }
+        profiles_.push_back(std::move(bins));
+        const double energy = engine_.kinetic_energy();
+        time_.push_back(engine_.time());
+        window_.push_back(w.duration);
+        temperature_.push_back(2.0 * energy / (dim * s_.n));
+        collisions_.push_back(double(engine_.counts().collisions));
+        injected_.push_back(w.energy_injected);
+        dissipated_.push_back(w.energy_dissipated);
+        floor_impulse_.push_back(w.wall_impulse[2 * axis]);
+        lid_impulse_.push_back(w.wall_impulse[2 * axis + 1]);
+        leftmost_fraction_.push_back(energy > 0 ? leftmost_energy / energy : nan);
+        engine_.reset_window();
+      }
+
+      std::vector<std::size_t> production() const
+      {
+        std::vector<std::size_t> k;
+        for (std::size_t i = 0; i < time_.size(); ++i)
+          if (time_[i] - window_[i] >= s_.transient - 1e-12 * std::max(1.0, s_.transient))
+            k.push_back(i);
+        return k;
+      }
+
+      static std::vector<double> pick(const std::vector<double> &x, const std::vector<std::size_t> &k)
+      {
+        std::vector<double> out;
+        for (auto i : k)
+          out.push_back(x[i]);
+        return out;
+      }
+
+      /// Rates per unit time: window sums divided by window lengths.
+      static std::vector<double> rate(const std::vector<double> &x, const std::vector<double> &window,
+                                      const std::vector<std::size_t> &k)
+      {
+        std::vector<double> out;
+        for (auto i : k)
+          out.push_back(window[i] > 0 ? x[i] / window[i] : nan);
+        return out;
+      }
+
+      JsonObject make_summary(double wall)
+      {
+        const auto k = production();
+        const EventCounts c = engine_.counts();
+        JsonObject j;
+        auto put = [&](const std::string &key, const Estimate &e) {
+          j.set(key, e.mean);
+          j.set(key + "_error", e.error);
+        };
+        j.set("scene", s_.scene);
+        j.set("dimension", dim);
+        j.set("N", s_.n);
+        j.set("restitution", s_.restitution);
+        j.set("N_one_minus_r", s_.n * (1.0 - s_.restitution));
+        j.set("height", s_.height);
+        j.set("width", dim > 1 ? s_.width : nan);
+        j.set("gravity", s_.gravity);
+        j.set("collisions", c.collisions);
+        j.set("events", c.events());
+        j.set("wall_hits", c.wall_hits);
+        j.set("resting_rule_applications", c.resting);
+        j.set("simulated_time", engine_.time());
+        j.set("wall_seconds", wall);
+        j.set("collisions_per_second", wall > 0 ? c.collisions / wall : nan);
+        j.set("events_per_second", wall > 0 ? c.events() / wall : nan);
+        j.set("production_samples", static_cast<int>(k.size()));
+        const Estimate T = block_average(pick(temperature_, k));
+        put("granular_temperature", T);
+        const Estimate in = block_average(rate(injected_, window_, k));
+        const Estimate out = block_average(rate(dissipated_, window_, k));
+        put("power_injected", in);
+        put("power_dissipated", out);
+        double injected = 0, dissipated = 0;
+        for (auto i : k)
+          {
+            injected += injected_[i];
+            dissipated += dissipated_[i];
+          }
+        j.set("energy_injected", injected);
+        j.set("energy_dissipated", dissipated);
+        // momentum balance: the floor and the lid carry the weight
+        std::vector<double> support;
+        for (auto i : k)
+          support.push_back(window_[i] > 0 ? (floor_impulse_[i] + lid_impulse_[i]) / window_[i] : nan);
+        put("wall_force", block_average(support));
+        j.set("weight", s_.n * s_.gravity);
+        const Estimate floor_force = block_average(rate(floor_impulse_, window_, k));
+        j.set("floor_pressure", floor_force.mean / cross_section());
+        j.set("floor_pressure_error", floor_force.error / cross_section());
+        if (s_.scene == "dlk_thermal_wall")
+          {
+            put("leftmost_energy_fraction", block_average(pick(leftmost_fraction_, k)));
+            j.set("leftmost_energy_fraction_equipartition", 1.0 / s_.n);
+          }
+        // steady-state check: first and second half of the production agree
+        const std::size_t half = k.size() / 2;
+        std::vector<double> a, b;
+        for (std::size_t m = 0; m < k.size(); ++m)
+          (m < half ? a : b).push_back(temperature_[k[m]]);
+        const Estimate ea = block_average(a, 10), eb = block_average(b, 10);
+        const bool steady = std::abs(ea.mean - eb.mean) < 3.0 * std::hypot(ea.error, eb.error);
+        j.set("steady", steady);
+        j.set("temperature_first_half", ea.mean);
+        j.set("temperature_second_half", eb.mean);
+        return j;
+      }
+
+      void write_output(const std::string &dir)
+      {
+        Hdf5File h5(dir + "/output.h5");
+        h5.write("/timeseries/time", time_);
+        h5.write("/timeseries/window", window_);
+        h5.write("/timeseries/temperature", temperature_);
+        h5.write("/timeseries/collisions", collisions_);
+        h5.write("/timeseries/energy_injected", injected_);
+        h5.write("/timeseries/energy_dissipated", dissipated_);
+        h5.write("/timeseries/floor_impulse", floor_impulse_);
+        h5.write("/timeseries/lid_impulse", lid_impulse_);
+        if (s_.scene == "dlk_thermal_wall")
+          h5.write("/timeseries/leftmost_energy_fraction", leftmost_fraction_);
+
+        // profiles: block averages over 20 blocks of production samples
+        const auto k = production();
+        const int blocks = std::min<int>(20, static_cast<int>(k.size()));
+        const int stride = 1 + dim + dim * dim;
+        const double bin_volume = s_.profile_bin * cross_section();
+        std::vector<std::vector<double>> n_blocks(bins_), u_blocks(std::size_t(bins_) * dim),
+          t_blocks(bins_), s_blocks(std::size_t(bins_) * dim * dim);
+        const std::size_t per_block = blocks > 0 ? k.size() / blocks : 0;
+        for (int blk = 0; blk < blocks; ++blk)
+          {
+            std::vector<double> sum(std::size_t(bins_) * stride, 0.0);
+            for (std::size_t m = blk * per_block; m < (blk + 1) * per_block; ++m)
+              for (std::size_t q = 0; q < sum.size(); ++q)
+                sum[q] += profiles_[k[m]][q];
+            for (int b = 0; b < bins_; ++b)
+              {
+                const double *row = &sum[std::size_t(b) * stride];
+                const double count = row[0];
+                n_blocks[b].push_back(count / (per_block * bin_volume));
+                double trace = 0.0;
+                for (int a = 0; a < dim; ++a)
+                  {
+                    const double u = count > 0 ? row[1 + a] / count : nan;
+                    u_blocks[std::size_t(b) * dim + a].push_back(u);
+                    for (int c = 0; c < dim; ++c)
+                      {
+                        const double uc = count > 0 ? row[1 + c] / count : nan;
+                        // kinetic stress sum m (v - u)(v - u) per volume
+                        const double stress =
+                          count > 0 ? (row[1 + dim + a * dim + c] - count * u * uc) / (per_block * bin_volume) : nan;
+                        s_blocks[(std::size_t(b) * dim + a) * dim + c].push_back(stress);
+                        if (a == c && count > 0)
+                          trace += row[1 + dim + a * dim + c] / count - u * u;
+                      }
+                  }
+                t_blocks[b].push_back(count > 1 ? trace / dim : nan);
+              }
+          }
+        auto summarize = [&](const std::vector<std::vector<double>> &data, std::vector<double> &mean,
+                             std::vector<double> &error) {
+          for (const auto &d : data)
+            {
+              const Estimate e = block_average(d, blocks);
+              mean.push_back(e.mean);
+              error.push_back(e.error);
+            }
+        };
+        std::vector<double> y(bins_), n, dn, u, du, t, dt, st, dst;
+        for (int b = 0; b < bins_; ++b)
+          y[b] = (b + 0.5) * s_.profile_bin;
+        summarize(n_blocks, n, dn);
+        summarize(u_blocks, u, du);
+        summarize(t_blocks, t, dt);
+        summarize(s_blocks, st, dst);
+        h5.write("/profiles/position", y);
+        h5.write("/profiles/density", n);
+        h5.write("/profiles/density_error", dn);
+        h5.write("/profiles/velocity", u, bins_, dim);
+        h5.write("/profiles/velocity_error", du, bins_, dim);
+        h5.write("/profiles/temperature", t);
+        h5.write("/profiles/temperature_error", dt);
+        h5.write("/profiles/kinetic_stress", st, bins_, dim * dim);
+        h5.write("/profiles/kinetic_stress_error", dst, bins_, dim * dim);
+        h5.attribute("/", "scene", s_.scene);
+        h5.attribute("/", "dimension", std::int64_t(dim));
+        h5.attribute("/", "N", std::int64_t(s_.n));
+        h5.attribute("/", "format", std::string("granscale walled-scene output v1 (docs/outputs.md)"));
+        h5.close();
+      }
+
+      WalledSceneSettings s_;
+      Vec<dim> box_;
+      EngineType engine_;
+      int bins_;
+      std::uint64_t samples_ = 0;
+      std::vector<std::vector<double>> profiles_;
+      std::vector<double> time_, window_, temperature_, collisions_, injected_, dissipated_, floor_impulse_,
+        lid_impulse_, leftmost_fraction_;
+    };
+  } // namespace
+
+  JsonObject run_walled_scene(const WalledSceneSettings &s, const std::string &output_dir)
+  {
+    if (s.scene != "dlk_thermal_wall" && s.scene != "vibrated_bed")
+      throw std::invalid_argument("unknown walled scene '" + s.scene + "'");
+    switch (s.dimension)
+      {
+        case 1:
+          return WalledRunner<1>(s).run(output_dir);
+        case 2:
+          return WalledRunner<2>(s).run(output_dir);
+        case 3:
+          return WalledRunner<3>(s).run(output_dir);
+      }
+    throw std::invalid_argument("dimension must be 1, 2 or 3");
+  }
+} // namespace granscale::particles

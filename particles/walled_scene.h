@@ -1,0 +1,46 @@
+// Scenes with walls along one axis (the last one: x in 1D, y in 2D, z in 3D),
+// periodic along the others:
+//  - `dlk_thermal_wall`: the Du-Li-Kadanoff gas, N rods on [0, L] with a
+//    thermal wall at 0 and a reflecting wall at L, no gravity;
+//  - `vibrated_bed`: a bed under gravity g along -axis on a driving floor
+//    (thermal, zero-amplitude vibrating or stochastic), with a flat inelastic
+//    lid at the given height.
+// Plain data plus one function, like homogeneous_scene.h.
+#pragma once
+
+#include "common/json.h"
+#include "particles/geometry.h"
+
+#include <cstdint>
+#include <string>
+
+namespace granscale::particles
+{
+  struct WalledSceneSettings
+  {
+    std::string scene = "vibrated_bed"; ///< or "dlk_thermal_wall"
+    int dimension = 2;
+    int n = 500;
+    double width = 20.0;  ///< periodic extent of each other axis (not used in 1D)
+    double height = 50.0; ///< extent along the walled axis
+    double diameter = 1.0;
+    double restitution = 1.0;
+    double collapse_time = 0.0;
+    double gravity = 0.0; ///< along -axis
+    Wall bottom, top;
+    double initial_temperature = 1.0;
+
+    double end_time = 100.0;
+    std::uint64_t max_collisions = 0;
+    double transient = 0.0;
+    double sample_interval = 1.0;
+    double profile_bin = 1.0; ///< bin width of the profiles along the walled axis
+    std::uint64_t seed = 1;
+    bool quiet = false;
+  };
+
+  /// Run and write summary.json and output.h5 (time series and profiles) into
+  /// `output_dir`; returns the summary.  std::invalid_argument for settings
+  /// that cannot be set up.
+  JsonObject run_walled_scene(const WalledSceneSettings &settings, const std::string &output_dir);
+} // namespace granscale::particles

@@ -1,0 +1,108 @@
+// The walled scenes: energy and momentum balance of a driven bed, and the
+// Du-Li-Kadanoff energy concentration.
+#include "particles/walled_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace granscale;
+using namespace granscale::particles;
+
+namespace
+{
+  std::string scratch(const std::string &name) { return testing::TempDir() + "granscale_" + name; }
+
+  WalledSceneSettings bed(Wall floor)
+  {
+    WalledSceneSettings s;
+    s.scene = "vibrated_bed";
+    s.dimension = 2;
+    s.n = 300;
+    s.width = 30;
+    s.height = 60;
+    s.restitution = 0.9;
+    s.collapse_time = 1e-4;
+    s.gravity = 0.1;
+    s.bottom = floor;
+    s.top = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+    s.end_time = 1500;
+    s.transient = 300;
+    s.sample_interval = 2;
+    s.profile_bin = 2;
+    s.quiet = true;
+    return s;
+  }
+} // namespace
+
+// Steady driven beds: the power the floor puts in equals the power
+// dissipated in collisions and at the lid, and the walls carry the weight,
+// each within three standard errors; for the zero-amplitude vibrating floor
+// and for the stochastic floor (a thermal wall at T_w = (A w)^2 / 2).
+TEST(VibratedBed, EnergyAndMomentumBalance)
+{
+  const double a = 0.1, w = 10.0;
+  const Wall vibrating{Wall::Kind::vibrating, 0.9, 1.0, a, w};
+  const Wall stochastic{Wall::Kind::thermal, 1.0, 0.5 * (a * w) * (a * w), 0.0, 0.0};
+  for (const Wall &floor : {vibrating, stochastic})
+    {
+      const JsonObject j = run_walled_scene(bed(floor), scratch("bed"));
+      const double in = j.number("power_injected"), din = j.number("power_injected_error");
+      const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
+      const double force = j.number("wall_force"), dforce = j.number("wall_force_error");
+      const double weight = j.number("weight");
+      std::printf("[ measured ] %s floor: power in %.5g +- %.2g, out %.5g +- %.2g; wall force %.5g +- %.2g, "
+                  "weight %.5g; T %.4g; steady %g\n",
+                  floor.kind == Wall::Kind::vibrating ? "vibrating" : "stochastic", in, din, out, dout, force,
+                  dforce, weight, j.number("granular_temperature"), j.number("steady"));
+      ASSERT_TRUE(std::isfinite(din) && std::isfinite(dout));
+      EXPECT_GT(in, 0.0);
+      EXPECT_LT(std::abs(in - out), 3 * std::hypot(din, dout));
+      EXPECT_LT(std::abs(force - weight), 3 * dforce);
+    }
+}
+
+// Du-Li-Kadanoff: N rods between a thermal wall and a reflecting wall.  In
+// the elastic gas the rod next to the thermal wall carries 1/N of the
+// kinetic energy (equipartition); with dissipation the energy concentrates
+// on it, the more so the larger N (1 - r), in the seed's regime N (1 - r) of
+// order 1 (checked at 0, 0.5 and 2).  Beyond it, at r = 0.8 and 0.6 (N (1 - r)
+// = 4 and 8 for N = 20), the fraction falls again; those runs are printed for
+// docs/validation.md but not asserted.
+TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
+{
+  const int n = 20;
+  double previous = 0.0, previous_error = 0.0;
+  for (const double q : {0.0, 0.5, 1.0, 2.0, 4.0, 8.0}) // N (1 - r)
+    {
+      WalledSceneSettings s;
+      s.scene = "dlk_thermal_wall";
+      s.dimension = 1;
+      s.n = n;
+      s.height = 200;
+      s.restitution = 1.0 - q / n;
+      s.collapse_time = 1e-6;
+      s.bottom = Wall{Wall::Kind::thermal, 1.0, 1.0, 0.0, 0.0};
+      s.top = Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0};
+      s.end_time = 100000;
+      s.transient = 5000;
+      s.sample_interval = 2;
+      s.profile_bin = 5;
+      s.quiet = true;
+      const JsonObject j = run_walled_scene(s, scratch("dlk"));
+      const double f = j.number("leftmost_energy_fraction"), df = j.number("leftmost_energy_fraction_error");
+      std::printf("[ measured ] DLK N = %d, N(1-r) = %g: leftmost energy fraction %.4g +- %.2g (%g collisions)\n", n,
+                  q, f, df, j.number("collisions"));
+      ASSERT_TRUE(std::isfinite(df));
+      if (q == 0.0)
+        EXPECT_LT(std::abs(f - 1.0 / n), 3 * df);
+      else if (q == 0.5 || q == 2.0)
+        EXPECT_GT(f - previous, 3 * std::hypot(df, previous_error)) << "N(1-r) = " << q;
+      if (q == 0.0 || q == 0.5 || q == 2.0)
+        {
+          previous = f;
+          previous_error = df;
+        }
+    }
+}
