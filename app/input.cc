@@ -4,6 +4,7 @@
 #include "common/files.h"
 #include "particles/homogeneous_scene.h"
 #include "particles/initial_state.h"
+#include "particles/walled_scene.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -85,7 +86,9 @@ namespace granscale::app
     {
       prm.declare_entry("Scene", "homogeneous_driven", Patterns::Selection(selection(scene_names())),
                         "Which scene to run. homogeneous_cooling: free cooling of a periodic gas (Haff's law). "
-                        "homogeneous_driven: the seed paper's randomly driven gas in a Kramers bath.");
+                        "homogeneous_driven: the seed paper's randomly driven gas in a Kramers bath. "
+                        "dlk_thermal_wall: the Du-Li-Kadanoff 1D gas between a thermal and a reflecting wall. "
+                        "vibrated_bed: a bed under gravity on a driving floor below a flat lid.");
       prm.declare_entry("Dimension", "2", Patterns::Integer(1, 3),
                         "Spatial dimension: 1 (rods), 2 (disks) or 3 (spheres).");
       prm.declare_entry("Output directory", "output", Patterns::Anything(),
@@ -153,11 +156,75 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
+    void declare_walled(ParameterHandler &prm, bool bed)
+    {
+      prm.enter_subsection("Particles");
+      prm.declare_entry("Number of particles", bed ? "500" : "20", Patterns::Integer(1), "N, at least 1.");
+      prm.declare_entry("Diameter", bed ? "1" : "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
+      prm.declare_entry("Restitution", bed ? "0.9" : "0.95", Patterns::Double(0, 1),
+                        "Normal restitution coefficient r in (0, 1] of particle-particle collisions.");
+      prm.declare_entry("Collapse time", "1e-6", Patterns::Double(0),
+                        "TC model t_c, for pairs and walls (0: off).");
+      prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "Temperature T0 > 0 of the initial Maxwellian.");
+      prm.leave_subsection();
+      prm.enter_subsection("Box");
+      if (bed)
+        prm.declare_entry("Width", "20", Patterns::Double(0),
+                          "Periodic extent of each horizontal axis, at least 3 diameters.");
+      prm.declare_entry(bed ? "Height" : "Length", bed ? "50" : "200", Patterns::Double(0),
+                        bed ? "Distance from the floor to the lid." : "Length L of the segment [0, L].");
+      prm.leave_subsection();
+      if (bed)
+        {
+          prm.enter_subsection("Gravity");
+          prm.declare_entry("Acceleration", "1", Patterns::Double(0), "g >= 0.");
+          prm.declare_entry("Inclination", "90", Patterns::Double(0, 90),
+                            "Angle theta in degrees of the bed's plane to the horizontal: the effective gravity "
+                            "along -y is g sin(theta) (90: upright).");
+          prm.leave_subsection();
+          prm.enter_subsection("Floor");
+          prm.declare_entry("Kind", "vibrating", Patterns::Selection("thermal|vibrating|stochastic"),
+                            "thermal: flux-weighted Maxwellian at Temperature. vibrating: the seed's zero-amplitude "
+                            "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). stochastic: the seed's stochastic wall, a "
+                            "thermal wall at T_w = (A w)^2 / 2.");
+          prm.declare_entry("Temperature", "1", Patterns::Double(0), "T_w of a thermal floor (> 0).");
+          prm.declare_entry("Amplitude", "0.1", Patterns::Double(0), "A of a vibrating or stochastic floor (> 0).");
+          prm.declare_entry("Frequency", "10", Patterns::Double(0),
+                            "Angular frequency w of a vibrating or stochastic floor (> 0).");
+          prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a vibrating floor, in (0, 1].");
+          prm.leave_subsection();
+          prm.enter_subsection("Lid");
+          prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1),
+                            "r_w of the flat lid at the top, in (0, 1].");
+          prm.leave_subsection();
+        }
+      else
+        {
+          prm.enter_subsection("Thermal wall");
+          prm.declare_entry("Temperature", "1", Patterns::Double(0),
+                            "T_w of the thermal wall at x = 0 (> 0); the wall at x = L reflects elastically.");
+          prm.leave_subsection();
+        }
+      prm.enter_subsection("Run");
+      prm.declare_entry("End time", bed ? "1000" : "100000", Patterns::Double(0), "Simulated time of the run (> 0).");
+      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0), "Stop after this many collisions; 0: no limit.");
+      prm.declare_entry("Transient", bed ? "200" : "5000", Patterns::Double(0),
+                        "Samples ending before this time are left out of averages and profiles; below the end time.");
+      prm.declare_entry("Sample interval", "2", Patterns::Double(0), "Simulated time between samples (> 0).");
+      prm.declare_entry("Profile bin", bed ? "1" : "5", Patterns::Double(0),
+                        "Width of the bins of the profiles along the walled axis (> 0).");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
+      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+      prm.leave_subsection();
+    }
+
     void declare_scene(ParameterHandler &prm, const std::string &scene)
     {
       declare_common(prm);
       if (scene == "homogeneous_cooling" || scene == "homogeneous_driven")
         declare_homogeneous(prm, scene == "homogeneous_driven");
+      else if (scene == "dlk_thermal_wall" || scene == "vibrated_bed")
+        declare_walled(prm, scene == "vibrated_bed");
       else
         throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
     }
@@ -235,6 +302,105 @@ namespace granscale::app
       return s;
     }
 
+    particles::WalledSceneSettings parse_walled(ParameterHandler &prm, const std::string &file)
+    {
+      using particles::Wall;
+      Checker check{file};
+      particles::WalledSceneSettings s;
+      s.scene = prm.get("Scene");
+      const bool bed = s.scene == "vibrated_bed";
+      s.dimension = prm.get_integer("Dimension");
+      if (!bed && s.dimension != 1)
+        check.fail("Dimension", "= " + std::to_string(s.dimension) + ": the Du-Li-Kadanoff gas is one-dimensional (1)");
+      if (bed && s.dimension == 1)
+        check.fail("Dimension", "= 1: a vibrated bed needs 2 or 3 dimensions");
+      prm.enter_subsection("Particles");
+      s.n = prm.get_integer("Number of particles");
+      s.diameter = prm.get_double("Diameter");
+      s.restitution = prm.get_double("Restitution");
+      s.collapse_time = prm.get_double("Collapse time");
+      s.initial_temperature = prm.get_double("Initial temperature");
+      prm.leave_subsection();
+      check.positive("Particles/Diameter", s.diameter);
+      check.positive("Particles/Restitution", s.restitution);
+      check.positive("Particles/Initial temperature", s.initial_temperature);
+      prm.enter_subsection("Box");
+      if (bed)
+        s.width = prm.get_double("Width");
+      s.height = prm.get_double(bed ? "Height" : "Length");
+      prm.leave_subsection();
+      const std::string height_entry = bed ? "Box/Height" : "Box/Length";
+      if (bed && s.width < 3 * s.diameter)
+        check.fail("Box/Width", "= " + format(s.width) + " must be at least 3 diameters");
+      if (s.height <= s.diameter)
+        check.fail(height_entry, "= " + format(s.height) + " must exceed one diameter");
+      const double free_volume =
+        std::pow(bed ? s.width : 1.0, s.dimension - 1) * (s.height - s.diameter);
+      const double packing = s.n * particles::particle_volume(s.dimension, s.diameter) / free_volume;
+      if (packing >= particles::close_packing_fraction(s.dimension))
+        check.fail("Particles/Number of particles",
+                   "= " + std::to_string(s.n) + " particles do not fit into the box (packing fraction " +
+                     format(packing) + " above close packing)");
+      if (bed)
+        {
+          prm.enter_subsection("Gravity");
+          s.gravity = prm.get_double("Acceleration") * std::sin(prm.get_double("Inclination") * M_PI / 180.0);
+          prm.leave_subsection();
+          prm.enter_subsection("Floor");
+          const std::string kind = prm.get("Kind");
+          const double t_w = prm.get_double("Temperature"), a = prm.get_double("Amplitude"),
+                       w = prm.get_double("Frequency"), r_w = prm.get_double("Restitution");
+          prm.leave_subsection();
+          if (kind == "thermal")
+            {
+              check.positive("Floor/Temperature", t_w);
+              s.bottom = Wall{Wall::Kind::thermal, 1.0, t_w, 0.0, 0.0};
+            }
+          else
+            {
+              check.positive("Floor/Amplitude", a);
+              check.positive("Floor/Frequency", w);
+              if (kind == "vibrating")
+                {
+                  check.positive("Floor/Restitution", r_w);
+                  s.bottom = Wall{Wall::Kind::vibrating, r_w, 1.0, a, w};
+                }
+              else
+                s.bottom = Wall{Wall::Kind::thermal, 1.0, 0.5 * (a * w) * (a * w), 0.0, 0.0};
+            }
+          prm.enter_subsection("Lid");
+          const double r_lid = prm.get_double("Restitution");
+          prm.leave_subsection();
+          check.positive("Lid/Restitution", r_lid);
+          s.top = Wall{Wall::Kind::flat, r_lid, 1.0, 0.0, 0.0};
+        }
+      else
+        {
+          prm.enter_subsection("Thermal wall");
+          const double t_w = prm.get_double("Temperature");
+          prm.leave_subsection();
+          check.positive("Thermal wall/Temperature", t_w);
+          s.bottom = Wall{Wall::Kind::thermal, 1.0, t_w, 0.0, 0.0};
+          s.top = Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0};
+        }
+      prm.enter_subsection("Run");
+      s.end_time = prm.get_double("End time");
+      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
+      s.transient = prm.get_double("Transient");
+      s.sample_interval = prm.get_double("Sample interval");
+      s.profile_bin = prm.get_double("Profile bin");
+      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+      check.positive("Run/End time", s.end_time);
+      check.positive("Run/Sample interval", s.sample_interval);
+      check.positive("Run/Profile bin", s.profile_bin);
+      if (s.transient >= s.end_time)
+        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
+                                      format(s.end_time));
+      return s;
+    }
+
     /// Parse `file` completely for its scene; throws InputError.
     std::string read_scene(const std::string &file, ParameterHandler &prm)
     {
@@ -261,7 +427,8 @@ namespace granscale::app
 
   const std::vector<std::string> &scene_names()
   {
-    static const std::vector<std::string> names = {"homogeneous_cooling", "homogeneous_driven"};
+    static const std::vector<std::string> names = {"homogeneous_cooling", "homogeneous_driven", "dlk_thermal_wall",
+                                                   "vibrated_bed"};
     return names;
   }
 
@@ -322,7 +489,13 @@ namespace granscale::app
     ParameterHandler prm;
     const std::string scene = read_scene(file, prm);
     const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
-    particles::HomogeneousSceneSettings settings = parse_homogeneous(prm, file);
+    const bool walled = scene == "dlk_thermal_wall" || scene == "vibrated_bed";
+    particles::HomogeneousSceneSettings homogeneous;
+    particles::WalledSceneSettings walled_settings;
+    if (walled)
+      walled_settings = parse_walled(prm, file);
+    else
+      homogeneous = parse_homogeneous(prm, file);
     make_directories(dir);
     {
       std::ofstream out(dir + "/parameters.prm");
@@ -332,7 +505,10 @@ namespace granscale::app
     }
     try
       {
-        particles::run_homogeneous_scene(settings, dir);
+        if (walled)
+          particles::run_walled_scene(walled_settings, dir);
+        else
+          particles::run_homogeneous_scene(homogeneous, dir);
       }
     catch (const std::invalid_argument &e)
       {

@@ -139,6 +139,60 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
     }
 }
 
+TEST_F(CliTest, WalledScenesRunAndCheckTheirInput)
+{
+  const std::string dlk = R"(set Scene = dlk_thermal_wall
+set Dimension = 1
+subsection Particles
+  set Number of particles = 10
+end
+subsection Run
+  set End time = 2000
+  set Transient = 100
+  set Quiet = true
+end
+)";
+  ASSERT_EQ(run("run " + write_prm("dlk.prm", dlk) + " --output " + dir() + "dlk").exit_code, 0);
+  EXPECT_EQ(summary_line("dlk", "leftmost_energy_fraction").find("missing"), std::string::npos);
+  const Result wrong_dim = run("run " + write_prm("dlk_2d.prm", replace(dlk, "set Dimension = 1", "set Dimension = 2")) +
+                               " --output " + dir() + "dlk2");
+  EXPECT_EQ(wrong_dim.exit_code, 2);
+  EXPECT_NE(wrong_dim.stderr_text.find("Dimension"), std::string::npos) << wrong_dim.stderr_text;
+  const Result crowded = run("run " +
+                             write_prm("dlk_full.prm", replace(dlk, "set Number of particles = 10",
+                                                               "set Number of particles = 500")) +
+                             " --output " + dir() + "dlk3");
+  EXPECT_EQ(crowded.exit_code, 2);
+  EXPECT_NE(crowded.stderr_text.find("Particles/Number of particles"), std::string::npos) << crowded.stderr_text;
+  const std::string bed = R"(set Scene = vibrated_bed
+set Dimension = 2
+subsection Particles
+  set Number of particles = 50
+end
+subsection Box
+  set Width = 10
+  set Height = 30
+end
+subsection Floor
+  set Kind = stochastic
+  set Frequency = 0
+end
+subsection Run
+  set End time = 50
+  set Transient = 10
+  set Quiet = true
+end
+)";
+  const Result no_frequency = run("run " + write_prm("bed_bad.prm", bed) + " --output " + dir() + "bed_bad");
+  EXPECT_EQ(no_frequency.exit_code, 2);
+  EXPECT_NE(no_frequency.stderr_text.find("Floor/Frequency"), std::string::npos) << no_frequency.stderr_text;
+  ASSERT_EQ(run("run " + write_prm("bed.prm", replace(bed, "set Frequency = 0", "set Frequency = 10")) +
+                " --output " + dir() + "bed")
+              .exit_code,
+            0);
+  EXPECT_EQ(summary_line("bed", "power_injected").find("missing"), std::string::npos);
+}
+
 TEST_F(CliTest, UsageErrorsExitWithTwo)
 {
   EXPECT_EQ(run("").exit_code, 2);
