@@ -96,4 +96,46 @@ static void BM_PolicyCost_IdleBath(benchmark::State &state)
 BENCHMARK(BM_PolicyCost_NoForcing)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PolicyCost_IdleBath)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// A 2D vibrated bed, N = 1e4: width 200, height 300, g = 0.1, r = 0.9 (TC
+// t_c = 1e-4), zero-amplitude floor A w = 1 (w = 100), lid r_w = 0.9; timed
+// after 200 time units of settling.
+static void BM_VibratedBed(benchmark::State &state)
+{
+  const int n = 10000;
+  const Vec<2> box{{200.0, 300.0}};
+  WalledBox<2> geometry;
+  geometry.gravity = Vec<2>{{0.0, -0.1}};
+  geometry.is_periodic[1] = false;
+  const bool moving = state.range(0) == 1;
+  geometry.lower[1] = Wall{moving ? Wall::Kind::sinusoidal : Wall::Kind::vibrating, 0.9, 1.0, 0.01, 100.0};
+  geometry.upper[1] = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+  EngineSettings settings;
+  settings.n = n;
+  settings.restitution = 0.9;
+  settings.collapse_time = 1e-4;
+  Engine<2, NoForcing, WalledBox<2>> engine(settings, box, NoForcing(), geometry);
+  RandomStream rng(2);
+  auto x = random_positions<2>(n, Vec<2>{{box[0], box[1] - 1.1}}, 1.0, rng);
+  for (auto &p : x)
+    p[1] += 0.55;
+  engine.set_state(x, maxwellian_velocities<2>(n, 1.0, rng));
+  engine.run(200.0);
+  engine.synchronize();
+  engine.sort_spatially();
+  const EventCounts before = engine.counts();
+  double t = engine.clock();
+  for (auto _ : state)
+    {
+      t += 5.0;
+      engine.run(t);
+    }
+  const EventCounts after = engine.counts();
+  state.counters["collisions/s"] =
+    benchmark::Counter(double(after.collisions - before.collisions), benchmark::Counter::kIsRate);
+  state.counters["events/s"] = benchmark::Counter(double(after.events() - before.events()), benchmark::Counter::kIsRate);
+  state.counters["wall hits/coll"] =
+    double(after.wall_hits - before.wall_hits) / double(after.collisions - before.collisions);
+}
+BENCHMARK(BM_VibratedBed)->ArgName("moving_floor")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
 BENCHMARK_MAIN();

@@ -93,7 +93,16 @@ namespace granscale::particles
           throw std::invalid_argument("every periodic side of the box must be at least 3 diameters");
         if (!periodic && box[k] < settings.diameter)
           throw std::invalid_argument("every walled side of the box must be at least 1 diameter");
-        n_cells_[k] = std::max(periodic ? 3 : 1, static_cast<int>(std::floor(box[k] / wanted)));
+        double wanted_k = wanted;
+        if constexpr (Geometry::has_walls)
+          if (!periodic && geometry_.lower[k].kind == Wall::Kind::sinusoidal)
+            {
+              // the floor sweeps [0, 2A]: its contacts must all lie in the bottom cell
+              wanted_k = std::max(wanted, 2.0 * geometry_.lower[k].amplitude + settings.diameter);
+              if (geometry_.upper[k].kind == Wall::Kind::sinusoidal)
+                throw std::invalid_argument("a sinusoidal wall can only be a lower wall");
+            }
+        n_cells_[k] = std::max(periodic ? 3 : 1, static_cast<int>(std::floor(box[k] / wanted_k)));
         // never let a cell be narrower than a diameter
         while (box[k] / n_cells_[k] < settings.diameter)
           --n_cells_[k];
@@ -594,7 +603,18 @@ namespace granscale::particles
             if (!(walled && coord[k] == 0))
               consider(time_to_plane(xi[k] - lower, vk, ak), EventKind::cell_crossing, 2 * k);
             else
-              consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
+              {
+                const Wall &floor = geometry_.lower[k];
+                if (floor.kind != Wall::Kind::sinusoidal)
+                  consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
+                else
+                  {
+                    bool settled = true;
+                    const double dt = time_to_sinusoidal_floor(xi[k], vk, ak, 0.5 * settings_.diameter, floor,
+                                                               time(), e.time - now_, settled);
+                    consider(dt, EventKind::wall, 2 * k);
+                  }
+              }
           }
       }
     if constexpr (Forcing::active)
@@ -793,7 +813,17 @@ namespace granscale::particles
         const int inward = upper ? -1 : 1;
         const Wall &wall = upper ? geometry_.upper[k] : geometry_.lower[k];
         Particle<dim> &p = particles_[i];
-        p.x[k] = upper ? box_[k] - 0.5 * settings_.diameter : 0.5 * settings_.diameter; // no round-off drift
+        double wall_position = upper ? box_[k] : 0.0, wall_velocity = 0.0;
+        if (wall.kind == Wall::Kind::sinusoidal)
+          {
+            wall_position = floor_height(wall, time());
+            wall_velocity = floor_velocity(wall, time());
+            // a check scheduled where the root search did not settle: no contact yet
+            const double gap = p.x[k] - 0.5 * settings_.diameter - wall_position;
+            if (gap > 1e-9 * settings_.diameter || p.v[k] - wall_velocity >= 0.0)
+              return;
+          }
+        p.x[k] = wall_position + inward * 0.5 * settings_.diameter; // no round-off drift
         bool elastic = false;
         if (settings_.collapse_time > 0.0)
           {
@@ -806,9 +836,9 @@ namespace granscale::particles
         if (pull > 0.0)
           {
             const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
-            if (inward * w[k] < v_rest)
+            if (inward * (w[k] - wall_velocity) < v_rest)
               {
-                w[k] = inward * v_rest;
+                w[k] = wall_velocity + inward * v_rest;
                 ++counts_.resting;
               }
           }
@@ -1001,7 +1031,12 @@ namespace granscale::particles
           if (!geometry_.periodic(k))
             {
               const double slack = tolerance * box_[k] + 1e-12;
-              if (xi[k] < 0.5 * settings_.diameter - slack || xi[k] > box_[k] - 0.5 * settings_.diameter + slack)
+              double floor = 0.0;
+              if constexpr (Geometry::has_walls)
+                if (geometry_.lower[k].kind == Wall::Kind::sinusoidal)
+                  floor = floor_height(geometry_.lower[k], time());
+              if (xi[k] < floor + 0.5 * settings_.diameter - slack ||
+                  xi[k] > box_[k] - 0.5 * settings_.diameter + slack)
                 {
                   problem << "particle " << ids_[i] << " is beyond a wall along axis " << k;
                   return problem.str();

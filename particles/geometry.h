@@ -23,7 +23,9 @@ namespace granscale::particles
     {
       flat,     ///< v_n' = -r_w v_n (r_w = 1: specular)
       thermal,  ///< v_n' from the flux-weighted Maxwellian at T_w, tangential parts Gaussian of variance T_w
-      vibrating ///< the seed's zero-amplitude wall: v_n' = -r_w v_n + (1 + r_w) A w cos(w t)
+      vibrating, ///< the seed's zero-amplitude wall: v_n' = -r_w v_n + (1 + r_w) A w cos(w t)
+      sinusoidal ///< a floor that really moves, at height A (1 + sin(w t)); v_n' = -r_w v_n + (1 + r_w) V_wall
+                 ///< at the true contact (lower walls only)
     };
     Kind kind = Kind::flat;
     double restitution = 1.0; ///< r_w of a flat or vibrating wall
@@ -75,7 +77,7 @@ namespace granscale::particles
           w[k] = -r * v[k];
           return w;
         }
-      if (wall.kind == Wall::Kind::vibrating)
+      if (wall.kind == Wall::Kind::vibrating || wall.kind == Wall::Kind::sinusoidal)
         {
           const double r = wall.restitution;
           const double wall_velocity = inward * wall.amplitude * wall.frequency * std::cos(wall.frequency * time);
@@ -117,5 +119,73 @@ namespace granscale::particles
       return never;
     const double disc = v * v - 2.0 * a * std::max(d, 0.0);
     return (v + std::sqrt(disc)) / (-a);
+  }
+} // namespace granscale::particles
+
+namespace granscale::particles
+{
+  /// Height A (1 + sin(w t)) and velocity of a sinusoidal floor.
+  inline double floor_height(const Wall &wall, double time)
+  {
+    return wall.amplitude * (1.0 + std::sin(wall.frequency * time));
+  }
+  inline double floor_velocity(const Wall &wall, double time)
+  {
+    return wall.amplitude * wall.frequency * std::cos(wall.frequency * time);
+  }
+
+  /// First time s in [0, horizon] at which a particle centre at height y
+  /// with vertical velocity v and acceleration a (t = `time` now) meets the
+  /// sinusoidal floor, f(s) = y(s) - radius - A (1 + sin(w (time + s))) = 0
+  /// with f decreasing; infinity if not before the horizon.
+  ///
+  /// Robust bracketing by conservative advancement: with K = |a| + A w^2 a
+  /// bound of |f''|, no root lies in [s, s + D) for D the positive root of
+  /// f + f' D - K D^2 / 2 = 0, so stepping by D never jumps over a contact;
+  /// near a transversal root the step is the Newton step from the safe side,
+  /// so convergence is quadratic.  Above the wall's highest point the flight
+  /// is first carried, exactly, to that level.  If `max_steps` does not
+  /// settle the question, the time reached is returned with `settled` false:
+  /// the engine then schedules a check there, not a collision.
+  inline double time_to_sinusoidal_floor(double y, double v, double a, double radius, const Wall &wall,
+                                         double time, double horizon, bool &settled, int max_steps = 200)
+  {
+    constexpr double never = std::numeric_limits<double>::infinity();
+    settled = true;
+    const double A = wall.amplitude, w = wall.frequency;
+    const double top = radius + 2.0 * A;
+    double s = 0.0;
+    if (y > top)
+      {
+        s = time_to_plane(y - top, v, a); // cannot touch before entering the band the wall sweeps
+        if (!(s <= horizon))
+          return never;
+      }
+    const double K = std::abs(a) + A * w * w;
+    const double tolerance = 1e-12 * (1.0 + radius);
+    for (int step = 0; step < max_steps; ++step)
+      {
+        const double ys = y + v * s + 0.5 * a * s * s, vs = v + a * s;
+        const double f = ys - radius - A * (1.0 + std::sin(w * (time + s)));
+        const double fp = vs - A * w * std::cos(w * (time + s));
+        if (f <= tolerance && fp < 0.0)
+          return s;
+        if (ys > top + tolerance && vs > 0.0)
+          {
+            // left the band upwards: jump to its next entry
+            const double back = time_to_plane(ys - top, vs, a);
+            if (!(s + back <= horizon))
+              return never;
+            s += std::max(back, 1e-15 * (1.0 + s));
+            continue;
+          }
+        const double fpos = std::max(f, 0.0);
+        const double d = K > 0 ? (fp + std::sqrt(fp * fp + 2.0 * K * std::max(fpos, tolerance))) / K : never;
+        s += std::max(d, 1e-15 * (1.0 + s));
+        if (!(s <= horizon))
+          return never;
+      }
+    settled = false;
+    return s;
   }
 } // namespace granscale::particles

@@ -110,8 +110,10 @@ namespace granscale::particles
         // place in a periodic box shrunk by sigma along the walled axis (no
         // pair closer than sigma in it is closer in the real box), lifted by sigma/2
         RandomStream rng(s_.seed, 0x1417ULL);
+        // a sinusoidal floor sweeps [0, 2A]: start everybody above it
+        const double floor_top = s_.bottom.kind == Wall::Kind::sinusoidal ? 2.0 * s_.bottom.amplitude : 0.0;
         Vec<dim> inner = box_;
-        inner[axis] -= s_.diameter;
+        inner[axis] -= s_.diameter + floor_top;
         std::vector<Vec<dim>> x;
         try
           {
@@ -122,7 +124,7 @@ namespace granscale::particles
             x = lattice_positions<dim>(s_.n, inner, s_.diameter, rng);
           }
         for (auto &p : x)
-          p[axis] = std::clamp(p[axis], 0.0, inner[axis]) + 0.5 * s_.diameter;
+          p[axis] = std::clamp(p[axis], 0.0, inner[axis]) + 0.5 * s_.diameter + floor_top;
         engine_.set_state(x, maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
         engine_.restart_clock();
         engine_.reset_window();

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 using namespace granscale;
 using namespace granscale::particles;
@@ -61,6 +62,62 @@ TEST(VibratedBed, EnergyAndMomentumBalance)
       EXPECT_LT(std::abs(in - out), 3 * std::hypot(din, dout));
       EXPECT_LT(std::abs(force - weight), 3 * dforce);
     }
+}
+
+// A floor that really moves, A (1 + sin(w t)), at fixed A w = 1: as A -> 0
+// (A = 0.03 and 0.003 sigma) the injected power and the bed temperature
+// converge, and the moving floor keeps the energy balance.  Errors here come
+// from 4 independent replicas per amplitude: the block errors of a single
+// run underestimate the slow fluctuations of this bed by a factor of about
+// 2.5 (seed-to-seed scatter of T 0.003 against block errors of 0.0011).
+// The seed's zero-amplitude rule is NOT that limit: it samples the wall phase
+// at arrival uniformly, while a moving wall is met more often on its
+// upstroke (the collision rate goes with the relative velocity, which does
+// not vanish as A -> 0 at fixed A w).  The test asserts that they differ, so
+// that a change that makes them agree is noticed.
+TEST(VibratedBed, FiniteAmplitudeFloorAsAmplitudeVanishes)
+{
+  const double aw = 1.0;
+  const int replicas = 4;
+  struct Mean
+  {
+    double power, power_error, temperature, temperature_error;
+  };
+  auto replicate = [&](Wall::Kind kind, double a) {
+    double p = 0, p2 = 0, t = 0, t2 = 0;
+    for (int r = 0; r < replicas; ++r)
+      {
+        WalledSceneSettings s = bed(Wall{kind, 0.9, 1.0, a, aw / a});
+        s.end_time = 1200;
+        s.seed = 1 + r;
+        const JsonObject j = run_walled_scene(s, scratch("bed_amplitude"));
+        const double pr = j.number("power_injected"), tr = j.number("granular_temperature");
+        EXPECT_LT(std::abs(pr - j.number("power_dissipated")),
+                  3 * std::hypot(j.number("power_injected_error"), j.number("power_dissipated_error")))
+          << "energy balance, A = " << a;
+        p += pr;
+        p2 += pr * pr;
+        t += tr;
+        t2 += tr * tr;
+      }
+    auto se = [&](double sum, double sum2) {
+      const double m = sum / replicas;
+      return std::sqrt(std::max(0.0, sum2 / replicas - m * m) / (replicas - 1));
+    };
+    return Mean{p / replicas, se(p, p2), t / replicas, se(t, t2)};
+  };
+  const Mean zero = replicate(Wall::Kind::vibrating, 0.01);
+  const Mean coarse = replicate(Wall::Kind::sinusoidal, 0.03);
+  const Mean fine = replicate(Wall::Kind::sinusoidal, 0.003);
+  for (const auto &[name, m] : {std::pair<const char *, Mean>{"seed's zero-amplitude rule, A w = 1", zero},
+                                {"moving floor A = 0.03, w = 33.3", coarse},
+                                {"moving floor A = 0.003, w = 333", fine}})
+    std::printf("[ measured ] %s (%d replicas): power in %.5g +- %.2g, T %.5g +- %.2g\n", name, replicas, m.power,
+                m.power_error, m.temperature, m.temperature_error);
+  EXPECT_LT(std::abs(coarse.power - fine.power), 3 * std::hypot(coarse.power_error, fine.power_error));
+  EXPECT_LT(std::abs(coarse.temperature - fine.temperature),
+            3 * std::hypot(coarse.temperature_error, fine.temperature_error));
+  EXPECT_GT(std::abs(zero.power - fine.power), 5 * std::hypot(zero.power_error, fine.power_error));
 }
 
 // Du-Li-Kadanoff: N rods between a thermal wall and a reflecting wall.  In
