@@ -10,5 +10,6 @@ target_link_libraries(granscale_particles PUBLIC granscale_common)
 add_library(granscale_particle_scenes STATIC
   homogeneous_scene.cc
   walled_scene.cc
+  double_well.cc
 )
 target_link_libraries(granscale_particle_scenes PUBLIC granscale_particles granscale_hdf5)

@@ -1,0 +1,70 @@
+// Two rods in a double well with a Langevin bath (the seed's section VI).
+#include "particles/double_well.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace granscale;
+using namespace granscale::particles;
+
+namespace
+{
+  JsonObject run(double r, double t_bath)
+  {
+    DoubleWellSettings s;
+    s.restitution = r;
+    s.bath_temperature = t_bath;
+    s.end_time = 2e5;
+    s.quiet = true;
+    const JsonObject j = run_double_well(s, "");
+    std::printf("[ measured ] double well r = %g, T_b = %g: tau_1 %.4g +- %.2g (%g sojourns), tau_2 %.4g +- %.2g, "
+                "T_1 %.4g +- %.2g, T_2 %.4g +- %.2g, seed's T_2 %.4g\n",
+                r, t_bath, j.number("tau_single"), j.number("tau_single_error"), j.number("sojourns_single"),
+                j.number("tau_double"), j.number("tau_double_error"), j.number("T_single"),
+                j.number("T_single_error"), j.number("T_double"), j.number("T_double_error"),
+                j.number("T_double_seed_estimate"));
+    return j;
+  }
+} // namespace
+
+// Elastic rods: T_1 = T_2 = T_b; the lifetimes follow Arrhenius' law with the
+// barrier Delta U = a^2 / 4b = 6.25, and tau_1 = tau_2 within the errors
+// (the excluded-volume correction delta U = 0.00125 is far below T here).
+// The slope of ln tau against 1/T between T_b = 2 and 1.5 is compared with
+// Delta U within 15 %: at Delta U / T = 3-4 the Kramers prefactor's own
+// temperature dependence moves the slope by about 10 % (measured 5.7-5.8),
+// so this checks the law, not the next order.
+TEST(DoubleWell, ElasticRodsFollowArrheniusAtTheBathTemperature)
+{
+  const JsonObject hot = run(1.0, 2.0), cold = run(1.0, 1.5);
+  for (const JsonObject *j : {&hot, &cold})
+    {
+      const double t_bath = j->number("bath_temperature");
+      EXPECT_LT(std::abs(j->number("T_single") - t_bath), 3 * j->number("T_single_error"));
+      EXPECT_LT(std::abs(j->number("T_double") - t_bath), 3 * j->number("T_double_error"));
+      EXPECT_LT(std::abs(j->number("tau_single") - j->number("tau_double")),
+                3 * std::hypot(j->number("tau_single_error"), j->number("tau_double_error")));
+    }
+  for (const char *key : {"tau_single", "tau_double"})
+    {
+      const double slope = std::log(cold.number(key) / hot.number(key)) / (1.0 / 1.5 - 1.0 / 2.0);
+      const double error = std::hypot(cold.number(std::string(key) + "_error") / cold.number(key),
+                                      hot.number(std::string(key) + "_error") / hot.number(key)) /
+                           (1.0 / 1.5 - 1.0 / 2.0);
+      std::printf("[ measured ] Arrhenius slope of %s: %.3f +- %.2f, barrier %.3f\n", key, slope, error,
+                  hot.number("barrier"));
+      EXPECT_LT(std::abs(slope / hot.number("barrier") - 1.0), 0.15) << key;
+    }
+}
+
+// Inelastic rods (r = 0.9): the granular temperature of the doubly occupied
+// well is below that of the singly occupied ones (the seed's T_2 < T_1).
+TEST(DoubleWell, InelasticRodsAreColderInTheSameWell)
+{
+  const JsonObject j = run(0.9, 2.0);
+  EXPECT_GT(j.number("T_single") - j.number("T_double"),
+            5 * std::hypot(j.number("T_single_error"), j.number("T_double_error")));
+  EXPECT_GT(j.number("collisions"), 1000.0);
+}
