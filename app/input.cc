@@ -4,6 +4,7 @@
 #include "common/files.h"
 #include "particles/homogeneous_scene.h"
 #include "particles/initial_state.h"
+#include "particles/double_well.h"
 #include "particles/walled_scene.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -88,9 +89,8 @@ namespace granscale::app
                         "Which scene to run. homogeneous_cooling: free cooling of a periodic gas (Haff's law). "
                         "homogeneous_driven: the seed paper's randomly driven gas in a Kramers bath. "
                         "dlk_thermal_wall: the Du-Li-Kadanoff 1D gas between a thermal and a reflecting wall. "
-                        "vibrated_bed: a bed under gravity on a driving floor below a flat lid.");
-      prm.declare_entry("Dimension", "2", Patterns::Integer(1, 3),
-                        "Spatial dimension: 1 (rods), 2 (disks) or 3 (spheres).");
+                        "vibrated_bed: a bed under gravity on a driving floor below a flat lid. "
+                        "double_well: two inelastic rods in a double-well potential with a Langevin bath.");
       prm.declare_entry("Output directory", "output", Patterns::Anything(),
                         "Directory for summary.json, output.h5, parameters.prm and checkpoints; "
                         "overridden by --output on the command line.");
@@ -98,6 +98,8 @@ namespace granscale::app
 
     void declare_homogeneous(ParameterHandler &prm, bool driven)
     {
+      prm.declare_entry("Dimension", "2", Patterns::Integer(1, 3),
+                        "Spatial dimension: 1 (rods), 2 (disks) or 3 (spheres).");
       prm.enter_subsection("Particles");
       prm.declare_entry("Number of particles", "1000", Patterns::Integer(1), "N, at least 1.");
       prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1),
@@ -158,6 +160,8 @@ namespace granscale::app
 
     void declare_walled(ParameterHandler &prm, bool bed)
     {
+      if (bed)
+        prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
       prm.enter_subsection("Particles");
       prm.declare_entry("Number of particles", bed ? "500" : "20", Patterns::Integer(1), "N, at least 1.");
       prm.declare_entry("Diameter", bed ? "1" : "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
@@ -218,6 +222,75 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
+    void declare_double_well(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Potential");
+      prm.declare_entry("a", "0.5", Patterns::Double(0), "U(x) = -a x^2/2 + b x^4/4: a > 0.");
+      prm.declare_entry("b", "0.01", Patterns::Double(0), "b > 0; the minima are at +-sqrt(a/b), the barrier a^2/4b.");
+      prm.leave_subsection();
+      prm.enter_subsection("Rods");
+      prm.declare_entry("Length", "0.1", Patterns::Double(0), "Rod length d > 0.");
+      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r in (0, 1].");
+      prm.leave_subsection();
+      prm.enter_subsection("Bath");
+      prm.declare_entry("Friction", "0.1", Patterns::Double(0), "gamma > 0.");
+      prm.declare_entry("Temperature", "4", Patterns::Double(0), "T_b > 0.");
+      prm.leave_subsection();
+      prm.enter_subsection("Run");
+      prm.declare_entry("Time step", "0.01", Patterns::Double(0), "BAOAB step h > 0 (omega_min = sqrt(2a) sets the scale).");
+      prm.declare_entry("End time", "100000", Patterns::Double(0), "Simulated time (> 0).");
+      prm.declare_entry("Transient", "100", Patterns::Double(0), "Left out of the statistics; below the end time.");
+      prm.declare_entry("Hysteresis", "0.5", Patterns::Double(0, 1),
+                        "A rod changes well when |x| passes this fraction of sqrt(a/b), in (0, 1).");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed.");
+      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+      prm.leave_subsection();
+    }
+
+    particles::DoubleWellSettings parse_double_well(ParameterHandler &prm, const std::string &file)
+    {
+      Checker check{file};
+      particles::DoubleWellSettings s;
+      prm.enter_subsection("Potential");
+      s.a = prm.get_double("a");
+      s.b = prm.get_double("b");
+      prm.leave_subsection();
+      prm.enter_subsection("Rods");
+      s.length = prm.get_double("Length");
+      s.restitution = prm.get_double("Restitution");
+      prm.leave_subsection();
+      prm.enter_subsection("Bath");
+      s.friction = prm.get_double("Friction");
+      s.bath_temperature = prm.get_double("Temperature");
+      prm.leave_subsection();
+      prm.enter_subsection("Run");
+      s.time_step = prm.get_double("Time step");
+      s.end_time = prm.get_double("End time");
+      s.transient = prm.get_double("Transient");
+      s.hysteresis = prm.get_double("Hysteresis");
+      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+      check.positive("Potential/a", s.a);
+      check.positive("Potential/b", s.b);
+      check.positive("Rods/Length", s.length);
+      check.positive("Rods/Restitution", s.restitution);
+      check.positive("Bath/Friction", s.friction);
+      check.positive("Bath/Temperature", s.bath_temperature);
+      check.positive("Run/Time step", s.time_step);
+      check.positive("Run/End time", s.end_time);
+      check.positive("Run/Hysteresis", s.hysteresis);
+      if (s.hysteresis >= 1.0)
+        check.fail("Run/Hysteresis", "= " + format(s.hysteresis) + " must be below 1");
+      if (s.transient >= s.end_time)
+        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
+                                      format(s.end_time));
+      if (s.length >= 2.0 * std::sqrt(s.a / s.b))
+        check.fail("Rods/Length", "= " + format(s.length) + " does not fit two rods into the wells (2 sqrt(a/b) = " +
+                                    format(2.0 * std::sqrt(s.a / s.b)) + ")");
+      return s;
+    }
+
     void declare_scene(ParameterHandler &prm, const std::string &scene)
     {
       declare_common(prm);
@@ -225,6 +298,8 @@ namespace granscale::app
         declare_homogeneous(prm, scene == "homogeneous_driven");
       else if (scene == "dlk_thermal_wall" || scene == "vibrated_bed")
         declare_walled(prm, scene == "vibrated_bed");
+      else if (scene == "double_well")
+        declare_double_well(prm);
       else
         throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
     }
@@ -309,11 +384,7 @@ namespace granscale::app
       particles::WalledSceneSettings s;
       s.scene = prm.get("Scene");
       const bool bed = s.scene == "vibrated_bed";
-      s.dimension = prm.get_integer("Dimension");
-      if (!bed && s.dimension != 1)
-        check.fail("Dimension", "= " + std::to_string(s.dimension) + ": the Du-Li-Kadanoff gas is one-dimensional (1)");
-      if (bed && s.dimension == 1)
-        check.fail("Dimension", "= 1: a vibrated bed needs 2 or 3 dimensions");
+      s.dimension = bed ? static_cast<int>(prm.get_integer("Dimension")) : 1; // the DLK gas is 1D
       prm.enter_subsection("Particles");
       s.n = prm.get_integer("Number of particles");
       s.diameter = prm.get_double("Diameter");
@@ -428,7 +499,7 @@ namespace granscale::app
   const std::vector<std::string> &scene_names()
   {
     static const std::vector<std::string> names = {"homogeneous_cooling", "homogeneous_driven", "dlk_thermal_wall",
-                                                   "vibrated_bed"};
+                                                   "vibrated_bed", "double_well"};
     return names;
   }
 
@@ -490,10 +561,14 @@ namespace granscale::app
     const std::string scene = read_scene(file, prm);
     const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
     const bool walled = scene == "dlk_thermal_wall" || scene == "vibrated_bed";
+    const bool double_well = scene == "double_well";
     particles::HomogeneousSceneSettings homogeneous;
     particles::WalledSceneSettings walled_settings;
+    particles::DoubleWellSettings double_well_settings;
     if (walled)
       walled_settings = parse_walled(prm, file);
+    else if (double_well)
+      double_well_settings = parse_double_well(prm, file);
     else
       homogeneous = parse_homogeneous(prm, file);
     make_directories(dir);
@@ -507,6 +582,8 @@ namespace granscale::app
       {
         if (walled)
           particles::run_walled_scene(walled_settings, dir);
+        else if (double_well)
+          particles::run_double_well(double_well_settings, dir);
         else
           particles::run_homogeneous_scene(homogeneous, dir);
       }

@@ -142,7 +142,6 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
 TEST_F(CliTest, WalledScenesRunAndCheckTheirInput)
 {
   const std::string dlk = R"(set Scene = dlk_thermal_wall
-set Dimension = 1
 subsection Particles
   set Number of particles = 10
 end
@@ -154,10 +153,11 @@ end
 )";
   ASSERT_EQ(run("run " + write_prm("dlk.prm", dlk) + " --output " + dir() + "dlk").exit_code, 0);
   EXPECT_EQ(summary_line("dlk", "leftmost_energy_fraction").find("missing"), std::string::npos);
-  const Result wrong_dim = run("run " + write_prm("dlk_2d.prm", replace(dlk, "set Dimension = 1", "set Dimension = 2")) +
-                               " --output " + dir() + "dlk2");
-  EXPECT_EQ(wrong_dim.exit_code, 2);
-  EXPECT_NE(wrong_dim.stderr_text.find("Dimension"), std::string::npos) << wrong_dim.stderr_text;
+  // the DLK gas is one-dimensional: it has no Dimension entry to get wrong
+  const Result with_dim = run("run " + write_prm("dlk_2d.prm", replace(dlk, "set Scene = dlk_thermal_wall", "set Scene = dlk_thermal_wall\nset Dimension = 2")) +
+                              " --output " + dir() + "dlk2");
+  EXPECT_EQ(with_dim.exit_code, 2);
+  EXPECT_NE(with_dim.stderr_text.find("Dimension"), std::string::npos) << with_dim.stderr_text;
   const Result crowded = run("run " +
                              write_prm("dlk_full.prm", replace(dlk, "set Number of particles = 10",
                                                                "set Number of particles = 500")) +
@@ -191,6 +191,21 @@ end
               .exit_code,
             0);
   EXPECT_EQ(summary_line("bed", "power_injected").find("missing"), std::string::npos);
+
+  const std::string well = R"(set Scene = double_well
+subsection Run
+  set End time = 2000
+  set Quiet = true
+end
+)";
+  ASSERT_EQ(run("run " + write_prm("well.prm", well) + " --output " + dir() + "well").exit_code, 0);
+  for (const char *key : {"tau_single", "tau_double", "T_single", "T_double", "T_single_error"})
+    EXPECT_EQ(summary_line("well", key).find("missing"), std::string::npos) << key;
+  const Result long_rods =
+    run("run " + write_prm("well_bad.prm", replace(well, "subsection Run", "subsection Rods\n  set Length = 20\nend\nsubsection Run")) +
+        " --output " + dir() + "well_bad");
+  EXPECT_EQ(long_rods.exit_code, 2);
+  EXPECT_NE(long_rods.stderr_text.find("Rods/Length"), std::string::npos) << long_rods.stderr_text;
 }
 
 TEST_F(CliTest, UsageErrorsExitWithTwo)
