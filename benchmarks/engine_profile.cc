@@ -1,6 +1,6 @@
 // A fixed amount of engine work for instruction-level profiling:
-//   valgrind --tool=callgrind --collect-atstart=no --branch-sim=yes \
-//            --cache-sim=yes build/benchmarks/engine_profile DIM N PACKING COLLISIONS
+//   valgrind --tool=callgrind --instr-atstart=no --branch-sim=yes --cache-sim=yes
+//            build/benchmarks/engine_profile DIM N PACKING COLLISIONS
 // Only the timed collisions are instrumented (the melting is not); without
 // valgrind it prints collisions per second of the same loop.
 #include "particles/engine.h"

@@ -15,9 +15,40 @@ namespace granscale
     int blocks = 0;
   };
 
-  /// Mean and its standard error from `n_blocks` equal consecutive blocks
-  /// (the block means are treated as independent: choose blocks longer than
-  /// the correlation time). Fewer than 2 blocks gives error = NaN.
+  namespace detail
+  {
+    /// Standard error of the mean of `x` from `n_blocks` equal consecutive blocks.
+    inline double block_error(const std::vector<double> &x, int n_blocks)
+    {
+      const int n = static_cast<int>(x.size());
+      if (n_blocks < 2 || n < n_blocks)
+        return std::numeric_limits<double>::quiet_NaN();
+      const int size = n / n_blocks;
+      std::vector<double> means(n_blocks, 0.0);
+      for (int b = 0; b < n_blocks; ++b)
+        {
+          for (int k = 0; k < size; ++k)
+            means[b] += x[b * size + k];
+          means[b] /= size;
+        }
+      double m = 0.0;
+      for (double v : means)
+        m += v;
+      m /= n_blocks;
+      double var = 0.0;
+      for (double v : means)
+        var += (v - m) * (v - m);
+      var /= (n_blocks - 1);
+      return std::sqrt(var / n_blocks);
+    }
+  } // namespace detail
+
+  /// Mean and its standard error from block averages.  The error is the
+  /// larger of the estimates from `n_blocks` and from `n_blocks / 2` blocks:
+  /// block means are independent only if blocks are longer than the
+  /// correlation time, and for slow systems (a vibrated bed: docs/
+  /// validation.md) 20 blocks underestimated the replica-to-replica scatter;
+  /// halving the count doubles the block length.  Fewer than 2 blocks: NaN.
   inline Estimate block_average(const std::vector<double> &x, int n_blocks = 20)
   {
     Estimate e;
@@ -31,23 +62,9 @@ namespace granscale
     n_blocks = std::min(n_blocks, n);
     if (n_blocks < 2)
       return e;
-    const int size = n / n_blocks;
-    std::vector<double> means(n_blocks, 0.0);
-    for (int b = 0; b < n_blocks; ++b)
-      {
-        for (int k = 0; k < size; ++k)
-          means[b] += x[b * size + k];
-        means[b] /= size;
-      }
-    double m = 0.0;
-    for (double v : means)
-      m += v;
-    m /= n_blocks;
-    double var = 0.0;
-    for (double v : means)
-      var += (v - m) * (v - m);
-    var /= (n_blocks - 1);
-    e.error = std::sqrt(var / n_blocks);
+    e.error = detail::block_error(x, n_blocks);
+    if (n_blocks >= 8)
+      e.error = std::max(e.error, detail::block_error(x, n_blocks / 2));
     e.blocks = n_blocks;
     return e;
   }
