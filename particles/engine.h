@@ -131,6 +131,17 @@ namespace granscale::particles
     double rest_height = 1e-6;
   };
 
+  /// The settings every scene passes on from its own (the rest keep their defaults).
+  inline EngineSettings engine_settings(int n, double diameter, double restitution, double collapse_time)
+  {
+    EngineSettings e;
+    e.n = n;
+    e.diameter = diameter;
+    e.restitution = restitution;
+    e.collapse_time = collapse_time;
+    return e;
+  }
+
   enum class StopReason
   {
     time_reached,

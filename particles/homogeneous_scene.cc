@@ -87,7 +87,7 @@ namespace granscale::particles
         : s_(s)
         , dir_(dir)
         , box_(periodic_cube<dim>(s.n, s.packing_fraction, s.diameter))
-        , engine_(engine_settings(s), box_, std::move(forcing))
+        , engine_(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box_, std::move(forcing))
       {}
 
       JsonObject run()
@@ -145,15 +145,6 @@ namespace granscale::particles
       }
 
     private:
-      static EngineSettings engine_settings(const HomogeneousSceneSettings &s)
-      {
-        EngineSettings e;
-        e.n = s.n;
-        e.diameter = s.diameter;
-        e.restitution = s.restitution;
-        e.collapse_time = s.collapse_time;
-        return e;
-      }
 
       void initialize()
       {

@@ -33,7 +33,7 @@ namespace granscale::particles
       explicit WalledRunner(const WalledSceneSettings &s)
         : s_(s)
         , box_(make_box(s))
-        , engine_(engine_settings(s), box_, NoForcing(), geometry(s))
+        , engine_(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box_, NoForcing(), geometry(s))
         , bins_(std::max(1, static_cast<int>(std::ceil(s.height / s.profile_bin))))
       {}
 
@@ -75,15 +75,6 @@ namespace granscale::particles
         for (int k = 0; k < dim; ++k)
           box[k] = k == axis ? s.height : s.width;
         return box;
-      }
-      static EngineSettings engine_settings(const WalledSceneSettings &s)
-      {
-        EngineSettings e;
-        e.n = s.n;
-        e.diameter = s.diameter;
-        e.restitution = s.restitution;
-        e.collapse_time = s.collapse_time;
-        return e;
       }
       static WalledBox<dim> geometry(const WalledSceneSettings &s)
       {

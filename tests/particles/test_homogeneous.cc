@@ -193,10 +193,14 @@ TEST(KramersBath, SteadyTemperatureAgainstEnergyBalance)
           EXPECT_DOUBLE_EQ(theory, 1.0);
           EXPECT_LT(std::abs(ratio - 1.0), 3 * error);
         }
-      // energy balance of the steady state: what the bath puts in, collisions take out
+      // energy balance of the steady state: what the bath put in minus what the
+      // collisions took out is the change of the kinetic energy over the
+      // production, whose standard deviation is sqrt(d N / 2) T: five of them
       const double in = j.number("energy_injected"), out = j.number("energy_dissipated");
       if (r < 1)
-        EXPECT_LT(std::abs(in / out - 1), 0.05);
+        {
+          EXPECT_LT(std::abs(in - out), 5.0 * std::sqrt(2.0 * s.n / 2.0) * j.number("granular_temperature"));
+        }
     }
 }
 
@@ -229,7 +233,9 @@ TEST(InelasticCollapse, SeedDrivenGasRunsTenMillionCollisions)
       const double rate = 2.0 * chunk / (n * (engine.time() - t0));
       EXPECT_LT(rate, 20 * omega_bath) << "collapse in chunk " << c;
       if (c % 5 == 0)
-        ASSERT_EQ(engine.check_invariants(), "");
+        {
+          ASSERT_EQ(engine.check_invariants(), "");
+        }
     }
   EXPECT_EQ(engine.counts().collisions, 10 * chunk);
   std::printf("[ measured ] seed gas: %.4g time units for 1e7 collisions, mean free time %.3g, T_g/T_b %.3g\n",
