@@ -95,6 +95,20 @@ namespace granscale::particles
           throw std::invalid_argument("every walled side of the box must be at least 1 diameter");
         double wanted_k = wanted;
         if constexpr (Geometry::has_walls)
+          {
+          if (!periodic && geometry_.lower[k].kind == Wall::Kind::bumpy)
+            {
+              if (dim < 2 || k == 0 || !geometry_.periodic(0))
+                throw std::invalid_argument("a bumpy wall needs a periodic axis 0 along it");
+              const Wall &bumpy = geometry_.lower[k];
+              const double R = 0.5 * (settings.diameter + bumpy.bump_diameter);
+              const double turns = box[0] / bumpy.spacing;
+              if (std::abs(turns - std::round(turns)) > 1e-9 * turns)
+                throw std::invalid_argument("the bump spacing must divide the box side along the wall");
+              if (bumpy.spacing > 2.0 * std::sqrt(R * R - 0.25 * settings.diameter * settings.diameter))
+                throw std::invalid_argument("the bumps are too far apart: particles would fall between them");
+              wanted_k = std::max(wanted, R);
+            }
           if (!periodic && geometry_.lower[k].kind == Wall::Kind::sinusoidal)
             {
               // the floor sweeps [0, 2A]: its contacts must all lie in the bottom cell
@@ -102,6 +116,9 @@ namespace granscale::particles
               if (geometry_.upper[k].kind == Wall::Kind::sinusoidal)
                 throw std::invalid_argument("a sinusoidal wall can only be a lower wall");
             }
+          if (geometry_.upper[k].kind == Wall::Kind::bumpy)
+            throw std::invalid_argument("a bumpy wall can only be a lower wall");
+          }
         n_cells_[k] = std::max(periodic ? 3 : 1, static_cast<int>(std::floor(box[k] / wanted_k)));
         // never let a cell be narrower than a diameter
         while (box[k] / n_cells_[k] < settings.diameter)
@@ -569,13 +586,15 @@ namespace granscale::particles
     Event e{best.time, best.partner, best.partner_counter, EventKind::collision, 0};
     if (best.partner < 0)
       e.kind = EventKind::none;
-    auto consider = [&](double dt, EventKind kind, int code) {
+    auto consider = [&](double dt, EventKind kind, int code, int partner = -1) {
       const double t = now_ + std::max(dt, 0.0);
       if (t < e.time)
         {
           e.time = t;
           e.kind = kind;
           e.axis = static_cast<std::uint8_t>(code);
+          if (kind != EventKind::collision)
+            e.partner = partner; // a wall event keeps the bump it will hit (-1: the plane)
         }
     };
     for (int k = 0; k < dim; ++k)
@@ -605,7 +624,22 @@ namespace granscale::particles
             else
               {
                 const Wall &floor = geometry_.lower[k];
-                if (floor.kind != Wall::Kind::sinusoidal)
+                if (floor.kind == Wall::Kind::bumpy)
+                  {
+                    // the plane through the bump centres' contact level is a safety net only
+                    consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
+                    const double R = 0.5 * (settings_.diameter + floor.bump_diameter), gap = floor.spacing;
+                    const double lo = coord[0] * cell_size_[0] - R, hi = (coord[0] + 1) * cell_size_[0] + R;
+                    for (int m = static_cast<int>(std::ceil(lo / gap)); m * gap <= hi; ++m)
+                      {
+                        Vec<dim> d = xi;
+                        d[0] -= m * gap;
+                        bool settled = true;
+                        const double dt = time_to_fixed_disk(d, vi, geometry_.gravity, R, e.time - now_, settled);
+                        consider(dt, EventKind::wall, 2 * k, m);
+                      }
+                  }
+                else if (floor.kind != Wall::Kind::sinusoidal)
                   consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
                 else
                   {
@@ -803,7 +837,7 @@ namespace granscale::particles
   // stall the event loop; the energy this adds (at most m |g_n| h_rest per
   // application) is booked as injected, and the applications are counted.
   template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::hit_wall(int i, int axis_code)
+  void Engine<dim, Forcing, Geometry>::hit_wall(int i, int axis_code, int bump)
   {
     if constexpr (Geometry::has_walls)
       {
@@ -813,6 +847,11 @@ namespace granscale::particles
         const int inward = upper ? -1 : 1;
         const Wall &wall = upper ? geometry_.upper[k] : geometry_.lower[k];
         Particle<dim> &p = particles_[i];
+        if (wall.kind == Wall::Kind::bumpy && bump != -1)
+          {
+            hit_bump(i, axis_code, bump);
+            return;
+          }
         double wall_position = upper ? box_[k] : 0.0, wall_velocity = 0.0;
         if (wall.kind == Wall::Kind::sinusoidal)
           {
@@ -850,7 +889,66 @@ namespace granscale::particles
           window_.energy_dissipated -= de;
         window_.wall_energy[axis_code] += de;
         window_.wall_impulse[axis_code] += w[k] - v[k];
+        window_.wall_shear[axis_code] += w[0] - v[0];
         ++window_.wall_hits[axis_code];
+        change_velocity(i, w);
+        ++counts_.wall_hits;
+      }
+  }
+
+  // A particle meets fixed bump m of a bumpy floor: the collision rule with an
+  // infinitely heavy partner along the line of centres, the TC model and the
+  // resting-particle rule as for plane walls.  A check scheduled where the
+  // contact search did not settle finds no contact and changes nothing.
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::hit_bump(int i, int axis_code, int bump)
+  {
+    if constexpr (Geometry::has_walls)
+      {
+        const int k = axis_code / 2;
+        const Wall &wall = geometry_.lower[k];
+        Particle<dim> &p = particles_[i];
+        const double R = 0.5 * (settings_.diameter + wall.bump_diameter);
+        Vec<dim> d = p.x;
+        d[0] -= bump * wall.spacing;
+        const double distance = std::sqrt(norm_square(d));
+        const Vec<dim> normal = (1.0 / distance) * d;
+        const Vec<dim> v = p.v;
+        const double vn = dot(v, normal);
+        if (distance > R * (1.0 + 1e-9) || vn >= 0.0)
+          return;
+        p.x = axpy(d, R / distance - 1.0, d); // exactly at contact
+        p.x[0] += bump * wall.spacing;
+        bool elastic = false;
+        if (settings_.collapse_time > 0.0)
+          {
+            elastic = now_ - records_[i].last_collision < settings_.collapse_time;
+            records_[i].last_collision = now_;
+          }
+        const double r = elastic ? 1.0 : wall.restitution;
+        Vec<dim> w = axpy(v, -(1.0 + r) * vn, normal);
+        const double pull = -dot(geometry_.gravity, normal);
+        if (pull > 0.0)
+          {
+            const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
+            const double wn = dot(w, normal);
+            if (wn < v_rest)
+              {
+                w = axpy(w, v_rest - wn, normal);
+                ++counts_.resting;
+              }
+          }
+        const double de = 0.5 * (norm_square(w) - norm_square(v));
+        flush_kinetic_integral();
+        if (de > 0.0)
+          window_.energy_injected += de;
+        else
+          window_.energy_dissipated -= de;
+        window_.wall_energy[axis_code] += de;
+        window_.wall_impulse[axis_code] += w[k] - v[k];
+        window_.wall_shear[axis_code] += w[0] - v[0];
+        ++window_.wall_hits[axis_code];
+        ++wall_hits_[i];
         change_velocity(i, w);
         ++counts_.wall_hits;
       }
@@ -899,7 +997,7 @@ namespace granscale::particles
               break;
             case EventKind::wall:
               if constexpr (Geometry::has_walls)
-                hit_wall(i, e.axis);
+                hit_wall(i, e.axis, e.partner);
               predict(i);
               break;
             case EventKind::none:

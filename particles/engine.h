@@ -77,6 +77,7 @@ namespace granscale::particles
     /// walls (WalledBox only), index 2k (lower) and 2k+1 (upper) for axis k:
     double wall_energy[6] = {};  ///< kinetic energy the wall gave to particles (negative: taken)
     double wall_impulse[6] = {}; ///< momentum along +axis the wall gave to particles
+    double wall_shear[6] = {};   ///< momentum along axis 0 the wall gave to particles
     std::uint64_t wall_hits[6] = {};
   };
 
@@ -240,7 +241,8 @@ namespace granscale::particles
     void collide(int i, int j);
     void cross_cell(int i, int axis_code);
     void kick(int i);
-    void hit_wall(int i, int axis_code);
+    void hit_wall(int i, int axis_code, int bump);
+    void hit_bump(int i, int axis_code, int bump);
     void advance(int i);
     void flush_kinetic_integral();
     void change_velocity(int i, const Vec<dim> &v_new);

@@ -24,14 +24,18 @@ namespace granscale::particles
       flat,     ///< v_n' = -r_w v_n (r_w = 1: specular)
       thermal,  ///< v_n' from the flux-weighted Maxwellian at T_w, tangential parts Gaussian of variance T_w
       vibrating, ///< the seed's zero-amplitude wall: v_n' = -r_w v_n + (1 + r_w) A w cos(w t)
-      sinusoidal ///< a floor that really moves, at height A (1 + sin(w t)); v_n' = -r_w v_n + (1 + r_w) V_wall
-                 ///< at the true contact (lower walls only)
+      sinusoidal, ///< a floor that really moves, at height A (1 + sin(w t)); v_n' = -r_w v_n + (1 + r_w) V_wall
+                  ///< at the true contact (lower walls only)
+      bumpy       ///< fixed disks of diameter `bump_diameter` every `spacing` along axis 0, centred on the
+                  ///< face (lower walls only); v_n' = -r_w v_n along the line of centres
     };
     Kind kind = Kind::flat;
     double restitution = 1.0; ///< r_w of a flat or vibrating wall
     double temperature = 1.0; ///< T_w of a thermal wall
     double amplitude = 0.0;   ///< A of a vibrating wall
     double frequency = 0.0;   ///< angular frequency w of a vibrating wall
+    double spacing = 1.0;       ///< bumpy wall: distance of the fixed disks (must divide the box side)
+    double bump_diameter = 1.0; ///< bumpy wall: diameter of the fixed disks
   };
 
   template <int dim>
@@ -182,6 +186,63 @@ namespace granscale::particles
         const double fpos = std::max(f, 0.0);
         const double d = K > 0 ? (fp + std::sqrt(fp * fp + 2.0 * K * std::max(fpos, tolerance))) / K : never;
         s += std::max(d, 1e-15 * (1.0 + s));
+        if (!(s <= horizon))
+          return never;
+      }
+    settled = false;
+    return s;
+  }
+} // namespace granscale::particles
+
+namespace granscale::particles
+{
+  /// First s in [0, horizon] at which a particle at offset d from a fixed
+  /// disk centre, with velocity v and acceleration g, reaches the contact
+  /// distance R while approaching: f(s) = |d + v s + g s^2/2|^2 - R^2 = 0, f
+  /// decreasing.  Conservative advancement as for the sinusoidal floor, with
+  /// K = 2 ((|v| + |g| H)^2 + (|d| + |v| H + |g| H^2/2) |g|) bounding |f''| up to
+  /// the horizon H.  `settled` false: the search stopped at the returned time
+  /// without a decision (the engine schedules a check there).
+  template <int dim>
+  double time_to_fixed_disk(const Vec<dim> &d, const Vec<dim> &v, const Vec<dim> &g, double R, double horizon,
+                            bool &settled, int max_steps = 200)
+  {
+    constexpr double never = std::numeric_limits<double>::infinity();
+    settled = true;
+    const double sv = std::sqrt(norm_square(v)), sg = std::sqrt(norm_square(g)), sd = std::sqrt(norm_square(d));
+    const double H = std::isfinite(horizon) ? horizon : 1e300;
+    if (sg == 0.0)
+      {
+        // straight flight: the classical quadratic
+        const double b = dot(d, v), c = norm_square(d) - R * R;
+        if (b >= 0.0)
+          return never;
+        const double disc = b * b - norm_square(v) * c;
+        if (disc < 0.0)
+          return never;
+        const double t = c <= 0.0 ? 0.0 : c / (-b + std::sqrt(disc));
+        return t <= horizon ? t : never;
+      }
+    if (!std::isfinite(horizon))
+      return never; // the engine always has a finite horizon under gravity (cell crossings)
+    const double w_max = sv + sg * H;
+    const double K = 2.0 * (w_max * w_max + (sd + sv * H + 0.5 * sg * H * H) * sg);
+    const double tolerance = 1e-12 * R * R;
+    double s = 0.0;
+    for (int step = 0; step < max_steps; ++step)
+      {
+        Vec<dim> ds = d, ws = v;
+        for (int k = 0; k < dim; ++k)
+          {
+            ds[k] += v[k] * s + 0.5 * g[k] * s * s;
+            ws[k] += g[k] * s;
+          }
+        const double f = norm_square(ds) - R * R;
+        const double fp = 2.0 * dot(ds, ws);
+        if (f <= tolerance && fp < 0.0)
+          return s;
+        const double step_length = (fp + std::sqrt(fp * fp + 2.0 * K * std::max(f, tolerance))) / K;
+        s += std::max(step_length, 1e-15 * (1.0 + s));
         if (!(s <= horizon))
           return never;
       }

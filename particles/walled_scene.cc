@@ -80,6 +80,8 @@ namespace granscale::particles
       {
         WalledBox<dim> g;
         g.gravity[axis] = -s.gravity;
+        if (dim > 1)
+          g.gravity[0] = s.gravity_along;
         g.is_periodic[axis] = false;
         g.lower[axis] = s.bottom;
         g.upper[axis] = s.top;
@@ -102,7 +104,9 @@ namespace granscale::particles
         // pair closer than sigma in it is closer in the real box), lifted by sigma/2
         RandomStream rng(s_.seed, 0x1417ULL);
         // a sinusoidal floor sweeps [0, 2A]: start everybody above it
-        const double floor_top = s_.bottom.kind == Wall::Kind::sinusoidal ? 2.0 * s_.bottom.amplitude : 0.0;
+        double floor_top = s_.bottom.kind == Wall::Kind::sinusoidal ? 2.0 * s_.bottom.amplitude : 0.0;
+        if (s_.bottom.kind == Wall::Kind::bumpy)
+          floor_top = 0.5 * s_.bottom.bump_diameter; // above the bumps' tops
         Vec<dim> inner = box_;
         inner[axis] -= s_.diameter + floor_top;
         std::vector<Vec<dim>> x;
@@ -126,7 +130,7 @@ namespace granscale::particles
         const WindowSums<dim> &w = engine_.window();
         const int stride = 1 + dim + dim * dim;
         std::vector<double> bins(std::size_t(bins_) * stride, 0.0);
-        double leftmost_energy = 0.0, lowest = std::numeric_limits<double>::infinity();
+        double leftmost_energy = 0.0, lowest = std::numeric_limits<double>::infinity(), flow = 0.0;
         for (int i = 0; i < s_.n; ++i)
           {
             const Vec<dim> x = engine_.position(i), v = engine_.velocity(i);
@@ -139,6 +143,7 @@ namespace granscale::particles
                 for (int c = 0; c < dim; ++c)
                   row[1 + dim + a * dim + c] += v[a] * v[c];
               }
+            flow += v[0];
             if (x[axis] < lowest)
               {
                 lowest = x[axis];
@@ -156,6 +161,8 @@ namespace granscale::particles
         floor_impulse_.push_back(w.wall_impulse[2 * axis]);
         lid_impulse_.push_back(w.wall_impulse[2 * axis + 1]);
         leftmost_fraction_.push_back(energy > 0 ? leftmost_energy / energy : nan);
+        flow_.push_back(flow / s_.n);
+        shear_.push_back(w.wall_shear[2 * axis] + w.wall_shear[2 * axis + 1]);
         engine_.reset_window();
       }
 
@@ -235,6 +242,24 @@ namespace granscale::particles
         const Estimate floor_force = block_average(rate(floor_impulse_, window_, k));
         j.set("floor_pressure", floor_force.mean / cross_section());
         j.set("floor_pressure_error", floor_force.error / cross_section());
+        if (s_.scene == "inclined_channel")
+          {
+            const Estimate u = block_average(pick(flow_, k));
+            put("flow_velocity", u);
+            put("wall_shear_force", block_average(rate(shear_, window_, k)));
+            j.set("gravity_along", s_.gravity_along);
+            j.set("driving_force", s_.n * s_.gravity_along);
+            j.set("gravity_power", s_.n * s_.gravity_along * u.mean);
+            j.set("gravity_power_error", s_.n * s_.gravity_along * u.error);
+            // drift of the flow: first against second half of the production
+            std::vector<double> a, b;
+            for (std::size_t m = 0; m < k.size(); ++m)
+              (m < k.size() / 2 ? a : b).push_back(flow_[k[m]]);
+            const Estimate ea = block_average(a, 10), eb = block_average(b, 10);
+            j.set("flow_velocity_first_half", ea.mean);
+            j.set("flow_velocity_second_half", eb.mean);
+            j.set("flow_steady", std::abs(ea.mean - eb.mean) < 3.0 * std::hypot(ea.error, eb.error));
+          }
         if (s_.scene == "dlk_thermal_wall")
           {
             put("leftmost_energy_fraction", block_average(pick(leftmost_fraction_, k)));
@@ -266,6 +291,11 @@ namespace granscale::particles
         h5.write("/timeseries/lid_impulse", lid_impulse_);
         if (s_.scene == "dlk_thermal_wall")
           h5.write("/timeseries/leftmost_energy_fraction", leftmost_fraction_);
+        if (s_.scene == "inclined_channel")
+          {
+            h5.write("/timeseries/flow_velocity", flow_);
+            h5.write("/timeseries/wall_shear", shear_);
+          }
 
         // profiles: block averages over 20 blocks of production samples
         const auto k = production();
@@ -344,13 +374,13 @@ namespace granscale::particles
       std::uint64_t samples_ = 0;
       std::vector<std::vector<double>> profiles_;
       std::vector<double> time_, window_, temperature_, collisions_, injected_, dissipated_, floor_impulse_,
-        lid_impulse_, leftmost_fraction_;
+        lid_impulse_, leftmost_fraction_, flow_, shear_;
     };
   } // namespace
 
   JsonObject run_walled_scene(const WalledSceneSettings &s, const std::string &output_dir)
   {
-    if (s.scene != "dlk_thermal_wall" && s.scene != "vibrated_bed")
+    if (s.scene != "dlk_thermal_wall" && s.scene != "vibrated_bed" && s.scene != "inclined_channel")
       throw std::invalid_argument("unknown walled scene '" + s.scene + "'");
     switch (s.dimension)
       {

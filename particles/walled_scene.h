@@ -3,8 +3,10 @@
 //  - `dlk_thermal_wall`: the Du-Li-Kadanoff gas, N rods on [0, L] with a
 //    thermal wall at 0 and a reflecting wall at L, no gravity;
 //  - `vibrated_bed`: a bed under gravity g along -axis on a driving floor
-//    (thermal, zero-amplitude vibrating or stochastic), with a flat inelastic
-//    lid at the given height.
+//    (thermal, zero-amplitude vibrating, finite-amplitude or stochastic),
+//    with a flat inelastic lid at the given height;
+//  - `inclined_channel` (2D): gravity with a component along the flow (+x),
+//    a bumpy floor of fixed disks and a flat inelastic lid.
 // Plain data plus one function, like homogeneous_scene.h.
 #pragma once
 
@@ -18,7 +20,7 @@ namespace granscale::particles
 {
   struct WalledSceneSettings
   {
-    std::string scene = "vibrated_bed"; ///< or "dlk_thermal_wall"
+    std::string scene = "vibrated_bed"; ///< or "dlk_thermal_wall", "inclined_channel"
     int dimension = 2;
     int n = 500;
     double width = 20.0;  ///< periodic extent of each other axis (not used in 1D)
@@ -26,7 +28,8 @@ namespace granscale::particles
     double diameter = 1.0;
     double restitution = 1.0;
     double collapse_time = 0.0;
-    double gravity = 0.0; ///< along -axis
+    double gravity = 0.0;       ///< along -axis
+    double gravity_along = 0.0; ///< along +x (axis 0), the flow direction of the inclined channel
     Wall bottom, top;
     double initial_temperature = 1.0;
 

@@ -163,3 +163,45 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
         }
     }
 }
+
+// The inclined channel: 2D, tilt 20 degrees, bumpy floor of fixed disks,
+// flat inelastic lid.  It reaches a steady flow (the mean flow velocity of
+// the two halves of the production agrees), the walls take up the
+// along-flow momentum gravity puts in (shear force = -N g sin(phi)), and
+// the power gravity does on the flow, N g sin(phi) <u>, is dissipated.
+TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
+{
+  const double g = 0.1, phi = 20.0 * M_PI / 180.0;
+  WalledSceneSettings s;
+  s.scene = "inclined_channel";
+  s.dimension = 2;
+  s.n = 200;
+  s.width = 20;
+  s.height = 30;
+  s.restitution = 0.9;
+  s.collapse_time = 1e-4;
+  s.gravity = g * std::cos(phi);
+  s.gravity_along = g * std::sin(phi);
+  s.bottom = Wall{Wall::Kind::bumpy, 0.8, 1.0, 0.0, 0.0};
+  s.bottom.spacing = 1.0;
+  s.bottom.bump_diameter = 1.0;
+  s.top = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+  s.end_time = 3000;
+  s.transient = 1000;
+  s.sample_interval = 2;
+  s.profile_bin = 1;
+  s.quiet = true;
+  const JsonObject j = run_walled_scene(s, scratch("channel"));
+  const double u = j.number("flow_velocity"), du = j.number("flow_velocity_error");
+  const double shear = j.number("wall_shear_force"), dshear = j.number("wall_shear_force_error");
+  const double power = j.number("gravity_power"), dpower = j.number("gravity_power_error");
+  const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
+  std::printf("[ measured ] inclined channel: flow velocity %.4g +- %.2g (halves %.4g, %.4g), wall shear %.4g +- "
+              "%.2g against %.4g, gravity power %.4g +- %.2g, dissipated %.4g +- %.2g, T %.4g\n",
+              u, du, j.number("flow_velocity_first_half"), j.number("flow_velocity_second_half"), shear, dshear,
+              -j.number("driving_force"), power, dpower, out, dout, j.number("granular_temperature"));
+  EXPECT_GT(u, 5 * du) << "the channel flows";
+  EXPECT_EQ(j.number("flow_steady"), 1.0);
+  EXPECT_LT(std::abs(shear + j.number("driving_force")), 3 * dshear);
+  EXPECT_LT(std::abs(power - out), 3 * std::hypot(dpower, dout));
+}
