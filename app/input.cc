@@ -90,7 +90,8 @@ namespace granscale::app
                         "homogeneous_driven: the seed paper's randomly driven gas in a Kramers bath. "
                         "dlk_thermal_wall: the Du-Li-Kadanoff 1D gas between a thermal and a reflecting wall. "
                         "vibrated_bed: a bed under gravity on a driving floor below a flat lid. "
-                        "double_well: two inelastic rods in a double-well potential with a Langevin bath.");
+                        "double_well: two inelastic rods in a double-well potential with a Langevin bath. "
+                        "inclined_channel: 2D flow down a tilted channel with a bumpy floor and a flat lid.");
       prm.declare_entry("Output directory", "output", Patterns::Anything(),
                         "Directory for summary.json, output.h5, parameters.prm and checkpoints; "
                         "overridden by --output on the command line.");
@@ -156,6 +157,117 @@ namespace granscale::app
                         "Samples between spatial re-sorts of the particle storage (cache locality); 0 never.");
       prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
       prm.leave_subsection();
+    }
+
+    void declare_channel(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Particles");
+      prm.declare_entry("Number of particles", "200", Patterns::Integer(1), "N, at least 1.");
+      prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
+      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r in (0, 1] of particle-particle collisions.");
+      prm.declare_entry("Collapse time", "1e-4", Patterns::Double(0), "TC model t_c, for pairs and walls (0: off).");
+      prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "Temperature T0 > 0 of the initial Maxwellian.");
+      prm.leave_subsection();
+      prm.enter_subsection("Box");
+      prm.declare_entry("Length", "20", Patterns::Double(0),
+                        "Periodic length along the flow; a whole number of bump spacings.");
+      prm.declare_entry("Height", "30", Patterns::Double(0), "Distance from the bump centres to the lid.");
+      prm.leave_subsection();
+      prm.enter_subsection("Gravity");
+      prm.declare_entry("Acceleration", "0.1", Patterns::Double(0), "g >= 0.");
+      prm.declare_entry("Inclination", "20", Patterns::Double(0, 90),
+                        "Tilt phi of the channel in degrees: g_x = g sin(phi) along the flow, g_y = -g cos(phi).");
+      prm.leave_subsection();
+      prm.enter_subsection("Floor");
+      prm.declare_entry("Bump diameter", "1", Patterns::Double(0), "Diameter of the fixed disks (> 0).");
+      prm.declare_entry("Bump spacing", "1", Patterns::Double(0),
+                        "Distance of the fixed disks; small enough that no particle falls between them.");
+      prm.declare_entry("Restitution", "0.8", Patterns::Double(0, 1), "r_w of the bumps, in (0, 1].");
+      prm.leave_subsection();
+      prm.enter_subsection("Lid");
+      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of the flat lid, in (0, 1].");
+      prm.leave_subsection();
+      prm.enter_subsection("Run");
+      prm.declare_entry("End time", "3000", Patterns::Double(0), "Simulated time of the run (> 0).");
+      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0), "Stop after this many collisions; 0: no limit.");
+      prm.declare_entry("Transient", "1000", Patterns::Double(0),
+                        "Samples ending before this time are left out of averages and profiles; below the end time.");
+      prm.declare_entry("Sample interval", "2", Patterns::Double(0), "Simulated time between samples (> 0).");
+      prm.declare_entry("Profile bin", "1", Patterns::Double(0), "Width of the bins of the profiles across the channel.");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
+      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+      prm.leave_subsection();
+    }
+
+    particles::WalledSceneSettings parse_channel(ParameterHandler &prm, const std::string &file)
+    {
+      using particles::Wall;
+      Checker check{file};
+      particles::WalledSceneSettings s;
+      s.scene = "inclined_channel";
+      s.dimension = 2;
+      prm.enter_subsection("Particles");
+      s.n = prm.get_integer("Number of particles");
+      s.diameter = prm.get_double("Diameter");
+      s.restitution = prm.get_double("Restitution");
+      s.collapse_time = prm.get_double("Collapse time");
+      s.initial_temperature = prm.get_double("Initial temperature");
+      prm.leave_subsection();
+      check.positive("Particles/Diameter", s.diameter);
+      check.positive("Particles/Restitution", s.restitution);
+      check.positive("Particles/Initial temperature", s.initial_temperature);
+      prm.enter_subsection("Box");
+      s.width = prm.get_double("Length");
+      s.height = prm.get_double("Height");
+      prm.leave_subsection();
+      prm.enter_subsection("Gravity");
+      const double g = prm.get_double("Acceleration"), phi = prm.get_double("Inclination") * M_PI / 180.0;
+      prm.leave_subsection();
+      s.gravity = g * std::cos(phi);
+      s.gravity_along = g * std::sin(phi);
+      prm.enter_subsection("Floor");
+      s.bottom = Wall{Wall::Kind::bumpy, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
+      s.bottom.bump_diameter = prm.get_double("Bump diameter");
+      s.bottom.spacing = prm.get_double("Bump spacing");
+      prm.leave_subsection();
+      check.positive("Floor/Restitution", s.bottom.restitution);
+      check.positive("Floor/Bump diameter", s.bottom.bump_diameter);
+      check.positive("Floor/Bump spacing", s.bottom.spacing);
+      const double turns = s.width / s.bottom.spacing;
+      if (std::abs(turns - std::round(turns)) > 1e-9 * turns)
+        check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) + " must divide Box/Length = " + format(s.width));
+      const double reach = 0.5 * (s.diameter + s.bottom.bump_diameter);
+      const double widest = 2.0 * std::sqrt(reach * reach - 0.25 * s.diameter * s.diameter);
+      if (s.bottom.spacing > widest)
+        check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) + " lets particles fall between the bumps; at most " +
+                                           format(widest));
+      if (s.width < 3 * s.diameter)
+        check.fail("Box/Length", "= " + format(s.width) + " must be at least 3 diameters");
+      if (s.height <= reach + s.diameter)
+        check.fail("Box/Height", "= " + format(s.height) + " leaves no room above the bumps");
+      const double packing = s.n * particles::particle_volume(2, s.diameter) / (s.width * (s.height - reach - s.diameter));
+      if (packing >= particles::close_packing_fraction(2))
+        check.fail("Particles/Number of particles", "= " + std::to_string(s.n) + " particles do not fit into the channel");
+      prm.enter_subsection("Lid");
+      s.top = Wall{Wall::Kind::flat, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
+      prm.leave_subsection();
+      check.positive("Lid/Restitution", s.top.restitution);
+      prm.enter_subsection("Run");
+      s.end_time = prm.get_double("End time");
+      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
+      s.transient = prm.get_double("Transient");
+      s.sample_interval = prm.get_double("Sample interval");
+      s.profile_bin = prm.get_double("Profile bin");
+      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+      check.positive("Run/End time", s.end_time);
+      check.positive("Run/Sample interval", s.sample_interval);
+      check.positive("Run/Profile bin", s.profile_bin);
+      if (s.transient >= s.end_time)
+        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
+                                      format(s.end_time));
+      return s;
     }
 
     void declare_walled(ParameterHandler &prm, bool bed)
@@ -300,6 +412,8 @@ namespace granscale::app
         declare_walled(prm, scene == "vibrated_bed");
       else if (scene == "double_well")
         declare_double_well(prm);
+      else if (scene == "inclined_channel")
+        declare_channel(prm);
       else
         throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
     }
@@ -499,7 +613,7 @@ namespace granscale::app
   const std::vector<std::string> &scene_names()
   {
     static const std::vector<std::string> names = {"homogeneous_cooling", "homogeneous_driven", "dlk_thermal_wall",
-                                                   "vibrated_bed", "double_well"};
+                                                   "vibrated_bed", "double_well", "inclined_channel"};
     return names;
   }
 
@@ -560,12 +674,14 @@ namespace granscale::app
     ParameterHandler prm;
     const std::string scene = read_scene(file, prm);
     const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
-    const bool walled = scene == "dlk_thermal_wall" || scene == "vibrated_bed";
+    const bool walled = scene == "dlk_thermal_wall" || scene == "vibrated_bed" || scene == "inclined_channel";
     const bool double_well = scene == "double_well";
     particles::HomogeneousSceneSettings homogeneous;
     particles::WalledSceneSettings walled_settings;
     particles::DoubleWellSettings double_well_settings;
-    if (walled)
+    if (scene == "inclined_channel")
+      walled_settings = parse_channel(prm, file);
+    else if (walled)
       walled_settings = parse_walled(prm, file);
     else if (double_well)
       double_well_settings = parse_double_well(prm, file);

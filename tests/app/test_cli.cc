@@ -192,6 +192,25 @@ end
             0);
   EXPECT_EQ(summary_line("bed", "power_injected").find("missing"), std::string::npos);
 
+  const std::string channel = R"(set Scene = inclined_channel
+subsection Floor
+  set Bump spacing = 3
+end
+subsection Run
+  set End time = 100
+  set Transient = 10
+  set Quiet = true
+end
+)";
+  const Result gaps = run("run " + write_prm("channel_bad.prm", channel) + " --output " + dir() + "channel_bad");
+  EXPECT_EQ(gaps.exit_code, 2);
+  EXPECT_NE(gaps.stderr_text.find("Floor/Bump spacing"), std::string::npos) << gaps.stderr_text;
+  ASSERT_EQ(run("run " + write_prm("channel.prm", replace(channel, "set Bump spacing = 3", "set Bump spacing = 1")) +
+                " --output " + dir() + "channel")
+              .exit_code,
+            0);
+  EXPECT_EQ(summary_line("channel", "flow_velocity").find("missing"), std::string::npos);
+
   const std::string well = R"(set Scene = double_well
 subsection Run
   set End time = 2000
