@@ -138,4 +138,48 @@ static void BM_VibratedBed(benchmark::State &state)
 }
 BENCHMARK(BM_VibratedBed)->ArgName("moving_floor")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
+// The inclined channel, N = 1e4: 2D, length 500 along the flow, height
+// 100, phi = 20 degrees, g = 0.1, r = 0.9, bumpy floor (sigma_w = 1 every 1,
+// r_w = 0.8), flat lid r_w = 0.9; timed after 20 time units, when the
+// layer (about 20 particles thick) has settled onto the bumps and collides
+// about 2e6 times per unit time.
+static void BM_InclinedChannel(benchmark::State &state)
+{
+  const int n = 10000;
+  const Vec<2> box{{500.0, 100.0}};
+  const double g = 0.1, phi = 20.0 * M_PI / 180.0;
+  WalledBox<2> geometry;
+  geometry.gravity = Vec<2>{{g * std::sin(phi), -g * std::cos(phi)}};
+  geometry.is_periodic[1] = false;
+  geometry.lower[1] = Wall{Wall::Kind::bumpy, 0.8, 1.0, 0.0, 0.0};
+  geometry.upper[1] = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+  EngineSettings settings;
+  settings.n = n;
+  settings.restitution = 0.9;
+  settings.collapse_time = 1e-4;
+  Engine<2, NoForcing, WalledBox<2>> engine(settings, box, NoForcing(), geometry);
+  RandomStream rng(2);
+  auto x = random_positions<2>(n, Vec<2>{{box[0], box[1] - 2.0}}, 1.0, rng);
+  for (auto &p : x)
+    p[1] += 1.0;
+  engine.set_state(x, maxwellian_velocities<2>(n, 1.0, rng));
+  engine.run(20.0);
+  engine.synchronize();
+  engine.sort_spatially();
+  const EventCounts before = engine.counts();
+  double t = engine.clock();
+  for (auto _ : state)
+    {
+      t += 0.2;
+      engine.run(t);
+    }
+  const EventCounts after = engine.counts();
+  state.counters["collisions/s"] =
+    benchmark::Counter(double(after.collisions - before.collisions), benchmark::Counter::kIsRate);
+  state.counters["events/s"] = benchmark::Counter(double(after.events() - before.events()), benchmark::Counter::kIsRate);
+  state.counters["wall hits/coll"] =
+    double(after.wall_hits - before.wall_hits) / double(after.collisions - before.collisions);
+}
+BENCHMARK(BM_InclinedChannel)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
 BENCHMARK_MAIN();
