@@ -299,9 +299,10 @@ namespace granscale::app
                             "along -y is g sin(theta) (90: upright).");
           prm.leave_subsection();
           prm.enter_subsection("Floor");
-          prm.declare_entry("Kind", "vibrating", Patterns::Selection("thermal|vibrating|stochastic"),
+          prm.declare_entry("Kind", "vibrating", Patterns::Selection("thermal|vibrating|sinusoidal|stochastic"),
                             "thermal: flux-weighted Maxwellian at Temperature. vibrating: the seed's zero-amplitude "
-                            "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). stochastic: the seed's stochastic wall, a "
+                            "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). sinusoidal: a floor that moves, at height "
+                            "A (1 + sin(w t)), hit at the true contact. stochastic: the seed's stochastic wall, a "
                             "thermal wall at T_w = (A w)^2 / 2.");
           prm.declare_entry("Temperature", "1", Patterns::Double(0), "T_w of a thermal floor (> 0).");
           prm.declare_entry("Amplitude", "0.1", Patterns::Double(0), "A of a vibrating or stochastic floor (> 0).");
@@ -310,8 +311,12 @@ namespace granscale::app
           prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a vibrating floor, in (0, 1].");
           prm.leave_subsection();
           prm.enter_subsection("Lid");
+          prm.declare_entry("Kind", "flat", Patterns::Selection("flat|open"),
+                            "flat: an inelastic lid at Height. open: an open top, modelled by a specular lid at "
+                            "Height that should be out of reach (summary.json counts its hits in lid_hits; choose "
+                            "Height so that they are few).");
           prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1),
-                            "r_w of the flat lid at the top, in (0, 1].");
+                            "r_w of a flat lid, in (0, 1].");
           prm.leave_subsection();
         }
       else
@@ -545,19 +550,20 @@ namespace granscale::app
             {
               check.positive("Floor/Amplitude", a);
               check.positive("Floor/Frequency", w);
-              if (kind == "vibrating")
+              if (kind == "vibrating" || kind == "sinusoidal")
                 {
                   check.positive("Floor/Restitution", r_w);
-                  s.bottom = Wall{Wall::Kind::vibrating, r_w, 1.0, a, w};
+                  s.bottom = Wall{kind == "vibrating" ? Wall::Kind::vibrating : Wall::Kind::sinusoidal, r_w, 1.0, a, w};
                 }
               else
                 s.bottom = Wall{Wall::Kind::thermal, 1.0, 0.5 * (a * w) * (a * w), 0.0, 0.0};
             }
           prm.enter_subsection("Lid");
+          const bool open = prm.get("Kind") == "open";
           const double r_lid = prm.get_double("Restitution");
           prm.leave_subsection();
           check.positive("Lid/Restitution", r_lid);
-          s.top = Wall{Wall::Kind::flat, r_lid, 1.0, 0.0, 0.0};
+          s.top = Wall{Wall::Kind::flat, open ? 1.0 : r_lid, 1.0, 0.0, 0.0};
         }
       else
         {

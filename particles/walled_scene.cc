@@ -160,6 +160,8 @@ namespace granscale::particles
         dissipated_.push_back(w.energy_dissipated);
         floor_impulse_.push_back(w.wall_impulse[2 * axis]);
         lid_impulse_.push_back(w.wall_impulse[2 * axis + 1]);
+        if (time_.size() > 0 && time_.back() - w.duration >= s_.transient - 1e-12 * std::max(1.0, s_.transient))
+          lid_hits_ += w.wall_hits[2 * axis + 1];
         leftmost_fraction_.push_back(energy > 0 ? leftmost_energy / energy : nan);
         flow_.push_back(flow / s_.n);
         shear_.push_back(w.wall_shear[2 * axis] + w.wall_shear[2 * axis + 1]);
@@ -239,6 +241,7 @@ namespace granscale::particles
           support.push_back(window_[i] > 0 ? (floor_impulse_[i] + lid_impulse_[i]) / window_[i] : nan);
         put("wall_force", block_average(support));
         j.set("weight", s_.n * s_.gravity);
+        j.set("lid_hits", lid_hits_);
         const Estimate floor_force = block_average(rate(floor_impulse_, window_, k));
         j.set("floor_pressure", floor_force.mean / cross_section());
         j.set("floor_pressure_error", floor_force.error / cross_section());
@@ -372,6 +375,7 @@ namespace granscale::particles
       EngineType engine_;
       int bins_;
       std::uint64_t samples_ = 0;
+      std::uint64_t lid_hits_ = 0; ///< over the production
       std::vector<std::vector<double>> profiles_;
       std::vector<double> time_, window_, temperature_, collisions_, injected_, dissipated_, floor_impulse_,
         lid_impulse_, leftmost_fraction_, flow_, shear_;

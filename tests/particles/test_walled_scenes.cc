@@ -205,3 +205,25 @@ TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
   EXPECT_LT(std::abs(shear + j.number("driving_force")), 3 * dshear);
   EXPECT_LT(std::abs(power - out), 3 * std::hypot(dpower, dout));
 }
+
+// A 3D bed (spheres, 8 x 8 floor, stochastic floor at T_w = 0.5, lid at 40):
+// the same energy and momentum balances as in 2D.
+TEST(VibratedBed, ThreeDimensionalBedBalances)
+{
+  WalledSceneSettings s = bed(Wall{Wall::Kind::thermal, 1.0, 0.5, 0.0, 0.0});
+  s.dimension = 3;
+  s.width = 8;
+  s.height = 40;
+  s.end_time = 800;
+  s.transient = 200;
+  const JsonObject j = run_walled_scene(s, scratch("bed3d"));
+  const double in = j.number("power_injected"), din = j.number("power_injected_error");
+  const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
+  const double force = j.number("wall_force"), dforce = j.number("wall_force_error");
+  std::printf("[ measured ] 3D bed: power in %.5g +- %.2g, out %.5g +- %.2g; wall force %.5g +- %.2g, weight %.5g; "
+              "T %.4g; %g collisions/s\n",
+              in, din, out, dout, force, dforce, j.number("weight"), j.number("granular_temperature"),
+              j.number("collisions_per_second"));
+  EXPECT_LT(std::abs(in - out), 3 * std::hypot(din, dout));
+  EXPECT_LT(std::abs(force - j.number("weight")), 3 * dforce);
+}
