@@ -759,9 +759,16 @@ namespace granscale::particles
     Particle<dim> &pi = particles_[i];
     Particle<dim> &pj = particles_[j];
     Vec<dim> dr = pi.x - pj.x;
+    // minimum image: partners are in neighbouring cells, so at most one box
+    // length off (no library call to round on the collision path)
     for (int k = 0; k < dim; ++k)
       if (geometry_.periodic(k))
-        dr[k] -= box_[k] * std::nearbyint(dr[k] / box_[k]);
+        {
+          if (dr[k] > 0.5 * box_[k])
+            dr[k] -= box_[k];
+          else if (dr[k] < -0.5 * box_[k])
+            dr[k] += box_[k];
+        }
     const double distance = std::sqrt(norm_square(dr));
     Vec<dim> normal = (1.0 / distance) * dr;
     const double gn = dot(pi.v - pj.v, normal);
