@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -24,7 +25,9 @@ namespace
     std::string stderr_text, stdout_text;
   };
 
-  std::string dir() { return testing::TempDir() + "granscale_cli/"; }
+  /// A scratch directory of this process: ctest runs the tests of this file
+  /// in parallel processes, which must not share files.
+  std::string dir() { return testing::TempDir() + "granscale_cli_" + std::to_string(getpid()) + "/"; }
 
   Result run(const std::string &arguments)
   {

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -20,7 +22,11 @@ namespace kt = granscale::kinetic_theory;
 
 namespace
 {
-  std::string scratch(const std::string &name) { return testing::TempDir() + "granscale_" + name; }
+  /// Output directory of one run; the pid keeps parallel ctest processes apart.
+  std::string scratch(const std::string &name)
+  {
+    return testing::TempDir() + "granscale_" + std::to_string(getpid()) + "_" + name;
+  }
 
   HomogeneousSceneSettings elastic(int dim, int n, double nu, double end_time)
   {

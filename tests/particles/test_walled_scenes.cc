@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -13,7 +15,11 @@ using namespace granscale::particles;
 
 namespace
 {
-  std::string scratch(const std::string &name) { return testing::TempDir() + "granscale_" + name; }
+  /// Output directory of one run; the pid keeps parallel ctest processes apart.
+  std::string scratch(const std::string &name)
+  {
+    return testing::TempDir() + "granscale_" + std::to_string(getpid()) + "_" + name;
+  }
 
   WalledSceneSettings bed(Wall floor)
   {
