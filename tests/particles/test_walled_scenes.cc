@@ -159,9 +159,13 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
                   q, f, df, j.number("collisions"));
       ASSERT_TRUE(std::isfinite(df));
       if (q == 0.0)
-        EXPECT_LT(std::abs(f - 1.0 / n), 3 * df);
+        {
+          EXPECT_LT(std::abs(f - 1.0 / n), 3 * df);
+        }
       else if (q == 0.5 || q == 2.0)
-        EXPECT_GT(f - previous, 3 * std::hypot(df, previous_error)) << "N(1-r) = " << q;
+        {
+          EXPECT_GT(f - previous, 3 * std::hypot(df, previous_error)) << "N(1-r) = " << q;
+        }
       if (q == 0.0 || q == 0.5 || q == 2.0)
         {
           previous = f;
