@@ -159,15 +159,78 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
-    void declare_channel(ParameterHandler &prm)
+    /// The Particles and Run sections the walled scenes share; `defaults`
+    /// holds the scene's default N, r, t_c, end time, transient, profile bin.
+    struct WalledDefaults
+    {
+      const char *n, *restitution, *collapse_time, *end_time, *transient, *bin;
+    };
+
+    void declare_walled_particles(ParameterHandler &prm, const WalledDefaults &d)
     {
       prm.enter_subsection("Particles");
-      prm.declare_entry("Number of particles", "200", Patterns::Integer(1), "N, at least 1.");
+      prm.declare_entry("Number of particles", d.n, Patterns::Integer(1), "N, at least 1.");
       prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
-      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r in (0, 1] of particle-particle collisions.");
-      prm.declare_entry("Collapse time", "1e-4", Patterns::Double(0), "TC model t_c, for pairs and walls (0: off).");
+      prm.declare_entry("Restitution", d.restitution, Patterns::Double(0, 1),
+                        "Normal restitution coefficient r in (0, 1] of particle-particle collisions.");
+      prm.declare_entry("Collapse time", d.collapse_time, Patterns::Double(0),
+                        "TC model t_c, for pairs and walls (0: off).");
       prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "Temperature T0 > 0 of the initial Maxwellian.");
       prm.leave_subsection();
+    }
+
+    void declare_walled_run(ParameterHandler &prm, const WalledDefaults &d)
+    {
+      prm.enter_subsection("Run");
+      prm.declare_entry("End time", d.end_time, Patterns::Double(0), "Simulated time of the run (> 0).");
+      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0), "Stop after this many collisions; 0: no limit.");
+      prm.declare_entry("Transient", d.transient, Patterns::Double(0),
+                        "Samples ending before this time are left out of averages and profiles; below the end time.");
+      prm.declare_entry("Sample interval", "2", Patterns::Double(0), "Simulated time between samples (> 0).");
+      prm.declare_entry("Profile bin", d.bin, Patterns::Double(0),
+                        "Width of the bins of the profiles along the walled axis (> 0).");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
+      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+      prm.leave_subsection();
+    }
+
+    void parse_walled_particles(ParameterHandler &prm, const Checker &check, particles::WalledSceneSettings &s)
+    {
+      prm.enter_subsection("Particles");
+      s.n = prm.get_integer("Number of particles");
+      s.diameter = prm.get_double("Diameter");
+      s.restitution = prm.get_double("Restitution");
+      s.collapse_time = prm.get_double("Collapse time");
+      s.initial_temperature = prm.get_double("Initial temperature");
+      prm.leave_subsection();
+      check.positive("Particles/Diameter", s.diameter);
+      check.positive("Particles/Restitution", s.restitution);
+      check.positive("Particles/Initial temperature", s.initial_temperature);
+    }
+
+    void parse_walled_run(ParameterHandler &prm, const Checker &check, particles::WalledSceneSettings &s)
+    {
+      prm.enter_subsection("Run");
+      s.end_time = prm.get_double("End time");
+      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
+      s.transient = prm.get_double("Transient");
+      s.sample_interval = prm.get_double("Sample interval");
+      s.profile_bin = prm.get_double("Profile bin");
+      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+      check.positive("Run/End time", s.end_time);
+      check.positive("Run/Sample interval", s.sample_interval);
+      check.positive("Run/Profile bin", s.profile_bin);
+      if (s.transient >= s.end_time)
+        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
+                                      format(s.end_time));
+    }
+
+    void declare_channel(ParameterHandler &prm)
+    {
+      const WalledDefaults d{"200", "0.9", "1e-4", "3000", "1000", "1"};
+      declare_walled_particles(prm, d);
       prm.enter_subsection("Box");
       prm.declare_entry("Length", "20", Patterns::Double(0),
                         "Periodic length along the flow; a whole number of bump spacings.");
@@ -187,16 +250,7 @@ namespace granscale::app
       prm.enter_subsection("Lid");
       prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of the flat lid, in (0, 1].");
       prm.leave_subsection();
-      prm.enter_subsection("Run");
-      prm.declare_entry("End time", "3000", Patterns::Double(0), "Simulated time of the run (> 0).");
-      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0), "Stop after this many collisions; 0: no limit.");
-      prm.declare_entry("Transient", "1000", Patterns::Double(0),
-                        "Samples ending before this time are left out of averages and profiles; below the end time.");
-      prm.declare_entry("Sample interval", "2", Patterns::Double(0), "Simulated time between samples (> 0).");
-      prm.declare_entry("Profile bin", "1", Patterns::Double(0), "Width of the bins of the profiles across the channel.");
-      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
-      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
-      prm.leave_subsection();
+      declare_walled_run(prm, d);
     }
 
     particles::WalledSceneSettings parse_channel(ParameterHandler &prm, const std::string &file)
@@ -206,16 +260,7 @@ namespace granscale::app
       particles::WalledSceneSettings s;
       s.scene = "inclined_channel";
       s.dimension = 2;
-      prm.enter_subsection("Particles");
-      s.n = prm.get_integer("Number of particles");
-      s.diameter = prm.get_double("Diameter");
-      s.restitution = prm.get_double("Restitution");
-      s.collapse_time = prm.get_double("Collapse time");
-      s.initial_temperature = prm.get_double("Initial temperature");
-      prm.leave_subsection();
-      check.positive("Particles/Diameter", s.diameter);
-      check.positive("Particles/Restitution", s.restitution);
-      check.positive("Particles/Initial temperature", s.initial_temperature);
+      parse_walled_particles(prm, check, s);
       prm.enter_subsection("Box");
       s.width = prm.get_double("Length");
       s.height = prm.get_double("Height");
@@ -252,21 +297,7 @@ namespace granscale::app
       s.top = Wall{Wall::Kind::flat, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
       prm.leave_subsection();
       check.positive("Lid/Restitution", s.top.restitution);
-      prm.enter_subsection("Run");
-      s.end_time = prm.get_double("End time");
-      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
-      s.transient = prm.get_double("Transient");
-      s.sample_interval = prm.get_double("Sample interval");
-      s.profile_bin = prm.get_double("Profile bin");
-      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
-      s.quiet = prm.get_bool("Quiet");
-      prm.leave_subsection();
-      check.positive("Run/End time", s.end_time);
-      check.positive("Run/Sample interval", s.sample_interval);
-      check.positive("Run/Profile bin", s.profile_bin);
-      if (s.transient >= s.end_time)
-        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
-                                      format(s.end_time));
+      parse_walled_run(prm, check, s);
       return s;
     }
 
@@ -274,15 +305,9 @@ namespace granscale::app
     {
       if (bed)
         prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
-      prm.enter_subsection("Particles");
-      prm.declare_entry("Number of particles", bed ? "500" : "20", Patterns::Integer(1), "N, at least 1.");
-      prm.declare_entry("Diameter", bed ? "1" : "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
-      prm.declare_entry("Restitution", bed ? "0.9" : "0.95", Patterns::Double(0, 1),
-                        "Normal restitution coefficient r in (0, 1] of particle-particle collisions.");
-      prm.declare_entry("Collapse time", "1e-6", Patterns::Double(0),
-                        "TC model t_c, for pairs and walls (0: off).");
-      prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "Temperature T0 > 0 of the initial Maxwellian.");
-      prm.leave_subsection();
+      const WalledDefaults d = bed ? WalledDefaults{"500", "0.9", "1e-6", "1000", "200", "1"}
+                                   : WalledDefaults{"20", "0.95", "1e-6", "100000", "5000", "5"};
+      declare_walled_particles(prm, d);
       prm.enter_subsection("Box");
       if (bed)
         prm.declare_entry("Width", "20", Patterns::Double(0),
@@ -326,17 +351,7 @@ namespace granscale::app
                             "T_w of the thermal wall at x = 0 (> 0); the wall at x = L reflects elastically.");
           prm.leave_subsection();
         }
-      prm.enter_subsection("Run");
-      prm.declare_entry("End time", bed ? "1000" : "100000", Patterns::Double(0), "Simulated time of the run (> 0).");
-      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0), "Stop after this many collisions; 0: no limit.");
-      prm.declare_entry("Transient", bed ? "200" : "5000", Patterns::Double(0),
-                        "Samples ending before this time are left out of averages and profiles; below the end time.");
-      prm.declare_entry("Sample interval", "2", Patterns::Double(0), "Simulated time between samples (> 0).");
-      prm.declare_entry("Profile bin", bed ? "1" : "5", Patterns::Double(0),
-                        "Width of the bins of the profiles along the walled axis (> 0).");
-      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
-      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
-      prm.leave_subsection();
+      declare_walled_run(prm, d);
     }
 
     void declare_double_well(ParameterHandler &prm)
@@ -504,16 +519,7 @@ namespace granscale::app
       s.scene = prm.get("Scene");
       const bool bed = s.scene == "vibrated_bed";
       s.dimension = bed ? static_cast<int>(prm.get_integer("Dimension")) : 1; // the DLK gas is 1D
-      prm.enter_subsection("Particles");
-      s.n = prm.get_integer("Number of particles");
-      s.diameter = prm.get_double("Diameter");
-      s.restitution = prm.get_double("Restitution");
-      s.collapse_time = prm.get_double("Collapse time");
-      s.initial_temperature = prm.get_double("Initial temperature");
-      prm.leave_subsection();
-      check.positive("Particles/Diameter", s.diameter);
-      check.positive("Particles/Restitution", s.restitution);
-      check.positive("Particles/Initial temperature", s.initial_temperature);
+      parse_walled_particles(prm, check, s);
       prm.enter_subsection("Box");
       if (bed)
         s.width = prm.get_double("Width");
@@ -574,21 +580,7 @@ namespace granscale::app
           s.bottom = Wall{Wall::Kind::thermal, 1.0, t_w, 0.0, 0.0};
           s.top = Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0};
         }
-      prm.enter_subsection("Run");
-      s.end_time = prm.get_double("End time");
-      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
-      s.transient = prm.get_double("Transient");
-      s.sample_interval = prm.get_double("Sample interval");
-      s.profile_bin = prm.get_double("Profile bin");
-      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
-      s.quiet = prm.get_bool("Quiet");
-      prm.leave_subsection();
-      check.positive("Run/End time", s.end_time);
-      check.positive("Run/Sample interval", s.sample_interval);
-      check.positive("Run/Profile bin", s.profile_bin);
-      if (s.transient >= s.end_time)
-        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
-                                      format(s.end_time));
+      parse_walled_run(prm, check, s);
       return s;
     }
 
