@@ -888,19 +888,31 @@ namespace granscale::particles
                 ++counts_.resting;
               }
           }
-        const double de = 0.5 * (norm_square(w) - norm_square(v));
-        flush_kinetic_integral();
-        if (wall.kind != Wall::Kind::flat || de > 0.0)
-          window_.energy_injected += de;
-        else
-          window_.energy_dissipated -= de;
-        window_.wall_energy[axis_code] += de;
-        window_.wall_impulse[axis_code] += w[k] - v[k];
-        window_.wall_shear[axis_code] += w[0] - v[0];
-        ++window_.wall_hits[axis_code];
-        change_velocity(i, w);
-        ++counts_.wall_hits;
+        book_wall_hit(i, axis_code, v, w, wall.kind != Wall::Kind::flat);
       }
+  }
+
+  // Energy, impulse and count of a wall hit, then the new velocity.  Energy a
+  // driving wall (thermal, vibrating, moving) exchanges is booked as injected
+  // (net, either sign); a passive wall (flat, bumpy) only dissipates, except
+  // what the resting-particle rule adds.
+  template <int dim, class Forcing, class Geometry>
+  void Engine<dim, Forcing, Geometry>::book_wall_hit(int i, int axis_code, const Vec<dim> &v, const Vec<dim> &w,
+                                                     bool driving)
+  {
+    const int k = axis_code / 2;
+    const double de = 0.5 * (norm_square(w) - norm_square(v));
+    flush_kinetic_integral();
+    if (driving || de > 0.0)
+      window_.energy_injected += de;
+    else
+      window_.energy_dissipated -= de;
+    window_.wall_energy[axis_code] += de;
+    window_.wall_impulse[axis_code] += w[k] - v[k];
+    window_.wall_shear[axis_code] += w[0] - v[0];
+    ++window_.wall_hits[axis_code];
+    change_velocity(i, w);
+    ++counts_.wall_hits;
   }
 
   // A particle meets fixed bump m of a bumpy floor: the collision rule with an
@@ -945,19 +957,8 @@ namespace granscale::particles
                 ++counts_.resting;
               }
           }
-        const double de = 0.5 * (norm_square(w) - norm_square(v));
-        flush_kinetic_integral();
-        if (de > 0.0)
-          window_.energy_injected += de;
-        else
-          window_.energy_dissipated -= de;
-        window_.wall_energy[axis_code] += de;
-        window_.wall_impulse[axis_code] += w[k] - v[k];
-        window_.wall_shear[axis_code] += w[0] - v[0];
-        ++window_.wall_hits[axis_code];
         ++wall_hits_[i];
-        change_velocity(i, w);
-        ++counts_.wall_hits;
+        book_wall_hit(i, axis_code, v, w, false);
       }
   }
 

@@ -243,6 +243,7 @@ namespace granscale::particles
     void kick(int i);
     void hit_wall(int i, int axis_code, int bump);
     void hit_bump(int i, int axis_code, int bump);
+    void book_wall_hit(int i, int axis_code, const Vec<dim> &v, const Vec<dim> &w, bool driving);
     void advance(int i);
     void flush_kinetic_integral();
     void change_velocity(int i, const Vec<dim> &v_new);
