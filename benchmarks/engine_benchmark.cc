@@ -96,6 +96,25 @@ static void BM_PolicyCost_IdleBath(benchmark::State &state)
 BENCHMARK(BM_PolicyCost_NoForcing)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PolicyCost_IdleBath)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// Timed loop of the walled cases: advance by `step` time units per iteration.
+template <class EngineType>
+void time_walled(benchmark::State &state, EngineType &engine, double step)
+{
+  const EventCounts before = engine.counts();
+  double t = engine.clock();
+  for (auto _ : state)
+    {
+      t += step;
+      engine.run(t);
+    }
+  const EventCounts after = engine.counts();
+  state.counters["collisions/s"] =
+    benchmark::Counter(double(after.collisions - before.collisions), benchmark::Counter::kIsRate);
+  state.counters["events/s"] = benchmark::Counter(double(after.events() - before.events()), benchmark::Counter::kIsRate);
+  state.counters["wall hits/coll"] =
+    double(after.wall_hits - before.wall_hits) / double(after.collisions - before.collisions);
+}
+
 // A 2D vibrated bed, N = 1e4: width 200, height 300, g = 0.1, r = 0.9 (TC
 // t_c = 1e-4), zero-amplitude floor A w = 1 (w = 100), lid r_w = 0.9; timed
 // after 200 time units of settling.
@@ -122,19 +141,7 @@ static void BM_VibratedBed(benchmark::State &state)
   engine.run(200.0);
   engine.synchronize();
   engine.sort_spatially();
-  const EventCounts before = engine.counts();
-  double t = engine.clock();
-  for (auto _ : state)
-    {
-      t += 5.0;
-      engine.run(t);
-    }
-  const EventCounts after = engine.counts();
-  state.counters["collisions/s"] =
-    benchmark::Counter(double(after.collisions - before.collisions), benchmark::Counter::kIsRate);
-  state.counters["events/s"] = benchmark::Counter(double(after.events() - before.events()), benchmark::Counter::kIsRate);
-  state.counters["wall hits/coll"] =
-    double(after.wall_hits - before.wall_hits) / double(after.collisions - before.collisions);
+  time_walled(state, engine, 5.0);
 }
 BENCHMARK(BM_VibratedBed)->ArgName("moving_floor")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
@@ -166,19 +173,7 @@ static void BM_InclinedChannel(benchmark::State &state)
   engine.run(20.0);
   engine.synchronize();
   engine.sort_spatially();
-  const EventCounts before = engine.counts();
-  double t = engine.clock();
-  for (auto _ : state)
-    {
-      t += 0.2;
-      engine.run(t);
-    }
-  const EventCounts after = engine.counts();
-  state.counters["collisions/s"] =
-    benchmark::Counter(double(after.collisions - before.collisions), benchmark::Counter::kIsRate);
-  state.counters["events/s"] = benchmark::Counter(double(after.events() - before.events()), benchmark::Counter::kIsRate);
-  state.counters["wall hits/coll"] =
-    double(after.wall_hits - before.wall_hits) / double(after.collisions - before.collisions);
+  time_walled(state, engine, 0.2);
 }
 BENCHMARK(BM_InclinedChannel)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
