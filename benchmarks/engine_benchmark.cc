@@ -115,18 +115,19 @@ void time_walled(benchmark::State &state, EngineType &engine, double step)
     double(after.wall_hits - before.wall_hits) / double(after.collisions - before.collisions);
 }
 
-// A 2D vibrated bed, N = 1e4: width 200, height 300, g = 0.1, r = 0.9 (TC
-// t_c = 1e-4), zero-amplitude floor A w = 1 (w = 100), lid r_w = 0.9; timed
-// after 200 time units of settling.
+// A 2D vibrated bed, N = 1e4, fluidized as in studies/vibrated_bed_2d.prm:
+// width 1250 (8 particles per unit width), height 60, g = 0.1, r = 0.9 (TC
+// t_c = 1e-4), floor A = 0.1, w = 20 (zero-amplitude rule, or the floor that
+// moves), lid r_w = 0.9; timed after 100 time units of settling.
 static void BM_VibratedBed(benchmark::State &state)
 {
   const int n = 10000;
-  const Vec<2> box{{200.0, 300.0}};
+  const Vec<2> box{{1250.0, 60.0}};
   WalledBox<2> geometry;
   geometry.gravity = Vec<2>{{0.0, -0.1}};
   geometry.is_periodic[1] = false;
   const bool moving = state.range(0) == 1;
-  geometry.lower[1] = Wall{moving ? Wall::Kind::sinusoidal : Wall::Kind::vibrating, 0.9, 1.0, 0.01, 100.0};
+  geometry.lower[1] = Wall{moving ? Wall::Kind::sinusoidal : Wall::Kind::vibrating, 0.9, 1.0, 0.1, 20.0};
   geometry.upper[1] = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
   EngineSettings settings;
   settings.n = n;
@@ -134,11 +135,11 @@ static void BM_VibratedBed(benchmark::State &state)
   settings.collapse_time = 1e-4;
   Engine<2, NoForcing, WalledBox<2>> engine(settings, box, NoForcing(), geometry);
   RandomStream rng(2);
-  auto x = random_positions<2>(n, Vec<2>{{box[0], box[1] - 1.1}}, 1.0, rng);
+  auto x = random_positions<2>(n, Vec<2>{{box[0], box[1] - 1.3}}, 1.0, rng);
   for (auto &p : x)
-    p[1] += 0.55;
+    p[1] += 0.75; // above the moving floor's highest point, 2A + sigma/2
   engine.set_state(x, maxwellian_velocities<2>(n, 1.0, rng));
-  engine.run(200.0);
+  engine.run(100.0);
   engine.synchronize();
   engine.sort_spatially();
   time_walled(state, engine, 5.0);
