@@ -96,6 +96,21 @@ static void BM_PolicyCost_IdleBath(benchmark::State &state)
 BENCHMARK(BM_PolicyCost_NoForcing)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_PolicyCost_IdleBath)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// Start of the walled cases: random disks placed in a band of height
+// L_y - margin lifted by `lift`, Maxwellian at T = 1, run for `time`, sorted.
+template <class EngineType>
+void settle(EngineType &engine, const Vec<2> &box, double lift, double margin, double time)
+{
+  RandomStream rng(2);
+  auto x = random_positions<2>(engine.size(), Vec<2>{{box[0], box[1] - margin}}, 1.0, rng);
+  for (auto &p : x)
+    p[1] += lift;
+  engine.set_state(x, maxwellian_velocities<2>(engine.size(), 1.0, rng));
+  engine.run(time);
+  engine.synchronize();
+  engine.sort_spatially();
+}
+
 // Timed loop of the walled cases: advance by `step` time units per iteration.
 template <class EngineType>
 void time_walled(benchmark::State &state, EngineType &engine, double step)
@@ -129,19 +144,8 @@ static void BM_VibratedBed(benchmark::State &state)
   const bool moving = state.range(0) == 1;
   geometry.lower[1] = Wall{moving ? Wall::Kind::sinusoidal : Wall::Kind::vibrating, 0.9, 1.0, 0.1, 20.0};
   geometry.upper[1] = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
-  EngineSettings settings;
-  settings.n = n;
-  settings.restitution = 0.9;
-  settings.collapse_time = 1e-4;
-  Engine<2, NoForcing, WalledBox<2>> engine(settings, box, NoForcing(), geometry);
-  RandomStream rng(2);
-  auto x = random_positions<2>(n, Vec<2>{{box[0], box[1] - 1.3}}, 1.0, rng);
-  for (auto &p : x)
-    p[1] += 0.75; // above the moving floor's highest point, 2A + sigma/2
-  engine.set_state(x, maxwellian_velocities<2>(n, 1.0, rng));
-  engine.run(100.0);
-  engine.synchronize();
-  engine.sort_spatially();
+  Engine<2, NoForcing, WalledBox<2>> engine(engine_settings(n, 1.0, 0.9, 1e-4), box, NoForcing(), geometry);
+  settle(engine, box, 0.75, 1.3, 100.0); // start above the moving floor's highest point, 2A + sigma/2
   time_walled(state, engine, 5.0);
 }
 BENCHMARK(BM_VibratedBed)->ArgName("moving_floor")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(3.0);
@@ -161,19 +165,8 @@ static void BM_InclinedChannel(benchmark::State &state)
   geometry.is_periodic[1] = false;
   geometry.lower[1] = Wall{Wall::Kind::bumpy, 0.8, 1.0, 0.0, 0.0};
   geometry.upper[1] = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
-  EngineSettings settings;
-  settings.n = n;
-  settings.restitution = 0.9;
-  settings.collapse_time = 1e-4;
-  Engine<2, NoForcing, WalledBox<2>> engine(settings, box, NoForcing(), geometry);
-  RandomStream rng(2);
-  auto x = random_positions<2>(n, Vec<2>{{box[0], box[1] - 2.0}}, 1.0, rng);
-  for (auto &p : x)
-    p[1] += 1.0;
-  engine.set_state(x, maxwellian_velocities<2>(n, 1.0, rng));
-  engine.run(20.0);
-  engine.synchronize();
-  engine.sort_spatially();
+  Engine<2, NoForcing, WalledBox<2>> engine(engine_settings(n, 1.0, 0.9, 1e-4), box, NoForcing(), geometry);
+  settle(engine, box, 1.0, 2.0, 20.0); // start above the bumps
   time_walled(state, engine, 0.2);
 }
 BENCHMARK(BM_InclinedChannel)->Unit(benchmark::kMillisecond)->MinTime(3.0);
