@@ -20,3 +20,9 @@ target_link_libraries(test_cli PRIVATE GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE GRANSCALE_BINARY="$<TARGET_FILE:granscale>")
 add_dependencies(test_cli granscale)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Continuum closures and wall laws: templates without deal.II, build in seconds.
+add_executable(test_closures continuum/test_closures.cc)
+target_link_libraries(test_closures PRIVATE granscale_closures GTest::gtest_main)
+target_include_directories(test_closures PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_closures DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

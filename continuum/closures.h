@@ -1,0 +1,205 @@
+// Constitutive closures of the granular Navier-Stokes equations, selected by
+// name at run time: pressure, shear and bulk viscosity, thermal
+// conductivity, the extra heat-flux coefficient mu (q = -kappa grad T -
+// mu grad n) and the cooling rate zeta (homogeneous gas: dT/dt = -zeta T).
+//
+// Units: particle mass 1, k_B = 1, lengths in any unit with diameter sigma.
+// Formulas and sources: docs/models.md, "Continuum closures"; the elastic
+// and dilute limits are checked in tests/continuum/test_closures.cc.
+// The functions are templates on the scalar type so that the solvers get
+// exact Jacobians through continuum/dual.h.  No deal.II here.
+#pragma once
+
+#include "continuum/dual.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace granscale::continuum
+{
+  /// The pair correlation at contact chi(nu).
+  enum class RadialDistribution
+  {
+    henderson,         ///< disks: (1 - 7 nu/16)/(1 - nu)^2
+    carnahan_starling, ///< spheres: (1 - nu/2)/(1 - nu)^3
+    torquato           ///< the above up to freezing, then chi_f (nu_c - nu_f)/(nu_c - nu): diverges at rcp
+  };
+
+  /// The closure family.
+  enum class ClosureKind
+  {
+    jenkins_richman, ///< Enskog transport at alpha -> 1, Maxwellian cooling, Fourier heat flux only
+    sonine           ///< first-Sonine inelastic kinetic theory with a2 and the mu term
+  };
+
+  /// Which a2 enters the Sonine closure (and the cooling rate).
+  enum class SonineA2
+  {
+    cooling,     ///< van Noije-Ernst a2 of the homogeneous cooling state
+    white_noise, ///< van Noije-Ernst a2 under white-noise driving
+    zero         ///< Maxwellian: a2 = 0
+  };
+
+  struct ClosureSettings
+  {
+    ClosureKind kind = ClosureKind::jenkins_richman;
+    RadialDistribution radial_distribution = RadialDistribution::henderson;
+    SonineA2 a2 = SonineA2::cooling;
+    int dimension = 2;
+    double restitution = 0.9;
+    double diameter = 1.0;
+    /// Sonine closure: include the mu grad n heat flux (false: Fourier only).
+    bool heat_flux_mu = true;
+  };
+
+  ClosureKind closure_kind_from_name(const std::string &name);
+  RadialDistribution radial_distribution_from_name(const std::string &name);
+  SonineA2 sonine_a2_from_name(const std::string &name);
+  std::string name(ClosureKind kind);
+  std::string name(RadialDistribution g);
+
+  /// Freezing and random-close-packing fractions used by the Torquato form.
+  inline double freezing_fraction(int dim) { return dim == 2 ? 0.69 : 0.49; }
+  inline double random_close_packing(int dim) { return dim == 2 ? 0.82 : 0.64; }
+
+  /// Largest solid fraction at which chi is finite.
+  inline double maximum_solid_fraction(const ClosureSettings &s)
+  {
+    return s.radial_distribution == RadialDistribution::torquato ? random_close_packing(s.dimension) : 1.0;
+  }
+
+  /// Volume of one particle: sigma, pi sigma^2/4, pi sigma^3/6.
+  inline double particle_volume(int dim, double sigma)
+  {
+    return dim == 1 ? sigma : dim == 2 ? M_PI * sigma * sigma / 4.0 : M_PI * sigma * sigma * sigma / 6.0;
+  }
+
+  namespace detail
+  {
+    template <typename S>
+    S henderson(const S &nu)
+    {
+      return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+    }
+    template <typename S>
+    S carnahan_starling(const S &nu)
+    {
+      return (1.0 - 0.5 * nu) / ((1.0 - nu) * (1.0 - nu) * (1.0 - nu));
+    }
+  } // namespace detail
+
+  /// chi(nu); NaN outside the range where the chosen form is finite.
+  template <typename S>
+  S contact_value(const ClosureSettings &s, const S &nu)
+  {
+    if (!(value(nu) >= 0.0) || !(value(nu) < maximum_solid_fraction(s)))
+      return S(std::numeric_limits<double>::quiet_NaN());
+    auto plain = [&](const auto &x) {
+      return s.dimension == 2 ? detail::henderson(x) : detail::carnahan_starling(x);
+    };
+    switch (s.radial_distribution)
+      {
+        case RadialDistribution::henderson:
+          return detail::henderson(nu);
+        case RadialDistribution::carnahan_starling:
+          return detail::carnahan_starling(nu);
+        case RadialDistribution::torquato:
+          {
+            const double nu_f = freezing_fraction(s.dimension), nu_c = random_close_packing(s.dimension);
+            if (value(nu) <= nu_f)
+              return plain(nu);
+            return plain(nu_f) * (nu_c - nu_f) / (nu_c - nu);
+          }
+      }
+    return S(std::numeric_limits<double>::quiet_NaN());
+  }
+
+  /// The a2 that enters the closure.
+  double sonine_a2(const ClosureSettings &s);
+
+  template <typename S>
+  struct Transport
+  {
+    S pressure;       ///< p
+    S viscosity;      ///< eta (shear)
+    S bulk_viscosity; ///< lambda
+    S conductivity;   ///< kappa
+    S mu;             ///< q = -kappa grad T - mu grad n
+    S cooling_rate;   ///< zeta: the energy equation's sink is (d/2) n T zeta
+  };
+
+  /// Pressure and cooling rate in any dimension (what the homogeneous problem needs):
+  /// p = n T [1 + 2^(d-1) nu chi (1 + alpha)/2], zeta = (1 - alpha^2)(1 + 3 a2/16) omega / d.
+  template <typename S>
+  void pressure_and_cooling(const ClosureSettings &s, const S &n, const S &T, S &p, S &zeta)
+  {
+    using std::sqrt;
+    const double a = s.restitution, sigma = s.diameter;
+    const S nu = n * particle_volume(s.dimension, sigma);
+    const S chi = contact_value(s, nu);
+    p = n * T * (1.0 + std::pow(2.0, s.dimension - 1) * nu * chi * 0.5 * (1.0 + a));
+    S omega;
+    if (s.dimension == 1)
+      omega = 2.0 * n * chi * sqrt(T / M_PI);
+    else if (s.dimension == 2)
+      omega = 2.0 * std::sqrt(M_PI) * n * sigma * chi * sqrt(T);
+    else
+      omega = 4.0 * std::sqrt(M_PI) * n * sigma * sigma * chi * sqrt(T);
+    zeta = (1.0 - a * a) * (1.0 + 3.0 * sonine_a2(s) / 16.0) * omega / double(s.dimension);
+  }
+
+  /// All transport coefficients of disks (dimension 2) at number density n and temperature T.
+  /// The formulas are those of shared/reference/kinetic-theory.md section 5, with the elastic
+  /// limits checked against 2D Enskog in tests/continuum/test_closures.cc.
+  template <typename S>
+  Transport<S> transport(const ClosureSettings &s, const S &n, const S &T)
+  {
+    using std::sqrt;
+    if (s.dimension != 2)
+      throw std::invalid_argument("transport coefficients are implemented for disks (dimension 2) only");
+    Transport<S> t;
+    pressure_and_cooling(s, n, T, t.pressure, t.cooling_rate);
+    const double sigma = s.diameter;
+    const S nu = n * particle_volume(2, sigma);
+    const S chi = contact_value(s, nu);
+    const S eta0 = sqrt(T / M_PI) / (2.0 * sigma);
+    const S kappa0 = (2.0 / sigma) * sqrt(T / M_PI);
+    if (s.kind == ClosureKind::jenkins_richman)
+      {
+        // 2D Enskog transport (alpha = 1); the inelasticity enters p and zeta only.
+        t.viscosity = eta0 * (1.0 / chi + 2.0 * nu + (1.0 + 8.0 / M_PI) * nu * nu * chi);
+        t.bulk_viscosity = eta0 * (16.0 / M_PI) * nu * nu * chi;
+        t.conductivity = kappa0 * (1.0 / chi + 3.0 * nu + (9.0 / 4.0 + 4.0 / M_PI) * nu * nu * chi);
+        t.mu = S(0.0);
+        return t;
+      }
+    const double a = s.restitution, a2 = sonine_a2(s);
+    const S zeta_star = 0.5 * chi * (1.0 - a * a) * (1.0 + 3.0 * a2 / 16.0);
+    const S nu_eta = 0.125 * chi * (7.0 - 3.0 * a) * (1.0 + a) * (1.0 - a2 / 32.0);
+    const S eta_k = (1.0 - 0.25 * (1.0 + a) * (1.0 - 3.0 * a) * nu * chi) / (nu_eta - 0.5 * zeta_star);
+    const S gamma = (8.0 / M_PI) * (1.0 + a) * nu * nu * chi * (1.0 - a2 / 16.0);
+    t.viscosity = eta0 * (eta_k * (1.0 + 0.5 * (1.0 + a) * nu * chi) + 0.5 * gamma);
+    t.bulk_viscosity = eta0 * gamma;
+    const S nu_kappa = 0.5 * chi * (1.0 + a) * (0.5 + (15.0 / 8.0) * (1.0 - a) + (14.0 - 6.0 * a) * a2 / 512.0);
+    const S p_star = 1.0 + (1.0 + a) * nu * chi;
+    const S kappa_k = 0.5 *
+                      (1.0 + (1.0 + p_star) * a2 + (3.0 / 8.0) * (1.0 + a) * (1.0 + a) * nu * chi *
+                                                       (2.0 * a - 1.0 + (1.0 + a) * a2)) /
+                      (nu_kappa - 2.0 * zeta_star);
+    t.conductivity =
+      kappa0 * (kappa_k * (1.0 + 0.75 * (1.0 + a) * nu * chi) + (2.0 / M_PI) * (1.0 + a) * nu * nu * chi * (1.0 + 7.0 * a2 / 16.0));
+    if (s.heat_flux_mu && a < 1.0)
+      {
+        // mu* = n mu / (T kappa0) = 2 zeta* [kappa_k* + a2/(4 zeta*)] / (2 nu_kappa* - 3 zeta*):
+        // the kinetic (dilute-form) coefficient with the Enskog chi in zeta*, nu_kappa*, kappa_k*;
+        // the collisional-transfer part of the dense mu (Garzo-Dufty 1999) is not included.
+        const S mu_star = (2.0 * zeta_star * kappa_k + 0.5 * a2) / (2.0 * nu_kappa - 3.0 * zeta_star);
+        t.mu = mu_star * T * kappa0 / n;
+      }
+    else
+      t.mu = S(0.0);
+    return t;
+  }
+} // namespace granscale::continuum

@@ -1,0 +1,162 @@
+// Steady one-dimensional granular hydrodynamics of disks: the vibrated bed
+// (hydrostatic and energy balance, u = 0) and the fully developed flow down
+// an inclined channel (both momentum balances and the energy balance).
+// Finite elements of deal.II in y, Newton's method through SUNDIALS KINSOL
+// with the exact Jacobian (continuum/dual.h), unknowns ln n, ln T (and u)
+// so that n and T stay positive.  Equations, weak forms and boundary
+// conditions: docs/models.md, "Continuum model".
+//
+// This header has no deal.II in it; steady_1d.cc does.
+#pragma once
+
+#include "common/json.h"
+#include "continuum/closures.h"
+#include "continuum/dual.h"
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granscale::continuum
+{
+  /// A boundary of the 1D domain and its hydrodynamic boundary condition.
+  struct WallModel
+  {
+    enum class Kind
+    {
+      thermal,    ///< flux-weighted Maxwellian at T_w: q_in = F (d+1)/2 (T_w - T)
+      vibrating,  ///< the seed's zero-amplitude wall v' = -r_w v + (1 + r_w) A w cos(w t)
+      stochastic, ///< the seed's stochastic wall: a thermal wall at T_w = (A w)^2 / 2
+      flat,       ///< flat, smooth, inelastic (r_w): no shear traction, loss F (1 - r_w^2) T
+      open,       ///< no wall: zero heat flux at the (far) end of the domain
+      bumpy       ///< fixed disks of diameter d_w at spacing s, restitution r_w: slip traction and energy
+    };
+    Kind kind = Kind::flat;
+    double restitution = 1.0;
+    double temperature = 1.0;
+    double amplitude = 0.0;
+    double frequency = 0.0;
+    double bump_diameter = 1.0;
+    double bump_spacing = 1.0;
+  };
+
+  WallModel::Kind wall_kind_from_name(const std::string &name);
+  std::string name(WallModel::Kind kind);
+
+  /// <sin^2 beta> over the contact angles of a bumpy wall (uniform in |beta| < beta_max,
+  /// sin beta_max = min(1, s / (sigma + d_w))).
+  double bump_sin2(const WallModel &wall, double sigma);
+
+  /// Fluxes through a wall, per unit length of wall, for the gas state at the wall.
+  /// F = n_c sqrt(T / 2 pi) is the rate of hits, n_c = p / T the contact density.
+  template <typename S>
+  struct WallFluxes
+  {
+    S energy_into_gas; ///< fluctuation energy flux from the wall into the gas
+    S traction;        ///< tangential force per length the wall exerts against the slip (>= 0 for slip > 0)
+  };
+
+  template <typename S>
+  WallFluxes<S> wall_fluxes(const WallModel &w, int dim, double sigma, const S &p, const S &T, const S &slip)
+  {
+    using std::sqrt;
+    WallFluxes<S> f{S(0.0), S(0.0)};
+    const S rate = (p / T) * sqrt(T / (2.0 * M_PI));
+    const double r = w.restitution;
+    switch (w.kind)
+      {
+        case WallModel::Kind::thermal:
+          f.energy_into_gas = rate * (0.5 * (dim + 1)) * (w.temperature - T);
+          break;
+        case WallModel::Kind::stochastic:
+          {
+            const double t_w = 0.5 * std::pow(w.amplitude * w.frequency, 2);
+            f.energy_into_gas = rate * (0.5 * (dim + 1)) * (t_w - T);
+            break;
+          }
+        case WallModel::Kind::vibrating:
+          {
+            const double v = w.amplitude * w.frequency;
+            f.energy_into_gas = rate * (0.25 * (1.0 + r) * (1.0 + r) * v * v - (1.0 - r * r) * T);
+            break;
+          }
+        case WallModel::Kind::flat:
+          f.energy_into_gas = -rate * (1.0 - r * r) * T;
+          break;
+        case WallModel::Kind::open:
+          break;
+        case WallModel::Kind::bumpy:
+          {
+            const double s2 = bump_sin2(w, sigma), c2 = 1.0 - s2;
+            f.traction = (1.0 + r) * s2 * rate * slip;
+            const S loss = 0.5 * (1.0 - r * r) * ((T + slip * slip) * s2 + 2.0 * T * c2);
+            f.energy_into_gas = slip * f.traction - rate * loss;
+            break;
+          }
+      }
+    return f;
+  }
+
+  /// A manufactured solution for the convergence test: ln n, ln T, u and their
+  /// y-derivatives at y (as Dual<1> numbers in y).
+  using ManufacturedSolution = std::function<std::array<Dual<1>, 3>(double y)>;
+
+  struct Steady1dSettings
+  {
+    enum class Problem
+    {
+      vibrated_bed,
+      inclined_channel
+    };
+    Problem problem = Problem::vibrated_bed;
+    ClosureSettings closure;
+    double gravity = 1.0;
+    /// Bed: angle of the tilted plane, g_y = g sin(theta) (90: vertical).
+    /// Channel: inclination phi, g_x = g sin(phi), g_y = g cos(phi).
+    double inclination_degrees = 90.0;
+    double height = 50.0;          ///< domain [0, H]
+    double mass_per_width = 20.0;  ///< integral of n over y (particles per unit width)
+    WallModel bottom, top;
+
+    // numerics
+    int degree = 2;
+    int cells = 64;
+    double grading = 1.0; ///< ratio of the largest to the smallest cell (refined toward the walls)
+    double tolerance = 1e-10; ///< scaled residual (each row over its magnitude)
+    int max_newton_iterations = 60;
+    std::string continuation = "auto"; ///< auto | none | mass | restitution
+    double continuation_start = 0.0;   ///< start value (0: a dilute mass, or r = 0.99)
+    int max_continuation_steps = 200;
+    int output_points_per_cell = 4;
+    bool quiet = true;
+
+    /// Tests only: solve the problem whose exact solution this is (manufactured solutions).
+    ManufacturedSolution manufactured;
+  };
+
+  struct Steady1dSolution
+  {
+    bool converged = false;
+    std::string message;
+    // profiles at output points
+    std::vector<double> y, n, nu, T, u, p, q, eta, kappa, mu;
+    unsigned int dofs = 0, cells = 0;
+    unsigned int newton_iterations = 0;    ///< summed over all solves
+    unsigned int continuation_steps = 0;   ///< successful continuation steps (0: solved directly)
+    double residual = 0;                   ///< final scaled max-norm residual
+    double wall_seconds = 0;
+    double mass = 0;
+    double energy_in_bottom = 0, energy_out_top = 0, dissipation = 0, viscous_heating = 0;
+    double shear_traction_bottom = 0;
+    /// Manufactured-solution runs: L2 errors of ln n, ln T and u.
+    std::array<double, 3> l2_error{{0, 0, 0}};
+  };
+
+  /// Solve; never throws for a non-converging solve (converged = false, message says why),
+  /// throws std::invalid_argument for impossible settings.
+  Steady1dSolution solve_steady_1d(const Steady1dSettings &s);
+
+  /// Solve and write summary.json, profiles.h5 and profiles.vtu into `output_dir` ("" : nothing).
+  JsonObject run_steady_1d(const Steady1dSettings &s, const std::string &output_dir);
+} // namespace granscale::continuum

@@ -1,0 +1,226 @@
+// The closures against their elastic (2D Enskog) and dilute limits, the
+// cooling rate against the collision-counted energy loss, and the automatic
+// derivatives against finite differences.
+#include "common/kinetic_theory.h"
+#include "continuum/closures.h"
+#include "continuum/steady_1d.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granscale;
+using namespace granscale::continuum;
+
+namespace
+{
+  ClosureSettings disks(ClosureKind kind, double alpha)
+  {
+    ClosureSettings s;
+    s.kind = kind;
+    s.restitution = alpha;
+    return s;
+  }
+  double density(double nu) { return nu / particle_volume(2, 1.0); }
+} // namespace
+
+// Elastic limit: both closures reproduce 2D Enskog (Gass 1971), written here independently.
+TEST(Closures, ElasticLimitIsTwoDimensionalEnskog)
+{
+  for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+    for (double nu : {1e-6, 0.05, 0.2, 0.4, 0.6})
+      {
+        const ClosureSettings s = disks(kind, 1.0);
+        const double n = density(nu), T = 1.7;
+        const Transport<double> t = transport(s, n, T);
+        const double chi = (1 - 7 * nu / 16) / ((1 - nu) * (1 - nu));
+        const double eta0 = std::sqrt(T / M_PI) / 2, kappa0 = 2 * std::sqrt(T / M_PI);
+        EXPECT_NEAR(t.viscosity / eta0, 1 / chi + 2 * nu + (1 + 8 / M_PI) * nu * nu * chi, 1e-12) << nu;
+        EXPECT_NEAR(t.conductivity / kappa0, 1 / chi + 3 * nu + (9.0 / 4 + 4 / M_PI) * nu * nu * chi, 1e-12) << nu;
+        EXPECT_NEAR(t.bulk_viscosity / eta0, (16 / M_PI) * nu * nu * chi, 1e-12) << nu;
+        EXPECT_NEAR(t.pressure / (n * T), kinetic_theory::compressibility_factor(2, nu), 1e-12) << nu;
+        EXPECT_EQ(t.mu, 0.0);
+        EXPECT_EQ(t.cooling_rate, 0.0);
+      }
+}
+
+// Dilute limit of the Sonine closure: eta* = 1/(nu_eta* - zeta*/2), kappa* = (1/2)(1 + 2 a2)/(nu_kappa* - 2 zeta*),
+// mu* = 2 zeta* [kappa* + a2/(4 zeta*)] / (2 nu_kappa* - 3 zeta*), with chi = 1.
+TEST(Closures, SonineDiluteLimit)
+{
+  for (double a : {0.9, 0.7, 0.5})
+    {
+      const ClosureSettings s = disks(ClosureKind::sonine, a);
+      const double a2 = kinetic_theory::sonine_a2_cooling(2, a);
+      EXPECT_NEAR(sonine_a2(s), a2, 1e-15);
+      const double n = density(1e-9), T = 0.8;
+      const Transport<double> t = transport(s, n, T);
+      const double eta0 = std::sqrt(T / M_PI) / 2, kappa0 = 2 * std::sqrt(T / M_PI);
+      const double zeta = 0.5 * (1 - a * a) * (1 + 3 * a2 / 16);
+      const double nu_eta = (7 - 3 * a) * (1 + a) * (1 - a2 / 32) / 8;
+      const double nu_kappa = 0.5 * (1 + a) * (0.5 + 15 * (1 - a) / 8 + (14 - 6 * a) * a2 / 512);
+      const double eta_star = 1 / (nu_eta - zeta / 2), kappa_star = 0.5 * (1 + 2 * a2) / (nu_kappa - 2 * zeta);
+      const double mu_star = 2 * zeta * (kappa_star + a2 / (4 * zeta)) / (2 * nu_kappa - 3 * zeta);
+      EXPECT_NEAR(t.viscosity / eta0, eta_star, 1e-7 * eta_star) << a;
+      EXPECT_NEAR(t.conductivity / kappa0, kappa_star, 1e-7 * kappa_star) << a;
+      EXPECT_NEAR(t.mu * n / (T * kappa0), mu_star, 1e-7 * mu_star) << a;
+      // Inelastic dilute gases conduct better than elastic ones (kappa* > 1) and have mu > 0.
+      EXPECT_GT(kappa_star, 1.0);
+      EXPECT_GT(mu_star, 0.0);
+    }
+}
+
+// The energy equation's sink (d/2) n T zeta equals the energy lost in collisions per unit volume and time,
+// (1 - alpha^2) <m (g.n)^2/4> (n omega / 2) = (1 - alpha^2) n omega T / 2 (Maxwellian), with omega the Enskog
+// collision frequency of common/kinetic_theory.h, in 1, 2 and 3 dimensions.
+TEST(Closures, CoolingSinkEqualsCollisionalLoss)
+{
+  for (int d = 1; d <= 3; ++d)
+    for (double nu : {0.01, 0.2, 0.4})
+      for (double a : {0.95, 0.6})
+        {
+          ClosureSettings s = disks(ClosureKind::jenkins_richman, a);
+          s.dimension = d;
+          s.radial_distribution = d == 3 ? RadialDistribution::carnahan_starling : RadialDistribution::henderson;
+          if (d == 1)
+            continue; // Henderson is not the rod chi; rods are not a continuum target
+          const double n = nu / particle_volume(d, 1.0), T = 2.3;
+          double p, zeta;
+          pressure_and_cooling(s, n, T, p, zeta);
+          const double omega = kinetic_theory::collision_frequency(d, n, nu, T);
+          EXPECT_NEAR(0.5 * d * n * T * zeta, (1 - a * a) * n * omega * T / 2, 1e-12 * n * omega * T) << d << nu;
+          EXPECT_NEAR(p / (n * T), kinetic_theory::compressibility_factor(d, nu, a), 1e-12);
+        }
+}
+
+// The a2 correction enters the Sonine cooling rate as (1 + 3 a2/16) (Haff slope of kinetic_theory.h).
+TEST(Closures, SonineCoolingCarriesA2)
+{
+  const double a = 0.7, nu = 0.1, n = density(nu), T = 1;
+  double p, zeta_jr, zeta_s;
+  pressure_and_cooling(disks(ClosureKind::jenkins_richman, a), n, T, p, zeta_jr);
+  pressure_and_cooling(disks(ClosureKind::sonine, a), n, T, p, zeta_s);
+  EXPECT_NEAR(zeta_s / zeta_jr, 1 + 3 * kinetic_theory::sonine_a2_cooling(2, a) / 16, 1e-14);
+}
+
+TEST(Closures, RadialDistributions)
+{
+  ClosureSettings s;
+  for (double nu : {0.0, 0.1, 0.3, 0.6})
+    EXPECT_NEAR(contact_value(s, nu), kinetic_theory::contact_value(2, nu), 1e-14);
+  s.radial_distribution = RadialDistribution::carnahan_starling;
+  s.dimension = 3;
+  for (double nu : {0.0, 0.1, 0.3, 0.5})
+    EXPECT_NEAR(contact_value(s, nu), kinetic_theory::contact_value(3, nu), 1e-14);
+  // Torquato: continuous at freezing, diverging at random close packing, NaN beyond.
+  for (int d : {2, 3})
+    {
+      ClosureSettings t;
+      t.dimension = d;
+      t.radial_distribution = RadialDistribution::torquato;
+      const double nf = freezing_fraction(d), nc = random_close_packing(d);
+      EXPECT_NEAR(contact_value(t, nf - 1e-9), contact_value(t, nf + 1e-9), 1e-6);
+      EXPECT_GT(contact_value(t, nc - 1e-6), 1e5);
+      EXPECT_TRUE(std::isnan(contact_value(t, nc)));
+      EXPECT_LT(contact_value(t, 0.3), 1e3);
+    }
+  ClosureSettings h;
+  EXPECT_TRUE(std::isnan(contact_value(h, 1.0)));
+  EXPECT_TRUE(std::isnan(contact_value(h, -0.1)));
+}
+
+// Automatic derivatives (first and nested second) against central finite differences.
+TEST(Closures, AutomaticDerivativesMatchFiniteDifferences)
+{
+  for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+    for (RadialDistribution g : {RadialDistribution::henderson, RadialDistribution::torquato})
+      {
+        ClosureSettings s = disks(kind, 0.8);
+        s.radial_distribution = g;
+        const double psi = std::log(density(0.35)), theta = std::log(1.3), h = 1e-5;
+        using D = Dual<2>;
+        const Transport<D> t = transport(s, exp(D::variable(psi, 0)), exp(D::variable(theta, 1)));
+        auto f = [&](double ps, double th) { return transport(s, std::exp(ps), std::exp(th)); };
+        const auto pp = f(psi + h, theta), pm = f(psi - h, theta), tp = f(psi, theta + h), tm = f(psi, theta - h);
+        auto check = [&](const D &x, double a_p, double a_m, double b_p, double b_m, const char *what) {
+          const double fd0 = (a_p - a_m) / (2 * h), fd1 = (b_p - b_m) / (2 * h);
+          EXPECT_NEAR(x.d[0], fd0, 1e-7 * (1 + std::abs(fd0))) << what;
+          EXPECT_NEAR(x.d[1], fd1, 1e-7 * (1 + std::abs(fd1))) << what;
+        };
+        check(t.pressure, pp.pressure, pm.pressure, tp.pressure, tm.pressure, "p");
+        check(t.viscosity, pp.viscosity, pm.viscosity, tp.viscosity, tm.viscosity, "eta");
+        check(t.conductivity, pp.conductivity, pm.conductivity, tp.conductivity, tm.conductivity, "kappa");
+        check(t.mu, pp.mu, pm.mu, tp.mu, tm.mu, "mu");
+        check(t.cooling_rate, pp.cooling_rate, pm.cooling_rate, tp.cooling_rate, tm.cooling_rate, "zeta");
+        // nested: d^2 p / d psi d theta
+        using DD = Dual<2, Dual<2>>;
+        const Dual<2> a = Dual<2>::variable(psi, 0), b = Dual<2>::variable(theta, 1);
+        DD p2, z2;
+        pressure_and_cooling(s, exp(DD::variable(a, 0)), exp(DD::variable(b, 1)), p2, z2);
+        auto dp_dpsi = [&](double ps, double th) {
+          Dual<1> p, z;
+          pressure_and_cooling(s, exp(Dual<1>::variable(ps, 0)), Dual<1>(std::exp(th)), p, z);
+          return p.d[0];
+        };
+        const double fd = (dp_dpsi(psi, theta + h) - dp_dpsi(psi, theta - h)) / (2 * h);
+        EXPECT_NEAR(p2.d[0].d[1], fd, 1e-7 * (1 + std::abs(fd)));
+        EXPECT_NEAR(p2.d[0].v, dp_dpsi(psi, theta), 1e-12 * std::abs(dp_dpsi(psi, theta)));
+      }
+}
+
+// The Sonine closure stays positive where it is used.
+TEST(Closures, SonineCoefficientsPositive)
+{
+  for (double a : {0.99, 0.9, 0.7, 0.5})
+    for (double nu : {1e-4, 0.1, 0.3, 0.5, 0.65})
+      {
+        const Transport<double> t = transport(disks(ClosureKind::sonine, a), density(nu), 1.0);
+        EXPECT_GT(t.viscosity, 0) << a << " " << nu;
+        EXPECT_GT(t.conductivity, 0) << a << " " << nu;
+        EXPECT_GE(t.mu, 0) << a << " " << nu;
+      }
+}
+
+// Wall laws: elastic limits and the energy bookkeeping of the bumpy wall.
+TEST(WallLaws, LimitsAndBookkeeping)
+{
+  const double p = 0.3, T = 2.0, rate = p / T * std::sqrt(T / (2 * M_PI));
+  WallModel w;
+  w.kind = WallModel::Kind::thermal;
+  w.temperature = T;
+  EXPECT_NEAR(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, 0.0, 1e-15); // T_w = T: no flux
+  w.temperature = 3.0;
+  EXPECT_NEAR(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, rate * 1.5 * (3.0 - T), 1e-14);
+  w.kind = WallModel::Kind::flat;
+  w.restitution = 1.0;
+  EXPECT_EQ(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, 0.0);
+  w.kind = WallModel::Kind::vibrating;
+  w.amplitude = 0.1;
+  w.frequency = 10;
+  w.restitution = 1.0;
+  EXPECT_NEAR(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, rate * 1.0, 1e-14); // F m (A w)^2
+  // Stochastic wall = thermal wall at (A w)^2 / 2.
+  WallModel st = w, th = w;
+  st.kind = WallModel::Kind::stochastic;
+  th.kind = WallModel::Kind::thermal;
+  th.temperature = 0.5;
+  EXPECT_NEAR(wall_fluxes(st, 2, 1.0, p, T, 0.0).energy_into_gas, wall_fluxes(th, 2, 1.0, p, T, 0.0).energy_into_gas,
+              1e-15);
+  // Bumpy wall: elastic bumps dissipate nothing, so all slip work becomes fluctuation energy;
+  // at zero spacing (beta_max = 0) it is a flat wall.
+  WallModel b;
+  b.kind = WallModel::Kind::bumpy;
+  b.restitution = 1.0;
+  const double us = 0.7;
+  const auto f = wall_fluxes(b, 2, 1.0, p, T, us);
+  EXPECT_NEAR(f.energy_into_gas, us * f.traction, 1e-15);
+  EXPECT_NEAR(f.traction, 2 * bump_sin2(b, 1.0) * rate * us, 1e-15);
+  EXPECT_NEAR(bump_sin2(b, 1.0), 0.5 - std::sin(2 * M_PI / 6) / (4 * M_PI / 6), 1e-14); // s/(sigma+d) = 1/2
+  b.bump_spacing = 1e-9;
+  b.restitution = 0.8;
+  WallModel flat;
+  flat.kind = WallModel::Kind::flat;
+  flat.restitution = 0.8;
+  EXPECT_NEAR(wall_fluxes(b, 2, 1.0, p, T, us).energy_into_gas, wall_fluxes(flat, 2, 1.0, p, T, us).energy_into_gas,
+              1e-9);
+}
