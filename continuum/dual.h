@@ -147,6 +147,20 @@ namespace granscale::continuum
     return chain(a, V(log(a.v)), V(1.0) / a.v);
   }
   template <int N, typename V>
+  Dual<N, V> sin(const Dual<N, V> &a)
+  {
+    using std::cos;
+    using std::sin;
+    return chain(a, V(sin(a.v)), V(cos(a.v)));
+  }
+  template <int N, typename V>
+  Dual<N, V> cos(const Dual<N, V> &a)
+  {
+    using std::cos;
+    using std::sin;
+    return chain(a, V(cos(a.v)), V(-sin(a.v)));
+  }
+  template <int N, typename V>
   Dual<N, V> pow(const Dual<N, V> &a, double p)
   {
     using std::pow;

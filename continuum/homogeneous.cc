@@ -132,6 +132,7 @@ namespace granscale::continuum
         h5.write("/time_series/time", sol.time);
         h5.write("/time_series/temperature", sol.temperature);
         h5.attribute("/time_series", "description", "granular temperature T(t) of the homogeneous gas");
+        h5.close();
       }
     return j;
   }

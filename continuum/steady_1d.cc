@@ -78,6 +78,22 @@ namespace granscale::continuum
       return r;
     }
 
+    /// Sum of the absolute values of the terms of each equation at one point (for scaling).
+    Integrand<double> term_sizes(const Steady1dSettings &s, const Gravity &g, const dealii::Vector<double> &v,
+                                 const std::vector<dealii::Tensor<1, 1>> &dv, int nc)
+    {
+      const double n = std::exp(v[0]), T = std::exp(v[1]), du = nc == 3 ? dv[2][0] : 0.0;
+      const Transport<double> t = transport(s.closure, n, T);
+      Integrand<double> r;
+      r.G[0] = std::abs(g.y * n) + std::abs(t.pressure * dv[0][0]) + std::abs(t.pressure * dv[1][0]);
+      r.F[0] = 0;
+      r.G[1] = std::abs(t.conductivity * T * dv[1][0]) + std::abs(t.mu * n * dv[0][0]);
+      r.F[1] = std::abs(0.5 * dim * t.cooling_rate * n * T) + std::abs(t.viscosity * du * du);
+      r.G[2] = std::abs(t.viscosity * du);
+      r.F[2] = std::abs(g.x * n);
+      return r;
+    }
+
     template <typename S>
     WallFluxes<S> boundary(const Steady1dSettings &s, const WallModel &wall, const S &psi, const S &theta,
                            const S &u)
@@ -242,7 +258,8 @@ namespace granscale::continuum
                 if (settings.manufactured)
                   {
                     const auto ex = settings.manufactured(fv.quadrature_point(q)[0]);
-                    const std::array<double, 6> we{{ex[0].v, ex[0].d[0], ex[1].v, ex[1].d[0], ex[2].v, ex[2].d[0]}};
+                    const double u_ex = nc == 3 ? ex[2].v : 0.0, du_ex = nc == 3 ? ex[2].d[0] : 0.0;
+                    const std::array<double, 6> we{{ex[0].v, ex[0].d[0], ex[1].v, ex[1].d[0], u_ex, du_ex}};
                     const Integrand<double> fe_exact = integrand(settings, g, we);
                     for (int c = 0; c < 3; ++c)
                       {
@@ -253,6 +270,10 @@ namespace granscale::continuum
                 for (int c = 0; c < nc; ++c)
                   if (!finite(f.G[c]) || !finite(f.F[c]))
                     return false;
+                // Size of each equation: the sum of the absolute values of its terms.
+                Integrand<double> scale;
+                if (magnitude)
+                  scale = term_sizes(settings, g, values[q], grads[q], nc);
                 const double jxw = fv.JxW(q);
                 const double n = std::exp(values[q][0]);
                 mass += n * jxw;
@@ -264,7 +285,7 @@ namespace granscale::continuum
                     if (ci == 0)
                       mass_jac[local[i]] += n * phi * jxw;
                     if (magnitude)
-                      cell_m(i) += (std::abs(f.G[ci].v * dphi) + std::abs(f.F[ci].v * phi)) * jxw;
+                      cell_m(i) += (scale.G[ci] * std::abs(dphi) + scale.F[ci] * std::abs(phi)) * jxw;
                     if (!J)
                       continue;
                     for (unsigned int j = 0; j < nd; ++j)
@@ -360,7 +381,7 @@ namespace granscale::continuum
         pressure_and_cooling(s.closure, exp(D1::variable(ps, 0)), D1(T), p, z);
         return -g.y * std::exp(ps) / p.d[0];
       };
-      const int steps = 4000;
+      const int steps = 400;
       const double h = s.height / steps;
       auto integrate = [&](double psi_top, std::vector<double> &grid) {
         grid.assign(steps + 1, 0.0);
@@ -384,7 +405,7 @@ namespace granscale::continuum
       double lo = -200.0, hi = std::log(numax / v1) - 1e-9;
       if (integrate(lo, grid) > s.mass_per_width)
         return false;
-      for (int it = 0; it < 200 && hi - lo > 1e-12; ++it)
+      for (int it = 0; it < 200 && hi - lo > 1e-10; ++it)
         {
           const double mid = 0.5 * (lo + hi);
           (integrate(mid, grid) > s.mass_per_width ? hi : lo) = mid;
@@ -406,7 +427,7 @@ namespace granscale::continuum
                        std::string &message)
     {
       const Gravity g = gravity_of(s);
-      const int m = 800;
+      const int m = 400;
       std::vector<double> ys(m + 1);
       for (int k = 0; k <= m; ++k)
         ys[k] = s.height * k / m;
@@ -479,7 +500,7 @@ namespace granscale::continuum
                     " at the lowest admissible T, " + std::to_string(b_hi) + " at the highest)";
           return false;
         }
-      for (int it = 0; it < 100 && hi - lo > 1e-10; ++it)
+      for (int it = 0; it < 100 && hi - lo > 1e-6; ++it)
         {
           const double mid = 0.5 * (lo + hi);
           const double b = budget(std::exp(mid));
@@ -524,9 +545,14 @@ namespace granscale::continuum
           result.message = "the initial state lies outside the closure's range";
           return result;
         }
-      const double floor = 1e-12 * std::max(1.0, magnitude.linfty_norm());
+      // Each equation is measured against the largest magnitude of its kind (momentum, energy,
+      // shear): a row of a nearly empty region is then judged by the fluxes of the whole column.
+      std::array<double, 3> largest{{0, 0, 0}};
       for (unsigned int i = 0; i < n; ++i)
-        f_scale(i) = 1.0 / std::max(magnitude(i), floor);
+        if (i != d.mass_row)
+          largest[d.dof_component[i]] = std::max(largest[d.dof_component[i]], magnitude(i));
+      for (unsigned int i = 0; i < n; ++i)
+        f_scale(i) = 1.0 / std::max(i == d.mass_row ? magnitude(i) : largest[d.dof_component[i]], 1e-300);
       u_scale = 1.0;
       dealii::SparseMatrix<double> J(d.sparsity);
       dealii::SparseDirectUMFPACK lu;
@@ -538,7 +564,21 @@ namespace granscale::continuum
       kinsol.reinit_vector = [n](dealii::Vector<double> &v) { v.reinit(n); };
       kinsol.residual = [&](const dealii::Vector<double> &x, dealii::Vector<double> &f) {
         ++residual_calls;
-        return assembler.assemble(x, f, nullptr) ? 0 : 1;
+        const bool ok = assembler.assemble(x, f, nullptr);
+        if (std::getenv("GRANSCALE_DEBUG_NEWTON"))
+          {
+            double r = 0;
+            unsigned int worst = 0;
+            for (unsigned int i = 0; i < n; ++i)
+              if (std::abs(f(i)) * f_scale(i) > r)
+                {
+                  r = std::abs(f(i)) * f_scale(i);
+                  worst = i;
+                }
+            std::cerr << "  residual call " << residual_calls << ": ok " << ok << " scaled max " << r << " at dof "
+                      << worst << " (comp " << d.dof_component[worst] << ", y " << d.dof_y[worst] << ")\n";
+          }
+        return ok ? 0 : 1;
       };
       kinsol.setup_jacobian = [&](const dealii::Vector<double> &x, const dealii::Vector<double> &) {
         dealii::Vector<double> f(n);
@@ -596,6 +636,60 @@ namespace granscale::continuum
       return newton(d, s, U);
     }
   } // namespace
+
+  double jacobian_error_against_finite_differences(const Steady1dSettings &s)
+  {
+    Discretisation d(s);
+    dealii::Vector<double> U;
+    if (s.manufactured)
+      {
+        U.reinit(d.dof_handler.n_dofs());
+        for (unsigned int i = 0; i < U.size(); ++i)
+          U(i) = s.manufactured(d.dof_y[i])[d.dof_component[i]].v * 1.01 + 0.01;
+      }
+    else
+      {
+        std::string message;
+        if (!initial_guess(d, s, U, message))
+          throw std::invalid_argument(message);
+        // move away from the isothermal guess so that every term contributes
+        for (unsigned int i = 0; i < U.size(); ++i)
+          U(i) += 0.05 * std::sin(0.37 * i + d.dof_component[i]);
+      }
+    const Assembler a(d, s);
+    const unsigned int n = U.size();
+    dealii::SparseMatrix<double> J(d.sparsity);
+    dealii::Vector<double> R(n), Rp(n), Rm(n);
+    if (!a.assemble(U, R, &J))
+      throw std::runtime_error("state outside the closure's range");
+    double worst = 0, jmax = 0;
+    for (auto it = J.begin(); it != J.end(); ++it)
+      jmax = std::max(jmax, std::abs(it->value()));
+    for (unsigned int j = 0; j < n; ++j)
+      {
+        const double h = 1e-6 * std::max(1.0, std::abs(U(j)));
+        dealii::Vector<double> V = U;
+        V(j) += h;
+        a.assemble(V, Rp, nullptr);
+        V(j) -= 2 * h;
+        a.assemble(V, Rm, nullptr);
+        double col = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          col = std::max(col, std::abs(Rp(i) - Rm(i)) / (2 * h));
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const double fd = (Rp(i) - Rm(i)) / (2 * h);
+            const double ad = J.el(i, j);
+            // relative to the column; columns of a nearly empty region (n ~ 1e-20) relative to 1e-9 max|J|
+            const double e = std::abs(fd - ad) / (col + 1e-9 * jmax);
+            if (std::getenv("GRANSCALE_DEBUG_JACOBIAN") && std::abs(fd - ad) > 1e-5 * std::abs(ad) && std::abs(ad) > 1e-8)
+              std::cerr << "row " << i << " (comp " << d.dof_component[i] << ", y " << d.dof_y[i] << ") col " << j
+                        << " (comp " << d.dof_component[j] << ") fd " << fd << " ad " << ad << " col max " << col << "\n";
+            worst = std::max(worst, e);
+          }
+      }
+    return worst;
+  }
 
   Steady1dSolution solve_steady_1d(const Steady1dSettings &s)
   {
@@ -757,7 +851,8 @@ namespace granscale::continuum
           push(s.height, v, dv);
         }
         // Integrals: mass, dissipation, viscous heating; wall fluxes; MMS errors.
-        dealii::QGauss<1> quad(s.degree + 3);
+        // the residual's quadrature, so that the budgets hold to the solver's tolerance
+        dealii::QGauss<1> quad(s.degree + 2);
         dealii::FEValues<1> fq(d.fe, quad,
                                dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
                                  dealii::update_JxW_values);
@@ -777,11 +872,24 @@ namespace granscale::continuum
                 out.mass += n * fq.JxW(q);
                 out.dissipation += 0.5 * dim * t.cooling_rate * n * T * fq.JxW(q);
                 out.viscous_heating += t.viscosity * du * du * fq.JxW(q);
-                if (manufactured)
+              }
+          }
+        if (manufactured)
+          {
+            dealii::QGauss<1> fine(s.degree + 3);
+            dealii::FEValues<1> fe_fine(d.fe, fine,
+                                        dealii::update_values | dealii::update_quadrature_points |
+                                          dealii::update_JxW_values);
+            std::vector<dealii::Vector<double>> fvv(fine.size(), dealii::Vector<double>(nc));
+            for (const auto &cell : d.dof_handler.active_cell_iterators())
+              {
+                fe_fine.reinit(cell);
+                fe_fine.get_function_values(U, fvv);
+                for (unsigned int q = 0; q < fine.size(); ++q)
                   {
-                    const auto ex = s.manufactured(fq.quadrature_point(q)[0]);
+                    const auto ex = s.manufactured(fe_fine.quadrature_point(q)[0]);
                     for (int c = 0; c < nc; ++c)
-                      err[c] += std::pow(qv[q][c] - ex[c].v, 2) * fq.JxW(q);
+                      err[c] += std::pow(fvv[q][c] - ex[c].v, 2) * fe_fine.JxW(q);
                   }
               }
           }

@@ -157,6 +157,10 @@ namespace granscale::continuum
   /// throws std::invalid_argument for impossible settings.
   Steady1dSolution solve_steady_1d(const Steady1dSettings &s);
 
+  /// Largest difference between the exact (automatic) Jacobian and central finite differences
+  /// at a perturbed initial state, relative to the largest entry of its column (a test of the Jacobian).
+  double jacobian_error_against_finite_differences(const Steady1dSettings &s);
+
   /// Solve and write summary.json, profiles.h5 and profiles.vtu into `output_dir` ("" : nothing).
   JsonObject run_steady_1d(const Steady1dSettings &s, const std::string &output_dir);
 } // namespace granscale::continuum

@@ -129,6 +129,7 @@ namespace granscale::continuum
                          "steady continuum profiles against height y: number density n, solid fraction, "
                          "granular temperature T, flow velocity u, pressure p, upward heat flux q, "
                          "viscosity eta, conductivity kappa, heat-flux coefficient mu");
+            h5.close();
             write_vtu(output_dir + "/profiles.vtu", sol);
           }
       }

@@ -26,3 +26,9 @@ add_executable(test_closures continuum/test_closures.cc)
 target_link_libraries(test_closures PRIVATE granscale_closures GTest::gtest_main)
 target_include_directories(test_closures PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_closures DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# Continuum solvers (deal.II, SUNDIALS): convergence, budgets, homogeneous problem.
+add_executable(test_continuum_solvers continuum/test_continuum_solvers.cc)
+target_link_libraries(test_continuum_solvers granscale_continuum GTest::gtest_main)
+deal_ii_setup_target(test_continuum_solvers)
+gtest_discover_tests(test_continuum_solvers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

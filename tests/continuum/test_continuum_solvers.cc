@@ -1,0 +1,223 @@
+// The continuum solvers: manufactured-solution convergence of the steady 1D
+// finite-element discretisation, the exact Jacobian, the shipped scenes'
+// steady states (mass, energy and momentum budgets, mesh convergence), and
+// the homogeneous problem against Haff's law and the bath's energy balance.
+#include "common/kinetic_theory.h"
+#include "continuum/homogeneous.h"
+#include "continuum/steady_1d.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+using namespace granscale;
+using namespace granscale::continuum;
+
+namespace
+{
+  Steady1dSettings bed()
+  {
+    // the particle scene studies/vibrated_bed_2d.prm: 8 particles per unit width, g = 0.1, A w = 2
+    Steady1dSettings s;
+    s.closure.restitution = 0.9;
+    s.gravity = 0.1;
+    s.height = 60;
+    s.mass_per_width = 8;
+    s.bottom.kind = WallModel::Kind::vibrating;
+    s.bottom.amplitude = 0.1;
+    s.bottom.frequency = 20;
+    s.bottom.restitution = 0.9;
+    s.top.kind = WallModel::Kind::flat;
+    s.top.restitution = 0.9;
+    s.grading = 4;
+    return s;
+  }
+
+  Steady1dSettings channel()
+  {
+    Steady1dSettings s;
+    s.problem = Steady1dSettings::Problem::inclined_channel;
+    s.closure.kind = ClosureKind::sonine;
+    s.closure.restitution = 0.9;
+    s.gravity = 0.1;
+    s.inclination_degrees = 20;
+    s.height = 30;
+    s.mass_per_width = 10;
+    s.bottom.kind = WallModel::Kind::bumpy;
+    s.bottom.restitution = 0.8;
+    s.bottom.bump_diameter = 1;
+    s.bottom.bump_spacing = 1;
+    s.top.kind = WallModel::Kind::flat;
+    s.top.restitution = 0.9;
+    s.grading = 4;
+    return s;
+  }
+
+  /// ln n, ln T, u: smooth, with gradients of every sign, dense at the bottom (nu about 0.4).
+  std::array<Dual<1>, 3> exact(double y_value, double H)
+  {
+    const Dual<1> y = Dual<1>::variable(y_value, 0), x = y / H;
+    const Dual<1> psi = std::log(0.5) - 1.5 * x + 0.3 * sin(3.0 * x);
+    const Dual<1> theta = std::log(0.8) + 0.5 * cos(2.5 * x) - 0.4 * x;
+    const Dual<1> u = 0.4 + 2.0 * x - 0.7 * x * x + 0.1 * sin(4.0 * x);
+    return {psi, theta, u};
+  }
+
+  struct Row
+  {
+    unsigned int dofs;
+    double error, seconds;
+  };
+
+  /// Convergence table of the manufactured solution; returns the observed order of the finest pair.
+  double convergence(Steady1dSettings s, int degree, const char *what)
+  {
+    s.degree = degree;
+    s.grading = 1;
+    s.gravity = 1;
+    s.manufactured = [H = s.height](double y) { return exact(y, H); };
+    std::vector<Row> rows;
+    std::printf("[ measured ] manufactured solution, %s, Q%d:\n  %6s %12s %7s %10s\n", what, degree, "dofs",
+                "L2 error", "order", "seconds");
+    double order = 0;
+    for (int cells : {4, 8, 16, 32})
+      {
+        s.cells = cells;
+        const Steady1dSolution r = solve_steady_1d(s);
+        EXPECT_TRUE(r.converged) << r.message;
+        const double e = std::sqrt(r.l2_error[0] * r.l2_error[0] + r.l2_error[1] * r.l2_error[1] +
+                                   r.l2_error[2] * r.l2_error[2]);
+        if (!rows.empty())
+          order = std::log(rows.back().error / e) / std::log(2.0);
+        rows.push_back({r.dofs, e, r.wall_seconds});
+        std::printf("  %6u %12.4e %7.2f %10.4f\n", r.dofs, e, rows.size() > 1 ? order : 0.0, r.wall_seconds);
+      }
+    return order;
+  }
+} // namespace
+
+TEST(SteadyOneD, JacobianMatchesFiniteDifferences)
+{
+  Steady1dSettings b = bed();
+  b.cells = 8;
+  EXPECT_LT(jacobian_error_against_finite_differences(b), 1e-5);
+  b.closure.kind = ClosureKind::sonine;
+  b.top.kind = WallModel::Kind::open;
+  EXPECT_LT(jacobian_error_against_finite_differences(b), 1e-5);
+  Steady1dSettings c = channel();
+  c.cells = 8;
+  c.degree = 3;
+  EXPECT_LT(jacobian_error_against_finite_differences(c), 1e-5);
+}
+
+// Observed order k + 1 in L2 for Q_k elements (within 0.3 on the finest pair).
+TEST(SteadyOneD, ManufacturedSolutionConvergesAtTheExpectedOrder)
+{
+  for (int k : {1, 2, 3})
+    {
+      Steady1dSettings b = bed();
+      b.height = 10;
+      b.closure.kind = ClosureKind::sonine;
+      EXPECT_NEAR(convergence(b, k, "vibrated bed (Sonine, mu term)"), k + 1.0, 0.3) << k;
+      Steady1dSettings c = channel();
+      c.height = 10;
+      EXPECT_NEAR(convergence(c, k, "inclined channel (Sonine)"), k + 1.0, 0.3) << k;
+    }
+}
+
+// The vibrated bed of studies/vibrated_bed_2d.prm: converges fast, keeps its mass, balances its
+// energy (input at the floor = dissipation + loss at the lid), and its profile converges under refinement.
+TEST(SteadyOneD, VibratedBedSteadyState)
+{
+  for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+    {
+      Steady1dSettings s = bed();
+      s.closure.kind = kind;
+      double previous = 0, previous_change = 0;
+      for (int cells : {16, 32, 64, 128})
+        {
+          s.cells = cells;
+          const Steady1dSolution r = solve_steady_1d(s);
+          ASSERT_TRUE(r.converged) << r.message;
+          EXPECT_NEAR(r.mass, s.mass_per_width, 1e-8 * s.mass_per_width);
+          EXPECT_NEAR(r.energy_in_bottom, r.dissipation + r.energy_out_top, 1e-8 * r.energy_in_bottom);
+          // hydrostatic: the floor carries the weight of the bed plus the lid's pressure (the weak form
+          // holds it up to the quadrature of p', so to discretisation accuracy)
+          if (cells >= 64)
+            EXPECT_NEAR(r.p.front() - r.p.back(), s.gravity * s.mass_per_width, 1e-5 * s.gravity * s.mass_per_width);
+          const double t0 = r.T.front();
+          const double change = std::abs(t0 - previous);
+          std::printf("[ measured ] bed %s, %d cells Q2: T(0) = %.10f, change %.2e, %u Newton, %.3f s\n",
+                      name(kind).c_str(), cells, t0, change, r.newton_iterations, r.wall_seconds);
+          if (cells >= 64)
+            EXPECT_LT(change, 0.25 * previous_change); // at least second order in h
+          previous_change = change;
+          previous = t0;
+          EXPECT_LT(r.wall_seconds, 1.0);
+        }
+    }
+}
+
+// The inclined channel: the bumps carry the along-slope weight, energy balances with viscous heating.
+TEST(SteadyOneD, InclinedChannelSteadyState)
+{
+  for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+    {
+      Steady1dSettings s = channel();
+      s.closure.kind = kind;
+      s.cells = 64;
+      const Steady1dSolution r = solve_steady_1d(s);
+      ASSERT_TRUE(r.converged) << r.message;
+      const double weight_x = s.gravity * std::sin(s.inclination_degrees * M_PI / 180) * s.mass_per_width;
+      EXPECT_NEAR(r.shear_traction_bottom, weight_x, 1e-8 * weight_x);
+      EXPECT_NEAR(r.energy_in_bottom + r.viscous_heating, r.dissipation + r.energy_out_top, 1e-8 * r.dissipation);
+      EXPECT_GT(r.u.back(), r.u.front()); // faster at the free-slip lid than at the bumps
+      std::printf("[ measured ] channel %s: slip %.4f, surface %.4f, T(0) %.4f, nu(0) %.4f, %u Newton, %.3f s\n",
+                  name(kind).c_str(), r.u.front(), r.u.back(), r.T.front(), r.nu.front(), r.newton_iterations,
+                  r.wall_seconds);
+    }
+}
+
+// Haff's law: T(t) = T0 / (1 + zeta0 t / 2)^2, to the integrator's tolerance.
+TEST(Homogeneous, FreeCoolingFollowsHaff)
+{
+  HomogeneousProblemSettings s;
+  s.closure.restitution = 0.8;
+  s.packing_fraction = 0.2;
+  s.end_time = 500;
+  const HomogeneousSolution r = solve_homogeneous(s);
+  EXPECT_LT(r.haff_max_deviation, 1e-6);
+  EXPECT_LT(r.temperature.back(), 0.01 * s.initial_temperature);
+  // a tighter tolerance gives a smaller error: the integrator, not a formula, produced T(t)
+  s.relative_tolerance = 1e-4;
+  EXPECT_GT(solve_homogeneous(s).haff_max_deviation, 1e-3 * r.haff_max_deviation);
+}
+
+// The Kramers bath: T relaxes to the root of 2/tau_b (T_b - T) = zeta T, which common/kinetic_theory.h
+// solves independently (also with the particle scene's discrete kicks).
+TEST(Homogeneous, BathSteadyState)
+{
+  for (double kick : {0.0, 0.5})
+    for (int d : {2, 3})
+      {
+        HomogeneousProblemSettings s;
+        s.closure.dimension = d;
+        s.closure.radial_distribution = d == 2 ? RadialDistribution::henderson : RadialDistribution::carnahan_starling;
+        s.closure.restitution = 0.7;
+        s.packing_fraction = 0.25;
+        s.bath = true;
+        s.bath_temperature = 2.0;
+        s.damping_time = 10.0;
+        s.kick_interval = kick;
+        s.end_time = 400;
+        const HomogeneousSolution r = solve_homogeneous(s);
+        const double n = s.packing_fraction / particle_volume(d, 1.0);
+        const double expected =
+          kinetic_theory::kramers_steady_temperature(d, n, s.packing_fraction, 0.7, 2.0, 10.0, kick);
+        EXPECT_NEAR(r.steady_temperature, expected, 1e-9 * expected);
+        EXPECT_NEAR(r.temperature.back(), expected, 1e-6 * expected);
+        EXPECT_LT(expected, s.bath_temperature);
+      }
+}
