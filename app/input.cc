@@ -1,6 +1,8 @@
 // Parameter declarations and checks for every scene; see input.h.
 #include "app/input.h"
 
+#include "app/input_continuum.h"
+
 #include "common/files.h"
 #include "particles/homogeneous_scene.h"
 #include "particles/initial_state.h"
@@ -91,7 +93,10 @@ namespace granscale::app
                         "dlk_thermal_wall: the Du-Li-Kadanoff 1D gas between a thermal and a reflecting wall. "
                         "vibrated_bed: a bed under gravity on a driving floor below a flat lid. "
                         "double_well: two inelastic rods in a double-well potential with a Langevin bath. "
-                        "inclined_channel: 2D flow down a tilted channel with a bumpy floor and a flat lid.");
+                        "inclined_channel: 2D flow down a tilted channel with a bumpy floor and a flat lid. "
+                        "Continuum model (granular Navier-Stokes): homogeneous_0d: the homogeneous gas, free or "
+                        "in a Kramers bath (ARKODE); vibrated_bed_1d: steady profiles of a bed; "
+                        "inclined_channel_1d: steady fully developed channel flow (deal.II, KINSOL).");
       prm.declare_entry("Output directory", "output", Patterns::Anything(),
                         "Directory for summary.json, output.h5, parameters.prm and checkpoints; "
                         "overridden by --output on the command line.");
@@ -434,6 +439,8 @@ namespace granscale::app
         declare_double_well(prm);
       else if (scene == "inclined_channel")
         declare_channel(prm);
+      else if (is_continuum_scene(scene))
+        declare_continuum_scene(prm, scene);
       else
         throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
     }
@@ -611,7 +618,8 @@ namespace granscale::app
   const std::vector<std::string> &scene_names()
   {
     static const std::vector<std::string> names = {"homogeneous_cooling", "homogeneous_driven", "dlk_thermal_wall",
-                                                   "vibrated_bed", "double_well", "inclined_channel"};
+                                                   "vibrated_bed", "double_well", "inclined_channel",
+                                                   "homogeneous_0d", "vibrated_bed_1d", "inclined_channel_1d"};
     return names;
   }
 
@@ -672,6 +680,18 @@ namespace granscale::app
     ParameterHandler prm;
     const std::string scene = read_scene(file, prm);
     const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
+    if (is_continuum_scene(scene))
+      {
+        const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
+        run_continuum_scene(prm, scene, file, dir, [&]() {
+          make_directories(dir);
+          std::ofstream out(dir + "/parameters.prm");
+          out << "# Complete parameters of this run as parsed from " << file << ", defaults included.\n";
+          prm.print_parameters(out, ParameterHandler::OutputStyle(ParameterHandler::PRM |
+                                                                  ParameterHandler::KeepDeclarationOrder));
+        });
+        return dir;
+      }
     const bool walled = scene == "dlk_thermal_wall" || scene == "vibrated_bed" || scene == "inclined_channel";
     const bool double_well = scene == "double_well";
     particles::HomogeneousSceneSettings homogeneous;

@@ -61,10 +61,18 @@ namespace granscale::continuum
       out.time.push_back(t);
       out.temperature.push_back(y[0]);
     };
-    ode.custom_setup = [&](void *arkode_mem) { ARKStepSetMaxNumSteps(arkode_mem, 1000000); };
+    void *memory = nullptr;
+    ode.custom_setup = [&](void *arkode_mem) {
+      memory = arkode_mem;
+      ARKStepSetMaxNumSteps(arkode_mem, 1000000);
+    };
     Vector y(1);
     y[0] = s.initial_temperature;
-    out.steps = ode.solve_ode(y);
+    ode.solve_ode(y);
+    long int steps = 0;
+    if (memory)
+      ARKStepGetNumSteps(memory, &steps);
+    out.steps = static_cast<unsigned long>(steps);
 
     if (s.bath)
       {

@@ -381,7 +381,7 @@ namespace granscale::continuum
         pressure_and_cooling(s.closure, exp(D1::variable(ps, 0)), D1(T), p, z);
         return -g.y * std::exp(ps) / p.d[0];
       };
-      const int steps = 400;
+      const int steps = 200;
       const double h = s.height / steps;
       auto integrate = [&](double psi_top, std::vector<double> &grid) {
         grid.assign(steps + 1, 0.0);
@@ -402,15 +402,46 @@ namespace granscale::continuum
         return m;
       };
       std::vector<double> grid;
+      // Root of ln M(psi_top) = ln M_target: Illinois regula falsi in psi_top, which is nearly
+      // linear (exactly so for a dilute top), safeguarded by the bracket.
+      const double target = std::log(s.mass_per_width);
       double lo = -200.0, hi = std::log(numax / v1) - 1e-9;
-      if (integrate(lo, grid) > s.mass_per_width)
+      double f_lo = std::log(integrate(lo, grid)) - target;
+      if (!(f_lo < 0))
         return false;
-      for (int it = 0; it < 200 && hi - lo > 1e-10; ++it)
+      double f_hi = std::log(integrate(hi, grid)) - target;
+      if (!std::isfinite(f_hi))
+        f_hi = 50.0;
+      int side = 0;
+      double x = lo;
+      for (int it = 0; it < 100 && hi - lo > 1e-10; ++it)
         {
-          const double mid = 0.5 * (lo + hi);
-          (integrate(mid, grid) > s.mass_per_width ? hi : lo) = mid;
+          x = f_hi > 0 && f_hi < 50.0 ? lo - f_lo * (hi - lo) / (f_hi - f_lo) : 0.5 * (lo + hi);
+          if (!(x > lo && x < hi))
+            x = 0.5 * (lo + hi);
+          double f = std::log(integrate(x, grid)) - target;
+          if (!std::isfinite(f))
+            f = 50.0;
+          if (std::abs(f) < 1e-12)
+            break;
+          if (f > 0)
+            {
+              hi = x;
+              f_hi = f;
+              if (side == 1)
+                f_lo *= 0.5;
+              side = 1;
+            }
+          else
+            {
+              lo = x;
+              f_lo = f;
+              if (side == -1 && f_hi < 50.0)
+                f_hi *= 0.5;
+              side = -1;
+            }
         }
-      if (!std::isfinite(integrate(lo, grid)))
+      if (!std::isfinite(integrate(x, grid)))
         return false;
       psi.resize(ys.size());
       for (std::size_t k = 0; k < ys.size(); ++k)
@@ -496,11 +527,12 @@ namespace granscale::continuum
       const double b_hi = budget(std::exp(hi));
       if (!(b_lo > 0) || !(b_hi < 0))
         {
-          message = "no isothermal state balances the energy budget (input " + std::to_string(b_lo) +
+          message = "no isothermal state balances the energy budget: the energy input cannot sustain this state "
+                    "below the closure's maximum packing (net input " + std::to_string(b_lo) +
                     " at the lowest admissible T, " + std::to_string(b_hi) + " at the highest)";
           return false;
         }
-      for (int it = 0; it < 100 && hi - lo > 1e-6; ++it)
+      for (int it = 0; it < 100 && hi - lo > 1e-3; ++it)
         {
           const double mid = 0.5 * (lo + hi);
           const double b = budget(std::exp(mid));
@@ -725,7 +757,11 @@ namespace granscale::continuum
       }
     else if (s.continuation == "auto" || s.continuation == "none")
       {
-        r = solve_from(d, s, U, true);
+        // In auto mode a direct Newton that has not converged in 25 iterations hands over to continuation.
+        Steady1dSettings direct = s;
+        if (s.continuation == "auto")
+          direct.max_newton_iterations = std::min(s.max_newton_iterations, 25);
+        r = solve_from(d, direct, U, true);
         out.newton_iterations += r.iterations;
         direct_message = r.message;
       }

@@ -17,7 +17,8 @@ gtest_discover_tests(test_particles DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # Command-line tests: run the granscale executable on good and bad input.
 add_executable(test_cli app/test_cli.cc)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main)
-target_compile_definitions(test_cli PRIVATE GRANSCALE_BINARY="$<TARGET_FILE:granscale>")
+target_compile_definitions(test_cli PRIVATE GRANSCALE_BINARY="$<TARGET_FILE:granscale>"
+  GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli granscale)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #ifndef GRANSCALE_BINARY
 #  error "GRANSCALE_BINARY must name the granscale executable"
@@ -297,4 +298,74 @@ TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
   for (const char *name : {"collisions", "events", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
                            "energy_injected", "energy_dissipated"})
     EXPECT_EQ(key("full", name), key("rest", name)) << name;
+}
+
+// The continuum problems: every shipped .prm solves; bad values are input errors naming the entry;
+// a state the model cannot hold is a run-time failure with a message, not a crash or NaN.
+TEST_F(CliTest, ContinuumScenesRunAndCheckTheirInput)
+{
+  const std::string prm = std::string(GRANSCALE_SOURCE_DIR) + "/continuum/prm/";
+  for (const char *name : {"homogeneous_0d", "vibrated_bed_1d", "vibrated_bed_1d_open", "inclined_channel_1d"})
+    {
+      const Result r = run("run " + prm + name + ".prm --output " + dir() + name);
+      ASSERT_EQ(r.exit_code, 0) << name << ": " << r.stderr_text;
+      EXPECT_NE(summary_line(name, "model").find("continuum"), std::string::npos) << name;
+      std::ifstream parameters(dir() + name + "/parameters.prm");
+      EXPECT_TRUE(parameters.good()) << name;
+    }
+  for (const char *name : {"vibrated_bed_1d", "vibrated_bed_1d_open", "inclined_channel_1d"})
+    {
+      EXPECT_NE(summary_line(name, "converged").find("true"), std::string::npos) << name;
+      for (const char *key : {"newton_iterations", "final_residual", "dofs", "wall_seconds", "temperature_minimum"})
+        EXPECT_EQ(summary_line(name, key).find("missing"), std::string::npos) << name << " " << key;
+      std::ifstream h5(dir() + name + "/profiles.h5"), vtu(dir() + name + "/profiles.vtu");
+      EXPECT_TRUE(h5.good() && vtu.good()) << name;
+    }
+  EXPECT_EQ(summary_line("inclined_channel_1d", "slip_velocity").find("missing"), std::string::npos);
+  EXPECT_EQ(summary_line("homogeneous_0d", "steady_temperature").find("missing"), std::string::npos);
+
+  const std::string bed = R"(set Scene = vibrated_bed_1d
+subsection Bed
+  set Mass per width = 8
+end
+subsection Numerics
+  set Quiet = true
+end
+)";
+  struct Bad
+  {
+    std::string from, to, entry;
+  };
+  const std::vector<Bad> bad = {
+    {"set Mass per width = 8", "set Mass per width = 80", "Bed/Mass per width"},
+    {"set Mass per width = 8", "set Mass per width = 8\n  set Inclination = 0", "Bed/Inclination"},
+    {"subsection Bed", "subsection Floor\n  set Amplitude = 0\nend\nsubsection Bed", "Floor/Amplitude"},
+    {"subsection Bed", "subsection Closure\n  set Kind = enskog\nend\nsubsection Bed", "Kind"},
+    {"subsection Bed", "subsection Closure\n  set Restitution = 0\nend\nsubsection Bed", "Closure/Restitution"},
+    {"subsection Bed", "subsection Floor\n  set Kind = sinusoidal\nend\nsubsection Bed", "Kind"},
+    {"subsection Numerics", "subsection Numerics\n  set Element degree = 7", "Element degree"},
+  };
+  for (const Bad &b : bad)
+    {
+      const Result r = run("run " + write_prm("c_bad.prm", replace(bed, b.from, b.to)) + " --output " + dir() + "c_bad");
+      EXPECT_EQ(r.exit_code, 2) << b.entry << ": " << r.stderr_text;
+      EXPECT_NE(r.stderr_text.find(b.entry), std::string::npos) << r.stderr_text;
+      EXPECT_EQ(std::count(r.stderr_text.begin(), r.stderr_text.end(), '\n'), 1) << r.stderr_text;
+    }
+  const Result spheres_henderson = run(
+    "run " +
+    write_prm("h_bad.prm", "set Scene = homogeneous_0d\nset Dimension = 3\nsubsection Closure\n  set Radial distribution = henderson\nend\n") +
+    " --output " + dir() + "h_bad");
+  EXPECT_EQ(spheres_henderson.exit_code, 2);
+  EXPECT_NE(spheres_henderson.stderr_text.find("Closure/Radial distribution"), std::string::npos)
+    << spheres_henderson.stderr_text;
+  // A floor too weak to hold a dense bed below close packing: the solver says so and exits with 1.
+  const Result collapsed =
+    run("run " +
+        write_prm("c_weak.prm", replace(bed, "subsection Bed", "subsection Floor\n  set Amplitude = 0.005\nend\nsubsection "
+                                                               "Closure\n  set Restitution = 0.5\nend\nsubsection Bed")) +
+        " --output " + dir() + "c_weak");
+  EXPECT_EQ(collapsed.exit_code, 1) << collapsed.stderr_text;
+  EXPECT_NE(collapsed.stderr_text.find("did not converge"), std::string::npos) << collapsed.stderr_text;
+  EXPECT_NE(summary_line("c_weak", "converged").find("false"), std::string::npos);
 }

@@ -1,0 +1,323 @@
+// Parameters of the continuum problems; see input_continuum.h.  Each entry is
+// declared once here with its pattern and description.
+#include "app/input_continuum.h"
+
+#include "app/input.h"
+#include "continuum/homogeneous.h"
+#include "continuum/steady_1d.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace granscale::app
+{
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+
+  namespace
+  {
+    struct Check
+    {
+      const std::string &file;
+      [[noreturn]] void fail(const std::string &entry, const std::string &what) const
+      {
+        throw InputError(file + ": entry '" + entry + "' " + what);
+      }
+      double positive(ParameterHandler &prm, const std::string &section, const std::string &entry) const
+      {
+        const double v = prm.get_double(entry);
+        if (!(v > 0))
+          {
+            std::ostringstream o;
+            o << v;
+            fail(section + entry, "must be positive (it is " + o.str() + ")");
+          }
+        return v;
+      }
+    };
+
+    void declare_closure(ParameterHandler &prm, bool homogeneous)
+    {
+      prm.enter_subsection("Closure");
+      prm.declare_entry("Kind", "jenkins_richman", Patterns::Selection("jenkins_richman|sonine"),
+                        "Closure family. jenkins_richman: 2D Enskog transport coefficients (alpha -> 1), "
+                        "Maxwellian cooling rate, Fourier heat flux. sonine: first-Sonine inelastic coefficients "
+                        "with a2 and the extra heat flux -mu grad n. Formulas: docs/models.md.");
+      prm.declare_entry("Radial distribution", homogeneous ? "auto" : "henderson",
+                        Patterns::Selection(homogeneous ? "auto|henderson|carnahan_starling|torquato"
+                                                        : "henderson|torquato"),
+                        std::string("Pair correlation at contact chi(nu): henderson (disks), ") +
+                          (homogeneous ? "carnahan_starling (spheres), auto (henderson in 2D, carnahan_starling "
+                                         "in 3D), "
+                                       : "") +
+                          "torquato (the above up to freezing, then diverging at random close packing).");
+      prm.declare_entry("Sonine a2", "cooling", Patterns::Selection("cooling|white_noise|zero"),
+                        "sonine only: the a2 in the coefficients, van Noije-Ernst of the cooling state, under "
+                        "white noise, or zero.");
+      prm.declare_entry("Heat flux mu", "true", Patterns::Bool(),
+                        "sonine only: include the -mu grad n heat flux (dilute-form coefficient, docs/models.md).");
+      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "Normal restitution alpha, in (0, 1].");
+      prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
+      prm.leave_subsection();
+    }
+
+    continuum::ClosureSettings parse_closure(ParameterHandler &prm, const Check &check, int dimension)
+    {
+      continuum::ClosureSettings c;
+      prm.enter_subsection("Closure");
+      c.kind = continuum::closure_kind_from_name(prm.get("Kind"));
+      const std::string g = prm.get("Radial distribution");
+      c.dimension = dimension;
+      c.radial_distribution = g == "auto" ? (dimension == 2 ? continuum::RadialDistribution::henderson
+                                                            : continuum::RadialDistribution::carnahan_starling)
+                                          : continuum::radial_distribution_from_name(g);
+      c.a2 = continuum::sonine_a2_from_name(prm.get("Sonine a2"));
+      c.heat_flux_mu = prm.get_bool("Heat flux mu");
+      c.restitution = check.positive(prm, "Closure/", "Restitution");
+      c.diameter = check.positive(prm, "Closure/", "Diameter");
+      prm.leave_subsection();
+      if ((c.radial_distribution == continuum::RadialDistribution::henderson && dimension != 2) ||
+          (c.radial_distribution == continuum::RadialDistribution::carnahan_starling && dimension != 3))
+        check.fail("Closure/Radial distribution", "'" + g + "' is for " +
+                                                    (dimension == 2 ? std::string("spheres") : "disks") +
+                                                    "; allowed in dimension " + std::to_string(dimension) + ": " +
+                                                    (dimension == 2 ? "auto|henderson|torquato"
+                                                                    : "auto|carnahan_starling|torquato"));
+      return c;
+    }
+
+    void declare_numerics(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Numerics");
+      prm.declare_entry("Element degree", "2", Patterns::Integer(1, 4), "Degree k of the FE_Q elements (1 to 4).");
+      prm.declare_entry("Cells", "64", Patterns::Integer(2, 100000), "Number of cells of the 1D mesh (>= 2).");
+      prm.declare_entry("Grading", "4", Patterns::Double(1), "Ratio of the largest to the smallest cell (>= 1); "
+                        "cells shrink geometrically toward the walls (toward the floor only for an open top).");
+      prm.declare_entry("Tolerance", "1e-10", Patterns::Double(0, 1),
+                        "Newton stops when every equation's residual is below this fraction of its size.");
+      prm.declare_entry("Maximum Newton iterations", "60", Patterns::Integer(1),
+                        "KINSOL iterations per nonlinear solve.");
+      prm.declare_entry("Continuation", "auto", Patterns::Selection("auto|none|mass|restitution"),
+                        "auto: Newton from the isothermal guess, and if that fails continuation in the mass from a "
+                        "dilute state; none: Newton only; mass or restitution: continuation in that parameter.");
+      prm.declare_entry("Continuation start", "0", Patterns::Double(0),
+                        "Start value of the continuation parameter (0: 5 % of the mass, or r = 0.99).");
+      prm.declare_entry("Output points per cell", "4", Patterns::Integer(1, 100),
+                        "Equally spaced profile points per cell in profiles.h5.");
+      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress the one-line solver report.");
+      prm.leave_subsection();
+    }
+
+    void parse_numerics(ParameterHandler &prm, const Check &check, continuum::Steady1dSettings &s)
+    {
+      prm.enter_subsection("Numerics");
+      s.degree = prm.get_integer("Element degree");
+      s.cells = prm.get_integer("Cells");
+      s.grading = prm.get_double("Grading");
+      s.tolerance = check.positive(prm, "Numerics/", "Tolerance");
+      s.max_newton_iterations = prm.get_integer("Maximum Newton iterations");
+      s.continuation = prm.get("Continuation");
+      s.continuation_start = prm.get_double("Continuation start");
+      s.output_points_per_cell = prm.get_integer("Output points per cell");
+      s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+    }
+
+    void declare_homogeneous(ParameterHandler &prm)
+    {
+      prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
+      declare_closure(prm, true);
+      prm.enter_subsection("State");
+      prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1),
+                        "Solid fraction nu, below the closure's maximum (1, or random close packing for torquato).");
+      prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "T(0) > 0.");
+      prm.leave_subsection();
+      prm.enter_subsection("Forcing");
+      prm.declare_entry("Kind", "none", Patterns::Selection("none|kramers"),
+                        "none: free cooling (Haff's law); kramers: the Langevin bath of the seed paper.");
+      prm.declare_entry("Temperature", "1", Patterns::Double(0), "Bath temperature T_b > 0.");
+      prm.declare_entry("Damping time", "100", Patterns::Double(0), "Bath damping time tau_b > 0.");
+      prm.declare_entry("Kick interval", "0", Patterns::Double(0),
+                        "0: continuous bath (rate 2/tau_b); > 0: the particle scene's kicks every dt, rate "
+                        "(1 - exp(-2 dt/tau_b))/dt.");
+      prm.leave_subsection();
+      prm.enter_subsection("Run");
+      prm.declare_entry("End time", "100", Patterns::Double(0), "Final time (> 0).");
+      prm.declare_entry("Output interval", "1", Patterns::Double(0), "Time between outputs of T (> 0).");
+      prm.declare_entry("Relative tolerance", "1e-8", Patterns::Double(0, 1), "ARKODE relative tolerance.");
+      prm.declare_entry("Absolute tolerance", "1e-12", Patterns::Double(0), "ARKODE absolute tolerance.");
+      prm.leave_subsection();
+    }
+
+    void declare_walls_bed(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Floor");
+      prm.declare_entry("Kind", "vibrating", Patterns::Selection("thermal|vibrating|stochastic"),
+                        "Energy input at y = 0: thermal wall at T_w; the seed's zero-amplitude vibrating wall "
+                        "v' = -r_w v + (1 + r_w) A w cos(w t); the seed's stochastic wall (thermal at (A w)^2/2).");
+      prm.declare_entry("Temperature", "1", Patterns::Double(0), "T_w of a thermal floor (> 0).");
+      prm.declare_entry("Amplitude", "0.1", Patterns::Double(0), "A of a vibrating or stochastic floor (> 0).");
+      prm.declare_entry("Frequency", "20", Patterns::Double(0), "Angular frequency w of the floor (> 0).");
+      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a vibrating floor, in (0, 1].");
+      prm.leave_subsection();
+      prm.enter_subsection("Lid");
+      prm.declare_entry("Kind", "flat", Patterns::Selection("flat|open"),
+                        "flat: inelastic lid at y = Height; open: no lid, zero heat flux at y = Height (choose "
+                        "Height well above the bed).");
+      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a flat lid, in (0, 1].");
+      prm.leave_subsection();
+    }
+
+    void declare_bed(ParameterHandler &prm)
+    {
+      declare_closure(prm, false);
+      prm.enter_subsection("Bed");
+      prm.declare_entry("Height", "60", Patterns::Double(0), "Domain height H (> 0): the lid, or the top of the "
+                        "domain for an open bed.");
+      prm.declare_entry("Mass per width", "8", Patterns::Double(0),
+                        "Particles per unit width, the integral of n over y (> 0); the particle scene's N / width.");
+      prm.declare_entry("Acceleration", "0.1", Patterns::Double(0), "g > 0.");
+      prm.declare_entry("Inclination", "90", Patterns::Double(0, 90),
+                        "Tilt theta of the plane in degrees: effective gravity g sin(theta) (90: vertical).");
+      prm.leave_subsection();
+      declare_walls_bed(prm);
+      declare_numerics(prm);
+    }
+
+    void declare_channel(ParameterHandler &prm)
+    {
+      declare_closure(prm, false);
+      prm.enter_subsection("Channel");
+      prm.declare_entry("Height", "30", Patterns::Double(0), "Distance from the bumps to the lid (> 0).");
+      prm.declare_entry("Mass per width", "10", Patterns::Double(0),
+                        "Particles per unit length along the flow (> 0); the particle scene's N / length.");
+      prm.declare_entry("Acceleration", "0.1", Patterns::Double(0), "g > 0.");
+      prm.declare_entry("Inclination", "20", Patterns::Double(0, 90),
+                        "Inclination phi in degrees: g_x = g sin(phi), g_y = -g cos(phi).");
+      prm.leave_subsection();
+      prm.enter_subsection("Bumps");
+      prm.declare_entry("Diameter", "1", Patterns::Double(0), "Diameter d_w of the fixed disks (> 0).");
+      prm.declare_entry("Spacing", "1", Patterns::Double(0), "Centre-to-centre spacing s of the bumps (> 0).");
+      prm.declare_entry("Restitution", "0.8", Patterns::Double(0, 1), "r_w of the bumps, in (0, 1].");
+      prm.leave_subsection();
+      prm.enter_subsection("Lid");
+      prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of the flat, smooth lid, in (0, 1].");
+      prm.leave_subsection();
+      declare_numerics(prm);
+    }
+  } // namespace
+
+  bool is_continuum_scene(const std::string &scene)
+  {
+    return scene == "homogeneous_0d" || scene == "vibrated_bed_1d" || scene == "inclined_channel_1d";
+  }
+
+  void declare_continuum_scene(ParameterHandler &prm, const std::string &scene)
+  {
+    if (scene == "homogeneous_0d")
+      declare_homogeneous(prm);
+    else if (scene == "vibrated_bed_1d")
+      declare_bed(prm);
+    else
+      declare_channel(prm);
+  }
+
+  void run_continuum_scene(ParameterHandler &prm, const std::string &scene, const std::string &file,
+                           const std::string &dir, const std::function<void()> &before_run)
+  {
+    const Check check{file};
+    try
+      {
+        if (scene == "homogeneous_0d")
+          {
+            continuum::HomogeneousProblemSettings s;
+            s.closure = parse_closure(prm, check, prm.get_integer("Dimension"));
+            prm.enter_subsection("State");
+            s.packing_fraction = check.positive(prm, "State/", "Packing fraction");
+            s.initial_temperature = check.positive(prm, "State/", "Initial temperature");
+            prm.leave_subsection();
+            const double numax = continuum::maximum_solid_fraction(s.closure);
+            if (!(s.packing_fraction < numax))
+              check.fail("State/Packing fraction", "must be below " + std::to_string(numax) + " for this closure");
+            prm.enter_subsection("Forcing");
+            s.bath = prm.get("Kind") == "kramers";
+            s.bath_temperature = check.positive(prm, "Forcing/", "Temperature");
+            s.damping_time = check.positive(prm, "Forcing/", "Damping time");
+            s.kick_interval = prm.get_double("Kick interval");
+            prm.leave_subsection();
+            prm.enter_subsection("Run");
+            s.end_time = check.positive(prm, "Run/", "End time");
+            s.output_interval = check.positive(prm, "Run/", "Output interval");
+            s.relative_tolerance = check.positive(prm, "Run/", "Relative tolerance");
+            s.absolute_tolerance = check.positive(prm, "Run/", "Absolute tolerance");
+            prm.leave_subsection();
+            before_run();
+            continuum::run_homogeneous_problem(s, dir);
+            return;
+          }
+        continuum::Steady1dSettings s;
+        const bool channel = scene == "inclined_channel_1d";
+        s.problem = channel ? continuum::Steady1dSettings::Problem::inclined_channel
+                            : continuum::Steady1dSettings::Problem::vibrated_bed;
+        s.closure = parse_closure(prm, check, 2);
+        const std::string sec = channel ? "Channel" : "Bed";
+        prm.enter_subsection(sec);
+        s.height = check.positive(prm, sec + "/", "Height");
+        s.mass_per_width = check.positive(prm, sec + "/", "Mass per width");
+        s.gravity = check.positive(prm, sec + "/", "Acceleration");
+        s.inclination_degrees = prm.get_double("Inclination");
+        prm.leave_subsection();
+        if (!channel && !(s.inclination_degrees > 0))
+          check.fail("Bed/Inclination", "must be positive: a bed needs gravity across it");
+        if (channel && !(s.inclination_degrees > 0 && s.inclination_degrees < 90))
+          check.fail("Channel/Inclination", "must lie strictly between 0 and 90 degrees");
+        const double nu_mean = s.mass_per_width / s.height * continuum::particle_volume(2, s.closure.diameter);
+        if (!(nu_mean < continuum::maximum_solid_fraction(s.closure)))
+          check.fail(sec + "/Mass per width", "gives a mean solid fraction " + std::to_string(nu_mean) +
+                                                " at or above the closure's maximum");
+        if (channel)
+          {
+            s.bottom.kind = continuum::WallModel::Kind::bumpy;
+            prm.enter_subsection("Bumps");
+            s.bottom.bump_diameter = check.positive(prm, "Bumps/", "Diameter");
+            s.bottom.bump_spacing = check.positive(prm, "Bumps/", "Spacing");
+            s.bottom.restitution = check.positive(prm, "Bumps/", "Restitution");
+            prm.leave_subsection();
+            prm.enter_subsection("Lid");
+            s.top.kind = continuum::WallModel::Kind::flat;
+            s.top.restitution = check.positive(prm, "Lid/", "Restitution");
+            prm.leave_subsection();
+          }
+        else
+          {
+            prm.enter_subsection("Floor");
+            s.bottom.kind = continuum::wall_kind_from_name(prm.get("Kind"));
+            if (s.bottom.kind == continuum::WallModel::Kind::thermal)
+              s.bottom.temperature = check.positive(prm, "Floor/", "Temperature");
+            else
+              {
+                s.bottom.amplitude = check.positive(prm, "Floor/", "Amplitude");
+                s.bottom.frequency = check.positive(prm, "Floor/", "Frequency");
+              }
+            s.bottom.restitution = check.positive(prm, "Floor/", "Restitution");
+            prm.leave_subsection();
+            prm.enter_subsection("Lid");
+            s.top.kind = continuum::wall_kind_from_name(prm.get("Kind"));
+            s.top.restitution = check.positive(prm, "Lid/", "Restitution");
+            prm.leave_subsection();
+          }
+        parse_numerics(prm, check, s);
+        before_run();
+        const JsonObject summary = continuum::run_steady_1d(s, dir);
+        if (summary.text("message") != "converged")
+          throw std::runtime_error("the steady solver did not converge: " + summary.text("message") +
+                                   " (summary.json written)");
+      }
+    catch (const std::invalid_argument &e)
+      {
+        throw InputError(file + ": " + e.what());
+      }
+  }
+} // namespace granscale::app

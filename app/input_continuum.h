@@ -1,0 +1,23 @@
+// Declarations and parsing of the continuum problems' parameters
+// (homogeneous_0d, vibrated_bed_1d, inclined_channel_1d); see input.h.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace granscale::app
+{
+  /// True for the scenes of the continuum model.
+  bool is_continuum_scene(const std::string &scene);
+  /// Declare every entry of a continuum scene (the common entries are declared by the caller).
+  void declare_continuum_scene(dealii::ParameterHandler &prm, const std::string &scene);
+  /// Check a parsed continuum scene (InputError for bad values), call `before_run` (which writes
+  /// parameters.prm), then run it into `dir`.
+  void run_continuum_scene(dealii::ParameterHandler &prm, const std::string &scene, const std::string &file,
+                           const std::string &dir, const std::function<void()> &before_run);
+} // namespace granscale::app
