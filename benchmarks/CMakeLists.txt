@@ -4,3 +4,8 @@ add_executable(engine_benchmark engine_benchmark.cc)
 target_link_libraries(engine_benchmark PRIVATE granscale_particles benchmark::benchmark)
 add_executable(engine_profile engine_profile.cc)
 target_link_libraries(engine_profile PRIVATE granscale_particles)
+
+# Work-precision tables of the continuum solvers (prints; not a test).
+add_executable(continuum_work_precision continuum_work_precision.cc)
+target_link_libraries(continuum_work_precision granscale_continuum)
+deal_ii_setup_target(continuum_work_precision)

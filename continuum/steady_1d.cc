@@ -810,7 +810,9 @@ namespace granscale::continuum
             else
               {
                 step *= 0.5;
-                if (step < 1e-4 || int(out.continuation_steps) >= s.max_continuation_steps)
+                // give up when the step has shrunk 100-fold or the Newton budget is spent
+                if (step < 1e-3 || int(out.continuation_steps) >= s.max_continuation_steps ||
+                    int(out.newton_iterations) > 10 * s.max_newton_iterations)
                   {
                     r.converged = false;
                     r.message = "continuation in " + std::string(by_mass ? "mass" : "restitution") +

@@ -127,7 +127,7 @@ namespace granscale::continuum
     int max_newton_iterations = 60;
     std::string continuation = "auto"; ///< auto | none | mass | restitution
     double continuation_start = 0.0;   ///< start value (0: a dilute mass, or r = 0.99)
-    int max_continuation_steps = 200;
+    int max_continuation_steps = 100;
     int output_points_per_cell = 4;
     bool quiet = true;
 

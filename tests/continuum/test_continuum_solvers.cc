@@ -221,3 +221,71 @@ TEST(Homogeneous, BathSteadyState)
         EXPECT_LT(expected, s.bath_temperature);
       }
 }
+
+// Stress matrix: restitution x mean solid fraction x forcing (bed) or inclination (channel).
+// Every case converges or fails with a message; a converged state is finite and positive with its
+// mass; no case takes long (no hang).  The matrix is printed (docs/validation.md summarises it).
+TEST(SteadyOneD, StressMatrix)
+{
+  int converged = 0, failed = 0;
+  for (int problem = 0; problem < 2; ++problem)
+    {
+      const bool is_channel = problem == 1;
+      const std::vector<double> fractions = {1e-3, 1e-2, 0.05, 0.2, 0.5};
+      const std::vector<double> drive = is_channel ? std::vector<double>{10, 30} : std::vector<double>{1, 4};
+      std::printf("[ measured ] stress matrix, %s (%s): converged cases show Newton iterations, failed 'F'\n",
+                  is_channel ? "inclined channel, Sonine" : "vibrated bed, Sonine",
+                  is_channel ? "inclination 10 | 30 degrees" : "A w = 1 | 4");
+      std::printf("  %6s", "r \\ nu");
+      for (double f : fractions)
+        std::printf(" %13g", f);
+      std::printf("\n");
+      for (double r : {0.99, 0.9, 0.7, 0.5})
+        {
+          std::printf("  %6.2f", r);
+          for (double nu : fractions)
+            {
+              std::string cell;
+              for (double v : drive)
+                {
+                  Steady1dSettings s = is_channel ? channel() : bed();
+                  s.closure.kind = ClosureKind::sonine;
+                  s.closure.restitution = r;
+                  s.mass_per_width = nu * s.height / particle_volume(2, 1.0);
+                  if (is_channel)
+                    s.inclination_degrees = v;
+                  else
+                    s.bottom.frequency = v / s.bottom.amplitude;
+                  const auto start = std::chrono::steady_clock::now();
+                  const Steady1dSolution sol = solve_steady_1d(s);
+                  const double seconds =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                  EXPECT_LT(seconds, 10.0) << r << " " << nu << " " << v;
+                  if (sol.converged)
+                    {
+                      ++converged;
+                      EXPECT_NEAR(sol.mass, s.mass_per_width, 1e-7 * s.mass_per_width);
+                      for (std::size_t k = 0; k < sol.T.size(); ++k)
+                        {
+                          ASSERT_TRUE(std::isfinite(sol.T[k]) && sol.T[k] > 0 && std::isfinite(sol.n[k]) &&
+                                      sol.n[k] > 0 && std::isfinite(sol.u[k]))
+                            << r << " " << nu << " " << v;
+                        }
+                      cell += (cell.empty() ? "" : "|") + std::to_string(sol.newton_iterations);
+                    }
+                  else
+                    {
+                      ++failed;
+                      EXPECT_FALSE(sol.message.empty());
+                      EXPECT_EQ(sol.message.find("nan"), std::string::npos) << sol.message;
+                      cell += (cell.empty() ? "" : "|") + std::string("F");
+                    }
+                }
+              std::printf(" %13s", cell.c_str());
+            }
+          std::printf("\n");
+        }
+    }
+  std::printf("[ measured ] stress matrix: %d converged, %d failed with a message\n", converged, failed);
+  EXPECT_GT(converged, failed);
+}
