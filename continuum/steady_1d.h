@@ -48,6 +48,49 @@ namespace granscale::continuum
   /// sin beta_max = min(1, s / (sigma + d_w))).
   double bump_sin2(const WallModel &wall, double sigma);
 
+  /// Mean energy gained per hit (normal component; tangential ones are unchanged) at the seed's
+  /// zero-amplitude vibrating wall, with the particle engine's rule exactly: c' = r c + (1 + r) W,
+  /// W = V cos(phi), the phase phi uniform at the hit, and a flat-wall bounce c' = r c when that
+  /// would not send the particle away; incoming speeds c flux-weighted Maxwellian at T.
+  /// Phase average in closed form, speed average split at c* = V (1 + r)/r (beyond it the rule
+  /// always applies: closed form) and by 24-point Gauss-Legendre in c = c* sin(t) below
+  /// (smooth in t).  For V << sqrt(T) it tends to (1 + r)^2 V^2 / 4 - (1 - r^2) T.
+  template <typename S>
+  S vibrating_wall_energy_per_hit(const S &T, double r, double V)
+  {
+    using std::exp;
+    using std::sqrt;
+    const double b = 1.0 + r;
+    if (!(V > 0))
+      return -(1.0 - r * r) * T;
+    if (!(r > 0))
+      return 0.25 * b * b * V * V - T; // c' = W^+ ... r = 0 is excluded by the input checks
+    const double c_star = V * b / r;
+    // beyond c*: <c'^2> = r^2 c^2 + b^2 V^2/2; int_{c*}^inf (c/T) e^{-c^2/2T} g dc
+    const S s_star = c_star * c_star / (2.0 * T);
+    const S tail = exp(-s_star) * (r * r * 2.0 * T * (s_star + 1.0) + 0.5 * b * b * V * V);
+    // below c*: kappa = c/c* = sin t, Phi = pi/2 + t
+    static const double x[12] = {0.0640568928626056, 0.1911188674736163, 0.3150426796961634, 0.4337935076260451,
+                                 0.5454214713888396, 0.6480936519369755, 0.7401241915785544, 0.8200019859739029,
+                                 0.8864155270044010, 0.9382745520027328, 0.9747285559713095, 0.9951872199970214};
+    static const double w[12] = {0.1279381953467522, 0.1258374563468283, 0.1216704729278034, 0.1155056680537256,
+                                 0.1074442701159656, 0.0976186521041139, 0.0861901615319533, 0.0733464814110803,
+                                 0.0592985849154368, 0.0442774388174198, 0.0285313886289337, 0.0123412297999872};
+    S body(0.0);
+    for (int side = -1; side <= 1; side += 2)
+      for (int k = 0; k < 12; ++k)
+        {
+          const double t = 0.25 * M_PI * (1.0 + side * x[k]); // t in (0, pi/2)
+          const double kappa = std::sin(t), root = std::cos(t), phi = 0.5 * M_PI + t;
+          const double c = c_star * kappa;
+          const double c2 = r * r * c * c + 2.0 * r * b * c * V * root / M_PI +
+                            b * b * V * V * (phi - kappa * root) / (2.0 * M_PI);
+          // (c/T) e^{-c^2/2T} dc, dc = c* cos(t) dt, dt = (pi/4) w
+          body += w[k] * 0.25 * M_PI * (c / T) * exp(-c * c / (2.0 * T)) * c_star * root * c2;
+        }
+    return 0.5 * (body + tail) - T;
+  }
+
   /// Fluxes through a wall, per unit length of wall, for the gas state at the wall.
   /// F = n_c sqrt(T / 2 pi) is the rate of hits, n_c = p / T the contact density.
   template <typename S>
@@ -77,8 +120,7 @@ namespace granscale::continuum
           }
         case WallModel::Kind::vibrating:
           {
-            const double v = w.amplitude * w.frequency;
-            f.energy_into_gas = rate * (0.25 * (1.0 + r) * (1.0 + r) * v * v - (1.0 - r * r) * T);
+            f.energy_into_gas = rate * vibrating_wall_energy_per_hit(T, r, w.amplitude * w.frequency);
             break;
           }
         case WallModel::Kind::flat:

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 
 using namespace granscale;
 using namespace granscale::continuum;
@@ -198,7 +200,8 @@ TEST(WallLaws, LimitsAndBookkeeping)
   w.amplitude = 0.1;
   w.frequency = 10;
   w.restitution = 1.0;
-  EXPECT_NEAR(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, rate * 1.0, 1e-14); // F m (A w)^2
+  // slow wall (A w = 1 against thermal speed sqrt(2)): the flat-bounce branch matters a little
+  EXPECT_GT(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, 0.0);
   // Stochastic wall = thermal wall at (A w)^2 / 2.
   WallModel st = w, th = w;
   st.kind = WallModel::Kind::stochastic;
@@ -223,4 +226,47 @@ TEST(WallLaws, LimitsAndBookkeeping)
   flat.restitution = 0.8;
   EXPECT_NEAR(wall_fluxes(b, 2, 1.0, p, T, us).energy_into_gas, wall_fluxes(flat, 2, 1.0, p, T, us).energy_into_gas,
               1e-9);
+}
+
+// The vibrating-wall energy per hit against a Monte Carlo of the engine's rule (particles/geometry.h:
+// c' = r c + (1 + r) V cos(phi) if that is outgoing, else r c), and its fast-particle limit.
+TEST(WallLaws, VibratingWallMatchesTheEngineRule)
+{
+  std::uint64_t state = 12345;
+  auto uniform = [&]() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return ((state >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  };
+  for (double r : {1.0, 0.9, 0.5})
+    for (double V_over_c : {0.1, 1.0, 3.0})
+      {
+        const double T = 1.0, V = V_over_c * std::sqrt(T);
+        const int samples = 2000000;
+        double sum = 0, sum2 = 0;
+        for (int k = 0; k < samples; ++k)
+          {
+            const double c = std::sqrt(-2.0 * T * std::log(uniform())); // flux-weighted
+            const double W = V * std::cos(2 * M_PI * uniform());
+            double out = r * c + (1 + r) * W;
+            if (out <= 0)
+              out = r * c;
+            const double de = 0.5 * (out * out - c * c);
+            sum += de;
+            sum2 += de * de;
+          }
+        const double mean = sum / samples, se = std::sqrt((sum2 / samples - mean * mean) / samples);
+        const double model = vibrating_wall_energy_per_hit(T, r, V);
+        std::printf("[ measured ] vibrating wall r = %g, V/sqrt(T) = %g: energy per hit %.5f (model) vs %.5f +- %.5f "
+                    "(Monte Carlo); sign-free average %.5f\n",
+                    r, V_over_c, model, mean, se, 0.25 * (1 + r) * (1 + r) * V * V - (1 - r * r) * T);
+        EXPECT_NEAR(model, mean, 4 * se);
+      }
+  // fast particles: the flat-bounce branch vanishes
+  // (the flux below c* is c*^2/2T = 5.6e-5 of the hits here)
+  EXPECT_NEAR(vibrating_wall_energy_per_hit(1e4, 0.9, 0.5), 0.25 * 1.9 * 1.9 * 0.25 - 0.19 * 1e4, 2e-4);
+  // the automatic derivative in T
+  const double h = 1e-6;
+  const Dual<1> d = vibrating_wall_energy_per_hit(Dual<1>::variable(0.7, 0), 0.8, 1.3);
+  const double fd = (vibrating_wall_energy_per_hit(0.7 + h, 0.8, 1.3) - vibrating_wall_energy_per_hit(0.7 - h, 0.8, 1.3)) / (2 * h);
+  EXPECT_NEAR(d.d[0], fd, 1e-7);
 }
