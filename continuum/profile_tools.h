@@ -1,0 +1,47 @@
+// Pieces shared by the steady and the transient 1D solvers, without deal.II:
+// gravity components, wall fluxes at the state of the boundary unknowns, and
+// the isothermal hydrostatic profile used for initial states.
+#pragma once
+
+#include "continuum/steady_1d.h"
+
+#include <cmath>
+#include <vector>
+
+namespace granscale::continuum::detail
+{
+  constexpr int dim = 2; // the 1D problems are for disks
+
+  struct Gravity
+  {
+    double x, y; // body force per mass: +x along the flow, -y (toward the bottom) has magnitude y
+  };
+
+  inline Gravity gravity_of(const Steady1dSettings &s)
+  {
+    const double a = s.inclination_degrees * M_PI / 180.0;
+    if (s.problem == Steady1dSettings::Problem::vibrated_bed)
+      return {0.0, s.gravity * std::sin(a)};
+    return {s.gravity * std::sin(a), s.gravity * std::cos(a)};
+  }
+
+  template <typename S>
+  WallFluxes<S> boundary(const Steady1dSettings &s, const WallModel &wall, const S &psi, const S &theta,
+                         const S &u)
+  {
+    using std::exp;
+    S p, zeta;
+    const S T = exp(theta);
+    pressure_and_cooling(s.closure, S(exp(psi)), T, p, zeta);
+    return wall_fluxes(wall, dim, s.closure.diameter, p, T, u);
+  }
+
+  /// Cell sizes of the 1D mesh: geometric grading toward the walls (toward the floor only for
+  /// an open top), the largest cell `grading` times the smallest, summing to the height.
+  std::vector<double> cell_sizes(const Steady1dSettings &s);
+
+  /// Isothermal hydrostatic profile ln n(y) on `ys` (increasing) with mass M, at temperature T.
+  /// Returns false if no such profile exists below the closure's maximum packing.
+  bool isothermal_profile(const Steady1dSettings &s, double T, const std::vector<double> &ys,
+                          std::vector<double> &psi);
+} // namespace granscale::continuum::detail
