@@ -1,0 +1,51 @@
+// The time-dependent 1D granular hydrodynamics of the bed and the channel:
+// mass, y-momentum (with the normal velocity v), x-momentum (channel) and
+// energy, by the method of lines (deal.II FE_Q in y) and SUNDIALS IDA
+// (variable-order BDF with the exact Jacobian), from an isothermal state at
+// rest to the steady state.  It cross-checks the steady solver
+// (steady_1d.h), whose boundary conditions and closures it shares, and
+// tests the stability of the steady state.  Equations: docs/models.md,
+// "Transient 1D problems".  No deal.II in this header.
+#pragma once
+
+#include "common/json.h"
+#include "continuum/steady_1d.h"
+
+#include <string>
+#include <vector>
+
+namespace granscale::continuum
+{
+  struct Transient1dSettings
+  {
+    Steady1dSettings problem;          ///< problem, closure, walls, mesh, element degree
+    double initial_temperature = 1.0;  ///< the run starts at rest, isothermal and hydrostatic at this T
+    double end_time = 5000.0;
+    double output_interval = 50.0;
+    double relative_tolerance = 1e-6;
+    double absolute_tolerance = 1e-8;
+  };
+
+  struct Transient1dSolution
+  {
+    bool completed = false;
+    std::string message;
+    std::vector<double> times;              ///< output times
+    std::vector<double> temperature_bottom; ///< T(0, t)
+    std::vector<double> max_speed;          ///< max |v(y, t)| over the mesh nodes
+    std::vector<double> mass;               ///< integral of n at each output
+    // final profiles at the mesh nodes
+    std::vector<double> y, n, T, u, v;
+    unsigned long steps = 0;
+    unsigned int dofs = 0;
+    double wall_seconds = 0;
+  };
+
+  /// Integrate; never throws for a failing integration (completed = false, message says why),
+  /// throws std::invalid_argument for impossible settings.
+  Transient1dSolution solve_transient_1d(const Transient1dSettings &s);
+
+  /// Largest column-relative difference between IDA's Jacobian dF/dy + alpha dF/dy' and
+  /// central differences, at a smooth test state (a test of the Jacobian).
+  double transient_jacobian_error_against_finite_differences(const Transient1dSettings &s, double alpha);
+} // namespace granscale::continuum

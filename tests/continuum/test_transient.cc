@@ -1,0 +1,102 @@
+// The transient 1D solver (IDA) relaxes an isothermal state at rest to the
+// steady state of the steady solver (KINSOL), conserving mass exactly.
+#include "continuum/steady_1d.h"
+#include "continuum/transient_1d.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace granscale::continuum;
+
+namespace
+{
+  Steady1dSettings bed()
+  {
+    Steady1dSettings s;
+    s.closure.kind = ClosureKind::sonine;
+    s.closure.restitution = 0.9;
+    s.gravity = 0.1;
+    s.height = 60;
+    s.mass_per_width = 8;
+    s.bottom.kind = WallModel::Kind::vibrating;
+    s.bottom.amplitude = 0.1;
+    s.bottom.frequency = 20;
+    s.bottom.restitution = 0.9;
+    s.top.kind = WallModel::Kind::flat;
+    s.top.restitution = 0.9;
+    s.grading = 4;
+    s.cells = 32;
+    return s;
+  }
+} // namespace
+
+// From an isothermal bed at rest (T = 1) under a lid at 25 (the bed of studies/vibrated_bed_2d.prm with a
+// lower lid: the near-vacuum above a bed under a lid at 60 is not integrable, see docs/models.md), IDA
+// relaxes to a steady state whose floor temperature agrees with the steady solver's on the same mesh,
+// the difference shrinking under refinement (the two discretise the hydrostatic balance differently);
+// the motion decays and the mass stays at M to the integrator's tolerance.
+TEST(Transient, BedRelaxesToTheSteadyState)
+{
+  double previous_difference = 0;
+  for (int cells : {32, 64})
+    {
+      Transient1dSettings t;
+      t.problem = bed();
+      t.problem.height = 25;
+      t.problem.cells = cells;
+      t.initial_temperature = 1.0;
+      t.end_time = 3000;
+      t.output_interval = 100;
+      t.relative_tolerance = 1e-7;
+      const Transient1dSolution r = solve_transient_1d(t);
+      ASSERT_TRUE(r.completed) << r.message;
+      const Steady1dSolution s = solve_steady_1d(t.problem);
+      ASSERT_TRUE(s.converged) << s.message;
+      const double difference = std::abs(r.T.front() / s.T.front() - 1.0);
+      double drift = 0;
+      for (double m : r.mass)
+        drift = std::max(drift, std::abs(m / t.problem.mass_per_width - 1.0));
+      std::printf("[ measured ] transient bed, %d cells Q2: T(0) %.6f (steady solver %.6f, difference %.2e), "
+                  "max|v| %.2e at t = 300 and %.2e at t = 3000, mass drift %.1e, %lu steps, %.2f s\n",
+                  cells, r.T.front(), s.T.front(), difference, r.max_speed[3], r.max_speed.back(), drift, r.steps,
+                  r.wall_seconds);
+      EXPECT_LT(difference, 5e-3);
+      if (previous_difference > 0)
+        EXPECT_LT(difference, 0.75 * previous_difference);
+      previous_difference = difference;
+      EXPECT_LT(r.max_speed.back(), 0.02 * r.max_speed[3]); // the motion decays: a stable steady state
+      for (std::size_t k = 4; k < r.max_speed.size(); ++k)
+        EXPECT_LT(r.max_speed[k], r.max_speed[k - 1] * 1.05) << k;
+      EXPECT_LT(drift, 1e-5);
+    }
+}
+
+// A bed under a high lid leaves a near-vacuum where falling material heats a gas of no heat capacity;
+// the integration must then stop with a message, not hang.
+TEST(Transient, NearVacuumStopsWithAMessage)
+{
+  Transient1dSettings t;
+  t.problem = bed();
+  t.end_time = 600;
+  t.output_interval = 100;
+  const Transient1dSolution r = solve_transient_1d(t);
+  EXPECT_FALSE(r.completed);
+  EXPECT_NE(r.message.find("no progress"), std::string::npos) << r.message;
+  std::printf("[ measured ] transient bed under a lid at 60: %s after %.2f s\n", r.message.c_str(), r.wall_seconds);
+  EXPECT_LT(r.wall_seconds, 120.0);
+}
+
+TEST(Transient, JacobianMatchesFiniteDifferences)
+{
+  Transient1dSettings t;
+  t.problem = bed();
+  t.problem.cells = 6;
+  EXPECT_LT(transient_jacobian_error_against_finite_differences(t, 3.7), 1e-5);
+  t.problem.problem = Steady1dSettings::Problem::inclined_channel;
+  t.problem.bottom.kind = WallModel::Kind::bumpy;
+  t.problem.bottom.restitution = 0.8;
+  t.problem.inclination_degrees = 20;
+  EXPECT_LT(transient_jacobian_error_against_finite_differences(t, 0.5), 1e-5);
+}
