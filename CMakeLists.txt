@@ -39,6 +39,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(common)
 add_subdirectory(particles)
+add_subdirectory(coupling)
 add_subdirectory(continuum)
 add_subdirectory(app)
 

@@ -66,8 +66,8 @@ namespace granscale::particles
     constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650001ULL; // "gscale" v1
   } // namespace
 
-  template <int dim, class Forcing, class Geometry>
-  Engine<dim, Forcing, Geometry>::Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing,
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  Engine<dim, Forcing, Geometry, Observed>::Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing,
                                          Geometry geometry)
     : settings_(settings)
     , box_(box)
@@ -167,8 +167,8 @@ namespace granscale::particles
       wall_hits_.assign(n, 0);
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::build_neighbour_tables()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::build_neighbour_tables()
   {
     auto linear = [&](const int *offset) {
       int index = offset[0];
@@ -204,8 +204,8 @@ namespace granscale::particles
         }
   }
 
-  template <int dim, class Forcing, class Geometry>
-  double Engine<dim, Forcing, Geometry>::volume() const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  double Engine<dim, Forcing, Geometry, Observed>::volume() const
   {
     double v = 1.0;
     for (int k = 0; k < dim; ++k)
@@ -213,8 +213,8 @@ namespace granscale::particles
     return v;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  int Engine<dim, Forcing, Geometry>::cell_index(const int *coord) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  int Engine<dim, Forcing, Geometry, Observed>::cell_index(const int *coord) const
   {
     int index = coord[0];
     for (int k = 1; k < dim; ++k)
@@ -222,8 +222,8 @@ namespace granscale::particles
     return index;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::locate(const Vec<dim> &x, int *coord) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::locate(const Vec<dim> &x, int *coord) const
   {
     for (int k = 0; k < dim; ++k)
       {
@@ -236,8 +236,8 @@ namespace granscale::particles
   // particles around a cell can be gathered with copies of constant length
   // (no data-dependent branch per cell); removal moves the cell's last entry
   // into the hole.  A full cell makes all cells larger (rare, O(cells)).
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::insert_in_cell(int i, int cell)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::insert_in_cell(int i, int cell)
   {
     if (cell_count_[cell] == cell_capacity_)
       grow_cells();
@@ -246,8 +246,8 @@ namespace granscale::particles
     slot_[i] = m;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::remove_from_cell(int i, int cell)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::remove_from_cell(int i, int cell)
   {
     int *slots = &cell_slots_[std::size_t(cell) * cell_capacity_];
     const int last = slots[--cell_count_[cell]];
@@ -255,8 +255,8 @@ namespace granscale::particles
     slot_[last] = slot_[i];
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::grow_cells()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::grow_cells()
   {
     const int old_capacity = cell_capacity_;
     cell_capacity_ += 4;
@@ -269,16 +269,16 @@ namespace granscale::particles
     gather_cell_.assign(gather_.size(), 0);
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::build_cells()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::build_cells()
   {
     std::fill(cell_count_.begin(), cell_count_.end(), 0);
     for (int i = 0; i < settings_.n; ++i)
       insert_in_cell(i, cell_index(&coords_[std::size_t(i) * dim]));
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v)
   {
     const int n = settings_.n;
     if (static_cast<int>(x.size()) != n || static_cast<int>(v.size()) != n)
@@ -313,8 +313,8 @@ namespace granscale::particles
     predict_all();
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::set_velocities(const std::vector<Vec<dim>> &v)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::set_velocities(const std::vector<Vec<dim>> &v)
   {
     synchronize();
     for (int i = 0; i < settings_.n; ++i)
@@ -326,8 +326,8 @@ namespace granscale::particles
     predict_all();
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::recompute_sums()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::recompute_sums()
   {
     kinetic_tensor_ = Tensor2<dim>::zero();
     total_momentum_ = Vec<dim>::zero();
@@ -339,8 +339,8 @@ namespace granscale::particles
     kinetic_since_ = now_;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::predict_all()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::predict_all()
   {
     std::vector<double> times(settings_.n);
     for (int i = 0; i < settings_.n; ++i)
@@ -351,8 +351,8 @@ namespace granscale::particles
     queue_.build(times);
   }
 
-  template <int dim, class Forcing, class Geometry>
-  Vec<dim> Engine<dim, Forcing, Geometry>::position(int i) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  Vec<dim> Engine<dim, Forcing, Geometry, Observed>::position(int i) const
   {
     const Particle<dim> &p = particles_[i];
     const double dt = now_ - p.t;
@@ -362,8 +362,8 @@ namespace granscale::particles
     return x;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  Vec<dim> Engine<dim, Forcing, Geometry>::velocity(int i) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  Vec<dim> Engine<dim, Forcing, Geometry, Observed>::velocity(int i) const
   {
     const Particle<dim> &p = particles_[i];
     if constexpr (Geometry::has_gravity)
@@ -375,11 +375,19 @@ namespace granscale::particles
   // Free flight to the present.  Under gravity the flight is a parabola and
   // the kinetic stress integral of the particle over it is added here, in
   // closed form: int_0^T (v + g s)(x)(v + g s) ds.
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::advance(int i)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::advance(int i)
   {
     Particle<dim> &p = particles_[i];
     const double dt = now_ - p.t;
+    if constexpr (Observed)
+      if (observer_ != nullptr && dt > 0.0)
+      {
+        if constexpr (Geometry::has_gravity)
+          observer_->flight(p.x, p.v, geometry_.gravity, dt);
+        else
+          observer_->flight(p.x, p.v, Vec<dim>::zero(), dt);
+      }
     if constexpr (Geometry::has_gravity)
       {
         const Vec<dim> &g = geometry_.gravity;
@@ -396,8 +404,8 @@ namespace granscale::particles
     p.t = now_;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  int Engine<dim, Forcing, Geometry>::neighbour(const int *coord, const int *offset, Vec<dim> &shift) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  int Engine<dim, Forcing, Geometry, Observed>::neighbour(const int *coord, const int *offset, Vec<dim> &shift) const
   {
     int index = 0;
     for (int k = 0; k < dim; ++k)
@@ -429,9 +437,9 @@ namespace granscale::particles
   // set of cells.  The second one lets a stale prediction be replaced
   // without a new scan (see run()).  The lower bound of the root,
   // c / (-2b), rejects most approaching pairs before the square root.
-  template <int dim, class Forcing, class Geometry>
+  template <int dim, class Forcing, class Geometry, bool Observed>
   template <bool wraps>
-  inline void Engine<dim, Forcing, Geometry>::scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells,
+  inline void Engine<dim, Forcing, Geometry, Observed>::scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells,
                                               const Vec<dim> *shifts, int n_cells, Candidates &best)
   {
     // gather: copy whole cell arrays (constant length), advance by the count
@@ -539,8 +547,8 @@ namespace granscale::particles
   // they are the cell plus precomputed linear deltas and need no image
   // shift; only cells on a face take the slow path.  Returns whether any
   // periodic image shift is non-zero.
-  template <int dim, class Forcing, class Geometry>
-  inline bool Engine<dim, Forcing, Geometry>::neighbour_cells(const int *coord, const int *offsets, const int *deltas, int count,
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  inline bool Engine<dim, Forcing, Geometry, Observed>::neighbour_cells(const int *coord, const int *offsets, const int *deltas, int count,
                                                    int *cells, Vec<dim> *shifts) const
   {
     bool interior = true;
@@ -558,8 +566,8 @@ namespace granscale::particles
     return true;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::compute_event(int i)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::compute_event(int i)
   {
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
@@ -578,8 +586,8 @@ namespace granscale::particles
   }
 
   // Combine the collision candidate with the particle's own events.
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::finish_prediction(int i, const Vec<dim> &xi, const Vec<dim> &vi,
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::finish_prediction(int i, const Vec<dim> &xi, const Vec<dim> &vi,
                                                         const Candidate &best)
   {
     const int *coord = &coords_[std::size_t(i) * dim];
@@ -663,8 +671,8 @@ namespace granscale::particles
     records_[i].event = e;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::predict(int i)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::predict(int i)
   {
     compute_event(i);
     queue_.update(i, records_[i].event.time);
@@ -675,8 +683,8 @@ namespace granscale::particles
   // unchanged.  This is exact: every pair (i, k) with k unchanged collides no
   // earlier than the second candidate, and a k that changed has re-predicted
   // and scanned i itself, so its own event covers the pair.
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::repredict_stale(int i)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::repredict_stale(int i)
   {
     Candidates &best = records_[i].candidates;
     const Candidate second = best.second;
@@ -693,8 +701,8 @@ namespace granscale::particles
 
   // After a crossing only the layer of cells the particle moved towards is
   // new; the old candidate is still exact if its partner has not changed.
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::predict_after_crossing(int i, int axis_code)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::predict_after_crossing(int i, int axis_code)
   {
     Candidates best = records_[i].candidates;
     if (best.first.partner >= 0 && particles_[best.first.partner].counter != best.first.partner_counter)
@@ -719,8 +727,8 @@ namespace granscale::particles
     queue_.update(i, records_[i].event.time);
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::flush_kinetic_integral()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::flush_kinetic_integral()
   {
     const double dt = now_ - kinetic_since_;
     if (dt == 0.0)
@@ -739,8 +747,8 @@ namespace granscale::particles
     kinetic_since_ = now_;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::change_velocity(int i, const Vec<dim> &v_new)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::change_velocity(int i, const Vec<dim> &v_new)
   {
     Particle<dim> &p = particles_[i];
     kinetic_tensor_.add_outer(-1.0, p.v, p.v);
@@ -751,8 +759,8 @@ namespace granscale::particles
     ++p.counter;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::collide(int i, int j)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::collide(int i, int j)
   {
     advance(i);
     advance(j);
@@ -790,12 +798,15 @@ namespace granscale::particles
 
     window_.collisional_virial.add_outer(1.0, dr, dv);
     window_.energy_dissipated += 0.25 * (1.0 - alpha * alpha) * gn * gn;
+    if constexpr (Observed)
+      if (observer_ != nullptr)
+        observer_->collision(pi.x, dr, dv);
     ++window_.collisions;
     ++counts_.collisions;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::cross_cell(int i, int axis_code)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::cross_cell(int i, int axis_code)
   {
     const int axis = axis_code / 2;
     int *coord = &coords_[std::size_t(i) * dim];
@@ -820,8 +831,8 @@ namespace granscale::particles
     ++counts_.cell_crossings;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::kick(int i)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::kick(int i)
   {
     if constexpr (Forcing::active)
       {
@@ -843,8 +854,8 @@ namespace granscale::particles
   // coming to rest on a floor (inelastic collapse against the wall) cannot
   // stall the event loop; the energy this adds (at most m |g_n| h_rest per
   // application) is booked as injected, and the applications are counted.
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::hit_wall(int i, int axis_code, int bump)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::hit_wall(int i, int axis_code, int bump)
   {
     if constexpr (Geometry::has_walls)
       {
@@ -896,8 +907,8 @@ namespace granscale::particles
   // driving wall (thermal, vibrating, moving) exchanges is booked as injected
   // (net, either sign); a passive wall (flat, bumpy) only dissipates, except
   // what the resting-particle rule adds.
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::book_wall_hit(int i, int axis_code, const Vec<dim> &v, const Vec<dim> &w,
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::book_wall_hit(int i, int axis_code, const Vec<dim> &v, const Vec<dim> &w,
                                                      bool driving)
   {
     const int k = axis_code / 2;
@@ -911,6 +922,9 @@ namespace granscale::particles
     window_.wall_impulse[axis_code] += w[k] - v[k];
     window_.wall_shear[axis_code] += w[0] - v[0];
     ++window_.wall_hits[axis_code];
+    if constexpr (Observed)
+      if (observer_ != nullptr)
+        observer_->wall_hit(particles_[i].x, axis_code, w - v);
     change_velocity(i, w);
     ++counts_.wall_hits;
   }
@@ -919,8 +933,8 @@ namespace granscale::particles
   // infinitely heavy partner along the line of centres, the TC model and the
   // resting-particle rule as for plane walls.  A check scheduled where the
   // contact search did not settle finds no contact and changes nothing.
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::hit_bump(int i, int axis_code, int bump)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::hit_bump(int i, int axis_code, int bump)
   {
     if constexpr (Geometry::has_walls)
       {
@@ -962,8 +976,8 @@ namespace granscale::particles
       }
   }
 
-  template <int dim, class Forcing, class Geometry>
-  StopReason Engine<dim, Forcing, Geometry>::run(double t_stop, std::uint64_t collision_limit)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  StopReason Engine<dim, Forcing, Geometry, Observed>::run(double t_stop, std::uint64_t collision_limit)
   {
     while (true)
       {
@@ -1017,8 +1031,8 @@ namespace granscale::particles
       }
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::synchronize()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::synchronize()
   {
     flush_kinetic_integral();
     const double dt = now_;
@@ -1039,8 +1053,8 @@ namespace granscale::particles
     recompute_sums();
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::sort_spatially()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::sort_spatially()
   {
     const int n = settings_.n;
     std::vector<int> order;
@@ -1081,15 +1095,15 @@ namespace granscale::particles
     queue_.build(times);
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::reset_window()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::reset_window()
   {
     flush_kinetic_integral();
     window_ = WindowSums<dim>();
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::restart_clock()
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::restart_clock()
   {
     synchronize();
     time_origin_ = 0.0;
@@ -1099,8 +1113,8 @@ namespace granscale::particles
       r.last_collision = -infinity;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  double Engine<dim, Forcing, Geometry>::kinetic_energy() const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  double Engine<dim, Forcing, Geometry, Observed>::kinetic_energy() const
   {
     double e = 0.0;
     for (int i = 0; i < settings_.n; ++i)
@@ -1108,8 +1122,8 @@ namespace granscale::particles
     return e;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  Vec<dim> Engine<dim, Forcing, Geometry>::momentum() const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  Vec<dim> Engine<dim, Forcing, Geometry, Observed>::momentum() const
   {
     Vec<dim> m = Vec<dim>::zero();
     for (int i = 0; i < settings_.n; ++i)
@@ -1117,15 +1131,15 @@ namespace granscale::particles
     return m;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  double Engine<dim, Forcing, Geometry>::temperature() const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  double Engine<dim, Forcing, Geometry, Observed>::temperature() const
   {
     const Vec<dim> m = momentum();
     return (2.0 * kinetic_energy() - norm_square(m) / settings_.n) / (dim * settings_.n);
   }
 
-  template <int dim, class Forcing, class Geometry>
-  std::string Engine<dim, Forcing, Geometry>::check_invariants_positions(double tolerance) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  std::string Engine<dim, Forcing, Geometry, Observed>::check_invariants_positions(double tolerance) const
   {
     std::ostringstream problem;
     const double limit = sigma2_ * (1.0 - tolerance);
@@ -1187,8 +1201,8 @@ namespace granscale::particles
     return {};
   }
 
-  template <int dim, class Forcing, class Geometry>
-  std::string Engine<dim, Forcing, Geometry>::check_invariants(double tolerance) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  std::string Engine<dim, Forcing, Geometry, Observed>::check_invariants(double tolerance) const
   {
     std::string problem = check_invariants_positions(tolerance);
     if (!problem.empty())
@@ -1205,8 +1219,8 @@ namespace granscale::particles
     return {};
   }
 
-  template <int dim, class Forcing, class Geometry>
-  double Engine<dim, Forcing, Geometry>::bytes_per_particle() const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  double Engine<dim, Forcing, Geometry, Observed>::bytes_per_particle() const
   {
     double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) /* slot */ + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
     bytes += cell_count_.size() * (cell_capacity_ + 1) * sizeof(std::int32_t) / double(settings_.n);
@@ -1215,8 +1229,8 @@ namespace granscale::particles
     return bytes;
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::save(std::ostream &out) const
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::save(std::ostream &out) const
   {
     BinaryWriter w{out};
     w(checkpoint_magic);
@@ -1247,8 +1261,8 @@ namespace granscale::particles
       throw std::runtime_error("could not write the checkpoint");
   }
 
-  template <int dim, class Forcing, class Geometry>
-  void Engine<dim, Forcing, Geometry>::load(std::istream &in)
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::load(std::istream &in)
   {
     BinaryReader r{in};
     std::uint64_t magic = 0;
@@ -1303,4 +1317,10 @@ namespace granscale::particles
   template class Engine<1, KramersBath<1>>;
   template class Engine<2, KramersBath<2>>;
   template class Engine<3, KramersBath<3>>;
+  template class Engine<2, NoForcing, WalledBox<2>, true>;
+  template class Engine<3, NoForcing, WalledBox<3>, true>;
+  template class Engine<2, NoForcing, PeriodicBox<2>, true>;
+  template class Engine<3, NoForcing, PeriodicBox<3>, true>;
+  template class Engine<2, KramersBath<2>, PeriodicBox<2>, true>;
+  template class Engine<3, KramersBath<3>, PeriodicBox<3>, true>;
 } // namespace granscale::particles

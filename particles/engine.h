@@ -23,6 +23,7 @@
 #include "common/huge_page_allocator.h"
 #include "common/vec.h"
 #include "particles/event_queue.h"
+#include "particles/observer.h"
 #include "particles/forcing.h"
 #include "particles/geometry.h"
 
@@ -30,6 +31,7 @@
 #include <iosfwd>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace granscale::particles
@@ -153,7 +155,9 @@ namespace granscale::particles
   template <class T>
   using LargeArray = std::vector<T, HugePageAllocator<T>>;
 
-  template <int dim, class Forcing = NoForcing, class Geometry = PeriodicBox<dim>>
+  /// `Observed`: report flights, collisions and wall hits to an EventObserver (set_observer); an
+  /// engine with Observed = false compiles without any trace of it.
+  template <int dim, class Forcing = NoForcing, class Geometry = PeriodicBox<dim>, bool Observed = false>
   class Engine
   {
   public:
@@ -213,6 +217,14 @@ namespace granscale::particles
     /// round-off `tolerance`), every particle in its cell, the heap valid and
     /// no event in the past. Returns an empty string or a description.
     std::string check_invariants(double tolerance = 1e-9) const;
+
+    /// Report flights, collisions and wall hits to `observer` (Observed engines only; nullptr:
+    /// nobody). The observer must outlive the engine's use of it.
+    template <bool O = Observed, std::enable_if_t<O, int> = 0>
+    void set_observer(EventObserver<dim> *observer)
+    {
+      observer_ = observer;
+    }
 
     /// Bytes held per particle by the engine's arrays.
     double bytes_per_particle() const;
@@ -298,6 +310,7 @@ namespace granscale::particles
 
     WindowSums<dim> window_;
     EventCounts counts_;
+    EventObserver<dim> *observer_ = nullptr;
   };
 
   extern template class Engine<1, NoForcing, WalledBox<1>>;
@@ -309,4 +322,10 @@ namespace granscale::particles
   extern template class Engine<1, KramersBath<1>>;
   extern template class Engine<2, KramersBath<2>>;
   extern template class Engine<3, KramersBath<3>>;
+  extern template class Engine<2, NoForcing, WalledBox<2>, true>;
+  extern template class Engine<3, NoForcing, WalledBox<3>, true>;
+  extern template class Engine<2, NoForcing, PeriodicBox<2>, true>;
+  extern template class Engine<3, NoForcing, PeriodicBox<3>, true>;
+  extern template class Engine<2, KramersBath<2>, PeriodicBox<2>, true>;
+  extern template class Engine<3, KramersBath<3>, PeriodicBox<3>, true>;
 } // namespace granscale::particles

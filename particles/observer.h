@@ -1,0 +1,28 @@
+// What the engine tells an observer about the dynamics, for streaming
+// coarse-graining (coupling/): every free flight (from the particle's
+// position and velocity at its last update, with the constant acceleration,
+// over dt), every collision at the moment of contact and every wall hit.
+// Flights are reported whenever the engine brings a particle up to date
+// (at each of its events and at synchronize()), so the flights of a window
+// cover every particle's whole trajectory once synchronize() was called at
+// both ends.  An engine without an observer pays one never-taken branch per
+// update (docs/performance.md).
+#pragma once
+
+#include "common/vec.h"
+
+namespace granscale::particles
+{
+  template <int dim>
+  class EventObserver
+  {
+  public:
+    virtual ~EventObserver() = default;
+    /// Particle at x0 with velocity v0 flies for dt under the constant acceleration a.
+    virtual void flight(const Vec<dim> &x0, const Vec<dim> &v0, const Vec<dim> &a, double dt) = 0;
+    /// Collision: particle i at x_i, r_ij = x_i - x_j at contact (minimum image), impulse dp on i.
+    virtual void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i) = 0;
+    /// Wall hit on wall `axis_code` (2k lower, 2k+1 upper face of axis k): particle at x, impulse dp.
+    virtual void wall_hit(const Vec<dim> &x, int axis_code, const Vec<dim> &dp) = 0;
+  };
+} // namespace granscale::particles

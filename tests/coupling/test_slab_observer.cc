@@ -1,0 +1,137 @@
+// Streaming coarse-graining of a running engine: the observed flights and
+// impulses reproduce the engine's own exact window sums (kinetic integral,
+// collisional virial, wall impulse), and the coarse-grained fields satisfy
+// the momentum balance across the bed with the wall traction included.
+#include <cstdlib>
+
+#include "coupling/slab_observer.h"
+#include "particles/engine.h"
+#include "particles/initial_state.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace granscale;
+using namespace granscale::particles;
+using namespace granscale::coupling;
+
+namespace
+{
+  struct Bed
+  {
+    static inline const int n = std::getenv("CG_N") ? std::atoi(std::getenv("CG_N")) : 400;
+    Vec<2> box{{20.0, 40.0}};
+    WalledBox<2> geometry()
+    {
+      WalledBox<2> g;
+      g.gravity[1] = -0.2;
+      g.is_periodic[1] = false;
+      g.lower[1] = Wall{Wall::Kind::thermal, 1.0, 1.0, 0.0, 0.0};
+      g.upper[1] = Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0};
+      g.seed = 5;
+      return g;
+    }
+  };
+} // namespace
+
+TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
+{
+  Bed bed;
+  Engine<2, NoForcing, WalledBox<2>, true> engine(engine_settings(Bed::n, 1.0, 0.9, 0.0), bed.box, NoForcing(),
+                                                   bed.geometry());
+  RandomStream rng(3, 0x1417ULL);
+  Vec<2> inner = bed.box;
+  inner[1] -= 1.0;
+  auto x = random_positions<2>(Bed::n, inner, 1.0, rng);
+  for (auto &p : x)
+    p[1] += 0.5;
+  engine.set_state(x, maxwellian_velocities<2>(Bed::n, 1.0, rng));
+  engine.run(300.0); // to a steady state
+  engine.synchronize();
+  engine.reset_window();
+
+  SlabGeometry g;
+  g.dim = 2;
+  g.axis = 1;
+  g.lower = 0;
+  g.upper = 40;
+  g.cross_section = 20;
+  g.bin = std::getenv("CG_BIN") ? std::atof(std::getenv("CG_BIN")) : 0.1;
+  g.padding = 8;
+  SlabObserver<2> cg(g, 1.0);
+  engine.set_observer(&cg);
+  double momentum_start = engine.momentum()[1];
+  const double duration = 2000.0;
+  engine.run(duration);
+  engine.synchronize();
+  cg.bins().add_weight(duration);
+  const double momentum_end = engine.momentum()[1];
+  const WindowSums<2> &w = engine.window();
+
+  // 1. sums over the bins = the engine's exact window sums
+  const auto &data = cg.bins().data();
+  const int nc = cg.bins().components();
+  double kin[4] = {}, mom[2] = {}, vir[4] = {}, wall = 0, mass_time = 0;
+  for (int b = 0; b < cg.bins().bins(); ++b)
+    {
+      const double *d = &data[std::size_t(b) * nc];
+      mass_time += d[0];
+      for (int c = 0; c < 2; ++c)
+        mom[c] += d[1 + c];
+      for (int c = 0; c < 4; ++c)
+        {
+          kin[c] += d[3 + c];
+          vir[c] += d[7 + c];
+        }
+      wall += d[11 + 1];
+    }
+  EXPECT_NEAR(mass_time, Bed::n * duration, 1e-9 * Bed::n * duration);
+  // the engine's kinetic integral is about the mean velocity: add it back
+  for (int c = 0; c < 2; ++c)
+    for (int e = 0; e < 2; ++e)
+      {
+        const double engine_k = w.kinetic_integral.c[c][e];
+        const double ours = kin[2 * c + e] - mom[c] * mom[e] / (Bed::n * duration);
+        EXPECT_NEAR(ours, engine_k, 1e-3 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
+      }
+  // (the bins hold the pair collisions plus the wall bonds dp (x) (x - x_contact): the engine's virial is the first)
+  const double wall_bonds = 0.5 * (w.wall_impulse[2] - w.wall_impulse[3]); // r = +1/2 at the floor, -1/2 at the lid
+  EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+  EXPECT_NEAR(vir[0], w.collisional_virial.c[0][0], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+  EXPECT_NEAR(wall, w.wall_impulse[2] + w.wall_impulse[3], 1e-9 * std::abs(w.wall_impulse[2]));
+  // Newton: the walls carry the weight, up to the change of the total momentum
+  EXPECT_NEAR(wall - 0.2 * Bed::n * duration, momentum_end - momentum_start, 1e-6 * wall);
+
+  // 2. the momentum balance of the coarse-grained fields, y component, integrated from below the floor:
+  //    sigma_yy(y) = integral_{-inf}^{y} (t_y - n g) dy'  (time-averaged, steady), at every height
+  for (double width : {0.5, 2.0})
+    {
+      const SlabFields f = smooth_slab(cg.bins(), KernelKind::gaussian, width);
+      double integral = 0, worst = 0, worst_bulk = 0, scale = 0, previous = 0, t_max = 0;
+      for (std::size_t b = 0; b < f.y.size(); ++b)
+        {
+          const double source = f.traction[2 * b + 1] - 0.2 * f.density[b];
+          if (b > 0)
+            integral += 0.5 * g.bin * (source + previous); // trapezoid between bin centres
+          previous = source;
+          t_max = std::max(t_max, std::abs(f.traction[2 * b + 1]));
+          const double stress = f.kinetic[4 * b + 3] + f.density[b] * f.velocity[2 * b + 1] * f.velocity[2 * b + 1] +
+                                f.collisional[4 * b + 3];
+          scale = std::max(scale, std::abs(stress));
+          worst = std::max(worst, std::abs(stress - integral));
+          if (f.y[b] > 3 * width + 1.0) // more than three widths from the floor's contacts
+            worst_bulk = std::max(worst_bulk, std::abs(stress - integral));
+        }
+      const double dp_term = std::abs(momentum_end - momentum_start) / (duration * g.cross_section);
+      std::printf("[ measured ] momentum balance across the bed, w = %g, bin %g: max |sigma_yy - integral (t - n g)| "
+                  "= %.3e (delta/2 max t = %.3e), %.3e beyond 3w from the floor, of max sigma_yy %.3e\n",
+                  width, g.bin, worst, 0.5 * g.bin * t_max, worst_bulk, scale);
+      // With the floor's plane at a bin centre the identity is exact up to the momentum change over
+      // the window (with the plane on a bin edge it was off by delta/2 max t = 0.157 near the floor).
+      EXPECT_LT(worst, 1e-3 * scale + 2 * dp_term);
+      EXPECT_LT(worst_bulk, 1e-3 * scale + 2 * dp_term);
+    }
+}
