@@ -197,6 +197,19 @@ namespace granscale::app
       prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
       prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
       prm.leave_subsection();
+      prm.enter_subsection("Coarse graining");
+      prm.declare_entry("Widths", "", Patterns::List(Patterns::Double(0)),
+                        "Kernel widths w (standard deviations, > 0) of the streaming coarse-graining across the "
+                        "walled axis, comma separated, e.g. 0.5, 1, 2, 5; empty: off. Flights, collisions and wall "
+                        "hits of the production windows, fields per width in output.h5 /coarse_grained.");
+      prm.declare_entry("Kernel", "gaussian", Patterns::Selection("gaussian|lucy|heaviside"),
+                        "Kernel shape: gaussian (truncated at 3 sigma, renormalised), lucy, heaviside.");
+      prm.declare_entry("Bin", "0", Patterns::Double(0),
+                        "Fine bin of the deposits (>= 0; 0: the smallest width / 5). The resolution is that of a "
+                        "kernel of variance w^2 + bin^2/6.");
+      prm.declare_entry("Blocks", "10", Patterns::Integer(2, 1000),
+                        "Blocks of production windows for the standard errors of the fields (2 to 1000).");
+      prm.leave_subsection();
     }
 
     void parse_walled_particles(ParameterHandler &prm, const Checker &check, particles::WalledSceneSettings &s)
@@ -223,6 +236,24 @@ namespace granscale::app
       s.profile_bin = prm.get_double("Profile bin");
       s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
       s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+      prm.enter_subsection("Coarse graining");
+      {
+        const std::string list = prm.get("Widths");
+        std::stringstream in(list);
+        std::string item;
+        while (std::getline(in, item, ','))
+          if (item.find_first_not_of(" \t") != std::string::npos)
+            {
+              const double w = std::stod(item);
+              if (!(w > 0))
+                check.fail("Coarse graining/Widths", "must be positive (one is " + format(w) + ")");
+              s.cg_widths.push_back(w);
+            }
+      }
+      s.cg_kernel = prm.get("Kernel");
+      s.cg_bin = prm.get_double("Bin");
+      s.cg_blocks = prm.get_integer("Blocks");
       prm.leave_subsection();
       check.positive("Run/End time", s.end_time);
       check.positive("Run/Sample interval", s.sample_interval);

@@ -38,6 +38,15 @@ namespace granscale::coupling
     weight_ = 0;
   }
 
+  void SlabBins::accumulate(const SlabBins &other)
+  {
+    if (other.data_.size() != data_.size())
+      throw std::invalid_argument("SlabBins::accumulate: different geometries");
+    for (std::size_t i = 0; i < data_.size(); ++i)
+      data_[i] += other.data_[i];
+    weight_ += other.weight_;
+  }
+
   int SlabBins::bin_of(double y) const
   {
     long k = long(std::floor((y - origin_) / g_.bin));

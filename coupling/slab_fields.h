@@ -70,6 +70,8 @@ namespace granscale::coupling
     int components() const { return 1 + 3 * g_.dim + 2 * g_.dim * g_.dim; }
     const std::vector<double> &data() const { return data_; }
     void clear();
+    /// Add the sums and the weight of `other` (same geometry).
+    void accumulate(const SlabBins &other);
 
   private:
     int bin_of(double y) const; ///< bin index with periodic wrap (or clamped into the padding)

@@ -12,4 +12,4 @@ add_library(granscale_particle_scenes STATIC
   walled_scene.cc
   double_well.cc
 )
-target_link_libraries(granscale_particle_scenes PUBLIC granscale_particles granscale_hdf5)
+target_link_libraries(granscale_particle_scenes PUBLIC granscale_particles granscale_coupling granscale_hdf5)

@@ -1317,6 +1317,7 @@ namespace granscale::particles
   template class Engine<1, KramersBath<1>>;
   template class Engine<2, KramersBath<2>>;
   template class Engine<3, KramersBath<3>>;
+  template class Engine<1, NoForcing, WalledBox<1>, true>;
   template class Engine<2, NoForcing, WalledBox<2>, true>;
   template class Engine<3, NoForcing, WalledBox<3>, true>;
   template class Engine<2, NoForcing, PeriodicBox<2>, true>;

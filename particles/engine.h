@@ -322,6 +322,7 @@ namespace granscale::particles
   extern template class Engine<1, KramersBath<1>>;
   extern template class Engine<2, KramersBath<2>>;
   extern template class Engine<3, KramersBath<3>>;
+  extern template class Engine<1, NoForcing, WalledBox<1>, true>;
   extern template class Engine<2, NoForcing, WalledBox<2>, true>;
   extern template class Engine<3, NoForcing, WalledBox<3>, true>;
   extern template class Engine<2, NoForcing, PeriodicBox<2>, true>;

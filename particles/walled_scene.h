@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace granscale::particles
 {
@@ -40,6 +41,13 @@ namespace granscale::particles
     double profile_bin = 1.0; ///< bin width of the profiles along the walled axis
     std::uint64_t seed = 1;
     bool quiet = false;
+
+    // Streaming coarse-graining across the walled axis (coupling/slab_fields.h), over the
+    // production windows; empty widths: off (and the engine runs without an observer).
+    std::vector<double> cg_widths;
+    std::string cg_kernel = "gaussian"; ///< gaussian | lucy | heaviside
+    double cg_bin = 0.0;                ///< fine bin; 0: the smallest width / 5
+    int cg_blocks = 10;                 ///< blocks of production windows for the error bars
   };
 
   /// Run and write summary.json and output.h5 (time series and profiles) into
