@@ -195,6 +195,15 @@ end
               .exit_code,
             0);
   EXPECT_EQ(summary_line("bed", "power_injected").find("missing"), std::string::npos);
+  // streaming coarse-graining on request; bad widths are input errors naming the entry
+  const std::string bed_cg = replace(bed, "set Frequency = 0", "set Frequency = 10") +
+                             "subsection Coarse graining\n  set Widths = 0.5, 2\n  set Kernel = lucy\nend\n";
+  ASSERT_EQ(run("run " + write_prm("bed_cg.prm", bed_cg) + " --output " + dir() + "bed_cg").exit_code, 0);
+  EXPECT_NE(summary_line("bed_cg", "cg_kernel").find("lucy"), std::string::npos);
+  const Result bad_width = run("run " + write_prm("bed_cg_bad.prm", replace(bed_cg, "0.5, 2", "0.5, -2")) +
+                               " --output " + dir() + "bed_cg_bad");
+  EXPECT_EQ(bad_width.exit_code, 2);
+  EXPECT_NE(bad_width.stderr_text.find("Widths"), std::string::npos) << bad_width.stderr_text;
 
   const std::string channel = R"(set Scene = inclined_channel
 subsection Floor
