@@ -1,0 +1,364 @@
+// The seed's statistics; see statistics.h.
+#include "coupling/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace granscale::coupling
+{
+  namespace
+  {
+    int cell_of(const PointSet &p, std::size_t i, int per_side)
+    {
+      int index = 0;
+      for (int k = p.dim - 1; k >= 0; --k)
+        {
+          double u = p.x[i * p.dim + k] / p.box[k];
+          u -= std::floor(u);
+          const int c = std::min(per_side - 1, int(u * per_side));
+          index = index * per_side + c;
+        }
+      return index;
+    }
+
+    int power(int b, int e)
+    {
+      int r = 1;
+      for (int k = 0; k < e; ++k)
+        r *= b;
+      return r;
+    }
+
+    /// Least squares y = a + b x; returns {b, standard error of b}.
+    std::array<double, 2> line_fit(const std::vector<double> &x, const std::vector<double> &y)
+    {
+      const std::size_t n = x.size();
+      if (n < 3)
+        return {std::nan(""), std::nan("")};
+      double mx = 0, my = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          mx += x[i];
+          my += y[i];
+        }
+      mx /= n;
+      my /= n;
+      double sxx = 0, sxy = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          sxx += (x[i] - mx) * (x[i] - mx);
+          sxy += (x[i] - mx) * (y[i] - my);
+        }
+      const double b = sxy / sxx, a = my - b * mx;
+      double r2 = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        r2 += std::pow(y[i] - a - b * x[i], 2);
+      return {b, std::sqrt(r2 / (n - 2) / sxx)};
+    }
+  } // namespace
+
+  void cluster_masses(const PointSet &p, int per_side, ClusterMasses &out)
+  {
+    if (per_side < 1)
+      throw std::invalid_argument("cluster masses: at least one cell per side");
+    out.cells_per_side = per_side;
+    std::vector<int> count(power(per_side, p.dim), 0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      ++count[cell_of(p, i, per_side)];
+    for (int c : count)
+      {
+        if (c >= int(out.histogram.size()))
+          out.histogram.resize(c + 1, 0.0);
+        out.histogram[c] += 1.0;
+      }
+  }
+
+  void finish(ClusterMasses &c)
+  {
+    double total = 0, s1 = 0, s2 = 0;
+    for (std::size_t m = 0; m < c.histogram.size(); ++m)
+      {
+        total += c.histogram[m];
+        s1 += m * c.histogram[m];
+        s2 += double(m) * m * c.histogram[m];
+      }
+    c.mean = s1 / total;
+    c.variance = s2 / total - c.mean * c.mean;
+    c.poisson.assign(std::max<std::size_t>(c.histogram.size(), std::size_t(c.mean * 3 + 10)), 0.0);
+    c.chi2 = 0;
+    c.chi2_bins = 0;
+    double log_p = -c.mean; // log of e^-mu mu^m / m!
+    for (std::size_t m = 0; m < c.poisson.size(); ++m)
+      {
+        if (m > 0)
+          log_p += std::log(c.mean) - std::log(double(m));
+        c.poisson[m] = total * std::exp(log_p);
+        const double observed = m < c.histogram.size() ? c.histogram[m] : 0.0;
+        if (c.poisson[m] >= 5)
+          {
+            c.chi2 += std::pow(observed - c.poisson[m], 2) / c.poisson[m];
+            ++c.chi2_bins;
+          }
+      }
+  }
+
+  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, int m_min, int m_max)
+  {
+    // log P = a - alpha log m - k m: linear least squares in (1, log m, m)
+    double s[3][3] = {}, r[3] = {};
+    for (int m = std::max(1, m_min); m <= m_max && m < int(c.histogram.size()); ++m)
+      if (c.histogram[m] > 0)
+        {
+          const double f[3] = {1.0, -std::log(double(m)), -double(m)}, y = std::log(c.histogram[m]);
+          for (int a = 0; a < 3; ++a)
+            {
+              r[a] += f[a] * y;
+              for (int b = 0; b < 3; ++b)
+                s[a][b] += f[a] * f[b];
+            }
+        }
+    // solve 3x3 by Cramer's rule
+    auto det = [](double m[3][3]) {
+      return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    };
+    const double d = det(s);
+    std::array<double, 2> out{{std::nan(""), std::nan("")}};
+    if (!(std::abs(d) > 0))
+      return out;
+    for (int col = 1; col <= 2; ++col)
+      {
+        double t[3][3];
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            t[a][b] = b == col ? r[a] : s[a][b];
+        out[col - 1] = det(t) / d;
+      }
+    return out;
+  }
+
+  CorrelationIntegral make_correlation_integral(double r_min, double r_max, int count)
+  {
+    if (!(r_min > 0) || !(r_max > r_min) || count < 2)
+      throw std::invalid_argument("correlation integral: 0 < r_min < r_max and at least two radii");
+    CorrelationIntegral c;
+    for (int k = 0; k < count; ++k)
+      c.radii.push_back(r_min * std::pow(r_max / r_min, double(k) / (count - 1)));
+    c.pairs.assign(count, 0.0);
+    return c;
+  }
+
+  std::vector<double> CorrelationIntegral::C() const
+  {
+    std::vector<double> out(pairs.size());
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      out[k] = normalisation > 0 ? pairs[k] / normalisation : 0.0;
+    return out;
+  }
+
+  namespace
+  {
+    /// Pairs within r_max among the points selected by `keep`, binned into c.pairs (cumulative).
+    template <class Keep>
+    void count_pairs(const PointSet &p, CorrelationIntegral &c, Keep keep)
+    {
+      const double r_max = c.radii.back(), r2max = r_max * r_max;
+      const int d = p.dim;
+      int per[3] = {1, 1, 1};
+      int reach[3] = {0, 0, 0}; // neighbour offsets -reach..reach per axis
+      for (int k = 0; k < d; ++k)
+        {
+          per[k] = std::max(1, int(p.box[k] / r_max));
+          if (p.periodic && per[k] < 3)
+            per[k] = 1; // one cell along this axis holds every image: no neighbours needed
+          reach[k] = per[k] > 1 ? 1 : 0;
+        }
+      const int n_cells = per[0] * per[1] * per[2];
+      std::vector<int> head(n_cells, -1), next(p.size(), -1);
+      std::size_t kept = 0;
+      auto coord = [&](std::size_t i, int k) {
+        double u = p.x[i * d + k] / p.box[k];
+        if (p.periodic)
+          u -= std::floor(u);
+        return std::clamp(int(u * per[k]), 0, per[k] - 1);
+      };
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (keep(i))
+          {
+            const int cell = coord(i, 0) + per[0] * ((d > 1 ? coord(i, 1) : 0) + per[1] * (d > 2 ? coord(i, 2) : 0));
+            next[i] = head[cell];
+            head[cell] = int(i);
+            ++kept;
+          }
+      std::vector<double> hist(c.radii.size(), 0.0);
+      const double log_r0 = std::log(c.radii.front()), dlog = std::log(c.radii[1] / c.radii[0]);
+      for (int cz = 0; cz < per[2]; ++cz)
+        for (int cy = 0; cy < per[1]; ++cy)
+          for (int cx = 0; cx < per[0]; ++cx)
+            {
+              const int cell = cx + per[0] * (cy + per[1] * cz);
+              for (int oz = -reach[2]; oz <= reach[2]; ++oz)
+                for (int oy = -reach[1]; oy <= reach[1]; ++oy)
+                  for (int ox = -reach[0]; ox <= reach[0]; ++ox)
+                    {
+                      int nc[3] = {cx + ox, cy + oy, cz + oz};
+                      bool skip = false;
+                      for (int k = 0; k < 3; ++k)
+                        if (nc[k] < 0 || nc[k] >= per[k])
+                          {
+                            if (!p.periodic)
+                              skip = true;
+                            nc[k] = (nc[k] + per[k]) % per[k];
+                          }
+                      if (skip)
+                        continue;
+                      const int other = nc[0] + per[0] * (nc[1] + per[1] * nc[2]);
+                      // each unordered pair once (neighbour cells are distinct and symmetric: per >= 3
+                      // along wrapped axes, or one cell), counted twice below
+                      if (other < cell)
+                        continue;
+                      for (int i = head[cell]; i >= 0; i = next[i])
+                        for (int j = head[other]; j >= 0; j = next[j])
+                          {
+                            if (other == cell && j <= i)
+                              continue;
+                            double r2 = 0;
+                            for (int k = 0; k < d; ++k)
+                              {
+                                double dx = p.x[std::size_t(i) * d + k] - p.x[std::size_t(j) * d + k];
+                                if (p.periodic)
+                                  dx -= p.box[k] * std::round(dx / p.box[k]);
+                                r2 += dx * dx;
+                              }
+                            if (r2 >= r2max)
+                              continue;
+                            // first radius above r: bin index
+                            const double lr = 0.5 * std::log(r2);
+                            int b = lr <= log_r0 ? 0 : int(std::floor((lr - log_r0) / dlog)) + 1;
+                            if (b < int(hist.size()))
+                              hist[b] += 2.0; // the ordered pairs (i, j) and (j, i)
+                          }
+                    }
+            }
+      double cumulative = 0;
+      for (std::size_t k = 0; k < hist.size(); ++k)
+        {
+          cumulative += hist[k];
+          c.pairs[k] += cumulative;
+        }
+      c.normalisation += double(kept) * (double(kept) - 1.0);
+    }
+  } // namespace
+
+  void add_pairs(const PointSet &points, CorrelationIntegral &c)
+  {
+    count_pairs(points, c, [](std::size_t) { return true; });
+  }
+
+  void add_pairs_in_slab(const PointSet &points, int axis, double y, double dy, CorrelationIntegral &c)
+  {
+    count_pairs(points, c, [&](std::size_t i) { return std::abs(points.x[i * points.dim + axis] - y) < 0.5 * dy; });
+  }
+
+  std::array<double, 2> correlation_dimension(const CorrelationIntegral &c, double r_lo, double r_hi)
+  {
+    std::vector<double> x, y;
+    const auto C = c.C();
+    for (std::size_t k = 0; k < c.radii.size(); ++k)
+      if (c.radii[k] >= r_lo * (1 - 1e-12) && c.radii[k] <= r_hi * (1 + 1e-12) && C[k] > 0)
+        {
+          x.push_back(std::log(c.radii[k]));
+          y.push_back(std::log(C[k]));
+        }
+    return line_fit(x, y);
+  }
+
+  double VelocityMoments::a2() const
+  {
+    if (!(n > 0) || !(s2 > 0))
+      return std::nan("");
+    const double m2 = s2 / n, m4 = s4 / n;
+    return m4 * dim / ((dim + 2.0) * m2 * m2) - 1.0;
+  }
+
+  void add_velocities(const std::vector<double> &v, int dim, VelocityMoments &m)
+  {
+    const std::size_t n = v.size() / dim;
+    if (n == 0)
+      return;
+    m.dim = dim;
+    double u[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dim; ++k)
+        u[k] += v[i * dim + k] / n;
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        double w2 = 0;
+        for (int k = 0; k < dim; ++k)
+          w2 += std::pow(v[i * dim + k] - u[k], 2);
+        const double wx = v[i * dim] - u[0];
+        m.n += 1;
+        m.s2 += w2;
+        m.s4 += w2 * w2;
+        m.fx2 += wx * wx;
+        m.fx4 += wx * wx * wx * wx;
+      }
+  }
+
+  void add_temperature_by_mass(const PointSet &p, const std::vector<double> &v, int per_side, TemperatureByMass &out)
+  {
+    const int d = p.dim, cells = power(per_side, d);
+    std::vector<double> cnt(cells, 0), s1(std::size_t(cells) * d, 0), s2(cells, 0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const int c = cell_of(p, i, per_side);
+        cnt[c] += 1;
+        for (int k = 0; k < d; ++k)
+          {
+            s1[std::size_t(c) * d + k] += v[i * d + k];
+            s2[c] += v[i * d + k] * v[i * d + k];
+          }
+      }
+    for (int c = 0; c < cells; ++c)
+      {
+        const int m = int(cnt[c]);
+        if (m < 2)
+          continue;
+        double u2 = 0;
+        for (int k = 0; k < d; ++k)
+          u2 += std::pow(s1[std::size_t(c) * d + k] / m, 2);
+        // unbiased local temperature: sum |v - u_cell|^2 / (d (m - 1))
+        const double t = (s2[c] - m * u2) / (d * (m - 1.0));
+        if (m >= int(out.sum_t.size()))
+          {
+            out.sum_t.resize(m + 1, 0.0);
+            out.count.resize(m + 1, 0.0);
+          }
+        out.sum_t[m] += t;
+        out.count[m] += 1;
+      }
+  }
+
+  std::vector<double> TemperatureByMass::mean() const
+  {
+    std::vector<double> out(sum_t.size(), std::nan(""));
+    for (std::size_t m = 0; m < sum_t.size(); ++m)
+      if (count[m] > 0)
+        out[m] = sum_t[m] / count[m];
+    return out;
+  }
+
+  double fit_beta(const TemperatureByMass &t, int m_min, int m_max)
+  {
+    const auto mean = t.mean();
+    std::vector<double> x, y;
+    for (int m = std::max(2, m_min); m <= m_max && m < int(mean.size()); ++m)
+      if (mean[m] > 0)
+        {
+          x.push_back(std::log(double(m)));
+          y.push_back(std::log(mean[m]));
+        }
+    return -line_fit(x, y)[0];
+  }
+} // namespace granscale::coupling

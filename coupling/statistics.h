@@ -1,0 +1,96 @@
+// The seed paper's statistics of a snapshot (positions, velocities in a
+// box): the cluster-mass distribution over M equal cells with its Poisson
+// reference, the correlation integral C(R) and the correlation dimension
+// d2 (cell lists: O(N) pairs per snapshot for R_max << box), the velocity
+// distribution's Sonine coefficient a2 and flatness, and the local
+// temperature against cell mass T_g(m).  Plain data in, plain data out;
+// accumulate over snapshots by calling repeatedly.  No deal.II.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace granscale::coupling
+{
+  /// Points in a box [0, L)^dim, stored as dim coordinates per point.
+  struct PointSet
+  {
+    int dim = 2;
+    std::array<double, 3> box{{1.0, 1.0, 1.0}};
+    bool periodic = true;
+    std::vector<double> x; ///< size dim * N
+    std::size_t size() const { return x.size() / dim; }
+  };
+
+  // ------------------------------------------------------------------ cluster masses
+
+  struct ClusterMasses
+  {
+    int cells_per_side = 0;
+    std::vector<double> histogram; ///< counts of cells holding m particles, m = 0, 1, ...
+    double mean = 0, variance = 0; ///< of the cell occupation
+    std::vector<double> poisson;   ///< the Poisson reference with the same mean, same normalisation
+    double chi2 = 0;               ///< (observed - Poisson)^2 / Poisson summed over m with Poisson count >= 5
+    int chi2_bins = 0;             ///< bins that entered chi2 (degrees of freedom: chi2_bins - 2)
+  };
+
+  /// P(m) over cells_per_side^dim equal cells, accumulated into `out` (histogram added to).
+  void cluster_masses(const PointSet &points, int cells_per_side, ClusterMasses &out);
+  /// Fill mean, variance, poisson and chi2 from the histogram.
+  void finish(ClusterMasses &c);
+
+  /// Least-squares fit of log P(m) = log A - alpha log m - c m over m in [m_min, m_max] with P > 0:
+  /// the seed's power law with exponential cut-off.  Returns {alpha, c}.
+  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, int m_min, int m_max);
+
+  // ------------------------------------------------------------------ correlation dimension
+
+  struct CorrelationIntegral
+  {
+    std::vector<double> radii;  ///< log-spaced R
+    std::vector<double> pairs;  ///< ordered pairs i != j with |x_i - x_j| < R, summed over snapshots
+    double normalisation = 0;   ///< sum over snapshots of N (N - 1)
+    std::vector<double> C() const;
+  };
+
+  /// Radii log-spaced from r_min to r_max (count values).
+  CorrelationIntegral make_correlation_integral(double r_min, double r_max, int count);
+  /// Add one snapshot (cell lists with cells >= r_max: O(N) for r_max << box).
+  void add_pairs(const PointSet &points, CorrelationIntegral &c);
+  /// Slope of log C against log R over [r_lo, r_hi] (least squares) and its standard error from the fit.
+  std::array<double, 2> correlation_dimension(const CorrelationIntegral &c, double r_lo, double r_hi);
+
+  /// Slab-conditioned C_dy(y, R): pairs with both points in the slab |x_axis - y| < dy/2.
+  void add_pairs_in_slab(const PointSet &points, int axis, double y, double dy, CorrelationIntegral &c);
+
+  // ------------------------------------------------------------------ velocities
+
+  struct VelocityMoments
+  {
+    double n = 0, s2 = 0, s4 = 0; ///< sums over particles of 1, |v - u|^2, |v - u|^4 (u per snapshot)
+    int dim = 2;
+    /// a2 = <c^4>/<c^4>_Maxwell - 1 with c^2 = |v-u|^2 / (2T): <|w|^4> d / ((d + 2) <|w|^2>^2) - 1.
+    double a2() const;
+    /// Flatness of one Cartesian component, <w_x^4>/<w_x^2>^2 (3 for a Gaussian), from the
+    /// isotropic moments: 3 (1 + a2) d (d + 2) / (d (d + 2))... computed directly in add_velocities.
+    double flatness() const { return fx2 > 0 ? fx4 * n / (fx2 * fx2) : 0.0; }
+    double fx2 = 0, fx4 = 0;
+    std::vector<double> histogram_edges, histogram; ///< of |c| = |v - u| / sqrt(2 T), optional
+  };
+
+  void add_velocities(const std::vector<double> &v, int dim, VelocityMoments &m);
+
+  // ------------------------------------------------------------------ temperature against cell mass
+
+  /// Mean local temperature of cells with m particles (m >= 2), T_g(m), over cells_per_side^dim cells.
+  struct TemperatureByMass
+  {
+    std::vector<double> sum_t, count; ///< per m
+    std::vector<double> mean() const;
+  };
+  void add_temperature_by_mass(const PointSet &points, const std::vector<double> &v, int cells_per_side,
+                               TemperatureByMass &out);
+  /// Fit T_g ~ m^(-beta) over [m_min, m_max]: returns beta.
+  double fit_beta(const TemperatureByMass &t, int m_min, int m_max);
+} // namespace granscale::coupling

@@ -1,0 +1,189 @@
+// The seed's statistics on point sets with known answers: Poisson cell
+// occupation and d2 = d for uniform random points, d2 of the Sierpinski
+// gasket (log 3 / log 2), a2 = 0 for Maxwellian velocities, and T_g(m) flat
+// (beta = 0) when velocities do not depend on position.
+#include "common/random.h"
+#include "coupling/statistics.h"
+#include "particles/engine.h"
+#include "particles/initial_state.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+using namespace granscale;
+using namespace granscale::coupling;
+
+namespace
+{
+  PointSet uniform(int n, int dim, std::uint64_t seed)
+  {
+    PointSet p;
+    p.dim = dim;
+    p.box = {{50.0, 50.0, 50.0}};
+    RandomStream rng(seed, 0, 0);
+    for (int i = 0; i < n * dim; ++i)
+      p.x.push_back(50.0 * rng.uniform());
+    return p;
+  }
+} // namespace
+
+// Uniform random points: cell occupation is Poisson (chi-square within its 99.9 % range) with
+// variance = mean to its statistical error.
+TEST(Statistics, ClusterMassesOfUniformPointsArePoisson)
+{
+  ClusterMasses c;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    cluster_masses(uniform(20000, 2, seed), 40, c); // 1600 cells, mean 12.5
+  finish(c);
+  const int dof = c.chi2_bins - 2;
+  std::printf("[ measured ] uniform points: cell mean %.3f, variance %.3f, chi2 %.1f for %d dof\n", c.mean, c.variance,
+              c.chi2, dof);
+  EXPECT_NEAR(c.mean, 12.5, 1e-12);
+  // variance of the sample variance of a Poisson(mu) over K cells: about (2 mu^2 + mu)/K
+  EXPECT_NEAR(c.variance, c.mean, 4 * std::sqrt((2 * c.mean * c.mean + c.mean) / (5 * 1600.0)));
+  EXPECT_LT(c.chi2, dof + 4.5 * std::sqrt(2.0 * dof)); // about the 99.9 % point
+}
+
+// A power law with exponential cut-off is recovered by the fit.
+TEST(Statistics, PowerLawWithCutoffFit)
+{
+  ClusterMasses c;
+  for (int m = 1; m <= 200; ++m)
+    c.histogram.push_back(0.0);
+  c.histogram.resize(201, 0.0);
+  for (int m = 1; m <= 200; ++m)
+    c.histogram[m] = 1e6 * std::pow(m, -1.7) * std::exp(-0.03 * m);
+  const auto fit = fit_power_law_cutoff(c, 1, 200);
+  EXPECT_NEAR(fit[0], 1.7, 1e-9);
+  EXPECT_NEAR(fit[1], 0.03, 1e-9);
+}
+
+// d2 = d within 0.05 for uniform random points in 2D and 3D, at N = 1e5 (2D), with the O(N) cell search.
+TEST(Statistics, CorrelationDimensionOfUniformPoints)
+{
+  for (int dim : {2, 3})
+    {
+      const int n = dim == 2 ? 100000 : 50000;
+      const PointSet p = uniform(n, dim, 9);
+      CorrelationIntegral c = make_correlation_integral(0.05, 2.0, 17);
+      const auto t0 = std::chrono::steady_clock::now();
+      add_pairs(p, c);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto d2 = correlation_dimension(c, 0.3, 2.0);
+      std::printf("[ measured ] uniform points, dim %d, N = %d: d2 = %.4f +- %.4f (fit), %.2f s\n", dim, n, d2[0],
+                  d2[1], seconds);
+      EXPECT_NEAR(d2[0], dim, 0.05);
+      // exact expectation for a periodic box: C(R) = V_d(R) / V
+      const double vol = std::pow(50.0, dim), r = 1.0;
+      const double expected = (dim == 2 ? M_PI * r * r : 4.0 / 3.0 * M_PI * r * r * r) / vol;
+      const auto C = c.C();
+      std::size_t k = 0;
+      while (c.radii[k] < r * (1 - 1e-9))
+        ++k;
+      const double pairs = c.pairs[k];
+      EXPECT_NEAR(C[k] * std::pow(r / c.radii[k], dim) / expected, 1.0, 5.0 / std::sqrt(0.5 * pairs)) << dim;
+    }
+}
+
+// Sierpinski gasket by the chaos game: d2 = log 3 / log 2 = 1.585 within 0.05.
+TEST(Statistics, CorrelationDimensionOfAFractal)
+{
+  PointSet p;
+  p.dim = 2;
+  p.box = {{1.0, 1.0, 1.0}};
+  p.periodic = false;
+  RandomStream rng(4, 0, 0);
+  const double vx[3] = {0.0, 1.0, 0.5}, vy[3] = {0.0, 0.0, std::sqrt(3.0) / 2};
+  double x = 0.3, y = 0.3;
+  for (int i = 0; i < 40020; ++i)
+    {
+      const int k = std::min(2, int(3 * rng.uniform()));
+      x = 0.5 * (x + vx[k]);
+      y = 0.5 * (y + vy[k]);
+      if (i >= 20)
+        {
+          p.x.push_back(x);
+          p.x.push_back(y);
+        }
+    }
+  CorrelationIntegral c = make_correlation_integral(1e-3, 0.06, 19);
+  add_pairs(p, c);
+  const auto d2 = correlation_dimension(c, 3e-3, 0.05);
+  std::printf("[ measured ] Sierpinski gasket, N = 4e4: d2 = %.4f +- %.4f (exact %.4f)\n", d2[0], d2[1],
+              std::log(3.0) / std::log(2.0));
+  EXPECT_NEAR(d2[0], std::log(3.0) / std::log(2.0), 0.05);
+}
+
+// Maxwellian velocities: a2 = 0 and flatness 3 within their statistical errors.
+TEST(Statistics, MaxwellianVelocitiesHaveZeroA2)
+{
+  for (int dim : {2, 3})
+    {
+      VelocityMoments m;
+      RandomStream rng(8, dim, 0);
+      std::vector<double> v;
+      const int n = 200000;
+      for (int i = 0; i < n * dim; ++i)
+        v.push_back(rng.normal());
+      add_velocities(v, dim, m);
+      // standard errors (Gaussian): a2 about sqrt(8 / (d (d + 2) N)) * ..., flatness sqrt(96 / N)
+      const double se_a2 = std::sqrt(8.0 / (dim * (dim + 2.0)) / n) * 1.2, se_f = std::sqrt(96.0 / n);
+      std::printf("[ measured ] Maxwellian, dim %d, N = %d: a2 = %.5f (SE about %.5f), flatness %.4f (SE %.4f)\n", dim,
+                  n, m.a2(), se_a2, m.flatness(), se_f);
+      EXPECT_NEAR(m.a2(), 0.0, 4 * se_a2);
+      EXPECT_NEAR(m.flatness(), 3.0, 4 * se_f);
+    }
+}
+
+// Velocities independent of position: the local temperature does not depend on the cell mass.
+TEST(Statistics, TemperatureIndependentOfMassForAnIdealGas)
+{
+  TemperatureByMass t;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    {
+      const PointSet p = uniform(40000, 2, seed);
+      RandomStream rng(seed, 7, 0);
+      std::vector<double> v;
+      for (int i = 0; i < 80000; ++i)
+        v.push_back(std::sqrt(1.5) * rng.normal());
+      add_temperature_by_mass(p, v, 50, t);
+    }
+  const auto mean = t.mean();
+  EXPECT_NEAR(mean[16], 1.5, 0.05);
+  const double beta = fit_beta(t, 8, 25);
+  std::printf("[ measured ] ideal gas: T_g(16) = %.4f (T = 1.5), beta = %.4f\n", mean[16], beta);
+  EXPECT_NEAR(beta, 0.0, 0.03);
+}
+
+// An elastic hard-disk gas from the engine: d2 = 2 within 0.05 on scales beyond the pair correlations.
+TEST(Statistics, CorrelationDimensionOfAnElasticGas)
+{
+  using namespace granscale::particles;
+  const int n = 20000;
+  const Vec<2> box = periodic_cube<2>(n, 0.2);
+  RandomStream rng(2, 0, 0);
+  Engine<2> engine(engine_settings(n, 1.0, 1.0, 0.0), box);
+  engine.set_state(random_positions<2>(n, box, 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
+  CorrelationIntegral c = make_correlation_integral(1.0, 16.0, 17);
+  for (int snapshot = 0; snapshot < 3; ++snapshot)
+    {
+      engine.run(engine.clock() + 5.0);
+      engine.synchronize();
+      PointSet p;
+      p.dim = 2;
+      p.box = {{box[0], box[1], 1.0}};
+      for (int i = 0; i < n; ++i)
+        {
+          const Vec<2> x = engine.position(i);
+          p.x.push_back(x[0]);
+          p.x.push_back(x[1]);
+        }
+      add_pairs(p, c);
+    }
+  const auto d2 = correlation_dimension(c, 4.0, 16.0);
+  std::printf("[ measured ] elastic disks, N = %d, nu = 0.2: d2 = %.4f +- %.4f over R = 4-16 sigma\n", n, d2[0], d2[1]);
+  EXPECT_NEAR(d2[0], 2.0, 0.05);
+}
