@@ -162,6 +162,19 @@ namespace granscale::app
                         "Samples between spatial re-sorts of the particle storage (cache locality); 0 never.");
       prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
       prm.leave_subsection();
+      prm.enter_subsection("Statistics");
+      prm.declare_entry("Cluster cells", "0", Patterns::Integer(0, 10000),
+                        "Cells per side M^(1/d) for the cluster-mass distribution P(m) and the local temperature "
+                        "T_g(m) of every sample (0: off). summary.json: cluster_mass_*, beta.");
+      prm.declare_entry("Correlation radius min", "1", Patterns::Double(0),
+                        "Smallest R of the correlation integral C(R) (> 0).");
+      prm.declare_entry("Correlation radius max", "0", Patterns::Double(0),
+                        "Largest R of C(R), log-spaced radii (0: off; keep it well below the box: the cost per "
+                        "sample grows with the pairs within it). summary.json: d2, d2_error.");
+      prm.declare_entry("Correlation radii", "16", Patterns::Integer(2, 1000), "Number of radii of C(R).");
+      prm.declare_entry("Fit min", "0", Patterns::Double(0), "Smallest R of the d2 fit (0: 4 sigma, beyond the strongest pair correlations).");
+      prm.declare_entry("Fit max", "0", Patterns::Double(0), "Largest R of the d2 fit (0: half the largest radius).");
+      prm.leave_subsection();
     }
 
     /// The Particles and Run sections the walled scenes share; `defaults`
@@ -515,6 +528,19 @@ namespace granscale::app
       s.sort_interval = prm.get_integer("Sort interval");
       s.quiet = prm.get_bool("Quiet");
       prm.leave_subsection();
+      prm.enter_subsection("Statistics");
+      s.cluster_cells = prm.get_integer("Cluster cells");
+      s.correlation_r_min = prm.get_double("Correlation radius min");
+      s.correlation_r_max = prm.get_double("Correlation radius max");
+      s.correlation_radii = prm.get_integer("Correlation radii");
+      s.d2_fit_min = prm.get_double("Fit min");
+      s.d2_fit_max = prm.get_double("Fit max");
+      prm.leave_subsection();
+      if (s.correlation_r_max > 0 && !(s.correlation_r_max > s.correlation_r_min))
+        check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' (" +
+                                                          format(s.correlation_r_min) + ")");
+      if (s.correlation_r_max > 0 && !(s.correlation_r_min > 0))
+        check.fail("Statistics/Correlation radius min", "must be positive");
 
       // physical and logical checks that a pattern cannot express
       const double close = particles::close_packing_fraction(s.dimension);

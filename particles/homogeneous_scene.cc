@@ -3,6 +3,8 @@
 // and when, and writes it down.
 #include "particles/homogeneous_scene.h"
 
+#include "coupling/statistics.h"
+
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -72,7 +74,8 @@ namespace granscale::particles
       o.precision(17);
       o << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
-        << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed;
+        << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
+        << s.correlation_r_min << ' ' << s.correlation_r_max << ' ' << s.correlation_radii;
       std::uint64_t h = 1469598103934665603ULL;
       for (char c : o.str())
         h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
@@ -109,6 +112,8 @@ namespace granscale::particles
             const StopReason reason = engine_.run(window, collision_limit);
             engine_.synchronize();
             record_sample();
+            if (statistics_on())
+              record_statistics();
             ++samples_done_;
             if (s_.sort_interval > 0 && samples_done_ % s_.sort_interval == 0)
               engine_.sort_spatially();
@@ -203,6 +208,179 @@ namespace granscale::particles
         for (int k = 0; k < dim; ++k)
           flatness += c2[k] > 0 ? (c4[k] / s_.n) / ((c2[k] / s_.n) * (c2[k] / s_.n)) : nan;
         flatness /= dim;
+      }
+
+      bool statistics_on() const { return s_.cluster_cells > 0 || s_.correlation_r_max > 0; }
+
+      /// Largest cell occupation kept in the per-sample histograms.
+      int mass_cap() const
+      {
+        const double mean = double(s_.n) / std::pow(double(std::max(1, s_.cluster_cells)), dim);
+        return int(std::ceil(6 * mean + 20));
+      }
+
+      /// One row per sample: [P(m), m <= cap] [C(R) pairs per radius, N(N-1)] [sum T_g, count per m <= cap].
+      void record_statistics()
+      {
+        coupling::PointSet p;
+        p.dim = dim;
+        for (int k = 0; k < dim; ++k)
+          p.box[k] = box_[k];
+        std::vector<double> v;
+        p.x.reserve(std::size_t(s_.n) * dim);
+        v.reserve(std::size_t(s_.n) * dim);
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const Vec<dim> x = engine_.position(i), u = engine_.velocity(i);
+            for (int k = 0; k < dim; ++k)
+              {
+                p.x.push_back(x[k]);
+                v.push_back(u[k]);
+              }
+          }
+        const int cap = mass_cap();
+        std::vector<double> row;
+        if (s_.cluster_cells > 0)
+          {
+            coupling::ClusterMasses c;
+            coupling::cluster_masses(p, s_.cluster_cells, c);
+            c.histogram.resize(cap + 1, 0.0); // (occupations above the cap are dropped: 6 means + 20)
+            row.insert(row.end(), c.histogram.begin(), c.histogram.end());
+          }
+        if (s_.correlation_r_max > 0)
+          {
+            coupling::CorrelationIntegral c =
+              coupling::make_correlation_integral(s_.correlation_r_min, s_.correlation_r_max, s_.correlation_radii);
+            coupling::add_pairs(p, c);
+            row.insert(row.end(), c.pairs.begin(), c.pairs.end());
+            row.push_back(c.normalisation);
+          }
+        if (s_.cluster_cells > 0)
+          {
+            coupling::TemperatureByMass t;
+            coupling::add_temperature_by_mass(p, v, s_.cluster_cells, t);
+            t.sum_t.resize(cap + 1, 0.0);
+            t.count.resize(cap + 1, 0.0);
+            row.insert(row.end(), t.sum_t.begin(), t.sum_t.end());
+            row.insert(row.end(), t.count.begin(), t.count.end());
+          }
+        statistics_.insert(statistics_.end(), row.begin(), row.end());
+        statistics_row_ = row.size();
+      }
+
+      /// Sum the rows of samples `k` and evaluate; `summary` gets the headline values.
+      void evaluate_statistics(const std::vector<std::size_t> &k, JsonObject &j, Hdf5File *h5) const
+      {
+        if (!statistics_on() || statistics_row_ == 0)
+          return;
+        const int cap = mass_cap();
+        const std::size_t row = statistics_row_;
+        auto sum_rows = [&](std::size_t first, std::size_t last) {
+          std::vector<double> total(row, 0.0);
+          for (std::size_t m = first; m < last; ++m)
+            for (std::size_t q = 0; q < row; ++q)
+              total[q] += statistics_[k[m] * row + q];
+          return total;
+        };
+        struct Result
+        {
+          coupling::ClusterMasses clusters;
+          coupling::CorrelationIntegral correlation;
+          coupling::TemperatureByMass temperature;
+          std::array<double, 2> d2{{std::nan(""), std::nan("")}};
+          double beta = std::nan("");
+        };
+        double r_lo = s_.d2_fit_min > 0 ? s_.d2_fit_min : 4.0 * s_.diameter;
+        double r_hi = s_.d2_fit_max > 0 ? s_.d2_fit_max : 0.5 * s_.correlation_r_max;
+        if (s_.d2_fit_min <= 0 && r_hi <= r_lo)
+          r_lo = s_.correlation_r_min; // a small largest radius: fit what there is
+        auto evaluate = [&](const std::vector<double> &total) {
+          Result r;
+          std::size_t at = 0;
+          if (s_.cluster_cells > 0)
+            {
+              r.clusters.cells_per_side = s_.cluster_cells;
+              r.clusters.histogram.assign(total.begin(), total.begin() + cap + 1);
+              coupling::finish(r.clusters);
+              at += cap + 1;
+            }
+          if (s_.correlation_r_max > 0)
+            {
+              r.correlation =
+                coupling::make_correlation_integral(s_.correlation_r_min, s_.correlation_r_max, s_.correlation_radii);
+              for (int q = 0; q < s_.correlation_radii; ++q)
+                r.correlation.pairs[q] = total[at + q];
+              r.correlation.normalisation = total[at + s_.correlation_radii];
+              at += s_.correlation_radii + 1;
+              r.d2 = coupling::correlation_dimension(r.correlation, r_lo, r_hi);
+            }
+          if (s_.cluster_cells > 0)
+            {
+              r.temperature.sum_t.assign(total.begin() + at, total.begin() + at + cap + 1);
+              r.temperature.count.assign(total.begin() + at + cap + 1, total.begin() + at + 2 * (cap + 1));
+              const int m_hi = std::max(3, int(std::ceil(3 * r.clusters.mean)));
+              r.beta = coupling::fit_beta(r.temperature, 2, m_hi);
+            }
+          return r;
+        };
+        if (k.empty())
+          return;
+        const Result all = evaluate(sum_rows(0, k.size()));
+        // block errors of d2 and beta (10 blocks of production samples)
+        const int blocks = std::min<int>(10, int(k.size()));
+        std::vector<double> d2_b, beta_b;
+        for (int b = 0; b < blocks && blocks >= 2; ++b)
+          {
+            const Result r = evaluate(sum_rows(b * k.size() / blocks, (b + 1) * k.size() / blocks));
+            d2_b.push_back(r.d2[0]);
+            beta_b.push_back(r.beta);
+          }
+        auto spread = [](const std::vector<double> &x) {
+          if (x.size() < 2)
+            return std::nan("");
+          double m = 0, v = 0;
+          for (double a : x)
+            m += a / x.size();
+          for (double a : x)
+            v += (a - m) * (a - m);
+          return std::sqrt(v / (x.size() - 1) / x.size());
+        };
+        if (s_.cluster_cells > 0)
+          {
+            j.set("cluster_cells_per_side", s_.cluster_cells);
+            j.set("cluster_mass_mean", all.clusters.mean);
+            j.set("cluster_mass_variance", all.clusters.variance);
+            j.set("cluster_mass_chi2_poisson", all.clusters.chi2);
+            j.set("cluster_mass_chi2_bins", all.clusters.chi2_bins);
+            j.set("beta", all.beta);
+            j.set("beta_error", spread(beta_b));
+          }
+        if (s_.correlation_r_max > 0)
+          {
+            j.set("d2", all.d2[0]);
+            j.set("d2_error", spread(d2_b));
+            j.set("d2_fit_min", r_lo);
+            j.set("d2_fit_max", r_hi);
+          }
+        if (h5)
+          {
+            if (s_.cluster_cells > 0)
+              {
+                h5->write("/statistics/cluster_mass_histogram", all.clusters.histogram);
+                h5->write("/statistics/cluster_mass_poisson", all.clusters.poisson);
+                h5->write("/statistics/temperature_by_mass", all.temperature.mean());
+                h5->write("/statistics/temperature_by_mass_cells", all.temperature.count);
+              }
+            if (s_.correlation_r_max > 0)
+              {
+                h5->write("/statistics/correlation_radii", all.correlation.radii);
+                h5->write("/statistics/correlation_integral", all.correlation.C());
+              }
+            h5->attribute("/statistics", "description",
+                          "the seed's statistics over the production samples: P(m) over cells_per_side^dim cells "
+                          "(histogram of cell occupations, and its Poisson reference), T_g(m) (mean local "
+                          "temperature of cells with m particles), C(R); docs/outputs.md");
+          }
       }
 
       void record_sample()
@@ -386,6 +564,7 @@ namespace granscale::particles
             j.set("sonine_a2_theory_cooling", a2_theory);
             j.set("haff_slope_theory", kinetic_theory::haff_slope_per_collision(dim, s_.restitution, a2_theory));
           }
+        evaluate_statistics(k, j, nullptr);
         return j;
       }
 
@@ -404,6 +583,8 @@ namespace granscale::particles
         h5.attribute("/", "N", std::int64_t(s_.n));
         h5.attribute("/", "box_length", box_[0]);
         h5.attribute("/", "format", std::string("granscale particle time series v1 (docs/outputs.md)"));
+        JsonObject unused;
+        evaluate_statistics(production(), unused, &h5);
         h5.close();
       }
 
@@ -450,6 +631,8 @@ namespace granscale::particles
         for (const auto &t : series_.pressure_tensor)
           flat.insert(flat.end(), t.begin(), t.end());
         put_vector(flat);
+        put_vector(statistics_);
+        put_vector(std::vector<double>{double(statistics_row_)});
         engine_.save(out);
         write_file_atomically(dir_ + "/checkpoint.bin", out.str());
       }
@@ -485,6 +668,10 @@ namespace granscale::particles
         series_.pressure_tensor.clear();
         for (std::size_t i = 0; i + dim * dim <= flat.size(); i += dim * dim)
           series_.pressure_tensor.emplace_back(flat.begin() + i, flat.begin() + i + dim * dim);
+        get_vector(statistics_);
+        std::vector<double> row;
+        get_vector(row);
+        statistics_row_ = row.empty() ? 0 : std::size_t(row[0]);
         if (!in)
           throw std::runtime_error("checkpoint " + path + " is truncated");
         engine_.load(in);
@@ -497,6 +684,8 @@ namespace granscale::particles
       Vec<dim> box_;
       Engine<dim, Forcing> engine_;
       Series series_;
+      std::vector<double> statistics_; ///< per-sample rows (record_statistics)
+      std::size_t statistics_row_ = 0;
       std::uint64_t samples_done_ = 0;
       int snapshots_written_ = 0;
       double next_snapshot_ = nan;

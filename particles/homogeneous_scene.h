@@ -44,6 +44,13 @@ namespace granscale::particles
     double snapshot_interval = 0.0;   ///< simulated time between snapshots (0: none)
     int sort_interval = 20;           ///< samples between spatial re-sorts of particle storage
     bool quiet = false;
+
+    // The seed's statistics of every sample (coupling/statistics.h); 0 cells / 0 radii: off.
+    int cluster_cells = 0;            ///< cells per side for P(m) and T_g(m)
+    double correlation_r_min = 1.0;   ///< C(R) radii, log-spaced (in units of length)
+    double correlation_r_max = 0.0;   ///< 0: no correlation integral
+    int correlation_radii = 16;
+    double d2_fit_min = 0.0, d2_fit_max = 0.0; ///< fit range of d2 (0: [4 sigma, r_max / 2])
   };
 
   /// Kick interval that `settings` implies (needs the geometry for the mean free time).

@@ -240,6 +240,20 @@ end
   EXPECT_NE(long_rods.stderr_text.find("Rods/Length"), std::string::npos) << long_rods.stderr_text;
 }
 
+// The seed's statistics on request in the homogeneous scenes; bad radii are input errors.
+TEST_F(CliTest, HomogeneousStatistics)
+{
+  const std::string stats = good + "subsection Statistics\n  set Cluster cells = 5\n  set Correlation radius max = 6\nend\n";
+  ASSERT_EQ(run("run " + write_prm("stats.prm", stats) + " --output " + dir() + "stats").exit_code, 0);
+  for (const char *key : {"d2", "d2_error", "cluster_mass_mean", "cluster_mass_variance", "beta"})
+    EXPECT_EQ(summary_line("stats", key).find("missing"), std::string::npos) << key;
+  const Result bad = run("run " + write_prm("stats_bad.prm", replace(stats, "set Correlation radius max = 6",
+                                                                     "set Correlation radius max = 0.5")) +
+                         " --output " + dir() + "stats_bad");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("Statistics/Correlation radius max"), std::string::npos) << bad.stderr_text;
+}
+
 TEST_F(CliTest, UsageErrorsExitWithTwo)
 {
   EXPECT_EQ(run("").exit_code, 2);
