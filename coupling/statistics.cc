@@ -306,6 +306,82 @@ namespace granscale::coupling
       }
   }
 
+  void add_component_histogram(const std::vector<double> &v, int dim, std::vector<double> &counts)
+  {
+    const std::size_t n = v.size() / dim;
+    counts.resize(component_histogram_bins, 0.0);
+    if (n == 0)
+      return;
+    double u[3] = {0, 0, 0}, w2 = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dim; ++k)
+        u[k] += v[i * dim + k] / n;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dim; ++k)
+        w2 += std::pow(v[i * dim + k] - u[k], 2);
+    const double T = w2 / (dim * n), scale = 1.0 / std::sqrt(2.0 * T);
+    const double width = 2 * component_histogram_limit / component_histogram_bins;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < dim; ++k)
+        {
+          const double c = (v[i * dim + k] - u[k]) * scale;
+          const int b = int(std::floor((c + component_histogram_limit) / width));
+          if (b >= 0 && b < component_histogram_bins)
+            counts[b] += 1.0;
+        }
+  }
+
+  TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max)
+  {
+    const double width = 2 * component_histogram_limit / component_histogram_bins;
+    std::vector<double> c, logp;
+    const int half = component_histogram_bins / 2;
+    for (int b = half; b < component_histogram_bins && b < int(counts.size()); ++b)
+      {
+        const double centre = (b - half + 0.5) * width;
+        const double pooled = counts[b] + counts[component_histogram_bins - 1 - b];
+        if (centre >= c_min && centre <= c_max && pooled >= 10)
+          {
+            c.push_back(centre);
+            logp.push_back(std::log(pooled));
+          }
+      }
+    TailFit fit;
+    fit.points = int(c.size());
+    if (c.size() < 4)
+      return fit;
+    auto rms = [&](double alpha) {
+      std::vector<double> x;
+      for (double ci : c)
+        x.push_back(std::pow(ci, alpha));
+      const auto line = line_fit(x, logp);
+      double mx = 0, my = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        {
+          mx += x[i] / x.size();
+          my += logp[i] / x.size();
+        }
+      double r = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        r += std::pow(logp[i] - (my + line[0] * (x[i] - mx)), 2);
+      return std::sqrt(r / x.size());
+    };
+    fit.residual_gaussian = rms(2.0);
+    fit.residual_stretched = rms(1.5);
+    fit.residual_exponential = rms(1.0);
+    double best = 1e300;
+    for (double alpha = 0.5; alpha <= 3.0 + 1e-9; alpha += 0.01)
+      {
+        const double r = rms(alpha);
+        if (r < best)
+          {
+            best = r;
+            fit.exponent = alpha;
+          }
+      }
+    return fit;
+  }
+
   void add_temperature_by_mass(const PointSet &p, const std::vector<double> &v, int per_side, TemperatureByMass &out)
   {
     const int d = p.dim, cells = power(per_side, d);

@@ -81,6 +81,21 @@ namespace granscale::coupling
 
   void add_velocities(const std::vector<double> &v, int dim, VelocityMoments &m);
 
+  /// Histogram of the Cartesian components c = (v_k - u_k) / sqrt(2 T) (all components pooled,
+  /// T of this sample), bins of 0.1 over [-8, 8); `counts` is added to (size 160).
+  void add_component_histogram(const std::vector<double> &v, int dim, std::vector<double> &counts);
+  constexpr double component_histogram_limit = 8.0;
+  constexpr int component_histogram_bins = 160;
+
+  struct TailFit
+  {
+    double exponent = 0;        ///< alpha of the best fit log P = a - b |c|^alpha, alpha in [0.5, 3]
+    double residual_gaussian = 0, residual_stretched = 0, residual_exponential = 0; ///< rms for alpha = 2, 3/2, 1
+    int points = 0;
+  };
+  /// Fit the tails |c| in [c_min, c_max] (bins with >= 10 counts, both signs pooled).
+  TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max);
+
   // ------------------------------------------------------------------ temperature against cell mass
 
   /// Mean local temperature of cells with m particles (m >= 2), T_g(m), over cells_per_side^dim cells.

@@ -264,6 +264,11 @@ namespace granscale::particles
             row.insert(row.end(), t.sum_t.begin(), t.sum_t.end());
             row.insert(row.end(), t.count.begin(), t.count.end());
           }
+        {
+          std::vector<double> h;
+          coupling::add_component_histogram(v, dim, h);
+          row.insert(row.end(), h.begin(), h.end());
+        }
         statistics_.insert(statistics_.end(), row.begin(), row.end());
         statistics_row_ = row.size();
       }
@@ -289,6 +294,8 @@ namespace granscale::particles
           coupling::TemperatureByMass temperature;
           std::array<double, 2> d2{{std::nan(""), std::nan("")}};
           double beta = std::nan("");
+          std::vector<double> components;
+          coupling::TailFit tails;
         };
         double r_lo = s_.d2_fit_min > 0 ? s_.d2_fit_min : 4.0 * s_.diameter;
         double r_hi = s_.d2_fit_max > 0 ? s_.d2_fit_max : 0.5 * s_.correlation_r_max;
@@ -320,7 +327,10 @@ namespace granscale::particles
               r.temperature.count.assign(total.begin() + at + cap + 1, total.begin() + at + 2 * (cap + 1));
               const int m_hi = std::max(3, int(std::ceil(3 * r.clusters.mean)));
               r.beta = coupling::fit_beta(r.temperature, 2, m_hi);
+              at += 2 * (cap + 1);
             }
+          r.components.assign(total.begin() + at, total.begin() + at + coupling::component_histogram_bins);
+          r.tails = coupling::fit_tails(r.components, 1.0, 4.0);
           return r;
         };
         if (k.empty())
@@ -355,6 +365,10 @@ namespace granscale::particles
             j.set("beta", all.beta);
             j.set("beta_error", spread(beta_b));
           }
+        j.set("tail_exponent", all.tails.points >= 4 ? all.tails.exponent : std::nan(""));
+        j.set("tail_rms_gaussian", all.tails.residual_gaussian);
+        j.set("tail_rms_stretched", all.tails.residual_stretched);
+        j.set("tail_rms_exponential", all.tails.residual_exponential);
         if (s_.correlation_r_max > 0)
           {
             j.set("d2", all.d2[0]);
@@ -376,6 +390,7 @@ namespace granscale::particles
                 h5->write("/statistics/correlation_radii", all.correlation.radii);
                 h5->write("/statistics/correlation_integral", all.correlation.C());
               }
+            h5->write("/statistics/velocity_component_histogram", all.components);
             h5->attribute("/statistics", "description",
                           "the seed's statistics over the production samples: P(m) over cells_per_side^dim cells "
                           "(histogram of cell occupations, and its Poisson reference), T_g(m) (mean local "

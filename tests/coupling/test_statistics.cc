@@ -187,3 +187,28 @@ TEST(Statistics, CorrelationDimensionOfAnElasticGas)
   std::printf("[ measured ] elastic disks, N = %d, nu = 0.2: d2 = %.4f +- %.4f over R = 4-16 sigma\n", n, d2[0], d2[1]);
   EXPECT_NEAR(d2[0], 2.0, 0.05);
 }
+
+// Tail fits: Gaussian components give alpha = 2, Laplace (exponential) components alpha = 1.
+TEST(Statistics, VelocityTailExponents)
+{
+  RandomStream rng(12, 0, 0);
+  std::vector<double> gauss, laplace;
+  for (int i = 0; i < 400000; ++i)
+    {
+      gauss.push_back(rng.normal());
+      const double u = rng.uniform() - 0.5;
+      laplace.push_back((u < 0 ? 1 : -1) * std::log(1 - 2 * std::abs(u)));
+    }
+  std::vector<double> hg, hl;
+  add_component_histogram(gauss, 2, hg);
+  add_component_histogram(laplace, 2, hl);
+  const TailFit fg = fit_tails(hg, 0.8, 3.0), fl = fit_tails(hl, 0.8, 3.0);
+  std::printf("[ measured ] tails: Gaussian alpha = %.2f (rms %.3f / %.3f / %.3f for 2, 3/2, 1), Laplace alpha = %.2f "
+              "(rms %.3f / %.3f / %.3f)\n",
+              fg.exponent, fg.residual_gaussian, fg.residual_stretched, fg.residual_exponential, fl.exponent,
+              fl.residual_gaussian, fl.residual_stretched, fl.residual_exponential);
+  EXPECT_NEAR(fg.exponent, 2.0, 0.15);
+  EXPECT_NEAR(fl.exponent, 1.0, 0.15);
+  EXPECT_LT(fg.residual_gaussian, fg.residual_exponential);
+  EXPECT_LT(fl.residual_exponential, fl.residual_gaussian);
+}
