@@ -212,3 +212,47 @@ TEST(Statistics, VelocityTailExponents)
   EXPECT_LT(fg.residual_gaussian, fg.residual_exponential);
   EXPECT_LT(fl.residual_exponential, fl.residual_gaussian);
 }
+
+// A dilute elastic gas from the engine: cell occupations are Poisson within their statistical error
+// (variance / mean = S(0) = 1 - 4 nu + ... = 0.98 for hard disks at nu = 0.005), and the velocities
+// are Maxwellian (a2 = 0 within its error).
+TEST(Statistics, DiluteElasticGasIsPoissonAndMaxwellian)
+{
+  using namespace granscale::particles;
+  const int n = 20000;
+  const double nu = 0.005;
+  const Vec<2> box = periodic_cube<2>(n, nu);
+  RandomStream rng(6, 0, 0);
+  Engine<2> engine(engine_settings(n, 1.0, 1.0, 0.0), box);
+  engine.set_state(random_positions<2>(n, box, 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
+  ClusterMasses c;
+  VelocityMoments m;
+  const int snapshots = 5;
+  for (int s = 0; s < snapshots; ++s)
+    {
+      engine.run(engine.clock() + 200.0); // about 1.6 collisions per particle apart
+      engine.synchronize();
+      PointSet p;
+      p.dim = 2;
+      p.box = {{box[0], box[1], 1.0}};
+      std::vector<double> v;
+      for (int i = 0; i < n; ++i)
+        {
+          const Vec<2> x = engine.position(i), u = engine.velocity(i);
+          p.x.insert(p.x.end(), {x[0], x[1]});
+          v.insert(v.end(), {u[0], u[1]});
+        }
+      cluster_masses(p, 40, c);
+      add_velocities(v, 2, m);
+    }
+  finish(c);
+  const int dof = c.chi2_bins - 2;
+  const double se_var = std::sqrt((2 * c.mean * c.mean + c.mean) / (snapshots * 1600.0));
+  const double se_a2 = std::sqrt(8.0 / (2 * 4.0) / (snapshots * n)) * 1.2;
+  std::printf("[ measured ] dilute elastic disks nu = %g: occupation mean %.3f variance %.3f (S(0) = %.3f), chi2 %.1f "
+              "for %d dof; a2 = %.5f (SE %.5f)\n",
+              nu, c.mean, c.variance, 1 - 4 * nu, c.chi2, dof, m.a2(), se_a2);
+  EXPECT_NEAR(c.variance / c.mean, 1 - 4 * nu, 4 * se_var / c.mean);
+  EXPECT_LT(c.chi2, dof + 4.5 * std::sqrt(2.0 * dof));
+  EXPECT_NEAR(m.a2(), 0.0, 4 * se_a2);
+}
