@@ -4,6 +4,7 @@
 // the momentum balance across the bed with the wall traction included.
 #include <cstdlib>
 
+#include "coupling/grid_observer.h"
 #include "coupling/slab_observer.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
@@ -134,4 +135,57 @@ TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
       EXPECT_LT(worst, 1e-3 * scale + 2 * dp_term);
       EXPECT_LT(worst_bulk, 1e-3 * scale + 2 * dp_term);
     }
+}
+
+// Grid coarse-graining of a periodic elastic gas streamed from the engine: for every kernel and width
+// the domain integrals of the fields equal the engine's own exact sums (mass x time, kinetic integral,
+// collisional virial), so the mean pressure does not depend on the resolution.
+TEST(GridObserver, DomainAveragesEqualTheEngineSums)
+{
+  const int n = 2000;
+  const Vec<2> box = periodic_cube<2>(n, 0.3);
+  RandomStream rng(8, 0, 0);
+  Engine<2, NoForcing, PeriodicBox<2>, true> engine(engine_settings(n, 1.0, 1.0, 0.0), box);
+  engine.set_state(random_positions<2>(n, box, 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
+  engine.run(20.0);
+  engine.synchronize();
+  engine.reset_window();
+  GridGeometry g;
+  g.dim = 2;
+  g.box = {{box[0], box[1], 1.0}};
+  g.cells = {{200, 200, 1}};
+  GridObserver<2> cg(g);
+  engine.set_observer(&cg);
+  const double duration = 30.0;
+  engine.run(duration);
+  engine.synchronize();
+  cg.bins().add_weight(duration);
+  const WindowSums<2> &w = engine.window();
+  const double volume = box[0] * box[1];
+  const double p_engine = (w.kinetic_integral.trace() + w.collisional_virial.trace()) / (2 * volume * duration);
+  for (KernelKind k : {KernelKind::gaussian, KernelKind::lucy, KernelKind::heaviside})
+    for (double width : {0.5, 2.0, 6.0})
+      {
+        const GridFields f = smooth_grid(cg.bins(), k, width);
+        const double cell = cg.bins().cell_volume();
+        double mass = 0, p = 0, pmin = 1e300, pmax = 0;
+        for (std::size_t c = 0; c < f.density.size(); ++c)
+          {
+            mass += f.density[c] * cell;
+            // the pressure with the mean flow added back (the engine's integral is about the global mean)
+            const double total = f.pressure[c] + 0.5 * f.density[c] *
+                                                   (f.velocity[2 * c] * f.velocity[2 * c] +
+                                                    f.velocity[2 * c + 1] * f.velocity[2 * c + 1]);
+            p += total * cell / volume;
+            pmin = std::min(pmin, f.pressure[c]);
+            pmax = std::max(pmax, f.pressure[c]);
+          }
+        EXPECT_NEAR(mass, n, 1e-9 * n) << name(k) << " " << width;
+        // the engine's kinetic integral is about the global mean velocity, which is zero to round-off here
+        EXPECT_NEAR(p, p_engine, 1e-6 * p_engine) << name(k) << " " << width;
+        if (k == KernelKind::gaussian)
+          std::printf("[ measured ] grid CG of elastic disks nu = 0.3, w = %g: mean pressure %.6f (engine %.6f), local "
+                      "pressure from %.3f to %.3f\n",
+                      width, p, p_engine, pmin, pmax);
+      }
 }

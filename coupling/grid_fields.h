@@ -1,0 +1,65 @@
+// Coarse-graining with every direction resolved, on a periodic grid (2D or
+// 3D homogeneous scenes), at many widths from one pass: the analogue of
+// slab_fields.h.  Straight flights deposit the exact time spent in each cell
+// (grid traversal), collisions their dp_i (x) r_ij along the bond by the
+// length in each cell; smoothing is the separable product kernel
+// phi(x) phi(y) (phi(z)) of the chosen shape and width, one discrete
+// convolution per axis.  Sum rules hold to round-off as for slabs.  No deal.II.
+#pragma once
+
+#include "coupling/kernel.h"
+
+#include <array>
+#include <vector>
+
+namespace granscale::coupling
+{
+  struct GridGeometry
+  {
+    int dim = 2;
+    std::array<double, 3> box{{1.0, 1.0, 1.0}};
+    std::array<int, 3> cells{{1, 1, 1}};
+  };
+
+  class GridBins
+  {
+  public:
+    explicit GridBins(const GridGeometry &g);
+    /// Straight flight from x0 with velocity v for dt (periodic).
+    void add_flight(const double *x0, const double *v, double dt);
+    /// Collision at contact: particle i at x_i, r_ij = x_i - x_j, impulse dp on i.
+    void add_collision(const double *x_i, const double *r_ij, const double *dp);
+    void add_weight(double w) { weight_ += w; }
+
+    const GridGeometry &geometry() const { return g_; }
+    std::size_t size() const { return cells_; }
+    int components() const { return 1 + g_.dim + 2 * g_.dim * g_.dim; }
+    const std::vector<double> &data() const { return data_; }
+    double weight() const { return weight_; }
+    double cell_volume() const;
+
+  private:
+    template <class F>
+    void traverse(const double *x0, const double *direction, double length, F &&deposit) const;
+    std::size_t index(const long *c) const;
+
+    GridGeometry g_;
+    std::size_t cells_ = 1;
+    double h_[3] = {1, 1, 1};
+    double weight_ = 0;
+    std::vector<double> data_;
+  };
+
+  struct GridFields
+  {
+    double width = 0;
+    std::vector<double> density;     ///< per cell
+    std::vector<double> velocity;    ///< cells x dim
+    std::vector<double> kinetic;     ///< cells x dim x dim (K - rho u u)
+    std::vector<double> collisional; ///< cells x dim x dim
+    std::vector<double> pressure;    ///< (tr kinetic + tr collisional) / dim
+    std::vector<double> temperature; ///< tr kinetic / (dim rho)
+  };
+
+  GridFields smooth_grid(const GridBins &bins, KernelKind kernel, double w);
+} // namespace granscale::coupling
