@@ -175,6 +175,17 @@ namespace granscale::app
       prm.declare_entry("Fit min", "0", Patterns::Double(0), "Smallest R of the d2 fit (0: 4 sigma, beyond the strongest pair correlations).");
       prm.declare_entry("Fit max", "0", Patterns::Double(0), "Largest R of the d2 fit (0: half the largest radius).");
       prm.leave_subsection();
+      prm.enter_subsection("Coarse graining");
+      prm.declare_entry("Widths", "", Patterns::List(Patterns::Double(0)),
+                        "Kernel widths w (standard deviations, > 0), comma separated, for the pressure, temperature "
+                        "and density against resolution (grid coarse-graining of every sample window; dimensions "
+                        "2 and 3); empty: off. summary.json: pressure_mass_*, pressure_plateau*; output.h5 "
+                        "/resolution.");
+      prm.declare_entry("Kernel", "gaussian", Patterns::Selection("gaussian|lucy|heaviside"), "Kernel shape.");
+      prm.declare_entry("Cells", "0", Patterns::Integer(0, 4096),
+                        "Grid cells per side (0: box / (smallest width / 2)). The cost per sample is cells^d times "
+                        "the kernel's reach in cells, per width.");
+      prm.leave_subsection();
     }
 
     /// The Particles and Run sections the walled scenes share; `defaults`
@@ -527,6 +538,22 @@ namespace granscale::app
       s.snapshot_interval = prm.get_double("Snapshot interval");
       s.sort_interval = prm.get_integer("Sort interval");
       s.quiet = prm.get_bool("Quiet");
+      prm.leave_subsection();
+      prm.enter_subsection("Coarse graining");
+      {
+        std::stringstream in(prm.get("Widths"));
+        std::string item;
+        while (std::getline(in, item, ','))
+          if (item.find_first_not_of(" \t") != std::string::npos)
+            {
+              const double w = std::stod(item);
+              if (!(w > 0))
+                check.fail("Coarse graining/Widths", "must be positive (one is " + format(w) + ")");
+              s.cg_widths.push_back(w);
+            }
+        s.cg_kernel = prm.get("Kernel");
+        s.cg_cells = prm.get_integer("Cells");
+      }
       prm.leave_subsection();
       prm.enter_subsection("Statistics");
       s.cluster_cells = prm.get_integer("Cluster cells");

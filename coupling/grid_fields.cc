@@ -121,8 +121,57 @@ namespace granscale::coupling
     });
   }
 
-  GridFields smooth_grid(const GridBins &bins, KernelKind kind, double w)
+  namespace
   {
+    /// The bins merged by `factor` cells per axis (each cells[k] divisible by factor[k]).
+    GridBins coarsen(const GridBins &bins, const std::array<int, 3> &factor)
+    {
+      GridGeometry g = bins.geometry();
+      for (int k = 0; k < g.dim; ++k)
+        g.cells[k] /= factor[k];
+      GridBins out(g);
+      const GridGeometry &f = bins.geometry();
+      const int nc = bins.components();
+      auto &dst = const_cast<std::vector<double> &>(out.data());
+      for (std::size_t cell = 0; cell < bins.size(); ++cell)
+        {
+          std::size_t rest = cell, target = 0, stride = 1;
+          for (int k = 0; k < f.dim; ++k)
+            {
+              const std::size_t ck = rest % f.cells[k];
+              rest /= f.cells[k];
+              target += (ck / factor[k]) * stride;
+              stride *= g.cells[k];
+            }
+          for (int c = 0; c < nc; ++c)
+            dst[target * nc + c] += bins.data()[cell * nc + c];
+        }
+      out.add_weight(bins.weight());
+      return out;
+    }
+  } // namespace
+
+  GridFields smooth_grid(const GridBins &fine, KernelKind kind, double w)
+  {
+    // Wide kernels are applied on merged cells no larger than w/4 (the largest divisor of the
+    // cell count that allows it): the cost per width stays about cells x 30 taps.
+    std::array<int, 3> factor{{1, 1, 1}};
+    bool merge = false;
+    for (int k = 0; k < fine.geometry().dim; ++k)
+      {
+        const int n = fine.geometry().cells[k];
+        const double h = fine.geometry().box[k] / n;
+        for (int f = std::max(1, int(0.25 * w / h)); f > 1; --f)
+          if (n % f == 0)
+            {
+              factor[k] = f;
+              merge = true;
+              break;
+            }
+      }
+    if (merge)
+      return smooth_grid(coarsen(fine, factor), kind, w);
+    const GridBins &bins = fine;
     const GridGeometry &g = bins.geometry();
     const int d = g.dim, nc = bins.components();
     const Kernel kernel(kind, w);
@@ -167,6 +216,7 @@ namespace granscale::coupling
       }
     GridFields f;
     f.width = w;
+    f.cells = g.cells;
     const std::size_t cells = bins.size();
     const double norm = 1.0 / (bins.weight() * bins.cell_volume());
     f.density.assign(cells, 0.0);

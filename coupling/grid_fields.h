@@ -53,6 +53,7 @@ namespace granscale::coupling
   struct GridFields
   {
     double width = 0;
+    std::array<int, 3> cells{{1, 1, 1}}; ///< the grid of the fields (merged cells for wide kernels)
     std::vector<double> density;     ///< per cell
     std::vector<double> velocity;    ///< cells x dim
     std::vector<double> kinetic;     ///< cells x dim x dim (K - rho u u)
@@ -61,5 +62,7 @@ namespace granscale::coupling
     std::vector<double> temperature; ///< tr kinetic / (dim rho)
   };
 
+  /// Fields of one kernel and width; kernels wider than 4 cells are applied on merged cells of size
+  /// at most w/4 (so the returned grid may be coarser than the bins').
   GridFields smooth_grid(const GridBins &bins, KernelKind kernel, double w);
 } // namespace granscale::coupling

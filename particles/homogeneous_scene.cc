@@ -3,6 +3,7 @@
 // and when, and writes it down.
 #include "particles/homogeneous_scene.h"
 
+#include "coupling/grid_observer.h"
 #include "coupling/statistics.h"
 
 #include "common/files.h"
@@ -15,6 +16,7 @@
 #include "particles/initial_state.h"
 
 #include <algorithm>
+#include <memory>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -75,14 +77,17 @@ namespace granscale::particles
       o << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
         << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
-        << s.correlation_r_min << ' ' << s.correlation_r_max << ' ' << s.correlation_radii;
+        << s.correlation_r_min << ' ' << s.correlation_r_max << ' ' << s.correlation_radii << ' ' << s.cg_cells << ' '
+        << s.cg_kernel << ' ' << s.cg_widths.size();
+      for (double w : s.cg_widths)
+        o << ' ' << w;
       std::uint64_t h = 1469598103934665603ULL;
       for (char c : o.str())
         h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
       return h;
     }
 
-    template <int dim, class Forcing>
+    template <int dim, class Forcing, bool Observed = false>
     class Runner
     {
     public:
@@ -109,8 +114,12 @@ namespace granscale::particles
         while (!done)
           {
             const double window = std::min(s_.sample_interval, s_.end_time - engine_.time());
+            if constexpr (Observed)
+              start_grid_window();
             const StopReason reason = engine_.run(window, collision_limit);
             engine_.synchronize();
+            if constexpr (Observed)
+              finish_grid_window();
             record_sample();
             if (statistics_on())
               record_statistics();
@@ -208,6 +217,134 @@ namespace granscale::particles
         for (int k = 0; k < dim; ++k)
           flatness += c2[k] > 0 ? (c4[k] / s_.n) / ((c2[k] / s_.n) * (c2[k] / s_.n)) : nan;
         flatness /= dim;
+      }
+
+      static constexpr int resolution_fields = 6;
+
+      int grid_cells() const
+      {
+        if (s_.cg_cells > 0)
+          return s_.cg_cells;
+        const double w_min = *std::min_element(s_.cg_widths.begin(), s_.cg_widths.end());
+        // cells of at most w_min / 2, at most 512 per side; rounded up to a multiple of 16 so that wide
+        // kernels can work on merged cells
+        const int n = std::min(512, std::max(16, int(std::ceil(box_[0] / (0.5 * w_min)))));
+        return 16 * ((n + 15) / 16);
+      }
+
+      void start_grid_window()
+      {
+        if (!grid_)
+          {
+            coupling::GridGeometry g;
+            g.dim = dim;
+            for (int k = 0; k < dim; ++k)
+              {
+                g.box[k] = box_[k];
+                g.cells[k] = grid_cells();
+              }
+            grid_ = std::make_unique<coupling::GridObserver<dim>>(g);
+          }
+        grid_ = std::make_unique<coupling::GridObserver<dim>>(grid_->bins().geometry());
+        engine_.set_observer(grid_.get());
+      }
+
+      /// Reduce the window's grid fields at every width to the resolution scalars.
+      void finish_grid_window()
+      {
+        engine_.set_observer(nullptr);
+        grid_->bins().add_weight(engine_.window().duration);
+        const auto kind = coupling::kernel_kind_from_name(s_.cg_kernel);
+        for (double w : s_.cg_widths)
+          {
+            const coupling::GridFields f = coupling::smooth_grid(grid_->bins(), kind, w);
+            double vol = 0, mass = 0, p_v = 0, p_m = 0, pk_m = 0, pc_m = 0, t_m = 0, n_m = 0;
+            for (std::size_t c = 0; c < f.density.size(); ++c)
+              {
+                const double rho = f.density[c];
+                double tk = 0, tc = 0;
+                for (int a = 0; a < dim; ++a)
+                  {
+                    tk += f.kinetic[(c * dim + a) * dim + a];
+                    tc += f.collisional[(c * dim + a) * dim + a];
+                  }
+                vol += 1;
+                mass += rho;
+                p_v += f.pressure[c];
+                p_m += rho * f.pressure[c];
+                pk_m += rho * tk / dim;
+                pc_m += rho * tc / dim;
+                t_m += rho * f.temperature[c];
+                n_m += rho * rho;
+              }
+            const double r[resolution_fields] = {p_v / vol, p_m / mass, pk_m / mass, pc_m / mass, t_m / mass, n_m / mass};
+            resolution_.insert(resolution_.end(), r, r + resolution_fields);
+          }
+      }
+
+      void evaluate_resolution(const std::vector<std::size_t> &k, JsonObject &j, Hdf5File *h5) const
+      {
+        if constexpr (Observed)
+          {
+            const std::size_t nw = s_.cg_widths.size(), row = nw * resolution_fields;
+            if (k.empty() || resolution_.size() < (k.back() + 1) * row)
+              return;
+            const char *names[resolution_fields] = {"pressure_volume", "pressure_mass", "pressure_kinetic_mass",
+                                                     "pressure_collisional_mass", "temperature_mass", "density_mass"};
+            std::vector<std::vector<double>> mean(resolution_fields), error(resolution_fields);
+            for (std::size_t iw = 0; iw < nw; ++iw)
+              for (int f = 0; f < resolution_fields; ++f)
+                {
+                  std::vector<double> series;
+                  for (auto i : k)
+                    series.push_back(resolution_[i * row + iw * resolution_fields + f]);
+                  const Estimate e = block_average(series);
+                  mean[f].push_back(e.mean);
+                  error[f].push_back(e.error);
+                }
+            // plateau of the mass-weighted pressure: consecutive widths with |d ln p / d ln w| < 0.02
+            int best_lo = -1, best_hi = -1;
+            for (std::size_t a = 0; a + 1 < nw;)
+              {
+                std::size_t b = a;
+                while (b + 1 < nw && std::abs(std::log(mean[1][b + 1] / mean[1][b]) /
+                                              std::log(s_.cg_widths[b + 1] / s_.cg_widths[b])) < 0.02)
+                  ++b;
+                if (b >= a + 2 && (best_lo < 0 || int(b - a) > best_hi - best_lo))
+                  {
+                    best_lo = int(a);
+                    best_hi = int(b);
+                  }
+                a = b + 1;
+              }
+            j.set("pressure_mass_smallest_width", mean[1].front());
+            j.set("pressure_mass_largest_width", mean[1].back());
+            j.set("pressure_plateau", best_lo >= 0);
+            j.set("pressure_plateau_w_min", best_lo >= 0 ? s_.cg_widths[best_lo] : std::nan(""));
+            j.set("pressure_plateau_w_max", best_lo >= 0 ? s_.cg_widths[best_hi] : std::nan(""));
+            if (h5)
+              {
+                h5->write("/resolution/widths", s_.cg_widths);
+                for (int f = 0; f < resolution_fields; ++f)
+                  {
+                    h5->write(std::string("/resolution/") + names[f], mean[f]);
+                    h5->write(std::string("/resolution/") + names[f] + "_error", error[f]);
+                  }
+                h5->attribute("/resolution", "kernel", s_.cg_kernel);
+                h5->attribute("/resolution", "cells_per_side", std::int64_t(grid_cells()));
+                h5->attribute("/resolution", "description",
+                              "fields coarse-grained on a grid at each width, reduced per sample window to the "
+                              "volume average of the local pressure (its kinetic part is about the local mean "
+                              "velocity, so it depends on w) and mass averages sum rho X / sum rho of pressure (total, kinetic, collisional), temperature "
+                              "and density; mean and block error over the production windows; docs/outputs.md");
+              }
+          }
+        else
+          {
+            (void)k;
+            (void)j;
+            (void)h5;
+          }
       }
 
       bool statistics_on() const { return s_.cluster_cells > 0 || s_.correlation_r_max > 0; }
@@ -579,6 +716,7 @@ namespace granscale::particles
             j.set("sonine_a2_theory_cooling", a2_theory);
             j.set("haff_slope_theory", kinetic_theory::haff_slope_per_collision(dim, s_.restitution, a2_theory));
           }
+        evaluate_resolution(k, j, nullptr);
         evaluate_statistics(k, j, nullptr);
         return j;
       }
@@ -600,6 +738,7 @@ namespace granscale::particles
         h5.attribute("/", "format", std::string("granscale particle time series v1 (docs/outputs.md)"));
         JsonObject unused;
         evaluate_statistics(production(), unused, &h5);
+        evaluate_resolution(production(), unused, &h5);
         h5.close();
       }
 
@@ -648,6 +787,7 @@ namespace granscale::particles
         put_vector(flat);
         put_vector(statistics_);
         put_vector(std::vector<double>{double(statistics_row_)});
+        put_vector(resolution_);
         engine_.save(out);
         write_file_atomically(dir_ + "/checkpoint.bin", out.str());
       }
@@ -687,6 +827,7 @@ namespace granscale::particles
         std::vector<double> row;
         get_vector(row);
         statistics_row_ = row.empty() ? 0 : std::size_t(row[0]);
+        get_vector(resolution_);
         if (!in)
           throw std::runtime_error("checkpoint " + path + " is truncated");
         engine_.load(in);
@@ -697,7 +838,9 @@ namespace granscale::particles
       HomogeneousSceneSettings s_;
       std::string dir_;
       Vec<dim> box_;
-      Engine<dim, Forcing> engine_;
+      Engine<dim, Forcing, PeriodicBox<dim>, Observed> engine_;
+      std::unique_ptr<coupling::GridObserver<dim>> grid_;
+      std::vector<double> resolution_; ///< per sample and width: p_volume, p_mass, p_kin_mass, p_coll_mass, T_mass, n_mass
       Series series_;
       std::vector<double> statistics_; ///< per-sample rows (record_statistics)
       std::size_t statistics_row_ = 0;
@@ -710,6 +853,29 @@ namespace granscale::particles
     template <int dim>
     JsonObject run_in_dimension(const HomogeneousSceneSettings &s, const std::string &dir)
     {
+      const bool observed = !s.cg_widths.empty();
+      if (observed)
+        {
+          const Vec<dim> box = periodic_cube<dim>(s.n, s.packing_fraction, s.diameter);
+          const auto kind = coupling::kernel_kind_from_name(s.cg_kernel);
+          for (double w : s.cg_widths)
+            if (!(w > 0) || coupling::Kernel(kind, w).support() > 0.5 * box[0])
+              throw std::invalid_argument("coarse-graining width " + std::to_string(w) +
+                                          " must be positive with its kernel's support (" +
+                                          std::to_string(w > 0 ? coupling::Kernel(kind, w).support() : 0.0) +
+                                          ") within half the box (" + std::to_string(0.5 * box[0]) + ")");
+        }
+      if constexpr (dim >= 2)
+        if (observed)
+          {
+            if (s.scene == "homogeneous_driven")
+              return Runner<dim, KramersBath<dim>, true>(
+                       s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, kick_interval(s), s.seed))
+                .run();
+            return Runner<dim, NoForcing, true>(s, dir, NoForcing()).run();
+          }
+      if (observed)
+        throw std::invalid_argument("coarse-graining needs dimension 2 or 3");
       if (s.scene == "homogeneous_driven")
         {
           Runner<dim, KramersBath<dim>> runner(

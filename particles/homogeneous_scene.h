@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace granscale::particles
 {
@@ -51,6 +52,11 @@ namespace granscale::particles
     double correlation_r_max = 0.0;   ///< 0: no correlation integral
     int correlation_radii = 16;
     double d2_fit_min = 0.0, d2_fit_max = 0.0; ///< fit range of d2 (0: [4 sigma, r_max / 2])
+
+    // Pressure against resolution p(w): grid coarse-graining of every sample window (dims 2, 3).
+    std::vector<double> cg_widths;      ///< empty: off (the engine runs unobserved)
+    std::string cg_kernel = "gaussian";
+    int cg_cells = 0;                   ///< cells per side of the grid; 0: box / (smallest width / 2)
   };
 
   /// Kick interval that `settings` implies (needs the geometry for the mean free time).

@@ -247,6 +247,14 @@ TEST_F(CliTest, HomogeneousStatistics)
   ASSERT_EQ(run("run " + write_prm("stats.prm", stats) + " --output " + dir() + "stats").exit_code, 0);
   for (const char *key : {"d2", "d2_error", "cluster_mass_mean", "cluster_mass_variance", "beta"})
     EXPECT_EQ(summary_line("stats", key).find("missing"), std::string::npos) << key;
+  const std::string res = good + "subsection Coarse graining\n  set Widths = 1, 2, 4\nend\n";
+  ASSERT_EQ(run("run " + write_prm("res.prm", res) + " --output " + dir() + "res").exit_code, 0);
+  for (const char *key : {"pressure_mass_smallest_width", "pressure_plateau"})
+    EXPECT_EQ(summary_line("res", key).find("missing"), std::string::npos) << key;
+  const Result too_wide = run("run " + write_prm("res_bad.prm", replace(res, "1, 2, 4", "1, 200")) + " --output " +
+                              dir() + "res_bad");
+  EXPECT_EQ(too_wide.exit_code, 2);
+  EXPECT_NE(too_wide.stderr_text.find("half the box"), std::string::npos) << too_wide.stderr_text;
   const Result bad = run("run " + write_prm("stats_bad.prm", replace(stats, "set Correlation radius max = 6",
                                                                      "set Correlation radius max = 0.5")) +
                          " --output " + dir() + "stats_bad");

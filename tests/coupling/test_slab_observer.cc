@@ -167,7 +167,7 @@ TEST(GridObserver, DomainAveragesEqualTheEngineSums)
     for (double width : {0.5, 2.0, 6.0})
       {
         const GridFields f = smooth_grid(cg.bins(), k, width);
-        const double cell = cg.bins().cell_volume();
+        const double cell = box[0] / f.cells[0] * box[1] / f.cells[1]; // wide kernels come on merged cells
         double mass = 0, p = 0, pmin = 1e300, pmax = 0;
         for (std::size_t c = 0; c < f.density.size(); ++c)
           {
@@ -184,8 +184,8 @@ TEST(GridObserver, DomainAveragesEqualTheEngineSums)
         // the engine's kinetic integral is about the global mean velocity, which is zero to round-off here
         EXPECT_NEAR(p, p_engine, 1e-6 * p_engine) << name(k) << " " << width;
         if (k == KernelKind::gaussian)
-          std::printf("[ measured ] grid CG of elastic disks nu = 0.3, w = %g: mean pressure %.6f (engine %.6f), local "
-                      "pressure from %.3f to %.3f\n",
-                      width, p, p_engine, pmin, pmax);
+          std::printf("[ measured ] grid CG of elastic disks nu = 0.3, w = %g (%d x %d cells): mean pressure %.6f "
+                      "(engine %.6f), local pressure from %.3f to %.3f\n",
+                      width, f.cells[0], f.cells[1], p, p_engine, pmin, pmax);
       }
 }
