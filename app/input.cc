@@ -85,6 +85,23 @@ namespace granscale::app
       }
     };
 
+    /// The comma-separated positive widths of the current subsection's 'Widths' entry.
+    std::vector<double> parse_widths(ParameterHandler &prm, const Checker &check)
+    {
+      std::vector<double> widths;
+      std::stringstream in(prm.get("Widths"));
+      std::string item;
+      while (std::getline(in, item, ','))
+        if (item.find_first_not_of(" \t") != std::string::npos)
+          {
+            const double w = std::stod(item);
+            if (!(w > 0))
+              check.fail("Coarse graining/Widths", "must be positive (one is " + format(w) + ")");
+            widths.push_back(w);
+          }
+      return widths;
+    }
+
     void declare_common(ParameterHandler &prm)
     {
       prm.declare_entry("Scene", "homogeneous_driven", Patterns::Selection(selection(scene_names())),
@@ -262,19 +279,7 @@ namespace granscale::app
       s.quiet = prm.get_bool("Quiet");
       prm.leave_subsection();
       prm.enter_subsection("Coarse graining");
-      {
-        const std::string list = prm.get("Widths");
-        std::stringstream in(list);
-        std::string item;
-        while (std::getline(in, item, ','))
-          if (item.find_first_not_of(" \t") != std::string::npos)
-            {
-              const double w = std::stod(item);
-              if (!(w > 0))
-                check.fail("Coarse graining/Widths", "must be positive (one is " + format(w) + ")");
-              s.cg_widths.push_back(w);
-            }
-      }
+      s.cg_widths = parse_widths(prm, check);
       s.cg_kernel = prm.get("Kernel");
       s.cg_bin = prm.get_double("Bin");
       s.cg_blocks = prm.get_integer("Blocks");
@@ -540,20 +545,9 @@ namespace granscale::app
       s.quiet = prm.get_bool("Quiet");
       prm.leave_subsection();
       prm.enter_subsection("Coarse graining");
-      {
-        std::stringstream in(prm.get("Widths"));
-        std::string item;
-        while (std::getline(in, item, ','))
-          if (item.find_first_not_of(" \t") != std::string::npos)
-            {
-              const double w = std::stod(item);
-              if (!(w > 0))
-                check.fail("Coarse graining/Widths", "must be positive (one is " + format(w) + ")");
-              s.cg_widths.push_back(w);
-            }
-        s.cg_kernel = prm.get("Kernel");
-        s.cg_cells = prm.get_integer("Cells");
-      }
+      s.cg_widths = parse_widths(prm, check);
+      s.cg_kernel = prm.get("Kernel");
+      s.cg_cells = prm.get_integer("Cells");
       prm.leave_subsection();
       prm.enter_subsection("Statistics");
       s.cluster_cells = prm.get_integer("Cluster cells");

@@ -47,9 +47,8 @@ namespace granscale::coupling
     weight_ += other.weight_;
   }
 
-  int SlabBins::bin_of(double y) const
+  int SlabBins::wrap(long k) const
   {
-    long k = long(std::floor((y - origin_) / g_.bin));
     if (g_.periodic)
       {
         k %= n_;
@@ -59,6 +58,8 @@ namespace granscale::coupling
       }
     return int(std::clamp<long>(k, 0, n_ - 1));
   }
+
+  int SlabBins::bin_of(double y) const { return wrap(long(std::floor((y - origin_) / g_.bin))); }
 
   void SlabBins::add_particle(double y, const double *v, double weight)
   {
@@ -140,16 +141,7 @@ namespace granscale::coupling
             const double boundary = origin_ + (up ? (k + 1) : k) * g_.bin;
             const bool last = up ? boundary >= yb : boundary <= yb;
             const double t_next = last ? tb : std::clamp(time_at(boundary, ta, tb), t, tb);
-            long kb = k;
-            if (g_.periodic)
-              {
-                kb %= n_;
-                if (kb < 0)
-                  kb += n_;
-              }
-            else
-              kb = std::clamp<long>(kb, 0, n_ - 1);
-            deposit_interval(t, t_next, v, acc, int(kb));
+            deposit_interval(t, t_next, v, acc, wrap(k));
             if (last)
               break;
             t = t_next;
@@ -180,16 +172,7 @@ namespace granscale::coupling
     while (y < hi)
       {
         const double boundary = std::min(hi, origin_ + (k + 1) * g_.bin);
-        long kb = k;
-        if (g_.periodic)
-          {
-            kb %= n_;
-            if (kb < 0)
-              kb += n_;
-          }
-        else
-          kb = std::clamp<long>(kb, 0, n_ - 1);
-        deposit(int(kb), (boundary - y) / length);
+        deposit(wrap(k), (boundary - y) / length);
         y = boundary;
         ++k;
       }

@@ -75,6 +75,7 @@ namespace granscale::coupling
 
   private:
     int bin_of(double y) const; ///< bin index with periodic wrap (or clamped into the padding)
+    int wrap(long k) const;     ///< an unwrapped bin index into the bins (periodic wrap or clamp)
     void deposit_interval(double t1, double t2, const double *v, const double *a, int bin);
 
     SlabGeometry g_;

@@ -5,6 +5,7 @@
 #include "common/kinetic_theory.h"
 #include "continuum/homogeneous.h"
 #include "continuum/steady_1d.h"
+#include "tests/continuum/scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -14,47 +15,10 @@
 
 using namespace granscale;
 using namespace granscale::continuum;
+using namespace granscale::continuum::test_scenes;
 
 namespace
 {
-  Steady1dSettings bed()
-  {
-    // the particle scene studies/vibrated_bed_2d.prm: 8 particles per unit width, g = 0.1, A w = 2
-    Steady1dSettings s;
-    s.closure.restitution = 0.9;
-    s.gravity = 0.1;
-    s.height = 60;
-    s.mass_per_width = 8;
-    s.bottom.kind = WallModel::Kind::vibrating;
-    s.bottom.amplitude = 0.1;
-    s.bottom.frequency = 20;
-    s.bottom.restitution = 0.9;
-    s.top.kind = WallModel::Kind::flat;
-    s.top.restitution = 0.9;
-    s.grading = 4;
-    return s;
-  }
-
-  Steady1dSettings channel()
-  {
-    Steady1dSettings s;
-    s.problem = Steady1dSettings::Problem::inclined_channel;
-    s.closure.kind = ClosureKind::sonine;
-    s.closure.restitution = 0.9;
-    s.gravity = 0.1;
-    s.inclination_degrees = 20;
-    s.height = 30;
-    s.mass_per_width = 10;
-    s.bottom.kind = WallModel::Kind::bumpy;
-    s.bottom.restitution = 0.8;
-    s.bottom.bump_diameter = 1;
-    s.bottom.bump_spacing = 1;
-    s.top.kind = WallModel::Kind::flat;
-    s.top.restitution = 0.9;
-    s.grading = 4;
-    return s;
-  }
-
   /// ln n, ln T, u: smooth, with gradients of every sign, dense at the bottom (nu about 0.4).
   std::array<Dual<1>, 3> exact(double y_value, double H)
   {

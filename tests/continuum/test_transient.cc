@@ -2,6 +2,7 @@
 // steady state of the steady solver (KINSOL), conserving mass exactly.
 #include "continuum/steady_1d.h"
 #include "continuum/transient_1d.h"
+#include "tests/continuum/scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -12,21 +13,11 @@ using namespace granscale::continuum;
 
 namespace
 {
+  /// The bed of the steady tests on 32 cells, Sonine closure.
   Steady1dSettings bed()
   {
-    Steady1dSettings s;
+    Steady1dSettings s = test_scenes::bed();
     s.closure.kind = ClosureKind::sonine;
-    s.closure.restitution = 0.9;
-    s.gravity = 0.1;
-    s.height = 60;
-    s.mass_per_width = 8;
-    s.bottom.kind = WallModel::Kind::vibrating;
-    s.bottom.amplitude = 0.1;
-    s.bottom.frequency = 20;
-    s.bottom.restitution = 0.9;
-    s.top.kind = WallModel::Kind::flat;
-    s.top.restitution = 0.9;
-    s.grading = 4;
     s.cells = 32;
     return s;
   }
