@@ -2,6 +2,7 @@
 // and docs/models.md ("Continuum model") for the equations and weak forms.
 #include "continuum/steady_1d.h"
 
+#include "continuum/line_mesh.h"
 #include "continuum/profile_tools.h"
 
 #include "common/files.h"
@@ -90,42 +91,14 @@ namespace granscale::continuum
     }
 
     /// The discretisation: mesh, elements, dofs, sparsity.
-    class Discretisation
+    class Discretisation : public LineMesh
     {
     public:
       Discretisation(const Steady1dSettings &s)
-        : settings(s)
-        , components(s.problem == Steady1dSettings::Problem::inclined_channel ? 3 : 2)
-        , fe(dealii::FE_Q<1>(s.degree), components)
-        , dof_handler(triangulation)
+        : LineMesh(s, s.problem == Steady1dSettings::Problem::inclined_channel ? 3 : 2), settings(s)
       {
-        const std::vector<double> sizes = cell_sizes(s);
-        dealii::GridGenerator::subdivided_hyper_rectangle(triangulation, {sizes}, dealii::Point<1>(0.0),
-                                                          dealii::Point<1>(s.height));
-        dof_handler.distribute_dofs(fe);
         const unsigned int n = dof_handler.n_dofs();
-        dof_component.assign(n, 0);
-        dof_y.assign(n, 0.0);
-        std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
-        const auto &unit = fe.get_unit_support_points();
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          {
-            cell->get_dof_indices(local);
-            const double y0 = cell->vertex(0)[0], h = cell->vertex(1)[0] - y0;
-            for (unsigned int i = 0; i < local.size(); ++i)
-              {
-                dof_component[local[i]] = fe.system_to_component_index(i).first;
-                dof_y[local[i]] = y0 + h * unit[i][0];
-              }
-            for (unsigned int v = 0; v < 2; ++v)
-              if (std::abs(cell->vertex(v)[0]) < 1e-12 * s.height)
-                for (int c = 0; c < components; ++c)
-                  bottom_dof[c] = cell->vertex_dof_index(v, c);
-              else if (std::abs(cell->vertex(v)[0] - s.height) < 1e-12 * s.height)
-                for (int c = 0; c < components; ++c)
-                  top_dof[c] = cell->vertex_dof_index(v, c);
-          }
-        mass_row = bottom_dof[0];
+        mass_row = bottom[0];
         dealii::DynamicSparsityPattern dsp(n);
         dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp);
         for (unsigned int j = 0; j < n; ++j)
@@ -135,14 +108,7 @@ namespace granscale::continuum
       }
 
       const Steady1dSettings &settings;
-      const int components;
-      dealii::Triangulation<1> triangulation;
-      dealii::FESystem<1> fe;
-      dealii::DoFHandler<1> dof_handler;
       dealii::SparsityPattern sparsity;
-      std::vector<int> dof_component;
-      std::vector<double> dof_y;
-      std::array<unsigned int, 3> bottom_dof{{0, 0, 0}}, top_dof{{0, 0, 0}};
       unsigned int mass_row = 0;
     };
 
@@ -267,7 +233,7 @@ namespace granscale::continuum
         // Walls: energy flux and shear traction at y = 0 and y = H.
         for (int side = 0; side < 2; ++side)
           {
-            const auto &dofs = side == 0 ? disc.bottom_dof : disc.top_dof;
+            const auto &dofs = side == 0 ? disc.bottom : disc.top;
             const WallModel &wall = side == 0 ? settings.bottom : settings.top;
             using D3 = Dual<3>;
             const D3 psi = D3::variable(U(dofs[0]), 0), theta = D3::variable(U(dofs[1]), 1);
@@ -803,7 +769,7 @@ namespace granscale::continuum
           }
         for (int c = 0; c < 3; ++c)
           out.l2_error[c] = std::sqrt(err[c]);
-        const auto &bd = d.bottom_dof, &td = d.top_dof;
+        const auto &bd = d.bottom, &td = d.top;
         const WallFluxes<double> fb = boundary(s, s.bottom, U(bd[0]), U(bd[1]), nc == 3 ? U(bd[2]) : 0.0);
         const WallFluxes<double> ft = boundary(s, s.top, U(td[0]), U(td[1]), nc == 3 ? U(td[2]) : 0.0);
         out.energy_in_bottom = fb.energy_into_gas;

@@ -1,6 +1,7 @@
 // Transient 1D granular hydrodynamics with deal.II and IDA; see transient_1d.h.
 #include "continuum/transient_1d.h"
 
+#include "continuum/line_mesh.h"
 #include "continuum/profile_tools.h"
 
 #include <deal.II/base/index_set.h>
@@ -67,44 +68,16 @@ namespace granscale::continuum
       return r;
     }
 
-    class Problem
+    class Problem : public LineMesh
     {
     public:
       explicit Problem(const Transient1dSettings &ts)
-        : settings(ts.problem)
+        : LineMesh(ts.problem, ts.problem.problem == Steady1dSettings::Problem::inclined_channel ? 4 : 3)
+        , settings(ts.problem)
         , g(gravity_of(ts.problem))
-        , components(ts.problem.problem == Steady1dSettings::Problem::inclined_channel ? 4 : 3)
-        , fe(dealii::FE_Q<1>(ts.problem.degree), components)
-        , dof_handler(triangulation)
         , quadrature(ts.problem.degree + 2)
       {
-        dealii::GridGenerator::subdivided_hyper_rectangle(triangulation, {cell_sizes(settings)},
-                                                          dealii::Point<1>(0.0), dealii::Point<1>(settings.height));
-        dof_handler.distribute_dofs(fe);
-        const unsigned int nd = dof_handler.n_dofs();
-        dof_component.assign(nd, 0);
-        dof_y.assign(nd, 0.0);
-        std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
-        const auto &unit = fe.get_unit_support_points();
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          {
-            cell->get_dof_indices(local);
-            const double y0 = cell->vertex(0)[0], h = cell->vertex(1)[0] - y0;
-            for (unsigned int i = 0; i < local.size(); ++i)
-              {
-                dof_component[local[i]] = fe.system_to_component_index(i).first;
-                dof_y[local[i]] = y0 + h * unit[i][0];
-              }
-            for (unsigned int vtx = 0; vtx < 2; ++vtx)
-              {
-                const double y = cell->vertex(vtx)[0];
-                auto &target = y < 1e-12 * settings.height ? bottom
-                                                           : (y > settings.height * (1 - 1e-12) ? top : scratch);
-                for (int c = 0; c < components; ++c)
-                  target[c] = cell->vertex_dof_index(vtx, c);
-              }
-          }
-        dealii::DynamicSparsityPattern dsp(nd);
+        dealii::DynamicSparsityPattern dsp(dof_handler.n_dofs());
         dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp);
         sparsity.copy_from(dsp);
         jacobian.reinit(sparsity);
@@ -237,16 +210,9 @@ namespace granscale::continuum
 
       const Steady1dSettings &settings;
       const Gravity g;
-      const int components;
-      dealii::Triangulation<1> triangulation;
-      dealii::FESystem<1> fe;
-      dealii::DoFHandler<1> dof_handler;
       dealii::QGauss<1> quadrature;
       dealii::SparsityPattern sparsity;
       dealii::SparseMatrix<double> jacobian;
-      std::vector<int> dof_component;
-      std::vector<double> dof_y;
-      std::array<unsigned int, 4> bottom{{0, 0, 0, 0}}, top{{0, 0, 0, 0}}, scratch{{0, 0, 0, 0}};
     };
   } // namespace
 
