@@ -1,6 +1,8 @@
 // Grid coarse-graining; see grid_fields.h.
 #include "coupling/grid_fields.h"
 
+#include "coupling/derive.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -228,23 +230,10 @@ namespace granscale::coupling
     for (std::size_t k = 0; k < cells; ++k)
       {
         const double *s = &field[k * nc];
-        const double rho = s[0] * norm;
+        double rho, tk, tc;
+        detail::derive_point(s, norm, d, rho, &f.velocity[k * d], &f.kinetic[k * d * d], &f.collisional[k * d * d], tk,
+                             tc);
         f.density[k] = rho;
-        for (int a = 0; a < d; ++a)
-          f.velocity[k * d + a] = rho > 0 ? s[1 + a] * norm / rho : 0.0;
-        double tk = 0, tc = 0;
-        for (int a = 0; a < d; ++a)
-          for (int e = 0; e < d; ++e)
-            {
-              const double kin = s[1 + d + a * d + e] * norm - rho * f.velocity[k * d + a] * f.velocity[k * d + e];
-              f.kinetic[(k * d + a) * d + e] = kin;
-              f.collisional[(k * d + a) * d + e] = s[1 + d + d * d + a * d + e] * norm;
-              if (a == e)
-                {
-                  tk += kin;
-                  tc += f.collisional[(k * d + a) * d + e];
-                }
-            }
         f.pressure[k] = (tk + tc) / d;
         f.temperature[k] = rho > 0 ? tk / (d * rho) : 0.0;
       }

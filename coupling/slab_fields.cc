@@ -1,6 +1,8 @@
 // Slab coarse-graining; see slab_fields.h.
 #include "coupling/slab_fields.h"
 
+#include "coupling/derive.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -240,23 +242,10 @@ namespace granscale::coupling
       {
         const double *s = &smooth[std::size_t(k) * nc];
         f.y[k] = bins.bin_centre(k);
-        const double rho = s[0] * norm;
+        double rho, tr_k, tr_c;
+        detail::derive_point(s, norm, d, rho, &f.velocity[k * d], &f.kinetic[k * d * d], &f.collisional[k * d * d], tr_k,
+                             tr_c);
         f.density[k] = rho;
-        for (int c = 0; c < d; ++c)
-          f.velocity[k * d + c] = rho > 0 ? s[1 + c] * norm / rho : 0.0;
-        double tr_k = 0, tr_c = 0;
-        for (int c = 0; c < d; ++c)
-          for (int e = 0; e < d; ++e)
-            {
-              const double kin = s[1 + d + c * d + e] * norm - rho * f.velocity[k * d + c] * f.velocity[k * d + e];
-              f.kinetic[(k * d + c) * d + e] = kin;
-              f.collisional[(k * d + c) * d + e] = s[1 + d + d * d + c * d + e] * norm;
-              if (c == e)
-                {
-                  tr_k += kin;
-                  tr_c += f.collisional[(k * d + c) * d + e];
-                }
-            }
         for (int c = 0; c < d; ++c)
           f.traction[k * d + c] = s[1 + d + 2 * d * d + c] * norm;
         f.pressure_kinetic[k] = tr_k / d;
