@@ -382,6 +382,38 @@ namespace granscale::coupling
     return fit;
   }
 
+  std::vector<double> flatness_against_window(const std::vector<double> &x, const std::vector<int> &aggregation)
+  {
+    std::vector<double> out;
+    for (int m : aggregation)
+      {
+        std::vector<double> y;
+        for (std::size_t i = 0; m > 0 && i + m <= x.size(); i += m)
+          {
+            double a = 0;
+            for (int k = 0; k < m; ++k)
+              a += x[i + k] / m;
+            y.push_back(a);
+          }
+        if (y.size() < 4)
+          {
+            out.push_back(std::nan(""));
+            continue;
+          }
+        double mean = 0;
+        for (double v : y)
+          mean += v / y.size();
+        double m2 = 0, m4 = 0;
+        for (double v : y)
+          {
+            m2 += std::pow(v - mean, 2) / y.size();
+            m4 += std::pow(v - mean, 4) / y.size();
+          }
+        out.push_back(m2 > 0 ? m4 / (m2 * m2) : std::nan(""));
+      }
+    return out;
+  }
+
   void add_temperature_by_mass(const PointSet &p, const std::vector<double> &v, int per_side, TemperatureByMass &out)
   {
     const int d = p.dim, cells = power(per_side, d);

@@ -96,6 +96,12 @@ namespace granscale::coupling
   /// Fit the tails |c| in [c_min, c_max] (bins with >= 10 counts, both signs pooled).
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max);
 
+  // ------------------------------------------------------------------ intermittency
+
+  /// Flatness <(X - <X>)^4> / <(X - <X>)^2>^2 of the series averaged over m consecutive samples, for
+  /// each m in `aggregation` (3 for Gaussian noise at every m; bursts give large values at small m).
+  std::vector<double> flatness_against_window(const std::vector<double> &x, const std::vector<int> &aggregation);
+
   // ------------------------------------------------------------------ temperature against cell mass
 
   /// Mean local temperature of cells with m particles (m >= 2), T_g(m), over cells_per_side^dim cells.

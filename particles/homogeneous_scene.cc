@@ -347,6 +347,39 @@ namespace granscale::particles
           }
       }
 
+      /// Flatness of the pressure against the averaging window (windows of 1, 2, 4, ... samples), for the
+      /// global pressure and, with coarse-graining, for the mass-averaged local pressure at each width.
+      void write_intermittency(Hdf5File &h5)
+      {
+        const auto k = production();
+        std::vector<int> levels;
+        for (int m = 1; m * 8 <= int(k.size()); m *= 2)
+          levels.push_back(m);
+        if (levels.empty())
+          return;
+        std::vector<double> as_double(levels.begin(), levels.end());
+        h5.write("/intermittency/samples_per_window", as_double);
+        h5.write("/intermittency/pressure_flatness", coupling::flatness_against_window(pick("pressure", k), levels));
+        if constexpr (Observed)
+          {
+            const std::size_t nw = s_.cg_widths.size(), row = nw * resolution_fields;
+            std::vector<double> flat;
+            for (std::size_t iw = 0; iw < nw; ++iw)
+              {
+                std::vector<double> series;
+                for (auto i : k)
+                  if ((i + 1) * row <= resolution_.size())
+                    series.push_back(resolution_[i * row + iw * resolution_fields + 1]);
+                const auto f = coupling::flatness_against_window(series, levels);
+                flat.insert(flat.end(), f.begin(), f.end());
+              }
+            h5.write("/intermittency/pressure_mass_flatness", flat, nw, levels.size());
+          }
+        h5.attribute("/intermittency", "description",
+                     "flatness <(p - <p>)^4>/<(p - <p>)^2>^2 of the pressure averaged over windows of m samples "
+                     "(3 for Gaussian fluctuations); pressure_mass_flatness: rows are the coarse-graining widths");
+      }
+
       bool statistics_on() const { return s_.cluster_cells > 0 || s_.correlation_r_max > 0; }
 
       /// Largest cell occupation kept in the per-sample histograms.
@@ -739,6 +772,7 @@ namespace granscale::particles
         JsonObject unused;
         evaluate_statistics(production(), unused, &h5);
         evaluate_resolution(production(), unused, &h5);
+        write_intermittency(h5);
         h5.close();
       }
 

@@ -256,3 +256,30 @@ TEST(Statistics, DiluteElasticGasIsPoissonAndMaxwellian)
   EXPECT_LT(c.chi2, dof + 4.5 * std::sqrt(2.0 * dof));
   EXPECT_NEAR(m.a2(), 0.0, 4 * se_a2);
 }
+
+// Intermittency: Gaussian noise has flatness 3 at every averaging window; a series of rare bursts has a
+// large flatness that falls toward 3 as the window grows.
+TEST(Statistics, FlatnessAgainstWindow)
+{
+  RandomStream rng(21, 0, 0);
+  std::vector<double> gauss, bursts;
+  for (int i = 0; i < 200000; ++i)
+    {
+      gauss.push_back(rng.normal());
+      bursts.push_back(rng.uniform() < 0.01 ? 50.0 : 0.0);
+    }
+  const std::vector<int> m = {1, 10, 100};
+  const auto fg = flatness_against_window(gauss, m), fb = flatness_against_window(bursts, m);
+  std::printf("[ measured ] flatness at windows 1, 10, 100: Gaussian %.3f %.3f %.3f, bursts %.1f %.1f %.2f\n", fg[0],
+              fg[1], fg[2], fb[0], fb[1], fb[2]);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(fg[k], 3.0, 0.15 * std::sqrt(m[k])); // SE of the flatness about sqrt(96 / samples)
+  // sums of m Bernoulli(p) spikes: flatness 3 + (1 - 6 p (1 - p)) / (m p (1 - p)) = 98.0 and 12.5 at m = 1, 10
+  for (int k = 0; k < 2; ++k)
+    {
+      const double p = 0.01, expected = 3 + (1 - 6 * p * (1 - p)) / (m[k] * p * (1 - p));
+      EXPECT_NEAR(fb[k], expected, 0.1 * expected) << m[k];
+    }
+  EXPECT_GT(fb[1], fb[2]);
+  EXPECT_GT(fb[2], 3.0);
+}
