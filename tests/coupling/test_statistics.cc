@@ -273,7 +273,7 @@ TEST(Statistics, FlatnessAgainstWindow)
   std::printf("[ measured ] flatness at windows 1, 10, 100: Gaussian %.3f %.3f %.3f, bursts %.1f %.1f %.2f\n", fg[0],
               fg[1], fg[2], fb[0], fb[1], fb[2]);
   for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(fg[k], 3.0, 0.15 * std::sqrt(m[k])); // SE of the flatness about sqrt(96 / samples)
+    EXPECT_NEAR(fg[k], 3.0, 4 * std::sqrt(96.0 * m[k] / 200000)); // 4 SE: the flatness of n Gaussian samples has SE sqrt(96/n)
   // sums of m Bernoulli(p) spikes: flatness 3 + (1 - 6 p (1 - p)) / (m p (1 - p)) = 98.0 and 12.5 at m = 1, 10
   for (int k = 0; k < 2; ++k)
     {
