@@ -269,6 +269,8 @@ namespace granscale::particles
                 leftmost_energy = 0.5 * norm_square(v);
               }
           }
+        if (engine_.time() - w.duration >= s_.transient - 1e-12 * std::max(1.0, s_.transient))
+          accumulate_slab_moments(bins);
         profiles_.push_back(std::move(bins));
         const double energy = engine_.kinetic_energy();
         time_.push_back(engine_.time());
@@ -285,6 +287,40 @@ namespace granscale::particles
         flow_.push_back(flow / s_.n);
         shear_.push_back(w.wall_shear[2 * axis] + w.wall_shear[2 * axis + 1]);
         engine_.reset_window();
+      }
+
+      /// Per profile bin: sums of 1, |w|^2, |w|^4, w_0^2, w_0^4 with w = v minus the bin's mean velocity
+      /// in this sample, over the production samples (for a2 and the flatness per slab).
+      void accumulate_slab_moments(const std::vector<double> &bins)
+      {
+        const int stride = 1 + dim + dim * dim;
+        if (moments_.empty())
+          moments_.assign(std::size_t(bins_) * 5, 0.0);
+        double s2 = 0, s4 = 0;
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const Vec<dim> x = engine_.position(i), v = engine_.velocity(i);
+            const int b = std::clamp(static_cast<int>(x[axis] / s_.profile_bin), 0, bins_ - 1);
+            const double *row = &bins[std::size_t(b) * stride];
+            double w2 = 0, w0 = 0;
+            for (int a = 0; a < dim; ++a)
+              {
+                const double wa = v[a] - row[1 + a] / row[0];
+                w2 += wa * wa;
+                if (a == 0)
+                  w0 = wa;
+              }
+            double *m = &moments_[std::size_t(b) * 5];
+            m[0] += 1;
+            m[1] += w2;
+            m[2] += w2 * w2;
+            m[3] += w0 * w0;
+            m[4] += w0 * w0 * w0 * w0;
+            s2 += w2;
+            s4 += w2 * w2;
+          }
+        // this sample's a2 of the velocities about their slabs' means, pooled over the domain
+        slab_a2_.push_back(dim * (s4 / s_.n) / ((dim + 2.0) * std::pow(s2 / s_.n, 2)) - 1.0);
       }
 
       std::vector<std::size_t> production() const
@@ -397,6 +433,11 @@ namespace granscale::particles
         j.set("steady", steady);
         j.set("temperature_first_half", ea.mean);
         j.set("temperature_second_half", eb.mean);
+        {
+          const Estimate e = block_average(slab_a2_);
+          j.set("slab_sonine_a2", e.mean);
+          j.set("slab_sonine_a2_error", e.error);
+        }
         if constexpr (Observed)
           {
             j.set("cg_kernel", s_.cg_kernel);
@@ -487,6 +528,21 @@ namespace granscale::particles
         h5.write("/profiles/temperature_error", dt);
         h5.write("/profiles/kinetic_stress", st, bins_, dim * dim);
         h5.write("/profiles/kinetic_stress_error", dst, bins_, dim * dim);
+        if (!moments_.empty())
+          {
+            // non-Gaussianity per slab, pooled over the production samples (bins with >= 20 visits)
+            std::vector<double> a2(bins_, nan), flat(bins_, nan);
+            for (int b = 0; b < bins_; ++b)
+              {
+                const double *m = &moments_[std::size_t(b) * 5];
+                if (m[0] < 20 || !(m[1] > 0))
+                  continue;
+                a2[b] = dim * (m[2] / m[0]) / ((dim + 2.0) * std::pow(m[1] / m[0], 2)) - 1.0;
+                flat[b] = (m[4] / m[0]) / std::pow(m[3] / m[0], 2);
+              }
+            h5.write("/profiles/sonine_a2", a2);
+            h5.write("/profiles/flatness_x", flat);
+          }
         h5.attribute("/", "scene", s_.scene);
         h5.attribute("/", "dimension", std::int64_t(dim));
         h5.attribute("/", "N", std::int64_t(s_.n));
@@ -502,6 +558,8 @@ namespace granscale::particles
       std::uint64_t samples_ = 0;
       std::uint64_t lid_hits_ = 0; ///< over the production
       std::vector<std::vector<double>> profiles_;
+      std::vector<double> moments_; ///< per bin: 1, |w|^2, |w|^4, w_0^2, w_0^4 (production samples)
+      std::vector<double> slab_a2_; ///< per production sample: a2 about the slab means, pooled
       std::vector<double> time_, window_, temperature_, collisions_, injected_, dissipated_, floor_impulse_,
         lid_impulse_, leftmost_fraction_, flow_, shear_;
       std::vector<std::unique_ptr<coupling::SlabObserver<dim>>> cg_;

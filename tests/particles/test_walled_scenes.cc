@@ -237,3 +237,29 @@ TEST(VibratedBed, ThreeDimensionalBedBalances)
   EXPECT_LT(std::abs(in - out), 3 * std::hypot(din, dout));
   EXPECT_LT(std::abs(force - j.number("weight")), 3 * dforce);
 }
+
+// An elastic gas between two walls at one temperature (thermal floor, elastic lid, no gravity) is in
+// equilibrium: the velocities about their slabs' means are Maxwellian, a2 = 0 within 4 block errors.
+TEST(WalledProfiles, EquilibriumGasIsMaxwellianPerSlab)
+{
+  WalledSceneSettings s;
+  s.scene = "vibrated_bed";
+  s.dimension = 2;
+  s.n = 400;
+  s.width = 40;
+  s.height = 40;
+  s.restitution = 1.0;
+  s.gravity = 0.0;
+  s.bottom = Wall{Wall::Kind::thermal, 1.0, 1.0, 0.0, 0.0};
+  s.top = Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0};
+  s.end_time = 1500;
+  s.transient = 300;
+  s.sample_interval = 2;
+  s.profile_bin = 4;
+  s.quiet = true;
+  const JsonObject j = run_walled_scene(s, scratch("equilibrium_slabs"));
+  const double a2 = j.number("slab_sonine_a2"), error = j.number("slab_sonine_a2_error");
+  std::printf("[ measured ] elastic gas between walls at T = 1: slab a2 = %.4f +- %.4f\n", a2, error);
+  EXPECT_LT(error, 0.02);
+  EXPECT_NEAR(a2, 0.0, 4 * error);
+}
