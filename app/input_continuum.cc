@@ -100,8 +100,9 @@ namespace granscale::app
       prm.declare_entry("Maximum Newton iterations", "60", Patterns::Integer(1),
                         "KINSOL iterations per nonlinear solve.");
       prm.declare_entry("Continuation", "auto", Patterns::Selection("auto|none|mass|restitution"),
-                        "auto: Newton from the isothermal guess, and if that fails continuation in the mass from a "
-                        "dilute state; none: Newton only; mass or restitution: continuation in that parameter.");
+                        "auto: Newton from the isothermal guess, then continuation in the mass from a dilute state, "
+                        "then in the restitution from 0.99; none: Newton only; mass or restitution: continuation "
+                        "in that parameter.");
       prm.declare_entry("Continuation start", "0", Patterns::Double(0),
                         "Start value of the continuation parameter (0: 5 % of the mass, or r = 0.99).");
       prm.declare_entry("Output points per cell", "4", Patterns::Integer(1, 100),

@@ -601,65 +601,90 @@ namespace granscale::continuum
         out.newton_iterations += r.iterations;
         direct_message = r.message;
       }
+    // Continuation in the mass (from a dilute bed) or in the restitution (from r near 1).
+    auto continuation = [&](bool by_mass) {
+      NewtonResult result;
+      const double target = by_mass ? s.mass_per_width : s.closure.restitution;
+      double first = s.continuation == "auto" ? 0.0 : s.continuation_start;
+      if (!(first > 0))
+        first = by_mass ? std::min(0.05 * s.mass_per_width, 0.05 * s.height / s.closure.diameter) : 0.99;
+      auto at = [&](double lambda) {
+        Steady1dSettings t = s;
+        if (by_mass)
+          t.mass_per_width = first * std::pow(target / first, lambda);
+        else
+          t.closure.restitution = first + lambda * (target - first);
+        t.manufactured = nullptr;
+        return t;
+      };
+      const unsigned int newton_at_start = out.newton_iterations;
+      int steps = 0;
+      result = solve_from(d, at(0.0), U, true);
+      out.newton_iterations += result.iterations;
+      if (!result.converged)
+        result.message = "continuation in " + std::string(by_mass ? "mass" : "restitution") + " could not start (" +
+                         result.message + ")";
+      double lambda = 0, step = 0.1;
+      while (result.converged && lambda < 1.0)
+        {
+          const double next = std::min(1.0, lambda + step);
+          const Steady1dSettings t = at(next);
+          dealii::Vector<double> trial = U;
+          if (by_mass)
+            for (unsigned int i = 0; i < trial.size(); ++i)
+              if (d.dof_component[i] == 0)
+                trial(i) += std::log(t.mass_per_width / at(lambda).mass_per_width);
+          NewtonResult rn = newton(d, t, trial);
+          out.newton_iterations += rn.iterations;
+          if (rn.converged)
+            {
+              U = trial;
+              lambda = next;
+              ++steps;
+              step = std::min(0.5, step * 1.5);
+              result = rn;
+            }
+          else
+            {
+              step *= 0.5;
+              // give up when the step has shrunk 100-fold or this continuation's Newton budget is spent
+              if (step < 1e-3 || steps >= s.max_continuation_steps ||
+                  int(out.newton_iterations - newton_at_start) > 10 * s.max_newton_iterations)
+                {
+                  result.converged = false;
+                  result.message = "continuation in " + std::string(by_mass ? "mass" : "restitution") +
+                                   " stalled at " +
+                                   std::to_string(by_mass ? at(lambda).mass_per_width : at(lambda).closure.restitution) +
+                                   " (" + rn.message + ")";
+                }
+            }
+        }
+      if (result.converged)
+        out.continuation_steps += steps;
+      return result;
+    };
     if (!manufactured && !r.converged && s.continuation != "none")
       {
-        // Continuation in the mass (from a dilute bed) or in the restitution (from r near 1).
-        const bool by_mass = s.continuation == "mass" || s.continuation == "auto";
-        const double target = by_mass ? s.mass_per_width : s.closure.restitution;
-        double first = s.continuation_start;
-        if (!(first > 0))
-          first = by_mass ? std::min(0.05 * s.mass_per_width, 0.05 * s.height / s.closure.diameter) : 0.99;
-        auto at = [&](double lambda) {
-          Steady1dSettings t = s;
-          if (by_mass)
-            t.mass_per_width = first * std::pow(target / first, lambda);
-          else
-            t.closure.restitution = first + lambda * (target - first);
-          t.manufactured = nullptr;
-          return t;
-        };
-        Steady1dSettings t0 = at(0.0);
-        r = solve_from(d, t0, U, true);
-        out.newton_iterations += r.iterations;
-        if (!r.converged)
-          r.message = "continuation could not start (" + r.message + ")";
-        double lambda = 0, step = 0.1;
-        while (r.converged && lambda < 1.0)
+        // auto: mass continuation, then restitution continuation (from 0.99) if that fails
+        std::vector<bool> plans;
+        if (s.continuation == "auto")
           {
-            const double next = std::min(1.0, lambda + step);
-            Steady1dSettings t = at(next);
-            dealii::Vector<double> trial = U;
-            if (by_mass)
-              for (unsigned int i = 0; i < trial.size(); ++i)
-                if (d.dof_component[i] == 0)
-                  trial(i) += std::log(t.mass_per_width / at(lambda).mass_per_width);
-            NewtonResult rn = newton(d, t, trial);
-            out.newton_iterations += rn.iterations;
-            if (rn.converged)
-              {
-                U = trial;
-                lambda = next;
-                ++out.continuation_steps;
-                step = std::min(0.5, step * 1.5);
-                r = rn;
-              }
-            else
-              {
-                step *= 0.5;
-                // give up when the step has shrunk 100-fold or the Newton budget is spent
-                if (step < 1e-3 || int(out.continuation_steps) >= s.max_continuation_steps ||
-                    int(out.newton_iterations) > 10 * s.max_newton_iterations)
-                  {
-                    r.converged = false;
-                    r.message = "continuation in " + std::string(by_mass ? "mass" : "restitution") +
-                                " stalled at " +
-                                std::to_string(by_mass ? at(lambda).mass_per_width : at(lambda).closure.restitution) +
-                                " (" + rn.message + ")";
-                  }
-              }
+            plans.push_back(true);
+            if (s.closure.restitution < 0.99)
+              plans.push_back(false);
           }
-        if (!r.converged && !direct_message.empty())
-          r.message = "direct Newton: " + direct_message + "; " + r.message;
+        else
+          plans.push_back(s.continuation == "mass");
+        std::string failures = direct_message.empty() ? "" : "direct Newton: " + direct_message;
+        for (bool by_mass : plans)
+          {
+            r = continuation(by_mass);
+            if (r.converged)
+              break;
+            failures += (failures.empty() ? "" : "; ") + r.message;
+          }
+        if (!r.converged)
+          r.message = failures;
       }
     out.converged = r.converged;
     out.message = r.converged ? "converged" : r.message;
