@@ -10,6 +10,21 @@
 
 namespace granscale::kinetic_theory
 {
+  /// Volume of one particle of diameter sigma: sigma, pi sigma^2/4, pi sigma^3/6.
+  inline double particle_volume(int dim, double sigma)
+  {
+    switch (dim)
+      {
+        case 1:
+          return sigma;
+        case 2:
+          return M_PI * sigma * sigma / 4.0;
+        case 3:
+          return M_PI * sigma * sigma * sigma / 6.0;
+      }
+    throw std::invalid_argument("dimension must be 1, 2 or 3");
+  }
+
   /// Pair correlation at contact: exact for rods, Henderson for disks,
   /// Carnahan-Starling for spheres.
   inline double contact_value(int dim, double nu)

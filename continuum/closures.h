@@ -10,6 +10,7 @@
 // exact Jacobians through continuum/dual.h.  No deal.II here.
 #pragma once
 
+#include "common/kinetic_theory.h"
 #include "continuum/dual.h"
 
 #include <cmath>
@@ -70,11 +71,7 @@ namespace granscale::continuum
     return s.radial_distribution == RadialDistribution::torquato ? random_close_packing(s.dimension) : 1.0;
   }
 
-  /// Volume of one particle: sigma, pi sigma^2/4, pi sigma^3/6.
-  inline double particle_volume(int dim, double sigma)
-  {
-    return dim == 1 ? sigma : dim == 2 ? M_PI * sigma * sigma / 4.0 : M_PI * sigma * sigma * sigma / 6.0;
-  }
+  using kinetic_theory::particle_volume;
 
   namespace detail
   {

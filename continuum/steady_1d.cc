@@ -433,19 +433,6 @@ namespace granscale::continuum
       kinsol.residual = [&](const dealii::Vector<double> &x, dealii::Vector<double> &f) {
         ++residual_calls;
         const bool ok = assembler.assemble(x, f, nullptr);
-        if (std::getenv("GRANSCALE_DEBUG_NEWTON"))
-          {
-            double r = 0;
-            unsigned int worst = 0;
-            for (unsigned int i = 0; i < n; ++i)
-              if (std::abs(f(i)) * f_scale(i) > r)
-                {
-                  r = std::abs(f(i)) * f_scale(i);
-                  worst = i;
-                }
-            std::cerr << "  residual call " << residual_calls << ": ok " << ok << " scaled max " << r << " at dof "
-                      << worst << " (comp " << d.dof_component[worst] << ", y " << d.dof_y[worst] << ")\n";
-          }
         return ok ? 0 : 1;
       };
       kinsol.setup_jacobian = [&](const dealii::Vector<double> &x, const dealii::Vector<double> &) {
@@ -550,9 +537,6 @@ namespace granscale::continuum
             const double ad = J.el(i, j);
             // relative to the column; columns of a nearly empty region (n ~ 1e-20) relative to 1e-9 max|J|
             const double e = std::abs(fd - ad) / (col + 1e-9 * jmax);
-            if (std::getenv("GRANSCALE_DEBUG_JACOBIAN") && std::abs(fd - ad) > 1e-5 * std::abs(ad) && std::abs(ad) > 1e-8)
-              std::cerr << "row " << i << " (comp " << d.dof_component[i] << ", y " << d.dof_y[i] << ") col " << j
-                        << " (comp " << d.dof_component[j] << ") fd " << fd << " ad " << ad << " col max " << col << "\n";
             worst = std::max(worst, e);
           }
       }
@@ -694,7 +678,6 @@ namespace granscale::continuum
 
     if (out.converged)
       {
-        const Gravity g = gravity_of(s);
         const int nc = d.components;
         const int P = std::max(1, s.output_points_per_cell);
         // Profiles at output points.
@@ -800,7 +783,6 @@ namespace granscale::continuum
         out.energy_in_bottom = fb.energy_into_gas;
         out.energy_out_top = -ft.energy_into_gas;
         out.shear_traction_bottom = fb.traction;
-        (void)g;
       }
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!s.quiet)

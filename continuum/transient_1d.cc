@@ -123,13 +123,7 @@ namespace granscale::continuum
                   }
                 if (!(std::exp(val[q][0]) * particle_volume(dim, settings.closure.diameter) <
                       maximum_solid_fraction(settings.closure)))
-                  {
-                    if (std::getenv("GRANSCALE_DEBUG_IDA"))
-                      std::fprintf(stderr, "  packing %g at y %g\n",
-                                   std::exp(val[q][0]) * particle_volume(dim, settings.closure.diameter),
-                                   cell->vertex(0)[0]);
-                    return false;
-                  }
+                  return false;
                 const Terms<D> f = terms(settings, g, w);
                 const double jxw = fv.JxW(q);
                 for (unsigned int i = 0; i < nd; ++i)
@@ -307,7 +301,6 @@ namespace granscale::continuum
     for (unsigned int i = 0; i < nd; ++i)
       if (problem.dof_component[i] == 0)
         y(i) += shift;
-    const double mass0 = problem.mass(y);
 
     using Ida = dealii::SUNDIALS::IDA<dealii::Vector<double>>;
     Ida::AdditionalData data(0.0, ts.end_time, 1e-4, ts.output_interval, 1e-14, 5, 10, 0.0, ts.absolute_tolerance,
@@ -336,10 +329,7 @@ namespace granscale::continuum
           r = yd;
           return 0;
         }
-      const bool ok = problem.assemble(yy, yd, r, nullptr);
-      if (std::getenv("GRANSCALE_DEBUG_IDA") && calls % 1000 == 0)
-        std::fprintf(stderr, "  t %g calls %lu ok %d\n", t, calls, int(ok));
-      return ok ? 0 : 1;
+      return problem.assemble(yy, yd, r, nullptr) ? 0 : 1;
     };
     ida.setup_jacobian = [&](const double, const dealii::Vector<double> &yy, const dealii::Vector<double> &yd,
                              const double alpha) {
@@ -398,7 +388,6 @@ namespace granscale::continuum
         failed = true;
       }
     out.completed = !failed;
-    (void)mass0;
     if (!failed)
       {
         std::vector<unsigned int> order(nd);

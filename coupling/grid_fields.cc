@@ -123,35 +123,36 @@ namespace granscale::coupling
     });
   }
 
-  namespace
+  void GridBins::clear()
   {
-    /// The bins merged by `factor` cells per axis (each cells[k] divisible by factor[k]).
-    GridBins coarsen(const GridBins &bins, const std::array<int, 3> &factor)
-    {
-      GridGeometry g = bins.geometry();
-      for (int k = 0; k < g.dim; ++k)
-        g.cells[k] /= factor[k];
-      GridBins out(g);
-      const GridGeometry &f = bins.geometry();
-      const int nc = bins.components();
-      auto &dst = const_cast<std::vector<double> &>(out.data());
-      for (std::size_t cell = 0; cell < bins.size(); ++cell)
-        {
-          std::size_t rest = cell, target = 0, stride = 1;
-          for (int k = 0; k < f.dim; ++k)
-            {
-              const std::size_t ck = rest % f.cells[k];
-              rest /= f.cells[k];
-              target += (ck / factor[k]) * stride;
-              stride *= g.cells[k];
-            }
-          for (int c = 0; c < nc; ++c)
-            dst[target * nc + c] += bins.data()[cell * nc + c];
-        }
-      out.add_weight(bins.weight());
-      return out;
-    }
-  } // namespace
+    std::fill(data_.begin(), data_.end(), 0.0);
+    weight_ = 0;
+  }
+
+  GridBins GridBins::coarsened(const std::array<int, 3> &factor) const
+  {
+    GridGeometry g = g_;
+    for (int k = 0; k < g.dim; ++k)
+      g.cells[k] /= factor[k];
+    GridBins out(g);
+    const int nc = components();
+    for (std::size_t cell = 0; cell < cells_; ++cell)
+      {
+        std::size_t rest = cell, target = 0, stride = 1;
+        for (int k = 0; k < g_.dim; ++k)
+          {
+            const std::size_t ck = rest % g_.cells[k];
+            rest /= g_.cells[k];
+            target += (ck / factor[k]) * stride;
+            stride *= g.cells[k];
+          }
+        for (int c = 0; c < nc; ++c)
+          out.data_[target * nc + c] += data_[cell * nc + c];
+      }
+    out.weight_ = weight_;
+    return out;
+  }
+
 
   GridFields smooth_grid(const GridBins &fine, KernelKind kind, double w)
   {
@@ -172,7 +173,7 @@ namespace granscale::coupling
             }
       }
     if (merge)
-      return smooth_grid(coarsen(fine, factor), kind, w);
+      return smooth_grid(fine.coarsened(factor), kind, w);
     const GridBins &bins = fine;
     const GridGeometry &g = bins.geometry();
     const int d = g.dim, nc = bins.components();

@@ -1,6 +1,8 @@
 // The seed's statistics; see statistics.h.
 #include "coupling/statistics.h"
 
+#include "common/statistics.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -30,31 +32,13 @@ namespace granscale::coupling
       return r;
     }
 
-    /// Least squares y = a + b x; returns {b, standard error of b}.
+    /// Least squares slope and its standard error (common/statistics.h).
     std::array<double, 2> line_fit(const std::vector<double> &x, const std::vector<double> &y)
     {
-      const std::size_t n = x.size();
-      if (n < 3)
+      if (x.size() < 3)
         return {std::nan(""), std::nan("")};
-      double mx = 0, my = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        {
-          mx += x[i];
-          my += y[i];
-        }
-      mx /= n;
-      my /= n;
-      double sxx = 0, sxy = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        {
-          sxx += (x[i] - mx) * (x[i] - mx);
-          sxy += (x[i] - mx) * (y[i] - my);
-        }
-      const double b = sxy / sxx, a = my - b * mx;
-      double r2 = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        r2 += std::pow(y[i] - a - b * x[i], 2);
-      return {b, std::sqrt(r2 / (n - 2) / sxx)};
+      const Estimate e = fit_slope(x, y);
+      return {e.mean, e.error};
     }
   } // namespace
 
@@ -457,7 +441,7 @@ namespace granscale::coupling
     return out;
   }
 
-  double fit_beta(const TemperatureByMass &t, int m_min, int m_max)
+  std::array<double, 2> fit_beta(const TemperatureByMass &t, int m_min, int m_max)
   {
     const auto mean = t.mean();
     std::vector<double> x, y;
@@ -467,6 +451,7 @@ namespace granscale::coupling
           x.push_back(std::log(double(m)));
           y.push_back(std::log(mean[m]));
         }
-    return -line_fit(x, y)[0];
+    const auto line = line_fit(x, y);
+    return {-line[0], line[1]};
   }
 } // namespace granscale::coupling

@@ -72,11 +72,9 @@ namespace granscale::coupling
     int dim = 2;
     /// a2 = <c^4>/<c^4>_Maxwell - 1 with c^2 = |v-u|^2 / (2T): <|w|^4> d / ((d + 2) <|w|^2>^2) - 1.
     double a2() const;
-    /// Flatness of one Cartesian component, <w_x^4>/<w_x^2>^2 (3 for a Gaussian), from the
-    /// isotropic moments: 3 (1 + a2) d (d + 2) / (d (d + 2))... computed directly in add_velocities.
+    /// Flatness <w_x^4>/<w_x^2>^2 of the first Cartesian component (3 for a Gaussian).
     double flatness() const { return fx2 > 0 ? fx4 * n / (fx2 * fx2) : 0.0; }
-    double fx2 = 0, fx4 = 0;
-    std::vector<double> histogram_edges, histogram; ///< of |c| = |v - u| / sqrt(2 T), optional
+    double fx2 = 0, fx4 = 0; ///< sums of w_x^2, w_x^4
   };
 
   void add_velocities(const std::vector<double> &v, int dim, VelocityMoments &m);
@@ -112,6 +110,6 @@ namespace granscale::coupling
   };
   void add_temperature_by_mass(const PointSet &points, const std::vector<double> &v, int cells_per_side,
                                TemperatureByMass &out);
-  /// Fit T_g ~ m^(-beta) over [m_min, m_max]: returns beta.
-  double fit_beta(const TemperatureByMass &t, int m_min, int m_max);
+  /// Fit T_g ~ m^(-beta) over [m_min, m_max]: returns beta and its standard error from the fit.
+  std::array<double, 2> fit_beta(const TemperatureByMass &t, int m_min, int m_max);
 } // namespace granscale::coupling

@@ -245,7 +245,7 @@ namespace granscale::particles
               }
             grid_ = std::make_unique<coupling::GridObserver<dim>>(g);
           }
-        grid_ = std::make_unique<coupling::GridObserver<dim>>(grid_->bins().geometry());
+        grid_->bins().clear();
         engine_.set_observer(grid_.get());
       }
 
@@ -496,7 +496,7 @@ namespace granscale::particles
               r.temperature.sum_t.assign(total.begin() + at, total.begin() + at + cap + 1);
               r.temperature.count.assign(total.begin() + at + cap + 1, total.begin() + at + 2 * (cap + 1));
               const int m_hi = std::max(3, int(std::ceil(3 * r.clusters.mean)));
-              r.beta = coupling::fit_beta(r.temperature, 2, m_hi);
+              r.beta = coupling::fit_beta(r.temperature, 2, m_hi)[0];
               at += 2 * (cap + 1);
             }
           r.components.assign(total.begin() + at, total.begin() + at + coupling::component_histogram_bins);

@@ -1,5 +1,7 @@
 #include "particles/initial_state.h"
 
+#include "common/kinetic_theory.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -20,19 +22,8 @@ namespace granscale::particles
     throw std::invalid_argument("dimension must be 1, 2 or 3");
   }
 
-  double particle_volume(int dim, double d)
-  {
-    switch (dim)
-      {
-        case 1:
-          return d;
-        case 2:
-          return M_PI * d * d / 4.0;
-        case 3:
-          return M_PI * d * d * d / 6.0;
-      }
-    throw std::invalid_argument("dimension must be 1, 2 or 3");
-  }
+  double particle_volume(int dim, double d) { return kinetic_theory::particle_volume(dim, d); }
+
 
   namespace
   {

@@ -115,7 +115,7 @@ namespace granscale::particles
         engine_.set_observer(cg_[block].get());
       }
 
-      void write_coarse_grained(Hdf5File &h5, JsonObject *summary) const
+      void write_coarse_grained(Hdf5File &h5) const
       {
         if constexpr (Observed)
           {
@@ -174,8 +174,9 @@ namespace granscale::particles
                 field("kinetic_stress", mean.kinetic, &coupling::SlabFields::kinetic);
                 field("collisional_stress", mean.collisional, &coupling::SlabFields::collisional);
               }
-            (void)summary;
           }
+        else
+          (void)h5;
       }
 
       /// The bins of all blocks together.
@@ -547,7 +548,7 @@ namespace granscale::particles
         h5.attribute("/", "dimension", std::int64_t(dim));
         h5.attribute("/", "N", std::int64_t(s_.n));
         h5.attribute("/", "format", std::string("granscale walled-scene output v1 (docs/outputs.md)"));
-        write_coarse_grained(h5, nullptr);
+        write_coarse_grained(h5);
         h5.close();
       }
 

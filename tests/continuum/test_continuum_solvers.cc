@@ -26,7 +26,7 @@ namespace
     const Dual<1> psi = std::log(0.5) - 1.5 * x + 0.3 * sin(3.0 * x);
     const Dual<1> theta = std::log(0.8) + 0.5 * cos(2.5 * x) - 0.4 * x;
     const Dual<1> u = 0.4 + 2.0 * x - 0.7 * x * x + 0.1 * sin(4.0 * x);
-    return {psi, theta, u};
+    return {{psi, theta, u}};
   }
 
   struct Row
@@ -110,13 +110,17 @@ TEST(SteadyOneD, VibratedBedSteadyState)
           // hydrostatic: the floor carries the weight of the bed plus the lid's pressure (the weak form
           // holds it up to the quadrature of p', so to discretisation accuracy)
           if (cells >= 64)
-            EXPECT_NEAR(r.p.front() - r.p.back(), s.gravity * s.mass_per_width, 1e-5 * s.gravity * s.mass_per_width);
+            {
+              EXPECT_NEAR(r.p.front() - r.p.back(), s.gravity * s.mass_per_width, 1e-5 * s.gravity * s.mass_per_width);
+            }
           const double t0 = r.T.front();
           const double change = std::abs(t0 - previous);
           std::printf("[ measured ] bed %s, %d cells Q2: T(0) = %.10f, change %.2e, %u Newton, %.3f s\n",
                       name(kind).c_str(), cells, t0, change, r.newton_iterations, r.wall_seconds);
           if (cells >= 64)
-            EXPECT_LT(change, 0.25 * previous_change); // at least second order in h
+            {
+              EXPECT_LT(change, 0.25 * previous_change); // at least second order in h
+            }
           previous_change = change;
           previous = t0;
           EXPECT_LT(r.wall_seconds, 1.0);
@@ -156,7 +160,9 @@ TEST(Homogeneous, FreeCoolingFollowsHaff)
   EXPECT_LT(r.temperature.back(), 0.01 * s.initial_temperature);
   // a tighter tolerance gives a smaller error: the integrator, not a formula, produced T(t)
   s.relative_tolerance = 1e-4;
-  EXPECT_GT(solve_homogeneous(s).haff_max_deviation, 1e-3 * r.haff_max_deviation);
+  const double loose = solve_homogeneous(s).haff_max_deviation;
+  std::printf("[ measured ] Haff: max deviation %.2e at tolerance 1e-8, %.2e at 1e-4\n", r.haff_max_deviation, loose);
+  EXPECT_GT(loose, 10 * r.haff_max_deviation);
 }
 
 // The Kramers bath: T relaxes to the root of 2/tau_b (T_b - T) = zeta T, which common/kinetic_theory.h
@@ -251,5 +257,6 @@ TEST(SteadyOneD, StressMatrix)
         }
     }
   std::printf("[ measured ] stress matrix: %d converged, %d failed with a message\n", converged, failed);
-  EXPECT_GT(converged, failed);
+  // 62 of 80 converged when this was written (docs/validation.md): fewer is a regression
+  EXPECT_GE(converged, 62);
 }

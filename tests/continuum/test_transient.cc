@@ -55,7 +55,9 @@ TEST(Transient, BedRelaxesToTheSteadyState)
                   r.wall_seconds);
       EXPECT_LT(difference, 5e-3);
       if (previous_difference > 0)
-        EXPECT_LT(difference, 0.75 * previous_difference);
+        {
+          EXPECT_LT(difference, 0.75 * previous_difference);
+        }
       previous_difference = difference;
       EXPECT_LT(r.max_speed.back(), 0.02 * r.max_speed[3]); // the motion decays: a stable steady state
       for (std::size_t k = 4; k < r.max_speed.size(); ++k)

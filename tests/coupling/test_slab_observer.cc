@@ -2,8 +2,6 @@
 // impulses reproduce the engine's own exact window sums (kinetic integral,
 // collisional virial, wall impulse), and the coarse-grained fields satisfy
 // the momentum balance across the bed with the wall traction included.
-#include <cstdlib>
-
 #include "coupling/grid_observer.h"
 #include "coupling/slab_observer.h"
 #include "particles/engine.h"
@@ -23,7 +21,7 @@ namespace
 {
   struct Bed
   {
-    static inline const int n = std::getenv("CG_N") ? std::atoi(std::getenv("CG_N")) : 400;
+    static constexpr int n = 400;
     Vec<2> box{{20.0, 40.0}};
     WalledBox<2> geometry()
     {
@@ -60,7 +58,7 @@ TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
   g.lower = 0;
   g.upper = 40;
   g.cross_section = 20;
-  g.bin = std::getenv("CG_BIN") ? std::atof(std::getenv("CG_BIN")) : 0.1;
+  g.bin = 0.1;
   g.padding = 8;
   SlabObserver<2> cg(g, 1.0);
   engine.set_observer(&cg);
@@ -75,13 +73,11 @@ TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
   // 1. sums over the bins = the engine's exact window sums
   const auto &data = cg.bins().data();
   const int nc = cg.bins().components();
-  double kin[4] = {}, mom[2] = {}, vir[4] = {}, wall = 0, mass_time = 0;
+  double kin[4] = {}, vir[4] = {}, wall = 0, mass_time = 0;
   for (int b = 0; b < cg.bins().bins(); ++b)
     {
       const double *d = &data[std::size_t(b) * nc];
       mass_time += d[0];
-      for (int c = 0; c < 2; ++c)
-        mom[c] += d[1 + c];
       for (int c = 0; c < 4; ++c)
         {
           kin[c] += d[3 + c];
@@ -90,14 +86,10 @@ TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
       wall += d[11 + 1];
     }
   EXPECT_NEAR(mass_time, Bed::n * duration, 1e-9 * Bed::n * duration);
-  // the engine's kinetic integral is about the mean velocity: add it back
+  // under gravity the engine integrates sum v (x) v along each flight, as the bins do: equal to round-off
   for (int c = 0; c < 2; ++c)
     for (int e = 0; e < 2; ++e)
-      {
-        const double engine_k = w.kinetic_integral.c[c][e];
-        const double ours = kin[2 * c + e] - mom[c] * mom[e] / (Bed::n * duration);
-        EXPECT_NEAR(ours, engine_k, 1e-3 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
-      }
+      EXPECT_NEAR(kin[2 * c + e], w.kinetic_integral.c[c][e], 1e-9 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
   // (the bins hold the pair collisions plus the wall bonds dp (x) (x - x_contact): the engine's virial is the first)
   const double wall_bonds = 0.5 * (w.wall_impulse[2] - w.wall_impulse[3]); // r = +1/2 at the floor, -1/2 at the lid
   EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));

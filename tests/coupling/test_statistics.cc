@@ -152,10 +152,13 @@ TEST(Statistics, TemperatureIndependentOfMassForAnIdealGas)
       add_temperature_by_mass(p, v, 50, t);
     }
   const auto mean = t.mean();
-  EXPECT_NEAR(mean[16], 1.5, 0.05);
-  const double beta = fit_beta(t, 8, 25);
-  std::printf("[ measured ] ideal gas: T_g(16) = %.4f (T = 1.5), beta = %.4f\n", mean[16], beta);
-  EXPECT_NEAR(beta, 0.0, 0.03);
+  // a cell's unbiased temperature from m Gaussian velocities has variance 2 T^2 / (d (m - 1))
+  const double se_t = 1.5 * std::sqrt(2.0 / (2 * 15.0 * t.count[16]));
+  const auto beta = fit_beta(t, 8, 25);
+  std::printf("[ measured ] ideal gas: T_g(16) = %.4f +- %.4f (T = 1.5), beta = %.4f +- %.4f\n", mean[16], se_t,
+              beta[0], beta[1]);
+  EXPECT_NEAR(mean[16], 1.5, 4 * se_t);
+  EXPECT_NEAR(beta[0], 0.0, 4 * beta[1]);
 }
 
 // An elastic hard-disk gas from the engine: d2 = 2 within 0.05 on scales beyond the pair correlations.
