@@ -1,6 +1,6 @@
 // A fixed amount of engine work for instruction-level profiling:
 //   valgrind --tool=callgrind --instr-atstart=no --branch-sim=yes --cache-sim=yes
-//            build/benchmarks/engine_profile DIM N PACKING COLLISIONS
+//            build/benchmarks/engine_profile DIM N PACKING COLLISIONS [OCCUPANCY]
 // Only the timed collisions are instrumented (the melting is not); without
 // valgrind it prints collisions per second of the same loop.
 #include "particles/engine.h"
@@ -18,12 +18,13 @@ using namespace granscale;
 using namespace granscale::particles;
 
 template <int dim>
-void profile(int n, double packing, std::uint64_t collisions)
+void profile(int n, double packing, std::uint64_t collisions, double occupancy)
 {
   const Vec<dim> box = periodic_cube<dim>(n, packing);
   RandomStream rng(1);
   EngineSettings settings;
   settings.n = n;
+  settings.cell_occupancy = occupancy;
   Engine<dim> engine(settings, box);
   engine.set_state(lattice_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
   engine.run(std::numeric_limits<double>::infinity(), std::uint64_t(5) * n);
@@ -44,18 +45,19 @@ void profile(int n, double packing, std::uint64_t collisions)
 
 int main(int argc, char **argv)
 {
-  if (argc != 5)
+  if (argc != 5 && argc != 6)
     {
-      std::fprintf(stderr, "usage: engine_profile DIM N PACKING COLLISIONS\n");
+      std::fprintf(stderr, "usage: engine_profile DIM N PACKING COLLISIONS [OCCUPANCY]\n");
       return 2;
     }
   const int dim = std::atoi(argv[1]), n = std::atoi(argv[2]);
   const double packing = std::atof(argv[3]);
   const auto collisions = static_cast<std::uint64_t>(std::atof(argv[4]));
+  const double occupancy = argc == 6 ? std::atof(argv[5]) : EngineSettings().cell_occupancy;
   if (dim == 2)
-    profile<2>(n, packing, collisions);
+    profile<2>(n, packing, collisions, occupancy);
   else if (dim == 3)
-    profile<3>(n, packing, collisions);
+    profile<3>(n, packing, collisions, occupancy);
   else
-    profile<1>(n, packing, collisions);
+    profile<1>(n, packing, collisions, occupancy);
 }

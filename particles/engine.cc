@@ -22,7 +22,7 @@ namespace granscale::particles
 
     constexpr int ipow3(int d) { return d == 0 ? 1 : 3 * ipow3(d - 1); }
 
-    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650001ULL; // "gscale" v1
+    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650002ULL; // "gscale" v2 (4-ary event heap)
   } // namespace
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -526,6 +526,43 @@ namespace granscale::particles
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
+  inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_particle(int i) const
+  {
+    if (i < 0)
+      return;
+    __builtin_prefetch(&particles_[i]);
+    __builtin_prefetch(&records_[i]);
+    __builtin_prefetch(&coords_[std::size_t(i) * dim]);
+  }
+
+  // The cell counts and slot arrays of the 3^d cells around particle i (its
+  // coordinates must be loaded already).  Rows along the last axis are
+  // contiguous: a few lines per row.  At the box faces the wrapped cells are
+  // not fetched (a prefetch is only a hint).
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_neighbourhood(int i) const
+  {
+    const int *coord = &coords_[std::size_t(i) * dim];
+    const int base = cell_index(coord);
+    const int capacity = cell_capacity_;
+    const int n_cells = static_cast<int>(cell_count_.size());
+    // the last axis is the fastest in the linear index and the slowest digit
+    // of the table: entries a < 3^(dim-1) start the rows (last offset -1)
+    for (int a = 0; a < n_full / 3; ++a)
+      {
+        const int first = std::clamp(base + full_delta_[a], 0, n_cells - 1);
+        const int end = std::min(first + 2, n_cells - 1);
+        __builtin_prefetch(&cell_count_[first]);
+        __builtin_prefetch(&cell_count_[end]);
+        const std::int32_t *slots = &cell_slots_[std::size_t(first) * capacity];
+        const std::size_t bytes = std::size_t(end - first + 1) * capacity * sizeof(std::int32_t);
+        for (std::size_t b = 0; b < bytes; b += 64)
+          __builtin_prefetch(reinterpret_cast<const char *>(slots) + b);
+        __builtin_prefetch(reinterpret_cast<const char *>(slots) + bytes - 1);
+      }
+  }
+
+  template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::compute_event(int i)
   {
     const Vec<dim> xi = position(i);
@@ -949,6 +986,11 @@ namespace granscale::particles
             return StopReason::time_reached;
           }
         now_ = t;
+        // The next event is one of the top's four children or one of the
+        // particles this event re-predicts: start loading the children's data
+        // now, so that at large N their cache misses overlap this event's work.
+        for (int k = 0; k < 4; ++k)
+          prefetch_particle(queue_.near_top(k));
         const Event e = records_[i].event;
         switch (e.kind)
           {
@@ -961,7 +1003,11 @@ namespace granscale::particles
                     repredict_stale(i);
                     break;
                   }
+                prefetch_particle(j);
+                queue_.prefetch(j);
                 collide(i, j);
+                // j's neighbourhood loads while i's is scanned
+                prefetch_neighbourhood(j);
                 predict(i);
                 predict(j);
                 if (counts_.collisions >= collision_limit)

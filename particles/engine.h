@@ -235,6 +235,10 @@ namespace granscale::particles
 
   private:
     void predict(int i);
+    /// Software prefetch of a particle's record, schedule and cell coordinates.
+    void prefetch_particle(int i) const;
+    /// Software prefetch of the cell arrays around particle i.
+    void prefetch_neighbourhood(int i) const;
     void compute_event(int i);
     void recompute_sums();
     std::string check_invariants_positions(double tolerance) const;

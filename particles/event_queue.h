@@ -1,4 +1,4 @@
-// The event calendar: an indexed binary min-heap with one entry per particle.
+// The event calendar: an indexed 4-ary min-heap with one entry per particle.
 //
 // Each particle owns exactly one scheduled event, its earliest predicted one
 // (collision, cell crossing, bath kick, ...).  Whenever a particle's
@@ -10,6 +10,11 @@
 // garbage to collect.
 //
 // Nodes store the key next to the id, so sifting touches one array only.
+// Four children per node, stored in one aligned cache line (the array is
+// offset by three nodes so that each group of siblings starts a line): a
+// sift down from the root at N = 1e6 walks 10 levels instead of 20, and each
+// level is one cache line, which is what counts once the heap no longer fits
+// in the cache (see docs/performance.md, "Scaling with N").
 #pragma once
 
 #include "common/huge_page_allocator.h"
@@ -25,28 +30,34 @@ namespace granscale::particles
   public:
     void resize(int n)
     {
-      n_ = n;
-      heap_.resize(n + 1);
-      position_.resize(n);
-      for (int i = 0; i < n; ++i)
-        {
-          heap_[i] = {0.0, i};
-          position_[i] = i;
-        }
-      heap_[n] = sentinel();
+      std::vector<double> zeros(n, 0.0);
+      build(zeros);
     }
 
     int size() const { return n_; }
-    int top() const { return heap_[0].id; }
-    double top_time() const { return heap_[0].time; }
-    double time_of(int id) const { return heap_[position_[id]].time; }
+    int top() const { return node(0).id; }
+    double top_time() const { return node(0).time; }
+    double time_of(int id) const { return node(position_[id]).time; }
+    /// The particles of the two earliest children of the top: likely next events (for prefetching).
+    int near_top(int k) const { return node(1 + k).id; }
+
+    /// The earliest child of the top (-1 if there is none).
+    int near_top_min() const
+    {
+      const Node *c = &node(1);
+      const int a = c[1].time < c[0].time ? 1 : 0;
+      const int b = c[3].time < c[2].time ? 3 : 2;
+      return static_cast<int>(c[c[b].time < c[a].time ? b : a].id);
+    }
+    /// Start loading the node of `id` (before an update at large N).
+    void prefetch(int id) const { __builtin_prefetch(&node(position_[id])); }
 
     /// Set the key of `id` and restore the heap order.
     void update(int id, double time)
     {
-      int pos = position_[id];
-      const double old = heap_[pos].time;
-      heap_[pos].time = time;
+      const int pos = position_[id];
+      const double old = node(pos).time;
+      node(pos).time = time;
       if (time < old)
         sift_up(pos);
       else
@@ -58,15 +69,14 @@ namespace granscale::particles
     {
       const int n = static_cast<int>(times.size());
       n_ = n;
-      heap_.resize(n + 1);
+      heap_.assign(std::size_t(n) + offset + padding, sentinel());
       position_.resize(n);
       for (int i = 0; i < n; ++i)
-        heap_[i] = {times[i], i};
-      heap_[n] = sentinel();
-      for (int pos = n / 2 - 1; pos >= 0; --pos)
+        node(i) = {times[i], i};
+      for (int pos = (n - 2) / 4; pos >= 0 && n > 1; --pos)
         sift_down<false>(pos);
       for (int pos = 0; pos < n; ++pos)
-        position_[heap_[pos].id] = pos;
+        position_[node(pos).id] = pos;
     }
 
     /// Subtract `dt` from every key: used when the engine moves its time origin.
@@ -75,17 +85,20 @@ namespace granscale::particles
     void shift(double dt)
     {
       for (int pos = 0; pos < n_; ++pos)
-        heap_[pos].time -= dt;
+        node(pos).time -= dt;
     }
 
     /// True if the heap property holds everywhere (for tests).
     bool valid() const
     {
       for (int pos = 1; pos < size(); ++pos)
-        if (heap_[(pos - 1) / 2].time > heap_[pos].time)
+        if (node((pos - 1) / 4).time > node(pos).time)
           return false;
       for (int pos = 0; pos < size(); ++pos)
-        if (position_[heap_[pos].id] != pos)
+        if (position_[node(pos).id] != pos)
+          return false;
+      for (std::size_t k = std::size_t(n_) + offset; k < heap_.size(); ++k)
+        if (heap_[k].time != sentinel().time)
           return false;
       return true;
     }
@@ -111,56 +124,68 @@ namespace granscale::particles
     struct Node
     {
       double time;
-      int id;
+      std::int64_t id;
     };
+    static_assert(sizeof(Node) == 16, "four siblings must fill one cache line");
+    /// Logical position p is stored at p + offset, so the children 4p+1..4p+4
+    /// start at a multiple of four nodes (64 bytes).
+    static constexpr std::size_t offset = 3;
+    /// Sentinels after the last node: any group of four siblings is readable.
+    static constexpr std::size_t padding = 4;
+
+    Node &node(int pos) { return heap_[std::size_t(pos) + offset]; }
+    const Node &node(int pos) const { return heap_[std::size_t(pos) + offset]; }
 
     void sift_up(int pos)
     {
-      const Node node = heap_[pos];
+      const Node moving = node(pos);
       while (pos > 0)
         {
-          const int parent = (pos - 1) / 2;
-          if (heap_[parent].time <= node.time)
+          const int parent = (pos - 1) / 4;
+          if (node(parent).time <= moving.time)
             break;
-          heap_[pos] = heap_[parent];
-          position_[heap_[pos].id] = pos;
+          node(pos) = node(parent);
+          position_[node(pos).id] = pos;
           pos = parent;
         }
-      heap_[pos] = node;
-      position_[node.id] = pos;
+      node(pos) = moving;
+      position_[moving.id] = pos;
     }
 
-    // The smaller child is chosen without a branch (a coin toss that would be
-    // mispredicted half the time); the sentinel after the last node makes the
-    // right child always readable.  `track` keeps position_ up to date on the
-    // way (build() fixes all positions at the end instead).
+    // The smallest of the four children is chosen without branches (a
+    // tournament of selects); the sentinels at +infinity after the last node
+    // make every group of siblings readable.  `track` keeps position_ up to
+    // date on the way (build() fixes all positions at the end instead).
     template <bool track = true>
     void sift_down(int pos)
     {
       const int n = n_;
-      const Node node = heap_[pos];
+      const Node moving = node(pos);
       while (true)
         {
-          int child = 2 * pos + 1;
-          if (child >= n)
+          const int first = 4 * pos + 1;
+          if (first >= n)
             break;
-          child += heap_[child + 1].time < heap_[child].time;
-          if (node.time <= heap_[child].time)
+          const Node *c = &node(first);
+          const int a = c[1].time < c[0].time ? 1 : 0;
+          const int b = c[3].time < c[2].time ? 3 : 2;
+          const int child = first + (c[b].time < c[a].time ? b : a);
+          if (moving.time <= node(child).time)
             break;
-          heap_[pos] = heap_[child];
+          node(pos) = node(child);
           if constexpr (track)
-            position_[heap_[pos].id] = pos;
+            position_[node(pos).id] = pos;
           pos = child;
         }
-      heap_[pos] = node;
+      node(pos) = moving;
       if constexpr (track)
-        position_[node.id] = pos;
+        position_[moving.id] = pos;
     }
 
     static Node sentinel() { return {std::numeric_limits<double>::infinity(), -1}; }
 
     int n_ = 0;
-    std::vector<Node, HugePageAllocator<Node>> heap_; ///< n_ nodes and a sentinel at +infinity
+    std::vector<Node, HugePageAllocator<Node>> heap_; ///< offset, n_ nodes, then sentinels at +infinity
     std::vector<int, HugePageAllocator<int>> position_;
   };
 } // namespace granscale::particles

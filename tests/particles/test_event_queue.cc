@@ -10,10 +10,17 @@
 using granscale::RandomStream;
 using granscale::particles::EventQueue;
 
-TEST(EventQueue, AgreesWithBruteForceMinimum)
+class EventQueueSizes : public ::testing::TestWithParam<int>
+{};
+
+// Sizes around the 4-ary heap's edge cases: one node, a partial last group of
+// siblings, full levels (1 + 4 + 16 = 21) and a large heap.
+INSTANTIATE_TEST_SUITE_P(EventQueue, EventQueueSizes, ::testing::Values(1, 2, 5, 20, 21, 22, 1000));
+
+TEST_P(EventQueueSizes, AgreesWithBruteForceMinimum)
 {
-  const int n = 1000;
-  RandomStream rng(7);
+  const int n = GetParam();
+  RandomStream rng(7 + n);
   std::vector<double> keys(n);
   for (auto &k : keys)
     k = rng.uniform();
