@@ -262,16 +262,28 @@ namespace granscale::app
                         "output.h5 /statistics/slab_correlation.");
       prm.declare_entry("Slab thickness", "2", Patterns::Double(0),
                         "Thickness dy of each slab (> 0, below half the height): pairs with both points in it.");
-      prm.declare_entry("Correlation radius min", "1", Patterns::Double(0), "Smallest R of C_dy (> 0).");
+      prm.declare_entry("Correlation radius min", "1", Patterns::Double(0),
+                        "Smallest R of C_dy and of the global C(R) (> 0).");
       prm.declare_entry("Correlation radius max", "8", Patterns::Double(0),
-                        "Largest R of C_dy (log-spaced radii); at most a third of the periodic width.");
+                        "Largest R of C_dy and of the global C(R) (log-spaced radii); at most a third of the "
+                        "periodic width.");
       prm.declare_entry("Correlation radii", "12", Patterns::Integer(2, 1000), "Number of radii.");
-      prm.declare_entry("Fit min", "0", Patterns::Double(0), "Smallest R of the slab d2 fit (0: 2 sigma).");
-      prm.declare_entry("Fit max", "0", Patterns::Double(0), "Largest R of the slab d2 fit (0: the largest radius).");
+      prm.declare_entry("Fit min", "0", Patterns::Double(0), "Smallest R of the d2 fits (0: 2 sigma).");
+      prm.declare_entry("Fit max", "0", Patterns::Double(0), "Largest R of the d2 fits (0: the largest radius).");
       prm.declare_entry("Velocity slab width", "0", Patterns::Double(0),
                         "Velocity distributions per slab of this width along the walled axis, rescaled by each "
                         "slab's mean velocity and temperature in every sample, with tail fits (0: off). "
                         "summary.json: tail_exponent_slabs, tail_*_pooled; output.h5 /statistics/velocity_slabs.");
+      prm.declare_entry("Cluster box size", "0", Patterns::Double(0),
+                        "Side of the boxes of the seed's cluster-mass distribution P(m) and local temperature "
+                        "T_g(m) (rounded to a whole number of boxes per axis; 0: off). Boxes form rows across the "
+                        "walls; P(m) is compared with the mixture of the rows' Poisson laws and T_g(m) is also "
+                        "given relative to each row's temperature. summary.json: cluster_mass_*, beta, "
+                        "beta_relative; output.h5 /statistics.");
+      prm.declare_entry("Global correlation", "false", Patterns::Bool(),
+                        "The correlation integral C(R) over the whole domain (walls not periodic) with the radii "
+                        "and fit range above, and its slope d2. summary.json: d2, d2_error; output.h5 "
+                        "/statistics/correlation_*.");
       prm.leave_subsection();
     }
 
@@ -342,7 +354,23 @@ namespace granscale::app
       s.slab_fit_min = prm.get_double("Fit min");
       s.slab_fit_max = prm.get_double("Fit max");
       s.velocity_slab = prm.get_double("Velocity slab width");
+      s.cluster_box = prm.get_double("Cluster box size");
+      s.global_correlation = prm.get_bool("Global correlation");
       prm.leave_subsection();
+      if (s.cluster_box > 0 && s.cluster_box > s.height)
+        check.fail("Statistics/Cluster box size", "= " + format(s.cluster_box) + " exceeds the height " +
+                                                    format(s.height));
+      if (s.cluster_box > 0 && s.dimension > 1 && s.cluster_box > s.width)
+        check.fail("Statistics/Cluster box size", "= " + format(s.cluster_box) + " exceeds the periodic width " +
+                                                    format(s.width));
+      if (s.global_correlation)
+        {
+          if (!(s.slab_r_min > 0) || !(s.slab_r_max > s.slab_r_min))
+            check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' > 0");
+          if (s.dimension > 1 && s.slab_r_max > s.width / 3.0)
+            check.fail("Statistics/Correlation radius max", "= " + format(s.slab_r_max) +
+                                                              " exceeds a third of the periodic width " + format(s.width));
+        }
       if (!s.slab_positions.empty())
         {
           if (s.dimension < 2)

@@ -11,17 +11,27 @@ namespace granscale::coupling
 {
   namespace
   {
-    int cell_of(const PointSet &p, std::size_t i, int per_side)
+    /// Box coordinate of point i along axis k (wrapped where periodic, clamped at walls).
+    int box_coordinate(const PointSet &p, std::size_t i, int k, int cells)
+    {
+      double u = p.x[i * p.dim + k] / p.box[k];
+      if (p.periodic[k])
+        u -= std::floor(u);
+      return std::clamp(int(u * cells), 0, cells - 1);
+    }
+
+    /// Linear box index, axis 0 fastest.
+    int box_of(const PointSet &p, std::size_t i, const std::array<int, 3> &cells)
     {
       int index = 0;
       for (int k = p.dim - 1; k >= 0; --k)
-        {
-          double u = p.x[i * p.dim + k] / p.box[k];
-          u -= std::floor(u);
-          const int c = std::min(per_side - 1, int(u * per_side));
-          index = index * per_side + c;
-        }
+        index = index * cells[k] + box_coordinate(p, i, k, cells[k]);
       return index;
+    }
+
+    int cell_of(const PointSet &p, std::size_t i, int per_side)
+    {
+      return box_of(p, i, {{per_side, per_side, per_side}});
     }
 
     int power(int b, int e)
@@ -58,32 +68,197 @@ namespace granscale::coupling
       }
   }
 
+  namespace
+  {
+    /// Mean and variance of the occupation from the histogram; returns the number of boxes.
+    double moments(ClusterMasses &c)
+    {
+      double total = 0, s1 = 0, s2 = 0;
+      for (std::size_t m = 0; m < c.histogram.size(); ++m)
+        {
+          total += c.histogram[m];
+          s1 += m * c.histogram[m];
+          s2 += double(m) * m * c.histogram[m];
+        }
+      c.mean = s1 / total;
+      c.variance = s2 / total - c.mean * c.mean;
+      return total;
+    }
+
+    /// Add `boxes` times the Poisson law of mean mu to `out` (resized as needed).
+    void add_poisson(double boxes, double mu, std::vector<double> &out)
+    {
+      const std::size_t size = std::size_t(mu * 3 + 10);
+      if (out.size() < size)
+        out.resize(size, 0.0);
+      double log_p = -mu; // log of e^-mu mu^m / m!
+      for (std::size_t m = 0; m < out.size(); ++m)
+        {
+          if (m > 0)
+            log_p += (mu > 0 ? std::log(mu) : -INFINITY) - std::log(double(m));
+          out[m] += boxes * std::exp(log_p);
+        }
+    }
+
+    /// chi^2 of the histogram against c.poisson over the bins expecting >= 5 boxes.
+    void chi2_against_reference(ClusterMasses &c)
+    {
+      c.poisson.resize(std::max(c.poisson.size(), c.histogram.size()), 0.0);
+      c.chi2 = 0;
+      c.chi2_bins = 0;
+      for (std::size_t m = 0; m < c.poisson.size(); ++m)
+        {
+          const double observed = m < c.histogram.size() ? c.histogram[m] : 0.0;
+          if (c.poisson[m] >= 5)
+            {
+              c.chi2 += std::pow(observed - c.poisson[m], 2) / c.poisson[m];
+              ++c.chi2_bins;
+            }
+        }
+    }
+  } // namespace
+
+  void add_poisson_reference(double boxes, double mean, ClusterMasses &c) { add_poisson(boxes, mean, c.poisson); }
+
+  void chi2_against_poisson(ClusterMasses &c) { chi2_against_reference(c); }
+
   void finish(ClusterMasses &c)
   {
-    double total = 0, s1 = 0, s2 = 0;
-    for (std::size_t m = 0; m < c.histogram.size(); ++m)
-      {
-        total += c.histogram[m];
-        s1 += m * c.histogram[m];
-        s2 += double(m) * m * c.histogram[m];
-      }
-    c.mean = s1 / total;
-    c.variance = s2 / total - c.mean * c.mean;
+    const double total = moments(c);
     c.poisson.assign(std::max<std::size_t>(c.histogram.size(), std::size_t(c.mean * 3 + 10)), 0.0);
-    c.chi2 = 0;
-    c.chi2_bins = 0;
-    double log_p = -c.mean; // log of e^-mu mu^m / m!
-    for (std::size_t m = 0; m < c.poisson.size(); ++m)
+    add_poisson(total, c.mean, c.poisson);
+    chi2_against_reference(c);
+  }
+
+  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, double min_count)
+  {
+    int last = 0;
+    for (int m = 1; m < int(c.histogram.size()); ++m)
+      if (c.histogram[m] >= min_count)
+        last = m;
+    return fit_power_law_cutoff(c, 1, last);
+  }
+
+  void BoxStatistics::reset(const std::array<int, 3> &cells_, int axis_, int cap_, int dim)
+  {
+    cells = cells_;
+    axis = axis_;
+    cap = cap_;
+    rows = axis >= 0 && axis < dim ? cells[axis] : 1;
+    boxes.assign(std::size_t(rows) * (cap + 1), 0.0);
+    sum_t = boxes;
+    sum_t_relative = boxes;
+    dropped = 0;
+  }
+
+  double BoxStatistics::boxes_per_row(int dim) const
+  {
+    double b = 1;
+    for (int k = 0; k < dim; ++k)
+      b *= cells[k];
+    return b / rows;
+  }
+
+  ClusterMasses BoxStatistics::pooled_masses(int dim) const
+  {
+    (void)dim;
+    ClusterMasses c;
+    c.cells_per_side = cells[0];
+    c.histogram.assign(cap + 1, 0.0);
+    for (int r = 0; r < rows; ++r)
+      for (int m = 0; m <= cap; ++m)
+        c.histogram[m] += boxes[std::size_t(r) * (cap + 1) + m];
+    moments(c);
+    for (int r = 0; r < rows; ++r)
       {
-        if (m > 0)
-          log_p += std::log(c.mean) - std::log(double(m));
-        c.poisson[m] = total * std::exp(log_p);
-        const double observed = m < c.histogram.size() ? c.histogram[m] : 0.0;
-        if (c.poisson[m] >= 5)
+        double n = 0, s1 = 0;
+        for (int m = 0; m <= cap; ++m)
           {
-            c.chi2 += std::pow(observed - c.poisson[m], 2) / c.poisson[m];
-            ++c.chi2_bins;
+            n += boxes[std::size_t(r) * (cap + 1) + m];
+            s1 += m * boxes[std::size_t(r) * (cap + 1) + m];
           }
+        if (n > 0)
+          add_poisson(n, s1 / n, c.poisson);
+      }
+    chi2_against_reference(c);
+    return c;
+  }
+
+  TemperatureByMass BoxStatistics::pooled_temperature(bool relative) const
+  {
+    TemperatureByMass t;
+    t.sum_t.assign(cap + 1, 0.0);
+    t.count.assign(cap + 1, 0.0);
+    const auto &sums = relative ? sum_t_relative : sum_t;
+    for (int r = 0; r < rows; ++r)
+      for (int m = 2; m <= cap; ++m)
+        {
+          t.sum_t[m] += sums[std::size_t(r) * (cap + 1) + m];
+          t.count[m] += boxes[std::size_t(r) * (cap + 1) + m];
+        }
+    return t;
+  }
+
+  void add_box_statistics(const PointSet &p, const std::vector<double> &v, BoxStatistics &out)
+  {
+    const int d = p.dim;
+    int n_boxes = 1, stride = 1;
+    for (int k = 0; k < d; ++k)
+      {
+        if (k < out.axis)
+          stride *= out.cells[k];
+        n_boxes *= out.cells[k];
+      }
+    const int rows = out.rows, width = out.cap + 1;
+    auto row_of_box = [&](int b) { return out.axis >= 0 ? (b / stride) % out.cells[out.axis] : 0; };
+    std::vector<double> cnt(n_boxes, 0), s1(std::size_t(n_boxes) * d, 0), s2(n_boxes, 0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const int b = box_of(p, i, out.cells);
+        cnt[b] += 1;
+        for (int k = 0; k < d; ++k)
+          {
+            s1[std::size_t(b) * d + k] += v[i * d + k];
+            s2[b] += v[i * d + k] * v[i * d + k];
+          }
+      }
+    // the rows' own temperatures in this snapshot (unbiased, about the row's mean velocity)
+    std::vector<double> rn(rows, 0), r1(std::size_t(rows) * d, 0), r2(rows, 0), row_t(rows, 0);
+    for (int b = 0; b < n_boxes; ++b)
+      {
+        const int r = row_of_box(b);
+        rn[r] += cnt[b];
+        r2[r] += s2[b];
+        for (int k = 0; k < d; ++k)
+          r1[std::size_t(r) * d + k] += s1[std::size_t(b) * d + k];
+      }
+    for (int r = 0; r < rows; ++r)
+      if (rn[r] >= 2)
+        {
+          double u2 = 0;
+          for (int k = 0; k < d; ++k)
+            u2 += std::pow(r1[std::size_t(r) * d + k] / rn[r], 2);
+          row_t[r] = (r2[r] - rn[r] * u2) / (d * (rn[r] - 1.0));
+        }
+    for (int b = 0; b < n_boxes; ++b)
+      {
+        const int m = int(cnt[b]), r = row_of_box(b);
+        if (m > out.cap)
+          {
+            out.dropped += 1;
+            continue;
+          }
+        const std::size_t at = std::size_t(r) * width + m;
+        out.boxes[at] += 1;
+        if (m < 2)
+          continue;
+        double u2 = 0;
+        for (int k = 0; k < d; ++k)
+          u2 += std::pow(s1[std::size_t(b) * d + k] / m, 2);
+        const double t = (s2[b] - m * u2) / (d * (m - 1.0));
+        out.sum_t[at] += t;
+        if (row_t[r] > 0)
+          out.sum_t_relative[at] += t / row_t[r];
       }
   }
 
@@ -154,7 +329,7 @@ namespace granscale::coupling
       for (int k = 0; k < d; ++k)
         {
           per[k] = std::max(1, int(p.box[k] / r_max));
-          if (p.periodic && per[k] < 3)
+          if (p.periodic[k] && per[k] < 3)
             per[k] = 1; // one cell along this axis holds every image: no neighbours needed
           reach[k] = per[k] > 1 ? 1 : 0;
         }
@@ -162,10 +337,7 @@ namespace granscale::coupling
       std::vector<int> head(n_cells, -1), next(p.size(), -1);
       std::size_t kept = 0;
       auto coord = [&](std::size_t i, int k) {
-        double u = p.x[i * d + k] / p.box[k];
-        if (p.periodic)
-          u -= std::floor(u);
-        return std::clamp(int(u * per[k]), 0, per[k] - 1);
+        return box_coordinate(p, i, k, per[k]);
       };
       for (std::size_t i = 0; i < p.size(); ++i)
         if (keep(i))
@@ -191,7 +363,7 @@ namespace granscale::coupling
                       for (int k = 0; k < 3; ++k)
                         if (nc[k] < 0 || nc[k] >= per[k])
                           {
-                            if (!p.periodic)
+                            if (!p.periodic[k])
                               skip = true;
                             nc[k] = (nc[k] + per[k]) % per[k];
                           }
@@ -211,7 +383,7 @@ namespace granscale::coupling
                             for (int k = 0; k < d; ++k)
                               {
                                 double dx = p.x[std::size_t(i) * d + k] - p.x[std::size_t(j) * d + k];
-                                if (p.periodic)
+                                if (p.periodic[k])
                                   dx -= p.box[k] * std::round(dx / p.box[k]);
                                 r2 += dx * dx;
                               }

@@ -18,7 +18,9 @@ namespace granscale::coupling
   {
     int dim = 2;
     std::array<double, 3> box{{1.0, 1.0, 1.0}};
-    bool periodic = true;
+    /// Periodic along each axis (else walls at 0 and box[k]: no pairs across them, points clamped
+    /// into the edge boxes).
+    std::array<bool, 3> periodic{{true, true, true}};
     std::vector<double> x; ///< size dim * N
     std::size_t size() const { return x.size() / dim; }
   };
@@ -39,10 +41,49 @@ namespace granscale::coupling
   void cluster_masses(const PointSet &points, int cells_per_side, ClusterMasses &out);
   /// Fill mean, variance, poisson and chi2 from the histogram.
   void finish(ClusterMasses &c);
+  /// Add `boxes` times the Poisson law of mean `mean` to c.poisson (a mixture reference).
+  void add_poisson_reference(double boxes, double mean, ClusterMasses &c);
+  /// chi2 and chi2_bins of the histogram against c.poisson (bins expecting >= 5 boxes).
+  void chi2_against_poisson(ClusterMasses &c);
 
   /// Least-squares fit of log P(m) = log A - alpha log m - c m over m in [m_min, m_max] with P > 0:
   /// the seed's power law with exponential cut-off.  Returns {alpha, c}.
   std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, int m_min, int m_max);
+  /// The same fit over m = 1 .. the largest m with at least `min_count` boxes (noise-limited tail).
+  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, double min_count = 10.0);
+
+  /// Mean local temperature of cells with m particles (m >= 2), T_g(m), over cells_per_side^dim cells.
+  struct TemperatureByMass
+  {
+    std::vector<double> sum_t, count; ///< per m
+    std::vector<double> mean() const;
+  };
+  // ------------------------------------------------------------------ boxes in rows (walled scenes)
+
+  /// Boxes of a walled domain: `cells[k]` equal boxes along axis k, grouped in rows across `axis`
+  /// (the walled one; -1: one row).  Per row and occupation m = 0..cap: the number of boxes, and
+  /// for m >= 2 the summed local temperature of the boxes, raw and relative to the row's own
+  /// temperature in the same snapshot (which removes the stratification of a bed from T_g(m)).
+  /// Occupations above `cap` are counted in `dropped`.
+  struct BoxStatistics
+  {
+    std::array<int, 3> cells{{1, 1, 1}};
+    int axis = -1, cap = 0, rows = 1;
+    std::vector<double> boxes;      ///< rows x (cap + 1)
+    std::vector<double> sum_t;      ///< rows x (cap + 1)
+    std::vector<double> sum_t_relative; ///< rows x (cap + 1)
+    double dropped = 0;
+    void reset(const std::array<int, 3> &cells, int axis, int cap, int dim);
+    /// Boxes per row.
+    double boxes_per_row(int dim) const;
+    /// Everything summed over rows: P(m) with the Poisson reference of a mixture of the rows'
+    /// means (a stratified ideal gas is Poisson in each row, not overall).
+    ClusterMasses pooled_masses(int dim) const;
+    /// T_g(m) summed over rows (relative: each box's T over its row's T).
+    TemperatureByMass pooled_temperature(bool relative) const;
+  };
+  /// Add one snapshot (velocities as in add_temperature_by_mass).
+  void add_box_statistics(const PointSet &points, const std::vector<double> &v, BoxStatistics &out);
 
   // ------------------------------------------------------------------ correlation dimension
 
@@ -102,12 +143,6 @@ namespace granscale::coupling
 
   // ------------------------------------------------------------------ temperature against cell mass
 
-  /// Mean local temperature of cells with m particles (m >= 2), T_g(m), over cells_per_side^dim cells.
-  struct TemperatureByMass
-  {
-    std::vector<double> sum_t, count; ///< per m
-    std::vector<double> mean() const;
-  };
   void add_temperature_by_mass(const PointSet &points, const std::vector<double> &v, int cells_per_side,
                                TemperatureByMass &out);
   /// Fit T_g ~ m^(-beta) over [m_min, m_max]: returns beta and its standard error from the fit.

@@ -172,4 +172,28 @@ namespace granscale::particles
     log.windows = h5.read("/events/windows");
     return log;
   }
+  void write_datasets(Hdf5File &h5, const coupling::Datasets &d)
+  {
+    for (const auto &a : d.arrays)
+      {
+        if (a.rows > 0)
+          h5.write(a.name, a.values, a.rows, a.cols);
+        else
+          h5.write(a.name, a.values);
+      }
+    auto split = [](const std::string &path) {
+      const auto slash = path.rfind('/');
+      return std::make_pair(slash == 0 ? std::string("/") : path.substr(0, slash), path.substr(slash + 1));
+    };
+    for (const auto &[path, value] : d.text_attributes)
+      {
+        const auto [object, name] = split(path);
+        h5.attribute(object, name, value);
+      }
+    for (const auto &[path, value] : d.number_attributes)
+      {
+        const auto [object, name] = split(path);
+        h5.attribute(object, name, value);
+      }
+  }
 } // namespace granscale::particles

@@ -7,6 +7,7 @@
 
 #include "coupling/event_log.h"
 #include "coupling/grid_fields.h"
+#include "coupling/seed_statistics.h"
 #include "coupling/slab_fields.h"
 
 #include <string>
@@ -27,6 +28,9 @@ namespace granscale::particles
   void write_grid_fields(Hdf5File &h5, const std::vector<const coupling::GridBins *> &blocks,
                          const coupling::GridBins &last, const std::string &kernel, const std::vector<double> &widths,
                          double box_length);
+
+  /// Every array and attribute of `d` (attribute names are "object/name": the last component is the name).
+  void write_datasets(Hdf5File &h5, const coupling::Datasets &d);
 
   /// What `granscale cg` needs besides the events to bin them as the run did.
   struct EventLogHeader

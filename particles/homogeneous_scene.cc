@@ -6,7 +6,7 @@
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "particles/field_output.h"
-#include "coupling/statistics.h"
+#include "coupling/seed_statistics.h"
 
 #include "common/binary_io.h"
 #include "common/files.h"
@@ -74,11 +74,12 @@ namespace granscale::particles
 
     std::uint64_t hash_settings(const HomogeneousSceneSettings &s)
     {
-      // identifies the physical set-up a checkpoint belongs to, and the checkpoint layout (v2: with
+      // identifies the physical set-up a checkpoint belongs to, and the checkpoint layout (v3: the
+      // seed statistics' rows with the power-law fit's columns; v2: with
       // the local pressure-tensor probes), so that an older checkpoint is refused with a message
       std::ostringstream o;
       o.precision(17);
-      o << "checkpoint v2 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
+      o << "checkpoint v3 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
         << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
         << s.correlation_r_min << ' ' << s.correlation_r_max << ' ' << s.correlation_radii << ' ' << s.cg_cells << ' '
@@ -97,7 +98,9 @@ namespace granscale::particles
         , dir_(dir)
         , box_(periodic_cube<dim>(s.n, s.packing_fraction, s.diameter))
         , engine_(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box_, std::move(forcing))
-      {}
+      {
+        statistics_ = make_statistics();
+      }
 
       JsonObject run()
       {
@@ -122,7 +125,7 @@ namespace granscale::particles
             if constexpr (Observed)
               finish_grid_window();
             record_sample();
-            if (statistics_on())
+            if (statistics_.active())
               record_statistics();
             ++samples_done_;
             if (s_.sort_interval > 0 && samples_done_ % s_.sort_interval == 0)
@@ -472,16 +475,29 @@ namespace granscale::particles
                      "(3 for Gaussian fluctuations); pressure_mass_flatness: rows are the coarse-graining widths");
       }
 
-      bool statistics_on() const { return s_.cluster_cells > 0 || s_.correlation_r_max > 0; }
-
-      /// Largest cell occupation kept in the per-sample histograms.
-      int mass_cap() const
+      /// The seed's statistics of every sample (coupling/seed_statistics.h): boxes of the cube in one
+      /// row, occupations above 6 means + 20 dropped (counted), C(R) with the d2 fit range resolved
+      /// here, and the velocity tails.
+      coupling::SeedStatistics make_statistics() const
       {
-        const double mean = double(s_.n) / std::pow(double(std::max(1, s_.cluster_cells)), dim);
-        return int(std::ceil(6 * mean + 20));
+        coupling::SeedStatisticsSettings c;
+        c.dim = dim;
+        if (s_.cluster_cells > 0)
+          {
+            c.boxes = {{s_.cluster_cells, dim > 1 ? s_.cluster_cells : 1, dim > 2 ? s_.cluster_cells : 1}};
+            const double mean = double(s_.n) / std::pow(double(s_.cluster_cells), dim);
+            c.cap = int(std::ceil(6 * mean + 20));
+          }
+        c.r_min = s_.correlation_r_min;
+        c.r_max = s_.correlation_r_max;
+        c.radii = s_.correlation_radii;
+        c.fit_min = s_.d2_fit_min > 0 ? s_.d2_fit_min : 4.0 * s_.diameter;
+        c.fit_max = s_.d2_fit_max > 0 ? s_.d2_fit_max : 0.5 * s_.correlation_r_max;
+        if (s_.d2_fit_min <= 0 && c.fit_max <= c.fit_min)
+          c.fit_min = s_.correlation_r_min; // a small largest radius: fit what there is
+        return coupling::SeedStatistics(c);
       }
 
-      /// One row per sample: [P(m), m <= cap] [C(R) pairs per radius, N(N-1)] [sum T_g, count per m <= cap].
       void record_statistics()
       {
         coupling::PointSet p;
@@ -494,170 +510,10 @@ namespace granscale::particles
         for (int i = 0; i < s_.n; ++i)
           {
             const Vec<dim> x = engine_.position(i), u = engine_.velocity(i);
-            for (int k = 0; k < dim; ++k)
-              {
-                p.x.push_back(x[k]);
-                v.push_back(u[k]);
-              }
+            p.x.insert(p.x.end(), x.c, x.c + dim);
+            v.insert(v.end(), u.c, u.c + dim);
           }
-        const int cap = mass_cap();
-        std::vector<double> row;
-        if (s_.cluster_cells > 0)
-          {
-            coupling::ClusterMasses c;
-            coupling::cluster_masses(p, s_.cluster_cells, c);
-            c.histogram.resize(cap + 1, 0.0); // (occupations above the cap are dropped: 6 means + 20)
-            row.insert(row.end(), c.histogram.begin(), c.histogram.end());
-          }
-        if (s_.correlation_r_max > 0)
-          {
-            coupling::CorrelationIntegral c =
-              coupling::make_correlation_integral(s_.correlation_r_min, s_.correlation_r_max, s_.correlation_radii);
-            coupling::add_pairs(p, c);
-            row.insert(row.end(), c.pairs.begin(), c.pairs.end());
-            row.push_back(c.normalisation);
-          }
-        if (s_.cluster_cells > 0)
-          {
-            coupling::TemperatureByMass t;
-            coupling::add_temperature_by_mass(p, v, s_.cluster_cells, t);
-            t.sum_t.resize(cap + 1, 0.0);
-            t.count.resize(cap + 1, 0.0);
-            row.insert(row.end(), t.sum_t.begin(), t.sum_t.end());
-            row.insert(row.end(), t.count.begin(), t.count.end());
-          }
-        {
-          std::vector<double> h;
-          coupling::add_component_histogram(v, dim, h);
-          row.insert(row.end(), h.begin(), h.end());
-        }
-        statistics_.insert(statistics_.end(), row.begin(), row.end());
-        statistics_row_ = row.size();
-      }
-
-      /// Sum the rows of samples `k` and evaluate; `summary` gets the headline values.
-      void evaluate_statistics(const std::vector<std::size_t> &k, JsonObject &j, Hdf5File *h5) const
-      {
-        if (!statistics_on() || statistics_row_ == 0)
-          return;
-        const int cap = mass_cap();
-        const std::size_t row = statistics_row_;
-        auto sum_rows = [&](std::size_t first, std::size_t last) {
-          std::vector<double> total(row, 0.0);
-          for (std::size_t m = first; m < last; ++m)
-            for (std::size_t q = 0; q < row; ++q)
-              total[q] += statistics_[k[m] * row + q];
-          return total;
-        };
-        struct Result
-        {
-          coupling::ClusterMasses clusters;
-          coupling::CorrelationIntegral correlation;
-          coupling::TemperatureByMass temperature;
-          std::array<double, 2> d2{{std::nan(""), std::nan("")}};
-          double beta = std::nan("");
-          std::vector<double> components;
-          coupling::TailFit tails;
-        };
-        double r_lo = s_.d2_fit_min > 0 ? s_.d2_fit_min : 4.0 * s_.diameter;
-        double r_hi = s_.d2_fit_max > 0 ? s_.d2_fit_max : 0.5 * s_.correlation_r_max;
-        if (s_.d2_fit_min <= 0 && r_hi <= r_lo)
-          r_lo = s_.correlation_r_min; // a small largest radius: fit what there is
-        auto evaluate = [&](const std::vector<double> &total) {
-          Result r;
-          std::size_t at = 0;
-          if (s_.cluster_cells > 0)
-            {
-              r.clusters.cells_per_side = s_.cluster_cells;
-              r.clusters.histogram.assign(total.begin(), total.begin() + cap + 1);
-              coupling::finish(r.clusters);
-              at += cap + 1;
-            }
-          if (s_.correlation_r_max > 0)
-            {
-              r.correlation =
-                coupling::make_correlation_integral(s_.correlation_r_min, s_.correlation_r_max, s_.correlation_radii);
-              for (int q = 0; q < s_.correlation_radii; ++q)
-                r.correlation.pairs[q] = total[at + q];
-              r.correlation.normalisation = total[at + s_.correlation_radii];
-              at += s_.correlation_radii + 1;
-              r.d2 = coupling::correlation_dimension(r.correlation, r_lo, r_hi);
-            }
-          if (s_.cluster_cells > 0)
-            {
-              r.temperature.sum_t.assign(total.begin() + at, total.begin() + at + cap + 1);
-              r.temperature.count.assign(total.begin() + at + cap + 1, total.begin() + at + 2 * (cap + 1));
-              const int m_hi = std::max(3, int(std::ceil(3 * r.clusters.mean)));
-              r.beta = coupling::fit_beta(r.temperature, 2, m_hi)[0];
-              at += 2 * (cap + 1);
-            }
-          r.components.assign(total.begin() + at, total.begin() + at + coupling::component_histogram_bins);
-          r.tails = coupling::fit_tails(r.components, 1.0, 4.0);
-          return r;
-        };
-        if (k.empty())
-          return;
-        const Result all = evaluate(sum_rows(0, k.size()));
-        // block errors of d2 and beta (10 blocks of production samples)
-        const int blocks = std::min<int>(10, int(k.size()));
-        std::vector<double> d2_b, beta_b;
-        for (int b = 0; b < blocks && blocks >= 2; ++b)
-          {
-            const Result r = evaluate(sum_rows(b * k.size() / blocks, (b + 1) * k.size() / blocks));
-            d2_b.push_back(r.d2[0]);
-            beta_b.push_back(r.beta);
-          }
-        auto spread = [](const std::vector<double> &x) {
-          if (x.size() < 2)
-            return std::nan("");
-          double m = 0, v = 0;
-          for (double a : x)
-            m += a / x.size();
-          for (double a : x)
-            v += (a - m) * (a - m);
-          return std::sqrt(v / (x.size() - 1) / x.size());
-        };
-        if (s_.cluster_cells > 0)
-          {
-            j.set("cluster_cells_per_side", s_.cluster_cells);
-            j.set("cluster_mass_mean", all.clusters.mean);
-            j.set("cluster_mass_variance", all.clusters.variance);
-            j.set("cluster_mass_chi2_poisson", all.clusters.chi2);
-            j.set("cluster_mass_chi2_bins", all.clusters.chi2_bins);
-            j.set("beta", all.beta);
-            j.set("beta_error", spread(beta_b));
-          }
-        j.set("tail_exponent", all.tails.points >= 4 ? all.tails.exponent : std::nan(""));
-        j.set("tail_rms_gaussian", all.tails.residual_gaussian);
-        j.set("tail_rms_stretched", all.tails.residual_stretched);
-        j.set("tail_rms_exponential", all.tails.residual_exponential);
-        if (s_.correlation_r_max > 0)
-          {
-            j.set("d2", all.d2[0]);
-            j.set("d2_error", spread(d2_b));
-            j.set("d2_fit_min", r_lo);
-            j.set("d2_fit_max", r_hi);
-          }
-        if (h5)
-          {
-            if (s_.cluster_cells > 0)
-              {
-                h5->write("/statistics/cluster_mass_histogram", all.clusters.histogram);
-                h5->write("/statistics/cluster_mass_poisson", all.clusters.poisson);
-                h5->write("/statistics/temperature_by_mass", all.temperature.mean());
-                h5->write("/statistics/temperature_by_mass_cells", all.temperature.count);
-              }
-            if (s_.correlation_r_max > 0)
-              {
-                h5->write("/statistics/correlation_radii", all.correlation.radii);
-                h5->write("/statistics/correlation_integral", all.correlation.C());
-              }
-            h5->write("/statistics/velocity_component_histogram", all.components);
-            h5->attribute("/statistics", "description",
-                          "the seed's statistics over the production samples: P(m) over cells_per_side^dim cells "
-                          "(histogram of cell occupations, and its Poisson reference), T_g(m) (mean local "
-                          "temperature of cells with m particles), C(R); docs/outputs.md");
-          }
+        statistics_.add(p, v);
       }
 
       void record_sample()
@@ -843,7 +699,7 @@ namespace granscale::particles
             j.set("haff_slope_theory", kinetic_theory::haff_slope_per_collision(dim, s_.restitution, a2_theory));
           }
         evaluate_resolution(k, j, nullptr);
-        evaluate_statistics(k, j, nullptr);
+        statistics_.evaluate(k, j, nullptr);
         return j;
       }
 
@@ -863,7 +719,11 @@ namespace granscale::particles
         h5.attribute("/", "box_length", box_[0]);
         h5.attribute("/", "format", std::string("granscale particle time series v1 (docs/outputs.md)"));
         JsonObject unused;
-        evaluate_statistics(production(), unused, &h5);
+        {
+          coupling::Datasets datasets;
+          statistics_.evaluate(production(), unused, &datasets);
+          write_datasets(h5, datasets);
+        }
         evaluate_resolution(production(), unused, &h5);
         write_intermittency(h5);
         if constexpr (Observed)
@@ -919,8 +779,7 @@ namespace granscale::particles
         for (const auto &t : series_.pressure_tensor)
           flat.insert(flat.end(), t.begin(), t.end());
         put_vector(flat);
-        put_vector(statistics_);
-        put_vector(std::vector<double>{double(statistics_row_)});
+        statistics_.for_each_vector(put_vector);
         put_vector(resolution_);
         put_vector(probes_);
         engine_.save(out);
@@ -958,10 +817,7 @@ namespace granscale::particles
         series_.pressure_tensor.clear();
         for (std::size_t i = 0; i + dim * dim <= flat.size(); i += dim * dim)
           series_.pressure_tensor.emplace_back(flat.begin() + i, flat.begin() + i + dim * dim);
-        get_vector(statistics_);
-        std::vector<double> row;
-        get_vector(row);
-        statistics_row_ = row.empty() ? 0 : std::size_t(row[0]);
+        statistics_.for_each_vector(get_vector);
         get_vector(resolution_);
         get_vector(probes_);
         if (!in)
@@ -984,8 +840,7 @@ namespace granscale::particles
       coupling::EventRecorder<dim> recorder_; ///< Run/Event log: the production windows' events
       bool recording_ = false;
       Series series_;
-      std::vector<double> statistics_; ///< per-sample rows (record_statistics)
-      std::size_t statistics_row_ = 0;
+      coupling::SeedStatistics statistics_; ///< the seed's statistics, one row per sample
       std::uint64_t samples_done_ = 0;
       int snapshots_written_ = 0;
       double next_snapshot_ = nan;

@@ -4,7 +4,7 @@
 
 #include "coupling/event_log.h"
 #include "coupling/slab_observer.h"
-#include "coupling/statistics.h"
+#include "coupling/seed_statistics.h"
 #include "particles/field_output.h"
 
 #include "common/binary_io.h"
@@ -44,7 +44,9 @@ namespace granscale::particles
         , box_(make_box(s))
         , engine_(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box_, NoForcing(), geometry(s))
         , bins_(std::max(1, static_cast<int>(std::ceil(s.height / s.profile_bin))))
-      {}
+      {
+        statistics_ = make_statistics();
+      }
 
       JsonObject run(const std::string &dir)
       {
@@ -188,12 +190,12 @@ namespace granscale::particles
       {
         std::ostringstream o;
         o.precision(17);
-        o << "walled checkpoint v1 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
+        o << "walled checkpoint v2 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
           << ' ' << s.diameter << ' ' << s.restitution << ' ' << s.collapse_time << ' ' << s.gravity << ' '
           << s.gravity_along << ' ' << s.initial_temperature << ' ' << s.transient << ' ' << s.sample_interval << ' '
           << s.profile_bin << ' ' << s.seed << ' ' << s.cg_kernel << ' ' << s.cg_bin << ' ' << s.cg_blocks << ' '
           << s.event_log << ' ' << s.slab_thickness << ' ' << s.slab_r_min << ' ' << s.slab_r_max << ' ' << s.slab_radii
-          << ' ' << s.velocity_slab;
+          << ' ' << s.velocity_slab << ' ' << s.cluster_box << ' ' << s.global_correlation;
         for (const Wall &w : {s.bottom, s.top})
           o << ' ' << int(w.kind) << ' ' << w.restitution << ' ' << w.temperature << ' ' << w.amplitude << ' '
             << w.frequency << ' ' << w.spacing << ' ' << w.bump_diameter;
@@ -212,6 +214,7 @@ namespace granscale::particles
                         &lid_energy_, &floor_impulse_, &lid_impulse_, &leftmost_fraction_, &flow_, &shear_, &moments_,
                         &slab_a2_, &slab_pairs_, &velocity_sums_})
           f(*v);
+        statistics_.for_each_vector(f);
       }
 
       void write_checkpoint()
@@ -343,6 +346,8 @@ namespace granscale::particles
             accumulate_slab_moments(bins);
             if (!s_.slab_positions.empty())
               accumulate_slab_correlations();
+            if (statistics_.active())
+              statistics_.add(positions(), velocities());
             if (s_.velocity_slab > 0)
               accumulate_velocity_histograms();
           }
@@ -461,21 +466,83 @@ namespace granscale::particles
           }
       }
 
-      /// C_dy(y, R) of the current positions in every requested slab (one row of pair counts per
-      /// sample and slab, so that blocks of samples give error bars).
-      void accumulate_slab_correlations()
+      /// The seed's statistics over the production samples (coupling/seed_statistics.h): P(m) and
+      /// T_g(m) in boxes of side about `Cluster box size` (a whole number per axis), in rows across
+      /// the walls; the global C(R) with the slabs' radii and fit range.
+      coupling::SeedStatistics make_statistics() const
+      {
+        coupling::SeedStatisticsSettings c;
+        c.dim = dim;
+        c.velocity_histogram = false; // the walled scenes' tails are per slab (Velocity slab width)
+        if (s_.cluster_box > 0)
+          {
+            for (int k = 0; k < dim; ++k)
+              c.boxes[k] = std::max(1, int(std::lround(box_[k] / s_.cluster_box)));
+            c.row_axis = axis;
+            // the most particles a box can hold: close packing of a box one diameter larger
+            double side = 1.0, volume = 1.0;
+            for (int k = 0; k < dim; ++k)
+              {
+                side = box_[k] / c.boxes[k] / s_.diameter + 1.0;
+                volume *= side;
+              }
+            const double packing = dim == 1 ? 1.0 : dim == 2 ? 2.0 / std::sqrt(3.0) : std::sqrt(2.0);
+            c.cap = int(std::ceil(volume * packing));
+          }
+        if (s_.global_correlation)
+          {
+            c.r_min = s_.slab_r_min;
+            c.r_max = s_.slab_r_max;
+            c.radii = s_.slab_radii;
+            c.fit_min = s_.slab_fit_min > 0 ? s_.slab_fit_min : 2.0 * s_.diameter;
+            c.fit_max = s_.slab_fit_max > 0 ? s_.slab_fit_max : s_.slab_r_max;
+          }
+        return coupling::SeedStatistics(c);
+      }
+
+      /// The present positions, walls along the walled axis (not periodic there).
+      coupling::PointSet positions() const
       {
         coupling::PointSet p;
         p.dim = dim;
         for (int k = 0; k < dim; ++k)
           p.box[k] = box_[k];
-        p.periodic = true; // pairs in one slab thinner than half the height never wrap along the walls
+        p.periodic[axis] = false;
         p.x.reserve(std::size_t(s_.n) * dim);
         for (int i = 0; i < s_.n; ++i)
           {
             const Vec<dim> x = engine_.position(i);
             p.x.insert(p.x.end(), x.c, x.c + dim);
           }
+        return p;
+      }
+
+      std::vector<double> velocities() const
+      {
+        std::vector<double> v;
+        v.reserve(std::size_t(s_.n) * dim);
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const Vec<dim> u = engine_.velocity(i);
+            v.insert(v.end(), u.c, u.c + dim);
+          }
+        return v;
+      }
+
+      /// All samples the statistics hold (production only).
+      std::vector<std::size_t> statistics_samples() const
+      {
+        std::vector<std::size_t> k(statistics_.samples());
+        for (std::size_t i = 0; i < k.size(); ++i)
+          k[i] = i;
+        return k;
+      }
+
+      /// C_dy(y, R) of the current positions in every requested slab (one row of pair counts per
+      /// sample and slab, so that blocks of samples give error bars).
+      void accumulate_slab_correlations()
+      {
+        const coupling::PointSet p = positions();
         for (double y : s_.slab_positions)
           {
             auto c = coupling::make_correlation_integral(s_.slab_r_min, s_.slab_r_max, s_.slab_radii);
@@ -700,6 +767,7 @@ namespace granscale::particles
         }
         evaluate_slab_correlations(&j, nullptr);
         evaluate_velocity_histograms(&j, nullptr);
+        statistics_.evaluate(statistics_samples(), j, nullptr);
         if constexpr (Observed)
           {
             j.set("cg_kernel", s_.cg_kernel);
@@ -814,6 +882,12 @@ namespace granscale::particles
         write_coarse_grained(h5);
         evaluate_slab_correlations(nullptr, &h5);
         evaluate_velocity_histograms(nullptr, &h5);
+        {
+          JsonObject unused;
+          coupling::Datasets datasets;
+          statistics_.evaluate(statistics_samples(), unused, &datasets);
+          write_datasets(h5, datasets);
+        }
         h5.close();
         if constexpr (Observed)
           if (s_.event_log)
@@ -842,6 +916,7 @@ namespace granscale::particles
       std::vector<double> velocity_sums_; ///< per velocity slab: count, sum of v, sum of |v|^2 (production)
       coupling::EventRecorder<dim> recorder_; ///< Run/Event log: every production event, for granscale cg
       double production_index_ = 0, production_windows_ = 1;
+      coupling::SeedStatistics statistics_; ///< P(m), T_g(m), global C(R) of the production samples
     };
   } // namespace
 

@@ -65,6 +65,13 @@ namespace granscale::particles
     /// Velocity distributions per slab of this width along the walled axis, each sample's components
     /// rescaled by the slab's own mean velocity and temperature, with tail fits (0: off).
     double velocity_slab = 0.0;
+    /// The seed's cluster statistics: P(m) and T_g(m) over boxes of about this side (a whole
+    /// number per axis) in rows across the walls, against the mixture of the rows' Poisson laws
+    /// (0: off).
+    double cluster_box = 0.0;
+    /// The global correlation integral C(R) and d2 over the whole domain (walls not periodic), with
+    /// the slabs' radii and fit range.
+    bool global_correlation = false;
   };
 
   /// Run and write summary.json and output.h5 (time series and profiles) into

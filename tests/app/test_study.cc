@@ -5,6 +5,7 @@
 #include "tests/app/cli_helpers.h"
 
 #include "common/hdf5_file.h"
+#include "common/statistics.h"
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
@@ -526,6 +527,8 @@ subsection Statistics
   set Correlation radius max = 12
   set Correlation radii = 10
   set Fit min = 3
+  set Cluster box size = 10
+  set Global correlation = true
 end
 )");
   const auto r = run("run " + prm + " --output " + dir() + "slab");
@@ -575,6 +578,36 @@ end
                   reference);
       EXPECT_NEAR(d2[k], reference, 4 * err[k]);
     }
+  // The global C(R) over the whole walled domain: uniform centres over a span L = H - sigma across
+  // the walls, periodic along x, hard core sigma:
+  //   C(R) ~ int_sigma^R r (2 pi L - 4 r) dr = pi L (R^2 - sigma^2) - 4/3 (R^3 - sigma^3).
+  {
+    const double L = 40.0 - sigma;
+    std::vector<double> gx, gy;
+    for (int k = 0; k < 10; ++k)
+      {
+        const double R = 2.0 * std::pow(6.0, k / 9.0);
+        if (R < 3.0 * (1 - 1e-12))
+          continue;
+        gx.push_back(std::log(R));
+        gy.push_back(std::log(M_PI * L * (R * R - sigma * sigma) - 4.0 / 3.0 * (R * R * R - sigma * sigma * sigma)));
+      }
+    const double global_reference = granscale::fit_slope(gx, gy).mean;
+    const double d2_global = s.get<double>("d2"), d2_global_error = s.get<double>("d2_error");
+    std::printf("[ measured ] whole domain: d2 = %.4f +- %.4f, uniform hard-core reference with walls %.4f\n",
+                d2_global, d2_global_error, global_reference);
+    EXPECT_NEAR(d2_global, global_reference, 4 * d2_global_error);
+  }
+  // P(m) in 4 x 4 boxes of 10 x 10: every particle counted once, none above the cap; variance
+  // below the mean by the excluded area (S(0) ~ 1 - 2 pi n sigma^2 / 2 = 0.88 at n = 60/1600); the
+  // temperature is uniform, so T_g(m) relative to the rows is flat within its error.
+  EXPECT_DOUBLE_EQ(s.get<double>("cluster_mass_mean"), 60.0 / 16.0);
+  EXPECT_EQ(s.get<double>("cluster_mass_dropped"), 0.0);
+  std::printf("[ measured ] boxes: variance/mean %.4f; beta %.4f +- %.4f, relative %.4f +- %.4f\n",
+              s.get<double>("cluster_mass_variance") / s.get<double>("cluster_mass_mean"), s.get<double>("beta"),
+              s.get<double>("beta_error"), s.get<double>("beta_relative"), s.get<double>("beta_relative_error"));
+  EXPECT_LT(s.get<double>("cluster_mass_variance"), s.get<double>("cluster_mass_mean"));
+  EXPECT_NEAR(s.get<double>("beta_relative"), 0.0, 4 * s.get<double>("beta_relative_error"));
 }
 
 // Grid fields of a homogeneous scene (Coarse graining/Field output): on their grid, each width, the

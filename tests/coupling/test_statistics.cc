@@ -3,6 +3,7 @@
 // gasket (log 3 / log 2), a2 = 0 for Maxwellian velocities, and T_g(m) flat
 // (beta = 0) when velocities do not depend on position.
 #include "common/random.h"
+#include "coupling/seed_statistics.h"
 #include "coupling/statistics.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
@@ -94,7 +95,7 @@ TEST(Statistics, CorrelationDimensionOfAFractal)
   PointSet p;
   p.dim = 2;
   p.box = {{1.0, 1.0, 1.0}};
-  p.periodic = false;
+  p.periodic = {{false, false, false}};
   RandomStream rng(4, 0, 0);
   const double vx[3] = {0.0, 1.0, 0.5}, vy[3] = {0.0, 0.0, std::sqrt(3.0) / 2};
   double x = 0.3, y = 0.3;
@@ -285,4 +286,130 @@ TEST(Statistics, FlatnessAgainstWindow)
     }
   EXPECT_GT(fb[1], fb[2]);
   EXPECT_GT(fb[2], 3.0);
+}
+
+namespace
+{
+  /// N points per snapshot, uniform in x over [0, 50), with density exp(-y / 10) in y over [0, 50)
+  /// (a barometric bed without excluded volume); velocities Gaussian with temperature
+  /// exp(y / 20) (hotter where dilute, as in a vibrated bed).
+  void stratified_snapshot(int n, std::uint64_t seed, PointSet &p, std::vector<double> &v)
+  {
+    p = PointSet();
+    p.dim = 2;
+    p.box = {{50.0, 50.0, 1.0}};
+    p.periodic = {{true, false, true}};
+    v.clear();
+    RandomStream rng(seed, 11, 0);
+    const double top = 1.0 - std::exp(-5.0);
+    for (int i = 0; i < n; ++i)
+      {
+        const double x = 50.0 * rng.uniform(), y = -10.0 * std::log(1.0 - top * rng.uniform());
+        const double s = std::sqrt(std::exp(y / 20.0));
+        p.x.insert(p.x.end(), {x, y});
+        v.insert(v.end(), {s * rng.normal(), s * rng.normal()});
+      }
+  }
+} // namespace
+
+// A stratified ideal gas is Poisson within each row of boxes, not overall: its P(m) agrees with
+// the mixture of the rows' Poisson laws (chi-square within about its 99.9 % point) and is far from
+// the single Poisson law of the pooled mean.
+TEST(Statistics, StratifiedIdealGasIsAMixtureOfPoissonLaws)
+{
+  BoxStatistics rows;
+  rows.reset({{25, 25, 1}}, 1, 400, 2);
+  PointSet p;
+  std::vector<double> v;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    {
+      stratified_snapshot(20000, seed, p, v);
+      add_box_statistics(p, v, rows);
+    }
+  EXPECT_EQ(rows.dropped, 0.0);
+  ClusterMasses mixture = rows.pooled_masses(2);
+  ClusterMasses single;
+  single.histogram = mixture.histogram;
+  finish(single);
+  const int dof = mixture.chi2_bins - 1 - rows.rows; // the rows' means are fitted
+  std::printf("[ measured ] stratified ideal gas: chi2 %.1f for %d dof against the rows' mixture, %.3g against one "
+              "Poisson law (%d bins)\n",
+              mixture.chi2, dof, single.chi2, single.chi2_bins);
+  EXPECT_NEAR(mixture.mean, 20000.0 / 625.0, 1e-9);
+  EXPECT_LT(mixture.chi2, dof + 4.5 * std::sqrt(2.0 * dof));
+  EXPECT_GT(single.chi2, 100.0 * single.chi2_bins);
+}
+
+// T_g(m) of a stratified gas whose temperature rises where it is dilute falls with m (beta > 0)
+// only because of the stratification; relative to each row's own temperature it is flat.  Error
+// bars from SeedStatistics' 10 blocks of samples.
+TEST(Statistics, RelativeTemperatureRemovesTheStratification)
+{
+  SeedStatisticsSettings settings;
+  settings.dim = 2;
+  settings.boxes = {{25, 25, 1}};
+  settings.row_axis = 1;
+  settings.cap = 400;
+  settings.velocity_histogram = false;
+  SeedStatistics statistics(settings);
+  PointSet p;
+  std::vector<double> v;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed)
+    {
+      stratified_snapshot(20000, 100 + seed, p, v);
+      statistics.add(p, v);
+    }
+  std::vector<std::size_t> all(statistics.samples());
+  for (std::size_t i = 0; i < all.size(); ++i)
+    all[i] = i;
+  JsonObject j;
+  statistics.evaluate(all, j, nullptr);
+  const double beta = j.number("beta"), beta_error = j.number("beta_error");
+  const double relative = j.number("beta_relative"), relative_error = j.number("beta_relative_error");
+  std::printf("[ measured ] stratified gas: beta = %.4f +- %.4f, relative to the rows: %.4f +- %.4f\n", beta,
+              beta_error, relative, relative_error);
+  EXPECT_GT(beta, 10 * beta_error);
+  EXPECT_NEAR(relative, 0.0, 4 * relative_error);
+  EXPECT_NEAR(j.number("cluster_mass_mean"), 20000.0 / 625.0, 1e-9);
+}
+
+// The pair counts with walls along one axis (no images across them) agree with brute force.
+TEST(Statistics, PairCountsWithWallsMatchBruteForce)
+{
+  for (int dim : {2, 3})
+    {
+      PointSet p;
+      p.dim = dim;
+      p.box = {{20.0, 26.0, 30.0}};
+      p.periodic = {{true, dim == 3, dim == 2}};
+      p.periodic[dim - 1] = false;
+      RandomStream rng(3, dim, 0);
+      const int n = 800;
+      for (int i = 0; i < n; ++i)
+        for (int k = 0; k < dim; ++k)
+          p.x.push_back(p.box[k] * rng.uniform());
+      CorrelationIntegral c = make_correlation_integral(0.5, 6.0, 8);
+      add_pairs(p, c);
+      std::vector<double> brute(c.radii.size(), 0.0);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          {
+            if (i == j)
+              continue;
+            double r2 = 0;
+            for (int k = 0; k < dim; ++k)
+              {
+                double dx = p.x[i * dim + k] - p.x[j * dim + k];
+                if (p.periodic[k])
+                  dx -= p.box[k] * std::round(dx / p.box[k]);
+                r2 += dx * dx;
+              }
+            for (std::size_t b = 0; b < c.radii.size(); ++b)
+              if (r2 < c.radii[b] * c.radii[b])
+                brute[b] += 1;
+          }
+      for (std::size_t b = 0; b < c.radii.size(); ++b)
+        EXPECT_EQ(c.pairs[b], brute[b]) << "dim " << dim << ", R = " << c.radii[b];
+      EXPECT_EQ(c.normalisation, double(n) * (n - 1));
+    }
 }

@@ -1,0 +1,93 @@
+// The seed's snapshot statistics of a scene, gathered sample by sample and
+// evaluated over any set of samples: the cluster-mass distribution P(m) over
+// boxes (Poisson reference, power law with cut-off), the local temperature
+// against box mass T_g(m) with its exponent beta, the correlation integral
+// C(R) with the correlation dimension d2, and (optionally) the pooled
+// velocity-component histogram with its tail fit.  Error bars come from 10
+// blocks of the evaluated samples.
+//
+// One class for every scene: the periodic ones use boxes of a cube in one
+// row; the walled ones use rows of boxes across the walled axis, so that
+// P(m) of a stratified bed is compared with a mixture of the rows' Poisson
+// laws and T_g(m) can be taken relative to each row's own temperature.
+#pragma once
+
+#include "common/json.h"
+#include "coupling/statistics.h"
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace granscale::coupling
+{
+  /// Arrays and attributes for a file, kept apart from the file format (the scenes write them to
+  /// HDF5: particles/field_output.h `write_datasets`).
+  struct Datasets
+  {
+    struct Array
+    {
+      std::string name;
+      std::vector<double> values;
+      std::size_t rows = 0, cols = 0; ///< 0: one-dimensional
+    };
+    std::vector<Array> arrays;
+    std::vector<std::pair<std::string, std::string>> text_attributes; ///< (object/name, value)
+    std::vector<std::pair<std::string, double>> number_attributes;
+    void add(const std::string &name, const std::vector<double> &values, std::size_t rows = 0, std::size_t cols = 0)
+    {
+      arrays.push_back({name, values, rows, cols});
+    }
+  };
+
+  struct SeedStatisticsSettings
+  {
+    int dim = 2;
+    std::array<int, 3> boxes{{0, 0, 0}}; ///< boxes per axis for P(m) and T_g(m); boxes[0] = 0: off
+    int row_axis = -1;                   ///< rows of boxes across this axis (-1: one row)
+    int cap = 0;                         ///< largest box occupation kept (above: counted as dropped)
+    double r_min = 1.0, r_max = 0.0;     ///< C(R) radii, log-spaced; r_max = 0: off
+    int radii = 16;
+    double fit_min = 0.0, fit_max = 0.0; ///< d2 fit range (resolved by the scene)
+    bool velocity_histogram = true;      ///< pooled component histogram and tail fit
+  };
+
+  class SeedStatistics
+  {
+  public:
+    SeedStatistics() = default;
+    explicit SeedStatistics(const SeedStatisticsSettings &settings);
+
+    bool boxes_on() const { return s_.boxes[0] > 0; }
+    bool correlation_on() const { return s_.r_max > 0; }
+    bool active() const { return boxes_on() || correlation_on(); }
+    std::size_t samples() const { return row_ > 0 ? rows_.size() / row_ : 0; }
+
+    /// Add one snapshot: positions in `points` (its box and periodicity), velocities dim per point.
+    void add(const PointSet &points, const std::vector<double> &v);
+
+    /// summary.json keys and (if `out`) the /statistics datasets over the listed samples.
+    void evaluate(const std::vector<std::size_t> &samples, JsonObject &j, Datasets *out) const;
+
+    /// The gathered data, for checkpoints (the same order on writing and reading).
+    template <class F>
+    void for_each_vector(F &&f)
+    {
+      f(rows_);
+      f(row_totals_.boxes);
+      f(row_totals_.sum_t);
+      f(row_totals_.sum_t_relative);
+    }
+
+  private:
+    struct Result;
+    Result evaluate_rows(const std::vector<std::size_t> &samples, std::size_t first, std::size_t last) const;
+
+    SeedStatisticsSettings s_;
+    std::size_t row_ = 0;        ///< doubles per sample
+    std::vector<double> rows_;   ///< one row per sample (layout in seed_statistics.cc)
+    BoxStatistics row_totals_;   ///< per row of boxes, over all samples added (walled scenes)
+  };
+} // namespace granscale::coupling
