@@ -9,3 +9,7 @@ target_link_libraries(engine_profile PRIVATE granscale_particles)
 add_executable(continuum_work_precision continuum_work_precision.cc)
 target_link_libraries(continuum_work_precision granscale_continuum)
 deal_ii_setup_target(continuum_work_precision)
+
+# Cost of the grid coarse-graining per window, one width against ten (prints; not a test).
+add_executable(grid_cg_cost grid_cg_cost.cc)
+target_link_libraries(grid_cg_cost PRIVATE granscale_particles granscale_coupling)

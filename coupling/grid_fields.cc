@@ -163,69 +163,138 @@ namespace granscale::coupling
   }
 
 
+  namespace
+  {
+    /// Merge factors for a kernel of width w: cells no larger than w/4 (the largest divisor of the
+    /// cell count that allows it), so that the cost per width stays about cells x 30 taps.
+    std::array<int, 3> merge_factor(const GridGeometry &g, double w, bool &merge)
+    {
+      std::array<int, 3> factor{{1, 1, 1}};
+      merge = false;
+      for (int k = 0; k < g.dim; ++k)
+        {
+          const int n = g.cells[k];
+          const double h = g.box[k] / n;
+          for (int f = std::max(1, int(0.25 * w / h)); f > 1; --f)
+            if (n % f == 0)
+              {
+                factor[k] = f;
+                merge = true;
+                break;
+              }
+        }
+      return factor;
+    }
+
+    /// The kernel's weights of the cells at offsets -reach..reach along `axis` (cell integrals of the
+    /// kernel centred on a cell centre).
+    std::vector<double> axis_weights(const GridGeometry &g, int axis, const Kernel &kernel)
+    {
+      const int n = g.cells[axis];
+      const double h = g.box[axis] / n;
+      if (kernel.support() > 0.5 * g.box[axis])
+        throw std::invalid_argument("kernel support exceeds half the box: use a smaller width");
+      const int reach = int(std::ceil(kernel.support() / h + 0.5));
+      std::vector<double> weight(2 * reach + 1);
+      for (int j = -reach; j <= reach; ++j)
+        weight[j + reach] = kernel.cdf((j + 0.5) * h) - kernel.cdf((j - 0.5) * h);
+      return weight;
+    }
+
+    /// Separable periodic smoothing of `field` (cells x nc, cells of g) in place, one axis after the
+    /// other.  Each grid line is scattered into a padded buffer (empty cells, common in the first pass
+    /// at low density, cost nothing; no index arithmetic per tap), whose ends are then folded back
+    /// periodically.
+    template <int fixed>
+    void convolve_components(std::vector<double> &field, int nc_runtime, const GridGeometry &g, const Kernel &kernel)
+    {
+      // `fixed` > 0: the component count known at compile time (the inner loops unroll and vectorise)
+      const int nc = fixed > 0 ? fixed : nc_runtime;
+      std::size_t cells = 1;
+      for (int k = 0; k < g.dim; ++k)
+        cells *= g.cells[k];
+      std::size_t stride = 1;
+      std::vector<double> padded;
+      for (int axis = 0; axis < g.dim; ++axis)
+        {
+          const int n = g.cells[axis];
+          const std::vector<double> weight = axis_weights(g, axis, kernel);
+          const int reach = int(weight.size() / 2), taps = int(weight.size());
+          padded.assign(std::size_t(n + 2 * reach) * nc, 0.0);
+          const std::size_t lines = cells / n;
+          for (std::size_t l = 0; l < lines; ++l)
+            {
+              const std::size_t base = (l % stride) + (l / stride) * stride * n;
+              bool any = false;
+              for (int q = 0; q < n; ++q)
+                {
+                  double *src = &field[(base + std::size_t(q) * stride) * nc];
+                  bool empty = true;
+                  for (int c = 0; c < nc; ++c)
+                    empty &= src[c] == 0.0;
+                  if (empty)
+                    continue;
+                  any = true;
+                  // input cell q feeds outputs q - reach .. q + reach: padded positions q .. q + 2 reach
+                  double *dst = &padded[std::size_t(q) * nc];
+                  for (int j = 0; j < taps; ++j)
+                    {
+                      const double wj = weight[j];
+                      double *t = dst + std::size_t(j) * nc;
+                      for (int c = 0; c < nc; ++c)
+                        t[c] += wj * src[c];
+                    }
+                  for (int c = 0; c < nc; ++c)
+                    src[c] = 0.0;
+                }
+              if (!any)
+                continue;
+              // padded position p is output cell p - reach (mod n)
+              for (int p = 0; p < n + 2 * reach; ++p)
+                {
+                  const int q = ((p - reach) % n + n) % n;
+                  double *out = &field[(base + std::size_t(q) * stride) * nc];
+                  double *from = &padded[std::size_t(p) * nc];
+                  for (int c = 0; c < nc; ++c)
+                    {
+                      out[c] += from[c];
+                      from[c] = 0.0;
+                    }
+                }
+            }
+          stride *= n;
+        }
+    }
+
+    void convolve(std::vector<double> &field, int nc, const GridGeometry &g, const Kernel &kernel)
+    {
+      switch (nc)
+        {
+          case 5: // 2D traces
+            return convolve_components<5>(field, nc, g, kernel);
+          case 6: // 3D traces
+            return convolve_components<6>(field, nc, g, kernel);
+          case 11: // 2D, all components
+            return convolve_components<11>(field, nc, g, kernel);
+          case 22: // 3D, all components
+            return convolve_components<22>(field, nc, g, kernel);
+          default:
+            return convolve_components<0>(field, nc, g, kernel);
+        }
+    }
+  } // namespace
+
   GridFields smooth_grid(const GridBins &fine, KernelKind kind, double w)
   {
-    // Wide kernels are applied on merged cells no larger than w/4 (the largest divisor of the
-    // cell count that allows it): the cost per width stays about cells x 30 taps.
-    std::array<int, 3> factor{{1, 1, 1}};
     bool merge = false;
-    for (int k = 0; k < fine.geometry().dim; ++k)
-      {
-        const int n = fine.geometry().cells[k];
-        const double h = fine.geometry().box[k] / n;
-        for (int f = std::max(1, int(0.25 * w / h)); f > 1; --f)
-          if (n % f == 0)
-            {
-              factor[k] = f;
-              merge = true;
-              break;
-            }
-      }
+    const std::array<int, 3> factor = merge_factor(fine.geometry(), w, merge);
     if (merge)
       return smooth_grid(fine.coarsened(factor), kind, w);
     const GridBins &bins = fine;
     const GridGeometry &g = bins.geometry();
     const int d = g.dim, nc = bins.components();
-    const Kernel kernel(kind, w);
     std::vector<double> field = bins.data();
-    std::vector<double> scratch(field.size());
-    // separable smoothing, one axis after the other
-    std::size_t stride = 1;
-    for (int axis = 0; axis < d; ++axis)
-      {
-        const int n = g.cells[axis];
-        const double h = g.box[axis] / n;
-        if (kernel.support() > 0.5 * g.box[axis])
-          throw std::invalid_argument("kernel support exceeds half the box: use a smaller width");
-        const int reach = int(std::ceil(kernel.support() / h + 0.5));
-        std::vector<double> weight(2 * reach + 1);
-        for (int j = -reach; j <= reach; ++j)
-          weight[j + reach] = kernel.cdf((j + 0.5) * h) - kernel.cdf((j - 0.5) * h);
-        std::fill(scratch.begin(), scratch.end(), 0.0);
-        for (std::size_t cell = 0; cell < bins.size(); ++cell)
-          {
-            const long pos = long((cell / stride) % n);
-            const double *src = &field[cell * nc];
-            bool empty = true;
-            for (int c = 0; c < nc && empty; ++c)
-              empty = src[c] == 0.0;
-            if (empty)
-              continue;
-            for (int j = -reach; j <= reach; ++j)
-              {
-                long q = (pos + j) % n;
-                if (q < 0)
-                  q += n;
-                const std::size_t target = std::size_t(long(cell) + (q - pos) * long(stride));
-                double *dst = &scratch[target * nc];
-                const double wj = weight[j + reach];
-                for (int c = 0; c < nc; ++c)
-                  dst[c] += wj * src[c];
-              }
-          }
-        field.swap(scratch);
-        stride *= n;
-      }
+    convolve(field, nc, g, Kernel(kind, w));
     GridFields f;
     f.width = w;
     f.cells = g.cells;
@@ -248,5 +317,140 @@ namespace granscale::coupling
         f.temperature[k] = rho > 0 ? tk / (d * rho) : 0.0;
       }
     return f;
+  }
+
+  namespace
+  {
+    /// Mass, momentum, tr sum v v, tr collisional per cell: all that the p(w) scalars need.
+    std::vector<double> trace_field(const GridBins &bins)
+    {
+      const int d = bins.geometry().dim, nc = bins.components(), nr = d + 3;
+      const std::size_t cells = bins.size();
+      std::vector<double> field(cells * nr);
+      for (std::size_t k = 0; k < cells; ++k)
+        {
+          const double *s = &bins.data()[k * nc];
+          double *r = &field[k * nr];
+          for (int a = 0; a <= d; ++a)
+            r[a] = s[a];
+          r[d + 1] = r[d + 2] = 0;
+          for (int a = 0; a < d; ++a)
+            {
+              r[d + 1] += s[1 + d + a * d + a];
+              r[d + 2] += s[1 + d + d * d + a * d + a];
+            }
+        }
+      return field;
+    }
+
+    /// The scalars of one width on the grid of `bins` (already merged for it), with `traces` its
+    /// trace_field.
+    GridScalars scalars_on(const GridBins &bins, const std::vector<double> &traces, KernelKind kind, double w,
+                           const std::vector<std::array<double, 3>> &probes)
+    {
+      const GridGeometry &g = bins.geometry();
+      const int d = g.dim, nc = bins.components(), nr = d + 3;
+      const std::size_t cells = bins.size();
+      const Kernel kernel(kind, w);
+      std::vector<double> field = traces;
+      convolve(field, nr, g, kernel);
+      const double norm = 1.0 / (bins.weight() * bins.cell_volume());
+      double mass = 0, p_v = 0, p_m = 0, pk_m = 0, pc_m = 0, t_m = 0, n_m = 0;
+      for (std::size_t k = 0; k < cells; ++k)
+        {
+          const double *r = &field[k * nr];
+          const double rho = r[0] * norm;
+          double u2 = 0;
+          if (rho > 0)
+            for (int a = 0; a < d; ++a)
+              u2 += (r[1 + a] * norm) * (r[1 + a] * norm) / rho;
+          const double tk = r[d + 1] * norm - u2, tc = r[d + 2] * norm;
+          mass += rho;
+          p_v += (tk + tc) / d;
+          p_m += rho * (tk + tc) / d;
+          pk_m += rho * tk / d;
+          pc_m += rho * tc / d;
+          t_m += rho > 0 ? tk / d : 0.0; // rho T
+          n_m += rho * rho;
+        }
+      GridScalars out;
+      out.pressure_volume = p_v / double(cells);
+      out.pressure_mass = p_m / mass;
+      out.pressure_kinetic_mass = pk_m / mass;
+      out.pressure_collisional_mass = pc_m / mass;
+      out.temperature_mass = t_m / mass;
+      out.density_mass = n_m / mass;
+      // the full stress tensor at the probes: the smoothed sums of their cells by direct summation
+      std::vector<std::vector<double>> weight(d);
+      for (int a = 0; a < d; ++a)
+        weight[a] = axis_weights(g, a, kernel);
+      for (const auto &fraction : probes)
+        {
+          long centre[3] = {0, 0, 0};
+          for (int a = 0; a < d; ++a)
+            centre[a] = long(fraction[a] * g.cells[a]);
+          std::vector<double> sum(nc, 0.0);
+          const int reach[3] = {int(weight[0].size() / 2), int(weight[1].size() / 2),
+                                d > 2 ? int(weight[2].size() / 2) : 0};
+          for (int jz = -reach[2]; jz <= reach[2]; ++jz)
+            for (int jy = -reach[1]; jy <= reach[1]; ++jy)
+              for (int jx = -reach[0]; jx <= reach[0]; ++jx)
+                {
+                  const int j[3] = {jx, jy, jz};
+                  double wt = 1;
+                  std::size_t cell = 0;
+                  for (int a = d - 1; a >= 0; --a)
+                    {
+                      long q = (centre[a] + j[a]) % g.cells[a];
+                      if (q < 0)
+                        q += g.cells[a];
+                      cell = cell * g.cells[a] + std::size_t(q);
+                      wt *= weight[a][j[a] + reach[a]];
+                    }
+                  const double *src = &bins.data()[cell * nc];
+                  for (int c = 0; c < nc; ++c)
+                    sum[c] += wt * src[c];
+                }
+          double rho, tk, tc;
+          std::vector<double> u(d), kin(d * d), col(d * d);
+          detail::derive_point(sum.data(), norm, d, rho, u.data(), kin.data(), col.data(), tk, tc);
+          std::vector<double> tensor(d * d);
+          for (int a = 0; a < d * d; ++a)
+            tensor[a] = kin[a] + col[a];
+          out.probe_tensors.push_back(std::move(tensor));
+        }
+      return out;
+    }
+  } // namespace
+
+  std::vector<GridScalars> grid_scalars(const GridBins &fine, KernelKind kind, const std::vector<double> &widths,
+                                        const std::vector<std::array<double, 3>> &probes)
+  {
+    // the merged grids and their trace fields are shared by the widths that use them
+    std::vector<std::array<int, 3>> factors;
+    std::vector<GridBins> merged;
+    std::vector<std::vector<double>> traces;
+    std::vector<GridScalars> out;
+    for (double w : widths)
+      {
+        bool merge = false;
+        const std::array<int, 3> factor = merge_factor(fine.geometry(), w, merge);
+        std::size_t m = 0;
+        while (m < factors.size() && factors[m] != factor)
+          ++m;
+        if (m == factors.size())
+          {
+            factors.push_back(factor);
+            merged.push_back(merge ? fine.coarsened(factor) : fine);
+            traces.push_back(trace_field(merged.back()));
+          }
+        out.push_back(scalars_on(merged[m], traces[m], kind, w, probes));
+      }
+    return out;
+  }
+
+  GridScalars grid_scalars(const GridBins &bins, KernelKind kind, double w, const std::vector<std::array<double, 3>> &probes)
+  {
+    return grid_scalars(bins, kind, std::vector<double>{w}, probes).front();
   }
 } // namespace granscale::coupling

@@ -81,4 +81,22 @@ namespace granscale::coupling
   /// Fields of one kernel and width; kernels wider than 4 cells are applied on merged cells of size
   /// at most w/4 (so the returned grid may be coarser than the bins').
   GridFields smooth_grid(const GridBins &bins, KernelKind kernel, double w);
+
+  /// The scalars of p(w) for one window and width, as volume and mass averages over the (merged)
+  /// cells of smooth_grid's fields, and the full stress tensor (kinetic + collisional) at probe
+  /// points (fractions of the box; the cell holding each).  Equal to reducing smooth_grid's fields
+  /// (to round-off), but only mass, momentum and the two stress traces are smoothed on the grid
+  /// (d + 3 components instead of 1 + d + 2 d^2) and the probes are direct kernel sums.
+  struct GridScalars
+  {
+    double pressure_volume = 0, pressure_mass = 0, pressure_kinetic_mass = 0, pressure_collisional_mass = 0,
+           temperature_mass = 0, density_mass = 0;
+    std::vector<std::vector<double>> probe_tensors; ///< dim x dim per probe, row major
+  };
+  GridScalars grid_scalars(const GridBins &bins, KernelKind kernel, double w,
+                           const std::vector<std::array<double, 3>> &probes);
+  /// The same for several widths at once: the merged grids and their trace fields are made once per
+  /// merge factor, not per width.
+  std::vector<GridScalars> grid_scalars(const GridBins &bins, KernelKind kernel, const std::vector<double> &widths,
+                                        const std::vector<std::array<double, 3>> &probes);
 } // namespace granscale::coupling

@@ -285,39 +285,18 @@ namespace granscale::particles
             last_window_ = std::make_unique<coupling::GridBins>(grid_->bins());
           }
         const auto kind = coupling::kernel_kind_from_name(s_.cg_kernel);
-        for (double w : s_.cg_widths)
+        std::vector<std::array<double, 3>> probes;
+        for (const auto &fraction : probe_fractions)
+          probes.push_back({{fraction[0], fraction[1], fraction[2]}});
+        for (const coupling::GridScalars &f : coupling::grid_scalars(grid_->bins(), kind, s_.cg_widths, probes))
           {
-            const coupling::GridFields f = coupling::smooth_grid(grid_->bins(), kind, w);
-            double vol = 0, mass = 0, p_v = 0, p_m = 0, pk_m = 0, pc_m = 0, t_m = 0, n_m = 0;
-            for (std::size_t c = 0; c < f.density.size(); ++c)
-              {
-                const double rho = f.density[c];
-                double tk = 0, tc = 0;
-                for (int a = 0; a < dim; ++a)
-                  {
-                    tk += f.kinetic[(c * dim + a) * dim + a];
-                    tc += f.collisional[(c * dim + a) * dim + a];
-                  }
-                vol += 1;
-                mass += rho;
-                p_v += f.pressure[c];
-                p_m += rho * f.pressure[c];
-                pk_m += rho * tk / dim;
-                pc_m += rho * tc / dim;
-                t_m += rho * f.temperature[c];
-                n_m += rho * rho;
-              }
-            const double r[resolution_fields] = {p_v / vol, p_m / mass, pk_m / mass, pc_m / mass, t_m / mass, n_m / mass};
+            const double r[resolution_fields] = {f.pressure_volume,           f.pressure_mass,
+                                                 f.pressure_kinetic_mass,     f.pressure_collisional_mass,
+                                                 f.temperature_mass,          f.density_mass};
             resolution_.insert(resolution_.end(), r, r + resolution_fields);
             // the local pressure tensor (kinetic + collisional) at the probe cells
-            for (const auto &fraction : probe_fractions)
-              {
-                std::size_t c = 0;
-                for (int a = dim - 1; a >= 0; --a)
-                  c = c * f.cells[a] + std::size_t(fraction[a] * f.cells[a]);
-                for (int a = 0; a < dim * dim; ++a)
-                  probes_.push_back(f.kinetic[c * dim * dim + a] + f.collisional[c * dim * dim + a]);
-              }
+            for (const auto &t : f.probe_tensors)
+              probes_.insert(probes_.end(), t.begin(), t.end());
           }
       }
 

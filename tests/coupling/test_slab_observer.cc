@@ -181,3 +181,82 @@ TEST(GridObserver, DomainAveragesEqualTheEngineSums)
                       width, f.cells[0], f.cells[1], p, p_engine, pmin, pmax);
       }
 }
+
+// The per-window scalars of p(w) and the probe tensors from grid_scalars (only mass, momentum and the
+// stress traces smoothed; probes by direct kernel sums) equal the reduction of smooth_grid's full
+// fields to round-off, for every kernel, narrow and merged widths, in 2D and 3D.
+template <int dim>
+void check_grid_scalars()
+{
+  const int n = dim == 2 ? 1500 : 1200;
+  const Vec<dim> box = periodic_cube<dim>(n, 0.25);
+  RandomStream rng(9, dim, 0);
+  Engine<dim, NoForcing, PeriodicBox<dim>, true> engine(engine_settings(n, 1.0, 0.9, 0.0), box);
+  engine.set_state(random_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
+  engine.run(5.0);
+  engine.synchronize();
+  GridGeometry g;
+  g.dim = dim;
+  for (int k = 0; k < dim; ++k)
+    {
+      g.box[k] = box[k];
+      g.cells[k] = dim == 2 ? 128 : 32;
+    }
+  GridObserver<dim> cg(g);
+  engine.set_observer(&cg);
+  engine.run(engine.clock() + 4.0);
+  engine.synchronize();
+  cg.bins().add_weight(4.0);
+  const std::vector<std::array<double, 3>> probes = {{{0.0, 0.0, 0.0}}, {{0.5, 0.5, 0.5}}, {{0.25, 0.75, 0.5}}};
+  for (KernelKind k : {KernelKind::gaussian, KernelKind::lucy, KernelKind::heaviside})
+    for (double width : dim == 2 ? std::vector<double>{0.6, 1.5, 5.0} : std::vector<double>{0.6, 1.5})
+      {
+        // (w = 5 in 2D is smoothed on merged cells)
+        const GridFields f = smooth_grid(cg.bins(), k, width);
+        const GridScalars s = grid_scalars(cg.bins(), k, width, probes);
+        double mass = 0, p_v = 0, p_m = 0, pk_m = 0, pc_m = 0, t_m = 0, n_m = 0;
+        for (std::size_t c = 0; c < f.density.size(); ++c)
+          {
+            const double rho = f.density[c];
+            double tk = 0, tc = 0;
+            for (int a = 0; a < dim; ++a)
+              {
+                tk += f.kinetic[(c * dim + a) * dim + a];
+                tc += f.collisional[(c * dim + a) * dim + a];
+              }
+            mass += rho;
+            p_v += f.pressure[c];
+            p_m += rho * f.pressure[c];
+            pk_m += rho * tk / dim;
+            pc_m += rho * tc / dim;
+            t_m += rho * f.temperature[c];
+            n_m += rho * rho;
+          }
+        const double cells = double(f.density.size());
+        const std::string what = std::string(name(k)) + " w = " + std::to_string(width);
+        EXPECT_NEAR(s.pressure_volume, p_v / cells, 1e-12 * std::abs(p_v / cells)) << what;
+        EXPECT_NEAR(s.pressure_mass, p_m / mass, 1e-12 * std::abs(p_m / mass)) << what;
+        EXPECT_NEAR(s.pressure_kinetic_mass, pk_m / mass, 1e-12 * std::abs(pk_m / mass)) << what;
+        EXPECT_NEAR(s.pressure_collisional_mass, pc_m / mass, 1e-12 * std::abs(pc_m / mass)) << what;
+        EXPECT_NEAR(s.temperature_mass, t_m / mass, 1e-12 * std::abs(t_m / mass)) << what;
+        EXPECT_NEAR(s.density_mass, n_m / mass, 1e-12 * std::abs(n_m / mass)) << what;
+        ASSERT_EQ(s.probe_tensors.size(), probes.size());
+        for (std::size_t q = 0; q < probes.size(); ++q)
+          {
+            std::size_t c = 0;
+            for (int a = dim - 1; a >= 0; --a)
+              c = c * f.cells[a] + std::size_t(probes[q][a] * f.cells[a]);
+            for (int a = 0; a < dim * dim; ++a)
+              {
+                const double full = f.kinetic[c * dim * dim + a] + f.collisional[c * dim * dim + a];
+                EXPECT_NEAR(s.probe_tensors[q][a], full, 1e-11 * (1.0 + std::abs(full))) << what << " probe " << q;
+              }
+          }
+      }
+}
+
+TEST(GridObserver, ScalarsOfAWindowEqualTheReducedFields)
+{
+  check_grid_scalars<2>();
+  check_grid_scalars<3>();
+}
