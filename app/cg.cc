@@ -7,13 +7,17 @@
 #include "common/hdf5_file.h"
 #include "common/json.h"
 #include "coupling/grid_observer.h"
+#include "coupling/seed_statistics.h"
 #include "coupling/slab_observer.h"
 #include "particles/field_output.h"
 #include "particles/walled_scene.h"
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <memory>
 
 namespace granscale::app
@@ -26,12 +30,36 @@ namespace granscale::app
     void declare_cg(ParameterHandler &prm)
     {
       prm.declare_entry("Event log", "", Patterns::Anything(),
-                        "The events.h5 of a walled run with Run/Event log = true (relative to this file's "
-                        "directory unless absolute).");
+                        "The events.h5 of a run with Run/Event log = true (relative to this file's directory unless "
+                        "absolute), coarse-grained into fields at the widths below; empty: no fields.");
+      prm.declare_entry("Snapshots", "", Patterns::Anything(),
+                        "Directory holding the snapshot_NNNNNN.h5 files of a run with Run/Snapshot interval > 0 "
+                        "(relative to this file's directory unless absolute): the seed's statistics of the "
+                        "snapshots (section Statistics); empty: none.");
+      prm.declare_entry("First time", "0", Patterns::Double(0),
+                        "Snapshots taken before this simulated time are left out (the transient).");
       prm.declare_entry("Output directory", "output/cg", Patterns::Anything(),
                         "Directory for output.h5 (/coarse_grained), summary.json and parameters.prm; overridden "
                         "by --output.");
       declare_slab_coarse_graining_section(prm);
+      prm.enter_subsection("Statistics");
+      prm.declare_entry("Cluster box size", "0", Patterns::Double(0),
+                        "Side of the boxes of P(m) and T_g(m) (a whole number of boxes per axis; 0: off). With walls "
+                        "the boxes form rows across them, as in the walled scenes. summary.json: cluster_mass_*, "
+                        "beta (beta_relative with walls).");
+      prm.declare_entry("Correlation radius min", "1", Patterns::Double(0), "Smallest R of C(R) (> 0).");
+      prm.declare_entry("Correlation radius max", "0", Patterns::Double(0),
+                        "Largest R of C(R), log-spaced radii (0: off); at most a third of each periodic side. "
+                        "summary.json: d2, d2_error.");
+      prm.declare_entry("Correlation radii", "16", Patterns::Integer(2, 1000), "Number of radii of C(R).");
+      prm.declare_entry("Fit min", "0", Patterns::Double(0),
+                        "Smallest R of the d2 fit (0: 4 sigma in a periodic box, 2 sigma with walls, as the scenes).");
+      prm.declare_entry("Fit max", "0", Patterns::Double(0),
+                        "Largest R of the d2 fit (0: half the largest radius in a periodic box, the largest radius "
+                        "with walls, as the scenes).");
+      prm.declare_entry("Velocity tails", "true", Patterns::Bool(),
+                        "The pooled velocity-component histogram and its tail fit. summary.json: tail_*.");
+      prm.leave_subsection();
       prm.enter_subsection("Grid");
       prm.declare_entry("Cells", "0", Patterns::Integer(0, 4096),
                         "Homogeneous (periodic) logs: grid cells per side (0: the scenes' default, cells of at most "
@@ -104,6 +132,126 @@ namespace granscale::app
         bins.push_back(&b->bins());
       particles::write_slab_fields(out, bins, s.cg_kernel, s.cg_widths);
     }
+    /// A path from the parameter file, relative to the file's directory unless absolute.
+    std::string relative_to(const std::string &file, const std::string &path)
+    {
+      if (path.empty() || path[0] == '/')
+        return path;
+      const auto slash = file.find_last_of('/');
+      return (slash == std::string::npos ? std::string() : file.substr(0, slash + 1)) + path;
+    }
+
+    /// The seed's statistics of the snapshots in `directory` from `first_time` on, into `j` and `out`
+    /// (/statistics).
+    void snapshot_statistics(ParameterHandler &prm, const std::string &file, const std::string &directory,
+                             double first_time, JsonObject &j, Hdf5File &out)
+    {
+      namespace fs = std::filesystem;
+      std::vector<std::string> paths;
+      if (!fs::is_directory(directory))
+        throw InputError(file + ": entry 'Snapshots' names no directory (" + directory + ")");
+      for (const auto &entry : fs::directory_iterator(directory))
+        {
+          const std::string name = entry.path().filename().string();
+          if (name.rfind("snapshot_", 0) == 0 && name.size() > 12 && name.substr(name.size() - 3) == ".h5")
+            paths.push_back(entry.path().string());
+        }
+      std::sort(paths.begin(), paths.end());
+      std::vector<particles::Snapshot> snapshots;
+      for (const auto &path : paths)
+        {
+          particles::Snapshot snap;
+          try
+            {
+              snap = particles::read_snapshot(path);
+            }
+          catch (const std::runtime_error &e)
+            {
+              throw InputError(file + ": entry 'Snapshots': " + e.what());
+            }
+          if (snap.time >= first_time * (1 - 1e-12))
+            snapshots.push_back(std::move(snap));
+        }
+      if (snapshots.empty())
+        throw InputError(file + ": entry 'Snapshots': no snapshot in " + directory + " at or after 'First time' = " +
+                         std::to_string(first_time));
+      const particles::Snapshot &first = snapshots.front();
+      const int dim = first.dim;
+      bool walls = false;
+      int walled_axis = -1;
+      for (int k = 0; k < dim; ++k)
+        if (first.periodic[k] == 0)
+          {
+            walls = true;
+            walled_axis = k;
+          }
+      prm.enter_subsection("Statistics");
+      const double box_size = prm.get_double("Cluster box size");
+      coupling::SeedStatisticsSettings c;
+      c.dim = dim;
+      c.r_min = prm.get_double("Correlation radius min");
+      c.r_max = prm.get_double("Correlation radius max");
+      c.radii = prm.get_integer("Correlation radii");
+      const double fit_min = prm.get_double("Fit min"), fit_max = prm.get_double("Fit max");
+      c.velocity_histogram = prm.get_bool("Velocity tails");
+      prm.leave_subsection();
+      if (box_size > 0)
+        {
+          double volume = 1.0;
+          for (int k = 0; k < dim; ++k)
+            {
+              if (box_size > first.box[k])
+                throw InputError(file + ": entry 'Statistics/Cluster box size' = " + std::to_string(box_size) +
+                                 " exceeds the box (" + std::to_string(first.box[k]) + " along axis " +
+                                 std::to_string(k) + ")");
+              c.boxes[k] = std::max(1, int(std::lround(first.box[k] / box_size)));
+              volume *= first.box[k] / c.boxes[k] / first.diameter + 1.0;
+            }
+          c.row_axis = walled_axis;
+          const double packing = dim == 1 ? 1.0 : dim == 2 ? 2.0 / std::sqrt(3.0) : std::sqrt(2.0);
+          c.cap = int(std::ceil(volume * packing));
+        }
+      if (c.r_max > 0)
+        {
+          if (!(c.r_min > 0) || !(c.r_max > c.r_min))
+            throw InputError(file + ": entry 'Statistics/Correlation radius max' must exceed 'Correlation radius "
+                             "min' > 0");
+          for (int k = 0; k < dim; ++k)
+            if (first.periodic[k] != 0 && c.r_max > first.box[k] / 3.0)
+              throw InputError(file + ": entry 'Statistics/Correlation radius max' = " + std::to_string(c.r_max) +
+                               " exceeds a third of the periodic side " + std::to_string(first.box[k]));
+          // the scenes' defaults, so that the same data give the same d2
+          c.fit_min = fit_min > 0 ? fit_min : (walls ? 2.0 : 4.0) * first.diameter;
+          c.fit_max = fit_max > 0 ? fit_max : (walls ? c.r_max : 0.5 * c.r_max);
+          if (!walls && fit_min <= 0 && c.fit_max <= c.fit_min)
+            c.fit_min = c.r_min;
+        }
+      coupling::SeedStatistics statistics(c);
+      if (!statistics.active() && !c.velocity_histogram)
+        throw InputError(file + ": entry 'Snapshots' is set but section Statistics asks for nothing");
+      for (const auto &snap : snapshots)
+        {
+          if (snap.dim != dim || snap.box != first.box || snap.periodic != first.periodic)
+            throw InputError(file + ": entry 'Snapshots': the snapshots in " + directory + " are not of one box");
+          coupling::PointSet p;
+          p.dim = dim;
+          for (int k = 0; k < dim; ++k)
+            {
+              p.box[k] = snap.box[k];
+              p.periodic[k] = snap.periodic[k] != 0;
+            }
+          p.x = snap.x;
+          statistics.add(p, snap.v);
+        }
+      std::vector<std::size_t> all(statistics.samples());
+      for (std::size_t i = 0; i < all.size(); ++i)
+        all[i] = i;
+      coupling::Datasets datasets;
+      statistics.evaluate(all, j, &datasets);
+      particles::write_datasets(out, datasets);
+      j.set("snapshots", std::int64_t(snapshots.size()));
+      j.set("snapshots_directory", directory);
+    }
   } // namespace
 
   void print_cg_parameters(std::ostream &out)
@@ -121,31 +269,30 @@ namespace granscale::app
     read_parameter_file(file, prm, "granscale cg-params");
     particles::WalledSceneSettings s;
     parse_slab_coarse_graining_section(prm, file, s);
-    std::string log_file = prm.get("Event log");
-    if (!log_file.empty() && log_file[0] != '/')
-      {
-        const auto slash = file.find_last_of('/');
-        log_file = (slash == std::string::npos ? std::string() : file.substr(0, slash + 1)) + log_file;
-      }
-    if (log_file.empty() || !file_exists(log_file))
-      throw InputError(file + ": entry 'Event log' names no file (" + (log_file.empty() ? "empty" : log_file) + ")");
-    if (s.cg_widths.empty())
+    const std::string log_file = relative_to(file, prm.get("Event log"));
+    const std::string snapshot_dir = relative_to(file, prm.get("Snapshots"));
+    if (log_file.empty() && snapshot_dir.empty())
+      throw InputError(file + ": entries 'Event log' and 'Snapshots' are both empty: nothing to do");
+    if (!log_file.empty() && !file_exists(log_file))
+      throw InputError(file + ": entry 'Event log' names no file (" + log_file + ")");
+    if (!log_file.empty() && s.cg_widths.empty())
       throw InputError(file + ": entry 'Coarse graining/Widths' must list at least one width");
     particles::EventLogHeader h;
     coupling::EventLog log;
-    try
-      {
-        log = particles::read_event_log(log_file, h);
-      }
-    catch (const std::runtime_error &e)
-      {
-        throw InputError(file + ": entry 'Event log': " + e.what());
-      }
+    if (!log_file.empty())
+      try
+        {
+          log = particles::read_event_log(log_file, h);
+        }
+      catch (const std::runtime_error &e)
+        {
+          throw InputError(file + ": entry 'Event log': " + e.what());
+        }
     prm.enter_subsection("Grid");
     const int cells = prm.get_integer("Cells");
     prm.leave_subsection();
     const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
-    if (h.periodic)
+    if (!log_file.empty() && h.periodic)
       {
         const auto kind = coupling::kernel_kind_from_name(s.cg_kernel);
         for (double w : s.cg_widths)
@@ -156,39 +303,45 @@ namespace granscale::app
         if (h.dim < 2)
           throw InputError(file + ": entry 'Event log': a periodic log in dimension 1 cannot be put on a grid");
       }
+    const double first_time = prm.get_double("First time");
     write_parameters(prm, file, dir);
     Hdf5File out(dir + "/output.h5");
-    if (h.periodic)
-      {
-        if (h.dim == 2)
-          coarse_grain_grid<2>(log, h, s, cells, out);
-        else
-          coarse_grain_grid<3>(log, h, s, cells, out);
-      }
-    else
-      switch (h.dim)
-      {
-        case 1:
-          coarse_grain<1>(log, h, s, out);
-          break;
-        case 2:
-          coarse_grain<2>(log, h, s, out);
-          break;
-        case 3:
-          coarse_grain<3>(log, h, s, out);
-          break;
-        default:
-          throw InputError(file + ": entry 'Event log': dimension " + std::to_string(h.dim) + " in the log");
-      }
-    out.close();
     JsonObject j;
-    j.set("event_log", log_file);
-    j.set("dimension", h.dim);
-    j.set("periodic", h.periodic);
-    j.set("windows", std::int64_t(log.window_count()));
-    j.set("flights", std::int64_t(log.flights.size() / log.flight_columns()));
-    j.set("collisions", std::int64_t(log.collisions.size() / log.collision_columns()));
-    j.set("wall_hits", std::int64_t(log.wall_hits.size() / log.wall_columns()));
+    if (!log_file.empty())
+      {
+        if (h.periodic)
+          {
+            if (h.dim == 2)
+              coarse_grain_grid<2>(log, h, s, cells, out);
+            else
+              coarse_grain_grid<3>(log, h, s, cells, out);
+          }
+        else
+          switch (h.dim)
+            {
+              case 1:
+                coarse_grain<1>(log, h, s, out);
+                break;
+              case 2:
+                coarse_grain<2>(log, h, s, out);
+                break;
+              case 3:
+                coarse_grain<3>(log, h, s, out);
+                break;
+              default:
+                throw InputError(file + ": entry 'Event log': dimension " + std::to_string(h.dim) + " in the log");
+            }
+        j.set("event_log", log_file);
+        j.set("dimension", h.dim);
+        j.set("periodic", h.periodic);
+        j.set("windows", std::int64_t(log.window_count()));
+        j.set("flights", std::int64_t(log.flights.size() / log.flight_columns()));
+        j.set("collisions", std::int64_t(log.collisions.size() / log.collision_columns()));
+        j.set("wall_hits", std::int64_t(log.wall_hits.size() / log.wall_columns()));
+      }
+    if (!snapshot_dir.empty())
+      snapshot_statistics(prm, file, snapshot_dir, first_time, j, out);
+    out.close();
     j.set("cg_kernel", s.cg_kernel);
     j.set("cg_widths", s.cg_widths);
     j.set("wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -247,6 +247,10 @@ namespace granscale::app
                         "Record every flight, collision and wall hit of the production windows in events.h5, so "
                         "that 'granscale cg' can coarse-grain the run afterwards with any kernel and widths (about "
                         "(3d + 1) x 8 bytes per flight, (3d) x 8 per collision).");
+      prm.declare_entry("Snapshot interval", "0", Patterns::Double(0),
+                        "Simulated time between snapshots of positions and velocities (snapshot_NNNNNN.h5, from "
+                        "t = 0), rounded to sample times; 0 writes none. 'granscale cg' computes the seed's "
+                        "statistics from them.");
       prm.declare_entry("Checkpoint interval", "600", Patterns::Double(0),
                         "Wall-clock seconds between checkpoints (checkpoint.bin, written atomically; one is always "
                         "written at the end); 0 writes one only at the end.");
@@ -339,6 +343,7 @@ namespace granscale::app
       s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
       s.quiet = prm.get_bool("Quiet");
       s.event_log = prm.get_bool("Event log");
+      s.snapshot_interval = prm.get_double("Snapshot interval");
       s.checkpoint_interval = prm.get_double("Checkpoint interval");
       s.restart_from = prm.get("Restart from");
       prm.leave_subsection();

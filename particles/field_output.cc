@@ -172,6 +172,42 @@ namespace granscale::particles
     log.windows = h5.read("/events/windows");
     return log;
   }
+  void write_snapshot(const std::string &path, const Snapshot &s)
+  {
+    Hdf5File h5(path);
+    const std::size_t n = s.x.size() / std::size_t(s.dim);
+    h5.write("/positions", s.x, n, s.dim);
+    h5.write("/velocities", s.v, n, s.dim);
+    h5.write("/box", s.box);
+    h5.write("/periodic", s.periodic);
+    h5.attribute("/", "time", s.time);
+    h5.attribute("/", "box_length", s.box[0]);
+    h5.attribute("/", "diameter", s.diameter);
+    h5.attribute("/", "format", std::string("granscale snapshot v2 (docs/outputs.md)"));
+    h5.close();
+  }
+
+  Snapshot read_snapshot(const std::string &path)
+  {
+    const Hdf5Reader h5(path);
+    if (!h5.exists("/positions") || !h5.exists("/velocities") || !h5.exists("/box"))
+      throw std::runtime_error(path + " is not a granscale snapshot (needs /positions, /velocities, /box)");
+    Snapshot s;
+    const auto shape = h5.shape("/positions");
+    if (shape.size() != 2 || shape[1] < 1 || shape[1] > 3)
+      throw std::runtime_error(path + ": /positions is not N x d");
+    s.dim = int(shape[1]);
+    s.x = h5.read("/positions");
+    s.v = h5.read("/velocities");
+    s.box = h5.read("/box");
+    s.periodic = h5.read("/periodic");
+    s.time = h5.attribute("/", "time");
+    s.diameter = h5.attribute("/", "diameter");
+    if (s.v.size() != s.x.size() || int(s.box.size()) != s.dim || int(s.periodic.size()) != s.dim)
+      throw std::runtime_error(path + ": positions, velocities, box and periodic do not match");
+    return s;
+  }
+
   void write_datasets(Hdf5File &h5, const coupling::Datasets &d)
   {
     for (const auto &a : d.arrays)

@@ -29,6 +29,21 @@ namespace granscale::particles
                          const coupling::GridBins &last, const std::string &kernel, const std::vector<double> &widths,
                          double box_length);
 
+  /// A snapshot of positions and velocities (snapshot_NNNNNN.h5, docs/outputs.md), written by every
+  /// scene that is asked for snapshots and read by `granscale cg` for the seed's statistics.
+  struct Snapshot
+  {
+    int dim = 2;
+    double time = 0;
+    double diameter = 1;
+    std::vector<double> box;      ///< extent per axis
+    std::vector<double> periodic; ///< 1 periodic, 0 walls at 0 and box, per axis
+    std::vector<double> x, v;     ///< N x dim, by original particle index
+  };
+  void write_snapshot(const std::string &path, const Snapshot &s);
+  /// std::runtime_error if `path` is not a snapshot.
+  Snapshot read_snapshot(const std::string &path);
+
   /// Every array and attribute of `d` (attribute names are "object/name": the last component is the name).
   void write_datasets(Hdf5File &h5, const coupling::Datasets &d);
 

@@ -719,24 +719,25 @@ namespace granscale::particles
       {
         char name[64];
         std::snprintf(name, sizeof name, "/snapshot_%06d.h5", snapshots_written_++);
-        std::vector<double> x(std::size_t(s_.n) * dim), v(std::size_t(s_.n) * dim);
+        Snapshot snap;
+        snap.dim = dim;
+        snap.time = engine_.time();
+        snap.diameter = s_.diameter;
+        snap.box.assign(box_.c, box_.c + dim);
+        snap.periodic.assign(dim, 1.0);
+        snap.x.resize(std::size_t(s_.n) * dim);
+        snap.v.resize(std::size_t(s_.n) * dim);
         for (int i = 0; i < s_.n; ++i)
           {
             const std::uint64_t id = engine_.id(i);
-            const Vec<dim> xi = engine_.position(i);
+            const Vec<dim> xi = engine_.position(i), vi = engine_.velocity(i);
             for (int k = 0; k < dim; ++k)
               {
-                x[id * dim + k] = xi[k];
-                v[id * dim + k] = engine_.velocity(i)[k];
+                snap.x[id * dim + k] = xi[k];
+                snap.v[id * dim + k] = vi[k];
               }
           }
-        Hdf5File h5(dir_ + name);
-        h5.write("/positions", x, s_.n, dim);
-        h5.write("/velocities", v, s_.n, dim);
-        h5.attribute("/", "time", engine_.time());
-        h5.attribute("/", "box_length", box_[0]);
-        h5.attribute("/", "diameter", s_.diameter);
-        h5.close();
+        particles::write_snapshot(dir_ + name, snap);
       }
 
       void write_checkpoint()

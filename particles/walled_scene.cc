@@ -57,7 +57,15 @@ namespace granscale::particles
             setup_coarse_graining();
         production_windows_ = std::max(1.0, std::ceil((s_.end_time - s_.transient) / s_.sample_interval - 1e-9));
         if (s_.restart_from.empty())
-          initialize();
+          {
+            initialize();
+            if (s_.snapshot_interval > 0)
+              {
+                make_directories(dir_);
+                write_snapshot();
+                next_snapshot_ = s_.snapshot_interval;
+              }
+          }
         else
           load_checkpoint(s_.restart_from);
         Progress progress(s_.scene, 10.0, s_.quiet);
@@ -83,6 +91,11 @@ namespace granscale::particles
             sample();
             if (++samples_ % 20 == 0)
               engine_.sort_spatially();
+            if (s_.snapshot_interval > 0 && engine_.time() + 1e-9 * s_.sample_interval >= next_snapshot_)
+              {
+                write_snapshot();
+                next_snapshot_ += s_.snapshot_interval;
+              }
             done = reason == StopReason::collision_limit || engine_.time() >= s_.end_time * (1 - 1e-12);
             const auto now = std::chrono::steady_clock::now();
             if (s_.checkpoint_interval > 0 &&
@@ -226,6 +239,8 @@ namespace granscale::particles
         put(std::uint64_t(lid_hits_));
         put(production_index_);
         put(std::uint64_t(slab_samples_));
+        put(std::uint64_t(snapshots_written_));
+        put(next_snapshot_);
         for_each_series(put);
         put(std::uint64_t(profiles_.size()));
         for (const auto &p : profiles_)
@@ -262,6 +277,10 @@ namespace granscale::particles
         get(lid_hits);
         get(production_index_);
         get(slab_samples);
+        std::uint64_t snapshots = 0;
+        get(snapshots);
+        get(next_snapshot_);
+        snapshots_written_ = int(snapshots);
         samples_ = samples;
         lid_hits_ = lid_hits;
         slab_samples_ = slab_samples;
@@ -498,6 +517,34 @@ namespace granscale::particles
             c.fit_max = s_.slab_fit_max > 0 ? s_.slab_fit_max : s_.slab_r_max;
           }
         return coupling::SeedStatistics(c);
+      }
+
+      /// snapshot_NNNNNN.h5 of the present state (docs/outputs.md).
+      void write_snapshot()
+      {
+        char name[64];
+        std::snprintf(name, sizeof name, "/snapshot_%06d.h5", snapshots_written_++);
+        Snapshot snap;
+        snap.dim = dim;
+        snap.time = engine_.time();
+        snap.diameter = s_.diameter;
+        snap.box.assign(box_.c, box_.c + dim);
+        snap.periodic.assign(dim, 1.0);
+        snap.periodic[axis] = 0.0;
+        snap.x.resize(std::size_t(s_.n) * dim);
+        snap.v.resize(std::size_t(s_.n) * dim);
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const std::uint64_t id = engine_.id(i);
+            const Vec<dim> xi = engine_.position(i), vi = engine_.velocity(i);
+            for (int k = 0; k < dim; ++k)
+              {
+                snap.x[id * dim + k] = xi[k];
+                snap.v[id * dim + k] = vi[k];
+              }
+          }
+        make_directories(dir_);
+        particles::write_snapshot(dir_ + name, snap);
       }
 
       /// The present positions, walls along the walled axis (not periodic there).
@@ -917,6 +964,8 @@ namespace granscale::particles
       coupling::EventRecorder<dim> recorder_; ///< Run/Event log: every production event, for granscale cg
       double production_index_ = 0, production_windows_ = 1;
       coupling::SeedStatistics statistics_; ///< P(m), T_g(m), global C(R) of the production samples
+      int snapshots_written_ = 0;
+      double next_snapshot_ = nan;
     };
   } // namespace
 

@@ -41,6 +41,7 @@ namespace granscale::particles
     double profile_bin = 1.0; ///< bin width of the profiles along the walled axis
     std::uint64_t seed = 1;
     bool quiet = false;
+    double snapshot_interval = 0.0;   ///< simulated time between snapshots (0: none)
     double checkpoint_interval = 600; ///< wall seconds between checkpoints (0: only at the end)
     std::string restart_from;         ///< checkpoint to continue from (empty: start afresh)
 

@@ -777,3 +777,110 @@ subsection Run
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_NE(other.stderr_text.find("different set-up"), std::string::npos) << other.stderr_text;
 }
+
+namespace
+{
+  /// The summary keys of the seed's statistics agree between a scene and `granscale cg` on its snapshots.
+  void expect_same_statistics(const boost::property_tree::ptree &a, const boost::property_tree::ptree &b,
+                              const std::vector<std::string> &keys)
+  {
+    for (const auto &key : keys)
+      {
+        // (null: a fit without enough points, in both or in neither)
+        const std::string tx = a.get<std::string>(key), ty = b.get<std::string>(key);
+        ASSERT_EQ(tx == "null", ty == "null") << key << ": " << tx << " against " << ty;
+        if (tx == "null")
+          continue;
+        const double x = a.get<double>(key), y = b.get<double>(key);
+        EXPECT_NEAR(x, y, 1e-12 * std::max(1.0, std::abs(x))) << key;
+      }
+  }
+} // namespace
+
+// `granscale cg` on the snapshots of a run (Run/Snapshot interval = the sample interval, First time =
+// the first production sample) gives the statistics the run gathered while streaming: P(m), T_g(m),
+// d2 and the tails of a homogeneous gas; P(m) in rows, beta_relative and the global d2 of a bed.
+TEST_F(Study, CgOnSnapshotsRepeatsTheSceneStatistics)
+{
+  {
+    const std::string prm = write_prm(
+      "hom_snap.prm", driven_disks(300, "0.8", "40", "  set Sample interval = 1\n  set Snapshot interval = 1\n", "") +
+                        "subsection Statistics\n  set Cluster cells = 4\n  set Correlation radius max = 16\n"
+                        "  set Correlation radii = 12\nend\n");
+    const auto r = run("run " + prm + " --output " + dir() + "hom_snap");
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const double box = granscale::Hdf5Reader(dir() + "hom_snap/snapshot_000000.h5").attribute("/", "box_length");
+    const std::string cg =
+      write_prm("hom_snap_cg.prm", "set Snapshots = " + dir() + "hom_snap\nset First time = 6\n"
+                                   "subsection Statistics\n  set Cluster box size = " + std::to_string(box / 4) +
+                                   "\n  set Correlation radius max = 16\n  set Correlation radii = 12\nend\n");
+    const auto c = run("cg " + cg + " --output " + dir() + "hom_snap_cg");
+    ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
+    const auto a = summary("hom_snap"), b = summary("hom_snap_cg");
+    EXPECT_EQ(b.get<int>("snapshots"), 35);
+    expect_same_statistics(a, b,
+                           {"cluster_mass_mean", "cluster_mass_variance", "cluster_mass_chi2_poisson",
+                            "cluster_mass_alpha", "cluster_mass_cutoff", "beta", "beta_error", "d2", "d2_error",
+                            "tail_exponent", "tail_rms_gaussian"});
+  }
+  {
+    const std::string prm = write_prm("bed_snap.prm", R"(set Scene = vibrated_bed
+subsection Particles
+  set Number of particles = 120
+  set Restitution = 0.95
+end
+subsection Box
+  set Width = 30
+  set Height = 40
+end
+subsection Gravity
+  set Acceleration = 0.05
+end
+subsection Floor
+  set Kind = thermal
+  set Temperature = 1
+end
+subsection Run
+  set End time = 300
+  set Transient = 20
+  set Sample interval = 2
+  set Snapshot interval = 2
+  set Quiet = true
+end
+subsection Statistics
+  set Cluster box size = 5
+  set Global correlation = true
+end
+)");
+    const auto r = run("run " + prm + " --output " + dir() + "bed_snap");
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const std::string cg = write_prm("bed_snap_cg.prm", "set Snapshots = " + dir() + "bed_snap\nset First time = 22\n"
+                                                        "subsection Statistics\n  set Cluster box size = 5\n"
+                                                        "  set Correlation radius max = 8\n  set Correlation radii = 12\n"
+                                                        "  set Velocity tails = false\nend\n");
+    const auto c = run("cg " + cg + " --output " + dir() + "bed_snap_cg");
+    ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
+    const auto a = summary("bed_snap"), b = summary("bed_snap_cg");
+    EXPECT_EQ(b.get<int>("snapshots"), 140);
+    expect_same_statistics(a, b,
+                           {"cluster_mass_mean", "cluster_mass_variance", "cluster_mass_chi2_poisson", "beta",
+                            "beta_relative", "beta_relative_error", "d2", "d2_error"});
+    std::printf("[ measured ] bed of 120 disks, g = 0.05: P(m) in 6 x 8 boxes variance/mean %.3f, chi2 against the "
+                "rows' mixture %.1f for %d bins; beta %.3f +- %.3f, relative to the rows %.3f +- %.3f; d2 %.3f\n",
+                a.get<double>("cluster_mass_variance") / a.get<double>("cluster_mass_mean"),
+                a.get<double>("cluster_mass_chi2_poisson"), a.get<int>("cluster_mass_chi2_bins"), a.get<double>("beta"),
+                a.get<double>("beta_error"), a.get<double>("beta_relative"), a.get<double>("beta_relative_error"),
+                a.get<double>("d2"));
+  }
+  // bad input names the entry
+  const auto none = run("cg " + write_prm("snap_bad.prm", "set Snapshots = " + dir() + "nowhere\n") + " --output " +
+                        dir() + "snap_bad");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.stderr_text.find("Snapshots"), std::string::npos) << none.stderr_text;
+  const auto big = run("cg " +
+                       write_prm("snap_big.prm", "set Snapshots = " + dir() +
+                                                   "bed_snap\nsubsection Statistics\n  set Cluster box size = 50\nend\n") +
+                       " --output " + dir() + "snap_big");
+  EXPECT_EQ(big.exit_code, 2);
+  EXPECT_NE(big.stderr_text.find("Cluster box size"), std::string::npos) << big.stderr_text;
+}
