@@ -549,6 +549,12 @@ namespace granscale::app
                         "A rod changes well when |x| passes this fraction of sqrt(a/b), in (0, 1).");
       prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed.");
       prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+      prm.declare_entry("Checkpoint interval", "600", Patterns::Double(0),
+                        "Wall-clock seconds between checkpoints (checkpoint.bin, written atomically; one is always "
+                        "written at the end); 0 writes one only at the end.");
+      prm.declare_entry("Restart from", "", Patterns::Anything(),
+                        "Checkpoint file to continue from; empty starts afresh. The set-up must be the same (the end "
+                        "time may be larger).");
       prm.leave_subsection();
     }
 
@@ -575,7 +581,11 @@ namespace granscale::app
       s.hysteresis = prm.get_double("Hysteresis");
       s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
       s.quiet = prm.get_bool("Quiet");
+      s.checkpoint_interval = prm.get_double("Checkpoint interval");
+      s.restart_from = prm.get("Restart from");
       prm.leave_subsection();
+      if (!s.restart_from.empty() && !file_exists(s.restart_from))
+        check.fail("Run/Restart from", "names a checkpoint that does not exist: " + s.restart_from);
       check.positive("Potential/a", s.a);
       check.positive("Potential/b", s.b);
       check.positive("Rods/Length", s.length);

@@ -1,16 +1,19 @@
 // The double-well scene; see double_well.h.
 #include "particles/double_well.h"
 
+#include "common/binary_io.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/progress.h"
 #include "common/random.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -40,6 +43,38 @@ namespace granscale::particles
     };
   } // namespace
 
+  namespace
+  {
+    /// Everything the loop carries from step to step (trivially copyable: the checkpoint is its bytes,
+    /// then the growing series).
+    struct LoopState
+    {
+      double x[2], v[2]; ///< rods ordered x[0] < x[1] (they cannot pass)
+      int well[2];
+      std::uint64_t collisions = 0;
+      double dissipated = 0.0;
+      Mean tau[2];         ///< [0]: separate wells (single occupation), [1]: same well
+      Mean temperature[2]; ///< by the instantaneous state
+      double time = 0.0, state_since = 0.0;
+      int current = 0;
+      bool counting = false; ///< the sojourn in progress when the transient ends is not counted
+      std::uint64_t step = 0;
+      RandomStream rng;
+    };
+    static_assert(std::is_trivially_copyable_v<LoopState>);
+
+    /// Identifies the set-up a checkpoint belongs to (all but the end time and the output options).
+    std::uint64_t hash_settings(const DoubleWellSettings &s)
+    {
+      std::ostringstream o;
+      o.precision(17);
+      o << "double well checkpoint v1 " << s.a << ' ' << s.b << ' ' << s.length << ' ' << s.restitution << ' '
+        << s.friction << ' ' << s.bath_temperature << ' ' << s.time_step << ' ' << s.transient << ' ' << s.hysteresis
+        << ' ' << s.seed;
+      return text_hash(o.str());
+    }
+  } // namespace
+
   JsonObject run_double_well(const DoubleWellSettings &s, const std::string &dir)
   {
     if (!(s.a > 0 && s.b > 0 && s.length > 0 && s.restitution > 0 && s.restitution <= 1 && s.friction > 0 &&
@@ -50,16 +85,59 @@ namespace granscale::particles
     const double h = s.time_step, c1 = std::exp(-s.friction * h),
                  c2 = std::sqrt(s.bath_temperature * (1.0 - c1 * c1));
     auto force = [&](double x) { return s.a * x - s.b * x * x * x; };
-    RandomStream rng(s.seed, 0xd0ab1eULL);
 
-    // rods ordered x[0] < x[1] (they cannot pass); start in separate wells at rest
-    double x[2] = {-x_min, x_min}, v[2] = {0.0, 0.0};
-    int well[2] = {-1, 1};
-    std::uint64_t collisions = 0;
-    double dissipated = 0.0;
+    LoopState st;
+    // start in separate wells at rest
+    st.x[0] = -x_min;
+    st.x[1] = x_min;
+    st.v[0] = st.v[1] = 0.0;
+    st.well[0] = -1;
+    st.well[1] = 1;
+    st.rng = RandomStream(s.seed, 0xd0ab1eULL);
+    auto state = [&]() { return st.well[0] == st.well[1] ? 1 : 0; };
+    st.current = state();
+    // Temperature samples in fine blocks of a fixed duration, merged into 20 blocks at the end: the
+    // blocks do not depend on the end time, so a restarted run with a later end time matches the
+    // uninterrupted one.
+    const double fine_block = std::max(10.0 / s.friction, 100.0 * h);
+    std::vector<Mean> fine[2];
+    std::vector<double> sojourns[2];
+    if (!s.restart_from.empty())
+      {
+        std::ifstream in(s.restart_from, std::ios::binary);
+        if (!in)
+          throw std::runtime_error("cannot open checkpoint " + s.restart_from);
+        BinaryReader get{in};
+        std::uint64_t hash = 0;
+        get(hash);
+        if (hash != hash_settings(s))
+          throw std::runtime_error("checkpoint " + s.restart_from +
+                                   " belongs to a different set-up (potential, rods, bath, step, transient, "
+                                   "hysteresis or seed differ)");
+        get(st);
+        for (int k = 0; k < 2; ++k)
+          {
+            get(fine[k]);
+            get(sojourns[k]);
+          }
+      }
+    auto write_checkpoint = [&]() {
+      std::ostringstream out(std::ios::binary);
+      BinaryWriter put{out};
+      put(hash_settings(s));
+      put(st);
+      for (int k = 0; k < 2; ++k)
+        {
+          put(fine[k]);
+          put(sojourns[k]);
+        }
+      make_directories(dir);
+      write_file_atomically(dir + "/checkpoint.bin", out.str());
+    };
 
     // Straight flight for `tau` with the collision, if any, done exactly.
     auto drift = [&](double tau) {
+      double *x = st.x, *v = st.v;
       while (tau > 0.0)
         {
           const double gap = x[1] - x[0] - s.length;
@@ -76,69 +154,95 @@ namespace granscale::particles
           const double dv = 0.5 * (1.0 + s.restitution) * approach;
           v[0] -= dv;
           v[1] += dv;
-          dissipated += 0.25 * (1.0 - s.restitution * s.restitution) * approach * approach;
-          ++collisions;
+          st.dissipated += 0.25 * (1.0 - s.restitution * s.restitution) * approach * approach;
+          ++st.collisions;
           tau -= t_hit;
         }
     };
 
-    Mean tau[2], temperature[2]; // [0]: separate wells (single occupation), [1]: same well
-    constexpr int n_blocks = 20;
-    std::vector<Mean> block_temperature[2] = {std::vector<Mean>(n_blocks), std::vector<Mean>(n_blocks)};
-    const double block_length = (s.end_time - s.transient) / n_blocks;
-    std::vector<double> sojourns[2];
-    double time = 0.0, state_since = 0.0;
-    auto state = [&]() { return well[0] == well[1] ? 1 : 0; };
-    int current = state();
-    bool counting = false; // the sojourn in progress when the transient ends is not counted
     const std::uint64_t steps = static_cast<std::uint64_t>(std::ceil(s.end_time / h));
     Progress progress("double_well", 10.0, s.quiet);
-    for (std::uint64_t step = 0; step < steps; ++step)
+    auto last_checkpoint = std::chrono::steady_clock::now();
+    for (; st.step < steps; ++st.step)
       {
+        double *x = st.x, *v = st.v;
         for (int i = 0; i < 2; ++i)
           v[i] += 0.5 * h * force(x[i]); // B
         drift(0.5 * h);                    // A
         for (int i = 0; i < 2; ++i)
-          v[i] = c1 * v[i] + c2 * rng.normal(); // O
-        drift(0.5 * h);                         // A
+          v[i] = c1 * v[i] + c2 * st.rng.normal(); // O
+        drift(0.5 * h);                            // A
         for (int i = 0; i < 2; ++i)
           v[i] += 0.5 * h * force(x[i]); // B
-        time += h;
+        st.time += h;
         for (int i = 0; i < 2; ++i)
           {
             if (x[i] < -threshold)
-              well[i] = -1;
+              st.well[i] = -1;
             else if (x[i] > threshold)
-              well[i] = 1;
+              st.well[i] = 1;
           }
         const int now_state = state();
-        if (time > s.transient)
+        if (st.time > s.transient)
           {
             // temperatures by the instantaneous state (sides of the barrier top x = 0):
             // a state with hysteresis depends on the past and would correlate with v
             const int side_state = (x[0] < 0.0) == (x[1] < 0.0) ? 1 : 0;
             const double kinetic = 0.5 * (v[0] * v[0] + v[1] * v[1]);
-            temperature[side_state].add(kinetic);
-            const int blk = std::min(n_blocks - 1, static_cast<int>((time - s.transient) / block_length));
-            block_temperature[side_state][blk].add(kinetic);
+            st.temperature[side_state].add(kinetic);
+            const std::size_t blk = static_cast<std::size_t>((st.time - s.transient) / fine_block);
+            for (auto &f : fine)
+              if (f.size() <= blk)
+                f.resize(blk + 1);
+            fine[side_state][blk].add(kinetic);
           }
-        if (now_state != current)
+        if (now_state != st.current)
           {
-            if (counting)
+            if (st.counting)
               {
-                tau[current].add(time - state_since);
-                sojourns[current].push_back(time - state_since);
+                st.tau[st.current].add(st.time - st.state_since);
+                sojourns[st.current].push_back(st.time - st.state_since);
               }
-            counting = time > s.transient;
-            current = now_state;
-            state_since = time;
+            st.counting = st.time > s.transient;
+            st.current = now_state;
+            st.state_since = st.time;
           }
-        if ((step & 0xfffff) == 0)
+        if ((st.step & 0xfffff) == 0)
           {
             char status[96];
-            std::snprintf(status, sizeof status, "t = %.4g / %.4g | %llu transitions", time, s.end_time,
-                          (unsigned long long)(tau[0].n + tau[1].n));
-            progress.update(time / s.end_time, status);
+            std::snprintf(status, sizeof status, "t = %.4g / %.4g | %llu transitions", st.time, s.end_time,
+                          (unsigned long long)(st.tau[0].n + st.tau[1].n));
+            progress.update(st.time / s.end_time, status);
+            const auto now = std::chrono::steady_clock::now();
+            if (!dir.empty() && s.checkpoint_interval > 0 &&
+                std::chrono::duration<double>(now - last_checkpoint).count() >= s.checkpoint_interval)
+              {
+                ++st.step; // the checkpoint holds the state after this step
+                write_checkpoint();
+                --st.step;
+                last_checkpoint = now;
+              }
+          }
+      }
+    if (!dir.empty())
+      write_checkpoint();
+    const double time = st.time;
+    const Mean *tau = st.tau, *temperature = st.temperature;
+    const std::uint64_t collisions = st.collisions;
+    const double dissipated = st.dissipated;
+    // 20 blocks of consecutive fine blocks
+    constexpr int n_blocks = 20;
+    std::vector<Mean> block_temperature[2];
+    for (int k = 0; k < 2; ++k)
+      {
+        block_temperature[k].assign(n_blocks, Mean());
+        const std::size_t count = fine[k].size();
+        for (std::size_t b = 0; b < count; ++b)
+          {
+            Mean &target = block_temperature[k][std::min<std::size_t>(n_blocks - 1, b * n_blocks / count)];
+            target.sum += fine[k][b].sum;
+            target.sum2 += fine[k][b].sum2;
+            target.n += fine[k][b].n;
           }
       }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -27,11 +27,16 @@ namespace granscale::particles
     double hysteresis = 0.5; ///< a rod changes well when |x| passes this fraction of the minimum position
     std::uint64_t seed = 1;
     bool quiet = false;
+    double checkpoint_interval = 600; ///< wall seconds between checkpoints (0: only at the end)
+    std::string restart_from;         ///< checkpoint to continue from (empty: start afresh)
   };
 
   /// Run; writes summary.json (tau_single, tau_double, T_single, T_double with
-  /// errors, the barriers and the seed's T_2 estimate) and output.h5 (the
-  /// sojourn durations) into `output_dir` unless it is empty.  The lifetimes
+  /// errors, the barriers and the seed's T_2 estimate), output.h5 (the
+  /// sojourn durations) and checkpoint.bin (periodically and at the end) into
+  /// `output_dir` unless it is empty.  A run restarted from a checkpoint
+  /// (`restart_from`, same set-up, any later end time) ends bit-identical to
+  /// the uninterrupted run.  The lifetimes
   /// use wells with hysteresis (a rod changes well when it passes
   /// +-hysteresis x_min), so that recrossings of the barrier top do not count
   /// as escapes; the temperatures use the instantaneous state (rods on the

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <unistd.h>
 
 using namespace granscale;
 using namespace granscale::particles;
@@ -67,4 +69,30 @@ TEST(DoubleWell, InelasticRodsAreColderInTheSameWell)
   EXPECT_GT(j.number("T_single") - j.number("T_double"),
             5 * std::hypot(j.number("T_single_error"), j.number("T_double_error")));
   EXPECT_GT(j.number("collisions"), 1000.0);
+}
+
+// A run restarted from its checkpoint with a later end time ends exactly as the uninterrupted run
+// (every summary figure bit for bit, the sojourns too); another set-up is refused.
+TEST(DoubleWell, RestartMatchesTheUninterruptedRun)
+{
+  const std::string base = testing::TempDir() + "granscale_double_well_" + std::to_string(getpid());
+  DoubleWellSettings s;
+  s.quiet = true;
+  s.end_time = 6000;
+  const JsonObject whole = run_double_well(s, base + "/whole");
+  s.end_time = 2500;
+  run_double_well(s, base + "/first");
+  s.end_time = 6000;
+  s.restart_from = base + "/first/checkpoint.bin";
+  const JsonObject continued = run_double_well(s, base + "/continued");
+  for (const char *key : {"simulated_time", "collisions", "energy_dissipated", "tau_single", "tau_single_error",
+                          "tau_double", "tau_double_error", "sojourns_single", "sojourns_double", "T_single",
+                          "T_single_error", "T_double", "T_double_error"})
+    {
+      const double a = whole.number(key), b = continued.number(key);
+      EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << key << ": " << a << " against " << b;
+    }
+  EXPECT_GT(whole.number("sojourns_single"), 10);
+  s.restitution = 0.8;
+  EXPECT_THROW(run_double_well(s, base + "/other"), std::runtime_error);
 }
