@@ -497,11 +497,14 @@ namespace granscale::app
                             "along -y is g sin(theta) (90: upright).");
           prm.leave_subsection();
           prm.enter_subsection("Floor");
-          prm.declare_entry("Kind", "vibrating", Patterns::Selection("thermal|vibrating|sinusoidal|stochastic"),
+          prm.declare_entry("Kind", "vibrating",
+                            Patterns::Selection("thermal|vibrating|vibrating_limit|sinusoidal|stochastic"),
                             "thermal: flux-weighted Maxwellian at Temperature. vibrating: the seed's zero-amplitude "
-                            "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). sinusoidal: a floor that moves, at height "
-                            "A (1 + sin(w t)), hit at the true contact. stochastic: the seed's stochastic wall, a "
-                            "thermal wall at T_w = (A w)^2 / 2.");
+                            "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). vibrating_limit: the A -> 0 limit at "
+                            "fixed A w of the moving floor (random arrival phase, the bounces on the moving floor "
+                            "resolved exactly; the seed's rule is not this limit). sinusoidal: a floor that moves, at "
+                            "height A (1 + sin(w t)), hit at the true contact. stochastic: the seed's stochastic wall, "
+                            "a thermal wall at T_w = (A w)^2 / 2.");
           prm.declare_entry("Temperature", "1", Patterns::Double(0), "T_w of a thermal floor (> 0).");
           prm.declare_entry("Amplitude", "0.1", Patterns::Double(0), "A of a vibrating or stochastic floor (> 0).");
           prm.declare_entry("Frequency", "10", Patterns::Double(0),
@@ -761,10 +764,13 @@ namespace granscale::app
             {
               check.positive("Floor/Amplitude", a);
               check.positive("Floor/Frequency", w);
-              if (kind == "vibrating" || kind == "sinusoidal")
+              if (kind == "vibrating" || kind == "sinusoidal" || kind == "vibrating_limit")
                 {
                   check.positive("Floor/Restitution", r_w);
-                  s.bottom = Wall{kind == "vibrating" ? Wall::Kind::vibrating : Wall::Kind::sinusoidal, r_w, 1.0, a, w};
+                  const Wall::Kind k = kind == "vibrating"   ? Wall::Kind::vibrating
+                                       : kind == "sinusoidal" ? Wall::Kind::sinusoidal
+                                                              : Wall::Kind::vibrating_limit;
+                  s.bottom = Wall{k, r_w, 1.0, a, w};
                 }
               else
                 s.bottom = Wall{Wall::Kind::thermal, 1.0, 0.5 * (a * w) * (a * w), 0.0, 0.0};

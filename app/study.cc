@@ -76,10 +76,13 @@ namespace granscale::app
                             : "Periodic length of the particle channel along the flow, a whole number of bump "
                               "spacings.");
       if (bed)
-        prm.declare_entry("Floor motion", "zero_amplitude", Patterns::Selection("zero_amplitude|finite_amplitude"),
-                          "A vibrating floor in the particle run: the seed's zero-amplitude rule, or a floor that "
-                          "really moves, at height A (1 + sin(w t)) (is the idealisation good enough?). The continuum "
-                          "always takes the zero-amplitude wall law.");
+        prm.declare_entry("Floor motion", "zero_amplitude",
+                          Patterns::Selection("zero_amplitude|amplitude_limit|finite_amplitude"),
+                          "A vibrating floor in the particle run: the seed's zero-amplitude rule, the A -> 0 limit "
+                          "of a moving floor at fixed A w (Floor kind vibrating_limit: flux-weighted phases and "
+                          "repeated hits), or a floor that really moves, at height A (1 + sin(w t)) (is the "
+                          "idealisation good enough?). The continuum always takes the seed's zero-amplitude wall "
+                          "law (with Boundary data = measured it gets the particles' floor flux instead).");
       prm.declare_entry("Collapse time", bed ? "1e-6" : "1e-4", Patterns::Double(0),
                         "TC model t_c of the particle run (0: off); docs/design.md.");
       prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "Temperature of the initial Maxwellian (> 0).");
@@ -218,9 +221,13 @@ namespace granscale::app
       const std::string width_entry = st.channel ? "Length" : "Width";
       p.width = check.positive(prm, "Particles/", width_entry);
       p.collapse_time = prm.get_double("Collapse time");
-      if (!st.channel && prm.get("Floor motion") == "finite_amplitude" &&
-          p.bottom.kind == particles::Wall::Kind::vibrating)
-        p.bottom.kind = particles::Wall::Kind::sinusoidal;
+      if (!st.channel && p.bottom.kind == particles::Wall::Kind::vibrating)
+        {
+          if (prm.get("Floor motion") == "finite_amplitude")
+            p.bottom.kind = particles::Wall::Kind::sinusoidal;
+          else if (prm.get("Floor motion") == "amplitude_limit")
+            p.bottom.kind = particles::Wall::Kind::vibrating_limit;
+        }
       p.initial_temperature = check.positive(prm, "Particles/", "Initial temperature");
       st.replicas = prm.get_integer("Replicas");
       parse_particle_run(prm, file, "Particles/", p);

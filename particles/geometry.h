@@ -26,8 +26,10 @@ namespace granscale::particles
       vibrating, ///< the seed's zero-amplitude wall: v_n' = -r_w v_n + (1 + r_w) A w cos(w t)
       sinusoidal, ///< a floor that really moves, at height A (1 + sin(w t)); v_n' = -r_w v_n + (1 + r_w) V_wall
                   ///< at the true contact (lower walls only)
-      bumpy       ///< fixed disks of diameter `bump_diameter` every `spacing` along axis 0, centred on the
+      bumpy,      ///< fixed disks of diameter `bump_diameter` every `spacing` along axis 0, centred on the
                   ///< face (lower walls only); v_n' = -r_w v_n along the line of centres
+      vibrating_limit ///< the A -> 0 limit at fixed A w of the sinusoidal floor: the arrival phase uniform,
+                      ///< the bounces on the moving floor resolved exactly in units of A and 1/w (lower walls)
     };
     Kind kind = Kind::flat;
     double restitution = 1.0; ///< r_w of a flat or vibrating wall
@@ -45,6 +47,15 @@ namespace granscale::particles
     static constexpr bool has_gravity = false;
     bool periodic(int) const { return true; }
   };
+
+  /// Outgoing normal velocity, in units of A w, of a particle arriving with normal speed `c` (> 0, in
+  /// units of A w) at a floor moving as A (1 + sin(w t)), in the limit A -> 0 at fixed A w (gravity
+  /// and the flight across the band the floor sweeps vanish there): the particle enters the band at
+  /// phase `phase` (uniform for a steady arrival flux) and bounces, v' - V = -r (v - V) with V the
+  /// floor's velocity at the exact contact, until it leaves the band upwards.  The flux weighting of
+  /// the phases (a floor met more often on its upstroke) and the repeated hits of a slow particle
+  /// come out of the exact dynamics.  Defined after time_to_sinusoidal_floor.
+  inline double vibrating_limit_bounce(double c, double r, double phase, int &bounces);
 
   template <int dim>
   struct WalledBox
@@ -91,6 +102,14 @@ namespace granscale::particles
           return w;
         }
       RandomStream rng(seed, 0x3a11ULL + 2 * id, hits * (dim + 2));
+      if (wall.kind == Wall::Kind::vibrating_limit)
+        {
+          const double scale = wall.amplitude * wall.frequency;
+          int bounces = 0;
+          w[k] = inward * scale *
+                 vibrating_limit_bounce(-inward * v[k] / scale, wall.restitution, 2.0 * M_PI * rng.uniform(), bounces);
+          return w;
+        }
       // flux-weighted Maxwellian: P(u) = (u/T) exp(-u^2 / 2T), u > 0
       const double u = std::sqrt(-2.0 * wall.temperature * std::log(rng.uniform()));
       const double s = std::sqrt(wall.temperature);
@@ -191,6 +210,31 @@ namespace granscale::particles
       }
     settled = false;
     return s;
+  }
+
+  inline double vibrating_limit_bounce(double c, double r, double phase, int &bounces)
+  {
+    Wall unit; // heights in A, times in 1/w, velocities in A w
+    unit.kind = Wall::Kind::sinusoidal;
+    unit.amplitude = 1.0;
+    unit.frequency = 1.0;
+    double y = 2.0, u = -c, s = phase;
+    constexpr double horizon = 1e6;
+    for (bounces = 0; bounces < 100000; ++bounces)
+      {
+        bool settled = true;
+        const double dt = time_to_sinusoidal_floor(y, u, 0.0, 0.0, unit, s, horizon, settled);
+        if (!(dt < horizon))
+          return u; // out of the band and rising: free
+        y += u * dt;
+        s += dt;
+        if (!settled)
+          continue; // the search stopped short of a contact: go on from there
+        y = 1.0 + std::sin(s);
+        const double V = std::cos(s);
+        u = V - r * (u - V);
+      }
+    return std::max(u, 1.0); // a particle held on the floor for 1e5 bounces leaves at its top speed
   }
 } // namespace granscale::particles
 

@@ -80,7 +80,9 @@ TEST(VibratedBed, EnergyAndMomentumBalance)
 // at arrival uniformly, while a moving wall is met more often on its
 // upstroke (the collision rate goes with the relative velocity, which does
 // not vanish as A -> 0 at fixed A w).  The test asserts that they differ, so
-// that a change that makes them agree is noticed.
+// that a change that makes them agree is noticed.  The `vibrating_limit`
+// floor (the bounces on the moving floor resolved in units of A and 1/w, the
+// arrival phase uniform) is the limit: it agrees with A = 0.003.
 TEST(VibratedBed, FiniteAmplitudeFloorAsAmplitudeVanishes)
 {
   const double aw = 1.0;
@@ -113,9 +115,11 @@ TEST(VibratedBed, FiniteAmplitudeFloorAsAmplitudeVanishes)
     return Mean{p / replicas, se(p, p2), t / replicas, se(t, t2)};
   };
   const Mean zero = replicate(Wall::Kind::vibrating, 0.01);
+  const Mean limit = replicate(Wall::Kind::vibrating_limit, 0.01);
   const Mean coarse = replicate(Wall::Kind::sinusoidal, 0.03);
   const Mean fine = replicate(Wall::Kind::sinusoidal, 0.003);
   for (const auto &[name, m] : {std::pair<const char *, Mean>{"seed's zero-amplitude rule, A w = 1", zero},
+                                {"the A -> 0 limit rule (vibrating_limit), A w = 1", limit},
                                 {"moving floor A = 0.03, w = 33.3", coarse},
                                 {"moving floor A = 0.003, w = 333", fine}})
     std::printf("[ measured ] %s (%d replicas): power in %.5g +- %.2g, T %.5g +- %.2g\n", name, replicas, m.power,
@@ -124,6 +128,41 @@ TEST(VibratedBed, FiniteAmplitudeFloorAsAmplitudeVanishes)
   EXPECT_LT(std::abs(coarse.temperature - fine.temperature),
             3 * std::hypot(coarse.temperature_error, fine.temperature_error));
   EXPECT_GT(std::abs(zero.power - fine.power), 5 * std::hypot(zero.power_error, fine.power_error));
+  EXPECT_LT(std::abs(limit.power - fine.power), 3 * std::hypot(limit.power_error, fine.power_error));
+  EXPECT_LT(std::abs(limit.temperature - fine.temperature),
+            3 * std::hypot(limit.temperature_error, fine.temperature_error));
+}
+
+// The limit rule on its own: an elastic floor (r_w = 1) gives back, on average over the phase, at
+// least the incoming speed (the floor only pushes); a particle much faster than the floor leaves
+// with about its speed plus 2 V cos(phase) averaged with the flux weight (c + V cos)/c, i.e. its
+// mean gain is V^2 / c to first order; a slow particle (c << V) is thrown at speeds of order V.
+TEST(Walls, VibratingLimitBounceIsTheMovingFloorsLimit)
+{
+  RandomStream rng(5, 0, 0);
+  for (double c : {0.05, 0.5, 5.0, 50.0})
+    {
+      double sum = 0, sum2 = 0;
+      const int n = 20000;
+      int most = 0;
+      for (int i = 0; i < n; ++i)
+        {
+          int bounces = 0;
+          const double u = vibrating_limit_bounce(c, 1.0, 2.0 * M_PI * rng.uniform(), bounces);
+          EXPECT_GT(u, 0.0);
+          most = std::max(most, bounces);
+          sum += u;
+          sum2 += u * u;
+        }
+      const double mean = sum / n, se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / (n - 1));
+      std::printf("[ measured ] vibrating_limit, r_w = 1, c = %g A w: mean outgoing speed %.4f +- %.4f, at most %d "
+                  "bounces\n",
+                  c, mean, se, most);
+      if (c >= 5.0)
+        EXPECT_NEAR(mean - c, 1.0 / c, 4 * se + 0.2 / (c * c)); // gain V^2/c (V = 1) to O(1/c^2)
+      else
+        EXPECT_GT(mean, 0.5); // thrown at the floor's speed scale
+    }
 }
 
 // Du-Li-Kadanoff: N rods between a thermal wall and a reflecting wall.  In
