@@ -167,6 +167,10 @@ namespace granscale::particles
           if (first >= n)
             break;
           const Node *c = &node(first);
+          // the grandchildren's lines, one level ahead: their misses overlap this level's work
+          if (4 * first + 1 < n)
+            for (int k = 0; k < 4; ++k)
+              __builtin_prefetch(&node(4 * (first + k) + 1));
           const int a = c[1].time < c[0].time ? 1 : 0;
           const int b = c[3].time < c[2].time ? 3 : 2;
           const int child = first + (c[b].time < c[a].time ? b : a);
