@@ -13,3 +13,7 @@ deal_ii_setup_target(continuum_work_precision)
 # Cost of the grid coarse-graining per window, one width against ten (prints; not a test).
 add_executable(grid_cg_cost grid_cg_cost.cc)
 target_link_libraries(grid_cg_cost PRIVATE granscale_particles granscale_coupling)
+
+# The event heap alone (prints; not a test).
+add_executable(event_queue_cost event_queue_cost.cc)
+target_link_libraries(event_queue_cost PRIVATE granscale_particles)
