@@ -206,6 +206,11 @@ namespace granscale::app
                         "Write the grid fields (density, velocity, temperature, pressure) of every width to output.h5 "
                         "/fields: production mean with block errors and the last window alone (not kept in "
                         "checkpoints: a restarted run writes the windows after its restart).");
+      prm.declare_entry("Slab fields", "false", Patterns::Bool(),
+                        "Also coarse-grain with one resolved direction: profiles across the last axis (periodic), "
+                        "averaged over the others, at every width, from flights and collisions of the production "
+                        "windows in 10 blocks; output.h5 /coarse_grained as in the walled scenes (kept in "
+                        "checkpoints).");
       prm.leave_subsection();
     }
 
@@ -671,7 +676,10 @@ namespace granscale::app
       s.cg_kernel = prm.get("Kernel");
       s.cg_cells = prm.get_integer("Cells");
       s.cg_fields = prm.get_bool("Field output");
+      s.cg_slabs = prm.get_bool("Slab fields");
       prm.leave_subsection();
+      if (s.cg_slabs && s.cg_widths.empty())
+        check.fail("Coarse graining/Slab fields", "needs at least one width in 'Coarse graining/Widths'");
       prm.enter_subsection("Statistics");
       s.cluster_cells = prm.get_integer("Cluster cells");
       s.correlation_r_min = prm.get_double("Correlation radius min");

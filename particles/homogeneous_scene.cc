@@ -5,6 +5,7 @@
 
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
+#include "coupling/slab_observer.h"
 #include "particles/field_output.h"
 #include "coupling/seed_statistics.h"
 
@@ -74,16 +75,17 @@ namespace granscale::particles
 
     std::uint64_t hash_settings(const HomogeneousSceneSettings &s)
     {
-      // identifies the physical set-up a checkpoint belongs to, and the checkpoint layout (v3: the
+      // identifies the physical set-up a checkpoint belongs to, and the checkpoint layout (v4: slab
+      // blocks; v3: the
       // seed statistics' rows with the power-law fit's columns; v2: with
       // the local pressure-tensor probes), so that an older checkpoint is refused with a message
       std::ostringstream o;
       o.precision(17);
-      o << "checkpoint v3 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
+      o << "checkpoint v4 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
         << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
         << s.correlation_r_min << ' ' << s.correlation_r_max << ' ' << s.correlation_radii << ' ' << s.cg_cells << ' '
-        << s.cg_kernel << ' ' << s.cg_widths.size();
+        << s.cg_kernel << ' ' << s.cg_slabs << ' ' << s.cg_widths.size();
       for (double w : s.cg_widths)
         o << ' ' << w;
       return text_hash(o.str());
@@ -254,13 +256,48 @@ namespace granscale::particles
             grid_ = std::make_unique<coupling::GridObserver<dim>>(g);
           }
         grid_->bins().clear();
+        // the slab blocks see the production windows only
+        particles::EventObserver<dim> *cg = grid_.get();
+        slab_block_ = -1;
+        if (s_.cg_slabs && engine_.time() >= s_.transient - 1e-12 * std::max(1.0, s_.transient))
+          {
+            make_slabs();
+            slab_block_ = coupling::block_of(slab_windows_, production_window_count(), field_block_count);
+            pair_.set(grid_.get(), slabs_[slab_block_].get());
+            cg = &pair_;
+          }
         if (recording_)
           {
-            recorder_.set_next(grid_.get());
+            recorder_.set_next(cg);
             engine_.set_observer(&recorder_);
           }
         else
-          engine_.set_observer(grid_.get());
+          engine_.set_observer(cg);
+      }
+
+      /// The slab blocks (Slab fields): periodic along the last axis, fine bins of the smallest width / 5.
+      void make_slabs()
+      {
+        if (!slabs_.empty())
+          return;
+        coupling::SlabGeometry g;
+        g.dim = dim;
+        g.axis = dim - 1;
+        g.lower = 0.0;
+        g.upper = box_[dim - 1];
+        g.periodic = true;
+        g.cross_section = 1.0;
+        for (int k = 0; k < dim - 1; ++k)
+          g.cross_section *= box_[k];
+        g.bin = *std::min_element(s_.cg_widths.begin(), s_.cg_widths.end()) / 5.0;
+        for (int b = 0; b < field_block_count; ++b)
+          slabs_.push_back(std::make_unique<coupling::SlabObserver<dim>>(g, s_.diameter));
+      }
+
+      /// Production windows of the whole run (known from its length): the blocks' assignment.
+      double production_window_count() const
+      {
+        return std::max(1.0, std::ceil((s_.end_time - s_.transient) / s_.sample_interval - 1e-9));
       }
 
       /// Reduce the window's grid fields at every width to the resolution scalars.
@@ -272,6 +309,11 @@ namespace granscale::particles
         if (s_.cg_widths.empty())
           return;
         grid_->bins().add_weight(engine_.window().duration);
+        if (slab_block_ >= 0)
+          {
+            slabs_[slab_block_]->bins().add_weight(engine_.window().duration);
+            ++slab_windows_;
+          }
         if (s_.cg_fields && engine_.time() - engine_.window().duration >=
                               s_.transient - 1e-12 * std::max(1.0, s_.transient))
           {
@@ -301,6 +343,17 @@ namespace granscale::particles
       }
 
       /// The grid fields of every width: production mean with block errors, and the last window.
+      /// /coarse_grained: the slab profiles across the last axis (production mean and block errors).
+      void write_slabs(Hdf5File &h5) const
+      {
+        if (slabs_.empty())
+          return;
+        std::vector<const coupling::SlabBins *> blocks;
+        for (const auto &b : slabs_)
+          blocks.push_back(&b->bins());
+        write_slab_fields(h5, blocks, s_.cg_kernel, s_.cg_widths);
+      }
+
       void write_fields(Hdf5File &h5) const
       {
         if (field_blocks_.empty() || !last_window_)
@@ -708,6 +761,7 @@ namespace granscale::particles
         if constexpr (Observed)
           {
             write_fields(h5);
+            write_slabs(h5);
             if (s_.event_log)
               write_event_log(dir_ + "/events.h5", recorder_.log(),
                               EventLogHeader{s_.scene, dim, box_[dim - 1], 1.0, s_.diameter, true});
@@ -762,6 +816,12 @@ namespace granscale::particles
         statistics_.for_each_vector(put_vector);
         put_vector(resolution_);
         put_vector(probes_);
+        put_vector(std::vector<double>{double(slabs_.size()), slab_windows_});
+        for (const auto &o : slabs_)
+          {
+            put_vector(o->bins().data());
+            put_vector(std::vector<double>{o->bins().weight()});
+          }
         engine_.save(out);
         write_file_atomically(dir_ + "/checkpoint.bin", out.str());
       }
@@ -800,6 +860,26 @@ namespace granscale::particles
         statistics_.for_each_vector(get_vector);
         get_vector(resolution_);
         get_vector(probes_);
+        {
+          std::vector<double> head;
+          get_vector(head);
+          if (head.size() != 2)
+            throw std::runtime_error("checkpoint " + path + " is corrupt (slab blocks)");
+          slab_windows_ = head[1];
+          for (std::size_t b = 0; b < std::size_t(head[0]); ++b)
+            {
+              std::vector<double> data, weight;
+              get_vector(data);
+              get_vector(weight);
+              if constexpr (Observed)
+                {
+                  make_slabs();
+                  if (b >= slabs_.size())
+                    throw std::runtime_error("checkpoint " + path + " has more slab blocks than the set-up");
+                  slabs_[b]->bins().restore(data, weight.empty() ? 0.0 : weight[0]);
+                }
+            }
+        }
         if (!in)
           throw std::runtime_error("checkpoint " + path + " is truncated");
         engine_.load(in);
@@ -816,6 +896,10 @@ namespace granscale::particles
       std::vector<double> probes_;     ///< per sample, width and probe: the local pressure tensor (dim x dim)
       std::vector<coupling::GridBins> field_blocks_;  ///< Coarse graining/Field output: blocks of windows
       std::unique_ptr<coupling::GridBins> last_window_;
+      std::vector<std::unique_ptr<coupling::SlabObserver<dim>>> slabs_; ///< Slab fields: blocks of production
+      double slab_windows_ = 0;
+      int slab_block_ = -1;
+      particles::ObserverPair<dim> pair_;
       double field_windows_ = 0;
       coupling::EventRecorder<dim> recorder_; ///< Run/Event log: the production windows' events
       bool recording_ = false;

@@ -58,6 +58,7 @@ namespace granscale::particles
     std::string cg_kernel = "gaussian";
     int cg_cells = 0;                   ///< cells per side of the grid; 0: box / (smallest width / 2)
     bool cg_fields = false;             ///< write the grid fields (production mean, block errors, last window)
+    bool cg_slabs = false;              ///< slab profiles across the last axis (production, 10 blocks)
     bool event_log = false;             ///< record the production windows' events in events.h5 (granscale cg)
   };
 

@@ -25,4 +25,40 @@ namespace granscale::particles
     /// Wall hit on wall `axis_code` (2k lower, 2k+1 upper face of axis k): particle at x, impulse dp.
     virtual void wall_hit(const Vec<dim> &x, int axis_code, const Vec<dim> &dp) = 0;
   };
+
+  /// Forwards every report to two observers (either may be null): one engine slot, two consumers.
+  template <int dim>
+  class ObserverPair : public EventObserver<dim>
+  {
+  public:
+    void set(EventObserver<dim> *first, EventObserver<dim> *second)
+    {
+      first_ = first;
+      second_ = second;
+    }
+    void flight(const Vec<dim> &x0, const Vec<dim> &v0, const Vec<dim> &a, double dt) override
+    {
+      if (first_)
+        first_->flight(x0, v0, a, dt);
+      if (second_)
+        second_->flight(x0, v0, a, dt);
+    }
+    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i) override
+    {
+      if (first_)
+        first_->collision(x_i, r_ij, dp_i);
+      if (second_)
+        second_->collision(x_i, r_ij, dp_i);
+    }
+    void wall_hit(const Vec<dim> &x, int axis_code, const Vec<dim> &dp) override
+    {
+      if (first_)
+        first_->wall_hit(x, axis_code, dp);
+      if (second_)
+        second_->wall_hit(x, axis_code, dp);
+    }
+
+  private:
+    EventObserver<dim> *first_ = nullptr, *second_ = nullptr;
+  };
 } // namespace granscale::particles

@@ -884,3 +884,53 @@ end
   EXPECT_EQ(big.exit_code, 2);
   EXPECT_NE(big.stderr_text.find("Cluster box size"), std::string::npos) << big.stderr_text;
 }
+
+// Slab fields of a homogeneous scene (Coarse graining/Slab fields: one resolved direction, periodic):
+// at every width the profile integrates to N, and its collisional pressure averaged across the box is
+// the run's own collisional pressure (the virial over the production windows).
+TEST_F(Study, HomogeneousSlabFieldsKeepTheSumRules)
+{
+  const std::string prm = write_prm("hom_slab.prm", driven_disks(400, "0.8", "45", "  set Sample interval = 1\n",
+                                                                 "  set Widths = 1, 4\n  set Slab fields = true\n"));
+  const auto r = run("run " + prm + " --output " + dir() + "hom_slab");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("hom_slab");
+  const granscale::Hdf5Reader h5(dir() + "hom_slab/output.h5");
+  const double box = h5.attribute("/", "box_length");
+  for (const char *w : {"w0", "w1"})
+    {
+      const std::string g = std::string("/coarse_grained/") + w;
+      const auto y = h5.read(g + "/y"), n = h5.read(g + "/density"), pc = h5.read(g + "/pressure_collisional");
+      ASSERT_GT(y.size(), 10u);
+      const double dy = y[1] - y[0];
+      double mass = 0, p = 0;
+      for (std::size_t i = 0; i < y.size(); ++i)
+        {
+          mass += n[i] * dy * box;
+          p += pc[i] * dy / box;
+        }
+      std::printf("[ measured ] slab fields %s: mass %.10f (N = 400), mean collisional pressure %.8f (run %.8f)\n", w,
+                  mass, p, s.get<double>("pressure_collisional"));
+      EXPECT_NEAR(mass, 400.0, 1e-9 * 400);
+      EXPECT_NEAR(p, s.get<double>("pressure_collisional"), 1e-9 * s.get<double>("pressure_collisional"));
+    }
+}
+
+// The slab blocks are kept in the homogeneous checkpoint: a run restarted half way has the
+// uninterrupted run's slab profiles (means; the block errors depend on the blocks' assignment,
+// which follows each part's own end time).
+TEST_F(Study, HomogeneousSlabFieldsSurviveARestart)
+{
+  const std::string cg = "  set Widths = 2\n  set Slab fields = true\n";
+  const std::string whole = write_prm("slab_whole.prm", driven_disks(200, "0.8", "30", "", cg));
+  ASSERT_EQ(run("run " + whole + " --output " + dir() + "slab_whole").exit_code, 0);
+  const std::string first = write_prm("slab_first.prm", driven_disks(200, "0.8", "15", "", cg));
+  ASSERT_EQ(run("run " + first + " --output " + dir() + "slab_first").exit_code, 0);
+  const std::string rest = write_prm(
+    "slab_rest.prm", driven_disks(200, "0.8", "30", "  set Restart from = " + dir() + "slab_first/checkpoint.bin\n", cg));
+  const auto r = run("run " + rest + " --output " + dir() + "slab_rest");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const granscale::Hdf5Reader a(dir() + "slab_whole/output.h5"), b(dir() + "slab_rest/output.h5");
+  for (const char *field : {"density", "pressure_collisional", "pressure_kinetic", "temperature"})
+    expect_same_dataset(a, b, std::string("/coarse_grained/w0/") + field, 1e-12);
+}
