@@ -99,7 +99,7 @@ namespace granscale::app
       std::vector<const coupling::GridBins *> bins;
       for (const auto &b : blocks)
         bins.push_back(&b->bins());
-      particles::write_grid_fields(out, bins, last.bins(), s.cg_kernel, s.cg_widths, h.height);
+      particles::write_grid_fields(out, bins, &last.bins(), s.cg_kernel, s.cg_widths, h.height);
     }
 
     template <int dim>
@@ -131,6 +131,29 @@ namespace granscale::app
       for (const auto &b : blocks)
         bins.push_back(&b->bins());
       particles::write_slab_fields(out, bins, s.cg_kernel, s.cg_widths);
+      if constexpr (dim >= 2)
+        if (s.cg_grid > 0)
+          {
+            // the grid across the walls, as the scene makes it (square cross-section in 3D)
+            const double width = dim == 2 ? h.cross_section : std::sqrt(h.cross_section);
+            const coupling::GridGeometry g = coupling::walled_grid_geometry(
+              dim, h.height, width, blocks.front()->bins().geometry().padding, s.cg_grid);
+            coupling::check_grid_widths(g, coupling::kernel_kind_from_name(s.cg_kernel), s.cg_widths);
+            std::vector<std::unique_ptr<coupling::GridWallObserver<dim>>> grids;
+            for (int b = 0; b < s.cg_blocks; ++b)
+              grids.push_back(std::make_unique<coupling::GridWallObserver<dim>>(g, h.diameter, dim - 1));
+            const std::size_t windows = log.window_count();
+            for (std::size_t w = 0; w < windows; ++w)
+              {
+                const int b = coupling::block_of(double(w), double(windows), s.cg_blocks);
+                coupling::replay_window<dim>(log, w, *grids[b]);
+                grids[b]->bins().add_weight(log.duration(w));
+              }
+            std::vector<const coupling::GridBins *> grid_bins;
+            for (const auto &b : grids)
+              grid_bins.push_back(&b->bins());
+            particles::write_grid_fields(out, grid_bins, nullptr, s.cg_kernel, s.cg_widths, width);
+          }
     }
     /// A path from the parameter file, relative to the file's directory unless absolute.
     std::string relative_to(const std::string &file, const std::string &path)
@@ -302,6 +325,22 @@ namespace granscale::app
                              ")");
         if (h.dim < 2)
           throw InputError(file + ": entry 'Event log': a periodic log in dimension 1 cannot be put on a grid");
+      }
+    if (!log_file.empty() && !h.periodic && s.cg_grid > 0)
+      {
+        if (h.dim < 2)
+          throw InputError(file + ": entry 'Coarse graining/Grid cell size': the log is of a 1D scene, which has "
+                                  "its slabs only");
+        const double width = h.dim == 2 ? h.cross_section : std::sqrt(h.cross_section);
+        try
+          {
+            coupling::check_grid_widths(coupling::walled_grid_geometry(h.dim, h.height, width, 0.0, s.cg_grid),
+                                        coupling::kernel_kind_from_name(s.cg_kernel), s.cg_widths);
+          }
+        catch (const std::invalid_argument &e)
+          {
+            throw InputError(file + ": " + e.what());
+          }
       }
     const double first_time = prm.get_double("First time");
     write_parameters(prm, file, dir);

@@ -310,6 +310,10 @@ namespace granscale::app
                         "kernel of variance w^2 + bin^2/6.");
       prm.declare_entry("Blocks", "10", Patterns::Integer(2, 1000),
                         "Blocks of production windows for the standard errors of the fields (2 to 1000).");
+      prm.declare_entry("Grid cell size", "0", Patterns::Double(0),
+                        "Also coarse-grain on a grid, every direction resolved (dimensions 2 and 3): the cell side "
+                        "(at most the smallest width / 2 for 1 % resolution); 0: off. The grid extends beyond the "
+                        "walls by the widest kernel's reach; output.h5 /fields (mean, block errors, traction).");
       prm.leave_subsection();
     }
 
@@ -334,7 +338,12 @@ namespace granscale::app
       s.cg_kernel = prm.get("Kernel");
       s.cg_bin = prm.get_double("Bin");
       s.cg_blocks = prm.get_integer("Blocks");
+      s.cg_grid = prm.get_double("Grid cell size");
       prm.leave_subsection();
+      if (s.cg_grid > 0 && s.cg_widths.empty())
+        check.fail("Coarse graining/Grid cell size", "needs at least one width in 'Coarse graining/Widths'");
+      if (s.cg_grid > 0 && s.dimension < 2)
+        check.fail("Coarse graining/Grid cell size", "needs dimension 2 or 3 (a 1D scene has its slabs)");
     }
 
     void parse_walled_run(ParameterHandler &prm, const Checker &check, particles::WalledSceneSettings &s)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace granscale::coupling
 {
@@ -37,9 +38,15 @@ namespace granscale::coupling
     std::size_t i = 0;
     for (int k = g_.dim - 1; k >= 0; --k)
       {
-        long ck = c[k] % g_.cells[k];
-        if (ck < 0)
-          ck += g_.cells[k];
+        long ck = c[k];
+        if (g_.periodic[k])
+          {
+            ck %= g_.cells[k];
+            if (ck < 0)
+              ck += g_.cells[k];
+          }
+        else
+          ck = std::clamp<long>(ck, 0, g_.cells[k] - 1);
         i = i * g_.cells[k] + std::size_t(ck);
       }
     return i;
@@ -55,15 +62,16 @@ namespace granscale::coupling
     double next[3], step[3];
     for (int k = 0; k < dim; ++k)
       {
-        c[k] = long(std::floor(x0[k] / h_[k]));
+        const double u = x0[k] - g_.lower[k];
+        c[k] = long(std::floor(u / h_[k]));
         if (d[k] > 0)
           {
-            next[k] = ((c[k] + 1) * h_[k] - x0[k]) / d[k];
+            next[k] = ((c[k] + 1) * h_[k] - u) / d[k];
             step[k] = h_[k] / d[k];
           }
         else if (d[k] < 0)
           {
-            next[k] = (c[k] * h_[k] - x0[k]) / d[k];
+            next[k] = (c[k] * h_[k] - u) / d[k];
             step[k] = -h_[k] / d[k];
           }
         else
@@ -108,6 +116,89 @@ namespace granscale::coupling
     });
   }
 
+  void GridBins::add_flight(const double *x0, const double *v, const double *a, double dt)
+  {
+    if (!(dt > 0))
+      return;
+    const int d = g_.dim, nc = components();
+    // the times at which the flight crosses a cell face, per axis
+    std::vector<double> times = {0.0, dt};
+    for (int k = 0; k < d; ++k)
+      {
+        const double u0 = x0[k] - g_.lower[k], vk = v[k], ak = a[k], h = h_[k];
+        auto position = [&](double t) { return u0 + vk * t + 0.5 * ak * t * t; };
+        // monotone pieces: split at the apex
+        double cuts[3] = {0.0, dt, dt};
+        int pieces = 1;
+        if (ak != 0.0)
+          {
+            const double apex = -vk / ak;
+            if (apex > 0.0 && apex < dt)
+              {
+                cuts[1] = apex;
+                pieces = 2;
+                times.push_back(apex);
+              }
+          }
+        for (int piece = 0; piece < pieces; ++piece)
+          {
+            const double ta = cuts[piece], tb = cuts[piece + 1];
+            const double ua = position(ta), ub = position(tb);
+            const double lo = std::min(ua, ub), hi = std::max(ua, ub);
+            for (long m = long(std::floor(lo / h)) + 1; m * h < hi; ++m)
+              {
+                // u(t) = m h on [ta, tb]: the root of the quadratic in this monotone piece
+                const double c = u0 - m * h;
+                double t;
+                if (ak == 0.0)
+                  t = -c / vk;
+                else
+                  {
+                    const double disc = std::max(0.0, vk * vk - 2.0 * ak * c);
+                    const double q = -0.5 * (vk + (vk >= 0 ? 1.0 : -1.0) * std::sqrt(disc));
+                    const double r1 = q / (0.5 * ak), r2 = q != 0.0 ? c / q : r1;
+                    const double mid = 0.5 * (ta + tb);
+                    t = std::abs(r1 - mid) <= std::abs(r2 - mid) ? r1 : r2;
+                  }
+                times.push_back(std::clamp(t, ta, tb));
+              }
+          }
+      }
+    std::sort(times.begin(), times.end());
+    for (std::size_t p = 0; p + 1 < times.size(); ++p)
+      {
+        const double t1 = times[p], t2 = times[p + 1];
+        if (!(t2 > t1))
+          continue;
+        const double tm = 0.5 * (t1 + t2);
+        long c[3] = {0, 0, 0};
+        for (int k = 0; k < d; ++k)
+          c[k] = long(std::floor((x0[k] - g_.lower[k] + v[k] * tm + 0.5 * a[k] * tm * tm) / h_[k]));
+        double *b = &data_[index(c) * nc];
+        const double i0 = t2 - t1, i1 = 0.5 * (t2 * t2 - t1 * t1), i2 = (t2 * t2 * t2 - t1 * t1 * t1) / 3.0;
+        b[0] += i0;
+        for (int e = 0; e < d; ++e)
+          {
+            b[1 + e] += v[e] * i0 + a[e] * i1;
+            for (int f = 0; f < d; ++f)
+              b[1 + d + e * d + f] += v[e] * v[f] * i0 + (v[e] * a[f] + a[e] * v[f]) * i1 + a[e] * a[f] * i2;
+          }
+      }
+  }
+
+  void GridBins::add_wall_hit(const double *x_c, const double *dp)
+  {
+    if (!g_.walls())
+      throw std::invalid_argument("GridBins::add_wall_hit: a grid without walls");
+    const int d = g_.dim, nc = components(), off = 1 + d + 2 * d * d;
+    long c[3] = {0, 0, 0};
+    for (int k = 0; k < d; ++k)
+      c[k] = long(std::floor((x_c[k] - g_.lower[k]) / h_[k]));
+    double *b = &data_[index(c) * nc + off];
+    for (int k = 0; k < d; ++k)
+      b[k] += dp[k];
+  }
+
   void GridBins::add_collision(const double *x_i, const double *r_ij, const double *dp)
   {
     const int d = g_.dim, nc = components(), off = 1 + d + d * d;
@@ -130,6 +221,15 @@ namespace granscale::coupling
     for (std::size_t i = 0; i < data_.size(); ++i)
       data_[i] += other.data_[i];
     weight_ += other.weight_;
+  }
+
+  void GridBins::restore(const std::vector<double> &data, double weight)
+  {
+    if (data.size() != data_.size())
+      throw std::invalid_argument("GridBins::restore: " + std::to_string(data.size()) + " values for a grid of " +
+                                  std::to_string(data_.size()));
+    data_ = data;
+    weight_ = weight;
   }
 
   void GridBins::clear()
@@ -192,7 +292,7 @@ namespace granscale::coupling
     {
       const int n = g.cells[axis];
       const double h = g.box[axis] / n;
-      if (kernel.support() > 0.5 * g.box[axis])
+      if (g.periodic[axis] && kernel.support() > 0.5 * g.box[axis])
         throw std::invalid_argument("kernel support exceeds half the box: use a smaller width");
       const int reach = int(std::ceil(kernel.support() / h + 0.5));
       std::vector<double> weight(2 * reach + 1);
@@ -249,10 +349,20 @@ namespace granscale::coupling
                 }
               if (!any)
                 continue;
-              // padded position p is output cell p - reach (mod n)
+              // padded position p is output cell p - reach (mod n on periodic axes; beyond a walled
+              // grid's ends nothing is kept: its padding must hold the kernels' reach)
+              const bool periodic = g.periodic[axis];
               for (int p = 0; p < n + 2 * reach; ++p)
                 {
-                  const int q = ((p - reach) % n + n) % n;
+                  int q = p - reach;
+                  if (periodic)
+                    q = (q % n + n) % n;
+                  else if (q < 0 || q >= n)
+                    {
+                      for (int c = 0; c < nc; ++c)
+                        padded[std::size_t(p) * nc + c] = 0.0;
+                      continue;
+                    }
                   double *out = &field[(base + std::size_t(q) * stride) * nc];
                   double *from = &padded[std::size_t(p) * nc];
                   for (int c = 0; c < nc; ++c)
@@ -276,8 +386,12 @@ namespace granscale::coupling
             return convolve_components<6>(field, nc, g, kernel);
           case 11: // 2D, all components
             return convolve_components<11>(field, nc, g, kernel);
+          case 13: // 2D with walls
+            return convolve_components<13>(field, nc, g, kernel);
           case 22: // 3D, all components
             return convolve_components<22>(field, nc, g, kernel);
+          case 25: // 3D with walls
+            return convolve_components<25>(field, nc, g, kernel);
           default:
             return convolve_components<0>(field, nc, g, kernel);
         }
@@ -306,6 +420,9 @@ namespace granscale::coupling
     f.collisional.assign(cells * d * d, 0.0);
     f.pressure.assign(cells, 0.0);
     f.temperature.assign(cells, 0.0);
+    const bool walls = g.walls();
+    if (walls)
+      f.traction.assign(cells * d, 0.0);
     for (std::size_t k = 0; k < cells; ++k)
       {
         const double *s = &field[k * nc];
@@ -315,6 +432,9 @@ namespace granscale::coupling
         f.density[k] = rho;
         f.pressure[k] = (tk + tc) / d;
         f.temperature[k] = rho > 0 ? tk / (d * rho) : 0.0;
+        if (walls)
+          for (int a = 0; a < d; ++a)
+            f.traction[k * d + a] = s[1 + d + 2 * d * d + a] * norm;
       }
     return f;
   }

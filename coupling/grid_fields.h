@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace granscale::coupling
@@ -19,8 +21,19 @@ namespace granscale::coupling
   struct GridGeometry
   {
     int dim = 2;
-    std::array<double, 3> box{{1.0, 1.0, 1.0}};
+    std::array<double, 3> box{{1.0, 1.0, 1.0}}; ///< extent of the grid per axis
     std::array<int, 3> cells{{1, 1, 1}};
+    /// Periodic per axis; a walled axis is not (its grid should extend beyond the walls by the
+    /// largest kernel support, so that smoothing loses nothing: `lower` < 0 and box > the height).
+    std::array<bool, 3> periodic{{true, true, true}};
+    std::array<double, 3> lower{{0.0, 0.0, 0.0}}; ///< grid origin per axis
+    bool walls() const
+    {
+      for (int k = 0; k < dim; ++k)
+        if (!periodic[k])
+          return true;
+      return false;
+    }
   };
 
   class GridBins
@@ -29,6 +42,13 @@ namespace granscale::coupling
     explicit GridBins(const GridGeometry &g);
     /// Straight flight from x0 with velocity v for dt (periodic).
     void add_flight(const double *x0, const double *v, double dt);
+    /// Flight under the constant acceleration a (walled scenes): split at every cell face it crosses
+    /// (roots of the quadratic per axis, monotone pieces split at the apex), with the exact time
+    /// integrals of 1, v and v (x) v in each piece.
+    void add_flight(const double *x0, const double *v, const double *a, double dt);
+    /// Wall hit (grids with walls): the impulse dp given to the particle at the contact point x_c,
+    /// booked as boundary traction.
+    void add_wall_hit(const double *x_c, const double *dp);
     /// Collision at contact: particle i at x_i, r_ij = x_i - x_j, impulse dp on i.
     void add_collision(const double *x_i, const double *r_ij, const double *dp);
     void add_weight(double w) { weight_ += w; }
@@ -36,12 +56,15 @@ namespace granscale::coupling
     void accumulate(const GridBins &other);
     /// Empty the cells and the weight (a new window).
     void clear();
+    /// Replace the sums and the weight (a checkpoint's); std::invalid_argument for a wrong size.
+    void restore(const std::vector<double> &data, double weight);
     /// The same sums on cells merged by factor[k] along each axis (cells[k] divisible by it).
     GridBins coarsened(const std::array<int, 3> &factor) const;
 
     const GridGeometry &geometry() const { return g_; }
     std::size_t size() const { return cells_; }
-    int components() const { return 1 + g_.dim + 2 * g_.dim * g_.dim; }
+    /// mass, momentum[d], sum v (x) v [d x d], collisional [d x d], and with walls traction [d]
+    int components() const { return 1 + g_.dim + 2 * g_.dim * g_.dim + (g_.walls() ? g_.dim : 0); }
     const std::vector<double> &data() const { return data_; }
     double weight() const { return weight_; }
     double cell_volume() const;
@@ -68,7 +91,45 @@ namespace granscale::coupling
     std::vector<double> collisional; ///< cells x dim x dim
     std::vector<double> pressure;    ///< (tr kinetic + tr collisional) / dim
     std::vector<double> temperature; ///< tr kinetic / (dim rho)
+    std::vector<double> traction;    ///< cells x dim, grids with walls only: the walls' force density
   };
+
+  /// The grid of a walled scene: walls across the last axis at 0 and `height`, periodic sides of
+  /// `width`, cells of about `cell` (a whole number along each periodic side), extended beyond each
+  /// wall by `padding` (at least the widest kernel's support: then smoothing loses nothing).
+  inline GridGeometry walled_grid_geometry(int dim, double height, double width, double padding, double cell)
+  {
+    GridGeometry g;
+    g.dim = dim;
+    for (int k = 0; k < dim; ++k)
+      if (k == dim - 1)
+        {
+          g.cells[k] = std::max(1, int(std::ceil((height + 2.0 * padding) / cell)));
+          g.box[k] = g.cells[k] * cell;
+          g.lower[k] = -padding;
+          g.periodic[k] = false;
+        }
+      else
+        {
+          g.cells[k] = std::max(1, int(std::lround(width / cell)));
+          g.box[k] = width;
+        }
+    return g;
+  }
+
+  /// Throws std::invalid_argument naming 'Coarse graining/Widths' unless every kernel's support is
+  /// within half of each periodic side of the grid (the convolution wraps once at most).
+  inline void check_grid_widths(const GridGeometry &g, KernelKind kind, const std::vector<double> &widths)
+  {
+    for (int k = 0; k < g.dim; ++k)
+      if (g.periodic[k])
+        for (double w : widths)
+          if (!(w > 0) || Kernel(kind, w).support() > 0.5 * g.box[k])
+            throw std::invalid_argument(
+              "entry 'Coarse graining/Widths' has " + std::to_string(w) + ", whose kernel support " +
+              std::to_string(w > 0 ? Kernel(kind, w).support() : 0.0) + " exceeds half the periodic side " +
+              std::to_string(g.box[k]) + " of the grid (use smaller widths or a wider box)");
+  }
 
   /// The default cells per side of a periodic box for kernels from `w_min` on: cells of at most
   /// w_min / 2, at most 512 per side, a multiple of 16 (so that wide kernels can merge cells).

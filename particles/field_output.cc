@@ -21,26 +21,46 @@ namespace granscale::particles
       return blocks;
     }
 
-    /// Standard error of the mean over the blocks' fields, point by point (NaN for fewer than 2).
+    /// Standard error of the weighted mean over the blocks' fields, point by point (NaN for fewer
+    /// than 2): with block weights w_b (their durations), W = sum w_b and the weighted mean m,
+    ///   se^2 = nb / (nb - 1) sum_b (w_b / W)^2 (x_b - m)^2,
+    /// the usual block error when the blocks are equal, and right when they are not (a last short
+    /// block, or a run continued from a checkpoint with a later end time, which adds its windows to
+    /// blocks that already hold some).
     template <class Fields>
-    std::vector<double> block_error(const std::vector<Fields> &blocks, std::vector<double> Fields::*member)
+    std::vector<double> block_error(const std::vector<Fields> &blocks, const std::vector<double> &weights,
+                                    std::vector<double> Fields::*member)
     {
       const std::size_t size = blocks.empty() ? 0 : (blocks[0].*member).size();
       std::vector<double> err(size, std::numeric_limits<double>::quiet_NaN());
       const double nb = double(blocks.size());
+      double total = 0;
+      for (double w : weights)
+        total += w;
       if (blocks.size() > 1)
         for (std::size_t q = 0; q < size; ++q)
           {
-            double s1 = 0, s2 = 0;
-            for (const auto &b : blocks)
+            double m = 0;
+            for (std::size_t b = 0; b < blocks.size(); ++b)
+              m += weights[b] / total * (blocks[b].*member)[q];
+            double s2 = 0;
+            for (std::size_t b = 0; b < blocks.size(); ++b)
               {
-                s1 += (b.*member)[q];
-                s2 += (b.*member)[q] * (b.*member)[q];
+                const double d = weights[b] / total * ((blocks[b].*member)[q] - m);
+                s2 += d * d;
               }
-            const double mu = s1 / nb;
-            err[q] = std::sqrt(std::max(0.0, s2 / nb - mu * mu) / (nb - 1));
+            err[q] = std::sqrt(s2 * nb / (nb - 1));
           }
       return err;
+    }
+
+    template <class Bins>
+    std::vector<double> weights_of(const std::vector<const Bins *> &blocks)
+    {
+      std::vector<double> w;
+      for (const auto *b : blocks)
+        w.push_back(b->weight());
+      return w;
     }
   } // namespace
 
@@ -76,7 +96,7 @@ namespace granscale::particles
         auto field = [&](const std::string &name, const std::vector<double> &m,
                          std::vector<double> coupling::SlabFields::*member) {
           h5.write(group + "/" + name, m);
-          h5.write(group + "/" + name + "_error", block_error(fields, member));
+          h5.write(group + "/" + name + "_error", block_error(fields, weights_of(blocks), member));
         };
         field("density", mean.density, &coupling::SlabFields::density);
         field("temperature", mean.temperature, &coupling::SlabFields::temperature);
@@ -90,7 +110,7 @@ namespace granscale::particles
   }
 
   void write_grid_fields(Hdf5File &h5, const std::vector<const coupling::GridBins *> &all,
-                         const coupling::GridBins &last, const std::string &kernel, const std::vector<double> &widths,
+                         const coupling::GridBins *last, const std::string &kernel, const std::vector<double> &widths,
                          double box_length)
   {
     const auto blocks = weighted(all);
@@ -102,6 +122,16 @@ namespace granscale::particles
     for (const auto *b : blocks)
       total.accumulate(*b);
     h5.write("/fields/widths", widths);
+    {
+      const coupling::GridGeometry &g = blocks[0]->geometry();
+      std::vector<double> lower(g.lower.begin(), g.lower.begin() + dim), extent(g.box.begin(), g.box.begin() + dim),
+        periodic(dim);
+      for (int k = 0; k < dim; ++k)
+        periodic[k] = g.periodic[k] ? 1.0 : 0.0;
+      h5.write("/fields/lower", lower);
+      h5.write("/fields/extent", extent);
+      h5.write("/fields/periodic", periodic);
+    }
     h5.attribute("/fields", "kernel", kernel);
     h5.attribute("/fields", "box_length", box_length);
     h5.attribute("/fields", "description",
@@ -112,7 +142,7 @@ namespace granscale::particles
         const double w = widths[iw];
         const std::string g = "/fields/w" + std::to_string(iw);
         const coupling::GridFields mean = coupling::smooth_grid(total, kind, w);
-        const coupling::GridFields final_window = coupling::smooth_grid(last, kind, w);
+        const coupling::GridFields final_window = last ? coupling::smooth_grid(*last, kind, w) : coupling::GridFields();
         std::vector<coupling::GridFields> fields;
         for (const auto *b : blocks)
           fields.push_back(coupling::smooth_grid(*b, kind, w));
@@ -121,13 +151,16 @@ namespace granscale::particles
         h5.attribute(g, "width", w);
         const auto field = [&](const std::string &name, std::vector<double> coupling::GridFields::*member) {
           h5.write(g + "/" + name, mean.*member);
-          h5.write(g + "/" + name + "_error", block_error(fields, member));
-          h5.write(g + "/last_" + name, final_window.*member);
+          h5.write(g + "/" + name + "_error", block_error(fields, weights_of(blocks), member));
+          if (last)
+            h5.write(g + "/last_" + name, final_window.*member);
         };
         field("density", &coupling::GridFields::density);
         field("velocity", &coupling::GridFields::velocity);
         field("temperature", &coupling::GridFields::temperature);
         field("pressure", &coupling::GridFields::pressure);
+        if (!mean.traction.empty())
+          field("traction", &coupling::GridFields::traction);
       }
   }
 

@@ -24,9 +24,10 @@ namespace granscale::particles
   void write_slab_fields(Hdf5File &h5, const std::vector<const coupling::SlabBins *> &blocks, const std::string &kernel,
                          const std::vector<double> &widths);
 
-  /// /fields of grid `blocks` (mean and block error) and of the `last` window, at every width.
+  /// /fields of grid `blocks` (mean and block error) and of the `last` window (if not null), at every
+  /// width; with walls also the traction.
   void write_grid_fields(Hdf5File &h5, const std::vector<const coupling::GridBins *> &blocks,
-                         const coupling::GridBins &last, const std::string &kernel, const std::vector<double> &widths,
+                         const coupling::GridBins *last, const std::string &kernel, const std::vector<double> &widths,
                          double box_length);
 
   /// A snapshot of positions and velocities (snapshot_NNNNNN.h5, docs/outputs.md), written by every

@@ -361,7 +361,7 @@ namespace granscale::particles
         std::vector<const coupling::GridBins *> blocks;
         for (const auto &b : field_blocks_)
           blocks.push_back(&b);
-        write_grid_fields(h5, blocks, *last_window_, s_.cg_kernel, s_.cg_widths, box_[0]);
+        write_grid_fields(h5, blocks, last_window_.get(), s_.cg_kernel, s_.cg_widths, box_[0]);
       }
 
       static constexpr int field_block_count = 10;

@@ -3,6 +3,7 @@
 #include "particles/walled_scene.h"
 
 #include "coupling/event_log.h"
+#include "coupling/grid_observer.h"
 #include "coupling/slab_observer.h"
 #include "coupling/seed_statistics.h"
 #include "particles/field_output.h"
@@ -84,7 +85,11 @@ namespace granscale::particles
               if (in_production_)
                 {
                   if (current_block_ >= 0)
-                    cg_[current_block_]->bins().add_weight(engine_.window().duration);
+                    {
+                      cg_[current_block_]->bins().add_weight(engine_.window().duration);
+                      if (!grids_.empty())
+                        grids_[current_block_]->bins().add_weight(engine_.window().duration);
+                    }
                   if (s_.event_log)
                     recorder_.end_window(engine_.window().duration);
                 }
@@ -129,6 +134,16 @@ namespace granscale::particles
                                          coupling::kernel_kind_from_name(s_.cg_kernel), s_.cg_bin);
         for (int b = 0; b < s_.cg_blocks; ++b)
           cg_.push_back(std::make_unique<coupling::SlabObserver<dim>>(g, s_.diameter));
+        if (s_.cg_grid > 0 && dim >= 2)
+          {
+            // the grid: cells of about cg_grid, extended beyond the walls by the slabs' padding (the
+            // widest kernel's support and a diameter)
+            const coupling::GridGeometry grid =
+              coupling::walled_grid_geometry(dim, s_.height, s_.width, g.padding, s_.cg_grid);
+            coupling::check_grid_widths(grid, coupling::kernel_kind_from_name(s_.cg_kernel), s_.cg_widths);
+            for (int b = 0; b < s_.cg_blocks; ++b)
+              grids_.push_back(std::make_unique<coupling::GridWallObserver<dim>>(grid, s_.diameter, axis));
+          }
       }
 
       /// Observe the coming window with the observer of its block (none during the transient).
@@ -150,6 +165,11 @@ namespace granscale::particles
             const int block = coupling::block_of(production_index_, production_windows_, s_.cg_blocks);
             current_block_ = block;
             observer = cg_[block].get();
+            if (!grids_.empty())
+              {
+                pair_.set(cg_[block].get(), grids_[block].get());
+                observer = &pair_;
+              }
           }
         ++production_index_;
         if (s_.event_log)
@@ -166,6 +186,13 @@ namespace granscale::particles
         for (const auto &o : cg_)
           blocks.push_back(&o->bins());
         write_slab_fields(h5, blocks, s_.cg_kernel, s_.cg_widths);
+        if (!grids_.empty())
+          {
+            std::vector<const coupling::GridBins *> grid_blocks;
+            for (const auto &o : grids_)
+              grid_blocks.push_back(&o->bins());
+            write_grid_fields(h5, grid_blocks, nullptr, s_.cg_kernel, s_.cg_widths, box_[0]);
+          }
       }
 
       static Vec<dim> make_box(const WalledSceneSettings &s)
@@ -208,7 +235,7 @@ namespace granscale::particles
           << s.gravity_along << ' ' << s.initial_temperature << ' ' << s.transient << ' ' << s.sample_interval << ' '
           << s.profile_bin << ' ' << s.seed << ' ' << s.cg_kernel << ' ' << s.cg_bin << ' ' << s.cg_blocks << ' '
           << s.event_log << ' ' << s.slab_thickness << ' ' << s.slab_r_min << ' ' << s.slab_r_max << ' ' << s.slab_radii
-          << ' ' << s.velocity_slab << ' ' << s.cluster_box << ' ' << s.global_correlation;
+          << ' ' << s.velocity_slab << ' ' << s.cluster_box << ' ' << s.global_correlation << ' ' << s.cg_grid;
         for (const Wall &w : {s.bottom, s.top})
           o << ' ' << int(w.kind) << ' ' << w.restitution << ' ' << w.temperature << ' ' << w.amplitude << ' '
             << w.frequency << ' ' << w.spacing << ' ' << w.bump_diameter;
@@ -250,6 +277,12 @@ namespace granscale::particles
           put(h);
         put(std::uint64_t(cg_.size()));
         for (const auto &o : cg_)
+          {
+            put(o->bins().data());
+            put(o->bins().weight());
+          }
+        put(std::uint64_t(grids_.size()));
+        for (const auto &o : grids_)
           {
             put(o->bins().data());
             put(o->bins().weight());
@@ -298,6 +331,18 @@ namespace granscale::particles
           throw std::runtime_error("checkpoint " + path + " has " + std::to_string(count) +
                                    " coarse-graining blocks, the set-up " + std::to_string(cg_.size()));
         for (auto &o : cg_)
+          {
+            std::vector<double> data;
+            double weight = 0;
+            get(data);
+            get(weight);
+            o->bins().restore(data, weight);
+          }
+        get(count);
+        if (count != grids_.size())
+          throw std::runtime_error("checkpoint " + path + " has " + std::to_string(count) +
+                                   " grid blocks, the set-up " + std::to_string(grids_.size()));
+        for (auto &o : grids_)
           {
             std::vector<double> data;
             double weight = 0;
@@ -954,6 +999,8 @@ namespace granscale::particles
       std::vector<double> time_, window_, temperature_, collisions_, injected_, dissipated_, floor_energy_, lid_energy_, floor_impulse_,
         lid_impulse_, leftmost_fraction_, flow_, shear_;
       std::vector<std::unique_ptr<coupling::SlabObserver<dim>>> cg_;
+      std::vector<std::unique_ptr<coupling::GridWallObserver<dim>>> grids_; ///< Coarse graining/Grid cell size
+      particles::ObserverPair<dim> pair_;
       int current_block_ = -1;
       bool in_production_ = false;
       std::string dir_;

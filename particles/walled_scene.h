@@ -51,6 +51,9 @@ namespace granscale::particles
     std::string cg_kernel = "gaussian"; ///< gaussian | lucy | heaviside
     double cg_bin = 0.0;                ///< fine bin; 0: the smallest width / 5
     int cg_blocks = 10;                 ///< blocks of production windows for the error bars
+    /// Grid coarse-graining across the walls as well (every direction resolved; dimensions 2 and 3):
+    /// the cell side of the grid, 0: off.  The grid extends beyond the walls by the widest kernel's reach.
+    double cg_grid = 0.0;
     /// Record every production flight, collision and wall hit in events.h5, for `granscale cg`
     /// (coupling/event_log.h; about (3d + 1) doubles per flight).
     bool event_log = false;

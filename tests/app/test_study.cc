@@ -730,6 +730,7 @@ TEST_F(Study, WalledSceneRestartMatchesTheUninterruptedRun)
 {
   const std::string base = small_bed + R"(subsection Coarse graining
   set Widths = 1
+  set Grid cell size = 0.5
 end
 subsection Statistics
   set Velocity slab width = 10
@@ -767,6 +768,15 @@ subsection Run
   ASSERT_EQ(x.size(), y.size());
   for (std::size_t i = 0; i < x.size(); ++i)
     EXPECT_NEAR(x[i], y[i], 1e-12);
+  // (the means only: the half run spread its 200 windows over all the blocks, the continued run adds
+  // its 300 to blocks 4-9, so the block errors come from another partition than the full run's)
+  for (const char *set : {"/fields/w0/density", "/fields/w0/traction", "/fields/w0/pressure"})
+    {
+      const auto gx = fa.read(set), gy = fb.read(set);
+      ASSERT_EQ(gx.size(), gy.size()) << set;
+      for (std::size_t i = 0; i < gx.size(); ++i)
+        EXPECT_NEAR(gx[i], gy[i], 1e-12 * std::max(1.0, std::abs(gx[i]))) << set << ' ' << i;
+    }
   // a checkpoint of another set-up is refused with a message
   const auto other = run("run " +
                          write_prm("w_other.prm", std::regex_replace(base, std::regex("Restitution = 0.9"),
@@ -933,4 +943,70 @@ TEST_F(Study, HomogeneousSlabFieldsSurviveARestart)
   const granscale::Hdf5Reader a(dir() + "slab_whole/output.h5"), b(dir() + "slab_rest/output.h5");
   for (const char *field : {"density", "pressure_collisional", "pressure_kinetic", "temperature"})
     expect_same_dataset(a, b, std::string("/coarse_grained/w0/") + field, 1e-12);
+}
+
+// Grid fields across the walls (Coarse graining/Grid cell size): the grid reaches beyond the floor
+// and the lid by the widest kernel's support, so the mass sum rule holds to round-off, and the
+// boundary traction summed over the grid is the walls' mean force, which the summary measures from
+// the wall impulses (wall_force: the weight N g to within the drift of the total momentum); smooth
+// flat walls give no tangential traction.  `granscale cg` on the run's event log repeats the fields.
+TEST_F(Study, WalledGridFieldsKeepTheSumRulesAndReplay)
+{
+  const std::string bed = small_bed + R"(subsection Run
+  set End time = 300
+  set Transient = 100
+  set Event log = true
+  set Quiet = true
+end
+subsection Coarse graining
+  set Widths = 0.5, 2
+  set Grid cell size = 0.25
+end
+)";
+  const auto r = run("run " + write_prm("bed_grid.prm", bed) + " --output " + dir() + "bed_grid");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("bed_grid");
+  const granscale::Hdf5Reader h5(dir() + "bed_grid/output.h5");
+  const auto lower = h5.read("/fields/lower"), extent = h5.read("/fields/extent"), periodic = h5.read("/fields/periodic");
+  ASSERT_EQ(lower.size(), 2u);
+  EXPECT_EQ(periodic[0], 1.0);
+  EXPECT_EQ(periodic[1], 0.0);
+  EXPECT_LT(lower[1], -2.0);               // beyond the floor by more than the Gaussian's 3 w reach
+  EXPECT_GT(lower[1] + extent[1], 42.0); // and beyond the lid at 40
+  EXPECT_DOUBLE_EQ(extent[0], 20.0);
+  for (const char *w : {"w0", "w1"})
+    {
+      const std::string g = std::string("/fields/") + w;
+      const auto cells = h5.read(g + "/cells");
+      const double volume = extent[0] * extent[1] / (cells[0] * cells[1]);
+      const auto n = h5.read(g + "/density"), t = h5.read(g + "/traction");
+      ASSERT_EQ(t.size(), 2 * n.size());
+      double mass = 0, fx = 0, fy = 0;
+      for (std::size_t k = 0; k < n.size(); ++k)
+        {
+          mass += n[k] * volume;
+          fx += t[2 * k] * volume;
+          fy += t[2 * k + 1] * volume;
+        }
+      std::printf("[ measured ] %s: mass %.12f, wall force (%.3e, %.10f), summary %.10f, weight %.3f\n", w, mass, fx,
+                  fy, s.get<double>("wall_force"), s.get<double>("weight"));
+      EXPECT_NEAR(mass, 100.0, 1e-9);
+      EXPECT_NEAR(fx, 0.0, 1e-9);
+      EXPECT_NEAR(fy, s.get<double>("wall_force"), 1e-9 * fy);
+    }
+  const std::string cg = write_prm("bed_grid_cg.prm", "set Event log = " + dir() + "bed_grid/events.h5\n"
+                                                      "subsection Coarse graining\n  set Widths = 0.5, 2\n"
+                                                      "  set Grid cell size = 0.25\nend\n");
+  const auto c = run("cg " + cg + " --output " + dir() + "bed_grid_cg");
+  ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
+  const granscale::Hdf5Reader b(dir() + "bed_grid_cg/output.h5");
+  for (const char *w : {"w0", "w1"})
+    for (const char *field : {"density", "velocity", "temperature", "pressure", "traction", "pressure_error"})
+      expect_same_dataset(h5, b, std::string("/fields/") + w + "/" + field, 1e-10);
+  // a 1D scene has no grid
+  const std::string dlk = write_prm("dlk_grid.prm", "set Scene = dlk_thermal_wall\nsubsection Coarse graining\n"
+                                                    "  set Widths = 1\n  set Grid cell size = 0.5\nend\n");
+  const auto bad = run("run " + dlk + " --output " + dir() + "dlk_grid");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("Grid cell size"), std::string::npos) << bad.stderr_text;
 }

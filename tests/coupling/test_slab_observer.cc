@@ -260,3 +260,79 @@ TEST(GridObserver, ScalarsOfAWindowEqualTheReducedFields)
   check_grid_scalars<2>();
   check_grid_scalars<3>();
 }
+
+// A grid across the walls (GridWallObserver: parabolic flights cut at every cell face, wall hits as
+// traction plus the contact bond): the cell sums reproduce the engine's exact window sums as the
+// slabs do, and the smoothed fields keep the mass and the wall force at every kernel and width (the
+// grid extends beyond the walls by the kernels' reach).
+TEST(GridWallObserver, ReproducesTheEngineSumsAcrossWalls)
+{
+  Bed bed;
+  Engine<2, NoForcing, WalledBox<2>, true> engine(engine_settings(Bed::n, 1.0, 0.9, 0.0), bed.box, NoForcing(),
+                                                   bed.geometry());
+  RandomStream rng(3, 0x1417ULL);
+  Vec<2> inner = bed.box;
+  inner[1] -= 1.0;
+  auto x = random_positions<2>(Bed::n, inner, 1.0, rng);
+  for (auto &p : x)
+    p[1] += 0.5;
+  engine.set_state(x, maxwellian_velocities<2>(Bed::n, 1.0, rng));
+  engine.run(300.0);
+  engine.synchronize();
+  engine.reset_window();
+  GridGeometry g;
+  g.dim = 2;
+  g.periodic = {{true, false, true}};
+  g.box = {{20.0, 40.0 + 2 * 8.0, 1.0}};
+  g.lower = {{0.0, -8.0, 0.0}};
+  g.cells = {{40, 112, 1}}; // cells of 0.5
+  GridWallObserver<2> cg(g, 1.0, 1);
+  engine.set_observer(&cg);
+  const double duration = 500.0;
+  engine.run(duration);
+  engine.synchronize();
+  cg.bins().add_weight(duration);
+  const WindowSums<2> &w = engine.window();
+  const auto &data = cg.bins().data();
+  const int nc = cg.bins().components();
+  ASSERT_EQ(nc, 13);
+  double kin[4] = {}, vir[4] = {}, traction[2] = {}, mass_time = 0;
+  for (std::size_t c = 0; c < cg.bins().size(); ++c)
+    {
+      const double *d = &data[c * nc];
+      mass_time += d[0];
+      for (int k = 0; k < 4; ++k)
+        {
+          kin[k] += d[3 + k];
+          vir[k] += d[7 + k];
+        }
+      traction[0] += d[11];
+      traction[1] += d[12];
+    }
+  EXPECT_NEAR(mass_time, Bed::n * duration, 1e-9 * Bed::n * duration);
+  for (int c = 0; c < 2; ++c)
+    for (int e = 0; e < 2; ++e)
+      EXPECT_NEAR(kin[2 * c + e], w.kinetic_integral.c[c][e], 1e-9 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
+  const double wall_bonds = 0.5 * (w.wall_impulse[2] - w.wall_impulse[3]);
+  EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+  EXPECT_NEAR(vir[0], w.collisional_virial.c[0][0], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+  EXPECT_NEAR(traction[1], w.wall_impulse[2] + w.wall_impulse[3], 1e-9 * std::abs(w.wall_impulse[2]));
+  // the fields: mass and wall force kept by every kernel and width (merged cells included)
+  for (KernelKind k : {KernelKind::gaussian, KernelKind::lucy, KernelKind::heaviside})
+    for (double width : {0.5, 1.0, 2.5})
+      {
+        const GridFields f = smooth_grid(cg.bins(), k, width);
+        const double cell = 20.0 / f.cells[0] * 56.0 / f.cells[1];
+        double mass = 0, force = 0;
+        for (std::size_t c = 0; c < f.density.size(); ++c)
+          {
+            mass += f.density[c] * cell;
+            force += f.traction[2 * c + 1] * cell;
+          }
+        EXPECT_NEAR(mass, Bed::n, 1e-9 * Bed::n) << name(k) << " " << width;
+        EXPECT_NEAR(force, (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 1e-9 * std::abs(force))
+          << name(k) << " " << width;
+      }
+  std::printf("[ measured ] grid across the walls (40 x 112 cells of 0.5): floor + lid force %.4f, weight %.1f\n",
+              (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 0.2 * Bed::n);
+}
