@@ -929,11 +929,17 @@ namespace granscale::particles
           }
         auto summarize = [&](const std::vector<std::vector<double>> &data, std::vector<double> &mean,
                              std::vector<double> &error) {
+          // blocks in which a bin was empty have no velocity, temperature or stress there (NaN): the
+          // bin's estimate is over the blocks that visited it (NaN if none; no error below two)
           for (const auto &d : data)
             {
-              const Estimate e = block_average(d, blocks);
-              mean.push_back(e.mean);
-              error.push_back(e.error);
+              std::vector<double> visited;
+              for (double v : d)
+                if (!std::isnan(v))
+                  visited.push_back(v);
+              const Estimate e = block_average(visited, static_cast<int>(visited.size()));
+              mean.push_back(visited.empty() ? nan : e.mean);
+              error.push_back(visited.size() < 2 ? nan : e.error);
             }
         };
         std::vector<double> y(bins_), n, dn, u, du, t, dt, st, dst;

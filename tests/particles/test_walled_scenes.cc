@@ -235,8 +235,8 @@ TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
   s.bottom.spacing = 1.0;
   s.bottom.bump_diameter = 1.0;
   s.top = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
-  s.end_time = 3000;
-  s.transient = 1000;
+  s.end_time = 5000;
+  s.transient = 2000; // the flow velocity levels off at about t = 2000 (13.0 from 0)
   s.sample_interval = 2;
   s.profile_bin = 1;
   s.quiet = true;
