@@ -994,6 +994,17 @@ end
       EXPECT_NEAR(fx, 0.0, 1e-9);
       EXPECT_NEAR(fy, s.get<double>("wall_force"), 1e-9 * fy);
     }
+  // the sampled profiles: the rarely visited bins near the top (empty in some blocks) keep a velocity
+  {
+    const auto n = h5.read("/profiles/density"), u = h5.read("/profiles/velocity");
+    int sparse = 0;
+    for (std::size_t b = 0; b < n.size(); ++b)
+      {
+        EXPECT_EQ(n[b] > 0, std::isfinite(u[2 * b])) << "bin " << b << ", density " << n[b];
+        sparse += n[b] > 0 && n[b] < 0.01;
+      }
+    EXPECT_GT(sparse, 3); // the case arises
+  }
   const std::string cg = write_prm("bed_grid_cg.prm", "set Event log = " + dir() + "bed_grid/events.h5\n"
                                                       "subsection Coarse graining\n  set Widths = 0.5, 2\n"
                                                       "  set Grid cell size = 0.25\nend\n");
