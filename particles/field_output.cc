@@ -159,6 +159,8 @@ namespace granscale::particles
         field("velocity", &coupling::GridFields::velocity);
         field("temperature", &coupling::GridFields::temperature);
         field("pressure", &coupling::GridFields::pressure);
+        field("kinetic_stress", &coupling::GridFields::kinetic);
+        field("collisional_stress", &coupling::GridFields::collisional);
         if (!mean.traction.empty())
           field("traction", &coupling::GridFields::traction);
       }

@@ -619,6 +619,7 @@ TEST_F(Study, GridFieldsKeepTheMassSumRule)
   const auto r = run("run " + prm + " --output " + dir() + "fields");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const granscale::Hdf5Reader h5(dir() + "fields/output.h5");
+  const auto s = summary("fields");
   const double box = h5.attribute("/fields", "box_length"), n_mean = 500 / (box * box);
   for (const char *w : {"w0", "w1"})
     {
@@ -636,6 +637,15 @@ TEST_F(Study, GridFieldsKeepTheMassSumRule)
       const auto e = h5.read(std::string("/fields/") + w + "/density_error");
       EXPECT_TRUE(std::isfinite(e[0]) && e[0] > 0);
       EXPECT_EQ(h5.read(std::string("/fields/") + w + "/velocity").size(), std::size_t(2 * cells[0] * cells[1]));
+      // the collisional stress, kept apart from the kinetic one: its domain average is the global
+      // virial of the run at every width
+      const auto c = h5.read(std::string("/fields/") + w + "/collisional_stress");
+      ASSERT_EQ(c.size(), std::size_t(4 * cells[0] * cells[1]));
+      double trace = 0;
+      for (std::size_t k = 0; k < c.size() / 4; ++k)
+        trace += (c[4 * k] + c[4 * k + 3]) / 2.0 / (c.size() / 4);
+      EXPECT_NEAR(trace, s.get<double>("pressure_collisional"), 1e-9 * trace) << w;
+      EXPECT_EQ(h5.read(std::string("/fields/") + w + "/kinetic_stress").size(), c.size());
     }
 }
 
