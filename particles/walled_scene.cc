@@ -275,18 +275,16 @@ namespace granscale::particles
         put(std::uint64_t(velocity_histograms_.size()));
         for (const auto &h : velocity_histograms_)
           put(h);
-        put(std::uint64_t(cg_.size()));
-        for (const auto &o : cg_)
-          {
-            put(o->bins().data());
-            put(o->bins().weight());
-          }
-        put(std::uint64_t(grids_.size()));
-        for (const auto &o : grids_)
-          {
-            put(o->bins().data());
-            put(o->bins().weight());
-          }
+        const auto put_blocks = [&](const auto &observers) {
+          put(std::uint64_t(observers.size()));
+          for (const auto &o : observers)
+            {
+              put(o->bins().data());
+              put(o->bins().weight());
+            }
+        };
+        put_blocks(cg_);
+        put_blocks(grids_);
         engine_.save(out);
         write_file_atomically(dir_ + "/checkpoint.bin", out.str());
       }
@@ -326,30 +324,22 @@ namespace granscale::particles
         velocity_histograms_.assign(count, {});
         for (auto &v : velocity_histograms_)
           get(v);
-        get(count);
-        if (count != cg_.size())
-          throw std::runtime_error("checkpoint " + path + " has " + std::to_string(count) +
-                                   " coarse-graining blocks, the set-up " + std::to_string(cg_.size()));
-        for (auto &o : cg_)
-          {
-            std::vector<double> data;
-            double weight = 0;
-            get(data);
-            get(weight);
-            o->bins().restore(data, weight);
-          }
-        get(count);
-        if (count != grids_.size())
-          throw std::runtime_error("checkpoint " + path + " has " + std::to_string(count) +
-                                   " grid blocks, the set-up " + std::to_string(grids_.size()));
-        for (auto &o : grids_)
-          {
-            std::vector<double> data;
-            double weight = 0;
-            get(data);
-            get(weight);
-            o->bins().restore(data, weight);
-          }
+        const auto get_blocks = [&](auto &observers, const char *what) {
+          get(count);
+          if (count != observers.size())
+            throw std::runtime_error("checkpoint " + path + " has " + std::to_string(count) + " " + what +
+                                     ", the set-up " + std::to_string(observers.size()));
+          for (auto &o : observers)
+            {
+              std::vector<double> data;
+              double weight = 0;
+              get(data);
+              get(weight);
+              o->bins().restore(data, weight);
+            }
+        };
+        get_blocks(cg_, "coarse-graining blocks");
+        get_blocks(grids_, "grid blocks");
         engine_.load(in);
       }
 

@@ -445,21 +445,24 @@ end
 )";
 } // namespace
 
+namespace
+{
+  /// small_bed over 300 time units (production from 100) with its event log, coarse-grained at
+  /// widths 0.5 and 2 (plus `cg_extra` entries of section Coarse graining).
+  std::string logged_bed(const std::string &cg_extra)
+  {
+    return small_bed + "subsection Run\n  set End time = 300\n  set Transient = 100\n  set Event log = true\n"
+                       "  set Quiet = true\nend\nsubsection Coarse graining\n  set Widths = 0.5, 2\n" +
+           cg_extra + "end\n";
+  }
+} // namespace
+
 // `granscale cg` on a walled run's event log repeats the streaming coarse-graining (same kernel,
 // widths, bin and blocks) to round-off, and coarse-grains it afresh with another kernel and width
 // with the mass sum rule exact.
 TEST_F(Study, CgOnAnEventLogRepeatsTheStreamingFields)
 {
-  const std::string bed = small_bed + R"(subsection Run
-  set End time = 300
-  set Transient = 100
-  set Event log = true
-  set Quiet = true
-end
-subsection Coarse graining
-  set Widths = 0.5, 2
-end
-)";
+  const std::string bed = logged_bed("");
   ASSERT_EQ(run("run " + write_prm("bed_log.prm", bed) + " --output " + dir() + "bed_log").exit_code, 0);
   const std::string same = write_prm("cg_same.prm", "set Event log = " + dir() + "bed_log/events.h5\n"
                                                     "subsection Coarse graining\n  set Widths = 0.5, 2\nend\n");
@@ -962,17 +965,7 @@ TEST_F(Study, HomogeneousSlabFieldsSurviveARestart)
 // flat walls give no tangential traction.  `granscale cg` on the run's event log repeats the fields.
 TEST_F(Study, WalledGridFieldsKeepTheSumRulesAndReplay)
 {
-  const std::string bed = small_bed + R"(subsection Run
-  set End time = 300
-  set Transient = 100
-  set Event log = true
-  set Quiet = true
-end
-subsection Coarse graining
-  set Widths = 0.5, 2
-  set Grid cell size = 0.25
-end
-)";
+  const std::string bed = logged_bed("  set Grid cell size = 0.25\n");
   const auto r = run("run " + write_prm("bed_grid.prm", bed) + " --output " + dir() + "bed_grid");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("bed_grid");

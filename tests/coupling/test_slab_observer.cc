@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 
 using namespace granscale;
 using namespace granscale::particles;
@@ -33,23 +34,30 @@ namespace
       g.seed = 5;
       return g;
     }
+    /// The bed (r = 0.9) from random positions, run to its steady state (t = 300), synchronised.
+    std::unique_ptr<Engine<2, NoForcing, WalledBox<2>, true>> settled_engine()
+    {
+      auto engine = std::make_unique<Engine<2, NoForcing, WalledBox<2>, true>>(
+        engine_settings(n, 1.0, 0.9, 0.0), box, NoForcing(), geometry());
+      RandomStream rng(3, 0x1417ULL);
+      Vec<2> inner = box;
+      inner[1] -= 1.0;
+      auto x = random_positions<2>(n, inner, 1.0, rng);
+      for (auto &p : x)
+        p[1] += 0.5;
+      engine->set_state(x, maxwellian_velocities<2>(n, 1.0, rng));
+      engine->run(300.0);
+      engine->synchronize();
+      return engine;
+    }
   };
 } // namespace
 
 TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
 {
   Bed bed;
-  Engine<2, NoForcing, WalledBox<2>, true> engine(engine_settings(Bed::n, 1.0, 0.9, 0.0), bed.box, NoForcing(),
-                                                   bed.geometry());
-  RandomStream rng(3, 0x1417ULL);
-  Vec<2> inner = bed.box;
-  inner[1] -= 1.0;
-  auto x = random_positions<2>(Bed::n, inner, 1.0, rng);
-  for (auto &p : x)
-    p[1] += 0.5;
-  engine.set_state(x, maxwellian_velocities<2>(Bed::n, 1.0, rng));
-  engine.run(300.0); // to a steady state
-  engine.synchronize();
+  const auto owner = bed.settled_engine();
+  auto &engine = *owner;
   engine.reset_window();
 
   SlabGeometry g;
@@ -268,17 +276,8 @@ TEST(GridObserver, ScalarsOfAWindowEqualTheReducedFields)
 TEST(GridWallObserver, ReproducesTheEngineSumsAcrossWalls)
 {
   Bed bed;
-  Engine<2, NoForcing, WalledBox<2>, true> engine(engine_settings(Bed::n, 1.0, 0.9, 0.0), bed.box, NoForcing(),
-                                                   bed.geometry());
-  RandomStream rng(3, 0x1417ULL);
-  Vec<2> inner = bed.box;
-  inner[1] -= 1.0;
-  auto x = random_positions<2>(Bed::n, inner, 1.0, rng);
-  for (auto &p : x)
-    p[1] += 0.5;
-  engine.set_state(x, maxwellian_velocities<2>(Bed::n, 1.0, rng));
-  engine.run(300.0);
-  engine.synchronize();
+  const auto owner = bed.settled_engine();
+  auto &engine = *owner;
   engine.reset_window();
   GridGeometry g;
   g.dim = 2;
