@@ -429,13 +429,21 @@ namespace granscale::app
                         "Tilt phi of the channel in degrees: g_x = g sin(phi) along the flow, g_y = -g cos(phi).");
       prm.leave_subsection();
       prm.enter_subsection("Floor");
+      prm.declare_entry("Kind", "bumpy", Patterns::Selection("bumpy|flat"),
+                        "bumpy: fixed disks centred on the floor plane (they take up along-flow momentum by "
+                        "their shape); flat: a plane with normal restitution r_w and tangential restitution r_t "
+                        "(v_t' = r_t v_t; with r_t = 1 it cannot hold the flow back).");
       prm.declare_entry("Bump diameter", "1", Patterns::Double(0), "Diameter of the fixed disks (> 0).");
       prm.declare_entry("Bump spacing", "1", Patterns::Double(0),
                         "Distance of the fixed disks; small enough that no particle falls between them.");
-      prm.declare_entry("Restitution", "0.8", Patterns::Double(0, 1), "r_w of the bumps, in (0, 1].");
+      prm.declare_entry("Restitution", "0.8", Patterns::Double(0, 1), "r_w of the bumps or of the flat floor, in (0, 1].");
+      prm.declare_entry("Tangential restitution", "1", Patterns::Double(0, 1),
+                        "Flat floor only: r_t in [0, 1], v_t' = r_t v_t at each hit.");
       prm.leave_subsection();
       prm.enter_subsection("Lid");
       prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of the flat lid, in (0, 1].");
+      prm.declare_entry("Tangential restitution", "1", Patterns::Double(0, 1),
+                        "r_t of the lid in [0, 1], v_t' = r_t v_t at each hit (1: smooth).");
       prm.leave_subsection();
       declare_walled_run(prm, d);
     }
@@ -458,21 +466,31 @@ namespace granscale::app
       s.gravity = g * std::cos(phi);
       s.gravity_along = g * std::sin(phi);
       prm.enter_subsection("Floor");
-      s.bottom = Wall{Wall::Kind::bumpy, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
+      const bool bumpy = prm.get("Kind") == "bumpy";
+      s.bottom = Wall{bumpy ? Wall::Kind::bumpy : Wall::Kind::flat, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
       s.bottom.bump_diameter = prm.get_double("Bump diameter");
       s.bottom.spacing = prm.get_double("Bump spacing");
+      s.bottom.tangential = prm.get_double("Tangential restitution");
       prm.leave_subsection();
       check.positive("Floor/Restitution", s.bottom.restitution);
-      check.positive("Floor/Bump diameter", s.bottom.bump_diameter);
-      check.positive("Floor/Bump spacing", s.bottom.spacing);
-      const double turns = s.width / s.bottom.spacing;
-      if (std::abs(turns - std::round(turns)) > 1e-9 * turns)
-        check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) + " must divide Box/Length = " + format(s.width));
-      const double reach = 0.5 * (s.diameter + s.bottom.bump_diameter);
-      const double widest = 2.0 * std::sqrt(reach * reach - 0.25 * s.diameter * s.diameter);
-      if (s.bottom.spacing > widest)
-        check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) + " lets particles fall between the bumps; at most " +
-                                           format(widest));
+      if (bumpy && s.bottom.tangential != 1.0)
+        check.fail("Floor/Tangential restitution", "applies to Floor/Kind = flat only (bumps act along the line of "
+                                                   "centres)");
+      double reach = 0.0; // a flat floor is the plane y = 0
+      if (bumpy)
+        {
+          check.positive("Floor/Bump diameter", s.bottom.bump_diameter);
+          check.positive("Floor/Bump spacing", s.bottom.spacing);
+          const double turns = s.width / s.bottom.spacing;
+          if (std::abs(turns - std::round(turns)) > 1e-9 * turns)
+            check.fail("Floor/Bump spacing",
+                       "= " + format(s.bottom.spacing) + " must divide Box/Length = " + format(s.width));
+          reach = 0.5 * (s.diameter + s.bottom.bump_diameter);
+          const double widest = 2.0 * std::sqrt(reach * reach - 0.25 * s.diameter * s.diameter);
+          if (s.bottom.spacing > widest)
+            check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) +
+                                               " lets particles fall between the bumps; at most " + format(widest));
+        }
       if (s.width < 3 * s.diameter)
         check.fail("Box/Length", "= " + format(s.width) + " must be at least 3 diameters");
       if (s.height <= reach + s.diameter)
@@ -482,6 +500,7 @@ namespace granscale::app
         check.fail("Particles/Number of particles", "= " + std::to_string(s.n) + " particles do not fit into the channel");
       prm.enter_subsection("Lid");
       s.top = Wall{Wall::Kind::flat, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
+      s.top.tangential = prm.get_double("Tangential restitution");
       prm.leave_subsection();
       check.positive("Lid/Restitution", s.top.restitution);
       parse_walled_run(prm, check, s);

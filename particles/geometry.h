@@ -38,6 +38,9 @@ namespace granscale::particles
     double frequency = 0.0;   ///< angular frequency w of a vibrating wall
     double spacing = 1.0;       ///< bumpy wall: distance of the fixed disks (must divide the box side)
     double bump_diameter = 1.0; ///< bumpy wall: diameter of the fixed disks
+    /// Flat wall: tangential restitution r_t, v_t' = r_t v_t (1: smooth).  Below 1 the wall takes up
+    /// along-flow momentum, as the seed's inelastic channel walls must for its flow to be steady.
+    double tangential = 1.0;
   };
 
   template <int dim>
@@ -90,6 +93,10 @@ namespace granscale::particles
         {
           const double r = elastic ? 1.0 : wall.restitution;
           w[k] = -r * v[k];
+          if (wall.kind == Wall::Kind::flat && !elastic && wall.tangential != 1.0)
+            for (int d = 0; d < dim; ++d)
+              if (d != k)
+                w[d] = wall.tangential * v[d];
           return w;
         }
       if (wall.kind == Wall::Kind::vibrating || wall.kind == Wall::Kind::sinusoidal)

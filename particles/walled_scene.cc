@@ -238,7 +238,7 @@ namespace granscale::particles
           << ' ' << s.velocity_slab << ' ' << s.cluster_box << ' ' << s.global_correlation << ' ' << s.cg_grid;
         for (const Wall &w : {s.bottom, s.top})
           o << ' ' << int(w.kind) << ' ' << w.restitution << ' ' << w.temperature << ' ' << w.amplitude << ' '
-            << w.frequency << ' ' << w.spacing << ' ' << w.bump_diameter;
+            << w.frequency << ' ' << w.spacing << ' ' << w.bump_diameter << ' ' << w.tangential;
         for (double w : s.cg_widths)
           o << " w" << w;
         for (double y : s.slab_positions)

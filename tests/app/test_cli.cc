@@ -186,6 +186,20 @@ end
               .exit_code,
             0);
   EXPECT_EQ(summary_line("channel", "flow_velocity").find("missing"), std::string::npos);
+  // tangential restitution belongs to a flat floor; a flat floor ignores the bump entries
+  const Result bumpy_rt = run("run " +
+                              write_prm("channel_rt.prm", replace(channel, "set Bump spacing = 3",
+                                                                  "set Bump spacing = 1\n  set Tangential restitution = 0.5")) +
+                              " --output " + dir() + "channel_rt");
+  EXPECT_EQ(bumpy_rt.exit_code, 2);
+  EXPECT_NE(bumpy_rt.stderr_text.find("Floor/Tangential restitution"), std::string::npos) << bumpy_rt.stderr_text;
+  ASSERT_EQ(run("run " +
+                write_prm("channel_flat.prm", replace(channel, "set Bump spacing = 3",
+                                                      "set Kind = flat\n  set Tangential restitution = 0.5")) +
+                " --output " + dir() + "channel_flat")
+              .exit_code,
+            0);
+  EXPECT_EQ(summary_line("channel_flat", "wall_shear_force").find("missing"), std::string::npos);
 
   const std::string well = R"(set Scene = double_well
 subsection Run

@@ -255,6 +255,48 @@ TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
   EXPECT_LT(std::abs(power - out), 3 * std::hypot(dpower, dout));
 }
 
+// The seed's channel: flat inelastic floor and lid, periodic along the flow, tilted by 20 degrees.
+// A smooth flat floor cannot take up the along-flow momentum; with tangential restitution
+// r_t = 0.5 (v_t' = r_t v_t) it does, and the flow is steady: the mean flow velocity levels off at
+// about 24 after t = 750 (24.0 and 24.1 in the halves of 1000-5000, particles/prm/inclined_channel_flat.prm),
+// the floor's shear force is the driving force and gravity's power is dissipated.  Here production
+// 1000-2500.
+TEST(InclinedChannel, FlatFloorWithTangentialRestitutionReachesSteadyFlow)
+{
+  const double g = 1.0, phi = 20.0 * M_PI / 180.0;
+  WalledSceneSettings s;
+  s.scene = "inclined_channel";
+  s.dimension = 2;
+  s.n = 200;
+  s.width = 20;
+  s.height = 30;
+  s.restitution = 0.9;
+  s.collapse_time = 1e-4;
+  s.gravity = g * std::cos(phi);
+  s.gravity_along = g * std::sin(phi);
+  s.bottom = Wall{Wall::Kind::flat, 0.8, 1.0, 0.0, 0.0};
+  s.bottom.tangential = 0.5;
+  s.top = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+  s.end_time = 2500;
+  s.transient = 1000;
+  s.sample_interval = 1;
+  s.profile_bin = 1;
+  s.quiet = true;
+  const JsonObject j = run_walled_scene(s, scratch("channel_flat"));
+  const double u = j.number("flow_velocity"), du = j.number("flow_velocity_error");
+  const double shear = j.number("wall_shear_force"), dshear = j.number("wall_shear_force_error");
+  const double power = j.number("gravity_power"), dpower = j.number("gravity_power_error");
+  const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
+  std::printf("[ measured ] flat-floor channel: flow velocity %.4g +- %.2g (halves %.4g, %.4g), wall shear %.4g +- "
+              "%.2g against %.4g, gravity power %.5g +- %.2g, dissipated %.5g +- %.2g\n",
+              u, du, j.number("flow_velocity_first_half"), j.number("flow_velocity_second_half"), shear, dshear,
+              -j.number("driving_force"), power, dpower, out, dout);
+  EXPECT_GT(u, 5 * du) << "the channel flows";
+  EXPECT_EQ(j.number("flow_steady"), 1.0);
+  EXPECT_LT(std::abs(shear + j.number("driving_force")), 3 * dshear);
+  EXPECT_LT(std::abs(power - out), 3 * std::hypot(dpower, dout));
+}
+
 // A 3D bed (spheres, 8 x 8 floor, stochastic floor at T_w = 0.5, lid at 40):
 // the same energy and momentum balances as in 2D.
 TEST(VibratedBed, ThreeDimensionalBedBalances)

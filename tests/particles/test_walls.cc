@@ -159,3 +159,31 @@ TEST(Walls, ParticleComingToRestOnAFloorDoesNotStall)
   EXPECT_LT(engine.position(0)[1] - 0.5, 1e-5);
   EXPECT_EQ(engine.check_invariants(), "");
 }
+
+// A flat wall with tangential restitution r_t: v_n' = -r_w v_n and v_t' = r_t v_t (each tangential
+// component), both for a lower and an upper wall; r_t = 1 is the smooth wall, and the TC model's
+// elastic bounce leaves the tangential velocity alone.
+TEST(Walls, FlatWallWithTangentialRestitution)
+{
+  WalledBox<3> g;
+  g.is_periodic[2] = false;
+  Wall wall{Wall::Kind::flat, 0.8, 1.0, 0.0, 0.0};
+  wall.tangential = 0.5;
+  const Vec<3> v{{1.0, -2.0, -3.0}};
+  const Vec<3> w = g.bounce(wall, 2, +1, v, 0, 0, false, 0.0);
+  EXPECT_DOUBLE_EQ(w[0], 0.5);
+  EXPECT_DOUBLE_EQ(w[1], -1.0);
+  EXPECT_DOUBLE_EQ(w[2], 2.4);
+  const Vec<3> up{{1.0, -2.0, 3.0}};
+  const Vec<3> wu = g.bounce(wall, 2, -1, up, 0, 0, false, 0.0);
+  EXPECT_DOUBLE_EQ(wu[0], 0.5);
+  EXPECT_DOUBLE_EQ(wu[2], -2.4);
+  const Vec<3> we = g.bounce(wall, 2, +1, v, 0, 0, true, 0.0);
+  EXPECT_DOUBLE_EQ(we[0], 1.0);
+  EXPECT_DOUBLE_EQ(we[1], -2.0);
+  EXPECT_DOUBLE_EQ(we[2], 3.0);
+  wall.tangential = 1.0;
+  const Vec<3> ws = g.bounce(wall, 2, +1, v, 0, 0, false, 0.0);
+  EXPECT_DOUBLE_EQ(ws[0], 1.0);
+  EXPECT_DOUBLE_EQ(ws[2], 2.4);
+}
