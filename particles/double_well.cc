@@ -68,7 +68,7 @@ namespace granscale::particles
     {
       std::ostringstream o;
       o.precision(17);
-      o << "double well checkpoint v1 " << s.a << ' ' << s.b << ' ' << s.length << ' ' << s.restitution << ' '
+      o << "double well checkpoint v2 " << s.a << ' ' << s.b << ' ' << s.length << ' ' << s.restitution << ' '
         << s.friction << ' ' << s.bath_temperature << ' ' << s.time_step << ' ' << s.transient << ' ' << s.hysteresis
         << ' ' << s.seed;
       return text_hash(o.str());
@@ -102,6 +102,8 @@ namespace granscale::particles
     const double fine_block = std::max(10.0 / s.friction, 100.0 * h);
     std::vector<Mean> fine[2];
     std::vector<double> sojourns[2];
+    // energy of the production per fine block: the bath's net work (its O steps) and the collisions' loss
+    std::vector<double> fine_bath, fine_dissipated;
     if (!s.restart_from.empty())
       {
         std::ifstream in(s.restart_from, std::ios::binary);
@@ -120,6 +122,8 @@ namespace granscale::particles
             get(fine[k]);
             get(sojourns[k]);
           }
+        get(fine_bath);
+        get(fine_dissipated);
       }
     auto write_checkpoint = [&]() {
       std::ostringstream out(std::ios::binary);
@@ -131,6 +135,8 @@ namespace granscale::particles
           put(fine[k]);
           put(sojourns[k]);
         }
+      put(fine_bath);
+      put(fine_dissipated);
       make_directories(dir);
       write_file_atomically(dir + "/checkpoint.bin", out.str());
     };
@@ -168,9 +174,12 @@ namespace granscale::particles
         double *x = st.x, *v = st.v;
         for (int i = 0; i < 2; ++i)
           v[i] += 0.5 * h * force(x[i]); // B
+        const double lost_before = st.dissipated;
         drift(0.5 * h);                    // A
+        const double kinetic_before = 0.5 * (v[0] * v[0] + v[1] * v[1]);
         for (int i = 0; i < 2; ++i)
           v[i] = c1 * v[i] + c2 * st.rng.normal(); // O
+        const double bath_work = 0.5 * (v[0] * v[0] + v[1] * v[1]) - kinetic_before;
         drift(0.5 * h);                            // A
         for (int i = 0; i < 2; ++i)
           v[i] += 0.5 * h * force(x[i]); // B
@@ -195,6 +204,13 @@ namespace granscale::particles
               if (f.size() <= blk)
                 f.resize(blk + 1);
             fine[side_state][blk].add(kinetic);
+            if (fine_bath.size() <= blk)
+              {
+                fine_bath.resize(blk + 1, 0.0);
+                fine_dissipated.resize(blk + 1, 0.0);
+              }
+            fine_bath[blk] += bath_work;
+            fine_dissipated[blk] += st.dissipated - lost_before;
           }
         if (now_state != st.current)
           {
@@ -279,6 +295,31 @@ namespace granscale::particles
         j.set(name, temperature[k].mean());
         j.set(std::string(name) + "_error", blocks.error());
       }
+    // energy balance: the bath's net power against the collisions' dissipation, 20 blocks of the
+    // production (the last fine block may be partial: whole fine blocks only)
+    {
+      const std::size_t whole = static_cast<std::size_t>((time - s.transient) / fine_block + 1e-9);
+      const std::size_t count = std::min(whole, fine_bath.size());
+      Mean in, out;
+      if (count >= n_blocks)
+        for (int b = 0; b < n_blocks; ++b)
+          {
+            const std::size_t first = b * count / n_blocks, last = (b + 1) * count / n_blocks;
+            double work = 0, lost = 0;
+            for (std::size_t f = first; f < last; ++f)
+              {
+                work += fine_bath[f];
+                lost += fine_dissipated[f];
+              }
+            const double duration = (last - first) * fine_block;
+            in.add(work / duration);
+            out.add(lost / duration);
+          }
+      j.set("power_injected", in.n > 0 ? in.mean() : std::numeric_limits<double>::quiet_NaN());
+      j.set("power_injected_error", in.n > 1 ? in.error() : std::numeric_limits<double>::quiet_NaN());
+      j.set("power_dissipated", out.n > 0 ? out.mean() : std::numeric_limits<double>::quiet_NaN());
+      j.set("power_dissipated_error", out.n > 1 ? out.error() : std::numeric_limits<double>::quiet_NaN());
+    }
     j.set("barrier", barrier);
     j.set("barrier_double", barrier - excluded);
     j.set("excluded_volume_correction", excluded);

@@ -27,6 +27,14 @@ namespace
                 j.number("tau_double"), j.number("tau_double_error"), j.number("T_single"),
                 j.number("T_single_error"), j.number("T_double"), j.number("T_double_error"),
                 j.number("T_double_seed_estimate"));
+    std::printf("[ measured ]   bath power %.5g +- %.2g, dissipated %.5g +- %.2g\n", j.number("power_injected"),
+                j.number("power_injected_error"), j.number("power_dissipated"), j.number("power_dissipated_error"));
+    // the steady state's energy balance: the bath's net power is what the collisions dissipate (none
+    // for elastic rods)
+    EXPECT_LT(std::abs(j.number("power_injected") - j.number("power_dissipated")),
+              3 * std::hypot(j.number("power_injected_error"), j.number("power_dissipated_error")));
+    if (r == 1.0)
+      EXPECT_EQ(j.number("power_dissipated"), 0.0);
     return j;
   }
 } // namespace
@@ -87,7 +95,8 @@ TEST(DoubleWell, RestartMatchesTheUninterruptedRun)
   const JsonObject continued = run_double_well(s, base + "/continued");
   for (const char *key : {"simulated_time", "collisions", "energy_dissipated", "tau_single", "tau_single_error",
                           "tau_double", "tau_double_error", "sojourns_single", "sojourns_double", "T_single",
-                          "T_single_error", "T_double", "T_double_error"})
+                          "T_single_error", "T_double", "T_double_error", "power_injected",
+                          "power_injected_error", "power_dissipated"})
     {
       const double a = whole.number(key), b = continued.number(key);
       EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << key << ": " << a << " against " << b;

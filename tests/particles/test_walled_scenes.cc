@@ -197,6 +197,11 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
       std::printf("[ measured ] DLK N = %d, N(1-r) = %g: leftmost energy fraction %.4g +- %.2g (%g collisions)\n", n,
                   q, f, df, j.number("collisions"));
       ASSERT_TRUE(std::isfinite(df));
+      // energy balance of the steady state: the thermal wall's net power is what the collisions dissipate
+      const double in = j.number("power_injected"), din = j.number("power_injected_error");
+      const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
+      std::printf("[ measured ]   power in %.5g +- %.2g, dissipated %.5g +- %.2g\n", in, din, out, dout);
+      EXPECT_LT(std::abs(in - out), 3 * std::hypot(din, dout)) << "N(1-r) = " << q;
       if (q == 0.0)
         {
           EXPECT_LT(std::abs(f - 1.0 / n), 3 * df);
