@@ -420,8 +420,8 @@ namespace granscale::app
       declare_walled_particles(prm, d);
       prm.enter_subsection("Box");
       prm.declare_entry("Length", "20", Patterns::Double(0),
-                        "Periodic length along the flow; a whole number of bump spacings.");
-      prm.declare_entry("Height", "30", Patterns::Double(0), "Distance from the bump centres to the lid.");
+                        "Periodic length along the flow; a whole number of bump spacings (bumpy floor).");
+      prm.declare_entry("Height", "30", Patterns::Double(0), "Distance from the floor plane (through the bump centres, for bumps) to the lid.");
       prm.leave_subsection();
       prm.enter_subsection("Gravity");
       prm.declare_entry("Acceleration", "0.1", Patterns::Double(0), "g >= 0.");
@@ -432,7 +432,7 @@ namespace granscale::app
       prm.declare_entry("Kind", "bumpy", Patterns::Selection("bumpy|flat"),
                         "bumpy: fixed disks centred on the floor plane (they take up along-flow momentum by "
                         "their shape); flat: a plane with normal restitution r_w and tangential restitution r_t "
-                        "(v_t' = r_t v_t; with r_t = 1 it cannot hold the flow back).");
+                        "(v_t' = r_t v_t; with r_t = 1 it cannot hold the flow back; the Bump entries do not apply).");
       prm.declare_entry("Bump diameter", "1", Patterns::Double(0), "Diameter of the fixed disks (> 0).");
       prm.declare_entry("Bump spacing", "1", Patterns::Double(0),
                         "Distance of the fixed disks; small enough that no particle falls between them.");
