@@ -41,6 +41,10 @@ void profile(int n, double packing, std::uint64_t collisions, double occupancy)
               (unsigned long long)(after.collisions - before.collisions),
               double(after.events() - before.events()) / (after.collisions - before.collisions),
               (after.collisions - before.collisions) / seconds);
+  const double c = double(after.collisions - before.collisions);
+  std::printf("  per collision: %.3f cell crossings, %.3f stale predictions, %.3f wall hits, %.3f kicks\n",
+              (after.cell_crossings - before.cell_crossings) / c, (after.stale - before.stale) / c,
+              (after.wall_hits - before.wall_hits) / c, (after.kicks - before.kicks) / c);
 }
 
 int main(int argc, char **argv)
