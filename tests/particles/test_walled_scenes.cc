@@ -218,6 +218,49 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
     }
 }
 
+namespace
+{
+  /// 200 disks (r = 0.9) in a channel 20 long with a flat lid (r_w = 0.9) 30 above the floor, tilted
+  /// by 20 degrees under gravity g, on the given floor.
+  WalledSceneSettings channel(double g, const Wall &floor)
+  {
+    const double phi = 20.0 * M_PI / 180.0;
+    WalledSceneSettings s;
+    s.scene = "inclined_channel";
+    s.dimension = 2;
+    s.n = 200;
+    s.width = 20;
+    s.height = 30;
+    s.restitution = 0.9;
+    s.collapse_time = 1e-4;
+    s.gravity = g * std::cos(phi);
+    s.gravity_along = g * std::sin(phi);
+    s.bottom = floor;
+    s.top = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+    s.profile_bin = 1;
+    s.quiet = true;
+    return s;
+  }
+
+  /// A steady channel flow: it flows, its halves agree, the walls' shear force is the driving force
+  /// and gravity's power is dissipated (each within 3 standard errors).
+  void expect_steady_balanced_flow(const JsonObject &j, const char *name)
+  {
+    const double u = j.number("flow_velocity"), du = j.number("flow_velocity_error");
+    const double shear = j.number("wall_shear_force"), dshear = j.number("wall_shear_force_error");
+    const double power = j.number("gravity_power"), dpower = j.number("gravity_power_error");
+    const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
+    std::printf("[ measured ] %s: flow velocity %.4g +- %.2g (halves %.4g, %.4g), wall shear %.4g +- %.2g against "
+                "%.4g, gravity power %.5g +- %.2g, dissipated %.5g +- %.2g, T %.4g\n",
+                name, u, du, j.number("flow_velocity_first_half"), j.number("flow_velocity_second_half"), shear,
+                dshear, -j.number("driving_force"), power, dpower, out, dout, j.number("granular_temperature"));
+    EXPECT_GT(u, 5 * du) << "the channel flows";
+    EXPECT_EQ(j.number("flow_steady"), 1.0);
+    EXPECT_LT(std::abs(shear + j.number("driving_force")), 3 * dshear);
+    EXPECT_LT(std::abs(power - out), 3 * std::hypot(dpower, dout));
+  }
+} // namespace
+
 // The inclined channel: 2D, tilt 20 degrees, bumpy floor of fixed disks,
 // flat inelastic lid.  It reaches a steady flow (the mean flow velocity of
 // the two halves of the production agrees), the walls take up the
@@ -225,39 +268,14 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
 // the power gravity does on the flow, N g sin(phi) <u>, is dissipated.
 TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
 {
-  const double g = 0.1, phi = 20.0 * M_PI / 180.0;
-  WalledSceneSettings s;
-  s.scene = "inclined_channel";
-  s.dimension = 2;
-  s.n = 200;
-  s.width = 20;
-  s.height = 30;
-  s.restitution = 0.9;
-  s.collapse_time = 1e-4;
-  s.gravity = g * std::cos(phi);
-  s.gravity_along = g * std::sin(phi);
-  s.bottom = Wall{Wall::Kind::bumpy, 0.8, 1.0, 0.0, 0.0};
-  s.bottom.spacing = 1.0;
-  s.bottom.bump_diameter = 1.0;
-  s.top = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+  Wall bumps{Wall::Kind::bumpy, 0.8, 1.0, 0.0, 0.0};
+  bumps.spacing = 1.0;
+  bumps.bump_diameter = 1.0;
+  WalledSceneSettings s = channel(0.1, bumps);
   s.end_time = 5000;
   s.transient = 2000; // the flow velocity levels off at about t = 2000 (13.0 from 0)
   s.sample_interval = 2;
-  s.profile_bin = 1;
-  s.quiet = true;
-  const JsonObject j = run_walled_scene(s, scratch("channel"));
-  const double u = j.number("flow_velocity"), du = j.number("flow_velocity_error");
-  const double shear = j.number("wall_shear_force"), dshear = j.number("wall_shear_force_error");
-  const double power = j.number("gravity_power"), dpower = j.number("gravity_power_error");
-  const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
-  std::printf("[ measured ] inclined channel: flow velocity %.4g +- %.2g (halves %.4g, %.4g), wall shear %.4g +- "
-              "%.2g against %.4g, gravity power %.4g +- %.2g, dissipated %.4g +- %.2g, T %.4g\n",
-              u, du, j.number("flow_velocity_first_half"), j.number("flow_velocity_second_half"), shear, dshear,
-              -j.number("driving_force"), power, dpower, out, dout, j.number("granular_temperature"));
-  EXPECT_GT(u, 5 * du) << "the channel flows";
-  EXPECT_EQ(j.number("flow_steady"), 1.0);
-  EXPECT_LT(std::abs(shear + j.number("driving_force")), 3 * dshear);
-  EXPECT_LT(std::abs(power - out), 3 * std::hypot(dpower, dout));
+  expect_steady_balanced_flow(run_walled_scene(s, scratch("channel")), "inclined channel");
 }
 
 // The seed's channel: flat inelastic floor and lid, periodic along the flow, tilted by 20 degrees.
@@ -268,38 +286,13 @@ TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
 // 1000-2500.
 TEST(InclinedChannel, FlatFloorWithTangentialRestitutionReachesSteadyFlow)
 {
-  const double g = 1.0, phi = 20.0 * M_PI / 180.0;
-  WalledSceneSettings s;
-  s.scene = "inclined_channel";
-  s.dimension = 2;
-  s.n = 200;
-  s.width = 20;
-  s.height = 30;
-  s.restitution = 0.9;
-  s.collapse_time = 1e-4;
-  s.gravity = g * std::cos(phi);
-  s.gravity_along = g * std::sin(phi);
-  s.bottom = Wall{Wall::Kind::flat, 0.8, 1.0, 0.0, 0.0};
-  s.bottom.tangential = 0.5;
-  s.top = Wall{Wall::Kind::flat, 0.9, 1.0, 0.0, 0.0};
+  Wall floor{Wall::Kind::flat, 0.8, 1.0, 0.0, 0.0};
+  floor.tangential = 0.5;
+  WalledSceneSettings s = channel(1.0, floor);
   s.end_time = 2500;
   s.transient = 1000;
   s.sample_interval = 1;
-  s.profile_bin = 1;
-  s.quiet = true;
-  const JsonObject j = run_walled_scene(s, scratch("channel_flat"));
-  const double u = j.number("flow_velocity"), du = j.number("flow_velocity_error");
-  const double shear = j.number("wall_shear_force"), dshear = j.number("wall_shear_force_error");
-  const double power = j.number("gravity_power"), dpower = j.number("gravity_power_error");
-  const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
-  std::printf("[ measured ] flat-floor channel: flow velocity %.4g +- %.2g (halves %.4g, %.4g), wall shear %.4g +- "
-              "%.2g against %.4g, gravity power %.5g +- %.2g, dissipated %.5g +- %.2g\n",
-              u, du, j.number("flow_velocity_first_half"), j.number("flow_velocity_second_half"), shear, dshear,
-              -j.number("driving_force"), power, dpower, out, dout);
-  EXPECT_GT(u, 5 * du) << "the channel flows";
-  EXPECT_EQ(j.number("flow_steady"), 1.0);
-  EXPECT_LT(std::abs(shear + j.number("driving_force")), 3 * dshear);
-  EXPECT_LT(std::abs(power - out), 3 * std::hypot(dpower, dout));
+  expect_steady_balanced_flow(run_walled_scene(s, scratch("channel_flat")), "flat-floor channel");
 }
 
 // A 3D bed (spheres, 8 x 8 floor, stochastic floor at T_w = 0.5, lid at 40):
