@@ -366,6 +366,14 @@ namespace granscale::app
 
   void declare_channel_walls(ParameterHandler &prm)
   {
+    prm.enter_subsection("Floor");
+    prm.declare_entry("Kind", "bumpy", Patterns::Selection("bumpy|flat"),
+                      "bumpy: fixed disks (section Bumps); flat: a flat floor of normal restitution r_w and "
+                      "tangential restitution r_t (v_t' = r_t v_t, r_t < 1 to take up the shear).");
+    prm.declare_entry("Restitution", "0.8", Patterns::Double(0, 1), "r_w of a flat floor, in (0, 1].");
+    prm.declare_entry("Tangential restitution", "0.5", Patterns::Double(0, 1),
+                      "r_t of a flat floor, in [0, 1): the wall's traction is (1 - r_t) F u_s.");
+    prm.leave_subsection();
     prm.enter_subsection("Bumps");
     prm.declare_entry("Diameter", "1", Patterns::Double(0), "Diameter d_w of the fixed disks (> 0).");
     prm.declare_entry("Spacing", "1", Patterns::Double(0), "Centre-to-centre spacing s of the bumps (> 0).");
@@ -380,12 +388,27 @@ namespace granscale::app
                            continuum::Steady1dSettings &s)
   {
     const Check check{file, prefix};
-    s.bottom.kind = continuum::WallModel::Kind::bumpy;
-    prm.enter_subsection("Bumps");
-    s.bottom.bump_diameter = check.positive(prm, "Bumps/", "Diameter");
-    s.bottom.bump_spacing = check.positive(prm, "Bumps/", "Spacing");
-    s.bottom.restitution = check.positive(prm, "Bumps/", "Restitution");
+    prm.enter_subsection("Floor");
+    const bool flat = prm.get("Kind") == "flat";
+    if (flat)
+      {
+        s.bottom.kind = continuum::WallModel::Kind::flat;
+        s.bottom.restitution = check.positive(prm, "Floor/", "Restitution");
+        s.bottom.tangential = prm.get_double("Tangential restitution");
+        if (!(s.bottom.tangential < 1.0))
+          check.fail("Floor/Tangential restitution",
+                     "= 1 makes a smooth floor, which takes up no shear: the channel has no steady flow");
+      }
     prm.leave_subsection();
+    if (!flat)
+      {
+        s.bottom.kind = continuum::WallModel::Kind::bumpy;
+        prm.enter_subsection("Bumps");
+        s.bottom.bump_diameter = check.positive(prm, "Bumps/", "Diameter");
+        s.bottom.bump_spacing = check.positive(prm, "Bumps/", "Spacing");
+        s.bottom.restitution = check.positive(prm, "Bumps/", "Restitution");
+        prm.leave_subsection();
+      }
     prm.enter_subsection("Lid");
     s.top.kind = continuum::WallModel::Kind::flat;
     s.top.restitution = check.positive(prm, "Lid/", "Restitution");

@@ -162,7 +162,11 @@ namespace granscale::app
           case K::vibrating:
             return Wall{Wall::Kind::vibrating, m.restitution, 1.0, m.amplitude, m.frequency};
           case K::flat:
-            return Wall{Wall::Kind::flat, m.restitution, 1.0, 0.0, 0.0};
+            {
+              Wall w{Wall::Kind::flat, m.restitution, 1.0, 0.0, 0.0};
+              w.tangential = m.tangential;
+              return w;
+            }
           case K::open:
             return Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0}; // a specular lid out of reach
           case K::bumpy:
@@ -244,7 +248,7 @@ namespace granscale::app
         check.fail("Particles/Coarse graining/Widths", "must list at least one width for a study (e.g. 0.5, 1, 2, 4)");
 
       // where the continuum's [0, H] lies in particle coordinates: the region the centres reach
-      if (st.channel)
+      if (st.channel && c.bottom.kind == continuum::WallModel::Kind::bumpy)
         {
           const double reach = 0.5 * (sigma + c.bottom.bump_diameter);
           const double turns = p.width / c.bottom.bump_spacing;

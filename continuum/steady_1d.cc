@@ -306,15 +306,11 @@ namespace granscale::continuum
       double phi_f = 0;
       if (channel)
         {
-          if (s.bottom.kind != WallModel::Kind::bumpy)
-            {
-              message = "the inclined channel needs a bumpy bottom (a smooth wall takes up no shear)";
-              return false;
-            }
-          phi_f = (1.0 + s.bottom.restitution) * bump_sin2(s.bottom, s.closure.diameter);
+          phi_f = wall_friction_factor(s.bottom, s.closure.diameter);
           if (!(phi_f > 0))
             {
-              message = "the bumpy bottom takes up no shear (bump spacing zero)";
+              message = "the channel's floor takes up no shear (it needs bumps, or a flat floor with tangential "
+                        "restitution below 1)";
               return false;
             }
         }

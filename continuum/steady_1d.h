@@ -30,7 +30,7 @@ namespace granscale::continuum
       thermal,    ///< flux-weighted Maxwellian at T_w: q_in = F (d+1)/2 (T_w - T)
       vibrating,  ///< the seed's zero-amplitude wall v' = -r_w v + (1 + r_w) A w cos(w t)
       stochastic, ///< the seed's stochastic wall: a thermal wall at T_w = (A w)^2 / 2
-      flat,       ///< flat, smooth, inelastic (r_w): no shear traction, loss F (1 - r_w^2) T
+      flat,       ///< flat, inelastic (r_w), smooth or with tangential restitution r_t (v_t' = r_t v_t)
       open,       ///< no wall: zero heat flux at the (far) end of the domain
       bumpy       ///< fixed disks of diameter d_w at spacing s, restitution r_w: slip traction and energy
     };
@@ -41,6 +41,8 @@ namespace granscale::continuum
     double frequency = 0.0;
     double bump_diameter = 1.0;
     double bump_spacing = 1.0;
+    /// Flat wall: tangential restitution r_t (1: smooth, no traction).
+    double tangential = 1.0;
     /// If finite: the energy flux into the gas is this value (per unit length of wall), whatever
     /// the state at the wall, in place of the wall law's; the traction law stays.  The paired
     /// studies feed the flux measured in the particle run this way (`Boundary data = measured`).
@@ -57,6 +59,10 @@ namespace granscale::continuum
   /// <sin^2 beta> over the contact angles of a bumpy wall (uniform in |beta| < beta_max,
   /// sin beta_max = min(1, s / (sigma + d_w))).
   double bump_sin2(const WallModel &wall, double sigma);
+
+  /// The wall's traction per hit rate and slip, phi = traction / (F u_s): (1 + r_w) <sin^2 beta> for
+  /// bumps, 1 - r_t for a flat wall, 0 for the others (they take up no shear).
+  double wall_friction_factor(const WallModel &wall, double sigma);
 
   /// Mean energy gained per hit (normal component; tangential ones are unchanged) at the seed's
   /// zero-amplitude vibrating wall, with the particle engine's rule exactly: c' = r c + (1 + r) W,
@@ -134,8 +140,21 @@ namespace granscale::continuum
             break;
           }
         case WallModel::Kind::flat:
-          f.energy_into_gas = -rate * (1.0 - r * r) * T;
-          break;
+          if (w.tangential == 1.0)
+            {
+              f.energy_into_gas = -rate * (1.0 - r * r) * T; // smooth: no traction
+              break;
+            }
+          {
+            // per hit: the normal part loses (1 - r_w^2) <c_n^2>/2 = (1 - r_w^2) T (flux-weighted), each
+            // tangential one (1 - r_t^2) <v_t^2>/2, with <v_t^2> = T + u_s^2 along the slip and T across
+            // it; the tangential momentum taken is (1 - r_t) u_s
+            const double rt = w.tangential;
+            f.traction = (1.0 - rt) * rate * slip;
+            const S loss = (1.0 - r * r) * T + 0.5 * (1.0 - rt * rt) * ((dim - 1) * T + slip * slip);
+            f.energy_into_gas = slip * f.traction - rate * loss;
+            break;
+          }
         case WallModel::Kind::open:
           break;
         case WallModel::Kind::bumpy:

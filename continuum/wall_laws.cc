@@ -46,6 +46,15 @@ namespace granscale::continuum
     return "";
   }
 
+  double wall_friction_factor(const WallModel &wall, double sigma)
+  {
+    if (wall.kind == WallModel::Kind::bumpy)
+      return (1.0 + wall.restitution) * bump_sin2(wall, sigma);
+    if (wall.kind == WallModel::Kind::flat)
+      return 1.0 - wall.tangential;
+    return 0.0;
+  }
+
   double bump_sin2(const WallModel &wall, double sigma)
   {
     const double s = std::min(1.0, wall.bump_spacing / (sigma + wall.bump_diameter));

@@ -376,4 +376,13 @@ end
   EXPECT_EQ(collapsed.exit_code, 1) << collapsed.stderr_text;
   EXPECT_NE(collapsed.stderr_text.find("did not converge"), std::string::npos) << collapsed.stderr_text;
   EXPECT_NE(summary_line("c_weak", "converged").find("false"), std::string::npos);
+  // the channel on a flat floor: it needs r_t < 1 (a smooth floor takes up no shear)
+  const std::string flat = "set Scene = inclined_channel_1d\nsubsection Floor\n  set Kind = flat\n"
+                           "  set Tangential restitution = 0.5\nend\nsubsection Numerics\n  set Quiet = true\nend\n";
+  ASSERT_EQ(run("run " + write_prm("c_flat.prm", flat) + " --output " + dir() + "c_flat").exit_code, 0);
+  EXPECT_NE(summary_line("c_flat", "converged").find("true"), std::string::npos);
+  const Result smooth = run("run " + write_prm("c_smooth.prm", replace(flat, "= 0.5", "= 1")) + " --output " + dir() +
+                            "c_smooth");
+  EXPECT_EQ(smooth.exit_code, 2) << smooth.stderr_text;
+  EXPECT_NE(smooth.stderr_text.find("Floor/Tangential restitution"), std::string::npos) << smooth.stderr_text;
 }

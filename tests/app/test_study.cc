@@ -167,6 +167,31 @@ TEST_F(Study, ChannelMiniatureRunsAndBalancesTheWallShear)
   EXPECT_TRUE(std::ifstream(dir() + "ch/report.html").good());
 }
 
+// The seed's flat-walled channel, paired (studies/inclined_channel_flat.prm made small): the
+// continuum's flat floor with tangential restitution carries the weight along the slope, N g sin(phi)
+// / L = 3.4202, as the particles' floor does within its error.
+TEST_F(Study, FlatChannelMiniatureBalancesTheWallShear)
+{
+  const auto r = run("study " + miniature("studies/inclined_channel_flat.prm", "chf.prm", "1500", "750", 2) +
+                     " --output " + dir() + "chf");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("chf");
+  const double weight = 10 * 1.0 * std::sin(20 * M_PI / 180);
+  for (const char *closure : {"jenkins_richman", "sonine"})
+    {
+      const auto m = s.get_child(std::string("continuum.") + closure);
+      ASSERT_TRUE(m.get<bool>("converged")) << closure << ": " << m.get<std::string>("message");
+      EXPECT_NEAR(m.get<double>("walls.wall_shear_traction"), weight, 1e-8);
+    }
+  const double shear = s.get<double>("particle_walls.wall_shear_traction.value"),
+               error = s.get<double>("particle_walls.wall_shear_traction.error");
+  std::printf("[ measured ] flat channel study: particle wall shear %.5f +- %.5f against %.5f; slip %.3f, continuum "
+              "(JR) slip %.3f\n",
+              shear, error, weight, s.get<double>("particle_walls.slip_velocity.value"),
+              s.get<double>("continuum.jenkins_richman.walls.slip_velocity"));
+  EXPECT_LT(std::abs(shear - weight), 3 * error);
+}
+
 TEST_F(Study, MpiRunMatchesTheSerialRun)
 {
   const std::string prm = write_prm("mpi.prm", std::regex_replace(equilibrium, std::regex("End time = 2500"), "End time = 400"));

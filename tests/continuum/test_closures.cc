@@ -267,6 +267,60 @@ TEST(WallLaws, LimitsAndBookkeeping)
               1e-9);
 }
 
+// The flat wall with tangential restitution against a Monte Carlo of the engine's rule
+// (particles/geometry.h: v_n' = -r_w v_n, v_t' = r_t v_t) over the flux-weighted half-Maxwellian at
+// T with slip u_s: the traction per hit is the tangential momentum taken, (1 - r_t) <v_t>, and the
+// fluctuation energy into the gas the slip work minus the kinetic energy lost, in 2D and 3D; r_t = 1
+// is the smooth wall (no traction, loss (1 - r_w^2) T per hit).
+TEST(WallLaws, FlatWallWithTangentialRestitutionMatchesTheEngineRule)
+{
+  std::uint64_t state = 987654321;
+  auto uniform = [&]() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return ((state >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  };
+  auto normal = [&]() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2 * M_PI * uniform()); };
+  const double T = 1.3, us = 0.8, p = 0.4;
+  const double rate = (p / T) * std::sqrt(T / (2 * M_PI));
+  for (int dim : {2, 3})
+    for (double rt : {0.5, 0.9})
+      {
+        WallModel w;
+        w.kind = WallModel::Kind::flat;
+        w.restitution = 0.8;
+        w.tangential = rt;
+        const int samples = 2000000;
+        double taken = 0, taken2 = 0, gain = 0, gain2 = 0;
+        for (int k = 0; k < samples; ++k)
+          {
+            const double c = std::sqrt(-2.0 * T * std::log(uniform())); // flux-weighted normal speed
+            const double vt = us + std::sqrt(T) * normal(), vz = dim == 3 ? std::sqrt(T) * normal() : 0.0;
+            const double cn = w.restitution * c, wt = rt * vt, wz = rt * vz;
+            const double dp = vt - wt;                                                      // momentum taken
+            const double de = us * dp - 0.5 * (c * c + vt * vt + vz * vz - cn * cn - wt * wt - wz * wz); // into the gas
+            taken += dp;
+            taken2 += dp * dp;
+            gain += de;
+            gain2 += de * de;
+          }
+        const double mt = taken / samples, st = std::sqrt((taken2 / samples - mt * mt) / samples);
+        const double mg = gain / samples, sg = std::sqrt((gain2 / samples - mg * mg) / samples);
+        const auto f = wall_fluxes(w, dim, 1.0, p, T, us);
+        std::printf("[ measured ] flat wall %dD, r_t = %g: traction per hit %.5f (model) vs %.5f +- %.5f, energy %.5f "
+                    "vs %.5f +- %.5f\n",
+                    dim, rt, f.traction / rate, mt, st, f.energy_into_gas / rate, mg, sg);
+        EXPECT_LT(std::abs(f.traction / rate - mt), 4 * st);
+        EXPECT_LT(std::abs(f.energy_into_gas / rate - mg), 4 * sg);
+        EXPECT_NEAR(wall_friction_factor(w, 1.0), 1.0 - rt, 1e-15);
+      }
+  WallModel smooth;
+  smooth.kind = WallModel::Kind::flat;
+  smooth.restitution = 0.8;
+  const auto f = wall_fluxes(smooth, 2, 1.0, p, T, us);
+  EXPECT_EQ(f.traction, 0.0);
+  EXPECT_NEAR(f.energy_into_gas, -rate * (1 - 0.64) * T, 1e-15);
+}
+
 // The vibrating-wall energy per hit against a Monte Carlo of the engine's rule (particles/geometry.h:
 // c' = r c + (1 + r) V cos(phi) if that is outgoing, else r c), and its fast-particle limit.
 TEST(WallLaws, VibratingWallMatchesTheEngineRule)
