@@ -19,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <type_traits>
 
 namespace granscale::app
 {
@@ -67,6 +68,34 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
+    /// Replays every window of the log into the observer of its block, as the scenes assign them.
+    template <int dim, class Observer>
+    void replay_into_blocks(const coupling::EventLog &log, const std::vector<std::unique_ptr<Observer>> &blocks)
+    {
+      const std::size_t windows = log.window_count();
+      for (std::size_t w = 0; w < windows; ++w)
+        {
+          const int b = coupling::block_of(double(w), double(windows), static_cast<int>(blocks.size()));
+          coupling::replay_window<dim>(log, w, *blocks[b]);
+          blocks[b]->bins().add_weight(log.duration(w));
+        }
+    }
+
+    template <class Observer>
+    auto bins_of(const std::vector<std::unique_ptr<Observer>> &blocks)
+    {
+      std::vector<const std::decay_t<decltype(blocks.front()->bins())> *> bins;
+      for (const auto &b : blocks)
+        bins.push_back(&b->bins());
+      return bins;
+    }
+
+    /// The periodic side of a walled log's box (its cross-section is width^(d-1)).
+    double walled_width(const particles::EventLogHeader &h)
+    {
+      return h.dim == 2 ? h.cross_section : std::sqrt(h.cross_section);
+    }
+
     template <int dim>
     void coarse_grain_grid(const coupling::EventLog &log, const particles::EventLogHeader &h,
                            const particles::WalledSceneSettings &s, int cells, Hdf5File &out)
@@ -83,23 +112,15 @@ namespace granscale::app
       std::vector<std::unique_ptr<coupling::GridObserver<dim>>> blocks;
       for (int b = 0; b < s.cg_blocks; ++b)
         blocks.push_back(std::make_unique<coupling::GridObserver<dim>>(g));
-      coupling::GridObserver<dim> last(g);
+      replay_into_blocks<dim>(log, blocks);
+      coupling::GridObserver<dim> last(g); // the last window alone
       const std::size_t windows = log.window_count();
-      for (std::size_t w = 0; w < windows; ++w)
+      if (windows > 0)
         {
-          const int b = coupling::block_of(double(w), double(windows), s.cg_blocks); // as the scenes assign them
-          coupling::replay_window<dim>(log, w, *blocks[b]);
-          blocks[b]->bins().add_weight(log.duration(w));
-          if (w + 1 == windows)
-            {
-              coupling::replay_window<dim>(log, w, last);
-              last.bins().add_weight(log.duration(w));
-            }
+          coupling::replay_window<dim>(log, windows - 1, last);
+          last.bins().add_weight(log.duration(windows - 1));
         }
-      std::vector<const coupling::GridBins *> bins;
-      for (const auto &b : blocks)
-        bins.push_back(&b->bins());
-      particles::write_grid_fields(out, bins, &last.bins(), s.cg_kernel, s.cg_widths, h.height);
+      particles::write_grid_fields(out, bins_of(blocks), &last.bins(), s.cg_kernel, s.cg_widths, h.height);
     }
 
     template <int dim>
@@ -112,13 +133,7 @@ namespace granscale::app
       std::vector<std::unique_ptr<coupling::SlabObserver<dim>>> blocks;
       for (int b = 0; b < s.cg_blocks; ++b)
         blocks.push_back(std::make_unique<coupling::SlabObserver<dim>>(g, h.diameter));
-      const std::size_t windows = log.window_count();
-      for (std::size_t w = 0; w < windows; ++w)
-        {
-          const int b = coupling::block_of(double(w), double(windows), s.cg_blocks); // as the scenes assign them
-          coupling::replay_window<dim>(log, w, *blocks[b]);
-          blocks[b]->bins().add_weight(log.duration(w));
-        }
+      replay_into_blocks<dim>(log, blocks);
       return blocks;
     }
 
@@ -127,32 +142,18 @@ namespace granscale::app
                       const particles::WalledSceneSettings &s, Hdf5File &out)
     {
       const auto blocks = replay<dim>(log, h, s);
-      std::vector<const coupling::SlabBins *> bins;
-      for (const auto &b : blocks)
-        bins.push_back(&b->bins());
-      particles::write_slab_fields(out, bins, s.cg_kernel, s.cg_widths);
+      particles::write_slab_fields(out, bins_of(blocks), s.cg_kernel, s.cg_widths);
       if constexpr (dim >= 2)
         if (s.cg_grid > 0)
           {
-            // the grid across the walls, as the scene makes it (square cross-section in 3D)
-            const double width = dim == 2 ? h.cross_section : std::sqrt(h.cross_section);
+            // the grid across the walls as the scene makes it (widths checked when the input was read)
             const coupling::GridGeometry g = coupling::walled_grid_geometry(
-              dim, h.height, width, blocks.front()->bins().geometry().padding, s.cg_grid);
-            coupling::check_grid_widths(g, coupling::kernel_kind_from_name(s.cg_kernel), s.cg_widths);
+              dim, h.height, walled_width(h), blocks.front()->bins().geometry().padding, s.cg_grid);
             std::vector<std::unique_ptr<coupling::GridWallObserver<dim>>> grids;
             for (int b = 0; b < s.cg_blocks; ++b)
               grids.push_back(std::make_unique<coupling::GridWallObserver<dim>>(g, h.diameter, dim - 1));
-            const std::size_t windows = log.window_count();
-            for (std::size_t w = 0; w < windows; ++w)
-              {
-                const int b = coupling::block_of(double(w), double(windows), s.cg_blocks);
-                coupling::replay_window<dim>(log, w, *grids[b]);
-                grids[b]->bins().add_weight(log.duration(w));
-              }
-            std::vector<const coupling::GridBins *> grid_bins;
-            for (const auto &b : grids)
-              grid_bins.push_back(&b->bins());
-            particles::write_grid_fields(out, grid_bins, nullptr, s.cg_kernel, s.cg_widths, width);
+            replay_into_blocks<dim>(log, grids);
+            particles::write_grid_fields(out, bins_of(grids), nullptr, s.cg_kernel, s.cg_widths, walled_width(h));
           }
     }
     /// A path from the parameter file, relative to the file's directory unless absolute.
@@ -331,10 +332,9 @@ namespace granscale::app
         if (h.dim < 2)
           throw InputError(file + ": entry 'Coarse graining/Grid cell size': the log is of a 1D scene, which has "
                                   "its slabs only");
-        const double width = h.dim == 2 ? h.cross_section : std::sqrt(h.cross_section);
         try
           {
-            coupling::check_grid_widths(coupling::walled_grid_geometry(h.dim, h.height, width, 0.0, s.cg_grid),
+            coupling::check_grid_widths(coupling::walled_grid_geometry(h.dim, h.height, walled_width(h), 0.0, s.cg_grid),
                                         coupling::kernel_kind_from_name(s.cg_kernel), s.cg_widths);
           }
         catch (const std::invalid_argument &e)

@@ -140,19 +140,19 @@ namespace granscale::continuum
             break;
           }
         case WallModel::Kind::flat:
-          if (w.tangential == 1.0)
-            {
-              f.energy_into_gas = -rate * (1.0 - r * r) * T; // smooth: no traction
-              break;
-            }
           {
-            // per hit: the normal part loses (1 - r_w^2) <c_n^2>/2 = (1 - r_w^2) T (flux-weighted), each
-            // tangential one (1 - r_t^2) <v_t^2>/2, with <v_t^2> = T + u_s^2 along the slip and T across
-            // it; the tangential momentum taken is (1 - r_t) u_s
+            // per hit the normal part loses (1 - r_w^2) <c_n^2>/2 = (1 - r_w^2) T (flux-weighted)
+            f.energy_into_gas = -rate * (1.0 - r * r) * T;
             const double rt = w.tangential;
-            f.traction = (1.0 - rt) * rate * slip;
-            const S loss = (1.0 - r * r) * T + 0.5 * (1.0 - rt * rt) * ((dim - 1) * T + slip * slip);
-            f.energy_into_gas = slip * f.traction - rate * loss;
+            if (rt != 1.0)
+              {
+                // each tangential part loses (1 - r_t^2) <v_t^2>/2, <v_t^2> = T + u_s^2 along the slip and
+                // T across it, and the wall takes (1 - r_t) u_s of momentum, whose work on the slip stays
+                // in the gas's fluctuations
+                f.traction = (1.0 - rt) * rate * slip;
+                f.energy_into_gas +=
+                  slip * f.traction - rate * (0.5 * (1.0 - rt * rt) * ((dim - 1) * T + slip * slip));
+              }
             break;
           }
         case WallModel::Kind::open:

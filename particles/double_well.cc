@@ -6,6 +6,7 @@
 #include "common/hdf5_file.h"
 #include "common/progress.h"
 #include "common/random.h"
+#include "common/statistics.h"
 
 #include <algorithm>
 #include <chrono>
@@ -295,30 +296,22 @@ namespace granscale::particles
         j.set(name, temperature[k].mean());
         j.set(std::string(name) + "_error", blocks.error());
       }
-    // energy balance: the bath's net power against the collisions' dissipation, 20 blocks of the
-    // production (the last fine block may be partial: whole fine blocks only)
+    // energy balance: the bath's net power against the collisions' dissipation, block averages
+    // (common/statistics.h, as the walled scenes' powers) of the whole fine blocks' rates
     {
       const std::size_t whole = static_cast<std::size_t>((time - s.transient) / fine_block + 1e-9);
       const std::size_t count = std::min(whole, fine_bath.size());
-      Mean in, out;
-      if (count >= n_blocks)
-        for (int b = 0; b < n_blocks; ++b)
-          {
-            const std::size_t first = b * count / n_blocks, last = (b + 1) * count / n_blocks;
-            double work = 0, lost = 0;
-            for (std::size_t f = first; f < last; ++f)
-              {
-                work += fine_bath[f];
-                lost += fine_dissipated[f];
-              }
-            const double duration = (last - first) * fine_block;
-            in.add(work / duration);
-            out.add(lost / duration);
-          }
-      j.set("power_injected", in.n > 0 ? in.mean() : std::numeric_limits<double>::quiet_NaN());
-      j.set("power_injected_error", in.n > 1 ? in.error() : std::numeric_limits<double>::quiet_NaN());
-      j.set("power_dissipated", out.n > 0 ? out.mean() : std::numeric_limits<double>::quiet_NaN());
-      j.set("power_dissipated_error", out.n > 1 ? out.error() : std::numeric_limits<double>::quiet_NaN());
+      std::vector<double> in(count), out(count);
+      for (std::size_t f = 0; f < count; ++f)
+        {
+          in[f] = fine_bath[f] / fine_block;
+          out[f] = fine_dissipated[f] / fine_block;
+        }
+      const Estimate a = block_average(in, n_blocks), b = block_average(out, n_blocks);
+      j.set("power_injected", a.mean);
+      j.set("power_injected_error", a.error);
+      j.set("power_dissipated", b.mean);
+      j.set("power_dissipated_error", b.error);
     }
     j.set("barrier", barrier);
     j.set("barrier_double", barrier - excluded);
