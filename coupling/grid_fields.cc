@@ -2,6 +2,7 @@
 #include "coupling/grid_fields.h"
 
 #include "coupling/derive.h"
+#include "coupling/flight.h"
 
 #include <algorithm>
 #include <cmath>
@@ -127,41 +128,17 @@ namespace granscale::coupling
       {
         const double u0 = x0[k] - g_.lower[k], vk = v[k], ak = a[k], h = h_[k];
         auto position = [&](double t) { return u0 + vk * t + 0.5 * ak * t * t; };
-        // monotone pieces: split at the apex
-        double cuts[3] = {0.0, dt, dt};
-        int pieces = 1;
-        if (ak != 0.0)
-          {
-            const double apex = -vk / ak;
-            if (apex > 0.0 && apex < dt)
-              {
-                cuts[1] = apex;
-                pieces = 2;
-                times.push_back(apex);
-              }
-          }
+        double cuts[3];
+        const int pieces = detail::monotone_pieces(vk, ak, dt, cuts);
+        if (pieces == 2)
+          times.push_back(cuts[1]); // the apex
         for (int piece = 0; piece < pieces; ++piece)
           {
             const double ta = cuts[piece], tb = cuts[piece + 1];
             const double ua = position(ta), ub = position(tb);
             const double lo = std::min(ua, ub), hi = std::max(ua, ub);
             for (long m = long(std::floor(lo / h)) + 1; m * h < hi; ++m)
-              {
-                // u(t) = m h on [ta, tb]: the root of the quadratic in this monotone piece
-                const double c = u0 - m * h;
-                double t;
-                if (ak == 0.0)
-                  t = -c / vk;
-                else
-                  {
-                    const double disc = std::max(0.0, vk * vk - 2.0 * ak * c);
-                    const double q = -0.5 * (vk + (vk >= 0 ? 1.0 : -1.0) * std::sqrt(disc));
-                    const double r1 = q / (0.5 * ak), r2 = q != 0.0 ? c / q : r1;
-                    const double mid = 0.5 * (ta + tb);
-                    t = std::abs(r1 - mid) <= std::abs(r2 - mid) ? r1 : r2;
-                  }
-                times.push_back(std::clamp(t, ta, tb));
-              }
+              times.push_back(detail::time_at_level(u0, vk, ak, m * h, ta, tb));
           }
       }
     std::sort(times.begin(), times.end());

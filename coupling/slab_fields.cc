@@ -2,6 +2,7 @@
 #include "coupling/slab_fields.h"
 
 #include "coupling/derive.h"
+#include "coupling/flight.h"
 
 #include <algorithm>
 #include <cmath>
@@ -97,33 +98,11 @@ namespace granscale::coupling
     const double vy = v[g_.axis], ay = a ? a[g_.axis] : 0.0;
     const double zero[3] = {0, 0, 0};
     const double *acc = a ? a : zero;
-    // Monotone pieces in y: split at the apex.
-    double pieces[3] = {0.0, dt, dt};
-    int n_pieces = 1;
-    if (ay != 0.0)
-      {
-        const double apex = -vy / ay;
-        if (apex > 0 && apex < dt)
-          {
-            pieces[1] = apex;
-            pieces[2] = dt;
-            n_pieces = 2;
-          }
-      }
+    double pieces[3];
+    const int n_pieces = detail::monotone_pieces(vy, ay, dt, pieces);
     auto y_at = [&](double t) { return y0 + vy * t + 0.5 * ay * t * t; };
-    // time at which y(t) = level inside a monotone piece [ta, tb]
     auto time_at = [&](double level, double ta, double tb) {
-      if (ay == 0.0)
-        return (level - y0) / vy;
-      // 0.5 ay t^2 + vy t + (y0 - level) = 0: the root in [ta, tb], by bisection-safe Newton
-      double lo = ta, hi = tb;
-      const bool rising = y_at(tb) > y_at(ta);
-      for (int it = 0; it < 200 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it)
-        {
-          const double mid = 0.5 * (lo + hi);
-          ((y_at(mid) < level) == rising ? lo : hi) = mid;
-        }
-      return 0.5 * (lo + hi);
+      return detail::time_at_level(y0, vy, ay, level, ta, tb);
     };
     for (int p = 0; p < n_pieces; ++p)
       {
