@@ -22,7 +22,7 @@ namespace granscale::particles
 
     constexpr int ipow3(int d) { return d == 0 ? 1 : 3 * ipow3(d - 1); }
 
-    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650002ULL; // "gscale" v2 (4-ary event heap)
+    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650003ULL; // "gscale" v3 (cell records: count and slots)
   } // namespace
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -100,19 +100,18 @@ namespace granscale::particles
         }
       const double packing_bound = reach * close_packing_fraction(dim) / particle_volume(dim, settings.diameter);
       const double guess = std::min(mean + 4.0 * std::sqrt(mean) + 3.0, std::floor(packing_bound));
-      cell_capacity_ = std::max(4, (static_cast<int>(std::ceil(guess)) + 3) / 4 * 4);
+      // a cell record is its count and capacity slots, a multiple of four ints in all
+      cell_stride_ = std::max(4, (static_cast<int>(std::ceil(guess)) + 1 + 3) / 4 * 4);
       (void)cell_volume;
     }
     // one more cell than the grid: always empty, stands for the cells beyond a wall
     dummy_cell_ = static_cast<int>(total);
-    cell_count_.assign(total + 1, 0);
-    cell_slots_.assign(std::size_t(total + 1) * cell_capacity_, 0);
-    gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
-    gather_cell_.assign(gather_.size(), 0);
+    n_cell_records_ = static_cast<int>(total + 1);
+    allocate_cells();
     const int n = settings.n;
     particles_.resize(n);
-    coords_.assign(std::size_t(n) * dim, 0);
-    slot_.assign(n, -1);
+    if constexpr (!Particle<dim>::holds_cell)
+      coords_.assign(std::size_t(n) * dim, 0);
     records_.resize(n);
     for (auto &r : records_)
       r.last_collision = -infinity;
@@ -198,42 +197,54 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::insert_in_cell(int i, int cell)
   {
-    if (cell_count_[cell] == cell_capacity_)
+    if (cell_record(cell)[0] == cell_stride_ - 1)
       grow_cells();
-    const int m = cell_count_[cell]++;
-    cell_slots_[std::size_t(cell) * cell_capacity_ + m] = i;
-    slot_[i] = m;
+    std::int32_t *record = cell_record(cell);
+    record[1 + record[0]++] = i;
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::remove_from_cell(int i, int cell)
   {
-    int *slots = &cell_slots_[std::size_t(cell) * cell_capacity_];
-    const int last = slots[--cell_count_[cell]];
-    slots[slot_[i]] = last;
-    slot_[last] = slot_[i];
+    // a linear search of the few entries (in the line the scans load anyway) instead of a
+    // per-particle slot index, which would be one more random access per crossing at large N
+    std::int32_t *record = cell_record(cell);
+    std::int32_t *slots = record + 1;
+    const int last = --record[0];
+    int m = 0;
+    while (slots[m] != i)
+      ++m;
+    slots[m] = slots[last];
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::grow_cells()
   {
-    const int old_capacity = cell_capacity_;
-    cell_capacity_ += 4;
-    LargeArray<std::int32_t> slots(cell_count_.size() * std::size_t(cell_capacity_), 0);
-    for (std::size_t cell = 0; cell < cell_count_.size(); ++cell)
-      for (int m = 0; m < cell_count_[cell]; ++m)
-        slots[cell * cell_capacity_ + m] = cell_slots_[cell * old_capacity + m];
-    cell_slots_.swap(slots);
-    gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
+    const LargeArray<std::int32_t> old = cells_;
+    const int old_stride = cell_stride_;
+    cell_stride_ += 4;
+    allocate_cells();
+    for (int cell = 0; cell < n_cell_records_; ++cell)
+      std::copy_n(&old[std::size_t(cell) * old_stride], old_stride, cell_record(cell));
+  }
+
+  // Records of cell_stride_ ints (count, then slots) and one record of padding: a gather copies
+  // cell_stride_ ints from the first slot on, one past its record.
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::allocate_cells()
+  {
+    cells_.assign(std::size_t(n_cell_records_ + 1) * cell_stride_, 0);
+    gather_.assign(std::size_t(n_full + 1) * cell_stride_, 0);
     gather_cell_.assign(gather_.size(), 0);
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::build_cells()
   {
-    std::fill(cell_count_.begin(), cell_count_.end(), 0);
+    for (int cell = 0; cell < n_cell_records_; ++cell)
+      cell_record(cell)[0] = 0;
     for (int i = 0; i < settings_.n; ++i)
-      insert_in_cell(i, cell_index(&coords_[std::size_t(i) * dim]));
+      insert_in_cell(i, cell_index(coords_of(i)));
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -262,7 +273,7 @@ namespace granscale::particles
         p.v = v[i];
         p.t = now_;
         p.counter = 0;
-        locate(p.x, &coords_[std::size_t(i) * dim]);
+        locate(p.x, coords_of(i));
       }
     build_cells();
     recompute_sums();
@@ -402,7 +413,7 @@ namespace granscale::particles
                                               const Vec<dim> *shifts, int n_cells, Candidates &best)
   {
     // gather: copy whole cell arrays (constant length), advance by the count
-    const int capacity = cell_capacity_;
+    const int capacity = cell_stride_;
     int *gathered = gather_.data();
     std::uint8_t *from = gather_cell_.data();
     int count = 0;
@@ -413,12 +424,12 @@ namespace granscale::particles
       for (int a = 0; a < n_cells; ++a)
         {
           const int cell = cells[a];
-          const std::int32_t *slots = &cell_slots_[std::size_t(cell) * capacity];
+          const std::int32_t *record = &cells_[std::size_t(cell) * capacity];
           for (int m = 0; m < n_chunks; ++m)
-            std::memcpy(gathered + count + 4 * m, slots + 4 * m, 4 * sizeof(std::int32_t));
+            std::memcpy(gathered + count + 4 * m, record + 1 + 4 * m, 4 * sizeof(std::int32_t));
           if constexpr (wraps)
             std::memset(from + count, a, capacity);
-          count += cell_count_[cell];
+          count += record[0];
         }
     };
     switch (capacity)
@@ -532,7 +543,8 @@ namespace granscale::particles
       return;
     __builtin_prefetch(&particles_[i]);
     __builtin_prefetch(&records_[i]);
-    __builtin_prefetch(&coords_[std::size_t(i) * dim]);
+    if constexpr (!Particle<dim>::holds_cell)
+      __builtin_prefetch(coords_of(i));
   }
 
   // The cell counts and slot arrays of the 3^d cells around particle i (its
@@ -542,24 +554,46 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_neighbourhood(int i) const
   {
-    const int *coord = &coords_[std::size_t(i) * dim];
+    const int *coord = coords_of(i);
     const int base = cell_index(coord);
-    const int capacity = cell_capacity_;
-    const int n_cells = static_cast<int>(cell_count_.size());
+    const int stride = cell_stride_;
+    const int n_cells = n_cell_records_;
     // the last axis is the fastest in the linear index and the slowest digit
     // of the table: entries a < 3^(dim-1) start the rows (last offset -1)
     for (int a = 0; a < n_full / 3; ++a)
       {
         const int first = std::clamp(base + full_delta_[a], 0, n_cells - 1);
         const int end = std::min(first + 2, n_cells - 1);
-        __builtin_prefetch(&cell_count_[first]);
-        __builtin_prefetch(&cell_count_[end]);
-        const std::int32_t *slots = &cell_slots_[std::size_t(first) * capacity];
-        const std::size_t bytes = std::size_t(end - first + 1) * capacity * sizeof(std::int32_t);
+        const std::int32_t *slots = &cells_[std::size_t(first) * stride];
+        const std::size_t bytes = std::size_t(end - first + 1) * stride * sizeof(std::int32_t);
         for (std::size_t b = 0; b < bytes; b += 64)
           __builtin_prefetch(reinterpret_cast<const char *>(slots) + b);
         __builtin_prefetch(reinterpret_cast<const char *>(slots) + bytes - 1);
       }
+  }
+
+  // A crossing touches the cell it leaves, the cell it enters and the layer beyond: request them
+  // all at once, so that at large N their misses overlap instead of following one another (the
+  // wrapped cells at a box face are not fetched).
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_crossing(int i, int axis_code) const
+  {
+    const int *coord = coords_of(i);
+    const int base = cell_index(coord);
+    int stride = 1;
+    for (int k = dim - 1; k > axis_code / 2; --k)
+      stride *= n_cells_[k];
+    const int entered = base + (axis_code % 2 ? stride : -stride);
+    auto fetch = [&](int cell) {
+      cell = std::clamp(cell, 0, n_cell_records_ - 1);
+      const char *record = reinterpret_cast<const char *>(cell_record(cell));
+      __builtin_prefetch(record);
+      __builtin_prefetch(record + cell_stride_ * sizeof(std::int32_t) - 1);
+    };
+    fetch(base);
+    fetch(entered);
+    for (int a = 0; a < n_layer; ++a)
+      fetch(entered + layer_delta_[axis_code][a]);
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -567,7 +601,7 @@ namespace granscale::particles
   {
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
-    const int *coord = &coords_[std::size_t(i) * dim];
+    const int *coord = coords_of(i);
     Candidates best{{infinity, -1, 0}, {infinity, -1, 0}};
     constexpr int n_neighbours = ipow3(dim);
     int cells[n_neighbours];
@@ -586,7 +620,7 @@ namespace granscale::particles
   void Engine<dim, Forcing, Geometry, Observed>::finish_prediction(int i, const Vec<dim> &xi, const Vec<dim> &vi,
                                                         const Candidate &best)
   {
-    const int *coord = &coords_[std::size_t(i) * dim];
+    const int *coord = coords_of(i);
     Event e{best.time, best.partner, best.partner_counter, EventKind::collision, 0};
     if (best.partner < 0)
       e.kind = EventKind::none;
@@ -710,7 +744,7 @@ namespace granscale::particles
       best.second = {infinity, -1, 0};
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
-    const int *coord = &coords_[std::size_t(i) * dim];
+    const int *coord = coords_of(i);
     constexpr int n_layer = ipow3(dim - 1);
     int cells[n_layer];
     Vec<dim> shifts[n_layer];
@@ -805,7 +839,7 @@ namespace granscale::particles
   void Engine<dim, Forcing, Geometry, Observed>::cross_cell(int i, int axis_code)
   {
     const int axis = axis_code / 2;
-    int *coord = &coords_[std::size_t(i) * dim];
+    int *coord = coords_of(i);
     remove_from_cell(i, cell_index(coord));
     if (axis_code % 2)
       {
@@ -989,7 +1023,7 @@ namespace granscale::particles
         // The next event is one of the top's four children or one of the
         // particles this event re-predicts: start loading the children's data
         // now, so that at large N their cache misses overlap this event's work.
-        for (int k = 0; k < 4; ++k)
+        for (int k = 0; k < EventQueue::arity; ++k)
           prefetch_particle(queue_.near_top(k));
         const Event e = records_[i].event;
         switch (e.kind)
@@ -1004,6 +1038,8 @@ namespace granscale::particles
                     break;
                   }
                 prefetch_particle(j);
+                // i's cells load while j's record is awaited
+                prefetch_neighbourhood(i);
                 queue_.prefetch(j);
                 collide(i, j);
                 // j's neighbourhood loads while i's is scanned
@@ -1015,6 +1051,7 @@ namespace granscale::particles
                 break;
               }
             case EventKind::cell_crossing:
+              prefetch_crossing(i, e.axis);
               cross_cell(i, e.axis);
               predict_after_crossing(i, e.axis);
               break;
@@ -1064,9 +1101,9 @@ namespace granscale::particles
     const int n = settings_.n;
     std::vector<int> order;
     order.reserve(n);
-    for (std::size_t cell = 0; cell < cell_count_.size(); ++cell)
-      for (int m = 0; m < cell_count_[cell]; ++m)
-        order.push_back(cell_slots_[cell * cell_capacity_ + m]);
+    for (int cell = 0; cell < n_cell_records_; ++cell)
+      for (int m = 0; m < cell_record(cell)[0]; ++m)
+        order.push_back(cell_record(cell)[1 + m]);
     std::vector<int> inverse(n);
     for (int k = 0; k < n; ++k)
       inverse[order[k]] = k;
@@ -1078,7 +1115,8 @@ namespace granscale::particles
           values[k * stride + s] = copy[std::size_t(order[k]) * stride + s];
     };
     permute(particles_, 1);
-    permute(coords_, dim);
+    if constexpr (!Particle<dim>::holds_cell)
+      permute(coords_, dim);
     permute(records_, 1);
     permute(ids_, 1);
     for (int k = 0; k < n; ++k)
@@ -1151,7 +1189,7 @@ namespace granscale::particles
     for (int i = 0; i < settings_.n; ++i)
       {
         const Vec<dim> xi = position(i);
-        const int *coord = &coords_[std::size_t(i) * dim];
+        const int *coord = coords_of(i);
         for (int k = 0; k < dim; ++k)
           if (!geometry_.periodic(k))
             {
@@ -1188,9 +1226,9 @@ namespace granscale::particles
               }
             Vec<dim> shift;
             const int cell = neighbour(coord, offset, shift);
-            for (int m = 0; m < cell_count_[cell]; ++m)
+            for (int m = 0; m < cell_record(cell)[0]; ++m)
               {
-                const int j = cell_slots_[std::size_t(cell) * cell_capacity_ + m];
+                const int j = cell_record(cell)[1 + m];
                 if (j <= i)
                   continue;
                 const Vec<dim> dr = xi - position(j) + shift;
@@ -1227,8 +1265,8 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   double Engine<dim, Forcing, Geometry, Observed>::bytes_per_particle() const
   {
-    double bytes = sizeof(Particle<dim>) + dim * sizeof(std::int32_t) + sizeof(std::int32_t) /* slot */ + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
-    bytes += cell_count_.size() * (cell_capacity_ + 1) * sizeof(std::int32_t) / double(settings_.n);
+    double bytes = sizeof(Particle<dim>) + coords_.size() * sizeof(std::int32_t) / double(settings_.n) + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
+    bytes += cells_.size() * sizeof(std::int32_t) / double(settings_.n);
     if constexpr (Forcing::active)
       bytes += sizeof(double) + sizeof(std::uint64_t);
     return bytes;
@@ -1244,10 +1282,8 @@ namespace granscale::particles
     w(box_);
     w(particles_);
     w(coords_);
-    w(slot_);
-    w(cell_capacity_);
-    w(cell_count_);
-    w(cell_slots_);
+    w(cell_stride_);
+    w(cells_);
     w(records_);
     w(ids_);
     queue_.save(w);
@@ -1291,11 +1327,9 @@ namespace granscale::particles
         throw std::runtime_error("checkpoint box differs from the run's box");
     r(particles_);
     r(coords_);
-    r(slot_);
-    r(cell_capacity_);
-    r(cell_count_);
-    r(cell_slots_);
-    gather_.assign(std::size_t(n_full + 1) * cell_capacity_, 0);
+    r(cell_stride_);
+    r(cells_);
+    gather_.assign(std::size_t(n_full + 1) * cell_stride_, 0);
     gather_cell_.assign(gather_.size(), 0);
     r(records_);
     r(ids_);

@@ -4,7 +4,7 @@
 //  - Delayed states: each particle stores (x, v, t), its position at its own
 //    last update time t.  Only the particles taking part in an event are
 //    advanced; everybody else is evaluated on the fly.
-//  - One scheduled event per particle in an indexed binary heap
+//  - One scheduled event per particle in an indexed 8-ary heap
 //    (`EventQueue`); stale collision events are detected with per-particle
 //    event counters and re-predicted when they surface (lazy invalidation).
 //  - Periodic cell grid with cells of side >= sigma; a cell crossing is an
@@ -45,15 +45,20 @@ namespace granscale::particles
     wall = 4
   };
 
-  /// Hot per-particle data; in 3D exactly one cache line, aligned to it.
+  /// Hot per-particle data, aligned so that a record never straddles two cache lines: 32 bytes
+  /// for rods, one line for disks and spheres.  Rods and disks keep their cell coordinates here
+  /// (one access less per event at large N); spheres have no room left and keep them apart.
   template <int dim>
-  struct alignas(dim == 3 ? 64 : 16) Particle
+  struct alignas(dim == 1 ? 32 : 64) Particle
   {
+    static constexpr bool holds_cell = dim < 3;
     Vec<dim> x;            ///< position at time t (inside the stored cell up to round-off)
     Vec<dim> v;            ///< velocity
     double t;              ///< time of the last update of x
     std::uint32_t counter; ///< incremented whenever v changes
+    std::int32_t cell[holds_cell ? dim : 1]; ///< cell coordinates (unused padding for spheres)
   };
+  static_assert(sizeof(Particle<1>) == 32 && sizeof(Particle<2>) == 64 && sizeof(Particle<3>) == 64);
 
   struct Event
   {
@@ -239,6 +244,8 @@ namespace granscale::particles
     void prefetch_particle(int i) const;
     /// Software prefetch of the cell arrays around particle i.
     void prefetch_neighbourhood(int i) const;
+    /// Software prefetch of the cells a crossing of particle i along axis_code touches.
+    void prefetch_crossing(int i, int axis_code) const;
     void compute_event(int i);
     void recompute_sums();
     std::string check_invariants_positions(double tolerance) const;
@@ -290,16 +297,34 @@ namespace granscale::particles
     int layer_delta_[2 * dim][n_layer];
     double sigma2_;
     double cell_size_[dim];
-    int cell_capacity_ = 4;
-    LargeArray<std::int32_t> cell_count_; ///< particles per cell
-    LargeArray<std::int32_t> cell_slots_; ///< cell_capacity_ indices per cell
+    /// Cell c is the record cells_[c * cell_stride_ ...]: its count, then up to cell_stride_ - 1
+    /// particle indices, so that a row of cells is a few consecutive cache lines.
+    int cell_stride_ = 4;
+    int n_cell_records_ = 0;
+    LargeArray<std::int32_t> cells_;
+    std::int32_t *cell_record(int cell) { return &cells_[std::size_t(cell) * cell_stride_]; }
+    const std::int32_t *cell_record(int cell) const { return &cells_[std::size_t(cell) * cell_stride_]; }
+    void allocate_cells();
     std::vector<std::int32_t> gather_;     ///< scratch: candidates of one prediction
     std::vector<std::uint8_t> gather_cell_;
 
     // per-particle data
     LargeArray<Particle<dim>> particles_;
-    LargeArray<std::int32_t> coords_; ///< dim cell coordinates per particle
-    LargeArray<std::int32_t> slot_; ///< position of each particle in its cell's array
+    LargeArray<std::int32_t> coords_; ///< dim cell coordinates per particle (spheres only)
+    std::int32_t *coords_of(int i)
+    {
+      if constexpr (Particle<dim>::holds_cell)
+        return particles_[i].cell;
+      else
+        return &coords_[std::size_t(i) * dim];
+    }
+    const std::int32_t *coords_of(int i) const
+    {
+      if constexpr (Particle<dim>::holds_cell)
+        return particles_[i].cell;
+      else
+        return &coords_[std::size_t(i) * dim];
+    }
     LargeArray<EventRecord> records_;
     std::vector<std::uint64_t> ids_;
     EventQueue queue_;

@@ -1,4 +1,4 @@
-// The event calendar: an indexed 4-ary min-heap with one entry per particle.
+// The event calendar: an indexed 8-ary min-heap with one entry per particle.
 //
 // Each particle owns exactly one scheduled event, its earliest predicted one
 // (collision, cell crossing, bath kick, ...).  Whenever a particle's
@@ -9,12 +9,12 @@
 // the queue exactly N entries long, so memory is fixed and there is no
 // garbage to collect.
 //
-// Nodes store the key next to the id, so sifting touches one array only.
-// Four children per node, stored in one aligned cache line (the array is
-// offset by three nodes so that each group of siblings starts a line): a
-// sift down from the root at N = 1e6 walks 10 levels instead of 20, and each
-// level is one cache line, which is what counts once the heap no longer fits
-// in the cache (see docs/performance.md, "Scaling with N").
+// The keys are kept apart from the particle ids, eight siblings to one
+// aligned cache line (the arrays are offset by seven entries so that each
+// group of siblings starts a line): a sift down from the root at N = 1e6 walks
+// 7 levels and reads one line of keys per level, which is what counts once
+// the heap no longer fits in the cache (docs/performance.md, "Scaling with
+// N"); the ids are only read for the entries that move.
 #pragma once
 
 #include "common/huge_page_allocator.h"
@@ -28,6 +28,8 @@ namespace granscale::particles
   class EventQueue
   {
   public:
+    static constexpr int arity = 8;
+
     void resize(int n)
     {
       std::vector<double> zeros(n, 0.0);
@@ -35,33 +37,28 @@ namespace granscale::particles
     }
 
     int size() const { return n_; }
-    int top() const { return node(0).id; }
-    double top_time() const { return node(0).time; }
-    double time_of(int id) const { return node(position_[id]).time; }
-    /// The particles of the two earliest children of the top: likely next events (for prefetching).
-    int near_top(int k) const { return node(1 + k).id; }
-
-    /// The earliest child of the top (-1 if there is none).
-    int near_top_min() const
+    int top() const { return id(0); }
+    double top_time() const { return key(0); }
+    double time_of(int id) const { return key(position_[id]); }
+    /// The particle of child k < arity of the top (-1 past the end): likely next events, for prefetching.
+    int near_top(int k) const { return id(1 + k); }
+    /// Start loading the entry of `id` (before an update at large N).
+    void prefetch(int id) const
     {
-      const Node *c = &node(1);
-      const int a = c[1].time < c[0].time ? 1 : 0;
-      const int b = c[3].time < c[2].time ? 3 : 2;
-      return static_cast<int>(c[c[b].time < c[a].time ? b : a].id);
+      const int pos = position_[id];
+      __builtin_prefetch(&keys_[std::size_t(pos) + offset]);
+      __builtin_prefetch(&ids_[std::size_t(pos) + offset]);
     }
-    /// Start loading the node of `id` (before an update at large N).
-    void prefetch(int id) const { __builtin_prefetch(&node(position_[id])); }
 
     /// Set the key of `id` and restore the heap order.
     void update(int id, double time)
     {
       const int pos = position_[id];
-      const double old = node(pos).time;
-      node(pos).time = time;
+      const double old = key(pos);
       if (time < old)
-        sift_up(pos);
+        sift_up(pos, time, id);
       else
-        sift_down(pos);
+        sift_down(pos, time, id);
     }
 
     /// Rebuild from scratch with the given keys (Floyd's O(N) heapify).
@@ -69,14 +66,17 @@ namespace granscale::particles
     {
       const int n = static_cast<int>(times.size());
       n_ = n;
-      heap_.assign(std::size_t(n) + offset + padding, sentinel());
+      keys_.assign(std::size_t(n) + offset + padding, infinity());
+      ids_.assign(keys_.size(), -1);
       position_.resize(n);
       for (int i = 0; i < n; ++i)
-        node(i) = {times[i], i};
-      for (int pos = (n - 2) / 4; pos >= 0 && n > 1; --pos)
-        sift_down<false>(pos);
-      for (int pos = 0; pos < n; ++pos)
-        position_[node(pos).id] = pos;
+        {
+          key(i) = times[i];
+          id(i) = i;
+          position_[i] = i;
+        }
+      for (int pos = (n - 2) / arity; pos >= 0 && n > 1; --pos)
+        sift_down(pos, key(pos), id(pos));
     }
 
     /// Subtract `dt` from every key: used when the engine moves its time origin.
@@ -85,20 +85,20 @@ namespace granscale::particles
     void shift(double dt)
     {
       for (int pos = 0; pos < n_; ++pos)
-        node(pos).time -= dt;
+        key(pos) -= dt;
     }
 
     /// True if the heap property holds everywhere (for tests).
     bool valid() const
     {
       for (int pos = 1; pos < size(); ++pos)
-        if (node((pos - 1) / 4).time > node(pos).time)
+        if (key((pos - 1) / arity) > key(pos))
           return false;
       for (int pos = 0; pos < size(); ++pos)
-        if (position_[node(pos).id] != pos)
+        if (position_[id(pos)] != pos)
           return false;
-      for (std::size_t k = std::size_t(n_) + offset; k < heap_.size(); ++k)
-        if (heap_[k].time != sentinel().time)
+      for (std::size_t k = std::size_t(n_) + offset; k < keys_.size(); ++k)
+        if (keys_[k] != infinity())
           return false;
       return true;
     }
@@ -106,90 +106,88 @@ namespace granscale::particles
     template <class Writer>
     void save(Writer &w) const
     {
-      w(heap_);
+      w(keys_);
+      w(ids_);
       w(position_);
     }
     template <class Reader>
     void load(Reader &r)
     {
-      r(heap_);
+      r(keys_);
+      r(ids_);
       r(position_);
       n_ = static_cast<int>(position_.size());
     }
 
     /// Bytes per entry.
-    static constexpr double bytes_per_entry() { return sizeof(Node) + sizeof(int); }
+    static constexpr double bytes_per_entry() { return sizeof(double) + 2 * sizeof(std::int32_t); }
 
   private:
-    struct Node
-    {
-      double time;
-      std::int64_t id;
-    };
-    static_assert(sizeof(Node) == 16, "four siblings must fill one cache line");
-    /// Logical position p is stored at p + offset, so the children 4p+1..4p+4
-    /// start at a multiple of four nodes (64 bytes).
-    static constexpr std::size_t offset = 3;
-    /// Sentinels after the last node: any group of four siblings is readable.
-    static constexpr std::size_t padding = 4;
+    /// Logical position p is stored at p + offset, so the children 8p+1..8p+8
+    /// start at a multiple of eight keys (64 bytes).
+    static constexpr std::size_t offset = arity - 1;
+    /// Sentinels after the last entry: any group of siblings is readable.
+    static constexpr std::size_t padding = arity;
 
-    Node &node(int pos) { return heap_[std::size_t(pos) + offset]; }
-    const Node &node(int pos) const { return heap_[std::size_t(pos) + offset]; }
+    double &key(int pos) { return keys_[std::size_t(pos) + offset]; }
+    double key(int pos) const { return keys_[std::size_t(pos) + offset]; }
+    std::int32_t &id(int pos) { return ids_[std::size_t(pos) + offset]; }
+    std::int32_t id(int pos) const { return ids_[std::size_t(pos) + offset]; }
 
-    void sift_up(int pos)
+    void sift_up(int pos, double time, int moving)
     {
-      const Node moving = node(pos);
       while (pos > 0)
         {
-          const int parent = (pos - 1) / 4;
-          if (node(parent).time <= moving.time)
+          const int parent = (pos - 1) / arity;
+          if (key(parent) <= time)
             break;
-          node(pos) = node(parent);
-          position_[node(pos).id] = pos;
+          key(pos) = key(parent);
+          id(pos) = id(parent);
+          position_[id(pos)] = pos;
           pos = parent;
         }
-      node(pos) = moving;
-      position_[moving.id] = pos;
+      key(pos) = time;
+      id(pos) = moving;
+      position_[moving] = pos;
     }
 
-    // The smallest of the four children is chosen without branches (a
-    // tournament of selects); the sentinels at +infinity after the last node
-    // make every group of siblings readable.  `track` keeps position_ up to
-    // date on the way (build() fixes all positions at the end instead).
-    template <bool track = true>
-    void sift_down(int pos)
+    // The smallest of the eight children is chosen without branches (a
+    // tournament of selects); the sentinels at +infinity after the last entry
+    // make every group of siblings readable.
+    void sift_down(int pos, double time, int moving)
     {
       const int n = n_;
-      const Node moving = node(pos);
       while (true)
         {
-          const int first = 4 * pos + 1;
+          const int first = arity * pos + 1;
           if (first >= n)
             break;
-          const Node *c = &node(first);
+          const double *c = &key(first);
           // the grandchildren's lines, one level ahead: their misses overlap this level's work
-          if (4 * first + 1 < n)
-            for (int k = 0; k < 4; ++k)
-              __builtin_prefetch(&node(4 * (first + k) + 1));
-          const int a = c[1].time < c[0].time ? 1 : 0;
-          const int b = c[3].time < c[2].time ? 3 : 2;
-          const int child = first + (c[b].time < c[a].time ? b : a);
-          if (moving.time <= node(child).time)
+          if (arity * first + 1 < n)
+            for (int k = 0; k < arity; ++k)
+              __builtin_prefetch(&keys_[std::size_t(arity) * (first + k) + 1 + offset]);
+          const int a0 = c[1] < c[0] ? 1 : 0, a1 = c[3] < c[2] ? 3 : 2;
+          const int a2 = c[5] < c[4] ? 5 : 4, a3 = c[7] < c[6] ? 7 : 6;
+          const int b0 = c[a1] < c[a0] ? a1 : a0, b1 = c[a3] < c[a2] ? a3 : a2;
+          const int child = first + (c[b1] < c[b0] ? b1 : b0);
+          if (time <= key(child))
             break;
-          node(pos) = node(child);
-          if constexpr (track)
-            position_[node(pos).id] = pos;
+          key(pos) = key(child);
+          id(pos) = id(child);
+          position_[id(pos)] = pos;
           pos = child;
         }
-      node(pos) = moving;
-      if constexpr (track)
-        position_[moving.id] = pos;
+      key(pos) = time;
+      id(pos) = moving;
+      position_[moving] = pos;
     }
 
-    static Node sentinel() { return {std::numeric_limits<double>::infinity(), -1}; }
+    static constexpr double infinity() { return std::numeric_limits<double>::infinity(); }
 
     int n_ = 0;
-    std::vector<Node, HugePageAllocator<Node>> heap_; ///< offset, n_ nodes, then sentinels at +infinity
+    std::vector<double, HugePageAllocator<double>> keys_;       ///< offset, n_ keys, then sentinels at +infinity
+    std::vector<std::int32_t, HugePageAllocator<std::int32_t>> ids_; ///< the particle of each key
     std::vector<int, HugePageAllocator<int>> position_;
   };
 } // namespace granscale::particles

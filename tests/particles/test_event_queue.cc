@@ -13,9 +13,9 @@ using granscale::particles::EventQueue;
 class EventQueueSizes : public ::testing::TestWithParam<int>
 {};
 
-// Sizes around the 4-ary heap's edge cases: one node, a partial last group of
-// siblings, full levels (1 + 4 + 16 = 21) and a large heap.
-INSTANTIATE_TEST_SUITE_P(EventQueue, EventQueueSizes, ::testing::Values(1, 2, 5, 20, 21, 22, 1000));
+// Sizes around the 8-ary heap's edge cases: one node, a partial last group of
+// siblings, full levels (1 + 8 = 9, 1 + 8 + 64 = 73) and a large heap.
+INSTANTIATE_TEST_SUITE_P(EventQueue, EventQueueSizes, ::testing::Values(1, 2, 5, 8, 9, 10, 72, 73, 74, 1000));
 
 TEST_P(EventQueueSizes, AgreesWithBruteForceMinimum)
 {
