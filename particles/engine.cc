@@ -22,7 +22,7 @@ namespace granscale::particles
 
     constexpr int ipow3(int d) { return d == 0 ? 1 : 3 * ipow3(d - 1); }
 
-    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650003ULL; // "gscale" v3 (cell records: count and slots)
+    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650003ULL; // "gscale" v3 (cell records, no slot index, 8-ary heap)
   } // namespace
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -547,7 +547,7 @@ namespace granscale::particles
       __builtin_prefetch(coords_of(i));
   }
 
-  // The cell counts and slot arrays of the 3^d cells around particle i (its
+  // The cell records of the 3^d cells around particle i (its
   // coordinates must be loaded already).  Rows along the last axis are
   // contiguous: a few lines per row.  At the box faces the wrapped cells are
   // not fetched (a prefetch is only a hint).
@@ -1020,7 +1020,7 @@ namespace granscale::particles
             return StopReason::time_reached;
           }
         now_ = t;
-        // The next event is one of the top's four children or one of the
+        // The next event is one of the top's eight children or one of the
         // particles this event re-predicts: start loading the children's data
         // now, so that at large N their cache misses overlap this event's work.
         for (int k = 0; k < EventQueue::arity; ++k)
