@@ -41,7 +41,16 @@ namespace granscale::particles
       throw std::invalid_argument("the restitution must lie in (0, 1]");
     sigma2_ = settings.diameter * settings.diameter;
     const double density = settings.n / volume();
-    const double wanted = std::max(settings.diameter, std::pow(settings.cell_occupancy / density, 1.0 / dim));
+    if (settings.cell_occupancy < 0)
+      throw std::invalid_argument("the cell occupancy must not be negative");
+    if (settings_.cell_occupancy == 0)
+      {
+        const double per_particle = sizeof(Particle<dim>) + sizeof(EventRecord) + sizeof(std::uint64_t) +
+                                    EventQueue::bytes_per_entry();
+        settings_.cell_occupancy = automatic_cell_occupancy(
+          dim, per_particle * settings.n, density * particle_volume(dim, settings.diameter));
+      }
+    const double wanted = std::max(settings.diameter, std::pow(settings_.cell_occupancy / density, 1.0 / dim));
     std::int64_t total = 1;
     for (int k = 0; k < dim; ++k)
       {

@@ -131,13 +131,24 @@ namespace granscale::particles
     double restitution = 1.0;
     double collapse_time = 0.0; ///< TC model t_c; 0 disables it
     /// Cells are at least one diameter wide and hold about this many
-    /// particles on average (larger cells at low density mean fewer crossings).
-    double cell_occupancy = 0.5;
+    /// particles on average (larger cells at low density mean fewer crossings);
+    /// 0: the measured best, `automatic_cell_occupancy`.
+    double cell_occupancy = 0.0;
     /// Resting-particle rule (walls under gravity): a particle leaving a wall
     /// it is pressed on by gravity leaves at least as fast as a fall from
     /// this height, in diameters.
     double rest_height = 1e-6;
   };
+
+  /// The cell occupancy measured fastest (docs/performance.md, "Cell width"): 0.5 while the
+  /// engine's arrays (`bytes` in all) stay within a few MB of cache, or the gas is dense; for
+  /// larger disk systems below packing fraction 0.3, where every cell crossing is an event on cold
+  /// data, 1.5 (fewer crossings for more candidates per scan).  Rods and spheres: 0.5 (not
+  /// measured otherwise).
+  inline double automatic_cell_occupancy(int dim, double bytes, double packing_fraction)
+  {
+    return dim == 2 && bytes > 4.0 * (1 << 20) && packing_fraction < 0.3 ? 1.5 : 0.5;
+  }
 
   /// The settings every scene passes on from its own (the rest keep their defaults).
   inline EngineSettings engine_settings(int n, double diameter, double restitution, double collapse_time)

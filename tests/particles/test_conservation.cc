@@ -43,3 +43,24 @@ namespace
 TEST(Conservation, ElasticDisks) { check_conservation<2>(2000, 0.4, 1000000); }
 TEST(Conservation, ElasticSpheres) { check_conservation<3>(2000, 0.3, 1000000); }
 TEST(Conservation, ElasticRods) { check_conservation<1>(500, 0.5, 200000); }
+
+// The default cell occupancy is resolved at construction by the measured rule: 0.5 for small or
+// dense systems, 1.5 for large dilute disk systems (docs/performance.md, "Cell width"); an explicit
+// value is kept, a negative one refused.
+TEST(CellOccupancy, DefaultFollowsTheMeasuredRule)
+{
+  auto occupancy = [](int n, double packing, double requested) {
+    EngineSettings s;
+    s.n = n;
+    s.cell_occupancy = requested;
+    return Engine<2>(s, periodic_cube<2>(n, packing)).settings().cell_occupancy;
+  };
+  EXPECT_EQ(occupancy(10000, 0.2, 0.0), 0.5);
+  EXPECT_EQ(occupancy(100000, 0.2, 0.0), 1.5);
+  EXPECT_EQ(occupancy(100000, 0.35, 0.0), 0.5);
+  EXPECT_EQ(occupancy(100000, 0.2, 0.7), 0.7);
+  EXPECT_THROW(occupancy(1000, 0.2, -1.0), std::invalid_argument);
+  EngineSettings s3;
+  s3.n = 100000;
+  EXPECT_EQ(Engine<3>(s3, periodic_cube<3>(100000, 0.1)).settings().cell_occupancy, 0.5);
+}
