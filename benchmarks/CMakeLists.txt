@@ -17,3 +17,7 @@ target_link_libraries(grid_cg_cost PRIVATE granscale_particles granscale_couplin
 # The event heap alone (prints; not a test).
 add_executable(event_queue_cost event_queue_cost.cc)
 target_link_libraries(event_queue_cost PRIVATE granscale_particles)
+
+# Two cell occupancies in one process, alternated (prints; not a test).
+add_executable(engine_paired engine_paired.cc)
+target_link_libraries(engine_paired PRIVATE granscale_particles)
