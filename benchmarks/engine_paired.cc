@@ -2,9 +2,9 @@
 // alternately in chunks, so that the host's slow drifts (up to 40 % between runs on the project's
 // VM) hit both alike.  Prints both rates and their ratio (docs/performance.md, "Cell width at
 // large N"):
-//   build/benchmarks/engine_paired N PACKING ROUNDS CHUNK OCCUPANCY_A OCCUPANCY_B
-// e.g. `engine_paired 1000000 0.2 6 3e5 0.5 1.5` (2D elastic disks, lattice start melted for 5
-// collisions per particle and sorted, as in engine_profile).
+//   build/benchmarks/engine_paired DIM N PACKING ROUNDS CHUNK OCCUPANCY_A OCCUPANCY_B
+// e.g. `engine_paired 2 1000000 0.2 6 3e5 0.5 1.5` (elastic disks or spheres, lattice start melted
+// for 5 collisions per particle and sorted, as in engine_profile).
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 
@@ -17,27 +17,19 @@
 using namespace granscale;
 using namespace granscale::particles;
 
-int main(int argc, char **argv)
+template <int dim>
+void compare(int n, double packing, int rounds, std::uint64_t chunk, const double occupancy[2])
 {
-  if (argc != 7)
-    {
-      std::fprintf(stderr, "usage: engine_paired N PACKING ROUNDS CHUNK OCCUPANCY_A OCCUPANCY_B\n");
-      return 2;
-    }
-  const int n = std::atoi(argv[1]), rounds = std::atoi(argv[3]);
-  const double packing = std::atof(argv[2]);
-  const auto chunk = static_cast<std::uint64_t>(std::atof(argv[4]));
-  const double occupancy[2] = {std::atof(argv[5]), std::atof(argv[6])};
-  const Vec<2> box = periodic_cube<2>(n, packing);
-  std::unique_ptr<Engine<2>> engine[2];
+  const Vec<dim> box = periodic_cube<dim>(n, packing);
+  std::unique_ptr<Engine<dim>> engine[2];
   for (int v = 0; v < 2; ++v)
     {
       RandomStream rng(1);
       EngineSettings settings;
       settings.n = n;
       settings.cell_occupancy = occupancy[v];
-      engine[v] = std::make_unique<Engine<2>>(settings, box);
-      engine[v]->set_state(lattice_positions<2>(n, box, 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
+      engine[v] = std::make_unique<Engine<dim>>(settings, box);
+      engine[v]->set_state(lattice_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
       engine[v]->run(std::numeric_limits<double>::infinity(), std::uint64_t(5) * n);
       engine[v]->synchronize();
       engine[v]->sort_spatially();
@@ -54,7 +46,24 @@ int main(int argc, char **argv)
         collisions[v] += engine[v]->counts().collisions - before;
       }
   const double rate[2] = {collisions[0] / seconds[0], collisions[1] / seconds[1]};
-  std::printf("2D N=%d packing=%g: occupancy %g %.4g collisions/s, occupancy %g %.4g collisions/s, B/A %.3f\n", n,
-              packing, engine[0]->settings().cell_occupancy, rate[0], engine[1]->settings().cell_occupancy, rate[1],
+  std::printf("%dD N=%d packing=%g: occupancy %g %.4g collisions/s, occupancy %g %.4g collisions/s, B/A %.3f\n", dim,
+              n, packing, engine[0]->settings().cell_occupancy, rate[0], engine[1]->settings().cell_occupancy, rate[1],
               rate[1] / rate[0]);
+}
+
+int main(int argc, char **argv)
+{
+  if (argc != 8 || (std::atoi(argv[1]) != 2 && std::atoi(argv[1]) != 3))
+    {
+      std::fprintf(stderr, "usage: engine_paired DIM(2|3) N PACKING ROUNDS CHUNK OCCUPANCY_A OCCUPANCY_B\n");
+      return 2;
+    }
+  const int n = std::atoi(argv[2]), rounds = std::atoi(argv[4]);
+  const double packing = std::atof(argv[3]);
+  const auto chunk = static_cast<std::uint64_t>(std::atof(argv[5]));
+  const double occupancy[2] = {std::atof(argv[6]), std::atof(argv[7])};
+  if (std::atoi(argv[1]) == 2)
+    compare<2>(n, packing, rounds, chunk, occupancy);
+  else
+    compare<3>(n, packing, rounds, chunk, occupancy);
 }

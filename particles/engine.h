@@ -143,8 +143,8 @@ namespace granscale::particles
   /// The cell occupancy measured fastest (docs/performance.md, "Cell width"): 0.5 while the
   /// engine's arrays (`bytes` in all) stay within a few MB of cache, or the gas is dense; for
   /// larger disk systems below packing fraction 0.3, where every cell crossing is an event on cold
-  /// data, 1.5 (fewer crossings for more candidates per scan).  Rods and spheres: 0.5 (not
-  /// measured otherwise).
+  /// data, 1.5 (fewer crossings for more candidates per scan).  Rods and spheres: 0.5 (spheres at
+  /// N = 1e6: 1.5 is slower at packing 0.2, 5 % faster at 0.05; rods not measured).
   inline double automatic_cell_occupancy(int dim, double bytes, double packing_fraction)
   {
     return dim == 2 && bytes > 4.0 * (1 << 20) && packing_fraction < 0.3 ? 1.5 : 0.5;
