@@ -41,14 +41,12 @@ namespace granscale::particles
       throw std::invalid_argument("the restitution must lie in (0, 1]");
     sigma2_ = settings.diameter * settings.diameter;
     const double density = settings.n / volume();
-    if (settings.cell_occupancy < 0)
+    if (settings_.cell_occupancy < 0)
       throw std::invalid_argument("the cell occupancy must not be negative");
     if (settings_.cell_occupancy == 0)
       {
-        const double per_particle = sizeof(Particle<dim>) + sizeof(EventRecord) + sizeof(std::uint64_t) +
-                                    EventQueue::bytes_per_entry();
         settings_.cell_occupancy = automatic_cell_occupancy(
-          dim, per_particle * settings.n, density * particle_volume(dim, settings.diameter));
+          dim, record_bytes_per_particle() * settings.n, density * particle_volume(dim, settings.diameter));
       }
     const double wanted = std::max(settings.diameter, std::pow(settings_.cell_occupancy / density, 1.0 / dim));
     std::int64_t total = 1;
@@ -563,22 +561,24 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_neighbourhood(int i) const
   {
-    const int *coord = coords_of(i);
-    const int base = cell_index(coord);
-    const int stride = cell_stride_;
-    const int n_cells = n_cell_records_;
+    const int base = cell_index(coords_of(i));
     // the last axis is the fastest in the linear index and the slowest digit
     // of the table: entries a < 3^(dim-1) start the rows (last offset -1)
     for (int a = 0; a < n_full / 3; ++a)
-      {
-        const int first = std::clamp(base + full_delta_[a], 0, n_cells - 1);
-        const int end = std::min(first + 2, n_cells - 1);
-        const std::int32_t *slots = &cells_[std::size_t(first) * stride];
-        const std::size_t bytes = std::size_t(end - first + 1) * stride * sizeof(std::int32_t);
-        for (std::size_t b = 0; b < bytes; b += 64)
-          __builtin_prefetch(reinterpret_cast<const char *>(slots) + b);
-        __builtin_prefetch(reinterpret_cast<const char *>(slots) + bytes - 1);
-      }
+      prefetch_cells(base + full_delta_[a], 3);
+  }
+
+  // The records of `count` consecutive cells from `first` (clamped to the grid: a hint only).
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_cells(int first, int count) const
+  {
+    first = std::clamp(first, 0, n_cell_records_ - 1);
+    const int end = std::min(first + count - 1, n_cell_records_ - 1);
+    const char *records = reinterpret_cast<const char *>(cell_record(first));
+    const std::size_t bytes = std::size_t(end - first + 1) * cell_stride_ * sizeof(std::int32_t);
+    for (std::size_t b = 0; b < bytes; b += 64)
+      __builtin_prefetch(records + b);
+    __builtin_prefetch(records + bytes - 1);
   }
 
   // A crossing touches the cell it leaves, the cell it enters and the layer beyond: request them
@@ -593,16 +593,10 @@ namespace granscale::particles
     for (int k = dim - 1; k > axis_code / 2; --k)
       stride *= n_cells_[k];
     const int entered = base + (axis_code % 2 ? stride : -stride);
-    auto fetch = [&](int cell) {
-      cell = std::clamp(cell, 0, n_cell_records_ - 1);
-      const char *record = reinterpret_cast<const char *>(cell_record(cell));
-      __builtin_prefetch(record);
-      __builtin_prefetch(record + cell_stride_ * sizeof(std::int32_t) - 1);
-    };
-    fetch(base);
-    fetch(entered);
+    prefetch_cells(base, 1);
+    prefetch_cells(entered, 1);
     for (int a = 0; a < n_layer; ++a)
-      fetch(entered + layer_delta_[axis_code][a]);
+      prefetch_cells(entered + layer_delta_[axis_code][a], 1);
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -1274,8 +1268,8 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   double Engine<dim, Forcing, Geometry, Observed>::bytes_per_particle() const
   {
-    double bytes = sizeof(Particle<dim>) + coords_.size() * sizeof(std::int32_t) / double(settings_.n) + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
-    bytes += cells_.size() * sizeof(std::int32_t) / double(settings_.n);
+    double bytes = record_bytes_per_particle();
+    bytes += (coords_.size() + cells_.size()) * sizeof(std::int32_t) / double(settings_.n);
     if constexpr (Forcing::active)
       bytes += sizeof(double) + sizeof(std::uint64_t);
     return bytes;

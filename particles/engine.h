@@ -257,6 +257,12 @@ namespace granscale::particles
     void prefetch_neighbourhood(int i) const;
     /// Software prefetch of the cells a crossing of particle i along axis_code touches.
     void prefetch_crossing(int i, int axis_code) const;
+    void prefetch_cells(int first, int count) const;
+    /// Bytes per particle of the records, the schedule, the id and the calendar (not the cells).
+    static constexpr double record_bytes_per_particle()
+    {
+      return sizeof(Particle<dim>) + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
+    }
     void compute_event(int i);
     void recompute_sums();
     std::string check_invariants_positions(double tolerance) const;

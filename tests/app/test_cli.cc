@@ -52,6 +52,16 @@ end
     EXPECT_NE(pos, std::string::npos) << from;
     return text.replace(pos, from.size(), to);
   }
+
+  /// Run `content` as the parameter file `file` and expect the input-error exit (2) with a message
+  /// naming `entry`; returns the run for further checks.
+  Result expect_refused(const std::string &file, const std::string &content, const std::string &entry)
+  {
+    const Result r = run("run " + write_prm(file, content) + " --output " + dir() + file + "_out");
+    EXPECT_EQ(r.exit_code, 2) << file << ": " << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find(entry), std::string::npos) << file << ": " << r.stderr_text;
+    return r;
+  }
 } // namespace
 
 class CliTest : public testing::Test
@@ -121,16 +131,9 @@ end
   ASSERT_EQ(run("run " + write_prm("dlk.prm", dlk) + " --output " + dir() + "dlk").exit_code, 0);
   EXPECT_EQ(summary_line("dlk", "leftmost_energy_fraction").find("missing"), std::string::npos);
   // the DLK gas is one-dimensional: it has no Dimension entry to get wrong
-  const Result with_dim = run("run " + write_prm("dlk_2d.prm", replace(dlk, "set Scene = dlk_thermal_wall", "set Scene = dlk_thermal_wall\nset Dimension = 2")) +
-                              " --output " + dir() + "dlk2");
-  EXPECT_EQ(with_dim.exit_code, 2);
-  EXPECT_NE(with_dim.stderr_text.find("Dimension"), std::string::npos) << with_dim.stderr_text;
-  const Result crowded = run("run " +
-                             write_prm("dlk_full.prm", replace(dlk, "set Number of particles = 10",
-                                                               "set Number of particles = 500")) +
-                             " --output " + dir() + "dlk3");
-  EXPECT_EQ(crowded.exit_code, 2);
-  EXPECT_NE(crowded.stderr_text.find("Particles/Number of particles"), std::string::npos) << crowded.stderr_text;
+  expect_refused("dlk_2d.prm", replace(dlk, "set Scene = dlk_thermal_wall", "set Scene = dlk_thermal_wall\nset Dimension = 2"), "Dimension");
+  expect_refused("dlk_full.prm", replace(dlk, "set Number of particles = 10",
+                                                               "set Number of particles = 500"), "Particles/Number of particles");
   const std::string bed = R"(set Scene = vibrated_bed
 set Dimension = 2
 subsection Particles
@@ -150,9 +153,7 @@ subsection Run
   set Quiet = true
 end
 )";
-  const Result no_frequency = run("run " + write_prm("bed_bad.prm", bed) + " --output " + dir() + "bed_bad");
-  EXPECT_EQ(no_frequency.exit_code, 2);
-  EXPECT_NE(no_frequency.stderr_text.find("Floor/Frequency"), std::string::npos) << no_frequency.stderr_text;
+  expect_refused("bed_bad.prm", bed, "Floor/Frequency");
   ASSERT_EQ(run("run " + write_prm("bed.prm", replace(bed, "set Frequency = 0", "set Frequency = 10")) +
                 " --output " + dir() + "bed")
               .exit_code,
@@ -163,10 +164,7 @@ end
                              "subsection Coarse graining\n  set Widths = 0.5, 2\n  set Kernel = lucy\nend\n";
   ASSERT_EQ(run("run " + write_prm("bed_cg.prm", bed_cg) + " --output " + dir() + "bed_cg").exit_code, 0);
   EXPECT_NE(summary_line("bed_cg", "cg_kernel").find("lucy"), std::string::npos);
-  const Result bad_width = run("run " + write_prm("bed_cg_bad.prm", replace(bed_cg, "0.5, 2", "0.5, -2")) +
-                               " --output " + dir() + "bed_cg_bad");
-  EXPECT_EQ(bad_width.exit_code, 2);
-  EXPECT_NE(bad_width.stderr_text.find("Widths"), std::string::npos) << bad_width.stderr_text;
+  expect_refused("bed_cg_bad.prm", replace(bed_cg, "0.5, 2", "0.5, -2"), "Widths");
 
   const std::string channel = R"(set Scene = inclined_channel
 subsection Floor
@@ -178,21 +176,15 @@ subsection Run
   set Quiet = true
 end
 )";
-  const Result gaps = run("run " + write_prm("channel_bad.prm", channel) + " --output " + dir() + "channel_bad");
-  EXPECT_EQ(gaps.exit_code, 2);
-  EXPECT_NE(gaps.stderr_text.find("Floor/Bump spacing"), std::string::npos) << gaps.stderr_text;
+  expect_refused("channel_bad.prm", channel, "Floor/Bump spacing");
   ASSERT_EQ(run("run " + write_prm("channel.prm", replace(channel, "set Bump spacing = 3", "set Bump spacing = 1")) +
                 " --output " + dir() + "channel")
               .exit_code,
             0);
   EXPECT_EQ(summary_line("channel", "flow_velocity").find("missing"), std::string::npos);
   // tangential restitution belongs to a flat floor; a flat floor ignores the bump entries
-  const Result bumpy_rt = run("run " +
-                              write_prm("channel_rt.prm", replace(channel, "set Bump spacing = 3",
-                                                                  "set Bump spacing = 1\n  set Tangential restitution = 0.5")) +
-                              " --output " + dir() + "channel_rt");
-  EXPECT_EQ(bumpy_rt.exit_code, 2);
-  EXPECT_NE(bumpy_rt.stderr_text.find("Floor/Tangential restitution"), std::string::npos) << bumpy_rt.stderr_text;
+  expect_refused("channel_rt.prm", replace(channel, "set Bump spacing = 3",
+                                                                  "set Bump spacing = 1\n  set Tangential restitution = 0.5"), "Floor/Tangential restitution");
   ASSERT_EQ(run("run " +
                 write_prm("channel_flat.prm", replace(channel, "set Bump spacing = 3",
                                                       "set Kind = flat\n  set Tangential restitution = 0.5")) +
@@ -210,11 +202,7 @@ end
   ASSERT_EQ(run("run " + write_prm("well.prm", well) + " --output " + dir() + "well").exit_code, 0);
   for (const char *key : {"tau_single", "tau_double", "T_single", "T_double", "T_single_error"})
     EXPECT_EQ(summary_line("well", key).find("missing"), std::string::npos) << key;
-  const Result long_rods =
-    run("run " + write_prm("well_bad.prm", replace(well, "subsection Run", "subsection Rods\n  set Length = 20\nend\nsubsection Run")) +
-        " --output " + dir() + "well_bad");
-  EXPECT_EQ(long_rods.exit_code, 2);
-  EXPECT_NE(long_rods.stderr_text.find("Rods/Length"), std::string::npos) << long_rods.stderr_text;
+  expect_refused("well_bad.prm", replace(well, "subsection Run", "subsection Rods\n  set Length = 20\nend\nsubsection Run"), "Rods/Length");
 }
 
 // The seed's statistics on request in the homogeneous scenes; bad radii are input errors.
@@ -228,15 +216,9 @@ TEST_F(CliTest, HomogeneousStatistics)
   ASSERT_EQ(run("run " + write_prm("res.prm", res) + " --output " + dir() + "res").exit_code, 0);
   for (const char *key : {"pressure_mass_smallest_width", "pressure_plateau"})
     EXPECT_EQ(summary_line("res", key).find("missing"), std::string::npos) << key;
-  const Result too_wide = run("run " + write_prm("res_bad.prm", replace(res, "1, 2, 4", "1, 200")) + " --output " +
-                              dir() + "res_bad");
-  EXPECT_EQ(too_wide.exit_code, 2);
-  EXPECT_NE(too_wide.stderr_text.find("half the box"), std::string::npos) << too_wide.stderr_text;
-  const Result bad = run("run " + write_prm("stats_bad.prm", replace(stats, "set Correlation radius max = 6",
-                                                                     "set Correlation radius max = 0.5")) +
-                         " --output " + dir() + "stats_bad");
-  EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.stderr_text.find("Statistics/Correlation radius max"), std::string::npos) << bad.stderr_text;
+  expect_refused("res_bad.prm", replace(res, "1, 2, 4", "1, 200"), "half the box");
+  expect_refused("stats_bad.prm", replace(stats, "set Correlation radius max = 6",
+                                                                     "set Correlation radius max = 0.5"), "Statistics/Correlation radius max");
 }
 
 TEST_F(CliTest, UsageErrorsExitWithTwo)
@@ -355,18 +337,10 @@ end
   };
   for (const Bad &b : bad)
     {
-      const Result r = run("run " + write_prm("c_bad.prm", replace(bed, b.from, b.to)) + " --output " + dir() + "c_bad");
-      EXPECT_EQ(r.exit_code, 2) << b.entry << ": " << r.stderr_text;
-      EXPECT_NE(r.stderr_text.find(b.entry), std::string::npos) << r.stderr_text;
+      const Result r = expect_refused("c_bad.prm", replace(bed, b.from, b.to), b.entry);
       EXPECT_EQ(std::count(r.stderr_text.begin(), r.stderr_text.end(), '\n'), 1) << r.stderr_text;
     }
-  const Result spheres_henderson = run(
-    "run " +
-    write_prm("h_bad.prm", "set Scene = homogeneous_0d\nset Dimension = 3\nsubsection Closure\n  set Radial distribution = henderson\nend\n") +
-    " --output " + dir() + "h_bad");
-  EXPECT_EQ(spheres_henderson.exit_code, 2);
-  EXPECT_NE(spheres_henderson.stderr_text.find("Closure/Radial distribution"), std::string::npos)
-    << spheres_henderson.stderr_text;
+  expect_refused("h_bad.prm", "set Scene = homogeneous_0d\nset Dimension = 3\nsubsection Closure\n  set Radial distribution = henderson\nend\n", "Closure/Radial distribution");
   // A floor too weak to hold a dense bed below close packing: the solver says so and exits with 1.
   const Result collapsed =
     run("run " +
@@ -381,8 +355,5 @@ end
                            "  set Tangential restitution = 0.5\nend\nsubsection Numerics\n  set Quiet = true\nend\n";
   ASSERT_EQ(run("run " + write_prm("c_flat.prm", flat) + " --output " + dir() + "c_flat").exit_code, 0);
   EXPECT_NE(summary_line("c_flat", "converged").find("true"), std::string::npos);
-  const Result smooth = run("run " + write_prm("c_smooth.prm", replace(flat, "= 0.5", "= 1")) + " --output " + dir() +
-                            "c_smooth");
-  EXPECT_EQ(smooth.exit_code, 2) << smooth.stderr_text;
-  EXPECT_NE(smooth.stderr_text.find("Floor/Tangential restitution"), std::string::npos) << smooth.stderr_text;
+  expect_refused("c_smooth.prm", replace(flat, "= 0.5", "= 1"), "Floor/Tangential restitution");
 }
