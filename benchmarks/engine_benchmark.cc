@@ -72,6 +72,13 @@ static void BM_Spheres(benchmark::State &state)
 }
 BENCHMARK(BM_Spheres)->ArgNames({"N", "phi%"})->Args({32000, 45})->Args({4000, 45})->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
+// Elastic rods on a periodic line: found through their order (no cells, no crossings but the wraps).
+static void BM_Rods(benchmark::State &state)
+{
+  run_case<1>(state, static_cast<int>(state.range(0)), state.range(1) / 100.0, 1.0);
+}
+BENCHMARK(BM_Rods)->ArgNames({"N", "phi%"})->ArgsProduct({{10000, 1000000}, {20}})->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 // The seed's strongly inelastic driven 2D gas, as in the InelasticCollapse
 // test: N = 5000, r = 0.1, tau_b = 100, T_b = 1, packing fraction 0.3 (mean
 // free time about 0.5 in the steady state), TC model t_c = 1e-3, one kick

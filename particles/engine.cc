@@ -22,7 +22,7 @@ namespace granscale::particles
 
     constexpr int ipow3(int d) { return d == 0 ? 1 : 3 * ipow3(d - 1); }
 
-    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650003ULL; // "gscale" v3 (cell records, no slot index, 8-ary heap)
+    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650004ULL; // "gscale" v4 (v3: cell records, no slot index, 8-ary heap; v4: rods in their order, one cell)
   } // namespace
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -86,6 +86,8 @@ namespace granscale::particles
             throw std::invalid_argument("a bumpy wall can only be a lower wall");
           }
         n_cells_[k] = std::max(periodic ? 3 : 1, static_cast<int>(std::floor(box[k] / wanted_k)));
+        if constexpr (ordered)
+          n_cells_[k] = 1; // the neighbours come from the order, the cell is the box
         // never let a cell be narrower than a diameter
         while (box[k] / n_cells_[k] < settings.diameter)
           --n_cells_[k];
@@ -248,6 +250,8 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::build_cells()
   {
+    if constexpr (ordered)
+      return; // rods are found through their order, the one cell keeps no list
     for (int cell = 0; cell < n_cell_records_; ++cell)
       cell_record(cell)[0] = 0;
     for (int i = 0; i < settings_.n; ++i)
@@ -281,6 +285,15 @@ namespace granscale::particles
         p.t = now_;
         p.counter = 0;
         locate(p.x, coords_of(i));
+      }
+    if constexpr (ordered)
+      {
+        std::vector<int> order(n);
+        for (int i = 0; i < n; ++i)
+          order[i] = i;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](int a, int b) { return particles_[a].x[0] < particles_[b].x[0]; });
+        permute_storage(order);
       }
     build_cells();
     recompute_sums();
@@ -459,65 +472,119 @@ namespace granscale::particles
     for (int k = 0; k < count; ++k)
       __builtin_prefetch(&particles_[gathered[k]]);
 
-    const double s2 = sigma2_;
-    const double now = now_;
-    double dt1 = best.first.time - now, dt2 = best.second.time - now;
+    double dt1 = best.first.time - now_, dt2 = best.second.time - now_;
     int j1 = -1, j2 = -1;
-    {
-        for (int k = 0; k < count; ++k)
+    for (int k = 0; k < count; ++k)
+      {
+        const int j = gathered[k];
+        Vec<dim> dr, dv;
+        separation(xi, vi, particles_[j], dr, dv);
+        if constexpr (wraps)
+          dr += shifts[from[k]];
+        offer(i, j, dr, dv, dt1, dt2, j1, j2);
+      }
+    finish_scan(dt1, dt2, j1, j2, best);
+  }
+
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  [[gnu::always_inline]] inline void Engine<dim, Forcing, Geometry, Observed>::separation(const Vec<dim> &xi,
+                                                                                        const Vec<dim> &vi,
+                                                                                        const Particle<dim> &pj,
+                                                                                        Vec<dim> &dr,
+                                                                                        Vec<dim> &dv) const
+  {
+    const double dtj = now_ - pj.t;
+    for (int d = 0; d < dim; ++d)
+      {
+        dr[d] = xi[d] - (pj.x[d] + pj.v[d] * dtj);
+        dv[d] = vi[d] - pj.v[d];
+        if constexpr (Geometry::has_gravity)
           {
-            const int j = gathered[k];
-            const Vec<dim> &shift = shifts[wraps ? from[k] : 0];
-            const Particle<dim> &pj = particles_[j];
-            const double dtj = now - pj.t;
-            Vec<dim> dr, dv;
-            for (int d = 0; d < dim; ++d)
-              {
-                dr[d] = xi[d] - (pj.x[d] + pj.v[d] * dtj);
-                dv[d] = vi[d] - pj.v[d];
-                if constexpr (Geometry::has_gravity)
-                  {
-                    // both fall alike: only j's own flight time enters
-                    dr[d] -= 0.5 * geometry_.gravity[d] * dtj * dtj;
-                    dv[d] -= geometry_.gravity[d] * dtj;
-                  }
-                if constexpr (wraps)
-                  dr[d] += shift[d];
-              }
-            // One branch for both filters: approaching (b < 0) and able to
-            // beat the second candidate (lower bound c / (-2b) of the root).
-            // Most pairs fail one of them, so the branch is well predicted;
-            // two separate branches would mispredict on the coin toss of b.
-            const double b = dot(dr, dv);
-            const double c = dot(dr, dr) - s2;
-            if (!((b < 0.0) & (c <= -2.0 * b * dt2)))
-              continue;
-            const double disc = b * b - dot(dv, dv) * c;
-            if (disc < 0.0 || j == i)
-              continue;
-            // smaller root, in the cancellation-free form c / (-b + sqrt(disc));
-            // an approaching pair found overlapping by round-off collides now
-            const double dt = c <= 0.0 ? 0.0 : c / (-b + std::sqrt(disc));
-            if (dt < dt1)
-              {
-                dt2 = dt1;
-                j2 = j1;
-                if (j2 < 0)
-                  best.second = best.first;
-                dt1 = dt;
-                j1 = j;
-              }
-            else if (dt < dt2)
-              {
-                dt2 = dt;
-                j2 = j;
-              }
+            // both fall alike: only j's own flight time enters
+            dr[d] -= 0.5 * geometry_.gravity[d] * dtj * dtj;
+            dv[d] -= geometry_.gravity[d] * dtj;
           }
       }
+  }
+
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  [[gnu::always_inline]] inline void Engine<dim, Forcing, Geometry, Observed>::offer(int i, int j, const Vec<dim> &dr,
+                                                                                   const Vec<dim> &dv, double &dt1,
+                                                                                   double &dt2, int &j1,
+                                                                                   int &j2) const
+  {
+    // One branch for both filters: approaching (b < 0) and able to beat the
+    // second candidate (lower bound c / (-2b) of the root). Most pairs fail
+    // one of them, so the branch is well predicted; two separate branches
+    // would mispredict on the coin toss of b.
+    const double b = dot(dr, dv);
+    const double c = dot(dr, dr) - sigma2_;
+    if (!((b < 0.0) & (c <= -2.0 * b * dt2)))
+      return;
+    const double disc = b * b - dot(dv, dv) * c;
+    if (disc < 0.0 || j == i)
+      return;
+    // smaller root, in the cancellation-free form c / (-b + sqrt(disc));
+    // an approaching pair found overlapping by round-off collides now
+    const double dt = c <= 0.0 ? 0.0 : c / (-b + std::sqrt(disc));
+    if (dt < dt1)
+      {
+        dt2 = dt1;
+        j2 = j1;
+        dt1 = dt;
+        j1 = j;
+      }
+    else if (dt < dt2)
+      {
+        dt2 = dt;
+        j2 = j;
+      }
+  }
+
+  // The scan's winners become the candidates. A winner found (j1) with no second from the scan
+  // (j2) means the old first candidate was displaced into second place, where it keeps its record.
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  [[gnu::always_inline]] inline void Engine<dim, Forcing, Geometry, Observed>::finish_scan(double dt1, double dt2,
+                                                                                         int j1, int j2,
+                                                                                         Candidates &best) const
+  {
+    if (j1 >= 0 && j2 < 0)
+      best.second = best.first;
     if (j1 >= 0)
-      best.first = {now + dt1, j1, particles_[j1].counter};
+      best.first = {now_ + dt1, j1, particles_[j1].counter};
     if (j2 >= 0)
-      best.second = {now + dt2, j2, particles_[j2].counter};
+      best.second = {now_ + dt2, j2, particles_[j2].counter};
+  }
+
+  // Rods keep their order: the partners of rod i can only be rods i - 1 and i + 1. On a periodic
+  // line the storage is a ring and the neighbour's image is the one on its side (the separations
+  // are below one box length, so one wrap suffices); beyond a wall there is nobody.
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  inline void Engine<dim, Forcing, Geometry, Observed>::scan_neighbours(int i, const Vec<dim> &xi, const Vec<dim> &vi,
+                                                                        Candidates &best)
+  {
+    const int n = settings_.n;
+    const bool periodic = geometry_.periodic(0);
+    double dt1 = best.first.time - now_, dt2 = best.second.time - now_;
+    int j1 = -1, j2 = -1;
+    const int left = i > 0 ? i - 1 : (periodic ? n - 1 : -1);
+    const int right = i < n - 1 ? i + 1 : (periodic ? 0 : -1);
+    Vec<dim> dr, dv;
+    if (left >= 0)
+      {
+        separation(xi, vi, particles_[left], dr, dv); // > 0: the left rod is behind
+        if (periodic && dr[0] < 0.0)
+          dr[0] += box_[0];
+        offer(i, left, dr, dv, dt1, dt2, j1, j2);
+      }
+    if (right >= 0)
+      {
+        separation(xi, vi, particles_[right], dr, dv); // < 0: the right rod is ahead
+        if (periodic && dr[0] > 0.0)
+          dr[0] -= box_[0];
+        offer(i, right, dr, dv, dt1, dt2, j1, j2);
+      }
+    finish_scan(dt1, dt2, j1, j2, best);
   }
 
   // Cells around `coord` from a table of offsets.  Away from the box faces
@@ -561,6 +628,13 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_neighbourhood(int i) const
   {
+    if constexpr (ordered)
+      {
+        // rods: the neighbours' records, next to i's own (the wrapped ones at the ends are not fetched)
+        __builtin_prefetch(&particles_[std::max(i - 1, 0)]);
+        __builtin_prefetch(&particles_[std::min(i + 1, settings_.n - 1)]);
+        return;
+      }
     const int base = cell_index(coords_of(i));
     // the last axis is the fastest in the linear index and the slowest digit
     // of the table: entries a < 3^(dim-1) start the rows (last offset -1)
@@ -587,6 +661,8 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   inline void Engine<dim, Forcing, Geometry, Observed>::prefetch_crossing(int i, int axis_code) const
   {
+    if constexpr (ordered)
+      return; // a periodic wrap touches no cell
     const int *coord = coords_of(i);
     const int base = cell_index(coord);
     int stride = 1;
@@ -606,14 +682,19 @@ namespace granscale::particles
     const Vec<dim> vi = velocity(i);
     const int *coord = coords_of(i);
     Candidates best{{infinity, -1, 0}, {infinity, -1, 0}};
-    constexpr int n_neighbours = ipow3(dim);
-    int cells[n_neighbours];
-    Vec<dim> shifts[n_neighbours];
-    const bool wraps = neighbour_cells(coord, full_offsets_[0], full_delta_, n_neighbours, cells, shifts);
-    if (wraps)
-      scan_cells<true>(i, xi, vi, cells, shifts, n_neighbours, best);
+    if constexpr (ordered)
+      scan_neighbours(i, xi, vi, best);
     else
-      scan_cells<false>(i, xi, vi, cells, shifts, n_neighbours, best);
+      {
+        constexpr int n_neighbours = ipow3(dim);
+        int cells[n_neighbours];
+        Vec<dim> shifts[n_neighbours];
+        const bool wraps = neighbour_cells(coord, full_offsets_[0], full_delta_, n_neighbours, cells, shifts);
+        if (wraps)
+          scan_cells<true>(i, xi, vi, cells, shifts, n_neighbours, best);
+        else
+          scan_cells<false>(i, xi, vi, cells, shifts, n_neighbours, best);
+      }
     records_[i].candidates = best;
     finish_prediction(i, xi, vi, best.first);
   }
@@ -655,13 +736,25 @@ namespace granscale::particles
             const double ak = geometry_.gravity[k];
             const bool walled = !geometry_.periodic(k);
             const double lower = coord[k] * cell_size_[k], upper = (coord[k] + 1) * cell_size_[k];
-            if (!(walled && coord[k] == n_cells_[k] - 1))
-              consider(time_to_plane(upper - xi[k], -vk, -ak), EventKind::cell_crossing, 2 * k + 1);
-            else
+            // next to a wall: in the cell at the wall, or (rods) first or last in the order;
+            // rods between walls have no crossings at all
+            bool at_lower = coord[k] == 0, at_upper = coord[k] == n_cells_[k] - 1;
+            if constexpr (ordered)
+              {
+                at_lower = i == 0;
+                at_upper = i == settings_.n - 1;
+              }
+            const bool crossings = !(ordered && walled);
+            if (walled && at_upper)
               consider(time_to_plane(box_[k] - 0.5 * settings_.diameter - xi[k], -vk, -ak), EventKind::wall,
                        2 * k + 1);
-            if (!(walled && coord[k] == 0))
-              consider(time_to_plane(xi[k] - lower, vk, ak), EventKind::cell_crossing, 2 * k);
+            else if (crossings)
+              consider(time_to_plane(upper - xi[k], -vk, -ak), EventKind::cell_crossing, 2 * k + 1);
+            if (!(walled && at_lower))
+              {
+                if (crossings)
+                  consider(time_to_plane(xi[k] - lower, vk, ak), EventKind::cell_crossing, 2 * k);
+              }
             else
               {
                 const Wall &floor = geometry_.lower[k];
@@ -747,6 +840,14 @@ namespace granscale::particles
       best.second = {infinity, -1, 0};
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
+    if constexpr (ordered)
+      {
+        // a periodic wrap: the neighbours and their candidate times are unchanged
+        records_[i].candidates = best;
+        finish_prediction(i, xi, vi, best.first);
+        queue_.update(i, records_[i].event.time);
+        return;
+      }
     const int *coord = coords_of(i);
     constexpr int n_layer = ipow3(dim - 1);
     int cells[n_layer];
@@ -843,6 +944,13 @@ namespace granscale::particles
   {
     const int axis = axis_code / 2;
     int *coord = coords_of(i);
+    if constexpr (ordered)
+      {
+        // the one cell is the box: a crossing is a periodic wrap
+        particles_[i].x[axis] += axis_code % 2 ? -box_[axis] : box_[axis];
+        ++counts_.cell_crossings;
+        return;
+      }
     remove_from_cell(i, cell_index(coord));
     if (axis_code % 2)
       {
@@ -1101,12 +1209,26 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::sort_spatially()
   {
+    if constexpr (ordered)
+      return; // rods are stored in their order along the line already
     const int n = settings_.n;
     std::vector<int> order;
     order.reserve(n);
     for (int cell = 0; cell < n_cell_records_; ++cell)
       for (int m = 0; m < cell_record(cell)[0]; ++m)
         order.push_back(cell_record(cell)[1 + m]);
+    permute_storage(order);
+    build_cells();
+    std::vector<double> times(n);
+    for (int k = 0; k < n; ++k)
+      times[k] = records_[k].event.time;
+    queue_.build(times);
+  }
+
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::permute_storage(const std::vector<int> &order)
+  {
+    const int n = settings_.n;
     std::vector<int> inverse(n);
     for (int k = 0; k < n; ++k)
       inverse[order[k]] = k;
@@ -1134,11 +1256,6 @@ namespace granscale::particles
       forcing_.permute(order);
     if constexpr (Geometry::has_walls)
       permute(wall_hits_, 1);
-    build_cells();
-    std::vector<double> times(n);
-    for (int k = 0; k < n; ++k)
-      times[k] = records_[k].event.time;
-    queue_.build(times);
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -1217,6 +1334,8 @@ namespace granscale::particles
                 return problem.str();
               }
           }
+        if constexpr (ordered)
+          continue; // the order is checked below
         constexpr int n_neighbours = ipow3(dim);
         for (int a = 0; a < n_neighbours; ++a)
           {
@@ -1243,6 +1362,36 @@ namespace granscale::particles
                   }
               }
           }
+      }
+    if constexpr (ordered)
+      {
+        // rods: each one and the next in the storage, which must be the next along the line, at
+        // least a diameter ahead; on a periodic line the gaps must add up to one box length
+        const int n = settings_.n;
+        const bool periodic = geometry_.periodic(0);
+        double total = 0.0;
+        for (int i = 0; i < (periodic && n > 1 ? n : n - 1); ++i)
+          {
+            const int j = (i + 1) % n;
+            double gap = position(j)[0] - position(i)[0];
+            if (periodic && gap < 0.0)
+              gap += box_[0];
+            total += gap;
+            if (gap < 0.0)
+              {
+                problem << "rods " << ids_[i] << " and " << ids_[j] << " are out of order";
+                return problem.str();
+              }
+            if (gap * gap < limit)
+              {
+                problem << "particles " << ids_[i] << " and " << ids_[j] << " overlap: distance " << gap
+                        << " < diameter " << settings_.diameter;
+                return problem.str();
+              }
+          }
+        if (periodic && n > 1 && std::abs(total - box_[0]) > 0.5 * box_[0])
+          return "the rods are out of order (their gaps wind " + std::to_string(total / box_[0]) +
+                 " times around the line)";
       }
     return {};
   }

@@ -177,11 +177,17 @@ namespace granscale::particles
   class Engine
   {
   public:
+    /// Rods cannot pass one another: the storage is kept in their order along the line, the only
+    /// possible partners of rod i are rods i - 1 and i + 1 (a ring if periodic), and the line is
+    /// one cell whose faces are the box's, so there are no cell crossings but the periodic wraps.
+    static constexpr bool ordered = dim == 1;
+
     Engine(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing = Forcing(),
            Geometry geometry = Geometry());
 
     /// Install positions and velocities (all at time 0) and predict all events.
     /// Throws std::invalid_argument on overlaps or positions outside the box.
+    /// Rods are stored in their order along the line (`id(i)` tells which is which).
     void set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v);
 
     /// Process events until the clock reaches `t_stop` (relative to the
@@ -191,8 +197,8 @@ namespace granscale::particles
     /// Advance all particles to the present and move the time origin there.
     void synchronize();
 
-    /// Reorder particle storage along the cell grid, for cache locality.
-    /// Requires a synchronized state. Identities are kept in `ids()`.
+    /// Reorder particle storage along the cell grid, for cache locality (rods: already in
+    /// their order, nothing to do). Requires a synchronized state. Identities are kept in `ids()`.
     void sort_spatially();
 
     void reset_window();
@@ -271,6 +277,17 @@ namespace granscale::particles
     template <bool wraps>
     void scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells, const Vec<dim> *shifts,
                     int n_cells, Candidates &best);
+    /// Rods: the two neighbours in the order.
+    void scan_neighbours(int i, const Vec<dim> &xi, const Vec<dim> &vi, Candidates &best);
+    /// Separation and relative velocity of i (at xi, vi now) from particle j's delayed state.
+    void separation(const Vec<dim> &xi, const Vec<dim> &vi, const Particle<dim> &pj, Vec<dim> &dr,
+                    Vec<dim> &dv) const;
+    /// The pair test: j becomes the first or second candidate if it collides sooner.
+    void offer(int i, int j, const Vec<dim> &dr, const Vec<dim> &dv, double &dt1, double &dt2, int &j1,
+               int &j2) const;
+    void finish_scan(double dt1, double dt2, int j1, int j2, Candidates &best) const;
+    /// Reorder the storage so that slot k holds what slot order[k] held.
+    void permute_storage(const std::vector<int> &order);
     void grow_cells();
     void repredict_stale(int i);
     void build_neighbour_tables();

@@ -10,6 +10,7 @@ add_executable(test_particles
   particles/test_walls.cc
   particles/test_walled_scenes.cc
   particles/test_double_well.cc
+  particles/test_rods.cc
 )
 target_link_libraries(test_particles PRIVATE granscale_particle_scenes GTest::gtest_main)
 gtest_discover_tests(test_particles DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -201,7 +201,18 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
       const double in = j.number("power_injected"), din = j.number("power_injected_error");
       const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
       std::printf("[ measured ]   power in %.5g +- %.2g, dissipated %.5g +- %.2g\n", in, din, out, dout);
-      EXPECT_LT(std::abs(in - out), 3 * std::hypot(din, dout)) << "N(1-r) = " << q;
+      if (q == 8.0 && din == 0.0 && dout == 0.0)
+        {
+          // At r = 0.6 the rods collapse into one cold cluster that drifts back from the reflecting
+          // wall at ~1e-5 (within ~1000 time units in 12 of 12 seeds, with the cell engine as with
+          // the ordered one; docs/validation.md, note 6): a window without any wall hit or
+          // collision, whose balance is exact, not statistical.
+          std::printf("[ measured ]   collapsed: no energy exchanged in the production window\n");
+          EXPECT_EQ(in, 0.0);
+          EXPECT_EQ(out, 0.0);
+        }
+      else
+        EXPECT_LT(std::abs(in - out), 3 * std::hypot(din, dout)) << "N(1-r) = " << q;
       if (q == 0.0)
         {
           EXPECT_LT(std::abs(f - 1.0 / n), 3 * df);
