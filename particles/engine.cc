@@ -111,6 +111,8 @@ namespace granscale::particles
       const double guess = std::min(mean + 4.0 * std::sqrt(mean) + 3.0, std::floor(packing_bound));
       // a cell record is its count and capacity slots, a multiple of four ints in all
       cell_stride_ = std::max(4, (static_cast<int>(std::ceil(guess)) + 1 + 3) / 4 * 4);
+      if constexpr (ordered)
+        cell_stride_ = 4; // the one cell keeps no list
       (void)cell_volume;
     }
     // one more cell than the grid: always empty, stands for the cells beyond a wall

@@ -46,8 +46,9 @@ namespace granscale::particles
   };
 
   /// Hot per-particle data, aligned so that a record never straddles two cache lines: 32 bytes
-  /// for rods, one line for disks and spheres.  Rods and disks keep their cell coordinates here
-  /// (one access less per event at large N); spheres have no room left and keep them apart.
+  /// for rods, one line for disks and spheres.  Disks keep their cell coordinates here (one access
+  /// less per event at large N; a rod's is always 0, the line is one cell); spheres have no room
+  /// left and keep them apart.
   template <int dim>
   struct alignas(dim == 1 ? 32 : 64) Particle
   {

@@ -155,11 +155,15 @@ namespace
             ASSERT_NEAR(engine.velocity(i)[0], reference.v[id], 1e-8) << "rod " << id << " after collision " << k;
           }
         if (k % 100 == 0)
-          ASSERT_EQ(engine.check_invariants(), "") << "after collision " << k;
+          {
+            ASSERT_EQ(engine.check_invariants(), "") << "after collision " << k;
+          }
       }
     // the wraps are the only crossings of a periodic line, none between walls
     if (!reference.periodic)
-      EXPECT_EQ(engine.counts().cell_crossings, 0u);
+      {
+        EXPECT_EQ(engine.counts().cell_crossings, 0u);
+      }
   }
 
   void run_case(const Case &c)
