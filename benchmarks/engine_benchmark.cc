@@ -2,6 +2,7 @@
 // docs/performance.md.  Run: ./build/benchmarks/engine_benchmark
 // (add --benchmark_filter=REGEX to pick cases).  Each case melts its lattice
 // for a few collisions per particle first; only the timed loop counts.
+#include "benchmarks/melted_start.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 
@@ -21,18 +22,14 @@ namespace
                 double collapse_time = 0.0)
   {
     const Vec<dim> box = periodic_cube<dim>(n, packing);
-    RandomStream rng(1);
     EngineSettings settings;
     settings.n = n;
-    settings.restitution = 1.0;
+    settings.restitution = 1.0; // melted elastic, then set
     settings.collapse_time = collapse_time;
     if (const char *occ = std::getenv("GRANSCALE_CELL_OCCUPANCY"))
       settings.cell_occupancy = std::atof(occ);
     Engine<dim, Forcing> engine(settings, box, forcing);
-    engine.set_state(lattice_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
-    engine.run(std::numeric_limits<double>::infinity(), std::uint64_t(5) * n); // melt
-    engine.synchronize();
-    engine.sort_spatially();
+    benchmarks::melted_start(engine, box);
     engine.set_restitution(restitution);
     const std::uint64_t chunk = std::max<std::uint64_t>(200000, n);
     std::uint64_t target = engine.counts().collisions;

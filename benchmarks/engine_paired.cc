@@ -5,6 +5,7 @@
 //   build/benchmarks/engine_paired DIM N PACKING ROUNDS CHUNK OCCUPANCY_A OCCUPANCY_B
 // e.g. `engine_paired 2 1000000 0.2 6 3e5 0.5 1.5` (elastic disks or spheres, lattice start melted
 // for 5 collisions per particle and sorted, as in engine_profile).
+#include "benchmarks/melted_start.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 
@@ -24,15 +25,11 @@ void compare(int n, double packing, int rounds, std::uint64_t chunk, const doubl
   std::unique_ptr<Engine<dim>> engine[2];
   for (int v = 0; v < 2; ++v)
     {
-      RandomStream rng(1);
       EngineSettings settings;
       settings.n = n;
       settings.cell_occupancy = occupancy[v];
       engine[v] = std::make_unique<Engine<dim>>(settings, box);
-      engine[v]->set_state(lattice_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
-      engine[v]->run(std::numeric_limits<double>::infinity(), std::uint64_t(5) * n);
-      engine[v]->synchronize();
-      engine[v]->sort_spatially();
+      benchmarks::melted_start(*engine[v], box);
     }
   double seconds[2] = {0, 0};
   std::uint64_t collisions[2] = {0, 0};

@@ -3,6 +3,7 @@
 //            build/benchmarks/engine_profile DIM N PACKING COLLISIONS [OCCUPANCY]
 // Only the timed collisions are instrumented (the melting is not); without
 // valgrind it prints collisions per second of the same loop.
+#include "benchmarks/melted_start.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 
@@ -21,15 +22,11 @@ template <int dim>
 void profile(int n, double packing, std::uint64_t collisions, double occupancy)
 {
   const Vec<dim> box = periodic_cube<dim>(n, packing);
-  RandomStream rng(1);
   EngineSettings settings;
   settings.n = n;
   settings.cell_occupancy = occupancy;
   Engine<dim> engine(settings, box);
-  engine.set_state(lattice_positions<dim>(n, box, 1.0, rng), maxwellian_velocities<dim>(n, 1.0, rng));
-  engine.run(std::numeric_limits<double>::infinity(), std::uint64_t(5) * n);
-  engine.synchronize();
-  engine.sort_spatially();
+  benchmarks::melted_start(engine, box);
   const EventCounts before = engine.counts();
   const auto start = std::chrono::steady_clock::now();
   CALLGRIND_START_INSTRUMENTATION;

@@ -250,61 +250,60 @@ TEST(InelasticCollapse, SeedDrivenGasRunsTenMillionCollisions)
 
 // A run continued from a checkpoint reaches bitwise the same state as the
 // uninterrupted run (the noise is a function of (seed, particle, kick), the
-// checkpoint holds the whole event calendar).
-TEST(Restart, CheckpointGivesBitwiseIdenticalContinuation)
+// checkpoint holds the whole event calendar); disks re-sorted on the way, rods
+// in their order.
+namespace
 {
-  const int n = 400;
-  const double side = std::sqrt(n * particle_volume(2, 1.0) / 0.2);
-  auto make = [&]() {
-    EngineSettings settings;
-    settings.n = n;
-    settings.restitution = 0.8;
-    settings.collapse_time = 1e-4;
-    return Engine<2, KramersBath<2>>(settings, Vec<2>{{side, side}}, KramersBath<2>(1.0, 5.0, 0.05, 9));
-  };
-  RandomStream rng(3);
-  const auto x = random_positions<2>(n, Vec<2>{{side, side}}, 1.0, rng);
-  const auto v = maxwellian_velocities<2>(n, 1.0, rng);
-  auto a = make();
-  a.set_state(x, v);
-  auto b = make();
-  b.set_state(x, v);
-  for (int k = 0; k < 20; ++k)
-    {
-      a.run(5.0);
-      a.synchronize();
-      if (k % 7 == 6)
-        a.sort_spatially();
-    }
-  std::stringstream checkpoint;
-  for (int k = 0; k < 10; ++k)
-    {
-      b.run(5.0);
-      b.synchronize();
-      if (k % 7 == 6)
-        b.sort_spatially();
-    }
-  b.save(checkpoint);
-  auto c = make();
-  c.load(checkpoint);
-  for (int k = 10; k < 20; ++k)
-    {
-      c.run(5.0);
-      c.synchronize();
-      if (k % 7 == 6)
-        c.sort_spatially();
-    }
-  ASSERT_GT(a.counts().collisions, 10000u);
-  EXPECT_EQ(a.counts().collisions, c.counts().collisions);
-  EXPECT_EQ(a.counts().kicks, c.counts().kicks);
-  EXPECT_EQ(a.time(), c.time());
-  for (int i = 0; i < n; ++i)
-    {
-      ASSERT_EQ(a.id(i), c.id(i));
-      for (int k = 0; k < 2; ++k)
+  template <int dim>
+  void check_restart(int n, double packing, double step)
+  {
+    const Vec<dim> box = periodic_cube<dim>(n, packing);
+    auto make = [&]() {
+      EngineSettings settings;
+      settings.n = n;
+      settings.restitution = 0.8;
+      settings.collapse_time = 1e-4;
+      return Engine<dim, KramersBath<dim>>(settings, box, KramersBath<dim>(1.0, 5.0, 0.05, 9));
+    };
+    RandomStream rng(3);
+    const auto x = random_positions<dim>(n, box, 1.0, rng);
+    const auto v = maxwellian_velocities<dim>(n, 1.0, rng);
+    auto advance = [&](auto &engine, int from, int to) {
+      for (int k = from; k < to; ++k)
         {
-          ASSERT_EQ(a.position(i)[k], c.position(i)[k]) << "particle " << i;
-          ASSERT_EQ(a.velocity(i)[k], c.velocity(i)[k]) << "particle " << i;
+          engine.run(step);
+          engine.synchronize();
+          if (k % 7 == 6)
+            engine.sort_spatially();
         }
-    }
-}
+    };
+    auto a = make();
+    a.set_state(x, v);
+    auto b = make();
+    b.set_state(x, v);
+    advance(a, 0, 20);
+    advance(b, 0, 10);
+    std::stringstream checkpoint;
+    b.save(checkpoint);
+    auto c = make();
+    c.load(checkpoint);
+    advance(c, 10, 20);
+    ASSERT_GT(a.counts().collisions, 10000u);
+    EXPECT_EQ(a.counts().collisions, c.counts().collisions);
+    EXPECT_EQ(a.counts().kicks, c.counts().kicks);
+    EXPECT_EQ(a.time(), c.time());
+    ASSERT_EQ(c.check_invariants(), "");
+    for (int i = 0; i < n; ++i)
+      {
+        ASSERT_EQ(a.id(i), c.id(i));
+        for (int k = 0; k < dim; ++k)
+          {
+            ASSERT_EQ(a.position(i)[k], c.position(i)[k]) << "particle " << i;
+            ASSERT_EQ(a.velocity(i)[k], c.velocity(i)[k]) << "particle " << i;
+          }
+      }
+  }
+} // namespace
+
+TEST(Restart, CheckpointGivesBitwiseIdenticalContinuation) { check_restart<2>(400, 0.2, 5.0); }
+TEST(Restart, RodsCheckpointGivesBitwiseIdenticalContinuation) { check_restart<1>(300, 0.3, 10.0); }

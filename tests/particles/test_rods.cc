@@ -9,7 +9,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <sstream>
 #include <vector>
 
 using namespace granscale;
@@ -244,48 +243,3 @@ TEST(Rods, KeepTheirOrderThroughClustering)
   EXPECT_LT(engine.temperature(), 0.1);
 }
 
-// The ordered storage survives a checkpoint: a driven gas of rods continued from one reaches bitwise
-// the state of the uninterrupted run (as Restart.CheckpointGivesBitwiseIdenticalContinuation for disks).
-TEST(Rods, CheckpointGivesBitwiseIdenticalContinuation)
-{
-  const int n = 300;
-  const Vec<1> box = periodic_cube<1>(n, 0.3);
-  auto make = [&]() { return Engine<1, KramersBath<1>>(engine_settings(n, 1.0, 0.8, 1e-4), box, KramersBath<1>(1.0, 5.0, 0.05, 9)); };
-  RandomStream rng(3);
-  const auto x = random_positions<1>(n, box, 1.0, rng);
-  const auto v = maxwellian_velocities<1>(n, 1.0, rng);
-  auto a = make();
-  a.set_state(x, v);
-  auto b = make();
-  b.set_state(x, v);
-  for (int k = 0; k < 20; ++k)
-    {
-      a.run(10.0);
-      a.synchronize();
-    }
-  std::stringstream checkpoint;
-  for (int k = 0; k < 10; ++k)
-    {
-      b.run(10.0);
-      b.synchronize();
-    }
-  b.save(checkpoint);
-  auto c = make();
-  c.load(checkpoint);
-  for (int k = 10; k < 20; ++k)
-    {
-      c.run(10.0);
-      c.synchronize();
-    }
-  ASSERT_GT(a.counts().collisions, 10000u);
-  EXPECT_EQ(a.counts().collisions, c.counts().collisions);
-  EXPECT_EQ(a.counts().kicks, c.counts().kicks);
-  EXPECT_EQ(a.time(), c.time());
-  ASSERT_EQ(c.check_invariants(), "");
-  for (int i = 0; i < n; ++i)
-    {
-      ASSERT_EQ(a.id(i), c.id(i));
-      ASSERT_EQ(a.position(i)[0], c.position(i)[0]) << "rod " << i;
-      ASSERT_EQ(a.velocity(i)[0], c.velocity(i)[0]) << "rod " << i;
-    }
-}
