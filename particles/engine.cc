@@ -22,7 +22,7 @@ namespace granscale::particles
 
     constexpr int ipow3(int d) { return d == 0 ? 1 : 3 * ipow3(d - 1); }
 
-    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650004ULL; // "gscale" v4 (v3: cell records, no slot index, 8-ary heap; v4: rods in their order, one cell)
+    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650005ULL; // "gscale" v5 (v3: cell records, no slot index, 8-ary heap; v4: rods in their order, one cell; v5: the calendar's two tiers)
   } // namespace
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -1419,7 +1419,7 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   double Engine<dim, Forcing, Geometry, Observed>::bytes_per_particle() const
   {
-    double bytes = record_bytes_per_particle();
+    double bytes = record_bytes_per_particle() - EventQueue::bytes_per_entry() + queue_.bytes() / settings_.n;
     bytes += (coords_.size() + cells_.size()) * sizeof(std::int32_t) / double(settings_.n);
     if constexpr (Forcing::active)
       bytes += sizeof(double) + sizeof(std::uint64_t);

@@ -1,26 +1,39 @@
-// The event calendar: an indexed 8-ary min-heap with one entry per particle.
+// The event calendar: an indexed 8-ary min-heap of the near future, and beyond it (at large N)
+// unsorted time buckets, with one entry per particle.
 //
 // Each particle owns exactly one scheduled event, its earliest predicted one
 // (collision, cell crossing, bath kick, ...).  Whenever a particle's
-// trajectory changes, its entry is re-keyed in place (O(log N)); events of
+// trajectory changes, its entry is re-keyed (O(log N) in the heap); events of
 // other particles that pointed at it are not searched for but invalidated
 // lazily: an event records the partner's event counter at prediction time and
-// is re-predicted when it reaches the top with a stale counter.  This keeps
-// the queue exactly N entries long, so memory is fixed and there is no
-// garbage to collect.
+// is re-predicted when it reaches the top with a stale counter.
 //
 // The keys are kept apart from the particle ids, eight siblings to one
 // aligned cache line (the arrays are offset by seven entries so that each
-// group of siblings starts a line): a sift down from the root at N = 1e6 walks
-// 7 levels and reads one line of keys per level, which is what counts once
-// the heap no longer fits in the cache (docs/performance.md, "Scaling with
-// N"); the ids are only read for the entries that move.
+// group of siblings starts a line); the ids are only read for the entries
+// that move.
+//
+// Two tiers (above 16 near_target() particles): the heap holds only the keys
+// below a horizon, about near_target() of them, so that it stays in a core's
+// cache however large N is; a key at or beyond the horizon is appended to the
+// bucket of width W that its time falls in (a ring of 8 N / near_target()
+// buckets, then an overflow list), and the particle's key is kept in far_key_.  When the heap
+// runs empty the horizon moves on by W and the next bucket's entries come
+// into the heap.  A bucket entry is a copy: it is valid only while the
+// particle is still far with that key (a particle re-keyed since has left a
+// stale copy behind, dropped when its bucket is taken).  Every key in the heap
+// is below the horizon and every far key at or beyond it, so the heap's top
+// is the earliest event, exactly as with one heap: the order of events is the
+// same but for exactly equal keys (docs/design.md, "The calendar").
 #pragma once
 
 #include "common/huge_page_allocator.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 namespace granscale::particles
@@ -36,91 +49,205 @@ namespace granscale::particles
       build(zeros);
     }
 
-    int size() const { return n_; }
+    /// The heap's target size with two tiers (4096: 64 KiB of keys); tiers are used above 16 times
+    /// this many particles, where the one heap no longer stays in a core's cache (measured:
+    /// docs/performance.md, "The calendar's two tiers").
+    /// Takes effect at the next build (tests use small values to exercise the tiers).
+    void set_near_target(int n) { near_target_ = std::max(8, n); }
+    int near_target() const { return near_target_; }
+    bool tiered() const { return tiered_; }
+
+    int size() const { return n_total_; }
     int top() const { return id(0); }
     double top_time() const { return key(0); }
-    double time_of(int id) const { return key(position_[id]); }
+    double time_of(int id) const
+    {
+      const int pos = position_[id];
+      return pos >= 0 ? key(pos) : far_key_[id];
+    }
     /// The particle of child k < arity of the top (-1 past the end): likely next events, for prefetching.
     int near_top(int k) const { return id(1 + k); }
     /// Start loading the entry of `id` (before an update at large N).
     void prefetch(int id) const
     {
       const int pos = position_[id];
+      if (pos < 0)
+        return; // far: its update is an append to a bucket whose tail is in cache
       __builtin_prefetch(&keys_[std::size_t(pos) + offset]);
       __builtin_prefetch(&ids_[std::size_t(pos) + offset]);
     }
 
-    /// Set the key of `id` and restore the heap order.
+    /// Set the key of `id` and restore the order.
     void update(int id, double time)
     {
       const int pos = position_[id];
-      const double old = key(pos);
-      if (time < old)
-        sift_up(pos, time, id);
-      else
-        sift_down(pos, time, id);
+      if (time < horizon_ || !tiered_)
+        {
+          if (pos < 0)
+            insert(id, time); // its bucket copy goes stale
+          else if (time < key(pos))
+            sift_up(pos, time, id);
+          else
+            sift_down(pos, time, id);
+          return;
+        }
+      if (pos >= 0)
+        remove(pos);
+      far_key_[id] = time;
+      append(id, time);
+      if (n_ == 0)
+        refill();
     }
 
-    /// Rebuild from scratch with the given keys (Floyd's O(N) heapify).
+    /// Rebuild from scratch with the given keys (Floyd's O(N) heapify of the near ones).
     void build(const std::vector<double> &times)
     {
       const int n = static_cast<int>(times.size());
-      n_ = n;
+      n_total_ = n;
+      tiered_ = n > 16 * near_target_;
       keys_.assign(std::size_t(n) + offset + padding, infinity());
       ids_.assign(keys_.size(), -1);
-      position_.resize(n);
-      for (int i = 0; i < n; ++i)
+      position_.assign(n, -1);
+      far_key_.clear();
+      // the ring covers about eight times the heap's span per N / near_target: several mean
+      // times between a particle's events, so that few keys go to the overflow
+      buckets_.assign(tiered_ ? std::clamp(8 * (n / near_target_), 64, 1 << 16) : 0, {});
+      overflow_.clear();
+      ring_start_ = 0;
+      horizon_ = infinity();
+      width_ = 1.0;
+      if (tiered_)
         {
-          key(i) = times[i];
-          id(i) = i;
-          position_[i] = i;
+          // the horizon leaves about near_target_ keys in the heap; a bucket is as wide as the
+          // span of those keys, so each brings about as many
+          far_key_.assign(n, infinity());
+          std::vector<double> sorted(times);
+          std::nth_element(sorted.begin(), sorted.begin() + near_target_, sorted.end());
+          const double cut = sorted[near_target_];
+          const double lowest = *std::min_element(sorted.begin(), sorted.begin() + near_target_);
+          if (std::isfinite(cut))
+            {
+              horizon_ = cut;
+              width_ = cut > lowest ? cut - lowest : 1.0;
+            }
         }
-      for (int pos = (n - 2) / arity; pos >= 0 && n > 1; --pos)
+      n_ = 0;
+      for (int i = 0; i < n; ++i)
+        if (times[i] < horizon_ || !tiered_)
+          {
+            key(n_) = times[i];
+            id(n_) = i;
+            position_[i] = n_++;
+          }
+        else
+          {
+            far_key_[i] = times[i];
+            append(i, times[i]);
+          }
+      for (int pos = (n_ - 2) / arity; pos >= 0 && n_ > 1; --pos)
         sift_down(pos, key(pos), id(pos));
+      if (tiered_ && n_ == 0)
+        refill();
     }
 
-    /// Subtract `dt` from every key: used when the engine moves its time origin.
-    /// A uniform shift keeps the heap order except where round-off makes two
-    /// keys equal, which does not matter for a min-heap.
+    /// Subtract `dt` from every key: used when the engine moves its time origin.  One heap: a
+    /// uniform shift keeps its order except where round-off makes two keys equal, which does not
+    /// matter for a min-heap.  Two tiers: rebuilt (O(N)), so that no key crosses the horizon by
+    /// round-off.
     void shift(double dt)
     {
-      for (int pos = 0; pos < n_; ++pos)
-        key(pos) -= dt;
+      if (!tiered_)
+        {
+          for (int pos = 0; pos < n_; ++pos)
+            key(pos) -= dt;
+          return;
+        }
+      std::vector<double> times(n_total_);
+      for (int i = 0; i < n_total_; ++i)
+        times[i] = time_of(i) - dt;
+      build(times);
     }
 
-    /// True if the heap property holds everywhere (for tests).
+    /// True if the order holds everywhere (for tests): the heap property, the positions, the
+    /// sentinels, every heap key below the horizon and every far key at or beyond it.
     bool valid() const
     {
-      for (int pos = 1; pos < size(); ++pos)
+      for (int pos = 1; pos < n_; ++pos)
         if (key((pos - 1) / arity) > key(pos))
           return false;
-      for (int pos = 0; pos < size(); ++pos)
-        if (position_[id(pos)] != pos)
+      for (int pos = 0; pos < n_; ++pos)
+        if (position_[id(pos)] != pos || !(key(pos) < horizon_ || !tiered_))
           return false;
       for (std::size_t k = std::size_t(n_) + offset; k < keys_.size(); ++k)
         if (keys_[k] != infinity())
           return false;
-      return true;
+      int far = 0;
+      for (int i = 0; i < n_total_; ++i)
+        if (position_[i] < 0)
+          {
+            ++far;
+            if (!tiered_ || !(far_key_[i] >= horizon_))
+              return false;
+          }
+      return far + n_ == n_total_;
     }
 
     template <class Writer>
     void save(Writer &w) const
     {
+      w(n_);
+      w(n_total_);
+      w(near_target_);
+      w(std::uint8_t(tiered_));
+      w(horizon_);
+      w(width_);
+      w(ring_start_);
       w(keys_);
       w(ids_);
       w(position_);
+      w(far_key_);
+      w(std::int32_t(buckets_.size()));
+      for (const auto &b : buckets_)
+        w(b);
+      w(overflow_);
     }
     template <class Reader>
     void load(Reader &r)
     {
+      std::uint8_t tiered = 0;
+      r(n_);
+      r(n_total_);
+      r(near_target_);
+      r(tiered);
+      tiered_ = tiered != 0;
+      r(horizon_);
+      r(width_);
+      r(ring_start_);
       r(keys_);
       r(ids_);
       r(position_);
-      n_ = static_cast<int>(position_.size());
+      r(far_key_);
+      std::int32_t n_buckets = 0;
+      r(n_buckets);
+      if (n_buckets < 0 || n_buckets > (1 << 16))
+        throw std::runtime_error("checkpoint is corrupt (event buckets)");
+      buckets_.assign(n_buckets, {});
+      for (auto &b : buckets_)
+        r(b);
+      r(overflow_);
     }
 
-    /// Bytes per entry.
+    /// Bytes per entry of the heap (keys, ids, positions).
     static constexpr double bytes_per_entry() { return sizeof(double) + 2 * sizeof(std::int32_t); }
+    /// Bytes held in all (with two tiers: the far keys and the buckets' entries, stale ones included).
+    double bytes() const
+    {
+      double b = keys_.capacity() * sizeof(double) + ids_.capacity() * sizeof(std::int32_t) +
+                 position_.capacity() * sizeof(int) + far_key_.capacity() * sizeof(double);
+      for (const auto &bucket : buckets_)
+        b += bucket.capacity() * sizeof(Entry);
+      return b + overflow_.capacity() * sizeof(Entry);
+    }
 
   private:
     /// Logical position p is stored at p + offset, so the children 8p+1..8p+8
@@ -128,11 +255,109 @@ namespace granscale::particles
     static constexpr std::size_t offset = arity - 1;
     /// Sentinels after the last entry: any group of siblings is readable.
     static constexpr std::size_t padding = arity;
+    struct Entry
+    {
+      double key;
+      std::int32_t id;
+    };
 
     double &key(int pos) { return keys_[std::size_t(pos) + offset]; }
     double key(int pos) const { return keys_[std::size_t(pos) + offset]; }
     std::int32_t &id(int pos) { return ids_[std::size_t(pos) + offset]; }
     std::int32_t id(int pos) const { return ids_[std::size_t(pos) + offset]; }
+
+    void insert(int who, double time)
+    {
+      const int pos = n_++;
+      sift_up(pos, time, who);
+    }
+
+    /// Take the entry at `pos` out of the heap (the last one fills the hole).
+    void remove(int pos)
+    {
+      position_[id(pos)] = -1;
+      const int last = --n_;
+      const double k = key(last);
+      const int moving = id(last);
+      key(last) = infinity();
+      id(last) = -1;
+      if (pos == last)
+        return;
+      if (pos > 0 && k < key((pos - 1) / arity))
+        sift_up(pos, k, moving);
+      else
+        sift_down(pos, k, moving);
+    }
+
+    void append(int who, double time)
+    {
+      const double slot = (time - horizon_) / width_; // >= 0; infinite or NaN: the overflow
+      const int n_buckets = static_cast<int>(buckets_.size());
+      if (slot < n_buckets)
+        buckets_[(ring_start_ + static_cast<int>(slot)) % n_buckets].push_back({time, who});
+      else
+        overflow_.push_back({time, who});
+    }
+
+    /// A bucket entry is current if its particle is still far with that key.
+    bool current(const Entry &e) const { return position_[e.id] < 0 && far_key_[e.id] == e.key; }
+
+    /// Bring the current entries of `entries` below the horizon into the heap, the others back
+    /// to the buckets (round-off at a bucket's edge; the overflow after a turn of the ring).
+    template <class Entries>
+    void take(const Entries &entries)
+    {
+      const std::size_t m = entries.size();
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          if (k + 8 < m)
+            {
+              __builtin_prefetch(&position_[entries[k + 8].id]);
+              __builtin_prefetch(&far_key_[entries[k + 8].id]);
+            }
+          const Entry &e = entries[k];
+          if (current(e))
+            {
+              if (e.key < horizon_)
+                insert(e.id, e.key);
+              else
+                append(e.id, e.key);
+            }
+        }
+    }
+
+    /// The heap ran empty: move the horizon on by a bucket at a time until it holds an entry.
+    void refill()
+    {
+      int turns = 0;
+      while (n_ == 0)
+        {
+          const int taken = ring_start_;
+          horizon_ += width_;
+          ring_start_ = (ring_start_ + 1) % static_cast<int>(buckets_.size());
+          // the entries of the taken bucket lie below the new horizon (or, by round-off, in the
+          // first bucket of the ring now), never in the taken bucket itself
+          take(buckets_[taken]);
+          buckets_[taken].clear();
+          if (ring_start_ == 0)
+            {
+              std::vector<Entry> over;
+              over.swap(overflow_);
+              take(over);
+              if (++turns > 2 && n_ == 0)
+                {
+                  // only infinite keys are left: one heap of them
+                  horizon_ = infinity();
+                  for (int i = 0; i < n_total_; ++i)
+                    if (position_[i] < 0)
+                      insert(i, far_key_[i]);
+                  for (auto &b : buckets_)
+                    b.clear();
+                  overflow_.clear();
+                }
+            }
+        }
+    }
 
     void sift_up(int pos, double time, int moving)
     {
@@ -185,9 +410,18 @@ namespace granscale::particles
 
     static constexpr double infinity() { return std::numeric_limits<double>::infinity(); }
 
-    int n_ = 0;
-    std::vector<double, HugePageAllocator<double>> keys_;       ///< offset, n_ keys, then sentinels at +infinity
+    int n_ = 0;          ///< entries in the heap
+    int n_total_ = 0;    ///< particles
+    int near_target_ = 4096;
+    bool tiered_ = false;
+    double horizon_ = infinity(); ///< every heap key is below it, every far key at or beyond it
+    double width_ = 1.0;          ///< of a bucket
+    int ring_start_ = 0;          ///< the bucket that starts at the horizon
+    std::vector<double, HugePageAllocator<double>> keys_;            ///< offset, n_ keys, then sentinels at +infinity
     std::vector<std::int32_t, HugePageAllocator<std::int32_t>> ids_; ///< the particle of each key
-    std::vector<int, HugePageAllocator<int>> position_;
+    std::vector<int, HugePageAllocator<int>> position_;              ///< heap position, -1: far
+    std::vector<double, HugePageAllocator<double>> far_key_;         ///< the key of a far particle
+    std::vector<std::vector<Entry>> buckets_; ///< the ring, from ring_start_ on
+    std::vector<Entry> overflow_;
   };
 } // namespace granscale::particles
