@@ -338,7 +338,9 @@ namespace granscale::particles
           // the entries of the taken bucket lie below the new horizon (or, by round-off, in the
           // first bucket of the ring now), never in the taken bucket itself
           take(buckets_[taken]);
-          buckets_[taken].clear();
+          // freed, not kept: the ring has many buckets, and a bucket's peak (its live entries and
+          // the stale copies) kept by every bucket would be several times the live entries
+          std::vector<Entry>().swap(buckets_[taken]);
           if (ring_start_ == 0)
             {
               std::vector<Entry> over;
