@@ -169,14 +169,15 @@ namespace granscale::particles
     }
 
     /// True if the order holds everywhere (for tests): the heap property, the positions, the
-    /// sentinels, every heap key below the horizon and every far key at or beyond it.
+    /// sentinels, every heap key below the horizon (unless only infinite keys were left, which
+    /// then all sit in the heap) and every far key at or beyond it.
     bool valid() const
     {
       for (int pos = 1; pos < n_; ++pos)
         if (key((pos - 1) / arity) > key(pos))
           return false;
       for (int pos = 0; pos < n_; ++pos)
-        if (position_[id(pos)] != pos || !(key(pos) < horizon_ || !tiered_))
+        if (position_[id(pos)] != pos || !(key(pos) < horizon_ || !tiered_ || std::isinf(horizon_)))
           return false;
       for (std::size_t k = std::size_t(n_) + offset; k < keys_.size(); ++k)
         if (keys_[k] != infinity())

@@ -166,3 +166,32 @@ TEST(EventQueueTiers, EngineLikeUseAgreesWithBruteForceAndSurvivesACheckpoint)
   for (int i = 0; i < n; ++i)
     ASSERT_EQ(queue.time_of(i), keys[i]);
 }
+
+// Particles at rest: every key infinite but a few, then those few infinite too; the tiers must
+// neither loop nor lose anybody, and one finite key afterwards is the top at once.
+TEST(EventQueueTiers, InfiniteKeysAreKeptAndFiniteOnesStillComeFirst)
+{
+  const int n = 2000;
+  std::vector<double> keys(n, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < 10; ++i)
+    keys[i * 37] = 0.1 * i;
+  EventQueue queue;
+  queue.set_near_target(16);
+  queue.build(keys);
+  ASSERT_TRUE(queue.tiered());
+  ASSERT_TRUE(queue.valid());
+  for (int i = 0; i < 10; ++i)
+    {
+      ASSERT_EQ(queue.top(), i * 37);
+      ASSERT_EQ(queue.top_time(), 0.1 * i);
+      queue.update(queue.top(), std::numeric_limits<double>::infinity());
+      ASSERT_TRUE(queue.valid()) << "after " << i;
+    }
+  EXPECT_TRUE(std::isinf(queue.top_time()));
+  queue.update(1234, 5.0);
+  EXPECT_EQ(queue.top(), 1234);
+  EXPECT_EQ(queue.top_time(), 5.0);
+  EXPECT_TRUE(queue.valid());
+  for (int i = 0; i < n; ++i)
+    EXPECT_EQ(queue.time_of(i), i == 1234 ? 5.0 : std::numeric_limits<double>::infinity());
+}
