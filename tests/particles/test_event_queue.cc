@@ -21,61 +21,48 @@ class EventQueueSizes : public ::testing::TestWithParam<int>
 // siblings, full levels (1 + 8 = 9, 1 + 8 + 64 = 73) and a large heap.
 INSTANTIATE_TEST_SUITE_P(EventQueue, EventQueueSizes, ::testing::Values(1, 2, 5, 8, 9, 10, 72, 73, 74, 1000));
 
-TEST_P(EventQueueSizes, AgreesWithBruteForceMinimum)
+namespace
 {
-  const int n = GetParam();
-  RandomStream rng(7 + n);
-  std::vector<double> keys(n);
-  for (auto &k : keys)
-    k = rng.uniform();
-  EventQueue queue;
-  queue.build(keys);
-  ASSERT_TRUE(queue.valid());
-  for (int step = 0; step < 20000; ++step)
-    {
-      const int i = static_cast<int>(rng.uniform() * n);
-      keys[i] = rng.uniform() * 2.0;
-      queue.update(i, keys[i]);
-      const auto it = std::min_element(keys.begin(), keys.end());
-      ASSERT_EQ(queue.top_time(), *it);
-      ASSERT_EQ(keys[queue.top()], *it);
-    }
-  EXPECT_TRUE(queue.valid());
-  queue.shift(0.5);
-  EXPECT_TRUE(queue.valid());
-  EXPECT_DOUBLE_EQ(queue.top_time(), *std::min_element(keys.begin(), keys.end()) - 0.5);
-}
+  /// Random, non-monotone updates, every top checked against the brute-force minimum; with a
+  /// near target (two tiers above 16 times it), or one heap.
+  void check_against_brute_force(int n, int near_target, std::uint64_t seed)
+  {
+    RandomStream rng(seed);
+    std::vector<double> keys(n);
+    for (auto &k : keys)
+      k = rng.uniform();
+    EventQueue queue;
+    if (near_target > 0)
+      queue.set_near_target(near_target);
+    queue.build(keys);
+    EXPECT_EQ(queue.tiered(), near_target > 0 && n > 16 * near_target);
+    ASSERT_TRUE(queue.valid());
+    for (int step = 0; step < 20000; ++step)
+      {
+        const int i = static_cast<int>(rng.uniform() * n);
+        keys[i] = rng.uniform() * 2.0;
+        queue.update(i, keys[i]);
+        const double lowest = *std::min_element(keys.begin(), keys.end());
+        ASSERT_EQ(queue.top_time(), lowest);
+        ASSERT_EQ(keys[queue.top()], lowest);
+        if (step % 1000 == 0)
+          {
+            ASSERT_TRUE(queue.valid()) << "step " << step;
+          }
+      }
+    queue.shift(0.5);
+    EXPECT_TRUE(queue.valid());
+    EXPECT_DOUBLE_EQ(queue.top_time(), *std::min_element(keys.begin(), keys.end()) - 0.5);
+  }
+} // namespace
+
+TEST_P(EventQueueSizes, AgreesWithBruteForceMinimum) { check_against_brute_force(GetParam(), 0, 7 + GetParam()); }
 
 // The two tiers (a heap below the horizon, time buckets beyond), forced at small sizes by a small
-// near target: the same random, non-monotone updates as above.
+// near target (8: tiers above 128 entries).
 TEST_P(EventQueueSizes, TwoTiersAgreeWithBruteForceMinimum)
 {
-  const int n = GetParam();
-  RandomStream rng(11 + n);
-  std::vector<double> keys(n);
-  for (auto &k : keys)
-    k = rng.uniform();
-  EventQueue queue;
-  queue.set_near_target(8);
-  queue.build(keys);
-  EXPECT_EQ(queue.tiered(), n > 128);
-  ASSERT_TRUE(queue.valid());
-  for (int step = 0; step < 20000; ++step)
-    {
-      const int i = static_cast<int>(rng.uniform() * n);
-      keys[i] = rng.uniform() * 2.0;
-      queue.update(i, keys[i]);
-      const double lowest = *std::min_element(keys.begin(), keys.end());
-      ASSERT_EQ(queue.top_time(), lowest);
-      ASSERT_EQ(keys[queue.top()], lowest);
-      if (step % 1000 == 0)
-        {
-          ASSERT_TRUE(queue.valid()) << "step " << step;
-        }
-    }
-  queue.shift(0.5);
-  EXPECT_TRUE(queue.valid());
-  EXPECT_DOUBLE_EQ(queue.top_time(), *std::min_element(keys.begin(), keys.end()) - 0.5);
+  check_against_brute_force(GetParam(), 8, 11 + GetParam());
 }
 
 // The use the engine makes of it: the top is re-keyed into the future (often beyond the horizon)
