@@ -305,8 +305,7 @@ namespace granscale::particles
 
     /// Bring the current entries of `entries` below the horizon into the heap, the others back
     /// to the buckets (round-off at a bucket's edge; the overflow after a turn of the ring).
-    template <class Entries>
-    void take(const Entries &entries)
+    void take(const std::vector<Entry> &entries)
     {
       const std::size_t m = entries.size();
       for (std::size_t k = 0; k < m; ++k)
