@@ -49,7 +49,7 @@ namespace granscale::particles
       build(zeros);
     }
 
-    /// The heap's target size with two tiers (4096: 64 KiB of keys); tiers are used above 16 times
+    /// The heap's target size with two tiers (4096: 32 KiB of keys); tiers are used above 16 times
     /// this many particles, where the one heap no longer stays in a core's cache (measured:
     /// docs/performance.md, "The calendar's two tiers").
     /// Takes effect at the next build (tests use small values to exercise the tiers).
