@@ -34,7 +34,9 @@ namespace
     EXPECT_LT(std::abs(j.number("power_injected") - j.number("power_dissipated")),
               3 * std::hypot(j.number("power_injected_error"), j.number("power_dissipated_error")));
     if (r == 1.0)
-      EXPECT_EQ(j.number("power_dissipated"), 0.0);
+      {
+        EXPECT_EQ(j.number("power_dissipated"), 0.0);
+      }
     return j;
   }
 } // namespace
