@@ -1419,7 +1419,7 @@ namespace granscale::particles
   template <int dim, class Forcing, class Geometry, bool Observed>
   double Engine<dim, Forcing, Geometry, Observed>::bytes_per_particle() const
   {
-    double bytes = record_bytes_per_particle() - EventQueue::bytes_per_entry() + queue_.bytes() / settings_.n;
+    double bytes = own_bytes_per_particle() + queue_.bytes() / settings_.n;
     bytes += (coords_.size() + cells_.size()) * sizeof(std::int32_t) / double(settings_.n);
     if constexpr (Forcing::active)
       bytes += sizeof(double) + sizeof(std::uint64_t);

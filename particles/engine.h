@@ -144,8 +144,8 @@ namespace granscale::particles
   /// The cell occupancy measured fastest (docs/performance.md, "Cell width"): 0.5 while the
   /// engine's arrays (`bytes` in all) stay within a few MB of cache, or the gas is dense; for
   /// larger disk systems below packing fraction 0.3, where every cell crossing is an event on cold
-  /// data, 1.5 (fewer crossings for more candidates per scan).  Rods and spheres: 0.5 (spheres at
-  /// N = 1e6: 1.5 is slower at packing 0.2, 5 % faster at 0.05; rods not measured).
+  /// data, 1.5 (fewer crossings for more candidates per scan).  Spheres: 0.5 (at N = 1e6, 1.5 is
+  /// slower at packing 0.2, 5 % faster at 0.05).  Rods have no cells (`Engine::ordered`).
   inline double automatic_cell_occupancy(int dim, double bytes, double packing_fraction)
   {
     return dim == 2 && bytes > 4.0 * (1 << 20) && packing_fraction < 0.3 ? 1.5 : 0.5;
@@ -265,10 +265,15 @@ namespace granscale::particles
     /// Software prefetch of the cells a crossing of particle i along axis_code touches.
     void prefetch_crossing(int i, int axis_code) const;
     void prefetch_cells(int first, int count) const;
-    /// Bytes per particle of the records, the schedule, the id and the calendar (not the cells).
+    /// Bytes per particle of the record, the schedule and the id.
+    static constexpr double own_bytes_per_particle()
+    {
+      return sizeof(Particle<dim>) + sizeof(EventRecord) + sizeof(std::uint64_t);
+    }
+    /// The same with one heap entry, before the engine exists (the cell-occupancy rule).
     static constexpr double record_bytes_per_particle()
     {
-      return sizeof(Particle<dim>) + sizeof(EventRecord) + sizeof(std::uint64_t) + EventQueue::bytes_per_entry();
+      return own_bytes_per_particle() + EventQueue::bytes_per_entry();
     }
     void compute_event(int i);
     void recompute_sums();

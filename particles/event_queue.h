@@ -13,10 +13,10 @@
 // group of siblings starts a line); the ids are only read for the entries
 // that move.
 //
-// Two tiers (above 16 near_target() particles): the heap holds only the keys
-// below a horizon, about near_target() of them, so that it stays in a core's
+// Two tiers (above 16 times the near target (4096) particles): the heap holds only the keys
+// below a horizon, about the near target of them, so that it stays in a core's
 // cache however large N is; a key at or beyond the horizon is appended to the
-// bucket of width W that its time falls in (a ring of 8 N / near_target()
+// bucket of width W that its time falls in (a ring of 8 N / near target
 // buckets, then an overflow list), and the particle's key is kept in far_key_.  When the heap
 // runs empty the horizon moves on by W and the next bucket's entries come
 // into the heap.  A bucket entry is a copy: it is valid only while the
@@ -54,7 +54,6 @@ namespace granscale::particles
     /// docs/performance.md, "The calendar's two tiers").
     /// Takes effect at the next build (tests use small values to exercise the tiers).
     void set_near_target(int n) { near_target_ = std::max(8, n); }
-    int near_target() const { return near_target_; }
     bool tiered() const { return tiered_; }
 
     int size() const { return n_total_; }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -132,12 +133,18 @@ namespace
   {
     bool periodic;
     double g, r_floor, r_top;
+    int n = 12;
   };
 
   template <class EngineType>
   void compare(EngineType &engine, AllPairsRods &reference, std::uint64_t collisions)
   {
+    // Both are exact event loops in double precision, so they differ by round-off only, which
+    // grows slowly in a 1D gas: the tolerances are far above it (the largest differences are
+    // printed) and far below any physical error (a missed or misordered collision moves a rod by
+    // ~0.1 and changes a velocity by ~1).
     const int n = engine.size();
+    double worst_t = 0.0, worst_x = 0.0, worst_v = 0.0;
     for (std::uint64_t k = 1; k <= collisions; ++k)
       {
         while (!reference.step())
@@ -145,6 +152,12 @@ namespace
         engine.run(infinity, k);
         ASSERT_EQ(engine.counts().collisions, k);
         ASSERT_NEAR(engine.time(), reference.time, 1e-9 * (1.0 + reference.time)) << "collision " << k;
+        worst_t = std::max(worst_t, std::abs(engine.time() - reference.time));
+        // velocities relative to the current speed scale, so that the check keeps its strength
+        // as the gas cools
+        double speed = 0.0;
+        for (double u : reference.v)
+          speed = std::max(speed, std::abs(u));
         for (int i = 0; i < n; ++i)
           {
             const auto id = engine.id(i);
@@ -152,13 +165,19 @@ namespace
             if (reference.periodic)
               dx -= reference.length * std::round(dx / reference.length);
             ASSERT_NEAR(dx, 0.0, 1e-8) << "rod " << id << " after collision " << k;
-            ASSERT_NEAR(engine.velocity(i)[0], reference.v[id], 1e-8) << "rod " << id << " after collision " << k;
+            ASSERT_NEAR(engine.velocity(i)[0], reference.v[id], 1e-8 * speed) << "rod " << id << " after collision " << k;
+            worst_x = std::max(worst_x, std::abs(dx));
+            worst_v = std::max(worst_v, std::abs(engine.velocity(i)[0] - reference.v[id]) / speed);
           }
         if (k % 100 == 0)
           {
             ASSERT_EQ(engine.check_invariants(), "") << "after collision " << k;
           }
       }
+    std::printf("[ measured ] rods against the all-pairs loop, %llu collisions: largest differences %.2g (time), "
+                "%.2g (position), %.2g (velocity, relative); t = %.3g, |v| max %.3g at the end\n",
+                static_cast<unsigned long long>(collisions), worst_t, worst_x, worst_v, reference.time,
+                std::abs(*std::max_element(reference.v.begin(), reference.v.end(), [](double a, double b) { return std::abs(a) < std::abs(b); })));
     // the wraps are the only crossings of a periodic line, none between walls
     if (!reference.periodic)
       {
@@ -168,8 +187,10 @@ namespace
 
   void run_case(const Case &c)
   {
-    const int n = 12;
-    const double length = 40.0, r = 0.9;
+    const int n = c.n;
+    // r = 0.98: N (1 - r) = 0.24, a gas that cools but stays alive over the 2000 collisions (at
+    // r = 0.9 it collapses into a cluster with speeds of 1e-13 within them)
+    const double length = 40.0, r = 0.98;
     EngineSettings settings = engine_settings(n, 1.0, r, 0.0);
     RandomStream rng(7);
     std::vector<Vec<1>> x = random_positions<1>(n, Vec<1>{{length - 1.0}}, 1.0, rng);
@@ -221,6 +242,9 @@ namespace
 } // namespace
 
 TEST(Rods, PeriodicLineMatchesAllPairsReference) { run_case({true, 0.0, 1.0, 1.0}); }
+// Three rods on the line of 40: gaps beyond half the box, where the neighbour's image must be
+// the one on its side, not the nearest one.
+TEST(Rods, SparsePeriodicLineMatchesAllPairsReference) { run_case({true, 0.0, 1.0, 1.0, 3}); }
 TEST(Rods, FlatWallsMatchAllPairsReference) { run_case({false, 0.0, 0.95, 1.0}); }
 TEST(Rods, ColumnUnderGravityMatchesAllPairsReference) { run_case({false, 1.0, 0.9, 1.0}); }
 

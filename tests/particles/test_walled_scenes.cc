@@ -201,9 +201,9 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
       const double in = j.number("power_injected"), din = j.number("power_injected_error");
       const double out = j.number("power_dissipated"), dout = j.number("power_dissipated_error");
       std::printf("[ measured ]   power in %.5g +- %.2g, dissipated %.5g +- %.2g\n", in, din, out, dout);
-      if (q == 8.0 && din == 0.0 && dout == 0.0)
+      if (din == 0.0 && dout == 0.0)
         {
-          // At r = 0.6 the rods collapse into one cold cluster that drifts back from the reflecting
+          // Nothing exchanged in the window. At r = 0.6 the rods collapse into one cold cluster that drifts back from the reflecting
           // wall at ~1e-5 (within ~1000 time units in 12 of 12 seeds, with the cell engine as with
           // the ordered one; docs/validation.md, note 6): a window without any wall hit or
           // collision, whose balance is exact, not statistical.
