@@ -110,6 +110,10 @@ namespace granscale::app
       prm.declare_entry("End time", "3000", Patterns::Double(0), "Time to integrate to (> 0).");
       prm.declare_entry("Output interval", "100", Patterns::Double(0), "Time between outputs (> 0).");
       prm.declare_entry("Relative tolerance", "1e-7", Patterns::Double(0, 1), "IDA relative tolerance.");
+      prm.declare_entry("Maximum residual evaluations", "400000", Patterns::Integer(1000),
+                        "Work budget: the integration stops with a message (transient_message) once IDA has "
+                        "evaluated the residual this many times. It also stops when its steps collapse (a window "
+                        "of 5000 evaluations advancing less than 1e-3 times the best window's; docs/models.md).");
       prm.leave_subsection();
     }
 
@@ -291,6 +295,7 @@ namespace granscale::app
         ts.end_time = check.positive(prm, "Transient/", "End time");
         ts.output_interval = check.positive(prm, "Transient/", "Output interval");
         ts.relative_tolerance = check.positive(prm, "Transient/", "Relative tolerance");
+        ts.maximum_residual_evaluations = prm.get_integer("Maximum residual evaluations");
         prm.leave_subsection();
         before_run();
         const continuum::Steady1dSolution sol = continuum::solve_steady_1d(s);
@@ -302,6 +307,8 @@ namespace granscale::app
             summary.set("transient_completed", r.completed);
             summary.set("transient_message", r.message);
             summary.set("transient_steps", std::int64_t(r.steps));
+            summary.set("transient_residual_evaluations", std::int64_t(r.residual_evaluations));
+            summary.set("transient_lowest_rate_ratio", r.lowest_rate_ratio);
             summary.set("transient_wall_seconds", r.wall_seconds);
             if (!r.times.empty())
               {

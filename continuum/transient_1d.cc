@@ -312,16 +312,41 @@ namespace granscale::continuum
     dealii::SparseDirectUMFPACK lu;
     bool failed = false;
     ida.reinit_vector = [nd](dealii::Vector<double> &v) { v.reinit(nd); };
-    // A budget of residual evaluations: IDA keeps retrying a failing step inside deal.II's output
-    // loop, so without it a failing integration would not end.
-    unsigned long calls = 0, calls_at_output = 0;
-    const unsigned long budget = 400000, stall = 5000;
+    // Two guards, since deal.II 9.4's IDA loop retries a failing step without end (its error checks
+    // are assertions, gone in Release): a budget of residual evaluations, and a collapse of the
+    // step. The rate of progress is measured in windows of `window` evaluations as the advance of
+    // the furthest time IDA has tried; the integration has stalled when a window's rate falls below
+    // `collapse` times the best window's. A rate alone cannot tell a stiff start from a stall (the
+    // bed of the tests starts at about 1e-3 time units per evaluation, as slow as the near-vacuum of
+    // docs/models.md after 465 time units); a collapse against the run's own best can (the lowest
+    // ratio of the healthy runs measured is 0.31, the near-vacuum's falls through 1e-3; docs/models.md).
+    unsigned long calls = 0;
+    const unsigned long window = 1000;
+    const double collapse = 1e-3;
+    double t_reached = 0, t_window_start = 0, best_rate = 0;
     ida.residual = [&](const double t, const dealii::Vector<double> &yy, const dealii::Vector<double> &yd,
                        dealii::Vector<double> &r) {
-      if (!failed && (++calls > budget || calls - calls_at_output > stall))
+      t_reached = std::max(t_reached, t);
+      if (!failed && ++calls % window == 0)
         {
-          out.message = "IDA made no progress near t = " + std::to_string(t) + " (" +
-                        std::to_string(calls - calls_at_output) + " residual evaluations since the last output)";
+          const double rate = (t_reached - t_window_start) / window;
+          best_rate = std::max(best_rate, rate);
+          t_window_start = t_reached;
+          if (best_rate > 0)
+            out.lowest_rate_ratio = std::min(out.lowest_rate_ratio, rate / best_rate);
+          if (rate < collapse * best_rate)
+            {
+              out.message = "IDA's steps collapsed near t = " + std::to_string(t) + ": " +
+                            std::to_string(rate) + " time units per residual evaluation over the last " +
+                            std::to_string(window) + ", against " + std::to_string(best_rate) + " at best";
+              failed = true;
+            }
+        }
+      if (!failed && calls > ts.maximum_residual_evaluations)
+        {
+          out.message = "IDA used up its budget of " + std::to_string(ts.maximum_residual_evaluations) +
+                        " residual evaluations at t = " + std::to_string(t) +
+                        " (Transient/Maximum residual evaluations)";
           failed = true;
         }
       if (failed)
@@ -367,7 +392,6 @@ namespace granscale::continuum
       // deal.II calls this also after an IDASolve that failed short of the output time: skip those
       if (failed || (!out.times.empty() && t < out.times.back() + 0.5 * ts.output_interval))
         return;
-      calls_at_output = calls;
       out.times.push_back(t);
       out.temperature_bottom.push_back(std::exp(sol(problem.bottom[1])));
       double vmax = 0;
@@ -417,6 +441,7 @@ namespace granscale::continuum
         if (out.u.empty())
           out.u.assign(out.y.size(), 0.0);
       }
+    out.residual_evaluations = calls;
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
   }

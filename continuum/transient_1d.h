@@ -24,6 +24,8 @@ namespace granscale::continuum
     double output_interval = 50.0;
     double relative_tolerance = 1e-6;
     double absolute_tolerance = 1e-8;
+    /// The integration stops with a message once IDA has asked for this many residuals.
+    unsigned long maximum_residual_evaluations = 400000;
   };
 
   struct Transient1dSolution
@@ -37,6 +39,10 @@ namespace granscale::continuum
     // final profiles at the mesh nodes
     std::vector<double> y, n, T, u, v;
     unsigned long steps = 0;
+    unsigned long residual_evaluations = 0;
+    /// The lowest rate of progress of a window of 1000 residual evaluations against the best one
+    /// up to it (1 if the run was shorter); the run stops as stalled below 1e-3.
+    double lowest_rate_ratio = 1.0;
     unsigned int dofs = 0;
     double wall_seconds = 0;
   };

@@ -76,7 +76,7 @@ TEST(Transient, NearVacuumStopsWithAMessage)
   t.output_interval = 100;
   const Transient1dSolution r = solve_transient_1d(t);
   EXPECT_FALSE(r.completed);
-  EXPECT_NE(r.message.find("no progress"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("collapsed"), std::string::npos) << r.message;
   std::printf("[ measured ] transient bed under a lid at 60: %s after %.2f s\n", r.message.c_str(), r.wall_seconds);
   EXPECT_LT(r.wall_seconds, 120.0);
 }
@@ -92,4 +92,30 @@ TEST(Transient, JacobianMatchesFiniteDifferences)
   t.problem.bottom.restitution = 0.8;
   t.problem.inclination_degrees = 20;
   EXPECT_LT(transient_jacobian_error_against_finite_differences(t, 0.5), 1e-5);
+}
+
+// The integration's stall guard must not depend on round-off. The bed on 64 cells needs 1800-5900
+// residual evaluations for the whole run as the height moves by 1e-14 (docs/models.md); under the
+// former guard (5000 evaluations without reaching the next output) the height 25 (1 + 1e-14) stopped
+// near t = 33 as "no progress".
+TEST(Transient, StallGuardIgnoresRoundOff)
+{
+  for (int k : {-1, 1})
+    {
+      Transient1dSettings t;
+      t.problem = bed();
+      t.problem.height = 25 * (1 + k * 1e-14);
+      t.problem.cells = 64;
+      t.initial_temperature = 1.0;
+      t.end_time = 3000;
+      t.output_interval = 100;
+      t.relative_tolerance = 1e-7;
+      const Transient1dSolution r = solve_transient_1d(t);
+      std::printf("[ measured ] height 25 (1 %+d e-14): %s, %lu residual evaluations, slowest window %.3g of the "
+                  "fastest, T(0) %.8f\n",
+                  k, r.message.c_str(), r.residual_evaluations, r.lowest_rate_ratio, r.T.empty() ? 0.0 : r.T.front());
+      ASSERT_TRUE(r.completed) << r.message;
+      EXPECT_NEAR(r.T.front(), 2.002113, 1e-6); // the unperturbed run's 2.00211298
+      EXPECT_GT(r.lowest_rate_ratio, 0.1);
+    }
 }
