@@ -86,12 +86,15 @@ namespace granscale::app
                         "Newton stops when every equation's residual is below this fraction of its size.");
       prm.declare_entry("Maximum Newton iterations", "60", Patterns::Integer(1),
                         "KINSOL iterations per nonlinear solve.");
-      prm.declare_entry("Continuation", "auto", Patterns::Selection("auto|none|mass|restitution"),
-                        "auto: Newton from the isothermal guess, then continuation in the mass from a dilute state, "
-                        "then in the restitution from 0.99; none: Newton only; mass or restitution: continuation "
-                        "in that parameter.");
+      prm.declare_entry("Continuation", "auto", Patterns::Selection("auto|none|mass|restitution|boundary"),
+                        "auto: Newton from the isothermal guess; then, if wall data are prescribed (a study's "
+                        "Boundary data = measured), continuation in the boundary data from the wall law's fluxes to "
+                        "the prescribed ones; then continuation in the mass from a dilute state, then in the "
+                        "restitution from 0.99. none: Newton only; mass, restitution or boundary: continuation in "
+                        "that parameter.");
       prm.declare_entry("Continuation start", "0", Patterns::Double(0),
-                        "Start value of the continuation parameter (0: 5 % of the mass, or r = 0.99).");
+                        "Start value of the continuation parameter (0: 5 % of the mass, r = 0.99, or the weight 0 "
+                        "of the prescribed wall data against the law's; a boundary start is clamped to [0, 1]).");
       prm.declare_entry("Output points per cell", "4", Patterns::Integer(1, 100),
                         "Equally spaced profile points per cell in profiles.h5.");
       prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress the one-line solver report.");

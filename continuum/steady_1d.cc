@@ -586,29 +586,51 @@ namespace granscale::continuum
         out.newton_iterations += r.iterations;
         direct_message = r.message;
       }
-    // Continuation in the mass (from a dilute bed) or in the restitution (from r near 1).
-    auto continuation = [&](bool by_mass) {
+    // Continuation in the mass (from a dilute bed), in the restitution (from r near 1), or in the
+    // boundary data (from the wall law's fluxes to the prescribed ones).
+    enum class Parameter
+    {
+      mass,
+      restitution,
+      boundary
+    };
+    const auto parameter_name = [](Parameter p) {
+      return std::string(p == Parameter::mass ? "mass" : p == Parameter::restitution ? "restitution" : "boundary data");
+    };
+    auto continuation = [&](Parameter p) {
       NewtonResult result;
-      const double target = by_mass ? s.mass_per_width : s.closure.restitution;
+      const bool by_mass = p == Parameter::mass;
+      const double target = by_mass ? s.mass_per_width : p == Parameter::restitution ? s.closure.restitution : 1.0;
       double first = s.continuation == "auto" ? 0.0 : s.continuation_start;
-      if (!(first > 0))
+      if (p == Parameter::boundary)
+        first = s.continuation == "auto" ? 0.0 : std::clamp(first, 0.0, 1.0);
+      else if (!(first > 0))
         first = by_mass ? std::min(0.05 * s.mass_per_width, 0.05 * s.height / s.closure.diameter) : 0.99;
       auto at = [&](double lambda) {
         Steady1dSettings t = s;
         if (by_mass)
           t.mass_per_width = first * std::pow(target / first, lambda);
-        else
+        else if (p == Parameter::restitution)
           t.closure.restitution = first + lambda * (target - first);
+        else
+          {
+            t.bottom.prescribed_weight = first + lambda * (target - first);
+            t.top.prescribed_weight = t.bottom.prescribed_weight;
+          }
         t.manufactured = nullptr;
         return t;
+      };
+      const auto value = [&](double lambda) {
+        const Steady1dSettings t = at(lambda);
+        return by_mass ? t.mass_per_width
+                       : p == Parameter::restitution ? t.closure.restitution : t.bottom.prescribed_weight;
       };
       const unsigned int newton_at_start = out.newton_iterations;
       int steps = 0;
       result = solve_from(d, at(0.0), U, true);
       out.newton_iterations += result.iterations;
       if (!result.converged)
-        result.message = "continuation in " + std::string(by_mass ? "mass" : "restitution") + " could not start (" +
-                         result.message + ")";
+        result.message = "continuation in " + parameter_name(p) + " could not start (" + result.message + ")";
       double lambda = 0, step = 0.1;
       while (result.converged && lambda < 1.0)
         {
@@ -637,10 +659,8 @@ namespace granscale::continuum
                   int(out.newton_iterations - newton_at_start) > 10 * s.max_newton_iterations)
                 {
                   result.converged = false;
-                  result.message = "continuation in " + std::string(by_mass ? "mass" : "restitution") +
-                                   " stalled at " +
-                                   std::to_string(by_mass ? at(lambda).mass_per_width : at(lambda).closure.restitution) +
-                                   " (" + rn.message + ")";
+                  result.message = "continuation in " + parameter_name(p) + " stalled at " +
+                                   std::to_string(value(lambda)) + " (" + rn.message + ")";
                 }
             }
         }
@@ -650,20 +670,28 @@ namespace granscale::continuum
     };
     if (!manufactured && !r.converged && s.continuation != "none")
       {
-        // auto: mass continuation, then restitution continuation (from 0.99) if that fails
-        std::vector<bool> plans;
+        // auto: with prescribed wall data, from the wall law's problem first; then mass continuation,
+        // then restitution continuation (from 0.99)
+        const auto prescribes = [](const WallModel &w) {
+          return std::isfinite(w.prescribed_energy_flux) || std::isfinite(w.prescribed_friction);
+        };
+        std::vector<Parameter> plans;
         if (s.continuation == "auto")
           {
-            plans.push_back(true);
+            if (prescribes(s.bottom) || prescribes(s.top))
+              plans.push_back(Parameter::boundary);
+            plans.push_back(Parameter::mass);
             if (s.closure.restitution < 0.99)
-              plans.push_back(false);
+              plans.push_back(Parameter::restitution);
           }
         else
-          plans.push_back(s.continuation == "mass");
+          plans.push_back(s.continuation == "mass"          ? Parameter::mass
+                          : s.continuation == "restitution" ? Parameter::restitution
+                                                            : Parameter::boundary);
         std::string failures = direct_message.empty() ? "" : "direct Newton: " + direct_message;
-        for (bool by_mass : plans)
+        for (Parameter p : plans)
           {
-            r = continuation(by_mass);
+            r = continuation(p);
             if (r.converged)
               break;
             failures += (failures.empty() ? "" : "; ") + r.message;

@@ -51,6 +51,10 @@ namespace granscale::continuum
     /// place of the wall law's.  With the traction fixed by the momentum balance (fully developed
     /// channel flow), the coefficient tau / u_s of a measured slip u_s reproduces that slip.
     double prescribed_friction = std::numeric_limits<double>::quiet_NaN();
+    /// Weight w of the prescribed data against the wall law's: each prescribed flux is
+    /// (1 - w) law + w data.  1 in every problem posed; the solver's continuation in the boundary
+    /// data walks it from 0 (the wall law's problem) when it cannot start from the data directly.
+    double prescribed_weight = 1.0;
   };
 
   WallModel::Kind wall_kind_from_name(const std::string &name);
@@ -166,10 +170,13 @@ namespace granscale::continuum
             break;
           }
       }
+    const double lambda = w.prescribed_weight;
     if (std::isfinite(w.prescribed_friction))
-      f.traction = w.prescribed_friction * slip;
+      f.traction = lambda == 1.0 ? w.prescribed_friction * slip
+                                 : (1.0 - lambda) * f.traction + lambda * w.prescribed_friction * slip;
     if (std::isfinite(w.prescribed_energy_flux))
-      f.energy_into_gas = S(w.prescribed_energy_flux);
+      f.energy_into_gas = lambda == 1.0 ? S(w.prescribed_energy_flux)
+                                        : (1.0 - lambda) * f.energy_into_gas + S(lambda * w.prescribed_energy_flux);
     return f;
   }
 
@@ -200,8 +207,8 @@ namespace granscale::continuum
     double grading = 1.0; ///< ratio of the largest to the smallest cell (refined toward the walls)
     double tolerance = 1e-10; ///< scaled residual (each row over its magnitude)
     int max_newton_iterations = 60;
-    std::string continuation = "auto"; ///< auto | none | mass | restitution
-    double continuation_start = 0.0;   ///< start value (0: a dilute mass, or r = 0.99)
+    std::string continuation = "auto"; ///< auto | none | mass | restitution | boundary
+    double continuation_start = 0.0;   ///< start value (0: a dilute mass, r = 0.99, or weight 0)
     int max_continuation_steps = 100;
     int output_points_per_cell = 4;
     bool quiet = true;

@@ -148,6 +148,46 @@ TEST(SteadyOneD, InclinedChannelSteadyState)
     }
 }
 
+// The seed's channel (studies/inclined_channel_flat.prm: flat floor r_w = 0.8, r_t = 0.5) with the
+// particles' floor data prescribed (fluctuation flux -7.54, friction 0.81, as measured in that study):
+// no isothermal state balances that flux, so the solver starts from the wall law's solution and walks
+// the boundary data over to the prescribed ones. The solution carries them exactly: the floor takes
+// -7.54 of fluctuation energy and slips by shear / friction.
+TEST(SteadyOneD, PrescribedWallDataReachedFromTheWallLaw)
+{
+  for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+    {
+      Steady1dSettings s;
+      s.problem = Steady1dSettings::Problem::inclined_channel;
+      s.closure.kind = kind;
+      s.closure.restitution = 0.9;
+      s.gravity = 1;
+      s.inclination_degrees = 20;
+      s.height = 30;
+      s.mass_per_width = 10;
+      s.bottom.kind = WallModel::Kind::flat;
+      s.bottom.restitution = 0.8;
+      s.bottom.tangential = 0.5;
+      s.top.kind = WallModel::Kind::flat;
+      s.top.restitution = 0.9;
+      s.grading = 4;
+      s.bottom.prescribed_energy_flux = -7.54;
+      s.bottom.prescribed_friction = 0.81;
+      const Steady1dSolution r = solve_steady_1d(s);
+      ASSERT_TRUE(r.converged) << r.message;
+      const double weight_x = s.gravity * std::sin(s.inclination_degrees * M_PI / 180) * s.mass_per_width;
+      EXPECT_NEAR(r.shear_traction_bottom, weight_x, 1e-8 * weight_x);
+      EXPECT_NEAR(r.energy_in_bottom, -7.54, 1e-8 * 7.54);
+      EXPECT_NEAR(r.u.front(), weight_x / 0.81, 1e-6 * weight_x / 0.81);
+      EXPECT_NEAR(r.energy_in_bottom + r.viscous_heating, r.dissipation + r.energy_out_top, 1e-8 * r.dissipation);
+      EXPECT_GT(r.continuation_steps, 0u);
+      std::printf("[ measured ] flat channel, %s, measured floor data: slip %.4f, T(0) %.4f, surface u %.4f, "
+                  "%u continuation steps, %u Newton, %.3f s\n",
+                  name(kind).c_str(), r.u.front(), r.T.front(), r.u.back(), r.continuation_steps, r.newton_iterations,
+                  r.wall_seconds);
+    }
+}
+
 // Haff's law: T(t) = T0 / (1 + zeta0 t / 2)^2, to the integrator's tolerance.
 TEST(Homogeneous, FreeCoolingFollowsHaff)
 {
