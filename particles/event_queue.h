@@ -56,7 +56,6 @@ namespace granscale::particles
     void set_near_target(int n) { near_target_ = std::max(8, n); }
     bool tiered() const { return tiered_; }
 
-    int size() const { return n_total_; }
     int top() const { return id(0); }
     double top_time() const { return key(0); }
     double time_of(int id) const
