@@ -109,8 +109,7 @@ namespace granscale::particles
       far_key_.clear();
       // the ring covers about eight times the heap's span per N / near_target: several mean
       // times between a particle's events, so that few keys go to the overflow
-      buckets_.assign(tiered_ ? std::clamp(8 * (n / near_target_), 64, 1 << 16) : 0, {});
-      overflow_.clear();
+      clear_buckets(tiered_ ? std::clamp(8 * (n / near_target_), 64, 1 << 16) : 0);
       ring_start_ = 0;
       horizon_ = infinity();
       width_ = 1.0;
@@ -207,8 +206,8 @@ namespace granscale::particles
       w(far_key_);
       w(std::int32_t(buckets_.size()));
       for (const auto &b : buckets_)
-        w(b);
-      w(overflow_);
+        w(entries(b));
+      w(entries(overflow_));
     }
     template <class Reader>
     void load(Reader &r)
@@ -230,10 +229,17 @@ namespace granscale::particles
       r(n_buckets);
       if (n_buckets < 0 || n_buckets > (1 << 16))
         throw std::runtime_error("checkpoint is corrupt (event buckets)");
-      buckets_.assign(n_buckets, {});
+      clear_buckets(n_buckets);
+      std::vector<Entry> list;
       for (auto &b : buckets_)
-        r(b);
-      r(overflow_);
+        {
+          r(list);
+          for (const Entry &e : list)
+            push(b, e);
+        }
+      r(list);
+      for (const Entry &e : list)
+        push(overflow_, e);
     }
 
     /// Bytes per entry of the heap (keys, ids, positions).
@@ -243,9 +249,7 @@ namespace granscale::particles
     {
       double b = keys_.capacity() * sizeof(double) + ids_.capacity() * sizeof(std::int32_t) +
                  position_.capacity() * sizeof(int) + far_key_.capacity() * sizeof(double);
-      for (const auto &bucket : buckets_)
-        b += bucket.capacity() * sizeof(Entry);
-      return b + overflow_.capacity() * sizeof(Entry);
+      return b + chunks_.capacity() * sizeof(Chunk) + buckets_.capacity() * sizeof(List);
     }
 
   private:
@@ -259,6 +263,23 @@ namespace granscale::particles
       double key;
       std::int32_t id;
     };
+    /// The buckets' entries live in chunks of one arena (huge pages at large N), linked per
+    /// bucket; a taken bucket's chunks go to a free list and are reused while still in cache.
+    /// Until session 8 each bucket was a std::vector (malloc'd, 4 KiB pages, copied when grown).
+    struct Chunk
+    {
+      static constexpr int capacity = 255;
+      Entry entries[capacity];
+      std::int32_t next = -1; ///< the bucket's next chunk, or the next free one
+      std::int32_t count = 0;
+      std::int32_t unused[2] = {0, 0}; ///< to a page
+    };
+    static_assert(sizeof(Chunk) == 4096);
+    struct List
+    {
+      std::int32_t head = -1, tail = -1;
+    };
+
 
     double &key(int pos) { return keys_[std::size_t(pos) + offset]; }
     double key(int pos) const { return keys_[std::size_t(pos) + offset]; }
@@ -293,34 +314,43 @@ namespace granscale::particles
       const double slot = (time - horizon_) / width_; // >= 0; infinite or NaN: the overflow
       const int n_buckets = static_cast<int>(buckets_.size());
       if (slot < n_buckets)
-        buckets_[(ring_start_ + static_cast<int>(slot)) % n_buckets].push_back({time, who});
+        push(buckets_[(ring_start_ + static_cast<int>(slot)) % n_buckets], {time, who});
       else
-        overflow_.push_back({time, who});
+        push(overflow_, {time, who});
     }
 
     /// A bucket entry is current if its particle is still far with that key.
     bool current(const Entry &e) const { return position_[e.id] < 0 && far_key_[e.id] == e.key; }
 
-    /// Bring the current entries of `entries` below the horizon into the heap, the others back
-    /// to the buckets (round-off at a bucket's edge; the overflow after a turn of the ring).
-    void take(const std::vector<Entry> &entries)
+    /// Bring the current entries of `list` (detached from its bucket) below the horizon into the
+    /// heap, the others back to the buckets (round-off at a bucket's edge; the overflow after a
+    /// turn of the ring); its chunks go back to the free list.
+    void take(const List list)
     {
-      const std::size_t m = entries.size();
-      for (std::size_t k = 0; k < m; ++k)
+      for (std::int32_t c = list.head; c >= 0;)
         {
-          if (k + 8 < m)
+          // by index: an append may grow the arena
+          const int m = chunks_[c].count;
+          for (int k = 0; k < m; ++k)
             {
-              __builtin_prefetch(&position_[entries[k + 8].id]);
-              __builtin_prefetch(&far_key_[entries[k + 8].id]);
+              if (k + 8 < m)
+                {
+                  __builtin_prefetch(&position_[chunks_[c].entries[k + 8].id]);
+                  __builtin_prefetch(&far_key_[chunks_[c].entries[k + 8].id]);
+                }
+              const Entry e = chunks_[c].entries[k];
+              if (current(e))
+                {
+                  if (e.key < horizon_)
+                    insert(e.id, e.key);
+                  else
+                    append(e.id, e.key);
+                }
             }
-          const Entry &e = entries[k];
-          if (current(e))
-            {
-              if (e.key < horizon_)
-                insert(e.id, e.key);
-              else
-                append(e.id, e.key);
-            }
+          const std::int32_t next = chunks_[c].next;
+          chunks_[c].next = free_;
+          free_ = c;
+          c = next;
         }
     }
 
@@ -335,14 +365,13 @@ namespace granscale::particles
           ring_start_ = (ring_start_ + 1) % static_cast<int>(buckets_.size());
           // the entries of the taken bucket lie below the new horizon (or, by round-off, in the
           // first bucket of the ring now), never in the taken bucket itself
-          take(buckets_[taken]);
-          // freed, not kept: the ring has many buckets, and a bucket's peak (its live entries and
-          // the stale copies) kept by every bucket would be several times the live entries
-          std::vector<Entry>().swap(buckets_[taken]);
+          const List bucket = buckets_[taken];
+          buckets_[taken] = List{};
+          take(bucket);
           if (ring_start_ == 0)
             {
-              std::vector<Entry> over;
-              over.swap(overflow_);
+              const List over = overflow_;
+              overflow_ = List{};
               take(over);
               if (++turns > 2 && n_ == 0)
                 {
@@ -351,9 +380,7 @@ namespace granscale::particles
                   for (int i = 0; i < n_total_; ++i)
                     if (position_[i] < 0)
                       insert(i, far_key_[i]);
-                  for (auto &b : buckets_)
-                    b.clear();
-                  overflow_.clear();
+                  clear_buckets(static_cast<int>(buckets_.size()));
                 }
             }
         }
@@ -421,7 +448,51 @@ namespace granscale::particles
     std::vector<std::int32_t, HugePageAllocator<std::int32_t>> ids_; ///< the particle of each key
     std::vector<int, HugePageAllocator<int>> position_;              ///< heap position, -1: far
     std::vector<double, HugePageAllocator<double>> far_key_;         ///< the key of a far particle
-    std::vector<std::vector<Entry>> buckets_; ///< the ring, from ring_start_ on
-    std::vector<Entry> overflow_;
+    void push(List &list, const Entry &e)
+    {
+      if (list.tail < 0 || chunks_[list.tail].count == Chunk::capacity)
+        {
+          std::int32_t c = free_;
+          if (c >= 0)
+            free_ = chunks_[c].next;
+          else
+            {
+              c = static_cast<std::int32_t>(chunks_.size());
+              chunks_.emplace_back();
+            }
+          chunks_[c].next = -1;
+          chunks_[c].count = 0;
+          if (list.tail >= 0)
+            chunks_[list.tail].next = c;
+          else
+            list.head = c;
+          list.tail = c;
+        }
+      Chunk &t = chunks_[list.tail];
+      t.entries[t.count++] = e;
+    }
+    std::vector<Entry> entries(const List &list) const
+    {
+      std::vector<Entry> out;
+      for (std::int32_t c = list.head; c >= 0; c = chunks_[c].next)
+        out.insert(out.end(), chunks_[c].entries, chunks_[c].entries + chunks_[c].count);
+      return out;
+    }
+    /// Empty buckets (n of them) and overflow; the arena's chunks are all free.
+    void clear_buckets(int n)
+    {
+      buckets_.assign(n, List{});
+      overflow_ = List{};
+      free_ = -1;
+      for (std::int32_t c = static_cast<std::int32_t>(chunks_.size()) - 1; c >= 0; --c)
+        {
+          chunks_[c].next = free_;
+          free_ = c;
+        }
+    }
+    std::vector<Chunk, HugePageAllocator<Chunk>> chunks_;
+    std::int32_t free_ = -1;
+    std::vector<List> buckets_; ///< the ring, from ring_start_ on
+    List overflow_;
   };
 } // namespace granscale::particles
