@@ -249,7 +249,8 @@ namespace granscale::particles
     {
       double b = keys_.capacity() * sizeof(double) + ids_.capacity() * sizeof(std::int32_t) +
                  position_.capacity() * sizeof(int) + far_key_.capacity() * sizeof(double);
-      return b + chunks_.capacity() * sizeof(Chunk) + buckets_.capacity() * sizeof(List);
+      // the chunks made (the arena's spare capacity is never touched, so never resident)
+      return b + chunks_.size() * sizeof(Chunk) + buckets_.capacity() * sizeof(List);
     }
 
   private:
