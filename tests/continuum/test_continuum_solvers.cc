@@ -157,20 +157,12 @@ TEST(SteadyOneD, PrescribedWallDataReachedFromTheWallLaw)
 {
   for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
     {
-      Steady1dSettings s;
-      s.problem = Steady1dSettings::Problem::inclined_channel;
+      Steady1dSettings s = channel(); // phi = 20, H = 30, M = 10, r = 0.9, flat lid 0.9
       s.closure.kind = kind;
-      s.closure.restitution = 0.9;
       s.gravity = 1;
-      s.inclination_degrees = 20;
-      s.height = 30;
-      s.mass_per_width = 10;
-      s.bottom.kind = WallModel::Kind::flat;
-      s.bottom.restitution = 0.8;
+      s.bottom = WallModel{};
+      s.bottom.restitution = 0.8; // flat
       s.bottom.tangential = 0.5;
-      s.top.kind = WallModel::Kind::flat;
-      s.top.restitution = 0.9;
-      s.grading = 4;
       s.bottom.prescribed_energy_flux = -7.54;
       s.bottom.prescribed_friction = 0.81;
       const Steady1dSolution r = solve_steady_1d(s);
