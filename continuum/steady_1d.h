@@ -170,6 +170,8 @@ namespace granscale::continuum
             break;
           }
       }
+    // at w = 1 (every posed problem) the data alone, as before the continuation existed: bitwise
+    // the same solves, and the law need not even be finite there
     const double lambda = w.prescribed_weight;
     if (std::isfinite(w.prescribed_friction))
       f.traction = lambda == 1.0 ? w.prescribed_friction * slip

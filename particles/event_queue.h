@@ -280,7 +280,50 @@ namespace granscale::particles
     {
       std::int32_t head = -1, tail = -1;
     };
-
+    /// Append e, taking a chunk from the free list (or a new one) when the tail is full.
+    void push(List &list, const Entry &e)
+    {
+      if (list.tail < 0 || chunks_[list.tail].count == Chunk::capacity)
+        {
+          std::int32_t c = free_;
+          if (c >= 0)
+            free_ = chunks_[c].next;
+          else
+            {
+              c = static_cast<std::int32_t>(chunks_.size());
+              chunks_.emplace_back();
+            }
+          chunks_[c].next = -1;
+          chunks_[c].count = 0;
+          if (list.tail >= 0)
+            chunks_[list.tail].next = c;
+          else
+            list.head = c;
+          list.tail = c;
+        }
+      Chunk &t = chunks_[list.tail];
+      t.entries[t.count++] = e;
+    }
+    /// The entries in order (the checkpoint's layout: one array per bucket).
+    std::vector<Entry> entries(const List &list) const
+    {
+      std::vector<Entry> out;
+      for (std::int32_t c = list.head; c >= 0; c = chunks_[c].next)
+        out.insert(out.end(), chunks_[c].entries, chunks_[c].entries + chunks_[c].count);
+      return out;
+    }
+    /// Empty buckets (n of them) and overflow; the arena's chunks are all free.
+    void clear_buckets(int n)
+    {
+      buckets_.assign(n, List{});
+      overflow_ = List{};
+      free_ = -1;
+      for (std::int32_t c = static_cast<std::int32_t>(chunks_.size()) - 1; c >= 0; --c)
+        {
+          chunks_[c].next = free_;
+          free_ = c;
+        }
+    }
 
     double &key(int pos) { return keys_[std::size_t(pos) + offset]; }
     double key(int pos) const { return keys_[std::size_t(pos) + offset]; }
@@ -449,48 +492,6 @@ namespace granscale::particles
     std::vector<std::int32_t, HugePageAllocator<std::int32_t>> ids_; ///< the particle of each key
     std::vector<int, HugePageAllocator<int>> position_;              ///< heap position, -1: far
     std::vector<double, HugePageAllocator<double>> far_key_;         ///< the key of a far particle
-    void push(List &list, const Entry &e)
-    {
-      if (list.tail < 0 || chunks_[list.tail].count == Chunk::capacity)
-        {
-          std::int32_t c = free_;
-          if (c >= 0)
-            free_ = chunks_[c].next;
-          else
-            {
-              c = static_cast<std::int32_t>(chunks_.size());
-              chunks_.emplace_back();
-            }
-          chunks_[c].next = -1;
-          chunks_[c].count = 0;
-          if (list.tail >= 0)
-            chunks_[list.tail].next = c;
-          else
-            list.head = c;
-          list.tail = c;
-        }
-      Chunk &t = chunks_[list.tail];
-      t.entries[t.count++] = e;
-    }
-    std::vector<Entry> entries(const List &list) const
-    {
-      std::vector<Entry> out;
-      for (std::int32_t c = list.head; c >= 0; c = chunks_[c].next)
-        out.insert(out.end(), chunks_[c].entries, chunks_[c].entries + chunks_[c].count);
-      return out;
-    }
-    /// Empty buckets (n of them) and overflow; the arena's chunks are all free.
-    void clear_buckets(int n)
-    {
-      buckets_.assign(n, List{});
-      overflow_ = List{};
-      free_ = -1;
-      for (std::int32_t c = static_cast<std::int32_t>(chunks_.size()) - 1; c >= 0; --c)
-        {
-          chunks_[c].next = free_;
-          free_ = c;
-        }
-    }
     std::vector<Chunk, HugePageAllocator<Chunk>> chunks_;
     std::int32_t free_ = -1;
     std::vector<List> buckets_; ///< the ring, from ring_start_ on
