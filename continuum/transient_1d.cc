@@ -114,6 +114,32 @@ namespace granscale::continuum
             cell_j = 0;
             for (unsigned int q = 0; q < nq; ++q)
               {
+                if (!(std::exp(val[q][0]) * particle_volume(dim, settings.closure.diameter) <
+                      maximum_solid_fraction(settings.closure)))
+                  return false;
+                const double jxw = fv.JxW(q);
+                if (!alpha)
+                  {
+                    // the residual alone (most of IDA's calls): the same terms in plain doubles,
+                    // 4-6 times faster than with the 12 derivatives; equal to the dual numbers' values
+                    // up to rounding (a dual divides by multiplying with the reciprocal)
+                    std::array<double, n_local> w{};
+                    for (int c = 0; c < components; ++c)
+                      {
+                        w[value_index[c]] = val[q][c];
+                        w[value_index[c] + 1] = grad[q][c][0];
+                        w[rate_index[c]] = rate[q][c];
+                      }
+                    const Terms<double> f = terms(settings, g, w);
+                    for (unsigned int i = 0; i < nd; ++i)
+                      {
+                        const int ci = fe.system_to_component_index(i).first;
+                        if (!std::isfinite(f.G[ci]) || !std::isfinite(f.F[ci]))
+                          return false;
+                        cell_r(i) += (f.G[ci] * fv.shape_grad(i, q)[0] + f.F[ci] * fv.shape_value(i, q)) * jxw;
+                      }
+                    continue;
+                  }
                 std::array<D, n_local> w;
                 for (int k = 0; k < n_local; ++k)
                   w[k] = D::variable(0.0, k);
@@ -123,11 +149,7 @@ namespace granscale::continuum
                     w[value_index[c] + 1].v = grad[q][c][0];
                     w[rate_index[c]].v = rate[q][c];
                   }
-                if (!(std::exp(val[q][0]) * particle_volume(dim, settings.closure.diameter) <
-                      maximum_solid_fraction(settings.closure)))
-                  return false;
                 const Terms<D> f = terms(settings, g, w);
-                const double jxw = fv.JxW(q);
                 for (unsigned int i = 0; i < nd; ++i)
                   {
                     const int ci = fe.system_to_component_index(i).first;
@@ -319,7 +341,7 @@ namespace granscale::continuum
     // `collapse` times the best window's. A rate alone cannot tell a stiff start from a stall (the
     // bed of the tests starts at about 1e-3 time units per evaluation, as slow as the near-vacuum of
     // docs/models.md after 465 time units); a collapse against the run's own best can (the lowest
-    // ratio of the healthy runs measured is 0.31, the near-vacuum's falls through 1e-3; docs/models.md).
+    // ratio of the healthy runs measured is 0.39, the near-vacuum's falls through 1e-3; docs/models.md).
     unsigned long calls = 0;
     const unsigned long window = 1000;
     const double collapse = 1e-3;
