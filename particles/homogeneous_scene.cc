@@ -18,6 +18,7 @@
 #include "common/statistics.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
+#include "particles/sampling_loop.h"
 
 #include <algorithm>
 #include <memory>
@@ -113,48 +114,32 @@ namespace granscale::particles
           load_checkpoint(s_.restart_from);
 
         Progress progress(s_.scene, 10.0, s_.quiet);
-        auto last_checkpoint = std::chrono::steady_clock::now();
-        const std::uint64_t collision_limit =
-          s_.max_collisions > 0 ? s_.max_collisions : std::numeric_limits<std::uint64_t>::max();
-        bool done = engine_.time() >= s_.end_time * (1 - 1e-12) || engine_.counts().collisions >= collision_limit;
-        while (!done)
+        SamplingLoop loop = sampling_loop_for(s_);
+        loop.sort_interval = s_.sort_interval;
+        if constexpr (Observed)
           {
-            const double window = std::min(s_.sample_interval, s_.end_time - engine_.time());
-            if constexpr (Observed)
-              start_grid_window();
-            const StopReason reason = engine_.run(window, collision_limit);
-            engine_.synchronize();
-            if constexpr (Observed)
-              finish_grid_window();
-            record_sample();
-            if (statistics_.active())
-              record_statistics();
-            ++samples_done_;
-            if (s_.sort_interval > 0 && samples_done_ % s_.sort_interval == 0)
-              engine_.sort_spatially();
-            if (s_.snapshot_interval > 0 && engine_.time() + 1e-9 * s_.sample_interval >= next_snapshot_)
-              {
-                write_snapshot();
-                next_snapshot_ += s_.snapshot_interval;
-              }
-            done = reason == StopReason::collision_limit || engine_.time() >= s_.end_time * (1 - 1e-12);
-            const auto now = std::chrono::steady_clock::now();
-            if (s_.checkpoint_interval > 0 &&
-                std::chrono::duration<double>(now - last_checkpoint).count() >= s_.checkpoint_interval)
-              {
-                write_checkpoint();
-                last_checkpoint = now;
-              }
-            const double elapsed = progress.elapsed();
-            char status[160];
-            std::snprintf(status, sizeof status, "t = %.4g / %.4g | %.3g collisions/s | T = %.4g", engine_.time(),
-                          s_.end_time, (engine_.counts().collisions - collisions_at_start_) / std::max(elapsed, 1e-9),
-                          engine_.temperature());
-            double fraction = engine_.time() / s_.end_time;
-            if (s_.max_collisions > 0)
-              fraction = std::max(fraction, double(engine_.counts().collisions) / s_.max_collisions);
-            progress.update(std::min(fraction, 1.0), status);
+            loop.begin_window = [this](double) { start_grid_window(); };
+            loop.end_window = [this] { finish_grid_window(); };
           }
+        loop.sample = [this] {
+          record_sample();
+          if (statistics_.active())
+            record_statistics();
+        };
+        loop.write_snapshot = [this] { write_snapshot(); };
+        loop.write_checkpoint = [this] { write_checkpoint(); };
+        loop.status = [this, &progress] {
+          const double elapsed = progress.elapsed();
+          char status[160];
+          std::snprintf(status, sizeof status, "t = %.4g / %.4g | %.3g collisions/s | T = %.4g", engine_.time(),
+                        s_.end_time, (engine_.counts().collisions - collisions_at_start_) / std::max(elapsed, 1e-9),
+                        engine_.temperature());
+          double fraction = engine_.time() / s_.end_time;
+          if (s_.max_collisions > 0)
+            fraction = std::max(fraction, double(engine_.counts().collisions) / s_.max_collisions);
+          return std::make_pair(std::min(fraction, 1.0), std::string(status));
+        };
+        run_sampling_loop(engine_, loop, loop_, progress);
         write_checkpoint();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
         const JsonObject summary = make_summary(wall);
@@ -188,11 +173,11 @@ namespace granscale::particles
           }
         engine_.restart_clock();
         engine_.reset_window();
-        next_snapshot_ = s_.snapshot_interval > 0 ? 0.0 : nan;
+        loop_.next_snapshot = s_.snapshot_interval > 0 ? 0.0 : nan;
         if (s_.snapshot_interval > 0)
           {
             write_snapshot();
-            next_snapshot_ = s_.snapshot_interval;
+            loop_.next_snapshot = s_.snapshot_interval;
           }
       }
 
@@ -804,9 +789,9 @@ namespace granscale::particles
           out.write(reinterpret_cast<const char *>(&n), sizeof n);
           out.write(reinterpret_cast<const char *>(v.data()), n * sizeof(double));
         };
-        const std::uint64_t counters[3] = {samples_done_, std::uint64_t(snapshots_written_), 0};
+        const std::uint64_t counters[3] = {loop_.samples, std::uint64_t(snapshots_written_), 0};
         out.write(reinterpret_cast<const char *>(counters), sizeof counters);
-        out.write(reinterpret_cast<const char *>(&next_snapshot_), sizeof next_snapshot_);
+        out.write(reinterpret_cast<const char *>(&loop_.next_snapshot), sizeof loop_.next_snapshot);
         for (const auto &col : series_.columns)
           put_vector(col);
         std::vector<double> flat;
@@ -839,8 +824,8 @@ namespace granscale::particles
                                    "or seed differ)");
         std::uint64_t counters[3];
         in.read(reinterpret_cast<char *>(counters), sizeof counters);
-        in.read(reinterpret_cast<char *>(&next_snapshot_), sizeof next_snapshot_);
-        samples_done_ = counters[0];
+        in.read(reinterpret_cast<char *>(&loop_.next_snapshot), sizeof loop_.next_snapshot);
+        loop_.samples = counters[0];
         snapshots_written_ = static_cast<int>(counters[1]);
         auto get_vector = [&](std::vector<double> &v) {
           std::uint64_t n = 0;
@@ -905,9 +890,8 @@ namespace granscale::particles
       bool recording_ = false;
       Series series_;
       coupling::SeedStatistics statistics_; ///< the seed's statistics, one row per sample
-      std::uint64_t samples_done_ = 0;
+      SamplingLoopState loop_; ///< samples taken, the next snapshot's time
       int snapshots_written_ = 0;
-      double next_snapshot_ = nan;
       std::uint64_t collisions_at_start_ = 0, events_at_start_ = 0;
     };
 

@@ -15,6 +15,7 @@
 #include "common/statistics.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
+#include "particles/sampling_loop.h"
 
 #include <algorithm>
 #include <chrono>
@@ -64,57 +65,43 @@ namespace granscale::particles
               {
                 make_directories(dir_);
                 write_snapshot();
-                next_snapshot_ = s_.snapshot_interval;
+                loop_.next_snapshot = s_.snapshot_interval;
               }
           }
         else
           load_checkpoint(s_.restart_from);
         Progress progress(s_.scene, 10.0, s_.quiet);
-        auto last_checkpoint = std::chrono::steady_clock::now();
-        const std::uint64_t limit =
-          s_.max_collisions > 0 ? s_.max_collisions : std::numeric_limits<std::uint64_t>::max();
-        bool done = engine_.time() >= s_.end_time * (1 - 1e-12) || engine_.counts().collisions >= limit;
-        while (!done)
+        SamplingLoop loop = sampling_loop_for(s_);
+        loop.sort_interval = 20;
+        if constexpr (Observed)
           {
-            const double window = std::min(s_.sample_interval, s_.end_time - engine_.time());
-            if constexpr (Observed)
-              attach_block(window);
-            const StopReason reason = engine_.run(window, limit);
-            engine_.synchronize();
-            if constexpr (Observed)
-              if (in_production_)
+            loop.begin_window = [this](double window) { attach_block(window); };
+            loop.end_window = [this] {
+              if (!in_production_)
+                return;
+              if (current_block_ >= 0)
                 {
-                  if (current_block_ >= 0)
-                    {
-                      cg_[current_block_]->bins().add_weight(engine_.window().duration);
-                      if (!grids_.empty())
-                        grids_[current_block_]->bins().add_weight(engine_.window().duration);
-                    }
-                  if (s_.event_log)
-                    recorder_.end_window(engine_.window().duration);
+                  cg_[current_block_]->bins().add_weight(engine_.window().duration);
+                  if (!grids_.empty())
+                    grids_[current_block_]->bins().add_weight(engine_.window().duration);
                 }
-            sample();
-            if (++samples_ % 20 == 0)
-              engine_.sort_spatially();
-            if (s_.snapshot_interval > 0 && engine_.time() + 1e-9 * s_.sample_interval >= next_snapshot_)
-              {
-                write_snapshot();
-                next_snapshot_ += s_.snapshot_interval;
-              }
-            done = reason == StopReason::collision_limit || engine_.time() >= s_.end_time * (1 - 1e-12);
-            const auto now = std::chrono::steady_clock::now();
-            if (s_.checkpoint_interval > 0 &&
-                std::chrono::duration<double>(now - last_checkpoint).count() >= s_.checkpoint_interval)
-              {
-                make_directories(dir_);
-                write_checkpoint();
-                last_checkpoint = now;
-              }
-            char status[128];
-            std::snprintf(status, sizeof status, "t = %.4g / %.4g | T = %.4g", engine_.time(), s_.end_time,
-                          engine_.temperature());
-            progress.update(std::min(1.0, engine_.time() / s_.end_time), status);
+              if (s_.event_log)
+                recorder_.end_window(engine_.window().duration);
+            };
           }
+        loop.sample = [this] { sample(); };
+        loop.write_snapshot = [this] { write_snapshot(); };
+        loop.write_checkpoint = [this] {
+          make_directories(dir_);
+          write_checkpoint();
+        };
+        loop.status = [this] {
+          char status[128];
+          std::snprintf(status, sizeof status, "t = %.4g / %.4g | T = %.4g", engine_.time(), s_.end_time,
+                        engine_.temperature());
+          return std::make_pair(std::min(1.0, engine_.time() / s_.end_time), std::string(status));
+        };
+        run_sampling_loop(engine_, loop, loop_, progress);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
         const JsonObject summary = make_summary(wall);
         make_directories(dir);
@@ -262,12 +249,12 @@ namespace granscale::particles
         std::ostringstream out(std::ios::binary);
         BinaryWriter put{out};
         put(hash_settings(s_));
-        put(std::uint64_t(samples_));
+        put(std::uint64_t(loop_.samples));
         put(std::uint64_t(lid_hits_));
         put(production_index_);
         put(std::uint64_t(slab_samples_));
         put(std::uint64_t(snapshots_written_));
-        put(next_snapshot_);
+        put(loop_.next_snapshot);
         for_each_series(put);
         put(std::uint64_t(profiles_.size()));
         for (const auto &p : profiles_)
@@ -310,9 +297,9 @@ namespace granscale::particles
         get(slab_samples);
         std::uint64_t snapshots = 0;
         get(snapshots);
-        get(next_snapshot_);
+        get(loop_.next_snapshot);
         snapshots_written_ = int(snapshots);
-        samples_ = samples;
+        loop_.samples = samples;
         lid_hits_ = lid_hits;
         slab_samples_ = slab_samples;
         for_each_series(get);
@@ -987,7 +974,7 @@ namespace granscale::particles
       Vec<dim> box_;
       EngineType engine_;
       int bins_;
-      std::uint64_t samples_ = 0;
+      SamplingLoopState loop_; ///< samples taken, the next snapshot's time
       std::uint64_t lid_hits_ = 0; ///< over the production
       std::vector<std::vector<double>> profiles_;
       std::vector<double> moments_; ///< per bin: 1, |w|^2, |w|^4, w_0^2, w_0^4 (production samples)
@@ -1008,7 +995,6 @@ namespace granscale::particles
       double production_index_ = 0, production_windows_ = 1;
       coupling::SeedStatistics statistics_; ///< P(m), T_g(m), global C(R) of the production samples
       int snapshots_written_ = 0;
-      double next_snapshot_ = nan;
     };
   } // namespace
 

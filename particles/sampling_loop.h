@@ -1,0 +1,93 @@
+// The loop every scene runner drives its engine with: windows of the sample interval up to the end
+// time (or a collision limit); after each window the scene samples, the storage is re-sorted every
+// `sort_interval` windows, snapshots are written at their interval, checkpoints by wall-clock time,
+// and one progress line is updated. What differs between scenes comes in as hooks.
+#pragma once
+
+#include "common/progress.h"
+#include "particles/engine.h"
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+
+namespace granscale::particles
+{
+  struct SamplingLoop
+  {
+    double end_time = 0;
+    double sample_interval = 0;
+    double snapshot_interval = 0;   ///< simulated time; 0: none
+    double checkpoint_interval = 0; ///< wall-clock seconds; 0: only the runner's own
+    std::uint64_t max_collisions = 0; ///< 0: no limit
+    int sort_interval = 0;            ///< windows between spatial sorts; 0: never
+
+    std::function<void(double window)> begin_window; ///< optional: before the engine runs a window
+    std::function<void()> end_window;                ///< optional: after it ran and synchronised
+    std::function<void()> sample;
+    std::function<void()> write_snapshot;
+    std::function<void()> write_checkpoint;
+    /// The progress line: the fraction done and the text.
+    std::function<std::pair<double, std::string>()> status;
+  };
+
+  /// The intervals and limits from a scene's settings (every scene's run section has them).
+  template <class SceneSettings>
+  SamplingLoop sampling_loop_for(const SceneSettings &s)
+  {
+    SamplingLoop loop;
+    loop.end_time = s.end_time;
+    loop.sample_interval = s.sample_interval;
+    loop.snapshot_interval = s.snapshot_interval;
+    loop.checkpoint_interval = s.checkpoint_interval;
+    loop.max_collisions = s.max_collisions;
+    return loop;
+  }
+
+  /// State the loop advances; the runner keeps it (its checkpoints hold it).
+  struct SamplingLoopState
+  {
+    std::uint64_t samples = 0;
+    double next_snapshot = std::numeric_limits<double>::quiet_NaN();
+  };
+
+  template <class EngineType>
+  void run_sampling_loop(EngineType &engine, const SamplingLoop &loop, SamplingLoopState &state, Progress &progress)
+  {
+    auto last_checkpoint = std::chrono::steady_clock::now();
+    const std::uint64_t limit = loop.max_collisions > 0 ? loop.max_collisions : std::numeric_limits<std::uint64_t>::max();
+    bool done = engine.time() >= loop.end_time * (1 - 1e-12) || engine.counts().collisions >= limit;
+    while (!done)
+      {
+        const double window = std::min(loop.sample_interval, loop.end_time - engine.time());
+        if (loop.begin_window)
+          loop.begin_window(window);
+        const StopReason reason = engine.run(window, limit);
+        engine.synchronize();
+        if (loop.end_window)
+          loop.end_window();
+        loop.sample();
+        ++state.samples;
+        if (loop.sort_interval > 0 && state.samples % loop.sort_interval == 0)
+          engine.sort_spatially();
+        if (loop.snapshot_interval > 0 && engine.time() + 1e-9 * loop.sample_interval >= state.next_snapshot)
+          {
+            loop.write_snapshot();
+            state.next_snapshot += loop.snapshot_interval;
+          }
+        done = reason == StopReason::collision_limit || engine.time() >= loop.end_time * (1 - 1e-12);
+        const auto now = std::chrono::steady_clock::now();
+        if (loop.checkpoint_interval > 0 &&
+            std::chrono::duration<double>(now - last_checkpoint).count() >= loop.checkpoint_interval)
+          {
+            loop.write_checkpoint();
+            last_checkpoint = now;
+          }
+        const auto [fraction, text] = loop.status();
+        progress.update(fraction, text);
+      }
+  }
+} // namespace granscale::particles
