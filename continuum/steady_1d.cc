@@ -732,16 +732,35 @@ namespace granscale::continuum
           out.kappa.push_back(t.conductivity);
           out.mu.push_back(t.mu);
         };
+        // Resolution: within a cell, ln n and ln T between the ends should not leave the range of
+        // their end values by much (a steep bed surface on a coarse cell makes the interpolant dip
+        // by decades between sound nodal values).
+        dealii::Quadrature<1> ends(std::vector<dealii::Point<1>>{dealii::Point<1>(0.0), dealii::Point<1>(1.0)});
+        dealii::FEValues<1> fe_ends(d.fe, ends, dealii::update_values | dealii::update_quadrature_points);
+        std::vector<dealii::Vector<double>> end_vals(2, dealii::Vector<double>(nc));
         for (const auto &cell : d.dof_handler.active_cell_iterators())
           {
             fv.reinit(cell);
             fv.get_function_values(U, vals);
             fv.get_function_gradients(U, grads);
+            fe_ends.reinit(cell);
+            fe_ends.get_function_values(U, end_vals);
             for (int k = 0; k < P; ++k)
               {
                 const double v[3] = {vals[k][0], vals[k][1], nc == 3 ? vals[k][2] : 0.0};
                 const double dv[3] = {grads[k][0][0], grads[k][1][0], nc == 3 ? grads[k][2][0] : 0.0};
                 push(fv.quadrature_point(k)[0], v, dv);
+                for (int c = 0; c < 2; ++c)
+                  {
+                    const double lo = std::min(end_vals[0][c], end_vals[1][c]),
+                                 hi = std::max(end_vals[0][c], end_vals[1][c]);
+                    const double overshoot = std::max(lo - v[c], v[c] - hi);
+                    if (overshoot > out.log_overshoot)
+                      {
+                        out.log_overshoot = overshoot;
+                        out.log_overshoot_y = fv.quadrature_point(k)[0];
+                      }
+                  }
               }
           }
         {
@@ -817,7 +836,12 @@ namespace granscale::continuum
     if (!s.quiet)
       std::cerr << "granscale: steady 1D solve " << (out.converged ? "converged" : "FAILED: " + out.message)
                 << " (" << out.newton_iterations << " Newton iterations, " << out.continuation_steps
-                << " continuation steps, " << out.dofs << " dofs, " << out.wall_seconds << " s)\n";
+                << " continuation steps, " << out.dofs << " dofs, " << out.wall_seconds << " s)"
+                << (out.converged && out.log_overshoot > std::log(10.0)
+                      ? "; under-resolved near y = " + std::to_string(out.log_overshoot_y) + " (ln n or ln T leaves its "
+                          "cell's range by " + std::to_string(out.log_overshoot) + ")"
+                      : std::string())
+                << "\n";
     return out;
   }
 } // namespace granscale::continuum

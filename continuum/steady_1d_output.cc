@@ -72,6 +72,8 @@ namespace granscale::continuum
     j.set("newton_iterations", static_cast<std::int64_t>(sol.newton_iterations));
     j.set("continuation_steps", static_cast<std::int64_t>(sol.continuation_steps));
     j.set("final_residual", sol.residual);
+    j.set("log_overshoot", sol.log_overshoot);
+    j.set("log_overshoot_y", sol.log_overshoot_y);
     j.set("dofs", static_cast<std::int64_t>(sol.dofs));
     j.set("cells", static_cast<std::int64_t>(sol.cells));
     j.set("element_degree", s.degree);

@@ -229,13 +229,13 @@ TEST(Homogeneous, BathSteadyState)
 // mass; no case takes long (no hang).  The matrix is printed (docs/validation.md summarises it).
 TEST(SteadyOneD, StressMatrix)
 {
-  int converged = 0, failed = 0;
+  int converged = 0, failed = 0, under_resolved = 0;
   for (int problem = 0; problem < 2; ++problem)
     {
       const bool is_channel = problem == 1;
       const std::vector<double> fractions = {1e-3, 1e-2, 0.05, 0.2, 0.5};
       const std::vector<double> drive = is_channel ? std::vector<double>{10, 30} : std::vector<double>{1, 4};
-      std::printf("[ measured ] stress matrix, %s (%s): converged cases show Newton iterations, failed 'F'\n",
+      std::printf("[ measured ] stress matrix, %s (%s): converged cases show Newton iterations (* under-resolved), failed 'F'\n",
                   is_channel ? "inclined channel, Sonine" : "vibrated bed, Sonine",
                   is_channel ? "inclination 10 | 30 degrees" : "A w = 1 | 4");
       std::printf("  %6s", "r \\ nu");
@@ -273,7 +273,9 @@ TEST(SteadyOneD, StressMatrix)
                                       sol.n[k] > 0 && std::isfinite(sol.u[k]))
                             << r << " " << nu << " " << v;
                         }
-                      cell += (cell.empty() ? "" : "|") + std::to_string(sol.newton_iterations);
+                      const bool resolved = sol.log_overshoot <= std::log(10.0);
+                      under_resolved += !resolved;
+                      cell += (cell.empty() ? "" : "|") + std::to_string(sol.newton_iterations) + (resolved ? "" : "*");
                     }
                   else
                     {
@@ -288,7 +290,39 @@ TEST(SteadyOneD, StressMatrix)
           std::printf("\n");
         }
     }
-  std::printf("[ measured ] stress matrix: %d converged, %d failed with a message\n", converged, failed);
+  std::printf("[ measured ] stress matrix: %d converged (%d of them under-resolved, marked *), %d failed with a "
+              "message\n",
+              converged, under_resolved, failed);
   // 62 of 80 converged when this was written (docs/validation.md): fewer is a regression
   EXPECT_GE(converged, 62);
+}
+
+// The resolution check: a bed whose dense layer ends in a steep surface on a coarse cell (the stress
+// matrix's bed at nu = 0.2, A w = 1, reached by restitution continuation to r = 0.93) converges with
+// ln n dipping by decades between sound nodal values inside one cell; the solution says so
+// (log_overshoot, where). The shipped-like bed of VibratedBedSteadyState is monotone within its cells.
+TEST(SteadyOneD, UnderResolvedSurfaceIsReported)
+{
+  Steady1dSettings s = bed();
+  s.closure.kind = ClosureKind::sonine;
+  s.closure.restitution = 0.93;
+  s.mass_per_width = 0.2 * s.height / particle_volume(2, 1.0);
+  s.bottom.frequency = 1 / s.bottom.amplitude;
+  s.continuation = "restitution";
+  const Steady1dSolution coarse = solve_steady_1d(s);
+  ASSERT_TRUE(coarse.converged) << coarse.message;
+  s.cells = 256;
+  const Steady1dSolution fine = solve_steady_1d(s);
+  ASSERT_TRUE(fine.converged) << fine.message;
+  const Steady1dSolution healthy = solve_steady_1d(bed());
+  ASSERT_TRUE(healthy.converged) << healthy.message;
+  std::printf("[ measured ] log overshoot: r = 0.93 bed, 64 cells %.3g at y = %.2f, 256 cells %.3g at y = %.2f; "
+              "the test bed %.3g\n",
+              coarse.log_overshoot, coarse.log_overshoot_y, fine.log_overshoot, fine.log_overshoot_y,
+              healthy.log_overshoot);
+  EXPECT_GT(coarse.log_overshoot, std::log(10.0));
+  EXPECT_GT(coarse.log_overshoot_y, 17.0);
+  EXPECT_LT(coarse.log_overshoot_y, 20.0);
+  EXPECT_LT(fine.log_overshoot, 0.1); // resolved on a finer mesh
+  EXPECT_LT(healthy.log_overshoot, 0.1);
 }
