@@ -235,7 +235,7 @@ namespace granscale::continuum
     double shear_traction_bottom = 0;
     /// Resolution check: the largest amount by which ln n or ln T at an output point leaves the
     /// range of its cell's end values, and where (0 for profiles monotone within each cell; above
-    /// ln 10 the state is under-resolved there: refine, or raise the grading).
+    /// ln 10 the state is under-resolved there: more cells).
     double log_overshoot = 0, log_overshoot_y = 0;
     /// Manufactured-solution runs: L2 errors of ln n, ln T and u.
     std::array<double, 3> l2_error{{0, 0, 0}};
