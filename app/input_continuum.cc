@@ -116,7 +116,13 @@ namespace granscale::app
       prm.declare_entry("Maximum residual evaluations", "400000", Patterns::Integer(1000),
                         "Work budget: the integration stops with a message (transient_message) once IDA has "
                         "evaluated the residual this many times. It also stops when its steps collapse (a window "
-                        "of 1000 evaluations advancing less than 1e-3 times the best window's; docs/models.md).");
+                        "of " + std::to_string(continuum::transient_stall_window) +
+                          " evaluations advancing less than " + [] {
+                            std::ostringstream o;
+                            o << continuum::transient_stall_collapse;
+                            return o.str();
+                          }() +
+                          " times the best window's; docs/models.md).");
       prm.leave_subsection();
     }
 

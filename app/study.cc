@@ -763,9 +763,8 @@ namespace granscale::app
           m.set("wall_seconds", sol.wall_seconds);
           m.set("sonine_a2", continuum::sonine_a2(s.closure));
           m.set("log_overshoot", sol.log_overshoot);
-          if (sol.converged && sol.log_overshoot > std::log(10.0))
-            std::cout << "study: continuum " << run.name << " is under-resolved near y = " << sol.log_overshoot_y
-                      << " (ln n or ln T leaves its cell's range by " << sol.log_overshoot << ")\n";
+          if (sol.under_resolved())
+            std::cout << "study: continuum " << run.name << ": " << sol.resolution_warning() << "\n";
           names.push_back(run.name);
           const std::string g = "/continuum/" + run.name + "/";
           if (!sol.converged)

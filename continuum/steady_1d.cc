@@ -606,24 +606,21 @@ namespace granscale::continuum
         first = s.continuation == "auto" ? 0.0 : std::clamp(first, 0.0, 1.0);
       else if (!(first > 0))
         first = by_mass ? std::min(0.05 * s.mass_per_width, 0.05 * s.height / s.closure.diameter) : 0.99;
+      // the parameter at lambda in [0, 1]: geometric steps in the mass, linear in the others
+      const auto value = [&](double lambda) {
+        return by_mass ? first * std::pow(target / first, lambda) : first + lambda * (target - first);
+      };
       auto at = [&](double lambda) {
         Steady1dSettings t = s;
+        const double v = value(lambda);
         if (by_mass)
-          t.mass_per_width = first * std::pow(target / first, lambda);
+          t.mass_per_width = v;
         else if (p == Parameter::restitution)
-          t.closure.restitution = first + lambda * (target - first);
+          t.closure.restitution = v;
         else
-          {
-            t.bottom.prescribed_weight = first + lambda * (target - first);
-            t.top.prescribed_weight = t.bottom.prescribed_weight;
-          }
+          t.bottom.prescribed_weight = t.top.prescribed_weight = v;
         t.manufactured = nullptr;
         return t;
-      };
-      const auto value = [&](double lambda) {
-        const Steady1dSettings t = at(lambda);
-        return by_mass ? t.mass_per_width
-                       : p == Parameter::restitution ? t.closure.restitution : t.bottom.prescribed_weight;
       };
       const unsigned int newton_at_start = out.newton_iterations;
       int steps = 0;
@@ -640,7 +637,7 @@ namespace granscale::continuum
           if (by_mass)
             for (unsigned int i = 0; i < trial.size(); ++i)
               if (d.dof_component[i] == 0)
-                trial(i) += std::log(t.mass_per_width / at(lambda).mass_per_width);
+                trial(i) += std::log(t.mass_per_width / value(lambda));
           NewtonResult rn = newton(d, t, trial);
           out.newton_iterations += rn.iterations;
           if (rn.converged)
@@ -837,10 +834,7 @@ namespace granscale::continuum
       std::cerr << "granscale: steady 1D solve " << (out.converged ? "converged" : "FAILED: " + out.message)
                 << " (" << out.newton_iterations << " Newton iterations, " << out.continuation_steps
                 << " continuation steps, " << out.dofs << " dofs, " << out.wall_seconds << " s)"
-                << (out.converged && out.log_overshoot > std::log(10.0)
-                      ? "; under-resolved near y = " + std::to_string(out.log_overshoot_y) + " (ln n or ln T leaves its "
-                          "cell's range by " + std::to_string(out.log_overshoot) + ")"
-                      : std::string())
+                << (out.under_resolved() ? "; " + out.resolution_warning() : std::string())
                 << "\n";
     return out;
   }

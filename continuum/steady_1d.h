@@ -237,6 +237,15 @@ namespace granscale::continuum
     /// range of its cell's end values, and where (0 for profiles monotone within each cell; above
     /// ln 10 the state is under-resolved there: more cells).
     double log_overshoot = 0, log_overshoot_y = 0;
+    /// A converged state whose log_overshoot exceeds ln 10 (a decade).
+    bool under_resolved() const { return converged && log_overshoot > std::log(10.0); }
+    /// "under-resolved near y = ... (...)" for the report lines, empty if it is not.
+    std::string resolution_warning() const
+    {
+      return under_resolved() ? "under-resolved near y = " + std::to_string(log_overshoot_y) +
+                                  " (ln n or ln T leaves its cell's range by " + std::to_string(log_overshoot) + ")"
+                              : std::string();
+    }
     /// Manufactured-solution runs: L2 errors of ln n, ln T and u.
     std::array<double, 3> l2_error{{0, 0, 0}};
   };

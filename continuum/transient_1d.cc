@@ -343,8 +343,8 @@ namespace granscale::continuum
     // docs/models.md after 465 time units); a collapse against the run's own best can (the lowest
     // ratio of the healthy runs measured is 0.39, the near-vacuum's falls through 1e-3; docs/models.md).
     unsigned long calls = 0;
-    const unsigned long window = 1000;
-    const double collapse = 1e-3;
+    const unsigned long window = transient_stall_window;
+    const double collapse = transient_stall_collapse;
     double t_reached = 0, t_window_start = 0, best_rate = 0;
     ida.residual = [&](const double t, const dealii::Vector<double> &yy, const dealii::Vector<double> &yd,
                        dealii::Vector<double> &r) {

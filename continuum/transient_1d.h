@@ -16,6 +16,12 @@
 
 namespace granscale::continuum
 {
+  /// The stall guard (docs/models.md): progress is measured over windows of this many residual
+  /// evaluations, and the run has stalled when a window advances less than this fraction of the
+  /// fastest window so far.
+  constexpr unsigned long transient_stall_window = 1000;
+  constexpr double transient_stall_collapse = 1e-3;
+
   struct Transient1dSettings
   {
     Steady1dSettings problem;          ///< problem, closure, walls, mesh, element degree
@@ -40,8 +46,9 @@ namespace granscale::continuum
     std::vector<double> y, n, T, u, v;
     unsigned long steps = 0;
     unsigned long residual_evaluations = 0;
-    /// The lowest rate of progress of a window of 1000 residual evaluations against the best one
-    /// up to it (1 if the run was shorter); the run stops as stalled below 1e-3.
+    /// The lowest rate of progress of a window (transient_stall_window evaluations) against the
+    /// best one up to it (1 if the run was shorter); the run stops as stalled below
+    /// transient_stall_collapse.
     double lowest_rate_ratio = 1.0;
     unsigned int dofs = 0;
     double wall_seconds = 0;

@@ -19,6 +19,21 @@ using namespace granscale::continuum::test_scenes;
 
 namespace
 {
+  /// A case of the stress matrix: Sonine, restitution r, mean solid fraction nu; the bed driven at
+  /// A w = drive, the channel inclined by drive degrees.
+  Steady1dSettings stress_case(bool is_channel, double r, double nu, double drive)
+  {
+    Steady1dSettings s = is_channel ? channel() : bed();
+    s.closure.kind = ClosureKind::sonine;
+    s.closure.restitution = r;
+    s.mass_per_width = nu * s.height / particle_volume(2, 1.0);
+    if (is_channel)
+      s.inclination_degrees = drive;
+    else
+      s.bottom.frequency = drive / s.bottom.amplitude;
+    return s;
+  }
+
   /// ln n, ln T, u: smooth, with gradients of every sign, dense at the bottom (nu about 0.4).
   std::array<Dual<1>, 3> exact(double y_value, double H)
   {
@@ -250,14 +265,7 @@ TEST(SteadyOneD, StressMatrix)
               std::string cell;
               for (double v : drive)
                 {
-                  Steady1dSettings s = is_channel ? channel() : bed();
-                  s.closure.kind = ClosureKind::sonine;
-                  s.closure.restitution = r;
-                  s.mass_per_width = nu * s.height / particle_volume(2, 1.0);
-                  if (is_channel)
-                    s.inclination_degrees = v;
-                  else
-                    s.bottom.frequency = v / s.bottom.amplitude;
+                  Steady1dSettings s = stress_case(is_channel, r, nu, v);
                   const auto start = std::chrono::steady_clock::now();
                   const Steady1dSolution sol = solve_steady_1d(s);
                   const double seconds =
@@ -273,9 +281,9 @@ TEST(SteadyOneD, StressMatrix)
                                       sol.n[k] > 0 && std::isfinite(sol.u[k]))
                             << r << " " << nu << " " << v;
                         }
-                      const bool resolved = sol.log_overshoot <= std::log(10.0);
-                      under_resolved += !resolved;
-                      cell += (cell.empty() ? "" : "|") + std::to_string(sol.newton_iterations) + (resolved ? "" : "*");
+                      under_resolved += sol.under_resolved();
+                      cell += (cell.empty() ? "" : "|") + std::to_string(sol.newton_iterations) +
+                              (sol.under_resolved() ? "*" : "");
                     }
                   else
                     {
@@ -303,11 +311,7 @@ TEST(SteadyOneD, StressMatrix)
 // (log_overshoot, where). The shipped-like bed of VibratedBedSteadyState is monotone within its cells.
 TEST(SteadyOneD, UnderResolvedSurfaceIsReported)
 {
-  Steady1dSettings s = bed();
-  s.closure.kind = ClosureKind::sonine;
-  s.closure.restitution = 0.93;
-  s.mass_per_width = 0.2 * s.height / particle_volume(2, 1.0);
-  s.bottom.frequency = 1 / s.bottom.amplitude;
+  Steady1dSettings s = stress_case(false, 0.93, 0.2, 1.0);
   s.continuation = "restitution";
   const Steady1dSolution coarse = solve_steady_1d(s);
   ASSERT_TRUE(coarse.converged) << coarse.message;
@@ -320,6 +324,7 @@ TEST(SteadyOneD, UnderResolvedSurfaceIsReported)
               "the test bed %.3g\n",
               coarse.log_overshoot, coarse.log_overshoot_y, fine.log_overshoot, fine.log_overshoot_y,
               healthy.log_overshoot);
+  EXPECT_TRUE(coarse.under_resolved());
   EXPECT_GT(coarse.log_overshoot, std::log(10.0));
   EXPECT_GT(coarse.log_overshoot_y, 17.0);
   EXPECT_LT(coarse.log_overshoot_y, 20.0);
