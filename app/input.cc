@@ -467,9 +467,9 @@ namespace granscale::app
       s.gravity_along = g * std::sin(phi);
       prm.enter_subsection("Floor");
       const bool bumpy = prm.get("Kind") == "bumpy";
-      s.bottom = Wall{bumpy ? Wall::Kind::bumpy : Wall::Kind::flat, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
-      s.bottom.bump_diameter = prm.get_double("Bump diameter");
-      s.bottom.spacing = prm.get_double("Bump spacing");
+      const double r_floor = prm.get_double("Restitution");
+      s.bottom = bumpy ? Wall::bumpy(r_floor, prm.get_double("Bump diameter"), prm.get_double("Bump spacing"))
+                       : Wall::flat(r_floor);
       s.bottom.tangential = prm.get_double("Tangential restitution");
       prm.leave_subsection();
       check.positive("Floor/Restitution", s.bottom.restitution);
@@ -481,12 +481,11 @@ namespace granscale::app
         {
           check.positive("Floor/Bump diameter", s.bottom.bump_diameter);
           check.positive("Floor/Bump spacing", s.bottom.spacing);
-          const double turns = s.width / s.bottom.spacing;
-          if (std::abs(turns - std::round(turns)) > 1e-9 * turns)
+          if (!particles::bump_spacing_divides(s.bottom, s.width))
             check.fail("Floor/Bump spacing",
                        "= " + format(s.bottom.spacing) + " must divide Box/Length = " + format(s.width));
-          reach = 0.5 * (s.diameter + s.bottom.bump_diameter);
-          const double widest = 2.0 * std::sqrt(reach * reach - 0.25 * s.diameter * s.diameter);
+          reach = particles::bump_reach(s.bottom, s.diameter);
+          const double widest = particles::widest_bump_spacing(s.bottom, s.diameter);
           if (s.bottom.spacing > widest)
             check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) +
                                                " lets particles fall between the bumps; at most " + format(widest));
@@ -499,8 +498,7 @@ namespace granscale::app
       if (packing >= particles::close_packing_fraction(2))
         check.fail("Particles/Number of particles", "= " + std::to_string(s.n) + " particles do not fit into the channel");
       prm.enter_subsection("Lid");
-      s.top = Wall{Wall::Kind::flat, prm.get_double("Restitution"), 1.0, 0.0, 0.0};
-      s.top.tangential = prm.get_double("Tangential restitution");
+      s.top = Wall::flat(prm.get_double("Restitution"), prm.get_double("Tangential restitution"));
       prm.leave_subsection();
       check.positive("Lid/Restitution", s.top.restitution);
       parse_walled_run(prm, check, s);
@@ -794,7 +792,7 @@ namespace granscale::app
           if (kind == "thermal")
             {
               check.positive("Floor/Temperature", t_w);
-              s.bottom = Wall{Wall::Kind::thermal, 1.0, t_w, 0.0, 0.0};
+              s.bottom = Wall::thermal(t_w);
             }
           else
             {
@@ -806,17 +804,17 @@ namespace granscale::app
                   const Wall::Kind k = kind == "vibrating"   ? Wall::Kind::vibrating
                                        : kind == "sinusoidal" ? Wall::Kind::sinusoidal
                                                               : Wall::Kind::vibrating_limit;
-                  s.bottom = Wall{k, r_w, 1.0, a, w};
+                  s.bottom = Wall::vibrating(k, r_w, a, w);
                 }
               else
-                s.bottom = Wall{Wall::Kind::thermal, 1.0, 0.5 * (a * w) * (a * w), 0.0, 0.0};
+                s.bottom = Wall::thermal(particles::stochastic_wall_temperature(a, w));
             }
           prm.enter_subsection("Lid");
           const bool open = prm.get("Kind") == "open";
           const double r_lid = prm.get_double("Restitution");
           prm.leave_subsection();
           check.positive("Lid/Restitution", r_lid);
-          s.top = Wall{Wall::Kind::flat, open ? 1.0 : r_lid, 1.0, 0.0, 0.0};
+          s.top = Wall::flat(open ? 1.0 : r_lid);
         }
       else
         {
@@ -824,8 +822,8 @@ namespace granscale::app
           const double t_w = prm.get_double("Temperature");
           prm.leave_subsection();
           check.positive("Thermal wall/Temperature", t_w);
-          s.bottom = Wall{Wall::Kind::thermal, 1.0, t_w, 0.0, 0.0};
-          s.top = Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0};
+          s.bottom = Wall::thermal(t_w);
+          s.top = Wall::flat(1.0);
         }
       parse_walled_run(prm, check, s);
       return s;

@@ -156,26 +156,17 @@ namespace granscale::app
       switch (m.kind)
         {
           case K::thermal:
-            return Wall{Wall::Kind::thermal, 1.0, m.temperature, 0.0, 0.0};
+            return Wall::thermal(m.temperature);
           case K::stochastic:
-            return Wall{Wall::Kind::thermal, 1.0, 0.5 * std::pow(m.amplitude * m.frequency, 2), 0.0, 0.0};
+            return Wall::thermal(particles::stochastic_wall_temperature(m.amplitude, m.frequency));
           case K::vibrating:
-            return Wall{Wall::Kind::vibrating, m.restitution, 1.0, m.amplitude, m.frequency};
+            return Wall::vibrating(Wall::Kind::vibrating, m.restitution, m.amplitude, m.frequency);
           case K::flat:
-            {
-              Wall w{Wall::Kind::flat, m.restitution, 1.0, 0.0, 0.0};
-              w.tangential = m.tangential;
-              return w;
-            }
+            return Wall::flat(m.restitution, m.tangential);
           case K::open:
-            return Wall{Wall::Kind::flat, 1.0, 1.0, 0.0, 0.0}; // a specular lid out of reach
+            return Wall::flat(1.0); // a specular lid out of reach
           case K::bumpy:
-            {
-              Wall w{Wall::Kind::bumpy, m.restitution, 1.0, 0.0, 0.0};
-              w.bump_diameter = m.bump_diameter;
-              w.spacing = m.bump_spacing;
-              return w;
-            }
+            return Wall::bumpy(m.restitution, m.bump_diameter, m.bump_spacing);
         }
       return Wall{};
     }
@@ -250,12 +241,11 @@ namespace granscale::app
       // where the continuum's [0, H] lies in particle coordinates: the region the centres reach
       if (st.channel && c.bottom.kind == continuum::WallModel::Kind::bumpy)
         {
-          const double reach = 0.5 * (sigma + c.bottom.bump_diameter);
-          const double turns = p.width / c.bottom.bump_spacing;
-          if (std::abs(turns - std::round(turns)) > 1e-9 * turns)
+          const double reach = particles::bump_reach(p.bottom, sigma);
+          if (!particles::bump_spacing_divides(p.bottom, p.width))
             check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) + " must divide Particles/Length = " +
                                                   format(p.width));
-          const double widest = 2.0 * std::sqrt(reach * reach - 0.25 * sigma * sigma);
+          const double widest = particles::widest_bump_spacing(p.bottom, sigma);
           if (c.bottom.bump_spacing > widest)
             check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) +
                                                   " lets particles fall between the bumps; at most " + format(widest));
@@ -274,7 +264,7 @@ namespace granscale::app
       if (c.bottom.kind == continuum::WallModel::Kind::thermal)
         st.floor_wall_temperature = c.bottom.temperature;
       else if (c.bottom.kind == continuum::WallModel::Kind::stochastic)
-        st.floor_wall_temperature = 0.5 * std::pow(c.bottom.amplitude * c.bottom.frequency, 2);
+        st.floor_wall_temperature = particles::stochastic_wall_temperature(c.bottom.amplitude, c.bottom.frequency);
       if (!(st.y_top - st.y_floor > sigma))
         check.fail("Physics/Height", "= " + format(height) + " leaves no room for the particles");
       const double packing = p.n * M_PI * 0.25 * sigma * sigma / (p.width * (st.y_top - st.y_floor));

@@ -25,6 +25,14 @@ namespace granscale::kinetic_theory
     throw std::invalid_argument("dimension must be 1, 2 or 3");
   }
 
+  /// The seed's stochastic wall (velocities after a hit drawn with the vibrating wall's speed scale
+  /// A w) is a thermal wall at T_w = (A w)^2 / 2.  The particle walls and the continuum's wall laws
+  /// both take it from here.
+  inline double stochastic_wall_temperature(double amplitude, double frequency)
+  {
+    return 0.5 * (amplitude * frequency) * (amplitude * frequency);
+  }
+
   /// Pair correlation at contact: exact for rods, Henderson for disks,
   /// Carnahan-Starling for spheres.
   inline double contact_value(int dim, double nu)

@@ -161,6 +161,13 @@ namespace granscale::continuum
     return chain(a, V(cos(a.v)), V(-sin(a.v)));
   }
   template <int N, typename V>
+  Dual<N, V> erfc(const Dual<N, V> &a)
+  {
+    using std::erfc;
+    using std::exp;
+    return chain(a, V(erfc(a.v)), V(-M_2_SQRTPI) * exp(-a.v * a.v));
+  }
+  template <int N, typename V>
   Dual<N, V> pow(const Dual<N, V> &a, double p)
   {
     using std::pow;

@@ -61,30 +61,24 @@ namespace granscale::particles
           throw std::invalid_argument("every walled side of the box must be at least 1 diameter");
         double wanted_k = wanted;
         if constexpr (Geometry::has_walls)
-          {
-          if (!periodic && geometry_.lower[k].kind == Wall::Kind::bumpy)
+          if (!periodic)
             {
-              if (dim < 2 || k == 0 || !geometry_.periodic(0))
-                throw std::invalid_argument("a bumpy wall needs a periodic axis 0 along it");
-              const Wall &bumpy = geometry_.lower[k];
-              const double R = 0.5 * (settings.diameter + bumpy.bump_diameter);
-              const double turns = box[0] / bumpy.spacing;
-              if (std::abs(turns - std::round(turns)) > 1e-9 * turns)
-                throw std::invalid_argument("the bump spacing must divide the box side along the wall");
-              if (bumpy.spacing > 2.0 * std::sqrt(R * R - 0.25 * settings.diameter * settings.diameter))
-                throw std::invalid_argument("the bumps are too far apart: particles would fall between them");
-              wanted_k = std::max(wanted, R);
+              for (const bool lower : {true, false})
+                {
+                  const std::string problem = wall_problem(lower ? geometry_.lower[k] : geometry_.upper[k], lower, dim,
+                                                           k, settings.diameter, box[0], geometry_.periodic(0));
+                  if (!problem.empty())
+                    throw std::invalid_argument(problem);
+                }
+              const Wall &floor = geometry_.lower[k];
+              if (floor.kind == Wall::Kind::bumpy)
+                wanted_k = std::max(wanted, bump_reach(floor, settings.diameter));
+              if (floor.kind == Wall::Kind::sinusoidal)
+                {
+                  // the floor sweeps [0, 2A]: its contacts must all lie in the bottom cell
+                  wanted_k = std::max(wanted, 2.0 * floor.amplitude + settings.diameter);
+                }
             }
-          if (!periodic && geometry_.lower[k].kind == Wall::Kind::sinusoidal)
-            {
-              // the floor sweeps [0, 2A]: its contacts must all lie in the bottom cell
-              wanted_k = std::max(wanted, 2.0 * geometry_.lower[k].amplitude + settings.diameter);
-              if (geometry_.upper[k].kind == Wall::Kind::sinusoidal)
-                throw std::invalid_argument("a sinusoidal wall can only be a lower wall");
-            }
-          if (geometry_.upper[k].kind == Wall::Kind::bumpy)
-            throw std::invalid_argument("a bumpy wall can only be a lower wall");
-          }
         n_cells_[k] = std::max(periodic ? 3 : 1, static_cast<int>(std::floor(box[k] / wanted_k)));
         if constexpr (ordered)
           n_cells_[k] = 1; // the neighbours come from the order, the cell is the box
@@ -764,7 +758,7 @@ namespace granscale::particles
                   {
                     // the plane through the bump centres' contact level is a safety net only
                     consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
-                    const double R = 0.5 * (settings_.diameter + floor.bump_diameter), gap = floor.spacing;
+                    const double R = bump_reach(floor, settings_.diameter), gap = floor.spacing;
                     const double lo = coord[0] * cell_size_[0] - R, hi = (coord[0] + 1) * cell_size_[0] + R;
                     for (int m = static_cast<int>(std::ceil(lo / gap)); m * gap <= hi; ++m)
                       {
@@ -1084,7 +1078,7 @@ namespace granscale::particles
         const int k = axis_code / 2;
         const Wall &wall = geometry_.lower[k];
         Particle<dim> &p = particles_[i];
-        const double R = 0.5 * (settings_.diameter + wall.bump_diameter);
+        const double R = bump_reach(wall, settings_.diameter);
         Vec<dim> d = p.x;
         d[0] -= bump * wall.spacing;
         const double distance = std::sqrt(norm_square(d));
@@ -1101,8 +1095,7 @@ namespace granscale::particles
             elastic = now_ - records_[i].last_collision < settings_.collapse_time;
             records_[i].last_collision = now_;
           }
-        const double r = elastic ? 1.0 : wall.restitution;
-        Vec<dim> w = axpy(v, -(1.0 + r) * vn, normal);
+        Vec<dim> w = bump_bounce(wall, normal, v, elastic);
         const double pull = -dot(geometry_.gravity, normal);
         if (pull > 0.0)
           {

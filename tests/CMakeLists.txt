@@ -48,6 +48,12 @@ add_executable(test_coupling_engine coupling/test_slab_observer.cc)
 target_link_libraries(test_coupling_engine PRIVATE granscale_coupling granscale_particles GTest::gtest_main)
 gtest_discover_tests(test_coupling_engine DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# The continuum's wall laws against the engine's wall rules (no deal.II).
+add_executable(test_wall_laws coupling/test_wall_laws.cc)
+target_link_libraries(test_wall_laws PRIVATE granscale_closures granscale_particles GTest::gtest_main)
+target_include_directories(test_wall_laws PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_wall_laws DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # The paired studies' arithmetic (no deal.II).
 add_executable(test_studies studies/test_compare.cc)
 target_link_libraries(test_studies PRIVATE granscale_studies GTest::gtest_main)

@@ -248,112 +248,21 @@ TEST(WallLaws, LimitsAndBookkeeping)
   th.temperature = 0.5;
   EXPECT_NEAR(wall_fluxes(st, 2, 1.0, p, T, 0.0).energy_into_gas, wall_fluxes(th, 2, 1.0, p, T, 0.0).energy_into_gas,
               1e-15);
-  // Bumpy wall: elastic bumps dissipate nothing, so all slip work becomes fluctuation energy;
-  // at zero spacing (beta_max = 0) it is a flat wall.
+  // Bumpy wall: elastic bumps dissipate nothing, so all slip work becomes fluctuation energy
+  // (the bump table's quadrature keeps |v| = 1 to rounding).
   WallModel b;
   b.kind = WallModel::Kind::bumpy;
   b.restitution = 1.0;
   const double us = 0.7;
   const auto f = wall_fluxes(b, 2, 1.0, p, T, us);
-  EXPECT_NEAR(f.energy_into_gas, us * f.traction, 1e-15);
-  EXPECT_NEAR(f.traction, 2 * bump_sin2(b, 1.0) * rate * us, 1e-15);
-  EXPECT_NEAR(bump_sin2(b, 1.0), 0.5 - std::sin(2 * M_PI / 6) / (4 * M_PI / 6), 1e-14); // s/(sigma+d) = 1/2
-  b.bump_spacing = 1e-9;
-  b.restitution = 0.8;
-  WallModel flat;
-  flat.kind = WallModel::Kind::flat;
-  flat.restitution = 0.8;
-  EXPECT_NEAR(wall_fluxes(b, 2, 1.0, p, T, us).energy_into_gas, wall_fluxes(flat, 2, 1.0, p, T, us).energy_into_gas,
-              1e-9);
+  EXPECT_GT(f.traction, 0.0);
+  EXPECT_NEAR(f.energy_into_gas, us * f.traction, 1e-12 * us * f.traction);
 }
 
-// The flat wall with tangential restitution against a Monte Carlo of the engine's rule
-// (particles/geometry.h: v_n' = -r_w v_n, v_t' = r_t v_t) over the flux-weighted half-Maxwellian at
-// T with slip u_s: the traction per hit is the tangential momentum taken, (1 - r_t) <v_t>, and the
-// fluctuation energy into the gas the slip work minus the kinetic energy lost, in 2D and 3D; r_t = 1
-// is the smooth wall (no traction, loss (1 - r_w^2) T per hit).
-TEST(WallLaws, FlatWallWithTangentialRestitutionMatchesTheEngineRule)
+// The vibrating-wall energy per hit in its fast-particle limit and its automatic derivative (the
+// law against the engine's rule: tests/coupling/test_wall_laws.cc).
+TEST(WallLaws, VibratingWallLimitAndDerivative)
 {
-  std::uint64_t state = 987654321;
-  auto uniform = [&]() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return ((state >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-  };
-  auto normal = [&]() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2 * M_PI * uniform()); };
-  const double T = 1.3, us = 0.8, p = 0.4;
-  const double rate = (p / T) * std::sqrt(T / (2 * M_PI));
-  for (int dim : {2, 3})
-    for (double rt : {0.5, 0.9})
-      {
-        WallModel w;
-        w.kind = WallModel::Kind::flat;
-        w.restitution = 0.8;
-        w.tangential = rt;
-        const int samples = 2000000;
-        double taken = 0, taken2 = 0, gain = 0, gain2 = 0;
-        for (int k = 0; k < samples; ++k)
-          {
-            const double c = std::sqrt(-2.0 * T * std::log(uniform())); // flux-weighted normal speed
-            const double vt = us + std::sqrt(T) * normal(), vz = dim == 3 ? std::sqrt(T) * normal() : 0.0;
-            const double cn = w.restitution * c, wt = rt * vt, wz = rt * vz;
-            const double dp = vt - wt;                                                      // momentum taken
-            const double de = us * dp - 0.5 * (c * c + vt * vt + vz * vz - cn * cn - wt * wt - wz * wz); // into the gas
-            taken += dp;
-            taken2 += dp * dp;
-            gain += de;
-            gain2 += de * de;
-          }
-        const double mt = taken / samples, st = std::sqrt((taken2 / samples - mt * mt) / samples);
-        const double mg = gain / samples, sg = std::sqrt((gain2 / samples - mg * mg) / samples);
-        const auto f = wall_fluxes(w, dim, 1.0, p, T, us);
-        std::printf("[ measured ] flat wall %dD, r_t = %g: traction per hit %.5f (model) vs %.5f +- %.5f, energy %.5f "
-                    "vs %.5f +- %.5f\n",
-                    dim, rt, f.traction / rate, mt, st, f.energy_into_gas / rate, mg, sg);
-        EXPECT_LT(std::abs(f.traction / rate - mt), 4 * st);
-        EXPECT_LT(std::abs(f.energy_into_gas / rate - mg), 4 * sg);
-        EXPECT_NEAR(wall_friction_factor(w, 1.0), 1.0 - rt, 1e-15);
-      }
-  WallModel smooth;
-  smooth.kind = WallModel::Kind::flat;
-  smooth.restitution = 0.8;
-  const auto f = wall_fluxes(smooth, 2, 1.0, p, T, us);
-  EXPECT_EQ(f.traction, 0.0);
-  EXPECT_NEAR(f.energy_into_gas, -rate * (1 - 0.64) * T, 1e-15);
-}
-
-// The vibrating-wall energy per hit against a Monte Carlo of the engine's rule (particles/geometry.h:
-// c' = r c + (1 + r) V cos(phi) if that is outgoing, else r c), and its fast-particle limit.
-TEST(WallLaws, VibratingWallMatchesTheEngineRule)
-{
-  std::uint64_t state = 12345;
-  auto uniform = [&]() {
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return ((state >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-  };
-  for (double r : {1.0, 0.9, 0.5})
-    for (double V_over_c : {0.1, 1.0, 3.0})
-      {
-        const double T = 1.0, V = V_over_c * std::sqrt(T);
-        const int samples = 2000000;
-        double sum = 0, sum2 = 0;
-        for (int k = 0; k < samples; ++k)
-          {
-            const double c = std::sqrt(-2.0 * T * std::log(uniform())); // flux-weighted
-            const double W = V * std::cos(2 * M_PI * uniform());
-            double out = r * c + (1 + r) * W;
-            if (out <= 0)
-              out = r * c;
-            const double de = 0.5 * (out * out - c * c);
-            sum += de;
-            sum2 += de * de;
-          }
-        const double mean = sum / samples, se = std::sqrt((sum2 / samples - mean * mean) / samples);
-        const double model = vibrating_wall_energy_per_hit(T, r, V);
-        std::printf("[ measured ] vibrating wall r = %g, V/sqrt(T) = %g: energy per hit %.5f (model) vs %.5f +- %.5f "
-                    "(Monte Carlo); sign-free average %.5f\n",
-                    r, V_over_c, model, mean, se, 0.25 * (1 + r) * (1 + r) * V * V - (1 - r * r) * T);
-        EXPECT_NEAR(model, mean, 4 * se);
-      }
   // fast particles: the flat-bounce branch vanishes
   // (the flux below c* is c*^2/2T = 5.6e-5 of the hits here)
   EXPECT_NEAR(vibrating_wall_energy_per_hit(1e4, 0.9, 0.5), 0.25 * 1.9 * 1.9 * 0.25 - 0.19 * 1e4, 2e-4);

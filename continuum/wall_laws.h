@@ -1,0 +1,247 @@
+// The continuum's boundary fluxes, one home for every wall kind: the traction
+// and the fluctuation-energy flux a wall exerts on the gas, for the gas state
+// at the wall.  Each law is the flux-weighted average of the particle
+// engine's own wall rule (particles/walls.h) over the arriving half of a
+// Maxwellian with the wall's temperature and slip; tests/particles/
+// test_wall_rules.cc holds each against a Monte Carlo of the engine's wall
+// code.  Shared by the steady and the transient solvers; no deal.II here.
+// Derivations: docs/models.md, "Wall laws".
+#pragma once
+
+#include "common/kinetic_theory.h"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace granscale::continuum
+{
+  /// A boundary of the 1D domain and its hydrodynamic boundary condition.
+  struct WallModel
+  {
+    enum class Kind
+    {
+      thermal,    ///< flux-weighted Maxwellian at T_w: q_in = F [(d+1)/2 (T_w - T) + u_s^2 / 2], traction F u_s
+      vibrating,  ///< the seed's zero-amplitude wall v' = -r_w v + (1 + r_w) A w cos(w t)
+      stochastic, ///< the seed's stochastic wall: a thermal wall at T_w = (A w)^2 / 2
+      flat,       ///< flat, inelastic (r_w), smooth or with tangential restitution r_t (v_t' = r_t v_t)
+      open,       ///< no wall: zero heat flux at the (far) end of the domain
+      bumpy       ///< fixed disks of diameter d_w at spacing s, restitution r_w: the engine's rule averaged over the
+                  ///< arriving flux (BumpTable)
+    };
+    Kind kind = Kind::flat;
+    double restitution = 1.0;
+    double temperature = 1.0;
+    double amplitude = 0.0;
+    double frequency = 0.0;
+    double bump_diameter = 1.0;
+    double bump_spacing = 1.0;
+    /// Flat wall: tangential restitution r_t (1: smooth, no traction).
+    double tangential = 1.0;
+    /// If finite: the energy flux into the gas is this value (per unit length of wall), whatever
+    /// the state at the wall, in place of the wall law's; the traction law stays.  The paired
+    /// studies feed the flux measured in the particle run this way (`Boundary data = measured`).
+    double prescribed_energy_flux = std::numeric_limits<double>::quiet_NaN();
+    /// If finite: the wall's traction against the slip is this coefficient times the slip, in
+    /// place of the wall law's.  With the traction fixed by the momentum balance (fully developed
+    /// channel flow), the coefficient tau / u_s of a measured slip u_s reproduces that slip.
+    double prescribed_friction = std::numeric_limits<double>::quiet_NaN();
+    /// Weight w of the prescribed data against the wall law's: each prescribed flux is
+    /// (1 - w) law + w data.  1 in every problem posed; the solver's continuation in the boundary
+    /// data walks it from 0 (the wall law's problem) when it cannot start from the data directly.
+    double prescribed_weight = 1.0;
+  };
+
+
+  WallModel::Kind wall_kind_from_name(const std::string &name);
+  std::string name(WallModel::Kind kind);
+
+  /// The engine's bump rule averaged over the launch point, per direction of arrival.  A particle
+  /// crosses the plane of the bumps' tops (y = R above their centres, R = (sigma + d_w)/2) downwards
+  /// with unit speed at angle theta below the horizontal (theta in (0, pi), velocity (cos theta,
+  /// -sin theta)), at a point uniform over one spacing; it bounces off the bumps, v' = v - (1 + r_w)
+  /// (v.n) n, as often as it meets one, until it crosses that plane upwards.  Without gravity inside
+  /// the layer (its flight there is short against the mean free time) and without the TC model,
+  /// the outcome scales with the speed, so these per-direction means (at nodes of a composite
+  /// Gauss-Legendre rule in theta, weights included) determine the fluxes of any arriving
+  /// distribution.  Computed once per (s / R, r_w) by tracing the bounces exactly (wall_laws.cc).
+  struct BumpTable
+  {
+    std::vector<double> theta, weight;
+    std::vector<double> dvx, dvy; ///< mean velocity change per arriving particle of unit speed
+    std::vector<double> dv2;      ///< mean change of |v|^2
+    std::vector<double> hits;     ///< mean number of bump contacts
+  };
+
+  /// The table for spacing / R and restitution r_w (cached; thread-safe).
+  const BumpTable &bump_table(double spacing_over_reach, double restitution);
+
+  /// Moments int_0^inf c^k exp(-(c - a)^2 / 2T) dc for k = 2, 3, 4, through the truncated Gaussian
+  /// moments J_j(z) = int_z^inf t^j exp(-t^2/2) dt, z = -a / sqrt(T) (closed forms in erfc).
+  template <typename S>
+  void shifted_speed_moments(const S &a, const S &T, S &m2, S &m3, S &m4)
+  {
+    using std::erfc;
+    using std::exp;
+    using std::sqrt;
+    const S s = sqrt(T), z = -a / s;
+    const S e = exp(-0.5 * z * z);
+    const S j0 = std::sqrt(0.5 * M_PI) * erfc(z * M_SQRT1_2), j1 = e;
+    const S j2 = z * e + j0, j3 = z * z * e + 2.0 * j1, j4 = z * z * z * e + 3.0 * j2;
+    // int (a + s t)^k e^{-t^2/2} s dt over t > z
+    const S a2 = a * a, s2 = s * s;
+    m2 = s * (a2 * j0 + 2.0 * a * s * j1 + s2 * j2);
+    m3 = s * (a2 * a * j0 + 3.0 * a2 * s * j1 + 3.0 * a * s2 * j2 + s2 * s * j3);
+    m4 = s * (a2 * a2 * j0 + 4.0 * a2 * a * s * j1 + 6.0 * a2 * s2 * j2 + 4.0 * a * s2 * s * j3 + s2 * s2 * j4);
+  }
+
+  /// Fluxes through a wall, per unit length of wall, for the gas state at the wall.
+  /// F = n_c sqrt(T / 2 pi) is the rate of hits, n_c = p / T the contact density.
+  template <typename S>
+  struct WallFluxes
+  {
+    S energy_into_gas; ///< fluctuation energy flux from the wall into the gas
+    S traction;        ///< tangential force per length the wall exerts against the slip (>= 0 for slip > 0)
+  };
+
+  /// A bumpy floor under a gas of contact density n_c, temperature T and slip u_s: the arriving
+  /// particles' velocities v = c (cos theta, -sin theta) are Maxwellian about (u_s, 0), so their flux
+  /// per unit length is n_c / (2 pi T) exp(-(c^2 - 2 c u_s cos theta + u_s^2) / 2T) c^2 sin theta dc
+  /// dtheta; the speed integrals are closed forms (shifted_speed_moments), the angle integral the
+  /// table's rule.  Energy into the gas: the change of the arrivals' kinetic energy plus the work
+  /// u_s tau of the traction on the slip (that part stays in the fluctuations).
+  template <typename S>
+  WallFluxes<S> bump_fluxes(const BumpTable &table, const S &n_c, const S &T, const S &slip)
+  {
+    using std::exp;
+    S traction(0.0), energy(0.0);
+    for (std::size_t k = 0; k < table.theta.size(); ++k)
+      {
+        const double c = std::cos(table.theta[k]), s = std::sin(table.theta[k]);
+        S m2, m3, m4;
+        shifted_speed_moments(S(slip * c), T, m2, m3, m4);
+        const S weight = table.weight[k] * s * exp(-0.5 * slip * slip * (s * s) / T);
+        traction -= weight * m3 * table.dvx[k];
+        energy += weight * m4 * (0.5 * table.dv2[k]);
+      }
+    const S prefactor = n_c / (2.0 * M_PI * T);
+    traction *= prefactor;
+    return WallFluxes<S>{prefactor * energy + slip * traction, traction};
+  }
+
+  /// The wall's traction per hit rate and slip at vanishing slip, phi = traction / (F u_s): the bump
+  /// law's linear response, 1 - r_t for a flat wall, 1 for a thermal one, 0 for the others (they
+  /// take up no shear).  The channel's initial guess uses it.
+  double wall_friction_factor(const WallModel &wall, double sigma);
+
+  /// Mean energy gained per hit (normal component; tangential ones are unchanged) at the seed's
+  /// zero-amplitude vibrating wall, with the particle engine's rule exactly: c' = r c + (1 + r) W,
+  /// W = V cos(phi), the phase phi uniform at the hit, and a flat-wall bounce c' = r c when that
+  /// would not send the particle away; incoming speeds c flux-weighted Maxwellian at T.
+  /// Phase average in closed form, speed average split at c* = V (1 + r)/r (beyond it the rule
+  /// always applies: closed form) and by 24-point Gauss-Legendre in c = c* sin(t) below
+  /// (smooth in t).  For V << sqrt(T) it tends to (1 + r)^2 V^2 / 4 - (1 - r^2) T.
+  template <typename S>
+  S vibrating_wall_energy_per_hit(const S &T, double r, double V)
+  {
+    using std::exp;
+    using std::sqrt;
+    const double b = 1.0 + r;
+    if (!(V > 0))
+      return -(1.0 - r * r) * T;
+    if (!(r > 0))
+      return 0.25 * b * b * V * V - T; // c' = W^+ ... r = 0 is excluded by the input checks
+    const double c_star = V * b / r;
+    // beyond c*: <c'^2> = r^2 c^2 + b^2 V^2/2; int_{c*}^inf (c/T) e^{-c^2/2T} g dc
+    const S s_star = c_star * c_star / (2.0 * T);
+    const S tail = exp(-s_star) * (r * r * 2.0 * T * (s_star + 1.0) + 0.5 * b * b * V * V);
+    // below c*: kappa = c/c* = sin t, Phi = pi/2 + t
+    static const double x[12] = {0.0640568928626056, 0.1911188674736163, 0.3150426796961634, 0.4337935076260451,
+                                 0.5454214713888396, 0.6480936519369755, 0.7401241915785544, 0.8200019859739029,
+                                 0.8864155270044010, 0.9382745520027328, 0.9747285559713095, 0.9951872199970214};
+    static const double w[12] = {0.1279381953467522, 0.1258374563468283, 0.1216704729278034, 0.1155056680537256,
+                                 0.1074442701159656, 0.0976186521041139, 0.0861901615319533, 0.0733464814110803,
+                                 0.0592985849154368, 0.0442774388174198, 0.0285313886289337, 0.0123412297999872};
+    S body(0.0);
+    for (int side = -1; side <= 1; side += 2)
+      for (int k = 0; k < 12; ++k)
+        {
+          const double t = 0.25 * M_PI * (1.0 + side * x[k]); // t in (0, pi/2)
+          const double kappa = std::sin(t), root = std::cos(t), phi = 0.5 * M_PI + t;
+          const double c = c_star * kappa;
+          const double c2 = r * r * c * c + 2.0 * r * b * c * V * root / M_PI +
+                            b * b * V * V * (phi - kappa * root) / (2.0 * M_PI);
+          // (c/T) e^{-c^2/2T} dc, dc = c* cos(t) dt, dt = (pi/4) w
+          body += w[k] * 0.25 * M_PI * (c / T) * exp(-c * c / (2.0 * T)) * c_star * root * c2;
+        }
+    return 0.5 * (body + tail) - T;
+  }
+
+  /// The continuum's temperature of a thermal or stochastic wall.
+  inline double wall_temperature(const WallModel &w)
+  {
+    return w.kind == WallModel::Kind::stochastic ? kinetic_theory::stochastic_wall_temperature(w.amplitude, w.frequency)
+                                                 : w.temperature;
+  }
+
+  /// The fluxes through wall `w` for the gas state at the wall (pressure p, temperature T, slip u_s
+  /// of the gas against the wall along the wall), each the engine's rule averaged over the arriving
+  /// half of a Maxwellian at T about u_s.  Per hit: a thermal wall returns (d + 1) T_w / 2 of kinetic
+  /// energy and takes the arrivals' (d + 1) T / 2 + u_s^2 / 2 and their slip momentum u_s; a flat wall
+  /// takes (1 - r_w^2) T from the normal part and (1 - r_t^2) <v_t^2> / 2 with (1 - r_t) u_s of
+  /// momentum from each tangential one; the vibrating wall: vibrating_wall_energy_per_hit; bumps:
+  /// bump_fluxes.  Prescribed data (measured in a particle run) replace the law's where set.
+  template <typename S>
+  WallFluxes<S> wall_fluxes(const WallModel &w, int dim, double sigma, const S &p, const S &T, const S &slip)
+  {
+    using std::sqrt;
+    WallFluxes<S> f{S(0.0), S(0.0)};
+    const S rate = (p / T) * sqrt(T / (2.0 * M_PI));
+    const double r = w.restitution;
+    switch (w.kind)
+      {
+        case WallModel::Kind::thermal:
+        case WallModel::Kind::stochastic:
+          // the arrivals' slip momentum is taken, and its kinetic energy u_s^2 / 2 per hit less the
+          // work u_s tau on the mean flow stays in the fluctuations
+          f.traction = rate * slip;
+          f.energy_into_gas = rate * (0.5 * (dim + 1)) * (wall_temperature(w) - T) + rate * (0.5 * slip * slip);
+          break;
+        case WallModel::Kind::vibrating:
+          f.energy_into_gas = rate * vibrating_wall_energy_per_hit(T, r, w.amplitude * w.frequency);
+          break;
+        case WallModel::Kind::flat:
+          {
+            // per hit the normal part loses (1 - r_w^2) <c_n^2>/2 = (1 - r_w^2) T (flux-weighted)
+            f.energy_into_gas = -rate * (1.0 - r * r) * T;
+            const double rt = w.tangential;
+            if (rt != 1.0)
+              {
+                // each tangential part loses (1 - r_t^2) <v_t^2>/2, <v_t^2> = T + u_s^2 along the slip and
+                // T across it, and the wall takes (1 - r_t) u_s of momentum, whose work on the slip stays
+                // in the gas's fluctuations
+                f.traction = (1.0 - rt) * rate * slip;
+                f.energy_into_gas +=
+                  slip * f.traction - rate * (0.5 * (1.0 - rt * rt) * ((dim - 1) * T + slip * slip));
+              }
+            break;
+          }
+        case WallModel::Kind::open:
+          break;
+        case WallModel::Kind::bumpy:
+          f = bump_fluxes(bump_table(w.bump_spacing / (0.5 * (sigma + w.bump_diameter)), r), p / T, T, slip);
+          break;
+      }
+    // at w = 1 (every posed problem) the data alone, as before the continuation existed: bitwise
+    // the same solves, and the law need not even be finite there
+    const double lambda = w.prescribed_weight;
+    if (std::isfinite(w.prescribed_friction))
+      f.traction = lambda == 1.0 ? w.prescribed_friction * slip
+                                 : (1.0 - lambda) * f.traction + lambda * w.prescribed_friction * slip;
+    if (std::isfinite(w.prescribed_energy_flux))
+      f.energy_into_gas = lambda == 1.0 ? S(w.prescribed_energy_flux)
+                                        : (1.0 - lambda) * f.energy_into_gas + S(lambda * w.prescribed_energy_flux);
+    return f;
+  }
+} // namespace granscale::continuum
