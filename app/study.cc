@@ -531,6 +531,11 @@ namespace granscale::app
       return j;
     }
 
+    std::string verdict(const studies::Discrepancy &d, double failing_fraction)
+    {
+      return d.compared == 0 ? "not compared" : d.failing_fraction <= failing_fraction ? "agrees" : "fails";
+    }
+
     JsonObject discrepancy_json(const studies::Discrepancy &d, double failing_fraction,
                                 const std::vector<double> &y, const std::vector<double> &knudsen)
     {
@@ -559,9 +564,37 @@ namespace granscale::app
       j.set("failing_to", hi);
       j.set("failing_knudsen_min", kn_lo);
       j.set("failing_knudsen_max", kn_hi);
-      j.set("verdict", d.compared == 0 ? std::string("not compared")
-                       : d.failing_fraction <= failing_fraction ? std::string("agrees")
-                                                                : std::string("fails"));
+      j.set("verdict", verdict(d, failing_fraction));
+      return j;
+    }
+
+    /// A profile comparison over all compared points (the top-level figures and `verdict_all_points`)
+    /// and per Knudsen band of the particle data (`bands`); the headline `verdict` is the hydrodynamic
+    /// band's (docs/outputs.md).
+    JsonObject quantity_json(const std::vector<double> &y, const studies::Series &particles,
+                             const std::vector<double> &model, double threshold, const std::vector<bool> &use,
+                             const std::vector<double> &knudsen, double failing_fraction, std::vector<double> &z)
+    {
+      const auto all = studies::compare(y, particles, model, threshold, use);
+      z = all.z;
+      JsonObject j = discrepancy_json(all, failing_fraction, y, knudsen);
+      j.set("verdict_all_points", verdict(all, failing_fraction));
+      JsonObject bands;
+      for (const studies::KnudsenBand band : studies::knudsen_bands)
+        {
+          const auto d = studies::compare_in_band(y, particles, model, threshold, use, knudsen, band);
+          JsonObject b;
+          b.set("compared_points", d.compared);
+          b.set("rms_relative_difference", d.rms_relative);
+          b.set("rms_relative_error", d.rms_relative_error);
+          b.set("failing_fraction", d.failing_fraction);
+          b.set("max_abs_z", d.max_abs_z);
+          b.set("verdict", verdict(d, failing_fraction));
+          bands.set(studies::name(band), b);
+          if (band == studies::KnudsenBand::hydrodynamic)
+            j.set("verdict", verdict(d, failing_fraction));
+        }
+      j.set("bands", bands);
       return j;
     }
 
@@ -795,9 +828,10 @@ namespace granscale::app
           JsonObject quantities;
           for (const auto &[name, pair] : q)
             {
-              const auto d = studies::compare(f.y, *pair.first, *pair.second, st.threshold, use);
-              h5.write(g + "z/" + name, d.z);
-              quantities.set(name, discrepancy_json(d, st.failing_fraction, f.y, knudsen));
+              std::vector<double> z;
+              quantities.set(name, quantity_json(f.y, *pair.first, *pair.second, st.threshold, use, knudsen,
+                                                 st.failing_fraction, z));
+              h5.write(g + "z/" + name, z);
             }
           m.set("quantities", quantities);
 

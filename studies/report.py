@@ -69,6 +69,20 @@ def band(ax, y, mean, error, label, colour="k"):
     ax.fill_between(y[ok], (mean - error)[ok], (mean + error)[ok], color=colour, alpha=0.25, lw=0)
 
 
+def shade_knudsen_bands(ax, h5):
+    """Shade the heights whose local Knudsen number (particle data) is transitional (light) or kinetic."""
+    p = h5["particles"]
+    if "knudsen" not in p:
+        return
+    y, kn = p["y"][:], p["knudsen"][:]
+    for lo, hi, grey in ((0.1, 1.0, "0.93"), (1.0, np.inf, "0.82")):
+        inside = np.isfinite(kn) & (kn >= lo) & (kn < hi)
+        for i in np.flatnonzero(inside):
+            left = 0.5 * (y[i - 1] + y[i]) if i > 0 else y[i]
+            right = 0.5 * (y[i] + y[i + 1]) if i + 1 < len(y) else y[i]
+            ax.axvspan(left, right, color=grey, lw=0, zorder=0)
+
+
 def profile_figures(h5, summary, channel):
     p = h5["particles"]
     y = p["y"][:]
@@ -86,6 +100,7 @@ def profile_figures(h5, summary, channel):
             c = COLOURS[k % len(COLOURS)]
             ax.plot(y, g["smoothed"][q][:], color=c, lw=1.0, label=name + " (smoothed)")
             ax.plot(g["y"][:], g[q][:], color=c, lw=0.8, ls=":", label=None)
+        shade_knudsen_bands(ax, h5)
         ax.set_xlim(0, hi * 1.05)
         ax.set_xlabel("y / sigma")
         ax.set_ylabel(label)
@@ -93,7 +108,9 @@ def profile_figures(h5, summary, channel):
     axes[0].legend(fontsize=7)
     return img(fig, "Profiles: particle data coarse-grained at the comparison width (band: one standard "
                     "error over the replicas), continuum smoothed with the same kernel (solid) and raw "
-                    "(dotted).")
+                    "(dotted). Background: white where the particles' local Knudsen number is below 0.1 "
+                    "(the hydrodynamic band, where the verdicts come from), light grey from 0.1 to 1, "
+                    "grey above 1.")
 
 
 def z_figure(h5, summary, channel):
@@ -237,11 +254,23 @@ def work_precision_figure(h5, summary):
                     "data's own resolution.")
 
 
+BANDS = [("hydrodynamic", "Kn < 0.1"), ("transitional", "0.1 ≤ Kn < 1"), ("kinetic", "Kn ≥ 1")]
+
+
+def band_cell(d):
+    if d is None or d["compared_points"] == 0:
+        return "<td>-</td>"
+    cls = "pass" if d["verdict"] == "agrees" else "fail"
+    return (f"<td class={cls}>{100 * d['rms_relative_difference']:.2f} % ± {100 * d['rms_relative_error']:.2f} % "
+            f"({d['compared_points']} pts, {100 * d['failing_fraction']:.0f} % failing, max |z| "
+            f"{fmt(d['max_abs_z'], 3)})</td>")
+
+
 def verdict_table(summary):
     rows = []
     for name, m in summary["continuum"].items():
         if not m.get("converged"):
-            rows.append(f"<tr><td>{html.escape(name)}</td><td colspan=7 class=fail>did not converge: "
+            rows.append(f"<tr><td>{html.escape(name)}</td><td colspan=8 class=fail>did not converge: "
                         f"{html.escape(m.get('message', ''))}</td></tr>")
             continue
         for q, d in m["quantities"].items():
@@ -250,14 +279,42 @@ def verdict_table(summary):
                 for a, b, k0, k1 in zip(d["failing_from"], d["failing_to"], d["failing_knudsen_min"],
                                         d["failing_knudsen_max"]))
             cls = "pass" if d["verdict"] == "agrees" else "fail"
+            bands = d.get("bands", {})
             rows.append(
                 f"<tr><td>{html.escape(name)}</td><td>{q}</td><td class={cls}>{d['verdict']}</td>"
-                f"<td>{100 * d['failing_fraction']:.1f} %</td><td>{fmt(d['max_abs_z'], 3)}</td>"
-                f"<td>{100 * d['rms_relative_difference']:.2f} % ± {100 * d['rms_relative_error']:.2f} %</td>"
-                f"<td>{d['compared_points']}</td><td>{regions or '-'}</td></tr>")
-    return ("<table><tr><th>closure</th><th>quantity</th><th>verdict</th><th>failing points</th>"
-            "<th>max |z|</th><th>rms relative difference ± rms relative error</th><th>points</th>"
-            "<th>failing regions y (local Knudsen number)</th></tr>" + "".join(rows) + "</table>")
+                + "".join(band_cell(bands.get(k)) for k, _ in BANDS)
+                + f"<td>{100 * d['rms_relative_difference']:.2f} % ± {100 * d['rms_relative_error']:.2f} % "
+                f"({d['compared_points']} pts, {d.get('verdict_all_points', d['verdict'])})</td>"
+                f"<td>{regions or '-'}</td></tr>")
+    return ("<table><tr><th>closure</th><th>quantity</th><th>verdict (Kn &lt; 0.1)</th>"
+            + "".join(f"<th>rms relative difference, {html.escape(label)}</th>" for _, label in BANDS)
+            + "<th>all compared points</th><th>failing regions y (local Knudsen number)</th></tr>"
+            + "".join(rows) + "</table>")
+
+
+def closest_in_hydrodynamic_band(summary):
+    """(closure, mean rms over its quantities in the Kn < 0.1 band, quantities) of the closest closure."""
+    best = None
+    for name, m in summary.get("continuum", {}).items():
+        if not m.get("converged"):
+            continue
+        values = [d["bands"]["hydrodynamic"]["rms_relative_difference"] for d in m["quantities"].values()
+                  if "bands" in d and d["bands"]["hydrodynamic"]["compared_points"] > 0]
+        if values and (best is None or np.mean(values) < best[1]):
+            best = (name, float(np.mean(values)), len(values))
+    return best
+
+
+def verdict_sentence(summary):
+    best = closest_in_hydrodynamic_band(summary)
+    if best is None:
+        return "No closure could be compared in the hydrodynamic band (local Kn < 0.1)."
+    name, rms, count = best
+    m = summary["continuum"][name]
+    agrees = [q for q, d in m["quantities"].items() if d["verdict"] == "agrees"]
+    return (f"In the hydrodynamic band (local Kn < 0.1) {name} comes closest: mean rms relative difference "
+            f"{100 * rms:.1f} % over {count} quantities; it agrees within the errors in "
+            f"{', '.join(agrees) if agrees else 'none of them'}.")
 
 
 def walls_table(summary):
@@ -310,7 +367,10 @@ def study_report(directory):
             f"{summary['particle_collisions']:.3g} collisions in {summary['particle_wall_seconds']:.3g} CPU s; "
             f"comparison at the {html.escape(summary['kernel'])} width w = {summary['comparison_width']:g}; "
             f"a point fails beyond {summary['threshold']:g} standard errors.</p>",
-            "<h2>Verdicts</h2>", verdict_table(summary),
+            f"<p><b>{html.escape(verdict_sentence(summary))}</b></p>",
+            "<h2>Verdicts</h2>",
+            "<p>The verdict of a quantity is that of the points whose local Knudsen number (particle data, "
+            "docs/models.md) is below 0.1; the other bands are shown beside it.</p>", verdict_table(summary),
             "<h2>Profiles</h2>", profile_figures(h5, summary, channel), z_figure(h5, summary, channel),
             knudsen_figure(h5), temperature_density_figure(h5),
             "<h2>Walls</h2><p>Particle measurements per unit width (errors over the replicas) against each "
@@ -457,6 +517,9 @@ def headline(directory):
                 continue
             fails = [q for q, d in m["quantities"].items() if d["verdict"] != "agrees"]
             verdicts.append(f"{name}: " + ("agrees" if not fails else "fails in " + ", ".join(fails)))
+        best = closest_in_hydrodynamic_band(summary)
+        if best is not None:
+            verdicts.insert(0, f"closest in Kn < 0.1: {best[0]} ({100 * best[1]:.1f} % mean rms)")
         return summary["study"], "; ".join(verdicts)
     if "scene" in summary:
         return summary["scene"], f"T = {fmt(summary.get('granular_temperature'))}, p = {fmt(summary.get('pressure'))}"

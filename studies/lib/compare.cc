@@ -167,6 +167,48 @@ namespace granscale::studies
     return d;
   }
 
+  const char *name(KnudsenBand band)
+  {
+    switch (band)
+      {
+        case KnudsenBand::hydrodynamic:
+          return "hydrodynamic";
+        case KnudsenBand::transitional:
+          return "transitional";
+        case KnudsenBand::kinetic:
+          return "kinetic";
+      }
+    return "";
+  }
+
+  bool in_band(KnudsenBand band, double knudsen)
+  {
+    if (!std::isfinite(knudsen))
+      return false;
+    switch (band)
+      {
+        case KnudsenBand::hydrodynamic:
+          return knudsen < hydrodynamic_knudsen_limit;
+        case KnudsenBand::transitional:
+          return knudsen >= hydrodynamic_knudsen_limit && knudsen < kinetic_knudsen_limit;
+        case KnudsenBand::kinetic:
+          return knudsen >= kinetic_knudsen_limit;
+      }
+    return false;
+  }
+
+  Discrepancy compare_in_band(const std::vector<double> &y, const Series &particles, const std::vector<double> &model,
+                              double threshold, const std::vector<bool> &use, const std::vector<double> &knudsen,
+                              KnudsenBand band)
+  {
+    if (knudsen.size() != y.size())
+      throw std::invalid_argument("compare_in_band: the Knudsen profile differs in length");
+    std::vector<bool> in(y.size());
+    for (std::size_t i = 0; i < y.size(); ++i)
+      in[i] = (use.empty() || use[i]) && in_band(band, knudsen[i]);
+    return compare(y, particles, model, threshold, in);
+  }
+
   double mean_free_path(int dim, double sigma, double n)
   {
     if (dim != 2 && dim != 3)

@@ -70,6 +70,29 @@ namespace granscale::studies
                                      const std::vector<double> &n, const std::vector<double> &T,
                                      const std::vector<double> &u = {}, double stencil = 0.0);
 
+  /// The Knudsen bands in which every profile comparison is reported separately: the local Knudsen
+  /// number of the particle data (knudsen_number) below 0.1 (hydrodynamic: where a Navier-Stokes
+  /// closure is meant to hold, and where a study's headline verdict comes from), from 0.1 to 1
+  /// (transitional) and from 1 on (kinetic).  A point whose Kn is not finite is in no band.
+  enum class KnudsenBand
+  {
+    hydrodynamic,
+    transitional,
+    kinetic
+  };
+  inline constexpr KnudsenBand knudsen_bands[] = {KnudsenBand::hydrodynamic, KnudsenBand::transitional,
+                                                  KnudsenBand::kinetic};
+  inline constexpr double hydrodynamic_knudsen_limit = 0.1, kinetic_knudsen_limit = 1.0;
+  /// "hydrodynamic", "transitional", "kinetic" (the summary.json keys).
+  const char *name(KnudsenBand band);
+  /// Whether Kn lies in `band` (false for a Kn that is not finite).
+  bool in_band(KnudsenBand band, double knudsen);
+
+  /// compare() restricted to the points of `use` (all if empty) whose Knudsen number lies in `band`.
+  Discrepancy compare_in_band(const std::vector<double> &y, const Series &particles, const std::vector<double> &model,
+                              double threshold, const std::vector<bool> &use, const std::vector<double> &knudsen,
+                              KnudsenBand band);
+
   /// Relative root-mean-square difference of two profiles over the points where `use` holds.
   double rms_relative_difference(const std::vector<double> &a, const std::vector<double> &reference,
                                  const std::vector<bool> &use = {});

@@ -98,6 +98,17 @@ TEST_F(Study, EquilibriumBedAgreesExceptInTheWallLayer)
   for (const auto &to : q.get_child("density.failing_to"))
     EXPECT_LT(to.second.get_value<double>(), 2.5);
   EXPECT_LT(q.get<double>("density.rms_relative_difference"), 3.0 * q.get<double>("density.rms_relative_error"));
+  // the Knudsen bands partition the compared points, and the headline verdict is the hydrodynamic band's
+  for (const char *name : {"density", "temperature", "pressure_yy"})
+    {
+      const auto d = q.get_child(name);
+      int in_bands = 0;
+      for (const char *band : {"hydrodynamic", "transitional", "kinetic"})
+        in_bands += d.get<int>(std::string("bands.") + band + ".compared_points");
+      EXPECT_EQ(in_bands, d.get<int>("compared_points")) << name;
+      EXPECT_GT(d.get<int>("bands.hydrodynamic.compared_points"), 0) << name;
+      EXPECT_EQ(d.get<std::string>("verdict"), d.get<std::string>("bands.hydrodynamic.verdict")) << name;
+    }
   // no temperature jump at a thermal wall in equilibrium, in either description
   EXPECT_LT(std::abs(s.get<double>("particle_walls.floor_temperature_jump.value")),
             3.0 * s.get<double>("particle_walls.floor_temperature_jump.error"));

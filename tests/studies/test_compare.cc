@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace granscale;
@@ -188,4 +189,38 @@ TEST(Knudsen, BarometricProfile)
   // the mean free path of disks in the dilute limit: 1 / (2 sqrt(2) n sigma)
   EXPECT_NEAR(mean_free_path(2, 1.0, 1e-9) * 2.0 * std::sqrt(2.0) * 1e-9, 1.0, 1e-8);
   EXPECT_NEAR(mean_free_path(3, 1.0, 1e-9) * std::sqrt(2.0) * M_PI * 1e-9, 1.0, 1e-8);
+}
+
+// Knudsen bands: the edges belong to the band above them, a Kn that is not finite is in none, and
+// the three bands partition the compared points (a model off by 10 % only where Kn >= 1 fails
+// there alone).
+TEST(Knudsen, BandsPartitionTheComparedPoints)
+{
+  EXPECT_TRUE(in_band(KnudsenBand::hydrodynamic, 0.0999));
+  EXPECT_TRUE(in_band(KnudsenBand::transitional, 0.1));
+  EXPECT_TRUE(in_band(KnudsenBand::transitional, 0.999));
+  EXPECT_TRUE(in_band(KnudsenBand::kinetic, 1.0));
+  for (const KnudsenBand b : knudsen_bands)
+    EXPECT_FALSE(in_band(b, std::numeric_limits<double>::quiet_NaN())) << name(b);
+  const int n = 30;
+  std::vector<double> y(n), kn(n), model(n);
+  Series p{std::vector<double>(n, 1.0), std::vector<double>(n, 0.01)};
+  for (int i = 0; i < n; ++i)
+    {
+      y[i] = i;
+      kn[i] = 0.01 * std::pow(10.0, 0.1 * i); // 0.01 ... 7.9: 10 points per band
+      model[i] = kn[i] >= 1.0 ? 1.1 : 1.0;
+    }
+  std::vector<bool> use(n, true);
+  use[3] = false;
+  int total = 0;
+  for (const KnudsenBand b : knudsen_bands)
+    {
+      const auto d = compare_in_band(y, p, model, 3.0, use, kn, b);
+      total += d.compared;
+      EXPECT_EQ(d.compared, b == KnudsenBand::hydrodynamic ? 9 : 10) << name(b);
+      EXPECT_DOUBLE_EQ(d.failing_fraction, b == KnudsenBand::kinetic ? 1.0 : 0.0) << name(b);
+      EXPECT_NEAR(d.rms_relative, b == KnudsenBand::kinetic ? 0.1 : 0.0, 1e-12) << name(b);
+    }
+  EXPECT_EQ(total, compare(y, p, model, 3.0, use).compared);
 }
