@@ -179,10 +179,12 @@ namespace granscale::app
       prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a vibrating floor, in (0, 1].");
       prm.leave_subsection();
       prm.enter_subsection("Lid");
-      prm.declare_entry("Kind", "flat", Patterns::Selection("flat|open"),
+      prm.declare_entry("Kind", "flat", Patterns::Selection("flat|open|thermal"),
                         "flat: inelastic lid at y = Height; open: no lid, zero heat flux at y = Height (choose "
-                        "Height well above the bed).");
+                        "Height well above the bed); thermal: a thermal wall at Temperature (a gas between two "
+                        "thermal walls: the Fourier test of the local constitutive tests).");
       prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a flat lid, in (0, 1].");
+      prm.declare_entry("Temperature", "1", Patterns::Double(0), "T_w of a thermal lid (> 0).");
       prm.leave_subsection();
     }
 
@@ -377,6 +379,8 @@ namespace granscale::app
     prm.enter_subsection("Lid");
     s.top.kind = continuum::wall_kind_from_name(prm.get("Kind"));
     s.top.restitution = check.positive(prm, "Lid/", "Restitution");
+    if (s.top.kind == continuum::WallModel::Kind::thermal)
+      s.top.temperature = check.positive(prm, "Lid/", "Temperature");
     prm.leave_subsection();
   }
 

@@ -11,6 +11,7 @@
 #include "continuum/steady_1d.h"
 #include "particles/walled_scene.h"
 #include "studies/lib/compare.h"
+#include "studies/lib/local_terms.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -29,6 +30,7 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 namespace granscale::app
 {
@@ -349,6 +351,7 @@ namespace granscale::app
       double simulated_time = 0;
       std::uint64_t collisions = 0;
       std::vector<Replica> replicas;
+      std::vector<studies::LocalProfiles> local; ///< each replica's fields at the comparison width
     };
 
     /// Components of a row-major dim x dim tensor field.
@@ -418,6 +421,22 @@ namespace granscale::app
               s[5].v.push_back(add(component(K, 4, 1), component(C, 4, 1)));
               s[5].e.push_back(in_quadrature(component(Ke, 4, 1), component(Ce, 4, 1)));
             }
+          {
+            const std::size_t w = std::find(widths.begin(), widths.end(), st.comparison_width) - widths.begin();
+            const std::string g = "/coarse_grained/w" + std::to_string(w) + "/";
+            studies::LocalProfiles l;
+            l.y = h5.read(g + "y");
+            l.density = sets[w][0].v.back();
+            l.temperature = sets[w][1].v.back();
+            l.pressure = sets[w][2].v.back();
+            l.dissipation = h5.read(g + "dissipation");
+            if (st.channel)
+              {
+                l.velocity = sets[w][4].v.back();
+                l.shear_stress = sets[w][5].v.back();
+              }
+            c.local.push_back(std::move(l));
+          }
           if (k == 0)
             c.profile_y = h5.read("/profiles/position");
           a2.v.push_back(h5.read("/profiles/sonine_a2"));
@@ -604,6 +623,94 @@ namespace granscale::app
       h5.write(name + "_error", s.error);
     }
 
+    /// The local constitutive tests (studies/lib/local_terms.h): per closure family and test, the
+    /// ratio particle / closure at the particles' own state, with its bands; written to study.h5
+    /// (/particles/heat_flux, /particles/dissipation, /local/CLOSURE/TEST) and returned for summary.json.
+    JsonObject local_tests(const Study &st, const Combined &c, Hdf5File &h5, const std::vector<bool> &use,
+                           const std::vector<double> &knudsen, const std::vector<double> &floor_flux)
+    {
+      const std::vector<double> &y = c.local.front().y;
+      JsonObject out;
+      bool particles_written = false;
+      for (const auto &run : st.closures)
+        {
+          if (run.measured)
+            continue; // the same closure as its wall-law run
+          std::vector<std::vector<double>> q, fourier, mu_part, D, cooling, p, eos, shear, newton;
+          for (std::size_t k = 0; k < c.local.size(); ++k)
+            {
+              const auto t = studies::local_terms(c.local[k], run.settings.closure, floor_flux[k], st.comparison_width);
+              q.push_back(t.heat_flux);
+              fourier.push_back(t.fourier);
+              mu_part.push_back(t.fourier_mu);
+              D.push_back(t.dissipation);
+              cooling.push_back(t.cooling);
+              p.push_back(t.pressure);
+              eos.push_back(t.equation_of_state);
+              shear.push_back(t.shear_stress);
+              newton.push_back(t.newton);
+            }
+          const auto no_errors = [](const std::vector<std::vector<double>> &v) {
+            std::vector<std::vector<double>> e;
+            for (const auto &x : v)
+              e.push_back(std::vector<double>(x.size(), nan));
+            return e;
+          };
+          if (!particles_written)
+            {
+              write_series(h5, "/particles/heat_flux", studies::combine_replicas(q, no_errors(q)));
+              write_series(h5, "/particles/dissipation", studies::combine_replicas(D, no_errors(D)));
+              particles_written = true;
+            }
+          const std::string g = "/local/" + run.name + "/";
+          write_series(h5, g + "fourier_flux", studies::combine_replicas(fourier, no_errors(fourier)));
+          write_series(h5, g + "fourier_mu_part", studies::combine_replicas(mu_part, no_errors(mu_part)));
+          write_series(h5, g + "cooling_term", studies::combine_replicas(cooling, no_errors(cooling)));
+          JsonObject tests;
+          for (const std::string test : studies::local_test_names)
+            {
+              if (test == "newton" && !st.channel)
+                continue;
+              const auto &[particle, model] = test == "fourier"   ? std::tie(q, fourier)
+                                              : test == "cooling" ? std::tie(D, cooling)
+                                              : test == "newton"  ? std::tie(shear, newton)
+                                                                  : std::tie(p, eos);
+              write_series(h5, g + test, studies::replica_ratio(particle, model));
+              // the least-squares factor particle / closure over each band's compared points; it agrees
+              // with 1 within Student's threshold for the replicas' scatter
+              const double t = studies::student_threshold(st.threshold, st.replicas - 1);
+              const auto summarise = [&](const std::vector<bool> &mask) {
+                const studies::Factor f = studies::least_squares_factor(particle, model, mask);
+                int points = 0;
+                for (bool m : mask)
+                  points += m;
+                JsonObject b;
+                b.set("compared_points", points);
+                b.set("factor", f.value);
+                b.set("factor_error", f.error);
+                b.set("verdict", !(points > 0 && std::isfinite(f.value) && std::isfinite(f.error)) ? "not compared"
+                                 : std::abs(f.value - 1.0) <= t * f.error                         ? "agrees"
+                                                                                                    : "fails");
+                return b;
+              };
+              JsonObject bands;
+              for (const studies::KnudsenBand band : studies::knudsen_bands)
+                {
+                  std::vector<bool> mask(y.size());
+                  for (std::size_t i = 0; i < y.size(); ++i)
+                    mask[i] = use[i] && studies::in_band(band, knudsen[i]);
+                  bands.set(studies::name(band), summarise(mask));
+                }
+              JsonObject j = summarise(use);
+              j.set("threshold", t);
+              j.set("bands", bands);
+              tests.set(test, j);
+            }
+          out.set(run.name, tests);
+        }
+      return out;
+    }
+
     /// Everything after the particle runs: combine, solve, compare, write (rank 0 only).
     void analyse(const Study &st)
     {
@@ -758,6 +865,13 @@ namespace granscale::app
         summary.set("particle_knudsen_max_compared", kn_max);
         const auto a2 = replica_scalar(c, "slab_sonine_a2");
         summary.set("particle_sonine_a2", estimate(a2.first, a2.second));
+      }
+      {
+        // each replica's own floor flux; the slip work at the floor (channels) from the combined data
+        std::vector<double> floor_fluxes;
+        for (const auto &r : c.replicas)
+          floor_fluxes.push_back(r.number("floor_power") / st.particles.width + (fluctuation_flux - floor_flux));
+        summary.set("local_tests", local_tests(st, c, h5, use, knudsen, floor_fluxes));
       }
 
       // continuum solves

@@ -24,14 +24,14 @@ namespace granscale::coupling
     return std::min(blocks - 1, int(index * blocks / count));
   }
 
-  /// Rows of doubles, row major: flights (x0, v0, a, dt), collisions (x_i, r_ij, dp_i), wall hits
+  /// Rows of doubles, row major: flights (x0, v0, a, dt), collisions (x_i, r_ij, dp_i, dissipated), wall hits
   /// (x, axis_code, dp), windows (end row of flights, of collisions, of wall hits, duration).
   struct EventLog
   {
     int dim = 2;
     std::vector<double> flights, collisions, wall_hits, windows;
     int flight_columns() const { return 3 * dim + 1; }
-    int collision_columns() const { return 3 * dim; }
+    int collision_columns() const { return 3 * dim + 1; }
     int wall_columns() const { return 2 * dim + 1; }
     std::size_t window_count() const { return windows.size() / 4; }
     double duration(std::size_t w) const { return windows[4 * w + 3]; }
@@ -55,14 +55,15 @@ namespace granscale::coupling
       if (next_)
         next_->flight(x0, v0, a, dt);
     }
-    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i) override
+    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i, double dissipated) override
     {
       auto &c = log_.collisions;
       c.insert(c.end(), x_i.c, x_i.c + dim);
       c.insert(c.end(), r_ij.c, r_ij.c + dim);
       c.insert(c.end(), dp_i.c, dp_i.c + dim);
+      c.push_back(dissipated);
       if (next_)
-        next_->collision(x_i, r_ij, dp_i);
+        next_->collision(x_i, r_ij, dp_i, dissipated);
     }
     void wall_hit(const Vec<dim> &x, int axis_code, const Vec<dim> &dp) override
     {
@@ -112,7 +113,7 @@ namespace granscale::coupling
     for (std::size_t i = begin(1); i < end(1); ++i)
       {
         const double *r = &log.collisions[i * log.collision_columns()];
-        observer.collision(vec(r), vec(r + dim), vec(r + 2 * dim));
+        observer.collision(vec(r), vec(r + dim), vec(r + 2 * dim), r[3 * dim]);
       }
     for (std::size_t i = begin(2); i < end(2); ++i)
       {

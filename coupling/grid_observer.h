@@ -16,9 +16,9 @@ namespace granscale::coupling
     {
       bins_.add_flight(x0.c, v0.c, dt); // periodic scenes have no gravity: straight flights
     }
-    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i) override
+    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i, double) override
     {
-      bins_.add_collision(x_i.c, r_ij.c, dp_i.c);
+      bins_.add_collision(x_i.c, r_ij.c, dp_i.c); // the grids keep no dissipation field
     }
     void wall_hit(const Vec<dim> &, int, const Vec<dim> &) override {}
     GridBins &bins() { return bins_; }
@@ -40,9 +40,9 @@ namespace granscale::coupling
     {
       bins_.add_flight(x0.c, v0.c, a.c, dt);
     }
-    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i) override
+    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i, double) override
     {
-      bins_.add_collision(x_i.c, r_ij.c, dp_i.c);
+      bins_.add_collision(x_i.c, r_ij.c, dp_i.c); // the grids keep no dissipation field
     }
     void wall_hit(const Vec<dim> &x, int axis_code, const Vec<dim> &dp) override
     {

@@ -131,11 +131,13 @@ namespace granscale::coupling
       }
   }
 
-  void SlabBins::add_collision(double y_i, const double *r_ij, const double *dp)
+  void SlabBins::add_collision(double y_i, const double *r_ij, const double *dp, double dissipated)
   {
     const int d = g_.dim, off = 1 + d + d * d;
     const double dy = r_ij[g_.axis];
     const double y_j = y_i - dy; // unwrapped
+    if (dissipated != 0.0)
+      data_[std::size_t(bin_of(y_i - 0.5 * dy)) * components() + components() - 1] += dissipated;
     auto deposit = [&](int bin, double fraction) {
       double *b = &data_[std::size_t(bin) * components() + off];
       for (int c = 0; c < d; ++c)
@@ -244,6 +246,7 @@ namespace granscale::coupling
     f.temperature.assign(n, 0.0);
     f.pressure_kinetic.assign(n, 0.0);
     f.pressure_collisional.assign(n, 0.0);
+    f.dissipation.assign(n, 0.0);
     for (int k = 0; k < n; ++k)
       {
         const double *s = &smooth[std::size_t(k) * nc];
@@ -254,6 +257,7 @@ namespace granscale::coupling
         f.density[k] = rho;
         for (int c = 0; c < d; ++c)
           f.traction[k * d + c] = s[1 + d + 2 * d * d + c] * norm;
+        f.dissipation[k] = s[nc - 1] * norm;
         f.pressure_kinetic[k] = tr_k / d;
         f.pressure_collisional[k] = tr_c / d;
         f.temperature[k] = rho > 0 ? tr_k / (d * rho) : 0.0;

@@ -55,8 +55,9 @@ namespace granscale::coupling
     /// A flight of duration dt from y0 with velocity v and constant acceleration a (dim components):
     /// the exact time integrals of 1, v and v (x) v in each bin.
     void add_flight(double y0, const double *v, const double *a, double dt);
-    /// A collision at the moment of contact: particle i at y_i, r_ij = x_i - x_j, impulse dp on i.
-    void add_collision(double y_i, const double *r_ij, const double *dp);
+    /// A collision at the moment of contact: particle i at y_i, r_ij = x_i - x_j, impulse dp on i, the
+    /// energy it dissipated (booked at the contact point, y_i - r_ij/2).
+    void add_collision(double y_i, const double *r_ij, const double *dp, double dissipated = 0.0);
     /// A wall hit: impulse dp given to the particle at the contact point y_c.
     void add_wall_hit(double y_c, const double *dp);
     /// Add to the normalisation of the averages: the window duration (or the number of snapshots).
@@ -66,8 +67,9 @@ namespace granscale::coupling
     int bins() const { return n_; }
     double bin_centre(int k) const { return origin_ + (k + 0.5) * g_.bin; }
     double weight() const { return weight_; }
-    /// Components per bin: mass, momentum[dim], kinetic[dim*dim], collisional[dim*dim], traction[dim].
-    int components() const { return 1 + 3 * g_.dim + 2 * g_.dim * g_.dim; }
+    /// Components per bin: mass, momentum[dim], kinetic[dim*dim], collisional[dim*dim], traction[dim],
+    /// dissipation.
+    int components() const { return 2 + 3 * g_.dim + 2 * g_.dim * g_.dim; }
     const std::vector<double> &data() const { return data_; }
     void clear();
     /// Add the sums and the weight of `other` (same geometry).
@@ -102,6 +104,7 @@ namespace granscale::coupling
     std::vector<double> traction;  ///< bins x dim: boundary traction density
     std::vector<double> temperature; ///< tr(kinetic) / (dim n)
     std::vector<double> pressure_kinetic, pressure_collisional; ///< traces / dim
+    std::vector<double> dissipation; ///< collisional energy loss per unit volume and time (at the contact points)
   };
 
   /// The slab geometry of a walled box's coarse-graining across its last axis: walls at 0 and

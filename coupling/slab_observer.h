@@ -24,9 +24,9 @@ namespace granscale::coupling
     {
       bins_.add_flight(x0[axis_], v0.c, a.c, dt);
     }
-    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i) override
+    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i, double dissipated) override
     {
-      bins_.add_collision(x_i[axis_], r_ij.c, dp_i.c);
+      bins_.add_collision(x_i[axis_], r_ij.c, dp_i.c, dissipated);
     }
     void wall_hit(const Vec<dim> &x, int axis_code, const Vec<dim> &dp) override
     {

@@ -927,10 +927,11 @@ namespace granscale::particles
     change_velocity(j, pj.v - dv);
 
     window_.collisional_virial.add_outer(1.0, dr, dv);
-    window_.energy_dissipated += 0.25 * (1.0 - alpha * alpha) * gn * gn;
+    const double dissipated = 0.25 * (1.0 - alpha * alpha) * gn * gn;
+    window_.energy_dissipated += dissipated;
     if constexpr (Observed)
       if (observer_ != nullptr)
-        observer_->collision(pi.x, dr, dv);
+        observer_->collision(pi.x, dr, dv, dissipated);
     ++window_.collisions;
     ++counts_.collisions;
   }

@@ -106,6 +106,7 @@ namespace granscale::particles
         field("traction", mean.traction, &coupling::SlabFields::traction);
         field("kinetic_stress", mean.kinetic, &coupling::SlabFields::kinetic);
         field("collisional_stress", mean.collisional, &coupling::SlabFields::collisional);
+        field("dissipation", mean.dissipation, &coupling::SlabFields::dissipation);
       }
   }
 
@@ -175,7 +176,7 @@ namespace granscale::particles
              log.collision_columns());
     h5.write("/events/wall_hits", log.wall_hits, rows(log.wall_hits, log.wall_columns()), log.wall_columns());
     h5.write("/events/windows", log.windows, rows(log.windows, 4), 4);
-    h5.attribute("/events", "format", std::string("granscale event log v1 (docs/outputs.md)"));
+    h5.attribute("/events", "format", std::string("granscale event log v2 (docs/outputs.md)"));
     h5.attribute("/events", "scene", header.scene);
     h5.attribute("/events", "dimension", std::int64_t(header.dim));
     h5.attribute("/events", "height", header.height);
@@ -183,7 +184,8 @@ namespace granscale::particles
     h5.attribute("/events", "diameter", header.diameter);
     h5.attribute("/events", "periodic", std::int64_t(header.periodic));
     h5.attribute("/events", "description",
-                 "the production windows' flights (x0, v0, a, dt), collisions (x_i, r_ij = x_i - x_j, dp_i), wall "
+                 "the production windows' flights (x0, v0, a, dt), collisions (x_i, r_ij = x_i - x_j, dp_i, energy "
+                 "dissipated), wall "
                  "hits (x, wall code 2k or 2k+1, dp) and windows (end row of each kind, duration), as the engine's "
                  "observer received them");
     h5.close();
@@ -205,6 +207,21 @@ namespace granscale::particles
     log.collisions = h5.read("/events/collisions");
     log.wall_hits = h5.read("/events/wall_hits");
     log.windows = h5.read("/events/windows");
+    // every table must have its layout's columns and as many rows as the last window says
+    const std::size_t windows = log.windows.size() / 4;
+    if (log.windows.size() % 4 != 0)
+      throw std::runtime_error(path + ": /events/windows does not have 4 columns");
+    const auto check = [&](const std::vector<double> &table, int columns, int kind, const char *name) {
+      const double rows = windows > 0 ? log.windows[4 * (windows - 1) + kind] : 0.0;
+      if (!(rows >= 0) || table.size() != std::size_t(rows) * std::size_t(columns))
+        throw std::runtime_error(path + ": /events/" + name + " has " + std::to_string(table.size()) +
+                                 " values, not the last window's rows times " + std::to_string(columns) +
+                                 " columns (an event log of another layout: v1 logs have no dissipation column; "
+                                 "rerun the scene with this version)");
+    };
+    check(log.flights, log.flight_columns(), 0, "flights");
+    check(log.collisions, log.collision_columns(), 1, "collisions");
+    check(log.wall_hits, log.wall_columns(), 2, "wall_hits");
     return log;
   }
   void write_snapshot(const std::string &path, const Snapshot &s)

@@ -217,7 +217,7 @@ namespace granscale::particles
       {
         std::ostringstream o;
         o.precision(17);
-        o << "walled checkpoint v2 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
+        o << "walled checkpoint v3 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
           << ' ' << s.diameter << ' ' << s.restitution << ' ' << s.collapse_time << ' ' << s.gravity << ' '
           << s.gravity_along << ' ' << s.initial_temperature << ' ' << s.transient << ' ' << s.sample_interval << ' '
           << s.profile_bin << ' ' << s.seed << ' ' << s.cg_kernel << ' ' << s.cg_bin << ' ' << s.cg_blocks << ' '

@@ -317,6 +317,70 @@ def verdict_sentence(summary):
             f"{', '.join(agrees) if agrees else 'none of them'}.")
 
 
+LOCAL_TESTS = [("fourier", "heat flux / Fourier (-kappa T' - mu n')"),
+               ("cooling", "dissipation / cooling term (d/2) n T zeta"),
+               ("equation_of_state", "pressure / p(n, T)"),
+               ("newton", "shear stress / Newton (-eta u')")]
+
+
+def local_tests_section(h5, summary):
+    """The local constitutive tests: ratio profiles and the band factors (docs/models.md)."""
+    tests = summary.get("local_tests")
+    if not tests or "local" not in h5:
+        return ""
+    present = [(t, label) for t, label in LOCAL_TESTS if any(t in v for v in tests.values())]
+    y = h5["particles"]["y"][:]
+    used = h5["particles"]["compared"][:] > 0
+    fig, axes = plt.subplots(1, len(present), figsize=(4.2 * len(present), 3.6))
+    axes = np.atleast_1d(axes)
+    for ax, (t, label) in zip(axes, present):
+        shade_knudsen_bands(ax, h5)
+        for k, name in enumerate(tests):
+            g = h5["local"][name]
+            if t not in g:
+                continue
+            r, e = g[t][:], g[t + "_error"][:]
+            ok = used & np.isfinite(r)
+            c = COLOURS[k % len(COLOURS)]
+            ax.plot(y[ok], r[ok], color=c, lw=1.0, label=name)
+            good = ok & np.isfinite(e)
+            ax.fill_between(y[good], (r - e)[good], (r + e)[good], color=c, alpha=0.2, lw=0)
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_ylim(0, 3)
+        ax.set_xlim(0, compared_top(h5) * 1.05)
+        ax.set_title(label, fontsize=9)
+        ax.set_xlabel("y / sigma")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("particles / closure at the particles' state")
+    axes[0].legend(fontsize=7)
+    rows = []
+    for name, closure in tests.items():
+        for t, label in present:
+            if t not in closure:
+                continue
+            d = closure[t]
+            cells = []
+            for band, _ in BANDS:
+                b = d["bands"][band]
+                cls = "pass" if b["verdict"] == "agrees" else ("fail" if b["verdict"] == "fails" else "")
+                cells.append(f"<td class='{cls}'>{fmt(b['factor'], 4)} ± {fmt(b['factor_error'], 2)} "
+                             f"({b['compared_points']} pts)</td>")
+            rows.append(f"<tr><td>{html.escape(name)}</td><td>{html.escape(label)}</td>" + "".join(cells) + "</tr>")
+    table = ("<table><tr><th>closure</th><th>test</th>"
+             + "".join(f"<th>factor, {html.escape(label)}</th>" for _, label in BANDS)
+             + "</tr>" + "".join(rows) + "</table>")
+    threshold = next(iter(next(iter(tests.values())).values())).get("threshold")
+    return ("<h2>Which term fails: local constitutive tests</h2>"
+            "<p>Each closure evaluated at the particles' own local n, T (u) and their gradients, against what "
+            "the particles carry: the heat flux from the energy balance (floor input minus the integrated "
+            "collisional dissipation, plus the viscous heating), the dissipation density, the pressure and "
+            "the shear stress. The factor is the least-squares ratio particles / closure over a band's "
+            "compared points, per replica, with the replicas' scatter as error; it agrees with 1 within "
+            f"Student's threshold ({fmt(threshold, 3)} errors for these replicas).</p>"
+            + img(fig, "Ratio particles / closure at every compared point (band: the replicas' scatter); "
+                       "shading as in the profiles.") + table)
+
+
 def walls_table(summary):
     pw = summary["particle_walls"]
     keys = [k for k in ["floor_energy_flux", "lid_energy_flux", "floor_pressure", "floor_temperature",
@@ -372,7 +436,7 @@ def study_report(directory):
             "<p>The verdict of a quantity is that of the points whose local Knudsen number (particle data, "
             "docs/models.md) is below 0.1; the other bands are shown beside it.</p>", verdict_table(summary),
             "<h2>Profiles</h2>", profile_figures(h5, summary, channel), z_figure(h5, summary, channel),
-            knudsen_figure(h5), temperature_density_figure(h5),
+            knudsen_figure(h5), temperature_density_figure(h5), local_tests_section(h5, summary),
             "<h2>Walls</h2><p>Particle measurements per unit width (errors over the replicas) against each "
             "continuum solution; <i>_measured</i> solutions take the measured floor energy flux as boundary "
             "data.</p>", walls_table(summary),

@@ -123,6 +123,62 @@ TEST_F(Study, EquilibriumBedAgreesExceptInTheWallLayer)
     e.push_back(x.second.get_value<double>());
   ASSERT_EQ(e.size(), 3u);
   EXPECT_LT(e[2], e[0]);
+  // local tests: the equation of state holds at the particles' own state in the hydrodynamic band, and
+  // an elastic gas dissipates nothing, so there is no cooling term to test
+  const auto eos = s.get_child("local_tests.jenkins_richman.equation_of_state.bands.hydrodynamic");
+  EXPECT_EQ(eos.get<std::string>("verdict"), "agrees");
+  EXPECT_LT(std::abs(eos.get<double>("factor") - 1.0), 0.01);
+  EXPECT_EQ(s.get<std::string>("local_tests.jenkins_richman.cooling.verdict"), "not compared");
+}
+
+// An elastic gas between a thermal floor at T_w = 1 and a thermal lid at 2 (gravity 1e-3, solid
+// fraction about 0.2): the energy balance gives a heat flux that is constant across the gas, and
+// Fourier's law with the Enskog conductivity at the particles' own n, T and T' must carry it.  The
+// least-squares factor particle / Fourier over the hydrodynamic band was 0.943 +- 0.036 (4 replicas)
+// when this was written; it must agree with 1 within Student's threshold for 3 degrees of freedom
+// and, tighter, within 3 of its standard errors.
+TEST_F(Study, GasBetweenTwoThermalWallsObeysFourier)
+{
+  const std::string prm = R"(set Study = vibrated_bed
+subsection Physics
+  set Restitution = 1
+  set Mass per width = 7.5
+  set Height = 30
+  set Acceleration = 0.001
+  subsection Floor
+    set Kind = thermal
+    set Temperature = 1
+  end
+  subsection Lid
+    set Kind = thermal
+    set Temperature = 2
+  end
+end
+subsection Particles
+  set Width = 20
+  set Replicas = 4
+  subsection Run
+    set End time = 2500
+    set Transient = 300
+    set Quiet = true
+  end
+  subsection Coarse graining
+    set Widths = 1, 2
+  end
+end
+subsection Continuum
+  set Closures = jenkins_richman
+end
+)";
+  const auto r = run("study " + write_prm("fourier.prm", prm) + " --no-report --output " + dir() + "fourier");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("fourier");
+  const auto f = s.get_child("local_tests.jenkins_richman.fourier.bands.hydrodynamic");
+  EXPECT_GT(f.get<int>("compared_points"), 100);
+  EXPECT_EQ(f.get<std::string>("verdict"), "agrees");
+  EXPECT_LT(std::abs(f.get<double>("factor") - 1.0), 3.0 * f.get<double>("factor_error"));
+  // heat flows from the lid to the floor: the floor takes energy out of the gas
+  EXPECT_LT(s.get<double>("particle_walls.floor_energy_flux.value"), 0.0);
 }
 
 TEST_F(Study, MeasuredFloorFluxIsFedToTheContinuum)

@@ -81,11 +81,12 @@ TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
   // 1. sums over the bins = the engine's exact window sums
   const auto &data = cg.bins().data();
   const int nc = cg.bins().components();
-  double kin[4] = {}, vir[4] = {}, wall = 0, mass_time = 0;
+  double kin[4] = {}, vir[4] = {}, wall = 0, mass_time = 0, dissipated = 0;
   for (int b = 0; b < cg.bins().bins(); ++b)
     {
       const double *d = &data[std::size_t(b) * nc];
       mass_time += d[0];
+      dissipated += d[nc - 1];
       for (int c = 0; c < 4; ++c)
         {
           kin[c] += d[3 + c];
@@ -103,6 +104,16 @@ TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
   EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
   EXPECT_NEAR(vir[0], w.collisional_virial.c[0][0], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
   EXPECT_NEAR(wall, w.wall_impulse[2] + w.wall_impulse[3], 1e-9 * std::abs(w.wall_impulse[2]));
+  // the dissipation booked at the contact points is the engine's, and in the steady bed (elastic lid)
+  // it is what the thermal floor puts in, up to the change of the kinetic energy over the window
+  EXPECT_NEAR(dissipated, w.energy_dissipated, 1e-9 * w.energy_dissipated);
+  const SlabFields wide = smooth_slab(cg.bins(), KernelKind::gaussian, 1.0);
+  double integral = 0;
+  for (double d : wide.dissipation)
+    integral += d * g.bin * g.cross_section * duration;
+  EXPECT_NEAR(integral, w.energy_dissipated, 1e-9 * w.energy_dissipated);
+  std::printf("[ measured ] dissipated %.6e in the bins, %.6e by the engine; floor input %.6e\n", dissipated,
+              w.energy_dissipated, w.energy_injected);
   // Newton: the walls carry the weight, up to the change of the total momentum
   EXPECT_NEAR(wall - 0.2 * Bed::n * duration, momentum_end - momentum_start, 1e-6 * wall);
 

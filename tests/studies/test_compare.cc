@@ -1,5 +1,6 @@
 // The arithmetic of the paired studies (studies/lib/compare.h).
 #include "studies/lib/compare.h"
+#include "studies/lib/local_terms.h"
 
 #include "common/kinetic_theory.h"
 
@@ -223,4 +224,34 @@ TEST(Knudsen, BandsPartitionTheComparedPoints)
       EXPECT_NEAR(d.rms_relative, b == KnudsenBand::kinetic ? 0.1 : 0.0, 1e-12) << name(b);
     }
   EXPECT_EQ(total, compare(y, p, model, 3.0, use).compared);
+}
+
+// Student's t thresholds with the tail mass of 3 Gaussian standard deviations (0.27 %): tabulated
+// values of the t quantile 0.99865 (dof 3: 9.219, dof 10: 3.957) and the Gaussian limit.
+TEST(LocalTerms, StudentThresholds)
+{
+  EXPECT_NEAR(student_threshold(3.0, 3), 9.219, 0.01);
+  EXPECT_NEAR(student_threshold(3.0, 10), 3.957, 0.005);
+  EXPECT_NEAR(student_threshold(3.0, 100000), 3.0, 0.001);
+}
+
+// The least-squares factor of two profiles a = c b is c, with the replicas' scatter as its error.
+TEST(LocalTerms, LeastSquaresFactor)
+{
+  std::vector<std::vector<double>> a, b;
+  for (int k = 0; k < 4; ++k)
+    {
+      std::vector<double> x(20), y(20);
+      for (int i = 0; i < 20; ++i)
+        {
+          y[i] = std::sin(0.3 * i) + 0.1 * i; // crosses zero
+          x[i] = (1.5 + 0.01 * (k - 1.5)) * y[i];
+        }
+      a.push_back(x);
+      b.push_back(y);
+    }
+  const Factor f = least_squares_factor(a, b, {});
+  EXPECT_NEAR(f.value, 1.5, 1e-12);
+  EXPECT_NEAR(f.error, 0.01 * std::sqrt(5.0 / 3.0) / 2.0, 1e-12); // scatter of -1.5..1.5 steps of 0.01
+  EXPECT_EQ(f.points, 20);
 }
