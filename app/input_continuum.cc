@@ -167,8 +167,24 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
+    /// How the gas's state at a wall enters the wall laws: one entry for beds and channels.
+    void declare_wall_law(ParameterHandler &prm)
+    {
+      prm.declare_entry("Wall law", "two_stream", Patterns::Selection("maxwellian|two_stream"),
+                        "How the gas's state at a wall enters the wall laws (docs/models.md, Wall laws): "
+                        "two_stream, the local n and T are the mixture of the arriving half-Maxwellian and the "
+                        "stream the wall's rule returns (thermal, stochastic and smooth flat walls; the "
+                        "others as maxwellian); maxwellian, one Maxwellian at the local T arrives.");
+    }
+
+    void parse_wall_law(ParameterHandler &prm, continuum::Steady1dSettings &s)
+    {
+      s.bottom.level = s.top.level = continuum::wall_law_level_from_name(prm.get("Wall law"));
+    }
+
     void declare_walls_bed_impl(ParameterHandler &prm)
     {
+      declare_wall_law(prm);
       prm.enter_subsection("Floor");
       prm.declare_entry("Kind", "vibrating", Patterns::Selection("thermal|vibrating|stochastic"),
                         "Energy input at y = 0: thermal wall at T_w; the seed's zero-amplitude vibrating wall "
@@ -365,6 +381,7 @@ namespace granscale::app
                        continuum::Steady1dSettings &s)
   {
     const Check check{file, prefix};
+    parse_wall_law(prm, s);
     prm.enter_subsection("Floor");
     s.bottom.kind = continuum::wall_kind_from_name(prm.get("Kind"));
     if (s.bottom.kind == continuum::WallModel::Kind::thermal)
@@ -386,6 +403,7 @@ namespace granscale::app
 
   void declare_channel_walls(ParameterHandler &prm)
   {
+    declare_wall_law(prm);
     prm.enter_subsection("Floor");
     prm.declare_entry("Kind", "bumpy", Patterns::Selection("bumpy|flat"),
                       "bumpy: fixed disks (section Bumps); flat: a flat floor of normal restitution r_w and "
@@ -408,6 +426,7 @@ namespace granscale::app
                            continuum::Steady1dSettings &s)
   {
     const Check check{file, prefix};
+    parse_wall_law(prm, s);
     prm.enter_subsection("Floor");
     const bool flat = prm.get("Kind") == "flat";
     if (flat)

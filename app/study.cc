@@ -855,6 +855,43 @@ namespace granscale::app
                 walls.set("slip_velocity", estimate(f.velocity.mean[i], f.velocity.error[i]));
               break;
             }
+        // the wall laws at the particles' own state at each wall (the wall's measured normal stress,
+        // T and the slip at the first and the last compared point): the law itself against the
+        // measured flux, free of the continuum's state there
+        if (!st.closures.empty())
+          {
+            const continuum::Steady1dSettings &s = st.closures.front().settings;
+            const auto law_at = [&](const continuum::WallModel &wall, std::size_t i, double pressure) {
+              const double u = st.channel ? f.velocity.mean[i] : 0.0;
+              return continuum::wall_fluxes(wall, 2, st.particles.diameter, pressure, f.temperature.mean[i], u);
+            };
+            std::size_t first = points, last = points;
+            for (std::size_t i = 0; i < points; ++i)
+              if (use[i])
+                {
+                  first = std::min(first, i);
+                  last = i;
+                }
+            if (first < points)
+              {
+                JsonObject laws;
+                for (const auto level : {continuum::WallModel::Level::maxwellian, continuum::WallModel::Level::two_stream})
+                  {
+                    continuum::WallModel bottom = s.bottom, top = s.top;
+                    bottom.level = top.level = level;
+                    JsonObject law;
+                    const auto floor = law_at(bottom, first, replica_scalar(c, "floor_pressure").first);
+                    law.set("floor_fluctuation_energy_flux", floor.energy_into_gas);
+                    if (st.channel)
+                      law.set("wall_shear_traction", floor.traction);
+                    if (st.lid_contacts)
+                      law.set("lid_energy_flux",
+                              -law_at(top, last, replica_scalar(c, "lid_pressure").first).energy_into_gas);
+                    laws.set(continuum::name(level), law);
+                  }
+                walls.set("law_at_particle_state", laws);
+              }
+          }
         summary.set("particle_walls", walls);
       }
       {

@@ -53,6 +53,20 @@ namespace granscale::continuum
     return "";
   }
 
+  WallModel::Level wall_law_level_from_name(const std::string &name)
+  {
+    if (name == "maxwellian")
+      return WallModel::Level::maxwellian;
+    if (name == "two_stream")
+      return WallModel::Level::two_stream;
+    throw std::invalid_argument("unknown wall law level '" + name + "' (allowed: maxwellian|two_stream)");
+  }
+
+  std::string name(WallModel::Level level)
+  {
+    return level == WallModel::Level::two_stream ? "two_stream" : "maxwellian";
+  }
+
   double wall_friction_factor(const WallModel &wall, double sigma)
   {
     switch (wall.kind)

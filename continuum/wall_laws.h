@@ -51,7 +51,20 @@ namespace granscale::continuum
     /// (1 - w) law + w data.  1 in every problem posed; the solver's continuation in the boundary
     /// data walks it from 0 (the wall law's problem) when it cannot start from the data directly.
     double prescribed_weight = 1.0;
+    /// How the gas's state at the wall enters the law (docs/models.md, "Wall laws"): `maxwellian`, one
+    /// Maxwellian at the local T arrives; `two_stream`, the local n, T are those of the arriving
+    /// half-Maxwellian at T_in together with what the wall's rule sends back, so T_in is solved for
+    /// (thermal, stochastic and smooth flat walls; the others keep the Maxwellian level).
+    enum class Level
+    {
+      maxwellian,
+      two_stream
+    };
+    Level level = Level::maxwellian;
   };
+
+  WallModel::Level wall_law_level_from_name(const std::string &name);
+  std::string name(WallModel::Level level);
 
 
   WallModel::Kind wall_kind_from_name(const std::string &name);
@@ -185,6 +198,40 @@ namespace granscale::continuum
                                                  : w.temperature;
   }
 
+  template <typename S>
+  WallFluxes<S> prescribed(const WallModel &w, WallFluxes<S> f, const S &slip);
+
+  /// The two-stream level: the gas at the wall is the arriving half-Maxwellian (density n_in,
+  /// temperature T_in, flux F = n_in sqrt(2 T_in / pi)) plus the stream the wall's rule returns with
+  /// the same flux, and the local n, T, p_yy are the mixture's.  Thermal wall at T_w: the returning
+  /// stream is a half-Maxwellian at T_w with n_out = n_in sqrt(T_in / T_w), so T = sqrt(T_in T_w),
+  /// T_in = T^2 / T_w, p = F sqrt(pi / 2) (sqrt(T_in) + sqrt(T_w)).  Smooth flat wall: the normal
+  /// speeds return r_w times slower (n_out = n_in / r_w), the normal temperature of the mixture is
+  /// r_w T_in and the tangential one T_in, so T_in = d T / (d - 1 + r_w), p = F sqrt(pi / 2) (1 + r_w)
+  /// sqrt(T_in).  Per hit then as at the Maxwellian level with T_in.  The slip is taken as the
+  /// arrivals' (an approximation: the returning stream of a thermal wall has none).
+  template <typename S>
+  WallFluxes<S> two_stream_fluxes(const WallModel &w, int dim, const S &p, const S &T, const S &slip)
+  {
+    using std::sqrt;
+    const double half_pi_root = std::sqrt(0.5 * M_PI);
+    WallFluxes<S> f{S(0.0), S(0.0)};
+    if (w.kind == WallModel::Kind::flat)
+      {
+        const double r = w.restitution;
+        const S t_in = (double(dim) / (dim - 1 + r)) * T;
+        const S rate = p / (half_pi_root * (1.0 + r) * sqrt(t_in));
+        f.energy_into_gas = -rate * (1.0 - r * r) * t_in;
+        return f;
+      }
+    const double t_w = wall_temperature(w);
+    const S t_in = T * T / t_w;
+    const S rate = p / (half_pi_root * (sqrt(t_in) + std::sqrt(t_w)));
+    f.traction = rate * slip;
+    f.energy_into_gas = rate * (0.5 * (dim + 1)) * (t_w - t_in) + rate * (0.5 * slip * slip);
+    return f;
+  }
+
   /// The fluxes through wall `w` for the gas state at the wall (pressure p, temperature T, slip u_s
   /// of the gas against the wall along the wall), each the engine's rule averaged over the arriving
   /// half of a Maxwellian at T about u_s.  Per hit: a thermal wall returns (d + 1) T_w / 2 of kinetic
@@ -199,6 +246,10 @@ namespace granscale::continuum
     WallFluxes<S> f{S(0.0), S(0.0)};
     const S rate = (p / T) * sqrt(T / (2.0 * M_PI));
     const double r = w.restitution;
+    if (w.level == WallModel::Level::two_stream && (w.kind == WallModel::Kind::thermal ||
+                                                    w.kind == WallModel::Kind::stochastic ||
+                                                    (w.kind == WallModel::Kind::flat && w.tangential == 1.0)))
+      return prescribed(w, two_stream_fluxes(w, dim, p, T, slip), slip);
     switch (w.kind)
       {
         case WallModel::Kind::thermal:
@@ -233,6 +284,14 @@ namespace granscale::continuum
           f = bump_fluxes(bump_table(w.bump_spacing / (0.5 * (sigma + w.bump_diameter)), r), p / T, T, slip);
           break;
       }
+    return prescribed(w, f, slip);
+  }
+
+  /// The prescribed data (measured in a particle run) in place of the law's where set, weighted by
+  /// the continuation's w.
+  template <typename S>
+  WallFluxes<S> prescribed(const WallModel &w, WallFluxes<S> f, const S &slip)
+  {
     // at w = 1 (every posed problem) the data alone, as before the continuation existed: bitwise
     // the same solves, and the law need not even be finite there
     const double lambda = w.prescribed_weight;

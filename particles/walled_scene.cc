@@ -796,6 +796,9 @@ namespace granscale::particles
         const Estimate floor_force = block_average(rate(floor_impulse_, window_, k));
         j.set("floor_pressure", floor_force.mean / cross_section());
         j.set("floor_pressure_error", floor_force.error / cross_section());
+        const Estimate lid_force = block_average(rate(lid_impulse_, window_, k));
+        j.set("lid_pressure", -lid_force.mean / cross_section());
+        j.set("lid_pressure_error", lid_force.error / cross_section());
         if (s_.scene == "inclined_channel")
           {
             const Estimate u = block_average(pick(flow_, k));

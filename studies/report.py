@@ -383,15 +383,20 @@ def local_tests_section(h5, summary):
 
 def walls_table(summary):
     pw = summary["particle_walls"]
-    keys = [k for k in ["floor_energy_flux", "lid_energy_flux", "floor_pressure", "floor_temperature",
+    keys = [k for k in ["floor_energy_flux", "floor_fluctuation_energy_flux", "lid_energy_flux",
+                        "wall_shear_traction", "floor_pressure", "floor_temperature",
                         "floor_temperature_jump",
-                        "floor_density", "slip_velocity", "wall_shear_traction", "mean_flow_velocity"] if k in pw]
+                        "floor_density", "slip_velocity", "mean_flow_velocity"] if k in pw]
     head = "<tr><th>quantity</th><th>particles</th>" + "".join(
         f"<th>{html.escape(n)}</th>" for n in summary["continuum"]) + "</tr>"
     rows = []
     for k in keys:
         cells = "".join(f"<td>{fmt(m.get('walls', {}).get(k))}</td>" for m in summary["continuum"].values())
         rows.append(f"<tr><td>{k}</td><td>{fmt(pw[k])}</td>{cells}</tr>")
+    for level, law in pw.get("law_at_particle_state", {}).items():
+        for k, v in law.items():
+            rows.append(f"<tr><td>{k}: {level} law at the particles' state</td><td>{fmt(v)}</td>"
+                        + "<td></td>" * len(summary["continuum"]) + "</tr>")
     return "<table>" + head + "".join(rows) + "</table>"
 
 
@@ -439,7 +444,10 @@ def study_report(directory):
             knudsen_figure(h5), temperature_density_figure(h5), local_tests_section(h5, summary),
             "<h2>Walls</h2><p>Particle measurements per unit width (errors over the replicas) against each "
             "continuum solution; <i>_measured</i> solutions take the measured floor energy flux as boundary "
-            "data.</p>", walls_table(summary),
+            "data. The rows <i>law at the particles' state</i> are the wall law, at each level, evaluated at the "
+            "particles' own state at the wall (the wall's measured normal stress, T and the slip at the first "
+            "or last compared point): held against the measured flux above them, they test the law alone, free "
+            "of the continuum's state.</p>", walls_table(summary),
             "<h2>Non-Gaussianity</h2>",
             f"<p>Pooled a2 of the bed: {fmt(summary['particle_sonine_a2'])}.</p>", gaussian_figure(h5, summary),
             "<h2>Pressure against resolution</h2>", resolution_figure(h5, summary),

@@ -131,6 +131,61 @@ TEST_F(Study, EquilibriumBedAgreesExceptInTheWallLayer)
   EXPECT_EQ(s.get<std::string>("local_tests.jenkins_richman.cooling.verdict"), "not compared");
 }
 
+// An elastic gas on a thermal floor at T_w = 2 under a flat lid of restitution 0.5 (the review's
+// case): the laws evaluated at the particles' own state at each wall (the wall's measured normal
+// stress, T at the first and last compared point) against the measured fluxes.  The Maxwellian
+// level, with the local T that mixes arriving and departing particles, gave 0.046 and 0.052
+// against 0.084 when this was written (46 % and 38 % low); the two-stream level 0.086 and 0.080
+// (2 % and 4 %).  Asserted: two-stream within 10 %, Maxwellian more than 30 % off, both walls.
+TEST_F(Study, TwoStreamWallLawsMatchTheParticlesAtTheirState)
+{
+  const std::string prm = R"(set Study = vibrated_bed
+subsection Physics
+  set Restitution = 1
+  set Mass per width = 7.5
+  set Height = 30
+  set Acceleration = 0.02
+  subsection Floor
+    set Kind = thermal
+    set Temperature = 2
+  end
+  subsection Lid
+    set Kind = flat
+    set Restitution = 0.5
+  end
+end
+subsection Particles
+  set Width = 20
+  set Replicas = 4
+  subsection Run
+    set End time = 2500
+    set Transient = 300
+    set Quiet = true
+  end
+  subsection Coarse graining
+    set Widths = 1, 2
+  end
+end
+subsection Continuum
+  set Closures = jenkins_richman
+end
+)";
+  const auto r = run("study " + write_prm("lid.prm", prm) + " --no-report --output " + dir() + "lid");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("lid");
+  const double floor = s.get<double>("particle_walls.floor_energy_flux.value");
+  const double lid = s.get<double>("particle_walls.lid_energy_flux.value");
+  const auto law = [&](const std::string &level, const std::string &key) {
+    return s.get<double>("particle_walls.law_at_particle_state." + level + "." + key);
+  };
+  EXPECT_LT(std::abs(law("two_stream", "floor_fluctuation_energy_flux") / floor - 1.0), 0.1);
+  EXPECT_LT(std::abs(law("two_stream", "lid_energy_flux") / lid - 1.0), 0.1);
+  EXPECT_GT(std::abs(law("maxwellian", "floor_fluctuation_energy_flux") / floor - 1.0), 0.3);
+  EXPECT_GT(std::abs(law("maxwellian", "lid_energy_flux") / lid - 1.0), 0.3);
+  // the continuum with the two-stream laws (the default) carries the measured flux within 5 %
+  EXPECT_LT(std::abs(s.get<double>("continuum.jenkins_richman.walls.floor_fluctuation_energy_flux") / floor - 1.0), 0.05);
+}
+
 // An elastic gas between a thermal floor at T_w = 1 and a thermal lid at 2 (gravity 1e-3, solid
 // fraction about 0.2): the energy balance gives a heat flux that is constant across the gas, and
 // Fourier's law with the Enskog conductivity at the particles' own n, T and T' must carry it.  The
