@@ -75,12 +75,14 @@ def shade_knudsen_bands(ax, h5):
     if "knudsen" not in p:
         return
     y, kn = p["y"][:], p["knudsen"][:]
+    edges = np.concatenate(([y[0]], 0.5 * (y[1:] + y[:-1]), [y[-1]]))
     for lo, hi, grey in ((0.1, 1.0, "0.93"), (1.0, np.inf, "0.82")):
-        inside = np.isfinite(kn) & (kn >= lo) & (kn < hi)
-        for i in np.flatnonzero(inside):
-            left = 0.5 * (y[i - 1] + y[i]) if i > 0 else y[i]
-            right = 0.5 * (y[i] + y[i + 1]) if i + 1 < len(y) else y[i]
-            ax.axvspan(left, right, color=grey, lw=0, zorder=0)
+        inside = np.concatenate(([False], np.isfinite(kn) & (kn >= lo) & (kn < hi), [False]))
+        # one span per run of consecutive points in the band
+        starts = np.flatnonzero(inside[1:] & ~inside[:-1])
+        ends = np.flatnonzero(~inside[1:] & inside[:-1])
+        for a, b in zip(starts, ends):
+            ax.axvspan(edges[a], edges[b], color=grey, lw=0, zorder=0)
 
 
 def profile_figures(h5, summary, channel):
