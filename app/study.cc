@@ -469,7 +469,7 @@ namespace granscale::app
       for (const auto &r : c.replicas)
         {
           v.push_back({r.number(key)});
-          e.push_back({r.number(key + "_error")});
+          e.push_back({r.optional_number(key + "_error")});
         }
       const auto s = studies::combine_replicas(v, e);
       return {s.mean[0], s.error[0]};

@@ -14,6 +14,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace granscale::app::study_detail
@@ -36,15 +37,26 @@ namespace granscale::app::study_detail
   struct Summary
   {
     boost::property_tree::ptree tree;
-    explicit Summary(const std::string &path = "")
+    std::string path;
+    explicit Summary(const std::string &file = "") : path(file)
     {
       if (!path.empty())
         boost::property_tree::read_json(path, tree);
     }
+    /// The number at `key`, NaN if there is none (for keys a summary may leave out, such as the
+    /// error of a quantity that has none).
+    double optional_number(const std::string &key) const
+    {
+      return tree.get_optional<std::string>(key) ? number(key) : std::numeric_limits<double>::quiet_NaN();
+    }
+    /// The number at `key`; NaN for a JSON null (how summaries write a value that is not finite).
+    /// A key that is not there is an error: a misspelled or renamed key must not read as NaN.
     double number(const std::string &key) const
     {
       const auto v = tree.get_optional<std::string>(key);
-      if (!v || *v == "null")
+      if (!v)
+        throw std::runtime_error((path.empty() ? std::string("summary") : path) + " has no key '" + key + "'");
+      if (*v == "null")
         return std::numeric_limits<double>::quiet_NaN();
       try
         {

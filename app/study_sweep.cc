@@ -274,7 +274,7 @@ namespace granscale::app
               for (const auto &r : reps)
                 {
                   v.push_back({r.number(q.measured)});
-                  const double err = r.number(q.measured + "_error");
+                  const double err = r.optional_number(q.measured + "_error"); // some figures have none
                   e.push_back({std::isfinite(err) ? err : 0.0});
                 }
               const auto s = studies::combine_replicas(v, e);
