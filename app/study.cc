@@ -4,6 +4,7 @@
 #include "app/input.h"
 #include "app/scene_parameters.h"
 #include "app/study_common.h"
+#include "app/study_regime_map.h"
 #include "app/study_sweep.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
@@ -555,8 +556,8 @@ namespace granscale::app
       return d.compared == 0 ? "not compared" : d.failing_fraction <= failing_fraction ? "agrees" : "fails";
     }
 
-    JsonObject discrepancy_json(const studies::Discrepancy &d, double failing_fraction,
-                                const std::vector<double> &y, const std::vector<double> &knudsen)
+    /// The figures of a comparison over a set of points, and its verdict.
+    JsonObject figures_json(const studies::Discrepancy &d, double failing_fraction)
     {
       JsonObject j;
       j.set("compared_points", d.compared);
@@ -564,6 +565,14 @@ namespace granscale::app
       j.set("failing_fraction", d.failing_fraction);
       j.set("rms_relative_difference", d.rms_relative);
       j.set("rms_relative_error", d.rms_relative_error);
+      j.set("verdict", verdict(d, failing_fraction));
+      return j;
+    }
+
+    JsonObject discrepancy_json(const studies::Discrepancy &d, double failing_fraction,
+                                const std::vector<double> &y, const std::vector<double> &knudsen)
+    {
+      JsonObject j = figures_json(d, failing_fraction);
       std::vector<double> lo, hi, kn_lo, kn_hi;
       for (const auto &f : d.failing)
         {
@@ -583,7 +592,6 @@ namespace granscale::app
       j.set("failing_to", hi);
       j.set("failing_knudsen_min", kn_lo);
       j.set("failing_knudsen_max", kn_hi);
-      j.set("verdict", verdict(d, failing_fraction));
       return j;
     }
 
@@ -602,14 +610,7 @@ namespace granscale::app
       for (const studies::KnudsenBand band : studies::knudsen_bands)
         {
           const auto d = studies::compare_in_band(y, particles, model, threshold, use, knudsen, band);
-          JsonObject b;
-          b.set("compared_points", d.compared);
-          b.set("rms_relative_difference", d.rms_relative);
-          b.set("rms_relative_error", d.rms_relative_error);
-          b.set("failing_fraction", d.failing_fraction);
-          b.set("max_abs_z", d.max_abs_z);
-          b.set("verdict", verdict(d, failing_fraction));
-          bands.set(studies::name(band), b);
+          bands.set(studies::name(band), figures_json(d, failing_fraction));
           if (band == studies::KnudsenBand::hydrodynamic)
             j.set("verdict", verdict(d, failing_fraction));
         }
@@ -1099,19 +1100,38 @@ namespace granscale::app
 
   const std::vector<std::string> &study_names()
   {
-    static const std::vector<std::string> names = {"vibrated_bed", "inclined_channel", "sweep"};
+    static const std::vector<std::string> names = {"vibrated_bed", "inclined_channel", "sweep", "regime_map"};
     return names;
   }
+
+  std::string study_name_pattern()
+  {
+    std::string s;
+    for (const auto &n : study_names())
+      s += (s.empty() ? "" : "|") + n;
+    return s;
+  }
+
+  namespace
+  {
+    /// Declare the parameters of a study kind (one of study_names()).
+    void declare_study_kind(ParameterHandler &prm, const std::string &kind)
+    {
+      if (kind == "sweep")
+        declare_sweep_study(prm);
+      else if (kind == "regime_map")
+        declare_regime_map_study(prm);
+      else
+        declare_study(prm, kind);
+    }
+  } // namespace
 
   void print_study_parameters(const std::string &study, std::ostream &out)
   {
     if (std::find(study_names().begin(), study_names().end(), study) == study_names().end())
-      throw InputError("unknown study '" + study + "'; allowed: vibrated_bed|inclined_channel|sweep");
+      throw InputError("unknown study '" + study + "'; allowed: " + study_name_pattern());
     ParameterHandler prm;
-    if (study == "sweep")
-      declare_sweep_study(prm);
-    else
-      declare_study(prm, study);
+    declare_study_kind(prm, study);
     print_declared_parameters(prm, "Parameters of study '" + study + "'", out);
   }
 
@@ -1133,16 +1153,15 @@ namespace granscale::app
         }
       kind = first.get("Study");
       if (std::find(study_names().begin(), study_names().end(), kind) == study_names().end())
-        throw InputError(file + ": entry 'Study' is '" + kind + "'; allowed: vibrated_bed|inclined_channel|sweep");
+        throw InputError(file + ": entry 'Study' is '" + kind + "'; allowed: " + study_name_pattern());
     }
     ParameterHandler prm;
-    if (kind == "sweep")
-      declare_sweep_study(prm);
-    else
-      declare_study(prm, kind);
+    declare_study_kind(prm, kind);
     read_parameter_file(file, prm, "granscale study-params " + kind);
     if (kind == "sweep")
       return run_sweep_study(prm, file, output_dir, report);
+    if (kind == "regime_map")
+      return run_regime_map_study(prm, file, output_dir, report);
     Study st;
     try
       {

@@ -18,6 +18,8 @@
 namespace granscale::app
 {
   const std::vector<std::string> &study_names();
+  /// "vibrated_bed|inclined_channel|..." (the Selection of the Study entry).
+  std::string study_name_pattern();
 
   /// Print every parameter of a study kind with default, pattern and description.
   void print_study_parameters(const std::string &study, std::ostream &out);

@@ -4,18 +4,22 @@
 #pragma once
 
 #include "app/input.h"
+#include "common/files.h"
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
 
 #include <chrono>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace granscale::app::study_detail
 {
@@ -24,6 +28,50 @@ namespace granscale::app::study_detail
     std::ostringstream o;
     o << std::setw(3) << std::setfill('0') << k;
     return o.str();
+  }
+
+  /// The non-empty, trimmed items of a `separator`-separated list.
+  inline std::vector<std::string> split(const std::string &s, char separator)
+  {
+    std::vector<std::string> out;
+    for (const std::string &item : dealii::Utilities::split_string_list(s, separator))
+      if (!item.empty())
+        out.push_back(item);
+    return out;
+  }
+
+  /// "Section/Sub/Entry" = value as .prm text.
+  inline std::string prm_setting(const std::string &path, const std::string &value)
+  {
+    const auto parts = split(path, '/');
+    std::string text;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      text += "subsection " + parts[i] + "\n";
+    text += "set " + parts.back() + " = " + value + "\n";
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      text += "end\n";
+    return text;
+  }
+
+  /// `name` relative to the directory of `file` unless absolute; empty if it does not exist.
+  inline std::string relative_to(const std::string &file, const std::string &name)
+  {
+    std::string path = name;
+    if (!path.empty() && path[0] != '/')
+      {
+        const auto slash = file.find_last_of('/');
+        path = (slash == std::string::npos ? std::string() : file.substr(0, slash + 1)) + path;
+      }
+    return file_exists(path) ? path : std::string();
+  }
+
+  /// The whole text of a file.
+  inline std::string file_text(const std::string &path)
+  {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
   }
 
   inline std::string format(double x)

@@ -29,29 +29,6 @@ namespace granscale::app
 
     using dealii::Utilities::trim;
 
-    /// The non-empty, trimmed items of a `separator`-separated list.
-    std::vector<std::string> split(const std::string &s, char separator)
-    {
-      std::vector<std::string> out;
-      for (const std::string &item : dealii::Utilities::split_string_list(s, separator))
-        if (!item.empty())
-          out.push_back(item);
-      return out;
-    }
-
-    /// "Section/Sub/Entry" = value as .prm text.
-    std::string prm_setting(const std::string &path, const std::string &value)
-    {
-      const auto parts = split(path, '/');
-      std::string text;
-      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-        text += "subsection " + parts[i] + "\n";
-      text += "set " + parts.back() + " = " + value + "\n";
-      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-        text += "end\n";
-      return text;
-    }
-
     struct Quantity
     {
       std::string measured, reference; ///< summary keys, a number, or continuum_temperature
@@ -113,18 +90,10 @@ namespace granscale::app
         fail(sw.entry.empty() ? "Scene/Sweep entry" : "Scene/Sweep values",
              "must be given together with Scene/" + std::string(sw.entry.empty() ? "Sweep values" : "Sweep entry"));
       // the scene file, relative to the study file's directory
-      if (!scene.empty() && scene[0] != '/')
-        {
-          const auto slash = file.find_last_of('/');
-          scene = (slash == std::string::npos ? std::string() : file.substr(0, slash + 1)) + scene;
-        }
-      if (!file_exists(scene))
+      sw.scene_file = relative_to(file, scene);
+      if (sw.scene_file.empty())
         fail("Scene/Parameter file", "names a file that does not exist: " + scene);
-      sw.scene_file = scene;
-      std::ifstream in(scene);
-      std::stringstream text;
-      text << in.rdbuf();
-      sw.scene_text = text.str();
+      sw.scene_text = file_text(sw.scene_file);
       for (const auto &q : sw.quantities)
         if (q.reference == "continuum_temperature" && sw.closure == "none")
           fail("Comparison/Quantities", "uses continuum_temperature but Continuum/Homogeneous model is none");
@@ -340,12 +309,14 @@ namespace granscale::app
 
   void declare_study_header(ParameterHandler &prm)
   {
-    prm.declare_entry("Study", "vibrated_bed", Patterns::Selection("vibrated_bed|inclined_channel|sweep"),
+    prm.declare_entry("Study", "vibrated_bed", Patterns::Selection(study_name_pattern()),
                       "Which study. vibrated_bed: a 2D bed of disks on a driving floor (thermal, the seed's "
                       "zero-amplitude vibrating wall, or its stochastic wall) under a flat lid or with an open top, "
                       "against the steady vibrated_bed_1d continuum profiles. inclined_channel: 2D flow down a tilted "
                       "channel with a bumpy floor and a flat lid, against inclined_channel_1d. sweep: a particle "
-                      "scene over replicas and parameter points against kinetic theory and the 0D continuum.");
+                      "scene over replicas and parameter points against kinetic theory and the 0D continuum. regime_map: a "
+                      "profile study run at several points of its entries, the hydrodynamic band's errors against "
+                      "the scale-separation parameters.");
     prm.declare_entry("Output directory", "output/study", Patterns::Anything(),
                       "Directory of the study (parameters.prm, the runs, study.h5, summary.json, report.html); "
                       "overridden by --output.");

@@ -4,6 +4,7 @@
 
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
+#include "coupling/slab_moments.h"
 #include "coupling/slab_observer.h"
 #include "coupling/seed_statistics.h"
 #include "particles/field_output.h"
@@ -239,7 +240,7 @@ namespace granscale::particles
       {
         for (auto *v : {&time_, &window_, &temperature_, &collisions_, &injected_, &dissipated_, &floor_energy_,
                         &lid_energy_, &floor_impulse_, &lid_impulse_, &leftmost_fraction_, &flow_, &shear_, &moments_,
-                        &slab_a2_, &slab_pairs_, &velocity_sums_})
+                        &pooled_a2_, &slab_pairs_, &velocity_sums_})
           f(*v);
         statistics_.for_each_vector(f);
       }
@@ -384,7 +385,7 @@ namespace granscale::particles
           }
         if (engine_.time() - w.duration >= s_.transient - 1e-12 * std::max(1.0, s_.transient))
           {
-            accumulate_slab_moments(bins);
+            accumulate_slab_moments();
             if (!s_.slab_positions.empty())
               accumulate_slab_correlations();
             if (statistics_.active())
@@ -683,38 +684,18 @@ namespace granscale::particles
           }
       }
 
-      /// Per profile bin: sums of 1, |w|^2, |w|^4, w_0^2, w_0^4 with w = v minus the bin's mean velocity
-      /// in this sample, over the production samples (for a2 and the flatness per slab).
-      void accumulate_slab_moments(const std::vector<double> &bins)
+      /// Per profile bin, the velocity moments about the bins' means in this sample (coupling/slab_moments.h).
+      void accumulate_slab_moments()
       {
-        const int stride = 1 + dim + dim * dim;
-        if (moments_.empty())
-          moments_.assign(std::size_t(bins_) * 5, 0.0);
-        double s2 = 0, s4 = 0;
+        std::vector<int> bin(s_.n);
+        std::vector<Vec<dim>> v(s_.n);
         for (int i = 0; i < s_.n; ++i)
           {
-            const Vec<dim> x = engine_.position(i), v = engine_.velocity(i);
-            const int b = std::clamp(static_cast<int>(x[axis] / s_.profile_bin), 0, bins_ - 1);
-            const double *row = &bins[std::size_t(b) * stride];
-            double w2 = 0, w0 = 0;
-            for (int a = 0; a < dim; ++a)
-              {
-                const double wa = v[a] - row[1 + a] / row[0];
-                w2 += wa * wa;
-                if (a == 0)
-                  w0 = wa;
-              }
-            double *m = &moments_[std::size_t(b) * 5];
-            m[0] += 1;
-            m[1] += w2;
-            m[2] += w2 * w2;
-            m[3] += w0 * w0;
-            m[4] += w0 * w0 * w0 * w0;
-            s2 += w2;
-            s4 += w2 * w2;
+            bin[i] = std::clamp(static_cast<int>(engine_.position(i)[axis] / s_.profile_bin), 0, bins_ - 1);
+            v[i] = engine_.velocity(i);
           }
-        // this sample's a2 of the velocities about their slabs' means, pooled over the domain
-        slab_a2_.push_back(dim * (s4 / s_.n) / ((dim + 2.0) * std::pow(s2 / s_.n, 2)) - 1.0);
+        const coupling::PooledMoments m = coupling::accumulate_slab_moments<dim>(moments_, bins_, bin, v);
+        pooled_a2_.insert(pooled_a2_.end(), {m.x, m.x2, m.count});
       }
 
       std::vector<std::size_t> production() const
@@ -833,7 +814,11 @@ namespace granscale::particles
         j.set("temperature_first_half", ea.mean);
         j.set("temperature_second_half", eb.mean);
         {
-          const Estimate e = block_average(slab_a2_);
+          std::vector<coupling::PooledMoments> samples;
+          for (std::size_t i = 0; i + 2 < pooled_a2_.size(); i += 3)
+            samples.push_back({pooled_a2_[i], pooled_a2_[i + 1], pooled_a2_[i + 2]});
+          const auto [mean, error] = coupling::pooled_sonine_a2(samples, dim);
+          const Estimate e{mean, error, 20};
           j.set("slab_sonine_a2", e.mean);
           j.set("slab_sonine_a2_error", e.error);
         }
@@ -940,16 +925,9 @@ namespace granscale::particles
         h5.write("/profiles/kinetic_stress_error", dst, bins_, dim * dim);
         if (!moments_.empty())
           {
-            // non-Gaussianity per slab, pooled over the production samples (bins with >= 20 visits)
-            std::vector<double> a2(bins_, nan), flat(bins_, nan);
-            for (int b = 0; b < bins_; ++b)
-              {
-                const double *m = &moments_[std::size_t(b) * 5];
-                if (m[0] < 20 || !(m[1] > 0))
-                  continue;
-                a2[b] = dim * (m[2] / m[0]) / ((dim + 2.0) * std::pow(m[1] / m[0], 2)) - 1.0;
-                flat[b] = (m[4] / m[0]) / std::pow(m[3] / m[0], 2);
-              }
+            // non-Gaussianity per slab, pooled over the production samples
+            const std::vector<double> a2 = coupling::slab_sonine_a2(moments_, dim),
+                                      flat = coupling::slab_flatness(moments_);
             h5.write("/profiles/sonine_a2", a2);
             h5.write("/profiles/flatness_x", flat);
           }
@@ -981,7 +959,7 @@ namespace granscale::particles
       std::uint64_t lid_hits_ = 0; ///< over the production
       std::vector<std::vector<double>> profiles_;
       std::vector<double> moments_; ///< per bin: 1, |w|^2, |w|^4, w_0^2, w_0^4 (production samples)
-      std::vector<double> slab_a2_; ///< per production sample: a2 about the slab means, pooled
+      std::vector<double> pooled_a2_; ///< per production sample: the PooledMoments x, x^2, count
       std::vector<double> time_, window_, temperature_, collisions_, injected_, dissipated_, floor_energy_, lid_energy_, floor_impulse_,
         lid_impulse_, leftmost_fraction_, flow_, shear_;
       std::vector<std::unique_ptr<coupling::SlabObserver<dim>>> cg_;

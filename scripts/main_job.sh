@@ -17,3 +17,8 @@ else
   "$build_dir/granscale" study studies/vibrated_bed.prm --output "$out"
 fi
 echo "report: $out/report.html (index of all reports: $(dirname "$out")/index.html)"
+if [ -f output/regime_map_bed/report.html ]; then
+  echo "regime map of the bed: output/regime_map_bed/report.html"
+else
+  echo "regime map of the bed (about 2 minutes): $build_dir/granscale study studies/regime_map_bed.prm"
+fi

@@ -429,6 +429,9 @@ def study_report(directory):
     if summary["study"] == "sweep":
         sweep_report(directory, summary)
         return
+    if summary["study"] == "regime_map":
+        regime_report(directory, summary)
+        return
     channel = summary["study"] == "inclined_channel"
     params = read_parameters(directory)
     with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
@@ -573,6 +576,67 @@ def sweep_report(directory, summary):
     write_page(directory, "granscale sweep study", parts)
 
 
+REGIME_AXES = [("sqrt_one_minus_r2", "sqrt(1 - r^2)"), ("bulk_knudsen", "bulk Kn (median, compared points)"),
+               ("n_one_minus_r", "N (1 - r)")]
+QUANTITY_LABELS = {"density": "n", "temperature": "T", "pressure": "p", "pressure_yy": "p_yy", "velocity": "u",
+                   "shear_stress": "shear stress"}
+
+
+def regime_report(directory, summary):
+    points = list(summary["points"].values())
+    closures = list(points[0]["closures"])
+    quantities = [q for q in ["density", "temperature", "pressure_yy", "velocity"]
+                  if any(q in p["closures"][c] for p in points for c in closures)]
+    fig, axes = plt.subplots(len(REGIME_AXES), len(quantities), figsize=(4.2 * len(quantities), 3.4 * len(REGIME_AXES)),
+                             squeeze=False)
+    for row, (key, label) in enumerate(REGIME_AXES):
+        for col, q in enumerate(quantities):
+            ax = axes[row][col]
+            for k, c in enumerate(closures):
+                x, y, e = [], [], []
+                for p in points:
+                    d = p["closures"][c].get(q)
+                    if d and d["compared_points"] > 0 and d["rms_relative_difference"] is not None:
+                        x.append(p[key])
+                        y.append(100 * d["rms_relative_difference"])
+                        e.append(100 * (d["rms_relative_error"] or 0))
+                if x:
+                    order = np.argsort(x)
+                    ax.errorbar(np.array(x)[order], np.array(y)[order], yerr=np.array(e)[order], marker="o", ms=3,
+                                lw=1, capsize=2, color=COLOURS[k % len(COLOURS)], label=c)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel(label)
+            ax.set_ylabel(f"rms difference of {QUANTITY_LABELS.get(q, q)}, Kn < 0.1 (%)")
+            ax.grid(alpha=0.3, which="both")
+    axes[0][0].legend(fontsize=7)
+    rows = []
+    for name, p in summary["points"].items():
+        cells = []
+        for c in closures:
+            vals = [f"{QUANTITY_LABELS.get(q, q)} {100 * p['closures'][c][q]['rms_relative_difference']:.1f} %"
+                    for q in quantities if q in p["closures"][c]
+                    and p["closures"][c][q]["rms_relative_difference"] is not None]
+            cells.append("<td>" + (", ".join(vals) or "not converged") + "</td>")
+        f = p.get("local_tests", {}).get(closures[0].replace("_measured", ""), {}).get("fourier", {})
+        rows.append(f"<tr><td><a href='{name}/report.html'>{name}</a></td><td>{p['restitution']:g}</td>"
+                    f"<td>{fmt(p['sqrt_one_minus_r2'], 3)}</td><td>{fmt(p['bulk_knudsen'], 3)}</td>"
+                    f"<td>{fmt(p['n_one_minus_r'], 3)}</td><td>{fmt(f.get('factor'), 3)}</td>" + "".join(cells) + "</tr>")
+    table = ("<table><tr><th>point</th><th>r</th><th>sqrt(1 - r^2)</th><th>bulk Kn</th><th>N (1 - r)</th>"
+             f"<th>heat flux / Fourier ({html.escape(closures[0])})</th>"
+             + "".join(f"<th>{html.escape(c)}, Kn &lt; 0.1</th>" for c in closures) + "</tr>" + "".join(rows) + "</table>")
+    parts = [f"<h1>granscale regime map: {html.escape(os.path.basename(summary['study_file']))}</h1>",
+             f"<p>{len(points)} points of {html.escape(summary['sweep_entries'])}; each point is a whole paired study "
+             "(linked). The error of a closure in the hydrodynamic band (local Kn &lt; 0.1) against the "
+             "scale-separation parameters; error bars: the rms relative error of the particle data (the "
+             "resolution of the rms).</p>",
+             img(fig, "Regime map: rms relative difference continuum - particles over the points with local Kn "
+                      "< 0.1, per closure and quantity, against sqrt(1 - r^2) (the seed's scale-separation "
+                      "argument), the bulk Knudsen number and N (1 - r)."),
+             table, "<h2>Parameters</h2><pre>" + html.escape(read_parameters(directory)) + "</pre>"]
+    write_page(directory, "granscale regime map", parts)
+
+
 def headline(directory):
     """One line for the index page."""
     try:
@@ -583,6 +647,9 @@ def headline(directory):
     if summary.get("study") == "sweep":
         return (os.path.basename(summary["scene_file"]) + " sweep",
                 f"{summary['agreeing']} of {summary['compared']} comparisons agree")
+    if summary.get("study") == "regime_map":
+        return (os.path.basename(summary["study_file"]) + " regime map",
+                f"{len(summary['points'])} points of {summary['sweep_entries']}")
     if "study" in summary:
         verdicts = []
         for name, m in summary.get("continuum", {}).items():
@@ -615,9 +682,17 @@ def write_index(parent):
                 "<th>headline</th></tr>" + "".join(rows) + "</table></body></html>")
 
 
+def is_regime_map(directory):
+    try:
+        with open(os.path.join(directory, "summary.json")) as f:
+            return json.load(f).get("study") == "regime_map"
+    except (OSError, ValueError):
+        return False
+
+
 def main(directory):
     directory = os.path.abspath(directory)
-    if os.path.exists(os.path.join(directory, "study.h5")):
+    if os.path.exists(os.path.join(directory, "study.h5")) or is_regime_map(directory):
         study_report(directory)
     elif os.path.exists(os.path.join(directory, "output.h5")):
         sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

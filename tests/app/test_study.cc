@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <regex>
 
 namespace
@@ -43,6 +44,18 @@ namespace
     text = std::regex_replace(text, std::regex("set Transient = [0-9.e]+"), "set Transient = " + transient);
     text = std::regex_replace(text, std::regex("set Replicas = [0-9]+"), "set Replicas = " + std::to_string(replicas));
     return write_prm(name, text);
+  }
+
+  /// An elastic gas of 150 disks (7.5 per unit width on a width of 20) in a box of height 30 under
+  /// gravity g, between the floor and lid given (Kind and their entries), 4 replicas of 2500.
+  std::string elastic_gas(const std::string &g, const std::string &floor, const std::string &lid)
+  {
+    return "set Study = vibrated_bed\nsubsection Physics\n  set Restitution = 1\n  set Mass per width = 7.5\n"
+           "  set Height = 30\n  set Acceleration = " + g + "\n  subsection Floor\n    set Kind = " + floor +
+           "\n  end\n  subsection Lid\n    set Kind = " + lid + "\n  end\nend\nsubsection Particles\n"
+           "  set Width = 20\n  set Replicas = 4\n  subsection Run\n    set End time = 2500\n"
+           "    set Transient = 300\n    set Quiet = true\n  end\n  subsection Coarse graining\n"
+           "    set Widths = 1, 2\n  end\nend\nsubsection Continuum\n  set Closures = jenkins_richman\nend\n";
   }
 
   // An elastic bed on a thermal floor under an elastic lid is in equilibrium: T = T_w everywhere and
@@ -139,37 +152,7 @@ TEST_F(Study, EquilibriumBedAgreesExceptInTheWallLayer)
 // (2 % and 4 %).  Asserted: two-stream within 10 %, Maxwellian more than 30 % off, both walls.
 TEST_F(Study, TwoStreamWallLawsMatchTheParticlesAtTheirState)
 {
-  const std::string prm = R"(set Study = vibrated_bed
-subsection Physics
-  set Restitution = 1
-  set Mass per width = 7.5
-  set Height = 30
-  set Acceleration = 0.02
-  subsection Floor
-    set Kind = thermal
-    set Temperature = 2
-  end
-  subsection Lid
-    set Kind = flat
-    set Restitution = 0.5
-  end
-end
-subsection Particles
-  set Width = 20
-  set Replicas = 4
-  subsection Run
-    set End time = 2500
-    set Transient = 300
-    set Quiet = true
-  end
-  subsection Coarse graining
-    set Widths = 1, 2
-  end
-end
-subsection Continuum
-  set Closures = jenkins_richman
-end
-)";
+  const std::string prm = elastic_gas("0.02", "thermal\n    set Temperature = 2", "flat\n    set Restitution = 0.5");
   const auto r = run("study " + write_prm("lid.prm", prm) + " --no-report --output " + dir() + "lid");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("lid");
@@ -194,37 +177,7 @@ end
 // and, tighter, within 3 of its standard errors.
 TEST_F(Study, GasBetweenTwoThermalWallsObeysFourier)
 {
-  const std::string prm = R"(set Study = vibrated_bed
-subsection Physics
-  set Restitution = 1
-  set Mass per width = 7.5
-  set Height = 30
-  set Acceleration = 0.001
-  subsection Floor
-    set Kind = thermal
-    set Temperature = 1
-  end
-  subsection Lid
-    set Kind = thermal
-    set Temperature = 2
-  end
-end
-subsection Particles
-  set Width = 20
-  set Replicas = 4
-  subsection Run
-    set End time = 2500
-    set Transient = 300
-    set Quiet = true
-  end
-  subsection Coarse graining
-    set Widths = 1, 2
-  end
-end
-subsection Continuum
-  set Closures = jenkins_richman
-end
-)";
+  const std::string prm = elastic_gas("0.001", "thermal\n    set Temperature = 1", "thermal\n    set Temperature = 2");
   const auto r = run("study " + write_prm("fourier.prm", prm) + " --no-report --output " + dir() + "fourier");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("fourier");
@@ -1170,4 +1123,51 @@ TEST_F(Study, WalledGridFieldsKeepTheSumRulesAndReplay)
   const auto bad = run("run " + dlk + " --output " + dir() + "dlk_grid");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.stderr_text.find("Grid cell size"), std::string::npos) << bad.stderr_text;
+}
+
+// A regime map of the shipped bed in miniature: two restitutions, each a whole paired study in its
+// own directory; the map holds the hydrodynamic band's figures of every closure per point, the
+// scale-separation parameters, and a report; a point with the wrong number of values is refused.
+TEST_F(Study, RegimeMapRunsItsPointsAndCollectsTheBands)
+{
+  {
+    // one closure and no refinement study, to keep the test short
+    std::ifstream in(miniature("studies/vibrated_bed.prm", "vibrated_bed.prm", "600", "200", 2));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string base = std::regex_replace(text.str(), std::regex("set Closures = [a-z_, ]+"),
+                                          "set Closures = jenkins_richman\n  set Refinement levels = 0");
+    base = std::regex_replace(base, std::regex("set Boundary data = both"), "set Boundary data = model");
+    write_prm("vibrated_bed.prm", base);
+  }
+  const std::string map = write_prm("map.prm", R"(set Study = regime_map
+subsection Regime map
+  set Study file = vibrated_bed.prm
+  set Sweep entries = Physics/Restitution
+  set Points = 0.95; 0.8
+end
+)");
+  const auto r = run("study " + map + " --output " + dir() + "map");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("map");
+  EXPECT_EQ(s.get<std::string>("study"), "regime_map");
+  const auto p0 = s.get_child("points.point_000"), p1 = s.get_child("points.point_001");
+  EXPECT_DOUBLE_EQ(p0.get<double>("restitution"), 0.95);
+  EXPECT_DOUBLE_EQ(p1.get<double>("restitution"), 0.8);
+  EXPECT_NEAR(p1.get<double>("sqrt_one_minus_r2"), 0.6, 1e-12);
+  EXPECT_NEAR(p1.get<double>("n_one_minus_r"), 200 * 0.2, 1e-9);
+  EXPECT_GT(p0.get<double>("closures.jenkins_richman.density.compared_points"), 0);
+  EXPECT_GT(p0.get<double>("closures.jenkins_richman.density.rms_relative_difference"), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir() + "map/report.html"));
+  EXPECT_TRUE(std::filesystem::exists(dir() + "map/point_001/report.html"));
+  const std::string bad = write_prm("bad_map.prm", R"(set Study = regime_map
+subsection Regime map
+  set Study file = vibrated_bed.prm
+  set Sweep entries = Physics/Restitution, Physics/Inclination
+  set Points = 0.95 90; 0.8
+end
+)");
+  const auto refused = run("study " + bad + " --output " + dir() + "bad_map");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.stderr_text.find("Regime map/Points"), std::string::npos) << refused.stderr_text;
 }

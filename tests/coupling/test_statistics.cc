@@ -3,7 +3,9 @@
 // gasket (log 3 / log 2), a2 = 0 for Maxwellian velocities, and T_g(m) flat
 // (beta = 0) when velocities do not depend on position.
 #include "common/random.h"
+#include "common/statistics.h"
 #include "coupling/seed_statistics.h"
+#include "coupling/slab_moments.h"
 #include "coupling/statistics.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
@@ -412,4 +414,85 @@ TEST(Statistics, PairCountsWithWallsMatchBruteForce)
         EXPECT_EQ(c.pairs[b], brute[b]) << "dim " << dim << ", R = " << c.radii[b];
       EXPECT_EQ(c.normalisation, double(n) * (n - 1));
     }
+}
+
+// a2 per slab on synthetic Maxwellian data as sparse as a bed's dilute top: 40 slabs whose mean
+// occupancy per sample falls from 3 to 0.3 and whose temperature rises from 1 to 5 (each sample's
+// counts Poisson).  The Bessel-scaled velocities about the bins' sample means give a2 = 0 per slab
+// and pooled within their errors; the estimator without the scaling and without the minimum count
+// (the project's until now) is printed beside it: it is biased upward, most in the sparsest slabs,
+// as in the shipped bed's top (values of 4-12 there).
+TEST(SlabMoments, SparseMaxwellianSlabsHaveNoA2)
+{
+  const int bins = 40, samples = 40000;
+  RandomStream rng(21, 0x51abULL);
+  std::vector<double> moments, naive(std::size_t(bins) * 3, 0.0);
+  std::vector<PooledMoments> pooled;
+  std::vector<double> occupancy(bins), temperature(bins);
+  for (int b = 0; b < bins; ++b)
+    {
+      occupancy[b] = 3.0 * std::pow(0.1, b / double(bins - 1));
+      temperature[b] = 1.0 + 4.0 * b / (bins - 1);
+    }
+  for (int s = 0; s < samples; ++s)
+    {
+      std::vector<int> bin;
+      std::vector<Vec<2>> v;
+      for (int b = 0; b < bins; ++b)
+        {
+          // Poisson count by inversion
+          int k = 0;
+          double p = std::exp(-occupancy[b]), cdf = p;
+          const double u = rng.uniform();
+          while (u > cdf && k < 100)
+            {
+              ++k;
+              p *= occupancy[b] / k;
+              cdf += p;
+            }
+          const double sd = std::sqrt(temperature[b]);
+          Vec<2> mean{{0.0, 0.0}};
+          std::vector<Vec<2>> here;
+          for (int i = 0; i < k; ++i)
+            {
+              here.push_back(Vec<2>{{sd * rng.normal(), sd * rng.normal()}});
+              mean[0] += here.back()[0] / k;
+              mean[1] += here.back()[1] / k;
+              bin.push_back(b);
+              v.push_back(here.back());
+            }
+          for (const auto &x : here) // the old estimator: about the sample mean, unscaled, k >= 1
+            {
+              const double w2 = (x[0] - mean[0]) * (x[0] - mean[0]) + (x[1] - mean[1]) * (x[1] - mean[1]);
+              naive[std::size_t(b) * 3] += 1;
+              naive[std::size_t(b) * 3 + 1] += w2;
+              naive[std::size_t(b) * 3 + 2] += w2 * w2;
+            }
+        }
+      pooled.push_back(accumulate_slab_moments<2>(moments, bins, bin, v));
+    }
+  const auto a2 = slab_sonine_a2(moments, 2);
+  // standard error of a2 per slab for 2D Gaussian data, by the delta method: |w|^2 = X is exponential
+  // with mean mu, a2 = m2 / (2 m1^2) - 1, var = (var X^2 - 8 mu cov(X^2, X) + 16 mu^2 var X) / (4 mu^4 n)
+  // = (20 - 32 + 16) / (4 n) = 1 / n
+  double worst_z = 0;
+  for (int b = 0; b < bins; ++b)
+    {
+      const double n = moments[std::size_t(b) * 5];
+      const double se = 1.0 / std::sqrt(n);
+      worst_z = std::max(worst_z, std::abs(a2[b]) / se);
+      const double *m = &naive[std::size_t(b) * 3];
+      const double old = 2.0 * (m[2] / m[0]) / (4.0 * std::pow(m[1] / m[0], 2)) - 1.0;
+      if (b % 8 == 0 || b == bins - 1)
+        std::printf("[ measured ] slab %d (occupancy %.2f, T %.2f): a2 %.4f +- %.4f; without the scaling and the "
+                    "minimum count %.3f\n",
+                    b, occupancy[b], temperature[b], a2[b], se, old);
+      if (b == bins - 1)
+        EXPECT_GT(old, 0.5); // the old estimator's bias in the sparsest slab, for contrast
+    }
+  std::printf("[ measured ] largest |a2| / standard error over the slabs: %.2f\n", worst_z);
+  EXPECT_LT(worst_z, 4.0);
+  const auto [mean, error] = pooled_sonine_a2(pooled, 2);
+  std::printf("[ measured ] pooled a2 %.5f +- %.5f\n", mean, error);
+  EXPECT_LT(std::abs(mean), 4.0 * error);
 }
