@@ -103,8 +103,10 @@ namespace granscale::app
                         "without the mu term).");
       prm.declare_entry("Radial distribution", "henderson", Patterns::Selection("henderson|torquato"),
                         "Contact value chi(nu) of every closure.");
-      prm.declare_entry("Sonine a2", "cooling", Patterns::Selection("cooling|white_noise|zero"),
-                        "The a2 of the sonine closures.");
+      prm.declare_entry("Sonine a2", "cooling", Patterns::Selection("cooling|white_noise|zero|measured"),
+                        "The a2 of the sonine closures: van Noije-Ernst of the cooling state, under white noise "
+                        "(a driven gas), zero, or measured: the particles' pooled a2 of this study's runs (a "
+                        "diagnostic, not a prediction: the closure is then fed what it should predict).");
       prm.declare_entry("Boundary data", "model", Patterns::Selection("model|measured|both"),
                         "model: the wall laws of docs/models.md; measured: the floor's energy flux into the gas is "
                         "the one measured in the particle run; both: one solve of each per closure.");
@@ -713,9 +715,17 @@ namespace granscale::app
     }
 
     /// Everything after the particle runs: combine, solve, compare, write (rank 0 only).
-    void analyse(const Study &st)
+    void analyse(const Study &given)
     {
-      const Combined c = combine(st);
+      const Combined c = combine(given);
+      Study st = given;
+      {
+        // Sonine a2 = measured: the particles' pooled a2 (replica mean) in every closure that asks for it
+        const double a2 = replica_scalar(c, "slab_sonine_a2").first;
+        for (auto &run : st.closures)
+          if (run.settings.closure.a2 == continuum::SonineA2::measured)
+            run.settings.closure.measured_a2 = a2;
+      }
       const auto &widths = st.particles.cg_widths;
       const std::size_t cw =
         std::find(widths.begin(), widths.end(), st.comparison_width) - widths.begin();

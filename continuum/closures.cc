@@ -34,7 +34,9 @@ namespace granscale::continuum
       return SonineA2::white_noise;
     if (name == "zero")
       return SonineA2::zero;
-    throw std::invalid_argument("unknown a2 model '" + name + "' (allowed: cooling|white_noise|zero)");
+    if (name == "measured")
+      return SonineA2::measured;
+    throw std::invalid_argument("unknown a2 model '" + name + "' (allowed: cooling|white_noise|zero|measured)");
   }
 
   std::string name(ClosureKind kind) { return kind == ClosureKind::jenkins_richman ? "jenkins_richman" : "sonine"; }
@@ -66,6 +68,10 @@ namespace granscale::continuum
           return kinetic_theory::sonine_a2_white_noise(s.dimension, s.restitution);
         case SonineA2::zero:
           return 0.0;
+        case SonineA2::measured:
+          if (!std::isfinite(s.measured_a2))
+            throw std::invalid_argument("Sonine a2 = measured needs the measured value (a paired study provides it)");
+          return s.measured_a2;
       }
     return 0.0;
   }

@@ -40,7 +40,8 @@ namespace granscale::continuum
   {
     cooling,     ///< van Noije-Ernst a2 of the homogeneous cooling state
     white_noise, ///< van Noije-Ernst a2 under white-noise driving
-    zero         ///< Maxwellian: a2 = 0
+    zero,        ///< Maxwellian: a2 = 0
+    measured     ///< ClosureSettings::measured_a2 (a study feeds the particles' pooled a2: a diagnostic)
   };
 
   struct ClosureSettings
@@ -53,6 +54,8 @@ namespace granscale::continuum
     double diameter = 1.0;
     /// Sonine closure: include the mu grad n heat flux (false: Fourier only).
     bool heat_flux_mu = true;
+    /// The a2 of SonineA2::measured.
+    double measured_a2 = std::numeric_limits<double>::quiet_NaN();
   };
 
   ClosureKind closure_kind_from_name(const std::string &name);

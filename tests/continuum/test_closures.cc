@@ -272,3 +272,18 @@ TEST(WallLaws, VibratingWallLimitAndDerivative)
   const double fd = (vibrating_wall_energy_per_hit(0.7 + h, 0.8, 1.3) - vibrating_wall_energy_per_hit(0.7 - h, 0.8, 1.3)) / (2 * h);
   EXPECT_NEAR(d.d[0], fd, 1e-7);
 }
+
+// Sonine a2 = measured: the closure takes the value it is given (a study's particles' a2), and
+// refuses to run without one; Jenkins-Richman stays Maxwellian.
+TEST(Closures, MeasuredA2IsTheValueGiven)
+{
+  ClosureSettings s;
+  s.kind = ClosureKind::sonine;
+  s.a2 = SonineA2::measured;
+  EXPECT_THROW(sonine_a2(s), std::invalid_argument);
+  s.measured_a2 = 0.335;
+  EXPECT_EQ(sonine_a2(s), 0.335);
+  s.kind = ClosureKind::jenkins_richman;
+  EXPECT_EQ(sonine_a2(s), 0.0);
+  EXPECT_EQ(sonine_a2_from_name("measured"), SonineA2::measured);
+}
