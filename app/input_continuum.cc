@@ -170,7 +170,9 @@ namespace granscale::app
     /// How the gas's state at a wall enters the wall laws: one entry for beds and channels.
     void declare_wall_law(ParameterHandler &prm)
     {
-      prm.declare_entry("Wall law", "two_stream", Patterns::Selection("maxwellian|two_stream"),
+      prm.declare_entry("Wall law", continuum::name(continuum::WallModel{}.level),
+                        Patterns::Selection(continuum::name(continuum::WallModel::Level::maxwellian) + "|" +
+                                            continuum::name(continuum::WallModel::Level::two_stream)),
                         "How the gas's state at a wall enters the wall laws (docs/models.md, Wall laws): "
                         "two_stream, the local n and T are the mixture of the arriving half-Maxwellian and the "
                         "stream the wall's rule returns (thermal, stochastic and smooth flat walls; the "

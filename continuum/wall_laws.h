@@ -60,7 +60,7 @@ namespace granscale::continuum
       maxwellian,
       two_stream
     };
-    Level level = Level::maxwellian;
+    Level level = Level::two_stream; ///< the default of every parameter file's `Wall law` too
   };
 
   WallModel::Level wall_law_level_from_name(const std::string &name);

@@ -229,7 +229,14 @@ TEST(WallLaws, LimitsAndBookkeeping)
   WallModel w;
   w.kind = WallModel::Kind::thermal;
   w.temperature = T;
+  // the two-stream level reduces to the Maxwellian one where the wall returns what arrives
   EXPECT_NEAR(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, 0.0, 1e-15); // T_w = T: no flux
+  WallModel elastic;
+  elastic.restitution = 1.0;
+  EXPECT_EQ(wall_fluxes(elastic, 2, 1.0, p, T, 0.0).energy_into_gas, 0.0);
+  // the Maxwellian level's formulas
+  w.level = elastic.level = WallModel::Level::maxwellian;
+  EXPECT_NEAR(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, 0.0, 1e-15);
   w.temperature = 3.0;
   EXPECT_NEAR(wall_fluxes(w, 2, 1.0, p, T, 0.0).energy_into_gas, rate * 1.5 * (3.0 - T), 1e-14);
   w.kind = WallModel::Kind::flat;

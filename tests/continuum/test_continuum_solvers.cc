@@ -315,6 +315,7 @@ TEST(SteadyOneD, StressMatrix)
 TEST(SteadyOneD, UnderResolvedSurfaceIsReported)
 {
   Steady1dSettings s = stress_case(false, 0.93, 0.2, 1.0);
+  s.top.level = WallModel::Level::maxwellian; // the case was found with the Maxwellian-level lid
   s.continuation = "restitution";
   const Steady1dSolution coarse = solve_steady_1d(s);
   ASSERT_TRUE(coarse.converged) << coarse.message;

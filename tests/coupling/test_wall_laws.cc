@@ -5,7 +5,10 @@
 // arriving particle of the momentum taken along the wall and of the fluctuation energy given to
 // the gas are held against the law's traction / F and energy flux / F (F the hit rate).  Every
 // case must agree within 2 % of the measured value or 4 standard errors of it, whichever is
-// larger (the acceptance); the figures are printed.
+// larger (the acceptance); the figures are printed.  The arrivals here are a Maxwellian
+// at the T given, which is what the Maxwellian level of the laws takes; the two-stream level reads
+// a local T that mixes arrivals and returns, and is held against the particles' own wall state in
+// Study.TwoStreamWallLawsMatchTheParticlesAtTheirState.
 #include "common/random.h"
 #include "continuum/dual.h"
 #include "continuum/wall_laws.h"
@@ -61,8 +64,9 @@ namespace
   }
 
   /// The 2 % / 4 standard errors acceptance, with the figures printed.
-  void expect_law_matches(const std::string &label, const WallModel &model, double T, double slip, const Measured &m)
+  void expect_law_matches(const std::string &label, WallModel model, double T, double slip, const Measured &m)
   {
+    model.level = WallModel::Level::maxwellian; // the arrivals are a Maxwellian at T
     const double p = 0.37; // any contact pressure: the laws are per hit
     const double rate = p / T * std::sqrt(T / (2.0 * M_PI));
     const auto f = continuum::wall_fluxes(model, 2, 1.0, p, T, slip);
