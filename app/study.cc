@@ -635,10 +635,13 @@ namespace granscale::app
       const std::vector<double> &y = c.local.front().y;
       JsonObject out;
       bool particles_written = false;
+      std::vector<std::string> done; // each closure family once (a _measured run shares its closure)
       for (const auto &run : st.closures)
         {
-          if (run.measured)
-            continue; // the same closure as its wall-law run
+          const std::string family = run.measured ? run.name.substr(0, run.name.size() - 9) : run.name;
+          if (std::find(done.begin(), done.end(), family) != done.end())
+            continue;
+          done.push_back(family);
           std::vector<std::vector<double>> q, fourier, mu_part, D, cooling, p, eos, shear, newton;
           for (std::size_t k = 0; k < c.local.size(); ++k)
             {
@@ -665,7 +668,7 @@ namespace granscale::app
               write_series(h5, "/particles/dissipation", studies::combine_replicas(D, no_errors(D)));
               particles_written = true;
             }
-          const std::string g = "/local/" + run.name + "/";
+          const std::string g = "/local/" + family + "/";
           write_series(h5, g + "fourier_flux", studies::combine_replicas(fourier, no_errors(fourier)));
           write_series(h5, g + "fourier_mu_part", studies::combine_replicas(mu_part, no_errors(mu_part)));
           write_series(h5, g + "cooling_term", studies::combine_replicas(cooling, no_errors(cooling)));
@@ -709,7 +712,7 @@ namespace granscale::app
               j.set("bands", bands);
               tests.set(test, j);
             }
-          out.set(run.name, tests);
+          out.set(family, tests);
         }
       return out;
     }
