@@ -343,6 +343,7 @@ namespace granscale::app
     {
       std::vector<double> y;
       studies::Series density, temperature, pressure, pressure_yy, velocity, shear_stress;
+      studies::Series collisional_share; ///< C_yy / (K_yy + C_yy): the collisional part of the normal stress
     };
 
     struct Combined
@@ -392,7 +393,7 @@ namespace granscale::app
       {
         std::vector<std::vector<double>> v, e;
       };
-      std::vector<std::array<Sets, 6>> sets(widths.size());
+      std::vector<std::array<Sets, 7>> sets(widths.size());
       Sets a2, flat;
       for (int k = 0; k < st.replicas; ++k)
         {
@@ -407,7 +408,7 @@ namespace granscale::app
             {
               const std::string g = "/coarse_grained/w" + std::to_string(w) + "/";
               if (k == 0)
-                c.widths.push_back(Fields{h5.read(g + "y"), {}, {}, {}, {}, {}, {}});
+                c.widths.push_back(Fields{h5.read(g + "y"), {}, {}, {}, {}, {}, {}, {}});
               auto &s = sets[w];
               s[0].v.push_back(h5.read(g + "density"));
               s[0].e.push_back(h5.read(g + "density_error"));
@@ -418,6 +419,15 @@ namespace granscale::app
               const auto K = h5.read(g + "kinetic_stress"), C = h5.read(g + "collisional_stress");
               const auto Ke = h5.read(g + "kinetic_stress_error"), Ce = h5.read(g + "collisional_stress_error");
               s[3].v.push_back(add(component(K, 4, 3), component(C, 4, 3)));
+              {
+                const auto kyy = component(K, 4, 3), cyy = component(C, 4, 3);
+                std::vector<double> share(kyy.size(), nan);
+                for (std::size_t i = 0; i < share.size(); ++i)
+                  if (kyy[i] + cyy[i] > 0)
+                    share[i] = cyy[i] / (kyy[i] + cyy[i]);
+                s[6].v.push_back(share);
+                s[6].e.push_back(std::vector<double>(share.size(), nan)); // the replicas' scatter
+              }
               s[3].e.push_back(in_quadrature(component(Ke, 4, 3), component(Ce, 4, 3)));
               s[4].v.push_back(component(h5.read(g + "velocity"), 2, 0));
               s[4].e.push_back(component(h5.read(g + "velocity_error"), 2, 0));
@@ -458,6 +468,7 @@ namespace granscale::app
           f.pressure_yy = studies::combine_replicas(s[3].v, s[3].e);
           f.velocity = studies::combine_replicas(s[4].v, s[4].e);
           f.shear_stress = studies::combine_replicas(s[5].v, s[5].e);
+          f.collisional_share = studies::combine_replicas(s[6].v, s[6].e);
         }
       c.sonine_a2 = studies::combine_replicas(a2.v, a2.e);
       c.flatness = studies::combine_replicas(flat.v, flat.e);
@@ -781,6 +792,7 @@ namespace granscale::app
         2, st.particles.diameter, f.y, f.density.mean, f.temperature.mean,
         st.channel ? f.velocity.mean : std::vector<double>{}, st.comparison_width);
       h5.write("/particles/knudsen", knudsen);
+      write_series(h5, "/particles/collisional_share", f.collisional_share);
       h5.write("/particles/profile_y", c.profile_y);
       write_series(h5, "/particles/sonine_a2", c.sonine_a2);
       write_series(h5, "/particles/flatness_x", c.flatness);
@@ -914,6 +926,9 @@ namespace granscale::app
           if (use[i] && std::isfinite(knudsen[i]))
             kn_max = std::max(kn_max, knudsen[i]);
         summary.set("particle_knudsen_max_compared", kn_max);
+        // where the collisional part of the normal stress crosses one half (the seed's collisional
+        // against ballistic transport; its flat channel's critical height near 6 sigma)
+        summary.set("particle_collisional_share_crossings", studies::crossings(f.y, f.collisional_share.mean, 0.5, use));
         const auto a2 = replica_scalar(c, "slab_sonine_a2");
         summary.set("particle_sonine_a2", estimate(a2.first, a2.second));
       }
@@ -972,6 +987,14 @@ namespace granscale::app
             h5.write(g + "velocity", sol.u);
           h5.write(g + "knudsen",
                    studies::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T, st.channel ? sol.u : std::vector<double>{}));
+          {
+            std::vector<double> share(sol.y.size(), nan);
+            for (std::size_t i = 0; i < share.size(); ++i)
+              if (sol.p[i] > 0)
+                share[i] = 1.0 - sol.n[i] * sol.T[i] / sol.p[i];
+            h5.write(g + "collisional_share", share);
+            m.set("collisional_share_crossings", studies::crossings(y, share, 0.5));
+          }
           const ModelOnParticles mp = smooth_model(st, sol, f.y, st.comparison_width);
           h5.write(g + "smoothed/density", mp.density);
           h5.write(g + "smoothed/temperature", mp.temperature);

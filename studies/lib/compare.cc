@@ -246,6 +246,28 @@ namespace granscale::studies
     return kn;
   }
 
+  std::vector<double> crossings(const std::vector<double> &y, const std::vector<double> &f, double level,
+                                const std::vector<bool> &use)
+  {
+    if (f.size() != y.size() || (!use.empty() && use.size() != y.size()))
+      throw std::invalid_argument("crossings: profiles differ in length");
+    std::vector<double> out;
+    std::size_t previous = y.size();
+    for (std::size_t i = 0; i < y.size(); ++i)
+      {
+        if (!(use.empty() || use[i]) || !std::isfinite(f[i]))
+          continue;
+        if (previous < y.size())
+          {
+            const double a = f[previous] - level, b = f[i] - level;
+            if ((a < 0) != (b < 0) && a != b)
+              out.push_back(y[previous] + (y[i] - y[previous]) * a / (a - b));
+          }
+        previous = i;
+      }
+    return out;
+  }
+
   double rms_relative_difference(const std::vector<double> &a, const std::vector<double> &reference,
                                  const std::vector<bool> &use)
   {

@@ -93,6 +93,11 @@ namespace granscale::studies
                               double threshold, const std::vector<bool> &use, const std::vector<double> &knudsen,
                               KnudsenBand band);
 
+  /// The heights at which f crosses `level` between consecutive points where `use` holds (all if
+  /// empty) and f is finite, by linear interpolation, in increasing order.
+  std::vector<double> crossings(const std::vector<double> &y, const std::vector<double> &f, double level,
+                                const std::vector<bool> &use = {});
+
   /// Relative root-mean-square difference of two profiles over the points where `use` holds.
   double rms_relative_difference(const std::vector<double> &a, const std::vector<double> &reference,
                                  const std::vector<bool> &use = {});

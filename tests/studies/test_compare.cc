@@ -255,3 +255,16 @@ TEST(LocalTerms, LeastSquaresFactor)
   EXPECT_NEAR(f.error, 0.01 * std::sqrt(5.0 / 3.0) / 2.0, 1e-12); // scatter of -1.5..1.5 steps of 0.01
   EXPECT_EQ(f.points, 20);
 }
+
+// Crossings of a level: linear interpolation between the points that straddle it, points left out
+// by `use` or not finite skipped.
+TEST(Compare, CrossingsOfALevel)
+{
+  const std::vector<double> y = {0, 1, 2, 3, 4, 5};
+  const std::vector<double> f = {0.9, 0.7, 0.4, std::numeric_limits<double>::quiet_NaN(), 0.2, 0.6};
+  const auto c = crossings(y, f, 0.5);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_NEAR(c[0], 1.0 + 0.2 / 0.3, 1e-12);
+  EXPECT_NEAR(c[1], 4.0 + 0.3 / 0.4, 1e-12);
+  EXPECT_TRUE(crossings(y, f, 0.5, {true, true, false, false, false, false}).empty());
+}
