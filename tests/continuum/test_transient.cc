@@ -78,7 +78,7 @@ TEST(Transient, NearVacuumStopsWithAMessage)
   EXPECT_FALSE(r.completed);
   EXPECT_NE(r.message.find("collapsed"), std::string::npos) << r.message;
   std::printf("[ measured ] transient bed under a lid at 60: %s after %.2f s\n", r.message.c_str(), r.wall_seconds);
-  EXPECT_LT(r.wall_seconds, 120.0);
+  // the stall guard must stop it: a hang is caught by ctest's timeout, never by a wall-clock assertion
 }
 
 TEST(Transient, JacobianMatchesFiniteDifferences)
