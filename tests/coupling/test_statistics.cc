@@ -488,7 +488,9 @@ TEST(SlabMoments, SparseMaxwellianSlabsHaveNoA2)
                     "minimum count %.3f\n",
                     b, occupancy[b], temperature[b], a2[b], se, old);
       if (b == bins - 1)
-        EXPECT_GT(old, 0.5); // the old estimator's bias in the sparsest slab, for contrast
+        {
+          EXPECT_GT(old, 0.5); // the old estimator's bias in the sparsest slab, for contrast
+        }
     }
   std::printf("[ measured ] largest |a2| / standard error over the slabs: %.2f\n", worst_z);
   EXPECT_LT(worst_z, 4.0);
