@@ -10,6 +10,7 @@
 #include "common/hdf5_file.h"
 #include "common/json.h"
 #include "continuum/steady_1d.h"
+#include "coupling/wall_pairing.h"
 #include "particles/walled_scene.h"
 #include "studies/lib/compare.h"
 #include "studies/lib/local_terms.h"
@@ -154,28 +155,6 @@ namespace granscale::app
       double comparison_width = 0, threshold = 3, minimum_solid_fraction = 1e-3, failing_fraction = 0.01;
     };
 
-    particles::Wall particle_wall(const continuum::WallModel &m)
-    {
-      using particles::Wall;
-      using K = continuum::WallModel::Kind;
-      switch (m.kind)
-        {
-          case K::thermal:
-            return Wall::thermal(m.temperature);
-          case K::stochastic:
-            return Wall::thermal(particles::stochastic_wall_temperature(m.amplitude, m.frequency));
-          case K::vibrating:
-            return Wall::vibrating(Wall::Kind::vibrating, m.restitution, m.amplitude, m.frequency);
-          case K::flat:
-            return Wall::flat(m.restitution, m.tangential);
-          case K::open:
-            return Wall::flat(1.0); // a specular lid out of reach
-          case K::bumpy:
-            return Wall::bumpy(m.restitution, m.bump_diameter, m.bump_spacing);
-        }
-      return Wall{};
-    }
-
     Study parse_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir)
     {
       const StudyCheck check{file};
@@ -215,8 +194,8 @@ namespace granscale::app
       const double phi = inclination * M_PI / 180.0;
       p.gravity = st.channel ? g * std::cos(phi) : g * std::sin(phi);
       p.gravity_along = st.channel ? g * std::sin(phi) : 0.0;
-      p.bottom = particle_wall(c.bottom);
-      p.top = particle_wall(c.top);
+      p.bottom = coupling::particle_wall(c.bottom);
+      p.top = coupling::particle_wall(c.top);
       prm.enter_subsection("Particles");
       const std::string width_entry = st.channel ? "Length" : "Width";
       p.width = check.positive(prm, "Particles/", width_entry);

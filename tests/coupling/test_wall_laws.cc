@@ -1,5 +1,6 @@
 // The continuum's wall laws (continuum/wall_laws.h) against Monte Carlo runs of the particle
-// engine's own wall code (particles/walls.h: plane_bounce, time_to_fixed_disk, bump_bounce, the
+// engine's own wall code, each at the particle wall the studies pair with it
+// (coupling/wall_pairing.h) (particles/walls.h: plane_bounce, time_to_fixed_disk, bump_bounce, the
 // functions the engine calls): arriving particles are drawn from the flux-weighted half of a
 // Maxwellian at T about the slip u_s, each meets the wall as in the engine, and the means per
 // arriving particle of the momentum taken along the wall and of the fluctuation energy given to
@@ -12,6 +13,7 @@
 #include "common/random.h"
 #include "continuum/dual.h"
 #include "continuum/wall_laws.h"
+#include "coupling/wall_pairing.h"
 #include "particles/walls.h"
 
 #include <gtest/gtest.h>
@@ -135,12 +137,12 @@ TEST(WallLawsAgainstTheEngine, BumpyFloor)
       for (double T : {1.0, 10.0, 90.0})
         for (double slip : {0.1, 2.0, 11.6})
           {
-            const Wall wall = Wall::bumpy(r, g.diameter, g.spacing);
             WallModel model;
             model.kind = WallModel::Kind::bumpy;
             model.restitution = r;
             model.bump_diameter = g.diameter;
             model.bump_spacing = g.spacing;
+            const Wall wall = coupling::particle_wall(model);
             RandomStream place(7, 0x5151ULL);
             const Measured m = monte_carlo(T, slip, 200000, 11, [&](const Vec<2> &v, int) {
               return meet_bumps(wall, 1.0, v, g.spacing * place.uniform());
@@ -161,11 +163,11 @@ TEST(WallLawsAgainstTheEngine, FlatWall)
     for (double rt : {1.0, 0.5})
       for (double slip : {0.0, 1.5})
         {
-          const Wall wall = Wall::flat(r, rt);
           WallModel model;
           model.kind = WallModel::Kind::flat;
           model.restitution = r;
           model.tangential = rt;
+          const Wall wall = coupling::particle_wall(model);
           const double T = 1.7;
           const Measured m = monte_carlo(T, slip, 400000, 12, [&](const Vec<2> &v, int k) {
             return particles::plane_bounce(wall, 1, +1, v, 0, k, 0, false, 0.0);
@@ -182,10 +184,10 @@ TEST(WallLawsAgainstTheEngine, ThermalAndStochasticWalls)
     for (double slip : {0.0, 1.5})
       {
         const double T = 1.2;
-        const Wall wall = Wall::thermal(t_w);
         WallModel model;
         model.kind = WallModel::Kind::thermal;
         model.temperature = t_w;
+        const Wall wall = coupling::particle_wall(model);
         const Measured m = monte_carlo(T, slip, 400000, 13, [&](const Vec<2> &v, int k) {
           return particles::plane_bounce(wall, 1, +1, v, 99, k, 0, false, 0.0);
         });
@@ -196,7 +198,9 @@ TEST(WallLawsAgainstTheEngine, ThermalAndStochasticWalls)
   stochastic.kind = WallModel::Kind::stochastic;
   stochastic.amplitude = A;
   stochastic.frequency = w;
-  const Wall wall = Wall::thermal(particles::stochastic_wall_temperature(A, w));
+  const Wall wall = coupling::particle_wall(stochastic);
+  EXPECT_EQ(wall.kind, Wall::Kind::thermal);
+  EXPECT_NEAR(wall.temperature, 0.72, 1e-12);
   const Measured m = monte_carlo(2.0, 0.0, 400000, 14, [&](const Vec<2> &v, int k) {
     return particles::plane_bounce(wall, 1, +1, v, 5, k, 0, false, 0.0);
   });
@@ -211,12 +215,12 @@ TEST(WallLawsAgainstTheEngine, VibratingFloor)
     for (double V_over_c : {0.1, 1.0, 3.0})
       {
         const double T = 1.3, w = 10.0, A = V_over_c * std::sqrt(T) / w;
-        const Wall wall = Wall::vibrating(Wall::Kind::vibrating, r, A, w);
         WallModel model;
         model.kind = WallModel::Kind::vibrating;
         model.restitution = r;
         model.amplitude = A;
         model.frequency = w;
+        const Wall wall = coupling::particle_wall(model);
         RandomStream phase(3, 0x1234ULL);
         const Measured m = monte_carlo(T, 0.0, 400000, 15, [&](const Vec<2> &v, int k) {
           return particles::plane_bounce(wall, 1, +1, v, 0, k, 0, false, 2.0 * M_PI * phase.uniform() / w);

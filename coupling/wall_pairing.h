@@ -1,0 +1,37 @@
+// The translation between a continuum wall model (continuum/wall_laws.h) and
+// the particle wall whose rule it averages (particles/walls.h), written once:
+// the paired studies build their particle scenes' walls through it, and the
+// wall laws' Monte Carlo tests hold each law against the wall it returns.
+// Header only, no deal.II.
+#pragma once
+
+#include "continuum/wall_laws.h"
+#include "particles/walls.h"
+
+namespace granscale::coupling
+{
+  /// The particle wall of a continuum wall model.  The stochastic floor is a thermal wall at
+  /// (A w)^2 / 2; an open top is a specular lid (out of reach, its hits counted); the vibrating
+  /// floor is the seed's zero-amplitude rule (a study may replace it by the moving floor or its
+  /// limit rule, which have no law of their own yet).
+  inline particles::Wall particle_wall(const continuum::WallModel &m)
+  {
+    using particles::Wall;
+    using K = continuum::WallModel::Kind;
+    switch (m.kind)
+      {
+        case K::thermal:
+        case K::stochastic:
+          return Wall::thermal(continuum::wall_temperature(m));
+        case K::vibrating:
+          return Wall::vibrating(Wall::Kind::vibrating, m.restitution, m.amplitude, m.frequency);
+        case K::flat:
+          return Wall::flat(m.restitution, m.tangential);
+        case K::open:
+          return Wall::flat(1.0);
+        case K::bumpy:
+          return Wall::bumpy(m.restitution, m.bump_diameter, m.bump_spacing);
+      }
+    return Wall{};
+  }
+} // namespace granscale::coupling
