@@ -30,6 +30,12 @@ namespace granscale::app::study_detail
     return o.str();
   }
 
+  /// A study file's bad entry: one line naming the file and the entry (exit code 2).
+  [[noreturn]] inline void fail_entry(const std::string &file, const std::string &entry, const std::string &what)
+  {
+    throw InputError(file + ": entry '" + entry + "' " + what);
+  }
+
   /// The non-empty, trimmed items of a `separator`-separated list.
   inline std::vector<std::string> split(const std::string &s, char separator)
   {

@@ -42,14 +42,10 @@ namespace granscale::app
       RegimeMap m;
       m.file = file;
       m.dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
-      const auto fail = [&](const std::string &entry, const std::string &what) {
-        throw InputError(file + ": entry '" + entry + "' " + what);
-      };
+      const auto fail = [&](const std::string &entry, const std::string &what) { fail_entry(file, entry, what); };
       prm.enter_subsection("Regime map");
       std::string base = prm.get("Study file");
       m.entries = split(prm.get("Sweep entries"), ',');
-      for (auto &e : m.entries)
-        e = dealii::Utilities::trim(e);
       for (const auto &point : split(prm.get("Points"), ';'))
         {
           std::vector<std::string> values;

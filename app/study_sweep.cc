@@ -53,9 +53,7 @@ namespace granscale::app
       Sweep sw;
       sw.file = file;
       sw.dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
-      const auto fail = [&](const std::string &entry, const std::string &what) {
-        throw InputError(file + ": entry '" + entry + "' " + what);
-      };
+      const auto fail = [&](const std::string &entry, const std::string &what) { fail_entry(file, entry, what); };
       prm.enter_subsection("Scene");
       std::string scene = prm.get("Parameter file");
       sw.entry = trim(prm.get("Sweep entry"));
