@@ -9,8 +9,8 @@
 #include "coupling/grid_observer.h"
 #include "coupling/seed_statistics.h"
 #include "coupling/slab_observer.h"
-#include "particles/field_output.h"
-#include "particles/walled_scene.h"
+#include "scenes/field_output.h"
+#include "scenes/walled_scene.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -91,14 +91,14 @@ namespace granscale::app
     }
 
     /// The periodic side of a walled log's box (its cross-section is width^(d-1)).
-    double walled_width(const particles::EventLogHeader &h)
+    double walled_width(const scenes::EventLogHeader &h)
     {
       return h.dim == 2 ? h.cross_section : std::sqrt(h.cross_section);
     }
 
     template <int dim>
-    void coarse_grain_grid(const coupling::EventLog &log, const particles::EventLogHeader &h,
-                           const particles::WalledSceneSettings &s, int cells, Hdf5File &out)
+    void coarse_grain_grid(const coupling::EventLog &log, const scenes::EventLogHeader &h,
+                           const scenes::WalledSceneSettings &s, int cells, Hdf5File &out)
     {
       coupling::GridGeometry g;
       g.dim = dim;
@@ -120,12 +120,12 @@ namespace granscale::app
           coupling::replay_window<dim>(log, windows - 1, last);
           last.bins().add_weight(log.duration(windows - 1));
         }
-      particles::write_grid_fields(out, bins_of(blocks), &last.bins(), s.cg_kernel, s.cg_widths, h.height);
+      scenes::write_grid_fields(out, bins_of(blocks), &last.bins(), s.cg_kernel, s.cg_widths, h.height);
     }
 
     template <int dim>
     std::vector<std::unique_ptr<coupling::SlabObserver<dim>>>
-    replay(const coupling::EventLog &log, const particles::EventLogHeader &h, const particles::WalledSceneSettings &s)
+    replay(const coupling::EventLog &log, const scenes::EventLogHeader &h, const scenes::WalledSceneSettings &s)
     {
       const coupling::SlabGeometry g =
         coupling::walled_slab_geometry(dim, h.height, h.cross_section, h.diameter, s.cg_widths,
@@ -138,11 +138,11 @@ namespace granscale::app
     }
 
     template <int dim>
-    void coarse_grain(const coupling::EventLog &log, const particles::EventLogHeader &h,
-                      const particles::WalledSceneSettings &s, Hdf5File &out)
+    void coarse_grain(const coupling::EventLog &log, const scenes::EventLogHeader &h,
+                      const scenes::WalledSceneSettings &s, Hdf5File &out)
     {
       const auto blocks = replay<dim>(log, h, s);
-      particles::write_slab_fields(out, bins_of(blocks), s.cg_kernel, s.cg_widths);
+      scenes::write_slab_fields(out, bins_of(blocks), s.cg_kernel, s.cg_widths);
       if constexpr (dim >= 2)
         if (s.cg_grid > 0)
           {
@@ -153,7 +153,7 @@ namespace granscale::app
             for (int b = 0; b < s.cg_blocks; ++b)
               grids.push_back(std::make_unique<coupling::GridWallObserver<dim>>(g, h.diameter, dim - 1));
             replay_into_blocks<dim>(log, grids);
-            particles::write_grid_fields(out, bins_of(grids), nullptr, s.cg_kernel, s.cg_widths, walled_width(h));
+            scenes::write_grid_fields(out, bins_of(grids), nullptr, s.cg_kernel, s.cg_widths, walled_width(h));
           }
     }
     /// A path from the parameter file, relative to the file's directory unless absolute.
@@ -181,13 +181,13 @@ namespace granscale::app
             paths.push_back(entry.path().string());
         }
       std::sort(paths.begin(), paths.end());
-      std::vector<particles::Snapshot> snapshots;
+      std::vector<scenes::Snapshot> snapshots;
       for (const auto &path : paths)
         {
-          particles::Snapshot snap;
+          scenes::Snapshot snap;
           try
             {
-              snap = particles::read_snapshot(path);
+              snap = scenes::read_snapshot(path);
             }
           catch (const std::runtime_error &e)
             {
@@ -199,7 +199,7 @@ namespace granscale::app
       if (snapshots.empty())
         throw InputError(file + ": entry 'Snapshots': no snapshot in " + directory + " at or after 'First time' = " +
                          std::to_string(first_time));
-      const particles::Snapshot &first = snapshots.front();
+      const scenes::Snapshot &first = snapshots.front();
       const int dim = first.dim;
       bool walls = false;
       int walled_axis = -1;
@@ -272,7 +272,7 @@ namespace granscale::app
         all[i] = i;
       coupling::Datasets datasets;
       statistics.evaluate(all, j, &datasets);
-      particles::write_datasets(out, datasets);
+      scenes::write_datasets(out, datasets);
       j.set("snapshots", std::int64_t(snapshots.size()));
       j.set("snapshots_directory", directory);
     }
@@ -291,7 +291,7 @@ namespace granscale::app
     ParameterHandler prm;
     declare_cg(prm);
     read_parameter_file(file, prm, "granscale cg-params");
-    particles::WalledSceneSettings s;
+    scenes::WalledSceneSettings s;
     parse_slab_coarse_graining_section(prm, file, s);
     const std::string log_file = relative_to(file, prm.get("Event log"));
     const std::string snapshot_dir = relative_to(file, prm.get("Snapshots"));
@@ -301,12 +301,12 @@ namespace granscale::app
       throw InputError(file + ": entry 'Event log' names no file (" + log_file + ")");
     if (!log_file.empty() && s.cg_widths.empty())
       throw InputError(file + ": entry 'Coarse graining/Widths' must list at least one width");
-    particles::EventLogHeader h;
+    scenes::EventLogHeader h;
     coupling::EventLog log;
     if (!log_file.empty())
       try
         {
-          log = particles::read_event_log(log_file, h);
+          log = scenes::read_event_log(log_file, h);
         }
       catch (const std::runtime_error &e)
         {

@@ -6,10 +6,10 @@
 #include "app/scene_parameters.h"
 
 #include "common/files.h"
-#include "particles/homogeneous_scene.h"
+#include "scenes/homogeneous_scene.h"
 #include "particles/initial_state.h"
-#include "particles/double_well.h"
-#include "particles/walled_scene.h"
+#include "scenes/double_well.h"
+#include "scenes/walled_scene.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -369,7 +369,7 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
-    void parse_walled_particles(ParameterHandler &prm, const Checker &check, particles::WalledSceneSettings &s)
+    void parse_walled_particles(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
     {
       prm.enter_subsection("Particles");
       s.n = prm.get_integer("Number of particles");
@@ -384,7 +384,7 @@ namespace granscale::app
       check.positive("Particles/Initial temperature", s.initial_temperature);
     }
 
-    void parse_slab_cg(ParameterHandler &prm, const Checker &check, particles::WalledSceneSettings &s)
+    void parse_slab_cg(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
     {
       prm.enter_subsection("Coarse graining");
       s.cg_widths = parse_widths(prm, check);
@@ -399,7 +399,7 @@ namespace granscale::app
         check.fail("Coarse graining/Grid cell size", "needs dimension 2 or 3 (a 1D scene has its slabs)");
     }
 
-    void parse_walled_run(ParameterHandler &prm, const Checker &check, particles::WalledSceneSettings &s)
+    void parse_walled_run(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
     {
       prm.enter_subsection("Run");
       s.end_time = prm.get_double("End time");
@@ -502,11 +502,11 @@ namespace granscale::app
       declare_walled_run(prm, d);
     }
 
-    particles::WalledSceneSettings parse_channel(ParameterHandler &prm, const std::string &file)
+    scenes::WalledSceneSettings parse_channel(ParameterHandler &prm, const std::string &file)
     {
       using particles::Wall;
       Checker check{file};
-      particles::WalledSceneSettings s;
+      scenes::WalledSceneSettings s;
       s.scene = "inclined_channel";
       s.dimension = 2;
       parse_walled_particles(prm, check, s);
@@ -644,10 +644,10 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
-    particles::DoubleWellSettings parse_double_well(ParameterHandler &prm, const std::string &file)
+    scenes::DoubleWellSettings parse_double_well(ParameterHandler &prm, const std::string &file)
     {
       Checker check{file};
-      particles::DoubleWellSettings s;
+      scenes::DoubleWellSettings s;
       prm.enter_subsection("Potential");
       s.a = prm.get_double("a");
       s.b = prm.get_double("b");
@@ -709,10 +709,10 @@ namespace granscale::app
         throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
     }
 
-    particles::HomogeneousSceneSettings parse_homogeneous(ParameterHandler &prm, const std::string &file)
+    scenes::HomogeneousSceneSettings parse_homogeneous(ParameterHandler &prm, const std::string &file)
     {
       Checker check{file};
-      particles::HomogeneousSceneSettings s;
+      scenes::HomogeneousSceneSettings s;
       s.scene = prm.get("Scene");
       s.dimension = prm.get_integer("Dimension");
       prm.enter_subsection("Particles");
@@ -810,11 +810,11 @@ namespace granscale::app
       return s;
     }
 
-    particles::WalledSceneSettings parse_walled(ParameterHandler &prm, const std::string &file)
+    scenes::WalledSceneSettings parse_walled(ParameterHandler &prm, const std::string &file)
     {
       using particles::Wall;
       Checker check{file};
-      particles::WalledSceneSettings s;
+      scenes::WalledSceneSettings s;
       s.scene = prm.get("Scene");
       const bool bed = s.scene == "vibrated_bed";
       s.dimension = bed ? static_cast<int>(prm.get_integer("Dimension")) : 1; // the DLK gas is 1D
@@ -976,9 +976,9 @@ namespace granscale::app
       }
     const bool walled = scene == "dlk_thermal_wall" || scene == "vibrated_bed" || scene == "inclined_channel";
     const bool double_well = scene == "double_well";
-    particles::HomogeneousSceneSettings homogeneous;
-    particles::WalledSceneSettings walled_settings;
-    particles::DoubleWellSettings double_well_settings;
+    scenes::HomogeneousSceneSettings homogeneous;
+    scenes::WalledSceneSettings walled_settings;
+    scenes::DoubleWellSettings double_well_settings;
     if (scene == "inclined_channel")
       walled_settings = parse_channel(prm, file);
     else if (walled)
@@ -991,11 +991,11 @@ namespace granscale::app
     try
       {
         if (walled)
-          particles::run_walled_scene(walled_settings, dir);
+          scenes::run_walled_scene(walled_settings, dir);
         else if (double_well)
-          particles::run_double_well(double_well_settings, dir);
+          scenes::run_double_well(double_well_settings, dir);
         else
-          particles::run_homogeneous_scene(homogeneous, dir);
+          scenes::run_homogeneous_scene(homogeneous, dir);
       }
     catch (const std::invalid_argument &e)
       {
@@ -1010,7 +1010,7 @@ namespace granscale::app
   }
 
   void parse_particle_run(ParameterHandler &prm, const std::string &file, const std::string &prefix,
-                          particles::WalledSceneSettings &s)
+                          scenes::WalledSceneSettings &s)
   {
     parse_walled_run(prm, Checker{file, prefix}, s);
   }
@@ -1060,7 +1060,7 @@ namespace granscale::app
   void declare_slab_coarse_graining_section(ParameterHandler &prm) { declare_slab_coarse_graining(prm); }
 
   void parse_slab_coarse_graining_section(ParameterHandler &prm, const std::string &file,
-                                          particles::WalledSceneSettings &s)
+                                          scenes::WalledSceneSettings &s)
   {
     parse_slab_cg(prm, Checker{file}, s);
   }

@@ -12,7 +12,7 @@ namespace dealii
 {
   class ParameterHandler;
 }
-namespace granscale::particles
+namespace granscale::scenes
 {
   struct WalledSceneSettings;
 }
@@ -43,12 +43,12 @@ namespace granscale::app
                             const char *bin);
   /// Parse them (and check them; messages name `prefix` + the entry) into `s`.
   void parse_particle_run(dealii::ParameterHandler &prm, const std::string &file, const std::string &prefix,
-                          particles::WalledSceneSettings &s);
+                          scenes::WalledSceneSettings &s);
 
   /// The walled scenes' `Coarse graining` subsection (widths, kernel, bin, blocks) and its parsing.
   void declare_slab_coarse_graining_section(dealii::ParameterHandler &prm);
   void parse_slab_coarse_graining_section(dealii::ParameterHandler &prm, const std::string &file,
-                                          particles::WalledSceneSettings &s);
+                                          scenes::WalledSceneSettings &s);
 
   /// The bed's `Floor` and `Lid` subsections (continuum wall models), inside the current subsection.
   void declare_bed_walls(dealii::ParameterHandler &prm);

@@ -11,7 +11,7 @@
 #include "common/json.h"
 #include "continuum/steady_1d.h"
 #include "coupling/wall_pairing.h"
-#include "particles/walled_scene.h"
+#include "scenes/walled_scene.h"
 #include "studies/lib/compare.h"
 #include "studies/lib/local_terms.h"
 
@@ -156,7 +156,7 @@ namespace granscale::app
       double floor_wall_temperature = std::numeric_limits<double>::quiet_NaN(); ///< thermal, stochastic floors
       double y_floor = 0, y_top = 0; ///< particle coordinates of the continuum's [0, H]
       int replicas = 1;
-      particles::WalledSceneSettings particles;
+      scenes::WalledSceneSettings particles;
       std::vector<ClosureRun> closures;
       int refinement_levels = 0;
       double comparison_width = 0, threshold = 3, minimum_solid_fraction = 1e-3, failing_fraction = 0.01;
@@ -193,7 +193,7 @@ namespace granscale::app
         check.fail("Physics/Inclination", "must lie strictly between 0 and 90 degrees");
 
       // the particle scene
-      particles::WalledSceneSettings &p = st.particles;
+      scenes::WalledSceneSettings &p = st.particles;
       p.scene = st.channel ? "inclined_channel" : "vibrated_bed";
       p.dimension = 2;
       p.diameter = sigma;
@@ -1274,13 +1274,13 @@ namespace granscale::app
       [&] {
         for (int k = int(rank); k < st.replicas; k += int(ranks))
           {
-            particles::WalledSceneSettings s = st.particles;
+            scenes::WalledSceneSettings s = st.particles;
             s.seed = st.particles.seed + std::uint64_t(k);
             s.quiet = true;
             const std::string dir = st.dir + "/particles/replica_" + three_digits(k);
             make_directories(dir);
             JsonObject j;
-            const double wall = seconds([&] { j = particles::run_walled_scene(s, dir); });
+            const double wall = seconds([&] { j = scenes::run_walled_scene(s, dir); });
             std::cout << "study " << st.kind << ": particle replica " << k + 1 << "/" << st.replicas << " (rank "
                       << rank << ") done in " << std::fixed << std::setprecision(1) << wall << " s, "
                       << std::defaultfloat << j.number("collisions") << " collisions\n"

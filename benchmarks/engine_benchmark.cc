@@ -134,7 +134,7 @@ void time_walled(benchmark::State &state, EngineType &engine, double step)
     double(after.wall_hits - before.wall_hits) / double(after.collisions - before.collisions);
 }
 
-// A 2D vibrated bed, N = 1e4, fluidized as in particles/prm/vibrated_bed_2d.prm:
+// A 2D vibrated bed, N = 1e4, fluidized as in scenes/prm/vibrated_bed_2d.prm:
 // width 1250 (8 particles per unit width), height 60, g = 0.1, r = 0.9 (TC
 // t_c = 1e-4), floor A = 0.1, w = 20 (zero-amplitude rule, or the floor that
 // moves), lid r_w = 0.9; timed after 100 time units of settling.

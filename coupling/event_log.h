@@ -4,7 +4,7 @@
 // wall hits into any observer repeats the calls the streaming observer got,
 // in the same order.  The recorder forwards every call to a next observer
 // (the streaming coarse-graining, if any), so one engine feeds both.
-// Plain data, no HDF5 here (particles/walled_scene.cc writes it to
+// Plain data, no HDF5 here (scenes/walled_scene.cc writes it to
 // events.h5, app/cg.cc reads it back; docs/outputs.md).  No deal.II.
 #pragma once
 

@@ -24,7 +24,7 @@
 namespace granscale::coupling
 {
   /// Arrays and attributes for a file, kept apart from the file format (the scenes write them to
-  /// HDF5: particles/field_output.h `write_datasets`).
+  /// HDF5: scenes/field_output.h `write_datasets`).
   struct Datasets
   {
     struct Array

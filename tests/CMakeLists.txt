@@ -5,15 +5,21 @@ include(GoogleTest)
 add_executable(test_particles
   particles/test_event_queue.cc
   particles/test_conservation.cc
-  particles/test_homogeneous.cc
   particles/test_initial_state.cc
   particles/test_walls.cc
-  particles/test_walled_scenes.cc
-  particles/test_double_well.cc
   particles/test_rods.cc
 )
-target_link_libraries(test_particles PRIVATE granscale_particle_scenes GTest::gtest_main)
+target_link_libraries(test_particles PRIVATE granscale_particles GTest::gtest_main)
 gtest_discover_tests(test_particles DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The scenes (engine, coarse-graining and output together): no deal.II.
+add_executable(test_scenes
+  scenes/test_homogeneous.cc
+  scenes/test_walled_scenes.cc
+  scenes/test_double_well.cc
+)
+target_link_libraries(test_scenes PRIVATE granscale_scenes GTest::gtest_main)
+gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Command-line tests: run the granscale executable on good and bad input.
 add_executable(test_cli app/test_cli.cc)

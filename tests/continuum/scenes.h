@@ -1,5 +1,5 @@
-// The continuum scenes the tests share: the bed of particles/prm/vibrated_bed_2d.prm and the channel of
-// particles/prm/inclined_channel.prm, as steady-solver settings.
+// The continuum scenes the tests share: the bed of scenes/prm/vibrated_bed_2d.prm and the channel of
+// scenes/prm/inclined_channel.prm, as steady-solver settings.
 #pragma once
 
 #include "continuum/steady_1d.h"
@@ -8,7 +8,7 @@ namespace granscale::continuum::test_scenes
 {
   inline Steady1dSettings bed()
   {
-    // the particle scene particles/prm/vibrated_bed_2d.prm: 8 particles per unit width, g = 0.1, A w = 2
+    // the particle scene scenes/prm/vibrated_bed_2d.prm: 8 particles per unit width, g = 0.1, A w = 2
     Steady1dSettings s;
     s.closure.restitution = 0.9;
     s.gravity = 0.1;

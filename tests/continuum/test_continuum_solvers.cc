@@ -105,7 +105,7 @@ TEST(SteadyOneD, ManufacturedSolutionConvergesAtTheExpectedOrder)
     }
 }
 
-// The vibrated bed of particles/prm/vibrated_bed_2d.prm: converges fast, keeps its mass, balances its
+// The vibrated bed of scenes/prm/vibrated_bed_2d.prm: converges fast, keeps its mass, balances its
 // energy (input at the floor = dissipation + loss at the lid), and its profile converges under refinement.
 TEST(SteadyOneD, VibratedBedSteadyState)
 {

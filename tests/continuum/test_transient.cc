@@ -23,7 +23,7 @@ namespace
   }
 } // namespace
 
-// From an isothermal bed at rest (T = 1) under a lid at 25 (the bed of particles/prm/vibrated_bed_2d.prm with a
+// From an isothermal bed at rest (T = 1) under a lid at 25 (the bed of scenes/prm/vibrated_bed_2d.prm with a
 // lower lid: the near-vacuum above a bed under a lid at 60 is not integrable, see docs/models.md), IDA
 // relaxes to a steady state whose floor temperature agrees with the steady solver's on the same mesh,
 // the difference shrinking under refinement (the two discretise the hydrostatic balance differently);

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
   struct HomogeneousSceneSettings
   {
@@ -71,4 +71,4 @@ namespace granscale::particles
   /// std::invalid_argument for impossible settings, std::runtime_error for
   /// I/O failures.  Returns the summary.
   JsonObject run_homogeneous_scene(const HomogeneousSceneSettings &settings, const std::string &output_dir);
-} // namespace granscale::particles
+} // namespace granscale::scenes

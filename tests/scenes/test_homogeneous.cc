@@ -4,7 +4,7 @@
 // measured numbers are printed so that docs/validation.md can quote them.
 #include "common/kinetic_theory.h"
 #include "particles/engine.h"
-#include "particles/homogeneous_scene.h"
+#include "scenes/homogeneous_scene.h"
 #include "particles/initial_state.h"
 
 #include <gtest/gtest.h>
@@ -18,6 +18,7 @@
 
 using namespace granscale;
 using namespace granscale::particles;
+using namespace granscale::scenes;
 namespace kt = granscale::kinetic_theory;
 
 namespace

@@ -1,13 +1,13 @@
 // Runner of the walled scenes: set-up, sampling of profiles and wall fluxes,
 // output.  See walled_scene.h.
-#include "particles/walled_scene.h"
+#include "scenes/walled_scene.h"
 
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/slab_moments.h"
 #include "coupling/slab_observer.h"
 #include "coupling/seed_statistics.h"
-#include "particles/field_output.h"
+#include "scenes/field_output.h"
 
 #include "common/binary_io.h"
 #include "common/files.h"
@@ -16,7 +16,7 @@
 #include "common/statistics.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
-#include "particles/sampling_loop.h"
+#include "scenes/sampling_loop.h"
 
 #include <algorithm>
 #include <chrono>
@@ -29,8 +29,9 @@
 #include <stdexcept>
 #include <vector>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
+  using namespace particles; // the engine, its walls, forcings and initial states
   namespace
   {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -571,7 +572,7 @@ namespace granscale::particles
               }
           }
         make_directories(dir_);
-        particles::write_snapshot(dir_ + name, snap);
+        scenes::write_snapshot(dir_ + name, snap);
       }
 
       /// The present positions, walls along the walled axis (not periodic there).
@@ -1008,4 +1009,4 @@ namespace granscale::particles
       }
     throw std::invalid_argument("dimension must be 1, 2 or 3");
   }
-} // namespace granscale::particles
+} // namespace granscale::scenes

@@ -1,12 +1,12 @@
 // Runner of the homogeneous scenes: set-up, sampling loop, checkpoints,
 // output.  The engine does the dynamics; this file decides what is measured
 // and when, and writes it down.
-#include "particles/homogeneous_scene.h"
+#include "scenes/homogeneous_scene.h"
 
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/slab_observer.h"
-#include "particles/field_output.h"
+#include "scenes/field_output.h"
 #include "coupling/seed_statistics.h"
 
 #include "common/binary_io.h"
@@ -18,7 +18,7 @@
 #include "common/statistics.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
-#include "particles/sampling_loop.h"
+#include "scenes/sampling_loop.h"
 
 #include <algorithm>
 #include <memory>
@@ -31,8 +31,9 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
+  using namespace particles; // the engine, its walls, forcings and initial states
   namespace
   {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -780,7 +781,7 @@ namespace granscale::particles
                 snap.v[id * dim + k] = vi[k];
               }
           }
-        particles::write_snapshot(dir_ + name, snap);
+        scenes::write_snapshot(dir_ + name, snap);
       }
 
       void write_checkpoint()
@@ -961,4 +962,4 @@ namespace granscale::particles
       }
     throw std::invalid_argument("dimension must be 1, 2 or 3");
   }
-} // namespace granscale::particles
+} // namespace granscale::scenes

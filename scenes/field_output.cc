@@ -1,4 +1,4 @@
-#include "particles/field_output.h"
+#include "scenes/field_output.h"
 
 #include "common/hdf5_file.h"
 
@@ -6,8 +6,9 @@
 #include <cmath>
 #include <limits>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
+  using namespace particles; // the engine, its walls, forcings and initial states
   namespace
   {
     /// The blocks that saw any window.
@@ -284,4 +285,4 @@ namespace granscale::particles
         h5.attribute(object, name, value);
       }
   }
-} // namespace granscale::particles
+} // namespace granscale::scenes

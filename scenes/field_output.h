@@ -18,7 +18,7 @@ namespace granscale
   class Hdf5File;
 }
 
-namespace granscale::particles
+namespace granscale::scenes
 {
   /// /coarse_grained of `blocks` (blocks without weight are left out); nothing if none has weight.
   void write_slab_fields(Hdf5File &h5, const std::vector<const coupling::SlabBins *> &blocks, const std::string &kernel,
@@ -62,4 +62,4 @@ namespace granscale::particles
   void write_event_log(const std::string &path, const coupling::EventLog &log, const EventLogHeader &header);
   /// std::runtime_error if `path` is not an event log.
   coupling::EventLog read_event_log(const std::string &path, EventLogHeader &header);
-} // namespace granscale::particles
+} // namespace granscale::scenes

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <string>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
   struct DoubleWellSettings
   {
@@ -44,4 +44,4 @@ namespace granscale::particles
   /// same side of x = 0 or not), which does not depend on the past and so
   /// gives T_1 = T_2 = T_b exactly in elastic equilibrium.
   JsonObject run_double_well(const DoubleWellSettings &settings, const std::string &output_dir);
-} // namespace granscale::particles
+} // namespace granscale::scenes

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
   struct WalledSceneSettings
   {
@@ -31,7 +31,7 @@ namespace granscale::particles
     double collapse_time = 0.0;
     double gravity = 0.0;       ///< along -axis
     double gravity_along = 0.0; ///< along +x (axis 0), the flow direction of the inclined channel
-    Wall bottom, top;
+    particles::Wall bottom, top;
     double initial_temperature = 1.0;
 
     double end_time = 100.0;
@@ -83,4 +83,4 @@ namespace granscale::particles
   /// `output_dir`; returns the summary.  std::invalid_argument for settings
   /// that cannot be set up.
   JsonObject run_walled_scene(const WalledSceneSettings &settings, const std::string &output_dir);
-} // namespace granscale::particles
+} // namespace granscale::scenes

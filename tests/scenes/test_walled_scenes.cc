@@ -1,6 +1,6 @@
 // The walled scenes: energy and momentum balance of a driven bed, and the
 // Du-Li-Kadanoff energy concentration.
-#include "particles/walled_scene.h"
+#include "scenes/walled_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +12,7 @@
 
 using namespace granscale;
 using namespace granscale::particles;
+using namespace granscale::scenes;
 
 namespace
 {
@@ -292,7 +293,7 @@ TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
 // The seed's channel: flat inelastic floor and lid, periodic along the flow, tilted by 20 degrees.
 // A smooth flat floor cannot take up the along-flow momentum; with tangential restitution
 // r_t = 0.5 (v_t' = r_t v_t) it does, and the flow is steady: the mean flow velocity levels off at
-// about 24 after t = 750 (24.0 and 24.1 in the halves of 1000-5000, particles/prm/inclined_channel_flat.prm),
+// about 24 after t = 750 (24.0 and 24.1 in the halves of 1000-5000, scenes/prm/inclined_channel_flat.prm),
 // the floor's shear force is the driving force and gravity's power is dissipated.  Here production
 // 1000-2500.
 TEST(InclinedChannel, FlatFloorWithTangentialRestitutionReachesSteadyFlow)

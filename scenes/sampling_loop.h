@@ -18,7 +18,7 @@
 #include <string>
 #include <utility>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
   struct SamplingLoop
   {
@@ -93,7 +93,7 @@ namespace granscale::particles
         const double window = std::min(loop.sample_interval, loop.end_time - engine.time());
         if (loop.begin_window)
           loop.begin_window(window);
-        const StopReason reason = engine.run(window, limit);
+        const particles::StopReason reason = engine.run(window, limit);
         engine.synchronize();
         if (loop.end_window)
           loop.end_window();
@@ -107,7 +107,7 @@ namespace granscale::particles
             state.next_snapshot += loop.snapshot_interval;
           }
         // a SIGTERM or SIGINT ends the run here, after a whole window (common/interrupt.h)
-        done = reason == StopReason::collision_limit || engine.time() >= loop.end_time * (1 - 1e-12) || interrupted();
+        done = reason == particles::StopReason::collision_limit || engine.time() >= loop.end_time * (1 - 1e-12) || interrupted();
         const auto now = std::chrono::steady_clock::now();
         if (loop.checkpoint_interval > 0 &&
             std::chrono::duration<double>(now - last_checkpoint).count() >= loop.checkpoint_interval)
@@ -119,4 +119,4 @@ namespace granscale::particles
         progress.update(fraction, text);
       }
   }
-} // namespace granscale::particles
+} // namespace granscale::scenes

@@ -1,5 +1,5 @@
 // Two rods in a double well with a Langevin bath (the seed's section VI).
-#include "particles/double_well.h"
+#include "scenes/double_well.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 using namespace granscale;
-using namespace granscale::particles;
+using namespace granscale::scenes;
 
 namespace
 {

@@ -1,8 +1,8 @@
 // The double-well scene; see double_well.h.
-#include "particles/double_well.h"
+#include "scenes/double_well.h"
 
 #include "common/interrupt.h"
-#include "particles/sampling_loop.h"
+#include "scenes/sampling_loop.h"
 
 #include "common/binary_io.h"
 #include "common/files.h"
@@ -21,8 +21,9 @@
 #include <stdexcept>
 #include <vector>
 
-namespace granscale::particles
+namespace granscale::scenes
 {
+  using namespace particles; // the engine, its walls, forcings and initial states
   namespace
   {
     struct Mean
@@ -339,4 +340,4 @@ namespace granscale::particles
       }
     return j;
   }
-} // namespace granscale::particles
+} // namespace granscale::scenes

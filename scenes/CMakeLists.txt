@@ -1,0 +1,10 @@
+# The scenes: each drives the engine (particles/) through one scene of the
+# founding paper and samples it with the coarse-graining and statistics of
+# coupling/; set-up, sampling, checkpoints and output (HDF5, JSON).  No deal.II.
+add_library(granscale_scenes STATIC
+  homogeneous_scene.cc
+  walled_scene.cc
+  field_output.cc
+  double_well.cc
+)
+target_link_libraries(granscale_scenes PUBLIC granscale_particles granscale_coupling granscale_hdf5)
