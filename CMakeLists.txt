@@ -42,7 +42,6 @@ add_subdirectory(particles)
 add_subdirectory(coupling)
 add_subdirectory(scenes)
 add_subdirectory(continuum)
-add_subdirectory(studies/lib)
 add_subdirectory(app)
 
 if(GRANSCALE_BUILD_TESTS)

@@ -7,7 +7,7 @@
 #include "continuum/homogeneous.h"
 #include "continuum/steady_1d.h"
 #include "continuum/transient_1d.h"
-#include "studies/lib/compare.h"
+#include "coupling/compare.h"
 #include "common/hdf5_file.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -350,7 +350,7 @@ namespace granscale::app
             if (r.completed && sol.converged && !r.y.empty())
               {
                 // largest relative difference of T between the relaxed and the steady state
-                const std::vector<double> steady = studies::interpolate(sol.y, sol.T, r.y);
+                const std::vector<double> steady = coupling::interpolate(sol.y, sol.T, r.y);
                 double worst = 0;
                 for (std::size_t i = 0; i < r.y.size(); ++i)
                   worst = std::max(worst, std::abs(r.T[i] / steady[i] - 1.0));

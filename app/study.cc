@@ -12,8 +12,8 @@
 #include "continuum/steady_1d.h"
 #include "coupling/wall_pairing.h"
 #include "scenes/walled_scene.h"
-#include "studies/lib/compare.h"
-#include "studies/lib/local_terms.h"
+#include "coupling/compare.h"
+#include "coupling/local_terms.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -334,20 +334,20 @@ namespace granscale::app
     struct Fields
     {
       std::vector<double> y;
-      studies::Series density, temperature, pressure, pressure_yy, velocity, shear_stress;
-      studies::Series collisional_share; ///< C_yy / (K_yy + C_yy): the collisional part of the normal stress
+      coupling::Series density, temperature, pressure, pressure_yy, velocity, shear_stress;
+      coupling::Series collisional_share; ///< C_yy / (K_yy + C_yy): the collisional part of the normal stress
     };
 
     struct Combined
     {
       std::vector<Fields> widths; ///< in the order of the Widths entry
       std::vector<double> profile_y;
-      studies::Series sonine_a2, flatness;
+      coupling::Series sonine_a2, flatness;
       std::vector<double> wall_seconds;
       double simulated_time = 0;
       std::uint64_t collisions = 0;
       std::vector<Replica> replicas;
-      std::vector<studies::LocalProfiles> local; ///< each replica's fields at the comparison width
+      std::vector<coupling::LocalProfiles> local; ///< each replica's fields at the comparison width
     };
 
     /// Components of a row-major dim x dim tensor field.
@@ -429,7 +429,7 @@ namespace granscale::app
           {
             const std::size_t w = std::find(widths.begin(), widths.end(), st.comparison_width) - widths.begin();
             const std::string g = "/coarse_grained/w" + std::to_string(w) + "/";
-            studies::LocalProfiles l;
+            coupling::LocalProfiles l;
             l.y = h5.read(g + "y");
             l.density = sets[w][0].v.back();
             l.temperature = sets[w][1].v.back();
@@ -454,16 +454,16 @@ namespace granscale::app
         {
           auto &f = c.widths[w];
           auto &s = sets[w];
-          f.density = studies::combine_replicas(s[0].v, s[0].e);
-          f.temperature = studies::combine_replicas(s[1].v, s[1].e);
-          f.pressure = studies::combine_replicas(s[2].v, s[2].e);
-          f.pressure_yy = studies::combine_replicas(s[3].v, s[3].e);
-          f.velocity = studies::combine_replicas(s[4].v, s[4].e);
-          f.shear_stress = studies::combine_replicas(s[5].v, s[5].e);
-          f.collisional_share = studies::combine_replicas(s[6].v, s[6].e);
+          f.density = coupling::combine_replicas(s[0].v, s[0].e);
+          f.temperature = coupling::combine_replicas(s[1].v, s[1].e);
+          f.pressure = coupling::combine_replicas(s[2].v, s[2].e);
+          f.pressure_yy = coupling::combine_replicas(s[3].v, s[3].e);
+          f.velocity = coupling::combine_replicas(s[4].v, s[4].e);
+          f.shear_stress = coupling::combine_replicas(s[5].v, s[5].e);
+          f.collisional_share = coupling::combine_replicas(s[6].v, s[6].e);
         }
-      c.sonine_a2 = studies::combine_replicas(a2.v, a2.e);
-      c.flatness = studies::combine_replicas(flat.v, flat.e);
+      c.sonine_a2 = coupling::combine_replicas(a2.v, a2.e);
+      c.flatness = coupling::combine_replicas(flat.v, flat.e);
       return c;
     }
 
@@ -477,7 +477,7 @@ namespace granscale::app
           v.push_back({r.number(key)});
           e.push_back({r.optional_number(key + "_error")});
         }
-      const auto s = studies::combine_replicas(v, e);
+      const auto s = coupling::combine_replicas(v, e);
       return {s.mean[0], s.error[0]};
     }
 
@@ -502,9 +502,9 @@ namespace granscale::app
           momentum[i] = st.channel ? sol.n[i] * sol.u[i] : 0.0;
         }
       ModelOnParticles m;
-      m.density = studies::smooth_profile(y, sol.n, kernel, at);
-      const auto snT = studies::smooth_profile(y, nT, kernel, at);
-      const auto smomentum = studies::smooth_profile(y, momentum, kernel, at);
+      m.density = coupling::smooth_profile(y, sol.n, kernel, at);
+      const auto snT = coupling::smooth_profile(y, nT, kernel, at);
+      const auto smomentum = coupling::smooth_profile(y, momentum, kernel, at);
       // The particle stress includes the bonds from each wall contact point to the centre
       // (coupling/slab_observer.h); they carry the wall's force across the bond's extent beyond
       // the centres' reach: sigma/2 at a flat wall, (sigma/2) <cos beta> at the bumps.  Extend the
@@ -521,7 +521,7 @@ namespace granscale::app
             ye.push_back(y.back() + 0.5 * st.particles.diameter);
             ve.push_back(share * values.back());
           }
-        return studies::smooth_profile(ye, ve, kernel, at);
+        return coupling::smooth_profile(ye, ve, kernel, at);
       };
       m.pressure_yy = with_bonds(sol.p, 1.0);
       m.pressure = with_bonds(sol.p, 0.5);
@@ -532,8 +532,8 @@ namespace granscale::app
           m.temperature[i] = m.density[i] > 0 ? snT[i] / m.density[i] : nan;
           m.velocity[i] = m.density[i] > 0 ? smomentum[i] / m.density[i] : nan;
         }
-      const auto kn = studies::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T, st.channel ? sol.u : std::vector<double>{});
-      m.knudsen = studies::interpolate(y, kn, at);
+      const auto kn = coupling::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T, st.channel ? sol.u : std::vector<double>{});
+      m.knudsen = coupling::interpolate(y, kn, at);
       if (st.channel)
         {
           // shear stress: fully developed flow carries the weight along the slope above y (the
@@ -558,7 +558,7 @@ namespace granscale::app
 
     /// A profile's temperature minimum over the compared points: where, how low, the local Knudsen
     /// number there and the rise above it (docs/outputs.md, "temperature_minimum").
-    JsonObject minimum_json(const studies::ProfileMinimum &m, const std::vector<double> &knudsen)
+    JsonObject minimum_json(const coupling::ProfileMinimum &m, const std::vector<double> &knudsen)
     {
       JsonObject j;
       j.set("interior", m.interior);
@@ -571,13 +571,13 @@ namespace granscale::app
       return j;
     }
 
-    std::string verdict(const studies::Discrepancy &d, double failing_fraction)
+    std::string verdict(const coupling::Discrepancy &d, double failing_fraction)
     {
       return d.compared == 0 ? "not compared" : d.failing_fraction <= failing_fraction ? "agrees" : "fails";
     }
 
     /// The figures of a comparison over a set of points, and its verdict.
-    JsonObject figures_json(const studies::Discrepancy &d, double failing_fraction)
+    JsonObject figures_json(const coupling::Discrepancy &d, double failing_fraction)
     {
       JsonObject j;
       j.set("compared_points", d.compared);
@@ -589,7 +589,7 @@ namespace granscale::app
       return j;
     }
 
-    JsonObject discrepancy_json(const studies::Discrepancy &d, double failing_fraction,
+    JsonObject discrepancy_json(const coupling::Discrepancy &d, double failing_fraction,
                                 const std::vector<double> &y, const std::vector<double> &knudsen)
     {
       JsonObject j = figures_json(d, failing_fraction);
@@ -618,28 +618,28 @@ namespace granscale::app
     /// A profile comparison over all compared points (the top-level figures and `verdict_all_points`)
     /// and per Knudsen band of the particle data (`bands`); the headline `verdict` is the hydrodynamic
     /// band's (docs/outputs.md).
-    JsonObject quantity_json(const std::vector<double> &y, const studies::Series &particles,
+    JsonObject quantity_json(const std::vector<double> &y, const coupling::Series &particles,
                              const std::vector<double> &model, double threshold, const std::vector<bool> &use,
                              const std::vector<double> &knudsen, const std::vector<bool> &outside_wall_layers,
                              double failing_fraction, std::vector<double> &z)
     {
-      const auto all = studies::compare(y, particles, model, threshold, use);
+      const auto all = coupling::compare(y, particles, model, threshold, use);
       z = all.z;
       JsonObject j = discrepancy_json(all, failing_fraction, y, knudsen);
       j.set("verdict_all_points", verdict(all, failing_fraction));
       JsonObject bands;
-      for (const studies::KnudsenBand band : studies::knudsen_bands)
+      for (const coupling::KnudsenBand band : coupling::knudsen_bands)
         {
-          const auto d = studies::compare_in_band(y, particles, model, threshold, use, knudsen, band);
-          bands.set(studies::name(band), figures_json(d, failing_fraction));
-          if (band == studies::KnudsenBand::hydrodynamic)
+          const auto d = coupling::compare_in_band(y, particles, model, threshold, use, knudsen, band);
+          bands.set(coupling::name(band), figures_json(d, failing_fraction));
+          if (band == coupling::KnudsenBand::hydrodynamic)
             {
               j.set("verdict", verdict(d, failing_fraction));
               std::vector<bool> outside(use.size());
               for (std::size_t i = 0; i < use.size(); ++i)
                 outside[i] = use[i] && outside_wall_layers[i];
               bands.set("hydrodynamic_outside_wall_layers",
-                        figures_json(studies::compare_in_band(y, particles, model, threshold, outside, knudsen, band),
+                        figures_json(coupling::compare_in_band(y, particles, model, threshold, outside, knudsen, band),
                                      failing_fraction));
             }
         }
@@ -647,13 +647,13 @@ namespace granscale::app
       return j;
     }
 
-    void write_series(Hdf5File &h5, const std::string &name, const studies::Series &s)
+    void write_series(Hdf5File &h5, const std::string &name, const coupling::Series &s)
     {
       h5.write(name, s.mean);
       h5.write(name + "_error", s.error);
     }
 
-    /// The local constitutive tests (studies/lib/local_terms.h): per closure family and test, the
+    /// The local constitutive tests (coupling/local_terms.h): per closure family and test, the
     /// ratio particle / closure at the particles' own state, with its bands; written to study.h5
     /// (/particles/heat_flux, /particles/dissipation, /local/CLOSURE/TEST) and returned for summary.json.
     JsonObject local_tests(const Study &st, const Combined &c, Hdf5File &h5, const std::vector<bool> &use,
@@ -672,7 +672,7 @@ namespace granscale::app
           std::vector<std::vector<double>> q, fourier, mu_part, D, cooling, p, eos, shear, newton;
           for (std::size_t k = 0; k < c.local.size(); ++k)
             {
-              const auto t = studies::local_terms(c.local[k], run.settings.closure, floor_flux[k], st.comparison_width);
+              const auto t = coupling::local_terms(c.local[k], run.settings.closure, floor_flux[k], st.comparison_width);
               q.push_back(t.heat_flux);
               fourier.push_back(t.fourier);
               mu_part.push_back(t.fourier_mu);
@@ -691,16 +691,16 @@ namespace granscale::app
           };
           if (!particles_written)
             {
-              write_series(h5, "/particles/heat_flux", studies::combine_replicas(q, no_errors(q)));
-              write_series(h5, "/particles/dissipation", studies::combine_replicas(D, no_errors(D)));
+              write_series(h5, "/particles/heat_flux", coupling::combine_replicas(q, no_errors(q)));
+              write_series(h5, "/particles/dissipation", coupling::combine_replicas(D, no_errors(D)));
               particles_written = true;
             }
           const std::string g = "/local/" + family + "/";
-          write_series(h5, g + "fourier_flux", studies::combine_replicas(fourier, no_errors(fourier)));
-          write_series(h5, g + "fourier_mu_part", studies::combine_replicas(mu_part, no_errors(mu_part)));
-          write_series(h5, g + "cooling_term", studies::combine_replicas(cooling, no_errors(cooling)));
+          write_series(h5, g + "fourier_flux", coupling::combine_replicas(fourier, no_errors(fourier)));
+          write_series(h5, g + "fourier_mu_part", coupling::combine_replicas(mu_part, no_errors(mu_part)));
+          write_series(h5, g + "cooling_term", coupling::combine_replicas(cooling, no_errors(cooling)));
           JsonObject tests;
-          for (const std::string test : studies::local_test_names)
+          for (const std::string test : coupling::local_test_names)
             {
               if (test == "newton" && !st.channel)
                 continue;
@@ -708,12 +708,12 @@ namespace granscale::app
                                               : test == "cooling" ? std::tie(D, cooling)
                                               : test == "newton"  ? std::tie(shear, newton)
                                                                   : std::tie(p, eos);
-              write_series(h5, g + test, studies::replica_ratio(particle, model));
+              write_series(h5, g + test, coupling::replica_ratio(particle, model));
               // the least-squares factor particle / closure over each band's compared points; it agrees
               // with 1 within Student's threshold for the replicas' scatter
-              const double t = studies::student_threshold(st.threshold, st.replicas - 1);
+              const double t = coupling::student_threshold(st.threshold, st.replicas - 1);
               const auto summarise = [&](const std::vector<bool> &mask) {
-                const studies::Factor f = studies::least_squares_factor(particle, model, mask);
+                const coupling::Factor f = coupling::least_squares_factor(particle, model, mask);
                 int points = 0;
                 for (bool m : mask)
                   points += m;
@@ -727,12 +727,12 @@ namespace granscale::app
                 return b;
               };
               JsonObject bands;
-              for (const studies::KnudsenBand band : studies::knudsen_bands)
+              for (const coupling::KnudsenBand band : coupling::knudsen_bands)
                 {
                   std::vector<bool> mask(y.size());
                   for (std::size_t i = 0; i < y.size(); ++i)
-                    mask[i] = use[i] && studies::in_band(band, knudsen[i]);
-                  bands.set(studies::name(band), summarise(mask));
+                    mask[i] = use[i] && coupling::in_band(band, knudsen[i]);
+                  bands.set(coupling::name(band), summarise(mask));
                 }
               JsonObject j = summarise(use);
               j.set("threshold", t);
@@ -767,8 +767,8 @@ namespace granscale::app
         use[i] = f.y[i] >= st.y_floor && f.y[i] <= st.y_top && std::isfinite(f.density.mean[i]) &&
                  f.density.mean[i] * area >= st.minimum_solid_fraction;
       // the wall layers of the particle data (each quantity's band outside them)
-      const studies::WallLayers layers =
-        studies::wall_layers(f.y, f.pressure_yy, f.pressure, use, studies::wall_layer_anisotropy);
+      const coupling::WallLayers layers =
+        coupling::wall_layers(f.y, f.pressure_yy, f.pressure, use, coupling::wall_layer_anisotropy);
 
       // measured wall data per unit width
       const auto floor_power = replica_scalar(c, "floor_power"), lid_power = replica_scalar(c, "lid_power");
@@ -807,7 +807,7 @@ namespace granscale::app
         used[i] = use[i];
       h5.write("/particles/compared", used);
       // the local Knudsen number of the particle data, differentiated over the kernel width
-      const std::vector<double> knudsen = studies::knudsen_number(
+      const std::vector<double> knudsen = coupling::knudsen_number(
         2, st.particles.diameter, f.y, f.density.mean, f.temperature.mean,
         st.channel ? f.velocity.mean : std::vector<double>{}, st.comparison_width);
       h5.write("/particles/knudsen", knudsen);
@@ -947,14 +947,14 @@ namespace granscale::app
         summary.set("particle_knudsen_max_compared", kn_max);
         // where the collisional part of the normal stress crosses one half (the seed's collisional
         // against ballistic transport; its flat channel's critical height near 6 sigma)
-        summary.set("particle_collisional_share_crossings", studies::crossings(f.y, f.collisional_share.mean, 0.5, use));
+        summary.set("particle_collisional_share_crossings", coupling::crossings(f.y, f.collisional_share.mean, 0.5, use));
         JsonObject wl;
-        wl.set("anisotropy_level", studies::wall_layer_anisotropy);
+        wl.set("anisotropy_level", coupling::wall_layer_anisotropy);
         wl.set("bottom_edge", layers.bottom_edge);
         wl.set("top_edge", layers.top_edge);
         summary.set("particle_wall_layers", wl);
         summary.set("particle_temperature_minimum",
-                    minimum_json(studies::profile_minimum(f.y, f.temperature.mean, f.temperature.error, use), knudsen));
+                    minimum_json(coupling::profile_minimum(f.y, f.temperature.mean, f.temperature.error, use), knudsen));
         const auto a2 = replica_scalar(c, "slab_sonine_a2");
         summary.set("particle_sonine_a2", estimate(a2.first, a2.second));
       }
@@ -1041,14 +1041,14 @@ namespace granscale::app
           if (st.channel)
             h5.write(g + "velocity", sol.u);
           h5.write(g + "knudsen",
-                   studies::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T, st.channel ? sol.u : std::vector<double>{}));
+                   coupling::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T, st.channel ? sol.u : std::vector<double>{}));
           {
             std::vector<double> share(sol.y.size(), nan);
             for (std::size_t i = 0; i < share.size(); ++i)
               if (sol.p[i] > 0)
                 share[i] = 1.0 - sol.n[i] * sol.T[i] / sol.p[i];
             h5.write(g + "collisional_share", share);
-            m.set("collisional_share_crossings", studies::crossings(y, share, 0.5));
+            m.set("collisional_share_crossings", coupling::crossings(y, share, 0.5));
           }
           const ModelOnParticles mp = smooth_model(st, sol, f.y, st.comparison_width);
           h5.write(g + "smoothed/density", mp.density);
@@ -1056,8 +1056,8 @@ namespace granscale::app
           h5.write(g + "smoothed/pressure", mp.pressure);
           h5.write(g + "smoothed/pressure_yy", mp.pressure_yy);
           h5.write(g + "smoothed/knudsen", mp.knudsen);
-          m.set("temperature_minimum", minimum_json(studies::profile_minimum(f.y, mp.temperature, {}, use), mp.knudsen));
-          std::vector<std::pair<std::string, std::pair<const studies::Series *, const std::vector<double> *>>> q = {
+          m.set("temperature_minimum", minimum_json(coupling::profile_minimum(f.y, mp.temperature, {}, use), mp.knudsen));
+          std::vector<std::pair<std::string, std::pair<const coupling::Series *, const std::vector<double> *>>> q = {
             {"density", {&f.density, &mp.density}},
             {"temperature", {&f.temperature, &mp.temperature}},
             {"pressure", {&f.pressure, &mp.pressure}},
@@ -1104,7 +1104,7 @@ namespace granscale::app
           for (double w : widths)
             pm.push_back(smooth_model(st, sol, {y_ref}, w).pressure[0]);
           h5.write(g + "resolution/pressure", pm);
-          h5.attribute(g.substr(0, g.size() - 1), "pressure_at_reference", studies::interpolate(y, sol.p, {y_ref})[0]);
+          h5.attribute(g.substr(0, g.size() - 1), "pressure_at_reference", coupling::interpolate(y, sol.p, {y_ref})[0]);
           models.set(run.name, m);
         }
       summary.set("continuum", models);
@@ -1121,7 +1121,7 @@ namespace granscale::app
             v.push_back(r.read(g + "temperature"));
             e.push_back(r.read(g + "temperature_error"));
             t += c.wall_seconds[k];
-            const auto s = studies::combine_replicas(v, e);
+            const auto s = coupling::combine_replicas(v, e);
             double sum = 0;
             int count = 0;
             for (std::size_t i = 0; i < points; ++i)
@@ -1150,7 +1150,7 @@ namespace granscale::app
                 std::vector<double> yr(reference.y);
                 for (double &x : yr)
                   x += st.y_floor;
-                const auto Tref = studies::interpolate(yr, reference.T, f.y);
+                const auto Tref = coupling::interpolate(yr, reference.T, f.y);
                 for (int l = st.refinement_levels; l >= 0; --l)
                   {
                     s.cells = base >> l;
@@ -1162,11 +1162,11 @@ namespace granscale::app
                       x += st.y_floor;
                     cells.push_back(s.cells);
                     cpu_c.push_back(sol.wall_seconds);
-                    err_c.push_back(studies::rms_relative_difference(studies::interpolate(ys, sol.T, f.y), Tref, use));
+                    err_c.push_back(coupling::rms_relative_difference(coupling::interpolate(ys, sol.T, f.y), Tref, use));
                   }
                 // the model error: the converged model (smoothed) against the particles
                 const ModelOnParticles mp = smooth_model(st, reference, f.y, st.comparison_width);
-                const auto d = studies::compare(f.y, f.temperature, mp.temperature, st.threshold, use);
+                const auto d = coupling::compare(f.y, f.temperature, mp.temperature, st.threshold, use);
                 wp.set("model_error", d.rms_relative);
                 wp.set("model_error_resolution", d.rms_relative_error);
                 wp.set("reference_cells", 4 * base);

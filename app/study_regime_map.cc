@@ -9,7 +9,7 @@
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
-#include "studies/lib/compare.h"
+#include "coupling/compare.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>

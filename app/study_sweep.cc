@@ -9,7 +9,7 @@
 #include "common/hdf5_file.h"
 #include "common/json.h"
 #include "continuum/homogeneous.h"
-#include "studies/lib/compare.h"
+#include "coupling/compare.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -188,7 +188,7 @@ namespace granscale::app
                   const double err = r.number("granular_temperature_error");
                   e.push_back({std::isfinite(err) ? err : 0.0});
                   t += r.number("wall_seconds");
-                  const auto c = studies::combine_replicas(v, e);
+                  const auto c = coupling::combine_replicas(v, e);
                   p_seconds.push_back(t);
                   p_error.push_back(c.error[0] > 0 ? c.error[0] / c.mean[0] : nan); // unknown: one run, no in-run error
                 }
@@ -200,7 +200,7 @@ namespace granscale::app
                   c_seconds.push_back(c.wall_seconds);
                   c_error.push_back(std::abs(c.temperature.back() / T_exact - 1.0));
                 }
-              const auto all = studies::combine_replicas(v, e);
+              const auto all = coupling::combine_replicas(v, e);
               const double model = std::abs(all.mean[0] / sol.temperature.back() - 1.0);
               h5.write(g + "work_precision/particle_seconds", p_seconds);
               h5.write(g + "work_precision/particle_error", p_error);
@@ -229,7 +229,7 @@ namespace granscale::app
                           v.push_back(r.read(std::string("/resolution/") + field));
                           e.push_back(r.read(std::string("/resolution/") + field + "_error"));
                         }
-                      const auto s = studies::combine_replicas(v, e);
+                      const auto s = coupling::combine_replicas(v, e);
                       h5.write(g + "resolution/" + field, s.mean);
                       h5.write(g + "resolution/" + field + "_error", s.error);
                     }
@@ -245,7 +245,7 @@ namespace granscale::app
                   const double err = r.optional_number(q.measured + "_error"); // some figures have none
                   e.push_back({std::isfinite(err) ? err : 0.0});
                 }
-              const auto s = studies::combine_replicas(v, e);
+              const auto s = coupling::combine_replicas(v, e);
               const std::size_t qi = &q - sw.quantities.data();
               if (p == 0)
                 first.push_back({s.mean[0], s.error[0]});

@@ -1,4 +1,10 @@
-# Coarse-graining and the seed's statistics: plain C++17, no deal.II.
-add_library(granscale_coupling STATIC slab_fields.cc grid_fields.cc statistics.cc seed_statistics.cc)
+# Where particle data meet the continuum: the coarse-graining (slab and grid
+# fields, streamed from the engine or replayed from an event log), the seed's
+# statistics, and the pairing of a particle scene with its continuum problem
+# (wall translation, replica arithmetic, comparison at equal resolution, local
+# constitutive tests).  Plain C++17, no deal.II.
+add_library(granscale_coupling STATIC
+  slab_fields.cc grid_fields.cc statistics.cc seed_statistics.cc
+  compare.cc local_terms.cc)
 target_include_directories(granscale_coupling PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(granscale_coupling PUBLIC granscale_common)
+target_link_libraries(granscale_coupling PUBLIC granscale_common granscale_closures)

@@ -46,8 +46,8 @@ target_link_libraries(test_transient granscale_continuum GTest::gtest_main)
 deal_ii_setup_target(test_transient)
 gtest_discover_tests(test_transient DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# Coarse-graining (no deal.II).
-add_executable(test_coupling coupling/test_slab_fields.cc coupling/test_statistics.cc)
+# Coarse-graining and the studies' arithmetic (no deal.II).
+add_executable(test_coupling coupling/test_slab_fields.cc coupling/test_statistics.cc coupling/test_compare.cc)
 target_link_libraries(test_coupling PRIVATE granscale_coupling granscale_particles GTest::gtest_main)
 gtest_discover_tests(test_coupling DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 add_executable(test_coupling_engine coupling/test_slab_observer.cc)
@@ -59,11 +59,6 @@ add_executable(test_wall_laws coupling/test_wall_laws.cc)
 target_link_libraries(test_wall_laws PRIVATE granscale_closures granscale_particles GTest::gtest_main)
 target_include_directories(test_wall_laws PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_wall_laws DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
-
-# The paired studies' arithmetic (no deal.II).
-add_executable(test_studies studies/test_compare.cc)
-target_link_libraries(test_studies PRIVATE granscale_studies GTest::gtest_main)
-gtest_discover_tests(test_studies DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Paired studies end to end (the granscale executable, MPI, the report script).
 add_executable(test_study app/test_study.cc)

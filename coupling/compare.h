@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-namespace granscale::studies
+namespace granscale::coupling
 {
   /// Values with standard errors, point by point.
   struct Series
@@ -132,4 +132,4 @@ namespace granscale::studies
   /// Relative root-mean-square difference of two profiles over the points where `use` holds.
   double rms_relative_difference(const std::vector<double> &a, const std::vector<double> &reference,
                                  const std::vector<bool> &use = {});
-} // namespace granscale::studies
+} // namespace granscale::coupling

@@ -16,12 +16,12 @@
 #pragma once
 
 #include "continuum/closures.h"
-#include "studies/lib/compare.h"
+#include "coupling/compare.h"
 
 #include <string>
 #include <vector>
 
-namespace granscale::studies
+namespace granscale::coupling
 {
   /// One replica's fields at the comparison width, on the coarse-graining points (2D disks).
   struct LocalProfiles
@@ -79,4 +79,4 @@ namespace granscale::studies
 
   /// The test names, in the order of the report and the summary.
   inline constexpr const char *local_test_names[] = {"fourier", "cooling", "equation_of_state", "newton"};
-} // namespace granscale::studies
+} // namespace granscale::coupling

@@ -1,6 +1,6 @@
-// The arithmetic of the paired studies (studies/lib/compare.h).
-#include "studies/lib/compare.h"
-#include "studies/lib/local_terms.h"
+// The arithmetic of the paired studies (coupling/compare.h).
+#include "coupling/compare.h"
+#include "coupling/local_terms.h"
 
 #include "common/kinetic_theory.h"
 
@@ -11,7 +11,7 @@
 #include <random>
 
 using namespace granscale;
-using namespace granscale::studies;
+using namespace granscale::coupling;
 
 TEST(CombineReplicas, OneReplicaKeepsItsBlockError)
 {

@@ -1,10 +1,10 @@
-#include "studies/lib/local_terms.h"
+#include "coupling/local_terms.h"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace granscale::studies
+namespace granscale::coupling
 {
   namespace
   {
@@ -160,4 +160,4 @@ namespace granscale::studies
       }
     return combine_replicas(r, e);
   }
-} // namespace granscale::studies
+} // namespace granscale::coupling

@@ -1,4 +1,4 @@
-#include "studies/lib/compare.h"
+#include "coupling/compare.h"
 
 #include "common/kinetic_theory.h"
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace granscale::studies
+namespace granscale::coupling
 {
   namespace
   {
@@ -356,4 +356,4 @@ namespace granscale::studies
         }
     return count ? std::sqrt(sum / count) : nan;
   }
-} // namespace granscale::studies
+} // namespace granscale::coupling
