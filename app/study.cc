@@ -10,10 +10,9 @@
 #include "common/hdf5_file.h"
 #include "common/json.h"
 #include "continuum/steady_1d.h"
+#include "coupling/profile_pairing.h"
 #include "coupling/wall_pairing.h"
 #include "scenes/walled_scene.h"
-#include "coupling/compare.h"
-#include "coupling/local_terms.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -151,10 +150,7 @@ namespace granscale::app
     {
       std::string kind, file, dir;
       bool channel = false;
-      bool lid_contacts = true; ///< false for an open top
-      double floor_bond = 0.5;  ///< extent along y of the bonds from the floor contacts to the centres
-      double floor_wall_temperature = std::numeric_limits<double>::quiet_NaN(); ///< thermal, stochastic floors
-      double y_floor = 0, y_top = 0; ///< particle coordinates of the continuum's [0, H]
+      coupling::ProfilePairing pairing;
       int replicas = 1;
       scenes::WalledSceneSettings particles;
       std::vector<ClosureRun> closures;
@@ -173,8 +169,6 @@ namespace granscale::app
       st.dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
 
       continuum::Steady1dSettings c;
-      c.problem = st.channel ? continuum::Steady1dSettings::Problem::inclined_channel
-                             : continuum::Steady1dSettings::Problem::vibrated_bed;
       prm.enter_subsection("Physics");
       const double sigma = check.positive(prm, "Physics/", "Diameter");
       const double r = check.positive(prm, "Physics/", "Restitution");
@@ -237,7 +231,6 @@ namespace granscale::app
       // where the continuum's [0, H] lies in particle coordinates: the region the centres reach
       if (st.channel && c.bottom.kind == continuum::WallModel::Kind::bumpy)
         {
-          const double reach = particles::bump_reach(p.bottom, sigma);
           if (!particles::bump_spacing_divides(p.bottom, p.width))
             check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) + " must divide Particles/Length = " +
                                                   format(p.width));
@@ -245,37 +238,18 @@ namespace granscale::app
           if (c.bottom.bump_spacing > widest)
             check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) +
                                                   " lets particles fall between the bumps; at most " + format(widest));
-          // mean height of the contact with a bump, contact angles uniform in |beta| < beta_max
-          const double beta_max = std::asin(std::min(1.0, c.bottom.bump_spacing / (sigma + c.bottom.bump_diameter)));
-          st.y_floor = reach * std::sin(beta_max) / beta_max;
-          st.floor_bond = 0.5 * sigma * std::sin(beta_max) / beta_max;
         }
-      else
-        {
-          st.y_floor = 0.5 * sigma;
-          st.floor_bond = 0.5 * sigma;
-        }
-      st.y_top = height - 0.5 * sigma;
-      st.lid_contacts = c.top.kind != continuum::WallModel::Kind::open;
-      if (c.bottom.kind == continuum::WallModel::Kind::thermal)
-        st.floor_wall_temperature = c.bottom.temperature;
-      else if (c.bottom.kind == continuum::WallModel::Kind::stochastic)
-        st.floor_wall_temperature = particles::stochastic_wall_temperature(c.bottom.amplitude, c.bottom.frequency);
-      if (!(st.y_top - st.y_floor > sigma))
+      st.pairing = coupling::profile_pairing(st.channel, c.bottom, c.top, sigma, height, p.gravity_along,
+                                             coupling::kernel_kind_from_name(p.cg_kernel));
+      if (!(st.pairing.height() > sigma))
         check.fail("Physics/Height", "= " + format(height) + " leaves no room for the particles");
-      const double packing = p.n * M_PI * 0.25 * sigma * sigma / (p.width * (st.y_top - st.y_floor));
+      const double packing = p.n * M_PI * 0.25 * sigma * sigma / (p.width * st.pairing.height());
       if (packing >= 0.9069)
         check.fail("Physics/Mass per width", "= " + format(mass) + " does not fit into the height (packing fraction " +
                                                format(packing) + " above close packing)");
 
       // the continuum problems
-      c.closure.dimension = 2;
-      c.closure.restitution = r;
-      c.closure.diameter = sigma;
-      c.gravity = g;
-      c.inclination_degrees = inclination;
-      c.height = st.y_top - st.y_floor;
-      c.mass_per_width = p.n / p.width;
+      c = coupling::continuum_problem(st.pairing, c, r, g, inclination, p.n / p.width);
       std::vector<std::string> closures;
       prm.enter_subsection("Continuum");
       for (const std::string &name : dealii::Utilities::split_string_list(prm.get("Closures")))
@@ -481,72 +455,7 @@ namespace granscale::app
       return {s.mean[0], s.error[0]};
     }
 
-    // ---------------------------------------------------------------- continuum
-
-    struct ModelOnParticles
-    {
-      std::vector<double> density, temperature, pressure, pressure_yy, velocity, shear_stress; ///< smoothed, particle y
-      std::vector<double> knudsen;                                              ///< on particle y (raw model)
-    };
-
-    /// The continuum solution in particle coordinates smoothed with the comparison kernel.
-    ModelOnParticles smooth_model(const Study &st, const continuum::Steady1dSolution &sol,
-                                  const std::vector<double> &at, double width)
-    {
-      const coupling::Kernel kernel(coupling::kernel_kind_from_name(st.particles.cg_kernel), width);
-      std::vector<double> y(sol.y.size()), nT(sol.y.size()), momentum(sol.y.size());
-      for (std::size_t i = 0; i < y.size(); ++i)
-        {
-          y[i] = sol.y[i] + st.y_floor;
-          nT[i] = sol.n[i] * sol.T[i];
-          momentum[i] = st.channel ? sol.n[i] * sol.u[i] : 0.0;
-        }
-      ModelOnParticles m;
-      m.density = coupling::smooth_profile(y, sol.n, kernel, at);
-      const auto snT = coupling::smooth_profile(y, nT, kernel, at);
-      const auto smomentum = coupling::smooth_profile(y, momentum, kernel, at);
-      // The particle stress includes the bonds from each wall contact point to the centre
-      // (coupling/slab_observer.h); they carry the wall's force across the bond's extent beyond
-      // the centres' reach: sigma/2 at a flat wall, (sigma/2) <cos beta> at the bumps.  Extend the
-      // continuum stress by them so that both sides hold the same stress near a wall (an open top
-      // has no contacts).  A flat wall's bonds are normal to it: p in the yy component, p / d in
-      // the mean normal stress; the bumps' bonds also carry the wall's shear traction.
-      const auto with_bonds = [&](const std::vector<double> &values, double share) {
-        std::vector<double> ye{y.front() - st.floor_bond, y.front()}, ve{share * values.front(), share * values.front()};
-        ye.insert(ye.end(), y.begin() + 1, y.end());
-        ve.insert(ve.end(), values.begin() + 1, values.end());
-        if (st.lid_contacts)
-          {
-            ve.back() = share * values.back();
-            ye.push_back(y.back() + 0.5 * st.particles.diameter);
-            ve.push_back(share * values.back());
-          }
-        return coupling::smooth_profile(ye, ve, kernel, at);
-      };
-      m.pressure_yy = with_bonds(sol.p, 1.0);
-      m.pressure = with_bonds(sol.p, 0.5);
-      m.temperature.resize(at.size());
-      m.velocity.resize(at.size());
-      for (std::size_t i = 0; i < at.size(); ++i)
-        {
-          m.temperature[i] = m.density[i] > 0 ? snT[i] / m.density[i] : nan;
-          m.velocity[i] = m.density[i] > 0 ? smomentum[i] / m.density[i] : nan;
-        }
-      const auto kn = coupling::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T, st.channel ? sol.u : std::vector<double>{});
-      m.knudsen = coupling::interpolate(y, kn, at);
-      if (st.channel)
-        {
-          // shear stress: fully developed flow carries the weight along the slope above y (the
-          // smooth lid takes none); compressive-positive like the particle stress, so
-          // sigma_xy = -eta du/dy = -(weight along the slope above y)
-          const double gx = st.particles.gravity_along;
-          std::vector<double> above(y.size(), 0.0);
-          for (std::size_t i = y.size() - 1; i-- > 0;)
-            above[i] = above[i + 1] - 0.5 * (sol.n[i] + sol.n[i + 1]) * (y[i + 1] - y[i]) * gx;
-          m.shear_stress = with_bonds(above, 1.0);
-        }
-      return m;
-    }
+    // ---------------------------------------------------------------- comparison
 
     JsonObject estimate(double mean, double error)
     {
@@ -555,6 +464,8 @@ namespace granscale::app
       j.set("error", error);
       return j;
     }
+
+    JsonObject estimate(const std::pair<double, double> &e) { return estimate(e.first, e.second); }
 
     /// A profile's temperature minimum over the compared points: where, how low, the local Knudsen
     /// number there and the rise above it (docs/outputs.md, "temperature_minimum").
@@ -571,11 +482,6 @@ namespace granscale::app
       return j;
     }
 
-    std::string verdict(const coupling::Discrepancy &d, double failing_fraction)
-    {
-      return d.compared == 0 ? "not compared" : d.failing_fraction <= failing_fraction ? "agrees" : "fails";
-    }
-
     /// The figures of a comparison over a set of points, and its verdict.
     JsonObject figures_json(const coupling::Discrepancy &d, double failing_fraction)
     {
@@ -585,7 +491,7 @@ namespace granscale::app
       j.set("failing_fraction", d.failing_fraction);
       j.set("rms_relative_difference", d.rms_relative);
       j.set("rms_relative_error", d.rms_relative_error);
-      j.set("verdict", verdict(d, failing_fraction));
+      j.set("verdict", coupling::verdict(d, failing_fraction));
       return j;
     }
 
@@ -653,13 +559,202 @@ namespace granscale::app
       h5.write(name + "_error", s.error);
     }
 
+    /// The particle side of the comparison at the comparison width: which points are compared,
+    /// their wall layers and local Knudsen numbers, the reference height of the resolution table
+    /// and the measured floor data.
+    struct Compared
+    {
+      std::size_t width_index = 0;
+      const Fields *fields = nullptr;
+      std::vector<bool> use;
+      coupling::WallLayers layers;
+      std::vector<double> knudsen; ///< of the particle data, differentiated over the kernel width
+      double y_reference = 0;      ///< the centre of mass of the bed (or channel)
+      std::pair<double, double> floor_flux; ///< the floor's power per unit width, and its error
+      coupling::MeasuredFloor measured;
+      std::size_t first = 0, last = 0; ///< the first and the last compared point (points: none)
+
+      const Fields &f() const { return *fields; }
+      std::size_t points() const { return use.size(); }
+    };
+
+    Compared compared_points(const Study &st, const Combined &c)
+    {
+      Compared cmp;
+      const auto &widths = st.particles.cg_widths;
+      cmp.width_index = std::find(widths.begin(), widths.end(), st.comparison_width) - widths.begin();
+      cmp.fields = &c.widths[cmp.width_index];
+      const Fields &f = cmp.f();
+      const std::size_t points = f.y.size();
+      const double area = M_PI * 0.25 * st.particles.diameter * st.particles.diameter;
+      cmp.use.resize(points);
+      for (std::size_t i = 0; i < points; ++i)
+        cmp.use[i] = f.y[i] >= st.pairing.y_floor && f.y[i] <= st.pairing.y_top && std::isfinite(f.density.mean[i]) &&
+                     f.density.mean[i] * area >= st.minimum_solid_fraction;
+      cmp.first = cmp.last = points;
+      for (std::size_t i = 0; i < points; ++i)
+        if (cmp.use[i])
+          {
+            cmp.first = std::min(cmp.first, i);
+            cmp.last = i;
+          }
+      cmp.layers = coupling::wall_layers(f.y, f.pressure_yy, f.pressure, cmp.use, coupling::wall_layer_anisotropy);
+      cmp.knudsen = coupling::knudsen_number(2, st.particles.diameter, f.y, f.density.mean, f.temperature.mean,
+                                             st.channel ? f.velocity.mean : std::vector<double>{}, st.comparison_width);
+      double m0 = 0, m1 = 0;
+      for (std::size_t i = 0; i < points; ++i)
+        if (std::isfinite(f.density.mean[i]))
+          {
+            m0 += f.density.mean[i];
+            m1 += f.density.mean[i] * f.y[i];
+          }
+      cmp.y_reference = m1 / m0;
+      const auto power = replica_scalar(c, "floor_power");
+      cmp.floor_flux = {power.first / st.particles.width, power.second / st.particles.width};
+      const double tau = st.channel ? -replica_scalar(c, "wall_shear_force").first / st.particles.width : 0.0;
+      cmp.measured = coupling::measured_floor(st.pairing, cmp.floor_flux.first, tau, f.velocity.mean, cmp.use);
+      return cmp;
+    }
+
+    /// /particles (the compared fields) and /resolution (pressure, density and temperature against
+    /// the width at the reference height) of study.h5.
+    void write_particle_fields(Hdf5File &h5, const Study &st, const Combined &c, const Compared &cmp)
+    {
+      const Fields &f = cmp.f();
+      h5.write("/particles/y", f.y);
+      write_series(h5, "/particles/density", f.density);
+      write_series(h5, "/particles/temperature", f.temperature);
+      write_series(h5, "/particles/pressure", f.pressure);
+      write_series(h5, "/particles/pressure_yy", f.pressure_yy);
+      if (st.channel)
+        {
+          write_series(h5, "/particles/velocity", f.velocity);
+          write_series(h5, "/particles/shear_stress", f.shear_stress);
+        }
+      h5.write("/particles/compared", std::vector<double>(cmp.use.begin(), cmp.use.end()));
+      h5.write("/particles/knudsen", cmp.knudsen);
+      write_series(h5, "/particles/collisional_share", f.collisional_share);
+      h5.write("/particles/profile_y", c.profile_y);
+      write_series(h5, "/particles/sonine_a2", c.sonine_a2);
+      write_series(h5, "/particles/flatness_x", c.flatness);
+      h5.write("/particles/replica_wall_seconds", c.wall_seconds);
+      h5.attribute("/particles", "comparison_width", st.comparison_width);
+      h5.attribute("/particles", "kernel", st.particles.cg_kernel);
+      h5.attribute("/particles", "replicas", std::int64_t(st.replicas));
+      h5.attribute("/particles", "y_floor", st.pairing.y_floor);
+      h5.attribute("/particles", "y_top", st.pairing.y_top);
+
+      std::vector<double> p_w, p_w_err, n_w, n_w_err, T_w, T_w_err;
+      for (const auto &fw : c.widths)
+        {
+          std::size_t best = 0;
+          for (std::size_t i = 0; i < fw.y.size(); ++i)
+            if (std::abs(fw.y[i] - cmp.y_reference) < std::abs(fw.y[best] - cmp.y_reference))
+              best = i;
+          p_w.push_back(fw.pressure.mean[best]);
+          p_w_err.push_back(fw.pressure.error[best]);
+          n_w.push_back(fw.density.mean[best]);
+          n_w_err.push_back(fw.density.error[best]);
+          T_w.push_back(fw.temperature.mean[best]);
+          T_w_err.push_back(fw.temperature.error[best]);
+        }
+      h5.write("/resolution/widths", st.particles.cg_widths);
+      h5.write("/resolution/pressure", p_w);
+      h5.write("/resolution/pressure_error", p_w_err);
+      h5.write("/resolution/density", n_w);
+      h5.write("/resolution/density_error", n_w_err);
+      h5.write("/resolution/temperature", T_w);
+      h5.write("/resolution/temperature_error", T_w_err);
+      h5.attribute("/resolution", "y_reference", cmp.y_reference);
+    }
+
+    /// summary.json particle_walls: the measured wall data, the state next to the floor and the wall
+    /// laws at the particles' own state.
+    JsonObject particle_walls_json(const Study &st, const Combined &c, const Compared &cmp)
+    {
+      const Fields &f = cmp.f();
+      const double width = st.particles.width;
+      JsonObject walls;
+      walls.set("floor_energy_flux", estimate(cmp.floor_flux));
+      walls.set("floor_fluctuation_energy_flux", cmp.measured.fluctuation_energy_flux);
+      if (st.channel)
+        walls.set("floor_friction_coefficient", cmp.measured.friction);
+      const auto lid_power = replica_scalar(c, "lid_power");
+      walls.set("lid_energy_flux", estimate(-lid_power.first / width, lid_power.second / width)); // out of the gas
+      walls.set("floor_pressure", estimate(replica_scalar(c, "floor_pressure")));
+      if (st.channel)
+        {
+          const auto shear = replica_scalar(c, "wall_shear_force");
+          walls.set("wall_shear_traction", estimate(-shear.first / width, shear.second / width));
+          walls.set("mean_flow_velocity", estimate(replica_scalar(c, "flow_velocity")));
+        }
+      const std::size_t i = cmp.first;
+      if (i == cmp.points())
+        return walls;
+      // the state next to the floor: the first compared point
+      walls.set("floor_point", f.y[i]);
+      walls.set("floor_temperature", estimate(f.temperature.mean[i], f.temperature.error[i]));
+      if (std::isfinite(st.pairing.floor_wall_temperature))
+        walls.set("floor_temperature_jump",
+                  estimate(f.temperature.mean[i] - st.pairing.floor_wall_temperature, f.temperature.error[i]));
+      walls.set("floor_density", estimate(f.density.mean[i], f.density.error[i]));
+      if (st.channel)
+        walls.set("slip_velocity", estimate(f.velocity.mean[i], f.velocity.error[i]));
+      if (!st.closures.empty())
+        {
+          const continuum::Steady1dSettings &s = st.closures.front().settings;
+          const std::size_t j = cmp.last;
+          JsonObject laws;
+          for (const auto level : {continuum::WallModel::Level::maxwellian, continuum::WallModel::Level::two_stream})
+            {
+              const auto at = coupling::wall_laws_at_particle_state(
+                st.pairing, s.bottom, s.top, level, replica_scalar(c, "floor_pressure").first,
+                replica_scalar(c, "lid_pressure").first, f.temperature.mean[i], f.velocity.mean[i],
+                f.temperature.mean[j], f.velocity.mean[j]);
+              JsonObject law;
+              law.set("floor_fluctuation_energy_flux", at.floor_fluctuation_energy_flux);
+              if (st.channel)
+                law.set("wall_shear_traction", at.wall_shear_traction);
+              if (st.pairing.lid_contacts)
+                law.set("lid_energy_flux", at.lid_energy_flux);
+              laws.set(continuum::name(level), law);
+            }
+          walls.set("law_at_particle_state", laws);
+        }
+      return walls;
+    }
+
     /// The local constitutive tests (coupling/local_terms.h): per closure family and test, the
     /// ratio particle / closure at the particles' own state, with its bands; written to study.h5
     /// (/particles/heat_flux, /particles/dissipation, /local/CLOSURE/TEST) and returned for summary.json.
-    JsonObject local_tests(const Study &st, const Combined &c, Hdf5File &h5, const std::vector<bool> &use,
-                           const std::vector<double> &knudsen, const std::vector<double> &floor_flux)
+    JsonObject local_tests(const Study &st, const Combined &c, const Compared &cmp, Hdf5File &h5)
     {
+      // each replica's own floor flux; the slip work at the floor (channels) from the combined data
+      std::vector<double> floor_fluxes;
+      for (const auto &r : c.replicas)
+        floor_fluxes.push_back(r.number("floor_power") / st.particles.width +
+                               (cmp.measured.fluctuation_energy_flux - cmp.floor_flux.first));
       const std::vector<double> &y = c.local.front().y;
+      const auto no_errors = [](const std::vector<std::vector<double>> &v) {
+        std::vector<std::vector<double>> e;
+        for (const auto &x : v)
+          e.push_back(std::vector<double>(x.size(), nan));
+        return e;
+      };
+      const auto combined = [&](const std::vector<std::vector<double>> &v) {
+        return coupling::combine_replicas(v, no_errors(v));
+      };
+      const double t = coupling::student_threshold(st.threshold, st.replicas - 1);
+      const auto figures = [&](const coupling::LocalTermSets &s, const std::string &test, const std::vector<bool> &mask) {
+        const auto sides = s.sides(test);
+        const coupling::LocalTestFigures f = coupling::local_test_figures(*sides[0], *sides[1], mask, t);
+        JsonObject b;
+        b.set("compared_points", f.compared_points);
+        b.set("factor", f.factor.value);
+        b.set("factor_error", f.factor.error);
+        b.set("verdict", f.verdict);
+        return b;
+      };
       JsonObject out;
       bool particles_written = false;
       std::vector<std::string> done; // each closure family once (a _measured run shares its closure)
@@ -669,72 +764,36 @@ namespace granscale::app
           if (std::find(done.begin(), done.end(), family) != done.end())
             continue;
           done.push_back(family);
-          std::vector<std::vector<double>> q, fourier, mu_part, D, cooling, p, eos, shear, newton;
-          for (std::size_t k = 0; k < c.local.size(); ++k)
-            {
-              const auto t = coupling::local_terms(c.local[k], run.settings.closure, floor_flux[k], st.comparison_width);
-              q.push_back(t.heat_flux);
-              fourier.push_back(t.fourier);
-              mu_part.push_back(t.fourier_mu);
-              D.push_back(t.dissipation);
-              cooling.push_back(t.cooling);
-              p.push_back(t.pressure);
-              eos.push_back(t.equation_of_state);
-              shear.push_back(t.shear_stress);
-              newton.push_back(t.newton);
-            }
-          const auto no_errors = [](const std::vector<std::vector<double>> &v) {
-            std::vector<std::vector<double>> e;
-            for (const auto &x : v)
-              e.push_back(std::vector<double>(x.size(), nan));
-            return e;
-          };
+          const coupling::LocalTermSets s =
+            coupling::local_term_sets(c.local, run.settings.closure, floor_fluxes, st.comparison_width);
           if (!particles_written)
             {
-              write_series(h5, "/particles/heat_flux", coupling::combine_replicas(q, no_errors(q)));
-              write_series(h5, "/particles/dissipation", coupling::combine_replicas(D, no_errors(D)));
+              write_series(h5, "/particles/heat_flux", combined(s.heat_flux));
+              write_series(h5, "/particles/dissipation", combined(s.dissipation));
               particles_written = true;
             }
           const std::string g = "/local/" + family + "/";
-          write_series(h5, g + "fourier_flux", coupling::combine_replicas(fourier, no_errors(fourier)));
-          write_series(h5, g + "fourier_mu_part", coupling::combine_replicas(mu_part, no_errors(mu_part)));
-          write_series(h5, g + "cooling_term", coupling::combine_replicas(cooling, no_errors(cooling)));
+          write_series(h5, g + "fourier_flux", combined(s.fourier));
+          write_series(h5, g + "fourier_mu_part", combined(s.fourier_mu));
+          write_series(h5, g + "cooling_term", combined(s.cooling));
           JsonObject tests;
           for (const std::string test : coupling::local_test_names)
             {
               if (test == "newton" && !st.channel)
                 continue;
-              const auto &[particle, model] = test == "fourier"   ? std::tie(q, fourier)
-                                              : test == "cooling" ? std::tie(D, cooling)
-                                              : test == "newton"  ? std::tie(shear, newton)
-                                                                  : std::tie(p, eos);
-              write_series(h5, g + test, coupling::replica_ratio(particle, model));
+              const auto sides = s.sides(test);
+              write_series(h5, g + test, coupling::replica_ratio(*sides[0], *sides[1]));
               // the least-squares factor particle / closure over each band's compared points; it agrees
               // with 1 within Student's threshold for the replicas' scatter
-              const double t = coupling::student_threshold(st.threshold, st.replicas - 1);
-              const auto summarise = [&](const std::vector<bool> &mask) {
-                const coupling::Factor f = coupling::least_squares_factor(particle, model, mask);
-                int points = 0;
-                for (bool m : mask)
-                  points += m;
-                JsonObject b;
-                b.set("compared_points", points);
-                b.set("factor", f.value);
-                b.set("factor_error", f.error);
-                b.set("verdict", !(points > 0 && std::isfinite(f.value) && std::isfinite(f.error)) ? "not compared"
-                                 : std::abs(f.value - 1.0) <= t * f.error                         ? "agrees"
-                                                                                                    : "fails");
-                return b;
-              };
               JsonObject bands;
               for (const coupling::KnudsenBand band : coupling::knudsen_bands)
                 {
                   std::vector<bool> mask(y.size());
                   for (std::size_t i = 0; i < y.size(); ++i)
-                    mask[i] = use[i] && coupling::in_band(band, knudsen[i]);
-                  bands.set(coupling::name(band), summarise(mask));
+                    mask[i] = cmp.use[i] && coupling::in_band(band, cmp.knudsen[i]);
+                  bands.set(coupling::name(band), figures(s, test, mask));
                 }
-              JsonObject j = summarise(use);
+              JsonObject j = figures(s, test, cmp.use);
               j.set("threshold", t);
               j.set("bands", bands);
               tests.set(test, j);
@@ -742,6 +801,231 @@ namespace granscale::app
           out.set(family, tests);
         }
       return out;
+    }
+
+    /// The study's header and the particle side of summary.json.
+    void particle_summary(JsonObject &summary, const Study &st, const Combined &c, const Compared &cmp, Hdf5File &h5)
+    {
+      const Fields &f = cmp.f();
+      summary.set("study", st.kind);
+      summary.set("replicas", st.replicas);
+      summary.set("N", st.particles.n);
+      summary.set("restitution", st.particles.restitution);
+      summary.set("comparison_width", st.comparison_width);
+      summary.set("kernel", st.particles.cg_kernel);
+      summary.set("threshold", st.threshold);
+      double cpu = 0;
+      for (double s : c.wall_seconds)
+        cpu += s;
+      summary.set("particle_wall_seconds", cpu);
+      summary.set("particle_collisions", c.collisions);
+      summary.set("particle_simulated_time", c.simulated_time); // summed over the replicas
+      summary.set("y_reference", cmp.y_reference);
+      summary.set("particle_walls", particle_walls_json(st, c, cmp));
+      double kn_max = 0;
+      for (std::size_t i = 0; i < cmp.points(); ++i)
+        if (cmp.use[i] && std::isfinite(cmp.knudsen[i]))
+          kn_max = std::max(kn_max, cmp.knudsen[i]);
+      summary.set("particle_knudsen_max_compared", kn_max);
+      // where the collisional part of the normal stress crosses one half (the seed's collisional
+      // against ballistic transport; its flat channel's critical height near 6 sigma)
+      summary.set("particle_collisional_share_crossings",
+                  coupling::crossings(f.y, f.collisional_share.mean, 0.5, cmp.use));
+      JsonObject wl;
+      wl.set("anisotropy_level", coupling::wall_layer_anisotropy);
+      wl.set("bottom_edge", cmp.layers.bottom_edge);
+      wl.set("top_edge", cmp.layers.top_edge);
+      summary.set("particle_wall_layers", wl);
+      summary.set("particle_temperature_minimum",
+                  minimum_json(coupling::profile_minimum(f.y, f.temperature.mean, f.temperature.error, cmp.use),
+                               cmp.knudsen));
+      summary.set("particle_sonine_a2", estimate(replica_scalar(c, "slab_sonine_a2")));
+      summary.set("local_tests", local_tests(st, c, cmp, h5));
+    }
+
+    /// One closure run: solve (with the measured floor data, or the bulk mass, if asked), write its
+    /// profiles to continuum/NAME/ and /continuum/NAME of study.h5, compare with the particles;
+    /// returns its summary.json entry.
+    JsonObject solve_and_compare(const Study &st, const ClosureRun &run, const Compared &cmp, Hdf5File &h5)
+    {
+      const Fields &f = cmp.f();
+      continuum::Steady1dSettings s = run.settings;
+      if (run.measured)
+        {
+          s.bottom.prescribed_energy_flux = cmp.measured.fluctuation_energy_flux;
+          s.bottom.prescribed_friction = cmp.measured.friction;
+        }
+      const continuum::Steady1dSolution sol =
+        st.bulk_mass ? coupling::solve_with_bulk_mass(s, continuum::solve_steady_1d, st.pairing, f.y, f.density.mean,
+                                                      cmp.layers.inside, st.comparison_width)
+                     : continuum::solve_steady_1d(s);
+      const std::string out = st.dir + "/continuum/" + run.name;
+      make_directories(out);
+      continuum::write_steady_1d(s, sol, out);
+      JsonObject m;
+      m.set("closure", run.name);
+      m.set("converged", sol.converged);
+      m.set("message", sol.message);
+      m.set("wall_seconds", sol.wall_seconds);
+      m.set("sonine_a2", continuum::sonine_a2(s.closure));
+      m.set("mass_per_width", s.mass_per_width);
+      m.set("log_overshoot", sol.log_overshoot);
+      if (sol.under_resolved())
+        std::cout << "study: continuum " << run.name << ": " << sol.resolution_warning() << "\n";
+      if (!sol.converged)
+        {
+          std::cout << "study: continuum " << run.name << " did not converge: " << sol.message << "\n";
+          return m;
+        }
+      const std::string g = "/continuum/" + run.name + "/";
+      const std::vector<double> y = coupling::particle_coordinates(st.pairing, sol);
+      h5.write(g + "y", y);
+      h5.write(g + "density", sol.n);
+      h5.write(g + "temperature", sol.T);
+      h5.write(g + "pressure", sol.p);
+      if (st.channel)
+        h5.write(g + "velocity", sol.u);
+      h5.write(g + "knudsen", coupling::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T,
+                                                       st.channel ? sol.u : std::vector<double>{}));
+      {
+        std::vector<double> share(sol.y.size(), nan);
+        for (std::size_t i = 0; i < share.size(); ++i)
+          if (sol.p[i] > 0)
+            share[i] = 1.0 - sol.n[i] * sol.T[i] / sol.p[i];
+        h5.write(g + "collisional_share", share);
+        m.set("collisional_share_crossings", coupling::crossings(y, share, 0.5));
+      }
+      const coupling::ModelOnParticles mp = coupling::smooth_model(st.pairing, sol, f.y, st.comparison_width);
+      h5.write(g + "smoothed/density", mp.density);
+      h5.write(g + "smoothed/temperature", mp.temperature);
+      h5.write(g + "smoothed/pressure", mp.pressure);
+      h5.write(g + "smoothed/pressure_yy", mp.pressure_yy);
+      h5.write(g + "smoothed/knudsen", mp.knudsen);
+      m.set("temperature_minimum", minimum_json(coupling::profile_minimum(f.y, mp.temperature, {}, cmp.use), mp.knudsen));
+      std::vector<std::pair<std::string, std::pair<const coupling::Series *, const std::vector<double> *>>> q = {
+        {"density", {&f.density, &mp.density}},
+        {"temperature", {&f.temperature, &mp.temperature}},
+        {"pressure", {&f.pressure, &mp.pressure}},
+        {"pressure_yy", {&f.pressure_yy, &mp.pressure_yy}}};
+      if (st.channel)
+        {
+          h5.write(g + "smoothed/velocity", mp.velocity);
+          h5.write(g + "smoothed/shear_stress", mp.shear_stress);
+          q.push_back({"velocity", {&f.velocity, &mp.velocity}});
+          q.push_back({"shear_stress", {&f.shear_stress, &mp.shear_stress}});
+        }
+      JsonObject quantities;
+      for (const auto &[name, pair] : q)
+        {
+          std::vector<double> z;
+          quantities.set(name, quantity_json(f.y, *pair.first, *pair.second, st.threshold, cmp.use, cmp.knudsen,
+                                             cmp.layers.inside, st.failing_fraction, z));
+          h5.write(g + "z/" + name, z);
+        }
+      m.set("quantities", quantities);
+
+      // walls: the continuum's side
+      JsonObject walls;
+      // total kinetic energy into the gas, as the particles measure it (see coupling::measured_floor)
+      walls.set("floor_energy_flux",
+                sol.energy_in_bottom - (st.channel ? sol.u.front() * sol.shear_traction_bottom : 0.0));
+      walls.set("floor_fluctuation_energy_flux", sol.energy_in_bottom);
+      walls.set("lid_energy_flux", sol.energy_out_top);
+      walls.set("floor_pressure", sol.p.front());
+      if (cmp.first < cmp.points())
+        {
+          walls.set("floor_temperature", mp.temperature[cmp.first]);
+          if (std::isfinite(st.pairing.floor_wall_temperature))
+            walls.set("floor_temperature_jump", mp.temperature[cmp.first] - st.pairing.floor_wall_temperature);
+          walls.set("floor_density", mp.density[cmp.first]);
+          if (st.channel)
+            walls.set("slip_velocity", mp.velocity[cmp.first]);
+        }
+      if (st.channel)
+        walls.set("wall_shear_traction", sol.shear_traction_bottom);
+      m.set("walls", walls);
+      // pressure against width at y_ref, the model smoothed at every width
+      std::vector<double> pm;
+      for (double w : st.particles.cg_widths)
+        pm.push_back(coupling::smooth_model(st.pairing, sol, {cmp.y_reference}, w).pressure[0]);
+      h5.write(g + "resolution/pressure", pm);
+      h5.attribute(g.substr(0, g.size() - 1), "pressure_at_reference",
+                   coupling::interpolate(y, sol.p, {cmp.y_reference})[0]);
+      return m;
+    }
+
+    /// Run time against error: the particles' temperature error after each replica, the first
+    /// closure's discretisation error on coarser meshes against 4 Cells, and its model error.
+    JsonObject work_precision(const Study &st, const Combined &c, const Compared &cmp, Hdf5File &h5)
+    {
+      const Fields &f = cmp.f();
+      std::vector<double> cpu_p, err_p;
+      std::vector<std::vector<double>> v, e;
+      double t = 0;
+      for (int k = 0; k < st.replicas; ++k)
+        {
+          const std::string g = "/coarse_grained/w" + std::to_string(cmp.width_index) + "/";
+          const Hdf5Reader r(st.dir + "/particles/replica_" + three_digits(k) + "/output.h5");
+          v.push_back(r.read(g + "temperature"));
+          e.push_back(r.read(g + "temperature_error"));
+          t += c.wall_seconds[k];
+          const auto s = coupling::combine_replicas(v, e);
+          double sum = 0;
+          int count = 0;
+          for (std::size_t i = 0; i < cmp.points(); ++i)
+            if (cmp.use[i] && std::isfinite(s.error[i]) && s.mean[i] > 0)
+              {
+                sum += std::pow(s.error[i] / s.mean[i], 2);
+                ++count;
+              }
+          cpu_p.push_back(t);
+          err_p.push_back(count ? std::sqrt(sum / count) : nan);
+        }
+      h5.write("/work_precision/particle_seconds", cpu_p);
+      h5.write("/work_precision/particle_error", err_p);
+      JsonObject wp;
+      wp.set("particle_seconds", cpu_p);
+      wp.set("particle_error", err_p);
+      if (st.closures.empty())
+        return wp;
+      continuum::Steady1dSettings s = st.closures.front().settings;
+      const int base = s.cells;
+      s.cells = 4 * base;
+      const auto reference = continuum::solve_steady_1d(s);
+      std::vector<double> cells, cpu_c, err_c;
+      if (reference.converged)
+        {
+          const auto Tref = coupling::interpolate(coupling::particle_coordinates(st.pairing, reference), reference.T, f.y);
+          for (int l = st.refinement_levels; l >= 0; --l)
+            {
+              s.cells = base >> l;
+              const auto sol = continuum::solve_steady_1d(s);
+              if (!sol.converged)
+                continue;
+              cells.push_back(s.cells);
+              cpu_c.push_back(sol.wall_seconds);
+              err_c.push_back(coupling::rms_relative_difference(
+                coupling::interpolate(coupling::particle_coordinates(st.pairing, sol), sol.T, f.y), Tref, cmp.use));
+            }
+          // the model error: the converged model (smoothed) against the particles
+          const coupling::ModelOnParticles mp = coupling::smooth_model(st.pairing, reference, f.y, st.comparison_width);
+          const auto d = coupling::compare(f.y, f.temperature, mp.temperature, st.threshold, cmp.use);
+          wp.set("model_error", d.rms_relative);
+          wp.set("model_error_resolution", d.rms_relative_error);
+          wp.set("reference_cells", 4 * base);
+          wp.set("reference_seconds", reference.wall_seconds);
+          h5.attribute("/work_precision", "model_error", d.rms_relative);
+          h5.attribute("/work_precision", "model_error_resolution", d.rms_relative_error);
+        }
+      h5.write("/work_precision/continuum_cells", cells);
+      h5.write("/work_precision/continuum_seconds", cpu_c);
+      h5.write("/work_precision/continuum_error", err_c);
+      h5.attribute("/work_precision", "closure", st.closures.front().name);
+      wp.set("closure", st.closures.front().name);
+      wp.set("continuum_cells", cells);
+      wp.set("continuum_seconds", cpu_c);
+      wp.set("continuum_error", err_c);
+      return wp;
     }
 
     /// Everything after the particle runs: combine, solve, compare, write (rank 0 only).
@@ -756,435 +1040,16 @@ namespace granscale::app
           if (run.settings.closure.a2 == continuum::SonineA2::measured)
             run.settings.closure.measured_a2 = a2;
       }
-      const auto &widths = st.particles.cg_widths;
-      const std::size_t cw =
-        std::find(widths.begin(), widths.end(), st.comparison_width) - widths.begin();
-      const Fields &f = c.widths[cw];
-      const std::size_t points = f.y.size();
-      const double area = M_PI * 0.25 * st.particles.diameter * st.particles.diameter;
-      std::vector<bool> use(points);
-      for (std::size_t i = 0; i < points; ++i)
-        use[i] = f.y[i] >= st.y_floor && f.y[i] <= st.y_top && std::isfinite(f.density.mean[i]) &&
-                 f.density.mean[i] * area >= st.minimum_solid_fraction;
-      // the wall layers of the particle data (each quantity's band outside them)
-      const coupling::WallLayers layers =
-        coupling::wall_layers(f.y, f.pressure_yy, f.pressure, use, coupling::wall_layer_anisotropy);
-
-      // measured wall data per unit width
-      const auto floor_power = replica_scalar(c, "floor_power"), lid_power = replica_scalar(c, "lid_power");
-      const double floor_flux = floor_power.first / st.particles.width, floor_flux_error = floor_power.second / st.particles.width;
-      // The floor's power is the change of the whole kinetic energy; the continuum's wall flux is
-      // that of the fluctuation energy, which also receives the work of the wall traction on the
-      // slipping gas: q_fluct = q_total + u_slip tau_wall (the same for a bed, where u = 0).
-      // In a channel the measured slip is fed too, as the friction coefficient tau / u_s of the
-      // bumps (the traction itself is fixed by the momentum balance).
-      double fluctuation_flux = floor_flux, friction = nan;
-      if (st.channel)
-        {
-          const double tau = -replica_scalar(c, "wall_shear_force").first / st.particles.width;
-          for (std::size_t i = 0; i < points; ++i)
-            if (use[i])
-              {
-                fluctuation_flux += f.velocity.mean[i] * tau;
-                friction = tau / f.velocity.mean[i];
-                break;
-              }
-        }
-
+      const Compared cmp = compared_points(st, c);
       Hdf5File h5(st.dir + "/study.h5");
-      h5.write("/particles/y", f.y);
-      write_series(h5, "/particles/density", f.density);
-      write_series(h5, "/particles/temperature", f.temperature);
-      write_series(h5, "/particles/pressure", f.pressure);
-      write_series(h5, "/particles/pressure_yy", f.pressure_yy);
-      if (st.channel)
-        {
-          write_series(h5, "/particles/velocity", f.velocity);
-          write_series(h5, "/particles/shear_stress", f.shear_stress);
-        }
-      std::vector<double> used(points);
-      for (std::size_t i = 0; i < points; ++i)
-        used[i] = use[i];
-      h5.write("/particles/compared", used);
-      // the local Knudsen number of the particle data, differentiated over the kernel width
-      const std::vector<double> knudsen = coupling::knudsen_number(
-        2, st.particles.diameter, f.y, f.density.mean, f.temperature.mean,
-        st.channel ? f.velocity.mean : std::vector<double>{}, st.comparison_width);
-      h5.write("/particles/knudsen", knudsen);
-      write_series(h5, "/particles/collisional_share", f.collisional_share);
-      h5.write("/particles/profile_y", c.profile_y);
-      write_series(h5, "/particles/sonine_a2", c.sonine_a2);
-      write_series(h5, "/particles/flatness_x", c.flatness);
-      h5.write("/particles/replica_wall_seconds", c.wall_seconds);
-      h5.attribute("/particles", "comparison_width", st.comparison_width);
-      h5.attribute("/particles", "kernel", st.particles.cg_kernel);
-      h5.attribute("/particles", "replicas", std::int64_t(st.replicas));
-      h5.attribute("/particles", "y_floor", st.y_floor);
-      h5.attribute("/particles", "y_top", st.y_top);
-
-      // pressure against width at the centre of mass of the bed (or channel)
-      double m0 = 0, m1 = 0;
-      for (std::size_t i = 0; i < points; ++i)
-        if (std::isfinite(f.density.mean[i]))
-          {
-            m0 += f.density.mean[i];
-            m1 += f.density.mean[i] * f.y[i];
-          }
-      const double y_ref = m1 / m0;
-      std::vector<double> p_w, p_w_err, n_w, n_w_err, T_w, T_w_err;
-      for (const auto &fw : c.widths)
-        {
-          std::size_t best = 0;
-          for (std::size_t i = 0; i < fw.y.size(); ++i)
-            if (std::abs(fw.y[i] - y_ref) < std::abs(fw.y[best] - y_ref))
-              best = i;
-          p_w.push_back(fw.pressure.mean[best]);
-          p_w_err.push_back(fw.pressure.error[best]);
-          n_w.push_back(fw.density.mean[best]);
-          n_w_err.push_back(fw.density.error[best]);
-          T_w.push_back(fw.temperature.mean[best]);
-          T_w_err.push_back(fw.temperature.error[best]);
-        }
-      h5.write("/resolution/widths", widths);
-      h5.write("/resolution/pressure", p_w);
-      h5.write("/resolution/pressure_error", p_w_err);
-      h5.write("/resolution/density", n_w);
-      h5.write("/resolution/density_error", n_w_err);
-      h5.write("/resolution/temperature", T_w);
-      h5.write("/resolution/temperature_error", T_w_err);
-      h5.attribute("/resolution", "y_reference", y_ref);
-
+      write_particle_fields(h5, st, c, cmp);
       JsonObject summary;
-      summary.set("study", st.kind);
-      summary.set("replicas", st.replicas);
-      summary.set("N", st.particles.n);
-      summary.set("restitution", st.particles.restitution);
-      summary.set("comparison_width", st.comparison_width);
-      summary.set("kernel", st.particles.cg_kernel);
-      summary.set("threshold", st.threshold);
-      double cpu = 0;
-      for (double s : c.wall_seconds)
-        cpu += s;
-      summary.set("particle_wall_seconds", cpu);
-      summary.set("particle_collisions", c.collisions);
-      summary.set("particle_simulated_time", c.simulated_time); // summed over the replicas
-      summary.set("y_reference", y_ref);
-      {
-        JsonObject walls;
-        walls.set("floor_energy_flux", estimate(floor_flux, floor_flux_error));
-        walls.set("floor_fluctuation_energy_flux", fluctuation_flux);
-        if (st.channel)
-          walls.set("floor_friction_coefficient", friction);
-        walls.set("lid_energy_flux",
-                  estimate(-lid_power.first / st.particles.width, lid_power.second / st.particles.width)); // out of the gas
-        const auto fp = replica_scalar(c, "floor_pressure");
-        walls.set("floor_pressure", estimate(fp.first, fp.second));
-        if (st.channel)
-          {
-            const auto shear = replica_scalar(c, "wall_shear_force");
-            walls.set("wall_shear_traction", estimate(-shear.first / st.particles.width, shear.second / st.particles.width));
-            const auto u = replica_scalar(c, "flow_velocity");
-            walls.set("mean_flow_velocity", estimate(u.first, u.second));
-          }
-        // state next to the floor: first compared point
-        for (std::size_t i = 0; i < points; ++i)
-          if (use[i])
-            {
-              walls.set("floor_point", f.y[i]);
-              walls.set("floor_temperature", estimate(f.temperature.mean[i], f.temperature.error[i]));
-              if (std::isfinite(st.floor_wall_temperature))
-                walls.set("floor_temperature_jump",
-                          estimate(f.temperature.mean[i] - st.floor_wall_temperature, f.temperature.error[i]));
-              walls.set("floor_density", estimate(f.density.mean[i], f.density.error[i]));
-              if (st.channel)
-                walls.set("slip_velocity", estimate(f.velocity.mean[i], f.velocity.error[i]));
-              break;
-            }
-        // the wall laws at the particles' own state at each wall (the wall's measured normal stress,
-        // T and the slip at the first and the last compared point): the law itself against the
-        // measured flux, free of the continuum's state there
-        if (!st.closures.empty())
-          {
-            const continuum::Steady1dSettings &s = st.closures.front().settings;
-            const auto law_at = [&](const continuum::WallModel &wall, std::size_t i, double pressure) {
-              const double u = st.channel ? f.velocity.mean[i] : 0.0;
-              return continuum::wall_fluxes(wall, 2, st.particles.diameter, pressure, f.temperature.mean[i], u);
-            };
-            std::size_t first = points, last = points;
-            for (std::size_t i = 0; i < points; ++i)
-              if (use[i])
-                {
-                  first = std::min(first, i);
-                  last = i;
-                }
-            if (first < points)
-              {
-                JsonObject laws;
-                for (const auto level : {continuum::WallModel::Level::maxwellian, continuum::WallModel::Level::two_stream})
-                  {
-                    continuum::WallModel bottom = s.bottom, top = s.top;
-                    bottom.level = top.level = level;
-                    JsonObject law;
-                    const auto floor = law_at(bottom, first, replica_scalar(c, "floor_pressure").first);
-                    law.set("floor_fluctuation_energy_flux", floor.energy_into_gas);
-                    if (st.channel)
-                      law.set("wall_shear_traction", floor.traction);
-                    if (st.lid_contacts)
-                      law.set("lid_energy_flux",
-                              -law_at(top, last, replica_scalar(c, "lid_pressure").first).energy_into_gas);
-                    laws.set(continuum::name(level), law);
-                  }
-                walls.set("law_at_particle_state", laws);
-              }
-          }
-        summary.set("particle_walls", walls);
-      }
-      {
-        double kn_max = 0;
-        for (std::size_t i = 0; i < points; ++i)
-          if (use[i] && std::isfinite(knudsen[i]))
-            kn_max = std::max(kn_max, knudsen[i]);
-        summary.set("particle_knudsen_max_compared", kn_max);
-        // where the collisional part of the normal stress crosses one half (the seed's collisional
-        // against ballistic transport; its flat channel's critical height near 6 sigma)
-        summary.set("particle_collisional_share_crossings", coupling::crossings(f.y, f.collisional_share.mean, 0.5, use));
-        JsonObject wl;
-        wl.set("anisotropy_level", coupling::wall_layer_anisotropy);
-        wl.set("bottom_edge", layers.bottom_edge);
-        wl.set("top_edge", layers.top_edge);
-        summary.set("particle_wall_layers", wl);
-        summary.set("particle_temperature_minimum",
-                    minimum_json(coupling::profile_minimum(f.y, f.temperature.mean, f.temperature.error, use), knudsen));
-        const auto a2 = replica_scalar(c, "slab_sonine_a2");
-        summary.set("particle_sonine_a2", estimate(a2.first, a2.second));
-      }
-      {
-        // each replica's own floor flux; the slip work at the floor (channels) from the combined data
-        std::vector<double> floor_fluxes;
-        for (const auto &r : c.replicas)
-          floor_fluxes.push_back(r.number("floor_power") / st.particles.width + (fluctuation_flux - floor_flux));
-        summary.set("local_tests", local_tests(st, c, h5, use, knudsen, floor_fluxes));
-      }
-
-      // continuum solves
+      particle_summary(summary, st, c, cmp, h5);
       JsonObject models;
-      std::vector<std::string> names;
-      std::size_t floor_index = points;
-      for (std::size_t i = 0; i < points && floor_index == points; ++i)
-        if (use[i])
-          floor_index = i;
       for (const auto &run : st.closures)
-        {
-          continuum::Steady1dSettings s = run.settings;
-          if (run.measured)
-            {
-              s.bottom.prescribed_energy_flux = fluctuation_flux;
-              s.bottom.prescribed_friction = friction;
-            }
-          continuum::Steady1dSolution sol = continuum::solve_steady_1d(s);
-          if (st.bulk_mass)
-            {
-              // Comparison/Continuum mass = bulk: rescale the mass until the smoothed continuum holds
-              // the particles' mass on the compared points outside the wall layers
-              double particle_mass = 0;
-              for (std::size_t i = 0; i < points; ++i)
-                if (layers.inside[i])
-                  particle_mass += f.density.mean[i];
-              if (!(particle_mass > 0))
-                throw std::runtime_error("Comparison/Continuum mass = bulk: the particle data have no compared "
-                                         "point outside the wall layers");
-              double wall_seconds = sol.wall_seconds;
-              for (int iteration = 0; iteration < 10 && sol.converged; ++iteration)
-                {
-                  const ModelOnParticles mp = smooth_model(st, sol, f.y, st.comparison_width);
-                  double model_mass = 0;
-                  for (std::size_t i = 0; i < points; ++i)
-                    if (layers.inside[i])
-                      model_mass += mp.density[i];
-                  const double ratio = particle_mass / model_mass;
-                  if (std::abs(ratio - 1.0) < 1e-7)
-                    break;
-                  s.mass_per_width *= ratio;
-                  sol = continuum::solve_steady_1d(s);
-                  wall_seconds += sol.wall_seconds;
-                }
-              sol.wall_seconds = wall_seconds;
-            }
-          const std::string out = st.dir + "/continuum/" + run.name;
-          make_directories(out);
-          continuum::write_steady_1d(s, sol, out);
-          JsonObject m;
-          m.set("closure", run.name);
-          m.set("converged", sol.converged);
-          m.set("message", sol.message);
-          m.set("wall_seconds", sol.wall_seconds);
-          m.set("sonine_a2", continuum::sonine_a2(s.closure));
-          m.set("mass_per_width", s.mass_per_width);
-          m.set("log_overshoot", sol.log_overshoot);
-          if (sol.under_resolved())
-            std::cout << "study: continuum " << run.name << ": " << sol.resolution_warning() << "\n";
-          names.push_back(run.name);
-          const std::string g = "/continuum/" + run.name + "/";
-          if (!sol.converged)
-            {
-              std::cout << "study: continuum " << run.name << " did not converge: " << sol.message << "\n";
-              models.set(run.name, m);
-              continue;
-            }
-          std::vector<double> y(sol.y);
-          for (double &v : y)
-            v += st.y_floor;
-          h5.write(g + "y", y);
-          h5.write(g + "density", sol.n);
-          h5.write(g + "temperature", sol.T);
-          h5.write(g + "pressure", sol.p);
-          if (st.channel)
-            h5.write(g + "velocity", sol.u);
-          h5.write(g + "knudsen",
-                   coupling::knudsen_number(2, st.particles.diameter, y, sol.n, sol.T, st.channel ? sol.u : std::vector<double>{}));
-          {
-            std::vector<double> share(sol.y.size(), nan);
-            for (std::size_t i = 0; i < share.size(); ++i)
-              if (sol.p[i] > 0)
-                share[i] = 1.0 - sol.n[i] * sol.T[i] / sol.p[i];
-            h5.write(g + "collisional_share", share);
-            m.set("collisional_share_crossings", coupling::crossings(y, share, 0.5));
-          }
-          const ModelOnParticles mp = smooth_model(st, sol, f.y, st.comparison_width);
-          h5.write(g + "smoothed/density", mp.density);
-          h5.write(g + "smoothed/temperature", mp.temperature);
-          h5.write(g + "smoothed/pressure", mp.pressure);
-          h5.write(g + "smoothed/pressure_yy", mp.pressure_yy);
-          h5.write(g + "smoothed/knudsen", mp.knudsen);
-          m.set("temperature_minimum", minimum_json(coupling::profile_minimum(f.y, mp.temperature, {}, use), mp.knudsen));
-          std::vector<std::pair<std::string, std::pair<const coupling::Series *, const std::vector<double> *>>> q = {
-            {"density", {&f.density, &mp.density}},
-            {"temperature", {&f.temperature, &mp.temperature}},
-            {"pressure", {&f.pressure, &mp.pressure}},
-            {"pressure_yy", {&f.pressure_yy, &mp.pressure_yy}}};
-          if (st.channel)
-            {
-              h5.write(g + "smoothed/velocity", mp.velocity);
-              h5.write(g + "smoothed/shear_stress", mp.shear_stress);
-              q.push_back({"velocity", {&f.velocity, &mp.velocity}});
-              q.push_back({"shear_stress", {&f.shear_stress, &mp.shear_stress}});
-            }
-          JsonObject quantities;
-          for (const auto &[name, pair] : q)
-            {
-              std::vector<double> z;
-              quantities.set(name, quantity_json(f.y, *pair.first, *pair.second, st.threshold, use, knudsen,
-                                                 layers.inside, st.failing_fraction, z));
-              h5.write(g + "z/" + name, z);
-            }
-          m.set("quantities", quantities);
-
-          // walls: the continuum's side
-          JsonObject walls;
-          // total kinetic energy into the gas, as the particles measure it (see fluctuation_flux)
-          walls.set("floor_energy_flux",
-                    sol.energy_in_bottom - (st.channel ? sol.u.front() * sol.shear_traction_bottom : 0.0));
-          walls.set("floor_fluctuation_energy_flux", sol.energy_in_bottom);
-          walls.set("lid_energy_flux", sol.energy_out_top);
-          walls.set("floor_pressure", sol.p.front());
-          if (floor_index < points)
-            {
-              walls.set("floor_temperature", mp.temperature[floor_index]);
-              if (std::isfinite(st.floor_wall_temperature))
-                walls.set("floor_temperature_jump", mp.temperature[floor_index] - st.floor_wall_temperature);
-              walls.set("floor_density", mp.density[floor_index]);
-              if (st.channel)
-                walls.set("slip_velocity", mp.velocity[floor_index]);
-            }
-          if (st.channel)
-            walls.set("wall_shear_traction", sol.shear_traction_bottom);
-          m.set("walls", walls);
-          // pressure against width at y_ref, the model smoothed at every width
-          std::vector<double> pm;
-          for (double w : widths)
-            pm.push_back(smooth_model(st, sol, {y_ref}, w).pressure[0]);
-          h5.write(g + "resolution/pressure", pm);
-          h5.attribute(g.substr(0, g.size() - 1), "pressure_at_reference", coupling::interpolate(y, sol.p, {y_ref})[0]);
-          models.set(run.name, m);
-        }
+        models.set(run.name, solve_and_compare(st, run, cmp, h5));
       summary.set("continuum", models);
-
-      // run time against error (temperature profile, relative rms over the compared points)
-      {
-        std::vector<double> cpu_p, err_p;
-        std::vector<std::vector<double>> v, e;
-        double t = 0;
-        for (int k = 0; k < st.replicas; ++k)
-          {
-            const std::string g = "/coarse_grained/w" + std::to_string(cw) + "/";
-            const Hdf5Reader r(st.dir + "/particles/replica_" + three_digits(k) + "/output.h5");
-            v.push_back(r.read(g + "temperature"));
-            e.push_back(r.read(g + "temperature_error"));
-            t += c.wall_seconds[k];
-            const auto s = coupling::combine_replicas(v, e);
-            double sum = 0;
-            int count = 0;
-            for (std::size_t i = 0; i < points; ++i)
-              if (use[i] && std::isfinite(s.error[i]) && s.mean[i] > 0)
-                {
-                  sum += std::pow(s.error[i] / s.mean[i], 2);
-                  ++count;
-                }
-            cpu_p.push_back(t);
-            err_p.push_back(count ? std::sqrt(sum / count) : nan);
-          }
-        h5.write("/work_precision/particle_seconds", cpu_p);
-        h5.write("/work_precision/particle_error", err_p);
-        JsonObject wp;
-        wp.set("particle_seconds", cpu_p);
-        wp.set("particle_error", err_p);
-        if (!st.closures.empty())
-          {
-            continuum::Steady1dSettings s = st.closures.front().settings;
-            const int base = s.cells;
-            s.cells = 4 * base;
-            const auto reference = continuum::solve_steady_1d(s);
-            std::vector<double> cells, cpu_c, err_c;
-            if (reference.converged)
-              {
-                std::vector<double> yr(reference.y);
-                for (double &x : yr)
-                  x += st.y_floor;
-                const auto Tref = coupling::interpolate(yr, reference.T, f.y);
-                for (int l = st.refinement_levels; l >= 0; --l)
-                  {
-                    s.cells = base >> l;
-                    const auto sol = continuum::solve_steady_1d(s);
-                    if (!sol.converged)
-                      continue;
-                    std::vector<double> ys(sol.y);
-                    for (double &x : ys)
-                      x += st.y_floor;
-                    cells.push_back(s.cells);
-                    cpu_c.push_back(sol.wall_seconds);
-                    err_c.push_back(coupling::rms_relative_difference(coupling::interpolate(ys, sol.T, f.y), Tref, use));
-                  }
-                // the model error: the converged model (smoothed) against the particles
-                const ModelOnParticles mp = smooth_model(st, reference, f.y, st.comparison_width);
-                const auto d = coupling::compare(f.y, f.temperature, mp.temperature, st.threshold, use);
-                wp.set("model_error", d.rms_relative);
-                wp.set("model_error_resolution", d.rms_relative_error);
-                wp.set("reference_cells", 4 * base);
-                wp.set("reference_seconds", reference.wall_seconds);
-                h5.attribute("/work_precision", "model_error", d.rms_relative);
-                h5.attribute("/work_precision", "model_error_resolution", d.rms_relative_error);
-              }
-            h5.write("/work_precision/continuum_cells", cells);
-            h5.write("/work_precision/continuum_seconds", cpu_c);
-            h5.write("/work_precision/continuum_error", err_c);
-            h5.attribute("/work_precision", "closure", st.closures.front().name);
-            wp.set("closure", st.closures.front().name);
-            wp.set("continuum_cells", cells);
-            wp.set("continuum_seconds", cpu_c);
-            wp.set("continuum_error", err_c);
-          }
-        summary.set("work_precision", wp);
-      }
+      summary.set("work_precision", work_precision(st, c, cmp, h5));
       h5.close();
       summary.write(st.dir + "/summary.json");
     }
