@@ -1,15 +1,15 @@
 // The double-well scene; see double_well.h.
 #include "scenes/double_well.h"
 
-#include "common/interrupt.h"
-#include "scenes/sampling_loop.h"
-
 #include "common/binary_io.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
+#include "common/interrupt.h"
 #include "common/progress.h"
 #include "common/random.h"
 #include "common/statistics.h"
+#include "scenes/checkpoint.h"
+#include "scenes/sampling_loop.h"
 
 #include <algorithm>
 #include <chrono>
@@ -111,16 +111,9 @@ namespace granscale::scenes
     std::vector<double> fine_bath, fine_dissipated;
     if (!s.restart_from.empty())
       {
-        std::ifstream in(s.restart_from, std::ios::binary);
-        if (!in)
-          throw std::runtime_error("cannot open checkpoint " + s.restart_from);
-        BinaryReader get{in};
-        std::uint64_t hash = 0;
-        get(hash);
-        if (hash != hash_settings(s))
-          throw std::runtime_error("checkpoint " + s.restart_from +
-                                   " belongs to a different set-up (potential, rods, bath, step, transient, "
-                                   "hysteresis or seed differ)");
+        CheckpointReader r(s.restart_from, hash_settings(s),
+                           "potential, rods, bath, step, transient, hysteresis or seed");
+        BinaryReader &get = r.get;
         get(st);
         check_restart_time(st.time, s.end_time, s.restart_from);
         for (int k = 0; k < 2; ++k)
@@ -132,9 +125,8 @@ namespace granscale::scenes
         get(fine_dissipated);
       }
     auto write_checkpoint = [&]() {
-      std::ostringstream out(std::ios::binary);
-      BinaryWriter put{out};
-      put(hash_settings(s));
+      CheckpointWriter w(hash_settings(s));
+      BinaryWriter &put = w.put;
       put(st);
       for (int k = 0; k < 2; ++k)
         {
@@ -144,7 +136,7 @@ namespace granscale::scenes
       put(fine_bath);
       put(fine_dissipated);
       make_directories(dir);
-      write_file_atomically(checkpoint_path(dir), out.str());
+      w.write(dir);
     };
 
     // Straight flight for `tau` with the collision, if any, done exactly.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace granscale::scenes
@@ -225,6 +226,13 @@ namespace granscale::scenes
     check(log.wall_hits, log.wall_columns(), 2, "wall_hits");
     return log;
   }
+  std::string snapshot_file(const std::string &dir, int k)
+  {
+    char name[64];
+    std::snprintf(name, sizeof name, "/snapshot_%06d.h5", k);
+    return dir + name;
+  }
+
   void write_snapshot(const std::string &path, const Snapshot &s)
   {
     Hdf5File h5(path);

@@ -10,6 +10,7 @@
 #include "coupling/seed_statistics.h"
 #include "coupling/slab_fields.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,36 @@ namespace granscale::scenes
     std::vector<double> x, v;     ///< N x dim, by original particle index
   };
   void write_snapshot(const std::string &path, const Snapshot &s);
+  /// DIR/snapshot_NNNNNN.h5, the k-th snapshot of a run.
+  std::string snapshot_file(const std::string &dir, int k);
+
+  /// The present state of `engine` (N particles) as a snapshot, by original particle index; the box
+  /// is periodic but along `walled_axis` (-1: every axis periodic).
+  template <int dim, class EngineType>
+  Snapshot snapshot_of(const EngineType &engine, int n, double diameter, const double *box, int walled_axis)
+  {
+    Snapshot snap;
+    snap.dim = dim;
+    snap.time = engine.time();
+    snap.diameter = diameter;
+    snap.box.assign(box, box + dim);
+    snap.periodic.assign(dim, 1.0);
+    if (walled_axis >= 0)
+      snap.periodic[walled_axis] = 0.0;
+    snap.x.resize(std::size_t(n) * dim);
+    snap.v.resize(std::size_t(n) * dim);
+    for (int i = 0; i < n; ++i)
+      {
+        const std::uint64_t id = engine.id(i);
+        const auto xi = engine.position(i), vi = engine.velocity(i);
+        for (int k = 0; k < dim; ++k)
+          {
+            snap.x[id * dim + k] = xi[k];
+            snap.v[id * dim + k] = vi[k];
+          }
+      }
+    return snap;
+  }
   /// std::runtime_error if `path` is not a snapshot.
   Snapshot read_snapshot(const std::string &path);
 

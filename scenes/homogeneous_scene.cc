@@ -3,12 +3,6 @@
 // and when, and writes it down.
 #include "scenes/homogeneous_scene.h"
 
-#include "coupling/event_log.h"
-#include "coupling/grid_observer.h"
-#include "coupling/slab_observer.h"
-#include "scenes/field_output.h"
-#include "coupling/seed_statistics.h"
-
 #include "common/binary_io.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
@@ -16,18 +10,24 @@
 #include "common/kinetic_theory.h"
 #include "common/progress.h"
 #include "common/statistics.h"
+#include "coupling/event_log.h"
+#include "coupling/grid_observer.h"
+#include "coupling/seed_statistics.h"
+#include "coupling/slab_observer.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
+#include "scenes/checkpoint.h"
+#include "scenes/field_output.h"
 #include "scenes/sampling_loop.h"
 
 #include <algorithm>
-#include <memory>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -761,106 +761,67 @@ namespace granscale::scenes
 
       void write_snapshot()
       {
-        char name[64];
-        std::snprintf(name, sizeof name, "/snapshot_%06d.h5", snapshots_written_++);
-        Snapshot snap;
-        snap.dim = dim;
-        snap.time = engine_.time();
-        snap.diameter = s_.diameter;
-        snap.box.assign(box_.c, box_.c + dim);
-        snap.periodic.assign(dim, 1.0);
-        snap.x.resize(std::size_t(s_.n) * dim);
-        snap.v.resize(std::size_t(s_.n) * dim);
-        for (int i = 0; i < s_.n; ++i)
-          {
-            const std::uint64_t id = engine_.id(i);
-            const Vec<dim> xi = engine_.position(i), vi = engine_.velocity(i);
-            for (int k = 0; k < dim; ++k)
-              {
-                snap.x[id * dim + k] = xi[k];
-                snap.v[id * dim + k] = vi[k];
-              }
-          }
-        scenes::write_snapshot(dir_ + name, snap);
+        scenes::write_snapshot(snapshot_file(dir_, snapshots_written_++),
+                               snapshot_of<dim>(engine_, s_.n, s_.diameter, box_.c, -1));
       }
 
       void write_checkpoint()
       {
-        std::ostringstream out(std::ios::binary);
-        const std::uint64_t h = hash_settings(s_);
-        out.write(reinterpret_cast<const char *>(&h), sizeof h);
-        auto put_vector = [&](const std::vector<double> &v) {
-          const std::uint64_t n = v.size();
-          out.write(reinterpret_cast<const char *>(&n), sizeof n);
-          out.write(reinterpret_cast<const char *>(v.data()), n * sizeof(double));
-        };
+        CheckpointWriter w(hash_settings(s_));
+        BinaryWriter &put = w.put;
         const std::uint64_t counters[3] = {loop_.samples, std::uint64_t(snapshots_written_), 0};
-        out.write(reinterpret_cast<const char *>(counters), sizeof counters);
-        out.write(reinterpret_cast<const char *>(&loop_.next_snapshot), sizeof loop_.next_snapshot);
+        put(counters);
+        put(loop_.next_snapshot);
         for (const auto &col : series_.columns)
-          put_vector(col);
+          put(col);
         std::vector<double> flat;
         for (const auto &t : series_.pressure_tensor)
           flat.insert(flat.end(), t.begin(), t.end());
-        put_vector(flat);
-        statistics_.for_each_vector(put_vector);
-        put_vector(resolution_);
-        put_vector(probes_);
-        put_vector(std::vector<double>{double(slabs_.size()), slab_windows_});
+        put(flat);
+        statistics_.for_each_vector(put);
+        put(resolution_);
+        put(probes_);
+        put(std::vector<double>{double(slabs_.size()), slab_windows_});
         for (const auto &o : slabs_)
           {
-            put_vector(o->bins().data());
-            put_vector(std::vector<double>{o->bins().weight()});
+            put(o->bins().data());
+            put(std::vector<double>{o->bins().weight()});
           }
-        engine_.save(out);
-        write_file_atomically(checkpoint_path(dir_), out.str());
+        engine_.save(w.stream());
+        w.write(dir_);
       }
 
       void load_checkpoint(const std::string &path)
       {
-        std::ifstream in(path, std::ios::binary);
-        if (!in)
-          throw std::runtime_error("cannot open checkpoint " + path);
-        std::uint64_t h = 0;
-        in.read(reinterpret_cast<char *>(&h), sizeof h);
-        if (!in || h != hash_settings(s_))
-          throw std::runtime_error("checkpoint " + path +
-                                   " belongs to a different set-up (scene, particles, restitution, bath, sampling "
-                                   "or seed differ)");
+        CheckpointReader r(path, hash_settings(s_),
+                           "scene, particles, restitution, bath, sampling or seed");
+        BinaryReader &get = r.get;
         std::uint64_t counters[3];
-        in.read(reinterpret_cast<char *>(counters), sizeof counters);
-        in.read(reinterpret_cast<char *>(&loop_.next_snapshot), sizeof loop_.next_snapshot);
+        get(counters);
+        get(loop_.next_snapshot);
         loop_.samples = counters[0];
         snapshots_written_ = static_cast<int>(counters[1]);
-        auto get_vector = [&](std::vector<double> &v) {
-          std::uint64_t n = 0;
-          in.read(reinterpret_cast<char *>(&n), sizeof n);
-          if (!in || n > (1ULL << 36))
-            throw std::runtime_error("checkpoint " + path + " is corrupt");
-          v.resize(n);
-          in.read(reinterpret_cast<char *>(v.data()), n * sizeof(double));
-        };
         for (auto &col : series_.columns)
-          get_vector(col);
+          get(col);
         std::vector<double> flat;
-        get_vector(flat);
+        get(flat);
         series_.pressure_tensor.clear();
         for (std::size_t i = 0; i + dim * dim <= flat.size(); i += dim * dim)
           series_.pressure_tensor.emplace_back(flat.begin() + i, flat.begin() + i + dim * dim);
-        statistics_.for_each_vector(get_vector);
-        get_vector(resolution_);
-        get_vector(probes_);
+        statistics_.for_each_vector(get);
+        get(resolution_);
+        get(probes_);
         {
           std::vector<double> head;
-          get_vector(head);
+          get(head);
           if (head.size() != 2)
             throw std::runtime_error("checkpoint " + path + " is corrupt (slab blocks)");
           slab_windows_ = head[1];
           for (std::size_t b = 0; b < std::size_t(head[0]); ++b)
             {
               std::vector<double> data, weight;
-              get_vector(data);
-              get_vector(weight);
+              get(data);
+              get(weight);
               if constexpr (Observed)
                 {
                   make_slabs();
@@ -870,9 +831,7 @@ namespace granscale::scenes
                 }
             }
         }
-        if (!in)
-          throw std::runtime_error("checkpoint " + path + " is truncated");
-        engine_.load(in);
+        engine_.load(r.stream());
         collisions_at_start_ = engine_.counts().collisions;
         events_at_start_ = engine_.counts().events();
       }

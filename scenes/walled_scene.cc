@@ -2,30 +2,30 @@
 // output.  See walled_scene.h.
 #include "scenes/walled_scene.h"
 
-#include "coupling/event_log.h"
-#include "coupling/grid_observer.h"
-#include "coupling/slab_moments.h"
-#include "coupling/slab_observer.h"
-#include "coupling/seed_statistics.h"
-#include "scenes/field_output.h"
-
 #include "common/binary_io.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/progress.h"
 #include "common/statistics.h"
+#include "coupling/event_log.h"
+#include "coupling/grid_observer.h"
+#include "coupling/seed_statistics.h"
+#include "coupling/slab_moments.h"
+#include "coupling/slab_observer.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
+#include "scenes/checkpoint.h"
+#include "scenes/field_output.h"
 #include "scenes/sampling_loop.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <memory>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <limits>
+#include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -252,9 +252,8 @@ namespace granscale::scenes
 
       void write_checkpoint()
       {
-        std::ostringstream out(std::ios::binary);
-        BinaryWriter put{out};
-        put(hash_settings(s_));
+        CheckpointWriter w(hash_settings(s_));
+        BinaryWriter &put = w.put;
         put(std::uint64_t(loop_.samples));
         put(std::uint64_t(lid_hits_));
         put(production_index_);
@@ -278,8 +277,8 @@ namespace granscale::scenes
         };
         put_blocks(cg_);
         put_blocks(grids_);
-        engine_.save(out);
-        write_file_atomically(checkpoint_path(dir_), out.str());
+        engine_.save(w.stream());
+        w.write(dir_);
       }
 
       void load_checkpoint(const std::string &path)
@@ -287,16 +286,9 @@ namespace granscale::scenes
         if (s_.event_log)
           throw std::invalid_argument("a restarted run cannot keep an event log (the log of the first part is "
                                       "not in the checkpoint): set Run/Event log = false");
-        std::ifstream in(path, std::ios::binary);
-        if (!in)
-          throw std::runtime_error("cannot open checkpoint " + path);
-        BinaryReader get{in};
-        std::uint64_t h = 0, samples = 0, lid_hits = 0, slab_samples = 0, count = 0;
-        in.read(reinterpret_cast<char *>(&h), sizeof h);
-        if (!in || h != hash_settings(s_))
-          throw std::runtime_error("checkpoint " + path +
-                                   " belongs to a different set-up (scene, particles, walls, sampling, coarse-graining "
-                                   "or seed differ)");
+        CheckpointReader r(path, hash_settings(s_), "scene, particles, walls, sampling, coarse-graining or seed");
+        BinaryReader &get = r.get;
+        std::uint64_t samples = 0, lid_hits = 0, slab_samples = 0, count = 0;
         get(samples);
         get(lid_hits);
         get(production_index_);
@@ -333,7 +325,7 @@ namespace granscale::scenes
         };
         get_blocks(cg_, "coarse-graining blocks");
         get_blocks(grids_, "grid blocks");
-        engine_.load(in);
+        engine_.load(r.stream());
       }
 
       void initialize()
@@ -550,29 +542,9 @@ namespace granscale::scenes
       /// snapshot_NNNNNN.h5 of the present state (docs/outputs.md).
       void write_snapshot()
       {
-        char name[64];
-        std::snprintf(name, sizeof name, "/snapshot_%06d.h5", snapshots_written_++);
-        Snapshot snap;
-        snap.dim = dim;
-        snap.time = engine_.time();
-        snap.diameter = s_.diameter;
-        snap.box.assign(box_.c, box_.c + dim);
-        snap.periodic.assign(dim, 1.0);
-        snap.periodic[axis] = 0.0;
-        snap.x.resize(std::size_t(s_.n) * dim);
-        snap.v.resize(std::size_t(s_.n) * dim);
-        for (int i = 0; i < s_.n; ++i)
-          {
-            const std::uint64_t id = engine_.id(i);
-            const Vec<dim> xi = engine_.position(i), vi = engine_.velocity(i);
-            for (int k = 0; k < dim; ++k)
-              {
-                snap.x[id * dim + k] = xi[k];
-                snap.v[id * dim + k] = vi[k];
-              }
-          }
         make_directories(dir_);
-        scenes::write_snapshot(dir_ + name, snap);
+        scenes::write_snapshot(snapshot_file(dir_, snapshots_written_++),
+                               snapshot_of<dim>(engine_, s_.n, s_.diameter, box_.c, axis));
       }
 
       /// The present positions, walls along the walled axis (not periodic there).

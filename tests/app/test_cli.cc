@@ -459,3 +459,20 @@ end
   EXPECT_NE(summary_line("c_flat", "converged").find("true"), std::string::npos);
   expect_refused("c_smooth.prm", replace(flat, "= 0.5", "= 1"), "Floor/Tangential restitution");
 }
+
+// The layers of docs/design.md hold: no folder includes one above it, and deal.II stays in the
+// continuum solvers and app/ (scripts/check_layers.sh, which prints each offending include).
+TEST(Layers, NoFolderIncludesOneAboveItAndDealIiStaysInTheSolvers)
+{
+  const std::string source = GRANSCALE_SOURCE_DIR;
+  const std::string cmd = "bash " + source + "/scripts/check_layers.sh " + source + " 2>&1";
+  FILE *pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe))
+    out += buffer.data();
+  const int status = pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  EXPECT_EQ(out, "");
+}
