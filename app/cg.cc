@@ -129,7 +129,7 @@ namespace granscale::app
     {
       const coupling::SlabGeometry g =
         coupling::walled_slab_geometry(dim, h.height, h.cross_section, h.diameter, s.cg_widths,
-                                       coupling::kernel_kind_from_name(s.cg_kernel), s.cg_bin);
+                                       s.cg_kernel, s.cg_bin);
       std::vector<std::unique_ptr<coupling::SlabObserver<dim>>> blocks;
       for (int b = 0; b < s.cg_blocks; ++b)
         blocks.push_back(std::make_unique<coupling::SlabObserver<dim>>(g, h.diameter));
@@ -318,7 +318,7 @@ namespace granscale::app
     const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
     if (!log_file.empty() && h.periodic)
       {
-        const auto kind = coupling::kernel_kind_from_name(s.cg_kernel);
+        const auto kind = s.cg_kernel;
         for (double w : s.cg_widths)
           if (coupling::Kernel(kind, w).support() > 0.5 * h.height)
             throw InputError(file + ": entry 'Coarse graining/Widths' has " + std::to_string(w) +
@@ -335,7 +335,7 @@ namespace granscale::app
         try
           {
             coupling::check_grid_widths(coupling::walled_grid_geometry(h.dim, h.height, walled_width(h), 0.0, s.cg_grid),
-                                        coupling::kernel_kind_from_name(s.cg_kernel), s.cg_widths);
+                                        s.cg_kernel, s.cg_widths);
           }
         catch (const std::invalid_argument &e)
           {
@@ -381,7 +381,7 @@ namespace granscale::app
     if (!snapshot_dir.empty())
       snapshot_statistics(prm, file, snapshot_dir, first_time, j, out);
     out.close();
-    j.set("cg_kernel", s.cg_kernel);
+    j.set("cg_kernel", coupling::kernel_names.name(s.cg_kernel));
     j.set("cg_widths", s.cg_widths);
     j.set("wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     j.write(dir + "/summary.json");

@@ -156,7 +156,7 @@ namespace granscale::app
 
     void declare_common(ParameterHandler &prm)
     {
-      prm.declare_entry("Scene", "homogeneous_driven", Patterns::Selection(selection(scene_names())),
+      prm.declare_entry("Scene", scenes::homogeneous_scene_names.name(scenes::HomogeneousScene::driven), Patterns::Selection(selection(scene_names())),
                         "Which scene to run. homogeneous_cooling: free cooling of a periodic gas (Haff's law). "
                         "homogeneous_driven: the seed paper's randomly driven gas in a Kramers bath. "
                         "dlk_thermal_wall: the Du-Li-Kadanoff 1D gas between a thermal and a reflecting wall. "
@@ -188,7 +188,7 @@ namespace granscale::app
                         "this time ago is elastic. 0 switches the model off.");
       prm.declare_entry("Initial temperature", "1", Patterns::Double(0),
                         "Temperature T0 > 0 of the initial Maxwellian (zero total momentum, exactly T0).");
-      prm.declare_entry("Initial placement", "auto", Patterns::Selection("auto|random|lattice"),
+      prm.declare_entry("Initial placement", "auto", Patterns::Selection(scenes::placement_names.pattern()),
                         "random: random sequential addition (exact uniform gaps in 1D); lattice: random subset of "
                         "the densest fitting lattice sites; auto: random up to packing 0.4 (2D) or 0.25 (3D), "
                         "lattice above, always random in 1D.");
@@ -252,7 +252,7 @@ namespace granscale::app
                         "and density against resolution (grid coarse-graining of every sample window; dimensions "
                         "2 and 3); empty: off. summary.json: pressure_mass_*, pressure_plateau*; output.h5 "
                         "/resolution.");
-      prm.declare_entry("Kernel", "gaussian", Patterns::Selection("gaussian|lucy|heaviside"), "Kernel shape.");
+      prm.declare_entry("Kernel", "gaussian", Patterns::Selection(coupling::kernel_names.pattern()), "Kernel shape.");
       prm.declare_entry("Cells", "0", Patterns::Integer(0, 4096),
                         "Grid cells per side (0: box / (smallest width / 2)). The cost per sample is cells^d times "
                         "the kernel's reach in cells, per width.");
@@ -355,7 +355,7 @@ namespace granscale::app
                         "Kernel widths w (standard deviations, > 0) of the streaming coarse-graining across the "
                         "walled axis, comma separated, e.g. 0.5, 1, 2, 5; empty: off. Flights, collisions and wall "
                         "hits of the production windows, fields per width in output.h5 /coarse_grained.");
-      prm.declare_entry("Kernel", "gaussian", Patterns::Selection("gaussian|lucy|heaviside"),
+      prm.declare_entry("Kernel", "gaussian", Patterns::Selection(coupling::kernel_names.pattern()),
                         "Kernel shape: gaussian (truncated at 3 sigma, renormalised), lucy, heaviside.");
       prm.declare_entry("Bin", "0", Patterns::Double(0),
                         "Fine bin of the deposits (>= 0; 0: the smallest width / 5). The resolution is that of a "
@@ -388,7 +388,7 @@ namespace granscale::app
     {
       prm.enter_subsection("Coarse graining");
       s.cg_widths = parse_widths(prm, check);
-      s.cg_kernel = prm.get("Kernel");
+      s.cg_kernel = coupling::kernel_names.value(prm.get("Kernel"));
       s.cg_bin = prm.get_double("Bin");
       s.cg_blocks = prm.get_integer("Blocks");
       s.cg_grid = prm.get_double("Grid cell size");
@@ -507,7 +507,7 @@ namespace granscale::app
       using particles::Wall;
       Checker check{file};
       scenes::WalledSceneSettings s;
-      s.scene = "inclined_channel";
+      s.scene = scenes::WalledScene::inclined_channel;
       s.dimension = 2;
       parse_walled_particles(prm, check, s);
       prm.enter_subsection("Box");
@@ -692,28 +692,58 @@ namespace granscale::app
       return s;
     }
 
+    /// Which runner and which parameter sections a scene name stands for.
+    enum class Family
+    {
+      homogeneous,
+      walled,
+      channel,
+      double_well,
+      continuum
+    };
+    Family family(const std::string &scene)
+    {
+      if (scenes::homogeneous_scene_names.contains(scene))
+        return Family::homogeneous;
+      if (scene == scenes::walled_scene_names.name(scenes::WalledScene::inclined_channel))
+        return Family::channel;
+      if (scenes::walled_scene_names.contains(scene))
+        return Family::walled;
+      if (scene == scenes::double_well_scene_name)
+        return Family::double_well;
+      if (is_continuum_scene(scene))
+        return Family::continuum;
+      throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
+    }
+
     void declare_scene(ParameterHandler &prm, const std::string &scene)
     {
       declare_common(prm);
-      if (scene == "homogeneous_cooling" || scene == "homogeneous_driven")
-        declare_homogeneous(prm, scene == "homogeneous_driven");
-      else if (scene == "dlk_thermal_wall" || scene == "vibrated_bed")
-        declare_walled(prm, scene == "vibrated_bed");
-      else if (scene == "double_well")
-        declare_double_well(prm);
-      else if (scene == "inclined_channel")
-        declare_channel(prm);
-      else if (is_continuum_scene(scene))
-        declare_continuum_scene(prm, scene);
-      else
-        throw InputError("unknown scene '" + scene + "'; allowed: " + selection(scene_names()));
+      switch (family(scene))
+        {
+          case Family::homogeneous:
+            declare_homogeneous(prm, scenes::homogeneous_scene_names.value(scene) == scenes::HomogeneousScene::driven);
+            break;
+          case Family::walled:
+            declare_walled(prm, scenes::walled_scene_names.value(scene) == scenes::WalledScene::vibrated_bed);
+            break;
+          case Family::channel:
+            declare_channel(prm);
+            break;
+          case Family::double_well:
+            declare_double_well(prm);
+            break;
+          case Family::continuum:
+            declare_continuum_scene(prm, scene);
+            break;
+        }
     }
 
     scenes::HomogeneousSceneSettings parse_homogeneous(ParameterHandler &prm, const std::string &file)
     {
       Checker check{file};
       scenes::HomogeneousSceneSettings s;
-      s.scene = prm.get("Scene");
+      s.scene = scenes::homogeneous_scene_names.value(prm.get("Scene"));
       s.dimension = prm.get_integer("Dimension");
       prm.enter_subsection("Particles");
       s.n = prm.get_integer("Number of particles");
@@ -722,10 +752,10 @@ namespace granscale::app
       s.restitution = prm.get_double("Restitution");
       s.collapse_time = prm.get_double("Collapse time");
       s.initial_temperature = prm.get_double("Initial temperature");
-      s.placement = prm.get("Initial placement");
+      s.placement = scenes::placement_names.value(prm.get("Initial placement"));
       s.melting_collisions = prm.get_double("Melting collisions per particle");
       prm.leave_subsection();
-      if (s.scene == "homogeneous_driven")
+      if (s.scene == scenes::HomogeneousScene::driven)
         {
           prm.enter_subsection("Bath");
           s.bath_temperature = prm.get_double("Temperature");
@@ -751,7 +781,7 @@ namespace granscale::app
       prm.leave_subsection();
       prm.enter_subsection("Coarse graining");
       s.cg_widths = parse_widths(prm, check);
-      s.cg_kernel = prm.get("Kernel");
+      s.cg_kernel = coupling::kernel_names.value(prm.get("Kernel"));
       s.cg_cells = prm.get_integer("Cells");
       s.cg_fields = prm.get_bool("Field output");
       s.cg_slabs = prm.get_bool("Slab fields");
@@ -815,8 +845,8 @@ namespace granscale::app
       using particles::Wall;
       Checker check{file};
       scenes::WalledSceneSettings s;
-      s.scene = prm.get("Scene");
-      const bool bed = s.scene == "vibrated_bed";
+      s.scene = scenes::walled_scene_names.value(prm.get("Scene"));
+      const bool bed = s.scene == scenes::WalledScene::vibrated_bed;
       s.dimension = bed ? static_cast<int>(prm.get_integer("Dimension")) : 1; // the DLK gas is 1D
       parse_walled_particles(prm, check, s);
       prm.enter_subsection("Box");
@@ -913,9 +943,19 @@ namespace granscale::app
 
   const std::vector<std::string> &scene_names()
   {
-    static const std::vector<std::string> names = {"homogeneous_cooling", "homogeneous_driven", "dlk_thermal_wall",
-                                                   "vibrated_bed", "double_well", "inclined_channel",
-                                                   "homogeneous_0d", "vibrated_bed_1d", "inclined_channel_1d"};
+    using scenes::HomogeneousScene;
+    using scenes::WalledScene;
+    const auto &homogeneous = scenes::homogeneous_scene_names;
+    const auto &walled = scenes::walled_scene_names;
+    static const std::vector<std::string> names = {homogeneous.name(HomogeneousScene::cooling),
+                                                   homogeneous.name(HomogeneousScene::driven),
+                                                   walled.name(WalledScene::dlk_thermal_wall),
+                                                   walled.name(WalledScene::vibrated_bed),
+                                                   scenes::double_well_scene_name,
+                                                   walled.name(WalledScene::inclined_channel),
+                                                   "homogeneous_0d",
+                                                   "vibrated_bed_1d",
+                                                   "inclined_channel_1d"};
     return names;
   }
 
@@ -969,31 +1009,36 @@ namespace granscale::app
     ParameterHandler prm;
     const std::string scene = read_scene(file, prm);
     const std::string dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
-    if (is_continuum_scene(scene))
+    const Family kind = family(scene);
+    if (kind == Family::continuum)
       {
         run_continuum_scene(prm, scene, file, dir, [&]() { write_parameters(prm, file, dir); });
         return dir;
       }
-    const bool walled = scene == "dlk_thermal_wall" || scene == "vibrated_bed" || scene == "inclined_channel";
-    const bool double_well = scene == "double_well";
     scenes::HomogeneousSceneSettings homogeneous;
-    scenes::WalledSceneSettings walled_settings;
-    scenes::DoubleWellSettings double_well_settings;
-    if (scene == "inclined_channel")
-      walled_settings = parse_channel(prm, file);
-    else if (walled)
-      walled_settings = parse_walled(prm, file);
-    else if (double_well)
-      double_well_settings = parse_double_well(prm, file);
-    else
-      homogeneous = parse_homogeneous(prm, file);
+    scenes::WalledSceneSettings walled;
+    scenes::DoubleWellSettings double_well;
+    switch (kind)
+      {
+        case Family::channel:
+          walled = parse_channel(prm, file);
+          break;
+        case Family::walled:
+          walled = parse_walled(prm, file);
+          break;
+        case Family::double_well:
+          double_well = parse_double_well(prm, file);
+          break;
+        default:
+          homogeneous = parse_homogeneous(prm, file);
+      }
     write_parameters(prm, file, dir);
     try
       {
-        if (walled)
-          scenes::run_walled_scene(walled_settings, dir);
-        else if (double_well)
-          scenes::run_double_well(double_well_settings, dir);
+        if (kind == Family::channel || kind == Family::walled)
+          scenes::run_walled_scene(walled, dir);
+        else if (kind == Family::double_well)
+          scenes::run_double_well(double_well, dir);
         else
           scenes::run_homogeneous_scene(homogeneous, dir);
       }

@@ -28,19 +28,22 @@ namespace granscale::app
     void declare_closure(ParameterHandler &prm, bool homogeneous)
     {
       prm.enter_subsection("Closure");
-      prm.declare_entry("Kind", "jenkins_richman", Patterns::Selection("jenkins_richman|sonine"),
+      prm.declare_entry("Kind", "jenkins_richman", Patterns::Selection(continuum::closure_names.pattern()),
                         "Closure family. jenkins_richman: 2D Enskog transport coefficients (alpha -> 1), "
                         "Maxwellian cooling rate, Fourier heat flux. sonine: first-Sonine inelastic coefficients "
                         "with a2 and the extra heat flux -mu grad n. Formulas: docs/models.md.");
       prm.declare_entry("Radial distribution", homogeneous ? "auto" : "henderson",
-                        Patterns::Selection(homogeneous ? "auto|henderson|carnahan_starling|torquato"
-                                                        : "henderson|torquato"),
+                        Patterns::Selection(homogeneous ? "auto|" + continuum::radial_distribution_names.pattern()
+                                                        : continuum::radial_distribution_names.pattern(
+                                                            {continuum::RadialDistribution::henderson,
+                                                             continuum::RadialDistribution::torquato})),
                         std::string("Pair correlation at contact chi(nu): henderson (disks), ") +
                           (homogeneous ? "carnahan_starling (spheres), auto (henderson in 2D, carnahan_starling "
                                          "in 3D), "
                                        : "") +
                           "torquato (the above up to freezing, then diverging at random close packing).");
-      prm.declare_entry("Sonine a2", "cooling", Patterns::Selection("cooling|white_noise|zero"),
+      prm.declare_entry("Sonine a2", "cooling", Patterns::Selection(continuum::sonine_a2_names.pattern(
+                          {continuum::SonineA2::cooling, continuum::SonineA2::white_noise, continuum::SonineA2::zero})),
                         "sonine only: the a2 in the coefficients, van Noije-Ernst of the cooling state, under "
                         "white noise, or zero.");
       prm.declare_entry("Heat flux mu", "true", Patterns::Bool(),
@@ -54,13 +57,13 @@ namespace granscale::app
     {
       continuum::ClosureSettings c;
       prm.enter_subsection("Closure");
-      c.kind = continuum::closure_kind_from_name(prm.get("Kind"));
+      c.kind = continuum::closure_names.value(prm.get("Kind"));
       const std::string g = prm.get("Radial distribution");
       c.dimension = dimension;
       c.radial_distribution = g == "auto" ? (dimension == 2 ? continuum::RadialDistribution::henderson
                                                             : continuum::RadialDistribution::carnahan_starling)
-                                          : continuum::radial_distribution_from_name(g);
-      c.a2 = continuum::sonine_a2_from_name(prm.get("Sonine a2"));
+                                          : continuum::radial_distribution_names.value(g);
+      c.a2 = continuum::sonine_a2_names.value(prm.get("Sonine a2"));
       c.heat_flux_mu = prm.get_bool("Heat flux mu");
       c.restitution = check.positive(prm, "Closure/", "Restitution");
       c.diameter = check.positive(prm, "Closure/", "Diameter");
@@ -86,7 +89,7 @@ namespace granscale::app
                         "Newton stops when every equation's residual is below this fraction of its size.");
       prm.declare_entry("Maximum Newton iterations", "60", Patterns::Integer(1),
                         "KINSOL iterations per nonlinear solve.");
-      prm.declare_entry("Continuation", "auto", Patterns::Selection("auto|none|mass|restitution|boundary"),
+      prm.declare_entry("Continuation", "auto", Patterns::Selection(continuum::continuation_names.pattern()),
                         "auto: Newton from the isothermal guess; then, if wall data are prescribed (a study's "
                         "Boundary data = measured), continuation in the boundary data from the wall law's fluxes to "
                         "the prescribed ones; then continuation in the mass from a dilute state, then in the "
@@ -134,7 +137,7 @@ namespace granscale::app
       s.grading = prm.get_double("Grading");
       s.tolerance = check.positive(prm, "Numerics/", "Tolerance");
       s.max_newton_iterations = prm.get_integer("Maximum Newton iterations");
-      s.continuation = prm.get("Continuation");
+      s.continuation = continuum::continuation_names.value(prm.get("Continuation"));
       s.continuation_start = prm.get_double("Continuation start");
       s.output_points_per_cell = prm.get_integer("Output points per cell");
       s.quiet = prm.get_bool("Quiet");
@@ -170,9 +173,8 @@ namespace granscale::app
     /// How the gas's state at a wall enters the wall laws: one entry for beds and channels.
     void declare_wall_law(ParameterHandler &prm)
     {
-      prm.declare_entry("Wall law", continuum::name(continuum::WallModel{}.level),
-                        Patterns::Selection(continuum::name(continuum::WallModel::Level::maxwellian) + "|" +
-                                            continuum::name(continuum::WallModel::Level::two_stream)),
+      prm.declare_entry("Wall law", continuum::wall_law_level_names.name(continuum::WallModel{}.level),
+                        Patterns::Selection(continuum::wall_law_level_names.pattern()),
                         "How the gas's state at a wall enters the wall laws (docs/models.md, Wall laws): "
                         "two_stream, the local n and T are the mixture of the arriving half-Maxwellian and the "
                         "stream the wall's rule returns (thermal, stochastic and smooth flat walls; the "
@@ -181,14 +183,15 @@ namespace granscale::app
 
     void parse_wall_law(ParameterHandler &prm, continuum::Steady1dSettings &s)
     {
-      s.bottom.level = s.top.level = continuum::wall_law_level_from_name(prm.get("Wall law"));
+      s.bottom.level = s.top.level = continuum::wall_law_level_names.value(prm.get("Wall law"));
     }
 
     void declare_walls_bed_impl(ParameterHandler &prm)
     {
       declare_wall_law(prm);
       prm.enter_subsection("Floor");
-      prm.declare_entry("Kind", "vibrating", Patterns::Selection("thermal|vibrating|vibrating_limit|stochastic"),
+      prm.declare_entry("Kind", "vibrating", Patterns::Selection(continuum::wall_kind_names.pattern(
+                          {continuum::WallModel::Kind::thermal, continuum::WallModel::Kind::vibrating, continuum::WallModel::Kind::vibrating_limit, continuum::WallModel::Kind::stochastic})),
                         "Energy input at y = 0: thermal wall at T_w; the seed's zero-amplitude vibrating wall "
                         "v' = -r_w v + (1 + r_w) A w cos(w t); vibrating_limit: the A -> 0 limit at fixed A w of a "
                         "floor moving as A (1 + sin(w t)), every bounce on it resolved (docs/models.md); the seed's "
@@ -199,7 +202,8 @@ namespace granscale::app
       prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a vibrating floor (either kind), in (0, 1].");
       prm.leave_subsection();
       prm.enter_subsection("Lid");
-      prm.declare_entry("Kind", "flat", Patterns::Selection("flat|open|thermal"),
+      prm.declare_entry("Kind", "flat", Patterns::Selection(continuum::wall_kind_names.pattern(
+                          {continuum::WallModel::Kind::flat, continuum::WallModel::Kind::open, continuum::WallModel::Kind::thermal})),
                         "flat: inelastic lid at y = Height; open: no lid, zero heat flux at y = Height (choose "
                         "Height well above the bed); thermal: a thermal wall at Temperature (a gas between two "
                         "thermal walls: the Fourier test of the local constitutive tests).");
@@ -387,7 +391,7 @@ namespace granscale::app
     const Check check{file, prefix};
     parse_wall_law(prm, s);
     prm.enter_subsection("Floor");
-    s.bottom.kind = continuum::wall_kind_from_name(prm.get("Kind"));
+    s.bottom.kind = continuum::wall_kind_names.value(prm.get("Kind"));
     if (s.bottom.kind == continuum::WallModel::Kind::thermal)
       s.bottom.temperature = check.positive(prm, "Floor/", "Temperature");
     else
@@ -398,7 +402,7 @@ namespace granscale::app
     s.bottom.restitution = check.positive(prm, "Floor/", "Restitution");
     prm.leave_subsection();
     prm.enter_subsection("Lid");
-    s.top.kind = continuum::wall_kind_from_name(prm.get("Kind"));
+    s.top.kind = continuum::wall_kind_names.value(prm.get("Kind"));
     s.top.restitution = check.positive(prm, "Lid/", "Restitution");
     if (s.top.kind == continuum::WallModel::Kind::thermal)
       s.top.temperature = check.positive(prm, "Lid/", "Temperature");
@@ -409,7 +413,7 @@ namespace granscale::app
   {
     declare_wall_law(prm);
     prm.enter_subsection("Floor");
-    prm.declare_entry("Kind", "bumpy", Patterns::Selection("bumpy|flat"),
+    prm.declare_entry("Kind", "bumpy", Patterns::Selection(continuum::wall_kind_names.pattern({continuum::WallModel::Kind::bumpy, continuum::WallModel::Kind::flat})),
                       "bumpy: fixed disks (section Bumps); flat: a flat floor of normal restitution r_w and "
                       "tangential restitution r_t (v_t' = r_t v_t, r_t < 1 to take up the shear).");
     prm.declare_entry("Restitution", "0.8", Patterns::Double(0, 1), "r_w of a flat floor, in (0, 1].");

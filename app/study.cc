@@ -99,13 +99,14 @@ namespace granscale::app
 
       prm.enter_subsection("Continuum");
       prm.declare_entry("Closures", "jenkins_richman, sonine",
-                        Patterns::List(Patterns::Selection("jenkins_richman|sonine|sonine_no_mu"), 1),
+                        Patterns::List(Patterns::Selection(continuum::closure_names.pattern() + "|sonine_no_mu"), 1),
                         "Closures to solve with, comma separated: jenkins_richman (Enskog, Fourier heat flux), "
                         "sonine (first-Sonine with a2 and the mu grad n heat flux), sonine_no_mu (the same "
                         "without the mu term).");
-      prm.declare_entry("Radial distribution", "henderson", Patterns::Selection("henderson|torquato"),
+      prm.declare_entry("Radial distribution", "henderson", Patterns::Selection(continuum::radial_distribution_names.pattern(
+                          {continuum::RadialDistribution::henderson, continuum::RadialDistribution::torquato})),
                         "Contact value chi(nu) of every closure.");
-      prm.declare_entry("Sonine a2", "cooling", Patterns::Selection("cooling|white_noise|zero|measured"),
+      prm.declare_entry("Sonine a2", "cooling", Patterns::Selection(continuum::sonine_a2_names.pattern()),
                         "The a2 of the sonine closures: van Noije-Ernst of the cooling state, under white noise "
                         "(a driven gas), zero, or measured: the particles' pooled a2 of this study's runs (a "
                         "diagnostic, not a prediction: the closure is then fed what it should predict).");
@@ -188,7 +189,7 @@ namespace granscale::app
 
       // the particle scene
       scenes::WalledSceneSettings &p = st.particles;
-      p.scene = st.channel ? "inclined_channel" : "vibrated_bed";
+      p.scene = st.channel ? scenes::WalledScene::inclined_channel : scenes::WalledScene::vibrated_bed;
       p.dimension = 2;
       p.diameter = sigma;
       p.restitution = r;
@@ -240,7 +241,7 @@ namespace granscale::app
                                                   " lets particles fall between the bumps; at most " + format(widest));
         }
       st.pairing = coupling::profile_pairing(st.channel, c.bottom, c.top, sigma, height, p.gravity_along,
-                                             coupling::kernel_kind_from_name(p.cg_kernel));
+                                             p.cg_kernel);
       if (!(st.pairing.height() > sigma))
         check.fail("Physics/Height", "= " + format(height) + " leaves no room for the particles");
       const double packing = p.n * M_PI * 0.25 * sigma * sigma / (p.width * st.pairing.height());
@@ -255,8 +256,8 @@ namespace granscale::app
       for (const std::string &name : dealii::Utilities::split_string_list(prm.get("Closures")))
         if (!name.empty())
           closures.push_back(name);
-      c.closure.radial_distribution = continuum::radial_distribution_from_name(prm.get("Radial distribution"));
-      c.closure.a2 = continuum::sonine_a2_from_name(prm.get("Sonine a2"));
+      c.closure.radial_distribution = continuum::radial_distribution_names.value(prm.get("Radial distribution"));
+      c.closure.a2 = continuum::sonine_a2_names.value(prm.get("Sonine a2"));
       const std::string boundary = prm.get("Boundary data");
       st.refinement_levels = prm.get_integer("Refinement levels");
       parse_steady_numerics(prm, file, "Continuum/", c);
@@ -280,7 +281,7 @@ namespace granscale::app
             run.name = name + (measured ? "_measured" : "");
             run.measured = measured;
             run.settings = c;
-            run.settings.closure.kind = continuum::closure_kind_from_name(name == "sonine_no_mu" ? "sonine" : name);
+            run.settings.closure.kind = continuum::closure_names.value(name == "sonine_no_mu" ? "sonine" : name);
             run.settings.closure.heat_flux_mu = name != "sonine_no_mu";
             st.closures.push_back(run);
           }
@@ -639,7 +640,7 @@ namespace granscale::app
       write_series(h5, "/particles/flatness_x", c.flatness);
       h5.write("/particles/replica_wall_seconds", c.wall_seconds);
       h5.attribute("/particles", "comparison_width", st.comparison_width);
-      h5.attribute("/particles", "kernel", st.particles.cg_kernel);
+      h5.attribute("/particles", "kernel", std::string(coupling::kernel_names.name(st.particles.cg_kernel)));
       h5.attribute("/particles", "replicas", std::int64_t(st.replicas));
       h5.attribute("/particles", "y_floor", st.pairing.y_floor);
       h5.attribute("/particles", "y_top", st.pairing.y_top);
@@ -717,7 +718,7 @@ namespace granscale::app
                 law.set("wall_shear_traction", at.wall_shear_traction);
               if (st.pairing.lid_contacts)
                 law.set("lid_energy_flux", at.lid_energy_flux);
-              laws.set(continuum::name(level), law);
+              laws.set(continuum::wall_law_level_names.name(level), law);
             }
           walls.set("law_at_particle_state", laws);
         }
@@ -812,7 +813,7 @@ namespace granscale::app
       summary.set("N", st.particles.n);
       summary.set("restitution", st.particles.restitution);
       summary.set("comparison_width", st.comparison_width);
-      summary.set("kernel", st.particles.cg_kernel);
+      summary.set("kernel", coupling::kernel_names.name(st.particles.cg_kernel));
       summary.set("threshold", st.threshold);
       double cpu = 0;
       for (double s : c.wall_seconds)

@@ -10,6 +10,7 @@
 #include "common/json.h"
 #include "continuum/homogeneous.h"
 #include "coupling/compare.h"
+#include "scenes/homogeneous_scene.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -117,14 +118,14 @@ namespace granscale::app
     continuum::HomogeneousSolution homogeneous_continuum(const Sweep &sw, const Summary &r, double tolerance = 1e-8)
     {
       continuum::HomogeneousProblemSettings s;
-      s.closure.kind = continuum::closure_kind_from_name(sw.closure);
+      s.closure.kind = continuum::closure_names.value(sw.closure);
       s.closure.dimension = int(r.number("dimension"));
       s.closure.radial_distribution = s.closure.dimension == 2 ? continuum::RadialDistribution::henderson
                                                                : continuum::RadialDistribution::carnahan_starling;
       s.closure.restitution = r.number("restitution");
       s.packing_fraction = r.number("packing_fraction");
       s.initial_temperature = r.number("initial_temperature");
-      s.bath = r.tree.get<std::string>("scene") == "homogeneous_driven";
+      s.bath = scenes::homogeneous_scene_names.value(r.tree.get<std::string>("scene")) == scenes::HomogeneousScene::driven;
       if (s.bath)
         {
           s.bath_temperature = r.number("bath_temperature");
@@ -159,7 +160,7 @@ namespace granscale::app
           for (int k = 0; k < sw.replicas; ++k)
             reps.emplace_back(sw.replica_dir(p, k) + "/summary.json");
           const std::string scene = reps[0].tree.get<std::string>("scene");
-          const bool homogeneous = scene == "homogeneous_driven" || scene == "homogeneous_cooling";
+          const bool homogeneous = scenes::homogeneous_scene_names.contains(scene);
           JsonObject point;
           point.set("scene", scene);
           if (!sw.values.empty())
@@ -350,7 +351,7 @@ namespace granscale::app
                       "A quantity agrees when |measured - reference| is at most this many standard errors.");
     prm.leave_subsection();
     prm.enter_subsection("Continuum");
-    prm.declare_entry("Homogeneous model", "none", Patterns::Selection("none|jenkins_richman|sonine"),
+    prm.declare_entry("Homogeneous model", "none", Patterns::Selection("none|" + continuum::closure_names.pattern()),
                       "Closure of the 0D continuum partner of a homogeneous scene (none: no continuum run); it "
                       "takes dimension, packing, r, T0, the bath and the end time from each point.");
     prm.leave_subsection();

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "common/kinetic_theory.h"
+#include "common/name_table.h"
 #include "continuum/dual.h"
 
 #include <cmath>
@@ -58,11 +59,18 @@ namespace granscale::continuum
     double measured_a2 = std::numeric_limits<double>::quiet_NaN();
   };
 
-  ClosureKind closure_kind_from_name(const std::string &name);
-  RadialDistribution radial_distribution_from_name(const std::string &name);
-  SonineA2 sonine_a2_from_name(const std::string &name);
-  std::string name(ClosureKind kind);
-  std::string name(RadialDistribution g);
+  inline const NameTable<ClosureKind, 2> closure_names{
+    "closure", {{{ClosureKind::jenkins_richman, "jenkins_richman"}, {ClosureKind::sonine, "sonine"}}}};
+  inline const NameTable<RadialDistribution, 3> radial_distribution_names{
+    "radial distribution",
+    {{{RadialDistribution::henderson, "henderson"},
+      {RadialDistribution::carnahan_starling, "carnahan_starling"},
+      {RadialDistribution::torquato, "torquato"}}}};
+  inline const NameTable<SonineA2, 4> sonine_a2_names{"a2 model",
+                                                      {{{SonineA2::cooling, "cooling"},
+                                                        {SonineA2::white_noise, "white_noise"},
+                                                        {SonineA2::zero, "zero"},
+                                                        {SonineA2::measured, "measured"}}}};
 
   /// Freezing and random-close-packing fractions used by the Torquato form.
   inline double freezing_fraction(int dim) { return dim == 2 ? 0.69 : 0.49; }

@@ -106,8 +106,8 @@ namespace granscale::continuum
     j.set("scene", "homogeneous_0d");
     j.set("model", "continuum");
     j.set("dimension", s.closure.dimension);
-    j.set("closure", name(s.closure.kind));
-    j.set("radial_distribution", name(s.closure.radial_distribution));
+    j.set("closure", closure_names.name(s.closure.kind));
+    j.set("radial_distribution", radial_distribution_names.name(s.closure.radial_distribution));
     j.set("restitution", s.closure.restitution);
     j.set("packing_fraction", s.packing_fraction);
     j.set("sonine_a2", sonine_a2(s.closure));

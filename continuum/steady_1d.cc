@@ -577,11 +577,11 @@ namespace granscale::continuum
         r = newton(d, s, U);
         out.newton_iterations += r.iterations;
       }
-    else if (s.continuation == "auto" || s.continuation == "none")
+    else if (s.continuation == Continuation::automatic || s.continuation == Continuation::none)
       {
         // In auto mode a direct Newton that has not converged in 25 iterations hands over to continuation.
         Steady1dSettings direct = s;
-        if (s.continuation == "auto")
+        if (s.continuation == Continuation::automatic)
           direct.max_newton_iterations = std::min(s.max_newton_iterations, 25);
         r = solve_from(d, direct, U, true);
         out.newton_iterations += r.iterations;
@@ -589,12 +589,7 @@ namespace granscale::continuum
       }
     // Continuation in the mass (from a dilute bed), in the restitution (from r near 1), or in the
     // boundary data (from the wall law's fluxes to the prescribed ones).
-    enum class Parameter
-    {
-      mass,
-      restitution,
-      boundary
-    };
+    using Parameter = Continuation; // mass, restitution or boundary
     const auto parameter_name = [](Parameter p) {
       return std::string(p == Parameter::mass ? "mass" : p == Parameter::restitution ? "restitution" : "boundary data");
     };
@@ -602,9 +597,9 @@ namespace granscale::continuum
       NewtonResult result;
       const bool by_mass = p == Parameter::mass;
       const double target = by_mass ? s.mass_per_width : p == Parameter::restitution ? s.closure.restitution : 1.0;
-      double first = s.continuation == "auto" ? 0.0 : s.continuation_start;
+      double first = s.continuation == Continuation::automatic ? 0.0 : s.continuation_start;
       if (p == Parameter::boundary)
-        first = s.continuation == "auto" ? 0.0 : std::clamp(first, 0.0, 1.0);
+        first = s.continuation == Continuation::automatic ? 0.0 : std::clamp(first, 0.0, 1.0);
       else if (!(first > 0))
         first = by_mass ? std::min(0.05 * s.mass_per_width, 0.05 * s.height / s.closure.diameter) : 0.99;
       // the parameter at lambda in [0, 1]: geometric steps in the mass, linear in the others
@@ -666,7 +661,7 @@ namespace granscale::continuum
         out.continuation_steps += steps;
       return result;
     };
-    if (!manufactured && !r.converged && s.continuation != "none")
+    if (!manufactured && !r.converged && s.continuation != Continuation::none)
       {
         // auto: with prescribed wall data, from the wall law's problem first; then mass continuation,
         // then restitution continuation (from 0.99)
@@ -674,7 +669,7 @@ namespace granscale::continuum
           return std::isfinite(w.prescribed_energy_flux) || std::isfinite(w.prescribed_friction);
         };
         std::vector<Parameter> plans;
-        if (s.continuation == "auto")
+        if (s.continuation == Continuation::automatic)
           {
             if (prescribes(s.bottom) || prescribes(s.top))
               plans.push_back(Parameter::boundary);
@@ -683,9 +678,7 @@ namespace granscale::continuum
               plans.push_back(Parameter::restitution);
           }
         else
-          plans.push_back(s.continuation == "mass"          ? Parameter::mass
-                          : s.continuation == "restitution" ? Parameter::restitution
-                                                            : Parameter::boundary);
+          plans.push_back(s.continuation);
         std::string failures = direct_message.empty() ? "" : "direct Newton: " + direct_message;
         for (Parameter p : plans)
           {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "common/json.h"
+#include "common/name_table.h"
 #include "continuum/closures.h"
 #include "continuum/dual.h"
 #include "continuum/wall_laws.h"
@@ -26,6 +27,24 @@ namespace granscale::continuum
   /// A manufactured solution for the convergence test: ln n, ln T, u and their
   /// y-derivatives at y (as Dual<1> numbers in y).
   using ManufacturedSolution = std::function<std::array<Dual<1>, 3>(double y)>;
+
+  /// How the steady solver reaches a state it cannot solve for directly: automatic (a direct
+  /// Newton first, then continuation in the boundary data, the mass and the restitution), none
+  /// (the direct Newton only), or continuation in one parameter from Steady1dSettings::continuation_start.
+  enum class Continuation
+  {
+    automatic,
+    none,
+    mass,
+    restitution,
+    boundary
+  };
+  inline const NameTable<Continuation, 5> continuation_names{"continuation",
+                                                              {{{Continuation::automatic, "auto"},
+                                                                {Continuation::none, "none"},
+                                                                {Continuation::mass, "mass"},
+                                                                {Continuation::restitution, "restitution"},
+                                                                {Continuation::boundary, "boundary"}}}};
 
   struct Steady1dSettings
   {
@@ -50,7 +69,7 @@ namespace granscale::continuum
     double grading = 1.0; ///< ratio of the largest to the smallest cell (refined toward the walls)
     double tolerance = 1e-10; ///< scaled residual (each row over its magnitude)
     int max_newton_iterations = 60;
-    std::string continuation = "auto"; ///< auto | none | mass | restitution | boundary
+    Continuation continuation = Continuation::automatic;
     double continuation_start = 0.0;   ///< start value (0: a dilute mass, r = 0.99, or weight 0)
     int max_continuation_steps = 100;
     int output_points_per_cell = 4;

@@ -61,12 +61,12 @@ namespace granscale::continuum
     j.set("scene", channel ? "inclined_channel_1d" : "vibrated_bed_1d");
     j.set("model", "continuum");
     j.set("dimension", 2);
-    j.set("closure", name(s.closure.kind));
-    j.set("radial_distribution", name(s.closure.radial_distribution));
+    j.set("closure", closure_names.name(s.closure.kind));
+    j.set("radial_distribution", radial_distribution_names.name(s.closure.radial_distribution));
     j.set("restitution", s.closure.restitution);
     j.set("sonine_a2", sonine_a2(s.closure));
-    j.set("bottom", name(s.bottom.kind));
-    j.set("top", name(s.top.kind));
+    j.set("bottom", wall_kind_names.name(s.bottom.kind));
+    j.set("top", wall_kind_names.name(s.top.kind));
     j.set("converged", sol.converged);
     j.set("message", sol.message);
     j.set("newton_iterations", static_cast<std::int64_t>(sol.newton_iterations));

@@ -1,6 +1,6 @@
-// Names of the continuum's wall kinds, the bump table (the engine's bump rule
-// traced exactly over the launch points of each direction of arrival) and the
-// vibrating-limit table (the engine's own bounce sequence on the moving floor).
+// The bump table (the engine's bump rule traced exactly over the launch points
+// of each direction of arrival) and the vibrating-limit table (the engine's own
+// bounce sequence on the moving floor).
 // No deal.II here.
 #include "continuum/wall_laws.h"
 
@@ -17,64 +17,6 @@
 
 namespace granscale::continuum
 {
-  WallModel::Kind wall_kind_from_name(const std::string &name)
-  {
-    using K = WallModel::Kind;
-    if (name == "thermal")
-      return K::thermal;
-    if (name == "vibrating")
-      return K::vibrating;
-    if (name == "stochastic")
-      return K::stochastic;
-    if (name == "flat")
-      return K::flat;
-    if (name == "open")
-      return K::open;
-    if (name == "bumpy")
-      return K::bumpy;
-    if (name == "vibrating_limit")
-      return K::vibrating_limit;
-    throw std::invalid_argument("unknown wall kind '" + name +
-                                "' (allowed: thermal|vibrating|vibrating_limit|stochastic|flat|open|bumpy)");
-  }
-
-  std::string name(WallModel::Kind kind)
-  {
-    using K = WallModel::Kind;
-    switch (kind)
-      {
-        case K::thermal:
-          return "thermal";
-        case K::vibrating:
-          return "vibrating";
-        case K::stochastic:
-          return "stochastic";
-        case K::flat:
-          return "flat";
-        case K::open:
-          return "open";
-        case K::bumpy:
-          return "bumpy";
-        case K::vibrating_limit:
-          return "vibrating_limit";
-      }
-    return "";
-  }
-
-  WallModel::Level wall_law_level_from_name(const std::string &name)
-  {
-    if (name == "maxwellian")
-      return WallModel::Level::maxwellian;
-    if (name == "two_stream")
-      return WallModel::Level::two_stream;
-    throw std::invalid_argument("unknown wall law level '" + name + "' (allowed: maxwellian|two_stream)");
-  }
-
-  std::string name(WallModel::Level level)
-  {
-    return level == WallModel::Level::two_stream ? "two_stream" : "maxwellian";
-  }
-
   double wall_friction_factor(const WallModel &wall, double sigma)
   {
     switch (wall.kind)

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "common/kinetic_theory.h"
+#include "common/name_table.h"
 
 #include <cmath>
 #include <limits>
@@ -65,12 +66,18 @@ namespace granscale::continuum
     Level level = Level::two_stream; ///< the default of every parameter file's `Wall law` too
   };
 
-  WallModel::Level wall_law_level_from_name(const std::string &name);
-  std::string name(WallModel::Level level);
+  inline const NameTable<WallModel::Level, 2> wall_law_level_names{
+    "wall law level", {{{WallModel::Level::maxwellian, "maxwellian"}, {WallModel::Level::two_stream, "two_stream"}}}};
 
 
-  WallModel::Kind wall_kind_from_name(const std::string &name);
-  std::string name(WallModel::Kind kind);
+  inline const NameTable<WallModel::Kind, 7> wall_kind_names{"wall kind",
+                                                             {{{WallModel::Kind::thermal, "thermal"},
+                                                               {WallModel::Kind::vibrating, "vibrating"},
+                                                               {WallModel::Kind::vibrating_limit, "vibrating_limit"},
+                                                               {WallModel::Kind::stochastic, "stochastic"},
+                                                               {WallModel::Kind::flat, "flat"},
+                                                               {WallModel::Kind::open, "open"},
+                                                               {WallModel::Kind::bumpy, "bumpy"}}}};
 
   /// The engine's bump rule averaged over the launch point, per direction of arrival.  A particle
   /// crosses the plane of the bumps' tops (y = R above their centres, R = (sigma + d_w)/2) downwards

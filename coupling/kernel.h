@@ -9,6 +9,8 @@
 // these make the kernels of several resolved directions.  No deal.II.
 #pragma once
 
+#include "common/name_table.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -22,21 +24,8 @@ namespace granscale::coupling
     heaviside
   };
 
-  inline KernelKind kernel_kind_from_name(const std::string &name)
-  {
-    if (name == "gaussian")
-      return KernelKind::gaussian;
-    if (name == "lucy")
-      return KernelKind::lucy;
-    if (name == "heaviside")
-      return KernelKind::heaviside;
-    throw std::invalid_argument("unknown kernel '" + name + "' (allowed: gaussian|lucy|heaviside)");
-  }
-
-  inline std::string name(KernelKind k)
-  {
-    return k == KernelKind::gaussian ? "gaussian" : k == KernelKind::lucy ? "lucy" : "heaviside";
-  }
+  inline const NameTable<KernelKind, 3> kernel_names{
+    "kernel", {{{KernelKind::gaussian, "gaussian"}, {KernelKind::lucy, "lucy"}, {KernelKind::heaviside, "heaviside"}}}};
 
   class Kernel
   {

@@ -165,7 +165,7 @@ namespace granscale::scenes
     };
 
     const std::uint64_t steps = static_cast<std::uint64_t>(std::ceil(s.end_time / h));
-    Progress progress("double_well", 10.0, s.quiet);
+    Progress progress(double_well_scene_name, 10.0, s.quiet);
     auto last_checkpoint = std::chrono::steady_clock::now();
     for (; st.step < steps; ++st.step)
       {
@@ -272,7 +272,7 @@ namespace granscale::scenes
     const double omega_min = std::sqrt(2.0 * s.a);
     const double q = omega_min / (4.0 * M_PI * s.friction);
     JsonObject j;
-    j.set("scene", "double_well");
+    j.set("scene", double_well_scene_name);
     j.set("restitution", s.restitution);
     j.set("bath_temperature", s.bath_temperature);
     j.set("friction", s.friction);
@@ -327,7 +327,7 @@ namespace granscale::scenes
         Hdf5File h5(dir + "/output.h5");
         h5.write("/sojourns/single", sojourns[0]);
         h5.write("/sojourns/double", sojourns[1]);
-        h5.attribute("/", "scene", std::string("double_well"));
+        h5.attribute("/", "scene", std::string(double_well_scene_name));
         h5.close();
       }
     return j;

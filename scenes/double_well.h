@@ -14,6 +14,9 @@
 
 namespace granscale::scenes
 {
+  /// The scene's name in parameter files and outputs.
+  inline constexpr const char *double_well_scene_name = "double_well";
+
   struct DoubleWellSettings
   {
     double a = 0.5, b = 0.01;   ///< U(x) = -a x^2/2 + b x^4/4

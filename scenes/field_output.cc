@@ -66,19 +66,18 @@ namespace granscale::scenes
     }
   } // namespace
 
-  void write_slab_fields(Hdf5File &h5, const std::vector<const coupling::SlabBins *> &all, const std::string &kernel,
+  void write_slab_fields(Hdf5File &h5, const std::vector<const coupling::SlabBins *> &all, coupling::KernelKind kind,
                          const std::vector<double> &widths)
   {
     const auto blocks = weighted(all);
     if (blocks.empty())
       return;
-    const auto kind = coupling::kernel_kind_from_name(kernel);
     coupling::SlabBins merged(blocks[0]->geometry());
     for (const auto *b : blocks)
       merged.accumulate(*b);
     const std::string root = "/coarse_grained";
     h5.write(root + "/widths", widths);
-    h5.attribute(root, "kernel", kernel);
+    h5.attribute(root, "kernel", std::string(coupling::kernel_names.name(kind)));
     h5.attribute(root, "bin", blocks[0]->geometry().bin);
     h5.attribute(root, "blocks", std::int64_t(blocks.size()));
     h5.attribute(root, "description",
@@ -113,13 +112,12 @@ namespace granscale::scenes
   }
 
   void write_grid_fields(Hdf5File &h5, const std::vector<const coupling::GridBins *> &all,
-                         const coupling::GridBins *last, const std::string &kernel, const std::vector<double> &widths,
+                         const coupling::GridBins *last, coupling::KernelKind kind, const std::vector<double> &widths,
                          double box_length)
   {
     const auto blocks = weighted(all);
     if (blocks.empty())
       return;
-    const auto kind = coupling::kernel_kind_from_name(kernel);
     const int dim = blocks[0]->geometry().dim;
     coupling::GridBins total(blocks[0]->geometry());
     for (const auto *b : blocks)
@@ -135,7 +133,7 @@ namespace granscale::scenes
       h5.write("/fields/extent", extent);
       h5.write("/fields/periodic", periodic);
     }
-    h5.attribute("/fields", "kernel", kernel);
+    h5.attribute("/fields", "kernel", std::string(coupling::kernel_names.name(kind)));
     h5.attribute("/fields", "box_length", box_length);
     h5.attribute("/fields", "description",
                  "grid fields at each width: mean over the production windows, standard error over blocks of "

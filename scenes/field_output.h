@@ -22,13 +22,13 @@ namespace granscale
 namespace granscale::scenes
 {
   /// /coarse_grained of `blocks` (blocks without weight are left out); nothing if none has weight.
-  void write_slab_fields(Hdf5File &h5, const std::vector<const coupling::SlabBins *> &blocks, const std::string &kernel,
+  void write_slab_fields(Hdf5File &h5, const std::vector<const coupling::SlabBins *> &blocks, coupling::KernelKind kernel,
                          const std::vector<double> &widths);
 
   /// /fields of grid `blocks` (mean and block error) and of the `last` window (if not null), at every
   /// width; with walls also the traction.
   void write_grid_fields(Hdf5File &h5, const std::vector<const coupling::GridBins *> &blocks,
-                         const coupling::GridBins *last, const std::string &kernel, const std::vector<double> &widths,
+                         const coupling::GridBins *last, coupling::KernelKind kernel, const std::vector<double> &widths,
                          double box_length);
 
   /// A snapshot of positions and velocities (snapshot_NNNNNN.h5, docs/outputs.md), written by every

@@ -83,11 +83,11 @@ namespace granscale::scenes
       // the local pressure-tensor probes), so that an older checkpoint is refused with a message
       std::ostringstream o;
       o.precision(17);
-      o << "checkpoint v4 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
+      o << "checkpoint v4 " << homogeneous_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
         << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
         << s.correlation_r_min << ' ' << s.correlation_r_max << ' ' << s.correlation_radii << ' ' << s.cg_cells << ' '
-        << s.cg_kernel << ' ' << s.cg_slabs << ' ' << s.cg_widths.size();
+        << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_slabs << ' ' << s.cg_widths.size();
       for (double w : s.cg_widths)
         o << ' ' << w;
       return text_hash(o.str());
@@ -117,7 +117,7 @@ namespace granscale::scenes
             check_restart_time(engine_.time(), s_.end_time, s_.restart_from);
           }
 
-        Progress progress(s_.scene, 10.0, s_.quiet);
+        Progress progress(homogeneous_scene_names.name(s_.scene), 10.0, s_.quiet);
         SamplingLoop loop = sampling_loop_for(s_);
         loop.sort_interval = s_.sort_interval;
         if constexpr (Observed)
@@ -159,11 +159,13 @@ namespace granscale::scenes
       void initialize()
       {
         RandomStream rng(s_.seed, 0x1417ULL);
-        std::string placement = s_.placement;
-        if (placement == "auto")
-          placement = (dim == 1 || s_.packing_fraction <= (dim == 2 ? 0.4 : 0.25)) ? "random" : "lattice";
-        std::vector<Vec<dim>> x = placement == "random" ? random_positions<dim>(s_.n, box_, s_.diameter, rng)
-                                                        : lattice_positions<dim>(s_.n, box_, s_.diameter, rng);
+        Placement placement = s_.placement;
+        if (placement == Placement::automatic)
+          placement =
+            (dim == 1 || s_.packing_fraction <= (dim == 2 ? 0.4 : 0.25)) ? Placement::random : Placement::lattice;
+        std::vector<Vec<dim>> x = placement == Placement::random
+                                    ? random_positions<dim>(s_.n, box_, s_.diameter, rng)
+                                    : lattice_positions<dim>(s_.n, box_, s_.diameter, rng);
         engine_.set_state(x, maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
         if (s_.melting_collisions > 0 && s_.n > 1)
           {
@@ -316,7 +318,7 @@ namespace granscale::scenes
             ++field_windows_;
             last_window_ = std::make_unique<coupling::GridBins>(grid_->bins());
           }
-        const auto kind = coupling::kernel_kind_from_name(s_.cg_kernel);
+        const auto kind = s_.cg_kernel;
         std::vector<std::array<double, 3>> probes;
         for (const auto &fraction : probe_fractions)
           probes.push_back({{fraction[0], fraction[1], fraction[2]}});
@@ -416,7 +418,7 @@ namespace granscale::scenes
                     h5->write(std::string("/resolution/") + names[f], mean[f]);
                     h5->write(std::string("/resolution/") + names[f] + "_error", error[f]);
                   }
-                h5->attribute("/resolution", "kernel", s_.cg_kernel);
+                h5->attribute("/resolution", "kernel", std::string(coupling::kernel_names.name(s_.cg_kernel)));
                 h5->attribute("/resolution", "cells_per_side", std::int64_t(grid_cells()));
                 h5->attribute("/resolution", "description",
                               "fields coarse-grained on a grid at each width, reduced per sample window to the "
@@ -598,7 +600,7 @@ namespace granscale::scenes
         const double volume = engine_.volume();
         const double number_density = s_.n / volume;
         JsonObject j;
-        j.set("scene", s_.scene);
+        j.set("scene", homogeneous_scene_names.name(s_.scene));
         j.set("dimension", dim);
         j.set("N", s_.n);
         j.set("packing_fraction", s_.packing_fraction);
@@ -735,7 +737,7 @@ namespace granscale::scenes
         for (const auto &t : series_.pressure_tensor)
           flat.insert(flat.end(), t.begin(), t.end());
         h5.write("/timeseries/pressure_tensor", flat, series_.pressure_tensor.size(), dim * dim);
-        h5.attribute("/", "scene", s_.scene);
+        h5.attribute("/", "scene", std::string(homogeneous_scene_names.name(s_.scene)));
         h5.attribute("/", "dimension", std::int64_t(dim));
         h5.attribute("/", "N", std::int64_t(s_.n));
         h5.attribute("/", "box_length", box_[0]);
@@ -754,7 +756,7 @@ namespace granscale::scenes
             write_slabs(h5);
             if (s_.event_log)
               write_event_log(dir_ + "/events.h5", recorder_.log(),
-                              EventLogHeader{s_.scene, dim, box_[dim - 1], 1.0, s_.diameter, true});
+                              EventLogHeader{homogeneous_scene_names.name(s_.scene), dim, box_[dim - 1], 1.0, s_.diameter, true});
           }
         h5.close();
       }
@@ -866,7 +868,7 @@ namespace granscale::scenes
       if (!s.cg_widths.empty())
         {
           const Vec<dim> box = periodic_cube<dim>(s.n, s.packing_fraction, s.diameter);
-          const auto kind = coupling::kernel_kind_from_name(s.cg_kernel);
+          const auto kind = s.cg_kernel;
           for (double w : s.cg_widths)
             if (!(w > 0) || coupling::Kernel(kind, w).support() > 0.5 * box[0])
               throw std::invalid_argument("coarse-graining width " + std::to_string(w) +
@@ -877,7 +879,7 @@ namespace granscale::scenes
       if constexpr (dim >= 2)
         if (observed)
           {
-            if (s.scene == "homogeneous_driven")
+            if (s.scene == HomogeneousScene::driven)
               return Runner<dim, KramersBath<dim>, true>(
                        s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, kick_interval(s), s.seed))
                 .run();
@@ -885,7 +887,7 @@ namespace granscale::scenes
           }
       if (observed)
         throw std::invalid_argument("coarse-graining and event logs need dimension 2 or 3");
-      if (s.scene == "homogeneous_driven")
+      if (s.scene == HomogeneousScene::driven)
         {
           Runner<dim, KramersBath<dim>> runner(
             s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, kick_interval(s), s.seed));
@@ -907,8 +909,6 @@ namespace granscale::scenes
 
   JsonObject run_homogeneous_scene(const HomogeneousSceneSettings &s, const std::string &output_dir)
   {
-    if (s.scene != "homogeneous_driven" && s.scene != "homogeneous_cooling")
-      throw std::invalid_argument("unknown homogeneous scene '" + s.scene + "'");
     make_directories(output_dir);
     switch (s.dimension)
       {

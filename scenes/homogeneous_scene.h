@@ -7,6 +7,8 @@
 #pragma once
 
 #include "common/json.h"
+#include "common/name_table.h"
+#include "coupling/kernel.h"
 
 #include <cstdint>
 #include <string>
@@ -14,9 +16,30 @@
 
 namespace granscale::scenes
 {
+  /// The homogeneous scenes: a freely cooling gas, and a gas driven by a Kramers bath.
+  enum class HomogeneousScene
+  {
+    cooling,
+    driven
+  };
+  inline const NameTable<HomogeneousScene, 2> homogeneous_scene_names{
+    "homogeneous scene",
+    {{{HomogeneousScene::cooling, "homogeneous_cooling"}, {HomogeneousScene::driven, "homogeneous_driven"}}}};
+
+  /// How the initial positions are placed: random placement below packing 0.3 (auto), or always
+  /// random, or the densest lattice.
+  enum class Placement
+  {
+    automatic,
+    random,
+    lattice
+  };
+  inline const NameTable<Placement, 3> placement_names{
+    "initial placement", {{{Placement::automatic, "auto"}, {Placement::random, "random"}, {Placement::lattice, "lattice"}}}};
+
   struct HomogeneousSceneSettings
   {
-    std::string scene = "homogeneous_driven"; ///< or "homogeneous_cooling"
+    HomogeneousScene scene = HomogeneousScene::driven;
     int dimension = 2;
 
     // particles
@@ -26,7 +49,7 @@ namespace granscale::scenes
     double restitution = 1.0;
     double collapse_time = 0.0; ///< TC model t_c (0: off)
     double initial_temperature = 1.0;
-    std::string placement = "auto"; ///< auto | random | lattice
+    Placement placement = Placement::automatic;
     double melting_collisions = 10.0; ///< elastic collisions per particle before t = 0
 
     // Kramers bath (homogeneous_driven only)
@@ -56,7 +79,7 @@ namespace granscale::scenes
 
     // Pressure against resolution p(w): grid coarse-graining of every sample window (dims 2, 3).
     std::vector<double> cg_widths;      ///< empty: off (the engine runs unobserved)
-    std::string cg_kernel = "gaussian";
+    coupling::KernelKind cg_kernel = coupling::KernelKind::gaussian;
     int cg_cells = 0;                   ///< cells per side of the grid; 0: box / (smallest width / 2)
     bool cg_fields = false;             ///< write the grid fields (production mean, block errors, last window)
     bool cg_slabs = false;              ///< slab profiles across the last axis (production, 10 blocks)

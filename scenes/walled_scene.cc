@@ -75,7 +75,7 @@ namespace granscale::scenes
             load_checkpoint(s_.restart_from);
             check_restart_time(engine_.time(), s_.end_time, s_.restart_from);
           }
-        Progress progress(s_.scene, 10.0, s_.quiet);
+        Progress progress(walled_scene_names.name(s_.scene), 10.0, s_.quiet);
         SamplingLoop loop = sampling_loop_for(s_);
         loop.sort_interval = 20;
         if constexpr (Observed)
@@ -124,7 +124,7 @@ namespace granscale::scenes
       {
         const coupling::SlabGeometry g =
           coupling::walled_slab_geometry(dim, s_.height, cross_section(), s_.diameter, s_.cg_widths,
-                                         coupling::kernel_kind_from_name(s_.cg_kernel), s_.cg_bin);
+                                         s_.cg_kernel, s_.cg_bin);
         for (int b = 0; b < s_.cg_blocks; ++b)
           cg_.push_back(std::make_unique<coupling::SlabObserver<dim>>(g, s_.diameter));
         if (s_.cg_grid > 0 && dim >= 2)
@@ -133,7 +133,7 @@ namespace granscale::scenes
             // widest kernel's support and a diameter)
             const coupling::GridGeometry grid =
               coupling::walled_grid_geometry(dim, s_.height, s_.width, g.padding, s_.cg_grid);
-            coupling::check_grid_widths(grid, coupling::kernel_kind_from_name(s_.cg_kernel), s_.cg_widths);
+            coupling::check_grid_widths(grid, s_.cg_kernel, s_.cg_widths);
             for (int b = 0; b < s_.cg_blocks; ++b)
               grids_.push_back(std::make_unique<coupling::GridWallObserver<dim>>(grid, s_.diameter, axis));
           }
@@ -223,10 +223,10 @@ namespace granscale::scenes
       {
         std::ostringstream o;
         o.precision(17);
-        o << "walled checkpoint v3 " << s.scene << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
+        o << "walled checkpoint v3 " << walled_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
           << ' ' << s.diameter << ' ' << s.restitution << ' ' << s.collapse_time << ' ' << s.gravity << ' '
           << s.gravity_along << ' ' << s.initial_temperature << ' ' << s.transient << ' ' << s.sample_interval << ' '
-          << s.profile_bin << ' ' << s.seed << ' ' << s.cg_kernel << ' ' << s.cg_bin << ' ' << s.cg_blocks << ' '
+          << s.profile_bin << ' ' << s.seed << ' ' << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_bin << ' ' << s.cg_blocks << ' '
           << s.event_log << ' ' << s.slab_thickness << ' ' << s.slab_r_min << ' ' << s.slab_r_max << ' ' << s.slab_radii
           << ' ' << s.velocity_slab << ' ' << s.cluster_box << ' ' << s.global_correlation << ' ' << s.cg_grid;
         for (const Wall &w : {s.bottom, s.top})
@@ -711,7 +711,7 @@ namespace granscale::scenes
           j.set(key, e.mean);
           j.set(key + "_error", e.error);
         };
-        j.set("scene", s_.scene);
+        j.set("scene", walled_scene_names.name(s_.scene));
         j.set("dimension", dim);
         j.set("N", s_.n);
         j.set("restitution", s_.restitution);
@@ -757,7 +757,7 @@ namespace granscale::scenes
         const Estimate lid_force = block_average(rate(lid_impulse_, window_, k));
         j.set("lid_pressure", -lid_force.mean / cross_section());
         j.set("lid_pressure_error", lid_force.error / cross_section());
-        if (s_.scene == "inclined_channel")
+        if (s_.scene == WalledScene::inclined_channel)
           {
             const Estimate u = block_average(pick(flow_, k));
             put("flow_velocity", u);
@@ -775,7 +775,7 @@ namespace granscale::scenes
             j.set("flow_velocity_second_half", eb.mean);
             j.set("flow_steady", std::abs(ea.mean - eb.mean) < 3.0 * std::hypot(ea.error, eb.error));
           }
-        if (s_.scene == "dlk_thermal_wall")
+        if (s_.scene == WalledScene::dlk_thermal_wall)
           {
             put("leftmost_energy_fraction", block_average(pick(leftmost_fraction_, k)));
             j.set("leftmost_energy_fraction_equipartition", 1.0 / s_.n);
@@ -804,7 +804,7 @@ namespace granscale::scenes
         statistics_.evaluate(statistics_samples(), j, nullptr);
         if constexpr (Observed)
           {
-            j.set("cg_kernel", s_.cg_kernel);
+            j.set("cg_kernel", coupling::kernel_names.name(s_.cg_kernel));
             j.set("cg_widths", s_.cg_widths);
           }
         return j;
@@ -823,9 +823,9 @@ namespace granscale::scenes
         h5.write("/timeseries/lid_impulse", lid_impulse_);
         h5.write("/timeseries/floor_energy", floor_energy_);
         h5.write("/timeseries/lid_energy", lid_energy_);
-        if (s_.scene == "dlk_thermal_wall")
+        if (s_.scene == WalledScene::dlk_thermal_wall)
           h5.write("/timeseries/leftmost_energy_fraction", leftmost_fraction_);
-        if (s_.scene == "inclined_channel")
+        if (s_.scene == WalledScene::inclined_channel)
           {
             h5.write("/timeseries/flow_velocity", flow_);
             h5.write("/timeseries/wall_shear", shear_);
@@ -908,7 +908,7 @@ namespace granscale::scenes
             h5.write("/profiles/sonine_a2", a2);
             h5.write("/profiles/flatness_x", flat);
           }
-        h5.attribute("/", "scene", s_.scene);
+        h5.attribute("/", "scene", std::string(walled_scene_names.name(s_.scene)));
         h5.attribute("/", "dimension", std::int64_t(dim));
         h5.attribute("/", "N", std::int64_t(s_.n));
         h5.attribute("/", "format", std::string("granscale walled-scene output v1 (docs/outputs.md)"));
@@ -925,7 +925,7 @@ namespace granscale::scenes
         if constexpr (Observed)
           if (s_.event_log)
             write_event_log(dir + "/events.h5", recorder_.log(),
-                            EventLogHeader{s_.scene, dim, s_.height, cross_section(), s_.diameter});
+                            EventLogHeader{walled_scene_names.name(s_.scene), dim, s_.height, cross_section(), s_.diameter});
       }
 
       WalledSceneSettings s_;
@@ -958,15 +958,12 @@ namespace granscale::scenes
 
   JsonObject run_walled_scene(const WalledSceneSettings &s, const std::string &output_dir)
   {
-    if (s.scene != "dlk_thermal_wall" && s.scene != "vibrated_bed" && s.scene != "inclined_channel")
-      throw std::invalid_argument("unknown walled scene '" + s.scene + "'");
     const bool cg = !s.cg_widths.empty() || s.event_log; // the engine reports events
     if (!s.cg_widths.empty())
       {
         for (double w : s.cg_widths)
           if (!(w > 0))
             throw std::invalid_argument("coarse-graining widths must be positive");
-        coupling::kernel_kind_from_name(s.cg_kernel);
         if (s.cg_blocks < 1 || s.cg_bin < 0)
           throw std::invalid_argument("coarse-graining blocks must be >= 1 and the bin >= 0");
       }

@@ -11,6 +11,8 @@
 #pragma once
 
 #include "common/json.h"
+#include "common/name_table.h"
+#include "coupling/kernel.h"
 #include "particles/geometry.h"
 
 #include <cstdint>
@@ -19,9 +21,22 @@
 
 namespace granscale::scenes
 {
+  /// The walled scenes: the Du-Li-Kadanoff gas between a thermal and an elastic wall, the
+  /// vibrated bed, the inclined channel.
+  enum class WalledScene
+  {
+    dlk_thermal_wall,
+    vibrated_bed,
+    inclined_channel
+  };
+  inline const NameTable<WalledScene, 3> walled_scene_names{"walled scene",
+                                                            {{{WalledScene::dlk_thermal_wall, "dlk_thermal_wall"},
+                                                              {WalledScene::vibrated_bed, "vibrated_bed"},
+                                                              {WalledScene::inclined_channel, "inclined_channel"}}}};
+
   struct WalledSceneSettings
   {
-    std::string scene = "vibrated_bed"; ///< or "dlk_thermal_wall", "inclined_channel"
+    WalledScene scene = WalledScene::vibrated_bed;
     int dimension = 2;
     int n = 500;
     double width = 20.0;  ///< periodic extent of each other axis (not used in 1D)
@@ -49,7 +64,7 @@ namespace granscale::scenes
     // Streaming coarse-graining across the walled axis (coupling/slab_fields.h), over the
     // production windows; empty widths: off (and the engine runs without an observer).
     std::vector<double> cg_widths;
-    std::string cg_kernel = "gaussian"; ///< gaussian | lucy | heaviside
+    coupling::KernelKind cg_kernel = coupling::KernelKind::gaussian;
     double cg_bin = 0.0;                ///< fine bin; 0: the smallest width / 5
     int cg_blocks = 10;                 ///< blocks of production windows for the error bars
     /// Grid coarse-graining across the walls as well (every direction resolved; dimensions 2 and 3):

@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The shared pieces and the name tables of every library (no deal.II).
+add_executable(test_common common/test_name_table.cc)
+target_link_libraries(test_common PRIVATE granscale_scenes granscale_closures GTest::gtest_main)
+gtest_discover_tests(test_common DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # Particle-engine tests: no deal.II, build in seconds.
 add_executable(test_particles
   particles/test_event_queue.cc

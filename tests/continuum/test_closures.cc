@@ -346,5 +346,5 @@ TEST(Closures, MeasuredA2IsTheValueGiven)
   EXPECT_EQ(sonine_a2(s), 0.335);
   s.kind = ClosureKind::jenkins_richman;
   EXPECT_EQ(sonine_a2(s), 0.0);
-  EXPECT_EQ(sonine_a2_from_name("measured"), SonineA2::measured);
+  EXPECT_EQ(sonine_a2_names.value("measured"), SonineA2::measured);
 }

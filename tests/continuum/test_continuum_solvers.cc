@@ -130,7 +130,7 @@ TEST(SteadyOneD, VibratedBedSteadyState)
           const double t0 = r.T.front();
           const double change = std::abs(t0 - previous);
           std::printf("[ measured ] bed %s, %d cells Q2: T(0) = %.10f, change %.2e, %u Newton, %.3f s\n",
-                      name(kind).c_str(), cells, t0, change, r.newton_iterations, r.wall_seconds);
+                      closure_names.name(kind), cells, t0, change, r.newton_iterations, r.wall_seconds);
           if (cells >= 64)
             {
               EXPECT_LT(change, 0.25 * previous_change); // at least second order in h
@@ -173,7 +173,7 @@ TEST(SteadyOneD, OpenBedTemperatureMinimumComesFromTheMuTerm)
         highest_above = std::max(highest_above, r.T[i]);
       std::printf("[ measured ] open bed r = 0.95, %s%s: T(0) = %.4f, lowest T %.4f at y = %.1f (compared to y = %.1f), "
                   "rise above it x%.4f\n",
-                  name(kind).c_str(), mu ? " with mu" : "", r.T.front(), r.T[lowest], r.y[lowest], r.y[last],
+                  closure_names.name(kind), mu ? " with mu" : "", r.T.front(), r.T[lowest], r.y[lowest], r.y[last],
                   highest_above / r.T[lowest]);
       if (mu)
         {
@@ -205,7 +205,7 @@ TEST(SteadyOneD, InclinedChannelSteadyState)
       EXPECT_NEAR(r.energy_in_bottom + r.viscous_heating, r.dissipation + r.energy_out_top, 1e-8 * r.dissipation);
       EXPECT_GT(r.u.back(), r.u.front()); // faster at the free-slip lid than at the bumps
       std::printf("[ measured ] channel %s: slip %.4f, surface %.4f, T(0) %.4f, nu(0) %.4f, %u Newton, %.3f s\n",
-                  name(kind).c_str(), r.u.front(), r.u.back(), r.T.front(), r.nu.front(), r.newton_iterations,
+                  closure_names.name(kind), r.u.front(), r.u.back(), r.T.front(), r.nu.front(), r.newton_iterations,
                   r.wall_seconds);
     }
 }
@@ -237,7 +237,7 @@ TEST(SteadyOneD, PrescribedWallDataReachedFromTheWallLaw)
       EXPECT_GT(r.continuation_steps, 0u);
       std::printf("[ measured ] flat channel, %s, measured floor data: slip %.4f, T(0) %.4f, surface u %.4f, "
                   "%u continuation steps, %u Newton, %.3f s\n",
-                  name(kind).c_str(), r.u.front(), r.T.front(), r.u.back(), r.continuation_steps, r.newton_iterations,
+                  closure_names.name(kind), r.u.front(), r.T.front(), r.u.back(), r.continuation_steps, r.newton_iterations,
                   r.wall_seconds);
     }
 }
@@ -364,7 +364,7 @@ TEST(SteadyOneD, UnderResolvedSurfaceIsReported)
 {
   Steady1dSettings s = stress_case(false, 0.93, 0.2, 1.0);
   s.top.level = WallModel::Level::maxwellian; // the case was found with the Maxwellian-level lid
-  s.continuation = "restitution";
+  s.continuation = Continuation::restitution;
   const Steady1dSolution coarse = solve_steady_1d(s);
   ASSERT_TRUE(coarse.converged) << coarse.message;
   s.cells = 256;

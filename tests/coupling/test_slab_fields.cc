@@ -35,14 +35,14 @@ TEST(Kernel, NormalisedWithStandardDeviationW)
             m0 += phi.value(x) * h;
             m2 += x * x * phi.value(x) * h;
           }
-        EXPECT_NEAR(m0, 1.0, 1e-8) << name(k);
-        EXPECT_NEAR(std::sqrt(m2), w, 1e-7 * w) << name(k);
+        EXPECT_NEAR(m0, 1.0, 1e-8) << kernel_names.name(k);
+        EXPECT_NEAR(std::sqrt(m2), w, 1e-7 * w) << kernel_names.name(k);
         EXPECT_EQ(phi.cdf(-phi.support()), 0.0);
         EXPECT_EQ(phi.cdf(phi.support()), 1.0);
         for (double x : {-0.7 * phi.support(), -0.1 * w, 0.3 * w, 0.9 * phi.support()})
           {
             const double e = 1e-6 * w;
-            EXPECT_NEAR((phi.cdf(x + e) - phi.cdf(x - e)) / (2 * e), phi.value(x), 1e-6 * phi.value(0)) << name(k);
+            EXPECT_NEAR((phi.cdf(x + e) - phi.cdf(x - e)) / (2 * e), phi.value(x), 1e-6 * phi.value(0)) << kernel_names.name(k);
           }
       }
 }
@@ -96,11 +96,11 @@ TEST(SlabFields, SumRulesForEveryKernelAndWidth)
                                    f.density[b] * f.velocity[3 * b + c] * f.velocity[3 * b + e]) * dv;
               }
           }
-        EXPECT_NEAR(m, mass, 1e-11 * mass) << name(k) << " " << w;
+        EXPECT_NEAR(m, mass, 1e-11 * mass) << kernel_names.name(k) << " " << w;
         for (int c = 0; c < 3; ++c)
-          EXPECT_NEAR(p[c], mom[c], 1e-10 * mass) << name(k) << " " << w;
+          EXPECT_NEAR(p[c], mom[c], 1e-10 * mass) << kernel_names.name(k) << " " << w;
         for (int c = 0; c < 9; ++c)
-          EXPECT_NEAR(K[c], kin[c], 1e-10 * mass) << name(k) << " " << w;
+          EXPECT_NEAR(K[c], kin[c], 1e-10 * mass) << kernel_names.name(k) << " " << w;
       }
 }
 
@@ -140,7 +140,7 @@ TEST(SlabFields, CollisionalStressAveragesToTheVirial)
           for (int c = 0; c < 4; ++c)
             avg[c] += f.collisional[4 * b + c] * g.bin / 60.0;
         for (int c = 0; c < 4; ++c)
-          EXPECT_NEAR(avg[c], virial[c] / (2.0 * 60.0 * 12.0), 1e-12 * std::abs(virial[0])) << name(k) << " " << w;
+          EXPECT_NEAR(avg[c], virial[c] / (2.0 * 60.0 * 12.0), 1e-12 * std::abs(virial[0])) << kernel_names.name(k) << " " << w;
       }
 }
 
@@ -203,10 +203,10 @@ TEST(SlabFields, UniformShearTemperature)
         const SlabFields f = smooth_slab(bins, k, w);
         const std::size_t mid = f.y.size() / 2;
         const double expected = gamma * gamma * (var + within) / 2.0;
-        EXPECT_NEAR(f.temperature[mid], expected, 1e-9 * expected) << name(k) << " " << w;
+        EXPECT_NEAR(f.temperature[mid], expected, 1e-9 * expected) << kernel_names.name(k) << " " << w;
         // and the continuum statement T_cg = m gamma^2 w^2 / d holds to the binning correction
         EXPECT_NEAR(f.temperature[mid], gamma * gamma * w * w / 2.0, gamma * gamma * g.bin * g.bin / 4.0 + 1e-6)
-          << name(k) << " " << w;
+          << kernel_names.name(k) << " " << w;
       }
 }
 

@@ -191,9 +191,9 @@ TEST(GridObserver, DomainAveragesEqualTheEngineSums)
             pmin = std::min(pmin, f.pressure[c]);
             pmax = std::max(pmax, f.pressure[c]);
           }
-        EXPECT_NEAR(mass, n, 1e-9 * n) << name(k) << " " << width;
+        EXPECT_NEAR(mass, n, 1e-9 * n) << kernel_names.name(k) << " " << width;
         // the engine's kinetic integral is about the global mean velocity, which is zero to round-off here
-        EXPECT_NEAR(p, p_engine, 1e-6 * p_engine) << name(k) << " " << width;
+        EXPECT_NEAR(p, p_engine, 1e-6 * p_engine) << kernel_names.name(k) << " " << width;
         if (k == KernelKind::gaussian)
           std::printf("[ measured ] grid CG of elastic disks nu = 0.3, w = %g (%d x %d cells): mean pressure %.6f "
                       "(engine %.6f), local pressure from %.3f to %.3f\n",
@@ -252,7 +252,7 @@ void check_grid_scalars()
             n_m += rho * rho;
           }
         const double cells = double(f.density.size());
-        const std::string what = std::string(name(k)) + " w = " + std::to_string(width);
+        const std::string what = std::string(kernel_names.name(k)) + " w = " + std::to_string(width);
         EXPECT_NEAR(s.pressure_volume, p_v / cells, 1e-12 * std::abs(p_v / cells)) << what;
         EXPECT_NEAR(s.pressure_mass, p_m / mass, 1e-12 * std::abs(p_m / mass)) << what;
         EXPECT_NEAR(s.pressure_kinetic_mass, pk_m / mass, 1e-12 * std::abs(pk_m / mass)) << what;
@@ -339,9 +339,9 @@ TEST(GridWallObserver, ReproducesTheEngineSumsAcrossWalls)
             mass += f.density[c] * cell;
             force += f.traction[2 * c + 1] * cell;
           }
-        EXPECT_NEAR(mass, Bed::n, 1e-9 * Bed::n) << name(k) << " " << width;
+        EXPECT_NEAR(mass, Bed::n, 1e-9 * Bed::n) << kernel_names.name(k) << " " << width;
         EXPECT_NEAR(force, (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 1e-9 * std::abs(force))
-          << name(k) << " " << width;
+          << kernel_names.name(k) << " " << width;
       }
   std::printf("[ measured ] grid across the walls (40 x 112 cells of 0.5): floor + lid force %.4f, weight %.1f\n",
               (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 0.2 * Bed::n);

@@ -32,7 +32,7 @@ namespace
   HomogeneousSceneSettings elastic(int dim, int n, double nu, double end_time)
   {
     HomogeneousSceneSettings s;
-    s.scene = "homogeneous_cooling";
+    s.scene = HomogeneousScene::cooling;
     s.dimension = dim;
     s.n = n;
     s.packing_fraction = nu;
@@ -176,7 +176,7 @@ TEST(KramersBath, SteadyTemperatureAgainstEnergyBalance)
   for (const double r : {0.8, 1.0})
     {
       HomogeneousSceneSettings s;
-      s.scene = "homogeneous_driven";
+      s.scene = HomogeneousScene::driven;
       s.dimension = 2;
       s.n = 2000;
       s.packing_fraction = 0.02;

@@ -25,7 +25,7 @@ namespace
   WalledSceneSettings bed(Wall floor)
   {
     WalledSceneSettings s;
-    s.scene = "vibrated_bed";
+    s.scene = WalledScene::vibrated_bed;
     s.dimension = 2;
     s.n = 300;
     s.width = 30;
@@ -180,7 +180,7 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
   for (const double q : {0.0, 0.5, 1.0, 2.0, 4.0, 8.0}) // N (1 - r)
     {
       WalledSceneSettings s;
-      s.scene = "dlk_thermal_wall";
+      s.scene = WalledScene::dlk_thermal_wall;
       s.dimension = 1;
       s.n = n;
       s.height = 200;
@@ -238,7 +238,7 @@ namespace
   {
     const double phi = 20.0 * M_PI / 180.0;
     WalledSceneSettings s;
-    s.scene = "inclined_channel";
+    s.scene = WalledScene::inclined_channel;
     s.dimension = 2;
     s.n = 200;
     s.width = 20;
@@ -334,7 +334,7 @@ TEST(VibratedBed, ThreeDimensionalBedBalances)
 TEST(WalledProfiles, EquilibriumGasIsMaxwellianPerSlab)
 {
   WalledSceneSettings s;
-  s.scene = "vibrated_bed";
+  s.scene = WalledScene::vibrated_bed;
   s.dimension = 2;
   s.n = 400;
   s.width = 40;
