@@ -12,6 +12,7 @@
 #include "continuum/steady_1d.h"
 #include "coupling/profile_pairing.h"
 #include "coupling/wall_pairing.h"
+#include "scenes/summary_keys.h"
 #include "scenes/walled_scene.h"
 
 #include <deal.II/base/mpi.h>
@@ -366,9 +367,9 @@ namespace granscale::app
         {
           const std::string dir = st.dir + "/particles/replica_" + three_digits(k);
           const Replica rep(dir + "/summary.json");
-          c.wall_seconds.push_back(rep.number("wall_seconds"));
-          c.simulated_time += rep.number("simulated_time");
-          c.collisions += static_cast<std::uint64_t>(rep.number("collisions"));
+          c.wall_seconds.push_back(rep.number(scenes::keys::wall_seconds));
+          c.simulated_time += rep.number(scenes::keys::simulated_time);
+          c.collisions += static_cast<std::uint64_t>(rep.number(scenes::keys::collisions));
           c.replicas.push_back(rep);
           const Hdf5Reader h5(dir + "/output.h5");
           for (std::size_t w = 0; w < widths.size(); ++w)
@@ -610,9 +611,9 @@ namespace granscale::app
             m1 += f.density.mean[i] * f.y[i];
           }
       cmp.y_reference = m1 / m0;
-      const auto power = replica_scalar(c, "floor_power");
+      const auto power = replica_scalar(c, scenes::keys::floor_power);
       cmp.floor_flux = {power.first / st.particles.width, power.second / st.particles.width};
-      const double tau = st.channel ? -replica_scalar(c, "wall_shear_force").first / st.particles.width : 0.0;
+      const double tau = st.channel ? -replica_scalar(c, scenes::keys::wall_shear_force).first / st.particles.width : 0.0;
       cmp.measured = coupling::measured_floor(st.pairing, cmp.floor_flux.first, tau, f.velocity.mean, cmp.use);
       return cmp;
     }
@@ -680,14 +681,14 @@ namespace granscale::app
       walls.set("floor_fluctuation_energy_flux", cmp.measured.fluctuation_energy_flux);
       if (st.channel)
         walls.set("floor_friction_coefficient", cmp.measured.friction);
-      const auto lid_power = replica_scalar(c, "lid_power");
+      const auto lid_power = replica_scalar(c, scenes::keys::lid_power);
       walls.set("lid_energy_flux", estimate(-lid_power.first / width, lid_power.second / width)); // out of the gas
-      walls.set("floor_pressure", estimate(replica_scalar(c, "floor_pressure")));
+      walls.set("floor_pressure", estimate(replica_scalar(c, scenes::keys::floor_pressure)));
       if (st.channel)
         {
-          const auto shear = replica_scalar(c, "wall_shear_force");
+          const auto shear = replica_scalar(c, scenes::keys::wall_shear_force);
           walls.set("wall_shear_traction", estimate(-shear.first / width, shear.second / width));
-          walls.set("mean_flow_velocity", estimate(replica_scalar(c, "flow_velocity")));
+          walls.set("mean_flow_velocity", estimate(replica_scalar(c, scenes::keys::flow_velocity)));
         }
       const std::size_t i = cmp.first;
       if (i == cmp.points())
@@ -709,8 +710,8 @@ namespace granscale::app
           for (const auto level : {continuum::WallModel::Level::maxwellian, continuum::WallModel::Level::two_stream})
             {
               const auto at = coupling::wall_laws_at_particle_state(
-                st.pairing, s.bottom, s.top, level, replica_scalar(c, "floor_pressure").first,
-                replica_scalar(c, "lid_pressure").first, f.temperature.mean[i], f.velocity.mean[i],
+                st.pairing, s.bottom, s.top, level, replica_scalar(c, scenes::keys::floor_pressure).first,
+                replica_scalar(c, scenes::keys::lid_pressure).first, f.temperature.mean[i], f.velocity.mean[i],
                 f.temperature.mean[j], f.velocity.mean[j]);
               JsonObject law;
               law.set("floor_fluctuation_energy_flux", at.floor_fluctuation_energy_flux);
@@ -733,7 +734,7 @@ namespace granscale::app
       // each replica's own floor flux; the slip work at the floor (channels) from the combined data
       std::vector<double> floor_fluxes;
       for (const auto &r : c.replicas)
-        floor_fluxes.push_back(r.number("floor_power") / st.particles.width +
+        floor_fluxes.push_back(r.number(scenes::keys::floor_power) / st.particles.width +
                                (cmp.measured.fluctuation_energy_flux - cmp.floor_flux.first));
       const std::vector<double> &y = c.local.front().y;
       const auto no_errors = [](const std::vector<std::vector<double>> &v) {
@@ -840,7 +841,7 @@ namespace granscale::app
       summary.set("particle_temperature_minimum",
                   minimum_json(coupling::profile_minimum(f.y, f.temperature.mean, f.temperature.error, cmp.use),
                                cmp.knudsen));
-      summary.set("particle_sonine_a2", estimate(replica_scalar(c, "slab_sonine_a2")));
+      summary.set("particle_sonine_a2", estimate(replica_scalar(c, scenes::keys::slab_sonine_a2)));
       summary.set("local_tests", local_tests(st, c, cmp, h5));
     }
 
@@ -1036,7 +1037,7 @@ namespace granscale::app
       Study st = given;
       {
         // Sonine a2 = measured: the particles' pooled a2 (replica mean) in every closure that asks for it
-        const double a2 = replica_scalar(c, "slab_sonine_a2").first;
+        const double a2 = replica_scalar(c, scenes::keys::slab_sonine_a2).first;
         for (auto &run : st.closures)
           if (run.settings.closure.a2 == continuum::SonineA2::measured)
             run.settings.closure.measured_a2 = a2;
@@ -1149,7 +1150,7 @@ namespace granscale::app
             const double wall = seconds([&] { j = scenes::run_walled_scene(s, dir); });
             std::cout << "study " << st.kind << ": particle replica " << k + 1 << "/" << st.replicas << " (rank "
                       << rank << ") done in " << std::fixed << std::setprecision(1) << wall << " s, "
-                      << std::defaultfloat << j.number("collisions") << " collisions\n"
+                      << std::defaultfloat << j.number(scenes::keys::collisions) << " collisions\n"
                       << std::flush;
             stop_if_interrupted("particle replica " + std::to_string(k + 1), dir);
           }

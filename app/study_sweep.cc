@@ -1,9 +1,9 @@
 // Sweep studies; see study_sweep.h.
 #include "app/study_sweep.h"
 
+#include "app/prm_text.h"
 #include "app/scene_parameters.h"
 #include "app/study.h"
-#include "app/prm_text.h"
 #include "app/study_common.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
@@ -11,6 +11,7 @@
 #include "continuum/homogeneous.h"
 #include "coupling/compare.h"
 #include "scenes/homogeneous_scene.h"
+#include "scenes/summary_keys.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -119,20 +120,20 @@ namespace granscale::app
     {
       continuum::HomogeneousProblemSettings s;
       s.closure.kind = continuum::closure_names.value(sw.closure);
-      s.closure.dimension = int(r.number("dimension"));
+      s.closure.dimension = int(r.number(scenes::keys::dimension));
       s.closure.radial_distribution = s.closure.dimension == 2 ? continuum::RadialDistribution::henderson
                                                                : continuum::RadialDistribution::carnahan_starling;
-      s.closure.restitution = r.number("restitution");
-      s.packing_fraction = r.number("packing_fraction");
-      s.initial_temperature = r.number("initial_temperature");
-      s.bath = scenes::homogeneous_scene_names.value(r.tree.get<std::string>("scene")) == scenes::HomogeneousScene::driven;
+      s.closure.restitution = r.number(scenes::keys::restitution);
+      s.packing_fraction = r.number(scenes::keys::packing_fraction);
+      s.initial_temperature = r.number(scenes::keys::initial_temperature);
+      s.bath = scenes::homogeneous_scene_names.value(r.tree.get<std::string>(scenes::keys::scene)) == scenes::HomogeneousScene::driven;
       if (s.bath)
         {
-          s.bath_temperature = r.number("bath_temperature");
-          s.damping_time = r.number("damping_time");
-          s.kick_interval = r.number("kick_interval");
+          s.bath_temperature = r.number(scenes::keys::bath_temperature);
+          s.damping_time = r.number(scenes::keys::damping_time);
+          s.kick_interval = r.number(scenes::keys::kick_interval);
         }
-      s.end_time = r.number("simulated_time");
+      s.end_time = r.number(scenes::keys::simulated_time);
       s.output_interval = s.end_time / 200.0;
       s.relative_tolerance = tolerance;
       s.absolute_tolerance = 1e-4 * tolerance;
@@ -159,14 +160,14 @@ namespace granscale::app
           std::vector<Summary> reps;
           for (int k = 0; k < sw.replicas; ++k)
             reps.emplace_back(sw.replica_dir(p, k) + "/summary.json");
-          const std::string scene = reps[0].tree.get<std::string>("scene");
+          const std::string scene = reps[0].tree.get<std::string>(scenes::keys::scene);
           const bool homogeneous = scenes::homogeneous_scene_names.contains(scene);
           JsonObject point;
           point.set("scene", scene);
           if (!sw.values.empty())
             point.set("value", sw.values[p]);
           for (const auto &r : reps)
-            cpu += r.number("wall_seconds");
+            cpu += r.number(scenes::keys::wall_seconds);
           const std::string g = "/points/" + three_digits(p) + "/";
           double continuum_T = nan;
           if (homogeneous && sw.closure != "none")
@@ -185,10 +186,10 @@ namespace granscale::app
               double t = 0;
               for (const auto &r : reps)
                 {
-                  v.push_back({r.number("granular_temperature")});
-                  const double err = r.number("granular_temperature_error");
+                  v.push_back({r.number(scenes::keys::granular_temperature)});
+                  const double err = r.number(std::string(scenes::keys::granular_temperature) + "_error");
                   e.push_back({std::isfinite(err) ? err : 0.0});
-                  t += r.number("wall_seconds");
+                  t += r.number(scenes::keys::wall_seconds);
                   const auto c = coupling::combine_replicas(v, e);
                   p_seconds.push_back(t);
                   p_error.push_back(c.error[0] > 0 ? c.error[0] / c.mean[0] : nan); // unknown: one run, no in-run error

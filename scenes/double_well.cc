@@ -10,6 +10,7 @@
 #include "common/statistics.h"
 #include "scenes/checkpoint.h"
 #include "scenes/sampling_loop.h"
+#include "scenes/summary_keys.h"
 
 #include <algorithm>
 #include <chrono>
@@ -272,14 +273,14 @@ namespace granscale::scenes
     const double omega_min = std::sqrt(2.0 * s.a);
     const double q = omega_min / (4.0 * M_PI * s.friction);
     JsonObject j;
-    j.set("scene", double_well_scene_name);
-    j.set("restitution", s.restitution);
-    j.set("bath_temperature", s.bath_temperature);
+    j.set(keys::scene, double_well_scene_name);
+    j.set(keys::restitution, s.restitution);
+    j.set(keys::bath_temperature, s.bath_temperature);
     j.set("friction", s.friction);
     j.set("time_step", s.time_step);
-    j.set("simulated_time", time);
-    j.set("wall_seconds", wall);
-    j.set("collisions", collisions);
+    j.set(keys::simulated_time, time);
+    j.set(keys::wall_seconds, wall);
+    j.set(keys::collisions, collisions);
     j.set("energy_dissipated", dissipated);
     j.set("tau_single", tau[0].mean());
     j.set("tau_single_error", tau[0].error());

@@ -19,6 +19,7 @@
 #include "scenes/checkpoint.h"
 #include "scenes/field_output.h"
 #include "scenes/sampling_loop.h"
+#include "scenes/summary_keys.h"
 
 #include <algorithm>
 #include <chrono>
@@ -600,23 +601,23 @@ namespace granscale::scenes
         const double volume = engine_.volume();
         const double number_density = s_.n / volume;
         JsonObject j;
-        j.set("scene", homogeneous_scene_names.name(s_.scene));
-        j.set("dimension", dim);
+        j.set(keys::scene, homogeneous_scene_names.name(s_.scene));
+        j.set(keys::dimension, dim);
         j.set("N", s_.n);
-        j.set("packing_fraction", s_.packing_fraction);
-        j.set("restitution", s_.restitution);
+        j.set(keys::packing_fraction, s_.packing_fraction);
+        j.set(keys::restitution, s_.restitution);
         j.set("collapse_time", s_.collapse_time);
-        j.set("initial_temperature", s_.initial_temperature);
+        j.set(keys::initial_temperature, s_.initial_temperature);
         j.set("box_length", box_[0]);
         j.set("number_density", number_density);
         j.set("seed", static_cast<std::uint64_t>(s_.seed));
-        j.set("collisions", c.collisions);
+        j.set(keys::collisions, c.collisions);
         j.set("events", c.events());
         j.set("cell_crossings", c.cell_crossings);
         j.set("bath_kicks", c.kicks);
         j.set("stale_predictions", c.stale);
-        j.set("simulated_time", engine_.time());
-        j.set("wall_seconds", wall);
+        j.set(keys::simulated_time, engine_.time());
+        j.set(keys::wall_seconds, wall);
         const double run_collisions = double(c.collisions - collisions_at_start_);
         j.set("collisions_per_second", wall > 0 ? run_collisions / wall : nan);
         j.set("events_per_second", wall > 0 ? double(c.events() - events_at_start_) / wall : nan);
@@ -654,7 +655,7 @@ namespace granscale::scenes
         j.set("stationary", stationary);
         if (stationary)
           {
-            put("granular_temperature", T);
+            put(keys::granular_temperature, T);
             put("pressure", p);
             put("pressure_kinetic", pk);
             put("pressure_collisional", pc);
@@ -664,7 +665,7 @@ namespace granscale::scenes
           {
             // inelastic free cooling: headline values are those of the last window
             const std::size_t last = series_.size() - 1;
-            j.set("granular_temperature", series_["temperature_mean"][last]);
+            j.set(keys::granular_temperature, series_["temperature_mean"][last]);
             j.set("granular_temperature_error", nan);
             j.set("pressure", series_["pressure"][last]);
             j.set("pressure_error", nan);
@@ -691,9 +692,9 @@ namespace granscale::scenes
         if constexpr (Forcing::active)
           {
             const double dt = engine_.forcing().interval();
-            j.set("bath_temperature", s_.bath_temperature);
-            j.set("damping_time", s_.damping_time);
-            j.set("kick_interval", dt);
+            j.set(keys::bath_temperature, s_.bath_temperature);
+            j.set(keys::damping_time, s_.damping_time);
+            j.set(keys::kick_interval, dt);
             j.set("temperature_ratio", T.mean / s_.bath_temperature);
             j.set("temperature_ratio_error", T.error / s_.bath_temperature);
             j.set("temperature_ratio_theory",

@@ -17,6 +17,7 @@
 #include "scenes/checkpoint.h"
 #include "scenes/field_output.h"
 #include "scenes/sampling_loop.h"
+#include "scenes/summary_keys.h"
 
 #include <algorithm>
 #include <chrono>
@@ -711,31 +712,31 @@ namespace granscale::scenes
           j.set(key, e.mean);
           j.set(key + "_error", e.error);
         };
-        j.set("scene", walled_scene_names.name(s_.scene));
-        j.set("dimension", dim);
+        j.set(keys::scene, walled_scene_names.name(s_.scene));
+        j.set(keys::dimension, dim);
         j.set("N", s_.n);
-        j.set("restitution", s_.restitution);
+        j.set(keys::restitution, s_.restitution);
         j.set("N_one_minus_r", s_.n * (1.0 - s_.restitution));
         j.set("height", s_.height);
         j.set("width", dim > 1 ? s_.width : nan);
         j.set("gravity", s_.gravity);
-        j.set("collisions", c.collisions);
+        j.set(keys::collisions, c.collisions);
         j.set("events", c.events());
         j.set("wall_hits", c.wall_hits);
         j.set("resting_rule_applications", c.resting);
-        j.set("simulated_time", engine_.time());
-        j.set("wall_seconds", wall);
+        j.set(keys::simulated_time, engine_.time());
+        j.set(keys::wall_seconds, wall);
         j.set("collisions_per_second", wall > 0 ? c.collisions / wall : nan);
         j.set("events_per_second", wall > 0 ? c.events() / wall : nan);
         j.set("production_samples", static_cast<int>(k.size()));
         const Estimate T = block_average(pick(temperature_, k));
-        put("granular_temperature", T);
+        put(keys::granular_temperature, T);
         const Estimate in = block_average(rate(injected_, window_, k));
         const Estimate out = block_average(rate(dissipated_, window_, k));
         put("power_injected", in);
         put("power_dissipated", out);
-        put("floor_power", block_average(rate(floor_energy_, window_, k)));
-        put("lid_power", block_average(rate(lid_energy_, window_, k)));
+        put(keys::floor_power, block_average(rate(floor_energy_, window_, k)));
+        put(keys::lid_power, block_average(rate(lid_energy_, window_, k)));
         double injected = 0, dissipated = 0;
         for (auto i : k)
           {
@@ -752,16 +753,16 @@ namespace granscale::scenes
         j.set("weight", s_.n * s_.gravity);
         j.set("lid_hits", lid_hits_);
         const Estimate floor_force = block_average(rate(floor_impulse_, window_, k));
-        j.set("floor_pressure", floor_force.mean / cross_section());
+        j.set(keys::floor_pressure, floor_force.mean / cross_section());
         j.set("floor_pressure_error", floor_force.error / cross_section());
         const Estimate lid_force = block_average(rate(lid_impulse_, window_, k));
-        j.set("lid_pressure", -lid_force.mean / cross_section());
+        j.set(keys::lid_pressure, -lid_force.mean / cross_section());
         j.set("lid_pressure_error", lid_force.error / cross_section());
         if (s_.scene == WalledScene::inclined_channel)
           {
             const Estimate u = block_average(pick(flow_, k));
-            put("flow_velocity", u);
-            put("wall_shear_force", block_average(rate(shear_, window_, k)));
+            put(keys::flow_velocity, u);
+            put(keys::wall_shear_force, block_average(rate(shear_, window_, k)));
             j.set("gravity_along", s_.gravity_along);
             j.set("driving_force", s_.n * s_.gravity_along);
             j.set("gravity_power", s_.n * s_.gravity_along * u.mean);
@@ -796,7 +797,7 @@ namespace granscale::scenes
             samples.push_back({pooled_a2_[i], pooled_a2_[i + 1], pooled_a2_[i + 2]});
           const auto [mean, error] = coupling::pooled_sonine_a2(samples, dim);
           const Estimate e{mean, error, 20};
-          j.set("slab_sonine_a2", e.mean);
+          j.set(keys::slab_sonine_a2, e.mean);
           j.set("slab_sonine_a2_error", e.error);
         }
         evaluate_slab_correlations(&j, nullptr);

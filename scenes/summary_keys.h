@@ -1,0 +1,31 @@
+// The keys of a scene's summary.json that other parts read back (the studies combine replicas and
+// sweep points by them): each written and read through these names only, so that a renamed key
+// cannot go unnoticed; a reader that misses one is an error (app/study_common.h Summary::number).
+// Every key, with its meaning: docs/outputs.md.
+#pragma once
+
+namespace granscale::scenes::keys
+{
+  // every scene
+  inline constexpr const char *scene = "scene";
+  inline constexpr const char *dimension = "dimension";
+  inline constexpr const char *restitution = "restitution";
+  inline constexpr const char *collisions = "collisions";
+  inline constexpr const char *simulated_time = "simulated_time";
+  inline constexpr const char *wall_seconds = "wall_seconds";
+  inline constexpr const char *granular_temperature = "granular_temperature";
+  // the homogeneous scenes
+  inline constexpr const char *packing_fraction = "packing_fraction";
+  inline constexpr const char *initial_temperature = "initial_temperature";
+  inline constexpr const char *bath_temperature = "bath_temperature";
+  inline constexpr const char *damping_time = "damping_time";
+  inline constexpr const char *kick_interval = "kick_interval";
+  // the walled scenes: the walls' power into the gas, normal stress and traction per unit area
+  inline constexpr const char *floor_power = "floor_power";
+  inline constexpr const char *lid_power = "lid_power";
+  inline constexpr const char *floor_pressure = "floor_pressure";
+  inline constexpr const char *lid_pressure = "lid_pressure";
+  inline constexpr const char *wall_shear_force = "wall_shear_force";
+  inline constexpr const char *flow_velocity = "flow_velocity";
+  inline constexpr const char *slab_sonine_a2 = "slab_sonine_a2";
+} // namespace granscale::scenes::keys
