@@ -2,7 +2,7 @@
 #include "app/cg.h"
 
 #include "app/input.h"
-#include "app/scene_parameters.h"
+#include "app/parameter_sections.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"

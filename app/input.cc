@@ -3,7 +3,7 @@
 
 #include "app/input_continuum.h"
 #include "app/prm_text.h"
-#include "app/scene_parameters.h"
+#include "app/parameter_sections.h"
 
 #include "common/files.h"
 #include "scenes/homogeneous_scene.h"
@@ -66,13 +66,6 @@ namespace granscale::app
       return s;
     }
 
-    std::string format(double x)
-    {
-      std::ostringstream o;
-      o << x;
-      return o.str();
-    }
-
     /// A checked value: `where` is "file: entry 'Section/Name'".
     using Checker = EntryCheck;
 
@@ -94,61 +87,6 @@ namespace granscale::app
     }
 
     /// The comma-separated positive widths of the current subsection's 'Widths' entry.
-    /// The checkpoint entries of every particle scene's Run section, declared once.
-    void declare_checkpoint_entries(ParameterHandler &prm)
-    {
-      prm.declare_entry("Checkpoint interval", "600", Patterns::Double(0),
-                        "Wall-clock seconds between checkpoints (checkpoint.bin, written atomically); 0: none "
-                        "during the run.");
-      prm.declare_entry("Keep checkpoint", "false", Patterns::Bool(),
-                        "Keep the checkpoint of a run that ran to its end (to continue it later with a larger End "
-                        "time); false removes it. A run stopped by SIGTERM or SIGINT always keeps its checkpoint.");
-    }
-
-    template <class Settings>
-    void parse_checkpoint_entries(ParameterHandler &prm, Settings &s)
-    {
-      s.checkpoint_interval = prm.get_double("Checkpoint interval");
-      s.keep_checkpoint = prm.get_bool("Keep checkpoint");
-    }
-
-    /// The engine holds 120-268 bytes per particle (docs/performance.md); a run that would not fit
-    /// into the memory this machine has available is refused before it starts, with the estimate.
-    void check_particle_memory(const Checker &check, long long n)
-    {
-      constexpr double bytes_per_particle = 300;
-      const double needed = bytes_per_particle * double(n);
-      double available = 0;
-      std::ifstream meminfo("/proc/meminfo");
-      std::string key;
-      double kib = 0;
-      std::string unit;
-      while (meminfo >> key >> kib >> unit)
-        if (key == "MemAvailable:")
-          {
-            available = kib * 1024.0;
-            break;
-          }
-      if (available > 0 && needed > available)
-        {
-          std::ostringstream o;
-          o << "= " << n << " needs about " << std::setprecision(3) << needed / 1e9 << " GB (" << bytes_per_particle
-            << " bytes per particle); this machine has " << available / 1e9 << " GB available";
-          check.fail("Particles/Number of particles", o.str());
-        }
-    }
-
-    /// Every sample costs a pass over the particles: a sample interval that asks for more than 1e7
-    /// of them cannot finish (the run would seem to hang) and is refused up front.
-    void check_sample_count(const Checker &check, double end_time, double sample_interval)
-    {
-      const double samples = end_time / sample_interval;
-      if (samples > 1e7)
-        check.fail("Run/Sample interval", "= " + format(sample_interval) + " asks for " + format(samples) +
-                                            " samples up to Run/End time = " + format(end_time) +
-                                            "; at most 1e7 (each is a pass over every particle)");
-    }
-
     std::vector<double> parse_widths(ParameterHandler &prm, const Checker &check)
     {
       return parse_positive_list(prm, "Widths", check, "Coarse graining/");
@@ -176,18 +114,10 @@ namespace granscale::app
       prm.declare_entry("Dimension", "2", Patterns::Integer(1, 3),
                         "Spatial dimension: 1 (rods), 2 (disks) or 3 (spheres).");
       prm.enter_subsection("Particles");
-      prm.declare_entry("Number of particles", "1000", Patterns::Integer(1), "N, at least 1.");
+      ParticlesSection::declare(prm, {"1000", "1", "0"});
       prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1),
                         "Solid fraction nu = N V_d(sigma) / L^d, below close packing "
                         "(1 in 1D, 0.9069 in 2D, 0.7405 in 3D). The box is a periodic cube.");
-      prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
-      prm.declare_entry("Restitution", "1", Patterns::Double(0, 1),
-                        "Normal restitution coefficient r in (0, 1]; 1 is elastic.");
-      prm.declare_entry("Collapse time", "0", Patterns::Double(0),
-                        "TC model (Luding and McNamara 1998): a collision of a particle that collided less than "
-                        "this time ago is elastic. 0 switches the model off.");
-      prm.declare_entry("Initial temperature", "1", Patterns::Double(0),
-                        "Temperature T0 > 0 of the initial Maxwellian (zero total momentum, exactly T0).");
       prm.declare_entry("Initial placement", "auto", Patterns::Selection(scenes::placement_names.pattern()),
                         "random: random sequential addition (exact uniform gaps in 1D); lattice: random subset of "
                         "the densest fitting lattice sites; auto: random up to packing 0.4 (2D) or 0.25 (3D), "
@@ -208,43 +138,17 @@ namespace granscale::app
           prm.leave_subsection();
         }
       prm.enter_subsection("Run");
-      prm.declare_entry("End time", "100", Patterns::Double(0), "Simulated time at which the run stops (> 0).");
-      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0),
-                        "Stop after this many binary collisions in total (may be written 1e9); 0 means no limit.");
-      prm.declare_entry("Transient", "0", Patterns::Double(0),
-                        "Samples that end before this time are left out of the averages in summary.json; "
-                        "must be smaller than the end time.");
-      prm.declare_entry("Sample interval", "1", Patterns::Double(0),
-                        "Simulated time between samples (> 0): each sample integrates the pressure and "
-                        "temperature exactly over its window.");
-      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
-      declare_checkpoint_entries(prm);
-      prm.declare_entry("Restart from", "", Patterns::Anything(),
-                        "Checkpoint file to continue from; empty starts afresh. The physical set-up must be the "
-                        "same; the end time may be larger.");
-      prm.declare_entry("Snapshot interval", "0", Patterns::Double(0),
-                        "Simulated time between snapshots of positions and velocities (snapshot_NNNNNN.h5), "
-                        "rounded to sample times; 0 writes none.");
-      prm.declare_entry("Event log", "false", Patterns::Bool(),
-                        "Record every flight and collision of the production windows in events.h5, so that "
-                        "'granscale cg' can coarse-grain the run afterwards on a grid with any kernel and widths "
-                        "(dimensions 2 and 3; not kept in checkpoints).");
-      prm.declare_entry("Sort interval", "20", Patterns::Integer(0),
-                        "Samples between spatial re-sorts of the particle storage (cache locality); 0 never.");
-      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+      RunSection::declare(prm, {"100", "0"});
+      SamplingEntries::declare(prm, "1");
       prm.leave_subsection();
       prm.enter_subsection("Statistics");
       prm.declare_entry("Cluster cells", "0", Patterns::Integer(0, 10000),
                         "Cells per side M^(1/d) for the cluster-mass distribution P(m) and the local temperature "
                         "T_g(m) of every sample (0: off). summary.json: cluster_mass_*, beta.");
-      prm.declare_entry("Correlation radius min", "1", Patterns::Double(0),
-                        "Smallest R of the correlation integral C(R) (> 0).");
-      prm.declare_entry("Correlation radius max", "0", Patterns::Double(0),
-                        "Largest R of C(R), log-spaced radii (0: off; keep it well below the box: the cost per "
-                        "sample grows with the pairs within it). summary.json: d2, d2_error.");
-      prm.declare_entry("Correlation radii", "16", Patterns::Integer(2, 1000), "Number of radii of C(R).");
-      prm.declare_entry("Fit min", "0", Patterns::Double(0), "Smallest R of the d2 fit (0: 4 sigma, beyond the strongest pair correlations).");
-      prm.declare_entry("Fit max", "0", Patterns::Double(0), "Largest R of the d2 fit (0: half the largest radius).");
+      CorrelationEntries::declare(prm, {"0", "16", "the correlation integral C(R)",
+                                        "0: off; keep it well below the box: the cost per sample grows with the "
+                                        "pairs within it. summary.json: d2, d2_error",
+                                        "4 sigma, beyond the strongest pair correlations", "half the largest radius"});
       prm.leave_subsection();
       prm.enter_subsection("Coarse graining");
       prm.declare_entry("Widths", "", Patterns::List(Patterns::Double(0)),
@@ -280,40 +184,17 @@ namespace granscale::app
     void declare_walled_particles(ParameterHandler &prm, const WalledDefaults &d)
     {
       prm.enter_subsection("Particles");
-      prm.declare_entry("Number of particles", d.n, Patterns::Integer(1), "N, at least 1.");
-      prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
-      prm.declare_entry("Restitution", d.restitution, Patterns::Double(0, 1),
-                        "Normal restitution coefficient r in (0, 1] of particle-particle collisions.");
-      prm.declare_entry("Collapse time", d.collapse_time, Patterns::Double(0),
-                        "TC model t_c, for pairs and walls (0: off).");
-      prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "Temperature T0 > 0 of the initial Maxwellian.");
+      ParticlesSection::declare(prm, {d.n, d.restitution, d.collapse_time});
       prm.leave_subsection();
     }
 
     void declare_walled_run(ParameterHandler &prm, const WalledDefaults &d)
     {
       prm.enter_subsection("Run");
-      prm.declare_entry("End time", d.end_time, Patterns::Double(0), "Simulated time of the run (> 0).");
-      prm.declare_entry("Maximum collisions", "0", Patterns::Double(0), "Stop after this many collisions; 0: no limit.");
-      prm.declare_entry("Transient", d.transient, Patterns::Double(0),
-                        "Samples ending before this time are left out of averages and profiles; below the end time.");
-      prm.declare_entry("Sample interval", "2", Patterns::Double(0), "Simulated time between samples (> 0).");
+      RunSection::declare(prm, {d.end_time, d.transient});
+      SamplingEntries::declare(prm, "2");
       prm.declare_entry("Profile bin", d.bin, Patterns::Double(0),
                         "Width of the bins of the profiles along the walled axis (> 0).");
-      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
-      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
-      prm.declare_entry("Event log", "false", Patterns::Bool(),
-                        "Record every flight, collision and wall hit of the production windows in events.h5, so "
-                        "that 'granscale cg' can coarse-grain the run afterwards with any kernel and widths (about "
-                        "(3d + 1) x 8 bytes per flight, (3d) x 8 per collision).");
-      prm.declare_entry("Snapshot interval", "0", Patterns::Double(0),
-                        "Simulated time between snapshots of positions and velocities (snapshot_NNNNNN.h5, from "
-                        "t = 0), rounded to sample times; 0 writes none. 'granscale cg' computes the seed's "
-                        "statistics from them.");
-      declare_checkpoint_entries(prm);
-      prm.declare_entry("Restart from", "", Patterns::Anything(),
-                        "Checkpoint file to continue from; empty starts afresh. The set-up must be the same (the end "
-                        "time may be larger); not with an event log.");
       prm.leave_subsection();
       declare_slab_coarse_graining(prm);
       prm.enter_subsection("Statistics");
@@ -323,14 +204,8 @@ namespace granscale::app
                         "output.h5 /statistics/slab_correlation.");
       prm.declare_entry("Slab thickness", "2", Patterns::Double(0),
                         "Thickness dy of each slab (> 0, below half the height): pairs with both points in it.");
-      prm.declare_entry("Correlation radius min", "1", Patterns::Double(0),
-                        "Smallest R of C_dy and of the global C(R) (> 0).");
-      prm.declare_entry("Correlation radius max", "8", Patterns::Double(0),
-                        "Largest R of C_dy and of the global C(R) (log-spaced radii); at most a third of the "
-                        "periodic width.");
-      prm.declare_entry("Correlation radii", "12", Patterns::Integer(2, 1000), "Number of radii.");
-      prm.declare_entry("Fit min", "0", Patterns::Double(0), "Smallest R of the d2 fits (0: 2 sigma).");
-      prm.declare_entry("Fit max", "0", Patterns::Double(0), "Largest R of the d2 fits (0: the largest radius).");
+      CorrelationEntries::declare(prm, {"8", "12", "C_dy and of the global C(R)", "at most a third of the periodic width",
+                                        "2 sigma", "the largest radius"});
       prm.declare_entry("Velocity slab width", "0", Patterns::Double(0),
                         "Velocity distributions per slab of this width along the walled axis, rescaled by each "
                         "slab's mean velocity and temperature in every sample, with tail fits (0: off). "
@@ -372,16 +247,8 @@ namespace granscale::app
     void parse_walled_particles(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
     {
       prm.enter_subsection("Particles");
-      s.n = prm.get_integer("Number of particles");
-      s.diameter = prm.get_double("Diameter");
-      s.restitution = prm.get_double("Restitution");
-      s.collapse_time = prm.get_double("Collapse time");
-      s.initial_temperature = prm.get_double("Initial temperature");
+      ParticlesSection::parse(prm, check, s);
       prm.leave_subsection();
-      check_particle_memory(check, s.n);
-      check.positive("Particles/Diameter", s.diameter);
-      check.positive("Particles/Restitution", s.restitution);
-      check.positive("Particles/Initial temperature", s.initial_temperature);
     }
 
     void parse_slab_cg(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
@@ -402,29 +269,16 @@ namespace granscale::app
     void parse_walled_run(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
     {
       prm.enter_subsection("Run");
-      s.end_time = prm.get_double("End time");
-      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
-      s.transient = prm.get_double("Transient");
-      s.sample_interval = prm.get_double("Sample interval");
+      RunSection::parse(prm, check, s);
+      SamplingEntries::parse(prm, check, s.end_time, s);
       s.profile_bin = prm.get_double("Profile bin");
-      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
-      s.quiet = prm.get_bool("Quiet");
-      s.event_log = prm.get_bool("Event log");
-      s.snapshot_interval = prm.get_double("Snapshot interval");
-      parse_checkpoint_entries(prm, s);
-      s.restart_from = prm.get("Restart from");
       prm.leave_subsection();
-      if (!s.restart_from.empty() && !file_exists(s.restart_from))
-        check.fail("Run/Restart from", "names a checkpoint that does not exist: " + s.restart_from);
+      check.positive("Run/Profile bin", s.profile_bin);
       parse_slab_cg(prm, check, s);
       prm.enter_subsection("Statistics");
       s.slab_positions = parse_positive_list(prm, "Slab positions", check, "Statistics/");
       s.slab_thickness = prm.get_double("Slab thickness");
-      s.slab_r_min = prm.get_double("Correlation radius min");
-      s.slab_r_max = prm.get_double("Correlation radius max");
-      s.slab_radii = prm.get_integer("Correlation radii");
-      s.slab_fit_min = prm.get_double("Fit min");
-      s.slab_fit_max = prm.get_double("Fit max");
+      CorrelationEntries::parse(prm, s.correlation);
       s.velocity_slab = prm.get_double("Velocity slab width");
       s.cluster_box = prm.get_double("Cluster box size");
       s.global_correlation = prm.get_bool("Global correlation");
@@ -437,10 +291,10 @@ namespace granscale::app
                                                     format(s.width));
       if (s.global_correlation)
         {
-          if (!(s.slab_r_min > 0) || !(s.slab_r_max > s.slab_r_min))
+          if (!(s.correlation.r_min > 0) || !(s.correlation.r_max > s.correlation.r_min))
             check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' > 0");
-          if (s.dimension > 1 && s.slab_r_max > s.width / 3.0)
-            check.fail("Statistics/Correlation radius max", "= " + format(s.slab_r_max) +
+          if (s.dimension > 1 && s.correlation.r_max > s.width / 3.0)
+            check.fail("Statistics/Correlation radius max", "= " + format(s.correlation.r_max) +
                                                               " exceeds a third of the periodic width " + format(s.width));
         }
       if (!s.slab_positions.empty())
@@ -453,19 +307,12 @@ namespace granscale::app
           for (double y : s.slab_positions)
             if (!(y > 0 && y < s.height))
               check.fail("Statistics/Slab positions", "has " + format(y) + ", outside (0, " + format(s.height) + ")");
-          if (!(s.slab_r_min > 0) || !(s.slab_r_max > s.slab_r_min))
+          if (!(s.correlation.r_min > 0) || !(s.correlation.r_max > s.correlation.r_min))
             check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' > 0");
-          if (s.slab_r_max > s.width / 3.0)
-            check.fail("Statistics/Correlation radius max", "= " + format(s.slab_r_max) +
+          if (s.correlation.r_max > s.width / 3.0)
+            check.fail("Statistics/Correlation radius max", "= " + format(s.correlation.r_max) +
                                                               " exceeds a third of the periodic width " + format(s.width));
         }
-      check.positive("Run/End time", s.end_time);
-      check.positive("Run/Sample interval", s.sample_interval);
-      check_sample_count(check, s.end_time, s.sample_interval);
-      check.positive("Run/Profile bin", s.profile_bin);
-      if (s.transient >= s.end_time)
-        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
-                                      format(s.end_time));
     }
 
     void declare_channel(ParameterHandler &prm)
@@ -630,17 +477,10 @@ namespace granscale::app
       prm.declare_entry("Temperature", "4", Patterns::Double(0), "T_b > 0.");
       prm.leave_subsection();
       prm.enter_subsection("Run");
+      RunSection::declare(prm, {"100000", "100"});
       prm.declare_entry("Time step", "0.01", Patterns::Double(0), "BAOAB step h > 0 (omega_min = sqrt(2a) sets the scale).");
-      prm.declare_entry("End time", "100000", Patterns::Double(0), "Simulated time (> 0).");
-      prm.declare_entry("Transient", "100", Patterns::Double(0), "Left out of the statistics; below the end time.");
       prm.declare_entry("Hysteresis", "0.5", Patterns::Double(0, 1),
                         "A rod changes well when |x| passes this fraction of sqrt(a/b), in (0, 1).");
-      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed.");
-      prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
-      declare_checkpoint_entries(prm);
-      prm.declare_entry("Restart from", "", Patterns::Anything(),
-                        "Checkpoint file to continue from; empty starts afresh. The set-up must be the same (the end "
-                        "time may be larger).");
       prm.leave_subsection();
     }
 
@@ -661,17 +501,10 @@ namespace granscale::app
       s.bath_temperature = prm.get_double("Temperature");
       prm.leave_subsection();
       prm.enter_subsection("Run");
+      RunSection::parse(prm, check, s);
       s.time_step = prm.get_double("Time step");
-      s.end_time = prm.get_double("End time");
-      s.transient = prm.get_double("Transient");
       s.hysteresis = prm.get_double("Hysteresis");
-      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
-      s.quiet = prm.get_bool("Quiet");
-      parse_checkpoint_entries(prm, s);
-      s.restart_from = prm.get("Restart from");
       prm.leave_subsection();
-      if (!s.restart_from.empty() && !file_exists(s.restart_from))
-        check.fail("Run/Restart from", "names a checkpoint that does not exist: " + s.restart_from);
       check.positive("Potential/a", s.a);
       check.positive("Potential/b", s.b);
       check.positive("Rods/Length", s.length);
@@ -679,13 +512,9 @@ namespace granscale::app
       check.positive("Bath/Friction", s.friction);
       check.positive("Bath/Temperature", s.bath_temperature);
       check.positive("Run/Time step", s.time_step);
-      check.positive("Run/End time", s.end_time);
       check.positive("Run/Hysteresis", s.hysteresis);
       if (s.hysteresis >= 1.0)
         check.fail("Run/Hysteresis", "= " + format(s.hysteresis) + " must be below 1");
-      if (s.transient >= s.end_time)
-        check.fail("Run/Transient", "= " + format(s.transient) + " must be smaller than Run/End time = " +
-                                      format(s.end_time));
       if (s.length >= 2.0 * std::sqrt(s.a / s.b))
         check.fail("Rods/Length", "= " + format(s.length) + " does not fit two rods into the wells (2 sqrt(a/b) = " +
                                     format(2.0 * std::sqrt(s.a / s.b)) + ")");
@@ -746,12 +575,8 @@ namespace granscale::app
       s.scene = scenes::homogeneous_scene_names.value(prm.get("Scene"));
       s.dimension = prm.get_integer("Dimension");
       prm.enter_subsection("Particles");
-      s.n = prm.get_integer("Number of particles");
+      ParticlesSection::parse(prm, check, s);
       s.packing_fraction = prm.get_double("Packing fraction");
-      s.diameter = prm.get_double("Diameter");
-      s.restitution = prm.get_double("Restitution");
-      s.collapse_time = prm.get_double("Collapse time");
-      s.initial_temperature = prm.get_double("Initial temperature");
       s.placement = scenes::placement_names.value(prm.get("Initial placement"));
       s.melting_collisions = prm.get_double("Melting collisions per particle");
       prm.leave_subsection();
@@ -767,17 +592,8 @@ namespace granscale::app
           check.positive("Bath/Kick interval fraction", s.kick_fraction);
         }
       prm.enter_subsection("Run");
-      s.end_time = prm.get_double("End time");
-      s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
-      s.transient = prm.get_double("Transient");
-      s.sample_interval = prm.get_double("Sample interval");
-      s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
-      parse_checkpoint_entries(prm, s);
-      s.restart_from = prm.get("Restart from");
-      s.snapshot_interval = prm.get_double("Snapshot interval");
-      s.sort_interval = prm.get_integer("Sort interval");
-      s.event_log = prm.get_bool("Event log");
-      s.quiet = prm.get_bool("Quiet");
+      RunSection::parse(prm, check, s);
+      SamplingEntries::parse(prm, check, s.end_time, s);
       prm.leave_subsection();
       prm.enter_subsection("Coarse graining");
       s.cg_widths = parse_widths(prm, check);
@@ -790,16 +606,12 @@ namespace granscale::app
         check.fail("Coarse graining/Slab fields", "needs at least one width in 'Coarse graining/Widths'");
       prm.enter_subsection("Statistics");
       s.cluster_cells = prm.get_integer("Cluster cells");
-      s.correlation_r_min = prm.get_double("Correlation radius min");
-      s.correlation_r_max = prm.get_double("Correlation radius max");
-      s.correlation_radii = prm.get_integer("Correlation radii");
-      s.d2_fit_min = prm.get_double("Fit min");
-      s.d2_fit_max = prm.get_double("Fit max");
+      CorrelationEntries::parse(prm, s.correlation);
       prm.leave_subsection();
-      if (s.correlation_r_max > 0 && !(s.correlation_r_max > s.correlation_r_min))
+      if (s.correlation.r_max > 0 && !(s.correlation.r_max > s.correlation.r_min))
         check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' (" +
-                                                          format(s.correlation_r_min) + ")");
-      if (s.correlation_r_max > 0 && !(s.correlation_r_min > 0))
+                                                          format(s.correlation.r_min) + ")");
+      if (s.correlation.r_max > 0 && !(s.correlation.r_min > 0))
         check.fail("Statistics/Correlation radius min", "must be positive");
 
       // physical and logical checks that a pattern cannot express
@@ -811,17 +623,6 @@ namespace granscale::app
             << "), below close packing in " << s.dimension << "D";
           check.fail("Particles/Packing fraction", o.str());
         }
-      check_particle_memory(check, s.n);
-      check.positive("Particles/Diameter", s.diameter);
-      check.positive("Particles/Restitution", s.restitution);
-      check.positive("Particles/Initial temperature", s.initial_temperature);
-      check.positive("Run/End time", s.end_time);
-      check.positive("Run/Sample interval", s.sample_interval);
-      check_sample_count(check, s.end_time, s.sample_interval);
-      if (s.transient >= s.end_time)
-        check.fail("Run/Transient", "= " + format(s.transient) +
-                                      " leaves nothing to average: it must be smaller than Run/End time = " +
-                                      format(s.end_time));
       const double side =
         std::pow(s.n * particles::particle_volume(s.dimension, s.diameter) / s.packing_fraction, 1.0 / s.dimension);
       if (!std::isfinite(side) || !(side > 0))
@@ -835,8 +636,6 @@ namespace granscale::app
                "fraction)";
           check.fail("Particles/Number of particles", o.str());
         }
-      if (!s.restart_from.empty() && !file_exists(s.restart_from))
-        check.fail("Run/Restart from", "names a checkpoint that does not exist: " + s.restart_from);
       return s;
     }
 

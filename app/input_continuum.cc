@@ -3,7 +3,7 @@
 #include "app/input_continuum.h"
 
 #include "app/input.h"
-#include "app/scene_parameters.h"
+#include "app/parameter_sections.h"
 #include "continuum/homogeneous.h"
 #include "continuum/steady_1d.h"
 #include "continuum/transient_1d.h"

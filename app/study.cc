@@ -2,7 +2,7 @@
 #include "app/study.h"
 
 #include "app/input.h"
-#include "app/scene_parameters.h"
+#include "app/parameter_sections.h"
 #include "app/study_common.h"
 #include "app/study_regime_map.h"
 #include "app/study_sweep.h"

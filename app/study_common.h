@@ -4,6 +4,7 @@
 #pragma once
 
 #include "app/input.h"
+#include "app/parameter_sections.h"
 #include "common/interrupt.h"
 #include "common/files.h"
 
@@ -79,13 +80,6 @@ namespace granscale::app::study_detail
     std::stringstream text;
     text << in.rdbuf();
     return text.str();
-  }
-
-  inline std::string format(double x)
-  {
-    std::ostringstream o;
-    o << x;
-    return o.str();
   }
 
   /// A run's summary.json, read back; numbers that are null or absent are NaN.

@@ -1,7 +1,7 @@
 // Regime maps (`Study = regime_map`); see study_regime_map.h.
 #include "app/study_regime_map.h"
 
-#include "app/scene_parameters.h"
+#include "app/parameter_sections.h"
 #include "app/study.h"
 #include "app/study_sweep.h"
 #include "app/prm_text.h"

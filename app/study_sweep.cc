@@ -2,7 +2,7 @@
 #include "app/study_sweep.h"
 
 #include "app/prm_text.h"
-#include "app/scene_parameters.h"
+#include "app/parameter_sections.h"
 #include "app/study.h"
 #include "app/study_common.h"
 #include "common/files.h"

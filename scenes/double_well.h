@@ -8,6 +8,7 @@
 #pragma once
 
 #include "common/json.h"
+#include "scenes/scene_settings.h"
 
 #include <cstdint>
 #include <string>
@@ -17,22 +18,20 @@ namespace granscale::scenes
   /// The scene's name in parameter files and outputs.
   inline constexpr const char *double_well_scene_name = "double_well";
 
-  struct DoubleWellSettings
+  struct DoubleWellSettings : RunSettings
   {
+    DoubleWellSettings()
+    {
+      end_time = 1e5;
+      transient = 100.0;
+    }
     double a = 0.5, b = 0.01;   ///< U(x) = -a x^2/2 + b x^4/4
     double length = 0.1;        ///< rod length d
     double restitution = 0.9;   ///< r
     double friction = 0.1;      ///< gamma
     double bath_temperature = 4.0;
     double time_step = 0.01;
-    double end_time = 1e5;
-    double transient = 100.0;
     double hysteresis = 0.5; ///< a rod changes well when |x| passes this fraction of the minimum position
-    std::uint64_t seed = 1;
-    bool quiet = false;
-    double checkpoint_interval = 600; ///< wall seconds between checkpoints (0: only at the end)
-    bool keep_checkpoint = false;     ///< keep the final checkpoint of a completed run
-    std::string restart_from;         ///< checkpoint to continue from (empty: start afresh)
   };
 
   /// Run; writes summary.json (tau_single, tau_double, T_single, T_double with

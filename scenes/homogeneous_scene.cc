@@ -87,7 +87,7 @@ namespace granscale::scenes
       o << "checkpoint v4 " << homogeneous_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
         << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
-        << s.correlation_r_min << ' ' << s.correlation_r_max << ' ' << s.correlation_radii << ' ' << s.cg_cells << ' '
+        << s.correlation.r_min << ' ' << s.correlation.r_max << ' ' << s.correlation.radii << ' ' << s.cg_cells << ' '
         << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_slabs << ' ' << s.cg_widths.size();
       for (double w : s.cg_widths)
         o << ' ' << w;
@@ -119,8 +119,7 @@ namespace granscale::scenes
           }
 
         Progress progress(homogeneous_scene_names.name(s_.scene), 10.0, s_.quiet);
-        SamplingLoop loop = sampling_loop_for(s_);
-        loop.sort_interval = s_.sort_interval;
+        SamplingLoop loop = sampling_loop_for(s_, s_);
         if constexpr (Observed)
           {
             loop.begin_window = [this](double) { start_grid_window(); };
@@ -513,13 +512,13 @@ namespace granscale::scenes
             const double mean = double(s_.n) / std::pow(double(s_.cluster_cells), dim);
             c.cap = int(std::ceil(6 * mean + 20));
           }
-        c.r_min = s_.correlation_r_min;
-        c.r_max = s_.correlation_r_max;
-        c.radii = s_.correlation_radii;
-        c.fit_min = s_.d2_fit_min > 0 ? s_.d2_fit_min : 4.0 * s_.diameter;
-        c.fit_max = s_.d2_fit_max > 0 ? s_.d2_fit_max : 0.5 * s_.correlation_r_max;
-        if (s_.d2_fit_min <= 0 && c.fit_max <= c.fit_min)
-          c.fit_min = s_.correlation_r_min; // a small largest radius: fit what there is
+        c.r_min = s_.correlation.r_min;
+        c.r_max = s_.correlation.r_max;
+        c.radii = s_.correlation.radii;
+        c.fit_min = s_.correlation.fit_min > 0 ? s_.correlation.fit_min : 4.0 * s_.diameter;
+        c.fit_max = s_.correlation.fit_max > 0 ? s_.correlation.fit_max : 0.5 * s_.correlation.r_max;
+        if (s_.correlation.fit_min <= 0 && c.fit_max <= c.fit_min)
+          c.fit_min = s_.correlation.r_min; // a small largest radius: fit what there is
         return coupling::SeedStatistics(c);
       }
 

@@ -9,6 +9,7 @@
 #include "common/json.h"
 #include "common/name_table.h"
 #include "coupling/kernel.h"
+#include "scenes/scene_settings.h"
 
 #include <cstdint>
 #include <string>
@@ -37,18 +38,13 @@ namespace granscale::scenes
   inline const NameTable<Placement, 3> placement_names{
     "initial placement", {{{Placement::automatic, "auto"}, {Placement::random, "random"}, {Placement::lattice, "lattice"}}}};
 
-  struct HomogeneousSceneSettings
+  struct HomogeneousSceneSettings : ParticleSettings, RunSettings, SamplingSettings
   {
     HomogeneousScene scene = HomogeneousScene::driven;
     int dimension = 2;
 
-    // particles
-    int n = 1000;
+    // particles, besides ParticleSettings
     double packing_fraction = 0.1;
-    double diameter = 1.0;
-    double restitution = 1.0;
-    double collapse_time = 0.0; ///< TC model t_c (0: off)
-    double initial_temperature = 1.0;
     Placement placement = Placement::automatic;
     double melting_collisions = 10.0; ///< elastic collisions per particle before t = 0
 
@@ -57,25 +53,10 @@ namespace granscale::scenes
     double damping_time = 100.0;
     double kick_fraction = 0.05; ///< kick interval = fraction * min(tau_b, Enskog mean free time at T_b)
 
-    // run control
-    double end_time = 100.0;
-    std::uint64_t max_collisions = 0; ///< 0: no limit
-    double transient = 0.0;           ///< samples before this time are not averaged
-    double sample_interval = 1.0;
-    std::uint64_t seed = 1;
-    double checkpoint_interval = 0.0; ///< wall-clock seconds between checkpoints (0: only at the end)
-    bool keep_checkpoint = false;     ///< keep the final checkpoint of a completed run
-    std::string restart_from;         ///< checkpoint file to continue from ("" : fresh start)
-    double snapshot_interval = 0.0;   ///< simulated time between snapshots (0: none)
-    int sort_interval = 20;           ///< samples between spatial re-sorts of particle storage
-    bool quiet = false;
-
     // The seed's statistics of every sample (coupling/statistics.h); 0 cells / 0 radii: off.
     int cluster_cells = 0;            ///< cells per side for P(m) and T_g(m)
-    double correlation_r_min = 1.0;   ///< C(R) radii, log-spaced (in units of length)
-    double correlation_r_max = 0.0;   ///< 0: no correlation integral
-    int correlation_radii = 16;
-    double d2_fit_min = 0.0, d2_fit_max = 0.0; ///< fit range of d2 (0: [4 sigma, r_max / 2])
+    /// C(R) over the periodic box; fit range of d2 0 .. 0: [4 sigma, r_max / 2]
+    CorrelationSettings correlation;
 
     // Pressure against resolution p(w): grid coarse-graining of every sample window (dims 2, 3).
     std::vector<double> cg_widths;      ///< empty: off (the engine runs unobserved)
@@ -83,7 +64,6 @@ namespace granscale::scenes
     int cg_cells = 0;                   ///< cells per side of the grid; 0: box / (smallest width / 2)
     bool cg_fields = false;             ///< write the grid fields (production mean, block errors, last window)
     bool cg_slabs = false;              ///< slab profiles across the last axis (production, 10 blocks)
-    bool event_log = false;             ///< record the production windows' events in events.h5 (granscale cg)
   };
 
   /// Kick interval that `settings` implies (needs the geometry for the mean free time).

@@ -8,6 +8,7 @@
 #include "common/interrupt.h"
 #include "common/progress.h"
 #include "particles/engine.h"
+#include "scenes/scene_settings.h"
 
 #include <chrono>
 #include <cstdio>
@@ -38,16 +39,16 @@ namespace granscale::scenes
     std::function<std::pair<double, std::string>()> status;
   };
 
-  /// The intervals and limits from a scene's settings (every scene's run section has them).
-  template <class SceneSettings>
-  SamplingLoop sampling_loop_for(const SceneSettings &s)
+  /// The intervals and limits of an event-driven scene's Run section.
+  inline SamplingLoop sampling_loop_for(const RunSettings &run, const SamplingSettings &sampling)
   {
     SamplingLoop loop;
-    loop.end_time = s.end_time;
-    loop.sample_interval = s.sample_interval;
-    loop.snapshot_interval = s.snapshot_interval;
-    loop.checkpoint_interval = s.checkpoint_interval;
-    loop.max_collisions = s.max_collisions;
+    loop.end_time = run.end_time;
+    loop.checkpoint_interval = run.checkpoint_interval;
+    loop.sample_interval = sampling.sample_interval;
+    loop.snapshot_interval = sampling.snapshot_interval;
+    loop.max_collisions = sampling.max_collisions;
+    loop.sort_interval = sampling.sort_interval;
     return loop;
   }
 

@@ -77,8 +77,7 @@ namespace granscale::scenes
             check_restart_time(engine_.time(), s_.end_time, s_.restart_from);
           }
         Progress progress(walled_scene_names.name(s_.scene), 10.0, s_.quiet);
-        SamplingLoop loop = sampling_loop_for(s_);
-        loop.sort_interval = 20;
+        SamplingLoop loop = sampling_loop_for(s_, s_);
         if constexpr (Observed)
           {
             loop.begin_window = [this](double window) { attach_block(window); };
@@ -228,7 +227,7 @@ namespace granscale::scenes
           << ' ' << s.diameter << ' ' << s.restitution << ' ' << s.collapse_time << ' ' << s.gravity << ' '
           << s.gravity_along << ' ' << s.initial_temperature << ' ' << s.transient << ' ' << s.sample_interval << ' '
           << s.profile_bin << ' ' << s.seed << ' ' << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_bin << ' ' << s.cg_blocks << ' '
-          << s.event_log << ' ' << s.slab_thickness << ' ' << s.slab_r_min << ' ' << s.slab_r_max << ' ' << s.slab_radii
+          << s.event_log << ' ' << s.slab_thickness << ' ' << s.correlation.r_min << ' ' << s.correlation.r_max << ' ' << s.correlation.radii
           << ' ' << s.velocity_slab << ' ' << s.cluster_box << ' ' << s.global_correlation << ' ' << s.cg_grid;
         for (const Wall &w : {s.bottom, s.top})
           o << ' ' << int(w.kind) << ' ' << w.restitution << ' ' << w.temperature << ' ' << w.amplitude << ' '
@@ -531,11 +530,11 @@ namespace granscale::scenes
           }
         if (s_.global_correlation)
           {
-            c.r_min = s_.slab_r_min;
-            c.r_max = s_.slab_r_max;
-            c.radii = s_.slab_radii;
-            c.fit_min = s_.slab_fit_min > 0 ? s_.slab_fit_min : 2.0 * s_.diameter;
-            c.fit_max = s_.slab_fit_max > 0 ? s_.slab_fit_max : s_.slab_r_max;
+            c.r_min = s_.correlation.r_min;
+            c.r_max = s_.correlation.r_max;
+            c.radii = s_.correlation.radii;
+            c.fit_min = s_.correlation.fit_min > 0 ? s_.correlation.fit_min : 2.0 * s_.diameter;
+            c.fit_max = s_.correlation.fit_max > 0 ? s_.correlation.fit_max : s_.correlation.r_max;
           }
         return coupling::SeedStatistics(c);
       }
@@ -593,7 +592,7 @@ namespace granscale::scenes
         const coupling::PointSet p = positions();
         for (double y : s_.slab_positions)
           {
-            auto c = coupling::make_correlation_integral(s_.slab_r_min, s_.slab_r_max, s_.slab_radii);
+            auto c = coupling::make_correlation_integral(s_.correlation.r_min, s_.correlation.r_max, s_.correlation.radii);
             coupling::add_pairs_in_slab(p, axis, y, s_.slab_thickness, c);
             slab_pairs_.insert(slab_pairs_.end(), c.pairs.begin(), c.pairs.end());
             slab_pairs_.push_back(c.normalisation);
@@ -607,17 +606,17 @@ namespace granscale::scenes
       {
         if (s_.slab_positions.empty() || slab_samples_ == 0)
           return;
-        const std::size_t slabs = s_.slab_positions.size(), row = std::size_t(s_.slab_radii) + 1;
-        const double lo = s_.slab_fit_min > 0 ? s_.slab_fit_min : 2.0 * s_.diameter;
-        const double hi = s_.slab_fit_max > 0 ? s_.slab_fit_max : s_.slab_r_max;
+        const std::size_t slabs = s_.slab_positions.size(), row = std::size_t(s_.correlation.radii) + 1;
+        const double lo = s_.correlation.fit_min > 0 ? s_.correlation.fit_min : 2.0 * s_.diameter;
+        const double hi = s_.correlation.fit_max > 0 ? s_.correlation.fit_max : s_.correlation.r_max;
         const auto integral = [&](std::size_t slab, std::size_t from, std::size_t to) {
-          auto c = coupling::make_correlation_integral(s_.slab_r_min, s_.slab_r_max, s_.slab_radii);
+          auto c = coupling::make_correlation_integral(s_.correlation.r_min, s_.correlation.r_max, s_.correlation.radii);
           for (std::size_t t = from; t < to; ++t)
             {
               const double *r = &slab_pairs_[(t * slabs + slab) * row];
-              for (int k = 0; k < s_.slab_radii; ++k)
+              for (int k = 0; k < s_.correlation.radii; ++k)
                 c.pairs[k] += r[k];
-              c.normalisation += r[s_.slab_radii];
+              c.normalisation += r[s_.correlation.radii];
             }
           return c;
         };
@@ -650,7 +649,7 @@ namespace granscale::scenes
           }
         if (h5)
           {
-            const auto radii = coupling::make_correlation_integral(s_.slab_r_min, s_.slab_r_max, s_.slab_radii).radii;
+            const auto radii = coupling::make_correlation_integral(s_.correlation.r_min, s_.correlation.r_max, s_.correlation.radii).radii;
             h5->write("/statistics/slab_correlation/radii", radii);
             h5->write("/statistics/slab_correlation/positions", s_.slab_positions);
             h5->write("/statistics/slab_correlation/C", C, slabs, radii.size());

@@ -14,6 +14,7 @@
 #include "common/name_table.h"
 #include "coupling/kernel.h"
 #include "particles/geometry.h"
+#include "scenes/scene_settings.h"
 
 #include <cstdint>
 #include <string>
@@ -34,32 +35,18 @@ namespace granscale::scenes
                                                               {WalledScene::vibrated_bed, "vibrated_bed"},
                                                               {WalledScene::inclined_channel, "inclined_channel"}}}};
 
-  struct WalledSceneSettings
+  struct WalledSceneSettings : ParticleSettings, RunSettings, SamplingSettings
   {
+    WalledSceneSettings() { n = 500; }
     WalledScene scene = WalledScene::vibrated_bed;
     int dimension = 2;
-    int n = 500;
     double width = 20.0;  ///< periodic extent of each other axis (not used in 1D)
     double height = 50.0; ///< extent along the walled axis
-    double diameter = 1.0;
-    double restitution = 1.0;
-    double collapse_time = 0.0;
     double gravity = 0.0;       ///< along -axis
     double gravity_along = 0.0; ///< along +x (axis 0), the flow direction of the inclined channel
     particles::Wall bottom, top;
-    double initial_temperature = 1.0;
 
-    double end_time = 100.0;
-    std::uint64_t max_collisions = 0;
-    double transient = 0.0;
-    double sample_interval = 1.0;
     double profile_bin = 1.0; ///< bin width of the profiles along the walled axis
-    std::uint64_t seed = 1;
-    bool quiet = false;
-    double snapshot_interval = 0.0;   ///< simulated time between snapshots (0: none)
-    double checkpoint_interval = 600; ///< wall seconds between checkpoints (0: only at the end)
-    bool keep_checkpoint = false;     ///< keep the final checkpoint of a completed run
-    std::string restart_from;         ///< checkpoint to continue from (empty: start afresh)
 
     // Streaming coarse-graining across the walled axis (coupling/slab_fields.h), over the
     // production windows; empty widths: off (and the engine runs without an observer).
@@ -70,18 +57,14 @@ namespace granscale::scenes
     /// Grid coarse-graining across the walls as well (every direction resolved; dimensions 2 and 3):
     /// the cell side of the grid, 0: off.  The grid extends beyond the walls by the widest kernel's reach.
     double cg_grid = 0.0;
-    /// Record every production flight, collision and wall hit in events.h5, for `granscale cg`
-    /// (coupling/event_log.h; about (3d + 1) doubles per flight).
-    bool event_log = false;
 
     // The seed's slab-conditioned correlation integral C_dy(y, R) (coupling/statistics.h) at the
     // end of every production sample, in slabs of thickness slab_thickness centred on
     // slab_positions; empty positions: off.
     std::vector<double> slab_positions;
     double slab_thickness = 2.0;
-    double slab_r_min = 1.0, slab_r_max = 8.0;
-    int slab_radii = 12;
-    double slab_fit_min = 0.0, slab_fit_max = 0.0; ///< 0: 2 sigma and the largest radius
+    /// The radii of C_dy and of the global C(R); fit range 0 .. 0: [2 sigma, r_max]
+    CorrelationSettings correlation{1.0, 8.0, 12, 0.0, 0.0};
     /// Velocity distributions per slab of this width along the walled axis, each sample's components
     /// rescaled by the slab's own mean velocity and temperature, with tail fits (0: off).
     double velocity_slab = 0.0;

@@ -1,11 +1,13 @@
-// Pieces of the scenes' parameter declarations that the paired studies reuse
-// (app/study.cc), so that every entry is still declared in one place.  Only
-// app/ includes this header; it names deal.II's ParameterHandler.
+// The parameter sections that several scenes and studies share, each declared and parsed in one
+// place: the particle scenes' Particles and Run sections (scenes/scene_settings.h holds what they
+// parse into), and the pieces of the scenes' declarations that the paired studies reuse
+// (app/study.cc).  Only app/ includes this header; it names deal.II's ParameterHandler.
 #pragma once
 
 #include "app/input.h"
 
 #include <iosfwd>
+#include <sstream>
 #include <string>
 
 namespace dealii
@@ -15,6 +17,10 @@ namespace dealii
 namespace granscale::scenes
 {
   struct WalledSceneSettings;
+  struct ParticleSettings;
+  struct RunSettings;
+  struct SamplingSettings;
+  struct CorrelationSettings;
 }
 namespace granscale::continuum
 {
@@ -36,6 +42,66 @@ namespace granscale::app
     void positive(const std::string &entry, double value) const;
     /// Read `entry` of the current subsection (named `section` + entry in messages); must be positive.
     double positive(dealii::ParameterHandler &prm, const std::string &section, const std::string &entry) const;
+  };
+
+  /// A number as it stands in a message: the shortest form that the stream gives.
+  inline std::string format(double x)
+  {
+    std::ostringstream o;
+    o << x;
+    return o.str();
+  }
+
+  /// Section Particles of the event-driven scenes (declared inside the current subsection, which
+  /// the caller enters, so that a scene can add its own entries beside these): N, sigma, r, the TC
+  /// model's t_c and the initial temperature.  Parsing checks them (one line naming the entry).
+  struct ParticlesSection
+  {
+    struct Defaults
+    {
+      const char *n, *restitution, *collapse_time;
+    };
+    static void declare(dealii::ParameterHandler &prm, const Defaults &defaults);
+    static void parse(dealii::ParameterHandler &prm, const EntryCheck &check, scenes::ParticleSettings &s);
+  };
+
+  /// Section Run of every particle scene (inside the current subsection): end time, transient,
+  /// seed, progress output, checkpoints and the restart.  Parsing checks that the end time is
+  /// positive, the transient below it and the checkpoint to restart from there.
+  struct RunSection
+  {
+    struct Defaults
+    {
+      const char *end_time, *transient;
+    };
+    static void declare(dealii::ParameterHandler &prm, const Defaults &defaults);
+    static void parse(dealii::ParameterHandler &prm, const EntryCheck &check, scenes::RunSettings &s);
+  };
+
+  /// The Run entries of the event-driven scenes beside RunSection's: the sample interval, a
+  /// collision limit, snapshots, the event log and the re-sorting.  Parsing refuses more than 1e7
+  /// samples up to the end time.
+  struct SamplingEntries
+  {
+    static void declare(dealii::ParameterHandler &prm, const char *sample_interval);
+    static void parse(dealii::ParameterHandler &prm, const EntryCheck &check, double end_time,
+                      scenes::SamplingSettings &s);
+  };
+
+  /// The entries of the seed's correlation integral C(R) and its d2 fit (inside the current
+  /// subsection, Statistics): the radii and the fit range, with the scene's defaults and the text
+  /// of what they measure.
+  struct CorrelationEntries
+  {
+    struct Defaults
+    {
+      const char *r_max, *radii;
+      const char *of;         ///< what the radii are of, e.g. "the correlation integral C(R)"
+      const char *r_max_note; ///< said of the largest radius
+      const char *fit_min, *fit_max; ///< what a fit bound of 0 means
+    };
+    static void declare(dealii::ParameterHandler &prm, const Defaults &defaults);
+    static void parse(dealii::ParameterHandler &prm, scenes::CorrelationSettings &s);
   };
 
   /// The walled scenes' `Run` and `Coarse graining` subsections, inside the current subsection.

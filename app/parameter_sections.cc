@@ -1,0 +1,168 @@
+// The shared parameter sections; see parameter_sections.h.
+#include "app/parameter_sections.h"
+
+#include "common/files.h"
+#include "scenes/scene_settings.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <fstream>
+#include <iomanip>
+
+namespace granscale::app
+{
+  namespace Patterns = dealii::Patterns;
+  using dealii::ParameterHandler;
+
+  namespace
+  {
+    /// The engine holds 120-268 bytes per particle (docs/performance.md); a run that would not fit
+    /// into the memory this machine has available is refused before it starts, with the estimate.
+    void check_particle_memory(const EntryCheck &check, long long n)
+    {
+      constexpr double bytes_per_particle = 300;
+      const double needed = bytes_per_particle * double(n);
+      double available = 0;
+      std::ifstream meminfo("/proc/meminfo");
+      std::string key;
+      double kib = 0;
+      std::string unit;
+      while (meminfo >> key >> kib >> unit)
+        if (key == "MemAvailable:")
+          {
+            available = kib * 1024.0;
+            break;
+          }
+      if (available > 0 && needed > available)
+        {
+          std::ostringstream o;
+          o << "= " << n << " needs about " << std::setprecision(3) << needed / 1e9 << " GB (" << bytes_per_particle
+            << " bytes per particle); this machine has " << available / 1e9 << " GB available";
+          check.fail("Particles/Number of particles", o.str());
+        }
+    }
+  } // namespace
+
+  void ParticlesSection::declare(ParameterHandler &prm, const Defaults &d)
+  {
+    prm.declare_entry("Number of particles", d.n, Patterns::Integer(1), "N, at least 1.");
+    prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
+    prm.declare_entry("Restitution", d.restitution, Patterns::Double(0, 1),
+                      "Normal restitution coefficient r in (0, 1] of particle-particle collisions; 1 is elastic.");
+    prm.declare_entry("Collapse time", d.collapse_time, Patterns::Double(0),
+                      "TC model (Luding and McNamara 1998): a collision of a particle (with another or with a "
+                      "wall) less than this time after its previous one is elastic. 0 switches the model off.");
+    prm.declare_entry("Initial temperature", "1", Patterns::Double(0),
+                      "Temperature T0 > 0 of the initial Maxwellian (zero total momentum, exactly T0).");
+  }
+
+  void ParticlesSection::parse(ParameterHandler &prm, const EntryCheck &check, scenes::ParticleSettings &s)
+  {
+    s.n = prm.get_integer("Number of particles");
+    s.diameter = prm.get_double("Diameter");
+    s.restitution = prm.get_double("Restitution");
+    s.collapse_time = prm.get_double("Collapse time");
+    s.initial_temperature = prm.get_double("Initial temperature");
+    check_particle_memory(check, s.n);
+    check.positive("Particles/Diameter", s.diameter);
+    check.positive("Particles/Restitution", s.restitution);
+    check.positive("Particles/Initial temperature", s.initial_temperature);
+  }
+
+  void RunSection::declare(ParameterHandler &prm, const Defaults &d)
+  {
+    prm.declare_entry("End time", d.end_time, Patterns::Double(0), "Simulated time at which the run stops (> 0).");
+    prm.declare_entry("Transient", d.transient, Patterns::Double(0),
+                      "What ends before this time is left out of the averages, profiles and statistics in "
+                      "summary.json; must be smaller than the end time.");
+    prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: the same seed gives the same run.");
+    prm.declare_entry("Quiet", "false", Patterns::Bool(), "Suppress progress output.");
+    prm.declare_entry("Checkpoint interval", "600", Patterns::Double(0),
+                      "Wall-clock seconds between checkpoints (checkpoint.bin, written atomically); 0: none "
+                      "during the run.");
+    prm.declare_entry("Keep checkpoint", "false", Patterns::Bool(),
+                      "Keep the checkpoint of a run that ran to its end (to continue it later with a larger End "
+                      "time); false removes it. A run stopped by SIGTERM or SIGINT always keeps its checkpoint.");
+    prm.declare_entry("Restart from", "", Patterns::Anything(),
+                      "Checkpoint file to continue from; empty starts afresh. The set-up must be the same (the end "
+                      "time may be larger); not with an event log.");
+  }
+
+  void RunSection::parse(ParameterHandler &prm, const EntryCheck &check, scenes::RunSettings &s)
+  {
+    s.end_time = prm.get_double("End time");
+    s.transient = prm.get_double("Transient");
+    s.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+    s.quiet = prm.get_bool("Quiet");
+    s.checkpoint_interval = prm.get_double("Checkpoint interval");
+    s.keep_checkpoint = prm.get_bool("Keep checkpoint");
+    s.restart_from = prm.get("Restart from");
+    check.positive("Run/End time", s.end_time);
+    if (s.transient >= s.end_time)
+      check.fail("Run/Transient", "= " + format(s.transient) +
+                                    " leaves nothing to average: it must be smaller than Run/End time = " +
+                                    format(s.end_time));
+    if (!s.restart_from.empty() && !file_exists(s.restart_from))
+      check.fail("Run/Restart from", "names a checkpoint that does not exist: " + s.restart_from);
+  }
+
+  void SamplingEntries::declare(ParameterHandler &prm, const char *sample_interval)
+  {
+    prm.declare_entry("Sample interval", sample_interval, Patterns::Double(0),
+                      "Simulated time between samples (> 0): each sample integrates the pressure and temperature "
+                      "exactly over its window.");
+    prm.declare_entry("Maximum collisions", "0", Patterns::Double(0),
+                      "Stop after this many binary collisions in total (may be written 1e9); 0 means no limit.");
+    prm.declare_entry("Snapshot interval", "0", Patterns::Double(0),
+                      "Simulated time between snapshots of positions and velocities (snapshot_NNNNNN.h5, from "
+                      "t = 0), rounded to sample times; 0 writes none. 'granscale cg' computes the seed's "
+                      "statistics from them.");
+    prm.declare_entry("Event log", "false", Patterns::Bool(),
+                      "Record every flight, collision and wall hit of the production windows in events.h5, so that "
+                      "'granscale cg' can coarse-grain the run afterwards with any kernel and widths (about "
+                      "(3d + 1) x 8 bytes per flight, 3d x 8 per collision; dimensions 2 and 3 for the "
+                      "homogeneous scenes; not kept in checkpoints).");
+    prm.declare_entry("Sort interval", "20", Patterns::Integer(0),
+                      "Samples between spatial re-sorts of the particle storage (cache locality); 0 never.");
+  }
+
+  void SamplingEntries::parse(ParameterHandler &prm, const EntryCheck &check, double end_time,
+                              scenes::SamplingSettings &s)
+  {
+    s.sample_interval = prm.get_double("Sample interval");
+    s.max_collisions = static_cast<std::uint64_t>(prm.get_double("Maximum collisions"));
+    s.snapshot_interval = prm.get_double("Snapshot interval");
+    s.event_log = prm.get_bool("Event log");
+    s.sort_interval = prm.get_integer("Sort interval");
+    check.positive("Run/Sample interval", s.sample_interval);
+    // every sample costs a pass over the particles: more than 1e7 of them cannot finish (the run
+    // would seem to hang)
+    const double samples = end_time / s.sample_interval;
+    if (samples > 1e7)
+      check.fail("Run/Sample interval", "= " + format(s.sample_interval) + " asks for " + format(samples) +
+                                          " samples up to Run/End time = " + format(end_time) +
+                                          "; at most 1e7 (each is a pass over every particle)");
+  }
+
+  void CorrelationEntries::declare(ParameterHandler &prm, const Defaults &d)
+  {
+    prm.declare_entry("Correlation radius min", "1", Patterns::Double(0),
+                      std::string("Smallest R of ") + d.of + " (> 0).");
+    prm.declare_entry("Correlation radius max", d.r_max, Patterns::Double(0),
+                      std::string("Largest R of ") + d.of + ", log-spaced radii (" + d.r_max_note + ").");
+    prm.declare_entry("Correlation radii", d.radii, Patterns::Integer(2, 1000), "Number of radii.");
+    prm.declare_entry("Fit min", "0", Patterns::Double(0),
+                      std::string("Smallest R of the d2 fit (0: ") + d.fit_min + ").");
+    prm.declare_entry("Fit max", "0", Patterns::Double(0),
+                      std::string("Largest R of the d2 fit (0: ") + d.fit_max + ").");
+  }
+
+  void CorrelationEntries::parse(ParameterHandler &prm, scenes::CorrelationSettings &s)
+  {
+    s.r_min = prm.get_double("Correlation radius min");
+    s.r_max = prm.get_double("Correlation radius max");
+    s.radii = prm.get_integer("Correlation radii");
+    s.fit_min = prm.get_double("Fit min");
+    s.fit_max = prm.get_double("Fit max");
+  }
+} // namespace granscale::app
