@@ -492,108 +492,36 @@ namespace granscale::continuum
         }
       return newton(d, s, U);
     }
-  } // namespace
 
-  double jacobian_error_against_finite_differences(const Steady1dSettings &s)
-  {
-    Discretisation d(s);
-    dealii::Vector<double> U;
-    if (s.manufactured)
-      {
-        U.reinit(d.dof_handler.n_dofs());
-        for (unsigned int i = 0; i < U.size(); ++i)
-          U(i) = s.manufactured(d.dof_y[i])[d.dof_component[i]].v * 1.01 + 0.01;
-      }
-    else
-      {
-        std::string message;
-        if (!initial_guess(d, s, U, message))
-          throw std::invalid_argument(message);
-        // move away from the isothermal guess so that every term contributes
-        for (unsigned int i = 0; i < U.size(); ++i)
-          U(i) += 0.05 * std::sin(0.37 * i + d.dof_component[i]);
-      }
-    const Assembler a(d, s);
-    const unsigned int n = U.size();
-    dealii::SparseMatrix<double> J(d.sparsity);
-    dealii::Vector<double> R(n), Rp(n), Rm(n);
-    if (!a.assemble(U, R, &J))
-      throw std::runtime_error("state outside the closure's range");
-    double worst = 0, jmax = 0;
-    for (auto it = J.begin(); it != J.end(); ++it)
-      jmax = std::max(jmax, std::abs(it->value()));
-    for (unsigned int j = 0; j < n; ++j)
-      {
-        const double h = 1e-6 * std::max(1.0, std::abs(U(j)));
-        dealii::Vector<double> V = U;
-        V(j) += h;
-        a.assemble(V, Rp, nullptr);
-        V(j) -= 2 * h;
-        a.assemble(V, Rm, nullptr);
-        double col = 0;
-        for (unsigned int i = 0; i < n; ++i)
-          col = std::max(col, std::abs(Rp(i) - Rm(i)) / (2 * h));
-        for (unsigned int i = 0; i < n; ++i)
-          {
-            const double fd = (Rp(i) - Rm(i)) / (2 * h);
-            const double ad = J.el(i, j);
-            // relative to the column; columns of a nearly empty region (n ~ 1e-20) relative to 1e-9 max|J|
-            const double e = std::abs(fd - ad) / (col + 1e-9 * jmax);
-            worst = std::max(worst, e);
-          }
-      }
-    return worst;
-  }
+    /// std::invalid_argument for settings that pose no problem this solver can solve.
+    void check_settings(const Steady1dSettings &s)
+    {
+      if (s.closure.dimension != 2)
+        throw std::invalid_argument("the 1D continuum problems are implemented for disks (Dimension = 2)");
+      if (!(s.height > 0) || !(s.mass_per_width > 0) || !(s.gravity > 0))
+        throw std::invalid_argument("height, mass per width and gravity must be positive");
+      if (s.degree < 1 || s.degree > 4 || s.cells < 2)
+        throw std::invalid_argument("element degree must be 1 to 4 and the mesh at least 2 cells");
+      if (s.bottom.kind == WallModel::Kind::open)
+        throw std::invalid_argument("the bottom must be a wall");
+      const double numax = maximum_solid_fraction(s.closure);
+      const double mean_fraction = s.mass_per_width / s.height * particle_volume(dim, s.closure.diameter);
+      if (!(mean_fraction < numax))
+        throw std::invalid_argument("the mean solid fraction " + std::to_string(mean_fraction) +
+                                    " is not below the closure's maximum " + std::to_string(numax));
 
-  Steady1dSolution solve_steady_1d(const Steady1dSettings &s)
-  {
-    const auto start = std::chrono::steady_clock::now();
-    if (s.closure.dimension != 2)
-      throw std::invalid_argument("the 1D continuum problems are implemented for disks (Dimension = 2)");
-    if (!(s.height > 0) || !(s.mass_per_width > 0) || !(s.gravity > 0))
-      throw std::invalid_argument("height, mass per width and gravity must be positive");
-    if (s.degree < 1 || s.degree > 4 || s.cells < 2)
-      throw std::invalid_argument("element degree must be 1 to 4 and the mesh at least 2 cells");
-    if (s.bottom.kind == WallModel::Kind::open)
-      throw std::invalid_argument("the bottom must be a wall");
-    const double numax = maximum_solid_fraction(s.closure);
-    const double mean_fraction = s.mass_per_width / s.height * particle_volume(dim, s.closure.diameter);
-    if (!(mean_fraction < numax))
-      throw std::invalid_argument("the mean solid fraction " + std::to_string(mean_fraction) +
-                                  " is not below the closure's maximum " + std::to_string(numax));
+    }
 
-    Steady1dSolution out;
-    Discretisation d(s);
-    dealii::Vector<double> U;
-    NewtonResult r;
-    std::string direct_message;
-    const bool manufactured = static_cast<bool>(s.manufactured);
-    if (manufactured)
-      {
-        // Start from the interpolant of the exact solution, perturbed.
-        U.reinit(d.dof_handler.n_dofs());
-        for (unsigned int i = 0; i < U.size(); ++i)
-          U(i) = s.manufactured(d.dof_y[i])[d.dof_component[i]].v * 1.01 + 0.01;
-        r = newton(d, s, U);
-        out.newton_iterations += r.iterations;
-      }
-    else if (s.continuation == Continuation::automatic || s.continuation == Continuation::none)
-      {
-        // In auto mode a direct Newton that has not converged in 25 iterations hands over to continuation.
-        Steady1dSettings direct = s;
-        if (s.continuation == Continuation::automatic)
-          direct.max_newton_iterations = std::min(s.max_newton_iterations, 25);
-        r = solve_from(d, direct, U, true);
-        out.newton_iterations += r.iterations;
-        direct_message = r.message;
-      }
-    // Continuation in the mass (from a dilute bed), in the restitution (from r near 1), or in the
-    // boundary data (from the wall law's fluxes to the prescribed ones).
-    using Parameter = Continuation; // mass, restitution or boundary
-    const auto parameter_name = [](Parameter p) {
-      return std::string(p == Parameter::mass ? "mass" : p == Parameter::restitution ? "restitution" : "boundary data");
-    };
-    auto continuation = [&](Parameter p) {
+    /// Continuation in one parameter (the mass from a dilute bed, the restitution from near 1, or
+    /// the weight of the prescribed boundary data from the wall law's problem) to `s`, from a
+    /// fresh initial guess; the steps and Newton iterations are counted into `out`.
+    NewtonResult continue_in(Continuation p, const Discretisation &d, const Steady1dSettings &s,
+                             dealii::Vector<double> &U, Steady1dSolution &out)
+    {
+      using Parameter = Continuation;
+      const auto parameter_name = [](Parameter q) {
+        return std::string(q == Parameter::mass ? "mass" : q == Parameter::restitution ? "restitution" : "boundary data");
+      };
       NewtonResult result;
       const bool by_mass = p == Parameter::mass;
       const double target = by_mass ? s.mass_per_width : p == Parameter::restitution ? s.closure.restitution : 1.0;
@@ -660,168 +588,279 @@ namespace granscale::continuum
       if (result.converged)
         out.continuation_steps += steps;
       return result;
-    };
-    if (!manufactured && !r.converged && s.continuation != Continuation::none)
+    }
+
+    /// The converged state of `s` in U: from the interpolant of a manufactured solution, or a
+    /// direct Newton (at most 25 iterations in automatic mode), then the continuations the settings
+    /// allow (automatic: the boundary data if prescribed, the mass, the restitution below 0.99).
+    NewtonResult solve_state(const Discretisation &d, const Steady1dSettings &s, dealii::Vector<double> &U,
+                             Steady1dSolution &out)
+    {
+      NewtonResult r;
+      std::string direct_message;
+      const bool manufactured = static_cast<bool>(s.manufactured);
+      if (manufactured)
+        {
+          // Start from the interpolant of the exact solution, perturbed.
+          U.reinit(d.dof_handler.n_dofs());
+          for (unsigned int i = 0; i < U.size(); ++i)
+            U(i) = s.manufactured(d.dof_y[i])[d.dof_component[i]].v * 1.01 + 0.01;
+          r = newton(d, s, U);
+          out.newton_iterations += r.iterations;
+        }
+      else if (s.continuation == Continuation::automatic || s.continuation == Continuation::none)
+        {
+          // In auto mode a direct Newton that has not converged in 25 iterations hands over to continuation.
+          Steady1dSettings direct = s;
+          if (s.continuation == Continuation::automatic)
+            direct.max_newton_iterations = std::min(s.max_newton_iterations, 25);
+          r = solve_from(d, direct, U, true);
+          out.newton_iterations += r.iterations;
+          direct_message = r.message;
+        }
+      if (!manufactured && !r.converged && s.continuation != Continuation::none)
+        {
+          // auto: with prescribed wall data, from the wall law's problem first; then mass continuation,
+          // then restitution continuation (from 0.99)
+          const auto prescribes = [](const WallModel &w) {
+            return std::isfinite(w.prescribed_energy_flux) || std::isfinite(w.prescribed_friction);
+          };
+          std::vector<Continuation> plans;
+          if (s.continuation == Continuation::automatic)
+            {
+              if (prescribes(s.bottom) || prescribes(s.top))
+                plans.push_back(Continuation::boundary);
+              plans.push_back(Continuation::mass);
+              if (s.closure.restitution < 0.99)
+                plans.push_back(Continuation::restitution);
+            }
+          else
+            plans.push_back(s.continuation);
+          std::string failures = direct_message.empty() ? "" : "direct Newton: " + direct_message;
+          for (Continuation p : plans)
+            {
+              r = continue_in(p, d, s, U, out);
+              if (r.converged)
+                break;
+              failures += (failures.empty() ? "" : "; ") + r.message;
+            }
+          if (!r.converged)
+            r.message = failures;
+        }
+      return r;
+    }
+
+    /// The profiles at the output points (and the top end), and the resolution check.
+    void sample_profiles(const Discretisation &d, const Steady1dSettings &s, const dealii::Vector<double> &U,
+                         Steady1dSolution &out)
+    {
+      const int nc = d.components;
+      const int P = std::max(1, s.output_points_per_cell);
+      // Profiles at output points.
+      std::vector<dealii::Point<1>> pts;
+      for (int k = 0; k < P; ++k)
+        pts.emplace_back(double(k) / P);
+      dealii::Quadrature<1> sample(pts);
+      dealii::FEValues<1> fv(d.fe, sample,
+                             dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points);
+      std::vector<dealii::Vector<double>> vals(P, dealii::Vector<double>(nc));
+      std::vector<std::vector<dealii::Tensor<1, 1>>> grads(P, std::vector<dealii::Tensor<1, 1>>(nc));
+      auto push = [&](double y, const double *v, const double *dv) {
+        const double n = std::exp(v[0]), T = std::exp(v[1]);
+        const Transport<double> t = transport(s.closure, n, T);
+        out.y.push_back(y);
+        out.n.push_back(n);
+        out.nu.push_back(n * particle_volume(dim, s.closure.diameter));
+        out.T.push_back(T);
+        out.u.push_back(nc == 3 ? v[2] : 0.0);
+        out.p.push_back(t.pressure);
+        out.q.push_back(-t.conductivity * T * dv[1] - t.mu * n * dv[0]);
+        out.eta.push_back(t.viscosity);
+        out.kappa.push_back(t.conductivity);
+        out.mu.push_back(t.mu);
+      };
+      // Resolution: within a cell, ln n and ln T between the ends should not leave the range of
+      // their end values by much (a steep bed surface on a coarse cell makes the interpolant dip
+      // by decades between sound nodal values).
+      dealii::Quadrature<1> ends(std::vector<dealii::Point<1>>{dealii::Point<1>(0.0), dealii::Point<1>(1.0)});
+      dealii::FEValues<1> fe_ends(d.fe, ends, dealii::update_values | dealii::update_quadrature_points);
+      std::vector<dealii::Vector<double>> end_vals(2, dealii::Vector<double>(nc));
+      for (const auto &cell : d.dof_handler.active_cell_iterators())
+        {
+          fv.reinit(cell);
+          fv.get_function_values(U, vals);
+          fv.get_function_gradients(U, grads);
+          fe_ends.reinit(cell);
+          fe_ends.get_function_values(U, end_vals);
+          for (int k = 0; k < P; ++k)
+            {
+              const double v[3] = {vals[k][0], vals[k][1], nc == 3 ? vals[k][2] : 0.0};
+              const double dv[3] = {grads[k][0][0], grads[k][1][0], nc == 3 ? grads[k][2][0] : 0.0};
+              push(fv.quadrature_point(k)[0], v, dv);
+              for (int c = 0; c < 2; ++c)
+                {
+                  const double lo = std::min(end_vals[0][c], end_vals[1][c]),
+                               hi = std::max(end_vals[0][c], end_vals[1][c]);
+                  const double overshoot = std::max(lo - v[c], v[c] - hi);
+                  if (overshoot > out.log_overshoot)
+                    {
+                      out.log_overshoot = overshoot;
+                      out.log_overshoot_y = fv.quadrature_point(k)[0];
+                    }
+                }
+            }
+        }
       {
-        // auto: with prescribed wall data, from the wall law's problem first; then mass continuation,
-        // then restitution continuation (from 0.99)
-        const auto prescribes = [](const WallModel &w) {
-          return std::isfinite(w.prescribed_energy_flux) || std::isfinite(w.prescribed_friction);
-        };
-        std::vector<Parameter> plans;
-        if (s.continuation == Continuation::automatic)
-          {
-            if (prescribes(s.bottom) || prescribes(s.top))
-              plans.push_back(Parameter::boundary);
-            plans.push_back(Parameter::mass);
-            if (s.closure.restitution < 0.99)
-              plans.push_back(Parameter::restitution);
-          }
-        else
-          plans.push_back(s.continuation);
-        std::string failures = direct_message.empty() ? "" : "direct Newton: " + direct_message;
-        for (Parameter p : plans)
-          {
-            r = continuation(p);
-            if (r.converged)
-              break;
-            failures += (failures.empty() ? "" : "; ") + r.message;
-          }
-        if (!r.converged)
-          r.message = failures;
+        // the top end point
+        dealii::Quadrature<1> end(std::vector<dealii::Point<1>>{dealii::Point<1>(1.0)});
+        dealii::FEValues<1> fe_end(d.fe, end, dealii::update_values | dealii::update_gradients);
+        auto last = d.dof_handler.begin_active();
+        for (auto c = d.dof_handler.begin_active(); c != d.dof_handler.end(); ++c)
+          if (c->vertex(1)[0] > last->vertex(1)[0])
+            last = c;
+        fe_end.reinit(last);
+        std::vector<dealii::Vector<double>> v1(1, dealii::Vector<double>(nc));
+        std::vector<std::vector<dealii::Tensor<1, 1>>> g1(1, std::vector<dealii::Tensor<1, 1>>(nc));
+        fe_end.get_function_values(U, v1);
+        fe_end.get_function_gradients(U, g1);
+        const double v[3] = {v1[0][0], v1[0][1], nc == 3 ? v1[0][2] : 0.0};
+        const double dv[3] = {g1[0][0][0], g1[0][1][0], nc == 3 ? g1[0][2][0] : 0.0};
+        push(s.height, v, dv);
       }
+    }
+
+    /// The integrals (mass, dissipation, viscous heating) and the wall fluxes at the converged state.
+    void integrate_budgets(const Discretisation &d, const Steady1dSettings &s, const dealii::Vector<double> &U,
+                           Steady1dSolution &out)
+    {
+      const int nc = d.components;
+      // the residual's quadrature, so that the budgets hold to the solver's tolerance
+      dealii::QGauss<1> quad(s.degree + 2);
+      dealii::FEValues<1> fq(d.fe, quad,
+                             dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
+                               dealii::update_JxW_values);
+      std::vector<dealii::Vector<double>> qv(quad.size(), dealii::Vector<double>(nc));
+      std::vector<std::vector<dealii::Tensor<1, 1>>> qg(quad.size(), std::vector<dealii::Tensor<1, 1>>(nc));
+      for (const auto &cell : d.dof_handler.active_cell_iterators())
+        {
+          fq.reinit(cell);
+          fq.get_function_values(U, qv);
+          fq.get_function_gradients(U, qg);
+          for (unsigned int q = 0; q < quad.size(); ++q)
+            {
+              const double n = std::exp(qv[q][0]), T = std::exp(qv[q][1]);
+              const Transport<double> t = transport(s.closure, n, T);
+              const double du = nc == 3 ? qg[q][2][0] : 0.0;
+              out.mass += n * fq.JxW(q);
+              out.dissipation += 0.5 * dim * t.cooling_rate * n * T * fq.JxW(q);
+              out.viscous_heating += t.viscosity * du * du * fq.JxW(q);
+            }
+        }
+      const auto &bd = d.bottom, &td = d.top;
+      const WallFluxes<double> fb = boundary(s, s.bottom, U(bd[0]), U(bd[1]), nc == 3 ? U(bd[2]) : 0.0);
+      const WallFluxes<double> ft = boundary(s, s.top, U(td[0]), U(td[1]), nc == 3 ? U(td[2]) : 0.0);
+      out.energy_in_bottom = fb.energy_into_gas;
+      out.energy_out_top = -ft.energy_into_gas;
+      out.shear_traction_bottom = fb.traction;
+    }
+
+    /// Manufactured-solution runs: the L2 errors of ln n, ln T and u against the exact solution.
+    void manufactured_errors(const Discretisation &d, const Steady1dSettings &s, const dealii::Vector<double> &U,
+                             Steady1dSolution &out)
+    {
+      const int nc = d.components;
+      std::array<double, 3> err{{0, 0, 0}};
+      dealii::QGauss<1> fine(s.degree + 3);
+      dealii::FEValues<1> fe_fine(d.fe, fine,
+                                  dealii::update_values | dealii::update_quadrature_points |
+                                    dealii::update_JxW_values);
+      std::vector<dealii::Vector<double>> fvv(fine.size(), dealii::Vector<double>(nc));
+      for (const auto &cell : d.dof_handler.active_cell_iterators())
+        {
+          fe_fine.reinit(cell);
+          fe_fine.get_function_values(U, fvv);
+          for (unsigned int q = 0; q < fine.size(); ++q)
+            {
+              const auto ex = s.manufactured(fe_fine.quadrature_point(q)[0]);
+              for (int c = 0; c < nc; ++c)
+                err[c] += std::pow(fvv[q][c] - ex[c].v, 2) * fe_fine.JxW(q);
+            }
+        }
+      for (int c = 0; c < 3; ++c)
+        out.l2_error[c] = std::sqrt(err[c]);
+    }
+  } // namespace
+
+  double jacobian_error_against_finite_differences(const Steady1dSettings &s)
+  {
+    Discretisation d(s);
+    dealii::Vector<double> U;
+    if (s.manufactured)
+      {
+        U.reinit(d.dof_handler.n_dofs());
+        for (unsigned int i = 0; i < U.size(); ++i)
+          U(i) = s.manufactured(d.dof_y[i])[d.dof_component[i]].v * 1.01 + 0.01;
+      }
+    else
+      {
+        std::string message;
+        if (!initial_guess(d, s, U, message))
+          throw std::invalid_argument(message);
+        // move away from the isothermal guess so that every term contributes
+        for (unsigned int i = 0; i < U.size(); ++i)
+          U(i) += 0.05 * std::sin(0.37 * i + d.dof_component[i]);
+      }
+    const Assembler a(d, s);
+    const unsigned int n = U.size();
+    dealii::SparseMatrix<double> J(d.sparsity);
+    dealii::Vector<double> R(n), Rp(n), Rm(n);
+    if (!a.assemble(U, R, &J))
+      throw std::runtime_error("state outside the closure's range");
+    double worst = 0, jmax = 0;
+    for (auto it = J.begin(); it != J.end(); ++it)
+      jmax = std::max(jmax, std::abs(it->value()));
+    for (unsigned int j = 0; j < n; ++j)
+      {
+        const double h = 1e-6 * std::max(1.0, std::abs(U(j)));
+        dealii::Vector<double> V = U;
+        V(j) += h;
+        a.assemble(V, Rp, nullptr);
+        V(j) -= 2 * h;
+        a.assemble(V, Rm, nullptr);
+        double col = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          col = std::max(col, std::abs(Rp(i) - Rm(i)) / (2 * h));
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const double fd = (Rp(i) - Rm(i)) / (2 * h);
+            const double ad = J.el(i, j);
+            // relative to the column; columns of a nearly empty region (n ~ 1e-20) relative to 1e-9 max|J|
+            const double e = std::abs(fd - ad) / (col + 1e-9 * jmax);
+            worst = std::max(worst, e);
+          }
+      }
+    return worst;
+  }
+
+  Steady1dSolution solve_steady_1d(const Steady1dSettings &s)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    check_settings(s);
+    Steady1dSolution out;
+    Discretisation d(s);
+    dealii::Vector<double> U;
+    const NewtonResult r = solve_state(d, s, U, out);
     out.converged = r.converged;
     out.message = r.converged ? "converged" : r.message;
     out.residual = r.residual;
     out.dofs = d.dof_handler.n_dofs();
     out.cells = d.triangulation.n_active_cells();
-
     if (out.converged)
       {
-        const int nc = d.components;
-        const int P = std::max(1, s.output_points_per_cell);
-        // Profiles at output points.
-        std::vector<dealii::Point<1>> pts;
-        for (int k = 0; k < P; ++k)
-          pts.emplace_back(double(k) / P);
-        dealii::Quadrature<1> sample(pts);
-        dealii::FEValues<1> fv(d.fe, sample,
-                               dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points);
-        std::vector<dealii::Vector<double>> vals(P, dealii::Vector<double>(nc));
-        std::vector<std::vector<dealii::Tensor<1, 1>>> grads(P, std::vector<dealii::Tensor<1, 1>>(nc));
-        auto push = [&](double y, const double *v, const double *dv) {
-          const double n = std::exp(v[0]), T = std::exp(v[1]);
-          const Transport<double> t = transport(s.closure, n, T);
-          out.y.push_back(y);
-          out.n.push_back(n);
-          out.nu.push_back(n * particle_volume(dim, s.closure.diameter));
-          out.T.push_back(T);
-          out.u.push_back(nc == 3 ? v[2] : 0.0);
-          out.p.push_back(t.pressure);
-          out.q.push_back(-t.conductivity * T * dv[1] - t.mu * n * dv[0]);
-          out.eta.push_back(t.viscosity);
-          out.kappa.push_back(t.conductivity);
-          out.mu.push_back(t.mu);
-        };
-        // Resolution: within a cell, ln n and ln T between the ends should not leave the range of
-        // their end values by much (a steep bed surface on a coarse cell makes the interpolant dip
-        // by decades between sound nodal values).
-        dealii::Quadrature<1> ends(std::vector<dealii::Point<1>>{dealii::Point<1>(0.0), dealii::Point<1>(1.0)});
-        dealii::FEValues<1> fe_ends(d.fe, ends, dealii::update_values | dealii::update_quadrature_points);
-        std::vector<dealii::Vector<double>> end_vals(2, dealii::Vector<double>(nc));
-        for (const auto &cell : d.dof_handler.active_cell_iterators())
-          {
-            fv.reinit(cell);
-            fv.get_function_values(U, vals);
-            fv.get_function_gradients(U, grads);
-            fe_ends.reinit(cell);
-            fe_ends.get_function_values(U, end_vals);
-            for (int k = 0; k < P; ++k)
-              {
-                const double v[3] = {vals[k][0], vals[k][1], nc == 3 ? vals[k][2] : 0.0};
-                const double dv[3] = {grads[k][0][0], grads[k][1][0], nc == 3 ? grads[k][2][0] : 0.0};
-                push(fv.quadrature_point(k)[0], v, dv);
-                for (int c = 0; c < 2; ++c)
-                  {
-                    const double lo = std::min(end_vals[0][c], end_vals[1][c]),
-                                 hi = std::max(end_vals[0][c], end_vals[1][c]);
-                    const double overshoot = std::max(lo - v[c], v[c] - hi);
-                    if (overshoot > out.log_overshoot)
-                      {
-                        out.log_overshoot = overshoot;
-                        out.log_overshoot_y = fv.quadrature_point(k)[0];
-                      }
-                  }
-              }
-          }
-        {
-          // the top end point
-          dealii::Quadrature<1> end(std::vector<dealii::Point<1>>{dealii::Point<1>(1.0)});
-          dealii::FEValues<1> fe_end(d.fe, end, dealii::update_values | dealii::update_gradients);
-          auto last = d.dof_handler.begin_active();
-          for (auto c = d.dof_handler.begin_active(); c != d.dof_handler.end(); ++c)
-            if (c->vertex(1)[0] > last->vertex(1)[0])
-              last = c;
-          fe_end.reinit(last);
-          std::vector<dealii::Vector<double>> v1(1, dealii::Vector<double>(nc));
-          std::vector<std::vector<dealii::Tensor<1, 1>>> g1(1, std::vector<dealii::Tensor<1, 1>>(nc));
-          fe_end.get_function_values(U, v1);
-          fe_end.get_function_gradients(U, g1);
-          const double v[3] = {v1[0][0], v1[0][1], nc == 3 ? v1[0][2] : 0.0};
-          const double dv[3] = {g1[0][0][0], g1[0][1][0], nc == 3 ? g1[0][2][0] : 0.0};
-          push(s.height, v, dv);
-        }
-        // Integrals: mass, dissipation, viscous heating; wall fluxes; MMS errors.
-        // the residual's quadrature, so that the budgets hold to the solver's tolerance
-        dealii::QGauss<1> quad(s.degree + 2);
-        dealii::FEValues<1> fq(d.fe, quad,
-                               dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
-                                 dealii::update_JxW_values);
-        std::vector<dealii::Vector<double>> qv(quad.size(), dealii::Vector<double>(nc));
-        std::vector<std::vector<dealii::Tensor<1, 1>>> qg(quad.size(), std::vector<dealii::Tensor<1, 1>>(nc));
-        std::array<double, 3> err{{0, 0, 0}};
-        for (const auto &cell : d.dof_handler.active_cell_iterators())
-          {
-            fq.reinit(cell);
-            fq.get_function_values(U, qv);
-            fq.get_function_gradients(U, qg);
-            for (unsigned int q = 0; q < quad.size(); ++q)
-              {
-                const double n = std::exp(qv[q][0]), T = std::exp(qv[q][1]);
-                const Transport<double> t = transport(s.closure, n, T);
-                const double du = nc == 3 ? qg[q][2][0] : 0.0;
-                out.mass += n * fq.JxW(q);
-                out.dissipation += 0.5 * dim * t.cooling_rate * n * T * fq.JxW(q);
-                out.viscous_heating += t.viscosity * du * du * fq.JxW(q);
-              }
-          }
-        if (manufactured)
-          {
-            dealii::QGauss<1> fine(s.degree + 3);
-            dealii::FEValues<1> fe_fine(d.fe, fine,
-                                        dealii::update_values | dealii::update_quadrature_points |
-                                          dealii::update_JxW_values);
-            std::vector<dealii::Vector<double>> fvv(fine.size(), dealii::Vector<double>(nc));
-            for (const auto &cell : d.dof_handler.active_cell_iterators())
-              {
-                fe_fine.reinit(cell);
-                fe_fine.get_function_values(U, fvv);
-                for (unsigned int q = 0; q < fine.size(); ++q)
-                  {
-                    const auto ex = s.manufactured(fe_fine.quadrature_point(q)[0]);
-                    for (int c = 0; c < nc; ++c)
-                      err[c] += std::pow(fvv[q][c] - ex[c].v, 2) * fe_fine.JxW(q);
-                  }
-              }
-          }
-        for (int c = 0; c < 3; ++c)
-          out.l2_error[c] = std::sqrt(err[c]);
-        const auto &bd = d.bottom, &td = d.top;
-        const WallFluxes<double> fb = boundary(s, s.bottom, U(bd[0]), U(bd[1]), nc == 3 ? U(bd[2]) : 0.0);
-        const WallFluxes<double> ft = boundary(s, s.top, U(td[0]), U(td[1]), nc == 3 ? U(td[2]) : 0.0);
-        out.energy_in_bottom = fb.energy_into_gas;
-        out.energy_out_top = -ft.energy_into_gas;
-        out.shear_traction_bottom = fb.traction;
+        sample_profiles(d, s, U, out);
+        integrate_budgets(d, s, U, out);
+        if (s.manufactured)
+          manufactured_errors(d, s, U, out);
       }
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!s.quiet)
