@@ -6,6 +6,7 @@
 #include "app/parameter_sections.h"
 
 #include "common/files.h"
+#include "common/provenance.h"
 #include "scenes/homogeneous_scene.h"
 #include "particles/initial_state.h"
 #include "scenes/double_well.h"
@@ -884,7 +885,8 @@ namespace granscale::app
     std::ofstream out(dir + "/parameters.prm");
     if (!out)
       throw FileSystemError("cannot write " + dir + "/parameters.prm");
-    out << "# Complete parameters of this run as parsed from " << file << ", defaults included.\n";
+    out << "# Complete parameters of this run as parsed from " << file << ", defaults included.\n"
+        << "# " << build_line() << ", run " << utc_now() << ": " << command_line() << "\n";
     prm.print_parameters(out, ParameterHandler::OutputStyle(ParameterHandler::PRM |
                                                             ParameterHandler::KeepDeclarationOrder));
   }

@@ -9,6 +9,7 @@
 #include "app/study.h"
 #include "common/files.h"
 #include "common/interrupt.h"
+#include "common/provenance.h"
 
 #include <deal.II/base/mpi.h>
 
@@ -38,7 +39,7 @@ Commands:
   cg-params                     every parameter of a 'granscale cg' file
   scenes                        list the scenes
   --help, -h                    this text
-  --version                     version
+  --version                     version, the git commit it was built from, build type
 
 Exit codes: 0 success, 1 run-time failure, 2 bad input or usage or an output directory
 that cannot be written, 128 + N stopped by
@@ -58,6 +59,7 @@ Outputs (summary.json, output.h5, parameters.prm) are described in docs/outputs.
 int main(int argc, char **argv)
 {
   using namespace granscale::app;
+  granscale::set_command_line(argc, argv);
   if (argc < 2)
     return fail_usage("no command given");
   const std::string command = argv[1];
@@ -70,7 +72,9 @@ int main(int argc, char **argv)
         }
       if (command == "--version")
         {
-          std::cout << "granscale 0.1.0\n";
+          const granscale::BuildInfo &b = granscale::build_info();
+          std::cout << "granscale " << b.version << "\ncommit " << b.commit << "\nbuild type " << b.build_type
+                    << "\n";
           return 0;
         }
       if (command == "scenes")

@@ -1,5 +1,7 @@
 #include "common/hdf5_file.h"
 
+#include "common/provenance.h"
+
 #include <hdf5.h>
 
 #include <cstdio>
@@ -24,6 +26,13 @@ namespace granscale
     file_ = H5Fcreate(tmp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file_ < 0)
       throw std::runtime_error("cannot create HDF5 file " + tmp_path_);
+    // every file written carries where it comes from
+    const BuildInfo &b = build_info();
+    attribute("/", "granscale_version", std::string(b.version));
+    attribute("/", "granscale_commit", std::string(b.commit));
+    attribute("/", "granscale_build_type", std::string(b.build_type));
+    attribute("/", "granscale_date", utc_now());
+    attribute("/", "granscale_command_line", command_line());
   }
 
   Hdf5File::~Hdf5File()
@@ -203,6 +212,22 @@ namespace granscale
     const herr_t status = H5Aread(attr, H5T_NATIVE_DOUBLE, &value);
     H5Aclose(attr);
     check(status, "reading attribute " + name + " of " + object);
+    return value;
+  }
+
+  std::string Hdf5Reader::text_attribute(const std::string &object, const std::string &name) const
+  {
+    const hid_t attr = H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+    if (attr < 0)
+      throw std::runtime_error("HDF5: no attribute " + name + " on " + object + " in " + path_);
+    const hid_t type = H5Aget_type(attr);
+    const bool text = H5Tget_class(type) == H5T_STRING && H5Tis_variable_str(type) == 0;
+    std::string value(text ? H5Tget_size(type) : 0, '\0');
+    const herr_t status = text ? H5Aread(attr, type, value.data()) : -1;
+    H5Tclose(type);
+    H5Aclose(attr);
+    check(status, "reading the text attribute " + name + " of " + object);
+    value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
     return value;
   }
 } // namespace granscale

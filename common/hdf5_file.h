@@ -59,6 +59,8 @@ namespace granscale
     std::vector<double> read(const std::string &dataset) const;
     /// A numeric scalar attribute.
     double attribute(const std::string &object, const std::string &name) const;
+    /// A string attribute (fixed-length, as Hdf5File writes them).
+    std::string text_attribute(const std::string &object, const std::string &name) const;
 
   private:
     std::string path_;

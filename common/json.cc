@@ -1,5 +1,7 @@
 #include "common/json.h"
 
+#include "common/provenance.h"
+
 #include "common/files.h"
 
 #include <charconv>
@@ -121,5 +123,11 @@ namespace granscale
     return {};
   }
 
-  void JsonObject::write(const std::string &path) const { write_file_atomically(path, str() + "\n"); }
+  void JsonObject::write(const std::string &path) const
+  {
+    // every file written carries where it comes from, as its last entry
+    JsonObject with = *this;
+    with.set("provenance", provenance_json());
+    write_file_atomically(path, with.str() + "\n");
+  }
 } // namespace granscale

@@ -419,10 +419,24 @@ def read_parameters(directory):
         return f.read()
 
 
+def provenance_footer(directory):
+    """The footer that says where a report's data come from: the provenance of its summary.json."""
+    try:
+        with open(os.path.join(directory, "summary.json")) as f:
+            p = json.load(f).get("provenance", {})
+    except (OSError, ValueError):
+        p = {}
+    if not p:
+        return "<footer><p>Provenance: not recorded in summary.json.</p></footer>"
+    return ("<footer><hr><p>Data from granscale {} (commit <code>{}</code>, {} build), run {}: <code>{}</code>. "
+            "Units: sigma = m = k_B = 1 (docs/outputs.md).</p></footer>").format(
+        *(html.escape(str(p.get(k, "?"))) for k in ("version", "commit", "build_type", "date", "command_line")))
+
+
 def write_page(directory, title, parts):
     with open(os.path.join(directory, "report.html"), "w") as f:
         f.write(f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>{STYLE}"
-                "</head><body>" + "\n".join(parts) + "</body></html>")
+                "</head><body>" + "\n".join(parts) + provenance_footer(directory) + "</body></html>")
 
 
 def study_report(directory):

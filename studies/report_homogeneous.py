@@ -43,6 +43,7 @@ def value(summary, key, digits=5):
 def main(run_dir):
     with open(f"{run_dir}/summary.json") as f:
         s = json.load(f)
+    prov = s.get("provenance", {})
     with h5py.File(f"{run_dir}/output.h5", "r") as f:
         ts = {k: f["timeseries"][k][()] for k in f["timeseries"].keys()}
 
@@ -122,6 +123,10 @@ block averaging. Definitions: <code>docs/outputs.md</code>.</p>
 <table><tr><th>quantity</th><th>measured</th><th>reference</th><th>difference</th><th>reference is</th></tr>
 {''.join(rows)}</table>
 <h2>Time series</h2><img src="data:image/png;base64,{png}" alt="time series">
+<footer><hr><p>Data from granscale {html.escape(str(prov.get('version', '?')))} (commit
+<code>{html.escape(str(prov.get('commit', '?')))}</code>, {html.escape(str(prov.get('build_type', '?')))} build),
+run {html.escape(str(prov.get('date', '?')))}: <code>{html.escape(str(prov.get('command_line', '?')))}</code>.
+Units: sigma = m = k_B = 1 (docs/outputs.md).</p></footer>
 </body></html>
 """
     with open(f"{run_dir}/report.html", "w") as f:

@@ -266,6 +266,8 @@ TEST_F(Study, MeasuredFloorFluxIsFedToTheContinuum)
   html << in.rdbuf();
   EXPECT_NE(html.str().find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(html.str().find("Verdicts"), std::string::npos);
+  // and says where its data come from: the commit in summary.json's provenance
+  EXPECT_NE(html.str().find("(commit <code>" + s.get<std::string>("provenance.commit") + "</code>"), std::string::npos);
   EXPECT_TRUE(std::ifstream(dir() + "index.html").good());
 }
 
@@ -452,6 +454,7 @@ TEST_F(Study, SweepDrivenElasticGasIsAtTheBathTemperature)
   std::stringstream html;
   html << in.rdbuf();
   EXPECT_NE(html.str().find("scale-dependence"), std::string::npos); // the p(w) figure is there
+  EXPECT_NE(html.str().find("(commit <code>" + s.get<std::string>("provenance.commit") + "</code>"), std::string::npos);
 }
 
 TEST_F(Study, SweepCoolingDlkAndDoubleWellMiniaturesRun)
@@ -1241,4 +1244,80 @@ end
   const auto refused = run("study " + bad + " --output " + dir() + "bad_map");
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.stderr_text.find("Regime map/Points"), std::string::npos) << refused.stderr_text;
+}
+
+namespace
+{
+  /// The output of a shell command (empty if it fails).
+  std::string shell(const std::string &command)
+  {
+    FILE *pipe = popen((command + " 2>/dev/null").c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buffer;
+    while (pipe && std::fgets(buffer.data(), buffer.size(), pipe))
+      out += buffer.data();
+    if (pipe)
+      pclose(pipe);
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' '))
+      out.pop_back();
+    return out;
+  }
+} // namespace
+
+// Every output says where it comes from: `granscale --version` names the commit the binary was
+// built from (that of the source tree, or "unknown" outside a checkout), and a run's summary.json,
+// output.h5 and parameters.prm carry the same commit, the version, the build type, the date and
+// the command line.
+TEST_F(Study, EveryOutputCarriesItsProvenance)
+{
+  const auto v = run("--version");
+  ASSERT_EQ(v.exit_code, 0);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(v.stdout_text, m, std::regex("granscale ([0-9.]+)\ncommit (\\S+)\nbuild type (\\S+)")))
+    << v.stdout_text;
+  const std::string version = m[1], commit = m[2], build_type = m[3];
+  EXPECT_EQ(version, GRANSCALE_VERSION);
+  const std::string head = shell("git -C " + std::string(GRANSCALE_SOURCE_DIR) + " rev-parse HEAD");
+  if (head.empty())
+    EXPECT_EQ(commit, "unknown");
+  else
+    EXPECT_TRUE(commit == head || commit == head + "-modified") << commit << " against the checkout's " << head;
+
+  const std::string prm = write_prm("provenance.prm", R"(set Scene = homogeneous_cooling
+set Dimension = 2
+subsection Particles
+  set Number of particles = 50
+  set Packing fraction = 0.1
+  set Restitution = 0.9
+end
+subsection Run
+  set End time = 2
+  set Quiet = true
+end
+)");
+  const auto r = run("run " + prm + " --output " + dir() + "provenance");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("provenance");
+  EXPECT_EQ(s.get<std::string>("provenance.version"), version);
+  EXPECT_EQ(s.get<std::string>("provenance.commit"), commit);
+  EXPECT_EQ(s.get<std::string>("provenance.build_type"), build_type);
+  EXPECT_TRUE(std::regex_match(s.get<std::string>("provenance.date"),
+                               std::regex("[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}Z")));
+  const std::string command = s.get<std::string>("provenance.command_line");
+  EXPECT_NE(command.find("run " + prm + " --output " + dir() + "provenance"), std::string::npos) << command;
+
+  const granscale::Hdf5Reader h5(dir() + "provenance/output.h5");
+  EXPECT_EQ(h5.text_attribute("/", "granscale_version"), version);
+  EXPECT_EQ(h5.text_attribute("/", "granscale_commit"), commit);
+  EXPECT_EQ(h5.text_attribute("/", "granscale_build_type"), build_type);
+  EXPECT_EQ(h5.text_attribute("/", "granscale_command_line"), command);
+  EXPECT_EQ(h5.text_attribute("/", "granscale_date").size(), 20u);
+
+  std::ifstream in(dir() + "provenance/parameters.prm");
+  std::string first, second;
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_EQ(second.rfind("# granscale " + version + " (commit " + commit + ", " + build_type + " build), run ", 0), 0u)
+    << second;
+  EXPECT_NE(second.find(command), std::string::npos) << second;
 }
