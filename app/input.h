@@ -10,6 +10,11 @@
 #include <string>
 #include <vector>
 
+namespace granscale::scenes
+{
+  struct WalledSceneSettings;
+}
+
 namespace granscale::app
 {
   /// A user error in an input file: reported as one line, exit code 2.
@@ -24,6 +29,14 @@ namespace granscale::app
 
   /// Print every parameter of `scene` with default, pattern and description.
   void print_scene_parameters(const std::string &scene, std::ostream &out);
+
+  /// The scene file (`granscale run` input) of a 2D vibrated bed or inclined channel with these
+  /// settings, every value written so that it reads back as the same double; gravity as the
+  /// acceleration and the inclination that the scene's parser turns into the settings' components.
+  /// The paired studies write one per replica.  std::invalid_argument for a wall the scene files
+  /// cannot express.
+  std::string walled_scene_file(const scenes::WalledSceneSettings &s, double acceleration,
+                                double inclination_degrees, const std::string &output_dir);
 
   /// Read `file`, run the scene it describes, write into `output_dir`
   /// (the file's `Output directory` entry if empty).  Returns the output directory.

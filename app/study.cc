@@ -153,6 +153,7 @@ namespace granscale::app
       std::string kind, file, dir;
       bool channel = false;
       coupling::ProfilePairing pairing;
+      double acceleration = 0, inclination = 0; ///< Physics/Acceleration and Inclination (degrees)
       int replicas = 1;
       scenes::WalledSceneSettings particles;
       std::vector<ClosureRun> closures;
@@ -178,6 +179,8 @@ namespace granscale::app
       const double height = check.positive(prm, "Physics/", "Height");
       const double g = check.positive(prm, "Physics/", "Acceleration");
       const double inclination = prm.get_double("Inclination");
+      st.acceleration = g;
+      st.inclination = inclination;
       if (st.channel)
         parse_channel_walls(prm, file, "Physics/", c);
       else
@@ -1146,6 +1149,9 @@ namespace granscale::app
             s.quiet = true;
             const std::string dir = st.dir + "/particles/replica_" + three_digits(k);
             make_directories(dir);
+            // the replica's own scene file: `granscale run DIR/parameters.prm` repeats it alone
+            write_file_atomically(dir + "/parameters.prm",
+                                  walled_scene_file(s, st.acceleration, st.inclination, dir));
             JsonObject j;
             const double wall = seconds([&] { j = scenes::run_walled_scene(s, dir); });
             std::cout << "study " << st.kind << ": particle replica " << k + 1 << "/" << st.replicas << " (rank "

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <regex>
 
 namespace
@@ -45,6 +46,49 @@ namespace
     text = std::regex_replace(text, std::regex("set Transient = [0-9.e]+"), "set Transient = " + transient);
     text = std::regex_replace(text, std::regex("set Replicas = [0-9]+"), "set Replicas = " + std::to_string(replicas));
     return write_prm(name, text);
+  }
+
+  /// Every leaf of a summary as "path = value", but timings and provenance.
+  void leaves(const boost::property_tree::ptree &t, const std::string &path, std::map<std::string, std::string> &out)
+  {
+    for (const auto &[key, child] : t)
+      {
+        const std::string p = path.empty() ? key : path + "." + key;
+        if (key == "provenance" || key == "wall_seconds" || key.find("per_second") != std::string::npos)
+          continue;
+        if (child.empty())
+          out[p] = child.data();
+        else
+          leaves(child, p, out);
+      }
+  }
+
+  /// A study's replica k, run again alone from its own parameters.prm (`granscale run`), gives the
+  /// same summary (but timings and provenance) and the same coarse-grained fields and profiles.
+  void expect_replica_repeats(const std::string &study, int k)
+  {
+    const std::string replica = study + "/particles/replica_00" + std::to_string(k);
+    const auto r = run("run " + dir() + replica + "/parameters.prm --output " + dir() + study + "_rerun");
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    std::map<std::string, std::string> a, b;
+    leaves(summary(replica), "", a);
+    leaves(summary(study + "_rerun"), "", b);
+    EXPECT_GT(a.size(), 30u); // the bed's summary holds 42 such figures
+    EXPECT_EQ(a, b);
+    const granscale::Hdf5Reader first(dir() + replica + "/output.h5"), again(dir() + study + "_rerun/output.h5");
+    for (const char *dataset : {"/coarse_grained/w0/density", "/coarse_grained/w0/temperature",
+                                "/coarse_grained/w0/kinetic_stress", "/profiles/sonine_a2"})
+      {
+        const auto x = first.read(dataset), y = again.read(dataset);
+        ASSERT_EQ(x.size(), y.size()) << dataset;
+        for (std::size_t i = 0; i < x.size(); ++i)
+          {
+            if (!(std::isnan(x[i]) && std::isnan(y[i])))
+              {
+                ASSERT_EQ(x[i], y[i]) << dataset << " at " << i;
+              }
+          }
+      }
   }
 
   /// An elastic gas of 150 disks (7.5 per unit width on a width of 20) in a box of height 30 under
@@ -268,7 +312,8 @@ TEST_F(Study, MeasuredFloorFluxIsFedToTheContinuum)
   EXPECT_NE(html.str().find("Verdicts"), std::string::npos);
   // and says where its data come from: the commit in summary.json's provenance
   EXPECT_NE(html.str().find("(commit <code>" + s.get<std::string>("provenance.commit") + "</code>"), std::string::npos);
-  EXPECT_TRUE(std::ifstream(dir() + "index.html").good());
+  EXPECT_TRUE(std::ifstream(dir() + "index.html").good());  // each replica keeps its own scene file, from which it runs again alone
+  expect_replica_repeats("bed", 1);
 }
 
 TEST_F(Study, StochasticFloorMiniatureRuns)
@@ -299,6 +344,7 @@ TEST_F(Study, ChannelMiniatureRunsAndBalancesTheWallShear)
       EXPECT_NEAR(m.get<double>("walls.wall_shear_traction"), 10 * 0.1 * std::sin(20 * M_PI / 180), 1e-8);
     }
   EXPECT_TRUE(std::ifstream(dir() + "ch/report.html").good());
+  expect_replica_repeats("ch", 0);
 }
 
 // The seed's flat-walled channel, paired (studies/inclined_channel_flat.prm made small): the
