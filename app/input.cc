@@ -6,6 +6,7 @@
 #include "app/parameter_sections.h"
 
 #include "common/files.h"
+#include "common/kinetic_theory.h"
 #include "common/provenance.h"
 #include "scenes/homogeneous_scene.h"
 #include "particles/initial_state.h"
@@ -572,6 +573,42 @@ namespace granscale::app
         }
     }
 
+    /// A run that would take more events than any machine can do (more than 1e12: days at the
+    /// engine's 1e6-1e7 events per second) is refused before it starts, with the estimate, instead of
+    /// seeming to hang: Enskog collisions at the hottest temperature the gas is given, the bath's
+    /// kicks, and the melting's collisions and the kicks during it (at the bath's temperature once it
+    /// has acted for a damping time).
+    void check_event_budget(const Checker &check, const scenes::HomogeneousSceneSettings &s)
+    {
+      constexpr double budget = 1e12;
+      const double volume = s.n * particles::particle_volume(s.dimension, s.diameter) / s.packing_fraction;
+      const double n = s.n / volume;
+      const auto omega = [&](double T) {
+        return kinetic_theory::collision_frequency(s.dimension, n, s.packing_fraction, T, s.diameter);
+      };
+      const bool driven = s.scene == scenes::HomogeneousScene::driven;
+      const double hottest = driven ? std::max(s.initial_temperature, s.bath_temperature) : s.initial_temperature;
+      const double kick = driven ? scenes::kick_interval(s) : 0.0;
+      const double collisions = 0.5 * s.n * omega(hottest) * s.end_time;
+      const double kicks = driven ? s.n * s.end_time / kick : 0.0;
+      if (!(collisions + kicks <= budget))
+        check.fail("Run/End time", "= " + format(s.end_time) + " asks for about " + format(collisions + kicks) +
+                                     " events (" + format(collisions) + " collisions at T = " + format(hottest) +
+                                     (driven ? ", " + format(kicks) + " bath kicks every " + format(kick) : "") +
+                                     "); at most 1e12 can be simulated");
+      if (s.melting_collisions > 0 && s.n > 1)
+        {
+          // the bath heats (or cools) the melting gas to T_b within a damping time
+          const double melting_time = s.melting_collisions / omega(hottest) + (driven ? s.damping_time : 0.0);
+          const double events = 0.5 * s.n * s.melting_collisions + (driven ? s.n * melting_time / kick : 0.0);
+          if (!(events <= budget && std::isfinite(melting_time)))
+            check.fail("Particles/Melting collisions per particle",
+                       "= " + format(s.melting_collisions) + ": melting this gas takes about " + format(events) +
+                         " events (its mean free time at T = " + format(hottest) + " is " + format(1.0 / omega(hottest)) +
+                         "); at most 1e12 can be simulated: set it to 0 for a gas that collides this rarely");
+        }
+    }
+
     scenes::HomogeneousSceneSettings parse_homogeneous(ParameterHandler &prm, const std::string &file)
     {
       Checker check{file};
@@ -640,6 +677,7 @@ namespace granscale::app
                "fraction)";
           check.fail("Particles/Number of particles", o.str());
         }
+      check_event_budget(check, s);
       return s;
     }
 

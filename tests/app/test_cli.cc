@@ -106,6 +106,17 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
      "needs about"},
     {"huge_diameter", replace(good, "set Restitution = 0.9", "set Restitution = 0.9\n  set Diameter = 1e300"),
      "Particles/Diameter"},
+    // runs that would take more events than can be simulated (they seemed to hang): a melting that
+    // waits for collisions that never come, collisions or bath kicks at an absurd rate
+    {"no_collisions_to_melt", replace(good, "set Packing fraction = 0.1", "set Packing fraction = 1e-300"),
+     "Particles/Melting collisions per particle"},
+    {"diameter_of_galaxies", replace(good, "set Restitution = 0.9", "set Restitution = 0.9\n  set Diameter = 1e150"),
+     "Particles/Melting collisions per particle"},
+    {"scorching_start", replace(good, "set Restitution = 0.9", "set Restitution = 0.9\n  set Initial temperature = 1e300"),
+     "Run/End time"},
+    {"scorching_bath", replace(good, "set Damping time = 5", "set Damping time = 5\n  set Temperature = 1e300"),
+     "Run/End time"},
+    {"instant_damping", replace(good, "set Damping time = 5", "set Damping time = 1e-300"), "Run/End time"},
     // an entry set twice: deal.II would keep the later value silently
     {"set_twice", replace(good, "set Restitution = 0.9", "set Restitution = 0.9\n  set Restitution = 0.8"),
      "Particles/Restitution' is set on lines"},
