@@ -269,6 +269,42 @@ namespace granscale::app
         check.fail("Coarse graining/Grid cell size", "needs dimension 2 or 3 (a 1D scene has its slabs)");
     }
 
+    /// The walled scenes' counterpart of check_event_budget: Enskog collisions at the mean density
+    /// and the hottest temperature the walls can give (a thermal wall's T_w, a vibrating floor's
+    /// (A w)^2, the initial temperature) over the run; more than 1e12 events is refused up front.
+    void check_walled_event_budget(const Checker &check, const scenes::WalledSceneSettings &s)
+    {
+      using particles::Wall;
+      double hottest = s.initial_temperature;
+      const char *entry = "Particles/Initial temperature";
+      for (const Wall *w : {&s.bottom, &s.top})
+        {
+          const bool floor = w == &s.bottom;
+          if (w->kind == Wall::Kind::thermal && w->temperature > hottest)
+            {
+              hottest = w->temperature;
+              entry = floor ? "Floor/Temperature" : "Lid/Temperature";
+            }
+          const bool moving = w->kind == Wall::Kind::vibrating || w->kind == Wall::Kind::sinusoidal ||
+                              w->kind == Wall::Kind::vibrating_limit;
+          const double v = w->amplitude * w->frequency;
+          if (moving && v * v > hottest)
+            {
+              hottest = v * v;
+              entry = "Floor/Amplitude";
+            }
+        }
+      const double cross = s.dimension > 1 ? std::pow(s.width, s.dimension - 1) : 1.0;
+      const double n = s.n / (cross * (s.height - s.diameter));
+      const double nu = std::min(n * particles::particle_volume(s.dimension, s.diameter), 0.5);
+      const double collisions =
+        0.5 * s.n * kinetic_theory::collision_frequency(s.dimension, n, nu, hottest, s.diameter) * s.end_time;
+      if (!(collisions <= 1e12))
+        check.fail(entry, "gives the gas a temperature scale of " + format(hottest) + ": about " + format(collisions) +
+                            " collisions up to Run/End time = " + format(s.end_time) +
+                            "; at most 1e12 can be simulated");
+    }
+
     void parse_walled_run(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
     {
       prm.enter_subsection("Run");
@@ -316,6 +352,7 @@ namespace granscale::app
             check.fail("Statistics/Correlation radius max", "= " + format(s.correlation.r_max) +
                                                               " exceeds a third of the periodic width " + format(s.width));
         }
+      check_walled_event_budget(check, s);
     }
 
     void declare_channel(ParameterHandler &prm)

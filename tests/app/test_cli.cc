@@ -175,6 +175,16 @@ subsection Run
 end
 )";
   expect_refused("bed_bad.prm", bed, "Floor/Frequency");
+  // a floor that would shake the gas to 1e16 collisions: refused up front, not run for years
+  expect_refused("bed_shaken.prm",
+                 replace(replace(bed, "set Frequency = 0", "set Frequency = 10\n  set Amplitude = 1e12"), "stochastic",
+                         "vibrating"),
+                 "Floor/Amplitude");
+  // a lid at 1e300 likewise
+  expect_refused("bed_scorching_lid.prm",
+                 replace(bed, "set Frequency = 0", "set Frequency = 10\nend\nsubsection Lid\n  set Kind = thermal\n"
+                                                   "  set Temperature = 1e300"),
+                 "Lid/Temperature");
   ASSERT_EQ(run("run " + write_prm("bed.prm", replace(bed, "set Frequency = 0", "set Frequency = 10")) +
                 " --output " + dir() + "bed")
               .exit_code,
