@@ -6,6 +6,7 @@
 #include "app/parameter_sections.h"
 
 #include "common/files.h"
+#include "common/json.h"
 #include "common/kinetic_theory.h"
 #include "common/provenance.h"
 #include "scenes/homogeneous_scene.h"
@@ -20,7 +21,6 @@
 #include <boost/property_tree/ptree.hpp>
 
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -891,12 +891,7 @@ namespace granscale::app
   namespace
   {
     /// A number in its shortest form that reads back as the same double.
-    std::string exact(double x)
-    {
-      char text[64];
-      const auto end = std::to_chars(text, text + sizeof text, x).ptr;
-      return std::string(text, end);
-    }
+    std::string exact(double x) { return shortest_text(x); }
 
     std::string exact_list(const std::vector<double> &values)
     {

@@ -1,8 +1,7 @@
 #include "common/json.h"
 
-#include "common/provenance.h"
-
 #include "common/files.h"
+#include "common/provenance.h"
 
 #include <charconv>
 #include <cmath>
@@ -11,17 +10,17 @@
 
 namespace granscale
 {
+  std::string shortest_text(double x)
+  {
+    char buffer[32];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
+    return std::string(buffer, end);
+  }
+
   namespace
   {
-    /// The shortest text that reads back as exactly x (0.05, not 0.050000000000000003).
-    std::string format_number(double x)
-    {
-      if (!std::isfinite(x))
-        return "null";
-      char buffer[32];
-      const auto end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
-      return std::string(buffer, end);
-    }
+    /// A JSON number: null where it is not finite (JSON has no NaN).
+    std::string format_number(double x) { return std::isfinite(x) ? shortest_text(x) : "null"; }
     std::string quoted(const std::string &s)
     {
       std::string out = "\"";

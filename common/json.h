@@ -11,6 +11,10 @@
 
 namespace granscale
 {
+  /// The shortest text that reads back as exactly x (0.05, not 0.050000000000000003), as summary.json
+  /// and the scene files granscale writes hold numbers.
+  std::string shortest_text(double x);
+
   class JsonObject
   {
   public:
