@@ -1323,11 +1323,19 @@ TEST_F(Study, EveryOutputCarriesItsProvenance)
     << v.stdout_text;
   const std::string version = m[1], commit = m[2], build_type = m[3];
   EXPECT_EQ(version, GRANSCALE_VERSION);
-  const std::string head = shell("git -C " + std::string(GRANSCALE_SOURCE_DIR) + " rev-parse HEAD");
+  // the commit is one of this checkout's: HEAD, or an ancestor of it when the binary was built before
+  // the last commits (a build of a modified tree that was then committed names its parent, "-modified")
+  const std::string git = "git -C " + std::string(GRANSCALE_SOURCE_DIR);
+  const std::string head = shell(git + " rev-parse HEAD");
   if (head.empty())
     EXPECT_EQ(commit, "unknown");
   else
-    EXPECT_TRUE(commit == head || commit == head + "-modified") << commit << " against the checkout's " << head;
+    {
+      const std::string built = commit.substr(0, commit.find("-modified"));
+      EXPECT_EQ(built.size(), 40u) << commit;
+      EXPECT_TRUE(built == head || shell(git + " merge-base --is-ancestor " + built + " HEAD && echo yes") == "yes")
+        << commit << " is not in the history of the checkout's " << head;
+    }
 
   const std::string prm = write_prm("provenance.prm", R"(set Scene = homogeneous_cooling
 set Dimension = 2
