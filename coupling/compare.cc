@@ -356,4 +356,9 @@ namespace granscale::coupling
         }
     return count ? std::sqrt(sum / count) : nan;
   }
+
+  const char *verdict(const Discrepancy &d, double failing_fraction)
+  {
+    return d.compared == 0 ? "not compared" : d.failing_fraction <= failing_fraction ? "agrees" : "fails";
+  }
 } // namespace granscale::coupling

@@ -129,6 +129,10 @@ namespace granscale::coupling
   ProfileMinimum profile_minimum(const std::vector<double> &y, const std::vector<double> &f,
                                  const std::vector<double> &error = {}, const std::vector<bool> &use = {});
 
+  /// The verdict of a profile comparison: "not compared", "agrees" (at most `failing_fraction`
+  /// of its points beyond the threshold) or "fails".
+  const char *verdict(const Discrepancy &d, double failing_fraction);
+
   /// Relative root-mean-square difference of two profiles over the points where `use` holds.
   double rms_relative_difference(const std::vector<double> &a, const std::vector<double> &reference,
                                  const std::vector<bool> &use = {});

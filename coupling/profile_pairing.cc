@@ -193,11 +193,6 @@ namespace granscale::coupling
     return sol;
   }
 
-  const char *verdict(const Discrepancy &d, double failing_fraction)
-  {
-    return d.compared == 0 ? "not compared" : d.failing_fraction <= failing_fraction ? "agrees" : "fails";
-  }
-
   LocalTestFigures local_test_figures(const std::vector<std::vector<double>> &particle,
                                       const std::vector<std::vector<double>> &model, const std::vector<bool> &use,
                                       double threshold)

@@ -108,10 +108,6 @@ namespace granscale::coupling
                        const ProfilePairing &pairing, const std::vector<double> &y, const std::vector<double> &density,
                        const std::vector<bool> &inside, double width);
 
-  /// The verdict of a profile comparison: "not compared", "agrees" (at most `failing_fraction`
-  /// of its points beyond the threshold) or "fails".
-  const char *verdict(const Discrepancy &d, double failing_fraction);
-
   /// A local test over a set of points: the least-squares factor particles / closure and whether it
   /// agrees with 1 within `threshold` of its errors (Student's, for the replicas' scatter).
   struct LocalTestFigures
