@@ -74,3 +74,9 @@ target_compile_definitions(test_study PRIVATE GRANSCALE_BINARY="$<TARGET_FILE:gr
   GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANSCALE_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_study granscale)
 gtest_discover_tests(test_study DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# 2D/3D Navier-Stokes on p4est and PETSc (the test's own main starts MPI and PETSc).
+add_executable(test_navier_stokes continuum/test_navier_stokes.cc)
+target_link_libraries(test_navier_stokes granscale_continuum GTest::gtest)
+deal_ii_setup_target(test_navier_stokes)
+gtest_discover_tests(test_navier_stokes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

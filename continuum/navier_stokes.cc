@@ -1,0 +1,628 @@
+// Granular Navier-Stokes in 2D and 3D on p4est and PETSc; see navier_stokes.h.
+#include "continuum/navier_stokes.h"
+
+#include "continuum/dual.h"
+#include "continuum/quiet_stderr.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+#include <deal.II/sundials/ida.h>
+
+#include <petscksp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace granscale::continuum
+{
+  namespace
+  {
+    /// Index of field c's value, its gradient's j-th entry and its time derivative among the
+    /// (dim + 2)^2 local variables of a quadrature point.
+    template <int dim>
+    constexpr int value_var(int c)
+    {
+      return c * (dim + 2);
+    }
+    template <int dim>
+    constexpr int grad_var(int c, int j)
+    {
+      return c * (dim + 2) + 1 + j;
+    }
+    template <int dim>
+    constexpr int rate_var(int c)
+    {
+      return c * (dim + 2) + dim + 1;
+    }
+
+    /// The weak form at a point: residual of field c = F[c] phi + G[c] . grad phi.
+    template <int dim, typename S>
+    struct PointTerms
+    {
+      std::array<S, dim + 2> F;
+      std::array<std::array<S, dim>, dim + 2> G;
+      S dissipation; ///< (d/2) n T zeta
+    };
+
+    /// Fields: 0 = ln n, 1..dim = u, dim + 1 = ln T.  Conservation form:
+    ///   mass:     d_t n + div(n u) = 0
+    ///   momentum: d_t (n u) + div(n u u + P) = 0,  P = p I - eta (grad u + grad u^T - (2/d) div u I) - lambda div u I
+    ///   energy:   d_t E + div((E I + P) u + q) + (d/2) n T zeta = 0,  E = n |u|^2/2 + (d/2) n T,
+    ///             q = -kappa grad T - mu grad n.
+    template <int dim, typename S>
+    PointTerms<dim, S> point_terms(const ClosureSettings &cs, const std::array<S, (dim + 2) * (dim + 2)> &w)
+    {
+      using std::exp;
+      const S n = exp(w[value_var<dim>(0)]), T = exp(w[value_var<dim>(dim + 1)]);
+      const S n_t = n * w[rate_var<dim>(0)], T_t = T * w[rate_var<dim>(dim + 1)];
+      std::array<S, dim> u, u_t, grad_n, grad_T;
+      std::array<std::array<S, dim>, dim> grad_u; // grad_u[i][j] = d_j u_i
+      S div_u(0.0), u2(0.0);
+      for (int i = 0; i < dim; ++i)
+        {
+          u[i] = w[value_var<dim>(1 + i)];
+          u_t[i] = w[rate_var<dim>(1 + i)];
+          grad_n[i] = n * w[grad_var<dim>(0, i)];
+          grad_T[i] = T * w[grad_var<dim>(dim + 1, i)];
+          for (int j = 0; j < dim; ++j)
+            grad_u[i][j] = w[grad_var<dim>(1 + i, j)];
+          div_u += grad_u[i][i];
+          u2 += u[i] * u[i];
+        }
+      const Transport<S> t = transport(cs, n, T);
+      const double d = dim;
+      std::array<std::array<S, dim>, dim> P;
+      for (int i = 0; i < dim; ++i)
+        for (int j = 0; j < dim; ++j)
+          {
+            P[i][j] = -t.viscosity * (grad_u[i][j] + grad_u[j][i]);
+            if (i == j)
+              P[i][j] += t.pressure + (2.0 / d * t.viscosity - t.bulk_viscosity) * div_u;
+          }
+      PointTerms<dim, S> r;
+      r.dissipation = 0.5 * d * n * T * t.cooling_rate;
+      r.F[0] = n_t;
+      const S E = n * (0.5 * u2 + 0.5 * d * T);
+      S E_t = n_t * (0.5 * u2 + 0.5 * d * T) + 0.5 * d * n * T_t;
+      for (int i = 0; i < dim; ++i)
+        {
+          E_t += n * u[i] * u_t[i];
+          r.F[1 + i] = n_t * u[i] + n * u_t[i];
+          r.G[0][i] = -n * u[i];
+          for (int j = 0; j < dim; ++j)
+            r.G[1 + i][j] = -(n * u[i] * u[j] + P[i][j]);
+        }
+      r.F[dim + 1] = E_t + r.dissipation;
+      for (int j = 0; j < dim; ++j)
+        {
+          S flux = E * u[j] - t.conductivity * grad_T[j] - t.mu * grad_n[j];
+          for (int i = 0; i < dim; ++i)
+            flux += P[j][i] * u[i];
+          r.G[dim + 1][j] = -flux;
+        }
+      return r;
+    }
+
+    template <int dim>
+    class InitialFields : public dealii::Function<dim>
+    {
+    public:
+      explicit InitialFields(const std::function<FlowState(const std::array<double, 3> &)> &f)
+        : dealii::Function<dim>(dim + 2), f_(f)
+      {}
+      double value(const dealii::Point<dim> &p, const unsigned int c) const override
+      {
+        std::array<double, 3> x{};
+        for (int i = 0; i < dim; ++i)
+          x[i] = p[i];
+        const FlowState s = f_(x);
+        if (c == 0)
+          return std::log(s.n);
+        if (c == dim + 1)
+          return std::log(s.T);
+        return s.u[c - 1];
+      }
+
+    private:
+      std::function<FlowState(const std::array<double, 3> &)> f_;
+    };
+
+    /// LU of the Jacobian by MUMPS through PETSc, factorised once per IDA Jacobian set-up and used
+    /// for every Newton step until the next (deal.II 9.4's SparseDirectMUMPS factorises per solve).
+    class DirectSolver
+    {
+    public:
+      explicit DirectSolver(MPI_Comm comm)
+      {
+        KSPCreate(comm, &ksp_);
+        KSPSetType(ksp_, KSPPREONLY);
+        PC pc;
+        KSPGetPC(ksp_, &pc);
+        PCSetType(pc, PCLU);
+        PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+      }
+      ~DirectSolver() { KSPDestroy(&ksp_); }
+      DirectSolver(const DirectSolver &) = delete;
+      DirectSolver &operator=(const DirectSolver &) = delete;
+
+      bool factorise(const dealii::PETScWrappers::MPI::SparseMatrix &a)
+      {
+        KSPSetOperators(ksp_, a, a);
+        return KSPSetUp(ksp_) == 0;
+      }
+      bool solve(const dealii::PETScWrappers::MPI::Vector &b, dealii::PETScWrappers::MPI::Vector &x)
+      {
+        return KSPSolve(ksp_, b, x) == 0;
+      }
+
+    private:
+      KSP ksp_;
+    };
+
+    template <int dim>
+    class Problem
+    {
+    public:
+      static constexpr int components = dim + 2;
+      static constexpr int n_vars = components * components;
+      using D = Dual<n_vars>;
+      using Vector = dealii::PETScWrappers::MPI::Vector;
+
+      Problem(const NavierStokesSettings &s, MPI_Comm comm)
+        : settings(s)
+        , comm(comm)
+        , triangulation(comm)
+        , fe(dealii::FE_Q<dim>(s.degree), components)
+        , dof_handler(triangulation)
+        , quadrature(s.degree + 2)
+      {
+        std::vector<unsigned int> reps(dim);
+        dealii::Point<dim> corner;
+        for (int i = 0; i < dim; ++i)
+          {
+            reps[i] = s.cells[i];
+            corner[i] = s.box[i];
+          }
+        dealii::GridGenerator::subdivided_hyper_rectangle(triangulation, reps, dealii::Point<dim>(), corner, true);
+        std::vector<dealii::GridTools::PeriodicFacePair<typename dealii::parallel::distributed::Triangulation<dim>::cell_iterator>>
+          pairs;
+        for (int i = 0; i < dim; ++i)
+          dealii::GridTools::collect_periodic_faces(triangulation, 2 * i, 2 * i + 1, i, pairs);
+        triangulation.add_periodicity(pairs);
+        dof_handler.distribute_dofs(fe);
+        owned = dof_handler.locally_owned_dofs();
+        dealii::DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+        constraints.reinit(relevant);
+        for (int i = 0; i < dim; ++i)
+          dealii::DoFTools::make_periodicity_constraints(dof_handler, 2 * i, 2 * i + 1, i, constraints);
+        constraints.close();
+        dealii::DynamicSparsityPattern dsp(relevant);
+        dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
+        dealii::SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+        jacobian.reinit(owned, owned, dsp, comm);
+        ghosted_y.reinit(owned, relevant, comm);
+        ghosted_y_dot.reinit(owned, relevant, comm);
+        scratch.reinit(owned, comm);
+      }
+
+      void initial_values(Vector &y) const
+      {
+        y.reinit(owned, comm);
+        dealii::VectorTools::interpolate(dof_handler, InitialFields<dim>(settings.initial_state), y);
+        constraints.distribute(y);
+      }
+
+      /// F(t, y, y') of IDA (constrained rows zero); with `alpha`, also dF/dy + alpha dF/dy'.
+      /// False where a field is not finite or n leaves the closure's range (IDA then cuts the step).
+      bool assemble(const Vector &y, const Vector &y_dot, Vector &res, const double *alpha)
+      {
+        scratch = y;
+        constraints.distribute(scratch);
+        ghosted_y = scratch;
+        scratch = y_dot;
+        constraints.distribute(scratch);
+        ghosted_y_dot = scratch;
+        res = 0;
+        if (alpha)
+          jacobian = 0;
+        const unsigned int nd = fe.n_dofs_per_cell(), nq = quadrature.size();
+        dealii::FEValues<dim> fv(fe, quadrature,
+                                 dealii::update_values | dealii::update_gradients | dealii::update_JxW_values);
+        std::vector<dealii::Vector<double>> val(nq, dealii::Vector<double>(components)),
+          rate(nq, dealii::Vector<double>(components));
+        std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
+        std::vector<dealii::types::global_dof_index> local(nd);
+        dealii::Vector<double> cell_r(nd);
+        dealii::FullMatrix<double> cell_j(nd, nd);
+        std::vector<int> comp(nd);
+        for (unsigned int i = 0; i < nd; ++i)
+          comp[i] = fe.system_to_component_index(i).first;
+        const double max_nu = maximum_solid_fraction(settings.closure);
+        const double v_particle = particle_volume(dim, settings.closure.diameter);
+        bool ok = true;
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          {
+            if (!cell->is_locally_owned())
+              continue;
+            fv.reinit(cell);
+            cell->get_dof_indices(local);
+            fv.get_function_values(ghosted_y, val);
+            fv.get_function_values(ghosted_y_dot, rate);
+            fv.get_function_gradients(ghosted_y, grad);
+            cell_r = 0;
+            if (alpha)
+              cell_j = 0;
+            for (unsigned int q = 0; q < nq && ok; ++q)
+              {
+                if (!(std::exp(val[q][0]) * v_particle < max_nu) || !std::isfinite(val[q][dim + 1]))
+                  {
+                    ok = false;
+                    break;
+                  }
+                const double jxw = fv.JxW(q);
+                if (!alpha)
+                  {
+                    std::array<double, n_vars> w{};
+                    for (int c = 0; c < components; ++c)
+                      {
+                        w[value_var<dim>(c)] = val[q][c];
+                        for (int j = 0; j < dim; ++j)
+                          w[grad_var<dim>(c, j)] = grad[q][c][j];
+                        w[rate_var<dim>(c)] = rate[q][c];
+                      }
+                    const PointTerms<dim, double> f = point_terms<dim>(settings.closure, w);
+                    for (unsigned int i = 0; i < nd; ++i)
+                      {
+                        const int ci = comp[i];
+                        double r = f.F[ci] * fv.shape_value(i, q);
+                        const auto dphi = fv.shape_grad(i, q);
+                        for (int j = 0; j < dim; ++j)
+                          r += f.G[ci][j] * dphi[j];
+                        cell_r(i) += r * jxw;
+                      }
+                    continue;
+                  }
+                std::array<D, n_vars> w;
+                for (int k = 0; k < n_vars; ++k)
+                  w[k] = D::variable(0.0, k);
+                for (int c = 0; c < components; ++c)
+                  {
+                    w[value_var<dim>(c)].v = val[q][c];
+                    for (int j = 0; j < dim; ++j)
+                      w[grad_var<dim>(c, j)].v = grad[q][c][j];
+                    w[rate_var<dim>(c)].v = rate[q][c];
+                  }
+                const PointTerms<dim, D> f = point_terms<dim>(settings.closure, w);
+                for (unsigned int i = 0; i < nd; ++i)
+                  {
+                    const int ci = comp[i];
+                    const double phi_i = fv.shape_value(i, q);
+                    const auto dphi_i = fv.shape_grad(i, q);
+                    double r = f.F[ci].v * phi_i;
+                    for (int l = 0; l < dim; ++l)
+                      r += f.G[ci][l].v * dphi_i[l];
+                    cell_r(i) += r * jxw;
+                    for (unsigned int j = 0; j < nd; ++j)
+                      {
+                        const int cj = comp[j];
+                        const double phi_j = fv.shape_value(j, q);
+                        const auto dphi_j = fv.shape_grad(j, q);
+                        auto derivative = [&](const D &x) {
+                          double s = x.d[value_var<dim>(cj)] * phi_j + *alpha * x.d[rate_var<dim>(cj)] * phi_j;
+                          for (int k = 0; k < dim; ++k)
+                            s += x.d[grad_var<dim>(cj, k)] * dphi_j[k];
+                          return s;
+                        };
+                        double v = derivative(f.F[ci]) * phi_i;
+                        for (int l = 0; l < dim; ++l)
+                          v += derivative(f.G[ci][l]) * dphi_i[l];
+                        cell_j(i, j) += v * jxw;
+                      }
+                  }
+              }
+            if (!ok)
+              break;
+            if (alpha)
+              constraints.distribute_local_to_global(cell_j, cell_r, local, jacobian, res);
+            else
+              constraints.distribute_local_to_global(cell_r, local, res);
+          }
+        ok = dealii::Utilities::MPI::min(ok ? 1 : 0, comm) == 1;
+        res.compress(dealii::VectorOperation::add);
+        if (alpha)
+          jacobian.compress(dealii::VectorOperation::add);
+        return ok;
+      }
+
+      /// The integrals and Fourier coefficients of a state.
+      NavierStokesRecord record(double t, const Vector &y, const Vector &y_dot)
+      {
+        scratch = y;
+        constraints.distribute(scratch);
+        ghosted_y = scratch;
+        scratch = y_dot;
+        constraints.distribute(scratch);
+        ghosted_y_dot = scratch;
+        const unsigned int nq = quadrature.size();
+        dealii::FEValues<dim> fv(fe, quadrature,
+                                 dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |
+                                   dealii::update_JxW_values);
+        std::vector<dealii::Vector<double>> val(nq, dealii::Vector<double>(components)),
+          rate(nq, dealii::Vector<double>(components));
+        std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
+        const std::size_t nk = settings.wavevectors.size();
+        // sums: mass, momentum (3), energy, energy rate, dissipation, n T, then 10 per wavevector
+        std::vector<double> sums(8 + 10 * nk, 0.0);
+        double min_n = 1e300, max_n = 0, min_T = 1e300, max_T = 0;
+        const double d = dim;
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          {
+            if (!cell->is_locally_owned())
+              continue;
+            fv.reinit(cell);
+            fv.get_function_values(ghosted_y, val);
+            fv.get_function_values(ghosted_y_dot, rate);
+            fv.get_function_gradients(ghosted_y, grad);
+            for (unsigned int q = 0; q < nq; ++q)
+              {
+                std::array<double, n_vars> w{};
+                for (int c = 0; c < components; ++c)
+                  {
+                    w[value_var<dim>(c)] = val[q][c];
+                    for (int j = 0; j < dim; ++j)
+                      w[grad_var<dim>(c, j)] = grad[q][c][j];
+                    w[rate_var<dim>(c)] = rate[q][c];
+                  }
+                const PointTerms<dim, double> f = point_terms<dim>(settings.closure, w);
+                const double jxw = fv.JxW(q), n = std::exp(val[q][0]), T = std::exp(val[q][dim + 1]);
+                double u2 = 0;
+                for (int i = 0; i < dim; ++i)
+                  {
+                    sums[1 + i] += n * val[q][1 + i] * jxw;
+                    u2 += val[q][1 + i] * val[q][1 + i];
+                  }
+                sums[0] += n * jxw;
+                sums[4] += n * (0.5 * u2 + 0.5 * d * T) * jxw;
+                sums[5] += (f.F[dim + 1] - f.dissipation) * jxw;
+                sums[6] += f.dissipation * jxw;
+                sums[7] += n * T * jxw;
+                min_n = std::min(min_n, n);
+                max_n = std::max(max_n, n);
+                min_T = std::min(min_T, T);
+                max_T = std::max(max_T, T);
+                const auto &x = fv.quadrature_point(q);
+                for (std::size_t m = 0; m < nk; ++m)
+                  {
+                    double phase = 0;
+                    for (int i = 0; i < dim; ++i)
+                      phase += settings.wavevectors[m][i] * x[i];
+                    const double c = std::cos(phase) * jxw, s = -std::sin(phase) * jxw;
+                    double fields[5] = {n, 0.0, 0.0, 0.0, T};
+                    for (int i = 0; i < dim; ++i)
+                      fields[1 + i] = val[q][1 + i];
+                    for (int k = 0; k < 5; ++k)
+                      {
+                        sums[8 + 10 * m + 2 * k] += fields[k] * c;
+                        sums[8 + 10 * m + 2 * k + 1] += fields[k] * s;
+                      }
+                  }
+              }
+          }
+        dealii::Utilities::MPI::sum(sums, comm, sums);
+        NavierStokesRecord r;
+        r.time = t;
+        r.mass = sums[0];
+        for (int i = 0; i < dim; ++i)
+          r.momentum[i] = sums[1 + i];
+        r.energy = sums[4];
+        r.energy_rate = sums[5];
+        r.dissipation = sums[6];
+        r.mean_temperature = sums[7] / sums[0];
+        r.min_n = dealii::Utilities::MPI::min(min_n, comm);
+        r.max_n = dealii::Utilities::MPI::max(max_n, comm);
+        r.min_T = dealii::Utilities::MPI::min(min_T, comm);
+        r.max_T = dealii::Utilities::MPI::max(max_T, comm);
+        double volume = 1;
+        for (int i = 0; i < dim; ++i)
+          volume *= settings.box[i];
+        r.modes.resize(nk);
+        for (std::size_t m = 0; m < nk; ++m)
+          for (int k = 0; k < 5; ++k)
+            r.modes[m][k] = {sums[8 + 10 * m + 2 * k] / volume, sums[8 + 10 * m + 2 * k + 1] / volume};
+        return r;
+      }
+
+      /// One VTU file per output (with its parallel record) and the PVD series.
+      void write_vtu(double t, const Vector &y, unsigned int index)
+      {
+        scratch = y;
+        constraints.distribute(scratch);
+        // nodal values of n and T (the interpolant of exp of the nodal ln n, ln T)
+        std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
+        Vector fields(owned, comm);
+        fields = scratch;
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          {
+            if (!cell->is_locally_owned())
+              continue;
+            cell->get_dof_indices(local);
+            for (unsigned int i = 0; i < local.size(); ++i)
+              {
+                const int c = fe.system_to_component_index(i).first;
+                if ((c == 0 || c == dim + 1) && owned.is_element(local[i]))
+                  fields(local[i]) = std::exp(scratch(local[i]));
+              }
+          }
+        fields.compress(dealii::VectorOperation::insert);
+        ghosted_y = fields;
+        dealii::DataOut<dim> out;
+        out.attach_dof_handler(dof_handler);
+        std::vector<std::string> names(components, "velocity");
+        names[0] = "number_density";
+        names[dim + 1] = "temperature";
+        std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation> kinds(
+          components, dealii::DataComponentInterpretation::component_is_part_of_vector);
+        kinds[0] = kinds[dim + 1] = dealii::DataComponentInterpretation::component_is_scalar;
+        out.add_data_vector(ghosted_y, names, dealii::DataOut<dim>::type_dof_data, kinds);
+        out.build_patches(settings.degree);
+        const std::string pvtu = out.write_vtu_with_pvtu_record(settings.vtu_directory + "/", "fields", index, comm, 4);
+        series.emplace_back(t, pvtu);
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          {
+            std::ofstream pvd(settings.vtu_directory + "/fields.pvd");
+            dealii::DataOutBase::write_pvd_record(pvd, series);
+          }
+      }
+
+      const NavierStokesSettings &settings;
+      MPI_Comm comm;
+      dealii::parallel::distributed::Triangulation<dim> triangulation;
+      dealii::FESystem<dim> fe;
+      dealii::DoFHandler<dim> dof_handler;
+      dealii::QGauss<dim> quadrature;
+      dealii::IndexSet owned, relevant;
+      dealii::AffineConstraints<double> constraints;
+      dealii::PETScWrappers::MPI::SparseMatrix jacobian;
+      Vector ghosted_y, ghosted_y_dot, scratch;
+      std::vector<std::pair<double, std::string>> series;
+    };
+
+    void check_settings(const NavierStokesSettings &s)
+    {
+      auto bad = [](const std::string &m) { throw std::invalid_argument("Navier-Stokes: " + m); };
+      if (s.dimension != 2 && s.dimension != 3)
+        bad("dimension must be 2 or 3");
+      if (s.closure.dimension != s.dimension)
+        bad("the closure's dimension differs from the problem's");
+      for (int i = 0; i < s.dimension; ++i)
+        {
+          if (!(s.box[i] > 0) || !std::isfinite(s.box[i]))
+            bad("box lengths must be positive and finite");
+          if (s.cells[i] < 1)
+            bad("at least one cell per direction");
+        }
+      if (s.degree < 1 || s.degree > 4)
+        bad("element degree must be 1..4");
+      if (!(s.end_time > 0) || !(s.output_interval > 0) || !std::isfinite(s.end_time))
+        bad("end time and output interval must be positive");
+      if (!(s.relative_tolerance > 0) || !(s.absolute_tolerance > 0))
+        bad("tolerances must be positive");
+      if (!s.initial_state)
+        bad("no initial state");
+    }
+
+    template <int dim>
+    NavierStokesSolution solve(const NavierStokesSettings &s)
+    {
+      using Vector = dealii::PETScWrappers::MPI::Vector;
+      const auto start = std::chrono::steady_clock::now();
+      MPI_Comm comm = MPI_COMM_WORLD;
+      NavierStokesSolution out;
+      out.ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+      Problem<dim> problem(s, comm);
+      out.dofs = problem.dof_handler.n_dofs();
+      if (!s.vtu_directory.empty() && dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        std::filesystem::create_directories(s.vtu_directory);
+      Vector y, y_dot;
+      problem.initial_values(y);
+      y_dot.reinit(problem.owned, comm);
+
+      using Ida = dealii::SUNDIALS::IDA<Vector>;
+      Ida::AdditionalData data(0.0, s.end_time, 1e-4, s.output_interval, 1e-14, 5, 10, 0.0, s.absolute_tolerance,
+                               s.relative_tolerance, false, Ida::AdditionalData::use_y_diff,
+                               Ida::AdditionalData::none, 10);
+      Ida ida(data, comm);
+      DirectSolver lu(comm);
+      bool failed = false;
+      ida.reinit_vector = [&](Vector &v) { v.reinit(problem.owned, comm); };
+      ida.differential_components = [&]() { return dealii::complete_index_set(problem.dof_handler.n_dofs()); };
+      ida.residual = [&](const double t, const Vector &yy, const Vector &yd, Vector &r) {
+        ++out.residual_evaluations;
+        if (!failed && out.residual_evaluations > s.maximum_residual_evaluations)
+          {
+            out.message = "IDA used up its budget of " + std::to_string(s.maximum_residual_evaluations) +
+                          " residual evaluations at t = " + std::to_string(t);
+            failed = true;
+          }
+        if (failed)
+          {
+            // deal.II 9.4's IDA loop cannot be left from a callback: freeze the state (F = y') so
+            // that IDA reaches the final time at once; the failure is reported afterwards.
+            r = yd;
+            return 0;
+          }
+        return problem.assemble(yy, yd, r, nullptr) ? 0 : 1;
+      };
+      ida.setup_jacobian = [&](const double, const Vector &yy, const Vector &yd, const double alpha) {
+        ++out.jacobian_setups;
+        Vector r(problem.owned, comm);
+        if (failed)
+          {
+            // the frozen system F = y': its Jacobian is alpha I
+            problem.jacobian = 0;
+            for (const auto i : problem.owned)
+              problem.jacobian.set(i, i, alpha);
+            problem.jacobian.compress(dealii::VectorOperation::insert);
+          }
+        else if (!problem.assemble(yy, yd, r, &alpha))
+          return 1;
+        return lu.factorise(problem.jacobian) ? 0 : 1;
+      };
+      ida.solve_with_jacobian = [&](const Vector &rhs, Vector &dst, const double) {
+        if (!lu.solve(rhs, dst))
+          return 1;
+        problem.constraints.distribute(dst);
+        return 0;
+      };
+      unsigned int vtu_index = 0;
+      ida.output_step = [&](const double t, const Vector &sol, const Vector &sol_dot, const unsigned int) {
+        if (failed || (!out.records.empty() && t < out.records.back().time + 0.5 * s.output_interval))
+          return;
+        out.records.push_back(problem.record(t, sol, sol_dot));
+        if (!s.vtu_directory.empty())
+          problem.write_vtu(t, sol, vtu_index++);
+      };
+      try
+        {
+          const QuietStderr quiet;
+          ida.solve_dae(y, y_dot);
+          if (!failed)
+            out.message = "completed";
+        }
+      catch (const std::exception &e)
+        {
+          if (!failed)
+            out.message = std::string("IDA failed: ") + e.what();
+          failed = true;
+        }
+      out.completed = !failed;
+      out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return out;
+    }
+  } // namespace
+
+  NavierStokesSolution solve_navier_stokes(const NavierStokesSettings &s)
+  {
+    check_settings(s);
+    return s.dimension == 2 ? solve<2>(s) : solve<3>(s);
+  }
+} // namespace granscale::continuum

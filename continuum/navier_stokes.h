@@ -1,0 +1,85 @@
+// Granular Navier-Stokes in two (and three) dimensions: mass, momentum and
+// energy of a granular gas with the closures of continuum/closures.h, on a
+// p4est mesh (deal.II parallel::distributed::Triangulation) with PETSc
+// vectors, integrated by SUNDIALS IDA (variable-order BDF) with the exact
+// Jacobian, so that `mpirun -np K` runs one field on K ranks.
+//
+// The unknowns are ln n, u and ln T (n and T stay positive by construction);
+// the equations are tested in conservation form, so that the discrete mass,
+// momentum and energy (quadrature sums) change only by the fluxes, the
+// energy sink and the integrator's truncation.  Equations, discretisation and
+// stabilisation: docs/models.md, "Granular Navier-Stokes in 2D and 3D".
+// This version: periodic boxes.  No deal.II in this header.
+#pragma once
+
+#include "continuum/closures.h"
+
+#include <array>
+#include <complex>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granscale::continuum
+{
+  /// n, u (three entries; the first `dimension` used) and T at a point.
+  struct FlowState
+  {
+    double n = 0;
+    std::array<double, 3> u{};
+    double T = 0;
+  };
+
+  struct NavierStokesSettings
+  {
+    int dimension = 2;
+    ClosureSettings closure;                 ///< closure.dimension must equal dimension
+    std::array<double, 3> box{{40, 40, 40}}; ///< side lengths (periodic in every direction)
+    std::array<unsigned int, 3> cells{{16, 16, 16}};
+    unsigned int degree = 2; ///< FE_Q degree of every field
+    double end_time = 10;
+    double output_interval = 1;
+    double relative_tolerance = 1e-6;
+    double absolute_tolerance = 1e-8;
+    /// The integration stops with a message once IDA has asked for this many residuals.
+    unsigned long maximum_residual_evaluations = 200000;
+    /// The initial fields, as functions of the position (box corner at the origin).
+    std::function<FlowState(const std::array<double, 3> &)> initial_state;
+    /// Wavevectors whose Fourier coefficients of n, u and T are recorded at every output.
+    std::vector<std::array<double, 3>> wavevectors;
+    /// Where the VTU files and their PVD series go ("" for none).
+    std::string vtu_directory;
+  };
+
+  /// What is recorded at each output time (integrals over the box, summed over the ranks).
+  struct NavierStokesRecord
+  {
+    double time = 0;
+    double mass = 0;                  ///< integral of n
+    std::array<double, 3> momentum{}; ///< integral of n u
+    double energy = 0;                ///< integral of n |u|^2/2 + (d/2) n T
+    double energy_rate = 0;           ///< integral of dE/dt (from IDA's y')
+    double dissipation = 0;           ///< integral of (d/2) n T zeta
+    double mean_temperature = 0;      ///< integral of n T over the mass
+    double min_n = 0, max_n = 0, min_T = 0, max_T = 0; ///< over the quadrature points
+    /// Per wavevector k: (1/V) integral of f exp(-i k.x) for f = n, u_0, u_1, u_2, T.
+    std::vector<std::array<std::complex<double>, 5>> modes;
+  };
+
+  struct NavierStokesSolution
+  {
+    bool completed = false;
+    std::string message;
+    std::vector<NavierStokesRecord> records; ///< at t = 0 and every output interval
+    unsigned long residual_evaluations = 0;
+    unsigned long jacobian_setups = 0;
+    unsigned long dofs = 0;
+    unsigned int ranks = 1;
+    double wall_seconds = 0;
+  };
+
+  /// Integrate on MPI_COMM_WORLD (MPI and PETSc must be initialised, e.g. by deal.II's
+  /// MPI_InitFinalize).  Never throws for a failing integration (completed = false, the message says
+  /// why); throws std::invalid_argument for impossible settings.
+  NavierStokesSolution solve_navier_stokes(const NavierStokesSettings &s);
+} // namespace granscale::continuum
