@@ -233,7 +233,7 @@ namespace granscale::continuum
 
       /// F(t, y, y') of IDA (constrained rows zero); with `alpha`, also dF/dy + alpha dF/dy'.
       /// False where a field is not finite or n leaves the closure's range (IDA then cuts the step).
-      bool assemble(const Vector &y, const Vector &y_dot, Vector &res, const double *alpha)
+      bool assemble(double t, const Vector &y, const Vector &y_dot, Vector &res, const double *alpha)
       {
         scratch = y;
         constraints.distribute(scratch);
@@ -245,12 +245,15 @@ namespace granscale::continuum
         if (alpha)
           jacobian = 0;
         const unsigned int nd = fe.n_dofs_per_cell(), nq = quadrature.size();
+        const bool sourced = static_cast<bool>(settings.source);
         dealii::FEValues<dim> fv(fe, quadrature,
-                                 dealii::update_values | dealii::update_gradients | dealii::update_JxW_values);
+                                 dealii::update_values | dealii::update_gradients | dealii::update_JxW_values |
+                                   (sourced ? dealii::update_quadrature_points : dealii::update_default));
         std::vector<dealii::Vector<double>> val(nq, dealii::Vector<double>(components)),
           rate(nq, dealii::Vector<double>(components));
         std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
         std::vector<dealii::types::global_dof_index> local(nd);
+        std::array<double, 5> source{};
         dealii::Vector<double> cell_r(nd);
         dealii::FullMatrix<double> cell_j(nd, nd);
         std::vector<int> comp(nd);
@@ -279,6 +282,16 @@ namespace granscale::continuum
                     break;
                   }
                 const double jxw = fv.JxW(q);
+                if (sourced)
+                  {
+                    std::array<double, 3> x{};
+                    for (int i = 0; i < dim; ++i)
+                      x[i] = fv.quadrature_point(q)[i];
+                    const auto all = settings.source(x, t);
+                    for (int c = 0; c <= dim; ++c)
+                      source[c] = all[c];
+                    source[dim + 1] = all[4];
+                  }
                 if (!alpha)
                   {
                     std::array<double, n_vars> w{};
@@ -293,7 +306,7 @@ namespace granscale::continuum
                     for (unsigned int i = 0; i < nd; ++i)
                       {
                         const int ci = comp[i];
-                        double r = f.F[ci] * fv.shape_value(i, q);
+                        double r = (f.F[ci] - source[ci]) * fv.shape_value(i, q);
                         const auto dphi = fv.shape_grad(i, q);
                         for (int j = 0; j < dim; ++j)
                           r += f.G[ci][j] * dphi[j];
@@ -312,30 +325,33 @@ namespace granscale::continuum
                     w[rate_var<dim>(c)].v = rate[q][c];
                   }
                 const PointTerms<dim, D> f = point_terms<dim>(settings.closure, w);
+                // per test function i: W[v] = d(its integrand)/d(local variable v); then the entry of
+                // trial function j is W . (phi_j, grad phi_j, alpha phi_j) on the block of j's field
+                std::array<double, n_vars> W;
                 for (unsigned int i = 0; i < nd; ++i)
                   {
                     const int ci = comp[i];
                     const double phi_i = fv.shape_value(i, q);
                     const auto dphi_i = fv.shape_grad(i, q);
-                    double r = f.F[ci].v * phi_i;
+                    double r = (f.F[ci].v - source[ci]) * phi_i;
                     for (int l = 0; l < dim; ++l)
                       r += f.G[ci][l].v * dphi_i[l];
                     cell_r(i) += r * jxw;
+                    for (int v = 0; v < n_vars; ++v)
+                      {
+                        double x = f.F[ci].d[v] * phi_i;
+                        for (int l = 0; l < dim; ++l)
+                          x += f.G[ci][l].d[v] * dphi_i[l];
+                        W[v] = x * jxw;
+                      }
                     for (unsigned int j = 0; j < nd; ++j)
                       {
                         const int cj = comp[j];
-                        const double phi_j = fv.shape_value(j, q);
                         const auto dphi_j = fv.shape_grad(j, q);
-                        auto derivative = [&](const D &x) {
-                          double s = x.d[value_var<dim>(cj)] * phi_j + *alpha * x.d[rate_var<dim>(cj)] * phi_j;
-                          for (int k = 0; k < dim; ++k)
-                            s += x.d[grad_var<dim>(cj, k)] * dphi_j[k];
-                          return s;
-                        };
-                        double v = derivative(f.F[ci]) * phi_i;
-                        for (int l = 0; l < dim; ++l)
-                          v += derivative(f.G[ci][l]) * dphi_i[l];
-                        cell_j(i, j) += v * jxw;
+                        double e = (W[value_var<dim>(cj)] + *alpha * W[rate_var<dim>(cj)]) * fv.shape_value(j, q);
+                        for (int k = 0; k < dim; ++k)
+                          e += W[grad_var<dim>(cj, k)] * dphi_j[k];
+                        cell_j(i, j) += e;
                       }
                   }
               }
@@ -370,8 +386,10 @@ namespace granscale::continuum
           rate(nq, dealii::Vector<double>(components));
         std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
         const std::size_t nk = settings.wavevectors.size();
-        // sums: mass, momentum (3), energy, energy rate, dissipation, n T, then 10 per wavevector
-        std::vector<double> sums(8 + 10 * nk, 0.0);
+        // sums: mass, momentum (3), energy, energy rate, dissipation, n T, squared errors (5), then
+        // 10 per wavevector
+        const int e0 = 8, m0 = 13;
+        std::vector<double> sums(m0 + 10 * nk, 0.0);
         double min_n = 1e300, max_n = 0, min_T = 1e300, max_T = 0;
         const double d = dim;
         for (const auto &cell : dof_handler.active_cell_iterators())
@@ -410,6 +428,18 @@ namespace granscale::continuum
                 min_T = std::min(min_T, T);
                 max_T = std::max(max_T, T);
                 const auto &x = fv.quadrature_point(q);
+                if (settings.exact)
+                  {
+                    std::array<double, 3> p{};
+                    for (int i = 0; i < dim; ++i)
+                      p[i] = x[i];
+                    const FlowState e = settings.exact(p, t);
+                    double d2[5] = {n - e.n, 0, 0, 0, T - e.T};
+                    for (int i = 0; i < dim; ++i)
+                      d2[1 + i] = val[q][1 + i] - e.u[i];
+                    for (int k = 0; k < 5; ++k)
+                      sums[e0 + k] += d2[k] * d2[k] * jxw;
+                  }
                 for (std::size_t m = 0; m < nk; ++m)
                   {
                     double phase = 0;
@@ -421,8 +451,8 @@ namespace granscale::continuum
                       fields[1 + i] = val[q][1 + i];
                     for (int k = 0; k < 5; ++k)
                       {
-                        sums[8 + 10 * m + 2 * k] += fields[k] * c;
-                        sums[8 + 10 * m + 2 * k + 1] += fields[k] * s;
+                        sums[m0 + 10 * m + 2 * k] += fields[k] * c;
+                        sums[m0 + 10 * m + 2 * k + 1] += fields[k] * s;
                       }
                   }
               }
@@ -441,13 +471,15 @@ namespace granscale::continuum
         r.max_n = dealii::Utilities::MPI::max(max_n, comm);
         r.min_T = dealii::Utilities::MPI::min(min_T, comm);
         r.max_T = dealii::Utilities::MPI::max(max_T, comm);
+        for (int k = 0; k < 5; ++k)
+          r.l2_error[k] = std::sqrt(sums[e0 + k]);
         double volume = 1;
         for (int i = 0; i < dim; ++i)
           volume *= settings.box[i];
         r.modes.resize(nk);
         for (std::size_t m = 0; m < nk; ++m)
           for (int k = 0; k < 5; ++k)
-            r.modes[m][k] = {sums[8 + 10 * m + 2 * k] / volume, sums[8 + 10 * m + 2 * k + 1] / volume};
+            r.modes[m][k] = {sums[m0 + 10 * m + 2 * k] / volume, sums[m0 + 10 * m + 2 * k + 1] / volume};
         return r;
       }
 
@@ -570,9 +602,9 @@ namespace granscale::continuum
             r = yd;
             return 0;
           }
-        return problem.assemble(yy, yd, r, nullptr) ? 0 : 1;
+        return problem.assemble(t, yy, yd, r, nullptr) ? 0 : 1;
       };
-      ida.setup_jacobian = [&](const double, const Vector &yy, const Vector &yd, const double alpha) {
+      ida.setup_jacobian = [&](const double t, const Vector &yy, const Vector &yd, const double alpha) {
         ++out.jacobian_setups;
         Vector r(problem.owned, comm);
         if (failed)
@@ -583,7 +615,7 @@ namespace granscale::continuum
               problem.jacobian.set(i, i, alpha);
             problem.jacobian.compress(dealii::VectorOperation::insert);
           }
-        else if (!problem.assemble(yy, yd, r, &alpha))
+        else if (!problem.assemble(t, yy, yd, r, &alpha))
           return 1;
         return lu.factorise(problem.jacobian) ? 0 : 1;
       };

@@ -45,6 +45,11 @@ namespace granscale::continuum
     unsigned long maximum_residual_evaluations = 200000;
     /// The initial fields, as functions of the position (box corner at the origin).
     std::function<FlowState(const std::array<double, 3> &)> initial_state;
+    /// Optional volume sources (x, t) -> (mass, momentum x, y, z, energy), added to the equations'
+    /// right-hand sides (a manufactured solution's forcing; empty for none).
+    std::function<std::array<double, 5>(const std::array<double, 3> &, double)> source;
+    /// Optional exact solution (x, t): every record then carries the L2 errors of the fields.
+    std::function<FlowState(const std::array<double, 3> &, double)> exact;
     /// Wavevectors whose Fourier coefficients of n, u and T are recorded at every output.
     std::vector<std::array<double, 3>> wavevectors;
     /// Where the VTU files and their PVD series go ("" for none).
@@ -62,6 +67,8 @@ namespace granscale::continuum
     double dissipation = 0;           ///< integral of (d/2) n T zeta
     double mean_temperature = 0;      ///< integral of n T over the mass
     double min_n = 0, max_n = 0, min_T = 0, max_T = 0; ///< over the quadrature points
+    /// With an exact solution: the L2 norms of n, u_0, u_1, u_2 and T minus their exact values.
+    std::array<double, 5> l2_error{};
     /// Per wavevector k: (1/V) integral of f exp(-i k.x) for f = n, u_0, u_1, u_2, T.
     std::vector<std::array<std::complex<double>, 5>> modes;
   };

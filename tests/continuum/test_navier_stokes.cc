@@ -2,6 +2,7 @@
 // linear modes of the homogeneous cooling state against the dispersion
 // relation, conservation and the energy balance in a periodic box, and the
 // same run on one and on two MPI ranks.
+#include "continuum/dual.h"
 #include "continuum/hcs_dispersion.h"
 #include "continuum/navier_stokes.h"
 
@@ -238,6 +239,318 @@ TEST(NavierStokes2d, HeatModeGrowsAtTheDispersionRelationsRate)
       std::printf("heat mode k/k_c = %.2f: measured %.6f predicted %.6f (next rate %.6f)\n", ratio, measured,
                   predicted, rates[1].real());
       EXPECT_NEAR(measured, predicted, 0.01 * std::abs(predicted));
+    }
+}
+
+namespace
+{
+  /// A strongly perturbed cooling gas in a periodic box (every field varies in x and in y).
+  NavierStokesSettings perturbed_box(double relative_tolerance)
+  {
+    NavierStokesSettings s = box(disks(ClosureKind::sonine, 0.8), 0.1, 20.0, 6);
+    s.relative_tolerance = relative_tolerance;
+    s.absolute_tolerance = 1e-2 * relative_tolerance;
+    const double n = density(0.1), k = 2 * M_PI / 20.0;
+    s.initial_state = [n, k](const std::array<double, 3> &x) {
+      FlowState f;
+      f.n = n * (1.0 + 0.3 * std::cos(k * x[0]) * std::sin(k * x[1]));
+      f.u[0] = 0.3 * std::sin(k * x[1]) + 0.1;
+      f.u[1] = 0.2 * std::cos(k * x[0]) - 0.05;
+      f.T = 1.0 + 0.3 * std::sin(k * x[0] + 2 * k * x[1]);
+      return f;
+    };
+    s.end_time = 40.0;
+    s.output_interval = 1.0;
+    return s;
+  }
+
+  struct Drifts
+  {
+    double mass = 0, momentum = 0, energy_rate = 0;
+  };
+
+  Drifts drifts(const NavierStokesSolution &sol)
+  {
+    Drifts d;
+    const auto &first = sol.records.front();
+    for (const auto &r : sol.records)
+      {
+        d.mass = std::max(d.mass, std::abs(r.mass / first.mass - 1.0));
+        for (int i = 0; i < 2; ++i)
+          d.momentum = std::max(d.momentum, std::abs(r.momentum[i] - first.momentum[i]) /
+                                              (first.mass * std::sqrt(r.mean_temperature)));
+        d.energy_rate = std::max(d.energy_rate, std::abs(r.energy_rate + r.dissipation) / r.dissipation);
+      }
+    return d;
+  }
+} // namespace
+
+// Mass and momentum are conserved and the energy falls at the dissipation rate, to the integrator's
+// tolerance: the unknowns are ln n and ln T, so BDF conserves the quadrature mass only to its truncation
+// error, which the tolerance controls (the drifts fall in proportion to it), not to rounding.
+TEST(NavierStokes2d, PeriodicBoxConservesMassAndMomentumToTheTolerance)
+{
+  Drifts at[2];
+  const double tolerances[2] = {1e-5, 1e-8};
+  for (int i = 0; i < 2; ++i)
+    {
+      const NavierStokesSolution sol = solve_navier_stokes(perturbed_box(tolerances[i]));
+      ASSERT_TRUE(sol.completed) << sol.message;
+      at[i] = drifts(sol);
+      const auto &last = sol.records.back();
+      std::printf("rtol %.0e: mass %.2e momentum %.2e energy rate %.2e; T %.3f..%.3f, n %.4f..%.4f at t = %.0f "
+                  "(%lu residuals, %lu Jacobians, %.1f s)\n",
+                  tolerances[i], at[i].mass, at[i].momentum, at[i].energy_rate, last.min_T, last.max_T, last.min_n,
+                  last.max_n, last.time, sol.residual_evaluations, sol.jacobian_setups, sol.wall_seconds);
+    }
+  // measured: 1.5e-9, 4.6e-10, 1.5e-6 at 1e-8 and 190, 200, 80 times more at 1e-5
+  EXPECT_LT(at[1].mass, 1e-8);
+  EXPECT_LT(at[1].momentum, 1e-8);
+  EXPECT_LT(at[1].energy_rate, 1e-5);
+  EXPECT_LT(at[1].mass, 0.05 * at[0].mass);
+  EXPECT_LT(at[1].momentum, 0.05 * at[0].momentum);
+  EXPECT_LT(at[1].energy_rate, 0.05 * at[0].energy_rate);
+}
+
+// The same run on one rank and on two (mpirun, the mesh split by p4est): every recorded integral and
+// Fourier coefficient agrees to the integrator's tolerance.  When GRANSCALE_NS_PROBE names a file, the
+// test is the two-rank side: it runs the case and writes its records there.
+TEST(NavierStokes2d, OneAndTwoRanksAgreeToTheTolerance)
+{
+  NavierStokesSettings s = perturbed_box(1e-8);
+  s.wavevectors = {{{2 * M_PI / 20.0, 0, 0}}, {{0, 2 * M_PI / 20.0, 0}}};
+  auto write = [](const NavierStokesSolution &sol, const std::string &path) {
+    std::ofstream f(path);
+    f.precision(17);
+    f << sol.ranks << ' ' << sol.wall_seconds << ' ' << sol.records.size() << '\n';
+    for (const auto &r : sol.records)
+      {
+        f << r.time << ' ' << r.mass << ' ' << r.momentum[0] << ' ' << r.momentum[1] << ' ' << r.energy;
+        for (const auto &m : r.modes)
+          for (const auto &z : m)
+            f << ' ' << z.real() << ' ' << z.imag();
+        f << '\n';
+      }
+  };
+  if (const char *probe = std::getenv("GRANSCALE_NS_PROBE"))
+    {
+      const NavierStokesSolution sol = solve_navier_stokes(s);
+      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+        write(sol, probe);
+      return;
+    }
+  ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 1u) << "run this test on one rank";
+  char self[4096];
+  const ssize_t len = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  ASSERT_GT(len, 0);
+  self[len] = 0;
+  const std::string path = ::testing::TempDir() + "ns_two_ranks_" + std::to_string(getpid()) + ".txt";
+  // a clean environment: this process is an MPI singleton, and mpirun refuses its variables
+  const char *user_path = std::getenv("PATH");
+  const std::string command = "env -i PATH='" + std::string(user_path ? user_path : "/usr/bin:/bin") +
+                              "' GRANSCALE_NS_PROBE=" + path +
+                              " OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 " +
+                              std::string(self) + " --gtest_filter=NavierStokes2d.OneAndTwoRanksAgreeToTheTolerance > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const NavierStokesSolution one = solve_navier_stokes(s);
+  ASSERT_TRUE(one.completed) << one.message;
+  write(one, path + ".one");
+  std::ifstream a(path + ".one"), b(path);
+  unsigned int ranks_a, ranks_b;
+  double seconds_a, seconds_b;
+  std::size_t lines_a, lines_b;
+  a >> ranks_a >> seconds_a >> lines_a;
+  b >> ranks_b >> seconds_b >> lines_b;
+  ASSERT_EQ(ranks_b, 2u);
+  ASSERT_EQ(lines_a, lines_b);
+  double worst = 0;
+  const std::size_t per_line = 5 + 2 * 5 * s.wavevectors.size();
+  for (std::size_t l = 0; l < lines_a; ++l)
+    {
+      std::vector<double> x(per_line), y(per_line);
+      for (auto &v : x)
+        a >> v;
+      for (auto &v : y)
+        b >> v;
+      ASSERT_DOUBLE_EQ(x[0], y[0]);
+      // relative to the record's scale: mass for the integrals, the mean density and 1 for the modes
+      for (std::size_t i = 1; i < per_line; ++i)
+        {
+          const double scale = i == 1 || i == 4 ? std::abs(x[i]) : i < 5 ? x[1] : std::max(std::abs(x[5]), 1.0);
+          worst = std::max(worst, std::abs(x[i] - y[i]) / scale);
+        }
+    }
+  std::printf("one rank %.2f s, two ranks %.2f s; largest relative difference %.2e\n", seconds_a, seconds_b, worst);
+  EXPECT_LT(worst, 10 * s.relative_tolerance);
+  std::remove(path.c_str());
+  std::remove((path + ".one").c_str());
+}
+
+namespace
+{
+  /// A manufactured solution in a periodic box of side L (every field varies in space and time) and its
+  /// forcing, from the strong form of the equations (docs/models.md) written out here with dual
+  /// numbers: second derivatives of the fields, then the divergence of the fluxes with the closures.
+  template <int dim>
+  struct Manufactured
+  {
+    ClosureSettings closure;
+    double L = 10.0, n0 = density(0.1);
+
+    template <typename S>
+    void fields(const std::array<S, dim + 1> &x, S &n, std::array<S, dim> &u, S &T) const
+    {
+      using std::cos;
+      using std::sin;
+      const double k = 2 * M_PI / L;
+      const S &t = x[dim];
+      n = n0 * (1.0 + 0.2 * sin(k * x[0] + t) * cos(k * x[1]));
+      T = 1.0 + 0.25 * cos(k * x[0]) * sin(k * x[1] - t);
+      for (int i = 0; i < dim; ++i)
+        u[i] = 0.2 * sin(k * x[(i + 1) % dim] + 0.5 * t) + 0.05 * i;
+      if (dim == 3)
+        {
+          n = n * (1.0 + 0.1 * cos(k * x[2]));
+          T = T + 0.1 * sin(k * x[2] + t);
+        }
+    }
+
+    FlowState exact(const std::array<double, 3> &p, double t) const
+    {
+      std::array<double, dim + 1> x{};
+      for (int i = 0; i < dim; ++i)
+        x[i] = p[i];
+      x[dim] = t;
+      FlowState f;
+      std::array<double, dim> u;
+      fields(x, f.n, u, f.T);
+      for (int i = 0; i < dim; ++i)
+        f.u[i] = u[i];
+      return f;
+    }
+
+    std::array<double, 5> source(const std::array<double, 3> &p, double t) const
+    {
+      using D1 = Dual<dim + 1>;
+      using D2 = Dual<dim + 1, D1>;
+      std::array<D2, dim + 1> x;
+      for (int k = 0; k <= dim; ++k)
+        {
+          x[k].v = D1::variable(k < dim ? p[k] : t, k);
+          x[k].d[k] = D1(1.0);
+        }
+      D2 n2, T2;
+      std::array<D2, dim> u2;
+      fields(x, n2, u2, T2);
+      // d_k f as a function of (x, t): value f.v.d[k], derivatives f.d[j].d[k]
+      auto gradient = [](const D2 &f, int k) {
+        D1 g(f.v.d[k]);
+        for (int j = 0; j <= dim; ++j)
+          g.d[j] = f.d[j].d[k];
+        return g;
+      };
+      const D1 n = n2.v, T = T2.v;
+      std::array<D1, dim> u;
+      for (int i = 0; i < dim; ++i)
+        u[i] = u2[i].v;
+      const Transport<D1> c = transport(closure, n, T);
+      D1 div_u(0.0), u_sq(0.0);
+      for (int i = 0; i < dim; ++i)
+        {
+          div_u += gradient(u2[i], i);
+          u_sq += u[i] * u[i];
+        }
+      const double d = dim;
+      std::array<std::array<D1, dim>, dim> P;
+      for (int i = 0; i < dim; ++i)
+        for (int j = 0; j < dim; ++j)
+          {
+            P[i][j] = -c.viscosity * (gradient(u2[i], j) + gradient(u2[j], i));
+            if (i == j)
+              P[i][j] += c.pressure + (2.0 / d * c.viscosity - c.bulk_viscosity) * div_u;
+          }
+      const D1 E = n * (0.5 * u_sq + 0.5 * d * T);
+      std::array<double, 5> s{};
+      s[0] = n.d[dim];
+      s[4] = E.d[dim] + 0.5 * d * (n * T * c.cooling_rate).v;
+      for (int j = 0; j < dim; ++j)
+        {
+          s[0] += (n * u[j]).d[j];
+          D1 q = -c.conductivity * gradient(T2, j) - c.mu * gradient(n2, j);
+          D1 energy_flux = E * u[j] + q;
+          for (int i = 0; i < dim; ++i)
+            energy_flux += P[j][i] * u[i];
+          s[4] += energy_flux.d[j];
+        }
+      for (int i = 0; i < dim; ++i)
+        {
+          s[1 + i] = (n * u[i]).d[dim];
+          for (int j = 0; j < dim; ++j)
+            s[1 + i] += (n * u[i] * u[j] + P[i][j]).d[j];
+        }
+      return s;
+    }
+  };
+
+  /// L2 errors of n, u, T at t = 0.5 on a periodic box of `cells` cells per side.
+  template <int dim>
+  std::array<double, 5> manufactured_errors(unsigned int cells, unsigned int degree)
+  {
+    Manufactured<dim> m;
+    m.closure = disks(ClosureKind::sonine, 0.8);
+    if (dim == 3)
+      m.closure.kind = ClosureKind::jenkins_richman;
+    m.closure.dimension = dim;
+    NavierStokesSettings s;
+    s.dimension = dim;
+    s.closure = m.closure;
+    s.box = {{m.L, m.L, m.L}};
+    s.cells = {{cells, cells, cells}};
+    s.degree = degree;
+    s.relative_tolerance = 1e-9;
+    s.absolute_tolerance = 1e-11;
+    s.end_time = 0.5;
+    s.output_interval = 0.5;
+    s.initial_state = [m](const std::array<double, 3> &x) { return m.exact(x, 0.0); };
+    s.exact = [m](const std::array<double, 3> &x, double t) { return m.exact(x, t); };
+    s.source = [m](const std::array<double, 3> &x, double t) { return m.source(x, t); };
+    const NavierStokesSolution sol = solve_navier_stokes(s);
+    EXPECT_TRUE(sol.completed) << sol.message;
+    std::printf("%dD, %u cells per side, Q%u: L2 errors n %.3e u %.3e %.3e %.3e T %.3e (%lu dofs, %.1f s)\n", dim,
+                cells, degree, sol.records.back().l2_error[0], sol.records.back().l2_error[1],
+                sol.records.back().l2_error[2], sol.records.back().l2_error[3], sol.records.back().l2_error[4], sol.dofs,
+                sol.wall_seconds);
+    return sol.records.back().l2_error;
+  }
+} // namespace
+
+// The manufactured solution converges in L2 at the design order: degree + 1 for u and T (parabolic),
+// degree for n, whose equation is hyperbolic and discretised by plain Galerkin (h^p; Q1 on a uniform
+// mesh superconverges to 2; Q2 measured 2.75 on 8 -> 16 cells and 2.45 on 16 -> 32, while u and T give
+// 2.99-3.00 and 2.93-2.96).
+TEST(NavierStokes2d, ManufacturedSolutionConvergesAtTheDesignOrder)
+{
+  for (unsigned int degree : {1u, 2u})
+    {
+      const auto coarse = manufactured_errors<2>(8, degree), fine = manufactured_errors<2>(16, degree);
+      for (int k : {0, 1, 2, 4})
+        {
+          const double order = std::log2(coarse[k] / fine[k]);
+          std::printf("  Q%u field %d: order %.2f\n", degree, k, order);
+          EXPECT_GT(order, (k == 0 ? degree : degree + 1) - 0.2) << "field " << k;
+        }
+    }
+}
+
+TEST(NavierStokes3d, ManufacturedSolutionConvergesAtTheDesignOrder)
+{
+  // Q1 on 4^3 and 8^3 cells (Q2 on 3^3 and 6^3 gives orders 2.80-2.95 in about 3 minutes)
+  const auto coarse = manufactured_errors<3>(4, 1), fine = manufactured_errors<3>(8, 1);
+  for (int k : {0, 1, 2, 3, 4})
+    {
+      const double order = std::log2(coarse[k] / fine[k]);
+      std::printf("  field %d: order %.2f\n", k, order);
+      EXPECT_GT(order, 1.8) << "field " << k;
     }
 }
 
