@@ -9,6 +9,7 @@
 #include "common/json.h"
 #include "common/kinetic_theory.h"
 #include "common/provenance.h"
+#include "continuum/scene_names.h"
 #include "scenes/homogeneous_scene.h"
 #include "particles/initial_state.h"
 #include "scenes/double_well.h"
@@ -106,7 +107,10 @@ namespace granscale::app
                         "inclined_channel: 2D flow down a tilted channel with a bumpy floor and a flat lid. "
                         "Continuum model (granular Navier-Stokes): homogeneous_0d: the homogeneous gas, free or "
                         "in a Kramers bath (ARKODE); vibrated_bed_1d: steady profiles of a bed; "
-                        "inclined_channel_1d: steady fully developed channel flow (deal.II, KINSOL).");
+                        "inclined_channel_1d: steady fully developed channel flow (deal.II, KINSOL); "
+                        "periodic_box: 2D or 3D Navier-Stokes in a periodic box, a seeded mode against the linear "
+                        "stability of the cooling state (deal.II with p4est and PETSc, IDA; mpirun -np K runs one "
+                        "field on K ranks).");
       prm.declare_entry("Output directory", "output", Patterns::Anything(),
                         "Directory for summary.json, output.h5, parameters.prm and checkpoints; "
                         "overridden by --output on the command line.");
@@ -837,9 +841,10 @@ namespace granscale::app
                                                    walled.name(WalledScene::vibrated_bed),
                                                    scenes::double_well_scene_name,
                                                    walled.name(WalledScene::inclined_channel),
-                                                   "homogeneous_0d",
-                                                   "vibrated_bed_1d",
-                                                   "inclined_channel_1d"};
+                                                   continuum::continuum_scene_names.name(continuum::ContinuumScene::homogeneous_0d),
+                                                   continuum::continuum_scene_names.name(continuum::ContinuumScene::vibrated_bed_1d),
+                                                   continuum::continuum_scene_names.name(continuum::ContinuumScene::inclined_channel_1d),
+                                                   continuum::continuum_scene_names.name(continuum::ContinuumScene::periodic_box)};
     return names;
   }
 

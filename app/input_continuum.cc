@@ -5,14 +5,19 @@
 #include "app/input.h"
 #include "app/parameter_sections.h"
 #include "continuum/homogeneous.h"
+#include "continuum/periodic_box.h"
+#include "continuum/scene_names.h"
 #include "continuum/steady_1d.h"
 #include "continuum/transient_1d.h"
 #include "coupling/compare.h"
 #include "common/hdf5_file.h"
+#include "common/interrupt.h"
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <sstream>
 
@@ -78,10 +83,15 @@ namespace granscale::app
       return c;
     }
 
+    void declare_element_degree(ParameterHandler &prm)
+    {
+      prm.declare_entry("Element degree", "2", Patterns::Integer(1, 4), "Degree k of the FE_Q elements (1 to 4).");
+    }
+
     void declare_numerics(ParameterHandler &prm)
     {
       prm.enter_subsection("Numerics");
-      prm.declare_entry("Element degree", "2", Patterns::Integer(1, 4), "Degree k of the FE_Q elements (1 to 4).");
+      declare_element_degree(prm);
       prm.declare_entry("Cells", "64", Patterns::Integer(2, 100000), "Number of cells of the 1D mesh (>= 2).");
       prm.declare_entry("Grading", "4", Patterns::Double(1), "Ratio of the largest to the smallest cell (>= 1); "
                         "cells shrink geometrically toward the walls (toward the floor only for an open top).");
@@ -142,6 +152,130 @@ namespace granscale::app
       s.output_points_per_cell = prm.get_integer("Output points per cell");
       s.quiet = prm.get_bool("Quiet");
       prm.leave_subsection();
+    }
+
+    void declare_periodic_box(ParameterHandler &prm)
+    {
+      prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
+      declare_closure(prm, true);
+      prm.enter_subsection("State");
+      prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1),
+                        "Solid fraction nu of the homogeneous state, below the closure's maximum.");
+      prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "T(0) > 0 of the homogeneous state.");
+      prm.leave_subsection();
+      prm.enter_subsection("Perturbation");
+      prm.declare_entry("Kind", continuum::perturbation_names.name(continuum::Perturbation::shear_mode),
+                        Patterns::Selection(continuum::perturbation_names.pattern()),
+                        "What is added to the homogeneous state. shear_mode: u_y = A sqrt(T0) sin(k x); "
+                        "longitudinal_mode: the eigenvector (density, u_x, T) of the largest longitudinal rate of "
+                        "the linearised equations at k, which must be real; random: velocities of random phases "
+                        "and amplitudes on every wavevector with integer indices up to Mode, rms A sqrt(T0); none. "
+                        "k = 2 pi Mode / L_x. The seeded mode's growth rate is measured against the dispersion "
+                        "relation (docs/models.md).");
+      prm.declare_entry("Amplitude", "1e-3", Patterns::Double(0), "Relative amplitude A (> 0).");
+      prm.declare_entry("Mode", "1", Patterns::Integer(1, 1000), "Wavenumber index: k = 2 pi Mode / L_x.");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Seed of the random perturbation.");
+      prm.leave_subsection();
+      prm.enter_subsection("Box");
+      prm.declare_entry("Lengths", "60, 60", Patterns::List(Patterns::Double(0), 2, 3),
+                        "Side lengths L_x, L_y (, L_z), one per dimension, in particle diameters; periodic.");
+      prm.declare_entry("Cells", "16, 16", Patterns::List(Patterns::Integer(1, 100000), 2, 3),
+                        "Cells per side, one per dimension.");
+      prm.leave_subsection();
+      prm.enter_subsection("Numerics");
+      declare_element_degree(prm);
+      prm.declare_entry("Relative tolerance", "1e-7", Patterns::Double(0, 1), "IDA relative tolerance.");
+      prm.declare_entry("Absolute tolerance", "1e-9", Patterns::Double(0), "IDA absolute tolerance (> 0).");
+      prm.declare_entry("Maximum residual evaluations", "200000", Patterns::Integer(100),
+                        "Work budget: the integration stops with a message (summary message) once IDA has "
+                        "evaluated the residual this many times.");
+      prm.leave_subsection();
+      prm.enter_subsection("Run");
+      prm.declare_entry("End time", "100", Patterns::Double(0), "Final time (> 0).");
+      prm.declare_entry("Output interval", "5", Patterns::Double(0), "Time between outputs (> 0).");
+      prm.declare_entry("Write fields", "true", Patterns::Bool(),
+                        "Write the fields at every output as VTU files with a PVD series (fields/fields.pvd, "
+                        "for ParaView).");
+      prm.leave_subsection();
+    }
+
+    /// A list entry of the current subsection with one value per dimension.
+    std::vector<double> per_dimension(ParameterHandler &prm, const Check &check, const std::string &section,
+                                      const std::string &entry, int dimension)
+    {
+      std::vector<double> v;
+      for (const auto &x : dealii::Utilities::split_string_list(prm.get(entry)))
+        v.push_back(std::stod(x));
+      if (static_cast<int>(v.size()) != dimension)
+        check.fail(section + entry, "has " + std::to_string(v.size()) + " values; Dimension = " +
+                                      std::to_string(dimension) + " needs " + std::to_string(dimension));
+      for (double x : v)
+        if (!(x > 0) || !std::isfinite(x))
+          check.fail(section + entry, "must be positive and finite");
+      return v;
+    }
+
+    continuum::PeriodicBoxSettings parse_periodic_box(ParameterHandler &prm, const Check &check)
+    {
+      continuum::PeriodicBoxSettings s;
+      const int dim = prm.get_integer("Dimension");
+      s.flow.dimension = dim;
+      s.flow.closure = parse_closure(prm, check, dim);
+      if (s.flow.closure.kind == continuum::ClosureKind::sonine && dim == 3)
+        check.fail("Closure/Kind", "sonine is for disks (Dimension = 2); allowed in 3D: jenkins_richman");
+      prm.enter_subsection("State");
+      s.packing_fraction = check.positive(prm, "State/", "Packing fraction");
+      s.initial_temperature = check.positive(prm, "State/", "Initial temperature");
+      prm.leave_subsection();
+      const double numax = continuum::maximum_solid_fraction(s.flow.closure);
+      if (!(s.packing_fraction < numax))
+        check.fail("State/Packing fraction", "must be below " + format(numax) + " for this closure");
+      prm.enter_subsection("Perturbation");
+      s.perturbation = continuum::perturbation_names.value(prm.get("Kind"));
+      s.amplitude = check.positive(prm, "Perturbation/", "Amplitude");
+      s.mode = prm.get_integer("Mode");
+      s.seed = prm.get_integer("Seed");
+      prm.leave_subsection();
+      prm.enter_subsection("Box");
+      const auto lengths = per_dimension(prm, check, "Box/", "Lengths", dim);
+      const auto cells = per_dimension(prm, check, "Box/", "Cells", dim);
+      prm.leave_subsection();
+      for (int i = 0; i < dim; ++i)
+        {
+          s.flow.box[i] = lengths[i];
+          s.flow.cells[i] = static_cast<unsigned int>(cells[i]);
+        }
+      prm.enter_subsection("Numerics");
+      s.flow.degree = prm.get_integer("Element degree");
+      s.flow.relative_tolerance = check.positive(prm, "Numerics/", "Relative tolerance");
+      s.flow.absolute_tolerance = check.positive(prm, "Numerics/", "Absolute tolerance");
+      s.flow.maximum_residual_evaluations = prm.get_integer("Maximum residual evaluations");
+      prm.leave_subsection();
+      prm.enter_subsection("Run");
+      s.flow.end_time = check.positive(prm, "Run/", "End time");
+      s.flow.output_interval = check.positive(prm, "Run/", "Output interval");
+      s.write_fields = prm.get_bool("Write fields");
+      prm.leave_subsection();
+      if (!(s.flow.end_time / s.flow.output_interval <= 1e6))
+        check.fail("Run/Output interval", "gives more than 1e6 outputs up to the end time");
+      return s;
+    }
+
+    /// MPI (and PETSc) of a plain run, started by the periodic box (the other scenes need no MPI).
+    std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> run_mpi;
+
+    void start_mpi()
+    {
+      int initialised = 0;
+      MPI_Initialized(&initialised);
+      if (initialised)
+        return;
+      static int argc = 1;
+      static char name[] = "granscale";
+      static char *args[] = {name, nullptr};
+      static char **argv = args;
+      run_mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
+      install_interrupt_handlers(); // after MPI's own
     }
 
     void declare_homogeneous(ParameterHandler &prm)
@@ -246,19 +380,30 @@ namespace granscale::app
     }
   } // namespace
 
+  void stop_mpi() { run_mpi.reset(); }
+
   bool is_continuum_scene(const std::string &scene)
   {
-    return scene == "homogeneous_0d" || scene == "vibrated_bed_1d" || scene == "inclined_channel_1d";
+    return continuum::continuum_scene_names.contains(scene);
   }
 
   void declare_continuum_scene(ParameterHandler &prm, const std::string &scene)
   {
-    if (scene == "homogeneous_0d")
-      declare_homogeneous(prm);
-    else if (scene == "vibrated_bed_1d")
-      declare_bed(prm);
-    else
-      declare_channel(prm);
+    switch (continuum::continuum_scene_names.value(scene))
+      {
+        case continuum::ContinuumScene::homogeneous_0d:
+          declare_homogeneous(prm);
+          break;
+        case continuum::ContinuumScene::vibrated_bed_1d:
+          declare_bed(prm);
+          break;
+        case continuum::ContinuumScene::inclined_channel_1d:
+          declare_channel(prm);
+          break;
+        case continuum::ContinuumScene::periodic_box:
+          declare_periodic_box(prm);
+          break;
+      }
   }
 
   void run_continuum_scene(ParameterHandler &prm, const std::string &scene, const std::string &file,
@@ -267,7 +412,19 @@ namespace granscale::app
     const Check check{file};
     try
       {
-        if (scene == "homogeneous_0d")
+        const continuum::ContinuumScene which = continuum::continuum_scene_names.value(scene);
+        if (which == continuum::ContinuumScene::periodic_box)
+          {
+            const continuum::PeriodicBoxSettings s = parse_periodic_box(prm, check);
+            start_mpi();
+            if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+              before_run();
+            const JsonObject summary = continuum::run_periodic_box(s, dir);
+            if (summary.text("message") != "completed")
+              throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
+            return;
+          }
+        if (which == continuum::ContinuumScene::homogeneous_0d)
           {
             continuum::HomogeneousProblemSettings s;
             s.closure = parse_closure(prm, check, prm.get_integer("Dimension"));
@@ -295,7 +452,7 @@ namespace granscale::app
             return;
           }
         continuum::Steady1dSettings s;
-        const bool channel = scene == "inclined_channel_1d";
+        const bool channel = which == continuum::ContinuumScene::inclined_channel_1d;
         s.problem = channel ? continuum::Steady1dSettings::Problem::inclined_channel
                             : continuum::Steady1dSettings::Problem::vibrated_bed;
         s.closure = parse_closure(prm, check, 2);

@@ -12,6 +12,10 @@ namespace dealii
 
 namespace granscale::app
 {
+  /// Finalise the MPI (and PETSc) a periodic-box run started, if any: main calls it before it returns
+  /// (deal.II's finalisation cannot run among the static destructors).
+  void stop_mpi();
+
   /// True for the scenes of the continuum model.
   bool is_continuum_scene(const std::string &scene);
   /// Declare every entry of a continuum scene (the common entries are declared by the caller).

@@ -5,6 +5,7 @@
 // stopped by signal N: 143 SIGTERM,
 // 130 SIGINT, with the outputs written).
 #include "app/cg.h"
+#include "app/input_continuum.h"
 #include "app/input.h"
 #include "app/study.h"
 #include "common/files.h"
@@ -150,8 +151,14 @@ int main(int argc, char **argv)
           if (command == "run")
             {
               granscale::install_interrupt_handlers(); // a signal ends the run with its outputs
+              struct StopMpi
+              {
+                ~StopMpi() { granscale::app::stop_mpi(); }
+              } stop_mpi;
               const std::string dir = run_parameter_file(file, output);
-              std::cout << "results in " << dir << "/summary.json\n";
+              // the periodic box starts MPI: one line from rank 0 (0 also without MPI)
+              if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+                std::cout << "results in " << dir << "/summary.json\n";
               if (granscale::interrupted())
                 {
                   std::cerr << "granscale: interrupted by signal " << granscale::interrupt_signal();

@@ -1,5 +1,6 @@
 // Zero-dimensional hydrodynamics with ARKODE; see homogeneous.h.
 #include "continuum/homogeneous.h"
+#include "continuum/scene_names.h"
 
 #include "common/files.h"
 #include "common/hdf5_file.h"
@@ -103,7 +104,7 @@ namespace granscale::continuum
   {
     const HomogeneousSolution sol = solve_homogeneous(s);
     JsonObject j;
-    j.set("scene", "homogeneous_0d");
+    j.set("scene", continuum_scene_names.name(ContinuumScene::homogeneous_0d));
     j.set("model", "continuum");
     j.set("dimension", s.closure.dimension);
     j.set("closure", closure_names.name(s.closure.kind));

@@ -2,6 +2,7 @@
 // (documented in docs/outputs.md).  No deal.II here.
 #include "common/files.h"
 #include "common/hdf5_file.h"
+#include "continuum/scene_names.h"
 #include "continuum/steady_1d.h"
 
 #include <algorithm>
@@ -58,7 +59,7 @@ namespace granscale::continuum
   {
     const bool channel = s.problem == Steady1dSettings::Problem::inclined_channel;
     JsonObject j;
-    j.set("scene", channel ? "inclined_channel_1d" : "vibrated_bed_1d");
+    j.set("scene", continuum_scene_names.name(channel ? ContinuumScene::inclined_channel_1d : ContinuumScene::vibrated_bed_1d));
     j.set("model", "continuum");
     j.set("dimension", 2);
     j.set("closure", closure_names.name(s.closure.kind));
