@@ -156,8 +156,10 @@ int main(int argc, char **argv)
                 ~StopMpi() { granscale::app::stop_mpi(); }
               } stop_mpi;
               const std::string dir = run_parameter_file(file, output);
-              // the periodic box starts MPI: one line from rank 0 (0 also without MPI)
-              if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+              // the periodic box starts MPI: one line from rank 0
+              int mpi_started = 0;
+              MPI_Initialized(&mpi_started);
+              if (!mpi_started || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
                 std::cout << "results in " << dir << "/summary.json\n";
               if (granscale::interrupted())
                 {

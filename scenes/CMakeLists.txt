@@ -7,4 +7,4 @@ add_library(granscale_scenes STATIC
   field_output.cc
   double_well.cc
 )
-target_link_libraries(granscale_scenes PUBLIC granscale_particles granscale_coupling granscale_hdf5)
+target_link_libraries(granscale_scenes PUBLIC granscale_particles granscale_coupling granscale_closures granscale_hdf5)

@@ -10,6 +10,7 @@
 #include "common/kinetic_theory.h"
 #include "common/progress.h"
 #include "common/statistics.h"
+#include "continuum/hcs_dispersion.h"
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/seed_statistics.h"
@@ -78,13 +79,14 @@ namespace granscale::scenes
 
     std::uint64_t hash_settings(const HomogeneousSceneSettings &s)
     {
-      // identifies the physical set-up a checkpoint belongs to, and the checkpoint layout (v4: slab
+      // identifies the physical set-up a checkpoint belongs to, and the checkpoint layout (v5: the
+      // Fourier modes; v4: slab
       // blocks; v3: the
       // seed statistics' rows with the power-law fit's columns; v2: with
       // the local pressure-tensor probes), so that an older checkpoint is refused with a message
       std::ostringstream o;
       o.precision(17);
-      o << "checkpoint v4 " << homogeneous_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
+      o << "checkpoint v5 " << homogeneous_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
         << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
         << s.correlation.r_min << ' ' << s.correlation.r_max << ' ' << s.correlation.radii << ' ' << s.cg_cells << ' '
@@ -118,6 +120,17 @@ namespace granscale::scenes
             check_restart_time(engine_.time(), s_.end_time, s_.restart_from);
           }
 
+        if (s_.scene == HomogeneousScene::cooling)
+          {
+            const auto [shear, longitudinal] = critical_box_sizes();
+            if (box_[0] > shear)
+              std::fprintf(stderr,
+                           "granscale: warning: the box (L = %.4g) exceeds the critical size of the shear mode, "
+                           "%.4g (longitudinal mode: %.4g), predicted by the linear stability of the cooling "
+                           "state: the gas will not stay homogeneous, and a Haff fit in it is biased "
+                           "(docs/models.md)\n",
+                           box_[0], shear, longitudinal);
+          }
         Progress progress(homogeneous_scene_names.name(s_.scene), 10.0, s_.quiet);
         SamplingLoop loop = sampling_loop_for(s_, s_);
         if constexpr (Observed)
@@ -569,7 +582,52 @@ namespace granscale::scenes
         series_["kinetic_energy"].push_back(engine_.kinetic_energy());
         series_["collisions_per_particle"].push_back(2.0 * engine_.counts().collisions / s_.n);
         series_.pressure_tensor.push_back(tensor);
+        record_fourier_modes();
         engine_.reset_window();
+      }
+
+      /// The particles' density and momentum modes at the box's lowest wavevectors k_a = 2 pi e_a / L:
+      /// per axis a, Re and Im of sum exp(-i k.x) and of sum v_b exp(-i k.x) for each b (one row per
+      /// sample, 2 (1 + dim) dim values).  The linear modes of the cooling state (docs/models.md) are read
+      /// from these by a study.
+      void record_fourier_modes()
+      {
+        std::vector<double> row(fourier_row, 0.0);
+        for (int i = 0; i < s_.n; ++i)
+          {
+            const Vec<dim> x = engine_.position(i), v = engine_.velocity(i);
+            for (int a = 0; a < dim; ++a)
+              {
+                const double phase = 2 * M_PI * x.c[a] / box_[a], c = std::cos(phase), s = -std::sin(phase);
+                double *r = &row[a * 2 * (1 + dim)];
+                r[0] += c;
+                r[1] += s;
+                for (int b = 0; b < dim; ++b)
+                  {
+                    r[2 + 2 * b] += v.c[b] * c;
+                    r[3 + 2 * b] += v.c[b] * s;
+                  }
+              }
+          }
+        modes_.insert(modes_.end(), row.begin(), row.end());
+      }
+
+      /// The critical box sizes 2 pi / k_c of the linear stability of the cooling state at this
+      /// scene's density and restitution (sonine closure for disks, jenkins_richman for spheres).
+      std::pair<double, double> critical_box_sizes() const
+      {
+        continuum::ClosureSettings c;
+        c.dimension = dim;
+        c.kind = dim == 2 ? continuum::ClosureKind::sonine : continuum::ClosureKind::jenkins_richman;
+        c.radial_distribution = dim == 2 ? continuum::RadialDistribution::henderson
+                                         : continuum::RadialDistribution::carnahan_starling;
+        c.restitution = s_.restitution;
+        c.diameter = s_.diameter;
+        if (!(s_.restitution < 1.0))
+          return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        const continuum::HcsCoefficients h = continuum::hcs_coefficients(c, s_.n / engine_.volume());
+        const double ks = continuum::hcs_shear_critical_wavenumber(h), kl = continuum::hcs_longitudinal_critical_wavenumber(h);
+        return {2 * M_PI / ks, kl > 0 ? 2 * M_PI / kl : std::numeric_limits<double>::infinity()};
       }
 
       /// Indices of the production samples (after the transient).
@@ -718,6 +776,10 @@ namespace granscale::scenes
               }
             const Estimate slope = fit_slope(tau, lnT);
             put("haff_slope", slope);
+            const auto [shear, longitudinal] = critical_box_sizes();
+            j.set("critical_box_size_shear", shear);
+            j.set("critical_box_size_longitudinal", longitudinal);
+            j.set("box_exceeds_critical_size", box_[0] > shear);
             const double a2_theory = kinetic_theory::sonine_a2_cooling(dim, s_.restitution);
             j.set("sonine_a2_theory_cooling", a2_theory);
             j.set("haff_slope_theory", kinetic_theory::haff_slope_per_collision(dim, s_.restitution, a2_theory));
@@ -737,6 +799,10 @@ namespace granscale::scenes
         for (const auto &t : series_.pressure_tensor)
           flat.insert(flat.end(), t.begin(), t.end());
         h5.write("/timeseries/pressure_tensor", flat, series_.pressure_tensor.size(), dim * dim);
+        h5.write("/timeseries/fourier_modes", modes_, modes_.size() / fourier_row, fourier_row);
+        h5.attribute("/timeseries/fourier_modes", "description",
+                     "per sample (rows), for each axis a the lowest wavevector k = 2 pi e_a / L: Re, Im of "
+                     "sum_i exp(-i k.x_i), then Re, Im of sum_i v_ib exp(-i k.x_i) for b = 0 .. dim-1");
         h5.attribute("/", "scene", std::string(homogeneous_scene_names.name(s_.scene)));
         h5.attribute("/", "dimension", std::int64_t(dim));
         h5.attribute("/", "N", std::int64_t(s_.n));
@@ -783,6 +849,7 @@ namespace granscale::scenes
         statistics_.for_each_vector(put);
         put(resolution_);
         put(probes_);
+        put(modes_);
         put(std::vector<double>{double(slabs_.size()), slab_windows_});
         for (const auto &o : slabs_)
           {
@@ -813,6 +880,7 @@ namespace granscale::scenes
         statistics_.for_each_vector(get);
         get(resolution_);
         get(probes_);
+        get(modes_);
         {
           std::vector<double> head;
           get(head);
@@ -845,6 +913,8 @@ namespace granscale::scenes
       std::unique_ptr<coupling::GridObserver<dim>> grid_;
       std::vector<double> resolution_; ///< per sample and width: p_volume, p_mass, p_kin_mass, p_coll_mass, T_mass, n_mass
       std::vector<double> probes_;     ///< per sample, width and probe: the local pressure tensor (dim x dim)
+      static constexpr int fourier_row = 2 * (1 + dim) * dim;
+      std::vector<double> modes_; ///< per sample: record_fourier_modes()
       std::vector<coupling::GridBins> field_blocks_;  ///< Coarse graining/Field output: blocks of windows
       std::unique_ptr<coupling::GridBins> last_window_;
       std::vector<std::unique_ptr<coupling::SlabObserver<dim>>> slabs_; ///< Slab fields: blocks of production

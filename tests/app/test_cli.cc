@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -411,6 +412,88 @@ TEST_F(CliTest, SigtermEndsTheRunWithItsOutputsAndItContinuesExactly)
   for (const char *name : {"collisions", "events", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
                            "energy_injected", "energy_dissipated"})
     EXPECT_EQ(summary_line("straight", name), summary_line("continued", name)) << name;
+}
+
+namespace
+{
+  /// The number of `run_dir`/summary.json's entry `name` (NaN if missing).
+  double summary_number(const std::string &run_dir, const std::string &name)
+  {
+    const std::string line = summary_line(run_dir, name);
+    const auto colon = line.find(':');
+    if (line.rfind("missing", 0) == 0 || colon == std::string::npos)
+      return std::nan("");
+    return std::stod(line.substr(colon + 1));
+  }
+} // namespace
+
+// The periodic box (2D Navier-Stokes, p4est and PETSc): the shipped file runs, measures the shear mode's
+// growth within 1 % of the dispersion relation and writes its VTU series; on two MPI ranks it gives the
+// same rate; bad input names the entry.
+TEST_F(CliTest, PeriodicBoxRunsOnOneAndTwoRanksAndChecksItsInput)
+{
+  const std::string prm = std::string(GRANSCALE_SOURCE_DIR) + "/continuum/prm/periodic_box_2d.prm";
+  const Result one = run("run " + prm + " --output " + dir() + "box1");
+  ASSERT_EQ(one.exit_code, 0) << one.stderr_text;
+  EXPECT_NE(summary_line("box1", "completed").find("true"), std::string::npos);
+  EXPECT_LT(std::abs(summary_number("box1", "rate_relative_difference")), 0.01);
+  EXPECT_LT(summary_number("box1", "mass_drift"), 1e-8);
+  for (const char *file : {"/output.h5", "/fields/fields.pvd", "/fields/fields_0000.pvtu", "/parameters.prm"})
+    EXPECT_TRUE(std::ifstream(dir() + "box1" + file).good()) << file;
+  const Result two = run("run " + prm + " --output " + dir() + "box2",
+                         "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ");
+  ASSERT_EQ(two.exit_code, 0) << two.stderr_text;
+  EXPECT_EQ(summary_number("box2", "ranks"), 2.0);
+  EXPECT_NEAR(summary_number("box2", "measured_rate"), summary_number("box1", "measured_rate"),
+              1e-6 * std::abs(summary_number("box1", "measured_rate")));
+  // one line of stdout, from rank 0
+  EXPECT_EQ(std::count(two.stdout_text.begin(), two.stdout_text.end(), '\n'), 1) << two.stdout_text;
+
+  const std::string base = "set Scene = periodic_box\n";
+  expect_refused("box_lengths.prm", base + "subsection Box\n  set Lengths = 10, 10, 10\nend\n", "Box/Lengths");
+  expect_refused("box_cells.prm", base + "subsection Box\n  set Cells = 4, 4, 4\nend\n", "Box/Cells");
+  expect_refused("box_sonine3d.prm",
+                 base + "set Dimension = 3\nsubsection Box\n  set Lengths = 10, 10, 10\n  set Cells = 2, 2, 2\nend\n"
+                        "subsection Closure\n  set Kind = sonine\nend\n",
+                 "Closure/Kind");
+  expect_refused("box_dense.prm", base + "subsection State\n  set Packing fraction = 1\nend\n",
+                 "State/Packing fraction");
+  expect_refused("box_outputs.prm", base + "subsection Run\n  set Output interval = 1e-9\nend\n",
+                 "Run/Output interval");
+  // at k = 2 pi 4 / 60 the longitudinal modes are a sound pair: no real mode to seed
+  const Result sound = run("run " +
+                           write_prm("box_sound.prm", base + "subsection Perturbation\n  set Kind = longitudinal_mode\n"
+                                                             "  set Mode = 4\nend\n") +
+                           " --output " + dir() + "box_sound");
+  EXPECT_EQ(sound.exit_code, 2) << sound.stderr_text;
+  EXPECT_NE(sound.stderr_text.find("sound pair"), std::string::npos) << sound.stderr_text;
+}
+
+// The cooling scene predicts the critical box sizes of the linear stability analysis and warns when its
+// box exceeds the shear mode's (4000 disks at nu = 0.05, r = 0.9: L = 251 against 126), not below it.
+TEST_F(CliTest, CoolingSceneWarnsWhenItsBoxExceedsTheCriticalSize)
+{
+  const std::string base = R"(set Scene = homogeneous_cooling
+subsection Particles
+  set Number of particles = @N@
+  set Packing fraction = 0.05
+  set Restitution = 0.9
+end
+subsection Run
+  set End time = 4
+  set Transient = 1
+  set Quiet = true
+end
+)";
+  const Result small = run("run " + write_prm("hcs_small.prm", replace(base, "@N@", "1000")) + " --output " + dir() + "hcs_small");
+  ASSERT_EQ(small.exit_code, 0) << small.stderr_text;
+  EXPECT_EQ(small.stderr_text.find("critical size"), std::string::npos) << small.stderr_text;
+  EXPECT_NE(summary_line("hcs_small", "box_exceeds_critical_size").find("false"), std::string::npos);
+  const Result large = run("run " + write_prm("hcs_large.prm", replace(base, "@N@", "4000")) + " --output " + dir() + "hcs_large");
+  ASSERT_EQ(large.exit_code, 0) << large.stderr_text;
+  EXPECT_NE(large.stderr_text.find("exceeds the critical size of the shear mode"), std::string::npos) << large.stderr_text;
+  EXPECT_NE(summary_line("hcs_large", "box_exceeds_critical_size").find("true"), std::string::npos);
+  EXPECT_NEAR(summary_number("hcs_large", "critical_box_size_shear"), 125.776, 0.01);
 }
 
 // The continuum problems: every shipped .prm solves; bad values are input errors naming the entry;

@@ -2,6 +2,7 @@
 // kinetic-theory.md sections 2-4).  Every tolerance is either the issue's
 // stated bound or three standard errors measured in the same run; the
 // measured numbers are printed so that docs/validation.md can quote them.
+#include "common/hdf5_file.h"
 #include "common/kinetic_theory.h"
 #include "particles/engine.h"
 #include "scenes/homogeneous_scene.h"
@@ -308,3 +309,52 @@ namespace
 
 TEST(Restart, CheckpointGivesBitwiseIdenticalContinuation) { check_restart<2>(400, 0.2, 5.0); }
 TEST(Restart, RodsCheckpointGivesBitwiseIdenticalContinuation) { check_restart<1>(300, 0.3, 10.0); }
+
+// The Fourier modes the cooling scene records (the input of the linear-mode studies): in an elastic gas
+// every momentum component of the lowest modes carries N T on average (equipartition; velocities are
+// independent of the positions), for both axes, transverse and longitudinal alike.  Tolerances: four
+// standard errors of the mean over 10 blocks, for each of the four and for their pool (500 disks at
+// nu = 0.2, 12000 time units; the shear modes decorrelate over about 100).
+TEST(FourierModes, ElasticGasMomentumModesCarryNT)
+{
+  HomogeneousSceneSettings s = elastic(2, 500, 0.2, 12000);
+  s.sample_interval = 4;
+  s.transient = 0;
+  const std::string dir = scratch("modes");
+  run_homogeneous_scene(s, dir);
+  Hdf5Reader h5(dir + "/output.h5");
+  const std::vector<double> modes = h5.read("/timeseries/fourier_modes"), T = h5.read("/timeseries/temperature");
+  const std::size_t row = 12;
+  ASSERT_EQ(modes.size(), T.size() * row);
+  const int blocks = 10;
+  const std::size_t per = T.size() / blocks;
+  auto mean_and_error = [&](const std::vector<double> &means) {
+    double mean = 0, var = 0;
+    for (double m : means)
+      mean += m / blocks;
+    for (double m : means)
+      var += (m - mean) * (m - mean) / (blocks - 1);
+    return std::make_pair(mean, std::sqrt(var / blocks));
+  };
+  std::vector<double> pooled(blocks, 0.0);
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      {
+        std::vector<double> means(blocks, 0.0);
+        for (int k = 0; k < blocks; ++k)
+          for (std::size_t i = k * per; i < (k + 1) * per; ++i)
+            {
+              const double re = modes[i * row + a * 6 + 2 + 2 * b], im = modes[i * row + a * 6 + 3 + 2 * b];
+              means[k] += (re * re + im * im) / (s.n * T[i]) / per;
+            }
+        for (int k = 0; k < blocks; ++k)
+          pooled[k] += means[k] / 4;
+        const auto [mean, error] = mean_and_error(means);
+        report(a == b ? "longitudinal momentum mode / N T" : "transverse momentum mode / N T", mean, error, 1.0);
+        EXPECT_LT(std::abs(mean - 1.0), 4 * error);
+      }
+  const auto [mean, error] = mean_and_error(pooled);
+  report("pooled momentum modes / N T", mean, error, 1.0);
+  EXPECT_LT(error, 0.05);
+  EXPECT_LT(std::abs(mean - 1.0), 4 * error);
+}
