@@ -21,3 +21,9 @@ target_link_libraries(event_queue_cost PRIVATE granscale_particles)
 # Two cell occupancies in one process, alternated (prints; not a test).
 add_executable(engine_paired engine_paired.cc)
 target_link_libraries(engine_paired PRIVATE granscale_particles)
+
+# Work against precision of the 2D Navier-Stokes solver (prints; not a test; runs under mpirun).
+add_executable(navier_stokes_work_precision navier_stokes_work_precision.cc)
+target_link_libraries(navier_stokes_work_precision granscale_continuum)
+target_include_directories(navier_stokes_work_precision PRIVATE ${PROJECT_SOURCE_DIR})
+deal_ii_setup_target(navier_stokes_work_precision)

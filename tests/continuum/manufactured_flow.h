@@ -1,0 +1,119 @@
+// A manufactured solution of the 2D/3D granular Navier-Stokes equations in a
+// periodic box and its forcing, shared by tests/continuum/test_navier_stokes.cc
+// and benchmarks/navier_stokes_work_precision.cc.
+#pragma once
+
+#include "continuum/closures.h"
+#include "continuum/dual.h"
+#include "continuum/navier_stokes.h"
+
+#include <array>
+#include <cmath>
+
+namespace granscale::continuum::test_flows
+{
+  /// A manufactured solution in a periodic box of side L (every field varies in space and time) and its
+  /// forcing, from the strong form of the equations (docs/models.md) written out here with dual
+  /// numbers: second derivatives of the fields, then the divergence of the fluxes with the closures.
+  template <int dim>
+  struct Manufactured
+  {
+    ClosureSettings closure;
+    double L = 10.0, n0 = 0.1 / (M_PI / 4.0);
+
+    template <typename S>
+    void fields(const std::array<S, dim + 1> &x, S &n, std::array<S, dim> &u, S &T) const
+    {
+      using std::cos;
+      using std::sin;
+      const double k = 2 * M_PI / L;
+      const S &t = x[dim];
+      n = n0 * (1.0 + 0.2 * sin(k * x[0] + t) * cos(k * x[1]));
+      T = 1.0 + 0.25 * cos(k * x[0]) * sin(k * x[1] - t);
+      for (int i = 0; i < dim; ++i)
+        u[i] = 0.2 * sin(k * x[(i + 1) % dim] + 0.5 * t) + 0.05 * i;
+      if (dim == 3)
+        {
+          n = n * (1.0 + 0.1 * cos(k * x[2]));
+          T = T + 0.1 * sin(k * x[2] + t);
+        }
+    }
+
+    FlowState exact(const std::array<double, 3> &p, double t) const
+    {
+      std::array<double, dim + 1> x{};
+      for (int i = 0; i < dim; ++i)
+        x[i] = p[i];
+      x[dim] = t;
+      FlowState f;
+      std::array<double, dim> u;
+      fields(x, f.n, u, f.T);
+      for (int i = 0; i < dim; ++i)
+        f.u[i] = u[i];
+      return f;
+    }
+
+    std::array<double, 5> source(const std::array<double, 3> &p, double t) const
+    {
+      using D1 = Dual<dim + 1>;
+      using D2 = Dual<dim + 1, D1>;
+      std::array<D2, dim + 1> x;
+      for (int k = 0; k <= dim; ++k)
+        {
+          x[k].v = D1::variable(k < dim ? p[k] : t, k);
+          x[k].d[k] = D1(1.0);
+        }
+      D2 n2, T2;
+      std::array<D2, dim> u2;
+      fields(x, n2, u2, T2);
+      // d_k f as a function of (x, t): value f.v.d[k], derivatives f.d[j].d[k]
+      auto gradient = [](const D2 &f, int k) {
+        D1 g(f.v.d[k]);
+        for (int j = 0; j <= dim; ++j)
+          g.d[j] = f.d[j].d[k];
+        return g;
+      };
+      const D1 n = n2.v, T = T2.v;
+      std::array<D1, dim> u;
+      for (int i = 0; i < dim; ++i)
+        u[i] = u2[i].v;
+      const Transport<D1> c = transport(closure, n, T);
+      D1 div_u(0.0), u_sq(0.0);
+      for (int i = 0; i < dim; ++i)
+        {
+          div_u += gradient(u2[i], i);
+          u_sq += u[i] * u[i];
+        }
+      const double d = dim;
+      std::array<std::array<D1, dim>, dim> P;
+      for (int i = 0; i < dim; ++i)
+        for (int j = 0; j < dim; ++j)
+          {
+            P[i][j] = -c.viscosity * (gradient(u2[i], j) + gradient(u2[j], i));
+            if (i == j)
+              P[i][j] += c.pressure + (2.0 / d * c.viscosity - c.bulk_viscosity) * div_u;
+          }
+      const D1 E = n * (0.5 * u_sq + 0.5 * d * T);
+      std::array<double, 5> s{};
+      s[0] = n.d[dim];
+      s[4] = E.d[dim] + 0.5 * d * (n * T * c.cooling_rate).v;
+      for (int j = 0; j < dim; ++j)
+        {
+          s[0] += (n * u[j]).d[j];
+          D1 q = -c.conductivity * gradient(T2, j) - c.mu * gradient(n2, j);
+          D1 energy_flux = E * u[j] + q;
+          for (int i = 0; i < dim; ++i)
+            energy_flux += P[j][i] * u[i];
+          s[4] += energy_flux.d[j];
+        }
+      for (int i = 0; i < dim; ++i)
+        {
+          s[1 + i] = (n * u[i]).d[dim];
+          for (int j = 0; j < dim; ++j)
+            s[1 + i] += (n * u[i] * u[j] + P[i][j]).d[j];
+        }
+      return s;
+    }
+  };
+
+} // namespace granscale::continuum::test_flows
