@@ -5,6 +5,7 @@
 #include "app/parameter_sections.h"
 #include "app/study_common.h"
 #include "app/study_regime_map.h"
+#include "app/study_hcs.h"
 #include "app/study_sweep.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
@@ -1062,7 +1063,8 @@ namespace granscale::app
 
   const std::vector<std::string> &study_names()
   {
-    static const std::vector<std::string> names = {"vibrated_bed", "inclined_channel", "sweep", "regime_map"};
+    static const std::vector<std::string> names = {"vibrated_bed", "inclined_channel", "sweep", "regime_map",
+                                                   "hcs_instability"};
     return names;
   }
 
@@ -1081,6 +1083,8 @@ namespace granscale::app
     {
       if (kind == "sweep")
         declare_sweep_study(prm);
+      else if (kind == "hcs_instability")
+        declare_hcs_study(prm);
       else if (kind == "regime_map")
         declare_regime_map_study(prm);
       else
@@ -1122,6 +1126,8 @@ namespace granscale::app
     read_parameter_file(file, prm, "granscale study-params " + kind);
     if (kind == "sweep")
       return run_sweep_study(prm, file, output_dir, report);
+    if (kind == "hcs_instability")
+      return run_hcs_study(prm, file, output_dir, report);
     if (kind == "regime_map")
       return run_regime_map_study(prm, file, output_dir, report);
     Study st;

@@ -6,6 +6,7 @@
 #include "app/study_sweep.h"
 #include "app/prm_text.h"
 #include "app/study_common.h"
+#include "scenes/summary_keys.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -115,7 +116,7 @@ namespace granscale::app
       JsonObject row;
       for (std::size_t e = 0; e < m.entries.size(); ++e)
         row.set(m.entries[e], std::stod(m.points[p][e]));
-      const double r = s.number("restitution"), n = s.number("N");
+      const double r = s.number("restitution"), n = s.number(scenes::keys::particles);
       row.set("restitution", r);
       row.set("sqrt_one_minus_r2", std::sqrt(std::max(0.0, 1.0 - r * r)));
       row.set("n_one_minus_r", n * (1.0 - r));

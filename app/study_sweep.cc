@@ -317,7 +317,9 @@ namespace granscale::app
                       "channel with a bumpy floor and a flat lid, against inclined_channel_1d. sweep: a particle "
                       "scene over replicas and parameter points against kinetic theory and the 0D continuum. regime_map: a "
                       "profile study run at several points of its entries, the hydrodynamic band's errors against "
-                      "the scale-separation parameters.");
+                      "the scale-separation parameters. hcs_instability: free cooling in boxes across the critical "
+                      "size of the linear stability analysis, the shear mode's growth rate from the particles "
+                      "against the theory and the critical size measured beside the predicted one.");
     prm.declare_entry("Output directory", "output/study", Patterns::Anything(),
                       "Directory of the study (parameters.prm, the runs, study.h5, summary.json, report.html); "
                       "overridden by --output.");

@@ -120,7 +120,7 @@ namespace granscale::scenes
             check_restart_time(engine_.time(), s_.end_time, s_.restart_from);
           }
 
-        if (s_.scene == HomogeneousScene::cooling)
+        if (s_.scene == HomogeneousScene::cooling && !s_.quiet)
           {
             const auto [shear, longitudinal] = critical_box_sizes();
             if (box_[0] > shear)
@@ -660,12 +660,12 @@ namespace granscale::scenes
         JsonObject j;
         j.set(keys::scene, homogeneous_scene_names.name(s_.scene));
         j.set(keys::dimension, dim);
-        j.set("N", s_.n);
+        j.set(keys::particles, s_.n);
         j.set(keys::packing_fraction, s_.packing_fraction);
         j.set(keys::restitution, s_.restitution);
         j.set("collapse_time", s_.collapse_time);
         j.set(keys::initial_temperature, s_.initial_temperature);
-        j.set("box_length", box_[0]);
+        j.set(keys::box_length, box_[0]);
         j.set("number_density", number_density);
         j.set("seed", static_cast<std::uint64_t>(s_.seed));
         j.set(keys::collisions, c.collisions);

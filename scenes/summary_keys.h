@@ -16,6 +16,8 @@ namespace granscale::scenes::keys
   inline constexpr const char *granular_temperature = "granular_temperature";
   // the homogeneous scenes
   inline constexpr const char *packing_fraction = "packing_fraction";
+  inline constexpr const char *particles = "N";
+  inline constexpr const char *box_length = "box_length";
   inline constexpr const char *initial_temperature = "initial_temperature";
   inline constexpr const char *bath_temperature = "bath_temperature";
   inline constexpr const char *damping_time = "damping_time";

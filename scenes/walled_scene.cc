@@ -713,7 +713,7 @@ namespace granscale::scenes
         };
         j.set(keys::scene, walled_scene_names.name(s_.scene));
         j.set(keys::dimension, dim);
-        j.set("N", s_.n);
+        j.set(keys::particles, s_.n);
         j.set(keys::restitution, s_.restitution);
         j.set("N_one_minus_r", s_.n * (1.0 - s_.restitution));
         j.set("height", s_.height);

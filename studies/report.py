@@ -448,6 +448,9 @@ def study_report(directory):
     if summary["study"] == "regime_map":
         regime_report(directory, summary)
         return
+    if summary["study"] == "hcs_instability":
+        hcs_report(directory, summary)
+        return
     channel = summary["study"] == "inclined_channel"
     params = read_parameters(directory)
     with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
@@ -481,6 +484,70 @@ def study_report(directory):
             "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
         ]
     write_page(directory, "granscale study " + summary["study"], parts)
+
+
+def hcs_report(directory, summary):
+    """The cooling gas's instability study (app/study_hcs.h)."""
+    params = read_parameters(directory)
+    rows = []
+    for name, f in summary["restitutions"].items():
+        rows.append(
+            f"<tr><td>{f['restitution']:g}</td><td>{fmt(f['predicted_critical_size'])}</td>"
+            f"<td>{fmt(f['measured_critical_size'])} &plusmn; {fmt(f['measured_critical_size_error'], 2)}</td>"
+            f"<td>{html.escape(f['critical_size_verdict'])}</td>"
+            f"<td>{fmt(f['predicted_cooling_term'])}</td><td>{fmt(f['cooling_term'])} &plusmn; "
+            f"{fmt(f['cooling_term_error'], 2)}</td><td>{html.escape(f['cooling_term_verdict'])}</td>"
+            f"<td>{fmt(f['predicted_viscous_term'])}</td><td>{fmt(f['viscous_term'])} &plusmn; "
+            f"{fmt(f['viscous_term_error'], 2)}</td><td>{html.escape(f['viscous_term_verdict'])}</td></tr>")
+    table = ("<table><tr><th>r</th><th>L_c theory</th><th>L_c particles</th><th>verdict</th>"
+             "<th>zeta*/2 theory</th><th>cooling term</th><th>verdict</th><th>eta*/n theory</th>"
+             "<th>viscous term</th><th>verdict</th></tr>" + "".join(rows) + "</table>")
+    point_rows = []
+    for name, p in summary["points"].items():
+        point_rows.append(
+            f"<tr><td>{p['restitution']:g}</td><td>{fmt(p['box_length'])}</td><td>{p['N']}</td>"
+            f"<td>{fmt(p['box_over_critical_size'], 3)}</td><td>{fmt(p['measured_rate'])} &plusmn; "
+            f"{fmt(p['measured_rate_error'], 2)}</td><td>{fmt(p['predicted_rate'])}</td>"
+            f"<td>{fmt(p['z'], 2)}</td><td>{html.escape(p['verdict'])}</td></tr>")
+    points = ("<table><tr><th>r</th><th>L</th><th>N</th><th>L / L_c</th><th>rate, particles</th>"
+              "<th>rate, theory</th><th>z</th><th>verdict</th></tr>" + "".join(point_rows) + "</table>")
+    with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for i, name in enumerate(sorted(k for k in h5 if k.startswith("restitution_"))):
+            g = h5[name]
+            c = COLOURS[i % len(COLOURS)]
+            k2 = g["k_squared"][()]
+            r = g.attrs["restitution"]
+            ax.errorbar(k2, g["measured_rate"][()], yerr=g["measured_rate_error"][()], fmt="o", color=c,
+                        label=f"particles, r = {r:g}")
+            grid = np.linspace(0, 1.1 * k2.max(), 50)
+            f = summary["restitutions"][f"r_{int(name[-3:]):03d}"]
+            ax.plot(grid, f["predicted_cooling_term"] - f["predicted_viscous_term"] * grid, "-", color=c,
+                    label=f"linear theory, r = {r:g}")
+            if np.isfinite(f["cooling_term"]) and np.isfinite(f["viscous_term"]):
+                ax.plot(grid, f["cooling_term"] - f["viscous_term"] * grid, ":", color=c)
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_xlabel("k^2 = (2 pi / L)^2")
+        ax.set_ylabel("shear mode rate per unit tau")
+        ax.legend(fontsize=7)
+        figure = img(fig, "The shear mode's growth rate in scaled units (tau = int sqrt(T) dt) against k^2: "
+                          "particles (mean and standard error over the replicas), the linear stability of the "
+                          "cooling state (solid) and the fit a - b k^2 to the particles (dotted); the critical "
+                          "size is where a line crosses zero.")
+    parts = [
+        "<h1>granscale study: hcs_instability</h1>",
+        f"<p>{summary['replicas']} replicas per box, dimension {summary['dimension']}, packing fraction "
+        f"{summary['packing_fraction']:g}, theory: {html.escape(summary['closure'])} closure; "
+        f"{summary['agreeing']} of {summary['compared']} box rates agree within {summary['threshold']:g} standard "
+        f"errors; {summary['particle_wall_seconds']:.3g} CPU s of particle runs.</p>",
+        "<h2>Critical box size and the two terms of the shear rate</h2>",
+        "<p>The fit of the particles' rates to a - b k^2 separates the cooling term (a, against zeta*/2) "
+        "from the viscous term (b, against eta*/n): a failing verdict says which term of the linearised "
+        "equations the particles contradict.</p>", table, figure,
+        "<h2>Boxes</h2>", points,
+        "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
+    ]
+    write_page(directory, "granscale study hcs_instability", parts)
 
 
 def sweep_table(summary):
@@ -699,6 +766,11 @@ def headline(directory):
     if summary.get("study") == "sweep":
         return (os.path.basename(summary["scene_file"]) + " sweep",
                 f"{summary['agreeing']} of {summary['compared']} comparisons agree")
+    if summary.get("study") == "hcs_instability":
+        sizes = [f"r = {f['restitution']:g}: L_c {fmt(f['measured_critical_size'], 3)} +- "
+                 f"{fmt(f['measured_critical_size_error'], 2)} (theory {fmt(f['predicted_critical_size'], 3)})"
+                 for f in summary["restitutions"].values()]
+        return "hcs_instability", "; ".join(sizes)
     if summary.get("study") == "regime_map":
         return (os.path.basename(summary["study_file"]) + " regime map",
                 f"{len(summary['points'])} points of {summary['sweep_entries']}")

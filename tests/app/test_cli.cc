@@ -470,7 +470,8 @@ TEST_F(CliTest, PeriodicBoxRunsOnOneAndTwoRanksAndChecksItsInput)
 }
 
 // The cooling scene predicts the critical box sizes of the linear stability analysis and warns when its
-// box exceeds the shear mode's (4000 disks at nu = 0.05, r = 0.9: L = 251 against 126), not below it.
+// box exceeds the shear mode's (4000 disks at nu = 0.05, r = 0.9: L = 251 against 126), not below it
+// (nor with Run/Quiet, as in the studies that cross the critical size on purpose).
 TEST_F(CliTest, CoolingSceneWarnsWhenItsBoxExceedsTheCriticalSize)
 {
   const std::string base = R"(set Scene = homogeneous_cooling
@@ -482,7 +483,6 @@ end
 subsection Run
   set End time = 4
   set Transient = 1
-  set Quiet = true
 end
 )";
   const Result small = run("run " + write_prm("hcs_small.prm", replace(base, "@N@", "1000")) + " --output " + dir() + "hcs_small");
@@ -494,6 +494,10 @@ end
   EXPECT_NE(large.stderr_text.find("exceeds the critical size of the shear mode"), std::string::npos) << large.stderr_text;
   EXPECT_NE(summary_line("hcs_large", "box_exceeds_critical_size").find("true"), std::string::npos);
   EXPECT_NEAR(summary_number("hcs_large", "critical_box_size_shear"), 125.776, 0.01);
+  const Result quiet = run("run " + write_prm("hcs_quiet.prm", replace(base, "@N@", "4000") + "subsection Run\n  set Quiet = true\nend\n") +
+                           " --output " + dir() + "hcs_quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.stderr_text;
+  EXPECT_EQ(quiet.stderr_text.find("critical size"), std::string::npos) << quiet.stderr_text;
 }
 
 // The continuum problems: every shipped .prm solves; bad values are input errors naming the entry;

@@ -589,6 +589,54 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  std::string replace_once(std::string text, const std::string &from, const std::string &to)
+  {
+    const auto pos = text.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    return pos == std::string::npos ? text : text.replace(pos, from.size(), to);
+  }
+} // namespace
+
+// The cooling gas's instability study in miniature (r = 0.8, nu = 0.1, boxes 0.6 and 1.6 times the
+// predicted critical size, 12 replicas of 92 and 651 disks): the shear mode decays in the small box and
+// grows in the large one, each by more than five of its standard errors (measured -0.094 +- 0.015 and
+// 0.0215 +- 0.0030); the critical size interpolated between them, 48.9 +- 2.2, lies between the boxes
+// and agrees with the theory's 44.7 within 3 errors; the report is written.
+// Bad input names the entry.
+TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
+{
+  const std::string base = "set Study = hcs_instability\nsubsection Particles\n  set Restitutions = 0.8\nend\n"
+                           "subsection Runs\n  set Box sizes = 0.6, 1.6\n  set Replicas = 12\nend\n";
+  const auto r = run("study " + write_prm("hcs.prm", base) + " --output " + dir() + "hcs");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("hcs");
+  const auto small = s.get_child("points.point_000"), large = s.get_child("points.point_001");
+  EXPECT_LT(small.get<double>("measured_rate"), -5 * small.get<double>("measured_rate_error"));
+  EXPECT_GT(large.get<double>("measured_rate"), 5 * large.get<double>("measured_rate_error"));
+  const auto fit = s.get_child("restitutions.r_000");
+  const double size = fit.get<double>("measured_critical_size"), error = fit.get<double>("measured_critical_size_error");
+  EXPECT_GT(size, small.get<double>("box_length"));
+  EXPECT_LT(size, large.get<double>("box_length"));
+  EXPECT_GT(error, 0.0);
+  EXPECT_NEAR(fit.get<double>("predicted_critical_size"), 44.7046, 1e-3);
+  EXPECT_EQ(fit.get<std::string>("critical_size_verdict"), "agrees");
+  std::ifstream in(dir() + "hcs/report.html");
+  std::stringstream html;
+  html << in.rdbuf();
+  EXPECT_NE(html.str().find("Critical box size and the two terms"), std::string::npos);
+
+  const auto elastic = run("study " + write_prm("hcs_bad1.prm", replace_once(base, "Restitutions = 0.8", "Restitutions = 1")) +
+                           " --output " + dir() + "hcs_bad1");
+  EXPECT_EQ(elastic.exit_code, 2) << elastic.stderr_text;
+  EXPECT_NE(elastic.stderr_text.find("Particles/Restitutions"), std::string::npos) << elastic.stderr_text;
+  const auto one_box = run("study " + write_prm("hcs_bad2.prm", replace_once(base, "Box sizes = 0.6, 1.6", "Box sizes = 1")) +
+                           " --output " + dir() + "hcs_bad2");
+  EXPECT_EQ(one_box.exit_code, 2) << one_box.stderr_text;
+  EXPECT_NE(one_box.stderr_text.find("Runs/Box sizes"), std::string::npos) << one_box.stderr_text;
+}
+
 // The local pressure tensor at a resolution (output.h5 /resolution/local_pressure_tensor): in a
 // homogeneous elastic gas its average over time and probes is the volume average of the same field
 // (/resolution/pressure_volume; below the global pressure at small w, because the kinetic part is

@@ -1,0 +1,406 @@
+// The cooling gas's instability study; see study_hcs.h.
+#include "app/study_hcs.h"
+
+#include "app/parameter_sections.h"
+#include "app/prm_text.h"
+#include "app/study.h"
+#include "app/study_common.h"
+#include "app/study_sweep.h"
+#include "common/hdf5_file.h"
+#include "common/json.h"
+#include "common/kinetic_theory.h"
+#include "continuum/hcs_dispersion.h"
+#include "coupling/mode_rates.h"
+#include "scenes/summary_keys.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+namespace granscale::app
+{
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+  using namespace study_detail;
+
+  namespace
+  {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+
+    struct HcsStudy
+    {
+      std::string file, dir, overrides_text;
+      int dimension = 2;
+      double packing_fraction = 0.1, diameter = 1.0;
+      std::vector<double> restitutions, box_sizes;
+      double scaled_duration = 3, lag = 5;
+      int samples_per_lag = 4, replicas = 10;
+      std::uint64_t seed = 1;
+      double threshold = 3;
+      int points() const { return int(restitutions.size() * box_sizes.size()); }
+      std::string point_dir(int p) const { return dir + "/point_" + three_digits(p); }
+      std::string replica_dir(int p, int k) const { return point_dir(p) + "/replica_" + three_digits(k); }
+    };
+
+    /// What the linear theory and the run set-up need at one restitution.
+    struct Theory
+    {
+      continuum::HcsCoefficients hcs;
+      double critical_size = 0; ///< 2 pi / k_perp
+      double collision_rate = 0; ///< Enskog collisions per particle per unit tau
+    };
+
+    Theory theory(const HcsStudy &st, double restitution)
+    {
+      continuum::ClosureSettings c;
+      c.dimension = st.dimension;
+      c.kind = st.dimension == 2 ? continuum::ClosureKind::sonine : continuum::ClosureKind::jenkins_richman;
+      c.radial_distribution = st.dimension == 2 ? continuum::RadialDistribution::henderson
+                                                : continuum::RadialDistribution::carnahan_starling;
+      c.restitution = restitution;
+      c.diameter = st.diameter;
+      Theory t;
+      const double n = st.packing_fraction / kinetic_theory::particle_volume(st.dimension, st.diameter);
+      t.hcs = continuum::hcs_coefficients(c, n);
+      t.critical_size = 2 * M_PI / continuum::hcs_shear_critical_wavenumber(t.hcs);
+      t.collision_rate = kinetic_theory::collision_frequency(st.dimension, n, st.packing_fraction, 1.0, st.diameter);
+      return t;
+    }
+
+    /// Particles for a box of side `size` at the study's packing fraction (at least 16).
+    int particles_for(const HcsStudy &st, double size)
+    {
+      const double n = st.packing_fraction / kinetic_theory::particle_volume(st.dimension, st.diameter);
+      return std::max(16, int(std::lround(n * std::pow(size, st.dimension))));
+    }
+
+    HcsStudy parse(ParameterHandler &prm, const std::string &file, const std::string &output_dir)
+    {
+      HcsStudy st;
+      st.file = file;
+      st.dir = output_dir.empty() ? prm.get("Output directory") : output_dir;
+      const auto fail = [&](const std::string &entry, const std::string &what) { fail_entry(file, entry, what); };
+      prm.enter_subsection("Particles");
+      st.dimension = prm.get_integer("Dimension");
+      st.packing_fraction = prm.get_double("Packing fraction");
+      st.diameter = prm.get_double("Diameter");
+      for (const auto &v : split(prm.get("Restitutions"), ','))
+        st.restitutions.push_back(std::stod(v));
+      prm.leave_subsection();
+      prm.enter_subsection("Runs");
+      for (const auto &v : split(prm.get("Box sizes"), ','))
+        st.box_sizes.push_back(std::stod(v));
+      st.scaled_duration = prm.get_double("Scaled duration");
+      st.replicas = prm.get_integer("Replicas");
+      st.seed = static_cast<std::uint64_t>(prm.get_integer("Seed"));
+      for (const auto &o : split(prm.get("Overrides"), ';'))
+        {
+          const auto eq = o.find('=');
+          if (eq == std::string::npos || dealii::Utilities::trim(o.substr(0, eq)).empty())
+            fail("Runs/Overrides", "has '" + o + "'; each item must read Section/Entry = value");
+          st.overrides_text += prm_setting(dealii::Utilities::trim(o.substr(0, eq)), dealii::Utilities::trim(o.substr(eq + 1)));
+        }
+      prm.leave_subsection();
+      prm.enter_subsection("Analysis");
+      st.lag = prm.get_double("Lag");
+      st.samples_per_lag = prm.get_integer("Samples per lag");
+      st.threshold = prm.get_double("Threshold");
+      prm.leave_subsection();
+      if (!(st.packing_fraction > 0) ||
+          !(st.packing_fraction < (st.dimension == 2 ? 0.8 : 0.6)))
+        fail("Particles/Packing fraction", "must lie in (0, " + std::string(st.dimension == 2 ? "0.8" : "0.6") + ")");
+      if (!(st.diameter > 0))
+        fail("Particles/Diameter", "must be positive");
+      if (st.restitutions.empty())
+        fail("Particles/Restitutions", "is empty");
+      for (double r : st.restitutions)
+        if (!(r > 0 && r < 1))
+          fail("Particles/Restitutions", "has " + format(r) + "; each must lie in (0, 1): the elastic gas does not cool");
+      if (st.box_sizes.size() < 2)
+        fail("Runs/Box sizes", "needs at least two sizes (the critical size is interpolated between boxes)");
+      for (double b : st.box_sizes)
+        if (!(b > 0) || !(b <= 20))
+          fail("Runs/Box sizes", "has " + format(b) + "; each must lie in (0, 20] (units of the predicted critical size)");
+      if (!(st.scaled_duration > 0) || !(st.scaled_duration <= 20))
+        fail("Runs/Scaled duration", "must lie in (0, 20]");
+      if (!(st.lag > 0))
+        fail("Analysis/Lag", "must be positive");
+      if (!(st.threshold > 0))
+        fail("Analysis/Threshold", "must be positive");
+      for (double r : st.restitutions)
+        for (double b : st.box_sizes)
+          {
+            const int n = particles_for(st, b * theory(st, r).critical_size);
+            if (n > 2000000)
+              fail("Runs/Box sizes", "asks for " + std::to_string(n) + " particles at r = " + format(r) +
+                                       " (more than 2e6)");
+          }
+      return st;
+    }
+
+    /// The scene file of point p = (restitution i, box j), replica k: a cooling run from T = 1 to
+    /// zeta* tau = Scaled duration, sampled `Samples per lag` times per lag at the start.
+    std::string input_text(const HcsStudy &st, int p, int k)
+    {
+      const int i = p / int(st.box_sizes.size()), j = p % int(st.box_sizes.size());
+      const double r = st.restitutions[i];
+      const Theory th = theory(st, r);
+      const int n = particles_for(st, st.box_sizes[j] * th.critical_size);
+      const double zeta = th.hcs.cooling_rate;
+      const double end = 2.0 * (std::exp(0.5 * st.scaled_duration) - 1.0) / zeta;
+      const double lag_tau = st.lag / th.collision_rate;
+      std::ostringstream o;
+      o.precision(17);
+      o << "set Scene = homogeneous_cooling\nset Dimension = " << st.dimension << "\n"
+        << "subsection Particles\n  set Number of particles = " << n << "\n  set Packing fraction = "
+        << st.packing_fraction << "\n  set Diameter = " << st.diameter << "\n  set Restitution = " << r
+        << "\n  set Initial temperature = 1\nend\n"
+        << "subsection Run\n  set End time = " << end << "\n  set Transient = 0\n  set Sample interval = "
+        << lag_tau / st.samples_per_lag << "\n  set Seed = " << st.seed + std::uint64_t(k)
+        << "\n  set Quiet = true\nend\n";
+      std::string text = o.str();
+      if (!st.overrides_text.empty())
+        text += override_marker() + "\n# granscale study: overrides of every run\n" + st.overrides_text;
+      return text;
+    }
+
+    struct Estimate
+    {
+      double mean = nan, error = nan;
+    };
+
+    Estimate mean_and_error(const std::vector<double> &x)
+    {
+      Estimate e;
+      std::vector<double> finite;
+      for (double v : x)
+        if (std::isfinite(v))
+          finite.push_back(v);
+      if (finite.empty())
+        return e;
+      e.mean = 0;
+      for (double v : finite)
+        e.mean += v / finite.size();
+      if (finite.size() < 3)
+        return e;
+      double var = 0;
+      for (double v : finite)
+        var += (v - e.mean) * (v - e.mean) / (finite.size() - 1);
+      e.error = std::sqrt(var / finite.size());
+      return e;
+    }
+
+    void analyse(const HcsStudy &st)
+    {
+      JsonObject summary, per_restitution, points;
+      summary.set("study", "hcs_instability");
+      summary.set("dimension", st.dimension);
+      summary.set("packing_fraction", st.packing_fraction);
+      summary.set("replicas", st.replicas);
+      summary.set("threshold", st.threshold);
+      summary.set("closure", st.dimension == 2 ? "sonine" : "jenkins_richman");
+      Hdf5File h5(st.dir + "/study.h5");
+      double cpu = 0;
+      int agree = 0, compared = 0;
+      for (std::size_t i = 0; i < st.restitutions.size(); ++i)
+        {
+          const double r = st.restitutions[i];
+          const Theory th = theory(st, r);
+          const double lag_tau = st.lag / th.collision_rate;
+          std::vector<double> k2, rate, rate_error, predicted, sizes, particles;
+          for (std::size_t j = 0; j < st.box_sizes.size(); ++j)
+            {
+              const int p = int(i * st.box_sizes.size() + j);
+              std::vector<double> rates;
+              double box = nan;
+              int n = 0;
+              for (int k = 0; k < st.replicas; ++k)
+                {
+                  const std::string d = st.replica_dir(p, k);
+                  const Summary s(d + "/summary.json");
+                  cpu += s.number(scenes::keys::wall_seconds);
+                  box = s.number(scenes::keys::box_length);
+                  n = int(s.number(scenes::keys::particles));
+                  Hdf5Reader in(d + "/output.h5");
+                  const coupling::ShearModes m =
+                    coupling::shear_modes(in.read("/timeseries/time"), in.read("/timeseries/temperature"),
+                                          in.read("/timeseries/fourier_modes"), st.dimension, n);
+                  rates.push_back(coupling::pooled_rate(m.tau, m.series, lag_tau));
+                }
+              const Estimate e = mean_and_error(rates);
+              const double k = 2 * M_PI / box, theory_rate = continuum::hcs_shear_rate(th.hcs, k);
+              k2.push_back(k * k);
+              rate.push_back(e.mean);
+              rate_error.push_back(e.error);
+              predicted.push_back(theory_rate);
+              sizes.push_back(box);
+              particles.push_back(n);
+              const double z = (e.mean - theory_rate) / e.error;
+              JsonObject point;
+              point.set("restitution", r);
+              point.set("box_length", box);
+              point.set("N", n);
+              point.set("box_over_critical_size", box / th.critical_size);
+              point.set("measured_rate", e.mean);
+              point.set("measured_rate_error", e.error);
+              point.set("predicted_rate", theory_rate);
+              point.set("z", z);
+              point.set("verdict", !std::isfinite(z) ? "not compared" : std::abs(z) <= st.threshold ? "agrees" : "fails");
+              compared += std::isfinite(z);
+              agree += std::isfinite(z) && std::abs(z) <= st.threshold;
+              points.set("point_" + three_digits(p), point);
+            }
+          // weighted least squares rate = a - b k^2: a is the cooling term zeta*/2, b the viscous eta*/n
+          double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+          int used = 0;
+          for (std::size_t j = 0; j < k2.size(); ++j)
+            if (std::isfinite(rate[j]) && rate_error[j] > 0)
+              {
+                const double w = 1.0 / (rate_error[j] * rate_error[j]);
+                sw += w;
+                sx += w * k2[j];
+                sy += w * rate[j];
+                sxx += w * k2[j] * k2[j];
+                sxy += w * k2[j] * rate[j];
+                ++used;
+              }
+          JsonObject fit;
+          fit.set("restitution", r);
+          fit.set("predicted_critical_size", th.critical_size);
+          fit.set("predicted_cooling_term", 0.5 * th.hcs.cooling_rate);
+          fit.set("predicted_viscous_term", th.hcs.viscosity / th.hcs.number_density);
+          fit.set("boxes_fitted", used);
+          double a = nan, b = nan, va = nan, vb = nan, cab = nan;
+          if (used >= 2)
+            {
+              const double det = sw * sxx - sx * sx;
+              const double slope = (sw * sxy - sx * sy) / det, intercept = (sxx * sy - sx * sxy) / det;
+              a = intercept;
+              b = -slope;
+              va = sxx / det;
+              vb = sw / det;
+              cab = sx / det; // cov(intercept, -slope) = -cov(intercept, slope) = sx/det
+            }
+          const double kc2 = a / b;
+          const double var_kc2 = va / (b * b) + a * a * vb / (b * b * b * b) - 2.0 * a * cab / (b * b * b);
+          const double size = kc2 > 0 ? 2 * M_PI / std::sqrt(kc2) : nan;
+          const double size_error = kc2 > 0 && var_kc2 >= 0 ? M_PI * std::pow(kc2, -1.5) * std::sqrt(var_kc2) : nan;
+          fit.set("cooling_term", a);
+          fit.set("cooling_term_error", std::sqrt(va));
+          fit.set("viscous_term", b);
+          fit.set("viscous_term_error", std::sqrt(vb));
+          fit.set("measured_critical_size", size);
+          fit.set("measured_critical_size_error", size_error);
+          auto verdict = [&](double value, double error, double reference) {
+            const double z = (value - reference) / error;
+            return !std::isfinite(z) ? std::string("not compared")
+                   : std::abs(z) <= st.threshold ? std::string("agrees")
+                                                 : std::string("fails");
+          };
+          fit.set("cooling_term_verdict", verdict(a, std::sqrt(va), 0.5 * th.hcs.cooling_rate));
+          fit.set("viscous_term_verdict", verdict(b, std::sqrt(vb), th.hcs.viscosity / th.hcs.number_density));
+          fit.set("critical_size_verdict", verdict(size, size_error, th.critical_size));
+          per_restitution.set("r_" + three_digits(int(i)), fit);
+          const std::string g = "/restitution_" + three_digits(int(i));
+          h5.write(g + "/k_squared", k2);
+          h5.write(g + "/measured_rate", rate);
+          h5.write(g + "/measured_rate_error", rate_error);
+          h5.write(g + "/predicted_rate", predicted);
+          h5.write(g + "/box_length", sizes);
+          h5.write(g + "/particles", particles);
+          h5.attribute(g, "restitution", r);
+          h5.attribute(g, "predicted_critical_size", th.critical_size);
+          h5.attribute(g, "fit_cooling_term", a);
+          h5.attribute(g, "fit_viscous_term", b);
+        }
+      summary.set("particle_wall_seconds", cpu);
+      summary.set("compared", compared);
+      summary.set("agreeing", agree);
+      summary.set("restitutions", per_restitution);
+      summary.set("points", points);
+      h5.attribute("/", "study", std::string("hcs_instability"));
+      h5.attribute("/", "description",
+                   "per restitution: the shear mode's rate per unit tau = int sqrt(T) dt measured from the "
+                   "particles (mean and standard error over replicas) and predicted, against k^2 = (2 pi/L)^2");
+      h5.close();
+      summary.write(st.dir + "/summary.json");
+    }
+  } // namespace
+
+  void declare_hcs_study(ParameterHandler &prm)
+  {
+    declare_study_header(prm);
+    prm.enter_subsection("Particles");
+    prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "2 (disks, Sonine theory) or 3 (spheres, Jenkins-Richman).");
+    prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1), "Solid fraction of every run.");
+    prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
+    prm.declare_entry("Restitutions", "0.9, 0.8, 0.7", Patterns::List(Patterns::Double(0, 1)),
+                      "Normal restitutions, each in (0, 1); one set of boxes per restitution.");
+    prm.leave_subsection();
+    prm.enter_subsection("Runs");
+    prm.declare_entry("Box sizes", "0.6, 0.8, 1, 1.25, 1.6", Patterns::List(Patterns::Double(0)),
+                      "Box sides in units of each restitution's predicted critical size of the shear mode, 2 pi / "
+                      "k_perp (docs/models.md); the number of particles follows from the packing fraction.");
+    prm.declare_entry("Scaled duration", "3", Patterns::Double(0),
+                      "Each run cools from T = 1 until zeta* tau reaches this (tau = int sqrt(T) dt; an unstable "
+                      "shear mode grows by at most exp(Scaled duration / 2)).");
+    prm.declare_entry("Replicas", "10", Patterns::Integer(1, 10000),
+                      "Independent runs per box (seeds Seed, Seed + 1, ...); errors over replicas from 3 on.");
+    prm.declare_entry("Seed", "1", Patterns::Integer(0), "Seed of the first replica.");
+    prm.declare_entry("Overrides", "", Patterns::Anything(),
+                      "Settings applied to every run, 'Section/Entry = value' separated by ';' (e.g. "
+                      "'Particles/Collapse time = 1e-4').");
+    prm.leave_subsection();
+    prm.enter_subsection("Analysis");
+    prm.declare_entry("Lag", "5", Patterns::Double(0),
+                      "The shear rate is fitted to pairs of samples this many Enskog collisions per particle apart "
+                      "(in tau), beyond the kinetic relaxation (coupling/mode_rates.h).");
+    prm.declare_entry("Samples per lag", "4", Patterns::Integer(1, 1000), "Sample interval of the runs at T = 1.");
+    prm.declare_entry("Threshold", "3", Patterns::Double(0),
+                      "A rate, fitted term or critical size agrees when it lies within this many standard errors "
+                      "of the theory.");
+    prm.leave_subsection();
+  }
+
+  std::string run_hcs_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
+                            bool report)
+  {
+    const HcsStudy st = parse(prm, file, output_dir);
+    const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    if (rank == 0)
+      write_parameters(prm, file, st.dir);
+    const int tasks = st.points() * st.replicas;
+    on_all_ranks(
+      [&] {
+        for (int t = int(rank); t < tasks; t += int(ranks))
+          {
+            const int p = t / st.replicas, k = t % st.replicas;
+            const std::string dir = st.replica_dir(p, k);
+            make_directories(dir);
+            const std::string input = dir + "/input.prm";
+            std::ofstream(input) << input_text(st, p, k);
+            const double wall = seconds([&] { run_parameter_file(input, dir); });
+            if (k + 1 == st.replicas || st.replicas < 5)
+              std::cout << "study hcs_instability: point " << p + 1 << "/" << st.points() << ", replica " << k + 1
+                        << "/" << st.replicas << " (rank " << rank << ") done in " << std::fixed
+                        << std::setprecision(1) << wall << " s\n"
+                        << std::defaultfloat << std::flush;
+            stop_if_interrupted("point " + std::to_string(p + 1) + ", replica " + std::to_string(k + 1), dir);
+          }
+      },
+      "an hcs_instability run");
+    on_all_ranks(
+      [&] {
+        if (rank != 0)
+          return;
+        analyse(st);
+        if (report)
+          write_report(st.dir);
+      },
+      "the hcs_instability analysis");
+    return st.dir;
+  }
+} // namespace granscale::app
