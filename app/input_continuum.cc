@@ -3,6 +3,7 @@
 #include "app/input_continuum.h"
 
 #include "app/input.h"
+#include "app/paired_box.h"
 #include "app/parameter_sections.h"
 #include "continuum/homogeneous.h"
 #include "continuum/periodic_box.h"
@@ -170,11 +171,13 @@ namespace granscale::app
                         "longitudinal_mode: the eigenvector (density, u_x, T) of the largest longitudinal rate of "
                         "the linearised equations at k, which must be real; random: velocities of random phases "
                         "and amplitudes on every wavevector with integer indices up to Mode, rms A sqrt(T0); none. "
-                        "k = 2 pi Mode / L_x. The seeded mode's growth rate is measured against the dispersion "
-                        "relation (docs/models.md).");
+                        "particles: the coarse-grained fields of a particle snapshot, and the continuum compared with "
+                        "the particles' later snapshots (entries below). k = 2 pi Mode / L_x. The seeded mode's growth "
+                        "rate is measured against the dispersion relation (docs/models.md).");
       prm.declare_entry("Amplitude", "1e-3", Patterns::Double(0), "Relative amplitude A (> 0).");
       prm.declare_entry("Mode", "1", Patterns::Integer(1, 1000), "Wavenumber index: k = 2 pi Mode / L_x.");
       prm.declare_entry("Seed", "1", Patterns::Integer(0), "Seed of the random perturbation.");
+      declare_particle_pairing(prm);
       prm.leave_subsection();
       prm.enter_subsection("Box");
       prm.declare_entry("Lengths", "60, 60", Patterns::List(Patterns::Double(0), 2, 3),
@@ -215,7 +218,8 @@ namespace granscale::app
       return v;
     }
 
-    continuum::PeriodicBoxSettings parse_periodic_box(ParameterHandler &prm, const Check &check)
+    continuum::PeriodicBoxSettings parse_periodic_box(ParameterHandler &prm, const Check &check,
+                                                      continuum::PeriodicBoxAddition &addition)
     {
       continuum::PeriodicBoxSettings s;
       const int dim = prm.get_integer("Dimension");
@@ -230,12 +234,6 @@ namespace granscale::app
       const double numax = continuum::maximum_solid_fraction(s.flow.closure);
       if (!(s.packing_fraction < numax))
         check.fail("State/Packing fraction", "must be below " + format(numax) + " for this closure");
-      prm.enter_subsection("Perturbation");
-      s.perturbation = continuum::perturbation_names.value(prm.get("Kind"));
-      s.amplitude = check.positive(prm, "Perturbation/", "Amplitude");
-      s.mode = prm.get_integer("Mode");
-      s.seed = prm.get_integer("Seed");
-      prm.leave_subsection();
       prm.enter_subsection("Box");
       const auto lengths = per_dimension(prm, check, "Box/", "Lengths", dim);
       const auto cells = per_dimension(prm, check, "Box/", "Cells", dim);
@@ -245,6 +243,14 @@ namespace granscale::app
           s.flow.box[i] = lengths[i];
           s.flow.cells[i] = static_cast<unsigned int>(cells[i]);
         }
+      prm.enter_subsection("Perturbation");
+      s.perturbation = continuum::perturbation_names.value(prm.get("Kind"));
+      s.amplitude = check.positive(prm, "Perturbation/", "Amplitude");
+      s.mode = prm.get_integer("Mode");
+      s.seed = prm.get_integer("Seed");
+      if (s.perturbation == continuum::Perturbation::particles)
+        addition = prepare_particle_pairing(prm, check, s);
+      prm.leave_subsection();
       prm.enter_subsection("Numerics");
       s.flow.degree = prm.get_integer("Element degree");
       s.flow.relative_tolerance = check.positive(prm, "Numerics/", "Relative tolerance");
@@ -415,11 +421,12 @@ namespace granscale::app
         const continuum::ContinuumScene which = continuum::continuum_scene_names.value(scene);
         if (which == continuum::ContinuumScene::periodic_box)
           {
-            const continuum::PeriodicBoxSettings s = parse_periodic_box(prm, check);
+            continuum::PeriodicBoxAddition addition;
+            const continuum::PeriodicBoxSettings s = parse_periodic_box(prm, check, addition);
             start_mpi();
             if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
               before_run();
-            const JsonObject summary = continuum::run_periodic_box(s, dir);
+            const JsonObject summary = continuum::run_periodic_box(s, dir, addition);
             if (summary.text("message") != "completed")
               throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
             return;

@@ -473,6 +473,8 @@ namespace granscale::continuum
         r.max_T = dealii::Utilities::MPI::max(max_T, comm);
         for (int k = 0; k < 5; ++k)
           r.l2_error[k] = std::sqrt(sums[e0 + k]);
+        if (settings.grid_cells[0] > 0)
+          r.grid = sample_grid();
         double volume = 1;
         for (int i = 0; i < dim; ++i)
           volume *= settings.box[i];
@@ -481,6 +483,80 @@ namespace granscale::continuum
           for (int k = 0; k < 5; ++k)
             r.modes[m][k] = {sums[m0 + 10 * m + 2 * k] / volume, sums[m0 + 10 * m + 2 * k + 1] / volume};
         return r;
+      }
+
+      /// n, u, T at the centres of the settings' grid (ghosted_y holds the state): each rank evaluates
+      /// the points in its own cells (a point on a face belongs to the cell above it), then a sum.
+      std::vector<double> sample_grid() const
+      {
+        std::array<unsigned int, 3> m{{1, 1, 1}};
+        std::size_t points = 1;
+        for (int k = 0; k < dim; ++k)
+          {
+            m[k] = settings.grid_cells[k];
+            points *= m[k];
+          }
+        std::vector<double> out(points * components, 0.0);
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          {
+            if (!cell->is_locally_owned())
+              continue;
+            const dealii::Point<dim> lo = cell->vertex(0), hi = cell->vertex(dealii::GeometryInfo<dim>::vertices_per_cell - 1);
+            // the grid indices along each axis whose centres fall in this cell, by the mesh cell index
+            // floor(x / H) that every rank computes alike (so that each point has one owner)
+            std::array<std::vector<unsigned int>, 3> along;
+            for (int k = 0; k < 3; ++k)
+              {
+                if (k >= dim)
+                  {
+                    along[k] = {0};
+                    continue;
+                  }
+                const double h = settings.box[k] / m[k], H = settings.box[k] / settings.cells[k];
+                const long mine = std::lround(lo[k] / H);
+                for (unsigned int i = 0; i < m[k]; ++i)
+                  {
+                    const long owner = std::min(long(settings.cells[k]) - 1, long(std::floor((i + 0.5) * h / H)));
+                    if (owner == mine)
+                      along[k].push_back(i);
+                  }
+              }
+            std::vector<dealii::Point<dim>> reference;
+            std::vector<std::size_t> index;
+            for (unsigned int c : along[2])
+              for (unsigned int b : along[1])
+                for (unsigned int a : along[0])
+                  {
+                    const unsigned int idx[3] = {a, b, c};
+                    dealii::Point<dim> p;
+                    std::size_t flat = 0, stride = 1;
+                    for (int k = 0; k < dim; ++k)
+                      {
+                        const double x = (idx[k] + 0.5) * settings.box[k] / m[k];
+                        p[k] = (x - lo[k]) / (hi[k] - lo[k]);
+                        flat += stride * idx[k];
+                        stride *= m[k];
+                      }
+                    reference.push_back(p);
+                    index.push_back(flat);
+                  }
+            if (reference.empty())
+              continue;
+            dealii::FEValues<dim> fv(fe, dealii::Quadrature<dim>(reference), dealii::update_values);
+            fv.reinit(cell);
+            std::vector<dealii::Vector<double>> val(reference.size(), dealii::Vector<double>(components));
+            fv.get_function_values(ghosted_y, val);
+            for (std::size_t q = 0; q < reference.size(); ++q)
+              {
+                double *o = &out[index[q] * components];
+                o[0] = std::exp(val[q][0]);
+                for (int k = 0; k < dim; ++k)
+                  o[1 + k] = val[q][1 + k];
+                o[dim + 1] = std::exp(val[q][dim + 1]);
+              }
+          }
+        dealii::Utilities::MPI::sum(out, comm, out);
+        return out;
       }
 
       /// One VTU file per output (with its parallel record) and the PVD series.
@@ -560,6 +636,9 @@ namespace granscale::continuum
         bad("tolerances must be positive");
       if (!s.initial_state)
         bad("no initial state");
+      for (int i = 0; i < s.dimension; ++i)
+        if ((s.grid_cells[i] == 0) != (s.grid_cells[0] == 0))
+          bad("grid cells must be given for every axis or for none");
     }
 
     template <int dim>

@@ -52,6 +52,9 @@ namespace granscale::continuum
     std::function<FlowState(const std::array<double, 3> &, double)> exact;
     /// Wavevectors whose Fourier coefficients of n, u and T are recorded at every output.
     std::vector<std::array<double, 3>> wavevectors;
+    /// Cells per axis of a periodic grid (box corner at the origin, values at the cell centres, x
+    /// fastest) on which every record samples n, u and T; 0: none.
+    std::array<unsigned int, 3> grid_cells{{0, 0, 0}};
     /// Where the VTU files and their PVD series go ("" for none).
     std::string vtu_directory;
   };
@@ -71,6 +74,8 @@ namespace granscale::continuum
     std::array<double, 5> l2_error{};
     /// Per wavevector k: (1/V) integral of f exp(-i k.x) for f = n, u_0, u_1, u_2, T.
     std::vector<std::array<std::complex<double>, 5>> modes;
+    /// With grid_cells: per grid cell n, u_0 .. u_(d-1), T (d + 2 values, cells with x fastest).
+    std::vector<double> grid;
   };
 
   struct NavierStokesSolution

@@ -9,6 +9,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -40,7 +41,8 @@ namespace granscale::continuum
     };
   } // namespace
 
-  JsonObject run_periodic_box(const PeriodicBoxSettings &s, const std::string &output_dir)
+  JsonObject run_periodic_box(const PeriodicBoxSettings &s, const std::string &output_dir,
+                              const PeriodicBoxAddition &addition)
   {
     const int dim = s.flow.dimension;
     const ClosureSettings &closure = s.flow.closure;
@@ -54,6 +56,10 @@ namespace granscale::continuum
     flow.wavevectors = {{{k, 0, 0}}};
     switch (s.perturbation)
       {
+        case Perturbation::particles:
+          if (!flow.initial_state)
+            throw std::invalid_argument("perturbation 'particles' needs the caller's initial state");
+          break;
         case Perturbation::none:
           flow.initial_state = [n0, T0](const std::array<double, 3> &) {
             FlowState f;
@@ -234,10 +240,15 @@ namespace granscale::continuum
     j.set("residual_evaluations", static_cast<std::uint64_t>(sol.residual_evaluations));
     j.set("jacobian_setups", static_cast<std::uint64_t>(sol.jacobian_setups));
     j.set("wall_seconds", sol.wall_seconds);
+    std::unique_ptr<Hdf5File> h5_file;
     if (root && !output_dir.empty())
+      h5_file = std::make_unique<Hdf5File>(output_dir + "/output.h5");
+    if (addition)
+      addition(sol, j, h5_file.get());
+    if (h5_file)
       {
         j.write(output_dir + "/summary.json");
-        Hdf5File h5(output_dir + "/output.h5");
+        Hdf5File &h5 = *h5_file;
         h5.write("/time_series/time", time);
         h5.write("/time_series/scaled_time", tau);
         h5.write("/time_series/mean_temperature", mean_T);

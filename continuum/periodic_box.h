@@ -6,10 +6,12 @@
 // Outputs: docs/outputs.md, "periodic_box".  No deal.II in this header.
 #pragma once
 
+#include "common/hdf5_file.h"
 #include "common/json.h"
 #include "common/name_table.h"
 #include "continuum/navier_stokes.h"
 
+#include <functional>
 #include <string>
 
 namespace granscale::continuum
@@ -19,14 +21,16 @@ namespace granscale::continuum
     none,
     shear_mode,        ///< u_y = A sqrt(T0) sin(k x)
     longitudinal_mode, ///< the eigenvector of the largest longitudinal rate at k (must be real)
-    random             ///< velocities from random Fourier modes up to a wavenumber, rms A sqrt(T0)
+    random,            ///< velocities from random Fourier modes up to a wavenumber, rms A sqrt(T0)
+    particles          ///< the caller's initial state (a particle snapshot's coarse-grained fields)
   };
 
-  inline const NameTable<Perturbation, 4> perturbation_names{"perturbation",
+  inline const NameTable<Perturbation, 5> perturbation_names{"perturbation",
                                                              {{{Perturbation::none, "none"},
                                                                {Perturbation::shear_mode, "shear_mode"},
                                                                {Perturbation::longitudinal_mode, "longitudinal_mode"},
-                                                               {Perturbation::random, "random"}}}};
+                                                               {Perturbation::random, "random"},
+                                                               {Perturbation::particles, "particles"}}}};
 
   struct PeriodicBoxSettings
   {
@@ -40,7 +44,12 @@ namespace granscale::continuum
     bool write_fields = true; ///< VTU files and their PVD series in fields/
   };
 
+  /// What a caller adds to the outputs after the solve (a pairing with particles): called on every
+  /// rank with the solution and the summary; `h5` is output.h5 on rank 0 and null elsewhere.
+  using PeriodicBoxAddition = std::function<void(const NavierStokesSolution &, JsonObject &, Hdf5File *h5)>;
+
   /// Solve, measure and write summary.json, output.h5 and fields/ into output_dir (rank 0 writes;
   /// every rank solves).  Throws std::invalid_argument for settings the scene cannot run.
-  JsonObject run_periodic_box(const PeriodicBoxSettings &s, const std::string &output_dir);
+  JsonObject run_periodic_box(const PeriodicBoxSettings &s, const std::string &output_dir,
+                              const PeriodicBoxAddition &addition = {});
 } // namespace granscale::continuum

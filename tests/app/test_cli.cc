@@ -469,6 +469,64 @@ TEST_F(CliTest, PeriodicBoxRunsOnOneAndTwoRanksAndChecksItsInput)
   EXPECT_NE(sound.stderr_text.find("sound pair"), std::string::npos) << sound.stderr_text;
 }
 
+// A continuum run started from a particle snapshot (400 disks, r = 0.9, nu = 0.1, below the critical
+// size) and compared with the later snapshots: at the start the two agree to the interpolation onto the
+// mesh (rms below 1 %), later they part; the wider kernel parts later (velocity: measured after 4 time
+// units at w = 4, 16 at w = 8). A snapshot of another restitution, a wrong box and a missing snapshot
+// are refused naming the entry.
+TEST_F(CliTest, PeriodicBoxPairedWithParticlesPartsLaterAtWiderKernels)
+{
+  const std::string particles = R"(set Scene = homogeneous_cooling
+subsection Particles
+  set Number of particles = 400
+  set Packing fraction = 0.1
+  set Restitution = 0.9
+end
+subsection Run
+  set End time = 40
+  set Transient = 0
+  set Snapshot interval = 4
+  set Quiet = true
+end
+)";
+  ASSERT_EQ(run("run " + write_prm("pair_particles.prm", particles) + " --output " + dir() + "pair_p").exit_code, 0);
+  const std::string line = summary_line("pair_p", "box_length");
+  std::string L = line.substr(line.find(':') + 1);
+  L = L.substr(L.find_first_not_of(' '));
+  if (!L.empty() && L.back() == ',')
+    L.pop_back();
+  auto box = [&](const std::string &width, const std::string &restitution, const std::string &length,
+                 const std::string &snapshot) {
+    return "set Scene = periodic_box\nsubsection Closure\n  set Kind = sonine\n  set Restitution = " + restitution +
+           "\nend\nsubsection Perturbation\n  set Kind = particles\n  set Snapshot = " + snapshot +
+           "\n  set Width = " + width + "\nend\nsubsection Box\n  set Lengths = " + length + ", " + length +
+           "\n  set Cells = 16, 16\nend\nsubsection Run\n  set End time = 32\n  set Output interval = 4\n"
+           "  set Write fields = false\nend\n";
+  };
+  const std::string snapshot = dir() + "pair_p/snapshot_000001.h5";
+  double parting[2];
+  int i = 0;
+  for (const char *w : {"4", "8"})
+    {
+      const std::string name = std::string("pair_w") + w;
+      const Result r = run("run " + write_prm(name + ".prm", box(w, "0.9", L, snapshot)) + " --output " + dir() + name);
+      ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+      EXPECT_EQ(summary_number(name, "pairing_compared_times"), 9.0);
+      for (const char *field : {"density", "velocity", "temperature"})
+        {
+          const double first = summary_number(name, std::string("pairing_initial_rms_") + field),
+                       last = summary_number(name, std::string("pairing_final_rms_") + field);
+          EXPECT_LT(first, 0.01) << name << " " << field;
+          EXPECT_GT(last, 3 * first) << name << " " << field;
+        }
+      parting[i++] = summary_number(name, "parting_time_velocity");
+    }
+  EXPECT_GT(parting[1], parting[0]);
+  expect_refused("pair_r2.prm", box("4", "0.8", L, snapshot), "Closure/Restitution");
+  expect_refused("pair_box.prm", box("4", "0.9", "50", snapshot), "Box/Lengths");
+  expect_refused("pair_none.prm", box("4", "0.9", L, dir() + "nowhere.h5"), "Perturbation/Snapshot");
+}
+
 // The cooling scene predicts the critical box sizes of the linear stability analysis and warns when its
 // box exceeds the shear mode's (4000 disks at nu = 0.05, r = 0.9: L = 251 against 126), not below it
 // (nor with Run/Quiet, as in the studies that cross the critical size on purpose).
