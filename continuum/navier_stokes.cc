@@ -25,9 +25,11 @@
 #include <deal.II/numerics/vector_tools.h>
 #include <deal.II/sundials/ida.h>
 
+#include <idas/idas.h>
 #include <petscksp.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -178,6 +180,25 @@ namespace granscale::continuum
       KSP ksp_;
     };
 
+    /// deal.II 9.4's IDA keeps the SUNDIALS memory private and gives no handle on IDASetMaxNumSteps;
+    /// SUNDIALS' default of 500 steps per output interval then ends an IDASolve early
+    /// (IDA_TOO_MUCH_WORK), after which deal.II's loop silently skips that output and goes on. The
+    /// member is reached through the rule that an explicit instantiation may name a private member
+    /// ([temp.spec]/6); the pointer is used once, in the first output callback, after deal.II has
+    /// created the memory and before its first IDASolve.
+    using PetscIda = dealii::SUNDIALS::IDA<dealii::PETScWrappers::MPI::Vector>;
+    struct IdaMemory
+    {
+      using type = void *PetscIda::*;
+      friend type ida_memory(IdaMemory);
+    };
+    template <typename Tag, typename Tag::type member>
+    struct ExposeMember
+    {
+      friend typename Tag::type ida_memory(Tag) { return member; }
+    };
+    template struct ExposeMember<IdaMemory, &PetscIda::ida_mem>;
+
     template <int dim>
     class Problem
     {
@@ -278,6 +299,7 @@ namespace granscale::continuum
               {
                 if (!(std::exp(val[q][0]) * v_particle < max_nu) || !std::isfinite(val[q][dim + 1]))
                   {
+                    ++refused_dense;
                     ok = false;
                     break;
                   }
@@ -303,6 +325,12 @@ namespace granscale::continuum
                         w[rate_var<dim>(c)] = rate[q][c];
                       }
                     const PointTerms<dim, double> f = point_terms<dim>(settings.closure, w);
+                    if (!std::isfinite(f.dissipation) || !std::isfinite(f.F[dim + 1]) || !std::isfinite(f.G[dim + 1][0]))
+                      {
+                        ++refused_nonfinite;
+                        ok = false;
+                        break;
+                      }
                     for (unsigned int i = 0; i < nd; ++i)
                       {
                         const int ci = comp[i];
@@ -325,6 +353,12 @@ namespace granscale::continuum
                     w[rate_var<dim>(c)].v = rate[q][c];
                   }
                 const PointTerms<dim, D> f = point_terms<dim>(settings.closure, w);
+                if (!std::isfinite(f.dissipation.v) || !std::isfinite(f.F[dim + 1].v) || !std::isfinite(f.G[dim + 1][0].v))
+                  {
+                    ++refused_nonfinite;
+                    ok = false;
+                    break;
+                  }
                 // per test function i: W[v] = d(its integrand)/d(local variable v); then the entry of
                 // trial function j is W . (phi_j, grad phi_j, alpha phi_j) on the block of j's field
                 std::array<double, n_vars> W;
@@ -612,7 +646,18 @@ namespace granscale::continuum
       dealii::PETScWrappers::MPI::SparseMatrix jacobian;
       Vector ghosted_y, ghosted_y_dot, scratch;
       std::vector<std::pair<double, std::string>> series;
+      /// Residuals refused (IDA then cuts its step): a solid fraction at or above the closure's
+      /// maximum at a quadrature point, or terms that are not finite.
+      unsigned long refused_dense = 0, refused_nonfinite = 0;
     };
+
+    /// A number in a message: six significant digits.
+    std::string number_text(double x)
+    {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.6g", x);
+      return text;
+    }
 
     void check_settings(const NavierStokesSettings &s)
     {
@@ -671,7 +716,7 @@ namespace granscale::continuum
         if (!failed && out.residual_evaluations > s.maximum_residual_evaluations)
           {
             out.message = "IDA used up its budget of " + std::to_string(s.maximum_residual_evaluations) +
-                          " residual evaluations at t = " + std::to_string(t);
+                          " residual evaluations at t = " + number_text(t);
             failed = true;
           }
         if (failed)
@@ -706,9 +751,38 @@ namespace granscale::continuum
       };
       unsigned int vtu_index = 0;
       ida.output_step = [&](const double t, const Vector &sol, const Vector &sol_dot, const unsigned int) {
-        if (failed || (!out.records.empty() && t < out.records.back().time + 0.5 * s.output_interval))
+        if (failed)
           return;
-        out.records.push_back(problem.record(t, sol, sol_dot));
+        if (out.records.empty())
+          IDASetMaxNumSteps(ida.*ida_memory(IdaMemory()), 10000000L);
+        // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and its
+        // loop then goes on from the failed state: an output off the schedule is IDA's failure
+        const double expected = out.records.size() * s.output_interval;
+        if (!out.records.empty() && std::abs(t - std::min(expected, s.end_time)) > 1e-6 * s.output_interval)
+          {
+            out.message = "IDA failed near t = " + number_text(t) + ", short of the output at " +
+                          number_text(std::min(expected, s.end_time)) + " (the last recorded state: n " +
+                          number_text(out.records.back().min_n) + ".." + number_text(out.records.back().max_n) +
+                          ", min T / <T> = " +
+                          number_text(out.records.back().min_T / out.records.back().mean_temperature) +
+                          "; residuals refused: " + std::to_string(problem.refused_dense) +
+                          " at the closure's maximum solid fraction, " + std::to_string(problem.refused_nonfinite) +
+                          " not finite)";
+            failed = true;
+            return;
+          }
+        NavierStokesRecord r = problem.record(t, sol, sol_dot);
+        if (!std::isfinite(r.mean_temperature) || !std::isfinite(r.energy) || !(r.min_T > 0) ||
+            r.min_T < temperature_collapse * r.mean_temperature)
+          {
+            out.message = "the temperature collapsed at t = " + number_text(t) + ": min T / <T> = " +
+                          number_text(r.min_T / r.mean_temperature) + " (below " +
+                          number_text(temperature_collapse) +
+                          "): the continuum has left the range of its closures (a cluster cooling without end)";
+            failed = true;
+            return;
+          }
+        out.records.push_back(std::move(r));
         if (!s.vtu_directory.empty())
           problem.write_vtu(t, sol, vtu_index++);
       };

@@ -22,6 +22,10 @@
 
 namespace granscale::continuum
 {
+  /// The integration stops with a message when the lowest temperature falls below this fraction of
+  /// the mean (a cluster whose temperature collapses: the closures no longer describe it).
+  constexpr double temperature_collapse = 1e-8;
+
   /// n, u (three entries; the first `dimension` used) and T at a point.
   struct FlowState
   {

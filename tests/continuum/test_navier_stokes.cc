@@ -453,6 +453,57 @@ TEST(NavierStokes3d, ManufacturedSolutionConvergesAtTheDesignOrder)
     }
 }
 
+// The stress matrix: restitution x density x box (below and far above the shear mode's critical
+// size), strongly perturbed (velocities 0.5 sqrt(T0), density 20 %), to zeta* t = 40 on 8 x 8 Q2
+// cells with a budget of 2500 residuals: every case completes or stops with a message (measured: 14
+// complete; a temperature collapse at alpha 0.95, nu 0.02 in the large box, a failure at the closure's
+// maximum solid fraction at 0.7, 0.02, the budget at 0.3, 0.02 and 0.2); every recorded state is finite
+// and positive.
+TEST(NavierStokes2d, StressMatrixCompletesOrStopsWithAMessage)
+{
+  int completed = 0, stopped = 0;
+  for (double alpha : {0.95, 0.7, 0.3})
+    for (double nu : {0.02, 0.2, 0.5})
+      for (double size : {0.5, 4.0})
+        {
+          const ClosureSettings closure = disks(ClosureKind::sonine, alpha);
+          const double n = density(nu);
+          const HcsCoefficients c = hcs_coefficients(closure, n);
+          const double L = size * 2 * M_PI / hcs_shear_critical_wavenumber(c), k = 2 * M_PI / L;
+          NavierStokesSettings s = box(closure, nu, L, 8);
+          s.relative_tolerance = 1e-6;
+          s.absolute_tolerance = 1e-8;
+          s.maximum_residual_evaluations = 2500;
+          s.end_time = 40.0 / c.cooling_rate;
+          s.output_interval = s.end_time / 10;
+          s.initial_state = [n, k](const std::array<double, 3> &x) {
+            FlowState f;
+            f.n = n * (1.0 + 0.2 * std::cos(k * x[0] + 0.3) * std::cos(k * x[1]));
+            f.u[0] = 0.5 * std::sin(k * x[1]);
+            f.u[1] = 0.5 * std::sin(k * x[0] + 1.0);
+            f.T = 1.0;
+            return f;
+          };
+          const NavierStokesSolution sol = solve_navier_stokes(s);
+          const auto &last = sol.records.back();
+          std::printf("alpha %.2f nu %.2f L/L_c %.1f: %s after %lu residuals, t = %.3g of %.3g, n %.3g..%.3g, "
+                      "T/<T> %.2g..%.2g (%.1f s)\n",
+                      alpha, nu, size, sol.message.c_str(), sol.residual_evaluations, last.time, s.end_time,
+                      last.min_n, last.max_n, last.min_T / last.mean_temperature, last.max_T / last.mean_temperature,
+                      sol.wall_seconds);
+          EXPECT_FALSE(sol.message.empty());
+          EXPECT_EQ(sol.completed, sol.message == "completed");
+          completed += sol.completed;
+          stopped += !sol.completed;
+          for (const auto &r : sol.records)
+            {
+              EXPECT_TRUE(std::isfinite(r.energy) && std::isfinite(r.mean_temperature) && r.min_n > 0 && r.min_T > 0)
+                << "alpha " << alpha << " nu " << nu << " size " << size << " t " << r.time;
+            }
+        }
+  std::printf("%d completed, %d stopped with a message\n", completed, stopped);
+}
+
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
