@@ -2,6 +2,7 @@
 #include "continuum/navier_stokes.h"
 
 #include "continuum/dual.h"
+#include "continuum/ida_steps.h"
 #include "continuum/quiet_stderr.h"
 
 #include <deal.II/base/function.h>
@@ -25,7 +26,6 @@
 #include <deal.II/numerics/vector_tools.h>
 #include <deal.II/sundials/ida.h>
 
-#include <idas/idas.h>
 #include <petscksp.h>
 
 #include <chrono>
@@ -36,6 +36,11 @@
 
 namespace granscale::continuum
 {
+  namespace ida_steps
+  {
+    GRANSCALE_IDA_MEMORY_TAG(PetscVectorTag, dealii::PETScWrappers::MPI::Vector);
+  }
+
   namespace
   {
     /// Index of field c's value, its gradient's j-th entry and its time derivative among the
@@ -179,25 +184,6 @@ namespace granscale::continuum
     private:
       KSP ksp_;
     };
-
-    /// deal.II 9.4's IDA keeps the SUNDIALS memory private and gives no handle on IDASetMaxNumSteps;
-    /// SUNDIALS' default of 500 steps per output interval then ends an IDASolve early
-    /// (IDA_TOO_MUCH_WORK), after which deal.II's loop silently skips that output and goes on. The
-    /// member is reached through the rule that an explicit instantiation may name a private member
-    /// ([temp.spec]/6); the pointer is used once, in the first output callback, after deal.II has
-    /// created the memory and before its first IDASolve.
-    using PetscIda = dealii::SUNDIALS::IDA<dealii::PETScWrappers::MPI::Vector>;
-    struct IdaMemory
-    {
-      using type = void *PetscIda::*;
-      friend type ida_memory(IdaMemory);
-    };
-    template <typename Tag, typename Tag::type member>
-    struct ExposeMember
-    {
-      friend typename Tag::type ida_memory(Tag) { return member; }
-    };
-    template struct ExposeMember<IdaMemory, &PetscIda::ida_mem>;
 
     template <int dim>
     class Problem
@@ -754,7 +740,7 @@ namespace granscale::continuum
         if (failed)
           return;
         if (out.records.empty())
-          IDASetMaxNumSteps(ida.*ida_memory(IdaMemory()), 10000000L);
+          ida_steps::raise_step_limit<ida_steps::PetscVectorTag>(ida, 10000000L);
         // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and its
         // loop then goes on from the failed state: an output off the schedule is IDA's failure
         const double expected = out.records.size() * s.output_interval;

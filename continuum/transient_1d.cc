@@ -1,6 +1,7 @@
 // Transient 1D granular hydrodynamics with deal.II and IDA; see transient_1d.h.
 #include "continuum/transient_1d.h"
 
+#include "continuum/ida_steps.h"
 #include "continuum/quiet_stderr.h"
 
 #include "continuum/line_mesh.h"
@@ -30,6 +31,10 @@
 
 namespace granscale::continuum
 {
+  namespace ida_steps
+  {
+    GRANSCALE_IDA_MEMORY_TAG(SerialVectorTag, dealii::Vector<double>);
+  }
   namespace
   {
     using namespace detail;
@@ -411,9 +416,19 @@ namespace granscale::continuum
     };
     ida.output_step = [&](const double t, const dealii::Vector<double> &sol, const dealii::Vector<double> &,
                           const unsigned int) {
-      // deal.II calls this also after an IDASolve that failed short of the output time: skip those
-      if (failed || (!out.times.empty() && t < out.times.back() + 0.5 * ts.output_interval))
+      if (failed)
         return;
+      if (out.times.empty())
+        ida_steps::raise_step_limit<ida_steps::SerialVectorTag>(ida, 100000000L);
+      // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and goes
+      // on from there: an output off its schedule is IDA's failure
+      const double expected = std::min(out.times.size() * ts.output_interval, ts.end_time);
+      if (!out.times.empty() && std::abs(t - expected) > 1e-6 * ts.output_interval)
+        {
+          out.message = "IDA failed near t = " + std::to_string(t) + ", short of the output at " + std::to_string(expected);
+          failed = true;
+          return;
+        }
       out.times.push_back(t);
       out.temperature_bottom.push_back(std::exp(sol(problem.bottom[1])));
       double vmax = 0;

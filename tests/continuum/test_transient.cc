@@ -27,7 +27,7 @@ namespace
 // lower lid: the near-vacuum above a bed under a lid at 60 is not integrable, see docs/models.md), IDA
 // relaxes to a steady state whose floor temperature agrees with the steady solver's on the same mesh,
 // the difference shrinking under refinement (the two discretise the hydrostatic balance differently);
-// the motion decays and the mass stays at M to the integrator's tolerance.
+// the motion decays and the mass stays at M to the integrator's tolerance; the outputs keep their times.
 TEST(Transient, BedRelaxesToTheSteadyState)
 {
   double previous_difference = 0;
@@ -43,6 +43,11 @@ TEST(Transient, BedRelaxesToTheSteadyState)
       t.relative_tolerance = 1e-7;
       const Transient1dSolution r = solve_transient_1d(t);
       ASSERT_TRUE(r.completed) << r.message;
+      // every output on its schedule (SUNDIALS' 500 steps per output once cut the run at t = 152 and
+      // deal.II then skipped the outputs up to 400)
+      ASSERT_EQ(r.times.size(), 31u);
+      for (std::size_t k = 0; k < r.times.size(); ++k)
+        EXPECT_NEAR(r.times[k], 100.0 * k, 1e-9) << k;
       const Steady1dSolution s = solve_steady_1d(t.problem);
       ASSERT_TRUE(s.converged) << s.message;
       const double difference = std::abs(r.T.front() / s.T.front() - 1.0);
