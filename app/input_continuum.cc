@@ -155,6 +155,23 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
+    /// Section Forcing's bath entries of the homogeneous and the periodic-box problems.
+    void declare_bath(ParameterHandler &prm)
+    {
+      prm.declare_entry("Kind", "none", Patterns::Selection("none|kramers"),
+                        "none: free cooling (Haff's law); kramers: the Langevin bath of the seed paper.");
+      prm.declare_entry("Temperature", "1", Patterns::Double(0), "Bath temperature T_b > 0.");
+      prm.declare_entry("Damping time", "100", Patterns::Double(0), "Bath damping time tau_b > 0.");
+    }
+
+    /// The bath entries of section Forcing: whether there is one, T_b and tau_b.
+    void parse_bath(ParameterHandler &prm, const Check &check, bool &on, double &temperature, double &damping_time)
+    {
+      on = prm.get("Kind") == "kramers";
+      temperature = check.positive(prm, "Forcing/", "Temperature");
+      damping_time = check.positive(prm, "Forcing/", "Damping time");
+    }
+
     void declare_periodic_box(ParameterHandler &prm)
     {
       prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
@@ -178,6 +195,9 @@ namespace granscale::app
       prm.declare_entry("Mode", "1", Patterns::Integer(1, 1000), "Wavenumber index: k = 2 pi Mode / L_x.");
       prm.declare_entry("Seed", "1", Patterns::Integer(0), "Seed of the random perturbation.");
       declare_particle_pairing(prm);
+      prm.leave_subsection();
+      prm.enter_subsection("Forcing");
+      declare_bath(prm);
       prm.leave_subsection();
       prm.enter_subsection("Box");
       prm.declare_entry("Lengths", "60, 60", Patterns::List(Patterns::Double(0), 2, 3),
@@ -234,6 +254,9 @@ namespace granscale::app
       const double numax = continuum::maximum_solid_fraction(s.flow.closure);
       if (!(s.packing_fraction < numax))
         check.fail("State/Packing fraction", "must be below " + format(numax) + " for this closure");
+      prm.enter_subsection("Forcing");
+      parse_bath(prm, check, s.flow.bath, s.flow.bath_temperature, s.flow.damping_time);
+      prm.leave_subsection();
       prm.enter_subsection("Box");
       const auto lengths = per_dimension(prm, check, "Box/", "Lengths", dim);
       const auto cells = per_dimension(prm, check, "Box/", "Cells", dim);
@@ -294,10 +317,7 @@ namespace granscale::app
       prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "T(0) > 0.");
       prm.leave_subsection();
       prm.enter_subsection("Forcing");
-      prm.declare_entry("Kind", "none", Patterns::Selection("none|kramers"),
-                        "none: free cooling (Haff's law); kramers: the Langevin bath of the seed paper.");
-      prm.declare_entry("Temperature", "1", Patterns::Double(0), "Bath temperature T_b > 0.");
-      prm.declare_entry("Damping time", "100", Patterns::Double(0), "Bath damping time tau_b > 0.");
+      declare_bath(prm);
       prm.declare_entry("Kick interval", "0", Patterns::Double(0),
                         "0: continuous bath (rate 2/tau_b); > 0: the particle scene's kicks every dt, rate "
                         "(1 - exp(-2 dt/tau_b))/dt.");
@@ -443,9 +463,7 @@ namespace granscale::app
             if (!(s.packing_fraction < numax))
               check.fail("State/Packing fraction", "must be below " + std::to_string(numax) + " for this closure");
             prm.enter_subsection("Forcing");
-            s.bath = prm.get("Kind") == "kramers";
-            s.bath_temperature = check.positive(prm, "Forcing/", "Temperature");
-            s.damping_time = check.positive(prm, "Forcing/", "Damping time");
+            parse_bath(prm, check, s.bath, s.bath_temperature, s.damping_time);
             s.kick_interval = prm.get_double("Kick interval");
             prm.leave_subsection();
             prm.enter_subsection("Run");

@@ -68,6 +68,7 @@ namespace granscale::continuum
       std::array<S, dim + 2> F;
       std::array<std::array<S, dim>, dim + 2> G;
       S dissipation; ///< (d/2) n T zeta
+      S bath_power;  ///< the bath's energy source
     };
 
     /// Fields: 0 = ln n, 1..dim = u, dim + 1 = ln T.  Conservation form:
@@ -75,8 +76,16 @@ namespace granscale::continuum
     ///   momentum: d_t (n u) + div(n u u + P) = 0,  P = p I - eta (grad u + grad u^T - (2/d) div u I) - lambda div u I
     ///   energy:   d_t E + div((E I + P) u + q) + (d/2) n T zeta = 0,  E = n |u|^2/2 + (d/2) n T,
     ///             q = -kappa grad T - mu grad n.
+    /// The bath of the driven gas (NavierStokesSettings::bath): friction 1/tau_b towards T_b.
+    struct Bath
+    {
+      bool on = false;
+      double temperature = 1, rate = 0; ///< T_b and 1/tau_b
+    };
+
     template <int dim, typename S>
-    PointTerms<dim, S> point_terms(const ClosureSettings &cs, const std::array<S, (dim + 2) * (dim + 2)> &w)
+    PointTerms<dim, S> point_terms(const ClosureSettings &cs, const Bath &bath,
+                                   const std::array<S, (dim + 2) * (dim + 2)> &w)
     {
       using std::exp;
       const S n = exp(w[value_var<dim>(0)]), T = exp(w[value_var<dim>(dim + 1)]);
@@ -118,7 +127,15 @@ namespace granscale::continuum
           for (int j = 0; j < dim; ++j)
             r.G[1 + i][j] = -(n * u[i] * u[j] + P[i][j]);
         }
-      r.F[dim + 1] = E_t + r.dissipation;
+      r.bath_power = S(0.0);
+      if (bath.on)
+        {
+          // Langevin friction and noise: d<v>/dt = -<v>/tau_b, d<v^2>/dt = -2 <v^2>/tau_b + 2 d T_b/tau_b
+          for (int i = 0; i < dim; ++i)
+            r.F[1 + i] += bath.rate * n * u[i];
+          r.bath_power = bath.rate * (d * n * (bath.temperature - T) - n * u2);
+        }
+      r.F[dim + 1] = E_t + r.dissipation - r.bath_power;
       for (int j = 0; j < dim; ++j)
         {
           S flux = E * u[j] - t.conductivity * grad_T[j] - t.mu * grad_n[j];
@@ -202,6 +219,9 @@ namespace granscale::continuum
         , dof_handler(triangulation)
         , quadrature(s.degree + 2)
       {
+        bath.on = s.bath;
+        bath.temperature = s.bath_temperature;
+        bath.rate = s.bath ? 1.0 / s.damping_time : 0.0;
         std::vector<unsigned int> reps(dim);
         dealii::Point<dim> corner;
         for (int i = 0; i < dim; ++i)
@@ -310,7 +330,7 @@ namespace granscale::continuum
                           w[grad_var<dim>(c, j)] = grad[q][c][j];
                         w[rate_var<dim>(c)] = rate[q][c];
                       }
-                    const PointTerms<dim, double> f = point_terms<dim>(settings.closure, w);
+                    const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, w);
                     if (!std::isfinite(f.dissipation) || !std::isfinite(f.F[dim + 1]) || !std::isfinite(f.G[dim + 1][0]))
                       {
                         ++refused_nonfinite;
@@ -338,7 +358,7 @@ namespace granscale::continuum
                       w[grad_var<dim>(c, j)].v = grad[q][c][j];
                     w[rate_var<dim>(c)].v = rate[q][c];
                   }
-                const PointTerms<dim, D> f = point_terms<dim>(settings.closure, w);
+                const PointTerms<dim, D> f = point_terms<dim>(settings.closure, bath, w);
                 if (!std::isfinite(f.dissipation.v) || !std::isfinite(f.F[dim + 1].v) || !std::isfinite(f.G[dim + 1][0].v))
                   {
                     ++refused_nonfinite;
@@ -406,9 +426,9 @@ namespace granscale::continuum
           rate(nq, dealii::Vector<double>(components));
         std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
         const std::size_t nk = settings.wavevectors.size();
-        // sums: mass, momentum (3), energy, energy rate, dissipation, n T, squared errors (5), then
-        // 10 per wavevector
-        const int e0 = 8, m0 = 13;
+        // sums: mass, momentum (3), energy, energy rate, dissipation, n T, squared errors (5), bath
+        // power, then 10 per wavevector
+        const int e0 = 8, b0 = 13, m0 = 14;
         std::vector<double> sums(m0 + 10 * nk, 0.0);
         double min_n = 1e300, max_n = 0, min_T = 1e300, max_T = 0;
         const double d = dim;
@@ -430,7 +450,7 @@ namespace granscale::continuum
                       w[grad_var<dim>(c, j)] = grad[q][c][j];
                     w[rate_var<dim>(c)] = rate[q][c];
                   }
-                const PointTerms<dim, double> f = point_terms<dim>(settings.closure, w);
+                const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, w);
                 const double jxw = fv.JxW(q), n = std::exp(val[q][0]), T = std::exp(val[q][dim + 1]);
                 double u2 = 0;
                 for (int i = 0; i < dim; ++i)
@@ -440,7 +460,8 @@ namespace granscale::continuum
                   }
                 sums[0] += n * jxw;
                 sums[4] += n * (0.5 * u2 + 0.5 * d * T) * jxw;
-                sums[5] += (f.F[dim + 1] - f.dissipation) * jxw;
+                sums[5] += (f.F[dim + 1] - f.dissipation + f.bath_power) * jxw;
+                sums[b0] += f.bath_power * jxw;
                 sums[6] += f.dissipation * jxw;
                 sums[7] += n * T * jxw;
                 min_n = std::min(min_n, n);
@@ -486,6 +507,7 @@ namespace granscale::continuum
         r.energy = sums[4];
         r.energy_rate = sums[5];
         r.dissipation = sums[6];
+        r.bath_power = sums[b0];
         r.mean_temperature = sums[7] / sums[0];
         r.min_n = dealii::Utilities::MPI::min(min_n, comm);
         r.max_n = dealii::Utilities::MPI::max(max_n, comm);
@@ -622,6 +644,7 @@ namespace granscale::continuum
       }
 
       const NavierStokesSettings &settings;
+      Bath bath;
       MPI_Comm comm;
       dealii::parallel::distributed::Triangulation<dim> triangulation;
       dealii::FESystem<dim> fe;
@@ -667,6 +690,8 @@ namespace granscale::continuum
         bad("tolerances must be positive");
       if (!s.initial_state)
         bad("no initial state");
+      if (s.bath && (!(s.bath_temperature > 0) || !(s.damping_time > 0)))
+        bad("the bath needs a positive temperature and damping time");
       for (int i = 0; i < s.dimension; ++i)
         if ((s.grid_cells[i] == 0) != (s.grid_cells[0] == 0))
           bad("grid cells must be given for every axis or for none");

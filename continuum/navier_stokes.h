@@ -41,6 +41,11 @@ namespace granscale::continuum
     std::array<double, 3> box{{40, 40, 40}}; ///< side lengths (periodic in every direction)
     std::array<unsigned int, 3> cells{{16, 16, 16}};
     unsigned int degree = 2; ///< FE_Q degree of every field
+    /// The Kramers bath of the driven gas as sources (continuous, as homogeneous_0d's): momentum
+    /// -n u / tau_b, energy d n (T_b - T) / tau_b - n |u|^2 / tau_b.
+    bool bath = false;
+    double bath_temperature = 1.0;
+    double damping_time = 100.0; ///< tau_b
     double end_time = 10;
     double output_interval = 1;
     double relative_tolerance = 1e-6;
@@ -72,6 +77,7 @@ namespace granscale::continuum
     double energy = 0;                ///< integral of n |u|^2/2 + (d/2) n T
     double energy_rate = 0;           ///< integral of dE/dt (from IDA's y')
     double dissipation = 0;           ///< integral of (d/2) n T zeta
+    double bath_power = 0;            ///< integral of the bath's energy source (0 without a bath)
     double mean_temperature = 0;      ///< integral of n T over the mass
     double min_n = 0, max_n = 0, min_T = 0, max_T = 0; ///< over the quadrature points
     /// With an exact solution: the L2 norms of n, u_0, u_1, u_2 and T minus their exact values.

@@ -54,6 +54,8 @@ namespace granscale::continuum
     std::array<double, 3> eigenvector{};
     NavierStokesSettings flow = s.flow;
     flow.wavevectors = {{{k, 0, 0}}};
+    // the linear stability of the cooling state does not hold in a bath: no rate is predicted there
+    const bool cooling = !s.flow.bath;
     switch (s.perturbation)
       {
         case Perturbation::particles:
@@ -69,7 +71,7 @@ namespace granscale::continuum
           };
           break;
         case Perturbation::shear_mode:
-          predicted = hcs_shear_rate(hcs, k);
+          predicted = cooling ? hcs_shear_rate(hcs, k) : std::nan("");
           flow.initial_state = [n0, T0, A, k](const std::array<double, 3> &x) {
             FlowState f;
             f.n = n0;
@@ -85,8 +87,8 @@ namespace granscale::continuum
               throw std::invalid_argument("the largest longitudinal rate at k = 2 pi Mode / L_x is complex (a "
                                           "sound pair): no single real mode to seed; choose another Mode or "
                                           "shear_mode");
-            predicted = rates[0].real();
-            eigenvector = hcs_longitudinal_mode(hcs, k, predicted);
+            eigenvector = hcs_longitudinal_mode(hcs, k, rates[0].real());
+            predicted = cooling ? rates[0].real() : std::nan("");
             const auto e = eigenvector;
             flow.initial_state = [n0, T0, A, k, e](const std::array<double, 3> &x) {
               FlowState f;
@@ -150,7 +152,8 @@ namespace granscale::continuum
 
     // the seeded mode's amplitude against tau = int sqrt(<T>) dt (trapezoid over the outputs), fitted
     // where the mode stays linear (relative amplitude below 0.1)
-    std::vector<double> time, mean_T, tau, amplitude, mass, energy, energy_rate, dissipation, min_n, max_n, min_T, max_T;
+    std::vector<double> time, mean_T, tau, amplitude, mass, energy, energy_rate, dissipation, bath_power, min_n,
+      max_n, min_T, max_T;
     double t_prev = 0, root_prev = 0, tau_now = 0;
     for (const auto &r : sol.records)
       {
@@ -166,6 +169,7 @@ namespace granscale::continuum
         energy.push_back(r.energy);
         energy_rate.push_back(r.energy_rate);
         dissipation.push_back(r.dissipation);
+        bath_power.push_back(r.bath_power);
         min_n.push_back(r.min_n);
         max_n.push_back(r.max_n);
         min_T.push_back(r.min_T);
@@ -191,8 +195,9 @@ namespace granscale::continuum
     for (std::size_t i = 0; i < mass.size(); ++i)
       {
         mass_drift = std::max(mass_drift, std::abs(mass[i] / mass.front() - 1.0));
-        if (dissipation[i] > 0)
-          balance = std::max(balance, std::abs(energy_rate[i] + dissipation[i]) / dissipation[i]);
+        const double scale = std::max(dissipation[i], std::abs(bath_power[i]));
+        if (scale > 0)
+          balance = std::max(balance, std::abs(energy_rate[i] + dissipation[i] - bath_power[i]) / scale);
       }
 
     JsonObject j;
@@ -203,6 +208,7 @@ namespace granscale::continuum
     j.set("radial_distribution", radial_distribution_names.name(closure.radial_distribution));
     j.set("restitution", closure.restitution);
     j.set("packing_fraction", s.packing_fraction);
+    j.set("forcing", s.flow.bath ? "kramers" : "none");
     j.set("box", std::vector<double>(s.flow.box.begin(), s.flow.box.begin() + dim));
     j.set("element_degree", static_cast<int>(s.flow.degree));
     j.set("dofs", static_cast<std::uint64_t>(sol.dofs));
@@ -256,6 +262,7 @@ namespace granscale::continuum
         h5.write("/time_series/energy", energy);
         h5.write("/time_series/energy_rate", energy_rate);
         h5.write("/time_series/dissipation", dissipation);
+        h5.write("/time_series/bath_power", bath_power);
         h5.write("/time_series/min_number_density", min_n);
         h5.write("/time_series/max_number_density", max_n);
         h5.write("/time_series/min_temperature", min_T);

@@ -4,6 +4,7 @@
 // same run on one and on two MPI ranks.
 #include "continuum/dual.h"
 #include "continuum/hcs_dispersion.h"
+#include "continuum/homogeneous.h"
 #include "continuum/navier_stokes.h"
 #include "tests/continuum/manufactured_flow.h"
 
@@ -502,6 +503,56 @@ TEST(NavierStokes2d, StressMatrixCompletesOrStopsWithAMessage)
             }
         }
   std::printf("%d completed, %d stopped with a message\n", completed, stopped);
+}
+
+// The Kramers bath as sources: a uniform gas in the bath follows the 0D continuum (the same closure and
+// continuous bath, ARKODE) to the tolerances, and a uniform flow's momentum decays as exp(-t/tau_b).
+TEST(NavierStokes2d, KramersBathMatchesTheHomogeneousProblem)
+{
+  const ClosureSettings closure = disks(ClosureKind::sonine, 0.7);
+  NavierStokesSettings s = box(closure, 0.2, 20.0, 4);
+  s.bath = true;
+  s.bath_temperature = 1.0;
+  s.damping_time = 10.0;
+  s.end_time = 60;
+  s.output_interval = 5;
+  const double n = density(0.2);
+  s.initial_state = [n](const std::array<double, 3> &) {
+    FlowState f;
+    f.n = n;
+    f.u = {{0.3, -0.1, 0.0}};
+    f.T = 3.0;
+    return f;
+  };
+  const NavierStokesSolution sol = solve_navier_stokes(s);
+  ASSERT_TRUE(sol.completed) << sol.message;
+  HomogeneousProblemSettings h;
+  h.closure = closure;
+  h.packing_fraction = 0.2;
+  h.initial_temperature = 3.0;
+  h.bath = true;
+  h.bath_temperature = 1.0;
+  h.damping_time = 10.0;
+  h.end_time = 60;
+  h.output_interval = 5;
+  h.relative_tolerance = 1e-10;
+  h.absolute_tolerance = 1e-12;
+  const HomogeneousSolution zero_d = solve_homogeneous(h);
+  ASSERT_EQ(zero_d.time.size(), sol.records.size());
+  const double p0 = sol.records.front().momentum[0];
+  double worst_T = 0, worst_p = 0;
+  for (std::size_t i = 0; i < sol.records.size(); ++i)
+    {
+      const auto &r = sol.records[i];
+      ASSERT_NEAR(r.time, zero_d.time[i], 1e-9);
+      worst_T = std::max(worst_T, std::abs(r.mean_temperature / zero_d.temperature[i] - 1.0));
+      worst_p = std::max(worst_p, std::abs(r.momentum[0] / (p0 * std::exp(-r.time / 10.0)) - 1.0));
+    }
+  std::printf("bath: largest relative difference of <T> from the 0D problem %.2e, of the momentum from "
+              "exp(-t/tau_b) %.2e; T(60) = %.6f\n",
+              worst_T, worst_p, sol.records.back().mean_temperature);
+  EXPECT_LT(worst_T, 1e-6);
+  EXPECT_LT(worst_p, 1e-6);
 }
 
 int main(int argc, char **argv)
