@@ -12,6 +12,7 @@
 #include "continuum/transient_1d.h"
 #include "coupling/compare.h"
 #include "common/hdf5_file.h"
+#include "common/files.h"
 #include "common/interrupt.h"
 
 #include <deal.II/base/mpi.h>
@@ -219,6 +220,11 @@ namespace granscale::app
       prm.declare_entry("Write fields", "true", Patterns::Bool(),
                         "Write the fields at every output as VTU files with a PVD series (fields/fields.pvd, "
                         "for ParaView).");
+      prm.declare_entry("Restart from", "", Patterns::Anything(),
+                        "The checkpoint directory (DIR/checkpoint, written at every output and on SIGTERM) of an "
+                        "earlier run of the same dimension, degree, cells and box to continue from; its time is "
+                        "the start, and the outputs of the continued run start there (give it its own output "
+                        "directory). Empty: start from the homogeneous state and the perturbation.");
       prm.leave_subsection();
     }
 
@@ -284,7 +290,10 @@ namespace granscale::app
       s.flow.end_time = check.positive(prm, "Run/", "End time");
       s.flow.output_interval = check.positive(prm, "Run/", "Output interval");
       s.write_fields = prm.get_bool("Write fields");
+      s.flow.restart_from = prm.get("Restart from");
       prm.leave_subsection();
+      if (!s.flow.restart_from.empty() && !file_exists(s.flow.restart_from + "/checkpoint.json"))
+        check.fail("Run/Restart from", "names no checkpoint directory (no " + s.flow.restart_from + "/checkpoint.json)");
       if (!(s.flow.end_time / s.flow.output_interval <= 1e6))
         check.fail("Run/Output interval", "gives more than 1e6 outputs up to the end time");
       return s;
@@ -447,6 +456,8 @@ namespace granscale::app
             if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
               before_run();
             const JsonObject summary = continuum::run_periodic_box(s, dir, addition);
+            if (interrupted())
+              return; // the command line reports the signal and the checkpoint
             if (summary.text("message") != "completed")
               throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
             return;

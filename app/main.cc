@@ -164,7 +164,11 @@ int main(int argc, char **argv)
               if (granscale::interrupted())
                 {
                   std::cerr << "granscale: interrupted by signal " << granscale::interrupt_signal();
-                  if (granscale::file_exists(granscale::checkpoint_path(dir)))
+                  if (granscale::file_exists(dir + "/checkpoint/checkpoint.json"))
+                    std::cerr << ": the continuum run stopped at an output and wrote its checkpoint; continue it "
+                                 "with Run/Restart from = "
+                              << dir << "/checkpoint\n";
+                  else if (granscale::file_exists(granscale::checkpoint_path(dir)))
                     std::cerr << ": the run stopped at the end of a sampling window and wrote its outputs "
                                  "(summary.json \"interrupted\": true); continue it with Run/Restart from = "
                               << granscale::checkpoint_path(dir) << "\n";

@@ -1,6 +1,8 @@
 // Granular Navier-Stokes in 2D and 3D on p4est and PETSc; see navier_stokes.h.
 #include "continuum/navier_stokes.h"
 
+#include "common/interrupt.h"
+#include "common/json.h"
 #include "continuum/dual.h"
 #include "continuum/ida_steps.h"
 #include "continuum/quiet_stderr.h"
@@ -9,6 +11,7 @@
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -28,6 +31,9 @@
 
 #include <petscksp.h>
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -43,6 +49,15 @@ namespace granscale::continuum
 
   namespace
   {
+    /// A number in a message: six significant digits.
+    std::string number_text(double x)
+    {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.6g", x);
+      return text;
+    }
+
+
     /// Index of field c's value, its gradient's j-th entry and its time derivative among the
     /// (dim + 2)^2 local variables of a quadrature point.
     template <int dim>
@@ -235,6 +250,8 @@ namespace granscale::continuum
         for (int i = 0; i < dim; ++i)
           dealii::GridTools::collect_periodic_faces(triangulation, 2 * i, 2 * i + 1, i, pairs);
         triangulation.add_periodicity(pairs);
+        if (!s.restart_from.empty())
+          triangulation.load(s.restart_from + "/mesh", false);
         dof_handler.distribute_dofs(fe);
         owned = dof_handler.locally_owned_dofs();
         dealii::DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
@@ -251,11 +268,40 @@ namespace granscale::continuum
         scratch.reinit(owned, comm);
       }
 
-      void initial_values(Vector &y) const
+      void initial_values(Vector &y)
       {
         y.reinit(owned, comm);
-        dealii::VectorTools::interpolate(dof_handler, InitialFields<dim>(settings.initial_state), y);
+        if (!settings.restart_from.empty())
+          {
+            dealii::parallel::distributed::SolutionTransfer<dim, Vector> transfer(dof_handler);
+            transfer.deserialize(y);
+          }
+        else
+          dealii::VectorTools::interpolate(dof_handler, InitialFields<dim>(settings.initial_state), y);
         constraints.distribute(y);
+      }
+
+      /// The mesh and the state at time t into settings.checkpoint_directory (collective), then, on
+      /// rank 0, checkpoint.json with the time and the discretisation a restart must match.
+      void write_checkpoint(double t, const Vector &y)
+      {
+        const std::string dir = settings.checkpoint_directory;
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          std::filesystem::create_directories(dir);
+        dealii::Utilities::MPI::sum(0, comm); // the directory exists for every rank
+        scratch = y;
+        constraints.distribute(scratch);
+        ghosted_y = scratch;
+        dealii::parallel::distributed::SolutionTransfer<dim, Vector> transfer(dof_handler);
+        transfer.prepare_for_serialization(ghosted_y);
+        triangulation.save(dir + "/mesh");
+        if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+          {
+            JsonObject j;
+            j.set("time", t);
+            j.set("discretisation", discretisation_text(settings));
+            j.write(dir + "/checkpoint.json");
+          }
       }
 
       /// F(t, y, y') of IDA (constrained rows zero); with `alpha`, also dF/dy + alpha dF/dy'.
@@ -660,14 +706,21 @@ namespace granscale::continuum
       unsigned long refused_dense = 0, refused_nonfinite = 0;
     };
 
-    /// A number in a message: six significant digits.
-    std::string number_text(double x)
-    {
-      char text[32];
-      std::snprintf(text, sizeof text, "%.6g", x);
-      return text;
-    }
+  } // namespace
 
+  std::string discretisation_text(const NavierStokesSettings &s)
+  {
+    std::string text = std::to_string(s.dimension) + "D, Q" + std::to_string(s.degree) + ", cells";
+    for (int i = 0; i < s.dimension; ++i)
+      text += " " + std::to_string(s.cells[i]);
+    text += ", box";
+    for (int i = 0; i < s.dimension; ++i)
+      text += " " + number_text(s.box[i]);
+    return text;
+  }
+
+  namespace
+  {
     void check_settings(const NavierStokesSettings &s)
     {
       auto bad = [](const std::string &m) { throw std::invalid_argument("Navier-Stokes: " + m); };
@@ -705,6 +758,26 @@ namespace granscale::continuum
       MPI_Comm comm = MPI_COMM_WORLD;
       NavierStokesSolution out;
       out.ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+      if (!s.restart_from.empty())
+        {
+          boost::property_tree::ptree checkpoint;
+          try
+            {
+              boost::property_tree::read_json(s.restart_from + "/checkpoint.json", checkpoint);
+            }
+          catch (const std::exception &)
+            {
+              throw std::invalid_argument("restart: " + s.restart_from + " holds no readable checkpoint.json");
+            }
+          const std::string mine = discretisation_text(s), theirs = checkpoint.get<std::string>("discretisation", "");
+          if (theirs != mine)
+            throw std::invalid_argument("restart: the checkpoint in " + s.restart_from + " is of another discretisation (" +
+                                        theirs + ") than this run's (" + mine + ")");
+          out.start_time = checkpoint.get<double>("time");
+          if (!(out.start_time < s.end_time))
+            throw std::invalid_argument("restart: the checkpoint's time " + number_text(out.start_time) +
+                                        " is not before the end time " + number_text(s.end_time));
+        }
       Problem<dim> problem(s, comm);
       out.dofs = problem.dof_handler.n_dofs();
       if (!s.vtu_directory.empty() && dealii::Utilities::MPI::this_mpi_process(comm) == 0)
@@ -714,7 +787,7 @@ namespace granscale::continuum
       y_dot.reinit(problem.owned, comm);
 
       using Ida = dealii::SUNDIALS::IDA<Vector>;
-      Ida::AdditionalData data(0.0, s.end_time, 1e-4, s.output_interval, 1e-14, 5, 10, 0.0, s.absolute_tolerance,
+      Ida::AdditionalData data(out.start_time, s.end_time, 1e-4, s.output_interval, 1e-14, 5, 10, 0.0, s.absolute_tolerance,
                                s.relative_tolerance, false, Ida::AdditionalData::use_y_diff,
                                Ida::AdditionalData::none, 10);
       Ida ida(data, comm);
@@ -761,14 +834,16 @@ namespace granscale::continuum
         return 0;
       };
       unsigned int vtu_index = 0;
-      ida.output_step = [&](const double t, const Vector &sol, const Vector &sol_dot, const unsigned int) {
+      ida.output_step = [&](const double t_reported, const Vector &sol, const Vector &sol_dot, const unsigned int) {
         if (failed)
           return;
+        // deal.II 9.4 reports the initial state at t = 0 whatever the initial time
+        const double t = out.records.empty() ? out.start_time : t_reported;
         if (out.records.empty())
           ida_steps::raise_step_limit<ida_steps::PetscVectorTag>(ida, 10000000L);
         // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and its
         // loop then goes on from the failed state: an output off the schedule is IDA's failure
-        const double expected = out.records.size() * s.output_interval;
+        const double expected = out.start_time + out.records.size() * s.output_interval;
         if (!out.records.empty() && std::abs(t - std::min(expected, s.end_time)) > 1e-6 * s.output_interval)
           {
             out.message = "IDA failed near t = " + number_text(t) + ", short of the output at " +
@@ -796,6 +871,17 @@ namespace granscale::continuum
         out.records.push_back(std::move(r));
         if (!s.vtu_directory.empty())
           problem.write_vtu(t, sol, vtu_index++);
+        if (!s.checkpoint_directory.empty())
+          problem.write_checkpoint(t, sol);
+        // a signal stops every rank at the same output (the decision is collective)
+        if (dealii::Utilities::MPI::max(interrupt_signal(), comm) != 0 && t < s.end_time)
+          {
+            out.interrupted = true;
+            out.message = "interrupted by a signal at t = " + number_text(t) +
+                          (s.checkpoint_directory.empty() ? std::string()
+                                                          : ", checkpoint written to " + s.checkpoint_directory);
+            failed = true;
+          }
       };
       try
         {

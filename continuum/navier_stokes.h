@@ -66,6 +66,12 @@ namespace granscale::continuum
     std::array<unsigned int, 3> grid_cells{{0, 0, 0}};
     /// Where the VTU files and their PVD series go ("" for none).
     std::string vtu_directory;
+    /// Where the checkpoint (the mesh, the state and checkpoint.json) is written at every output and
+    /// when a SIGTERM or SIGINT stops the run ("" for none).
+    std::string checkpoint_directory;
+    /// A checkpoint directory to continue from (its time becomes the start; the mesh, degree and
+    /// dimension must be those of these settings); "" to start from initial_state.
+    std::string restart_from;
   };
 
   /// What is recorded at each output time (integrals over the box, summed over the ranks).
@@ -91,6 +97,8 @@ namespace granscale::continuum
   struct NavierStokesSolution
   {
     bool completed = false;
+    bool interrupted = false; ///< a SIGTERM or SIGINT stopped the run at an output (its checkpoint written)
+    double start_time = 0;    ///< 0, or the time of the checkpoint the run continued from
     std::string message;
     std::vector<NavierStokesRecord> records; ///< at t = 0 and every output interval
     unsigned long residual_evaluations = 0;
@@ -99,6 +107,9 @@ namespace granscale::continuum
     unsigned int ranks = 1;
     double wall_seconds = 0;
   };
+
+  /// The discretisation a checkpoint belongs to (dimension, degree, cells, box), as text.
+  std::string discretisation_text(const NavierStokesSettings &s);
 
   /// Integrate on MPI_COMM_WORLD (MPI and PETSc must be initialised, e.g. by deal.II's
   /// MPI_InitFinalize).  Never throws for a failing integration (completed = false, the message says

@@ -146,6 +146,8 @@ namespace granscale::continuum
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
     if (s.write_fields && !output_dir.empty())
       flow.vtu_directory = output_dir + "/fields";
+    if (!output_dir.empty())
+      flow.checkpoint_directory = output_dir + "/checkpoint";
     if (root && !output_dir.empty())
       make_directories(output_dir);
     const NavierStokesSolution sol = solve_navier_stokes(flow);
@@ -229,6 +231,8 @@ namespace granscale::continuum
       }
     j.set("completed", sol.completed);
     j.set("message", sol.message);
+    j.set("interrupted", sol.interrupted);
+    j.set("start_time", sol.start_time);
     j.set("final_time", time.empty() ? 0.0 : time.back());
     j.set("final_mean_temperature", mean_T.empty() ? 0.0 : mean_T.back());
     j.set("mass_drift", mass_drift);

@@ -527,6 +527,38 @@ end
   expect_refused("pair_none.prm", box("4", "0.9", L, dir() + "nowhere.h5"), "Perturbation/Snapshot");
 }
 
+// SIGTERM stops a periodic-box run at its next output with its checkpoint and summary written (exit code
+// 143); Run/Restart from continues it to the end of the run straight there, to the tolerance.
+TEST_F(CliTest, SigtermStopsThePeriodicBoxAndItsCheckpointContinuesIt)
+{
+  const std::string base = std::string(GRANSCALE_SOURCE_DIR) + "/continuum/prm/periodic_box_2d.prm";
+  std::ifstream in(base);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string shipped = text.str();
+  const std::string endless = replace(replace(shipped, "set End time = 100", "set End time = 1e6"),
+                                      "set Output interval = 5", "set Output interval = 2\n  set Write fields = false");
+  const Result r = run("run " + write_prm("box_endless.prm", endless) + " --output " + dir() + "box_stopped",
+                       "timeout --foreground --preserve-status -s TERM 3 ");
+  ASSERT_EQ(r.exit_code, 128 + 15) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("Restart from"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(summary_line("box_stopped", "interrupted").find("true"), std::string::npos);
+  const double stopped_at = summary_number("box_stopped", "final_time");
+  ASSERT_GT(stopped_at, 0.0);
+  const std::string end = "set End time = " + std::to_string(stopped_at + 10);
+  const std::string rest = replace(replace(endless, "set End time = 1e6", end), "set Write fields = false",
+                                   "set Write fields = false\n  set Restart from = " + dir() + "box_stopped/checkpoint");
+  const Result continued = run("run " + write_prm("box_rest.prm", rest) + " --output " + dir() + "box_continued");
+  ASSERT_EQ(continued.exit_code, 0) << continued.stderr_text;
+  EXPECT_EQ(summary_number("box_continued", "start_time"), stopped_at);
+  const Result straight = run("run " + write_prm("box_straight.prm", replace(endless, "set End time = 1e6", end)) +
+                              " --output " + dir() + "box_straight");
+  ASSERT_EQ(straight.exit_code, 0) << straight.stderr_text;
+  EXPECT_NEAR(summary_number("box_continued", "final_mean_temperature") / summary_number("box_straight", "final_mean_temperature"),
+              1.0, 1e-6);
+  expect_refused("box_bad_restart.prm", replace(rest, "set Cells = 16, 4", "set Cells = 8, 4"), "another discretisation");
+}
+
 // The cooling scene predicts the critical box sizes of the linear stability analysis and warns when its
 // box exceeds the shear mode's (4000 disks at nu = 0.05, r = 0.9: L = 251 against 126), not below it
 // (nor with Run/Quiet, as in the studies that cross the critical size on purpose).

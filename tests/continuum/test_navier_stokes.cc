@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
@@ -553,6 +554,42 @@ TEST(NavierStokes2d, KramersBathMatchesTheHomogeneousProblem)
               worst_T, worst_p, sol.records.back().mean_temperature);
   EXPECT_LT(worst_T, 1e-6);
   EXPECT_LT(worst_p, 1e-6);
+}
+
+// A run written to a checkpoint at t = 12 and continued from it to t = 24 ends where the run straight
+// to 24 ends, to the integrator's tolerance (IDA restarts at first order, so not bitwise); a checkpoint
+// of another mesh is refused.
+TEST(NavierStokes2d, RestartFromACheckpointContinuesTheRun)
+{
+  const std::string dir = ::testing::TempDir() + "ns_checkpoint_" + std::to_string(getpid());
+  NavierStokesSettings straight = perturbed_box(1e-8);
+  straight.end_time = 24;
+  straight.output_interval = 4;
+  const NavierStokesSolution a = solve_navier_stokes(straight);
+  ASSERT_TRUE(a.completed) << a.message;
+  NavierStokesSettings first = straight;
+  first.end_time = 12;
+  first.checkpoint_directory = dir;
+  ASSERT_TRUE(solve_navier_stokes(first).completed);
+  NavierStokesSettings second = straight;
+  second.restart_from = dir;
+  const NavierStokesSolution b = solve_navier_stokes(second);
+  ASSERT_TRUE(b.completed) << b.message;
+  EXPECT_EQ(b.start_time, 12.0);
+  ASSERT_EQ(b.records.size(), 4u); // 12, 16, 20, 24
+  EXPECT_NEAR(b.records.front().time, 12.0, 1e-12);
+  const auto &x = a.records.back(), &y = b.records.back();
+  ASSERT_NEAR(y.time, 24.0, 1e-12);
+  const double de = std::abs(y.energy / x.energy - 1), dm = std::abs(y.mass / x.mass - 1),
+               dt = std::abs(y.max_T / x.max_T - 1);
+  std::printf("restart at 12: at 24 energy %.2e, mass %.2e, max T %.2e relative to the straight run\n", de, dm, dt);
+  EXPECT_LT(de, 1e-6);
+  EXPECT_LT(dm, 1e-6);
+  EXPECT_LT(dt, 1e-6);
+  NavierStokesSettings other = second;
+  other.cells = {{8, 8, 8}};
+  EXPECT_THROW(solve_navier_stokes(other), std::invalid_argument);
+  std::filesystem::remove_all(dir);
 }
 
 int main(int argc, char **argv)
