@@ -173,15 +173,37 @@ namespace granscale::app
       damping_time = check.positive(prm, "Forcing/", "Damping time");
     }
 
-    void declare_periodic_box(ParameterHandler &prm)
+    /// Dimension, the closure and section State of the homogeneous state (homogeneous_0d and
+    /// periodic_box).
+    void declare_homogeneous_state(ParameterHandler &prm)
     {
       prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
       declare_closure(prm, true);
       prm.enter_subsection("State");
       prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1),
-                        "Solid fraction nu of the homogeneous state, below the closure's maximum.");
+                        "Solid fraction nu of the homogeneous state, below the closure's maximum (1, or random "
+                        "close packing for torquato).");
       prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "T(0) > 0 of the homogeneous state.");
       prm.leave_subsection();
+    }
+
+    /// The closure, packing fraction and initial temperature of declare_homogeneous_state.
+    void parse_homogeneous_state(ParameterHandler &prm, const Check &check, continuum::ClosureSettings &closure,
+                                 double &packing_fraction, double &initial_temperature)
+    {
+      closure = parse_closure(prm, check, prm.get_integer("Dimension"));
+      prm.enter_subsection("State");
+      packing_fraction = check.positive(prm, "State/", "Packing fraction");
+      initial_temperature = check.positive(prm, "State/", "Initial temperature");
+      prm.leave_subsection();
+      const double numax = continuum::maximum_solid_fraction(closure);
+      if (!(packing_fraction < numax))
+        check.fail("State/Packing fraction", "must be below " + format(numax) + " for this closure");
+    }
+
+    void declare_periodic_box(ParameterHandler &prm)
+    {
+      declare_homogeneous_state(prm);
       prm.enter_subsection("Perturbation");
       prm.declare_entry("Kind", continuum::perturbation_names.name(continuum::Perturbation::shear_mode),
                         Patterns::Selection(continuum::perturbation_names.pattern()),
@@ -250,16 +272,9 @@ namespace granscale::app
       continuum::PeriodicBoxSettings s;
       const int dim = prm.get_integer("Dimension");
       s.flow.dimension = dim;
-      s.flow.closure = parse_closure(prm, check, dim);
+      parse_homogeneous_state(prm, check, s.flow.closure, s.packing_fraction, s.initial_temperature);
       if (s.flow.closure.kind == continuum::ClosureKind::sonine && dim == 3)
         check.fail("Closure/Kind", "sonine is for disks (Dimension = 2); allowed in 3D: jenkins_richman");
-      prm.enter_subsection("State");
-      s.packing_fraction = check.positive(prm, "State/", "Packing fraction");
-      s.initial_temperature = check.positive(prm, "State/", "Initial temperature");
-      prm.leave_subsection();
-      const double numax = continuum::maximum_solid_fraction(s.flow.closure);
-      if (!(s.packing_fraction < numax))
-        check.fail("State/Packing fraction", "must be below " + format(numax) + " for this closure");
       prm.enter_subsection("Forcing");
       parse_bath(prm, check, s.flow.bath, s.flow.bath_temperature, s.flow.damping_time);
       prm.leave_subsection();
@@ -318,13 +333,7 @@ namespace granscale::app
 
     void declare_homogeneous(ParameterHandler &prm)
     {
-      prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
-      declare_closure(prm, true);
-      prm.enter_subsection("State");
-      prm.declare_entry("Packing fraction", "0.1", Patterns::Double(0, 1),
-                        "Solid fraction nu, below the closure's maximum (1, or random close packing for torquato).");
-      prm.declare_entry("Initial temperature", "1", Patterns::Double(0), "T(0) > 0.");
-      prm.leave_subsection();
+      declare_homogeneous_state(prm);
       prm.enter_subsection("Forcing");
       declare_bath(prm);
       prm.declare_entry("Kick interval", "0", Patterns::Double(0),
@@ -465,14 +474,7 @@ namespace granscale::app
         if (which == continuum::ContinuumScene::homogeneous_0d)
           {
             continuum::HomogeneousProblemSettings s;
-            s.closure = parse_closure(prm, check, prm.get_integer("Dimension"));
-            prm.enter_subsection("State");
-            s.packing_fraction = check.positive(prm, "State/", "Packing fraction");
-            s.initial_temperature = check.positive(prm, "State/", "Initial temperature");
-            prm.leave_subsection();
-            const double numax = continuum::maximum_solid_fraction(s.closure);
-            if (!(s.packing_fraction < numax))
-              check.fail("State/Packing fraction", "must be below " + std::to_string(numax) + " for this closure");
+            parse_homogeneous_state(prm, check, s.closure, s.packing_fraction, s.initial_temperature);
             prm.enter_subsection("Forcing");
             parse_bath(prm, check, s.bath, s.bath_temperature, s.damping_time);
             s.kick_interval = prm.get_double("Kick interval");

@@ -177,4 +177,36 @@ namespace granscale::app::study_detail
       throw Interrupted("signal " + std::to_string(interrupt_signal()) + " after " + done + "; its outputs and the " +
                         "runs before it are in " + dir + " (a study starts afresh when run again)");
   }
+
+  /// Every (point, replica) run of a study spread round robin over the MPI ranks: the scene file
+  /// `input_text(p, k)` is written to `replica_dir(p, k)`/input.prm and run there, a line is printed
+  /// per run (or only per point's last replica with `terse`), and a signal stops the study after the
+  /// run it came in.  Every rank calls it; a failure on one rank is a failure on all.
+  template <class Dir, class Text>
+  void run_replicas(const std::string &study, int points, int replicas, Dir &&replica_dir, Text &&input_text,
+                    bool terse = false)
+  {
+    const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    const int tasks = points * replicas;
+    on_all_ranks(
+      [&] {
+        for (int t = int(rank); t < tasks; t += int(ranks))
+          {
+            const int p = t / replicas, k = t % replicas;
+            const std::string dir = replica_dir(p, k);
+            make_directories(dir);
+            const std::string input = dir + "/input.prm";
+            std::ofstream(input) << input_text(p, k);
+            const double wall = seconds([&] { run_parameter_file(input, dir); });
+            if (!terse || k + 1 == replicas)
+              std::cout << "study " << study << ": point " << p + 1 << "/" << points << ", replica " << k + 1 << "/"
+                        << replicas << " (rank " << rank << ") done in " << std::fixed << std::setprecision(1)
+                        << wall << " s\n"
+                        << std::defaultfloat << std::flush;
+            stop_if_interrupted("point " + std::to_string(p + 1) + ", replica " + std::to_string(k + 1), dir);
+          }
+      },
+      "a " + study + " run");
+  }
 } // namespace granscale::app::study_detail

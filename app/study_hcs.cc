@@ -369,29 +369,10 @@ namespace granscale::app
   {
     const HcsStudy st = parse(prm, file, output_dir);
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
     if (rank == 0)
       write_parameters(prm, file, st.dir);
-    const int tasks = st.points() * st.replicas;
-    on_all_ranks(
-      [&] {
-        for (int t = int(rank); t < tasks; t += int(ranks))
-          {
-            const int p = t / st.replicas, k = t % st.replicas;
-            const std::string dir = st.replica_dir(p, k);
-            make_directories(dir);
-            const std::string input = dir + "/input.prm";
-            std::ofstream(input) << input_text(st, p, k);
-            const double wall = seconds([&] { run_parameter_file(input, dir); });
-            if (k + 1 == st.replicas || st.replicas < 5)
-              std::cout << "study hcs_instability: point " << p + 1 << "/" << st.points() << ", replica " << k + 1
-                        << "/" << st.replicas << " (rank " << rank << ") done in " << std::fixed
-                        << std::setprecision(1) << wall << " s\n"
-                        << std::defaultfloat << std::flush;
-            stop_if_interrupted("point " + std::to_string(p + 1) + ", replica " + std::to_string(k + 1), dir);
-          }
-      },
-      "an hcs_instability run");
+    run_replicas("hcs_instability", st.points(), st.replicas, [&](int p, int k) { return st.replica_dir(p, k); },
+                 [&](int p, int k) { return input_text(st, p, k); }, true);
     on_all_ranks(
       [&] {
         if (rank != 0)

@@ -365,28 +365,10 @@ namespace granscale::app
   {
     const Sweep sw = parse_sweep(prm, file, output_dir);
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
     if (rank == 0)
       write_parameters(prm, file, sw.dir);
-    const int tasks = sw.points() * sw.replicas;
-    on_all_ranks(
-      [&] {
-        for (int t = int(rank); t < tasks; t += int(ranks))
-          {
-            const int p = t / sw.replicas, k = t % sw.replicas;
-            const std::string dir = sw.replica_dir(p, k);
-            make_directories(dir);
-            const std::string input = dir + "/input.prm";
-            std::ofstream(input) << input_text(sw, p, k);
-            const double wall = seconds([&] { run_parameter_file(input, dir); });
-            std::cout << "study sweep: point " << p + 1 << "/" << sw.points() << ", replica " << k + 1 << "/"
-                      << sw.replicas << " (rank " << rank << ") done in " << std::fixed << std::setprecision(1)
-                      << wall << " s\n"
-                      << std::defaultfloat << std::flush;
-            stop_if_interrupted("point " + std::to_string(p + 1) + ", replica " + std::to_string(k + 1), dir);
-          }
-      },
-      "a sweep run");
+    run_replicas("sweep", sw.points(), sw.replicas, [&](int p, int k) { return sw.replica_dir(p, k); },
+                 [&](int p, int k) { return input_text(sw, p, k); });
     on_all_ranks(
       [&] {
         if (rank != 0)

@@ -2,6 +2,7 @@
 // solution's L2 errors and a shear mode's growth rate against run time, over meshes, element degrees
 // and tolerances.  Prints a table (docs/performance.md); not a test.  Run it under mpirun -np K to
 // see the same table on K ranks.
+#include "common/statistics.h"
 #include "continuum/hcs_dispersion.h"
 #include "continuum/navier_stokes.h"
 #include "tests/continuum/manufactured_flow.h"
@@ -16,19 +17,8 @@ using namespace granscale::continuum;
 
 namespace
 {
-  double slope(const std::vector<double> &x, const std::vector<double> &y)
-  {
-    const double m = x.size();
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      {
-        sx += x[i];
-        sy += y[i];
-        sxx += x[i] * x[i];
-        sxy += x[i] * y[i];
-      }
-    return (m * sxy - sx * sy) / (m * sxx - sx * sx);
-  }
+  /// Least-squares slope of y against x.
+  double slope(const std::vector<double> &x, const std::vector<double> &y) { return granscale::fit_slope(x, y).mean; }
 } // namespace
 
 int main(int argc, char **argv)

@@ -76,6 +76,29 @@ namespace granscale::continuum
       return c * (dim + 2) + dim + 1;
     }
 
+    /// The value of a local variable (a dual number keeps its derivative seeds).
+    inline void set_value(double &x, double v) { x = v; }
+    template <int N>
+    void set_value(Dual<N> &x, double v)
+    {
+      x.v = v;
+    }
+
+    /// The (dim + 2)^2 local variables of a quadrature point from the fields' values, gradients and
+    /// time derivatives there.
+    template <int dim, typename S, std::size_t N>
+    void set_local_variables(std::array<S, N> &w, const dealii::Vector<double> &val,
+                             const std::vector<dealii::Tensor<1, dim>> &grad, const dealii::Vector<double> &rate)
+    {
+      for (int c = 0; c < dim + 2; ++c)
+        {
+          set_value(w[value_var<dim>(c)], val[c]);
+          for (int j = 0; j < dim; ++j)
+            set_value(w[grad_var<dim>(c, j)], grad[c][j]);
+          set_value(w[rate_var<dim>(c)], rate[c]);
+        }
+    }
+
     /// The weak form at a point: residual of field c = F[c] phi + G[c] . grad phi.
     template <int dim, typename S>
     struct PointTerms
@@ -369,13 +392,7 @@ namespace granscale::continuum
                 if (!alpha)
                   {
                     std::array<double, n_vars> w{};
-                    for (int c = 0; c < components; ++c)
-                      {
-                        w[value_var<dim>(c)] = val[q][c];
-                        for (int j = 0; j < dim; ++j)
-                          w[grad_var<dim>(c, j)] = grad[q][c][j];
-                        w[rate_var<dim>(c)] = rate[q][c];
-                      }
+                    set_local_variables<dim>(w, val[q], grad[q], rate[q]);
                     const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, w);
                     if (!std::isfinite(f.dissipation) || !std::isfinite(f.F[dim + 1]) || !std::isfinite(f.G[dim + 1][0]))
                       {
@@ -397,13 +414,7 @@ namespace granscale::continuum
                 std::array<D, n_vars> w;
                 for (int k = 0; k < n_vars; ++k)
                   w[k] = D::variable(0.0, k);
-                for (int c = 0; c < components; ++c)
-                  {
-                    w[value_var<dim>(c)].v = val[q][c];
-                    for (int j = 0; j < dim; ++j)
-                      w[grad_var<dim>(c, j)].v = grad[q][c][j];
-                    w[rate_var<dim>(c)].v = rate[q][c];
-                  }
+                set_local_variables<dim>(w, val[q], grad[q], rate[q]);
                 const PointTerms<dim, D> f = point_terms<dim>(settings.closure, bath, w);
                 if (!std::isfinite(f.dissipation.v) || !std::isfinite(f.F[dim + 1].v) || !std::isfinite(f.G[dim + 1][0].v))
                   {
@@ -489,13 +500,7 @@ namespace granscale::continuum
             for (unsigned int q = 0; q < nq; ++q)
               {
                 std::array<double, n_vars> w{};
-                for (int c = 0; c < components; ++c)
-                  {
-                    w[value_var<dim>(c)] = val[q][c];
-                    for (int j = 0; j < dim; ++j)
-                      w[grad_var<dim>(c, j)] = grad[q][c][j];
-                    w[rate_var<dim>(c)] = rate[q][c];
-                  }
+                set_local_variables<dim>(w, val[q], grad[q], rate[q]);
                 const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, w);
                 const double jxw = fv.JxW(q), n = std::exp(val[q][0]), T = std::exp(val[q][dim + 1]);
                 double u2 = 0;

@@ -3,6 +3,7 @@
 
 #include "common/files.h"
 #include "common/hdf5_file.h"
+#include "common/statistics.h"
 #include "continuum/hcs_dispersion.h"
 #include "continuum/scene_names.h"
 
@@ -17,23 +18,6 @@ namespace granscale::continuum
 {
   namespace
   {
-    /// Least-squares slope of y against x (NaN for fewer than 3 points).
-    double fitted_slope(const std::vector<double> &x, const std::vector<double> &y)
-    {
-      const double m = x.size();
-      if (x.size() < 3)
-        return std::nan("");
-      double sx = 0, sy = 0, sxx = 0, sxy = 0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        {
-          sx += x[i];
-          sy += y[i];
-          sxx += x[i] * x[i];
-          sxy += x[i] * y[i];
-        }
-      return (m * sxy - sx * sy) / (m * sxx - sx * sx);
-    }
-
     struct RandomMode
     {
       std::array<double, 3> k{};
@@ -192,7 +176,7 @@ namespace granscale::continuum
           fit_ln.push_back(std::log(amplitude[i]));
         }
     // a rate per unit tau; the dispersion relation's rates are per unit tau at any T0
-    const double measured = fitted_slope(fit_tau, fit_ln);
+    const double measured = fit_tau.size() >= 3 ? fit_slope(fit_tau, fit_ln).mean : std::nan("");
     double mass_drift = 0, balance = 0;
     for (std::size_t i = 0; i < mass.size(); ++i)
       {

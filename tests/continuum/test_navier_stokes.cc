@@ -3,6 +3,7 @@
 // relation, conservation and the energy balance in a periodic box, and the
 // same run on one and on two MPI ranks.
 #include "continuum/dual.h"
+#include "common/statistics.h"
 #include "continuum/hcs_dispersion.h"
 #include "continuum/homogeneous.h"
 #include "continuum/navier_stokes.h"
@@ -40,19 +41,7 @@ namespace
   double scaled_time(double zeta, double t) { return (2.0 / zeta) * std::log1p(0.5 * zeta * t); }
 
   /// Least-squares slope of y against x.
-  double slope(const std::vector<double> &x, const std::vector<double> &y)
-  {
-    const double m = x.size();
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      {
-        sx += x[i];
-        sy += y[i];
-        sxx += x[i] * x[i];
-        sxy += x[i] * y[i];
-      }
-    return (m * sxy - sx * sy) / (m * sxx - sx * sx);
-  }
+  double slope(const std::vector<double> &x, const std::vector<double> &y) { return granscale::fit_slope(x, y).mean; }
 } // namespace
 
 // The elastic gas: no cooling, the shear mode decays at eta k^2/n, and the longitudinal block has a
