@@ -152,6 +152,10 @@ namespace granscale::app
       prm.declare_entry("Cluster cells", "0", Patterns::Integer(0, 10000),
                         "Cells per side M^(1/d) for the cluster-mass distribution P(m) and the local temperature "
                         "T_g(m) of every sample (0: off). summary.json: cluster_mass_*, beta.");
+      prm.declare_entry("Fourier modes", "false", Patterns::Bool(),
+                        "homogeneous_cooling: record the lowest density and momentum Fourier modes of every sample "
+                        "(output.h5 /timeseries/fourier_modes; 2 d sines and cosines per particle and sample), the "
+                        "input of the hcs_instability study.");
       CorrelationEntries::declare(prm, {"0", "16", "the correlation integral C(R)",
                                         "0: off; keep it well below the box: the cost per sample grows with the "
                                         "pairs within it. summary.json: d2, d2_error",
@@ -688,6 +692,7 @@ namespace granscale::app
         check.fail("Coarse graining/Slab fields", "needs at least one width in 'Coarse graining/Widths'");
       prm.enter_subsection("Statistics");
       s.cluster_cells = prm.get_integer("Cluster cells");
+      s.fourier_modes = prm.get_bool("Fourier modes");
       CorrelationEntries::parse(prm, s.correlation);
       prm.leave_subsection();
       if (s.correlation.r_max > 0 && !(s.correlation.r_max > s.correlation.r_min))

@@ -159,7 +159,7 @@ namespace granscale::app
         << "\n  set Initial temperature = 1\nend\n"
         << "subsection Run\n  set End time = " << end << "\n  set Transient = 0\n  set Sample interval = "
         << lag_tau / st.samples_per_lag << "\n  set Seed = " << st.seed + std::uint64_t(k)
-        << "\n  set Quiet = true\nend\n";
+        << "\n  set Quiet = true\nend\nsubsection Statistics\n  set Fourier modes = true\nend\n";
       std::string text = o.str();
       if (!st.overrides_text.empty())
         text += override_marker() + "\n# granscale study: overrides of every run\n" + st.overrides_text;

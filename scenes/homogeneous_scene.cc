@@ -93,6 +93,7 @@ namespace granscale::scenes
         << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_slabs << ' ' << s.cg_widths.size();
       for (double w : s.cg_widths)
         o << ' ' << w;
+      o << " modes " << s.fourier_modes;
       return text_hash(o.str());
     }
 
@@ -582,9 +583,12 @@ namespace granscale::scenes
         series_["kinetic_energy"].push_back(engine_.kinetic_energy());
         series_["collisions_per_particle"].push_back(2.0 * engine_.counts().collisions / s_.n);
         series_.pressure_tensor.push_back(tensor);
-        record_fourier_modes();
+        if (records_modes())
+          record_fourier_modes();
         engine_.reset_window();
       }
+
+      bool records_modes() const { return s_.scene == HomogeneousScene::cooling && s_.fourier_modes; }
 
       /// The particles' density and momentum modes at the box's lowest wavevectors k_a = 2 pi e_a / L:
       /// per axis a, Re and Im of sum exp(-i k.x) and of sum v_b exp(-i k.x) for each b (one row per
@@ -799,10 +803,13 @@ namespace granscale::scenes
         for (const auto &t : series_.pressure_tensor)
           flat.insert(flat.end(), t.begin(), t.end());
         h5.write("/timeseries/pressure_tensor", flat, series_.pressure_tensor.size(), dim * dim);
-        h5.write("/timeseries/fourier_modes", modes_, modes_.size() / fourier_row, fourier_row);
-        h5.attribute("/timeseries/fourier_modes", "description",
+        if (records_modes())
+          {
+            h5.write("/timeseries/fourier_modes", modes_, modes_.size() / fourier_row, fourier_row);
+            h5.attribute("/timeseries/fourier_modes", "description",
                      "per sample (rows), for each axis a the lowest wavevector k = 2 pi e_a / L: Re, Im of "
                      "sum_i exp(-i k.x_i), then Re, Im of sum_i v_ib exp(-i k.x_i) for b = 0 .. dim-1");
+          }
         h5.attribute("/", "scene", std::string(homogeneous_scene_names.name(s_.scene)));
         h5.attribute("/", "dimension", std::int64_t(dim));
         h5.attribute("/", "N", std::int64_t(s_.n));

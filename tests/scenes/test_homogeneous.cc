@@ -320,6 +320,7 @@ TEST(FourierModes, ElasticGasMomentumModesCarryNT)
   HomogeneousSceneSettings s = elastic(2, 500, 0.2, 12000);
   s.sample_interval = 4;
   s.transient = 0;
+  s.fourier_modes = true;
   const std::string dir = scratch("modes");
   run_homogeneous_scene(s, dir);
   Hdf5Reader h5(dir + "/output.h5");
