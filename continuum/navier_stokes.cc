@@ -907,6 +907,62 @@ namespace granscale::continuum
     }
   } // namespace
 
+  namespace
+  {
+    template <int dim>
+    double jacobian_error(const NavierStokesSettings &s, double alpha)
+    {
+      using Vector = dealii::PETScWrappers::MPI::Vector;
+      MPI_Comm comm = MPI_COMM_WORLD;
+      if (dealii::Utilities::MPI::n_mpi_processes(comm) != 1)
+        throw std::invalid_argument("the Jacobian test runs on one rank");
+      Problem<dim> problem(s, comm);
+      Vector y, y_dot(problem.owned, comm), r(problem.owned, comm), plus(problem.owned, comm),
+        minus(problem.owned, comm);
+      problem.initial_values(y);
+      y_dot = y;
+      y_dot *= 0.1;
+      if (!problem.assemble(0.0, y, y_dot, r, &alpha))
+        throw std::runtime_error("the Jacobian test's state is outside the closures' range");
+      const unsigned int n = problem.dof_handler.n_dofs();
+      double worst = 0;
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          if (problem.constraints.is_constrained(j))
+            continue;
+          const double h = 1e-6 * std::max(1.0, std::abs(y(j)));
+          Vector yp = y, yn = y, dp = y_dot, dn = y_dot;
+          yp(j) += h;
+          yn(j) -= h;
+          dp(j) += alpha * h;
+          dn(j) -= alpha * h;
+          yp.compress(dealii::VectorOperation::add);
+          yn.compress(dealii::VectorOperation::add);
+          dp.compress(dealii::VectorOperation::add);
+          dn.compress(dealii::VectorOperation::add);
+          problem.assemble(0.0, yp, dp, plus, nullptr);
+          problem.assemble(0.0, yn, dn, minus, nullptr);
+          double scale = 0, difference = 0;
+          for (unsigned int i = 0; i < n; ++i)
+            if (!problem.constraints.is_constrained(i))
+              scale = std::max(scale, std::abs(problem.jacobian.el(i, j)));
+          for (unsigned int i = 0; i < n; ++i)
+            if (!problem.constraints.is_constrained(i))
+              difference =
+                std::max(difference, std::abs((plus(i) - minus(i)) / (2 * h) - problem.jacobian.el(i, j)));
+          if (scale > 0)
+            worst = std::max(worst, difference / scale);
+        }
+      return worst;
+    }
+  } // namespace
+
+  double navier_stokes_jacobian_error_against_finite_differences(const NavierStokesSettings &s, double alpha)
+  {
+    check_settings(s);
+    return s.dimension == 2 ? jacobian_error<2>(s, alpha) : jacobian_error<3>(s, alpha);
+  }
+
   NavierStokesSolution solve_navier_stokes(const NavierStokesSettings &s)
   {
     check_settings(s);

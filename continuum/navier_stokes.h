@@ -108,6 +108,11 @@ namespace granscale::continuum
     double wall_seconds = 0;
   };
 
+  /// Largest difference, relative to the column's largest entry, between the assembled Jacobian
+  /// dF/dy + alpha dF/dy' and central differences of the residual, over the unconstrained rows and
+  /// columns, at the initial state with y' = 0.1 y (a test of the exact Jacobian; one rank).
+  double navier_stokes_jacobian_error_against_finite_differences(const NavierStokesSettings &s, double alpha);
+
   /// The discretisation a checkpoint belongs to (dimension, degree, cells, box), as text.
   std::string discretisation_text(const NavierStokesSettings &s);
 

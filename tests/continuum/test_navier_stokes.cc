@@ -581,6 +581,28 @@ TEST(NavierStokes2d, RestartFromACheckpointContinuesTheRun)
   std::filesystem::remove_all(dir);
 }
 
+// The assembled Jacobian dF/dy + alpha dF/dy' (dual numbers) against central differences of the
+// residual, at a strongly perturbed state, with and without the bath, for both closures and Q1/Q2
+// (measured 1.3e-11-1.7e-10: the differences' rounding).
+TEST(NavierStokes2d, JacobianMatchesFiniteDifferences)
+{
+  for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+    for (unsigned int degree : {1u, 2u})
+      for (bool bath : {false, true})
+        {
+          NavierStokesSettings s = perturbed_box(1e-8);
+          s.closure = disks(kind, 0.8);
+          s.cells = {{3, 3, 3}};
+          s.degree = degree;
+          s.bath = bath;
+          s.damping_time = 5.0;
+          const double error = navier_stokes_jacobian_error_against_finite_differences(s, 7.3);
+          std::printf("Jacobian, %s Q%u%s: largest column-relative difference %.2e\n",
+                      closure_names.name(kind), degree, bath ? " with the bath" : "", error);
+          EXPECT_LT(error, 1e-8);
+        }
+}
+
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
