@@ -36,19 +36,7 @@ int main(int argc, char **argv)
         test_flows::Manufactured<2> m;
         m.closure.kind = ClosureKind::sonine;
         m.closure.restitution = 0.8;
-        NavierStokesSettings s;
-        s.closure = m.closure;
-        s.box = {{m.L, m.L, m.L}};
-        s.cells = {{cells, cells, cells}};
-        s.degree = degree;
-        s.relative_tolerance = 1e-9;
-        s.absolute_tolerance = 1e-11;
-        s.end_time = 0.5;
-        s.output_interval = 0.5;
-        s.initial_state = [m](const std::array<double, 3> &x) { return m.exact(x, 0.0); };
-        s.exact = [m](const std::array<double, 3> &x, double t) { return m.exact(x, t); };
-        s.source = [m](const std::array<double, 3> &x, double t) { return m.source(x, t); };
-        const NavierStokesSolution sol = solve_navier_stokes(s);
+        const NavierStokesSolution sol = solve_navier_stokes(test_flows::manufactured_settings(m, cells, degree));
         const auto &e = sol.records.back().l2_error;
         if (root)
           std::printf("%6u %5u %5lu  %.3e  %.3e  %.3e  %9lu  %7.2f\n", degree, cells, sol.dofs, e[0], e[1], e[4],

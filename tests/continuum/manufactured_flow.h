@@ -116,4 +116,25 @@ namespace granscale::continuum::test_flows
     }
   };
 
+
+  /// The periodic box of `m` on `cells` cells per side of FE_Q(degree), from the exact state at t = 0
+  /// to t = 0.5 with its forcing and the L2 errors recorded (rtol 1e-9).
+  template <int dim>
+  NavierStokesSettings manufactured_settings(const Manufactured<dim> &m, unsigned int cells, unsigned int degree)
+  {
+    NavierStokesSettings s;
+    s.dimension = dim;
+    s.closure = m.closure;
+    s.box = {{m.L, m.L, m.L}};
+    s.cells = {{cells, cells, cells}};
+    s.degree = degree;
+    s.relative_tolerance = 1e-9;
+    s.absolute_tolerance = 1e-11;
+    s.end_time = 0.5;
+    s.output_interval = 0.5;
+    s.initial_state = [m](const std::array<double, 3> &x) { return m.exact(x, 0.0); };
+    s.exact = [m](const std::array<double, 3> &x, double t) { return m.exact(x, t); };
+    s.source = [m](const std::array<double, 3> &x, double t) { return m.source(x, t); };
+    return s;
+  }
 } // namespace granscale::continuum::test_flows

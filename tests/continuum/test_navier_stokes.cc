@@ -391,20 +391,7 @@ namespace
     if (dim == 3)
       m.closure.kind = ClosureKind::jenkins_richman;
     m.closure.dimension = dim;
-    NavierStokesSettings s;
-    s.dimension = dim;
-    s.closure = m.closure;
-    s.box = {{m.L, m.L, m.L}};
-    s.cells = {{cells, cells, cells}};
-    s.degree = degree;
-    s.relative_tolerance = 1e-9;
-    s.absolute_tolerance = 1e-11;
-    s.end_time = 0.5;
-    s.output_interval = 0.5;
-    s.initial_state = [m](const std::array<double, 3> &x) { return m.exact(x, 0.0); };
-    s.exact = [m](const std::array<double, 3> &x, double t) { return m.exact(x, t); };
-    s.source = [m](const std::array<double, 3> &x, double t) { return m.source(x, t); };
-    const NavierStokesSolution sol = solve_navier_stokes(s);
+    const NavierStokesSolution sol = solve_navier_stokes(test_flows::manufactured_settings(m, cells, degree));
     EXPECT_TRUE(sol.completed) << sol.message;
     std::printf("%dD, %u cells per side, Q%u: L2 errors n %.3e u %.3e %.3e %.3e T %.3e (%lu dofs, %.1f s)\n", dim,
                 cells, degree, sol.records.back().l2_error[0], sol.records.back().l2_error[1],
