@@ -242,6 +242,10 @@ namespace granscale::app
       prm.declare_entry("Write fields", "true", Patterns::Bool(),
                         "Write the fields at every output as VTU files with a PVD series (fields/fields.pvd, "
                         "for ParaView).");
+      prm.declare_entry("Field grid cells", "0", Patterns::List(Patterns::Integer(0, 100000), 1, 3),
+                        "Cells per axis (one per dimension) of a periodic grid at whose cell centres the fields "
+                        "are written to output.h5 (/fields) at every output; 0: none (Perturbation/Kind = particles "
+                        "writes them on its own grid).");
       prm.declare_entry("Restart from", "", Patterns::Anything(),
                         "The checkpoint directory (DIR/checkpoint, written at every output and on SIGTERM) of an "
                         "earlier run of the same dimension, degree, cells and box to continue from; its time is "
@@ -306,6 +310,30 @@ namespace granscale::app
       s.flow.output_interval = check.positive(prm, "Run/", "Output interval");
       s.write_fields = prm.get_bool("Write fields");
       s.flow.restart_from = prm.get("Restart from");
+      {
+        std::vector<long> cells_per_axis;
+        for (const auto &c : dealii::Utilities::split_string_list(prm.get("Field grid cells")))
+          cells_per_axis.push_back(std::stol(c));
+        if (!(cells_per_axis.size() == 1 && cells_per_axis[0] == 0))
+          {
+            if (s.perturbation == continuum::Perturbation::particles)
+              check.fail("Run/Field grid cells", "must be 0 with Perturbation/Kind = particles, which writes the "
+                                                 "fields on its own grid (Perturbation/Grid cells)");
+            if (int(cells_per_axis.size()) != dim)
+              check.fail("Run/Field grid cells", "has " + std::to_string(cells_per_axis.size()) +
+                                                   " values; give 0 or one per axis");
+            long total = 1;
+            for (int k = 0; k < dim; ++k)
+              {
+                if (cells_per_axis[k] < 1)
+                  check.fail("Run/Field grid cells", "must be positive");
+                total *= cells_per_axis[k];
+                s.flow.grid_cells[k] = unsigned(cells_per_axis[k]);
+              }
+            if (total > 1000000)
+              check.fail("Run/Field grid cells", "asks for more than 1e6 cells per output");
+          }
+      }
       prm.leave_subsection();
       if (!s.flow.restart_from.empty() && !file_exists(s.flow.restart_from + "/checkpoint.json"))
         check.fail("Run/Restart from", "names no checkpoint directory (no " + s.flow.restart_from + "/checkpoint.json)");
