@@ -4,8 +4,7 @@
 #include "common/interrupt.h"
 #include "common/json.h"
 #include "continuum/dual.h"
-#include "continuum/ida_steps.h"
-#include "continuum/quiet_stderr.h"
+#include "continuum/ida_loop.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
@@ -42,7 +41,7 @@
 
 namespace granscale::continuum
 {
-  namespace ida_steps
+  namespace ida_loop
   {
     GRANSCALE_IDA_MEMORY_TAG(PetscVectorTag, dealii::PETScWrappers::MPI::Vector);
   }
@@ -845,14 +844,15 @@ namespace granscale::continuum
         // deal.II 9.4 reports the initial state at t = 0 whatever the initial time
         const double t = out.records.empty() ? out.start_time : t_reported;
         if (out.records.empty())
-          ida_steps::raise_step_limit<ida_steps::PetscVectorTag>(ida, 10000000L);
+          ida_loop::raise_step_limit<ida_loop::PetscVectorTag>(ida);
         // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and its
         // loop then goes on from the failed state: an output off the schedule is IDA's failure
-        const double expected = out.start_time + out.records.size() * s.output_interval;
-        if (!out.records.empty() && std::abs(t - std::min(expected, s.end_time)) > 1e-6 * s.output_interval)
+        const std::size_t k = out.records.size();
+        if (ida_loop::off_schedule(t, k, out.start_time, s.output_interval, s.end_time))
           {
             out.message = "IDA failed near t = " + number_text(t) + ", short of the output at " +
-                          number_text(std::min(expected, s.end_time)) + " (the last recorded state: n " +
+                          number_text(ida_loop::scheduled_time(k, out.start_time, s.output_interval, s.end_time)) +
+                          " (the last recorded state: n " +
                           number_text(out.records.back().min_n) + ".." + number_text(out.records.back().max_n) +
                           ", min T / <T> = " +
                           number_text(out.records.back().min_T / out.records.back().mean_temperature) +
@@ -888,19 +888,7 @@ namespace granscale::continuum
             failed = true;
           }
       };
-      try
-        {
-          const QuietStderr quiet;
-          ida.solve_dae(y, y_dot);
-          if (!failed)
-            out.message = "completed";
-        }
-      catch (const std::exception &e)
-        {
-          if (!failed)
-            out.message = std::string("IDA failed: ") + e.what();
-          failed = true;
-        }
+      ida_loop::solve_quietly(ida, y, y_dot, failed, out.message);
       out.completed = !failed;
       out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return out;

@@ -1,8 +1,7 @@
 // Transient 1D granular hydrodynamics with deal.II and IDA; see transient_1d.h.
 #include "continuum/transient_1d.h"
 
-#include "continuum/ida_steps.h"
-#include "continuum/quiet_stderr.h"
+#include "continuum/ida_loop.h"
 
 #include "continuum/line_mesh.h"
 #include "continuum/profile_tools.h"
@@ -31,7 +30,7 @@
 
 namespace granscale::continuum
 {
-  namespace ida_steps
+  namespace ida_loop
   {
     GRANSCALE_IDA_MEMORY_TAG(SerialVectorTag, dealii::Vector<double>);
   }
@@ -419,13 +418,14 @@ namespace granscale::continuum
       if (failed)
         return;
       if (out.times.empty())
-        ida_steps::raise_step_limit<ida_steps::SerialVectorTag>(ida, 100000000L);
+        ida_loop::raise_step_limit<ida_loop::SerialVectorTag>(ida);
       // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and goes
       // on from there: an output off its schedule is IDA's failure
-      const double expected = std::min(out.times.size() * ts.output_interval, ts.end_time);
-      if (!out.times.empty() && std::abs(t - expected) > 1e-6 * ts.output_interval)
+      const std::size_t k = out.times.size();
+      if (ida_loop::off_schedule(t, k, 0.0, ts.output_interval, ts.end_time))
         {
-          out.message = "IDA failed near t = " + std::to_string(t) + ", short of the output at " + std::to_string(expected);
+          out.message = "IDA failed near t = " + std::to_string(t) + ", short of the output at " +
+                        std::to_string(ida_loop::scheduled_time(k, 0.0, ts.output_interval, ts.end_time));
           failed = true;
           return;
         }
@@ -438,19 +438,7 @@ namespace granscale::continuum
       out.max_speed.push_back(vmax);
       out.mass.push_back(problem.mass(sol));
     };
-    try
-      {
-        const QuietStderr quiet;
-        out.steps = ida.solve_dae(y, y_dot);
-        if (!failed)
-          out.message = "completed";
-      }
-    catch (const std::exception &e)
-      {
-        if (!failed)
-          out.message = std::string("IDA failed: ") + e.what();
-        failed = true;
-      }
+    out.steps = ida_loop::solve_quietly(ida, y, y_dot, failed, out.message);
     out.completed = !failed;
     if (!failed)
       {

@@ -559,9 +559,10 @@ TEST(NavierStokes2d, RestartFromACheckpointContinuesTheRun)
   const double de = std::abs(y.energy / x.energy - 1), dm = std::abs(y.mass / x.mass - 1),
                dt = std::abs(y.max_T / x.max_T - 1);
   std::printf("restart at 12: at 24 energy %.2e, mass %.2e, max T %.2e relative to the straight run\n", de, dm, dt);
-  EXPECT_LT(de, 1e-6);
-  EXPECT_LT(dm, 1e-6);
-  EXPECT_LT(dt, 1e-6);
+  // measured 1.6e-9, 7.5e-11, 1.7e-9: ten times the relative tolerance bounds them
+  EXPECT_LT(de, 1e-7);
+  EXPECT_LT(dm, 1e-7);
+  EXPECT_LT(dt, 1e-7);
   NavierStokesSettings other = second;
   other.cells = {{8, 8, 8}};
   EXPECT_THROW(solve_navier_stokes(other), std::invalid_argument);
