@@ -5,6 +5,7 @@
 #include "common/json.h"
 #include "continuum/dual.h"
 #include "continuum/ida_loop.h"
+#include "continuum/profile_tools.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
@@ -12,6 +13,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/distributed/tria.h>
+#include <deal.II/fe/component_mask.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
@@ -33,6 +35,7 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -104,8 +107,9 @@ namespace granscale::continuum
     {
       std::array<S, dim + 2> F;
       std::array<std::array<S, dim>, dim + 2> G;
-      S dissipation; ///< (d/2) n T zeta
-      S bath_power;  ///< the bath's energy source
+      S dissipation;   ///< (d/2) n T zeta
+      S bath_power;    ///< the bath's energy source
+      S gravity_power; ///< n u . g
     };
 
     /// Fields: 0 = ln n, 1..dim = u, dim + 1 = ln T.  Conservation form:
@@ -113,11 +117,13 @@ namespace granscale::continuum
     ///   momentum: d_t (n u) + div(n u u + P) = 0,  P = p I - eta (grad u + grad u^T - (2/d) div u I) - lambda div u I
     ///   energy:   d_t E + div((E I + P) u + q) + (d/2) n T zeta = 0,  E = n |u|^2/2 + (d/2) n T,
     ///             q = -kappa grad T - mu grad n.
-    /// The bath of the driven gas (NavierStokesSettings::bath): friction 1/tau_b towards T_b.
+    /// The bath of the driven gas (NavierStokesSettings::bath): friction 1/tau_b towards T_b; and
+    /// the body force g per mass: momentum source n g, energy source n u . g.
     struct Bath
     {
       bool on = false;
       double temperature = 1, rate = 0; ///< T_b and 1/tau_b
+      std::array<double, 3> gravity{};
     };
 
     template <int dim, typename S>
@@ -172,7 +178,14 @@ namespace granscale::continuum
             r.F[1 + i] += bath.rate * n * u[i];
           r.bath_power = bath.rate * (d * n * (bath.temperature - T) - n * u2);
         }
-      r.F[dim + 1] = E_t + r.dissipation - r.bath_power;
+      r.gravity_power = S(0.0);
+      for (int i = 0; i < dim; ++i)
+        if (bath.gravity[i] != 0.0)
+          {
+            r.F[1 + i] -= bath.gravity[i] * n;
+            r.gravity_power += bath.gravity[i] * n * u[i];
+          }
+      r.F[dim + 1] = E_t + r.dissipation - r.bath_power - r.gravity_power;
       for (int j = 0; j < dim; ++j)
         {
           S flux = E * u[j] - t.conductivity * grad_T[j] - t.mu * grad_n[j];
@@ -181,6 +194,65 @@ namespace granscale::continuum
           r.G[dim + 1][j] = -flux;
         }
       return r;
+    }
+
+    /// The wall terms at a point of a wall: the boundary integrand (flux . n_out) of each field's
+    /// equation, from the wall law at the gas state there.  Local variables: 0 = ln n, 1 = ln T,
+    /// 2 .. dim = the tangential velocity (axes 0 .. dim - 2; the normal one vanishes on the wall).
+    /// Momentum: the traction, along the slip; energy: its work on the slip less the law's flux of
+    /// fluctuation energy into the gas (that flux includes the work, docs/models.md).
+    template <int dim, typename S>
+    struct WallTerms
+    {
+      std::array<S, dim + 2> F;
+      S power; ///< energy into the gas
+    };
+
+    template <int dim, typename S>
+    WallTerms<dim, S> wall_terms(const ClosureSettings &cs, const WallModel &wall, const std::array<S, dim + 1> &w)
+    {
+      using std::exp;
+      using std::sqrt;
+      const S n = exp(w[0]), T = exp(w[1]);
+      S p, zeta;
+      pressure_and_cooling(cs, n, T, p, zeta);
+      WallTerms<dim, S> r;
+      for (auto &f : r.F)
+        f = S(0.0);
+      S work(0.0);
+      if (dim == 2)
+        {
+          // one tangential axis: the law's slip is signed (every law is odd in the slip)
+          const WallFluxes<S> f = wall_fluxes(wall, dim, cs.diameter, p, T, w[2]);
+          r.F[1] = f.traction;
+          work = f.traction * w[2];
+          r.power = f.energy_into_gas - work;
+        }
+      else
+        {
+          // the slip's magnitude; the traction along it (finite as the slip vanishes: the laws
+          // allowed in 3D are linear in the slip)
+          S s2(1e-300);
+          for (int i = 0; i + 1 < dim; ++i)
+            s2 += w[2 + i] * w[2 + i];
+          const S slip = sqrt(s2);
+          const WallFluxes<S> f = wall_fluxes(wall, dim, cs.diameter, p, T, slip);
+          for (int i = 0; i + 1 < dim; ++i)
+            {
+              r.F[1 + i] = f.traction * w[2 + i] / slip;
+              work += r.F[1 + i] * w[2 + i];
+            }
+          r.power = f.energy_into_gas - work;
+        }
+      r.F[dim + 1] = -r.power;
+      return r;
+    }
+
+    /// The wall-term variable of field c (-1 for the normal velocity, which is zero on a wall).
+    template <int dim>
+    constexpr int wall_var(int c)
+    {
+      return c == 0 ? 0 : c == dim + 1 ? 1 : c < dim ? 1 + c : -1;
     }
 
     template <int dim>
@@ -255,21 +327,31 @@ namespace granscale::continuum
         , fe(dealii::FE_Q<dim>(s.degree), components)
         , dof_handler(triangulation)
         , quadrature(s.degree + 2)
+        , face_quadrature(s.degree + 2)
       {
         bath.on = s.bath;
         bath.temperature = s.bath_temperature;
         bath.rate = s.bath ? 1.0 / s.damping_time : 0.0;
-        std::vector<unsigned int> reps(dim);
+        bath.gravity = s.gravity;
+        std::vector<std::vector<double>> steps(dim);
         dealii::Point<dim> corner;
         for (int i = 0; i < dim; ++i)
           {
-            reps[i] = s.cells[i];
             corner[i] = s.box[i];
+            if (s.walls && i == dim - 1)
+              steps[i] = detail::graded_cell_sizes(s.box[i], s.cells[i], s.grading,
+                                                   s.top.kind != WallModel::Kind::open);
+            else
+              steps[i].assign(s.cells[i], s.box[i] / s.cells[i]);
+            edges[i].assign(1, 0.0);
+            for (double h : steps[i])
+              edges[i].push_back(edges[i].back() + h);
+            edges[i].back() = s.box[i];
           }
-        dealii::GridGenerator::subdivided_hyper_rectangle(triangulation, reps, dealii::Point<dim>(), corner, true);
+        dealii::GridGenerator::subdivided_hyper_rectangle(triangulation, steps, dealii::Point<dim>(), corner, true);
         std::vector<dealii::GridTools::PeriodicFacePair<typename dealii::parallel::distributed::Triangulation<dim>::cell_iterator>>
           pairs;
-        for (int i = 0; i < dim; ++i)
+        for (int i = 0; i < periodic_axes(); ++i)
           dealii::GridTools::collect_periodic_faces(triangulation, 2 * i, 2 * i + 1, i, pairs);
         triangulation.add_periodicity(pairs);
         if (!s.restart_from.empty())
@@ -278,8 +360,18 @@ namespace granscale::continuum
         owned = dof_handler.locally_owned_dofs();
         dealii::DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
         constraints.reinit(relevant);
-        for (int i = 0; i < dim; ++i)
+        for (int i = 0; i < periodic_axes(); ++i)
           dealii::DoFTools::make_periodicity_constraints(dof_handler, 2 * i, 2 * i + 1, i, constraints);
+        if (s.walls)
+          {
+            // impermeable walls: the normal velocity (field dim) vanishes on them
+            std::vector<bool> normal(components, false);
+            normal[dim] = true;
+            for (const unsigned int id : {bottom_id, top_id})
+              dealii::VectorTools::interpolate_boundary_values(dof_handler, id,
+                                                               dealii::Functions::ZeroFunction<dim>(components),
+                                                               constraints, dealii::ComponentMask(normal));
+          }
         constraints.close();
         dealii::DynamicSparsityPattern dsp(relevant);
         dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
@@ -288,6 +380,17 @@ namespace granscale::continuum
         ghosted_y.reinit(owned, relevant, comm);
         ghosted_y_dot.reinit(owned, relevant, comm);
         scratch.reinit(owned, comm);
+      }
+
+      /// Axes with periodic faces: all, or all but the last with walls.
+      int periodic_axes() const { return settings.walls ? dim - 1 : dim; }
+
+      /// The wall whose boundary id is `id` (nullptr for a periodic face).
+      const WallModel *wall_of(dealii::types::boundary_id id) const
+      {
+        if (!settings.walls)
+          return nullptr;
+        return id == bottom_id ? &settings.bottom : id == top_id ? &settings.top : nullptr;
       }
 
       void initial_values(Vector &y)
@@ -453,6 +556,10 @@ namespace granscale::continuum
               }
             if (!ok)
               break;
+            if (settings.walls && cell->at_boundary())
+              ok = add_wall_terms(cell, t, alpha, cell_r, cell_j, comp);
+            if (!ok)
+              break;
             if (alpha)
               constraints.distribute_local_to_global(cell_j, cell_r, local, jacobian, res);
             else
@@ -463,6 +570,110 @@ namespace granscale::continuum
         if (alpha)
           jacobian.compress(dealii::VectorOperation::add);
         return ok;
+      }
+
+      /// The wall terms of a cell's faces on a wall into its residual (and Jacobian, with `alpha`);
+      /// ghosted_y holds the state.  False where the law's terms are not finite.
+      template <typename Cell>
+      bool add_wall_terms(const Cell &cell, double t, const double *alpha, dealii::Vector<double> &cell_r,
+                          dealii::FullMatrix<double> &cell_j, const std::vector<int> &comp)
+      {
+        using DW = Dual<dim + 1>;
+        const bool sourced = static_cast<bool>(settings.boundary_source);
+        dealii::FEFaceValues<dim> ffv(fe, face_quadrature,
+                                      dealii::update_values | dealii::update_JxW_values |
+                                        (sourced ? dealii::update_quadrature_points : dealii::update_default));
+        const unsigned int nd = fe.n_dofs_per_cell(), nq = face_quadrature.size();
+        std::vector<dealii::Vector<double>> val(nq, dealii::Vector<double>(components));
+        for (const unsigned int face : cell->face_indices())
+          {
+            if (!cell->face(face)->at_boundary())
+              continue;
+            const WallModel *wall = wall_of(cell->face(face)->boundary_id());
+            if (!wall)
+              continue;
+            ffv.reinit(cell, face);
+            ffv.get_function_values(ghosted_y, val);
+            for (unsigned int q = 0; q < nq; ++q)
+              {
+                std::array<double, components> b{};
+                if (sourced)
+                  {
+                    std::array<double, 3> x{};
+                    for (int i = 0; i < dim; ++i)
+                      x[i] = ffv.quadrature_point(q)[i];
+                    const auto all = settings.boundary_source(x, t);
+                    for (int c = 0; c <= dim; ++c)
+                      b[c] = all[c];
+                    b[dim + 1] = all[4];
+                  }
+                std::array<DW, dim + 1> w;
+                w[0] = DW::variable(val[q][0], 0);
+                w[1] = DW::variable(val[q][dim + 1], 1);
+                for (int i = 0; i + 1 < dim; ++i)
+                  w[2 + i] = DW::variable(val[q][1 + i], 2 + i);
+                const WallTerms<dim, DW> f = wall_terms<dim>(settings.closure, *wall, w);
+                for (int c = 0; c < components; ++c)
+                  if (!std::isfinite(f.F[c].v))
+                    {
+                      ++refused_nonfinite;
+                      return false;
+                    }
+                const double jxw = ffv.JxW(q);
+                for (unsigned int i = 0; i < nd; ++i)
+                  {
+                    const int ci = comp[i];
+                    const double phi_i = ffv.shape_value(i, q);
+                    cell_r(i) += (f.F[ci].v - b[ci]) * phi_i * jxw;
+                    if (!alpha)
+                      continue;
+                    for (unsigned int j = 0; j < nd; ++j)
+                      {
+                        const int v = wall_var<dim>(comp[j]);
+                        if (v >= 0)
+                          cell_j(i, j) += f.F[ci].d[v] * ffv.shape_value(j, q) * phi_i * jxw;
+                      }
+                  }
+              }
+          }
+        return true;
+      }
+
+      /// Energy into the gas through the bottom and the top wall (ghosted_y holds the state).
+      std::array<double, 2> wall_power() const
+      {
+        std::vector<double> power(2, 0.0);
+        if (!settings.walls)
+          return {{0.0, 0.0}};
+        dealii::FEFaceValues<dim> ffv(fe, face_quadrature, dealii::update_values | dealii::update_JxW_values);
+        std::vector<dealii::Vector<double>> val(face_quadrature.size(), dealii::Vector<double>(components));
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          {
+            if (!cell->is_locally_owned() || !cell->at_boundary())
+              continue;
+            for (const unsigned int face : cell->face_indices())
+              {
+                if (!cell->face(face)->at_boundary())
+                  continue;
+                const auto id = cell->face(face)->boundary_id();
+                const WallModel *wall = wall_of(id);
+                if (!wall)
+                  continue;
+                ffv.reinit(cell, face);
+                ffv.get_function_values(ghosted_y, val);
+                for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                  {
+                    std::array<double, dim + 1> w{};
+                    w[0] = val[q][0];
+                    w[1] = val[q][dim + 1];
+                    for (int i = 0; i + 1 < dim; ++i)
+                      w[2 + i] = val[q][1 + i];
+                    power[id == bottom_id ? 0 : 1] += wall_terms<dim>(settings.closure, *wall, w).power * ffv.JxW(q);
+                  }
+              }
+          }
+        dealii::Utilities::MPI::sum(power, comm, power);
+        return {{power[0], power[1]}};
       }
 
       /// The integrals and Fourier coefficients of a state.
@@ -483,8 +694,8 @@ namespace granscale::continuum
         std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
         const std::size_t nk = settings.wavevectors.size();
         // sums: mass, momentum (3), energy, energy rate, dissipation, n T, squared errors (5), bath
-        // power, then 10 per wavevector
-        const int e0 = 8, b0 = 13, m0 = 14;
+        // power, gravity power, then 10 per wavevector
+        const int e0 = 8, b0 = 13, g0 = 14, m0 = 15;
         std::vector<double> sums(m0 + 10 * nk, 0.0);
         double min_n = 1e300, max_n = 0, min_T = 1e300, max_T = 0;
         const double d = dim;
@@ -510,8 +721,9 @@ namespace granscale::continuum
                   }
                 sums[0] += n * jxw;
                 sums[4] += n * (0.5 * u2 + 0.5 * d * T) * jxw;
-                sums[5] += (f.F[dim + 1] - f.dissipation + f.bath_power) * jxw;
+                sums[5] += (f.F[dim + 1] - f.dissipation + f.bath_power + f.gravity_power) * jxw;
                 sums[b0] += f.bath_power * jxw;
+                sums[g0] += f.gravity_power * jxw;
                 sums[6] += f.dissipation * jxw;
                 sums[7] += n * T * jxw;
                 min_n = std::min(min_n, n);
@@ -558,6 +770,8 @@ namespace granscale::continuum
         r.energy_rate = sums[5];
         r.dissipation = sums[6];
         r.bath_power = sums[b0];
+        r.gravity_power = sums[g0];
+        r.wall_power = wall_power();
         r.mean_temperature = sums[7] / sums[0];
         r.min_n = dealii::Utilities::MPI::min(min_n, comm);
         r.max_n = dealii::Utilities::MPI::max(max_n, comm);
@@ -604,14 +818,11 @@ namespace granscale::continuum
                     along[k] = {0};
                     continue;
                   }
-                const double h = settings.box[k] / m[k], H = settings.box[k] / settings.cells[k];
-                const long mine = std::lround(lo[k] / H);
+                const double h = settings.box[k] / m[k];
+                const long mine = mesh_index(k, 0.5 * (lo[k] + hi[k]));
                 for (unsigned int i = 0; i < m[k]; ++i)
-                  {
-                    const long owner = std::min(long(settings.cells[k]) - 1, long(std::floor((i + 0.5) * h / H)));
-                    if (owner == mine)
-                      along[k].push_back(i);
-                  }
+                  if (mesh_index(k, (i + 0.5) * h) == mine)
+                    along[k].push_back(i);
               }
             std::vector<dealii::Point<dim>> reference;
             std::vector<std::size_t> index;
@@ -649,6 +860,15 @@ namespace granscale::continuum
           }
         dealii::Utilities::MPI::sum(out, comm, out);
         return out;
+      }
+
+      /// The index of the mesh's cell layer along axis k that holds coordinate x (the upper one on a
+      /// face between two), the same on every rank.
+      long mesh_index(int k, double x) const
+      {
+        const auto &e = edges[k];
+        const long i = long(std::upper_bound(e.begin(), e.end(), x) - e.begin()) - 1;
+        return std::clamp(i, 0L, long(e.size()) - 2);
       }
 
       /// One VTU file per output (with its parallel record) and the PVD series.
@@ -700,6 +920,11 @@ namespace granscale::continuum
       dealii::FESystem<dim> fe;
       dealii::DoFHandler<dim> dof_handler;
       dealii::QGauss<dim> quadrature;
+      dealii::QGauss<dim - 1> face_quadrature;
+      /// Boundary ids of the walls (the faces of the last axis; subdivided_hyper_rectangle's colours).
+      static constexpr dealii::types::boundary_id bottom_id = 2 * (dim - 1), top_id = 2 * (dim - 1) + 1;
+      /// Vertex coordinates of the mesh along each axis.
+      std::array<std::vector<double>, dim> edges;
       dealii::IndexSet owned, relevant;
       dealii::AffineConstraints<double> constraints;
       dealii::PETScWrappers::MPI::SparseMatrix jacobian;
@@ -720,6 +945,8 @@ namespace granscale::continuum
     text += ", box";
     for (int i = 0; i < s.dimension; ++i)
       text += " " + number_text(s.box[i]);
+    if (s.walls)
+      text += ", walls, grading " + number_text(s.grading);
     return text;
   }
 
@@ -752,6 +979,17 @@ namespace granscale::continuum
       for (int i = 0; i < s.dimension; ++i)
         if ((s.grid_cells[i] == 0) != (s.grid_cells[0] == 0))
           bad("grid cells must be given for every axis or for none");
+      for (int i = 0; i < s.dimension; ++i)
+        if (!std::isfinite(s.gravity[i]))
+          bad("gravity must be finite");
+      if (s.walls)
+        {
+          if (!(s.grading >= 1.0) || !std::isfinite(s.grading))
+            bad("the grading must be at least 1");
+          for (const WallModel *w : {&s.bottom, &s.top})
+            if (s.dimension == 3 && w->kind == WallModel::Kind::bumpy)
+              bad("the bumpy wall law is built for disks: bumpy walls in 2D only");
+        }
     }
 
     template <int dim>

@@ -9,10 +9,12 @@
 // momentum and energy (quadrature sums) change only by the fluxes, the
 // energy sink and the integrator's truncation.  Equations, discretisation and
 // stabilisation: docs/models.md, "Granular Navier-Stokes in 2D and 3D".
-// This version: periodic boxes.  No deal.II in this header.
+// Periodic boxes, or walls across the last axis with gravity (the wall laws of
+// wall_laws.h, shared with the 1D solvers).  No deal.II in this header.
 #pragma once
 
 #include "continuum/closures.h"
+#include "continuum/wall_laws.h"
 
 #include <array>
 #include <complex>
@@ -38,8 +40,19 @@ namespace granscale::continuum
   {
     int dimension = 2;
     ClosureSettings closure;                 ///< closure.dimension must equal dimension
-    std::array<double, 3> box{{40, 40, 40}}; ///< side lengths (periodic in every direction)
+    std::array<double, 3> box{{40, 40, 40}}; ///< side lengths (periodic in every direction without walls)
     std::array<unsigned int, 3> cells{{16, 16, 16}};
+    /// Walls across the last axis instead of its periodicity: `bottom` at x_d = 0, `top` at
+    /// x_d = box[d - 1]; impermeable (the normal velocity vanishes there), with the traction and the
+    /// energy flux of the wall laws (wall_laws.h) at the gas state on the wall.  The other axes stay
+    /// periodic.
+    bool walls = false;
+    WallModel bottom, top;
+    /// With walls: ratio of the largest to the smallest cell along the last axis, graded
+    /// geometrically toward both walls (toward the bottom only for an open top); 1: uniform.
+    double grading = 1.0;
+    /// Body force per mass (a bed's gravity is {0, -g} in 2D).
+    std::array<double, 3> gravity{};
     unsigned int degree = 2; ///< FE_Q degree of every field
     /// The Kramers bath of the driven gas as sources (continuous, as homogeneous_0d's): momentum
     /// -n u / tau_b, energy d n (T_b - T) / tau_b - n |u|^2 / tau_b.
@@ -57,6 +70,10 @@ namespace granscale::continuum
     /// Optional volume sources (x, t) -> (mass, momentum x, y, z, energy), added to the equations'
     /// right-hand sides (a manufactured solution's forcing; empty for none).
     std::function<std::array<double, 5>(const std::array<double, 3> &, double)> source;
+    /// Optional boundary data (x, t) -> (mass, momentum x, y, z, energy) at a wall point, subtracted
+    /// from the wall terms (a manufactured solution's: the wall law at the exact state less the exact
+    /// flux through the wall; empty for none).
+    std::function<std::array<double, 5>(const std::array<double, 3> &, double)> boundary_source;
     /// Optional exact solution (x, t): every record then carries the L2 errors of the fields.
     std::function<FlowState(const std::array<double, 3> &, double)> exact;
     /// Wavevectors whose Fourier coefficients of n, u and T are recorded at every output.
@@ -84,6 +101,11 @@ namespace granscale::continuum
     double energy_rate = 0;           ///< integral of dE/dt (from IDA's y')
     double dissipation = 0;           ///< integral of (d/2) n T zeta
     double bath_power = 0;            ///< integral of the bath's energy source (0 without a bath)
+    double gravity_power = 0;         ///< integral of n u . g
+    /// Energy into the gas through the bottom and the top wall per unit time (the wall law's flux
+    /// of fluctuation energy less the traction's work on the slip): dE/dt = gravity_power +
+    /// wall_power[0] + wall_power[1] + bath_power - dissipation.
+    std::array<double, 2> wall_power{};
     double mean_temperature = 0;      ///< integral of n T over the mass
     double min_n = 0, max_n = 0, min_T = 0, max_T = 0; ///< over the quadrature points
     /// With an exact solution: the L2 norms of n, u_0, u_1, u_2 and T minus their exact values.

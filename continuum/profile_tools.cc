@@ -7,14 +7,12 @@
 
 namespace granscale::continuum::detail
 {
-  std::vector<double> cell_sizes(const Steady1dSettings &s)
+  std::vector<double> graded_cell_sizes(double length, int cells, double grading, bool both_ends)
   {
-    // Geometric grading toward the walls (toward the bottom only for an open top).
-    const int nc = s.cells;
-    const bool both = s.top.kind != WallModel::Kind::open;
+    const int nc = cells;
     std::vector<double> sizes(nc);
-    const double ratio = s.grading;
-    if (both)
+    const double ratio = grading;
+    if (both_ends)
       {
         const int half = (nc + 1) / 2;
         const double q = half > 1 ? std::pow(ratio, 1.0 / (half - 1)) : 1.0;
@@ -31,8 +29,13 @@ namespace granscale::continuum::detail
     for (double h : sizes)
       sum += h;
     for (double &h : sizes)
-      h *= s.height / sum;
+      h *= length / sum;
     return sizes;
+  }
+
+  std::vector<double> cell_sizes(const Steady1dSettings &s)
+  {
+    return graded_cell_sizes(s.height, s.cells, s.grading, s.top.kind != WallModel::Kind::open);
   }
 
   bool isothermal_profile(const Steady1dSettings &s, double T, const std::vector<double> &ys,

@@ -36,8 +36,12 @@ namespace granscale::continuum::detail
     return wall_fluxes(wall, dim, s.closure.diameter, p, T, u);
   }
 
-  /// Cell sizes of the 1D mesh: geometric grading toward the walls (toward the floor only for
-  /// an open top), the largest cell `grading` times the smallest, summing to the height.
+  /// Cell sizes along a wall-normal axis of `length`: geometric grading toward both ends (toward the
+  /// start only unless `both_ends`), the largest cell `grading` times the smallest.  The 1D meshes
+  /// and the walled axis of the 2D/3D Navier-Stokes mesh.
+  std::vector<double> graded_cell_sizes(double length, int cells, double grading, bool both_ends);
+
+  /// Cell sizes of the 1D mesh: graded toward the walls (toward the floor only for an open top).
   std::vector<double> cell_sizes(const Steady1dSettings &s);
 
   /// Isothermal hydrostatic profile ln n(y) on `ys` (increasing) with mass M, at temperature T.
