@@ -849,7 +849,8 @@ namespace granscale::app
                                                    continuum::continuum_scene_names.name(continuum::ContinuumScene::homogeneous_0d),
                                                    continuum::continuum_scene_names.name(continuum::ContinuumScene::vibrated_bed_1d),
                                                    continuum::continuum_scene_names.name(continuum::ContinuumScene::inclined_channel_1d),
-                                                   continuum::continuum_scene_names.name(continuum::ContinuumScene::periodic_box)};
+                                                   continuum::continuum_scene_names.name(continuum::ContinuumScene::periodic_box),
+                                                   continuum::continuum_scene_names.name(continuum::ContinuumScene::vibrated_bed_navier_stokes)};
     return names;
   }
 

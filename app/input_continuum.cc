@@ -5,6 +5,7 @@
 #include "app/input.h"
 #include "app/paired_box.h"
 #include "app/parameter_sections.h"
+#include "continuum/bed_navier_stokes.h"
 #include "continuum/homogeneous.h"
 #include "continuum/periodic_box.h"
 #include "continuum/scene_names.h"
@@ -201,6 +202,83 @@ namespace granscale::app
         check.fail("State/Packing fraction", "must be below " + format(numax) + " for this closure");
     }
 
+    /// Section Numerics of the Navier-Stokes scenes.
+    void declare_flow_numerics(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Numerics");
+      declare_element_degree(prm);
+      prm.declare_entry("Relative tolerance", "1e-7", Patterns::Double(0, 1), "IDA relative tolerance.");
+      prm.declare_entry("Absolute tolerance", "1e-9", Patterns::Double(0), "IDA absolute tolerance (> 0).");
+      prm.declare_entry("Maximum residual evaluations", "200000", Patterns::Integer(100),
+                        "Work budget: the integration stops with a message (summary message) once IDA has "
+                        "evaluated the residual this many times.");
+      prm.leave_subsection();
+    }
+
+    void parse_flow_numerics(ParameterHandler &prm, const Check &check, continuum::NavierStokesSettings &flow)
+    {
+      prm.enter_subsection("Numerics");
+      flow.degree = prm.get_integer("Element degree");
+      flow.relative_tolerance = check.positive(prm, "Numerics/", "Relative tolerance");
+      flow.absolute_tolerance = check.positive(prm, "Numerics/", "Absolute tolerance");
+      flow.maximum_residual_evaluations = prm.get_integer("Maximum residual evaluations");
+      prm.leave_subsection();
+    }
+
+    /// The entries of section Run of the Navier-Stokes scenes (the caller enters the section);
+    /// `grid_default` and `grid_zero` say what Field grid cells defaults to and what 0 means.
+    void declare_flow_run(ParameterHandler &prm, const std::string &grid_default, const std::string &grid_zero)
+    {
+      prm.declare_entry("End time", "100", Patterns::Double(0), "Final time (> 0).");
+      prm.declare_entry("Output interval", "5", Patterns::Double(0), "Time between outputs (> 0).");
+      prm.declare_entry("Write fields", "true", Patterns::Bool(),
+                        "Write the fields at every output as VTU files with a PVD series (fields/fields.pvd, "
+                        "for ParaView).");
+      prm.declare_entry("Field grid cells", grid_default, Patterns::List(Patterns::Integer(0, 100000), 1, 3),
+                        "Cells per axis (one per dimension) of a grid over the box at whose cell centres the fields "
+                        "are written to output.h5 (/fields) at every output; " + grid_zero + ".");
+      prm.declare_entry("Restart from", "", Patterns::Anything(),
+                        "The checkpoint directory (DIR/checkpoint, written at every output and on SIGTERM) of an "
+                        "earlier run of the same discretisation (dimension, degree, cells, box, walls) to continue "
+                        "from; its time is the start, and the outputs of the continued run start there (give it its "
+                        "own output directory). Empty: start from the scene's initial state.");
+    }
+
+    /// Section Run's entries of declare_flow_run (the caller enters the section); the grid's cells
+    /// stay 0 for a Field grid cells of 0.
+    void parse_flow_run(ParameterHandler &prm, const Check &check, continuum::NavierStokesSettings &flow,
+                        bool &write_fields)
+    {
+      const int dim = flow.dimension;
+      flow.end_time = check.positive(prm, "Run/", "End time");
+      flow.output_interval = check.positive(prm, "Run/", "Output interval");
+      write_fields = prm.get_bool("Write fields");
+      flow.restart_from = prm.get("Restart from");
+      std::vector<long> cells_per_axis;
+      for (const auto &c : dealii::Utilities::split_string_list(prm.get("Field grid cells")))
+        cells_per_axis.push_back(std::stol(c));
+      if (!(cells_per_axis.size() == 1 && cells_per_axis[0] == 0))
+        {
+          if (int(cells_per_axis.size()) != dim)
+            check.fail("Run/Field grid cells", "has " + std::to_string(cells_per_axis.size()) +
+                                                 " values; give 0 or one per axis");
+          long total = 1;
+          for (int k = 0; k < dim; ++k)
+            {
+              if (cells_per_axis[k] < 1)
+                check.fail("Run/Field grid cells", "must be positive");
+              total *= cells_per_axis[k];
+              flow.grid_cells[k] = unsigned(cells_per_axis[k]);
+            }
+          if (total > 1000000)
+            check.fail("Run/Field grid cells", "asks for more than 1e6 cells per output");
+        }
+      if (!flow.restart_from.empty() && !file_exists(flow.restart_from + "/checkpoint.json"))
+        check.fail("Run/Restart from", "names no checkpoint directory (no " + flow.restart_from + "/checkpoint.json)");
+      if (!(flow.end_time / flow.output_interval <= 1e6))
+        check.fail("Run/Output interval", "gives more than 1e6 outputs up to the end time");
+    }
+
     void declare_periodic_box(ParameterHandler &prm)
     {
       declare_homogeneous_state(prm);
@@ -228,29 +306,9 @@ namespace granscale::app
       prm.declare_entry("Cells", "16, 16", Patterns::List(Patterns::Integer(1, 100000), 2, 3),
                         "Cells per side, one per dimension.");
       prm.leave_subsection();
-      prm.enter_subsection("Numerics");
-      declare_element_degree(prm);
-      prm.declare_entry("Relative tolerance", "1e-7", Patterns::Double(0, 1), "IDA relative tolerance.");
-      prm.declare_entry("Absolute tolerance", "1e-9", Patterns::Double(0), "IDA absolute tolerance (> 0).");
-      prm.declare_entry("Maximum residual evaluations", "200000", Patterns::Integer(100),
-                        "Work budget: the integration stops with a message (summary message) once IDA has "
-                        "evaluated the residual this many times.");
-      prm.leave_subsection();
+      declare_flow_numerics(prm);
       prm.enter_subsection("Run");
-      prm.declare_entry("End time", "100", Patterns::Double(0), "Final time (> 0).");
-      prm.declare_entry("Output interval", "5", Patterns::Double(0), "Time between outputs (> 0).");
-      prm.declare_entry("Write fields", "true", Patterns::Bool(),
-                        "Write the fields at every output as VTU files with a PVD series (fields/fields.pvd, "
-                        "for ParaView).");
-      prm.declare_entry("Field grid cells", "0", Patterns::List(Patterns::Integer(0, 100000), 1, 3),
-                        "Cells per axis (one per dimension) of a periodic grid at whose cell centres the fields "
-                        "are written to output.h5 (/fields) at every output; 0: none (Perturbation/Kind = particles "
-                        "writes them on its own grid).");
-      prm.declare_entry("Restart from", "", Patterns::Anything(),
-                        "The checkpoint directory (DIR/checkpoint, written at every output and on SIGTERM) of an "
-                        "earlier run of the same dimension, degree, cells and box to continue from; its time is "
-                        "the start, and the outputs of the continued run start there (give it its own output "
-                        "directory). Empty: start from the homogeneous state and the perturbation.");
+      declare_flow_run(prm, "0", "0: none (Perturbation/Kind = particles writes them on its own grid)");
       prm.leave_subsection();
     }
 
@@ -299,46 +357,13 @@ namespace granscale::app
       if (s.perturbation == continuum::Perturbation::particles)
         addition = prepare_particle_pairing(prm, check, s);
       prm.leave_subsection();
-      prm.enter_subsection("Numerics");
-      s.flow.degree = prm.get_integer("Element degree");
-      s.flow.relative_tolerance = check.positive(prm, "Numerics/", "Relative tolerance");
-      s.flow.absolute_tolerance = check.positive(prm, "Numerics/", "Absolute tolerance");
-      s.flow.maximum_residual_evaluations = prm.get_integer("Maximum residual evaluations");
-      prm.leave_subsection();
+      parse_flow_numerics(prm, check, s.flow);
       prm.enter_subsection("Run");
-      s.flow.end_time = check.positive(prm, "Run/", "End time");
-      s.flow.output_interval = check.positive(prm, "Run/", "Output interval");
-      s.write_fields = prm.get_bool("Write fields");
-      s.flow.restart_from = prm.get("Restart from");
-      {
-        std::vector<long> cells_per_axis;
-        for (const auto &c : dealii::Utilities::split_string_list(prm.get("Field grid cells")))
-          cells_per_axis.push_back(std::stol(c));
-        if (!(cells_per_axis.size() == 1 && cells_per_axis[0] == 0))
-          {
-            if (s.perturbation == continuum::Perturbation::particles)
-              check.fail("Run/Field grid cells", "must be 0 with Perturbation/Kind = particles, which writes the "
-                                                 "fields on its own grid (Perturbation/Grid cells)");
-            if (int(cells_per_axis.size()) != dim)
-              check.fail("Run/Field grid cells", "has " + std::to_string(cells_per_axis.size()) +
-                                                   " values; give 0 or one per axis");
-            long total = 1;
-            for (int k = 0; k < dim; ++k)
-              {
-                if (cells_per_axis[k] < 1)
-                  check.fail("Run/Field grid cells", "must be positive");
-                total *= cells_per_axis[k];
-                s.flow.grid_cells[k] = unsigned(cells_per_axis[k]);
-              }
-            if (total > 1000000)
-              check.fail("Run/Field grid cells", "asks for more than 1e6 cells per output");
-          }
-      }
+      parse_flow_run(prm, check, s.flow, s.write_fields);
+      if (s.flow.grid_cells[0] > 0 && s.perturbation == continuum::Perturbation::particles)
+        check.fail("Run/Field grid cells", "must be 0 with Perturbation/Kind = particles, which writes the "
+                                           "fields on its own grid (Perturbation/Grid cells)");
       prm.leave_subsection();
-      if (!s.flow.restart_from.empty() && !file_exists(s.flow.restart_from + "/checkpoint.json"))
-        check.fail("Run/Restart from", "names no checkpoint directory (no " + s.flow.restart_from + "/checkpoint.json)");
-      if (!(s.flow.end_time / s.flow.output_interval <= 1e6))
-        check.fail("Run/Output interval", "gives more than 1e6 outputs up to the end time");
       return s;
     }
 
@@ -418,9 +443,8 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
-    void declare_bed(ParameterHandler &prm)
+    void declare_bed_section(ParameterHandler &prm)
     {
-      declare_closure(prm, false);
       prm.enter_subsection("Bed");
       prm.declare_entry("Height", "60", Patterns::Double(0), "Domain height H (> 0): the lid, or the top of the "
                         "domain for an open bed.");
@@ -430,9 +454,55 @@ namespace granscale::app
       prm.declare_entry("Inclination", "90", Patterns::Double(0, 90),
                         "Tilt theta of the plane in degrees: effective gravity g sin(theta) (90: vertical).");
       prm.leave_subsection();
+    }
+
+    void declare_bed(ParameterHandler &prm)
+    {
+      declare_closure(prm, false);
+      declare_bed_section(prm);
       declare_bed_walls(prm);
       declare_numerics(prm);
       declare_transient(prm);
+    }
+
+    /// The bed of vibrated_bed_1d as a 2D Navier-Stokes problem: the same sections for the bed,
+    /// the 1D reference's numerics in section Profile 1D, and the 2D problem's.
+    void declare_bed_navier_stokes(ParameterHandler &prm)
+    {
+      declare_closure(prm, false);
+      declare_bed_section(prm);
+      declare_bed_walls(prm);
+      prm.enter_subsection("Profile 1D");
+      declare_numerics(prm);
+      prm.leave_subsection();
+      prm.enter_subsection("Box");
+      prm.declare_entry("Width", "50", Patterns::Double(0), "Width W of the bed (periodic in x), in diameters (> 0).");
+      prm.declare_entry("Cells", "16, 32", Patterns::List(Patterns::Integer(1, 100000), 2, 2),
+                        "Cells across the width and up the height.");
+      prm.declare_entry("Grading", "4", Patterns::Double(1),
+                        "Ratio of the largest to the smallest cell up the height (>= 1), graded toward the walls "
+                        "(toward the floor only for an open top), as the 1D mesh.");
+      prm.leave_subsection();
+      prm.enter_subsection("Initial state");
+      prm.declare_entry("Kind", continuum::bed_start_names.name(continuum::BedStart::steady_1d),
+                        Patterns::Selection(continuum::bed_start_names.pattern()),
+                        "steady_1d: the 1D steady solution (section Profile 1D), laterally uniform; isothermal: "
+                        "at rest at Temperature, hydrostatic. Both with the seeded velocities below.");
+      prm.declare_entry("Temperature", "1", Patterns::Double(0), "T of the isothermal start (> 0).");
+      prm.declare_entry("Amplitude", "0.01", Patterns::Double(0),
+                        "rms of the seeded velocities over sqrt(T(y)): random modes cos(2 pi a x / W + phase) x "
+                        "sin(pi b y / H) for u_y (cos(pi b y / H) for u_x), a, b = 1..Modes; 0 for none.");
+      prm.declare_entry("Modes", "3", Patterns::Integer(1, 100), "Largest mode index a, b of the seed.");
+      prm.declare_entry("Seed", "1", Patterns::Integer(0), "Seed of the random coefficients.");
+      prm.leave_subsection();
+      declare_flow_numerics(prm);
+      prm.enter_subsection("Run");
+      declare_flow_run(prm, "0", "0: 2 per cell and element degree along each axis");
+      prm.declare_entry("Steady tolerance", "1e-5", Patterns::Double(0),
+                        "The bed is steady once the largest relative change of its lateral profiles (n, T) and the "
+                        "change of the roll amplitude, per unit time, stay below this from one output to the end "
+                        "(summary steady_time).");
+      prm.leave_subsection();
     }
 
     void declare_channel(ParameterHandler &prm)
@@ -449,6 +519,64 @@ namespace granscale::app
       declare_channel_walls(prm);
       declare_numerics(prm);
       declare_transient(prm);
+    }
+  } // namespace
+
+  namespace
+  {
+    /// Section Bed (or Channel) of a 1D problem whose closure is parsed.
+    void parse_bed_section(ParameterHandler &prm, const Check &check, continuum::Steady1dSettings &s)
+    {
+      const bool channel = s.problem == continuum::Steady1dSettings::Problem::inclined_channel;
+      const std::string sec = channel ? "Channel" : "Bed";
+      prm.enter_subsection(sec);
+      s.height = check.positive(prm, sec + "/", "Height");
+      s.mass_per_width = check.positive(prm, sec + "/", "Mass per width");
+      s.gravity = check.positive(prm, sec + "/", "Acceleration");
+      s.inclination_degrees = prm.get_double("Inclination");
+      prm.leave_subsection();
+      if (!channel && !(s.inclination_degrees > 0))
+        check.fail("Bed/Inclination", "must be positive: a bed needs gravity across it");
+      if (channel && !(s.inclination_degrees > 0 && s.inclination_degrees < 90))
+        check.fail("Channel/Inclination", "must lie strictly between 0 and 90 degrees");
+      const double nu_mean = s.mass_per_width / s.height * continuum::particle_volume(2, s.closure.diameter);
+      if (!(nu_mean < continuum::maximum_solid_fraction(s.closure)))
+        check.fail(sec + "/Mass per width", "gives a mean solid fraction " + std::to_string(nu_mean) +
+                                              " at or above the closure's maximum");
+    }
+
+    continuum::BedNavierStokesSettings parse_bed_navier_stokes(ParameterHandler &prm, const std::string &file)
+    {
+      const Check check{file};
+      continuum::BedNavierStokesSettings s;
+      continuum::Steady1dSettings &bed = s.bed;
+      bed.problem = continuum::Steady1dSettings::Problem::vibrated_bed;
+      bed.closure = parse_closure(prm, check, 2);
+      parse_bed_section(prm, check, bed);
+      parse_bed_walls(prm, file, "", bed);
+      prm.enter_subsection("Profile 1D");
+      parse_numerics(prm, Check{file, "Profile 1D/"}, bed);
+      prm.leave_subsection();
+      s.flow.dimension = 2;
+      prm.enter_subsection("Box");
+      s.flow.box[0] = check.positive(prm, "Box/", "Width");
+      const auto cells = dealii::Utilities::split_string_list(prm.get("Cells"));
+      s.flow.cells = {{unsigned(std::stoul(cells[0])), unsigned(std::stoul(cells[1])), 1}};
+      s.flow.grading = prm.get_double("Grading");
+      prm.leave_subsection();
+      prm.enter_subsection("Initial state");
+      s.start = continuum::bed_start_names.value(prm.get("Kind"));
+      s.initial_temperature = check.positive(prm, "Initial state/", "Temperature");
+      s.amplitude = prm.get_double("Amplitude");
+      s.modes = prm.get_integer("Modes");
+      s.seed = prm.get_integer("Seed");
+      prm.leave_subsection();
+      parse_flow_numerics(prm, check, s.flow);
+      prm.enter_subsection("Run");
+      parse_flow_run(prm, check, s.flow, s.write_fields);
+      s.steady_tolerance = check.positive(prm, "Run/", "Steady tolerance");
+      prm.leave_subsection();
+      return s;
     }
   } // namespace
 
@@ -475,6 +603,9 @@ namespace granscale::app
         case continuum::ContinuumScene::periodic_box:
           declare_periodic_box(prm);
           break;
+        case continuum::ContinuumScene::vibrated_bed_navier_stokes:
+          declare_bed_navier_stokes(prm);
+          break;
       }
   }
 
@@ -495,6 +626,19 @@ namespace granscale::app
             const JsonObject summary = continuum::run_periodic_box(s, dir, addition);
             if (interrupted())
               return; // the command line reports the signal and the checkpoint
+            if (summary.text("message") != "completed")
+              throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
+            return;
+          }
+        if (which == continuum::ContinuumScene::vibrated_bed_navier_stokes)
+          {
+            const continuum::BedNavierStokesSettings s = parse_bed_navier_stokes(prm, file);
+            start_mpi();
+            if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+              before_run();
+            const JsonObject summary = continuum::run_bed_navier_stokes(s, dir);
+            if (interrupted())
+              return;
             if (summary.text("message") != "completed")
               throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
             return;
@@ -522,21 +666,7 @@ namespace granscale::app
         s.problem = channel ? continuum::Steady1dSettings::Problem::inclined_channel
                             : continuum::Steady1dSettings::Problem::vibrated_bed;
         s.closure = parse_closure(prm, check, 2);
-        const std::string sec = channel ? "Channel" : "Bed";
-        prm.enter_subsection(sec);
-        s.height = check.positive(prm, sec + "/", "Height");
-        s.mass_per_width = check.positive(prm, sec + "/", "Mass per width");
-        s.gravity = check.positive(prm, sec + "/", "Acceleration");
-        s.inclination_degrees = prm.get_double("Inclination");
-        prm.leave_subsection();
-        if (!channel && !(s.inclination_degrees > 0))
-          check.fail("Bed/Inclination", "must be positive: a bed needs gravity across it");
-        if (channel && !(s.inclination_degrees > 0 && s.inclination_degrees < 90))
-          check.fail("Channel/Inclination", "must lie strictly between 0 and 90 degrees");
-        const double nu_mean = s.mass_per_width / s.height * continuum::particle_volume(2, s.closure.diameter);
-        if (!(nu_mean < continuum::maximum_solid_fraction(s.closure)))
-          check.fail(sec + "/Mass per width", "gives a mean solid fraction " + std::to_string(nu_mean) +
-                                                " at or above the closure's maximum");
+        parse_bed_section(prm, check, s);
         if (channel)
           {
             parse_channel_walls(prm, file, "", s);

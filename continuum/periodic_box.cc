@@ -4,6 +4,7 @@
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/statistics.h"
+#include "continuum/flow_output.h"
 #include "continuum/hcs_dispersion.h"
 #include "continuum/scene_names.h"
 
@@ -256,33 +257,9 @@ namespace granscale::continuum
         h5.write("/time_series/min_temperature", min_T);
         h5.write("/time_series/max_temperature", max_T);
         h5.write("/time_series/mode_amplitude", amplitude);
-        if (!sol.records.empty() && !sol.records.front().grid.empty())
-          {
-            // the fields at the grid's cell centres at every output: rows are outputs
-            const std::size_t comps = dim + 2, cells = sol.records.front().grid.size() / comps;
-            std::vector<double> n_rows, u_rows, T_rows;
-            for (const auto &r : sol.records)
-              for (std::size_t c = 0; c < cells; ++c)
-                {
-                  n_rows.push_back(r.grid[c * comps]);
-                  for (int k = 0; k < dim; ++k)
-                    u_rows.push_back(r.grid[c * comps + 1 + k]);
-                  T_rows.push_back(r.grid[c * comps + 1 + dim]);
-                }
-            const std::size_t outputs = sol.records.size();
-            h5.write("/fields/time", time);
-            h5.write("/fields/number_density", n_rows, outputs, cells);
-            h5.write("/fields/velocity", u_rows, outputs, cells * dim);
-            h5.write("/fields/temperature", T_rows, outputs, cells);
-            std::vector<double> grid_cells;
-            for (int k = 0; k < dim; ++k)
-              grid_cells.push_back(s.flow.grid_cells[k]);
-            h5.write("/fields/cells", grid_cells);
-            h5.write("/fields/box", std::vector<double>(s.flow.box.begin(), s.flow.box.begin() + dim));
-            h5.attribute("/fields", "description",
-                         "n, u (d per cell), T at the cell centres of a periodic grid (x fastest) at every output "
-                         "(rows): the continuum's fields as points");
-          }
+        write_grid_fields(h5, s.flow, sol,
+                          "n, u (d per cell), T at the cell centres of a periodic grid (x fastest) at every output "
+                          "(rows): the continuum's fields as points");
         h5.attribute("/time_series", "description",
                      "integrals over the box at every output: scaled_time tau = int sqrt(<T>) dt; "
                      "mode_amplitude: the seeded mode's relative amplitude (docs/outputs.md)");

@@ -3,6 +3,7 @@
 // documented outputs; the parameters it writes back repeat the run exactly.
 #include <gtest/gtest.h>
 
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -467,6 +469,50 @@ TEST_F(CliTest, PeriodicBoxRunsOnOneAndTwoRanksAndChecksItsInput)
                            " --output " + dir() + "box_sound");
   EXPECT_EQ(sound.exit_code, 2) << sound.stderr_text;
   EXPECT_NE(sound.stderr_text.find("sound pair"), std::string::npos) << sound.stderr_text;
+}
+
+// The bed as a 2D Navier-Stokes problem (the shipped file on a small mesh and a short run): it runs on
+// one and on two ranks alike, conserves mass, keeps its energy balance, and its floor input and
+// laterally averaged profiles stay near the 1D solution it started from; bad input is refused.
+TEST_F(CliTest, BedNavierStokesRunsOnOneAndTwoRanksAndChecksItsInput)
+{
+  std::ifstream shipped(std::string(GRANSCALE_SOURCE_DIR) + "/continuum/prm/vibrated_bed_navier_stokes.prm");
+  const std::string text((std::istreambuf_iterator<char>(shipped)), std::istreambuf_iterator<char>());
+  std::string small = replace(text, "set Width = 50", "set Width = 20");
+  small = replace(small, "set Cells = 16, 32", "set Cells = 4, 24");
+  small = replace(small, "set End time = 4000", "set End time = 200");
+  const std::string prm = write_prm("bed_ns.prm", small);
+  const Result one = run("run " + prm + " --output " + dir() + "bed_ns1");
+  ASSERT_EQ(one.exit_code, 0) << one.stderr_text;
+  EXPECT_NE(summary_line("bed_ns1", "completed").find("true"), std::string::npos);
+  EXPECT_LT(summary_number("bed_ns1", "mass_drift"), 1e-7);
+  EXPECT_LT(summary_number("bed_ns1", "energy_balance"), 1e-5);
+  EXPECT_NEAR(summary_number("bed_ns1", "floor_input_per_width"),
+              summary_number("bed_ns1", "steady_1d_floor_input_per_width"),
+              0.02 * summary_number("bed_ns1", "steady_1d_floor_input_per_width"));
+  EXPECT_LT(summary_number("bed_ns1", "profile_rms_relative_difference_T"), 0.05);
+  for (const char *file : {"/output.h5", "/fields/fields.pvd", "/checkpoint/checkpoint.json", "/parameters.prm"})
+    EXPECT_TRUE(std::ifstream(dir() + "bed_ns1" + file).good()) << file;
+  const Result two = run("run " + prm + " --output " + dir() + "bed_ns2",
+                         "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ");
+  ASSERT_EQ(two.exit_code, 0) << two.stderr_text;
+  EXPECT_EQ(summary_number("bed_ns2", "ranks"), 2.0);
+  for (const char *key : {"floor_input_per_width", "final_flow_kinetic_ratio", "profile_rms_relative_difference_n"})
+    EXPECT_NEAR(summary_number("bed_ns2", key), summary_number("bed_ns1", key),
+                1e-4 * std::abs(summary_number("bed_ns1", key)))
+      << key;
+
+  const std::string base = "set Scene = vibrated_bed_navier_stokes\n";
+  expect_refused("bed_ns_cells.prm", base + "subsection Box\n  set Cells = 4, 4, 4\nend\n", "entry named Cells");
+  expect_refused("bed_ns_width.prm", base + "subsection Box\n  set Width = 0\nend\n", "Box/Width");
+  expect_refused("bed_ns_start.prm", base + "subsection Initial state\n  set Kind = sideways\nend\n",
+                 "steady_1d|isothermal");
+  expect_refused("bed_ns_dense.prm", base + "subsection Bed\n  set Mass per width = 100\nend\n",
+                 "Bed/Mass per width");
+  expect_refused("bed_ns_steady.prm", base + "subsection Run\n  set Steady tolerance = 0\nend\n",
+                 "Run/Steady tolerance");
+  expect_refused("bed_ns_profile.prm", base + "subsection Profile 1D\n  subsection Numerics\n    set Cells = 1\n  end\nend\n",
+                 "entry named Cells");
 }
 
 // A continuum run started from a particle snapshot (400 disks, r = 0.9, nu = 0.1, below the critical

@@ -1,0 +1,67 @@
+// The continuum scene `vibrated_bed_navier_stokes`: the vibrated bed of the
+// 1D solvers (the same closure, floor, lid, gravity and mass per width) as a
+// 2D Navier-Stokes problem of a given width (navier_stokes.h, walls across y,
+// periodic in x), started from the 1D steady profile (or the isothermal one)
+// with a small seeded velocity field, run to its steady state: laterally
+// averaged profiles against the 1D solution, and the convection rolls (their
+// amplitude and lateral wavelength) as they grow or decay.
+// Outputs: docs/outputs.md, "vibrated_bed_navier_stokes".  No deal.II here.
+#pragma once
+
+#include "common/json.h"
+#include "common/name_table.h"
+#include "continuum/navier_stokes.h"
+#include "continuum/steady_1d.h"
+
+#include <string>
+#include <vector>
+
+namespace granscale::continuum
+{
+  enum class BedStart
+  {
+    steady_1d, ///< the 1D steady solver's profiles, laterally uniform
+    isothermal ///< at rest, isothermal at the initial temperature, hydrostatic
+  };
+  inline const NameTable<BedStart, 2> bed_start_names{
+    "initial state", {{{BedStart::steady_1d, "steady_1d"}, {BedStart::isothermal, "isothermal"}}}};
+
+  struct BedNavierStokesSettings
+  {
+    /// The bed (closure, height, mass per width, gravity, floor, lid) and the numerics of its 1D
+    /// steady reference.
+    Steady1dSettings bed;
+    /// The 2D numerics (box[0] is the width, cells, grading, degree, tolerances, times, grid); the
+    /// scene sets the dimension, the closure, the walls, the gravity and the height from `bed`.
+    NavierStokesSettings flow;
+    BedStart start = BedStart::steady_1d;
+    double initial_temperature = 1.0; ///< of the isothermal start
+    /// The seeded velocities: random modes cos/sin(2 pi a x / W) x sin(pi b y / H) (u_y; cos for u_x)
+    /// for a, b = 1..modes, rms amplitude sqrt(T(y)), Gaussian coefficients of `seed`.
+    double amplitude = 1e-2;
+    unsigned int modes = 3;
+    unsigned long seed = 1;
+    /// The bed is steady once the largest relative change of its lateral profiles and the change of
+    /// the roll amplitude, per unit time, stay below this.
+    double steady_tolerance = 1e-5;
+    bool write_fields = true;
+  };
+
+  /// Laterally averaged fields of a walled 2D grid sample (NavierStokesRecord::grid on
+  /// cells_x x cells_y cells): per row of cells n = <n>_x, T = <n T>_x / <n>_x, and the convection:
+  /// rms_uy = sqrt(<u_y^2>_x) / sqrt(T); roll amplitude = the largest rms_uy, at the height of
+  /// roll_height, whose lateral Fourier index of u_y with the most power is roll_mode (0 without flow).
+  struct LateralProfiles
+  {
+    std::vector<double> y, n, T, rms_uy;
+    double roll_amplitude = 0, roll_height = 0;
+    unsigned int roll_mode = 0;
+  };
+  LateralProfiles lateral_profiles(const std::vector<double> &grid, unsigned int cells_x, unsigned int cells_y,
+                                   double height);
+
+  /// Solve and write summary.json, output.h5 and fields/ into output_dir (rank 0 writes; every rank
+  /// solves).  Throws std::invalid_argument for settings the scene cannot run (also when the 1D
+  /// steady start does not converge).
+  JsonObject run_bed_navier_stokes(const BedNavierStokesSettings &s, const std::string &output_dir);
+} // namespace granscale::continuum

@@ -1,0 +1,37 @@
+// The Navier-Stokes scenes' shared outputs; see flow_output.h.
+#include "continuum/flow_output.h"
+
+namespace granscale::continuum
+{
+  void write_grid_fields(Hdf5File &h5, const NavierStokesSettings &flow, const NavierStokesSolution &sol,
+                         const std::string &description)
+  {
+    if (sol.records.empty() || sol.records.front().grid.empty())
+      return;
+    const int dim = flow.dimension;
+    const std::size_t comps = dim + 2, cells = sol.records.front().grid.size() / comps;
+    std::vector<double> time, n_rows, u_rows, T_rows;
+    for (const auto &r : sol.records)
+      {
+        time.push_back(r.time);
+        for (std::size_t c = 0; c < cells; ++c)
+          {
+            n_rows.push_back(r.grid[c * comps]);
+            for (int k = 0; k < dim; ++k)
+              u_rows.push_back(r.grid[c * comps + 1 + k]);
+            T_rows.push_back(r.grid[c * comps + 1 + dim]);
+          }
+      }
+    const std::size_t outputs = sol.records.size();
+    h5.write("/fields/time", time);
+    h5.write("/fields/number_density", n_rows, outputs, cells);
+    h5.write("/fields/velocity", u_rows, outputs, cells * dim);
+    h5.write("/fields/temperature", T_rows, outputs, cells);
+    std::vector<double> grid_cells;
+    for (int k = 0; k < dim; ++k)
+      grid_cells.push_back(flow.grid_cells[k]);
+    h5.write("/fields/cells", grid_cells);
+    h5.write("/fields/box", std::vector<double>(flow.box.begin(), flow.box.begin() + dim));
+    h5.attribute("/fields", "description", description);
+  }
+} // namespace granscale::continuum

@@ -1,0 +1,18 @@
+// What the Navier-Stokes scenes (periodic_box, vibrated_bed_navier_stokes)
+// write alike: the fields on the grid of the output points at every output,
+// into output.h5's /fields.  No deal.II here.
+#pragma once
+
+#include "common/hdf5_file.h"
+#include "continuum/navier_stokes.h"
+
+#include <string>
+
+namespace granscale::continuum
+{
+  /// /fields/{time, number_density, velocity, temperature, cells, box} of the records' grid
+  /// samples (rows: outputs; cells with x fastest), with `description` as the group's attribute.
+  /// Nothing without grid samples.
+  void write_grid_fields(Hdf5File &h5, const NavierStokesSettings &flow, const NavierStokesSolution &sol,
+                         const std::string &description);
+} // namespace granscale::continuum
