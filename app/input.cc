@@ -221,6 +221,14 @@ namespace granscale::app
                         "Velocity distributions per slab of this width along the walled axis, rescaled by each "
                         "slab's mean velocity and temperature in every sample, with tail fits (0: off). "
                         "summary.json: tail_exponent_slabs, tail_*_pooled; output.h5 /statistics/velocity_slabs.");
+      prm.declare_entry("Lateral modes", "0", Patterns::Integer(0, 256),
+                        "Convection rolls: the lateral Fourier modes m = 1..this (k = 2 pi m / width, along the "
+                        "first axis) of the walled velocity component in slabs of Lateral mode slab, their mean "
+                        "power over the production samples beyond the particles' own noise, and the roll "
+                        "amplitude per slab and mode (0: off). summary.json: lateral_roll_*; output.h5 "
+                        "/lateral_modes.");
+      prm.declare_entry("Lateral mode slab", "2", Patterns::Double(0),
+                        "Height of the slabs of Lateral modes along the walled axis (> 0).");
       prm.declare_entry("Cluster box size", "0", Patterns::Double(0),
                         "Side of the boxes of the seed's cluster-mass distribution P(m) and local temperature "
                         "T_g(m) (rounded to a whole number of boxes per axis; 0: off). Boxes form rows across the "
@@ -327,6 +335,10 @@ namespace granscale::app
       s.slab_thickness = prm.get_double("Slab thickness");
       CorrelationEntries::parse(prm, s.correlation);
       s.velocity_slab = prm.get_double("Velocity slab width");
+      s.lateral_modes = prm.get_integer("Lateral modes");
+      s.lateral_slab = prm.get_double("Lateral mode slab");
+      if (s.lateral_modes > 0)
+        check.positive("Statistics/Lateral mode slab", s.lateral_slab);
       s.cluster_box = prm.get_double("Cluster box size");
       s.global_correlation = prm.get_bool("Global correlation");
       prm.leave_subsection();
@@ -1004,6 +1016,8 @@ namespace granscale::app
                                    {"Fit min", exact(s.correlation.fit_min)},
                                    {"Fit max", exact(s.correlation.fit_max)},
                                    {"Velocity slab width", exact(s.velocity_slab)},
+                                   {"Lateral modes", std::to_string(s.lateral_modes)},
+                                   {"Lateral mode slab", exact(s.lateral_slab)},
                                    {"Cluster box size", exact(s.cluster_box)},
                                    {"Global correlation", flag(s.global_correlation)}});
     return text;

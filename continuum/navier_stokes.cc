@@ -37,6 +37,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -446,7 +447,8 @@ namespace granscale::continuum
         const bool sourced = static_cast<bool>(settings.source);
         dealii::FEValues<dim> fv(fe, quadrature,
                                  dealii::update_values | dealii::update_gradients | dealii::update_JxW_values |
-                                   (sourced ? dealii::update_quadrature_points : dealii::update_default));
+                                   dealii::update_quadrature_points);
+        highest_ln_T = -std::numeric_limits<double>::infinity();
         std::vector<dealii::Vector<double>> val(nq, dealii::Vector<double>(components)),
           rate(nq, dealii::Vector<double>(components));
         std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
@@ -474,6 +476,13 @@ namespace granscale::continuum
               cell_j = 0;
             for (unsigned int q = 0; q < nq && ok; ++q)
               {
+                if (val[q][dim + 1] > highest_ln_T)
+                  {
+                    highest_ln_T = val[q][dim + 1];
+                    hottest_ln_n = val[q][0];
+                    for (int i = 0; i < dim; ++i)
+                      hottest[i] = fv.quadrature_point(q)[i];
+                  }
                 if (!(std::exp(val[q][0]) * v_particle < max_nu) || !std::isfinite(val[q][dim + 1]))
                   {
                     ++refused_dense;
@@ -933,6 +942,10 @@ namespace granscale::continuum
       /// Residuals refused (IDA then cuts its step): a solid fraction at or above the closure's
       /// maximum at a quadrature point, or terms that are not finite.
       unsigned long refused_dense = 0, refused_nonfinite = 0;
+      /// The highest ln T over this rank's quadrature points in the last assembly, and ln n and the
+      /// position there.
+      double highest_ln_T = 0, hottest_ln_n = 0;
+      std::array<double, 3> hottest{};
     };
 
   } // namespace
@@ -974,6 +987,8 @@ namespace granscale::continuum
         bad("tolerances must be positive");
       if (!s.initial_state)
         bad("no initial state");
+      if (!(s.runaway_factor > 1))
+        bad("the runaway factor must exceed 1");
       if (s.bath && (!(s.bath_temperature > 0) || !(s.damping_time > 0)))
         bad("the bath needs a positive temperature and damping time");
       for (int i = 0; i < s.dimension; ++i)
@@ -1035,6 +1050,8 @@ namespace granscale::continuum
       Ida ida(data, comm);
       DirectSolver lu(comm);
       bool failed = false;
+      // ln T beyond which a residual's state counts as a runaway (set from the initial state)
+      double runaway_ln_T = std::numeric_limits<double>::infinity();
       ida.reinit_vector = [&](Vector &v) { v.reinit(problem.owned, comm); };
       ida.differential_components = [&]() { return dealii::complete_index_set(problem.dof_handler.n_dofs()); };
       ida.residual = [&](const double t, const Vector &yy, const Vector &yd, Vector &r) {
@@ -1052,7 +1069,35 @@ namespace granscale::continuum
             r = yd;
             return 0;
           }
-        return problem.assemble(t, yy, yd, r, nullptr) ? 0 : 1;
+        const bool ok = problem.assemble(t, yy, yd, r, nullptr);
+        // a hot spot running away (collective: every rank takes the same decision)
+        const double highest = dealii::Utilities::MPI::max(problem.highest_ln_T, comm);
+        if (ok && std::isfinite(runaway_ln_T) && highest > runaway_ln_T)
+          {
+            // where: the rank that holds the hottest point reports it
+            const bool mine = problem.highest_ln_T == highest;
+            std::vector<double> where(dim + 1, 0.0);
+            if (mine)
+              {
+                where[0] = problem.hottest_ln_n;
+                for (int i = 0; i < dim; ++i)
+                  where[1 + i] = problem.hottest[i];
+              }
+            const unsigned int holders = dealii::Utilities::MPI::sum(mine ? 1u : 0u, comm);
+            dealii::Utilities::MPI::sum(where, comm, where);
+            for (double &w : where)
+              w /= holders;
+            std::string at = "(";
+            for (int i = 0; i < dim; ++i)
+              at += (i ? ", " : "") + number_text(where[1 + i]);
+            out.message = "the temperature ran away at t = " + number_text(t) + ": T = " + number_text(std::exp(highest)) +
+                          " at " + at + "), " + number_text(s.runaway_factor) +
+                          " times the initial state's highest, where n = " + number_text(std::exp(where[0])) +
+                          " (in a near vacuum such a runaway means that the continuum has left the range of its closures)";
+            failed = true;
+            r = yd;
+          }
+        return ok ? 0 : 1;
       };
       ida.setup_jacobian = [&](const double t, const Vector &yy, const Vector &yd, const double alpha) {
         ++out.jacobian_setups;
@@ -1083,6 +1128,8 @@ namespace granscale::continuum
         const double t = out.records.empty() ? out.start_time : t_reported;
         if (out.records.empty())
           ida_loop::raise_step_limit<ida_loop::PetscVectorTag>(ida);
+        if (out.records.empty())
+          runaway_ln_T = std::log(s.runaway_factor) + std::log(problem.record(t, sol, sol_dot).max_T);
         // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and its
         // loop then goes on from the failed state: an output off the schedule is IDA's failure
         const std::size_t k = out.records.size();
@@ -1128,6 +1175,8 @@ namespace granscale::continuum
       };
       ida_loop::solve_quietly(ida, y, y_dot, failed, out.message);
       out.completed = !failed;
+      out.refused_dense = problem.refused_dense;
+      out.refused_nonfinite = problem.refused_nonfinite;
       out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return out;
     }

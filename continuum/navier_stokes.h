@@ -27,6 +27,10 @@ namespace granscale::continuum
   /// The integration stops with a message when the lowest temperature falls below this fraction of
   /// the mean (a cluster whose temperature collapses: the closures no longer describe it).
   constexpr double temperature_collapse = 1e-8;
+  /// ... and, by default, when the temperature at a quadrature point of a residual exceeds this
+  /// multiple of the highest temperature of the initial state (a hot spot running away in a near
+  /// vacuum, where n falls as T grows and no closure holds either).
+  constexpr double temperature_runaway = 1e6;
 
   /// n, u (three entries; the first `dimension` used) and T at a point.
   struct FlowState
@@ -63,6 +67,9 @@ namespace granscale::continuum
     double output_interval = 1;
     double relative_tolerance = 1e-6;
     double absolute_tolerance = 1e-8;
+    /// The integration stops with a message once a temperature exceeds this multiple of the initial
+    /// state's highest (see temperature_runaway).
+    double runaway_factor = temperature_runaway;
     /// The integration stops with a message once IDA has asked for this many residuals.
     unsigned long maximum_residual_evaluations = 200000;
     /// The initial fields, as functions of the position (box corner at the origin).
@@ -125,6 +132,9 @@ namespace granscale::continuum
     std::vector<NavierStokesRecord> records; ///< at t = 0 and every output interval
     unsigned long residual_evaluations = 0;
     unsigned long jacobian_setups = 0;
+    /// Residuals refused (IDA then cuts its step): at or above the closure's maximum solid
+    /// fraction at a quadrature point, or with terms that are not finite.
+    unsigned long refused_dense = 0, refused_nonfinite = 0;
     unsigned long dofs = 0;
     unsigned int ranks = 1;
     double wall_seconds = 0;

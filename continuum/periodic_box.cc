@@ -234,6 +234,8 @@ namespace granscale::continuum
     j.set("temperature_contrast_range", std::vector<double>{lo_T, hi_T});
     j.set("residual_evaluations", static_cast<std::uint64_t>(sol.residual_evaluations));
     j.set("jacobian_setups", static_cast<std::uint64_t>(sol.jacobian_setups));
+    j.set("refused_residuals_dense", static_cast<std::uint64_t>(sol.refused_dense));
+    j.set("refused_residuals_nonfinite", static_cast<std::uint64_t>(sol.refused_nonfinite));
     j.set("wall_seconds", sol.wall_seconds);
     std::unique_ptr<Hdf5File> h5_file;
     if (root && !output_dir.empty())

@@ -30,4 +30,8 @@ namespace granscale::scenes::keys
   inline constexpr const char *wall_shear_force = "wall_shear_force";
   inline constexpr const char *flow_velocity = "flow_velocity";
   inline constexpr const char *slab_sonine_a2 = "slab_sonine_a2";
+  // the walled scenes with Statistics/Lateral modes: the largest roll amplitude, its mode and height
+  inline constexpr const char *lateral_roll_amplitude = "lateral_roll_amplitude";
+  inline constexpr const char *lateral_roll_mode = "lateral_roll_mode";
+  inline constexpr const char *lateral_roll_height = "lateral_roll_height";
 } // namespace granscale::scenes::keys

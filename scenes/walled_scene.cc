@@ -7,6 +7,7 @@
 #include "common/hdf5_file.h"
 #include "common/progress.h"
 #include "common/statistics.h"
+#include "coupling/lateral_modes.h"
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/seed_statistics.h"
@@ -51,6 +52,8 @@ namespace granscale::scenes
         , bins_(std::max(1, static_cast<int>(std::ceil(s.height / s.profile_bin))))
       {
         statistics_ = make_statistics();
+        if (s.lateral_modes > 0)
+          lateral_ = coupling::LateralModeSums(dim, s.lateral_modes, s.width, s.height, s.lateral_slab);
       }
 
       JsonObject run(const std::string &dir)
@@ -236,6 +239,8 @@ namespace granscale::scenes
           o << " w" << w;
         for (double y : s.slab_positions)
           o << " y" << y;
+        if (s.lateral_modes > 0) // only then: checkpoints of runs without keep their hash
+          o << " lateral " << s.lateral_modes << ' ' << s.lateral_slab;
         return text_hash(o.str());
       }
 
@@ -261,6 +266,13 @@ namespace granscale::scenes
         put(std::uint64_t(snapshots_written_));
         put(loop_.next_snapshot);
         for_each_series(put);
+        if (s_.lateral_modes > 0)
+          {
+            put(lateral_.power);
+            put(lateral_.self);
+            put(lateral_.count);
+            put(lateral_.samples);
+          }
         put(std::uint64_t(profiles_.size()));
         for (const auto &p : profiles_)
           put(p);
@@ -301,6 +313,13 @@ namespace granscale::scenes
         lid_hits_ = lid_hits;
         slab_samples_ = slab_samples;
         for_each_series(get);
+        if (s_.lateral_modes > 0)
+          {
+            get(lateral_.power);
+            get(lateral_.self);
+            get(lateral_.count);
+            get(lateral_.samples);
+          }
         get(count);
         profiles_.assign(count, {});
         for (auto &p : profiles_)
@@ -389,6 +408,8 @@ namespace granscale::scenes
               statistics_.add(positions(), velocities());
             if (s_.velocity_slab > 0)
               accumulate_velocity_histograms();
+            if (s_.lateral_modes > 0)
+              lateral_.add(positions().x, velocities());
           }
         profiles_.push_back(std::move(bins));
         const double energy = engine_.kinetic_energy();
@@ -801,6 +822,13 @@ namespace granscale::scenes
         }
         evaluate_slab_correlations(&j, nullptr);
         evaluate_velocity_histograms(&j, nullptr);
+        if (s_.lateral_modes > 0)
+          {
+            const coupling::LateralModeProfile p = coupling::lateral_mode_profile(lateral_);
+            j.set(keys::lateral_roll_amplitude, p.roll_amplitude);
+            j.set(keys::lateral_roll_mode, p.roll_mode);
+            j.set(keys::lateral_roll_height, p.roll_height);
+          }
         statistics_.evaluate(statistics_samples(), j, nullptr);
         if constexpr (Observed)
           {
@@ -915,6 +943,20 @@ namespace granscale::scenes
         write_coarse_grained(h5);
         evaluate_slab_correlations(nullptr, &h5);
         evaluate_velocity_histograms(nullptr, &h5);
+        if (s_.lateral_modes > 0)
+          {
+            const coupling::LateralModeProfile p = coupling::lateral_mode_profile(lateral_);
+            h5.write("/lateral_modes/y", p.y);
+            h5.write("/lateral_modes/excess_power", p.excess, p.y.size(), std::size_t(s_.lateral_modes));
+            h5.write("/lateral_modes/amplitude", p.amplitude, p.y.size(), std::size_t(s_.lateral_modes));
+            h5.write("/lateral_modes/particles", p.particles);
+            h5.write("/lateral_modes/temperature", p.temperature);
+            h5.write("/lateral_modes/samples", std::vector<double>{lateral_.samples});
+            h5.attribute("/lateral_modes", "description",
+                         "per slab (rows) and lateral mode m = 1.. (columns) of the walled velocity: the excess "
+                         "power <|sum v exp(-i k x)|^2> - <sum v^2> and the roll amplitude sqrt(2 max(excess, 0)) "
+                         "/ (<N> sqrt(T)), T = <sum v^2> / <N> (docs/outputs.md)");
+          }
         {
           JsonObject unused;
           coupling::Datasets datasets;
@@ -948,6 +990,7 @@ namespace granscale::scenes
       std::vector<double> slab_pairs_; ///< per production sample and slab: pair counts per radius, N (N - 1)
       std::size_t slab_samples_ = 0;
       std::vector<std::vector<double>> velocity_histograms_; ///< per velocity slab: component histogram
+      coupling::LateralModeSums lateral_;                    ///< Statistics/Lateral modes
       std::vector<double> velocity_sums_; ///< per velocity slab: count, sum of v, sum of |v|^2 (production)
       coupling::EventRecorder<dim> recorder_; ///< Run/Event log: every production event, for granscale cg
       double production_index_ = 0, production_windows_ = 1;

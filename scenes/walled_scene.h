@@ -68,6 +68,11 @@ namespace granscale::scenes
     /// Velocity distributions per slab of this width along the walled axis, each sample's components
     /// rescaled by the slab's own mean velocity and temperature, with tail fits (0: off).
     double velocity_slab = 0.0;
+    /// Convection rolls: the lateral Fourier modes m = 1..lateral_modes of the walled velocity in
+    /// slabs of lateral_slab along the walled axis, their power over the production samples beyond
+    /// the particles' own noise (coupling/lateral_modes.h; 0: off).
+    int lateral_modes = 0;
+    double lateral_slab = 2.0;
     /// The seed's cluster statistics: P(m) and T_g(m) over boxes of about this side (a whole
     /// number per axis) in rows across the walls, against the mixture of the rows' Poisson laws
     /// (0: off).

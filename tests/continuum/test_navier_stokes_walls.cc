@@ -373,6 +373,26 @@ TEST(NavierStokesWalls, UniformChannelStaysAtTheSteadyFlowOfThe1dSolver)
   EXPECT_NEAR(fine.lid / steady.energy_out_top, 1.0, 1e-3);
 }
 
+// A temperature that leaves the initial state's range by the runaway factor stops the run with a
+// message naming the time, the temperature, the place and the density there (here a cold gas heated
+// by a hot floor, with the factor lowered to 3 so that the heating trips it; the default 1e6 catches
+// the hot spots of near-vacuum regions, docs/models.md).
+TEST(NavierStokesWalls, RunawayTemperatureStopsWithAMessage)
+{
+  NavierStokesSettings s = perturbed_bed(1e-6);
+  s.bottom = thermal(20.0);
+  s.runaway_factor = 3.0;
+  s.end_time = 200;
+  const NavierStokesSolution sol = solve_navier_stokes(s);
+  EXPECT_FALSE(sol.completed);
+  std::printf("%s\n", sol.message.c_str());
+  EXPECT_NE(sol.message.find("the temperature ran away at t = "), std::string::npos) << sol.message;
+  EXPECT_NE(sol.message.find("where n = "), std::string::npos) << sol.message;
+  ASSERT_FALSE(sol.records.empty());
+  for (const auto &r : sol.records)
+    EXPECT_TRUE(std::isfinite(r.energy) && r.max_T < 3.0 * sol.records.front().max_T * 1.01);
+}
+
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
