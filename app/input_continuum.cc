@@ -31,6 +31,37 @@ namespace granscale::app
 
   namespace
   {
+    void declare_element_degree(ParameterHandler &prm)
+    {
+      prm.declare_entry("Element degree", "2", Patterns::Integer(1, 4), "Degree k of the FE_Q elements (1 to 4).");
+    }
+  } // namespace
+
+  /// Section Numerics of the Navier-Stokes scenes.
+  void declare_flow_numerics(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Numerics");
+    declare_element_degree(prm);
+    prm.declare_entry("Relative tolerance", "1e-7", Patterns::Double(0, 1), "IDA relative tolerance.");
+    prm.declare_entry("Absolute tolerance", "1e-9", Patterns::Double(0), "IDA absolute tolerance (> 0).");
+    prm.declare_entry("Maximum residual evaluations", "200000", Patterns::Integer(100),
+                      "Work budget: the integration stops with a message (summary message) once IDA has "
+                      "evaluated the residual this many times.");
+    prm.leave_subsection();
+  }
+
+  void parse_flow_numerics(ParameterHandler &prm, const EntryCheck &check, continuum::NavierStokesSettings &flow)
+  {
+    prm.enter_subsection("Numerics");
+    flow.degree = prm.get_integer("Element degree");
+    flow.relative_tolerance = check.positive(prm, "Numerics/", "Relative tolerance");
+    flow.absolute_tolerance = check.positive(prm, "Numerics/", "Absolute tolerance");
+    flow.maximum_residual_evaluations = prm.get_integer("Maximum residual evaluations");
+    prm.leave_subsection();
+  }
+
+  namespace
+  {
     using Check = EntryCheck;
 
     void declare_closure(ParameterHandler &prm, bool homogeneous)
@@ -86,10 +117,6 @@ namespace granscale::app
       return c;
     }
 
-    void declare_element_degree(ParameterHandler &prm)
-    {
-      prm.declare_entry("Element degree", "2", Patterns::Integer(1, 4), "Degree k of the FE_Q elements (1 to 4).");
-    }
 
     void declare_numerics(ParameterHandler &prm)
     {
@@ -200,29 +227,6 @@ namespace granscale::app
       const double numax = continuum::maximum_solid_fraction(closure);
       if (!(packing_fraction < numax))
         check.fail("State/Packing fraction", "must be below " + format(numax) + " for this closure");
-    }
-
-    /// Section Numerics of the Navier-Stokes scenes.
-    void declare_flow_numerics(ParameterHandler &prm)
-    {
-      prm.enter_subsection("Numerics");
-      declare_element_degree(prm);
-      prm.declare_entry("Relative tolerance", "1e-7", Patterns::Double(0, 1), "IDA relative tolerance.");
-      prm.declare_entry("Absolute tolerance", "1e-9", Patterns::Double(0), "IDA absolute tolerance (> 0).");
-      prm.declare_entry("Maximum residual evaluations", "200000", Patterns::Integer(100),
-                        "Work budget: the integration stops with a message (summary message) once IDA has "
-                        "evaluated the residual this many times.");
-      prm.leave_subsection();
-    }
-
-    void parse_flow_numerics(ParameterHandler &prm, const Check &check, continuum::NavierStokesSettings &flow)
-    {
-      prm.enter_subsection("Numerics");
-      flow.degree = prm.get_integer("Element degree");
-      flow.relative_tolerance = check.positive(prm, "Numerics/", "Relative tolerance");
-      flow.absolute_tolerance = check.positive(prm, "Numerics/", "Absolute tolerance");
-      flow.maximum_residual_evaluations = prm.get_integer("Maximum residual evaluations");
-      prm.leave_subsection();
     }
 
     /// The entries of section Run of the Navier-Stokes scenes (the caller enters the section);

@@ -4,6 +4,8 @@
 #include "app/input.h"
 #include "app/parameter_sections.h"
 #include "app/study_common.h"
+#include "app/study_profiles.h"
+#include "app/study_bed_2d.h"
 #include "app/study_regime_map.h"
 #include "app/study_hcs.h"
 #include "app/study_sweep.h"
@@ -49,9 +51,11 @@ namespace granscale::app
 
     using StudyCheck = EntryCheck;
 
-    void declare_study(ParameterHandler &prm, const std::string &study)
+  } // namespace
+
+  void study_detail::declare_study(ParameterHandler &prm, const std::string &study)
     {
-      const bool bed = study == "vibrated_bed";
+      const bool bed = study != "inclined_channel";
       declare_study_header(prm);
       prm.enter_subsection("Physics");
       prm.declare_entry("Diameter", "1", Patterns::Double(0), "Disk diameter sigma (> 0); the mass is 1.");
@@ -142,28 +146,7 @@ namespace granscale::app
       prm.leave_subsection();
     }
 
-    struct ClosureRun
-    {
-      std::string name; ///< directory and key, e.g. "sonine" or "sonine_measured"
-      continuum::Steady1dSettings settings;
-      bool measured = false;
-    };
-
-    struct Study
-    {
-      std::string kind, file, dir;
-      bool channel = false;
-      coupling::ProfilePairing pairing;
-      double acceleration = 0, inclination = 0; ///< Physics/Acceleration and Inclination (degrees)
-      int replicas = 1;
-      scenes::WalledSceneSettings particles;
-      std::vector<ClosureRun> closures;
-      int refinement_levels = 0;
-      double comparison_width = 0, threshold = 3, minimum_solid_fraction = 1e-3, failing_fraction = 0.01;
-      bool bulk_mass = false; ///< Comparison/Continuum mass = bulk
-    };
-
-    Study parse_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir)
+  Study study_detail::parse_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir)
     {
       const StudyCheck check{file};
       Study st;
@@ -306,6 +289,8 @@ namespace granscale::app
       return st;
     }
 
+  namespace
+  {
     // ---------------------------------------------------------------- replicas
 
     using Replica = Summary;
@@ -1064,7 +1049,7 @@ namespace granscale::app
   const std::vector<std::string> &study_names()
   {
     static const std::vector<std::string> names = {"vibrated_bed", "inclined_channel", "sweep", "regime_map",
-                                                   "hcs_instability"};
+                                                   "hcs_instability", "vibrated_bed_2d"};
     return names;
   }
 
@@ -1088,7 +1073,11 @@ namespace granscale::app
       else if (kind == "regime_map")
         declare_regime_map_study(prm);
       else
-        declare_study(prm, kind);
+        {
+          declare_study(prm, kind);
+          if (kind == "vibrated_bed_2d")
+            declare_bed_2d_section(prm);
+        }
     }
   } // namespace
 
@@ -1130,6 +1119,8 @@ namespace granscale::app
       return run_hcs_study(prm, file, output_dir, report);
     if (kind == "regime_map")
       return run_regime_map_study(prm, file, output_dir, report);
+    if (kind == "vibrated_bed_2d")
+      return run_bed_2d_study(prm, file, output_dir, report);
     Study st;
     try
       {

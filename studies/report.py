@@ -451,6 +451,9 @@ def study_report(directory):
     if summary["study"] == "hcs_instability":
         hcs_report(directory, summary)
         return
+    if summary["study"] == "vibrated_bed_2d":
+        bed_2d_report(directory, summary)
+        return
     channel = summary["study"] == "inclined_channel"
     params = read_parameters(directory)
     with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
@@ -484,6 +487,84 @@ def study_report(directory):
             "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
         ]
     write_page(directory, "granscale study " + summary["study"], parts)
+
+
+def bed_2d_report(directory, summary):
+    """The vibrated bed in two dimensions (app/study_bed_2d.h)."""
+    params = read_parameters(directory)
+    widths = list(summary["per_width"].values())
+    rows = []
+    for w in widths:
+        rows.append(
+            f"<tr><td>{w['width']:g}</td>"
+            f"<td>{fmt(w['particle_roll_amplitude'], 3)} &plusmn; {fmt(w['particle_roll_amplitude_error'], 2)}"
+            f" (m = {w['particle_roll_mode']}, y = {w['particle_roll_height']:g})</td>"
+            f"<td>{fmt(w['continuum_roll_amplitude'], 3)} (m = {w['continuum_roll_mode']}, "
+            f"y = {w['continuum_roll_height']:g})</td>"
+            f"<td>{fmt(w['continuum_roll_growth_rate'], 3)}</td>"
+            f"<td>{fmt(w['continuum_final_time'], 5)}: {html.escape(w['continuum_message'])}</td></tr>")
+    rolls = ("<table><tr><th>width</th><th>particles: roll amplitude &plusmn; standard error (mode, height)</th>"
+             "<th>2D continuum at its last output (mode, height)</th><th>continuum growth rate</th>"
+             "<th>continuum end</th></tr>" + "".join(rows) + "</table>")
+    prow = []
+    for w in widths:
+        for kn in ("hydrodynamic", "transitional", "kinetic", "all"):
+            d = w["profiles_" + kn]
+            prow.append(f"<tr><td>{w['width']:g}</td><td>{kn}</td><td>{d['points']}</td>"
+                        f"<td>{fmt(d['rms_n_2d'], 3)}</td><td>{fmt(d['rms_n_1d'], 3)}</td>"
+                        f"<td>{fmt(d['rms_T_2d'], 3)}</td><td>{fmt(d['rms_T_1d'], 3)}</td></tr>")
+    profiles = ("<table><tr><th>width</th><th>Knudsen band</th><th>points</th><th>n: 2D</th><th>n: 1D</th>"
+                "<th>T: 2D</th><th>T: 1D</th></tr>" + "".join(prow) + "</table>")
+    figures = []
+    with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
+        groups = sorted(k for k in h5 if k.startswith("width_"))
+        fig, axes = plt.subplots(1, len(groups), figsize=(4.2 * len(groups), 3.6), squeeze=False)
+        for ax, g in zip(axes[0], groups):
+            y = h5[g]["slab_y"][:]
+            a, e, c = h5[g]["particle_rolls"][:], h5[g]["particle_rolls_error"][:], h5[g]["continuum_rolls"][:]
+            for m in range(min(2, a.shape[1])):
+                ax.errorbar(a[:, m], y, xerr=e[:, m], fmt="o", ms=3, color=f"C{m}", label=f"particles, m = {m + 1}")
+                ax.plot(c[:, m], y, "-", color=f"C{m}", label=f"2D continuum, m = {m + 1}")
+            ax.set_xlabel("roll amplitude (rms u_y / sqrt T)")
+            ax.set_ylabel("y")
+            ax.set_ylim(0, 35)
+            ax.set_title(f"width {h5[g].attrs['width']:g}", fontsize=9)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        figures.append(img(fig, "The rolls per height and lateral mode: particles (excess power of the lateral "
+                                "modes of the vertical momentum over their own noise, mean and standard error over "
+                                "the replicas) and the 2D continuum's last output, measured alike."))
+        fig, axes = plt.subplots(2, len(groups), figsize=(4.2 * len(groups), 6.4), squeeze=False)
+        for i, g in enumerate(groups):
+            y = h5[g]["y"][:]
+            for row, (q, label) in enumerate((("density", "n"), ("temperature", "T"))):
+                ax = axes[row][i]
+                band(ax, y, h5[g]["particle_" + q][:], h5[g]["particle_" + q + "_error"][:], "particles")
+                ax.plot(y, h5[g]["continuum_2d_" + q][:], "r-", lw=1, label="2D continuum, lateral mean")
+                ax.plot(y, h5[g]["continuum_1d_" + q][:], "b--", lw=1, label="1D continuum")
+                ax.set_xlim(0, 40)
+                ax.set_xlabel("y")
+                ax.set_ylabel(label)
+                ax.set_title(f"width {h5[g].attrs['width']:g}", fontsize=9)
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=7)
+        figures.append(img(fig, "Laterally averaged profiles: particles (slab coarse-graining at the comparison "
+                                "width), the 2D continuum's last output and the 1D steady solution."))
+    parts = [
+        "<h1>granscale study: vibrated_bed_2d</h1>",
+        f"<p>{summary['replicas']} particle replicas per width, r = {summary['restitution']:g}, "
+        f"{summary['mass_per_width']:g} disks per unit width, height {summary['height']:g}; 2D continuum with the "
+        f"{html.escape(summary['closure'])} closure from the 1D steady profile; rolls in slabs of "
+        f"{summary['lateral_mode_slab']:g}, modes 1..{summary['lateral_modes']}.</p>",
+        "<h2>Convection rolls</h2>",
+        "<p>The particles' amplitude counts every correlated lateral flow (steady rolls and correlated "
+        "fluctuations alike); the deterministic continuum's is its roll field. A roll of the particles where the "
+        "continuum's decays is a flow the Navier-Stokes description does not hold.</p>", rolls,
+        "<h2>Laterally averaged profiles</h2><p>Relative rms differences against the particles, by the Knudsen "
+        "band of the particle data.</p>", profiles, *figures,
+        "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
+    ]
+    write_page(directory, "granscale study vibrated_bed_2d", parts)
 
 
 def hcs_report(directory, summary):

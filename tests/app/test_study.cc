@@ -669,6 +669,47 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
   EXPECT_NE(one_box.stderr_text.find("Runs/Box sizes"), std::string::npos) << one_box.stderr_text;
 }
 
+// The 2D bed study in miniature (the shipped bed's physics at widths 12 and 24, 3 short replicas, the
+// 2D continuum to t = 30): the particles carry a correlated lateral flow of the box's mode at both
+// widths, far above their noise (measured 0.136 +- 0.012 and 0.244 +- 0.037), while the deterministic
+// continuum's seeded rolls have decayed below their seed (4e-5 and 8e-4 against 0.01); the 2D
+// continuum's lateral profiles, not yet moved from the 1D start, compare with the particles as the
+// 1D solution does (hydrodynamic band: rms n 0.161 against 0.162); the report is written. Bad input
+// names the entry.
+TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
+{
+  const std::string base = "set Study = vibrated_bed_2d\nsubsection Particles\n  set Replicas = 3\n"
+                           "  subsection Run\n    set End time = 1500\n    set Transient = 300\n    set Quiet = true\n"
+                           "  end\n  subsection Coarse graining\n    set Widths = 1\n  end\nend\n"
+                           "subsection Continuum\n  set Closures = sonine\nend\n"
+                           "subsection Two dimensions\n  set Widths = 12, 24\n  set Vertical cells = 24\n"
+                           "  set Continuum end time = 30\n  set Continuum output interval = 10\nend\n";
+  const auto r = run("study " + write_prm("bed2d.prm", base) + " --output " + dir() + "bed2d");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("bed2d");
+  for (const char *key : {"per_width.w_000", "per_width.w_001"})
+    {
+      const auto w = s.get_child(key);
+      EXPECT_TRUE(w.get<bool>("continuum_completed")) << key;
+      EXPECT_EQ(w.get<int>("particle_roll_mode"), 1) << key;
+      EXPECT_GT(w.get<double>("particle_roll_amplitude"), 4 * w.get<double>("particle_roll_amplitude_error")) << key;
+      EXPECT_LT(w.get<double>("continuum_roll_amplitude"), 0.005) << key;
+      const auto h = w.get_child("profiles_hydrodynamic");
+      EXPECT_GT(h.get<int>("points"), 30) << key;
+      EXPECT_NEAR(h.get<double>("rms_n_2d"), h.get<double>("rms_n_1d"), 0.01) << key;
+      EXPECT_NEAR(h.get<double>("rms_T_2d"), h.get<double>("rms_T_1d"), 0.01) << key;
+    }
+  std::ifstream in(dir() + "bed2d/report.html");
+  std::stringstream html;
+  html << in.rdbuf();
+  EXPECT_NE(html.str().find("Convection rolls"), std::string::npos);
+
+  const auto bad = run("study " + write_prm("bed2d_bad.prm", replace_once(base, "Widths = 12, 24", "Widths = 12.3")) +
+                       " --output " + dir() + "bed2d_bad");
+  EXPECT_EQ(bad.exit_code, 2) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("Two dimensions/Widths"), std::string::npos) << bad.stderr_text;
+}
+
 // The local pressure tensor at a resolution (output.h5 /resolution/local_pressure_tensor): in a
 // homogeneous elastic gas its average over time and probes is the volume average of the same field
 // (/resolution/pressure_volume; below the global pressure at small w, because the kinetic part is

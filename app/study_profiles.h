@@ -1,0 +1,46 @@
+// The profile studies' set-up (`Study = vibrated_bed | inclined_channel`, and
+// the 2D bed study built on the same sections, app/study_bed_2d.h): the
+// particle scene, the pairing of its walls with the continuum's and the 1D
+// continuum problems, parsed once (app/study.cc).  Only app/ includes this.
+#pragma once
+
+#include "continuum/steady_1d.h"
+#include "coupling/profile_pairing.h"
+#include "scenes/walled_scene.h"
+
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace granscale::app::study_detail
+{
+  struct ClosureRun
+  {
+    std::string name; ///< directory and key, e.g. "sonine" or "sonine_measured"
+    continuum::Steady1dSettings settings;
+    bool measured = false;
+  };
+
+  struct Study
+  {
+    std::string kind, file, dir;
+    bool channel = false;
+    coupling::ProfilePairing pairing;
+    double acceleration = 0, inclination = 0; ///< Physics/Acceleration and Inclination (degrees)
+    int replicas = 1;
+    scenes::WalledSceneSettings particles;
+    std::vector<ClosureRun> closures;
+    int refinement_levels = 0;
+    double comparison_width = 0, threshold = 3, minimum_solid_fraction = 1e-3, failing_fraction = 0.01;
+    bool bulk_mass = false; ///< Comparison/Continuum mass = bulk
+  };
+
+  /// Sections Physics, Particles, Continuum and Comparison of a profile study of kind `study`.
+  void declare_study(dealii::ParameterHandler &prm, const std::string &study);
+  /// Parse them (InputError naming the entry for bad values).
+  Study parse_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir);
+} // namespace granscale::app::study_detail
