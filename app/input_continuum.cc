@@ -363,10 +363,11 @@ namespace granscale::app
       prm.leave_subsection();
       parse_flow_numerics(prm, check, s.flow);
       prm.enter_subsection("Run");
-      parse_flow_run(prm, check, s.flow, s.write_fields);
-      if (s.flow.grid_cells[0] > 0 && s.perturbation == continuum::Perturbation::particles)
+      if (s.perturbation == continuum::Perturbation::particles &&
+          dealii::Utilities::trim(prm.get("Field grid cells")) != "0")
         check.fail("Run/Field grid cells", "must be 0 with Perturbation/Kind = particles, which writes the "
                                            "fields on its own grid (Perturbation/Grid cells)");
+      parse_flow_run(prm, check, s.flow, s.write_fields);
       prm.leave_subsection();
       return s;
     }

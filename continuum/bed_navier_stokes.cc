@@ -157,12 +157,7 @@ namespace granscale::continuum
       return f;
     };
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-    if (s.write_fields && !output_dir.empty())
-      flow.vtu_directory = output_dir + "/fields";
-    if (!output_dir.empty())
-      flow.checkpoint_directory = output_dir + "/checkpoint";
-    if (root && !output_dir.empty())
-      make_directories(output_dir);
+    direct_outputs(flow, output_dir, s.write_fields);
     const NavierStokesSolution sol = solve_navier_stokes(flow);
 
     // the time series and the profiles' approach to their steady state

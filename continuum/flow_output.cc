@@ -1,8 +1,23 @@
 // The Navier-Stokes scenes' shared outputs; see flow_output.h.
 #include "continuum/flow_output.h"
 
+#include "common/files.h"
+
+#include <deal.II/base/mpi.h>
+
 namespace granscale::continuum
 {
+  void direct_outputs(NavierStokesSettings &flow, const std::string &dir, bool write_fields)
+  {
+    if (dir.empty())
+      return;
+    if (write_fields)
+      flow.vtu_directory = dir + "/fields";
+    flow.checkpoint_directory = dir + "/checkpoint";
+    if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      make_directories(dir);
+  }
+
   void write_grid_fields(Hdf5File &h5, const NavierStokesSettings &flow, const NavierStokesSolution &sol,
                          const std::string &description)
   {

@@ -1,6 +1,6 @@
 // What the Navier-Stokes scenes (periodic_box, vibrated_bed_navier_stokes)
-// write alike: the fields on the grid of the output points at every output,
-// into output.h5's /fields.  No deal.II here.
+// write alike: their output directories, and the fields on the grid of the
+// output points at every output, into output.h5's /fields.  No deal.II here.
 #pragma once
 
 #include "common/hdf5_file.h"
@@ -10,6 +10,10 @@
 
 namespace granscale::continuum
 {
+  /// The scenes' output directory `dir` (nothing if empty): created by rank 0, the VTU series into
+  /// DIR/fields (with `write_fields`) and the checkpoint into DIR/checkpoint.
+  void direct_outputs(NavierStokesSettings &flow, const std::string &dir, bool write_fields);
+
   /// /fields/{time, number_density, velocity, temperature, cells, box} of the records' grid
   /// samples (rows: outputs; cells with x fastest), with `description` as the group's attribute.
   /// Nothing without grid samples.

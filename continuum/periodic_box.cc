@@ -129,12 +129,7 @@ namespace granscale::continuum
           }
       }
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-    if (s.write_fields && !output_dir.empty())
-      flow.vtu_directory = output_dir + "/fields";
-    if (!output_dir.empty())
-      flow.checkpoint_directory = output_dir + "/checkpoint";
-    if (root && !output_dir.empty())
-      make_directories(output_dir);
+    direct_outputs(flow, output_dir, s.write_fields);
     const NavierStokesSolution sol = solve_navier_stokes(flow);
 
     // the seeded mode's amplitude against tau = int sqrt(<T>) dt (trapezoid over the outputs), fitted
