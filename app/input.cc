@@ -110,7 +110,8 @@ namespace granscale::app
                         "inclined_channel_1d: steady fully developed channel flow (deal.II, KINSOL); "
                         "periodic_box: 2D or 3D Navier-Stokes in a periodic box, a seeded mode against the linear "
                         "stability of the cooling state (deal.II with p4est and PETSc, IDA; mpirun -np K runs one "
-                        "field on K ranks).");
+                        "field on K ranks); vibrated_bed_navier_stokes: the bed of vibrated_bed_1d in 2D at a finite "
+                        "width from its 1D steady profile, its convection rolls and lateral profiles.");
       prm.declare_entry("Output directory", "output", Patterns::Anything(),
                         "Directory for summary.json, output.h5, parameters.prm and checkpoints; "
                         "overridden by --output on the command line.");

@@ -319,7 +319,9 @@ namespace granscale::app
                       "profile study run at several points of its entries, the hydrodynamic band's errors against "
                       "the scale-separation parameters. hcs_instability: free cooling in boxes across the critical "
                       "size of the linear stability analysis, the shear mode's growth rate from the particles "
-                      "against the theory and the critical size measured beside the predicted one.");
+                      "against the theory and the critical size measured beside the predicted one. vibrated_bed_2d: "
+                      "the vibrated_bed study's bed at several widths, particles against the 2D Navier-Stokes bed of "
+                      "each width (convection rolls) and the laterally averaged profiles against the 1D solution.");
     prm.declare_entry("Output directory", "output/study", Patterns::Anything(),
                       "Directory of the study (parameters.prm, the runs, study.h5, summary.json, report.html); "
                       "overridden by --output.");

@@ -527,7 +527,11 @@ def bed_2d_report(directory, summary):
                 ax.plot(c[:, m], y, "-", color=f"C{m}", label=f"2D continuum, m = {m + 1}")
             ax.set_xlabel("roll amplitude (rms u_y / sqrt T)")
             ax.set_ylabel("y")
-            ax.set_ylim(0, 35)
+            ax.set_ylim(0, 0.6 * summary["height"])
+            # the scale of the lower part of the bed, not of the few particles high above it
+            low = y < 0.4 * summary["height"]
+            top = np.nanmax(np.concatenate([a[low, :2].ravel(), c[low, :2].ravel()])) if low.any() else 1.0
+            ax.set_xlim(0, 1.3 * top if np.isfinite(top) and top > 0 else 1.0)
             ax.set_title(f"width {h5[g].attrs['width']:g}", fontsize=9)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
@@ -542,7 +546,7 @@ def bed_2d_report(directory, summary):
                 band(ax, y, h5[g]["particle_" + q][:], h5[g]["particle_" + q + "_error"][:], "particles")
                 ax.plot(y, h5[g]["continuum_2d_" + q][:], "r-", lw=1, label="2D continuum, lateral mean")
                 ax.plot(y, h5[g]["continuum_1d_" + q][:], "b--", lw=1, label="1D continuum")
-                ax.set_xlim(0, 40)
+                ax.set_xlim(0, 0.7 * summary["height"])
                 ax.set_xlabel("y")
                 ax.set_ylabel(label)
                 ax.set_title(f"width {h5[g].attrs['width']:g}", fontsize=9)
