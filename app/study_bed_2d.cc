@@ -196,7 +196,8 @@ namespace granscale::app
           JsonObject w;
           w.set("width", st.widths[p]);
           // the particles: lateral modes and the laterally averaged profiles, over replicas
-          std::vector<std::vector<double>> amplitudes, densities, temperatures;
+          std::vector<std::vector<double>> amplitudes, densities, temperatures, correlations;
+          std::vector<std::vector<double>> correlation_times;
           std::vector<double> slab_y, profile_y, rolls_particles;
           double seconds_particles = 0;
           for (int k = 0; k < b.replicas; ++k)
@@ -207,6 +208,8 @@ namespace granscale::app
               rolls_particles.push_back(rep.number(scenes::keys::lateral_roll_amplitude));
               const Hdf5Reader h5(dir + "/output.h5");
               amplitudes.push_back(h5.read("/lateral_modes/amplitude"));
+              correlations.push_back(h5.read("/lateral_modes/correlation"));
+              correlation_times.push_back({rep.number(scenes::keys::lateral_roll_correlation_time)});
               densities.push_back(h5.read(cg + "density"));
               temperatures.push_back(h5.read(cg + "temperature"));
               if (k == 0)
@@ -215,8 +218,10 @@ namespace granscale::app
                   profile_y = h5.read(cg + "y");
                 }
             }
-          std::vector<double> a, a_err, n_p, n_err, T_p, T_err;
+          std::vector<double> a, a_err, n_p, n_err, T_p, T_err, corr, corr_err, tc, tc_err;
           mean_and_error(amplitudes, a, a_err);
+          mean_and_error(correlations, corr, corr_err);
+          mean_and_error(correlation_times, tc, tc_err);
           mean_and_error(densities, n_p, n_err);
           mean_and_error(temperatures, T_p, T_err);
           const int slabs = int(slab_y.size()), modes = st.lateral_modes;
@@ -257,6 +262,9 @@ namespace granscale::app
           w.set("particle_roll_mode", best_m + 1);
           w.set("particle_roll_height", slab_y[best_s]);
           w.set("particle_roll_wavelength", st.widths[p] / (best_m + 1));
+          // how long the particles' roll mode lives: its time correlation over the whole bed
+          w.set("particle_roll_correlation_time", tc[0]);
+          w.set("particle_roll_correlation_time_error", tc_err[0]);
           w.set("continuum_roll_amplitude", a_c[best_cs * modes + best_cm]);
           w.set("continuum_roll_mode", best_cm + 1);
           w.set("continuum_roll_height", slab_y[best_cs]);
@@ -319,6 +327,8 @@ namespace granscale::app
           out.write(g + "/continuum_1d_density", n_1);
           out.write(g + "/continuum_1d_temperature", T_1);
           out.write(g + "/particle_knudsen", knudsen);
+          out.write(g + "/particle_correlation", corr, corr.size() / modes, modes);
+          out.write(g + "/particle_correlation_error", corr_err, corr.size() / modes, modes);
           out.attribute(g, "width", st.widths[p]);
         }
       summary.set("per_width", per_width);

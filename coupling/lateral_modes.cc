@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <stdexcept>
 
 namespace granscale::coupling
@@ -25,7 +26,7 @@ namespace granscale::coupling
   void LateralModeSums::add(const std::vector<double> &x, const std::vector<double> &v)
   {
     const std::size_t n = x.size() / dim;
-    std::vector<std::complex<double>> sums(power.size(), 0.0);
+    std::vector<std::complex<double>> sums(power.size(), 0.0), bed(modes, 0.0);
     for (std::size_t i = 0; i < n; ++i)
       {
         const double y = x[i * dim + dim - 1], vy = v[i * dim + dim - 1];
@@ -38,11 +39,17 @@ namespace granscale::coupling
         for (int m = 0; m < modes; ++m)
           {
             sums[std::size_t(j) * modes + m] += vy * phase;
+            bed[m] += vy * phase;
             phase *= step;
           }
       }
     for (std::size_t k = 0; k < power.size(); ++k)
       power[k] += std::norm(sums[k]);
+    for (int m = 0; m < modes; ++m)
+      {
+        series.push_back(bed[m].real());
+        series.push_back(bed[m].imag());
+      }
     samples += 1.0;
   }
 
@@ -78,5 +85,42 @@ namespace granscale::coupling
           }
       }
     return p;
+  }
+  std::vector<double> lateral_mode_correlation(const LateralModeSums &s, int lags)
+  {
+    const std::size_t n = s.series.size() / (2 * std::size_t(s.modes));
+    lags = std::max(0, std::min(lags, int(n / 4)));
+    std::vector<double> c(std::size_t(lags + 1) * s.modes, 0.0);
+    const auto J = [&](std::size_t t, int m) {
+      return std::complex<double>(s.series[2 * (t * s.modes + m)], s.series[2 * (t * s.modes + m) + 1]);
+    };
+    for (int m = 0; m < s.modes; ++m)
+      {
+        double norm = 0;
+        for (std::size_t t = 0; t < n; ++t)
+          norm += std::norm(J(t, m));
+        for (int l = 0; l <= lags; ++l)
+          {
+            double sum = 0;
+            for (std::size_t t = 0; t + l < n; ++t)
+              sum += (J(t, m) * std::conj(J(t + l, m))).real();
+            // per pair, over the mean power per sample
+            c[std::size_t(l) * s.modes + m] = norm > 0 ? (sum / double(n - l)) / (norm / double(n)) : 0.0;
+          }
+      }
+    return c;
+  }
+
+  double correlation_time(const std::vector<double> &c, int modes, int mode)
+  {
+    const double level = std::exp(-1.0);
+    const std::size_t lags = c.size() / modes;
+    for (std::size_t l = 1; l < lags; ++l)
+      {
+        const double a = c[(l - 1) * modes + mode], b = c[l * modes + mode];
+        if (b < level)
+          return double(l - 1) + (a - level) / (a - b);
+      }
+    return std::numeric_limits<double>::quiet_NaN();
   }
 } // namespace granscale::coupling

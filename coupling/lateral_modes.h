@@ -22,6 +22,9 @@ namespace granscale::coupling
     std::vector<double> power; ///< slabs x modes
     std::vector<double> self, count; ///< slabs
     double samples = 0;
+    /// Per sample, per mode: the real and imaginary part of the whole bed's J_m = sum_i v_i
+    /// exp(-i k_m x_i) (every particle, all heights): the modes' time series (samples x 2 modes).
+    std::vector<double> series;
 
     LateralModeSums() = default;
     LateralModeSums(int dim, int modes, double width, double height, double slab);
@@ -45,4 +48,15 @@ namespace granscale::coupling
     int roll_mode = 0;                 ///< and its mode (0: no excess anywhere)
   };
   LateralModeProfile lateral_mode_profile(const LateralModeSums &sums);
+
+  /// The time correlation of each mode of the whole bed, C_m(l) = sum_t Re(J_m(t) J_m(t + l)^*) /
+  /// sum_t |J_m(t)|^2 over the pairs of samples l apart, for l = 0 .. lags (at most a quarter of the
+  /// samples): 1 at l = 0; for steady rolls it stays near 1, for correlated fluctuations it decays
+  /// over their lifetime (the particles' own noise decorrelates within a collision time, so from the
+  /// first lag on C counts the correlated flow only).  Rows: lags; columns: modes.
+  std::vector<double> lateral_mode_correlation(const LateralModeSums &sums, int lags);
+
+  /// The first lag (in samples, linearly interpolated) at which C_m falls below 1/e; NaN if it does not
+  /// within the lags given.
+  double correlation_time(const std::vector<double> &correlation, int modes, int mode);
 } // namespace granscale::coupling

@@ -34,4 +34,6 @@ namespace granscale::scenes::keys
   inline constexpr const char *lateral_roll_amplitude = "lateral_roll_amplitude";
   inline constexpr const char *lateral_roll_mode = "lateral_roll_mode";
   inline constexpr const char *lateral_roll_height = "lateral_roll_height";
+  /// the time at which the roll mode's time correlation over the whole bed falls below 1/e
+  inline constexpr const char *lateral_roll_correlation_time = "lateral_roll_correlation_time";
 } // namespace granscale::scenes::keys

@@ -272,6 +272,7 @@ namespace granscale::scenes
             put(lateral_.self);
             put(lateral_.count);
             put(lateral_.samples);
+            put(lateral_.series);
           }
         put(std::uint64_t(profiles_.size()));
         for (const auto &p : profiles_)
@@ -319,6 +320,7 @@ namespace granscale::scenes
             get(lateral_.self);
             get(lateral_.count);
             get(lateral_.samples);
+            get(lateral_.series);
           }
         get(count);
         profiles_.assign(count, {});
@@ -828,6 +830,10 @@ namespace granscale::scenes
             j.set(keys::lateral_roll_amplitude, p.roll_amplitude);
             j.set(keys::lateral_roll_mode, p.roll_mode);
             j.set(keys::lateral_roll_height, p.roll_height);
+            const std::vector<double> c = coupling::lateral_mode_correlation(lateral_, lateral_lags);
+            j.set(keys::lateral_roll_correlation_time,
+                  p.roll_mode > 0 ? s_.sample_interval * coupling::correlation_time(c, s_.lateral_modes, p.roll_mode - 1)
+                                  : std::nan(""));
           }
         statistics_.evaluate(statistics_samples(), j, nullptr);
         if constexpr (Observed)
@@ -952,6 +958,12 @@ namespace granscale::scenes
             h5.write("/lateral_modes/particles", p.particles);
             h5.write("/lateral_modes/temperature", p.temperature);
             h5.write("/lateral_modes/samples", std::vector<double>{lateral_.samples});
+            if (lateral_.samples > 0)
+              h5.write("/lateral_modes/series", lateral_.series, std::size_t(lateral_.samples),
+                       2 * std::size_t(s_.lateral_modes));
+            const std::vector<double> c = coupling::lateral_mode_correlation(lateral_, lateral_lags);
+            h5.write("/lateral_modes/correlation", c, c.size() / s_.lateral_modes, std::size_t(s_.lateral_modes));
+            h5.attribute("/lateral_modes/correlation", "lag", s_.sample_interval);
             h5.attribute("/lateral_modes", "description",
                          "per slab (rows) and lateral mode m = 1.. (columns) of the walled velocity: the excess "
                          "power <|sum v exp(-i k x)|^2> - <sum v^2> and the roll amplitude sqrt(2 max(excess, 0)) "
@@ -991,6 +1003,7 @@ namespace granscale::scenes
       std::size_t slab_samples_ = 0;
       std::vector<std::vector<double>> velocity_histograms_; ///< per velocity slab: component histogram
       coupling::LateralModeSums lateral_;                    ///< Statistics/Lateral modes
+      static constexpr int lateral_lags = 200;               ///< lags of its time correlation
       std::vector<double> velocity_sums_; ///< per velocity slab: count, sum of v, sum of |v|^2 (production)
       coupling::EventRecorder<dim> recorder_; ///< Run/Event log: every production event, for granscale cg
       double production_index_ = 0, production_windows_ = 1;

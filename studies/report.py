@@ -499,11 +499,14 @@ def bed_2d_report(directory, summary):
             f"<tr><td>{w['width']:g}</td>"
             f"<td>{fmt(w['particle_roll_amplitude'], 3)} &plusmn; {fmt(w['particle_roll_amplitude_error'], 2)}"
             f" (m = {w['particle_roll_mode']}, y = {w['particle_roll_height']:g})</td>"
+            f"<td>{fmt(w['particle_roll_correlation_time'], 3)} &plusmn; "
+            f"{fmt(w['particle_roll_correlation_time_error'], 2)}</td>"
             f"<td>{fmt(w['continuum_roll_amplitude'], 3)} (m = {w['continuum_roll_mode']}, "
             f"y = {w['continuum_roll_height']:g})</td>"
             f"<td>{fmt(w['continuum_roll_growth_rate'], 3)}</td>"
             f"<td>{fmt(w['continuum_final_time'], 5)}: {html.escape(w['continuum_message'])}</td></tr>")
     rolls = ("<table><tr><th>width</th><th>particles: roll amplitude &plusmn; standard error (mode, height)</th>"
+             "<th>particles: its lifetime (time correlation 1/e)</th>"
              "<th>2D continuum at its last output (mode, height)</th><th>continuum growth rate</th>"
              "<th>continuum end</th></tr>" + "".join(rows) + "</table>")
     prow = []

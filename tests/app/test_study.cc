@@ -694,6 +694,9 @@ TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
       EXPECT_EQ(w.get<int>("particle_roll_mode"), 1) << key;
       EXPECT_GT(w.get<double>("particle_roll_amplitude"), 4 * w.get<double>("particle_roll_amplitude_error")) << key;
       EXPECT_LT(w.get<double>("continuum_roll_amplitude"), 0.005) << key;
+      // the particles' flow lives for a finite time (measured 2.9 +- 0.7 and 21.0 +- 0.4)
+      EXPECT_GT(w.get<double>("particle_roll_correlation_time"), 0.0) << key;
+      EXPECT_LT(w.get<double>("particle_roll_correlation_time"), 100.0) << key;
       const auto h = w.get_child("profiles_hydrodynamic");
       EXPECT_GT(h.get<int>("points"), 30) << key;
       EXPECT_NEAR(h.get<double>("rms_n_2d"), h.get<double>("rms_n_1d"), 0.01) << key;

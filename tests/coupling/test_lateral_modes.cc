@@ -16,8 +16,8 @@ namespace
   constexpr double W = 40, H = 20;
 
   /// `samples` samples of N particles uniform in W x H, v_y = a cos(2 pi m x / W + phase) + a
-  /// Gaussian of variance T (the phase new in every sample), v_x Gaussian.
-  LateralModeSums planted(int samples, int N, double a, int m, double T, unsigned seed)
+  /// Gaussian of variance T (the phase new in every sample, or fixed if `steady`), v_x Gaussian.
+  LateralModeSums planted(int samples, int N, double a, int m, double T, unsigned seed, bool steady = false)
   {
     LateralModeSums s(2, 4, W, H, 5.0);
     std::mt19937_64 rng(seed);
@@ -26,7 +26,7 @@ namespace
     std::vector<double> x(2 * N), v(2 * N);
     for (int k = 0; k < samples; ++k)
       {
-        const double phase = 2 * M_PI * uniform(rng);
+        const double phase = steady ? 0.7 : 2 * M_PI * uniform(rng);
         for (int i = 0; i < N; ++i)
           {
             x[2 * i] = W * uniform(rng);
@@ -94,4 +94,27 @@ TEST(LateralModes, AWanderingRollIsFoundWithItsModeAndAmplitude)
       EXPECT_LT(p.amplitude[j * s.modes], 0.3 * expected);
       EXPECT_LT(p.amplitude[j * s.modes + 2], 0.3 * expected);
     }
+}
+
+// The time correlation of the whole bed's modes: a steady roll keeps it at signal / (signal + noise)
+// from the first lag on (here N^2 a^2 / 4 = 3600 against N T = 400: 0.9), a roll that jumps sideways
+// every sample loses it at once (|C| within 4 / sqrt(S) of 0), and the noise alone has none; the
+// correlation time of the steady roll is beyond the lags, that of the jumping one below one sample.
+TEST(LateralModes, TimeCorrelationTellsSteadyRollsFromFluctuations)
+{
+  const int S = 800, N = 400;
+  const LateralModeSums steady = planted(S, N, 0.3, 2, 1.0, 5, true), jumping = planted(S, N, 0.3, 2, 1.0, 6);
+  const std::vector<double> cs = granscale::coupling::lateral_mode_correlation(steady, 50),
+                            cj = granscale::coupling::lateral_mode_correlation(jumping, 50);
+  ASSERT_EQ(cs.size(), std::size_t(51 * 4));
+  for (int l : {1, 10, 50})
+    {
+      std::printf("lag %d: steady roll %.3f, jumping roll %.3f, mode 1 (noise) %.3f\n", l, cs[l * 4 + 1], cj[l * 4 + 1],
+                  cs[l * 4]);
+      EXPECT_NEAR(cs[l * 4 + 1], 0.9, 0.05);
+      EXPECT_LT(std::abs(cj[l * 4 + 1]), 4.0 / std::sqrt(double(S)));
+      EXPECT_LT(std::abs(cs[l * 4]), 4.0 / std::sqrt(double(S)));
+    }
+  EXPECT_TRUE(std::isnan(granscale::coupling::correlation_time(cs, 4, 1)));
+  EXPECT_LT(granscale::coupling::correlation_time(cj, 4, 1), 1.0);
 }
