@@ -120,7 +120,7 @@ namespace granscale::continuum
     ///             q = -kappa grad T - mu grad n.
     /// The bath of the driven gas (NavierStokesSettings::bath): friction 1/tau_b towards T_b; and
     /// the body force g per mass: momentum source n g, energy source n u . g.
-    struct Bath
+    struct BodyForces
     {
       bool on = false;
       double temperature = 1, rate = 0; ///< T_b and 1/tau_b
@@ -128,7 +128,7 @@ namespace granscale::continuum
     };
 
     template <int dim, typename S>
-    PointTerms<dim, S> point_terms(const ClosureSettings &cs, const Bath &bath,
+    PointTerms<dim, S> point_terms(const ClosureSettings &cs, const BodyForces &bath,
                                    const std::array<S, (dim + 2) * (dim + 2)> &w)
     {
       using std::exp;
@@ -923,7 +923,7 @@ namespace granscale::continuum
       }
 
       const NavierStokesSettings &settings;
-      Bath bath;
+      BodyForces bath;
       MPI_Comm comm;
       dealii::parallel::distributed::Triangulation<dim> triangulation;
       dealii::FESystem<dim> fe;
@@ -1128,8 +1128,6 @@ namespace granscale::continuum
         const double t = out.records.empty() ? out.start_time : t_reported;
         if (out.records.empty())
           ida_loop::raise_step_limit<ida_loop::PetscVectorTag>(ida);
-        if (out.records.empty())
-          runaway_ln_T = std::log(s.runaway_factor) + std::log(problem.record(t, sol, sol_dot).max_T);
         // deal.II 9.4 calls this also after an IDASolve that failed short of its output time, and its
         // loop then goes on from the failed state: an output off the schedule is IDA's failure
         const std::size_t k = out.records.size();
@@ -1148,6 +1146,8 @@ namespace granscale::continuum
             return;
           }
         NavierStokesRecord r = problem.record(t, sol, sol_dot);
+        if (out.records.empty())
+          runaway_ln_T = std::log(s.runaway_factor) + std::log(r.max_T);
         if (!std::isfinite(r.mean_temperature) || !std::isfinite(r.energy) || !(r.min_T > 0) ||
             r.min_T < temperature_collapse * r.mean_temperature)
           {

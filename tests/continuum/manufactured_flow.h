@@ -12,6 +12,35 @@
 
 namespace granscale::continuum::test_flows
 {
+  /// The closure of disks of `kind` and restitution `restitution` (the other settings default).
+  inline ClosureSettings disks(ClosureKind kind, double restitution)
+  {
+    ClosureSettings c;
+    c.kind = kind;
+    c.dimension = 2;
+    c.restitution = restitution;
+    return c;
+  }
+
+  /// The settings every manufactured run shares: FE_Q(degree), t = 0 .. 0.5 at rtol 1e-9, the exact
+  /// state as initial state, exact solution and forcing of `m`.
+  template <typename M>
+  NavierStokesSettings manufactured_run(const M &m, int dim, unsigned int degree)
+  {
+    NavierStokesSettings s;
+    s.dimension = dim;
+    s.closure = m.closure;
+    s.degree = degree;
+    s.relative_tolerance = 1e-9;
+    s.absolute_tolerance = 1e-11;
+    s.end_time = 0.5;
+    s.output_interval = 0.5;
+    s.initial_state = [m](const std::array<double, 3> &x) { return m.exact(x, 0.0); };
+    s.exact = [m](const std::array<double, 3> &x, double t) { return m.exact(x, t); };
+    s.source = [m](const std::array<double, 3> &x, double t) { return m.source(x, t); };
+    return s;
+  }
+
   /// The strong form of the equations (docs/models.md) at (p, t) for the fields of `m` (a type with
   /// `closure`, `gravity` and a template `fields(x, n, u, T)` of (x, t)), written out with dual
   /// numbers: second derivatives of the fields, then the divergence of the fluxes with the closures.
@@ -143,19 +172,9 @@ namespace granscale::continuum::test_flows
   template <int dim>
   NavierStokesSettings manufactured_settings(const Manufactured<dim> &m, unsigned int cells, unsigned int degree)
   {
-    NavierStokesSettings s;
-    s.dimension = dim;
-    s.closure = m.closure;
+    NavierStokesSettings s = manufactured_run(m, dim, degree);
     s.box = {{m.L, m.L, m.L}};
     s.cells = {{cells, cells, cells}};
-    s.degree = degree;
-    s.relative_tolerance = 1e-9;
-    s.absolute_tolerance = 1e-11;
-    s.end_time = 0.5;
-    s.output_interval = 0.5;
-    s.initial_state = [m](const std::array<double, 3> &x) { return m.exact(x, 0.0); };
-    s.exact = [m](const std::array<double, 3> &x, double t) { return m.exact(x, t); };
-    s.source = [m](const std::array<double, 3> &x, double t) { return m.source(x, t); };
     return s;
   }
 } // namespace granscale::continuum::test_flows
@@ -228,23 +247,13 @@ namespace granscale::continuum::test_flows
   inline NavierStokesSettings walled_manufactured_settings(const WalledManufactured &m, unsigned int cells,
                                                            unsigned int degree)
   {
-    NavierStokesSettings s;
-    s.dimension = 2;
-    s.closure = m.closure;
+    NavierStokesSettings s = manufactured_run(m, 2, degree);
     s.box = {{m.L, m.H, 0.0}};
     s.cells = {{cells, cells, 1}};
-    s.degree = degree;
     s.walls = true;
     s.bottom = m.bottom;
     s.top = m.top;
     s.gravity = m.gravity;
-    s.relative_tolerance = 1e-9;
-    s.absolute_tolerance = 1e-11;
-    s.end_time = 0.5;
-    s.output_interval = 0.5;
-    s.initial_state = [m](const std::array<double, 3> &x) { return m.exact(x, 0.0); };
-    s.exact = [m](const std::array<double, 3> &x, double t) { return m.exact(x, t); };
-    s.source = [m](const std::array<double, 3> &x, double t) { return m.source(x, t); };
     s.boundary_source = [m](const std::array<double, 3> &x, double t) { return m.boundary_source(x, t); };
     return s;
   }

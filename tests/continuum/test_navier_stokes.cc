@@ -22,18 +22,10 @@
 #include <unistd.h>
 
 using namespace granscale::continuum;
+using granscale::continuum::test_flows::disks;
 
 namespace
 {
-  ClosureSettings disks(ClosureKind kind, double restitution)
-  {
-    ClosureSettings c;
-    c.kind = kind;
-    c.dimension = 2;
-    c.restitution = restitution;
-    return c;
-  }
-
   /// n at solid fraction nu for unit disks.
   double density(double nu) { return nu / (M_PI / 4.0); }
 

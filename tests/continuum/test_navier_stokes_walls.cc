@@ -16,18 +16,10 @@
 #include <cstdio>
 
 using namespace granscale::continuum;
+using granscale::continuum::test_flows::disks;
 
 namespace
 {
-  ClosureSettings disks(ClosureKind kind, double restitution)
-  {
-    ClosureSettings c;
-    c.kind = kind;
-    c.dimension = 2;
-    c.restitution = restitution;
-    return c;
-  }
-
   WallModel wall(WallModel::Kind kind, double restitution)
   {
     WallModel w;
