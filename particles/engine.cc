@@ -22,7 +22,7 @@ namespace granscale::particles
 
     constexpr int ipow3(int d) { return d == 0 ? 1 : 3 * ipow3(d - 1); }
 
-    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650005ULL; // "gscale" v5 (v3: cell records, no slot index, 8-ary heap; v4: rods in their order, one cell; v5: the calendar's two tiers)
+    constexpr std::uint64_t checkpoint_magic = 0x67736361'6c650006ULL; // "gscale" v6 (v3: cell records, no slot index, 8-ary heap; v4: rods in their order, one cell; v5: the calendar's two tiers; v6: the bath's kick wheel)
   } // namespace
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -677,7 +677,8 @@ namespace granscale::particles
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
     const int *coord = coords_of(i);
-    Candidates best{{infinity, -1, 0}, {infinity, -1, 0}};
+    const double h = horizon(i);
+    Candidates best{{h, -1, 0}, {h, -1, 0}};
     if constexpr (ordered)
       scan_neighbours(i, xi, vi, best);
     else
@@ -701,9 +702,13 @@ namespace granscale::particles
                                                         const Candidate &best)
   {
     const int *coord = coords_of(i);
+    // no candidate: best.time is the horizon, which the particle's own events below reach
     Event e{best.time, best.partner, best.partner_counter, EventKind::collision, 0};
     if (best.partner < 0)
-      e.kind = EventKind::none;
+      {
+        e.time = infinity;
+        e.kind = EventKind::none;
+      }
     auto consider = [&](double dt, EventKind kind, int code, int partner = -1) {
       const double t = now_ + std::max(dt, 0.0);
       if (t < e.time)
@@ -781,15 +786,7 @@ namespace granscale::particles
               }
           }
       }
-    if constexpr (Forcing::active)
-      {
-        const double t = forcing_.next_kick(i);
-        if (t < e.time)
-          {
-            e.time = t;
-            e.kind = EventKind::kick;
-          }
-      }
+    // (a forcing's kicks are not in the calendar: run() takes them from the forcing's wheel)
     records_[i].event = e;
   }
 
@@ -813,7 +810,7 @@ namespace granscale::particles
     if (second.partner >= 0 && particles_[second.partner].counter == second.partner_counter)
       {
         best.first = second;
-        best.second = {infinity, -1, 0};
+        best.second = {horizon(i), -1, 0};
         finish_prediction(i, position(i), velocity(i), best.first);
         queue_.update(i, records_[i].event.time);
         return;
@@ -833,7 +830,7 @@ namespace granscale::particles
         return;
       }
     if (best.second.partner >= 0 && particles_[best.second.partner].counter != best.second.partner_counter)
-      best.second = {infinity, -1, 0};
+      best.second = {horizon(i), -1, 0};
     const Vec<dim> xi = position(i);
     const Vec<dim> vi = velocity(i);
     if constexpr (ordered)
@@ -1118,6 +1115,25 @@ namespace granscale::particles
   {
     while (true)
       {
+        if constexpr (Forcing::active)
+          {
+            // the bath's next kick, if it comes before the calendar's next event
+            const double t = forcing_.next_kick_time();
+            if (t < queue_.top_time())
+              {
+                if (!(t < t_stop))
+                  {
+                    if (t_stop > now_)
+                      now_ = t_stop;
+                    return StopReason::time_reached;
+                  }
+                now_ = t;
+                const int i = forcing_.next_kicked();
+                kick(i);
+                predict(i);
+                continue;
+              }
+          }
         const int i = queue_.top();
         const double t = queue_.top_time();
         if (!(t < t_stop))
@@ -1161,10 +1177,6 @@ namespace granscale::particles
               prefetch_crossing(i, e.axis);
               cross_cell(i, e.axis);
               predict_after_crossing(i, e.axis);
-              break;
-            case EventKind::kick:
-              kick(i);
-              predict(i);
               break;
             case EventKind::wall:
               if constexpr (Geometry::has_walls)

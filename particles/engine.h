@@ -41,7 +41,6 @@ namespace granscale::particles
     none = 0,
     collision = 1,
     cell_crossing = 2,
-    kick = 3,
     wall = 4
   };
 
@@ -276,6 +275,15 @@ namespace granscale::particles
       return own_bytes_per_particle() + EventQueue::bytes_per_entry();
     }
     void compute_event(int i);
+    /// How far ahead a prediction of particle i must look: to its next kick under a forcing (it
+    /// is predicted afresh then, so no later collision can be its next event), else forever.
+    double horizon(int i) const
+    {
+      if constexpr (Forcing::active)
+        return forcing_.next_kick(i);
+      else
+        return std::numeric_limits<double>::infinity();
+    }
     void recompute_sums();
     std::string check_invariants_positions(double tolerance) const;
     void predict_after_crossing(int i, int axis_code);

@@ -2,7 +2,7 @@
 // unsorted time buckets, with one entry per particle.
 //
 // Each particle owns exactly one scheduled event, its earliest predicted one
-// (collision, cell crossing, bath kick, ...).  Whenever a particle's
+// (collision, cell crossing, wall hit; a bath's kicks come from the bath).  Whenever a particle's
 // trajectory changes, its entry is re-keyed (O(log N) in the heap); events of
 // other particles that pointed at it are not searched for but invalidated
 // lazily: an event records the partner's event counter at prediction time and
