@@ -140,9 +140,12 @@ namespace granscale::app
           prm.declare_entry("Temperature", "1", Patterns::Double(0), "Bath temperature T_b > 0.");
           prm.declare_entry("Damping time", "100", Patterns::Double(0),
                             "Damping (decorrelation) time tau_b > 0 of the Kramers bath.");
-          prm.declare_entry("Kick interval fraction", "0.05", Patterns::Double(0, 1),
-                            "The bath acts as exact Ornstein-Uhlenbeck kicks every dt_kick = fraction * "
-                            "min(tau_b, Enskog mean free time at T_b); fraction in (0, 1].");
+          prm.declare_entry("Kick interval", "0", Patterns::Double(0),
+                            "The bath acts as exact Ornstein-Uhlenbeck kicks every dt_kick, with free flights "
+                            "and exact collisions between them. 0: the measured rule dt_kick = 0.02 sqrt(tau_b "
+                            "t_mft), at most t_mft and tau_b / 4 (t_mft the Enskog mean free time at T_b), whose "
+                            "splitting error was at most 0.4 % in T_g and 0.004 in a2 from tau_b = 0.05 to 100 "
+                            "(docs/performance.md); > 0: this interval.");
           prm.leave_subsection();
         }
       prm.enter_subsection("Run");
@@ -646,7 +649,7 @@ namespace granscale::app
       };
       const bool driven = s.scene == scenes::HomogeneousScene::driven;
       const double hottest = driven ? std::max(s.initial_temperature, s.bath_temperature) : s.initial_temperature;
-      const double kick = driven ? scenes::kick_interval(s) : 0.0;
+      const double kick = driven ? scenes::bath_kick_interval(s) : 0.0;
       const double collisions = 0.5 * s.n * omega(hottest) * s.end_time;
       const double kicks = driven ? s.n * s.end_time / kick : 0.0;
       if (!(collisions + kicks <= budget))
@@ -684,11 +687,10 @@ namespace granscale::app
           prm.enter_subsection("Bath");
           s.bath_temperature = prm.get_double("Temperature");
           s.damping_time = prm.get_double("Damping time");
-          s.kick_fraction = prm.get_double("Kick interval fraction");
+          s.kick_interval = prm.get_double("Kick interval");
           prm.leave_subsection();
           check.positive("Bath/Temperature", s.bath_temperature);
           check.positive("Bath/Damping time", s.damping_time);
-          check.positive("Bath/Kick interval fraction", s.kick_fraction);
         }
       prm.enter_subsection("Run");
       RunSection::parse(prm, check, s);

@@ -79,16 +79,13 @@ namespace granscale::scenes
 
     std::uint64_t hash_settings(const HomogeneousSceneSettings &s)
     {
-      // identifies the physical set-up a checkpoint belongs to, and the checkpoint layout (v5: the
-      // Fourier modes; v4: slab
-      // blocks; v3: the
-      // seed statistics' rows with the power-law fit's columns; v2: with
-      // the local pressure-tensor probes), so that an older checkpoint is refused with a message
+      // identifies the physical set-up a checkpoint belongs to (the kick interval as run) and the
+      // checkpoint layout (its version), so that another one is refused with a message
       std::ostringstream o;
       o.precision(17);
-      o << "checkpoint v5 " << homogeneous_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
+      o << "checkpoint v6 " << homogeneous_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.packing_fraction << ' ' << s.diameter << ' '
         << s.restitution << ' ' << s.collapse_time << ' ' << s.bath_temperature << ' ' << s.damping_time << ' '
-        << s.kick_fraction << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
+        << bath_kick_interval(s) << ' ' << s.sample_interval << ' ' << s.seed << ' ' << s.cluster_cells << ' '
         << s.correlation.r_min << ' ' << s.correlation.r_max << ' ' << s.correlation.radii << ' ' << s.cg_cells << ' '
         << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_slabs << ' ' << s.cg_widths.size();
       for (double w : s.cg_widths)
@@ -958,7 +955,7 @@ namespace granscale::scenes
           {
             if (s.scene == HomogeneousScene::driven)
               return Runner<dim, KramersBath<dim>, true>(
-                       s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, kick_interval(s), s.seed))
+                       s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, bath_kick_interval(s), s.seed))
                 .run();
             return Runner<dim, NoForcing, true>(s, dir, NoForcing()).run();
           }
@@ -967,7 +964,7 @@ namespace granscale::scenes
       if (s.scene == HomogeneousScene::driven)
         {
           Runner<dim, KramersBath<dim>> runner(
-            s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, kick_interval(s), s.seed));
+            s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, bath_kick_interval(s), s.seed));
           return runner.run();
         }
       Runner<dim, NoForcing> runner(s, dir, NoForcing());
@@ -975,13 +972,16 @@ namespace granscale::scenes
     }
   } // namespace
 
-  double kick_interval(const HomogeneousSceneSettings &s)
+  double bath_kick_interval(const HomogeneousSceneSettings &s)
   {
+    if (s.kick_interval > 0.0)
+      return s.kick_interval;
     const double volume = s.n * particle_volume(s.dimension, s.diameter) / s.packing_fraction;
     const double omega =
       kinetic_theory::collision_frequency(s.dimension, s.n / volume, s.packing_fraction, s.bath_temperature, s.diameter);
     const double mean_free_time = 1.0 / omega;
-    return s.kick_fraction * std::min(s.damping_time, mean_free_time);
+    // the measured splitting error of T_g is about 0.1 dt / sqrt(tau_b t_mft) (docs/performance.md)
+    return std::min({0.02 * std::sqrt(s.damping_time * mean_free_time), mean_free_time, 0.25 * s.damping_time});
   }
 
   JsonObject run_homogeneous_scene(const HomogeneousSceneSettings &s, const std::string &output_dir)

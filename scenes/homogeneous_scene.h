@@ -51,7 +51,7 @@ namespace granscale::scenes
     // Kramers bath (homogeneous_driven only)
     double bath_temperature = 1.0;
     double damping_time = 100.0;
-    double kick_fraction = 0.05; ///< kick interval = fraction * min(tau_b, Enskog mean free time at T_b)
+    double kick_interval = 0.0;  ///< dt_kick; 0: the measured rule of bath_kick_interval
 
     // The seed's statistics of every sample (coupling/statistics.h); 0 cells / 0 radii: off.
     int cluster_cells = 0;            ///< cells per side for P(m) and T_g(m)
@@ -67,8 +67,10 @@ namespace granscale::scenes
     bool cg_slabs = false;              ///< slab profiles across the last axis (production, 10 blocks)
   };
 
-  /// Kick interval that `settings` implies (needs the geometry for the mean free time).
-  double kick_interval(const HomogeneousSceneSettings &settings);
+  /// The bath's kick interval that `settings` implies: the one set, or the measured rule
+  /// 0.02 sqrt(tau_b t_mft), at most t_mft and tau_b / 4, with t_mft the Enskog mean free time at
+  /// T_b (its splitting error: docs/performance.md, "The bath's kick interval").
+  double bath_kick_interval(const HomogeneousSceneSettings &settings);
 
   /// Run the scene and write into `output_dir`: summary.json, output.h5 (time
   /// series), checkpoint.bin and, on request, snapshot_NNNNNN.h5.  Throws

@@ -283,7 +283,7 @@ TEST_F(CliTest, ParamsListsEveryDeclaredEntry)
   const Result r = run("params homogeneous_driven");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   for (const char *entry : {"Number of particles", "Packing fraction", "Restitution", "Collapse time", "Damping time",
-                            "Kick interval fraction", "End time", "Checkpoint interval", "Seed"})
+                            "Kick interval", "End time", "Checkpoint interval", "Seed"})
     EXPECT_NE(r.stdout_text.find(entry), std::string::npos) << entry;
   EXPECT_NE(r.stdout_text.find("Particles/Restitution = 1\n      pattern: [Double 0...1 (inclusive)]"),
             std::string::npos)

@@ -485,12 +485,15 @@ TEST_F(Study, SweepDrivenElasticGasIsAtTheBathTemperature)
                      sweep_miniature("studies/homogeneous_driven.prm", "driven.prm",
                                      "Particles/Number of particles = 1000; Run/End time = 150; Run/Transient = 20; "
                                      "Coarse graining/Cells = 64",
-                                     "", 3) +
+                                     "", 8) +
                      " --output " + dir() + "driven");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("driven");
-  // elastic: T = T_b exactly in the continuum; the particles within their error (three replicas:
-  // the error is their scatter; a run of a few bath times underestimates its block error)
+  // elastic: T = T_b (1 - 1/N) in the particles, T_b in the continuum; the particles within their
+  // error. Eight replicas, so that their scatter sets the error: the block error of a run of 13 bath
+  // times is 20 % below the scatter of 40 seeds (0.0058-0.0087 against 0.0096), and the run means
+  // have a long low tail (6 of 40 runs of 28 bath times 1.6 standard deviations or more below;
+  // seeds 1-3 of this set-up are three of them).
   EXPECT_NEAR(quantity(s, 0, "granular_temperature").get<double>("reference"), 1.0, 1e-6);
   EXPECT_EQ(quantity(s, 0, "granular_temperature").get<std::string>("verdict"), "agrees");
   // the inelastic point is held against the elastic one
