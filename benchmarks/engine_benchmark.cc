@@ -19,7 +19,7 @@ namespace
 {
   template <int dim, class Forcing = NoForcing>
   void run_case(benchmark::State &state, int n, double packing, double restitution, Forcing forcing = Forcing(),
-                double collapse_time = 0.0)
+                double collapse_time = 0.0, double settle_time = 0.0)
   {
     const Vec<dim> box = periodic_cube<dim>(n, packing);
     EngineSettings settings;
@@ -31,6 +31,12 @@ namespace
     Engine<dim, Forcing> engine(settings, box, forcing);
     benchmarks::melted_start(engine, box);
     engine.set_restitution(restitution);
+    if (settle_time > 0.0)
+      {
+        // a driven gas is timed in its steady state, not on its way there
+        engine.run(settle_time);
+        engine.synchronize();
+      }
     const std::uint64_t chunk = std::max<std::uint64_t>(200000, n);
     std::uint64_t target = engine.counts().collisions;
     const EventCounts before = engine.counts();
@@ -76,19 +82,32 @@ static void BM_Rods(benchmark::State &state)
 }
 BENCHMARK(BM_Rods)->ArgNames({"N", "phi%"})->ArgsProduct({{10000, 1000000}, {20}})->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-// The seed's strongly inelastic driven 2D gas, as in the InelasticCollapse
-// test: N = 5000, r = 0.1, tau_b = 100, T_b = 1, packing fraction 0.3 (mean
-// free time about 0.5 in the steady state), TC model t_c = 1e-3, one kick
-// per particle every half Enskog mean free time at T_b.
-static void BM_SeedDrivenGas(benchmark::State &state)
+// The seed's strongly inelastic driven 2D gas, as in the InelasticCollapse test: N = 5000, r = 0.1,
+// tau_b = 100, T_b = 1, packing fraction 0.3, TC model t_c = 1e-3, timed in its steady state
+// (T_g = 0.080 T_b, reached within 100 time units) with the scene's kick interval
+// 0.02 sqrt(tau_b t_mft(T_b)) (Kick interval = 0) and with 0.05 t_mft(T_b), where the kicks
+// outnumber the collisions 39 to 1 (docs/performance.md, "The bath's kick interval").
+static void seed_driven_gas(benchmark::State &state, double kick_interval)
+{
+  const double packing = 0.3;
+  run_case<2, KramersBath<2>>(state, 5000, packing, 0.1, KramersBath<2>(1.0, 100.0, kick_interval, 3), 1e-3, 100.0);
+}
+static double seed_gas_mean_free_time()
 {
   const double packing = 0.3;
   const double n_density = packing / particle_volume(2, 1.0);
-  const double omega_bath = 2.0 * std::sqrt(M_PI) * n_density * (1 - 7 * packing / 16) /
-                            ((1 - packing) * (1 - packing)); // Enskog at T_b = 1
-  run_case<2, KramersBath<2>>(state, 5000, packing, 0.1, KramersBath<2>(1.0, 100.0, 0.5 / omega_bath, 3), 1e-3);
+  return ((1 - packing) * (1 - packing)) / (2.0 * std::sqrt(M_PI) * n_density * (1 - 7 * packing / 16)); // Enskog, T_b = 1
+}
+static void BM_SeedDrivenGas(benchmark::State &state)
+{
+  seed_driven_gas(state, 0.02 * std::sqrt(100.0 * seed_gas_mean_free_time()));
+}
+static void BM_SeedDrivenGas_KicksEveryTwentiethMeanFreeTime(benchmark::State &state)
+{
+  seed_driven_gas(state, 0.05 * seed_gas_mean_free_time());
 }
 BENCHMARK(BM_SeedDrivenGas)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_SeedDrivenGas_KicksEveryTwentiethMeanFreeTime)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 // The price of a compiled-in policy that does nothing: the same elastic gas
 // with no forcing and with a Kramers bath that never kicks (interval 1e30).
