@@ -16,7 +16,7 @@ namespace granscale::coupling
   struct SeedStatistics::Result
   {
     ClusterMasses clusters;
-    std::array<double, 2> power_law{{std::nan(""), std::nan("")}};
+    PowerLawFit power_law;
     TemperatureByMass temperature, relative;
     double beta = std::nan(""), beta_relative = std::nan(""), dropped = 0;
     CorrelationIntegral correlation;
@@ -160,8 +160,8 @@ namespace granscale::coupling
         d2_b.push_back(r.d2[0]);
         beta_b.push_back(r.beta);
         relative_b.push_back(r.beta_relative);
-        alpha_b.push_back(r.power_law[0]);
-        cutoff_b.push_back(r.power_law[1]);
+        alpha_b.push_back(r.power_law.alpha);
+        cutoff_b.push_back(r.power_law.cutoff);
       }
     auto spread = [](const std::vector<double> &x) {
       if (x.size() < 2)
@@ -183,10 +183,14 @@ namespace granscale::coupling
         j.set("cluster_mass_variance", all.clusters.variance);
         j.set("cluster_mass_chi2_poisson", all.clusters.chi2);
         j.set("cluster_mass_chi2_bins", all.clusters.chi2_bins);
-        j.set("cluster_mass_alpha", all.power_law[0]);
+        j.set("cluster_mass_alpha", all.power_law.alpha);
         j.set("cluster_mass_alpha_error", spread(alpha_b));
-        j.set("cluster_mass_cutoff", all.power_law[1]);
+        j.set("cluster_mass_alpha_fit_error", all.power_law.alpha_error);
+        j.set("cluster_mass_cutoff", all.power_law.cutoff);
         j.set("cluster_mass_cutoff_error", spread(cutoff_b));
+        j.set("cluster_mass_cutoff_fit_error", all.power_law.cutoff_error);
+        j.set("cluster_mass_fit_chi2", all.power_law.chi2);
+        j.set("cluster_mass_fit_dof", all.power_law.dof);
         double boxes = 0;
         for (double c : all.clusters.histogram)
           boxes += c;

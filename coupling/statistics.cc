@@ -3,6 +3,8 @@
 
 #include "common/statistics.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -130,7 +132,7 @@ namespace granscale::coupling
     chi2_against_reference(c);
   }
 
-  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, double min_count)
+  PowerLawFit fit_power_law_cutoff(const ClusterMasses &c, double min_count)
   {
     int last = 0;
     for (int m = 1; m < int(c.histogram.size()); ++m)
@@ -262,39 +264,40 @@ namespace granscale::coupling
       }
   }
 
-  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, int m_min, int m_max)
+  PowerLawFit fit_power_law_cutoff(const ClusterMasses &c, int m_min, int m_max)
   {
-    // log P = a - alpha log m - k m: linear least squares in (1, log m, m)
-    double s[3][3] = {}, r[3] = {};
+    std::vector<int> ms;
     for (int m = std::max(1, m_min); m <= m_max && m < int(c.histogram.size()); ++m)
       if (c.histogram[m] > 0)
-        {
-          const double f[3] = {1.0, -std::log(double(m)), -double(m)}, y = std::log(c.histogram[m]);
-          for (int a = 0; a < 3; ++a)
-            {
-              r[a] += f[a] * y;
-              for (int b = 0; b < 3; ++b)
-                s[a][b] += f[a] * f[b];
-            }
-        }
-    // solve 3x3 by Cramer's rule
-    auto det = [](double m[3][3]) {
-      return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-             m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    };
-    const double d = det(s);
-    std::array<double, 2> out{{std::nan(""), std::nan("")}};
-    if (!(std::abs(d) > 0))
-      return out;
-    for (int col = 1; col <= 2; ++col)
+        ms.push_back(m);
+    PowerLawFit fit;
+    const int n = int(ms.size());
+    if (n < 4)
+      return fit;
+    // rows scaled by sqrt(w), w = n_m: columns (1, -log m, -m)
+    Eigen::MatrixXd x(n, 3);
+    Eigen::VectorXd y(n);
+    for (int k = 0; k < n; ++k)
       {
-        double t[3][3];
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b)
-            t[a][b] = b == col ? r[a] : s[a][b];
-        out[col - 1] = det(t) / d;
+        const double m = ms[k], count = c.histogram[ms[k]], root = std::sqrt(count);
+        x(k, 0) = root;
+        x(k, 1) = -root * std::log(m);
+        x(k, 2) = -root * m;
+        y(k) = root * std::log(count);
       }
-    return out;
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x);
+    if (qr.rank() < 3)
+      return fit;
+    const Eigen::Vector3d b = qr.solve(y);
+    fit.alpha = b(1);
+    fit.cutoff = b(2);
+    fit.dof = n - 3;
+    fit.chi2 = (x * b - y).squaredNorm();
+    const Eigen::Matrix3d covariance = (x.transpose() * x).inverse();
+    const double scale = std::max(1.0, fit.chi2 / fit.dof);
+    fit.alpha_error = std::sqrt(covariance(1, 1) * scale);
+    fit.cutoff_error = std::sqrt(covariance(2, 2) * scale);
+    return fit;
   }
 
   CorrelationIntegral make_correlation_integral(double r_min, double r_max, int count)

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace granscale::coupling
@@ -46,11 +47,28 @@ namespace granscale::coupling
   /// chi2 and chi2_bins of the histogram against c.poisson (bins expecting >= 5 boxes).
   void chi2_against_poisson(ClusterMasses &c);
 
-  /// Least-squares fit of log P(m) = log A - alpha log m - c m over m in [m_min, m_max] with P > 0:
-  /// the seed's power law with exponential cut-off.  Returns {alpha, c}.
-  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, int m_min, int m_max);
+  /// The seed's power law with exponential cut-off, P(m) = A m^(-alpha) exp(-cutoff m), fitted to a
+  /// histogram of counts n_m.
+  struct PowerLawFit
+  {
+    double alpha = std::numeric_limits<double>::quiet_NaN();
+    double cutoff = std::numeric_limits<double>::quiet_NaN();
+    /// Standard errors from the fit's covariance, scaled by sqrt(chi2 / dof) where that exceeds 1
+    /// (counts of boxes in one sample and of successive samples are correlated, not Poisson).
+    double alpha_error = std::numeric_limits<double>::quiet_NaN();
+    double cutoff_error = std::numeric_limits<double>::quiet_NaN();
+    /// Goodness of fit: the weighted residual sum and its degrees of freedom (bins - 3);
+    /// chi2 / dof near 1 for a power law with cut-off under Poisson noise, far above it otherwise.
+    double chi2 = std::numeric_limits<double>::quiet_NaN();
+    int dof = 0;
+  };
+
+  /// Weighted least squares of log n_m = log A - alpha log m - cutoff m over m in [m_min, m_max]
+  /// with n_m > 0, weights n_m (the inverse Poisson variance of log n_m); solved by a QR
+  /// decomposition (Eigen). NaN with fewer than four bins.
+  PowerLawFit fit_power_law_cutoff(const ClusterMasses &c, int m_min, int m_max);
   /// The same fit over m = 1 .. the largest m with at least `min_count` boxes (noise-limited tail).
-  std::array<double, 2> fit_power_law_cutoff(const ClusterMasses &c, double min_count = 10.0);
+  PowerLawFit fit_power_law_cutoff(const ClusterMasses &c, double min_count = 10.0);
 
   /// Mean local temperature of cells with m particles (m >= 2), T_g(m), over cells_per_side^dim cells.
   struct TemperatureByMass

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <random>
 
 using namespace granscale;
 using namespace granscale::coupling;
@@ -63,8 +64,50 @@ TEST(Statistics, PowerLawWithCutoffFit)
   for (int m = 1; m <= 200; ++m)
     c.histogram[m] = 1e6 * std::pow(m, -1.7) * std::exp(-0.03 * m);
   const auto fit = fit_power_law_cutoff(c, 1, 200);
-  EXPECT_NEAR(fit[0], 1.7, 1e-9);
-  EXPECT_NEAR(fit[1], 0.03, 1e-9);
+  EXPECT_NEAR(fit.alpha, 1.7, 1e-9);
+  EXPECT_NEAR(fit.cutoff, 0.03, 1e-9);
+  EXPECT_EQ(fit.dof, 197);
+  EXPECT_LT(fit.chi2, 1e-12);
+}
+
+// Under Poisson noise the weighted fit's errors are its scatter and chi2 / dof is 1: forty
+// histograms of a power law with cut-off (1e5 m^-1.7 exp(-0.03 m), fitted where n_m >= 10); the
+// pulls (fit - truth) / error have an rms of 1 (within 2.5 standard errors of that rms), chi2 / dof
+// averages 1 within 4 standard errors. A Poisson occupation, which is no power law, is told apart.
+TEST(Statistics, PowerLawFitErrorsAndGoodnessUnderPoissonNoise)
+{
+  std::mt19937_64 engine(42);
+  const int histograms = 40;
+  double pull_alpha = 0, pull_cutoff = 0, chi2_per_dof = 0, dof = 0;
+  for (int h = 0; h < histograms; ++h)
+    {
+      ClusterMasses c;
+      c.histogram.assign(400, 0.0);
+      for (int m = 1; m < 400; ++m)
+        {
+          std::poisson_distribution<long> draw(1e5 * std::pow(m, -1.7) * std::exp(-0.03 * m));
+          c.histogram[m] = double(draw(engine));
+        }
+      const PowerLawFit fit = fit_power_law_cutoff(c);
+      ASSERT_GT(fit.dof, 50);
+      pull_alpha += std::pow((fit.alpha - 1.7) / fit.alpha_error, 2) / histograms;
+      pull_cutoff += std::pow((fit.cutoff - 0.03) / fit.cutoff_error, 2) / histograms;
+      chi2_per_dof += fit.chi2 / fit.dof / histograms;
+      dof += double(fit.dof) / histograms;
+    }
+  const double rms_tolerance = 2.5 / std::sqrt(2.0 * histograms);
+  std::printf("[ measured ] power-law fit: pull rms alpha %.3f, cutoff %.3f; chi2/dof %.3f at %.0f dof\n",
+              std::sqrt(pull_alpha), std::sqrt(pull_cutoff), chi2_per_dof, dof);
+  EXPECT_NEAR(std::sqrt(pull_alpha), 1.0, rms_tolerance);
+  EXPECT_NEAR(std::sqrt(pull_cutoff), 1.0, rms_tolerance);
+  EXPECT_NEAR(chi2_per_dof, 1.0, 4.0 * std::sqrt(2.0 / (dof * histograms)));
+
+  ClusterMasses poisson;
+  poisson.histogram.assign(60, 0.0);
+  for (int m = 0; m < 60; ++m)
+    poisson.histogram[m] = std::round(1e6 * std::exp(-12.0 + m * std::log(12.0) - std::lgamma(m + 1.0)));
+  const PowerLawFit wrong = fit_power_law_cutoff(poisson);
+  EXPECT_GT(wrong.chi2 / wrong.dof, 100.0) << "a Poisson occupation fitted as a power law";
 }
 
 // d2 = d within 0.05 for uniform random points in 2D and 3D, at N = 1e5 (2D), with the O(N) cell search.
