@@ -523,6 +523,11 @@ namespace granscale::app
           prm.enter_subsection("Thermal wall");
           prm.declare_entry("Temperature", "1", Patterns::Double(0),
                             "T_w of the thermal wall at x = 0 (> 0); the wall at x = L reflects elastically.");
+          prm.declare_entry("Rule", "flux_weighted", Patterns::Selection(particles::thermal_rule_names.pattern()),
+                            "How the wall draws a leaving rod's speed u. flux_weighted: P(u) = (u / T_w) exp(-u^2 / "
+                            "2 T_w), the flux of a Maxwellian at T_w (a thermostat at T_w). gaussian: |xi| "
+                            "sqrt(T_w), xi standard normal, the rule of the Du-Li-Kadanoff paper and the seed "
+                            "(docs/models.md: what each does to the energy concentration).");
           prm.leave_subsection();
         }
       declare_walled_run(prm, d);
@@ -815,9 +820,10 @@ namespace granscale::app
         {
           prm.enter_subsection("Thermal wall");
           const double t_w = prm.get_double("Temperature");
+          const auto rule = particles::thermal_rule_names.value(prm.get("Rule"));
           prm.leave_subsection();
           check.positive("Thermal wall/Temperature", t_w);
-          s.bottom = Wall::thermal(t_w);
+          s.bottom = Wall::thermal(t_w, rule);
           s.top = Wall::flat(1.0);
         }
       parse_walled_run(prm, check, s);

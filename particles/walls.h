@@ -9,6 +9,7 @@
 #pragma once
 
 #include "common/kinetic_theory.h"
+#include "common/name_table.h"
 #include "common/random.h"
 #include "common/vec.h"
 
@@ -26,7 +27,7 @@ namespace granscale::particles
     enum class Kind : std::uint8_t
     {
       flat,     ///< v_n' = -r_w v_n (r_w = 1: specular)
-      thermal,  ///< v_n' from the flux-weighted Maxwellian at T_w, tangential parts Gaussian of variance T_w
+      thermal,  ///< v_n' drawn at T_w by the wall's thermal_rule, tangential parts Gaussian of variance T_w
       vibrating, ///< the seed's zero-amplitude wall: v_n' = -r_w v_n + (1 + r_w) A w cos(w t)
       sinusoidal, ///< a floor that really moves, at height A (1 + sin(w t)); v_n' = -r_w v_n + (1 + r_w) V_wall
                   ///< at the true contact (lower walls only)
@@ -45,6 +46,18 @@ namespace granscale::particles
     /// Flat wall: tangential restitution r_t, v_t' = r_t v_t (1: smooth).  Below 1 the wall takes up
     /// along-flow momentum, as the seed's inelastic channel walls must for its flow to be steady.
     double tangential = 1.0;
+    /// How a thermal wall draws the outgoing normal speed u: `flux_weighted`, P(u) = (u / T_w)
+    /// exp(-u^2 / 2 T_w), the flux of a Maxwellian at T_w leaving the wall (the wall is then a
+    /// thermostat: a gas at T_w exchanges no energy with it); `gaussian`, |xi| sqrt(T_w) with xi
+    /// standard normal, the rule of the Du-Li-Kadanoff paper and the seed (it sends out a mean
+    /// u^2 of T_w instead of 2 T_w, and slow particles more often). Tangential parts: Gaussian of
+    /// variance T_w either way.
+    enum class ThermalRule : std::uint8_t
+    {
+      flux_weighted,
+      gaussian
+    };
+    ThermalRule thermal_rule = ThermalRule::flux_weighted;
 
     static Wall flat(double restitution, double tangential = 1.0)
     {
@@ -53,11 +66,12 @@ namespace granscale::particles
       w.tangential = tangential;
       return w;
     }
-    static Wall thermal(double temperature)
+    static Wall thermal(double temperature, ThermalRule rule = ThermalRule::flux_weighted)
     {
       Wall w;
       w.kind = Kind::thermal;
       w.temperature = temperature;
+      w.thermal_rule = rule;
       return w;
     }
     /// `kind` one of vibrating, sinusoidal, vibrating_limit.
@@ -80,6 +94,9 @@ namespace granscale::particles
       return w;
     }
   };
+
+  inline const NameTable<Wall::ThermalRule, 2> thermal_rule_names{
+    "thermal-wall rule", {{{Wall::ThermalRule::flux_weighted, "flux_weighted"}, {Wall::ThermalRule::gaussian, "gaussian"}}}};
 
   using kinetic_theory::stochastic_wall_temperature;
 
@@ -355,9 +372,11 @@ namespace granscale::particles
                vibrating_limit_bounce(-inward * v[k] / scale, wall.restitution, 2.0 * M_PI * rng.uniform(), bounces);
         return w;
       }
-    // flux-weighted Maxwellian: P(u) = (u/T) exp(-u^2 / 2T), u > 0
-    const double u = std::sqrt(-2.0 * wall.temperature * std::log(rng.uniform()));
+    // flux-weighted Maxwellian: P(u) = (u/T) exp(-u^2 / 2T), u > 0; or the half-Gaussian |xi| sqrt(T)
     const double s = std::sqrt(wall.temperature);
+    const double u = wall.thermal_rule == Wall::ThermalRule::gaussian
+                       ? s * std::abs(rng.normal())
+                       : std::sqrt(-2.0 * wall.temperature * std::log(rng.uniform()));
     for (int d = 0; d < dim; ++d)
       w[d] = d == k ? inward * u : s * rng.normal();
     return w;

@@ -241,6 +241,9 @@ namespace granscale::scenes
           o << " y" << y;
         if (s.lateral_modes > 0) // only then: checkpoints of runs without keep their hash
           o << " lateral " << s.lateral_modes << ' ' << s.lateral_slab;
+        for (const Wall &w : {s.bottom, s.top})
+          if (w.kind == Wall::Kind::thermal && w.thermal_rule != Wall::ThermalRule::flux_weighted)
+            o << " thermal rule " << thermal_rule_names.name(w.thermal_rule); // as above: only when set
         return text_hash(o.str());
       }
 

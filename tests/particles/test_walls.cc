@@ -167,8 +167,7 @@ TEST(Walls, FlatWallWithTangentialRestitution)
 {
   WalledBox<3> g;
   g.is_periodic[2] = false;
-  Wall wall{Wall::Kind::flat, 0.8, 1.0, 0.0, 0.0};
-  wall.tangential = 0.5;
+  Wall wall = Wall::flat(0.8, 0.5);
   const Vec<3> v{{1.0, -2.0, -3.0}};
   const Vec<3> w = g.bounce(wall, 2, +1, v, 0, 0, false, 0.0);
   EXPECT_DOUBLE_EQ(w[0], 0.5);
@@ -186,4 +185,36 @@ TEST(Walls, FlatWallWithTangentialRestitution)
   const Vec<3> ws = g.bounce(wall, 2, +1, v, 0, 0, false, 0.0);
   EXPECT_DOUBLE_EQ(ws[0], 1.0);
   EXPECT_DOUBLE_EQ(ws[2], 2.4);
+}
+
+// The thermal wall's two rules, drawn through the engine's own bounce: the flux-weighted one sends
+// out <u> = sqrt(pi T / 2), <u^2> = 2 T (the flux of a Maxwellian at T); the Gaussian one (the
+// Du-Li-Kadanoff paper's) <u> = sqrt(2 T / pi), <u^2> = T; tangential parts of variance T both.
+// 2e5 draws each: tolerances of 5 standard errors.
+TEST(Walls, ThermalWallRules)
+{
+  const double t = 2.0;
+  const int draws = 200000;
+  for (const auto rule : {Wall::ThermalRule::flux_weighted, Wall::ThermalRule::gaussian})
+    {
+      const Wall wall = Wall::thermal(t, rule);
+      double u1 = 0, u2 = 0, u4 = 0, tangential = 0;
+      for (int k = 0; k < draws; ++k)
+        {
+          const Vec<2> w = plane_bounce<2>(wall, 1, +1, Vec<2>{{0.3, -1.0}}, 7, 3, k, false, 0.0);
+          ASSERT_GT(w[1], 0.0);
+          u1 += w[1] / draws;
+          u2 += w[1] * w[1] / draws;
+          u4 += std::pow(w[1], 4) / draws;
+          tangential += w[0] * w[0] / draws;
+        }
+      const bool flux = rule == Wall::ThermalRule::flux_weighted;
+      const double mean = flux ? std::sqrt(M_PI * t / 2) : std::sqrt(2 * t / M_PI), square = flux ? 2 * t : t;
+      std::printf("[ measured ] %s wall at T = %g: <u> %.4f (%.4f), <u^2> %.4f (%.4f), <v_t^2> %.4f\n",
+                  thermal_rule_names.name(rule), t, u1, mean, u2, square, tangential);
+      EXPECT_NEAR(u1, mean, 5 * std::sqrt((u2 - u1 * u1) / draws));
+      EXPECT_NEAR(u2, square, 5 * std::sqrt((u4 - u2 * u2) / draws));
+      EXPECT_NEAR(tangential, t, 5 * t * std::sqrt(2.0 / draws));
+    }
+  EXPECT_EQ(thermal_rule_names.value("gaussian"), Wall::ThermalRule::gaussian);
 }

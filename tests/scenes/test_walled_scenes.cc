@@ -230,6 +230,47 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
     }
 }
 
+// The Du-Li-Kadanoff paper's thermal wall (a Gaussian of variance T_w for the leaving speed)
+// against the flux-weighted one, N = 20 rods on [0, 200]. Elastic rods only exchange velocities,
+// so the gas keeps the speeds the wall sends out, weighted by how seldom each returns: the density
+// P(u) / u. For the flux-weighted wall that is the Maxwellian at T_w; for the Gaussian one it is
+// exp(-u^2 / 2 T_w) / u, which cannot be normalised: slow rods pile up and the gas cools far below
+// T_w (0.17 T_w after 1e5 time units; the flux-weighted gas 1.01 T_w). With dissipation (N (1 - r)
+// = 2) the energy concentrates on the rod next to the wall under either rule (0.91 and 0.95).
+TEST(DuLiKadanoff, GaussianWallOfThePaperAgainstTheFluxWeightedOne)
+{
+  for (const auto rule : {Wall::ThermalRule::flux_weighted, Wall::ThermalRule::gaussian})
+    for (const double r : {1.0, 0.9})
+      {
+        WalledSceneSettings s;
+        s.scene = WalledScene::dlk_thermal_wall;
+        s.dimension = 1;
+        s.n = 20;
+        s.height = 200;
+        s.restitution = r;
+        s.collapse_time = 1e-6;
+        s.bottom = Wall::thermal(1.0, rule);
+        s.top = Wall::flat(1.0);
+        s.end_time = 100000;
+        s.transient = 5000;
+        s.sample_interval = 2;
+        s.profile_bin = 5;
+        s.quiet = true;
+        const JsonObject j = run_walled_scene(s, scratch("dlk_rule"));
+        const double t = j.number("granular_temperature"), dt = j.number("granular_temperature_error");
+        const double f = j.number("leftmost_energy_fraction"), df = j.number("leftmost_energy_fraction_error");
+        std::printf("[ measured ] DLK %s wall, r = %g: T %.4g +- %.2g, leftmost energy fraction %.4g +- %.2g\n",
+                    particles::thermal_rule_names.name(rule), r, t, dt, f, df);
+        const bool flux = rule == Wall::ThermalRule::flux_weighted;
+        if (r == 1.0 && flux)
+          EXPECT_LT(std::abs(t - 1.0), 3 * dt);
+        if (r == 1.0 && !flux)
+          EXPECT_LT(t + 3 * dt, 0.5) << "the Gaussian wall's elastic gas stays far below T_w";
+        if (r < 1.0)
+          EXPECT_GT(f - 1.0 / s.n, 10 * df) << "the energy concentrates next to the wall";
+      }
+}
+
 namespace
 {
   /// 200 disks (r = 0.9) in a channel 20 long with a flat lid (r_w = 0.9) 30 above the floor, tilted
