@@ -166,6 +166,29 @@ TEST(Walls, VibratingLimitBounceIsTheMovingFloorsLimit)
     }
 }
 
+namespace
+{
+  /// The DLK gas: n rods on [0, 200], a thermal wall at 0 and an elastic one at 200, 1e5 time units.
+  WalledSceneSettings dlk_settings(int n, double restitution, const Wall &thermal)
+  {
+    WalledSceneSettings s;
+    s.scene = WalledScene::dlk_thermal_wall;
+    s.dimension = 1;
+    s.n = n;
+    s.height = 200;
+    s.restitution = restitution;
+    s.collapse_time = 1e-6;
+    s.bottom = thermal;
+    s.top = Wall::flat(1.0);
+    s.end_time = 100000;
+    s.transient = 5000;
+    s.sample_interval = 2;
+    s.profile_bin = 5;
+    s.quiet = true;
+    return s;
+  }
+} // namespace
+
 // Du-Li-Kadanoff: N rods between a thermal wall and a reflecting wall.  In
 // the elastic gas the rod next to the thermal wall carries 1/N of the
 // kinetic energy (equipartition); with dissipation the energy concentrates
@@ -179,21 +202,7 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
   double previous = 0.0, previous_error = 0.0;
   for (const double q : {0.0, 0.5, 1.0, 2.0, 4.0, 8.0}) // N (1 - r)
     {
-      WalledSceneSettings s;
-      s.scene = WalledScene::dlk_thermal_wall;
-      s.dimension = 1;
-      s.n = n;
-      s.height = 200;
-      s.restitution = 1.0 - q / n;
-      s.collapse_time = 1e-6;
-      s.bottom = Wall::thermal(1.0);
-      s.top = Wall::flat(1.0);
-      s.end_time = 100000;
-      s.transient = 5000;
-      s.sample_interval = 2;
-      s.profile_bin = 5;
-      s.quiet = true;
-      const JsonObject j = run_walled_scene(s, scratch("dlk"));
+      const JsonObject j = run_walled_scene(dlk_settings(n, 1.0 - q / n, Wall::thermal(1.0)), scratch("dlk"));
       const double f = j.number("leftmost_energy_fraction"), df = j.number("leftmost_energy_fraction_error");
       std::printf("[ measured ] DLK N = %d, N(1-r) = %g: leftmost energy fraction %.4g +- %.2g (%g collisions)\n", n,
                   q, f, df, j.number("collisions"));
@@ -242,21 +251,8 @@ TEST(DuLiKadanoff, GaussianWallOfThePaperAgainstTheFluxWeightedOne)
   for (const auto rule : {Wall::ThermalRule::flux_weighted, Wall::ThermalRule::gaussian})
     for (const double r : {1.0, 0.9})
       {
-        WalledSceneSettings s;
-        s.scene = WalledScene::dlk_thermal_wall;
-        s.dimension = 1;
-        s.n = 20;
-        s.height = 200;
-        s.restitution = r;
-        s.collapse_time = 1e-6;
-        s.bottom = Wall::thermal(1.0, rule);
-        s.top = Wall::flat(1.0);
-        s.end_time = 100000;
-        s.transient = 5000;
-        s.sample_interval = 2;
-        s.profile_bin = 5;
-        s.quiet = true;
-        const JsonObject j = run_walled_scene(s, scratch("dlk_rule"));
+        const int n = 20;
+        const JsonObject j = run_walled_scene(dlk_settings(n, r, Wall::thermal(1.0, rule)), scratch("dlk_rule"));
         const double t = j.number("granular_temperature"), dt = j.number("granular_temperature_error");
         const double f = j.number("leftmost_energy_fraction"), df = j.number("leftmost_energy_fraction_error");
         std::printf("[ measured ] DLK %s wall, r = %g: T %.4g +- %.2g, leftmost energy fraction %.4g +- %.2g\n",
@@ -267,7 +263,7 @@ TEST(DuLiKadanoff, GaussianWallOfThePaperAgainstTheFluxWeightedOne)
         if (r == 1.0 && !flux)
           EXPECT_LT(t + 3 * dt, 0.5) << "the Gaussian wall's elastic gas stays far below T_w";
         if (r < 1.0)
-          EXPECT_GT(f - 1.0 / s.n, 10 * df) << "the energy concentrates next to the wall";
+          EXPECT_GT(f - 1.0 / n, 10 * df) << "the energy concentrates next to the wall";
       }
 }
 
