@@ -21,27 +21,86 @@
 
 namespace
 {
-  const char *usage = R"(usage: granscale COMMAND [ARGS]
+  /// One entry per command: its line in the overview and what `granscale COMMAND --help` adds.
+  struct CommandHelp
+  {
+    const char *name;
+    const char *synopsis; ///< the command with its arguments
+    const char *summary;  ///< the overview's description (lines after the first indented)
+    const char *details;  ///< the command's own help, after the synopsis and summary
+  };
 
-Commands:
-  run FILE.prm [--output DIR]   run the scene described by FILE.prm; results go to DIR
-                                (default: the file's 'Output directory' entry)
-  params SCENE                  print every parameter of SCENE with its default,
-                                pattern and description
-  study FILE.prm [--output DIR] [--no-report]
-                                a study (studies/*.prm): paired particle/continuum profiles
-                                (vibrated_bed, inclined_channel) or a sweep of a scene against
-                                theory; replicas, comparison, verdicts, report.html;
-                                mpirun -np K granscale study ... spreads replicas and points
-  study-params STUDY            every parameter of a study (vibrated_bed, inclined_channel, sweep)
-  report DIR                    (re)write DIR/report.html and the index of DIR's parent
-  cg FILE.prm [--output DIR]    coarse-grain a walled run afterwards from its event log
-                                (Run/Event log = true), any kernel and widths
-  cg-params                     every parameter of a 'granscale cg' file
-  scenes                        list the scenes
-  --help, -h                    this text
-  --version                     version, the git commit it was built from, build type
+  const char *output_option = "  --output DIR, -o DIR, --output=DIR\n"
+                              "        the directory for the results, made if missing (default: the file's\n"
+                              "        'Output directory' entry)\n";
 
+  const CommandHelp commands[] = {
+    {"run", "run FILE.prm [--output DIR]",
+     "run the scene described by FILE.prm; results go to DIR\n(default: the file's 'Output directory' entry)",
+     "The file's 'Scene' entry names the scene ('granscale scenes' lists them); 'granscale params\n"
+     "SCENE' prints every entry with its default, pattern and description. DIR receives summary.json,\n"
+     "output.h5, parameters.prm (the complete parameters as parsed: 'granscale run DIR/parameters.prm'\n"
+     "repeats the run) and the checkpoint. mpirun -np K granscale run FILE.prm runs one 2D or 3D\n"
+     "Navier-Stokes field on K ranks. A SIGTERM or SIGINT ends a particle run at the end of its\n"
+     "sampling window with its outputs written (exit 143 or 130); Run/Restart from continues it."},
+    {"params", "params SCENE", "print every parameter of SCENE with its default,\npattern and description",
+     "SCENE is one of 'granscale scenes'. The output lists each entry as 'Section/Name = default',\n"
+     "its pattern (the values it accepts) and its description."},
+    {"study", "study FILE.prm [--output DIR] [--no-report]",
+     "a study (studies/*.prm): paired particle/continuum profiles\n(vibrated_bed, inclined_channel) or a sweep of "
+     "a scene against\ntheory; replicas, comparison, verdicts, report.html;\nmpirun -np K granscale study ... spreads "
+     "replicas and points",
+     "  --no-report   write summary.json and study.h5, not report.html\n\n"
+     "The file's 'Study' entry names the kind; 'granscale study-params KIND' prints its entries. Each\n"
+     "point and replica runs in DIR/point_NNN/replica_NNN with its own parameters.prm."},
+    {"study-params", "study-params STUDY", "every parameter of a study (vibrated_bed, inclined_channel, sweep)",
+     "Prints each entry of the study kind STUDY with its default, pattern and description."},
+    {"report", "report DIR", "(re)write DIR/report.html and the index of DIR's parent",
+     "DIR is a study's output directory (its summary.json and study.h5 are read, nothing is run)."},
+    {"cg", "cg FILE.prm [--output DIR]",
+     "coarse-grain a walled run afterwards from its event log\n(Run/Event log = true), any kernel and widths",
+     "FILE.prm names the event log and the kernel and widths; 'granscale cg-params' prints its entries."},
+    {"cg-params", "cg-params", "every parameter of a 'granscale cg' file", ""},
+    {"scenes", "scenes", "list the scenes", ""},
+  };
+
+  const CommandHelp *find_command(const std::string &name)
+  {
+    for (const auto &c : commands)
+      if (name == c.name)
+        return &c;
+    return nullptr;
+  }
+
+  /// `text` with every line after the first indented by `indent` spaces.
+  std::string indent_following(const std::string &text, std::size_t indent)
+  {
+    std::string out;
+    for (char ch : text)
+      {
+        out += ch;
+        if (ch == '\n')
+          out += std::string(indent, ' ');
+      }
+    return out;
+  }
+
+  std::string usage()
+  {
+    constexpr std::size_t column = 32;
+    std::string text = "usage: granscale COMMAND [ARGS]\n\nCommands:\n";
+    for (const auto &c : commands)
+      {
+        std::string line = "  " + std::string(c.synopsis);
+        if (line.size() + 2 > column)
+          line += "\n" + std::string(column, ' ');
+        else
+          line += std::string(column - line.size(), ' ');
+        text += line + indent_following(c.summary, column) + "\n";
+      }
+    text += "  --help, -h                    this text (granscale COMMAND --help: that command's own)\n"
+            "  --version                     version, the git commit it was built from, build type\n";
+    text += R"(
 Exit codes: 0 success, 1 run-time failure, 2 bad input or usage or an output directory
 that cannot be written, 128 + N stopped by
 signal N (143: SIGTERM, 130: SIGINT): a particle run ends at the end of its sampling
@@ -49,6 +108,19 @@ window and writes its checkpoint, output.h5 and summary.json ("interrupted": tru
 restart it with Run/Restart from. A second signal kills at once.
 Outputs (summary.json, output.h5, parameters.prm) are described in docs/outputs.md.
 )";
+    return text;
+  }
+
+  std::string command_help(const CommandHelp &c)
+  {
+    std::string text = "usage: granscale " + std::string(c.synopsis) + "\n\n" + c.summary + "\n";
+    const std::string name = c.name;
+    if (name == "run" || name == "study" || name == "cg")
+      text += std::string("\nOptions:\n") + output_option;
+    if (*c.details)
+      text += (name == "study" ? "" : "\n") + std::string(c.details) + "\n";
+    return text;
+  }
 
   int fail_usage(const std::string &message)
   {
@@ -68,9 +140,24 @@ int main(int argc, char **argv)
     {
       if (command == "--help" || command == "-h" || command == "help")
         {
-          std::cout << usage;
+          if (argc >= 3)
+            {
+              const CommandHelp *c = find_command(argv[2]);
+              if (c == nullptr)
+                return fail_usage("unknown command '" + std::string(argv[2]) + "'");
+              std::cout << command_help(*c);
+              return 0;
+            }
+          std::cout << usage();
           return 0;
         }
+      if (const CommandHelp *c = find_command(command))
+        for (int a = 2; a < argc; ++a)
+          if (std::strcmp(argv[a], "--help") == 0 || std::strcmp(argv[a], "-h") == 0)
+            {
+              std::cout << command_help(*c);
+              return 0;
+            }
       if (command == "--version")
         {
           const granscale::BuildInfo &b = granscale::build_info();

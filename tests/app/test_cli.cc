@@ -278,6 +278,26 @@ TEST_F(CliTest, UsageErrorsExitWithTwo)
   EXPECT_NE(help.stdout_text.find("params SCENE"), std::string::npos);
 }
 
+// Every command explains itself: granscale COMMAND --help (or -h, or granscale help COMMAND) prints
+// its usage line, what it does and its options, exit 0, and runs nothing.
+TEST_F(CliTest, EveryCommandHasItsOwnHelp)
+{
+  for (const char *command : {"run", "params", "study", "study-params", "report", "cg", "cg-params", "scenes"})
+    {
+      const Result r = run(std::string(command) + " --help");
+      EXPECT_EQ(r.exit_code, 0) << command << ": " << r.stderr_text;
+      EXPECT_EQ(r.stdout_text.rfind("usage: granscale " + std::string(command), 0), 0u) << r.stdout_text;
+      EXPECT_EQ(run("help " + std::string(command)).stdout_text, r.stdout_text) << command;
+    }
+  const Result run_help = run("run some_file.prm -h");
+  EXPECT_EQ(run_help.exit_code, 0);
+  EXPECT_NE(run_help.stdout_text.find("--output DIR"), std::string::npos) << run_help.stdout_text;
+  EXPECT_NE(run("study --help").stdout_text.find("--no-report"), std::string::npos);
+  const Result unknown = run("help frobnicate");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.stderr_text.find("unknown command 'frobnicate'"), std::string::npos) << unknown.stderr_text;
+}
+
 TEST_F(CliTest, ParamsListsEveryDeclaredEntry)
 {
   const Result r = run("params homogeneous_driven");
