@@ -702,7 +702,8 @@ namespace granscale::particles
                                                         const Candidate &best)
   {
     const int *coord = coords_of(i);
-    // no candidate: best.time is the horizon, which the particle's own events below reach
+    // no candidate before the horizon (best.time is then the horizon itself): the event is the
+    // particle's own crossing or wall hit, or none; the kick at the horizon comes from the bath
     Event e{best.time, best.partner, best.partner_counter, EventKind::collision, 0};
     if (best.partner < 0)
       {
