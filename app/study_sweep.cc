@@ -78,7 +78,12 @@ namespace granscale::app
           const auto colon = q.find(':');
           if (colon == std::string::npos)
             fail("Comparison/Quantities", "has '" + q + "'; each item must read measured_key:reference");
-          sw.quantities.push_back({trim(q.substr(0, colon)), trim(q.substr(colon + 1))});
+          const std::string measured = trim(q.substr(0, colon));
+          // the summary keeps one comparison per measured key: a second would replace the first
+          for (const auto &earlier : sw.quantities)
+            if (earlier.measured == measured)
+              fail("Comparison/Quantities", "compares '" + measured + "' twice; each measured key takes one reference");
+          sw.quantities.push_back({measured, trim(q.substr(colon + 1))});
         }
       sw.threshold = prm.get_double("Threshold");
       prm.leave_subsection();

@@ -529,15 +529,18 @@ namespace granscale::coupling
     fit.residual_stretched = rms(1.5);
     fit.residual_exponential = rms(1.0);
     double best = 1e300;
-    for (double alpha = 0.5; alpha <= 3.0 + 1e-9; alpha += 0.01)
+    int best_step = 0;
+    constexpr int steps = 390; // alpha = 0.1 + 0.01 k, k = 0 .. steps
+    for (int k = 0; k <= steps; ++k)
       {
-        const double r = rms(alpha);
+        const double alpha = 0.1 + 0.01 * k, r = rms(alpha);
         if (r < best)
           {
             best = r;
-            fit.exponent = alpha;
+            best_step = k;
           }
       }
+    fit.exponent = best_step == 0 || best_step == steps ? std::nan("") : 0.1 + 0.01 * best_step;
     return fit;
   }
 

@@ -146,7 +146,9 @@ namespace granscale::coupling
 
   struct TailFit
   {
-    double exponent = 0;        ///< alpha of the best fit log P = a - b |c|^alpha, alpha in [0.5, 3]
+    /// alpha of the best fit log P = a - b |c|^alpha over alpha in [0.1, 4] (steps of 0.01); NaN where the
+    /// best lies at an end of that range (no exponent in it describes the tail: a flat or rising one)
+    double exponent = 0;
     double residual_gaussian = 0, residual_stretched = 0, residual_exponential = 0; ///< rms for alpha = 2, 3/2, 1
     int points = 0;
   };

@@ -1506,6 +1506,71 @@ namespace granscale::particles
       forcing_.load(r);
     if constexpr (Geometry::has_walls)
       r(wall_hits_);
+    validate_loaded_state();
+  }
+
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::validate_loaded_state() const
+  {
+    const auto bad = [](const std::string &what) {
+      throw std::runtime_error("checkpoint holds a state no run can reach: " + what);
+    };
+    const std::size_t n = static_cast<std::size_t>(settings_.n);
+    if (particles_.size() != n || records_.size() != n || ids_.size() != n ||
+        (!Particle<dim>::holds_cell && coords_.size() != n * dim))
+      bad("its particle arrays have the wrong sizes");
+    if (!std::isfinite(now_))
+      bad("its clock is not finite");
+    std::vector<bool> seen(n, false);
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ids_[i] >= n || seen[ids_[i]])
+          bad("its particle ids are not a permutation");
+        seen[ids_[i]] = true;
+      }
+    double side = 1.0;
+    for (int k = 0; k < dim; ++k)
+      side = std::max(side, box_[k]);
+    const double slack = 1e-9 * side + 1e-9 * std::abs(now_);
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        const Particle<dim> &p = particles_[i];
+        const std::string which = "particle " + std::to_string(i);
+        if (!std::isfinite(p.t) || p.t > now_ + slack)
+          bad(which + " has a time that is not finite or lies after the clock");
+        const std::int32_t *c = coords_of(static_cast<int>(i));
+        for (int k = 0; k < dim; ++k)
+          {
+            if (!std::isfinite(p.x[k]) || !std::isfinite(p.v[k]))
+              bad(which + " has a position or velocity that is not finite");
+            if (p.x[k] < -slack || p.x[k] > box_[k] + slack)
+              bad(which + " lies outside the box");
+            if (c[k] < 0 || c[k] >= n_cells_[k])
+              bad(which + " is in a cell outside the grid");
+          }
+      }
+    if constexpr (!ordered)
+      {
+        if (cell_stride_ < 2 || cells_.size() != std::size_t(n_cell_records_ + 1) * cell_stride_)
+          bad("its cell lists have the wrong size");
+        std::vector<int> listed(n, 0);
+        for (int cell = 0; cell < n_cell_records_; ++cell)
+          {
+            const std::int32_t *record = cell_record(cell);
+            if (record[0] < 0 || record[0] > cell_stride_ - 1 || (cell == dummy_cell_ && record[0] != 0))
+              bad("a cell list has an impossible count");
+            for (int j = 1; j <= record[0]; ++j)
+              {
+                const std::int32_t i = record[j];
+                if (i < 0 || std::size_t(i) >= n || cell_index(coords_of(i)) != cell)
+                  bad("a cell list holds a particle that is not in that cell");
+                ++listed[std::size_t(i)];
+              }
+          }
+        for (int count : listed)
+          if (count != 1)
+            bad("its cell lists do not hold every particle once");
+      }
   }
 
   template class Engine<1, NoForcing, WalledBox<1>>;

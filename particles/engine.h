@@ -325,6 +325,11 @@ namespace granscale::particles
     void remove_from_cell(int i, int cell);
     void build_cells();
     void predict_all();
+    /// After load: std::runtime_error naming what a checkpoint's state holds that no run can reach
+    /// (arrays of the wrong size, ids that are not a permutation, a position, velocity or time that
+    /// is not finite or lies outside the box or after the clock, cells out of range, cell lists
+    /// that do not hold every particle once in its own cell).  O(N); overlaps are not checked.
+    void validate_loaded_state() const;
 
     EngineSettings settings_;
     Vec<dim> box_;

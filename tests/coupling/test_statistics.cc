@@ -263,6 +263,20 @@ TEST(Statistics, VelocityTailExponents)
   EXPECT_NEAR(fl.exponent, 1.0, 0.15);
   EXPECT_LT(fg.residual_gaussian, fg.residual_exponential);
   EXPECT_LT(fl.residual_exponential, fl.residual_gaussian);
+  // tails fatter than the former search range's end at 0.5: |x| = G^3, G ~ Gamma(3), has
+  // P ~ exp(-|x|^(1/3)); and a flat tail, which no exponent describes
+  std::vector<double> fat;
+  for (int i = 0; i < 400000; ++i)
+    {
+      const double g = -std::log(rng.uniform()) - std::log(rng.uniform()) - std::log(rng.uniform());
+      fat.push_back((rng.uniform() < 0.5 ? -1 : 1) * g * g * g);
+    }
+  std::vector<double> hf, flat(component_histogram_bins, 100.0);
+  add_component_histogram(fat, 2, hf);
+  const TailFit ff = fit_tails(hf, 0.8, 3.0);
+  std::printf("[ measured ] tails: |x|^(1/3) alpha = %.2f\n", ff.exponent);
+  EXPECT_NEAR(ff.exponent, 1.0 / 3.0, 0.15);
+  EXPECT_TRUE(std::isnan(fit_tails(flat, 0.8, 3.0).exponent));
 }
 
 // A dilute elastic gas from the engine: cell occupations are Poisson within their statistical error

@@ -98,23 +98,36 @@ TEST(BathHorizon, DenseKickedDisksNeverOverlap)
 TEST(BathHorizon, DenseKickedSpheresNeverOverlap) { check_kicked_gas_never_overlaps<3>(1000, 0.35, 0.005); }
 TEST(BathHorizon, DenseKickedRodsNeverOverlap) { check_kicked_gas_never_overlaps<1>(300, 0.6, 0.005); }
 
+namespace
+{
+  /// The checkpoint bytes of the engine `make()` builds, with 50 disks at packing 0.2 run for a
+  /// time unit (and the engine's ids then, in `ids`).
+  template <class Make>
+  std::string saved_gas(const Make &make, int n, const Vec<2> &box, std::vector<std::uint64_t> *ids = nullptr)
+  {
+    RandomStream rng(5);
+    auto engine = make();
+    engine.set_state(random_positions<2>(n, box, 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
+    engine.run(1.0);
+    engine.synchronize();
+    std::stringstream out;
+    engine.save(out);
+    if (ids)
+      *ids = engine.ids();
+    return out.str();
+  }
+} // namespace
+
 // The bath's part of a checkpoint is its kick schedule: a checkpoint whose wheel is not a
 // permutation of the particles, or whose place on it is out of range, is refused, never run.
 TEST(BathCheckpoint, CorruptKickScheduleIsRefused)
 {
   const int n = 50;
   const Vec<2> box = periodic_cube<2>(n, 0.2);
-  RandomStream rng(5);
   EngineSettings settings;
   settings.n = n;
   auto make = [&]() { return Engine<2, KramersBath<2>>(settings, box, KramersBath<2>(1.0, 1.0, 0.05, 7)); };
-  auto engine = make();
-  engine.set_state(random_positions<2>(n, box, 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
-  engine.run(1.0);
-  engine.synchronize();
-  std::stringstream out;
-  engine.save(out);
-  const std::string good = out.str();
+  const std::string good = saved_gas(make, n, box);
   // the bath writes last: ..., wheel (n int32), position (uint64)
   const std::size_t position_at = good.size() - 8, wheel_at = position_at - 4 * n;
   auto load = [&](const std::string &bytes) {
@@ -134,6 +147,61 @@ TEST(BathCheckpoint, CorruptKickScheduleIsRefused)
   const std::int32_t outside = -3;
   std::memcpy(&bad[wheel_at + 8], &outside, 4);
   EXPECT_THROW(load(bad), std::runtime_error);
+}
+
+// A checkpoint whose bytes are intact but whose state no run can reach (written by a faulty
+// version, or edited) is refused on load with what is wrong: a position outside the box or not
+// finite, a velocity that is not finite, a duplicated id, a cell list that misses a particle.
+// Offsets: magic (8), dimension (4), settings, box, then the particles' array (its size, 8, then
+// 64-byte records: x, v, t, counter, cell), the cells' grid records in its own array after it.
+TEST(EngineCheckpoint, ImpossibleStatesAreRefused)
+{
+  const int n = 50;
+  const Vec<2> box = periodic_cube<2>(n, 0.2);
+  EngineSettings settings;
+  settings.n = n;
+  auto make = [&]() { return Engine<2, NoForcing>(settings, box); };
+  std::vector<std::uint64_t> ids;
+  const std::string good = saved_gas(make, n, box, &ids);
+  const std::size_t particles_at = 8 + 4 + sizeof(EngineSettings) + sizeof(Vec<2>) + 8;
+  const auto message = [&](const std::string &bytes) -> std::string {
+    std::stringstream in(bytes);
+    auto e = make();
+    try
+      {
+        e.load(in);
+      }
+    catch (const std::runtime_error &error)
+      {
+        return error.what();
+      }
+    return "";
+  };
+  ASSERT_EQ(message(good), "");
+  const auto with_double = [&](std::size_t at, double value) {
+    std::string bad = good;
+    std::memcpy(&bad[at], &value, sizeof value);
+    return bad;
+  };
+  const std::size_t third = particles_at + 3 * sizeof(Particle<2>);
+  EXPECT_NE(message(with_double(third, 3 * box[0])).find("particle 3 lies outside the box"), std::string::npos);
+  EXPECT_NE(message(with_double(third, std::nan(""))).find("particle 3 has a position or velocity that is not finite"),
+            std::string::npos);
+  EXPECT_NE(message(with_double(third + sizeof(Vec<2>), 1.0 / 0.0)).find("not finite"), std::string::npos);
+  // the ids: the last array before the calendar is ids_ (n uint64 after its size); find it by value
+  std::string twice = good;
+  const std::string ids_bytes(reinterpret_cast<const char *>(ids.data()), ids.size() * sizeof(ids[0]));
+  const auto ids_at = good.find(ids_bytes);
+  ASSERT_NE(ids_at, std::string::npos);
+  std::memcpy(&twice[ids_at], &twice[ids_at + 8], 8); // id of particle 1 given to particle 0 too
+  EXPECT_NE(message(twice).find("ids are not a permutation"), std::string::npos);
+  // a particle moved to another cell than the one whose list holds it
+  std::string moved = good;
+  std::int32_t cell[2];
+  std::memcpy(cell, &good[third + 2 * sizeof(Vec<2>) + 8 + 4], sizeof cell);
+  cell[0] = cell[0] == 0 ? 1 : 0; // a neighbouring cell of the grid (14 cells across)
+  std::memcpy(&moved[third + 2 * sizeof(Vec<2>) + 8 + 4], cell, sizeof cell);
+  EXPECT_NE(message(moved).find("cell list"), std::string::npos) << message(moved);
 }
 
 // The wheel hands out the kicks in the order of their times, through re-sorts of the storage and
