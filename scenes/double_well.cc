@@ -61,6 +61,9 @@ namespace granscale::scenes
       double dissipated = 0.0;
       Mean tau[2];         ///< [0]: separate wells (single occupation), [1]: same well
       Mean temperature[2]; ///< by the instantaneous state
+      /// the same-well state's kinetic temperature in its two modes: the centre of mass (v_1 + v_2)^2 / 2
+      /// and the relative motion (v_1 - v_2)^2 / 2, whose mean is the rods' T
+      Mean mode[2];
       double time = 0.0, state_since = 0.0;
       int current = 0;
       bool counting = false; ///< the sojourn in progress when the transient ends is not counted
@@ -74,12 +77,26 @@ namespace granscale::scenes
     {
       std::ostringstream o;
       o.precision(17);
-      o << "double well checkpoint v2 " << s.a << ' ' << s.b << ' ' << s.length << ' ' << s.restitution << ' '
+      o << "double well checkpoint v3 " << s.a << ' ' << s.b << ' ' << s.length << ' ' << s.restitution << ' '
         << s.friction << ' ' << s.bath_temperature << ' ' << s.time_step << ' ' << s.transient << ' ' << s.hysteresis
         << ' ' << s.seed;
+      if (s.start != DoubleWellSettings::Start::separate_wells)
+        o << " start " << double_well_start_names.name(s.start);
       return text_hash(o.str());
     }
   } // namespace
+
+  HarmonicPairEstimate harmonic_pair_estimate(double omega, double friction, double bath_temperature, double restitution)
+  {
+    // E just before a reflection, E_b = T_b + (r^2 E_b - T_b) e^{-x}, x = gamma pi / omega; the
+    // mean of E(t) = T_b + (E_a - T_b) e^{-gamma t} over the half period from E_a = r^2 E_b
+    const double x = friction * M_PI / omega, e = std::exp(-x), r2 = restitution * restitution;
+    const double before = bath_temperature * (1.0 - e) / (1.0 - r2 * e), after = r2 * before;
+    HarmonicPairEstimate h;
+    h.relative = bath_temperature + (after - bath_temperature) * (1.0 - e) / x;
+    h.rod = 0.5 * (bath_temperature + h.relative);
+    return h;
+  }
 
   JsonObject run_double_well(const DoubleWellSettings &s, const std::string &dir)
   {
@@ -93,11 +110,12 @@ namespace granscale::scenes
     auto force = [&](double x) { return s.a * x - s.b * x * x * x; };
 
     LoopState st;
-    // start in separate wells at rest
-    st.x[0] = -x_min;
+    // start at rest, in separate wells or in contact in the right well
+    const bool same = s.start == DoubleWellSettings::Start::same_well;
+    st.x[0] = same ? x_min - s.length : -x_min;
     st.x[1] = x_min;
     st.v[0] = st.v[1] = 0.0;
-    st.well[0] = -1;
+    st.well[0] = same ? 1 : -1;
     st.well[1] = 1;
     st.rng = RandomStream(s.seed, 0xd0ab1eULL);
     auto state = [&]() { return st.well[0] == st.well[1] ? 1 : 0; };
@@ -106,7 +124,7 @@ namespace granscale::scenes
     // blocks do not depend on the end time, so a restarted run with a later end time matches the
     // uninterrupted one.
     const double fine_block = std::max(10.0 / s.friction, 100.0 * h);
-    std::vector<Mean> fine[2];
+    std::vector<Mean> fine[2], fine_mode[2]; ///< by state; the same-well state's two modes
     std::vector<double> sojourns[2];
     // energy of the production per fine block: the bath's net work (its O steps) and the collisions' loss
     std::vector<double> fine_bath, fine_dissipated;
@@ -121,6 +139,7 @@ namespace granscale::scenes
           {
             get(fine[k]);
             get(sojourns[k]);
+            get(fine_mode[k]);
           }
         get(fine_bath);
         get(fine_dissipated);
@@ -133,6 +152,7 @@ namespace granscale::scenes
         {
           put(fine[k]);
           put(sojourns[k]);
+          put(fine_mode[k]);
         }
       put(fine_bath);
       put(fine_dissipated);
@@ -203,6 +223,17 @@ namespace granscale::scenes
               if (f.size() <= blk)
                 f.resize(blk + 1);
             fine[side_state][blk].add(kinetic);
+            if (side_state == 1)
+              {
+                const double modes[2] = {0.5 * (v[0] + v[1]) * (v[0] + v[1]), 0.5 * (v[0] - v[1]) * (v[0] - v[1])};
+                for (int m = 0; m < 2; ++m)
+                  {
+                    st.mode[m].add(modes[m]);
+                    if (fine_mode[m].size() <= blk)
+                      fine_mode[m].resize(blk + 1);
+                    fine_mode[m][blk].add(modes[m]);
+                  }
+              }
             if (fine_bath.size() <= blk)
               {
                 fine_bath.resize(blk + 1, 0.0);
@@ -250,21 +281,23 @@ namespace granscale::scenes
     const Mean *tau = st.tau, *temperature = st.temperature;
     const std::uint64_t collisions = st.collisions;
     const double dissipated = st.dissipated;
-    // 20 blocks of consecutive fine blocks
+    // 20 blocks of consecutive fine blocks; a quantity's error is the scatter of its block means
     constexpr int n_blocks = 20;
-    std::vector<Mean> block_temperature[2];
-    for (int k = 0; k < 2; ++k)
-      {
-        block_temperature[k].assign(n_blocks, Mean());
-        const std::size_t count = fine[k].size();
-        for (std::size_t b = 0; b < count; ++b)
-          {
-            Mean &target = block_temperature[k][std::min<std::size_t>(n_blocks - 1, b * n_blocks / count)];
-            target.sum += fine[k][b].sum;
-            target.sum2 += fine[k][b].sum2;
-            target.n += fine[k][b].n;
-          }
-      }
+    const auto block_error = [&](const std::vector<Mean> &f) {
+      std::vector<Mean> merged(n_blocks);
+      for (std::size_t b = 0; b < f.size(); ++b)
+        {
+          Mean &target = merged[std::min<std::size_t>(n_blocks - 1, b * n_blocks / f.size())];
+          target.sum += f[b].sum;
+          target.sum2 += f[b].sum2;
+          target.n += f[b].n;
+        }
+      Mean blocks;
+      for (const Mean &m : merged)
+        if (m.n > 0)
+          blocks.add(m.mean());
+      return blocks.error();
+    };
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
     const double barrier = s.a * s.a / (4.0 * s.b);
@@ -291,13 +324,15 @@ namespace granscale::scenes
     // kinetic temperatures: samples are correlated, so the error is from 20 time blocks of the run
     for (int k = 0; k < 2; ++k)
       {
-        Mean blocks;
-        for (const Mean &m : block_temperature[k])
-          if (m.n > 0)
-            blocks.add(m.mean());
         const char *name = k == 0 ? "T_single" : "T_double";
         j.set(name, temperature[k].mean());
-        j.set(std::string(name) + "_error", blocks.error());
+        j.set(std::string(name) + "_error", block_error(fine[k]));
+      }
+    for (int m = 0; m < 2; ++m)
+      {
+        const char *name = m == 0 ? "T_double_centre_of_mass" : "T_double_relative";
+        j.set(name, st.mode[m].mean());
+        j.set(std::string(name) + "_error", block_error(fine_mode[m]));
       }
     // energy balance: the bath's net power against the collisions' dissipation, block averages
     // (common/statistics.h, as the walled scenes' powers) of the whole fine blocks' rates
@@ -320,6 +355,10 @@ namespace granscale::scenes
     j.set("barrier_double", barrier - excluded);
     j.set("excluded_volume_correction", excluded);
     j.set("T_double_seed_estimate", s.bath_temperature / (1.0 + q * (1.0 - s.restitution * s.restitution)));
+    const HarmonicPairEstimate harmonic =
+      harmonic_pair_estimate(omega_min, s.friction, s.bath_temperature, s.restitution);
+    j.set("T_double_harmonic_estimate", harmonic.rod);
+    j.set("T_double_relative_harmonic_estimate", harmonic.relative);
     set_interrupted(j);
     if (!dir.empty())
       {

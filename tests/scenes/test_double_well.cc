@@ -81,6 +81,45 @@ TEST(DoubleWell, InelasticRodsAreColderInTheSameWell)
   EXPECT_GT(j.number("collisions"), 1000.0);
 }
 
+// Near the bottom of a well (T_b = 0.1 against the barrier 6.25, point-like rods d = 0.001, started
+// together: no escape) the pair is the harmonic pair of harmonic_pair_estimate: the centre of mass
+// keeps T_b, the relative mode has the estimate's temperature, and so has a rod; the seed's estimate
+// does not.  The estimate is first order in gamma / omega: a plain harmonic-well simulation gave
+// 0.5994 against its 0.6007 at r = 0.9 (0.2 %, held here below the runs' 0.8 % error), 0.323 against
+// 0.318 at r = 0.7 (1.4 %, 4.5 times the runs' error: at r = 0.7 the test allows that excess).
+TEST(DoubleWell, SameWellPairNearTheBottomIsTheHarmonicPair)
+{
+  for (const double r : {0.9, 0.7})
+    {
+      DoubleWellSettings s;
+      s.restitution = r;
+      s.bath_temperature = 0.1;
+      s.length = 0.001;
+      s.start = DoubleWellSettings::Start::same_well;
+      s.end_time = 1e5;
+      s.quiet = true;
+      const JsonObject j = run_double_well(s, "");
+      const double tb = s.bath_temperature;
+      std::printf("[ measured ] harmonic pair r = %g: T_2 / T_b %.4f +- %.4f (harmonic %.4f, seed %.4f), centre of "
+                  "mass %.4f +- %.4f, relative %.4f +- %.4f (harmonic %.4f)\n",
+                  r, j.number("T_double") / tb, j.number("T_double_error") / tb,
+                  j.number("T_double_harmonic_estimate") / tb, j.number("T_double_seed_estimate") / tb,
+                  j.number("T_double_centre_of_mass") / tb, j.number("T_double_centre_of_mass_error") / tb,
+                  j.number("T_double_relative") / tb, j.number("T_double_relative_error") / tb,
+                  j.number("T_double_relative_harmonic_estimate") / tb);
+      EXPECT_EQ(j.number("sojourns_double"), 0.0); // no escape: the same-well state lasts
+      const double first_order = r == 0.9 ? 0.0 : 0.014; // the estimate's own error, measured as above
+      const auto within = [&](const char *key, double reference) {
+        const double error = std::hypot(j.number(std::string(key) + "_error"), first_order * reference);
+        EXPECT_LT(std::abs(j.number(key) - reference), 3 * error) << key << " at r = " << r;
+      };
+      within("T_double_centre_of_mass", tb);
+      within("T_double_relative", j.number("T_double_relative_harmonic_estimate"));
+      within("T_double", j.number("T_double_harmonic_estimate"));
+      EXPECT_GT(std::abs(j.number("T_double") - j.number("T_double_seed_estimate")), 5 * j.number("T_double_error"));
+    }
+}
+
 // A run restarted from its checkpoint with a later end time ends exactly as the uninterrupted run
 // (every summary figure bit for bit, the sojourns too); another set-up is refused.
 TEST(DoubleWell, RestartMatchesTheUninterruptedRun)
