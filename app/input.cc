@@ -62,6 +62,14 @@ namespace granscale::app
       return one_line(info.str());
     }
 
+    /// Every declared subsection and entry of `prm`, as its Text output lists them.
+    std::string declared_text(const ParameterHandler &prm)
+    {
+      std::ostringstream out;
+      prm.print_parameters(out, ParameterHandler::Text);
+      return out.str();
+    }
+
     std::string selection(const std::vector<std::string> &names)
     {
       std::string s;
@@ -542,6 +550,10 @@ namespace granscale::app
       prm.enter_subsection("Rods");
       prm.declare_entry("Length", "0.1", Patterns::Double(0), "Rod length d > 0.");
       prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r in (0, 1].");
+      prm.declare_entry("Start", "separate_wells", Patterns::Selection(scenes::double_well_start_names.pattern()),
+                        "Where the rods start, at rest: separate_wells (one in each, the seed's set-up) or same_well "
+                        "(both in the right well, in contact: a same-well state that lasts where the barrier is "
+                        "high against T_b).");
       prm.leave_subsection();
       prm.enter_subsection("Bath");
       prm.declare_entry("Friction", "0.1", Patterns::Double(0), "gamma > 0.");
@@ -566,6 +578,7 @@ namespace granscale::app
       prm.enter_subsection("Rods");
       s.length = prm.get_double("Length");
       s.restitution = prm.get_double("Restitution");
+      s.start = scenes::double_well_start_names.value(prm.get("Start"));
       prm.leave_subsection();
       prm.enter_subsection("Bath");
       s.friction = prm.get_double("Friction");
@@ -837,9 +850,9 @@ namespace granscale::app
         throw InputError(file + ": cannot open the parameter file (no such file)");
       refuse_entries_set_twice(file);
       std::string scene;
+      ParameterHandler first;
       try
         {
-          ParameterHandler first;
           declare_common(first);
           first.parse_input(file, "", true);
           scene = first.get("Scene");
@@ -848,8 +861,10 @@ namespace granscale::app
         }
       catch (const dealii::ExceptionBase &e)
         {
-          throw InputError(deal_message(e) + " [allowed entries: granscale params " +
-                           (scene.empty() ? std::string("SCENE") : scene) + "]");
+          const std::string message = deal_message(e);
+          throw InputError(message + did_you_mean(message, declared_text(scene.empty() ? first : prm)) +
+                           " [allowed entries: granscale params " + (scene.empty() ? std::string("SCENE") : scene) +
+                           "]");
         }
       return scene;
     }
@@ -1099,7 +1114,8 @@ namespace granscale::app
       }
     catch (const dealii::ExceptionBase &e)
       {
-        throw InputError(deal_message(e) + " [allowed entries: " + what + "]");
+        const std::string message = deal_message(e);
+        throw InputError(message + did_you_mean(message, declared_text(prm)) + " [allowed entries: " + what + "]");
       }
     return file;
   }

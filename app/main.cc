@@ -28,6 +28,7 @@ namespace
     const char *synopsis; ///< the command with its arguments
     const char *summary;  ///< the overview's description (lines after the first indented)
     bool takes_output;    ///< FILE.prm and --output DIR: a command that writes results
+    bool writes_report;   ///< takes --no-report (a study: write summary.json and study.h5 only)
     const char *options;  ///< its options besides --output, one per line
     const char *details;  ///< the command's own help, after its options
   };
@@ -38,32 +39,32 @@ namespace
 
   const CommandHelp commands[] = {
     {"run", "run FILE.prm [--output DIR]",
-     "run the scene described by FILE.prm; results go to DIR\n(default: the file's 'Output directory' entry)", true, "",
+     "run the scene described by FILE.prm; results go to DIR\n(default: the file's 'Output directory' entry)", true, false, "",
      "The file's 'Scene' entry names the scene ('granscale scenes' lists them); 'granscale params\n"
      "SCENE' prints every entry with its default, pattern and description. DIR receives summary.json,\n"
      "output.h5, parameters.prm (the complete parameters as parsed: 'granscale run DIR/parameters.prm'\n"
      "repeats the run) and the checkpoint. mpirun -np K granscale run FILE.prm runs one 2D or 3D\n"
      "Navier-Stokes field on K ranks. A SIGTERM or SIGINT ends a particle run at the end of its\n"
      "sampling window with its outputs written (exit 143 or 130); Run/Restart from continues it."},
-    {"params", "params SCENE", "print every parameter of SCENE with its default,\npattern and description", false, "",
+    {"params", "params SCENE", "print every parameter of SCENE with its default,\npattern and description", false, false, "",
      "SCENE is one of 'granscale scenes'. The output lists each entry as 'Section/Name = default',\n"
      "its pattern (the values it accepts) and its description."},
     {"study", "study FILE.prm [--output DIR] [--no-report]",
      "a study (studies/*.prm): paired particle/continuum profiles\n(vibrated_bed, inclined_channel) or a sweep of "
      "a scene against\ntheory; replicas, comparison, verdicts, report.html;\nmpirun -np K granscale study ... spreads "
      "replicas and points",
-     true, "  --no-report   write summary.json and study.h5, not report.html\n",
+     true, true, "  --no-report   write summary.json and study.h5, not report.html\n",
      "The file's 'Study' entry names the kind; 'granscale study-params KIND' prints its entries. Each\n"
      "point and replica runs in DIR/point_NNN/replica_NNN with its own parameters.prm."},
     {"study-params", "study-params STUDY", "every parameter of a study (vibrated_bed, inclined_channel, sweep)", false,
-     "", "Prints each entry of the study kind STUDY with its default, pattern and description."},
-    {"report", "report DIR", "(re)write DIR/report.html and the index of DIR's parent", false, "",
+     false, "", "Prints each entry of the study kind STUDY with its default, pattern and description."},
+    {"report", "report DIR", "(re)write DIR/report.html and the index of DIR's parent", false, false, "",
      "DIR is a study's output directory (its summary.json and study.h5 are read, nothing is run)."},
     {"cg", "cg FILE.prm [--output DIR]",
      "coarse-grain a walled run afterwards from its event log\n(Run/Event log = true), any kernel and widths", true,
-     "", "FILE.prm names the event log and the kernel and widths; 'granscale cg-params' prints its entries."},
-    {"cg-params", "cg-params", "every parameter of a 'granscale cg' file", false, "", ""},
-    {"scenes", "scenes", "list the scenes", false, "", ""},
+     false, "", "FILE.prm names the event log and the kernel and widths; 'granscale cg-params' prints its entries."},
+    {"cg-params", "cg-params", "every parameter of a 'granscale cg' file", false, false, "", ""},
+    {"scenes", "scenes", "list the scenes", false, false, "", ""},
   };
 
   const CommandHelp *find_command(const std::string &name)
@@ -219,7 +220,7 @@ int main(int argc, char **argv)
                   if (output.empty())
                     return fail_usage("--output needs a directory (it is empty)");
                 }
-              else if (arg == "--no-report" && command == "study")
+              else if (arg == "--no-report" && c->writes_report)
                 report = false;
               else if (!arg.empty() && arg[0] == '-')
                 return fail_usage("unknown option '" + arg + "'");

@@ -22,4 +22,11 @@ namespace granscale::app
 
   /// InputError (one line, exit 2) naming `file` and the entry if the file sets an entry twice.
   void refuse_entries_set_twice(const std::string &file);
+
+  /// " (did you mean 'X'?)" for deal.II's message of a misspelt name, or empty: an entry or a
+  /// subsection that was not declared (X the closest of the names `declared` holds, the text of
+  /// ParameterHandler::print_parameters in its Text style, with its section where it has one), or a
+  /// value outside a Selection (X the closest of its options, taken from the message).  Closest: the
+  /// fewest single-character edits, ignoring case, at most a third of the name's length (at least 2).
+  std::string did_you_mean(const std::string &message, const std::string &declared);
 } // namespace granscale::app
