@@ -82,7 +82,9 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
     std::string must_name;  // text the message must contain (entry or reason)
   };
   const Case cases[] = {
-    {"unknown_entry", replace(good, "set Restitution = 0.9", "set Restitutoin = 0.9"), "Restitutoin"},
+    // a misspelt name: the message offers the declared one nearest to it
+    {"unknown_entry", replace(good, "set Restitution = 0.9", "set Restitutoin = 0.9"),
+     "<Restitutoin> was declared in the current subsection. (did you mean 'Particles/Restitution'?)"},
     {"out_of_range", replace(good, "set Restitution = 0.9", "set Restitution = 1.5"), "Restitution"},
     {"zero_restitution", replace(good, "set Restitution = 0.9", "set Restitution = 0"), "Particles/Restitution"},
     {"wrong_type", replace(good, "set Number of particles = 200", "set Number of particles = many"),
@@ -93,8 +95,8 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
      "Particles/Packing fraction"},
     {"negative_time", replace(good, "set End time = 20", "set End time = -3"), "End time"},
     {"transient_too_long", replace(good, "set Transient = 5", "set Transient = 30"), "Run/Transient"},
-    {"unknown_scene", replace(good, "homogeneous_driven", "homogenous_driven"), "Scene"},
-    {"unknown_subsection", replace(good, "subsection Bath", "subsection Bth"), "Bth"},
+    {"unknown_scene", replace(good, "homogeneous_driven", "homogenous_driven"), "(did you mean 'homogeneous_driven'?)"},
+    {"unknown_subsection", replace(good, "subsection Bath", "subsection Bth"), "Bth (did you mean 'Bath'?)"},
     {"bath_in_cooling", replace(good, "homogeneous_driven", "homogeneous_cooling"), "Bath"},
     {"dimension_four", replace(good, "set Dimension = 2", "set Dimension = 4"), "Dimension"},
     {"box_too_small", replace(good, "set Number of particles = 200", "set Number of particles = 1"),
@@ -138,6 +140,17 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
       EXPECT_NE(r.stderr_text.find(c.must_name), std::string::npos) << c.name << ": " << r.stderr_text;
       std::printf("[ message  ] %s", r.stderr_text.c_str());
     }
+  // a name near none of the declared ones gets no suggestion; a list's unknown item gets one
+  const Result far = run("run " + write_prm("far.prm", replace(good, "set Restitution = 0.9",
+                                                              "set Restitution = 0.9\n  set Colour = red")) +
+                         " --output " + dir() + "out_far");
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_EQ(far.stderr_text.find("did you mean"), std::string::npos) << far.stderr_text;
+  const Result list = run("study " + write_prm("list.prm", "set Study = vibrated_bed\nsubsection Continuum\n  set "
+                                                           "Closures = jenkins_richman, sonin\nend\n") +
+                          " --output " + dir() + "out_list");
+  EXPECT_EQ(list.exit_code, 2);
+  EXPECT_NE(list.stderr_text.find("(did you mean 'sonine'?)"), std::string::npos) << list.stderr_text;
 }
 
 TEST_F(CliTest, WalledScenesRunAndCheckTheirInput)
@@ -267,6 +280,10 @@ TEST_F(CliTest, UsageErrorsExitWithTwo)
   EXPECT_EQ(empty.exit_code, 2);
   EXPECT_NE(empty.stderr_text.find("--output needs a directory"), std::string::npos) << empty.stderr_text;
   EXPECT_EQ(run("run " + prm + " --output=").exit_code, 2);
+  // --no-report is a study's option: a run has no report to leave out
+  const Result no_report = run("run " + prm + " --no-report");
+  EXPECT_EQ(no_report.exit_code, 2);
+  EXPECT_NE(no_report.stderr_text.find("unknown option '--no-report'"), std::string::npos) << no_report.stderr_text;
   // an output directory that cannot be made (a path through a file): one line, exit 2
   write_prm("a_file", "not a directory\n");
   const Result blocked = run("run " + prm + " --output " + dir() + "a_file/out");
@@ -362,6 +379,40 @@ TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
   std::stringstream text;
   text << parameters.rdbuf();
   EXPECT_NE(text.str().find("set Output directory = " + dir() + "rest"), std::string::npos);
+  // a checkpoint whose bytes are not the ones written (one byte altered, the end cut off) is refused
+  // with one line before any of it is read
+  {
+    std::ifstream in(dir() + "half/checkpoint.bin", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 1000u);
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 0x10;
+    const std::pair<const char *, std::string> corrupt[] = {{"flipped", flipped},
+                                                            {"truncated", bytes.substr(0, bytes.size() - 100)},
+                                                            {"appended", bytes + std::string(700, 'x')},
+                                                            {"empty", ""}};
+    for (const auto &[name, content] : corrupt)
+      {
+        const std::string path = dir() + name + "_checkpoint.bin";
+        std::ofstream(path, std::ios::binary) << content;
+        const Result c = run("run " +
+                             write_prm(std::string(name) + ".prm",
+                                       replace(replace(good, "set End time = 20", "set End time = 40"),
+                                               "set Quiet = true", "set Quiet = true\n  set Restart from = " + path)) +
+                             " --output " + dir() + name);
+        EXPECT_EQ(c.exit_code, 1) << name << ": " << c.stderr_text;
+        EXPECT_NE(c.stderr_text.find("is corrupt"), std::string::npos) << name << ": " << c.stderr_text;
+        EXPECT_EQ(std::count(c.stderr_text.begin(), c.stderr_text.end(), '\n'), 1) << name << ": " << c.stderr_text;
+      }
+    // a directory given as the checkpoint is named as such
+    const Result d = run("run " +
+                         write_prm("dir_restart.prm", replace(replace(good, "set End time = 20", "set End time = 40"),
+                                                              "set Quiet = true",
+                                                              "set Quiet = true\n  set Restart from = " + dir() + "half")) +
+                         " --output " + dir() + "dir_restart");
+    EXPECT_NE(d.exit_code, 0);
+    EXPECT_NE(d.stderr_text.find("is a directory"), std::string::npos) << d.stderr_text;
+  }
   // a continued run must end later than its checkpoint (t = 20 here): an earlier end is bad input
   expect_refused("rest_too_short.prm",
                  replace(replace(good, "set End time = 20", "set End time = 10"), "set Quiet = true",
