@@ -116,9 +116,19 @@ namespace granscale::app
                         "The a2 of the sonine closures: van Noije-Ernst of the cooling state, under white noise "
                         "(a driven gas), zero, or measured: the particles' pooled a2 of this study's runs (a "
                         "diagnostic, not a prediction: the closure is then fed what it should predict).");
-      prm.declare_entry("Boundary data", "model", Patterns::Selection("model|measured|both"),
-                        "model: the wall laws of docs/models.md; measured: the floor's energy flux into the gas is "
-                        "the one measured in the particle run; both: one solve of each per closure.");
+      prm.declare_entry("Boundary data", "model",
+                        Patterns::List(Patterns::Selection(boundary_data_names.pattern() + "|both"), 1),
+                        "What each closure's continuum run takes at its ends, comma separated, one solve of each "
+                        "per closure. model: the wall laws of docs/models.md; measured: the floor's energy flux "
+                        "into the gas is the one measured in the particle run (run NAME_measured); both: model "
+                        "and measured; layer_edges (beds only): the bulk alone, posed between heights Layer edge "
+                        "distance inside the walls with the particles' temperatures held there and their mass "
+                        "between, a test of the bulk closure free of every wall law (run NAME_layer_edges; its "
+                        "profiles are compared a kernel support inside the edges).");
+      prm.declare_entry("Layer edge distance", "6", Patterns::Double(0),
+                        "Boundary data = layer_edges: distance in diameters from each end of the continuum's "
+                        "domain (the centres' contact planes) to the edge where the bulk problem is posed; beyond "
+                        "the walls' Knudsen layers (docs/validation.md measures them).");
       prm.declare_entry("Refinement levels", "3", Patterns::Integer(0, 10),
                         "Run time against error: the first closure is also solved on Cells / 2^k cells, k = 1 .. "
                         "this, and on 4 Cells (the reference for the discretisation error).");
@@ -246,7 +256,13 @@ namespace granscale::app
           closures.push_back(name);
       c.closure.radial_distribution = continuum::radial_distribution_names.value(prm.get("Radial distribution"));
       c.closure.a2 = continuum::sonine_a2_names.value(prm.get("Sonine a2"));
-      const std::string boundary = prm.get("Boundary data");
+      std::vector<BoundaryData> data;
+      for (const std::string &d : dealii::Utilities::split_string_list(prm.get("Boundary data")))
+        for (const std::string &one : d == "both" ? std::vector<std::string>{"model", "measured"}
+                                                  : std::vector<std::string>{d})
+          if (std::find(data.begin(), data.end(), boundary_data_names.value(one)) == data.end())
+            data.push_back(boundary_data_names.value(one));
+      st.layer_edge_distance = prm.get_double("Layer edge distance") * sigma;
       st.refinement_levels = prm.get_integer("Refinement levels");
       parse_steady_numerics(prm, file, "Continuum/", c);
       prm.leave_subsection();
@@ -259,15 +275,24 @@ namespace granscale::app
       if (!(nu_mean < continuum::maximum_solid_fraction(c.closure)))
         check.fail("Physics/Mass per width", "gives a mean solid fraction " + format(nu_mean) +
                                                " at or above the closure's maximum");
+      if (std::find(data.begin(), data.end(), BoundaryData::layer_edges) != data.end())
+        {
+          if (st.channel)
+            check.fail("Continuum/Boundary data", "= layer_edges is posed for beds only (the channel's bulk needs "
+                                                  "its slip too)");
+          if (!(2 * st.layer_edge_distance < st.pairing.height()))
+            check.fail("Continuum/Layer edge distance", "= " + format(st.layer_edge_distance / sigma) +
+                                                          " leaves no bulk between the edges (the continuum's "
+                                                          "domain is " + format(st.pairing.height() / sigma) +
+                                                          " diameters high)");
+        }
       for (const auto &name : closures)
-        for (int m = 0; m < 2; ++m)
+        for (const BoundaryData d : data)
           {
-            const bool measured = m == 1;
-            if ((measured && boundary == "model") || (!measured && boundary == "measured"))
-              continue;
             ClosureRun run;
-            run.name = name + (measured ? "_measured" : "");
-            run.measured = measured;
+            run.closure = name;
+            run.name = name + (d == BoundaryData::model ? "" : "_" + std::string(boundary_data_names.name(d)));
+            run.data = d;
             run.settings = c;
             run.settings.closure.kind = continuum::closure_names.value(name == "sonine_no_mu" ? "sonine" : name);
             run.settings.closure.heat_flux_mu = name != "sonine_no_mu";
@@ -748,10 +773,10 @@ namespace granscale::app
       };
       JsonObject out;
       bool particles_written = false;
-      std::vector<std::string> done; // each closure family once (a _measured run shares its closure)
+      std::vector<std::string> done; // each closure family once (its _measured and _layer_edges runs share it)
       for (const auto &run : st.closures)
         {
-          const std::string family = run.measured ? run.name.substr(0, run.name.size() - 9) : run.name;
+          const std::string &family = run.closure;
           if (std::find(done.begin(), done.end(), family) != done.end())
             continue;
           done.push_back(family);
@@ -834,27 +859,76 @@ namespace granscale::app
       summary.set("local_tests", local_tests(st, c, cmp, h5));
     }
 
-    /// One closure run: solve (with the measured floor data, or the bulk mass, if asked), write its
-    /// profiles to continuum/NAME/ and /continuum/NAME of study.h5, compare with the particles;
-    /// returns its summary.json entry.
+    /// summary.json's `layer_edges` of a bulk run (docs/outputs.md).
+    JsonObject layer_edges_json(const coupling::LayerEdgeProblem &b, double distance,
+                                const continuum::Steady1dSolution &sol)
+    {
+      JsonObject e;
+      e.set("bottom", b.pairing.y_floor);
+      e.set("top", b.pairing.y_top);
+      e.set("distance", distance);
+      e.set("bottom_by_knudsen", b.bottom_by_knudsen);
+      e.set("top_by_knudsen", b.top_by_knudsen);
+      e.set("bottom_temperature", b.settings.bottom.prescribed_temperature);
+      e.set("top_temperature", b.settings.top.prescribed_temperature);
+      if (sol.converged)
+        {
+          // the heat flux the bulk carries at each edge (into it at the bottom, out at the top)
+          e.set("bottom_heat_flux", sol.energy_in_bottom);
+          e.set("top_heat_flux", sol.energy_out_top);
+        }
+      return e;
+    }
+
+    /// One closure run: solve (with the measured floor data, the bulk mass, or as the bulk between the
+    /// layer edges, if asked), write its profiles to continuum/NAME/ and /continuum/NAME of study.h5,
+    /// compare with the particles; returns its summary.json entry.
     JsonObject solve_and_compare(const Study &st, const ClosureRun &run, const Compared &cmp, Hdf5File &h5)
     {
       const Fields &f = cmp.f();
       continuum::Steady1dSettings s = run.settings;
-      if (run.measured)
+      if (run.data == BoundaryData::measured)
         {
           s.bottom.prescribed_energy_flux = cmp.measured.fluctuation_energy_flux;
           s.bottom.prescribed_friction = cmp.measured.friction;
         }
-      const continuum::Steady1dSolution sol =
-        st.bulk_mass ? coupling::solve_with_bulk_mass(s, continuum::solve_steady_1d, st.pairing, f.y, f.density.mean,
-                                                      cmp.layers.inside, st.comparison_width)
-                     : continuum::solve_steady_1d(s);
+      // the pairing and the compared points of this run: the whole domain, or the bulk between the layer edges
+      coupling::ProfilePairing pairing = st.pairing;
+      std::vector<bool> use = cmp.use;
+      continuum::Steady1dSolution sol;
+      JsonObject m;
+      m.set("closure", run.name);
+      m.set("boundary_data", boundary_data_names.name(run.data));
+      if (run.data == BoundaryData::layer_edges)
+        {
+          coupling::LayerEdgeProblem b;
+          try
+            {
+              b = coupling::layer_edge_problem(st.pairing, s, st.layer_edge_distance, f.y, f.density.mean,
+                                               f.temperature.mean, cmp.knudsen, cmp.use, st.comparison_width);
+            }
+          catch (const std::invalid_argument &e)
+            {
+              // the particles leave no bulk to pose (a thin hydrodynamic band): said, not fatal
+              m.set("converged", false);
+              m.set("message", std::string("not posed: ") + e.what());
+              std::cout << "study: continuum " << run.name << " not posed: " << e.what() << "\n";
+              return m;
+            }
+          pairing = b.pairing;
+          use = b.inside;
+          s = b.settings;
+          sol = coupling::solve_with_bulk_mass(s, continuum::solve_steady_1d, pairing, f.y, f.density.mean, use,
+                                               st.comparison_width);
+          m.set("layer_edges", layer_edges_json(b, st.layer_edge_distance, sol));
+        }
+      else
+        sol = st.bulk_mass ? coupling::solve_with_bulk_mass(s, continuum::solve_steady_1d, pairing, f.y,
+                                                            f.density.mean, cmp.layers.inside, st.comparison_width)
+                           : continuum::solve_steady_1d(s);
       const std::string out = st.dir + "/continuum/" + run.name;
       make_directories(out);
       continuum::write_steady_1d(s, sol, out);
-      JsonObject m;
-      m.set("closure", run.name);
       m.set("converged", sol.converged);
       m.set("message", sol.message);
       m.set("wall_seconds", sol.wall_seconds);
@@ -869,7 +943,7 @@ namespace granscale::app
           return m;
         }
       const std::string g = "/continuum/" + run.name + "/";
-      const std::vector<double> y = coupling::particle_coordinates(st.pairing, sol);
+      const std::vector<double> y = coupling::particle_coordinates(pairing, sol);
       h5.write(g + "y", y);
       h5.write(g + "density", sol.n);
       h5.write(g + "temperature", sol.T);
@@ -886,13 +960,13 @@ namespace granscale::app
         h5.write(g + "collisional_share", share);
         m.set("collisional_share_crossings", coupling::crossings(y, share, 0.5));
       }
-      const coupling::ModelOnParticles mp = coupling::smooth_model(st.pairing, sol, f.y, st.comparison_width);
+      const coupling::ModelOnParticles mp = coupling::smooth_model(pairing, sol, f.y, st.comparison_width);
       h5.write(g + "smoothed/density", mp.density);
       h5.write(g + "smoothed/temperature", mp.temperature);
       h5.write(g + "smoothed/pressure", mp.pressure);
       h5.write(g + "smoothed/pressure_yy", mp.pressure_yy);
       h5.write(g + "smoothed/knudsen", mp.knudsen);
-      m.set("temperature_minimum", minimum_json(coupling::profile_minimum(f.y, mp.temperature, {}, cmp.use), mp.knudsen));
+      m.set("temperature_minimum", minimum_json(coupling::profile_minimum(f.y, mp.temperature, {}, use), mp.knudsen));
       std::vector<std::pair<std::string, std::pair<const coupling::Series *, const std::vector<double> *>>> q = {
         {"density", {&f.density, &mp.density}},
         {"temperature", {&f.temperature, &mp.temperature}},
@@ -909,11 +983,13 @@ namespace granscale::app
       for (const auto &[name, pair] : q)
         {
           std::vector<double> z;
-          quantities.set(name, quantity_json(f.y, *pair.first, *pair.second, st.threshold, cmp.use, cmp.knudsen,
+          quantities.set(name, quantity_json(f.y, *pair.first, *pair.second, st.threshold, use, cmp.knudsen,
                                              cmp.layers.inside, st.failing_fraction, z));
           h5.write(g + "z/" + name, z);
         }
       m.set("quantities", quantities);
+      if (run.data == BoundaryData::layer_edges)
+        return m; // no wall of its own, and its domain need not hold y_ref
 
       // walls: the continuum's side
       JsonObject walls;

@@ -5,6 +5,7 @@
 
 #include "app/input.h"
 #include "app/parameter_sections.h"
+#include "app/summary_reader.h"
 #include "common/interrupt.h"
 #include "common/files.h"
 
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -81,42 +83,6 @@ namespace granscale::app::study_detail
     text << in.rdbuf();
     return text.str();
   }
-
-  /// A run's summary.json, read back; numbers that are null or absent are NaN.
-  struct Summary
-  {
-    boost::property_tree::ptree tree;
-    std::string path;
-    explicit Summary(const std::string &file = "") : path(file)
-    {
-      if (!path.empty())
-        boost::property_tree::read_json(path, tree);
-    }
-    /// The number at `key`, NaN if there is none (for keys a summary may leave out, such as the
-    /// error of a quantity that has none).
-    double optional_number(const std::string &key) const
-    {
-      return tree.get_optional<std::string>(key) ? number(key) : std::numeric_limits<double>::quiet_NaN();
-    }
-    /// The number at `key`; NaN for a JSON null (how summaries write a value that is not finite).
-    /// A key that is not there is an error: a misspelled or renamed key must not read as NaN.
-    double number(const std::string &key) const
-    {
-      const auto v = tree.get_optional<std::string>(key);
-      if (!v)
-        throw std::runtime_error((path.empty() ? std::string("summary") : path) + " has no key '" + key + "'");
-      if (*v == "null")
-        return std::numeric_limits<double>::quiet_NaN();
-      try
-        {
-          return std::stod(*v);
-        }
-      catch (const std::exception &)
-        {
-          return std::numeric_limits<double>::quiet_NaN();
-        }
-    }
-  };
 
   template <class F>
   double seconds(F &&f)

@@ -4,6 +4,7 @@
 // continuum problems, parsed once (app/study.cc).  Only app/ includes this.
 #pragma once
 
+#include "common/name_table.h"
 #include "continuum/steady_1d.h"
 #include "coupling/profile_pairing.h"
 #include "scenes/walled_scene.h"
@@ -18,11 +19,25 @@ namespace dealii
 
 namespace granscale::app::study_detail
 {
+  /// What a continuum run takes at its ends (Continuum/Boundary data): the wall laws; the particles'
+  /// measured floor data in place of the floor law; or the bulk between the walls' layer edges with
+  /// the particles' temperatures held there (coupling::layer_edge_problem).
+  enum class BoundaryData
+  {
+    model,
+    measured,
+    layer_edges
+  };
+  inline const NameTable<BoundaryData, 3> boundary_data_names{
+    "boundary data",
+    {{{BoundaryData::model, "model"}, {BoundaryData::measured, "measured"}, {BoundaryData::layer_edges, "layer_edges"}}}};
+
   struct ClosureRun
   {
-    std::string name; ///< directory and key, e.g. "sonine" or "sonine_measured"
+    std::string name;    ///< directory and key: the closure's name, with _measured or _layer_edges but for model
+    std::string closure; ///< the closure's name alone (its local tests are shared by its runs)
     continuum::Steady1dSettings settings;
-    bool measured = false;
+    BoundaryData data = BoundaryData::model;
   };
 
   struct Study
@@ -37,6 +52,7 @@ namespace granscale::app::study_detail
     int refinement_levels = 0;
     double comparison_width = 0, threshold = 3, minimum_solid_fraction = 1e-3, failing_fraction = 0.01;
     bool bulk_mass = false; ///< Comparison/Continuum mass = bulk
+    double layer_edge_distance = 6; ///< Continuum/Layer edge distance (diameters) times the diameter
   };
 
   /// Sections Physics, Particles, Continuum and Comparison of a profile study of kind `study`.

@@ -1002,8 +1002,12 @@ namespace granscale::continuum
           if (!(s.grading >= 1.0) || !std::isfinite(s.grading))
             bad("the grading must be at least 1");
           for (const WallModel *w : {&s.bottom, &s.top})
-            if (s.dimension == 3 && w->kind == WallModel::Kind::bumpy)
-              bad("the bumpy wall law is built for disks: bumpy walls in 2D only");
+            {
+              if (s.dimension == 3 && w->kind == WallModel::Kind::bumpy)
+                bad("the bumpy wall law is built for disks: bumpy walls in 2D only");
+              if (w->holds_temperature())
+                bad("a temperature held at a wall is a condition of the steady 1D solver only");
+            }
         }
     }
 

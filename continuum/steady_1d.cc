@@ -138,8 +138,10 @@ namespace granscale::continuum
           }
       }
 
+      /// `with_walls` false: the cells' part alone (at a converged state its energy row at a wall
+      /// is the flux that wall must carry, the consistent flux of a wall held at a temperature).
       bool assemble(const dealii::Vector<double> &U, dealii::Vector<double> &R, dealii::SparseMatrix<double> *J,
-                    dealii::Vector<double> *magnitude = nullptr) const
+                    dealii::Vector<double> *magnitude = nullptr, bool with_walls = true) const
       {
         const auto &fe = disc.fe;
         const unsigned int nd = fe.n_dofs_per_cell(), nq = quadrature.size();
@@ -235,10 +237,26 @@ namespace granscale::continuum
               }
           }
         // Walls: energy flux and shear traction at y = 0 and y = H.
-        for (int side = 0; side < 2; ++side)
+        for (int side = 0; side < 2 && with_walls; ++side)
           {
             const auto &dofs = side == 0 ? disc.bottom : disc.top;
             const WallModel &wall = side == 0 ? settings.bottom : settings.top;
+            if (wall.holds_temperature())
+              {
+                // a temperature held at this end (the bed's problem only, check_settings): its energy
+                // row becomes ln T - ln T_w, and no wall law is evaluated
+                const unsigned int erow = dofs[1];
+                R(erow) = U(erow) - std::log(wall.prescribed_temperature);
+                if (magnitude)
+                  (*magnitude)(erow) = 1.0;
+                if (J)
+                  {
+                    for (auto it = J->begin(erow); it != J->end(erow); ++it)
+                      it->value() = 0.0;
+                    J->set(erow, erow, 1.0);
+                  }
+                continue;
+              }
             using D3 = Dual<3>;
             const D3 psi = D3::variable(U(dofs[0]), 0), theta = D3::variable(U(dofs[1]), 1);
             const D3 u = nc == 3 ? D3::variable(U(dofs[2]), 2) : D3(0.0);
@@ -346,6 +364,29 @@ namespace granscale::continuum
         q_top = boundary(s, s.top, psi[m], std::log(T), u[m]).energy_into_gas;
         return q_bottom + q_top + heat - sink;
       };
+      const bool held_bottom = s.bottom.holds_temperature(), held_top = s.top.holds_temperature();
+      if (held_bottom || held_top)
+        {
+          // temperatures held at the ends: ln T linear between them (constant if one end only),
+          // the isothermal hydrostatic density at their geometric mean
+          const double t0 = std::log(held_bottom ? s.bottom.prescribed_temperature : s.top.prescribed_temperature),
+                       t1 = std::log(held_top ? s.top.prescribed_temperature : s.bottom.prescribed_temperature);
+          if (!isothermal_profile(s, std::exp(0.5 * (t0 + t1)), ys, psi))
+            {
+              message = "no isothermal hydrostatic state at the held temperatures lies below the closure's "
+                        "maximum packing";
+              return false;
+            }
+          U.reinit(d.dof_handler.n_dofs());
+          for (unsigned int i = 0; i < U.size(); ++i)
+            {
+              const double x = std::clamp(d.dof_y[i] / s.height, 0.0, 1.0);
+              const int k = std::min(int(x * m), m - 1);
+              const double frac = x * m - k;
+              U(i) = d.dof_component[i] == 0 ? psi[k] + frac * (psi[k + 1] - psi[k]) : t0 + x * (t1 - t0);
+            }
+          return true;
+        }
       // Bracket in ln T, then bisect.
       double lo = std::log(1e-6), hi = std::log(1e6);
       double scale = 1.0;
@@ -417,11 +458,18 @@ namespace granscale::continuum
       // Each equation is measured against the largest magnitude of its kind (momentum, energy,
       // shear): a row of a nearly empty region is then judged by the fluxes of the whole column.
       std::array<double, 3> largest{{0, 0, 0}};
+      // A row that holds a temperature (ln T - ln T_w) is measured as it stands.
+      std::vector<bool> held(n, false);
+      if (s.bottom.holds_temperature())
+        held[d.bottom[1]] = true;
+      if (s.top.holds_temperature())
+        held[d.top[1]] = true;
       for (unsigned int i = 0; i < n; ++i)
-        if (i != d.mass_row)
+        if (i != d.mass_row && !held[i])
           largest[d.dof_component[i]] = std::max(largest[d.dof_component[i]], magnitude(i));
       for (unsigned int i = 0; i < n; ++i)
-        f_scale(i) = 1.0 / std::max(i == d.mass_row ? magnitude(i) : largest[d.dof_component[i]], 1e-300);
+        f_scale(i) = held[i] ? 1.0
+                             : 1.0 / std::max(i == d.mass_row ? magnitude(i) : largest[d.dof_component[i]], 1e-300);
       u_scale = 1.0;
       dealii::SparseMatrix<double> J(d.sparsity);
       dealii::SparseDirectUMFPACK lu;
@@ -504,6 +552,15 @@ namespace granscale::continuum
         throw std::invalid_argument("element degree must be 1 to 4 and the mesh at least 2 cells");
       if (s.bottom.kind == WallModel::Kind::open)
         throw std::invalid_argument("the bottom must be a wall");
+      for (const WallModel *w : {&s.bottom, &s.top})
+        if (w->holds_temperature())
+          {
+            if (!(w->prescribed_temperature > 0) || !std::isfinite(w->prescribed_temperature))
+              throw std::invalid_argument("a temperature held at a wall must be positive and finite");
+            if (s.problem != Steady1dSettings::Problem::vibrated_bed || s.manufactured || w->kind == WallModel::Kind::open)
+              throw std::invalid_argument("a temperature held at a wall is implemented for the bed's problem "
+                                          "between walls only");
+          }
       const double numax = maximum_solid_fraction(s.closure);
       const double mean_fraction = s.mass_per_width / s.height * particle_volume(dim, s.closure.diameter);
       if (!(mean_fraction < numax))
@@ -762,6 +819,16 @@ namespace granscale::continuum
       out.energy_in_bottom = fb.energy_into_gas;
       out.energy_out_top = -ft.energy_into_gas;
       out.shear_traction_bottom = fb.traction;
+      if (s.bottom.holds_temperature() || s.top.holds_temperature())
+        {
+          // a wall held at a temperature carries the flux its energy row needs (the consistent flux)
+          dealii::Vector<double> cells(U.size());
+          Assembler(d, s).assemble(U, cells, nullptr, nullptr, false);
+          if (s.bottom.holds_temperature())
+            out.energy_in_bottom = cells(bd[1]);
+          if (s.top.holds_temperature())
+            out.energy_out_top = -cells(td[1]);
+        }
     }
 
     /// Manufactured-solution runs: the L2 errors of ln n, ln T and u against the exact solution.

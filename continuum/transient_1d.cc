@@ -292,6 +292,8 @@ namespace granscale::continuum
       throw std::invalid_argument("the 1D continuum problems are implemented for disks (Dimension = 2)");
     if (!(ts.initial_temperature > 0) || !(ts.end_time > 0) || !(ts.output_interval > 0))
       throw std::invalid_argument("initial temperature, end time and output interval must be positive");
+    if (s.bottom.holds_temperature() || s.top.holds_temperature())
+      throw std::invalid_argument("a temperature held at a wall is a condition of the steady 1D solver only");
     Problem problem(ts);
     Transient1dSolution out;
     const unsigned int nd = problem.dof_handler.n_dofs();

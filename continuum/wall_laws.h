@@ -50,6 +50,13 @@ namespace granscale::continuum
     /// place of the wall law's.  With the traction fixed by the momentum balance (fully developed
     /// channel flow), the coefficient tau / u_s of a measured slip u_s reproduces that slip.
     double prescribed_friction = std::numeric_limits<double>::quiet_NaN();
+    /// If finite: the temperature held at this end of the domain (a Dirichlet condition) in place
+    /// of the law's energy flux, which then follows from the energy balance.  The steady solver's
+    /// bulk problems posed between the edges of the walls' Knudsen layers use it (`Boundary data
+    /// = layer_edges`, docs/models.md); the other solvers refuse it.
+    double prescribed_temperature = std::numeric_limits<double>::quiet_NaN();
+    /// A temperature is held at this end (prescribed_temperature set).
+    bool holds_temperature() const { return !std::isnan(prescribed_temperature); }
     /// Weight w of the prescribed data against the wall law's: each prescribed flux is
     /// (1 - w) law + w data.  1 in every problem posed; the solver's continuation in the boundary
     /// data walks it from 0 (the wall law's problem) when it cannot start from the data directly.

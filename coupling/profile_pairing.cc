@@ -193,6 +193,97 @@ namespace granscale::coupling
     return sol;
   }
 
+  LayerEdgeProblem layer_edge_problem(const ProfilePairing &pairing, continuum::Steady1dSettings base, double distance,
+                                      const std::vector<double> &y, const std::vector<double> &density,
+                                      const std::vector<double> &temperature, const std::vector<double> &knudsen,
+                                      const std::vector<bool> &use, double width)
+  {
+    if (pairing.channel)
+      throw std::invalid_argument("Boundary data = layer_edges: the bulk between held temperatures is posed for "
+                                  "the bed only");
+    LayerEdgeProblem b;
+    b.pairing = pairing;
+    double ya = pairing.y_floor + distance, yb = pairing.y_top - distance;
+    // the longest run of hydrodynamic compared points between the two distances
+    const auto hydrodynamic = [&](std::size_t k) {
+      return use[k] && y[k] >= ya && y[k] <= yb && in_band(KnudsenBand::hydrodynamic, knudsen[k]);
+    };
+    std::size_t best_first = 0, best_count = 0;
+    for (std::size_t i = 0; i < y.size();)
+      {
+        if (!hydrodynamic(i))
+          {
+            ++i;
+            continue;
+          }
+        std::size_t j = i;
+        while (j < y.size() && hydrodynamic(j))
+          ++j;
+        if (j - i > best_count)
+          {
+            best_first = i;
+            best_count = j - i;
+          }
+        i = j;
+      }
+    if (best_count > 0)
+      {
+        const double lo = y[best_first], hi = y[best_first + best_count - 1];
+        // an edge moves only where the run ends before the distance's edge (by more than a point)
+        const double step = y.size() > 1 ? std::abs(y[1] - y[0]) : 0.0;
+        b.bottom_by_knudsen = lo > ya + step;
+        b.top_by_knudsen = hi < yb - step;
+        if (b.bottom_by_knudsen)
+          ya = lo;
+        if (b.top_by_knudsen)
+          yb = hi;
+      }
+    b.pairing.y_floor = ya;
+    b.pairing.y_top = yb;
+    b.pairing.floor_bond = 0.0;
+    b.pairing.lid_contacts = false;
+    const double reach = Kernel(pairing.kernel, width).support();
+    b.inside.assign(y.size(), false);
+    int inside = 0;
+    for (std::size_t i = 0; i < y.size(); ++i)
+      {
+        b.inside[i] = use[i] && y[i] >= ya + reach && y[i] <= yb - reach;
+        inside += b.inside[i];
+      }
+    if (!(yb > ya) || inside == 0)
+      throw std::invalid_argument("Boundary data = layer_edges: a layer edge distance of " + std::to_string(distance) +
+                                  " leaves no compared point a kernel support inside both edges");
+    const std::vector<double> held = interpolate(y, temperature, {ya, yb});
+    if (!(held[0] > 0) || !(held[1] > 0) || !std::isfinite(held[0]) || !std::isfinite(held[1]))
+      throw std::invalid_argument("Boundary data = layer_edges: the particles' temperature at a layer edge is not "
+                                  "a positive number (the edges must lie where particles pass)");
+    b.settings = std::move(base);
+    b.settings.height = yb - ya;
+    // no wall law enters: both ends are interior heights of the gas
+    b.settings.bottom = b.settings.top = continuum::WallModel{};
+    b.settings.bottom.prescribed_temperature = held[0];
+    b.settings.top.prescribed_temperature = held[1];
+    // a first mass: the particles' density between the edges (solve_with_bulk_mass refines it)
+    const std::vector<double> ends = interpolate(y, density, {ya, yb});
+    std::vector<double> ym{ya}, nm{ends[0]};
+    for (std::size_t i = 0; i < y.size(); ++i)
+      if (y[i] > ya && y[i] < yb && std::isfinite(density[i]))
+        {
+          ym.push_back(y[i]);
+          nm.push_back(density[i]);
+        }
+    ym.push_back(yb);
+    nm.push_back(ends[1]);
+    double mass = 0;
+    for (std::size_t i = 0; i + 1 < ym.size(); ++i)
+      mass += 0.5 * (nm[i] + nm[i + 1]) * (ym[i + 1] - ym[i]);
+    if (!(mass > 0) || !std::isfinite(mass))
+      throw std::invalid_argument("Boundary data = layer_edges: the particles' density between the layer edges "
+                                  "gives no positive mass");
+    b.settings.mass_per_width = mass;
+    return b;
+  }
+
   LocalTestFigures local_test_figures(const std::vector<std::vector<double>> &particle,
                                       const std::vector<std::vector<double>> &model, const std::vector<bool> &use,
                                       double threshold)

@@ -108,6 +108,28 @@ namespace granscale::coupling
                        const ProfilePairing &pairing, const std::vector<double> &y, const std::vector<double> &density,
                        const std::vector<bool> &inside, double width);
 
+  /// Boundary data = layer_edges: the bulk problem between the edges of the walls' Knudsen layers,
+  /// `distance` inside each end of the pairing (y_a = y_floor + distance, y_b = y_top - distance),
+  /// narrowed to the longest run of compared points in the hydrodynamic band of the particles' own
+  /// local Knudsen number between them (a bed's dilute top is no place to hold a temperature),
+  /// with the particles' temperature (at the comparison width) held at both edges and the
+  /// continuum's mass matched to the particles' on the compared points between them that lie at
+  /// least a kernel support inside (solve_with_bulk_mass on `inside`).  A test of the bulk closure
+  /// free of every wall law: what fails here fails in the bulk (docs/models.md, "Paired studies").
+  struct LayerEdgeProblem
+  {
+    ProfilePairing pairing;              ///< the pairing of the bulk domain [y_a, y_b] (no wall bonds)
+    continuum::Steady1dSettings settings; ///< height y_b - y_a, held temperatures, a first mass
+    std::vector<bool> inside;            ///< the compared points at least a kernel support inside
+    bool bottom_by_knudsen = false, top_by_knudsen = false; ///< an edge moved inward to the hydrodynamic band
+  };
+  /// std::invalid_argument if the edges leave no compared point between them, or the particles'
+  /// temperature at an edge is not a positive number; channels are refused (the bed's problem only).
+  LayerEdgeProblem layer_edge_problem(const ProfilePairing &pairing, continuum::Steady1dSettings base, double distance,
+                                      const std::vector<double> &y, const std::vector<double> &density,
+                                      const std::vector<double> &temperature, const std::vector<double> &knudsen,
+                                      const std::vector<bool> &use, double width);
+
   /// A local test over a set of points: the least-squares factor particles / closure and whether it
   /// agrees with 1 within `threshold` of its errors (Student's, for the replicas' scatter).
   struct LocalTestFigures

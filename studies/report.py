@@ -296,11 +296,12 @@ def verdict_table(summary):
             + "".join(rows) + "</table>")
 
 
-def closest_in_hydrodynamic_band(summary):
-    """(closure, mean rms over its quantities in the Kn < 0.1 band, quantities) of the closest closure."""
+def closest_in_hydrodynamic_band(summary, layer_edges=False):
+    """(closure, mean rms over its quantities in the Kn < 0.1 band, quantities) of the closest closure:
+    among the runs posed between the walls (the headline), or among the bulk runs between the layer edges."""
     best = None
     for name, m in summary.get("continuum", {}).items():
-        if not m.get("converged"):
+        if not m.get("converged") or (m.get("boundary_data") == "layer_edges") != layer_edges:
             continue
         values = [d["bands"]["hydrodynamic"]["rms_relative_difference"] for d in m["quantities"].values()
                   if "bands" in d and d["bands"]["hydrodynamic"]["compared_points"] > 0]
@@ -316,9 +317,19 @@ def verdict_sentence(summary):
     name, rms, count = best
     m = summary["continuum"][name]
     agrees = [q for q, d in m["quantities"].items() if d["verdict"] == "agrees"]
-    return (f"In the hydrodynamic band (local Kn < 0.1) {name} comes closest: mean rms relative difference "
+    text = (f"In the hydrodynamic band (local Kn < 0.1) {name} comes closest: mean rms relative difference "
             f"{100 * rms:.1f} % over {count} quantities; it agrees within the errors in "
             f"{', '.join(agrees) if agrees else 'none of them'}.")
+    bulk = closest_in_hydrodynamic_band(summary, layer_edges=True)
+    if bulk is not None:
+        name, rms, count = bulk
+        m = summary["continuum"][name]
+        e = m["layer_edges"]
+        agrees = [q for q, d in m["quantities"].items() if d["verdict"] == "agrees"]
+        text += (f" The bulk alone (no wall law: posed between y = {e['bottom']:.3g} and {e['top']:.3g} with the "
+                 f"particles' temperatures held there), closest {name}: {100 * rms:.1f} % mean rms; it agrees in "
+                 f"{', '.join(agrees) if agrees else 'none of them'}.")
+    return text
 
 
 LOCAL_TESTS = [("fourier", "heat flux / Fourier (-kappa T' - mu n')"),
@@ -476,7 +487,8 @@ def study_report(directory):
             local_tests_section(h5, summary),
             "<h2>Walls</h2><p>Particle measurements per unit width (errors over the replicas) against each "
             "continuum solution; <i>_measured</i> solutions take the measured floor energy flux as boundary "
-            "data. The rows <i>law at the particles' state</i> are the wall law, at each level, evaluated at the "
+            "data; <i>_layer_edges</i> solutions are the bulk alone, between heights inside the walls' layers "
+            "where the particles' temperatures are held, and have no wall of their own. The rows <i>law at the particles' state</i> are the wall law, at each level, evaluated at the "
             "particles' own state at the wall (the wall's measured normal stress, T and the slip at the first "
             "or last compared point): held against the measured flux above them, they test the law alone, free "
             "of the continuum's state.</p>", walls_table(summary),

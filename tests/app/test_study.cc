@@ -3,6 +3,7 @@
 // of the shipped studies with their reports, MPI runs identical to serial
 // ones, and bad study files.
 #include "app/prm_text.h"
+#include "app/summary_reader.h"
 #include "tests/app/cli_helpers.h"
 
 #include "common/hdf5_file.h"
@@ -227,6 +228,22 @@ TEST_F(Study, WallLayersHoldTheMassTheBulkMisses)
     }
 }
 
+// Layer edges that leave no compared point between them once the particles have run (the check
+// before the runs only knows the domain's height): that run is reported as not posed, and the study
+// finishes with its other runs and its report data.
+TEST_F(Study, ABulkTooThinToPoseIsSaidNotFatal)
+{
+  const std::string prm = std::regex_replace(equilibrium, std::regex("set Closures = jenkins_richman"),
+                                             "set Closures = jenkins_richman\n  set Boundary data = model, layer_edges\n"
+                                             "  set Layer edge distance = 29");
+  const auto r = run("study " + write_prm("thin.prm", prm) + " --no-report --output " + dir() + "thin");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("thin");
+  EXPECT_FALSE(s.get<bool>("continuum.jenkins_richman_layer_edges.converged"));
+  EXPECT_EQ(s.get<std::string>("continuum.jenkins_richman_layer_edges.message").rfind("not posed: ", 0), 0u);
+  EXPECT_TRUE(s.get<bool>("continuum.jenkins_richman.converged"));
+}
+
 // A SIGTERM during a study's first particle replica: that replica ends at the end of its window with
 // its outputs (summary.json "interrupted": true, its checkpoint), and the study stops there with exit
 // code 128 + 15 and a line saying where, without running the next replicas or the analysis. The
@@ -268,6 +285,52 @@ TEST_F(Study, TwoStreamWallLawsMatchTheParticlesAtTheirState)
   EXPECT_GT(std::abs(law("maxwellian", "lid_energy_flux") / lid - 1.0), 0.3);
   // the continuum with the two-stream laws (the default) carries the measured flux within 5 %
   EXPECT_LT(std::abs(s.get<double>("continuum.jenkins_richman.walls.floor_fluctuation_energy_flux") / floor - 1.0), 0.05);
+}
+
+// The same elastic gas under the lid of r_w = 0.5, posed twice: between the walls with their laws,
+// and as the bulk alone between heights 6 diameters inside the walls with the particles' temperatures
+// held there (Boundary data = layer_edges).  The walls' Knudsen layers put the first 2-3 % off in n
+// (3.4 % with 5000 time units per replica, studies/elastic_bed.prm); the bulk agrees with the
+// particles to their noise: rms <= rms_error (1 + 4 / sqrt(2 N)), as in WallLayersHoldTheMassTheBulkMisses.
+// Its heat flux, the same at both edges in a gas without dissipation, is the particles' floor flux.
+TEST_F(Study, BulkBetweenTheLayerEdgesHoldsWhereTheWallLawsDoNot)
+{
+  std::string prm = elastic_gas("0.02", "thermal\n    set Temperature = 2", "flat\n    set Restitution = 0.5");
+  prm = std::regex_replace(prm, std::regex("set Closures = jenkins_richman"),
+                           "set Closures = jenkins_richman\n  set Boundary data = model, layer_edges\n"
+                           "  set Layer edge distance = 6");
+  const auto r = run("study " + write_prm("edges.prm", prm) + " --no-report --output " + dir() + "edges");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("edges");
+  const auto band = [&](const std::string &run, const std::string &q) {
+    return s.get_child("continuum." + run + ".quantities." + q + ".bands.hydrodynamic");
+  };
+  const auto excess = [&](const std::string &run, const std::string &q) {
+    const auto b = band(run, q);
+    const double rms = b.get<double>("rms_relative_difference"), noise = b.get<double>("rms_relative_error");
+    const int points = b.get<int>("compared_points");
+    std::printf("[ measured ] %s %s: rms %.3f %% against the data's rms error %.3f %% (%d points)\n", run.c_str(),
+                q.c_str(), 100 * rms, 100 * noise, points);
+    return rms / (noise * (1.0 + 4.0 / std::sqrt(2.0 * points)));
+  };
+  for (const char *q : {"density", "temperature", "pressure_yy"})
+    EXPECT_LE(excess("jenkins_richman_layer_edges", q), 1.0) << q;
+  EXPECT_GT(excess("jenkins_richman", "density"), 1.0);
+  const auto e = s.get_child("continuum.jenkins_richman_layer_edges.layer_edges");
+  EXPECT_DOUBLE_EQ(e.get<double>("bottom"), 6.5);
+  EXPECT_DOUBLE_EQ(e.get<double>("top"), 23.5);
+  const double in = e.get<double>("bottom_heat_flux"), out = e.get<double>("top_heat_flux");
+  EXPECT_NEAR(in, out, 1e-8 * in);
+  const double floor = s.get<double>("particle_walls.floor_energy_flux.value"),
+               floor_error = s.get<double>("particle_walls.floor_energy_flux.error");
+  // the bulk's flux carries the error of the temperature difference it is held to: each held T has
+  // the data's relative T error (the band's rms error)
+  const double ta = e.get<double>("bottom_temperature"), tb = e.get<double>("top_temperature");
+  const double t_error = band("jenkins_richman_layer_edges", "temperature").get<double>("rms_relative_error");
+  const double bulk_error = in * t_error * std::hypot(ta, tb) / (ta - tb);
+  std::printf("[ measured ] the bulk's heat flux %.5f +- %.5f against the particles' floor flux %.5f +- %.5f\n", in,
+              bulk_error, floor, floor_error);
+  EXPECT_LT(std::abs(in - floor), 4 * std::hypot(floor_error, bulk_error));
 }
 
 // An elastic gas between a thermal floor at T_w = 1 and a thermal lid at 2 (gravity 1e-3, solid
@@ -397,6 +460,28 @@ TEST_F(Study, MpiRunMatchesTheSerialRun)
     }
 }
 
+// The studies read summaries by key: an absent key is an error, null is NaN, and `name[i]` is
+// element i of an array (its error element i of name_error), as sweeps over per-slab figures use.
+TEST_F(Study, SummaryReaderTakesKeysNullsAndArrayElements)
+{
+  const std::string path = dir() + "reader_summary.json";
+  std::ofstream(path) << R"({"T": 1.5, "gone": null, "slab_d2": [1.1, null, 1.3], "slab_d2_error": [0.01, 0.02, 0.03],
+                           "walls": {"floor": 2}})";
+  const granscale::app::study_detail::Summary s(path);
+  EXPECT_DOUBLE_EQ(s.number("T"), 1.5);
+  EXPECT_TRUE(std::isnan(s.number("gone")));
+  EXPECT_THROW(s.number("Tg"), std::runtime_error);
+  EXPECT_TRUE(std::isnan(s.optional_number("Tg")));
+  EXPECT_DOUBLE_EQ(s.number("walls.floor"), 2.0);
+  EXPECT_DOUBLE_EQ(s.number("slab_d2[0]"), 1.1);
+  EXPECT_TRUE(std::isnan(s.number("slab_d2[1]")));
+  EXPECT_DOUBLE_EQ(s.number("slab_d2[2]"), 1.3);
+  EXPECT_DOUBLE_EQ(s.number("slab_d2[2]_error"), 0.03);
+  EXPECT_THROW(s.number("slab_d2[3]"), std::runtime_error); // beyond the array
+  EXPECT_TRUE(std::isnan(s.optional_number("T[0]_error")));
+  EXPECT_THROW(s.number("walls[0]"), std::runtime_error); // an object is not an array
+}
+
 TEST_F(Study, BadStudyFilesNameTheEntry)
 {
   struct Case
@@ -408,9 +493,14 @@ TEST_F(Study, BadStudyFilesNameTheEntry)
     {"set Mass per width = 8", "set Mass per width = 8.01"},
     {"set Closures = jenkins_richman", "set Closures = navier"},
     {"set Replicas = 4", "set Replicas = 0"},
+    // the bulk between layer edges that leave no bulk (the domain is 59 diameters high), an unknown kind
+    {"set Closures = jenkins_richman", "set Closures = jenkins_richman\n  set Boundary data = model, layer_edges\n"
+                                       "  set Layer edge distance = 29.5"},
+    {"set Closures = jenkins_richman", "set Closures = jenkins_richman\n  set Boundary data = model, edges"},
   };
   const std::vector<std::string> messages = {"Particles/Coarse graining/Widths", "Physics/Mass per width",
-                                             "Closures", "Replicas"};
+                                             "Closures", "Replicas", "Continuum/Layer edge distance",
+                                             "Boundary data"};
   for (std::size_t k = 0; k < cases.size(); ++k)
     {
       std::string text = equilibrium;
@@ -558,6 +648,14 @@ TEST_F(Study, BadSweepFilesNameTheEntry)
                            " --output " + dir() + "bad2");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.stderr_text.find("Scene/Parameter file"), std::string::npos) << missing.stderr_text;
+  // a measured key compared twice: the summary would keep only the second comparison
+  const auto twice = run("study " + write_prm("bad3.prm", "set Study = sweep\nsubsection Scene\n  set Parameter file = " +
+                                                          source("scenes/prm/double_well.prm") + "\nend\n"
+                                                          "subsection Comparison\n  set Quantities = T_double:T_single, "
+                                                          "T_double:T_double_seed_estimate\nend\n") +
+                         " --output " + dir() + "bad3");
+  EXPECT_EQ(twice.exit_code, 2) << twice.stderr_text;
+  EXPECT_NE(twice.stderr_text.find("compares 'T_double' twice"), std::string::npos) << twice.stderr_text;
 }
 
 namespace
@@ -1374,7 +1472,7 @@ TEST_F(Study, RegimeMapRunsItsPointsAndCollectsTheBands)
     text << in.rdbuf();
     std::string base = std::regex_replace(text.str(), std::regex("set Closures = [a-z_, ]+"),
                                           "set Closures = jenkins_richman\n  set Refinement levels = 0");
-    base = std::regex_replace(base, std::regex("set Boundary data = both"), "set Boundary data = model");
+    base = std::regex_replace(base, std::regex("set Boundary data = [a-z_, ]+"), "set Boundary data = model");
     write_prm("vibrated_bed.prm", base);
   }
   const std::string map = write_prm("map.prm", R"(set Study = regime_map

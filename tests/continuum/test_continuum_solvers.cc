@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -84,6 +85,11 @@ TEST(SteadyOneD, JacobianMatchesFiniteDifferences)
   b.closure.kind = ClosureKind::sonine;
   b.top.kind = WallModel::Kind::open;
   EXPECT_LT(jacobian_error_against_finite_differences(b), 1e-5);
+  Steady1dSettings held = bed(); // temperatures held at both ends (Boundary data = layer_edges)
+  held.cells = 8;
+  held.bottom.prescribed_temperature = 3.0;
+  held.top.prescribed_temperature = 0.5;
+  EXPECT_LT(jacobian_error_against_finite_differences(held), 1e-5);
   Steady1dSettings c = channel();
   c.cells = 8;
   c.degree = 3;
@@ -240,6 +246,78 @@ TEST(SteadyOneD, PrescribedWallDataReachedFromTheWallLaw)
                   closure_names.name(kind), r.u.front(), r.T.front(), r.u.back(), r.continuation_steps, r.newton_iterations,
                   r.wall_seconds);
     }
+}
+
+namespace
+{
+  /// Linear interpolation of a profile sampled at increasing y.
+  double at_y(const std::vector<double> &y, const std::vector<double> &v, double x)
+  {
+    const auto it = std::upper_bound(y.begin(), y.end(), x);
+    const std::size_t k = std::clamp<std::size_t>(it - y.begin(), 1, y.size() - 1);
+    const double f = (x - y[k - 1]) / (y[k] - y[k - 1]);
+    return v[k - 1] + f * (v[k] - v[k - 1]);
+  }
+} // namespace
+
+// A bulk problem posed between two heights of a solved bed, with the bed's temperatures held there
+// and its mass between, is that bed's solution restricted to them: the held-temperature (Dirichlet)
+// condition of Boundary data = layer_edges, and the flux it reports is the bed's heat flux there.
+TEST(SteadyOneD, BulkBetweenHeldTemperaturesIsTheWholeBedsBulk)
+{
+  for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+    {
+      Steady1dSettings s = bed();
+      s.closure.kind = kind;
+      s.cells = 512;
+      s.output_points_per_cell = 16;
+      const Steady1dSolution whole = solve_steady_1d(s);
+      ASSERT_TRUE(whole.converged) << whole.message;
+      const double ya = 5, yb = 20;
+      double mass = 0;
+      for (std::size_t i = 0; i + 1 < whole.y.size(); ++i)
+        {
+          const double lo = std::max(ya, whole.y[i]), hi = std::min(yb, whole.y[i + 1]);
+          if (hi > lo)
+            mass += (hi - lo) * 0.5 * (at_y(whole.y, whole.n, lo) + at_y(whole.y, whole.n, hi));
+        }
+      Steady1dSettings b = s;
+      b.height = yb - ya;
+      b.mass_per_width = mass;
+      b.grading = 1;
+      b.cells = 64;
+      b.bottom.prescribed_temperature = at_y(whole.y, whole.T, ya);
+      b.top.prescribed_temperature = at_y(whole.y, whole.T, yb);
+      const Steady1dSolution bulk = solve_steady_1d(b);
+      ASSERT_TRUE(bulk.converged) << bulk.message;
+      EXPECT_NEAR(bulk.T.front(), b.bottom.prescribed_temperature, 1e-9 * b.bottom.prescribed_temperature);
+      EXPECT_NEAR(bulk.T.back(), b.top.prescribed_temperature, 1e-9 * b.top.prescribed_temperature);
+      double worst_n = 0, worst_t = 0;
+      for (std::size_t i = 0; i < bulk.y.size(); ++i)
+        {
+          const double y = ya + bulk.y[i];
+          worst_n = std::max(worst_n, std::abs(bulk.n[i] / at_y(whole.y, whole.n, y) - 1));
+          worst_t = std::max(worst_t, std::abs(bulk.T[i] / at_y(whole.y, whole.T, y) - 1));
+        }
+      const double q_whole_a = at_y(whole.y, whole.q, ya), q_whole_b = at_y(whole.y, whole.q, yb);
+      std::printf("[ measured ] %s: bulk [5, 20] of the bed: n within %.2e, T within %.2e; flux in %.6f "
+                  "(bed %.6f), out %.6f (bed %.6f)\n",
+                  closure_names.name(kind), worst_n, worst_t, bulk.energy_in_bottom, q_whole_a, bulk.energy_out_top,
+                  q_whole_b);
+      // what is left is the whole bed's discretisation error: 2.5e-4 / 5.9e-4 in n on 128 cells, 7.9e-6 /
+      // 1.4e-5 on 512 (a lost Dirichlet condition is off by O(1), a lost mass by its share)
+      EXPECT_LT(worst_n, 1e-4);
+      EXPECT_LT(worst_t, 1e-4);
+      EXPECT_NEAR(bulk.energy_in_bottom, q_whole_a, 1e-4 * std::abs(q_whole_a));
+      EXPECT_NEAR(bulk.energy_out_top, q_whole_b, 1e-4 * std::abs(q_whole_a));
+      EXPECT_NEAR(bulk.energy_in_bottom, bulk.dissipation + bulk.energy_out_top, 1e-8 * std::abs(bulk.energy_in_bottom));
+    }
+  Steady1dSettings c = channel();
+  c.bottom.prescribed_temperature = 2.0;
+  EXPECT_THROW(solve_steady_1d(c), std::invalid_argument);
+  Steady1dSettings z = bed();
+  z.top.prescribed_temperature = -1.0;
+  EXPECT_THROW(solve_steady_1d(z), std::invalid_argument);
 }
 
 // Haff's law: T(t) = T0 / (1 + zeta0 t / 2)^2, to the integrator's tolerance.

@@ -4,6 +4,7 @@
 #include "coupling/profile_pairing.h"
 
 #include "common/kinetic_theory.h"
+#include "coupling/kernel.h"
 
 #include <gtest/gtest.h>
 
@@ -254,6 +255,60 @@ TEST(ProfilePairing, BulkMassMatchesTheParticlesOutsideTheWallLayers)
 
   std::vector<bool> none(y.size(), false);
   EXPECT_THROW(solve_with_bulk_mass(s, solve, p, y, density, none, 0.25), std::runtime_error);
+}
+
+// Boundary data = layer_edges: the edges lie the distance inside the pairing's ends, or where the
+// particles' hydrodynamic band ends below them (a dilute top); the temperatures held there are the
+// particles', the compared points lie a kernel support inside, and no wall law or bond is left.
+TEST(ProfilePairing, LayerEdgesHoldTheParticlesTemperatureInsideTheHydrodynamicBand)
+{
+  const ProfilePairing p = profile_pairing(false, flat_wall(0.5), flat_wall(0.5), 1.0, 30.0, 0.0, KernelKind::gaussian);
+  std::vector<double> y, density, temperature, knudsen;
+  std::vector<bool> use;
+  for (int i = 0; i <= 300; ++i)
+    {
+      y.push_back(0.1 * i);
+      density.push_back(0.3);
+      temperature.push_back(2.0 - 0.05 * y.back());
+      knudsen.push_back(0.02);
+      use.push_back(y.back() >= p.y_floor && y.back() <= p.y_top);
+    }
+  continuum::Steady1dSettings base = continuum_problem(p, {}, 1.0, 0.02, 90, 7.5);
+  base.top.prescribed_energy_flux = 1.0; // whatever the walls carried, the bulk problem has no wall law
+  const double width = 1.0, support = Kernel(KernelKind::gaussian, width).support();
+  const LayerEdgeProblem b = layer_edge_problem(p, base, 6.0, y, density, temperature, knudsen, use, width);
+  EXPECT_DOUBLE_EQ(b.pairing.y_floor, 6.5);
+  EXPECT_DOUBLE_EQ(b.pairing.y_top, 23.5);
+  EXPECT_FALSE(b.bottom_by_knudsen || b.top_by_knudsen);
+  EXPECT_DOUBLE_EQ(b.pairing.floor_bond, 0.0);
+  EXPECT_FALSE(b.pairing.lid_contacts);
+  EXPECT_DOUBLE_EQ(b.settings.height, 17.0);
+  EXPECT_NEAR(b.settings.bottom.prescribed_temperature, 2.0 - 0.05 * 6.5, 1e-12);
+  EXPECT_NEAR(b.settings.top.prescribed_temperature, 2.0 - 0.05 * 23.5, 1e-12);
+  EXPECT_TRUE(std::isnan(b.settings.top.prescribed_energy_flux));
+  EXPECT_NEAR(b.settings.mass_per_width, 0.3 * 17.0, 1e-9);
+  for (std::size_t i = 0; i < y.size(); ++i)
+    EXPECT_EQ(b.inside[i], y[i] >= 6.5 + support && y[i] <= 23.5 - support) << y[i];
+
+  // a dilute top: the particles' Kn passes 0.1 at y = 15, and the top edge comes down to the last
+  // hydrodynamic point below it
+  for (std::size_t i = 0; i < y.size(); ++i)
+    knudsen[i] = 0.02 * std::exp((y[i] - 15.0) / 3.0 + std::log(5.0));
+  const LayerEdgeProblem d = layer_edge_problem(p, base, 6.0, y, density, temperature, knudsen, use, width);
+  EXPECT_TRUE(d.top_by_knudsen);
+  EXPECT_FALSE(d.bottom_by_knudsen);
+  EXPECT_LE(d.pairing.y_top, 15.0);
+  EXPECT_GT(d.pairing.y_top, 14.8);
+  EXPECT_NEAR(d.settings.top.prescribed_temperature, 2.0 - 0.05 * d.pairing.y_top, 1e-12);
+
+  // no bulk left, no temperature there, a channel: refused
+  EXPECT_THROW(layer_edge_problem(p, base, 14.4, y, density, temperature, knudsen, use, width), std::invalid_argument);
+  std::vector<double> cold(temperature.size(), std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THROW(layer_edge_problem(p, base, 6.0, y, density, cold, knudsen, use, width), std::invalid_argument);
+  ProfilePairing channel = p;
+  channel.channel = true;
+  EXPECT_THROW(layer_edge_problem(channel, base, 6.0, y, density, temperature, knudsen, use, width),
+               std::invalid_argument);
 }
 
 TEST(ProfilePairing, LocalTestVerdicts)
