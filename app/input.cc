@@ -1123,6 +1123,7 @@ namespace granscale::app
   void write_parameters(ParameterHandler &prm, const std::string &file, const std::string &dir)
   {
     make_directories(dir);
+    claim_output_directory(dir); // before anything is written into it
     // the directory actually written (--output wins over the file's entry), so that the file repeats
     // the run where it went (every scene, study and cg file declares the entry)
     prm.set("Output directory", dir);

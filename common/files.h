@@ -20,6 +20,12 @@ namespace granscale
   /// mkdir -p; throws FileSystemError on failure.
   void make_directories(const std::string &path);
   bool file_exists(const std::string &path);
+  /// Claims `dir` (which must exist) as this process's output directory until the process ends, by
+  /// an flock on DIR/.granscale.lock, which the system releases however the process ends (kill -9
+  /// included): two runs writing into one directory would leave a mix of both, so a second process
+  /// that claims it gets FileSystemError naming it.  A directory inside one this process holds
+  /// needs no claim of its own (a study's runs).  The lock file stays; it holds nothing.
+  void claim_output_directory(const std::string &dir);
   /// Where a particle run in `dir` keeps its checkpoint.
   inline std::string checkpoint_path(const std::string &dir) { return dir + "/checkpoint.bin"; }
 } // namespace granscale

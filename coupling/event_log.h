@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace granscale::coupling
@@ -36,6 +37,15 @@ namespace granscale::coupling
     std::size_t window_count() const { return windows.size() / 4; }
     double duration(std::size_t w) const { return windows[4 * w + 3]; }
   };
+
+  /// What is wrong with a log read from a file, or an empty string: tables of their layout's
+  /// columns and of the rows the last window names; window ends whole, non-decreasing and durations
+  /// finite and positive; every value finite; positions within a box length `scale` of the box
+  /// [0, scale] (along the walled last axis of a walled log the whole flight, its apex included,
+  /// lies there: walls bound it); a flight's other coordinates move at most 1e6 box lengths (the
+  /// replay walks every bin a flight crosses); collision separations in (0, 2 diameters]; wall
+  /// codes 0 ... 2 dim - 1.  `granscale cg` refuses a log that fails, before replaying any of it.
+  std::string check_event_log(const EventLog &log, double scale, double diameter, bool walled);
 
   template <int dim>
   class EventRecorder : public particles::EventObserver<dim>

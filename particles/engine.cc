@@ -1571,6 +1571,11 @@ namespace granscale::particles
           if (count != 1)
             bad("its cell lists do not hold every particle once");
       }
+    // with the arrays sound, the geometry: no overlap, nobody beyond a wall or outside its cell, rods
+    // in their order (a looser round-off than the tests' check: a checkpoint's state is trusted to 1e-7)
+    const std::string problem = check_invariants_positions(1e-7);
+    if (!problem.empty())
+      bad(problem);
   }
 
   template class Engine<1, NoForcing, WalledBox<1>>;

@@ -328,7 +328,8 @@ namespace granscale::particles
     /// After load: std::runtime_error naming what a checkpoint's state holds that no run can reach
     /// (arrays of the wrong size, ids that are not a permutation, a position, velocity or time that
     /// is not finite or lies outside the box or after the clock, cells out of range, cell lists
-    /// that do not hold every particle once in its own cell).  O(N); overlaps are not checked.
+    /// that do not hold every particle once in its own cell), then overlaps, walls and the rods' order
+    /// (`check_invariants_positions`).  O(N).
     void validate_loaded_state() const;
 
     EngineSettings settings_;

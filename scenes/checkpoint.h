@@ -88,4 +88,26 @@ namespace granscale::scenes
   public:
     BinaryReader get{in_};
   };
+
+  /// Runs `load`, which reads the checkpoint at `path`: whatever is wrong with the file (a
+  /// directory, cut short, altered, of another set-up, or holding a state no run reaches) is bad
+  /// input of entry 'Run/Restart from' (std::invalid_argument: one line naming it, exit code 2).
+  template <class Load>
+  void load_restart(const std::string &path, Load &&load)
+  {
+    try
+      {
+        load();
+      }
+    catch (const std::invalid_argument &)
+      {
+        throw;
+      }
+    catch (const std::exception &e)
+      {
+        const std::string what = e.what();
+        throw std::invalid_argument("entry 'Run/Restart from': " + what +
+                                    (what.find(path) == std::string::npos ? " (" + path + ")" : std::string()));
+      }
+  }
 } // namespace granscale::scenes

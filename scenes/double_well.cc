@@ -129,11 +129,17 @@ namespace granscale::scenes
     // energy of the production per fine block: the bath's net work (its O steps) and the collisions' loss
     std::vector<double> fine_bath, fine_dissipated;
     if (!s.restart_from.empty())
-      {
+      load_restart(s.restart_from, [&] {
         CheckpointReader r(s.restart_from, hash_settings(s),
                            "potential, rods, bath, step, transient, hysteresis or seed");
         BinaryReader &get = r.get;
         get(st);
+        bool finite = std::isfinite(st.time) && std::isfinite(st.state_since) && std::isfinite(st.dissipated);
+        for (int k = 0; k < 2; ++k)
+          finite = finite && std::isfinite(st.x[k]) && std::isfinite(st.v[k]);
+        if (!finite || !(st.x[1] - st.x[0] >= s.length * (1.0 - 1e-9)) || st.current < 0 || st.current > 1)
+          throw std::runtime_error("checkpoint holds a state no run can reach: the rods overlap, are out of order "
+                                   "or not finite");
         check_restart_time(st.time, s.end_time, s.restart_from);
         for (int k = 0; k < 2; ++k)
           {
@@ -143,7 +149,7 @@ namespace granscale::scenes
           }
         get(fine_bath);
         get(fine_dissipated);
-      }
+      });
     auto write_checkpoint = [&]() {
       CheckpointWriter w(hash_settings(s));
       BinaryWriter &put = w.put;

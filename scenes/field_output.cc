@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 namespace granscale::scenes
 {
@@ -207,21 +208,20 @@ namespace granscale::scenes
     log.collisions = h5.read("/events/collisions");
     log.wall_hits = h5.read("/events/wall_hits");
     log.windows = h5.read("/events/windows");
-    // every table must have its layout's columns and as many rows as the last window says
-    const std::size_t windows = log.windows.size() / 4;
-    if (log.windows.size() % 4 != 0)
-      throw std::runtime_error(path + ": /events/windows does not have 4 columns");
-    const auto check = [&](const std::vector<double> &table, int columns, int kind, const char *name) {
-      const double rows = windows > 0 ? log.windows[4 * (windows - 1) + kind] : 0.0;
-      if (!(rows >= 0) || table.size() != std::size_t(rows) * std::size_t(columns))
-        throw std::runtime_error(path + ": /events/" + name + " has " + std::to_string(table.size()) +
-                                 " values, not the last window's rows times " + std::to_string(columns) +
-                                 " columns (an event log of another layout: v1 logs have no dissipation column; "
-                                 "rerun the scene with this version)");
-    };
-    check(log.flights, log.flight_columns(), 0, "flights");
-    check(log.collisions, log.collision_columns(), 1, "collisions");
-    check(log.wall_hits, log.wall_columns(), 2, "wall_hits");
+    for (const auto &[name, value] : {std::pair<const char *, double>{"height", header.height},
+                                      {"cross_section", header.cross_section},
+                                      {"diameter", header.diameter}})
+      if (!(value > 0) || !std::isfinite(value))
+        {
+          char text[64];
+          std::snprintf(text, sizeof text, "%g", value);
+          throw std::runtime_error(path + ": attribute /events " + name + " = " + text + " is not a positive number");
+        }
+    // shapes, ranges, monotone windows and finite values, before anything replays it
+    const double scale = std::max({header.height, header.cross_section, std::sqrt(std::abs(header.cross_section))});
+    const std::string problem = coupling::check_event_log(log, scale, header.diameter, !header.periodic);
+    if (!problem.empty())
+      throw std::runtime_error(path + ": " + problem);
     return log;
   }
   std::string snapshot_file(const std::string &dir, int k)

@@ -114,7 +114,7 @@ namespace granscale::scenes
           initialize();
         else
           {
-            load_checkpoint(s_.restart_from);
+            load_restart(s_.restart_from, [&] { load_checkpoint(s_.restart_from); });
             check_restart_time(engine_.time(), s_.end_time, s_.restart_from);
           }
 

@@ -76,7 +76,7 @@ namespace granscale::scenes
           }
         else
           {
-            load_checkpoint(s_.restart_from);
+            load_restart(s_.restart_from, [&] { load_checkpoint(s_.restart_from); });
             check_restart_time(engine_.time(), s_.end_time, s_.restart_from);
           }
         Progress progress(walled_scene_names.name(s_.scene), 10.0, s_.quiet);

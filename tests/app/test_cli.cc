@@ -380,7 +380,7 @@ TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
   text << parameters.rdbuf();
   EXPECT_NE(text.str().find("set Output directory = " + dir() + "rest"), std::string::npos);
   // a checkpoint whose bytes are not the ones written (one byte altered, the end cut off) is refused
-  // with one line before any of it is read
+  // with one line before any of it is read, as bad input (exit code 2)
   {
     std::ifstream in(dir() + "half/checkpoint.bin", std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -400,8 +400,9 @@ TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
                                        replace(replace(good, "set End time = 20", "set End time = 40"),
                                                "set Quiet = true", "set Quiet = true\n  set Restart from = " + path)) +
                              " --output " + dir() + name);
-        EXPECT_EQ(c.exit_code, 1) << name << ": " << c.stderr_text;
+        EXPECT_EQ(c.exit_code, 2) << name << ": " << c.stderr_text;
         EXPECT_NE(c.stderr_text.find("is corrupt"), std::string::npos) << name << ": " << c.stderr_text;
+        EXPECT_NE(c.stderr_text.find("entry 'Run/Restart from'"), std::string::npos) << name << ": " << c.stderr_text;
         EXPECT_EQ(std::count(c.stderr_text.begin(), c.stderr_text.end(), '\n'), 1) << name << ": " << c.stderr_text;
       }
     // a directory given as the checkpoint is named as such
@@ -410,7 +411,7 @@ TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
                                                               "set Quiet = true",
                                                               "set Quiet = true\n  set Restart from = " + dir() + "half")) +
                          " --output " + dir() + "dir_restart");
-    EXPECT_NE(d.exit_code, 0);
+    EXPECT_EQ(d.exit_code, 2);
     EXPECT_NE(d.stderr_text.find("is a directory"), std::string::npos) << d.stderr_text;
   }
   // a continued run must end later than its checkpoint (t = 20 here): an earlier end is bad input
@@ -485,6 +486,74 @@ TEST_F(CliTest, SigtermEndsTheRunWithItsOutputsAndItContinuesExactly)
   for (const char *name : {"collisions", "events", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
                            "energy_injected", "energy_dissipated"})
     EXPECT_EQ(summary_line("straight", name), summary_line("continued", name)) << name;
+}
+
+// kill -9 (which no program can catch) at three moments of a run that writes a checkpoint every
+// 0.05 s of wall time: what is on disk is each time a whole checkpoint (a restart reads it: the
+// write goes to a temporary file renamed into place), it lies within the run (at most a checkpoint
+// interval lost), and the run continued from the last one repeats the uninterrupted run exactly.
+// (The kill times only decide how far the run got; nothing asserts a run time.)
+TEST_F(CliTest, KillNineLeavesAWholeCheckpointAndItContinuesExactly)
+{
+  const std::string endless =
+    write_prm("killed.prm", replace(replace(good, "set End time = 20", "set End time = 1e7"), "set Quiet = true",
+                                    "set Quiet = true\n  set Checkpoint interval = 0.05"));
+  const std::string checkpoint = dir() + "killed/checkpoint.bin";
+  double at = 0.0;
+  for (const char *after : {"1.5", "2.1", "2.6"})
+    {
+      std::remove(checkpoint.c_str());
+      const Result r = run("run " + endless + " --output " + dir() + "killed", std::string("timeout -s KILL ") + after + " ");
+      ASSERT_EQ(r.exit_code, 128 + 9) << after << ": " << r.stderr_text;
+      EXPECT_FALSE(std::ifstream(dir() + "killed/summary.json").good()) << "the killed run did not finish";
+      // the checkpoint is whole (its checksum holds, its state loads) and says its time: a restart
+      // asked to end before it is refused with the checkpoint's time in the message
+      const Result probe = run("run " +
+                               write_prm("probe.prm", replace(replace(good, "set End time = 20", "set End time = 6"),
+                                                              "set Quiet = true",
+                                                              "set Quiet = true\n  set Restart from = " + checkpoint)) +
+                               " --output " + dir() + "probe");
+      ASSERT_EQ(probe.exit_code, 2) << probe.stderr_text;
+      const auto t = probe.stderr_text.find("is at t = ");
+      ASSERT_NE(t, std::string::npos) << after << ": " << probe.stderr_text;
+      at = std::stod(probe.stderr_text.substr(t + 10));
+      std::printf("[ measured ] killed after %s s: the checkpoint on disk is at t = %g\n", after, at);
+      EXPECT_GT(at, 0.0) << after;
+    }
+  const std::string end = "set End time = " + std::to_string(at + 10);
+  const Result continued = run("run " +
+                               write_prm("after_kill.prm", replace(replace(good, "set End time = 20", end),
+                                                                   "set Quiet = true",
+                                                                   "set Quiet = true\n  set Restart from = " + checkpoint)) +
+                               " --output " + dir() + "after_kill");
+  ASSERT_EQ(continued.exit_code, 0) << continued.stderr_text;
+  ASSERT_EQ(run("run " + write_prm("unkilled.prm", replace(good, "set End time = 20", end)) + " --output " + dir() +
+                "unkilled")
+              .exit_code,
+            0);
+  for (const char *name : {"collisions", "events", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
+                           "energy_injected", "energy_dissipated"})
+    EXPECT_EQ(summary_line("unkilled", name), summary_line("after_kill", name)) << name;
+}
+
+// Two runs into one output directory would leave a mix of both (the summary of one, the parameters
+// of the other): while one runs, a second is refused with one line and exit code 2, and once the
+// first has ended (by kill -9 here, which runs no clean-up) the directory is free again.
+TEST_F(CliTest, TwoRunsCannotShareAnOutputDirectory)
+{
+  const std::string out = dir() + "busy";
+  const std::string endless = write_prm("busy.prm", replace(good, "set End time = 20", "set End time = 1e7"));
+  const std::string first = "timeout -s KILL 4 " + std::string(GRANSCALE_BINARY) + " run " + endless + " --output " +
+                            out + " >/dev/null 2>&1 & while [ ! -e " + out + "/parameters.prm ]; do sleep 0.05; done; ";
+  const Result second = run("run " + write_prm("second.prm", good) + " --output " + out, first);
+  EXPECT_EQ(second.exit_code, 2) << second.stderr_text;
+  EXPECT_NE(second.stderr_text.find("is in use by another granscale run"), std::string::npos) << second.stderr_text;
+  EXPECT_EQ(std::count(second.stderr_text.begin(), second.stderr_text.end(), '\n'), 1) << second.stderr_text;
+  EXPECT_FALSE(std::ifstream(out + "/summary.json").good());
+  const Result after = run("run " + write_prm("after.prm", good) + " --output " + out,
+                           "while ! flock -n " + out + "/.granscale.lock true; do sleep 0.1; done; ");
+  EXPECT_EQ(after.exit_code, 0) << after.stderr_text;
+  EXPECT_TRUE(std::ifstream(out + "/summary.json").good());
 }
 
 namespace

@@ -12,6 +12,7 @@
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -921,6 +922,78 @@ TEST_F(Study, CgOnAnEventLogRepeatsTheStreamingFields)
   const auto missing = run("cg " + write_prm("cg_bad.prm", "set Event log = nowhere.h5\n") + " --output " + dir() + "x");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.stderr_text.find("Event log"), std::string::npos) << missing.stderr_text;
+
+  // a corrupt log is refused with one line naming it and what is wrong, before its replay (a NaN or
+  // a flight through the lid made the replay walk bins forever; a window past its rows read beyond
+  // a table; an unknown wall code dropped hits)
+  const granscale::Hdf5Reader log(dir() + "bed_log/events.h5");
+  struct Tables
+  {
+    std::vector<double> flights, collisions, wall_hits, windows;
+    double dimension, height, cross_section, diameter;
+  };
+  const Tables good{log.read("/events/flights"),
+                    log.read("/events/collisions"),
+                    log.read("/events/wall_hits"),
+                    log.read("/events/windows"),
+                    log.attribute("/events", "dimension"),
+                    log.attribute("/events", "height"),
+                    log.attribute("/events", "cross_section"),
+                    log.attribute("/events", "diameter")};
+  ASSERT_EQ(good.dimension, 2.0);
+  ASSERT_GT(good.wall_hits.size(), 30u);
+  const std::string widths = "\nsubsection Coarse graining\n  set Widths = 0.5\nend\n";
+  const std::pair<const char *, std::string (*)(Tables &)> corruptions[] = {
+    {"nan_flight", [](Tables &t) { t.flights[7 * 7 + 1] = std::nan(""); return std::string("not finite"); }},
+    {"through_the_lid", [](Tables &t) { t.flights[7 * 3 + 3] = 1e10; return std::string("leaves the walls' box"); }},
+    {"window_past_its_rows", [](Tables &t) { t.windows[t.windows.size() - 4] += 5; return std::string("/events/flights has"); }},
+    {"decreasing_windows", [](Tables &t) { t.windows[4 + 1] = -1; return std::string("/events/windows row 1"); }},
+    {"unknown_wall", [](Tables &t) { t.wall_hits[5 * 5 + 2] = 9; return std::string("wall code 9"); }},
+    {"height_zero", [](Tables &t) { t.height = 0; return std::string("height"); }},
+    {"height_nan", [](Tables &t) { t.height = std::nan(""); return std::string("height"); }},
+    {"dimension_wrong", [](Tables &t) { t.dimension = 3; return std::string("values, not the last window's rows"); }},
+    {"columns_missing", [](Tables &t) { t.collisions.resize(t.collisions.size() - 7); return std::string("/events/collisions has"); }},
+  };
+  for (const auto &[name, corrupt] : corruptions)
+    {
+      Tables t = good;
+      const std::string must_name = corrupt(t);
+      const std::string path = dir() + name + "_events.h5";
+      {
+        granscale::Hdf5File h5(path);
+        h5.write("/events/flights", t.flights, t.flights.size() / 7, 7);
+        h5.write("/events/collisions", t.collisions, t.collisions.size() / 7, 7);
+        h5.write("/events/wall_hits", t.wall_hits, t.wall_hits.size() / 5, 5);
+        h5.write("/events/windows", t.windows, t.windows.size() / 4, 4);
+        h5.attribute("/events", "dimension", t.dimension);
+        h5.attribute("/events", "height", t.height);
+        h5.attribute("/events", "cross_section", t.cross_section);
+        h5.attribute("/events", "diameter", t.diameter);
+        h5.attribute("/events", "periodic", std::int64_t(0));
+        h5.close();
+      }
+      const auto c = run("cg " + write_prm(std::string(name) + "_cg.prm", "set Event log = " + path + widths) +
+                         " --output " + dir() + name + "_cg");
+      EXPECT_EQ(c.exit_code, 2) << name << ": " << c.stderr_text;
+      EXPECT_EQ(std::count(c.stderr_text.begin(), c.stderr_text.end(), '\n'), 1) << name << ": " << c.stderr_text;
+      EXPECT_NE(c.stderr_text.find("entry 'Event log'"), std::string::npos) << name << ": " << c.stderr_text;
+      EXPECT_NE(c.stderr_text.find(must_name), std::string::npos) << name << ": " << c.stderr_text;
+    }
+  // a file that is not HDF5 at all (its bytes are not echoed), and an HDF5 file that is not a log
+  {
+    std::ofstream garbage(dir() + "garbage_events.h5", std::ios::binary);
+    for (int i = 0; i < 4096; ++i)
+      garbage.put(char((i * 131 + 7) % 256));
+  }
+  const auto g = run("cg " + write_prm("garbage_cg.prm", "set Event log = " + dir() + "garbage_events.h5" + widths) +
+                     " --output " + dir() + "garbage_cg");
+  EXPECT_EQ(g.exit_code, 2) << g.stderr_text;
+  EXPECT_EQ(std::count(g.stderr_text.begin(), g.stderr_text.end(), '\n'), 1) << g.stderr_text;
+  EXPECT_LT(g.stderr_text.size(), 400u) << g.stderr_text;
+  const auto not_a_log = run("cg " + write_prm("not_log_cg.prm", "set Event log = " + dir() + "bed_log/output.h5" + widths) +
+                             " --output " + dir() + "not_log_cg");
+  EXPECT_EQ(not_a_log.exit_code, 2) << not_a_log.stderr_text;
+  EXPECT_NE(not_a_log.stderr_text.find("is not a granscale event log"), std::string::npos) << not_a_log.stderr_text;
 }
 
 // The seed's slab-conditioned C_dy(y, R) in a walled scene: a dilute elastic gas in a bed with
@@ -1224,14 +1297,14 @@ subsection Run
       for (std::size_t i = 0; i < gx.size(); ++i)
         EXPECT_NEAR(gx[i], gy[i], 1e-12 * std::max(1.0, std::abs(gx[i]))) << set << ' ' << i;
     }
-  // a checkpoint of another set-up is refused with a message
+  // a checkpoint of another set-up is refused with a message, as bad input
   const auto other = run("run " +
                          write_prm("w_other.prm", std::regex_replace(base, std::regex("Restitution = 0.9"),
                                                                      "Restitution = 0.8") +
                                                     "  set End time = 600\n  set Restart from = " + dir() +
                                                     "w_half/checkpoint.bin\nend\n") +
                          " --output " + dir() + "w_other");
-  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_EQ(other.exit_code, 2) << other.stderr_text; // bad input of Run/Restart from
   EXPECT_NE(other.stderr_text.find("different set-up"), std::string::npos) << other.stderr_text;
 }
 

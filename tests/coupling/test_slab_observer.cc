@@ -2,6 +2,7 @@
 // impulses reproduce the engine's own exact window sums (kinetic integral,
 // collisional virial, wall impulse), and the coarse-grained fields satisfy
 // the momentum balance across the bed with the wall traction included.
+#include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/slab_observer.h"
 #include "particles/engine.h"
@@ -345,4 +346,78 @@ TEST(GridWallObserver, ReproducesTheEngineSumsAcrossWalls)
       }
   std::printf("[ measured ] grid across the walls (40 x 112 cells of 0.5): floor + lid force %.4f, weight %.1f\n",
               (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 0.2 * Bed::n);
+}
+
+// A log the engine wrote passes the checks a log read from a file gets (`check_event_log`); each
+// kind of corruption `granscale cg` must refuse before its replay (which would walk bins forever on
+// a NaN flight, index past a table on a window beyond its rows, or drop hits of an unknown wall) is
+// named, and the log of a periodic gas passes too.
+TEST(EventLog, TheEnginesLogPassesAndEachCorruptionIsNamed)
+{
+  Bed bed;
+  const auto owner = bed.settled_engine();
+  auto &engine = *owner;
+  EventRecorder<2> recorder;
+  engine.set_observer(&recorder);
+  for (int w = 0; w < 3; ++w)
+    {
+      engine.run(20.0);
+      engine.synchronize();
+      recorder.end_window(20.0);
+    }
+  const EventLog good = recorder.log();
+  ASSERT_GT(good.wall_hits.size(), 0u);
+  ASSERT_GT(good.collisions.size(), 0u);
+  const double scale = 40.0, diameter = 1.0;
+  EXPECT_EQ(check_event_log(good, scale, diameter, true), "");
+
+  struct Case
+  {
+    const char *name;
+    void (*corrupt)(EventLog &);
+    const char *must_name;
+  };
+  const Case cases[] = {
+    {"nan flight", [](EventLog &l) { l.flights[5 * l.flight_columns() + 1] = std::nan(""); }, "flights row 5"},
+    {"infinite speed", [](EventLog &l) { l.flights[2 * l.flight_columns() + 3] = HUGE_VAL; }, "not finite"},
+    {"a flight through the lid", [](EventLog &l) { l.flights[4 * l.flight_columns() + 3] = 1e10; },
+     "leaves the walls' box"},
+    {"a lateral flight too long", [](EventLog &l) { l.flights[4 * l.flight_columns() + 2] = 1e15; },
+     "moves more than 1e6 box lengths"},
+    {"a negative flight time", [](EventLog &l) { l.flights[3 * l.flight_columns() + 6] = -1.0; }, "negative duration"},
+    {"a flight from far away", [](EventLog &l) { l.flights[0] = 1e5; }, "starts outside the box"},
+    {"a window beyond its rows", [](EventLog &l) { l.windows[4 * 2] += 10; }, "/events/flights has"},
+    {"decreasing windows", [](EventLog &l) { l.windows[4 * 1 + 1] = l.windows[1] - 1; }, "windows row 1"},
+    {"a fractional row", [](EventLog &l) { l.windows[0] += 0.5; }, "not a whole number"},
+    {"a zero duration", [](EventLog &l) { l.windows[4 * 0 + 3] = 0; }, "duration"},
+    {"a NaN duration", [](EventLog &l) { l.windows[4 * 2 + 3] = std::nan(""); }, "duration"},
+    {"a ragged window table", [](EventLog &l) { l.windows.pop_back(); }, "4 columns"},
+    {"a missing column", [](EventLog &l) { l.collisions.pop_back(); }, "/events/collisions has"},
+    {"a pair apart", [](EventLog &l) { l.collisions[2 * l.collision_columns() + 2] = 3.0; }, "not at contact"},
+    {"a collision outside", [](EventLog &l) { l.collisions[1] = -50.0; }, "collisions row 0"},
+    {"an unknown wall", [](EventLog &l) { l.wall_hits[l.wall_columns() + 2] = 7; }, "wall code 7"},
+    {"a fractional wall", [](EventLog &l) { l.wall_hits[2] = 1.5; }, "wall code"},
+    {"a wrong dimension", [](EventLog &l) { l.dim = 3; }, "has"},
+    {"dimension four", [](EventLog &l) { l.dim = 4; }, "dimension 4"},
+  };
+  for (const Case &c : cases)
+    {
+      EventLog bad = good;
+      c.corrupt(bad);
+      const std::string problem = check_event_log(bad, scale, diameter, true);
+      EXPECT_NE(problem.find(c.must_name), std::string::npos) << c.name << ": '" << problem << "'";
+    }
+  EXPECT_NE(check_event_log(good, std::nan(""), diameter, true), "");
+  EXPECT_NE(check_event_log(good, scale, 0.0, true), "");
+
+  // a periodic gas: positions wrap lazily, flights are long; the engine's log passes
+  Engine<2, NoForcing, PeriodicBox<2>, true> gas(engine_settings(200, 1.0, 1.0, 0.0), Vec<2>{{30.0, 30.0}});
+  RandomStream rng(4, 0x51ULL);
+  gas.set_state(random_positions<2>(200, Vec<2>{{30.0, 30.0}}, 1.0, rng), maxwellian_velocities<2>(200, 1.0, rng));
+  EventRecorder<2> periodic;
+  gas.set_observer(&periodic);
+  gas.run(50.0);
+  gas.synchronize();
+  periodic.end_window(50.0);
+  EXPECT_EQ(check_event_log(periodic.log(), 30.0, 1.0, false), "");
 }

@@ -151,7 +151,8 @@ TEST(BathCheckpoint, CorruptKickScheduleIsRefused)
 
 // A checkpoint whose bytes are intact but whose state no run can reach (written by a faulty
 // version, or edited) is refused on load with what is wrong: a position outside the box or not
-// finite, a velocity that is not finite, a duplicated id, a cell list that misses a particle.
+// finite, a velocity that is not finite, a duplicated id, a cell list that misses a particle, two
+// particles that overlap.
 // Offsets: magic (8), dimension (4), settings, box, then the particles' array (its size, 8, then
 // 64-byte records: x, v, t, counter, cell), the cells' grid records in its own array after it.
 TEST(EngineCheckpoint, ImpossibleStatesAreRefused)
@@ -202,6 +203,24 @@ TEST(EngineCheckpoint, ImpossibleStatesAreRefused)
   cell[0] = cell[0] == 0 ? 1 : 0; // a neighbouring cell of the grid (14 cells across)
   std::memcpy(&moved[third + 2 * sizeof(Vec<2>) + 8 + 4], cell, sizeof cell);
   EXPECT_NE(message(moved).find("cell list"), std::string::npos) << message(moved);
+  // two particles of one cell, one moved halfway to the other: in its cell still, overlapping
+  const std::size_t cell_offset = 2 * sizeof(Vec<2>) + 8 + 4;
+  const auto record = [&](int i) { return particles_at + std::size_t(i) * sizeof(Particle<2>); };
+  bool found = false;
+  for (int i = 0; i < n && !found; ++i)
+    for (int j = i + 1; j < n && !found; ++j)
+      if (std::memcmp(&good[record(i) + cell_offset], &good[record(j) + cell_offset], 2 * sizeof(std::int32_t)) == 0)
+        {
+          found = true;
+          Vec<2> xi, xj;
+          std::memcpy(&xi, &good[record(i)], sizeof xi);
+          std::memcpy(&xj, &good[record(j)], sizeof xj);
+          const Vec<2> middle{{0.5 * (xi[0] + xj[0]), 0.5 * (xi[1] + xj[1])}};
+          std::string overlapping = good;
+          std::memcpy(&overlapping[record(i)], &middle, sizeof middle);
+          EXPECT_NE(message(overlapping).find("overlap"), std::string::npos) << message(overlapping);
+        }
+  EXPECT_TRUE(found) << "no cell holds two particles";
 }
 
 // The wheel hands out the kicks in the order of their times, through re-sorts of the storage and

@@ -3,8 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include "common/binary_io.h"
+
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <unistd.h>
 
@@ -121,7 +126,8 @@ TEST(DoubleWell, SameWellPairNearTheBottomIsTheHarmonicPair)
 }
 
 // A run restarted from its checkpoint with a later end time ends exactly as the uninterrupted run
-// (every summary figure bit for bit, the sojourns too); another set-up is refused.
+// (every summary figure bit for bit, the sojourns too); another set-up, or a state of overlapping
+// rods, is refused.
 TEST(DoubleWell, RestartMatchesTheUninterruptedRun)
 {
   const std::string base = testing::TempDir() + "granscale_double_well_" + std::to_string(getpid());
@@ -145,6 +151,31 @@ TEST(DoubleWell, RestartMatchesTheUninterruptedRun)
       EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << key << ": " << a << " against " << b;
     }
   EXPECT_GT(whole.number("sojourns_single"), 10);
+  // a checkpoint of another set-up is bad input of Run/Restart from (std::invalid_argument: exit code 2),
+  // and so is one whose rods overlap (written by hand: the checkpoint's bytes are its state's)
   s.restitution = 0.8;
-  EXPECT_THROW(run_double_well(s, base + "/other"), std::runtime_error);
+  EXPECT_THROW(run_double_well(s, base + "/other"), std::invalid_argument);
+  s.restitution = 0.9;
+  // the state follows the set-up's hash: x[0], x[1], ... (8-byte doubles); rod 2 put onto rod 1
+  std::string bytes;
+  {
+    std::ifstream in(base + "/first/checkpoint.bin", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 40u);
+  bytes.resize(bytes.size() - 8); // the checksum, recomputed below
+  std::memcpy(&bytes[16], &bytes[8], 8);
+  const std::uint64_t sum = text_hash(bytes);
+  bytes.append(reinterpret_cast<const char *>(&sum), 8);
+  std::ofstream(base + "/overlapping.bin", std::ios::binary) << bytes;
+  s.restart_from = base + "/overlapping.bin";
+  try
+    {
+      run_double_well(s, base + "/overlapping");
+      ADD_FAILURE() << "a checkpoint of overlapping rods was run";
+    }
+  catch (const std::invalid_argument &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("the rods overlap"), std::string::npos) << e.what();
+    }
 }

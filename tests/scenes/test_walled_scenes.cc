@@ -259,11 +259,17 @@ TEST(DuLiKadanoff, GaussianWallOfThePaperAgainstTheFluxWeightedOne)
                     particles::thermal_rule_names.name(rule), r, t, dt, f, df);
         const bool flux = rule == Wall::ThermalRule::flux_weighted;
         if (r == 1.0 && flux)
-          EXPECT_LT(std::abs(t - 1.0), 3 * dt);
+          {
+            EXPECT_LT(std::abs(t - 1.0), 3 * dt);
+          }
         if (r == 1.0 && !flux)
-          EXPECT_LT(t + 3 * dt, 0.5) << "the Gaussian wall's elastic gas stays far below T_w";
+          {
+            EXPECT_LT(t + 3 * dt, 0.5) << "the Gaussian wall's elastic gas stays far below T_w";
+          }
         if (r < 1.0)
-          EXPECT_GT(f - 1.0 / n, 10 * df) << "the energy concentrates next to the wall";
+          {
+            EXPECT_GT(f - 1.0 / n, 10 * df) << "the energy concentrates next to the wall";
+          }
       }
 }
 
