@@ -22,6 +22,14 @@ endif()
 
 option(GRANSCALE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANSCALE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer on everything built (scripts/sanitize.sh builds
+# the deal.II-free tests this way, in a build directory of their own).
+option(GRANSCALE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(GRANSCALE_SANITIZE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -g -DNDEBUG")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # deal.II pulls in the MPI build of HDF5; everything in one executable must
 # use the same libhdf5, so prefer the parallel one everywhere.

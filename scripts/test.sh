@@ -5,3 +5,8 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build_dir=${GRANSCALE_BUILD_DIR:-build}
 ctest --test-dir "$build_dir" --output-on-failure -j "${GRANSCALE_TEST_JOBS:-2}"
+# then the deal.II-free tests under AddressSanitizer and UndefinedBehaviorSanitizer (about 2 minutes
+# of tests after a 3-minute build; GRANSCALE_SANITIZE_TESTS=0 skips them)
+if [ "${GRANSCALE_SANITIZE_TESTS:-1}" != 0 ]; then
+  bash scripts/sanitize.sh
+fi
