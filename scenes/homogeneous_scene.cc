@@ -18,6 +18,7 @@
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 #include "scenes/checkpoint.h"
+#include "scenes/statistics_file.h"
 #include "scenes/field_output.h"
 #include "scenes/sampling_loop.h"
 #include "scenes/summary_keys.h"
@@ -40,26 +41,26 @@ namespace granscale::scenes
   {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-    /// Columns of the time series, in output order; documented in docs/outputs.md.
-    const std::vector<std::string> &series_columns()
+    /// Columns of the time series, in output order, with what each holds (reduced units: sigma = m =
+    /// k_B = 1); documented in docs/outputs.md.
+    const StatisticsFile::Columns &series_columns()
     {
-      static const std::vector<std::string> columns = {
-        "time",                  // absolute simulated time at the end of the window
-        "window",                // length of the window
-        "temperature",           // instantaneous, at the end of the window
-        "temperature_mean",      // time average over the window (kinetic integral)
-        "pressure",              // window average, kinetic + collisional
-        "pressure_kinetic",      //
-        "pressure_collisional",  //
-        "collisions",            // cumulative binary collisions
-        "collision_frequency",   // per particle, window average: 2 C_w / (N window)
-        "sonine_a2",             // instantaneous
-        "flatness",              // <v_x^4>/<v_x^2>^2, instantaneous, averaged over axes
-        "energy_injected",       // by the bath during the window
-        "energy_dissipated",     // by collisions during the window
-        "kinetic_energy",        // instantaneous
-        "collisions_per_particle" // cumulative 2 C / N
-      };
+      static const StatisticsFile::Columns columns = {
+        {"time", "simulated time at the end of the window"},
+        {"window", "length of the window"},
+        {"temperature", "granular temperature, instantaneous at the end of the window"},
+        {"temperature_mean", "time average over the window, from the kinetic integral"},
+        {"pressure", "window average, kinetic + collisional"},
+        {"pressure_kinetic", "window average"},
+        {"pressure_collisional", "window average"},
+        {"collisions", "binary collisions since t = 0"},
+        {"collision_frequency", "per particle, window average: 2 C_w / (N window)"},
+        {"sonine_a2", "instantaneous"},
+        {"flatness", "<v_x^4> / <v_x^2>^2, instantaneous, averaged over the axes"},
+        {"energy_injected", "by the bath during the window"},
+        {"energy_dissipated", "by collisions during the window"},
+        {"kinetic_energy", "instantaneous"},
+        {"collisions_per_particle", "2 C / N since t = 0"}};
       return columns;
     }
 
@@ -72,7 +73,7 @@ namespace granscale::scenes
       std::vector<double> &operator[](const std::string &name)
       {
         const auto &names = series_columns();
-        const auto it = std::find(names.begin(), names.end(), name);
+        const auto it = std::find_if(names.begin(), names.end(), [&](const auto &c) { return c.first == name; });
         return columns[it - names.begin()];
       }
     };
@@ -136,10 +137,28 @@ namespace granscale::scenes
             loop.begin_window = [this](double) { start_grid_window(); };
             loop.end_window = [this] { finish_grid_window(); };
           }
-        loop.sample = [this] {
+        std::unique_ptr<StatisticsFile> statistics_file;
+        if (!dir_.empty())
+          {
+            StatisticsFile::Columns columns = series_columns();
+            columns.push_back({"wall_seconds", "since this run, or its continuation, started"});
+            columns.push_back({"collisions_per_wall_second", "this run's collisions over its wall seconds"});
+            statistics_file = std::make_unique<StatisticsFile>(dir_, columns, s_.restart_from, engine_.time());
+          }
+        loop.sample = [&, this] {
           record_sample();
           if (statistics_.active())
             record_statistics();
+          if (statistics_file)
+            {
+              std::vector<double> line;
+              for (const auto &column : series_.columns)
+                line.push_back(column.back());
+              const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+              line.push_back(wall);
+              line.push_back(double(engine_.counts().collisions - collisions_at_start_) / std::max(wall, 1e-9));
+              statistics_file->add(line);
+            }
         };
         loop.write_snapshot = [this] { write_snapshot(); };
         loop.write_checkpoint = [this] { write_checkpoint(); };
@@ -795,7 +814,7 @@ namespace granscale::scenes
         Hdf5File h5(dir_ + "/output.h5");
         const auto &names = series_columns();
         for (std::size_t c = 0; c < names.size(); ++c)
-          h5.write("/timeseries/" + names[c], series_.columns[c]);
+          h5.write("/timeseries/" + names[c].first, series_.columns[c]);
         std::vector<double> flat;
         for (const auto &t : series_.pressure_tensor)
           flat.insert(flat.end(), t.begin(), t.end());

@@ -16,6 +16,7 @@
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 #include "scenes/checkpoint.h"
+#include "scenes/statistics_file.h"
 #include "scenes/field_output.h"
 #include "scenes/sampling_loop.h"
 #include "scenes/summary_keys.h"
@@ -97,7 +98,32 @@ namespace granscale::scenes
                 recorder_.end_window(engine_.window().duration);
             };
           }
-        loop.sample = [this] { sample(); };
+        std::unique_ptr<StatisticsFile> statistics_file;
+        if (!dir_.empty())
+          statistics_file = std::make_unique<StatisticsFile>(
+            dir_,
+            StatisticsFile::Columns{{"time", "simulated time at the end of the window"},
+                                    {"window", "length of the window"},
+                                    {"temperature", "2 E / (d N) with E the kinetic energy, instantaneous"},
+                                    {"collisions", "binary collisions since t = 0"},
+                                    {"energy_injected", "by the driving walls (net) during the window"},
+                                    {"energy_dissipated", "in collisions and at inelastic walls during the window"},
+                                    {"floor_energy", "energy the floor gave the particles during the window"},
+                                    {"lid_energy", "energy the lid gave the particles during the window"},
+                                    {"floor_impulse", "normal impulse of the floor on the particles during the window"},
+                                    {"lid_impulse", "normal impulse of the lid on the particles during the window"},
+                                    {"flow", "mean velocity along axis 0, instantaneous"},
+                                    {"shear", "tangential impulse of the walls during the window"},
+                                    {"wall_seconds", "since this run, or its continuation, started"}},
+            s_.restart_from, engine_.time());
+        loop.sample = [&, this] {
+          sample();
+          if (statistics_file)
+            statistics_file->add({time_.back(), window_.back(), temperature_.back(), collisions_.back(),
+                                  injected_.back(), dissipated_.back(), floor_energy_.back(), lid_energy_.back(),
+                                  floor_impulse_.back(), lid_impulse_.back(), flow_.back(), shear_.back(),
+                                  std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()});
+        };
         loop.write_snapshot = [this] { write_snapshot(); };
         loop.write_checkpoint = [this] {
           make_directories(dir_);

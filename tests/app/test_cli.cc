@@ -374,6 +374,33 @@ TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
   for (const char *name : {"collisions", "events", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
                            "energy_injected", "energy_dissipated"})
     EXPECT_EQ(key("full", name), key("rest", name)) << name;
+  // the statistics file, written as the run goes, of the continued run is the uninterrupted run's
+  // (its lines up to the checkpoint come from the file beside it), but for the wall-clock columns
+  const auto statistics = [](const std::string &run_dir) {
+    std::ifstream in(dir() + run_dir + "/statistics.txt");
+    std::vector<std::string> rows;
+    std::string line;
+    int columns = 0;
+    while (std::getline(in, line))
+      {
+        if (line.rfind("# ", 0) == 0)
+          {
+            ++columns;
+            continue;
+          }
+        std::istringstream fields(line);
+        std::string field, kept;
+        for (int c = 0; c < columns - 2 && fields >> field; ++c)
+          kept += field + " ";
+        EXPECT_EQ(std::count(line.begin(), line.end(), ' '), columns - 1) << run_dir << ": " << line;
+        rows.push_back(kept);
+      }
+    EXPECT_EQ(columns, 17) << run_dir;
+    return rows;
+  };
+  const auto full_rows = statistics("full"), rest_rows = statistics("rest");
+  EXPECT_EQ(full_rows.size(), 40u); // one line per unit sample window to t = 40
+  EXPECT_EQ(full_rows, rest_rows);
   // parameters.prm names the directory the run wrote (--output), so that it repeats the run there
   std::ifstream parameters(dir() + "rest/parameters.prm");
   std::stringstream text;
@@ -506,6 +533,13 @@ TEST_F(CliTest, KillNineLeavesAWholeCheckpointAndItContinuesExactly)
       const Result r = run("run " + endless + " --output " + dir() + "killed", std::string("timeout -s KILL ") + after + " ");
       ASSERT_EQ(r.exit_code, 128 + 9) << after << ": " << r.stderr_text;
       EXPECT_FALSE(std::ifstream(dir() + "killed/summary.json").good()) << "the killed run did not finish";
+      // what it had sampled is on disk as it went: lines of the statistics file (flushed each second)
+      std::ifstream lines(dir() + "killed/statistics.txt");
+      std::string line;
+      int samples = 0;
+      while (std::getline(lines, line))
+        samples += line.rfind('#', 0) != 0;
+      EXPECT_GT(samples, 0) << after;
       // the checkpoint is whole (its checksum holds, its state loads) and says its time: a restart
       // asked to end before it is refused with the checkpoint's time in the message
       const Result probe = run("run " +
