@@ -4,6 +4,7 @@ add_executable(granscale main.cc input.cc input_continuum.cc parameter_sections.
 target_link_libraries(granscale granscale_scenes granscale_continuum)
 target_compile_definitions(granscale PRIVATE
   GRANSCALE_PYTHON_EXECUTABLE="${GRANSCALE_PYTHON}"
-  GRANSCALE_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/studies/report.py")
+  GRANSCALE_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/studies/report.py"
+  GRANSCALE_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies")
 deal_ii_setup_target(granscale)
 set_target_properties(granscale PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -935,6 +935,18 @@ namespace granscale::app
     print_declared_parameters(prm, "Parameters of scene '" + scene + "'", out);
   }
 
+  void print_scene_template(const std::string &scene, std::ostream &out)
+  {
+    ParameterHandler prm;
+    declare_scene(prm, scene);
+    prm.set("Scene", scene);
+    out << "# A parameter file of scene '" << scene << "' with every entry at its default, each with its\n"
+        << "# description and pattern (granscale params " << scene << " --template).  Change what you need and\n"
+        << "# run it: granscale run FILE.prm [--output DIR].\n";
+    prm.print_parameters(out, ParameterHandler::OutputStyle(ParameterHandler::PRM |
+                                                            ParameterHandler::KeepDeclarationOrder));
+  }
+
   namespace
   {
     /// A number in its shortest form that reads back as the same double.

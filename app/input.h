@@ -29,6 +29,8 @@ namespace granscale::app
 
   /// Print every parameter of `scene` with default, pattern and description.
   void print_scene_parameters(const std::string &scene, std::ostream &out);
+  /// A parameter file of SCENE that runs as it is: every entry at its default, with its description.
+  void print_scene_template(const std::string &scene, std::ostream &out);
 
   /// The scene file (`granscale run` input) of a 2D vibrated bed or inclined channel with these
   /// settings, every value written so that it reads back as the same double; gravity as the

@@ -46,9 +46,11 @@ namespace
      "repeats the run) and the checkpoint. mpirun -np K granscale run FILE.prm runs one 2D or 3D\n"
      "Navier-Stokes field on K ranks. A SIGTERM or SIGINT ends a particle run at the end of its\n"
      "sampling window with its outputs written (exit 143 or 130); Run/Restart from continues it."},
-    {"params", "params SCENE", "print every parameter of SCENE with its default,\npattern and description", false, false, "",
+    {"params", "params SCENE [--template]", "print every parameter of SCENE with its default,\npattern and description", false, false, "",
      "SCENE is one of 'granscale scenes'. The output lists each entry as 'Section/Name = default',\n"
-     "its pattern (the values it accepts) and its description."},
+     "its pattern (the values it accepts) and its description. With --template it is a parameter\n"
+     "file instead, every entry at its default with its description as a comment, that runs as it is:\n"
+     "granscale params vibrated_bed --template > bed.prm; granscale run bed.prm"},
     {"study", "study FILE.prm [--output DIR] [--no-report]",
      "a study (studies/*.prm): paired particle/continuum profiles\n(vibrated_bed, inclined_channel) or a sweep of "
      "a scene against\ntheory; replicas, comparison, verdicts, report.html;\nmpirun -np K granscale study ... spreads "
@@ -56,8 +58,11 @@ namespace
      true, true, "  --no-report   write summary.json and study.h5, not report.html\n",
      "The file's 'Study' entry names the kind; 'granscale study-params KIND' prints its entries. Each\n"
      "point and replica runs in DIR/point_NNN/replica_NNN with its own parameters.prm."},
-    {"study-params", "study-params STUDY", "every parameter of a study (vibrated_bed, inclined_channel, sweep)", false,
-     false, "", "Prints each entry of the study kind STUDY with its default, pattern and description."},
+    {"study-params", "study-params STUDY", "every parameter of a study kind, a study file or a shipped study", false,
+     false, "",
+     "Prints each entry of the study kind STUDY with its default, pattern and description. STUDY\n"
+     "may also be a study file or the name of a shipped study (homogeneous_cooling for\n"
+     "studies/homogeneous_cooling.prm): then it says which kind the file is and prints that kind's entries."},
     {"report", "report DIR", "(re)write DIR/report.html and the index of DIR's parent", false, false, "",
      "DIR is a study's output directory (its summary.json and study.h5 are read, nothing is run)."},
     {"cg", "cg FILE.prm [--output DIR]",
@@ -175,9 +180,13 @@ int main(int argc, char **argv)
         }
       if (command == "params")
         {
-          if (argc != 3)
-            return fail_usage("'params' takes one scene name");
-          print_scene_parameters(argv[2], std::cout);
+          const bool as_template = argc == 4 && std::strcmp(argv[3], "--template") == 0;
+          if (argc != 3 && !as_template)
+            return fail_usage("'params' takes one scene name (and --template)");
+          if (as_template)
+            print_scene_template(argv[2], std::cout);
+          else
+            print_scene_parameters(argv[2], std::cout);
           return 0;
         }
       if (command == "study-params")

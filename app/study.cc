@@ -26,6 +26,7 @@
 #include <boost/property_tree/ptree.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -1157,20 +1158,15 @@ namespace granscale::app
     }
   } // namespace
 
-  void print_study_parameters(const std::string &study, std::ostream &out)
+  namespace
   {
-    if (std::find(study_names().begin(), study_names().end(), study) == study_names().end())
-      throw InputError("unknown study '" + study + "'; allowed: " + study_name_pattern());
-    ParameterHandler prm;
-    declare_study_kind(prm, study);
-    print_declared_parameters(prm, "Parameters of study '" + study + "'", out);
-  }
+    bool is_study_kind(const std::string &name)
+    {
+      return std::find(study_names().begin(), study_names().end(), name) != study_names().end();
+    }
 
-  std::string run_study_file(const std::string &file, const std::string &output_dir, bool report)
-  {
-    if (!file_exists(file))
-      throw InputError(file + ": cannot open the parameter file (no such file)");
-    std::string kind;
+    /// The kind a study file names in its entry 'Study' (InputError if it names none of them).
+    std::string study_kind_of(const std::string &file)
     {
       ParameterHandler first;
       first.declare_entry("Study", "vibrated_bed", Patterns::Anything(), "");
@@ -1180,12 +1176,56 @@ namespace granscale::app
         }
       catch (const dealii::ExceptionBase &)
         {
-          // reported with the full declarations below
+          // reported with the full declarations when the file is read for its kind
         }
-      kind = first.get("Study");
-      if (std::find(study_names().begin(), study_names().end(), kind) == study_names().end())
+      const std::string kind = first.get("Study");
+      if (!is_study_kind(kind))
         throw InputError(file + ": entry 'Study' is '" + kind + "'; allowed: " + study_name_pattern());
+      return kind;
     }
+  } // namespace
+
+  void print_study_parameters(const std::string &study, std::ostream &out)
+  {
+    if (is_study_kind(study))
+      {
+        ParameterHandler prm;
+        declare_study_kind(prm, study);
+        print_declared_parameters(prm, "Parameters of study '" + study + "'", out);
+        return;
+      }
+    // a study file, or the name of a shipped one (studies/NAME.prm of the source it was built from)
+    const std::string shipped = std::string(GRANSCALE_STUDIES_DIR) + "/" + study + ".prm";
+    const std::string file = file_exists(study) && !std::filesystem::is_directory(study) ? study
+                             : file_exists(shipped)                                     ? shipped
+                                                                                        : std::string();
+    if (file.empty())
+      {
+        std::string names;
+        std::error_code ec;
+        std::vector<std::string> found;
+        for (const auto &entry : std::filesystem::directory_iterator(GRANSCALE_STUDIES_DIR, ec))
+          if (entry.path().extension() == ".prm")
+            found.push_back(entry.path().stem().string());
+        std::sort(found.begin(), found.end());
+        for (const auto &f : found)
+          names += (names.empty() ? "" : ", ") + f;
+        throw InputError("unknown study '" + study + "': neither a study kind (" + study_name_pattern() +
+                         "), nor a study file, nor a shipped study" +
+                         (names.empty() ? std::string() : " (" + names + ")"));
+      }
+    const std::string kind = study_kind_of(file);
+    out << file << " is a study of kind '" << kind << "'.\n\n";
+    ParameterHandler prm;
+    declare_study_kind(prm, kind);
+    print_declared_parameters(prm, "Parameters of study '" + kind + "'", out);
+  }
+
+  std::string run_study_file(const std::string &file, const std::string &output_dir, bool report)
+  {
+    if (!file_exists(file))
+      throw InputError(file + ": cannot open the parameter file (no such file)");
+    const std::string kind = study_kind_of(file);
     ParameterHandler prm;
     declare_study_kind(prm, kind);
     read_parameter_file(file, prm, "granscale study-params " + kind);

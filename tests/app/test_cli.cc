@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -326,6 +327,54 @@ TEST_F(CliTest, ParamsListsEveryDeclaredEntry)
             std::string::npos)
     << "defaults and patterns are printed:\n"
     << r.stdout_text;
+  // study-params takes a study kind, a study file, or a shipped study's name, and says its kind
+  const Result shipped = run("study-params homogeneous_cooling");
+  EXPECT_EQ(shipped.exit_code, 0) << shipped.stderr_text;
+  EXPECT_NE(shipped.stdout_text.find("studies/homogeneous_cooling.prm is a study of kind 'sweep'"), std::string::npos)
+    << shipped.stdout_text;
+  EXPECT_NE(shipped.stdout_text.find("Scene/Sweep values = "), std::string::npos) << shipped.stdout_text;
+  const std::string own = write_prm("own_study.prm", "set Study = regime_map\n");
+  EXPECT_NE(run("study-params " + own).stdout_text.find(own + " is a study of kind 'regime_map'"), std::string::npos);
+  const Result unknown = run("study-params homogenous_cooling");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.stderr_text.find("nor a shipped study ("), std::string::npos) << unknown.stderr_text;
+  EXPECT_NE(unknown.stderr_text.find("homogeneous_cooling"), std::string::npos) << unknown.stderr_text;
+}
+
+// granscale params SCENE --template prints a parameter file that runs as it is, for every scene:
+// each entry at its default with its description. (The default bed of 500 disks on a floor at
+// A w = 1 under g = 1 runs 1000 time units in minutes: here its end time is cut to 20. The 2D
+// Navier-Stokes bed's default closure, Jenkins-Richman, stops at t = 0 on the near-vacuum top of
+// its 1D profile (n 9e-14): a known failure of issue 16's solver, which must stop with its message.)
+TEST_F(CliTest, EveryScenesTemplateRuns)
+{
+  const Result scenes = run("scenes");
+  ASSERT_EQ(scenes.exit_code, 0);
+  std::istringstream names(scenes.stdout_text);
+  std::string scene;
+  int count = 0;
+  while (names >> scene)
+    {
+      ++count;
+      const Result t = run("params " + scene + " --template");
+      ASSERT_EQ(t.exit_code, 0) << scene << ": " << t.stderr_text;
+      std::string text = t.stdout_text;
+      EXPECT_NE(text.find("set Scene            = " + scene), std::string::npos) << scene;
+      if (scene == "vibrated_bed")
+        text = std::regex_replace(std::regex_replace(text, std::regex("set End time( *)= 1000"), "set End time$1= 20"),
+                                  std::regex("set Transient( *)= 200"), "set Transient$1= 5");
+      const Result r = run("run " + write_prm(scene + "_template.prm", text) + " --output " + dir() + scene + "_template");
+      if (scene == "vibrated_bed_navier_stokes")
+        {
+          EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+          EXPECT_NE(r.stderr_text.find("the integration stopped: IDA failed"), std::string::npos) << r.stderr_text;
+        }
+      else
+        EXPECT_EQ(r.exit_code, 0) << scene << ": " << r.stderr_text;
+      EXPECT_TRUE(std::ifstream(dir() + scene + "_template/summary.json").good()) << scene;
+    }
+  EXPECT_EQ(count, 11);
+  EXPECT_EQ(run("params vibrated_bed --templat").exit_code, 2);
 }
 
 TEST_F(CliTest, RunWritesOutputsAndParametersRepeatTheRun)
