@@ -85,6 +85,15 @@ namespace granscale
     write_raw(dataset, values.data(), H5T_NATIVE_INT64, 1, dims);
   }
 
+  void Hdf5File::write(const std::string &dataset, const std::vector<std::int64_t> &values, std::size_t rows,
+                       std::size_t cols)
+  {
+    if (rows * cols != values.size())
+      throw std::invalid_argument("dataset " + dataset + ": size does not match its shape");
+    const unsigned long long dims[2] = {rows, cols};
+    write_raw(dataset, values.data(), H5T_NATIVE_INT64, 2, dims);
+  }
+
   namespace
   {
     template <class Writer>

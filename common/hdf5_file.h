@@ -26,6 +26,8 @@ namespace granscale
     void write(const std::string &dataset, const std::vector<double> &values, std::size_t rows, std::size_t cols);
     /// 1-D dataset of 64-bit integers.
     void write(const std::string &dataset, const std::vector<std::int64_t> &values);
+    /// 2-D dataset (rows x cols, row major) of 64-bit integers.
+    void write(const std::string &dataset, const std::vector<std::int64_t> &values, std::size_t rows, std::size_t cols);
 
     /// Attributes on an existing object (group or dataset) or on "/".
     void attribute(const std::string &object, const std::string &name, double value);

@@ -1,10 +1,14 @@
 #include "scenes/field_output.h"
 
+#include "common/files.h"
 #include "common/hdf5_file.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <fstream>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -231,19 +235,85 @@ namespace granscale::scenes
     return dir + name;
   }
 
+  namespace
+  {
+    /// The XDMF grid of one snapshot: a polyvertex of its particles (ids as the connectivity), their
+    /// positions as the geometry, velocity, id and diameter on the nodes; in a series, its time.
+    std::string snapshot_grid(const std::string &h5_name, const Snapshot &s, bool with_time)
+    {
+      const std::size_t n = s.x.size() / std::size_t(s.dim);
+      const std::string rows = std::to_string(n), d = std::to_string(s.dim);
+      const auto item = [&](const std::string &dims, const char *type, const char *dataset) {
+        return "      <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
+               "\" Precision=\"8\" Format=\"HDF\">" + h5_name + ":" + dataset + "</DataItem>\n";
+      };
+      char time[32];
+      std::snprintf(time, sizeof time, "%.17g", s.time);
+      const std::string stem = h5_name.substr(0, h5_name.rfind('.'));
+      return "    <Grid Name=\"" + stem + "\" GridType=\"Uniform\">\n" +
+             (with_time ? "      <Time Value=\"" + std::string(time) + "\"/>\n" : std::string()) +
+             "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + rows + "\" NodesPerElement=\"1\">\n" +
+             item(rows + " 1", "Int", "/ids") + "      </Topology>\n      <Geometry GeometryType=\"" +
+             (s.dim == 2 ? "XY" : "XYZ") + "\">\n" + item(rows + " " + d, "Float", "/positions") +
+             "      </Geometry>\n      <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n" +
+             item(rows + " " + d, "Float", "/velocities") +
+             "      </Attribute>\n      <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n" +
+             item(rows + " 1", "Int", "/ids") +
+             "      </Attribute>\n      <Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">\n" +
+             item(rows, "Float", "/diameters") + "      </Attribute>\n    </Grid>\n";
+    }
+
+    const char *xdmf_head = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
+    const char *xdmf_tail = "  </Domain>\n</Xdmf>\n";
+    const char *series_head = "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    const char *series_tail = "    </Grid>\n";
+  } // namespace
+
   void write_snapshot(const std::string &path, const Snapshot &s)
   {
     Hdf5File h5(path);
     const std::size_t n = s.x.size() / std::size_t(s.dim);
     h5.write("/positions", s.x, n, s.dim);
     h5.write("/velocities", s.v, n, s.dim);
+    std::vector<std::int64_t> ids(n);
+    for (std::size_t i = 0; i < n; ++i)
+      ids[i] = std::int64_t(i);
+    h5.write("/ids", ids, n, 1);
+    h5.write("/diameters", std::vector<double>(n, s.diameter));
     h5.write("/box", s.box);
     h5.write("/periodic", s.periodic);
     h5.attribute("/", "time", s.time);
     h5.attribute("/", "box_length", s.box[0]);
     h5.attribute("/", "diameter", s.diameter);
-    h5.attribute("/", "format", std::string("granscale snapshot v2 (docs/outputs.md)"));
+    h5.attribute("/", "format", std::string("granscale snapshot v3 (docs/outputs.md)"));
     h5.close();
+    if (s.dim < 2)
+      return; // XDMF wants two or three coordinates
+    // beside it its XDMF, and the directory's series (snapshots.xdmf) with this snapshot appended
+    const auto slash = path.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
+    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    const std::string grid = snapshot_grid(name, s, true);
+    // a lone grid carries no time (the snapshot's time is its attribute `time`)
+    write_file_atomically(path.substr(0, path.rfind('.')) + ".xdmf", xdmf_head + snapshot_grid(name, s, false) + xdmf_tail);
+    const std::string series = dir + "/snapshots.xdmf";
+    std::string grids;
+    {
+      std::ifstream in(series);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const auto begin = text.find(series_head), end = text.rfind(series_tail);
+      // the series so far, without a grid of the same name (a restarted run writes it again)
+      if (begin != std::string::npos && end != std::string::npos && end > begin)
+        {
+          grids = text.substr(begin + std::strlen(series_head), end - begin - std::strlen(series_head));
+          const std::string stem = "<Grid Name=\"" + name.substr(0, name.rfind('.')) + "\"";
+          const auto same = grids.find("    " + stem);
+          if (same != std::string::npos)
+            grids.resize(same);
+        }
+    }
+    // the collection's grids name their files relative to the series, which lies beside them
+    write_file_atomically(series, std::string(xdmf_head) + series_head + grids + grid + series_tail + xdmf_tail);
   }
 
   Snapshot read_snapshot(const std::string &path)

@@ -32,7 +32,7 @@ add_executable(test_cli app/test_cli.cc)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main)
 target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_cli PRIVATE GRANSCALE_BINARY="$<TARGET_FILE:granscale>"
-  GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANSCALE_PYTHON="${GRANSCALE_PYTHON}")
 add_dependencies(test_cli granscale)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

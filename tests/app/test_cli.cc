@@ -405,6 +405,14 @@ TEST_F(CliTest, SnapshotsOnRequest)
   for (const char *file : {"snapshot_000000.h5", "snapshot_000001.h5", "snapshot_000002.h5"})
     EXPECT_TRUE(std::ifstream(dir() + "snap/" + file).good()) << file;
   EXPECT_FALSE(std::ifstream(dir() + "snap/snapshot_000003.h5").good());
+  // beside each its XDMF and the series snapshots.xdmf, which an independent reader (meshio) opens
+  // with the snapshots' values; the same for spheres
+  const std::string check = std::string(GRANSCALE_PYTHON) + " " + GRANSCALE_SOURCE_DIR + "/tests/app/check_xdmf.py ";
+  EXPECT_EQ(std::system((check + dir() + "snap 3").c_str()), 0);
+  const std::string spheres = write_prm("snap3.prm", replace(replace(good, "set Dimension = 2", "set Dimension = 3"),
+                                                             "set Quiet = true", "set Quiet = true\n  set Snapshot interval = 5"));
+  ASSERT_EQ(run("run " + spheres + " --output " + dir() + "snap3").exit_code, 0);
+  EXPECT_EQ(std::system((check + dir() + "snap3 5").c_str()), 0);
 }
 
 TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
