@@ -848,7 +848,7 @@ namespace granscale::app
     {
       if (!file_exists(file))
         throw InputError(file + ": cannot open the parameter file (no such file)");
-      refuse_entries_set_twice(file);
+      check_parameter_text(file);
       std::string scene;
       ParameterHandler first;
       try
@@ -1119,7 +1119,7 @@ namespace granscale::app
   {
     if (!file_exists(file))
       throw InputError(file + ": cannot open the parameter file (no such file)");
-    refuse_entries_set_twice(file);
+    check_parameter_text(file);
     try
       {
         prm.parse_input(file);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -208,12 +210,28 @@ namespace granscale::app
     return "";
   }
 
-  void refuse_entries_set_twice(const std::string &file)
+  void check_parameter_text(const std::string &file)
   {
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+      throw InputError(file + ": is a directory, not a parameter file");
     std::ifstream in(file);
     std::stringstream text;
     text << in.rdbuf();
-    const std::string twice = entry_set_twice(text.str());
+    // a binary file (a checkpoint or an HDF5 file given by mistake) is named as such, not echoed
+    const std::string bytes = text.str();
+    for (std::size_t i = 0; i < bytes.size(); ++i)
+      {
+        const unsigned char c = static_cast<unsigned char>(bytes[i]);
+        if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
+          {
+            char where[96];
+            std::snprintf(where, sizeof where, "byte %zu is 0x%02x", i, unsigned(c));
+            throw InputError(file + ": not a parameter file: it holds binary data (" + where +
+                             "); a parameter file is text, 'set Name = value' inside 'subsection ... end'");
+          }
+      }
+    const std::string twice = entry_set_twice(bytes);
     if (!twice.empty())
       throw InputError(file + ": entry " + twice + "; set each entry once (the later value would silently win)");
   }

@@ -20,8 +20,10 @@ namespace granscale::app
   /// `set NAME = VALUE`, '#' comments, a trailing '\' continues a line.
   std::string entry_set_twice(const std::string &text);
 
-  /// InputError (one line, exit 2) naming `file` and the entry if the file sets an entry twice.
-  void refuse_entries_set_twice(const std::string &file);
+  /// The checks of a parameter file's text before deal.II parses it: InputError (one line, exit 2)
+  /// naming `file` if it is a directory, holds binary data (control bytes: a checkpoint or an HDF5
+  /// file given by mistake, whose bytes deal.II would echo), or sets an entry twice (and which).
+  void check_parameter_text(const std::string &file);
 
   /// " (did you mean 'X'?)" for deal.II's message of a misspelt name, or empty: an entry or a
   /// subsection that was not declared (X the closest of the names `declared` holds, the text of

@@ -74,6 +74,17 @@ protected:
   void SetUp() override { std::system(("mkdir -p " + dir()).c_str()); }
 };
 
+namespace
+{
+  std::string binary_garbage()
+  {
+    std::string bytes;
+    for (int i = 0; i < 4096; ++i)
+      bytes += char((i * 37) % 256);
+    return bytes;
+  }
+} // namespace
+
 TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
 {
   struct Case
@@ -126,6 +137,8 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
     // an entry set twice: deal.II would keep the later value silently
     {"set_twice", replace(good, "set Restitution = 0.9", "set Restitution = 0.9\n  set Restitution = 0.8"),
      "Particles/Restitution' is set on lines"},
+    // 4 KiB of binary data (a checkpoint given by mistake): named, not echoed
+    {"binary_garbage", binary_garbage(), "not a parameter file: it holds binary data (byte 0 is 0x00)"},
   };
   for (const Case &c : cases)
     {
@@ -141,6 +154,12 @@ TEST_F(CliTest, MalformedInputGivesOneLineAndExitCodeTwo)
       EXPECT_NE(r.stderr_text.find(c.must_name), std::string::npos) << c.name << ": " << r.stderr_text;
       std::printf("[ message  ] %s", r.stderr_text.c_str());
     }
+  // the garbage's bytes stay out of the message; a directory given as the file is named as such
+  const Result garbage = run("run " + dir() + "binary_garbage.prm --output " + dir() + "out_garbage");
+  EXPECT_LT(garbage.stderr_text.size(), 300u) << garbage.stderr_text;
+  const Result directory = run("run " + dir() + " --output " + dir() + "out_directory");
+  EXPECT_EQ(directory.exit_code, 2);
+  EXPECT_NE(directory.stderr_text.find("is a directory, not a parameter file"), std::string::npos) << directory.stderr_text;
   // a name near none of the declared ones gets no suggestion; a list's unknown item gets one
   const Result far = run("run " + write_prm("far.prm", replace(good, "set Restitution = 0.9",
                                                               "set Restitution = 0.9\n  set Colour = red")) +
