@@ -9,6 +9,7 @@
 #include "common/random.h"
 #include "common/statistics.h"
 #include "scenes/checkpoint.h"
+#include "scenes/statistics_file.h"
 #include "scenes/sampling_loop.h"
 #include "scenes/summary_keys.h"
 
@@ -18,6 +19,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -194,6 +196,21 @@ namespace granscale::scenes
     const std::uint64_t steps = static_cast<std::uint64_t>(std::ceil(s.end_time / h));
     Progress progress(double_well_scene_name, 10.0, s.quiet);
     auto last_checkpoint = std::chrono::steady_clock::now();
+    // a line at the end of every fine block of simulated time
+    std::unique_ptr<StatisticsFile> statistics_file;
+    double next_line = (std::floor(st.time / fine_block) + 1.0) * fine_block;
+    if (!dir.empty())
+      statistics_file = std::make_unique<StatisticsFile>(
+        dir,
+        StatisticsFile::Columns{{"time", "simulated time"},
+                                {"collisions", "of the two rods since t = 0"},
+                                {"sojourns_single", "completed sojourns in separate wells, after the transient"},
+                                {"sojourns_double", "completed sojourns in one well, after the transient"},
+                                {"state", "0: separate wells, 1: the same well, with the hysteresis"},
+                                {"kinetic_energy", "v_1^2 / 2 + v_2^2 / 2, instantaneous"},
+                                {"energy_dissipated", "in collisions since t = 0"},
+                                {"wall_seconds", "since this run, or its continuation, started"}},
+        s.restart_from, st.time);
     for (; st.step < steps; ++st.step)
       {
         double *x = st.x, *v = st.v;
@@ -259,6 +276,13 @@ namespace granscale::scenes
             st.current = now_state;
             st.state_since = st.time;
           }
+        if (statistics_file && st.time >= next_line)
+          {
+            statistics_file->add({st.time, double(st.collisions), double(st.tau[0].n), double(st.tau[1].n),
+                                  double(st.current), 0.5 * (v[0] * v[0] + v[1] * v[1]), st.dissipated,
+                                  std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count()});
+            next_line += fine_block;
+          }
         if ((st.step & 0xfffff) == 0)
           {
             char status[96];
@@ -266,6 +290,7 @@ namespace granscale::scenes
                           (unsigned long long)(st.tau[0].n + st.tau[1].n));
             progress.update(st.time / s.end_time, status);
             const auto now = std::chrono::steady_clock::now();
+
             if (!dir.empty() && s.checkpoint_interval > 0 &&
                 std::chrono::duration<double>(now - last_checkpoint).count() >= s.checkpoint_interval)
               {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 using namespace granscale;
@@ -151,6 +152,19 @@ TEST(DoubleWell, RestartMatchesTheUninterruptedRun)
       EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << key << ": " << a << " against " << b;
     }
   EXPECT_GT(whole.number("sojourns_single"), 10);
+  // the statistics file of the continued run is the whole run's, but for the wall-clock column
+  const auto lines = [&](const std::string &run) {
+    std::ifstream in(base + "/" + run + "/statistics.txt");
+    std::vector<std::string> rows;
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind('#', 0) != 0)
+        rows.push_back(line.substr(0, line.rfind(' ')));
+    return rows;
+  };
+  const auto whole_lines = lines("whole");
+  EXPECT_EQ(whole_lines.size(), 60u); // every 100 time units (the fine block, 10 / friction) to 6000
+  EXPECT_EQ(lines("continued"), whole_lines);
   // a checkpoint of another set-up is bad input of Run/Restart from (std::invalid_argument: exit code 2),
   // and so is one whose rods overlap (written by hand: the checkpoint's bytes are its state's)
   s.restitution = 0.8;
