@@ -16,7 +16,9 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
@@ -40,13 +42,15 @@ namespace granscale::app
     struct Sweep
     {
       std::string file, dir, scene_file, scene_text, entry, closure;
-      std::vector<double> values;
+      std::vector<double> values;      ///< the points' values, when they are numbers
+      std::vector<std::string> words;  ///< the points' values, when they are words (a Selection entry)
       std::vector<std::pair<std::string, std::string>> overrides;
       std::vector<Quantity> quantities;
       int replicas = 1;
       std::uint64_t seed = 1;
       double threshold = 3;
-      int points() const { return values.empty() ? 1 : int(values.size()); }
+      int points() const { return std::max<int>(1, int(std::max(values.size(), words.size()))); }
+      bool swept() const { return !values.empty() || !words.empty(); }
       std::string point_dir(int p) const { return dir + "/point_" + three_digits(p); }
       std::string replica_dir(int p, int k) const { return point_dir(p) + "/replica_" + three_digits(k); }
     };
@@ -60,8 +64,19 @@ namespace granscale::app
       prm.enter_subsection("Scene");
       std::string scene = prm.get("Parameter file");
       sw.entry = trim(prm.get("Sweep entry"));
+      // numbers, or else words (the values of a Selection entry such as Floor/Kind), each as written
       for (const auto &v : split(prm.get("Sweep values"), ','))
-        sw.values.push_back(std::stod(v));
+        sw.words.push_back(trim(v));
+      if (std::all_of(sw.words.begin(), sw.words.end(), [](const std::string &w) {
+            char *end = nullptr;
+            std::strtod(w.c_str(), &end);
+            return !w.empty() && *end == '\0';
+          }))
+        {
+          for (const auto &w : sw.words)
+            sw.values.push_back(std::stod(w));
+          sw.words.clear();
+        }
       for (const auto &o : split(prm.get("Overrides"), ';'))
         {
           const auto eq = o.find('=');
@@ -92,7 +107,7 @@ namespace granscale::app
       prm.leave_subsection();
       if (!(sw.threshold > 0))
         fail("Comparison/Threshold", "must be positive");
-      if (sw.entry.empty() != sw.values.empty())
+      if (sw.entry.empty() == sw.swept())
         fail(sw.entry.empty() ? "Scene/Sweep entry" : "Scene/Sweep values",
              "must be given together with Scene/" + std::string(sw.entry.empty() ? "Sweep values" : "Sweep entry"));
       // the scene file, relative to the study file's directory
@@ -115,6 +130,8 @@ namespace granscale::app
         text += prm_setting(path, value);
       if (!sw.values.empty())
         text += prm_setting(sw.entry, format(sw.values[p]));
+      if (!sw.words.empty())
+        text += prm_setting(sw.entry, sw.words[p]);
       text += prm_setting("Run/Seed", std::to_string(sw.seed + std::uint64_t(k)));
       text += prm_setting("Run/Quiet", "true");
       return text;
@@ -152,7 +169,10 @@ namespace granscale::app
       summary.set("study", "sweep");
       summary.set("scene_file", sw.scene_file);
       summary.set("sweep_entry", sw.entry);
-      summary.set("sweep_values", sw.values);
+      if (sw.words.empty())
+        summary.set("sweep_values", sw.values);
+      else
+        summary.set("sweep_values", sw.words);
       summary.set("replicas", sw.replicas);
       summary.set("threshold", sw.threshold);
       summary.set("continuum_model", sw.closure);
@@ -171,6 +191,8 @@ namespace granscale::app
           point.set("scene", scene);
           if (!sw.values.empty())
             point.set("value", sw.values[p]);
+          if (!sw.words.empty())
+            point.set("value", sw.words[p]);
           for (const auto &r : reps)
             cpu += r.number(scenes::keys::wall_seconds);
           const std::string g = "/points/" + three_digits(p) + "/";
@@ -345,7 +367,9 @@ namespace granscale::app
     prm.declare_entry("Sweep entry", "", Patterns::Anything(),
                       "The entry varied over the points, as Section/Entry (e.g. Particles/Restitution); empty: one "
                       "point.");
-    prm.declare_entry("Sweep values", "", Patterns::List(Patterns::Double()), "Its values, comma separated.");
+    prm.declare_entry("Sweep values", "", Patterns::List(Patterns::Anything()),
+                      "Its values, comma separated: numbers, or words for an entry that takes words (a "
+                      "Selection such as Floor/Kind: vibrating, stochastic); each point's scene file checks them.");
     prm.declare_entry("Replicas", "3", Patterns::Integer(1, 10000),
                       "Independent runs per point (seeds Seed, Seed + 1, ...); errors over replicas from 3 on.");
     prm.declare_entry("Seed", "1", Patterns::Integer(0), "Seed of the first replica.");

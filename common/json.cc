@@ -90,6 +90,13 @@ namespace granscale
               out << (k ? ", " : "") << format_number((*a)[k]);
             out << "]";
           }
+        else if (auto a = std::get_if<std::vector<std::string>>(&v))
+          {
+            out << "[";
+            for (std::size_t k = 0; k < a->size(); ++k)
+              out << (k ? ", " : "") << quoted((*a)[k]);
+            out << "]";
+          }
         else if (auto o = std::get_if<JsonObject>(&v))
           out << o->str(indent + 2);
         out << (e + 1 < entries_.size() ? ",\n" : "\n");

@@ -1,5 +1,5 @@
 // A minimal writer for the flat summary.json files: an ordered list of keys
-// with numbers, strings, booleans or arrays of numbers.  Non-finite numbers
+// with numbers, strings, booleans or arrays of numbers or of strings.  Non-finite numbers
 // are written as null (JSON has no NaN).
 #pragma once
 
@@ -18,7 +18,8 @@ namespace granscale
   class JsonObject
   {
   public:
-    using Value = std::variant<double, std::int64_t, std::string, bool, std::vector<double>, JsonObject>;
+    using Value =
+      std::variant<double, std::int64_t, std::string, bool, std::vector<double>, std::vector<std::string>, JsonObject>;
 
     void set(const std::string &key, double value) { put(key, value); }
     void set(const std::string &key, int value) { put(key, std::int64_t(value)); }
@@ -28,6 +29,7 @@ namespace granscale
     void set(const std::string &key, const char *value) { put(key, std::string(value)); }
     void set(const std::string &key, bool value) { put(key, value); }
     void set(const std::string &key, const std::vector<double> &value) { put(key, value); }
+    void set(const std::string &key, const std::vector<std::string> &value) { put(key, value); }
     void set(const std::string &key, const JsonObject &value) { put(key, value); }
 
     std::string str(int indent = 0) const;

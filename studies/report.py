@@ -650,10 +650,16 @@ def hcs_report(directory, summary):
     write_page(directory, "granscale study hcs_instability", parts)
 
 
+def point_value(point):
+    """A sweep point's value as text: a number in its short form, or the word it was given."""
+    v = point["value"]
+    return f"{v:g}" if isinstance(v, (int, float)) else str(v)
+
+
 def sweep_table(summary):
     rows = []
     for name, point in summary["points"].items():
-        label = f"{summary['sweep_entry']} = {point['value']:g}" if "value" in point else name
+        label = f"{summary['sweep_entry']} = {point_value(point)}" if "value" in point else name
         for q, d in point["quantities"].items():
             cls = "pass" if d["verdict"] == "agrees" else "fail"
             rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(q)}</td>"
@@ -672,7 +678,9 @@ def sweep_figures(h5, summary):
         cols = min(3, len(quantities))
         rows = (len(quantities) + cols - 1) // cols
         fig, axes = plt.subplots(rows, cols, figsize=(4.3 * cols, 3.4 * rows), squeeze=False)
-        x = np.array(summary["sweep_values"])
+        words = not all(isinstance(v, (int, float)) for v in summary["sweep_values"])
+        # words (a Selection entry's values) are categories: one tick each, in the sweep's order
+        x = np.arange(len(points)) if words else np.array(summary["sweep_values"])
         for ax, q in zip(axes.flat, quantities):
             v = np.array([p["quantities"][q]["value"] for p in points], dtype=float)
             e = np.array([p["quantities"][q]["error"] for p in points], dtype=float)
@@ -681,6 +689,9 @@ def sweep_figures(h5, summary):
             ax.errorbar(x, v, e, fmt="ko", ms=4, label="particles")
             ax.plot(x, r, "r^--", ms=5, lw=0.8, label=str(points[0]["quantities"][q]["reference_key"]))
             ax.set_xlabel(summary["sweep_entry"])
+            if words:
+                ax.set_xticks(x)
+                ax.set_xticklabels(summary["sweep_values"], fontsize=8)
             ax.set_title(q, fontsize=9)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
@@ -696,7 +707,7 @@ def sweep_figures(h5, summary):
                 continue
             r = grp[k]["resolution"]
             w = r["widths"][:]
-            label = f"{summary['sweep_entry']} = {points[i]['value']:g}" if "value" in points[i] else k
+            label = f"{summary['sweep_entry']} = {point_value(points[i])}" if "value" in points[i] else k
             for ax, field in zip(axes, ["pressure_mass", "temperature_mass", "density_mass"]):
                 ax.errorbar(w, r[field][:], r[field + "_error"][:], fmt="o-", ms=3,
                             color=COLOURS[i % len(COLOURS)], label=label)
@@ -716,7 +727,7 @@ def sweep_figures(h5, summary):
                 continue
             wp = grp[k]["work_precision"]
             c = COLOURS[i % len(COLOURS)]
-            label = f"{summary['sweep_entry']} = {points[i]['value']:g}" if "value" in points[i] else k
+            label = f"{summary['sweep_entry']} = {point_value(points[i])}" if "value" in points[i] else k
             ax.loglog(wp["particle_seconds"][:], wp["particle_error"][:], "o-", color=c, ms=4,
                       label=label + ": particles (1, 2, ... replicas)")
             ax.loglog(wp["continuum_seconds"][:], np.maximum(wp["continuum_error"][:], 1e-16), "s--", color=c,
@@ -735,7 +746,7 @@ def sweep_figures(h5, summary):
             if "continuum" not in grp[k]:
                 continue
             c = COLOURS[i % len(COLOURS)]
-            label = f"{summary['sweep_entry']} = {points[i]['value']:g}" if "value" in points[i] else k
+            label = f"{summary['sweep_entry']} = {point_value(points[i])}" if "value" in points[i] else k
             ax.plot(grp[k]["timeseries"]["time"][:], grp[k]["timeseries"]["temperature"][:], color=c, lw=1.0,
                     label=label + " particles")
             ax.plot(grp[k]["continuum"]["time"][:], grp[k]["continuum"]["temperature"][:], color=c, ls="--",

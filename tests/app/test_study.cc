@@ -891,6 +891,42 @@ namespace
   }
 } // namespace
 
+// A sweep over words: the values of a Selection entry (the bed's floor kind), each point's scene
+// file setting its word, the summary and the report keeping them as words; a misspelt word is
+// refused by the point's scene file with the entry named.
+TEST_F(Study, SweepOverTheWordsOfAnEntry)
+{
+  write_prm("floors_bed.prm", small_bed + "subsection Run\n  set End time = 400\n  set Transient = 100\nend\n");
+  const auto study = [&](const std::string &name, const std::string &values) {
+    return write_prm(name, "set Study = sweep\nsubsection Scene\n  set Parameter file = floors_bed.prm\n"
+                           "  set Sweep entry = Floor/Kind\n  set Sweep values = " + values +
+                           "\n  set Replicas = 2\nend\nsubsection Comparison\n"
+                           "  set Quantities = power_injected:power_dissipated\nend\n");
+  };
+  const auto r = run("study " + study("floors.prm", "vibrating, stochastic") + " --output " + dir() + "floors");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto tree = summary("floors");
+  std::vector<std::string> values;
+  for (const auto &v : tree.get_child("sweep_values"))
+    values.push_back(v.second.get_value<std::string>());
+  EXPECT_EQ(values, (std::vector<std::string>{"vibrating", "stochastic"}));
+  EXPECT_EQ(tree.get<std::string>("points.point_001.value"), "stochastic");
+  std::ifstream point(dir() + "floors/point_001/replica_000/parameters.prm");
+  std::stringstream text;
+  text << point.rdbuf();
+  EXPECT_NE(text.str().find("set Kind        = stochastic"), std::string::npos) << text.str();
+  // the two floors drive the bed differently: their powers differ by many errors
+  const double a = quantity(tree, 0, "power_injected").get<double>("value"),
+               b = quantity(tree, 1, "power_injected").get<double>("value"),
+               ea = quantity(tree, 0, "power_injected").get<double>("error"),
+               eb = quantity(tree, 1, "power_injected").get<double>("error");
+  EXPECT_GT(std::abs(a - b), 5 * std::hypot(ea, eb)) << a << " +- " << ea << " against " << b << " +- " << eb;
+  EXPECT_TRUE(std::ifstream(dir() + "floors/report.html").good());
+  const auto bad = run("study " + study("floors_bad.prm", "vibrating, stochastc") + " --output " + dir() + "floors_bad");
+  EXPECT_EQ(bad.exit_code, 2) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("stochastc"), std::string::npos) << bad.stderr_text;
+}
+
 // `granscale cg` on a walled run's event log repeats the streaming coarse-graining (same kernel,
 // widths, bin and blocks) to round-off, and coarse-grains it afresh with another kernel and width
 // with the mass sum rule exact.
