@@ -1059,6 +1059,29 @@ namespace granscale::app
     return text;
   }
 
+  void check_parameter_file(const std::string &file)
+  {
+    ParameterHandler prm;
+    const std::string scene = read_scene(file, prm);
+    switch (family(scene))
+      {
+        case Family::channel:
+          parse_channel(prm, file);
+          break;
+        case Family::walled:
+          parse_walled(prm, file);
+          break;
+        case Family::double_well:
+          parse_double_well(prm, file);
+          break;
+        case Family::homogeneous:
+          parse_homogeneous(prm, file);
+          break;
+        case Family::continuum:
+          break; // its sections are checked as it starts
+      }
+  }
+
   std::string run_parameter_file(const std::string &file, const std::string &output_dir)
   {
     ParameterHandler prm;

@@ -42,5 +42,8 @@ namespace granscale::app
 
   /// Read `file`, run the scene it describes, write into `output_dir`
   /// (the file's `Output directory` entry if empty).  Returns the output directory.
+  /// Reads and checks a scene file as `run_parameter_file` does, without running it (InputError:
+  /// one line naming the file and the entry). A continuum scene's sections are checked as it starts.
+  void check_parameter_file(const std::string &file);
   std::string run_parameter_file(const std::string &file, const std::string &output_dir);
 } // namespace granscale::app

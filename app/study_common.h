@@ -155,6 +155,22 @@ namespace granscale::app::study_detail
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
     const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
     const int tasks = points * replicas;
+    // every point's scene file is read and checked before any replica runs, so that a bad value at
+    // the last point is refused at once, not after the others have run (rank 0 writes them)
+    on_all_ranks(
+      [&] {
+        if (rank != 0)
+          return;
+        for (int p = 0; p < points; ++p)
+          {
+            const std::string dir = replica_dir(p, 0);
+            make_directories(dir);
+            const std::string input = dir + "/input.prm";
+            std::ofstream(input) << input_text(p, 0);
+            check_parameter_file(input);
+          }
+      },
+      "checking the " + study + " points' scene files");
     on_all_ranks(
       [&] {
         for (int t = int(rank); t < tasks; t += int(ranks))

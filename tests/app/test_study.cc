@@ -893,7 +893,7 @@ namespace
 
 // A sweep over words: the values of a Selection entry (the bed's floor kind), each point's scene
 // file setting its word, the summary and the report keeping them as words; a misspelt word is
-// refused by the point's scene file with the entry named.
+// refused by the point's scene file with the entry named, before any point runs.
 TEST_F(Study, SweepOverTheWordsOfAnEntry)
 {
   write_prm("floors_bed.prm", small_bed + "subsection Run\n  set End time = 400\n  set Transient = 100\nend\n");
@@ -925,6 +925,8 @@ TEST_F(Study, SweepOverTheWordsOfAnEntry)
   const auto bad = run("study " + study("floors_bad.prm", "vibrating, stochastc") + " --output " + dir() + "floors_bad");
   EXPECT_EQ(bad.exit_code, 2) << bad.stderr_text;
   EXPECT_NE(bad.stderr_text.find("stochastc"), std::string::npos) << bad.stderr_text;
+  EXPECT_FALSE(std::ifstream(dir() + "floors_bad/point_000/replica_000/summary.json").good())
+    << "the points are checked before any replica runs";
 }
 
 // `granscale cg` on a walled run's event log repeats the streaming coarse-graining (same kernel,
