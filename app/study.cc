@@ -9,6 +9,7 @@
 #include "app/study_regime_map.h"
 #include "app/study_hcs.h"
 #include "app/study_sweep.h"
+#include "app/summary_reader.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -913,7 +914,7 @@ namespace granscale::app
               // the particles leave no bulk to pose (a thin hydrodynamic band): said, not fatal
               m.set("converged", false);
               m.set("message", std::string("not posed: ") + e.what());
-              std::cout << "study: continuum " << run.name << " not posed: " << e.what() << "\n";
+              std::cerr << "study: continuum " << run.name << " not posed: " << e.what() << "\n";
               return m;
             }
           pairing = b.pairing;
@@ -937,10 +938,10 @@ namespace granscale::app
       m.set("mass_per_width", s.mass_per_width);
       m.set("log_overshoot", sol.log_overshoot);
       if (sol.under_resolved())
-        std::cout << "study: continuum " << run.name << ": " << sol.resolution_warning() << "\n";
+        std::cerr << "study: continuum " << run.name << ": " << sol.resolution_warning() << "\n";
       if (!sol.converged)
         {
-          std::cout << "study: continuum " << run.name << " did not converge: " << sol.message << "\n";
+          std::cerr << "study: continuum " << run.name << " did not converge: " << sol.message << "\n";
           return m;
         }
       const std::string g = "/continuum/" + run.name + "/";
@@ -1185,6 +1186,40 @@ namespace granscale::app
     }
   } // namespace
 
+  void print_verdicts(const std::string &dir, std::ostream &out)
+  {
+    const Summary summary(dir + "/summary.json");
+    const auto runs = summary.tree.get_child_optional("continuum");
+    if (!runs)
+      return;
+    for (const auto &[name, run] : *runs)
+      {
+        out << "verdict " << name << ": ";
+        if (run.get<std::string>("converged", "false") != "true")
+          {
+            out << run.get<std::string>("message", "not solved") << "\n";
+            continue;
+          }
+        const auto quantities = run.get_child_optional("quantities");
+        std::string line, points;
+        if (quantities)
+          for (const auto &[q, d] : *quantities)
+            {
+              const auto band = d.get_child_optional("bands.hydrodynamic");
+              if (!band)
+                continue;
+              const std::string rms = band->get<std::string>("rms_relative_difference", "null");
+              char figure[64];
+              std::snprintf(figure, sizeof figure, "%.1f %%", rms == "null" ? std::nan("") : 100 * std::stod(rms));
+              line += (line.empty() ? "" : ", ") + q + " " + band->get<std::string>("verdict", "?") + " (" + figure + ")";
+              points = band->get<std::string>("compared_points", "?");
+            }
+        out << (line.empty() ? std::string("nothing compared") : line + " in the hydrodynamic band (" + points +
+                                                                        " points, Kn < 0.1)")
+            << "\n";
+      }
+  }
+
   void print_study_parameters(const std::string &study, std::ostream &out)
   {
     if (is_study_kind(study))
@@ -1253,6 +1288,9 @@ namespace granscale::app
       write_parameters(prm, file, st.dir);
 
     // the particle replicas, round robin over the ranks
+    const int mine = st.replicas > int(rank) ? (st.replicas - int(rank) + int(ranks) - 1) / int(ranks) : 0;
+    int done = 0;
+    double elapsed = 0;
     on_all_ranks(
       [&] {
         for (int k = int(rank); k < st.replicas; k += int(ranks))
@@ -1267,9 +1305,12 @@ namespace granscale::app
                                   walled_scene_file(s, st.acceleration, st.inclination, dir));
             JsonObject j;
             const double wall = seconds([&] { j = scenes::run_walled_scene(s, dir); });
-            std::cout << "study " << st.kind << ": particle replica " << k + 1 << "/" << st.replicas << " (rank "
+            elapsed += wall;
+            ++done;
+            std::cerr << "study " << st.kind << ": particle replica " << k + 1 << "/" << st.replicas << " (rank "
                       << rank << ") done in " << std::fixed << std::setprecision(1) << wall << " s, "
-                      << std::defaultfloat << j.number(scenes::keys::collisions) << " collisions\n"
+                      << std::defaultfloat << j.number(scenes::keys::collisions) << " collisions"
+                      << time_left(elapsed, done, mine) << "\n"
                       << std::flush;
             stop_if_interrupted("particle replica " + std::to_string(k + 1), dir);
           }
@@ -1280,9 +1321,11 @@ namespace granscale::app
         if (rank != 0)
           return;
         const double t = seconds([&] { analyse(st); });
-        std::cout << "study " << st.kind << ": continuum solves and comparison in " << std::fixed
+        std::cerr << "study " << st.kind << ": continuum solves and comparison in " << std::fixed
                   << std::setprecision(1) << t << " s\n"
                   << std::defaultfloat;
+        print_verdicts(st.dir, std::cout);
+        std::cout << std::flush; // before the report script writes its line
         if (report)
           write_report(st.dir);
       },

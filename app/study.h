@@ -31,4 +31,7 @@ namespace granscale::app
   /// Write DIR/report.html from DIR/study.h5 (or a homogeneous run's output) and the index page of
   /// DIR's parent, with the Python found at configure time.  std::runtime_error if it fails.
   void write_report(const std::string &dir);
+  /// One line per continuum run of a profile study in DIR (its summary.json): each quantity's verdict
+  /// and rms difference in the hydrodynamic band (Kn < 0.1), or why the run has none.
+  void print_verdicts(const std::string &dir, std::ostream &out);
 } // namespace granscale::app

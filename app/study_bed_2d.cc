@@ -391,7 +391,7 @@ namespace granscale::app
               }
           });
           if (rank == 0)
-            std::cout << "study vibrated_bed_2d: continuum at width " << format(st.widths[p]) << " done in "
+            std::cerr << "study vibrated_bed_2d: continuum at width " << format(st.widths[p]) << " done in "
                       << std::fixed << std::setprecision(1) << t << " s (" << std::defaultfloat
                       << j.text("message") << ")\n"
                       << std::flush;

@@ -144,6 +144,16 @@ namespace granscale::app::study_detail
                         "runs before it are in " + dir + " (a study starts afresh when run again)");
   }
 
+  /// ", about N s left" at the mean time of the `done` of `total` tasks so far (empty when done).
+  inline std::string time_left(double elapsed, int done, int total)
+  {
+    if (done <= 0 || done >= total)
+      return "";
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(0) << ", about " << elapsed / done * (total - done) << " s left";
+    return o.str();
+  }
+
   /// Every (point, replica) run of a study spread round robin over the MPI ranks: the scene file
   /// `input_text(p, k)` is written to `replica_dir(p, k)`/input.prm and run there, a line is printed
   /// per run (or only per point's last replica with `terse`), and a signal stops the study after the
@@ -171,6 +181,9 @@ namespace granscale::app::study_detail
           }
       },
       "checking the " + study + " points' scene files");
+    const int mine = tasks > int(rank) ? (tasks - int(rank) + int(ranks) - 1) / int(ranks) : 0;
+    int done = 0;
+    double elapsed = 0;
     on_all_ranks(
       [&] {
         for (int t = int(rank); t < tasks; t += int(ranks))
@@ -181,10 +194,13 @@ namespace granscale::app::study_detail
             const std::string input = dir + "/input.prm";
             std::ofstream(input) << input_text(p, k);
             const double wall = seconds([&] { run_parameter_file(input, dir); });
+            elapsed += wall;
+            ++done;
+            // progress on stderr (stdout holds the results), with this rank's time left
             if (!terse || k + 1 == replicas)
-              std::cout << "study " << study << ": point " << p + 1 << "/" << points << ", replica " << k + 1 << "/"
+              std::cerr << "study " << study << ": point " << p + 1 << "/" << points << ", replica " << k + 1 << "/"
                         << replicas << " (rank " << rank << ") done in " << std::fixed << std::setprecision(1)
-                        << wall << " s\n"
+                        << wall << " s" << time_left(elapsed, done, mine) << "\n"
                         << std::defaultfloat << std::flush;
             stop_if_interrupted("point " + std::to_string(p + 1) + ", replica " + std::to_string(k + 1), dir);
           }

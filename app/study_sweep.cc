@@ -5,6 +5,7 @@
 #include "app/parameter_sections.h"
 #include "app/study.h"
 #include "app/study_common.h"
+#include "app/summary_reader.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -391,6 +393,35 @@ namespace granscale::app
     prm.leave_subsection();
   }
 
+  namespace
+  {
+    /// One line: how many of the sweep's comparisons agree, and which fail with their z.
+    void print_sweep_verdict(const std::string &dir, std::ostream &out)
+    {
+      const Summary summary(dir + "/summary.json");
+      int agree = 0, compared = 0;
+      std::string failing;
+      for (const auto &[name, point] : summary.tree.get_child("points"))
+        for (const auto &[q, d] : point.get_child("quantities"))
+          {
+            const std::string verdict = d.get<std::string>("verdict", "");
+            if (verdict != "agrees" && verdict != "fails")
+              continue; // a point compared with itself (first_point)
+            ++compared;
+            if (verdict == "agrees")
+              ++agree;
+            else
+              {
+                char z[32];
+                std::snprintf(z, sizeof z, "%.3g", d.get<double>("z", std::nan("")));
+                failing += (failing.empty() ? "" : ", ") + name + " " + q + " z = " + z;
+              }
+          }
+      out << "verdict: " << agree << " of " << compared << " comparisons agree within the threshold"
+          << (failing.empty() ? std::string() : " (fail: " + failing + ")") << "\n";
+    }
+  } // namespace
+
   std::string run_sweep_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
                               bool report)
   {
@@ -405,6 +436,8 @@ namespace granscale::app
         if (rank != 0)
           return;
         analyse(sw);
+        print_sweep_verdict(sw.dir, std::cout);
+        std::cout << std::flush; // before the report script writes its line
         if (report)
           write_report(sw.dir);
       },

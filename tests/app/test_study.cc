@@ -444,8 +444,18 @@ TEST_F(Study, MpiRunMatchesTheSerialRun)
   const auto parallel = run("study " + prm + " --no-report --output " + dir() + "parallel",
                             "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ");
   ASSERT_EQ(parallel.exit_code, 0) << parallel.stderr_text;
-  // the replicas ran on both ranks
-  EXPECT_NE(parallel.stdout_text.find("(rank 1)"), std::string::npos) << parallel.stdout_text;
+  // the replicas ran on both ranks; progress goes to stderr, with the time left, and the results
+  // to stdout: a verdict line per continuum run and where the summary is
+  EXPECT_NE(parallel.stderr_text.find("(rank 1)"), std::string::npos) << parallel.stderr_text;
+  EXPECT_NE(serial.stderr_text.find("particle replica 1/"), std::string::npos) << serial.stderr_text;
+  EXPECT_NE(serial.stderr_text.find(" s left"), std::string::npos) << serial.stderr_text;
+  EXPECT_EQ(serial.stdout_text.find("particle replica"), std::string::npos) << serial.stdout_text;
+  EXPECT_TRUE(std::regex_search(serial.stdout_text,
+                                std::regex("verdict jenkins_richman: density (agrees|fails) \\([0-9.]+ %\\).* in the "
+                                           "hydrodynamic band \\([0-9]+ points, Kn < 0.1\\)\n")))
+    << serial.stdout_text;
+  EXPECT_NE(serial.stdout_text.find("study results in " + dir() + "serial/summary.json"), std::string::npos)
+    << serial.stdout_text;
   const granscale::Hdf5Reader a(dir() + "serial/study.h5"), b(dir() + "parallel/study.h5");
   for (const char *set : {"/particles/density", "/particles/temperature_error", "/particles/pressure_yy",
                           "/particles/sonine_a2", "/resolution/pressure", "/continuum/jenkins_richman/density",
@@ -922,6 +932,11 @@ TEST_F(Study, SweepOverTheWordsOfAnEntry)
                eb = quantity(tree, 1, "power_injected").get<double>("error");
   EXPECT_GT(std::abs(a - b), 5 * std::hypot(ea, eb)) << a << " +- " << ea << " against " << b << " +- " << eb;
   EXPECT_TRUE(std::ifstream(dir() + "floors/report.html").good());
+  // the results on stdout: the verdict in one line, the paths; the progress on stderr
+  EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex("verdict: [0-2] of 2 comparisons agree within the threshold")))
+    << r.stdout_text;
+  EXPECT_EQ(r.stdout_text.find("replica"), std::string::npos) << r.stdout_text;
+  EXPECT_NE(r.stderr_text.find("point 2/2, replica 2/2"), std::string::npos) << r.stderr_text;
   const auto bad = run("study " + study("floors_bad.prm", "vibrating, stochastc") + " --output " + dir() + "floors_bad");
   EXPECT_EQ(bad.exit_code, 2) << bad.stderr_text;
   EXPECT_NE(bad.stderr_text.find("stochastc"), std::string::npos) << bad.stderr_text;
