@@ -1059,27 +1059,47 @@ namespace granscale::app
     return text;
   }
 
+  namespace
+  {
+    /// A particle scene's settings as its family's parser reads them from `prm` (InputError on bad
+    /// values); the one switch over the families that `check_parameter_file` and
+    /// `run_parameter_file` share.
+    struct ParticleScene
+    {
+      Family kind;
+      scenes::HomogeneousSceneSettings homogeneous;
+      scenes::WalledSceneSettings walled;
+      scenes::DoubleWellSettings double_well;
+    };
+
+    ParticleScene parse_particle_scene(ParameterHandler &prm, const std::string &file, Family kind)
+    {
+      ParticleScene p{kind, {}, {}, {}};
+      switch (kind)
+        {
+          case Family::channel:
+            p.walled = parse_channel(prm, file);
+            break;
+          case Family::walled:
+            p.walled = parse_walled(prm, file);
+            break;
+          case Family::double_well:
+            p.double_well = parse_double_well(prm, file);
+            break;
+          default:
+            p.homogeneous = parse_homogeneous(prm, file);
+        }
+      return p;
+    }
+  } // namespace
+
   void check_parameter_file(const std::string &file)
   {
     ParameterHandler prm;
     const std::string scene = read_scene(file, prm);
-    switch (family(scene))
-      {
-        case Family::channel:
-          parse_channel(prm, file);
-          break;
-        case Family::walled:
-          parse_walled(prm, file);
-          break;
-        case Family::double_well:
-          parse_double_well(prm, file);
-          break;
-        case Family::homogeneous:
-          parse_homogeneous(prm, file);
-          break;
-        case Family::continuum:
-          break; // its sections are checked as it starts
-      }
+    const Family kind = family(scene);
+    if (kind != Family::continuum) // a continuum scene's sections are checked as it starts
+      parse_particle_scene(prm, file, kind);
   }
 
   std::string run_parameter_file(const std::string &file, const std::string &output_dir)
@@ -1093,32 +1113,16 @@ namespace granscale::app
         run_continuum_scene(prm, scene, file, dir, [&]() { write_parameters(prm, file, dir); });
         return dir;
       }
-    scenes::HomogeneousSceneSettings homogeneous;
-    scenes::WalledSceneSettings walled;
-    scenes::DoubleWellSettings double_well;
-    switch (kind)
-      {
-        case Family::channel:
-          walled = parse_channel(prm, file);
-          break;
-        case Family::walled:
-          walled = parse_walled(prm, file);
-          break;
-        case Family::double_well:
-          double_well = parse_double_well(prm, file);
-          break;
-        default:
-          homogeneous = parse_homogeneous(prm, file);
-      }
+    const ParticleScene p = parse_particle_scene(prm, file, kind);
     write_parameters(prm, file, dir);
     try
       {
         if (kind == Family::channel || kind == Family::walled)
-          scenes::run_walled_scene(walled, dir);
+          scenes::run_walled_scene(p.walled, dir);
         else if (kind == Family::double_well)
-          scenes::run_double_well(double_well, dir);
+          scenes::run_double_well(p.double_well, dir);
         else
-          scenes::run_homogeneous_scene(homogeneous, dir);
+          scenes::run_homogeneous_scene(p.homogeneous, dir);
       }
     catch (const std::invalid_argument &e)
       {
