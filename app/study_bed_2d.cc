@@ -6,6 +6,7 @@
 #include "app/parameter_sections.h"
 #include "app/study.h"
 #include "app/study_common.h"
+#include "app/summary_reader.h"
 #include "app/study_profiles.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <complex>
 #include <functional>
 #include <iostream>
@@ -364,6 +366,30 @@ namespace granscale::app
     prm.leave_subsection();
   }
 
+  namespace
+  {
+    /// One line per width: the rolls of particles and continuum, and the laterally averaged profiles'
+    /// rms difference in the hydrodynamic band, 2D continuum against the 1D solution.
+    void print_bed_2d_verdicts(const std::string &dir, std::ostream &out)
+    {
+      const Summary summary(dir + "/summary.json");
+      for (const auto &[name, w] : summary.tree.get_child("per_width"))
+        {
+          const auto d = [&](const std::string &key) { return w.get<double>(key, std::nan("")); };
+          char line[400];
+          std::snprintf(line, sizeof line,
+                        "verdict width %g: roll %.3g +- %.2g (mode %g) in the particles, %.3g (mode %g) in the 2D "
+                        "continuum (%s); hydrodynamic band n / T rms %.1f / %.1f %% (2D) against %.1f / %.1f %% (1D)\n",
+                        d("width"), d("particle_roll_amplitude"), d("particle_roll_amplitude_error"),
+                        d("particle_roll_mode"), d("continuum_roll_amplitude"), d("continuum_roll_mode"),
+                        w.get<std::string>("continuum_message", "").c_str(), 100 * d("profiles_hydrodynamic.rms_n_2d"),
+                        100 * d("profiles_hydrodynamic.rms_T_2d"), 100 * d("profiles_hydrodynamic.rms_n_1d"),
+                        100 * d("profiles_hydrodynamic.rms_T_1d"));
+          out << line;
+        }
+    }
+  } // namespace
+
   std::string run_bed_2d_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
                                bool report)
   {
@@ -403,6 +429,8 @@ namespace granscale::app
         if (rank != 0)
           return;
         analyse(st);
+        print_bed_2d_verdicts(st.base.dir, std::cout);
+        std::cout << std::flush; // before the report script writes its line
         if (report)
           write_report(st.base.dir);
       },

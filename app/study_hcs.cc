@@ -5,6 +5,7 @@
 #include "app/prm_text.h"
 #include "app/study.h"
 #include "app/study_common.h"
+#include "app/summary_reader.h"
 #include "app/study_sweep.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
@@ -16,6 +17,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
@@ -364,6 +366,30 @@ namespace granscale::app
     prm.leave_subsection();
   }
 
+  namespace
+  {
+    /// One line per restitution: the critical box size measured from the particles against the
+    /// linear theory's, with the verdicts of the size and of the two fitted terms.
+    void print_hcs_verdicts(const std::string &dir, std::ostream &out)
+    {
+      const Summary summary(dir + "/summary.json");
+      for (const auto &[name, fit] : summary.tree.get_child("restitutions"))
+        {
+          char line[320];
+          std::snprintf(line, sizeof line,
+                        "verdict r = %g: critical box size %.4g +- %.2g from the particles against %.4g: %s "
+                        "(cooling term %s, viscous term %s)\n",
+                        fit.get<double>("restitution"), fit.get<double>("measured_critical_size", std::nan("")),
+                        fit.get<double>("measured_critical_size_error", std::nan("")),
+                        fit.get<double>("predicted_critical_size"),
+                        fit.get<std::string>("critical_size_verdict", "not fitted").c_str(),
+                        fit.get<std::string>("cooling_term_verdict", "not fitted").c_str(),
+                        fit.get<std::string>("viscous_term_verdict", "not fitted").c_str());
+          out << line;
+        }
+    }
+  } // namespace
+
   std::string run_hcs_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
                             bool report)
   {
@@ -378,6 +404,8 @@ namespace granscale::app
         if (rank != 0)
           return;
         analyse(st);
+        print_hcs_verdicts(st.dir, std::cout);
+        std::cout << std::flush; // before the report script writes its line
         if (report)
           write_report(st.dir);
       },

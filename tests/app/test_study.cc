@@ -766,6 +766,11 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
   EXPECT_GT(error, 0.0);
   EXPECT_NEAR(fit.get<double>("predicted_critical_size"), 44.7046, 1e-3);
   EXPECT_EQ(fit.get<std::string>("critical_size_verdict"), "agrees");
+  // its verdict in one line on stdout, the progress on stderr
+  EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex("verdict r = 0.8: critical box size [0-9.]+ \\+- [0-9.e+-]+ "
+                                                          "from the particles against 44.7: agrees")))
+    << r.stdout_text;
+  EXPECT_NE(r.stderr_text.find("study hcs_instability: point 2/2"), std::string::npos) << r.stderr_text;
   std::ifstream in(dir() + "hcs/report.html");
   std::stringstream html;
   html << in.rdbuf();
@@ -798,6 +803,12 @@ TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
                            "  set Continuum end time = 30\n  set Continuum output interval = 10\nend\n";
   const auto r = run("study " + write_prm("bed2d.prm", base) + " --output " + dir() + "bed2d");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  // a verdict line per width on stdout
+  for (const char *width : {"12", "24"})
+    EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex(std::string("verdict width ") + width +
+                                                            ": roll [0-9.e+-]+ \\+- [0-9.e+-]+ \\(mode 1\\) in the "
+                                                            "particles, .* \\(1D\\)\n")))
+      << r.stdout_text;
   const auto s = summary("bed2d");
   for (const char *key : {"per_width.w_000", "per_width.w_001"})
     {
