@@ -1288,9 +1288,7 @@ namespace granscale::app
       write_parameters(prm, file, st.dir);
 
     // the particle replicas, round robin over the ranks
-    const int mine = st.replicas > int(rank) ? (st.replicas - int(rank) + int(ranks) - 1) / int(ranks) : 0;
-    int done = 0;
-    double elapsed = 0;
+    RankProgress progress(st.replicas, rank, ranks);
     on_all_ranks(
       [&] {
         for (int k = int(rank); k < st.replicas; k += int(ranks))
@@ -1305,12 +1303,10 @@ namespace granscale::app
                                   walled_scene_file(s, st.acceleration, st.inclination, dir));
             JsonObject j;
             const double wall = seconds([&] { j = scenes::run_walled_scene(s, dir); });
-            elapsed += wall;
-            ++done;
             std::cerr << "study " << st.kind << ": particle replica " << k + 1 << "/" << st.replicas << " (rank "
                       << rank << ") done in " << std::fixed << std::setprecision(1) << wall << " s, "
                       << std::defaultfloat << j.number(scenes::keys::collisions) << " collisions"
-                      << time_left(elapsed, done, mine) << "\n"
+                      << progress.done(wall) << "\n"
                       << std::flush;
             stop_if_interrupted("particle replica " + std::to_string(k + 1), dir);
           }

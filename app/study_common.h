@@ -144,15 +144,31 @@ namespace granscale::app::study_detail
                         "runs before it are in " + dir + " (a study starts afresh when run again)");
   }
 
-  /// ", about N s left" at the mean time of the `done` of `total` tasks so far (empty when done).
-  inline std::string time_left(double elapsed, int done, int total)
+  /// This rank's share of `tasks` handed out round robin (task t to rank t mod ranks), and the time
+  /// its remaining ones will take at the mean of those done so far.
+  class RankProgress
   {
-    if (done <= 0 || done >= total)
-      return "";
-    std::ostringstream o;
-    o << std::fixed << std::setprecision(0) << ", about " << elapsed / done * (total - done) << " s left";
-    return o.str();
-  }
+  public:
+    RankProgress(int tasks, unsigned int rank, unsigned int ranks)
+      : mine_(tasks > int(rank) ? (tasks - int(rank) + int(ranks) - 1) / int(ranks) : 0)
+    {
+    }
+    /// Records one task done in `wall` seconds; ", about N s left", or empty after the last.
+    std::string done(double wall)
+    {
+      elapsed_ += wall;
+      ++done_;
+      if (done_ >= mine_)
+        return "";
+      std::ostringstream o;
+      o << std::fixed << std::setprecision(0) << ", about " << elapsed_ / done_ * (mine_ - done_) << " s left";
+      return o.str();
+    }
+
+  private:
+    int mine_, done_ = 0;
+    double elapsed_ = 0;
+  };
 
   /// Every (point, replica) run of a study spread round robin over the MPI ranks: the scene file
   /// `input_text(p, k)` is written to `replica_dir(p, k)`/input.prm and run there, a line is printed
@@ -181,9 +197,7 @@ namespace granscale::app::study_detail
           }
       },
       "checking the " + study + " points' scene files");
-    const int mine = tasks > int(rank) ? (tasks - int(rank) + int(ranks) - 1) / int(ranks) : 0;
-    int done = 0;
-    double elapsed = 0;
+    RankProgress progress(tasks, rank, ranks);
     on_all_ranks(
       [&] {
         for (int t = int(rank); t < tasks; t += int(ranks))
@@ -194,13 +208,12 @@ namespace granscale::app::study_detail
             const std::string input = dir + "/input.prm";
             std::ofstream(input) << input_text(p, k);
             const double wall = seconds([&] { run_parameter_file(input, dir); });
-            elapsed += wall;
-            ++done;
+            const std::string left = progress.done(wall);
             // progress on stderr (stdout holds the results), with this rank's time left
             if (!terse || k + 1 == replicas)
               std::cerr << "study " << study << ": point " << p + 1 << "/" << points << ", replica " << k + 1 << "/"
                         << replicas << " (rank " << rank << ") done in " << std::fixed << std::setprecision(1)
-                        << wall << " s" << time_left(elapsed, done, mine) << "\n"
+                        << wall << " s" << left << "\n"
                         << std::defaultfloat << std::flush;
             stop_if_interrupted("point " + std::to_string(p + 1) + ", replica " + std::to_string(k + 1), dir);
           }

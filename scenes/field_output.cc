@@ -9,6 +9,7 @@
 #include <iterator>
 #include <fstream>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <utility>
 
@@ -290,13 +291,13 @@ namespace granscale::scenes
     if (s.dim < 2)
       return; // XDMF wants two or three coordinates
     // beside it its XDMF, and the directory's series (snapshots.xdmf) with this snapshot appended
-    const auto slash = path.rfind('/');
-    const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    const std::filesystem::path file(path);
+    const std::string name = file.filename().string();
     const std::string grid = snapshot_grid(name, s, true);
     // a lone grid carries no time (the snapshot's time is its attribute `time`)
-    write_file_atomically(path.substr(0, path.rfind('.')) + ".xdmf", xdmf_head + snapshot_grid(name, s, false) + xdmf_tail);
-    const std::string series = dir + "/snapshots.xdmf";
+    write_file_atomically(std::filesystem::path(file).replace_extension(".xdmf").string(),
+                          xdmf_head + snapshot_grid(name, s, false) + xdmf_tail);
+    const std::string series = std::filesystem::path(file).replace_filename("snapshots.xdmf").string();
     std::string grids;
     {
       std::ifstream in(series);
@@ -306,7 +307,7 @@ namespace granscale::scenes
       if (begin != std::string::npos && end != std::string::npos && end > begin)
         {
           grids = text.substr(begin + std::strlen(series_head), end - begin - std::strlen(series_head));
-          const std::string stem = "<Grid Name=\"" + name.substr(0, name.rfind('.')) + "\"";
+          const std::string stem = "<Grid Name=\"" + file.stem().string() + "\"";
           const auto same = grids.find("    " + stem);
           if (same != std::string::npos)
             grids.resize(same);

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -39,9 +40,7 @@ namespace granscale::scenes
       std::string kept = header.str();
       if (!restart_from.empty())
         {
-          const auto slash = restart_from.rfind('/');
-          std::ifstream in((slash == std::string::npos ? std::string(".") : restart_from.substr(0, slash)) +
-                           "/statistics.txt");
+          std::ifstream in(std::filesystem::path(restart_from).replace_filename("statistics.txt"));
           std::string line;
           while (std::getline(in, line))
             if (!line.empty() && line[0] != '#' && std::strtod(line.c_str(), nullptr) <= restart_time * (1 + 1e-12))
