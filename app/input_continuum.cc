@@ -3,7 +3,7 @@
 #include "app/input_continuum.h"
 
 #include "app/input.h"
-#include "app/paired_box.h"
+#include "app/particle_pairing.h"
 #include "app/parameter_sections.h"
 #include "continuum/bed_navier_stokes.h"
 #include "continuum/homogeneous.h"
@@ -333,7 +333,7 @@ namespace granscale::app
     }
 
     continuum::PeriodicBoxSettings parse_periodic_box(ParameterHandler &prm, const Check &check,
-                                                      continuum::PeriodicBoxAddition &addition)
+                                                      continuum::SolutionAddition &addition)
     {
       continuum::PeriodicBoxSettings s;
       const int dim = prm.get_integer("Dimension");
@@ -359,7 +359,7 @@ namespace granscale::app
       s.mode = prm.get_integer("Mode");
       s.seed = prm.get_integer("Seed");
       if (s.perturbation == continuum::Perturbation::particles)
-        addition = prepare_particle_pairing(prm, check, s);
+        addition = prepare_particle_pairing(prm, check, PairedScene{"Perturbation/"}, s.flow);
       prm.leave_subsection();
       parse_flow_numerics(prm, check, s.flow);
       prm.enter_subsection("Run");
@@ -492,13 +492,16 @@ namespace granscale::app
       prm.declare_entry("Kind", continuum::bed_start_names.name(continuum::BedStart::steady_1d),
                         Patterns::Selection(continuum::bed_start_names.pattern()),
                         "steady_1d: the 1D steady solution (section Profile 1D), laterally uniform; isothermal: "
-                        "at rest at Temperature, hydrostatic. Both with the seeded velocities below.");
+                        "at rest at Temperature, hydrostatic. Both with the seeded velocities below. particles: the "
+                        "coarse-grained fields of a walled particle bed's snapshot, unseeded, and the continuum "
+                        "compared with the particles' later snapshots (the entries below, docs/models.md).");
       prm.declare_entry("Temperature", "1", Patterns::Double(0), "T of the isothermal start (> 0).");
       prm.declare_entry("Amplitude", "0.01", Patterns::Double(0),
                         "rms of the seeded velocities over sqrt(T(y)): random modes cos(2 pi a x / W + phase) x "
                         "sin(pi b y / H) for u_y (cos(pi b y / H) for u_x), a, b = 1..Modes; 0 for none.");
       prm.declare_entry("Modes", "3", Patterns::Integer(1, 100), "Largest mode index a, b of the seed.");
       prm.declare_entry("Seed", "1", Patterns::Integer(0), "Seed of the random coefficients.");
+      declare_particle_pairing(prm);
       prm.leave_subsection();
       declare_flow_numerics(prm);
       prm.enter_subsection("Run");
@@ -550,7 +553,8 @@ namespace granscale::app
                                               " at or above the closure's maximum");
     }
 
-    continuum::BedNavierStokesSettings parse_bed_navier_stokes(ParameterHandler &prm, const std::string &file)
+    continuum::BedNavierStokesSettings parse_bed_navier_stokes(ParameterHandler &prm, const std::string &file,
+                                                               continuum::SolutionAddition &addition)
     {
       const Check check{file};
       continuum::BedNavierStokesSettings s;
@@ -575,9 +579,19 @@ namespace granscale::app
       s.amplitude = prm.get_double("Amplitude");
       s.modes = prm.get_integer("Modes");
       s.seed = prm.get_integer("Seed");
+      if (s.start == continuum::BedStart::particles)
+        {
+          s.flow.box[1] = bed.height;
+          s.flow.closure = bed.closure;
+          addition = prepare_particle_pairing(
+            prm, check, PairedScene{"Initial state/", true, bed.mass_per_width, bed.gravity}, s.flow);
+        }
       prm.leave_subsection();
       parse_flow_numerics(prm, check, s.flow);
       prm.enter_subsection("Run");
+      if (s.start == continuum::BedStart::particles && dealii::Utilities::trim(prm.get("Field grid cells")) != "0")
+        check.fail("Run/Field grid cells", "must be 0 with Initial state/Kind = particles, which writes the fields "
+                                           "on its own grid (Initial state/Grid cells)");
       parse_flow_run(prm, check, s.flow, s.write_fields);
       s.steady_tolerance = check.positive(prm, "Run/", "Steady tolerance");
       prm.leave_subsection();
@@ -623,7 +637,7 @@ namespace granscale::app
         const continuum::ContinuumScene which = continuum::continuum_scene_names.value(scene);
         if (which == continuum::ContinuumScene::periodic_box)
           {
-            continuum::PeriodicBoxAddition addition;
+            continuum::SolutionAddition addition;
             const continuum::PeriodicBoxSettings s = parse_periodic_box(prm, check, addition);
             start_mpi();
             if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
@@ -637,11 +651,12 @@ namespace granscale::app
           }
         if (which == continuum::ContinuumScene::vibrated_bed_navier_stokes)
           {
-            const continuum::BedNavierStokesSettings s = parse_bed_navier_stokes(prm, file);
+            continuum::SolutionAddition addition;
+            const continuum::BedNavierStokesSettings s = parse_bed_navier_stokes(prm, file, addition);
             start_mpi();
             if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
               before_run();
-            const JsonObject summary = continuum::run_bed_navier_stokes(s, dir);
+            const JsonObject summary = continuum::run_bed_navier_stokes(s, dir, addition);
             if (interrupted())
               return;
             if (summary.text("message") != "completed")

@@ -88,7 +88,8 @@ namespace granscale::continuum
     return p;
   }
 
-  JsonObject run_bed_navier_stokes(const BedNavierStokesSettings &s, const std::string &output_dir)
+  JsonObject run_bed_navier_stokes(const BedNavierStokesSettings &s, const std::string &output_dir,
+                                   const SolutionAddition &addition)
   {
     const Steady1dSettings &bed = s.bed;
     if (!(s.flow.box[0] > 0))
@@ -98,6 +99,8 @@ namespace granscale::continuum
     if (s.start == BedStart::steady_1d && !steady.converged)
       throw std::invalid_argument("Initial state = steady_1d, but the 1D steady solver did not converge (" +
                                   steady.message + "): start from isothermal");
+    if (s.start == BedStart::particles && (!s.flow.initial_state || s.flow.grid_cells[0] == 0))
+      throw std::invalid_argument("Initial state = particles needs the particles' fields and their grid");
     std::vector<double> y0, ln_n0, ln_T0;
     if (s.start == BedStart::steady_1d)
       {
@@ -108,7 +111,7 @@ namespace granscale::continuum
             ln_T0.push_back(std::log(steady.T[i]));
           }
       }
-    else
+    else if (s.start == BedStart::isothermal)
       {
         const int points = 4001;
         for (int i = 0; i < points; ++i)
@@ -143,19 +146,20 @@ namespace granscale::continuum
           modes.push_back(m);
         }
     const double scale = power > 0 ? s.amplitude / std::sqrt(power) : 0.0;
-    flow.initial_state = [y0, ln_n0, ln_T0, modes, scale](const std::array<double, 3> &x) {
-      FlowState f;
-      f.n = std::exp(interpolate_linear(y0, ln_n0, x[1]));
-      f.T = std::exp(interpolate_linear(y0, ln_T0, x[1]));
-      const double thermal = std::sqrt(f.T);
-      for (const auto &m : modes)
-        {
-          const double c = std::cos(m.k * x[0] + m.phase_x);
-          f.u[0] += scale * thermal * m.amplitude_x * c * std::cos(m.K * x[1]);
-          f.u[1] += scale * thermal * m.amplitude_y * c * std::sin(m.K * x[1]);
-        }
-      return f;
-    };
+    if (s.start != BedStart::particles)
+      flow.initial_state = [y0, ln_n0, ln_T0, modes, scale](const std::array<double, 3> &x) {
+        FlowState f;
+        f.n = std::exp(interpolate_linear(y0, ln_n0, x[1]));
+        f.T = std::exp(interpolate_linear(y0, ln_T0, x[1]));
+        const double thermal = std::sqrt(f.T);
+        for (const auto &m : modes)
+          {
+            const double c = std::cos(m.k * x[0] + m.phase_x);
+            f.u[0] += scale * thermal * m.amplitude_x * c * std::cos(m.K * x[1]);
+            f.u[1] += scale * thermal * m.amplitude_y * c * std::sin(m.K * x[1]);
+          }
+        return f;
+      };
     const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
     direct_outputs(flow, output_dir, s.write_fields);
     const NavierStokesSolution sol = solve_navier_stokes(flow);
@@ -222,7 +226,8 @@ namespace granscale::continuum
     j.set("lid", wall_kind_names.name(bed.top.kind));
     j.set("wall_law", wall_law_level_names.name(bed.bottom.level));
     j.set("initial_state", bed_start_names.name(s.start));
-    j.set("perturbation_amplitude", s.amplitude);
+    if (s.start != BedStart::particles)
+      j.set("perturbation_amplitude", s.amplitude);
     j.set("cells", std::vector<double>{double(flow.cells[0]), double(flow.cells[1])});
     j.set("grading", flow.grading);
     j.set("element_degree", static_cast<int>(flow.degree));
@@ -304,10 +309,15 @@ namespace granscale::continuum
     j.set("refused_residuals_dense", static_cast<std::uint64_t>(sol.refused_dense));
     j.set("refused_residuals_nonfinite", static_cast<std::uint64_t>(sol.refused_nonfinite));
     j.set("wall_seconds", sol.wall_seconds);
+    std::unique_ptr<Hdf5File> h5_file;
     if (root && !output_dir.empty())
+      h5_file = std::make_unique<Hdf5File>(output_dir + "/output.h5");
+    if (addition)
+      addition(sol, j, h5_file.get());
+    if (h5_file)
       {
         j.write(output_dir + "/summary.json");
-        Hdf5File h5(output_dir + "/output.h5");
+        Hdf5File &h5 = *h5_file;
         h5.write("/time_series/time", time);
         h5.write("/time_series/mass_per_width", mass);
         h5.write("/time_series/energy_per_width", energy);

@@ -20,11 +20,14 @@ namespace granscale::continuum
 {
   enum class BedStart
   {
-    steady_1d, ///< the 1D steady solver's profiles, laterally uniform
-    isothermal ///< at rest, isothermal at the initial temperature, hydrostatic
+    steady_1d,  ///< the 1D steady solver's profiles, laterally uniform
+    isothermal, ///< at rest, isothermal at the initial temperature, hydrostatic
+    particles   ///< the caller's flow.initial_state (a walled particle run's coarse-grained fields), unseeded
   };
-  inline const NameTable<BedStart, 2> bed_start_names{
-    "initial state", {{{BedStart::steady_1d, "steady_1d"}, {BedStart::isothermal, "isothermal"}}}};
+  inline const NameTable<BedStart, 3> bed_start_names{"initial state",
+                                                      {{{BedStart::steady_1d, "steady_1d"},
+                                                        {BedStart::isothermal, "isothermal"},
+                                                        {BedStart::particles, "particles"}}}};
 
   struct BedNavierStokesSettings
   {
@@ -61,7 +64,9 @@ namespace granscale::continuum
                                    double height);
 
   /// Solve and write summary.json, output.h5 and fields/ into output_dir (rank 0 writes; every rank
-  /// solves).  Throws std::invalid_argument for settings the scene cannot run (also when the 1D
-  /// steady start does not converge).
-  JsonObject run_bed_navier_stokes(const BedNavierStokesSettings &s, const std::string &output_dir);
+  /// solves); `addition` (a pairing with particles) adds to both before they are written.  Throws
+  /// std::invalid_argument for settings the scene cannot run (also when the 1D steady start does not
+  /// converge, or when start = particles comes without flow.initial_state and flow.grid_cells).
+  JsonObject run_bed_navier_stokes(const BedNavierStokesSettings &s, const std::string &output_dir,
+                                   const SolutionAddition &addition = {});
 } // namespace granscale::continuum

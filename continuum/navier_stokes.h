@@ -22,6 +22,12 @@
 #include <string>
 #include <vector>
 
+namespace granscale
+{
+  class JsonObject;
+  class Hdf5File;
+} // namespace granscale
+
 namespace granscale::continuum
 {
   /// The integration stops with a message when the lowest temperature falls below this fraction of
@@ -139,6 +145,10 @@ namespace granscale::continuum
     unsigned int ranks = 1;
     double wall_seconds = 0;
   };
+
+  /// What a caller adds to a scene's outputs after the solve (a pairing with particles): called on
+  /// every rank with the solution and the summary; `h5` is output.h5 on rank 0 and null elsewhere.
+  using SolutionAddition = std::function<void(const NavierStokesSolution &, JsonObject &, Hdf5File *h5)>;
 
   /// Largest difference, relative to the column's largest entry, between the assembled Jacobian
   /// dF/dy + alpha dF/dy' and central differences of the residual, over the unconstrained rows and

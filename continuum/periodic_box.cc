@@ -27,7 +27,7 @@ namespace granscale::continuum
   } // namespace
 
   JsonObject run_periodic_box(const PeriodicBoxSettings &s, const std::string &output_dir,
-                              const PeriodicBoxAddition &addition)
+                              const SolutionAddition &addition)
   {
     const int dim = s.flow.dimension;
     const ClosureSettings &closure = s.flow.closure;

@@ -44,12 +44,8 @@ namespace granscale::continuum
     bool write_fields = true; ///< VTU files and their PVD series in fields/
   };
 
-  /// What a caller adds to the outputs after the solve (a pairing with particles): called on every
-  /// rank with the solution and the summary; `h5` is output.h5 on rank 0 and null elsewhere.
-  using PeriodicBoxAddition = std::function<void(const NavierStokesSolution &, JsonObject &, Hdf5File *h5)>;
-
   /// Solve, measure and write summary.json, output.h5 and fields/ into output_dir (rank 0 writes;
   /// every rank solves).  Throws std::invalid_argument for settings the scene cannot run.
   JsonObject run_periodic_box(const PeriodicBoxSettings &s, const std::string &output_dir,
-                              const PeriodicBoxAddition &addition = {});
+                              const SolutionAddition &addition = {});
 } // namespace granscale::continuum

@@ -1,12 +1,14 @@
-// Coarse-grained fields of point particles on a periodic grid; see point_fields.h.
+// Coarse-grained fields of point particles on a grid of cells; see point_fields.h.
 #include "coupling/point_fields.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace granscale::coupling
 {
-  std::size_t PeriodicGrid::size() const
+  std::size_t PointGrid::size() const
   {
     std::size_t s = 1;
     for (int k = 0; k < dim; ++k)
@@ -14,7 +16,7 @@ namespace granscale::coupling
     return s;
   }
 
-  std::array<double, 3> PeriodicGrid::centre(std::size_t index) const
+  std::array<double, 3> PointGrid::centre(std::size_t index) const
   {
     std::array<double, 3> x{};
     for (int k = 0; k < dim; ++k)
@@ -27,47 +29,63 @@ namespace granscale::coupling
 
   namespace
   {
-    void check(const PeriodicGrid &g)
+    void check(const PointGrid &g)
     {
       if (g.dim < 1 || g.dim > 3)
-        throw std::invalid_argument("periodic grid: dimension must be 1, 2 or 3");
+        throw std::invalid_argument("point grid: dimension must be 1, 2 or 3");
       for (int k = 0; k < g.dim; ++k)
         if (g.cells[k] < 1 || !(g.box[k] > 0))
-          throw std::invalid_argument("periodic grid: cells and box must be positive");
+          throw std::invalid_argument("point grid: cells and box must be positive");
     }
-
   } // namespace
 
-  GridFlow particle_fields(const PeriodicGrid &g, const std::vector<double> &x, const std::vector<double> &v,
-                           const Kernel &kernel)
+  PointFieldSums::PointFieldSums(const PointGrid &grid, const Kernel &kernel)
+    : grid_(grid)
+    , kernel_(kernel)
   {
-    check(g);
+    check(grid_);
+    mass_.assign(grid_.size(), 0.0);
+    momentum_.assign(grid_.size() * grid_.dim, 0.0);
+    energy_.assign(grid_.size(), 0.0);
+  }
+
+  void PointFieldSums::add(const std::vector<double> &x, const std::vector<double> &v)
+  {
+    const PointGrid &g = grid_;
     const int d = g.dim;
     if (x.size() != v.size() || x.size() % d != 0)
       throw std::invalid_argument("particle fields: positions and velocities must both be N x dim");
-    const std::size_t n_particles = x.size() / d, cells = g.size();
-    std::vector<double> mass(cells, 0.0), momentum(cells * d, 0.0), energy(cells, 0.0);
+    const std::size_t n_particles = x.size() / d;
     std::array<std::vector<int>, 3> index;
     std::array<std::vector<double>, 3> weight;
     for (std::size_t i = 0; i < n_particles; ++i)
       {
-        // the cells within the support along each axis, with their kernel values (nearest image)
+        // the cells within the support along each axis, with their kernel values (nearest image
+        // along periodic axes; across a wall only the cells inside)
         for (int k = 0; k < d; ++k)
           {
             index[k].clear();
             weight[k].clear();
             const double h = g.spacing(k), L = g.box[k];
-            const double xi = x[i * d + k] - L * std::floor(x[i * d + k] / L);
-            const int lo = int(std::floor((xi - kernel.support()) / h - 0.5)),
-                      hi = int(std::ceil((xi + kernel.support()) / h - 0.5));
+            const bool periodic = g.periodic(k);
+            const double xi = periodic ? x[i * d + k] - L * std::floor(x[i * d + k] / L)
+                                       : std::min(L, std::max(0.0, x[i * d + k]));
+            int lo = int(std::floor((xi - kernel_.support()) / h - 0.5)),
+                hi = int(std::ceil((xi + kernel_.support()) / h - 0.5));
+            if (!periodic)
+              {
+                lo = std::max(lo, 0);
+                hi = std::min(hi, g.cells[k] - 1);
+              }
             for (int c = lo; c <= hi && c - lo < g.cells[k]; ++c)
               {
                 double r = (c + 0.5) * h - xi;
-                r -= L * std::round(r / L);
-                const double w = kernel.value(r);
+                if (periodic)
+                  r -= L * std::round(r / L);
+                const double w = kernel_.value(r);
                 if (w == 0.0)
                   continue;
-                index[k].push_back(((c % g.cells[k]) + g.cells[k]) % g.cells[k]);
+                index[k].push_back(periodic ? ((c % g.cells[k]) + g.cells[k]) % g.cells[k] : c);
                 weight[k].push_back(w);
               }
             // each particle's weights sum to 1 over the cells (times the spacing): the mass and
@@ -75,6 +93,13 @@ namespace granscale::coupling
             double sum = 0;
             for (double w : weight[k])
               sum += w * h;
+            if (!(sum > 0))
+              {
+                // a kernel narrower than the cells that misses every centre: the particle's cell
+                index[k].assign(1, std::min(g.cells[k] - 1, std::max(0, int(std::floor(xi / h)) % g.cells[k])));
+                weight[k].assign(1, 1.0);
+                sum = h;
+              }
             for (double &w : weight[k])
               w /= sum;
           }
@@ -92,42 +117,71 @@ namespace granscale::coupling
                   cell += std::size_t(g.cells[0]) * index[1][b];
                 if (d > 2)
                   cell += std::size_t(g.cells[0]) * g.cells[1] * index[2][c];
-                mass[cell] += w;
+                mass_[cell] += w;
                 for (int k = 0; k < d; ++k)
-                  momentum[cell * d + k] += w * v[i * d + k];
-                energy[cell] += w * speed2;
+                  momentum_[cell * d + k] += w * v[i * d + k];
+                energy_[cell] += w * speed2;
               }
       }
+    ++snapshots_;
+  }
+
+  GridFlow PointFieldSums::fields() const
+  {
+    const int d = grid_.dim;
+    const std::size_t cells = grid_.size();
+    const double scale = snapshots_ > 0 ? 1.0 / snapshots_ : 0.0;
     GridFlow f;
-    f.grid = g;
-    f.n = mass;
+    f.grid = grid_;
+    f.n.resize(cells);
     f.u.assign(cells * d, 0.0);
     f.T.assign(cells, 0.0);
     for (std::size_t c = 0; c < cells; ++c)
-      if (mass[c] > 0)
-        {
-          double u2 = 0;
-          for (int k = 0; k < d; ++k)
-            {
-              f.u[c * d + k] = momentum[c * d + k] / mass[c];
-              u2 += f.u[c * d + k] * f.u[c * d + k];
-            }
-          f.T[c] = std::max(0.0, (energy[c] - mass[c] * u2) / (d * mass[c]));
-        }
+      {
+        f.n[c] = scale * mass_[c];
+        if (!(mass_[c] > 0))
+          continue;
+        double u2 = 0;
+        for (int k = 0; k < d; ++k)
+          {
+            f.u[c * d + k] = momentum_[c * d + k] / mass_[c];
+            u2 += f.u[c * d + k] * f.u[c * d + k];
+          }
+        f.T[c] = std::max(0.0, (energy_[c] - mass_[c] * u2) / (d * mass_[c]));
+      }
     return f;
   }
 
-  double interpolate(const PeriodicGrid &g, const std::vector<double> &field, int components, int comp,
+  GridFlow particle_fields(const PointGrid &g, const std::vector<double> &x, const std::vector<double> &v,
+                           const Kernel &kernel)
+  {
+    PointFieldSums sums(g, kernel);
+    sums.add(x, v);
+    return sums.fields();
+  }
+
+  double interpolate(const PointGrid &g, const std::vector<double> &field, int components, int comp,
                      const std::array<double, 3> &x)
   {
     std::array<int, 3> i0{}, i1{};
     std::array<double, 3> t{};
     for (int k = 0; k < g.dim; ++k)
       {
-        const double s = x[k] / g.spacing(k) - 0.5, f = std::floor(s);
-        t[k] = s - f;
-        i0[k] = ((int(f) % g.cells[k]) + g.cells[k]) % g.cells[k];
-        i1[k] = (i0[k] + 1) % g.cells[k];
+        const double s = x[k] / g.spacing(k) - 0.5;
+        if (g.periodic(k))
+          {
+            const double f = std::floor(s);
+            t[k] = s - f;
+            i0[k] = ((int(f) % g.cells[k]) + g.cells[k]) % g.cells[k];
+            i1[k] = (i0[k] + 1) % g.cells[k];
+          }
+        else
+          {
+            const double c = std::min(double(g.cells[k] - 1), std::max(0.0, s));
+            i0[k] = std::min(g.cells[k] - 1, int(std::floor(c)));
+            i1[k] = std::min(g.cells[k] - 1, i0[k] + 1);
+            t[k] = c - i0[k];
+          }
       }
     double sum = 0;
     for (int corner = 0; corner < (1 << g.dim); ++corner)
@@ -146,30 +200,37 @@ namespace granscale::coupling
     return sum;
   }
 
-  FlowDifference rms_difference(const GridFlow &a, const GridFlow &b)
+  FlowDifference rms_difference(const GridFlow &a, const GridFlow &b, const std::vector<bool> &use)
   {
     const int d = b.grid.dim;
     const std::size_t cells = b.grid.size();
     if (a.n.size() != cells || a.u.size() != cells * d || a.T.size() != cells)
       throw std::invalid_argument("rms difference: the two flows are on different grids");
+    if (!use.empty() && use.size() != cells)
+      throw std::invalid_argument("rms difference: the selection is not one flag per cell");
     double mass = 0, nT = 0;
-    for (std::size_t c = 0; c < cells; ++c)
-      {
-        mass += b.n[c];
-        nT += b.n[c] * b.T[c];
-      }
-    const double mean_n = mass / cells, mean_T = nT / mass;
     FlowDifference r;
     for (std::size_t c = 0; c < cells; ++c)
+      if (use.empty() || use[c])
+        {
+          mass += b.n[c];
+          nT += b.n[c] * b.T[c];
+          ++r.cells;
+          r.n += (a.n[c] - b.n[c]) * (a.n[c] - b.n[c]);
+          r.T += (a.T[c] - b.T[c]) * (a.T[c] - b.T[c]);
+          for (int k = 0; k < d; ++k)
+            r.u += (a.u[c * d + k] - b.u[c * d + k]) * (a.u[c * d + k] - b.u[c * d + k]);
+        }
+    if (r.cells == 0 || !(mass > 0))
       {
-        r.n += (a.n[c] - b.n[c]) * (a.n[c] - b.n[c]);
-        r.T += (a.T[c] - b.T[c]) * (a.T[c] - b.T[c]);
-        for (int k = 0; k < d; ++k)
-          r.u += (a.u[c * d + k] - b.u[c * d + k]) * (a.u[c * d + k] - b.u[c * d + k]);
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        r.n = r.u = r.T = nan;
+        return r;
       }
-    r.n = std::sqrt(r.n / cells) / mean_n;
-    r.u = std::sqrt(r.u / cells / mean_T);
-    r.T = std::sqrt(r.T / cells) / mean_T;
+    const double count = double(r.cells), mean_n = mass / count, mean_T = nT / mass;
+    r.n = std::sqrt(r.n / count) / mean_n;
+    r.u = std::sqrt(r.u / count / mean_T);
+    r.T = std::sqrt(r.T / count) / mean_T;
     return r;
   }
 } // namespace granscale::coupling

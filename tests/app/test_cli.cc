@@ -823,6 +823,94 @@ end
   expect_refused("pair_none.prm", box("4", "0.9", L, dir() + "nowhere.h5"), "Perturbation/Snapshot");
 }
 
+// The 2D bed started from a walled particle bed's fields (Initial state/Kind = particles, the mean over
+// a window of 5 snapshots at w = 4): at the start the two agree in the hydrodynamic band to the mesh's
+// representation of the fields (measured 0.3-0.4 %), and so do their rolls; within 20 time units the
+// temperature parts (the closure's bed is 30 % off in T, docs/validation.md), the density rms grows.
+// A snapshot or a run that does not fit the bed is refused, naming the entry.
+TEST_F(CliTest, BedPairedWithParticlesStartsFromTheirFieldsAndPartsInTime)
+{
+  const std::string particles = R"(set Scene = vibrated_bed
+set Dimension = 2
+subsection Particles
+  set Number of particles = 200
+  set Restitution = 0.9
+end
+subsection Box
+  set Width = 25
+  set Height = 60
+end
+subsection Gravity
+  set Acceleration = 0.1
+end
+subsection Floor
+  set Kind = vibrating
+  set Amplitude = 0.1
+  set Frequency = 20
+  set Restitution = 0.9
+end
+subsection Run
+  set End time = 340
+  set Transient = 300
+  set Snapshot interval = 2
+  set Quiet = true
+end
+)";
+  ASSERT_EQ(run("run " + write_prm("bedpair_particles.prm", particles) + " --output " + dir() + "bedpair_p").exit_code, 0);
+  const std::string snapshot = dir() + "bedpair_p/snapshot_000150.h5";
+  auto bed = [&](const std::string &change_from, const std::string &change_to) {
+    const std::string text = "set Scene = vibrated_bed_navier_stokes\nsubsection Closure\n  set Kind = sonine\n"
+                             "  set Restitution = 0.9\nend\nsubsection Bed\n  set Height = 60\n  set Mass per width = 8\n"
+                             "  set Acceleration = 0.1\nend\nsubsection Floor\n  set Kind = vibrating\n  set Amplitude = 0.1\n"
+                             "  set Frequency = 20\n  set Restitution = 0.9\nend\nsubsection Lid\n  set Kind = flat\n"
+                             "  set Restitution = 0.9\nend\nsubsection Box\n  set Width = 25\n  set Cells = 8, 32\nend\n"
+                             "subsection Initial state\n  set Kind = particles\n  set Snapshot = " + snapshot +
+                             "\n  set Width = 4\n  set Averaging window = 8\nend\nsubsection Run\n  set End time = 20\n"
+                             "  set Output interval = 2\n  set Write fields = false\nend\n";
+    return change_from.empty() ? text : replace(text, change_from, change_to);
+  };
+  const Result r = run("run " + write_prm("bedpair.prm", bed("", "")) + " --output " + dir() + "bedpair");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_EQ(summary_number("bedpair", "pairing_compared_times"), 11.0);
+  EXPECT_EQ(summary_number("bedpair", "pairing_window_snapshots"), 5.0);
+  for (const char *field : {"density", "velocity", "temperature"})
+    {
+      const double first = summary_number("bedpair", std::string("pairing_initial_rms_") + field + "_hydrodynamic");
+      EXPECT_LT(first, 0.02) << field;
+      EXPECT_GT(summary_number("bedpair", std::string("pairing_final_rms_") + field + "_hydrodynamic"), 3 * first)
+        << field;
+    }
+  EXPECT_NEAR(summary_number("bedpair", "pairing_initial_roll_amplitude_continuum") /
+                summary_number("bedpair", "pairing_initial_roll_amplitude_particles"),
+              1.0, 0.05);
+  const double parted = summary_number("bedpair", "parting_time_temperature");
+  EXPECT_GT(parted, 0.0);
+  EXPECT_LE(parted, 20.0);
+  expect_refused("bedpair_width.prm", bed("set Width = 25", "set Width = 30"), "Box/Width");
+  expect_refused("bedpair_mass.prm", bed("set Mass per width = 8", "set Mass per width = 9"), "Bed/Mass per width");
+  expect_refused("bedpair_r.prm", bed("  set Restitution = 0.9\nend\nsubsection Bed", "  set Restitution = 0.8\nend\nsubsection Bed"),
+                 "Closure/Restitution");
+  expect_refused("bedpair_g.prm", bed("set Acceleration = 0.1", "set Acceleration = 0.2"), "Bed/Acceleration");
+  expect_refused("bedpair_grid.prm", bed("set Output interval = 2", "set Output interval = 2\n  set Field grid cells = 4, 4"),
+                 "Run/Field grid cells");
+  expect_refused("bedpair_none.prm", bed(snapshot, dir() + "nowhere.h5"), "Initial state/Snapshot");
+  const std::string periodic = R"(set Scene = homogeneous_cooling
+subsection Particles
+  set Number of particles = 100
+  set Restitution = 0.9
+end
+subsection Run
+  set End time = 1
+  set Transient = 0
+  set Snapshot interval = 1
+  set Quiet = true
+end
+)";
+  ASSERT_EQ(run("run " + write_prm("bedpair_periodic.prm", periodic) + " --output " + dir() + "bedpair_periodic").exit_code, 0);
+  expect_refused("bedpair_periodic_snapshot.prm", bed(snapshot, dir() + "bedpair_periodic/snapshot_000000.h5"),
+                 "Initial state/Snapshot");
+}
+
 // SIGTERM stops a periodic-box run at its next output with its checkpoint and summary written (exit code
 // 143); Run/Restart from continues it to the end of the run straight there, to the tolerance.
 TEST_F(CliTest, SigtermStopsThePeriodicBoxAndItsCheckpointContinuesIt)
