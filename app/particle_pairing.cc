@@ -97,8 +97,8 @@ namespace granscale::app
     };
 
     WindowFields window_fields(const coupling::PointGrid &grid, const coupling::Kernel &kernel,
-                               const std::vector<std::string> &files, std::size_t particles, const std::string &file,
-                               const std::string &entry)
+                               const std::vector<std::string> &files, std::size_t particles, double offset,
+                               const std::string &file, const std::string &entry)
     {
       const int d = grid.dim, comps = d + 2;
       const std::size_t cells = grid.size();
@@ -106,10 +106,13 @@ namespace granscale::app
       std::vector<double> s1(cells * comps, 0.0), s2(cells * comps, 0.0);
       for (const auto &path : files)
         {
-          const scenes::Snapshot p = scenes::read_snapshot(path);
+          scenes::Snapshot p = scenes::read_snapshot(path);
           if (p.x.size() != particles * d)
             throw InputError(file + ": entry '" + entry + "': " + path +
                              " holds another number of particles than the initial snapshot");
+          if (offset != 0)
+            for (std::size_t i = 0; i < particles; ++i)
+              p.x[i * d + d - 1] -= offset;
           sums.add(p.x, p.v);
           const coupling::GridFlow one = coupling::particle_fields(grid, p.x, p.v, kernel);
           for (std::size_t c = 0; c < cells; ++c)
@@ -232,14 +235,26 @@ namespace granscale::app
         check.fail(sec + "Snapshot", scene.walled ? "is not of a walled bed (walls across its last axis only)"
                                                   : "is of a scene with walls; the periodic box pairs with "
                                                     "periodic runs");
+    // a bed's continuum spans the particles' box, or the range of their centres (a diameter less,
+    // the walls at the centres' contact: the profile studies' convention), whose floor is then at
+    // sigma / 2 in the particles' coordinates
+    double offset = 0;
+    if (scene.walled)
+      {
+        const double H = snap.box[dim - 1], Hc = flow.box[dim - 1];
+        if (std::abs(Hc / (H - snap.diameter) - 1.0) <= 1e-9)
+          offset = 0.5 * snap.diameter;
+        else if (std::abs(Hc / H - 1.0) > 1e-9)
+          check.fail("Bed/Height", "is " + format(Hc) + "; the snapshot's bed gives " + format(H) +
+                                     " (its box) or " + format(H - snap.diameter) + " (the range of its centres)");
+      }
     for (int k = 0; k < dim; ++k)
       {
         const bool walled_axis = scene.walled && k == dim - 1;
-        if (std::abs(snap.box[k] / flow.box[k] - 1.0) > 1e-9)
+        if (!walled_axis && std::abs(snap.box[k] / flow.box[k] - 1.0) > 1e-9)
           {
             if (scene.walled)
-              check.fail(walled_axis ? "Bed/Height" : "Box/Width",
-                         "is " + format(flow.box[k]) + " but the snapshot's is " + format(snap.box[k]));
+              check.fail("Box/Width", "is " + format(flow.box[k]) + " but the snapshot's is " + format(snap.box[k]));
             std::string box;
             for (int i = 0; i < dim; ++i)
               box += (i ? ", " : "") + format(snap.box[i]);
@@ -307,7 +322,8 @@ namespace granscale::app
     std::vector<std::string> start_files = window_files(run_snapshots, snap.time, half);
     if (start_files.empty())
       start_files.push_back(path);
-    const WindowFields start = window_fields(grid, *kernel, start_files, particles, check.file, sec + "Snapshot");
+    const WindowFields start =
+      window_fields(grid, *kernel, start_files, particles, offset, check.file, sec + "Snapshot");
     auto initial = std::make_shared<coupling::GridFlow>(start.mean);
     // empty cells are lifted to a floor density at the mean temperature, cold ones to a floor
     // temperature, so that ln n and ln T exist
@@ -360,7 +376,8 @@ namespace granscale::app
       const int comps = dim + 2;
       const std::size_t n_cells = grid.size();
       std::vector<double> times, rms_n, rms_u, rms_T, temperature_ratio, record_index, particle_grid, z_grid, knudsen,
-        roll_particles, roll_continuum;
+        roll_particles, roll_continuum, profile_n_particles, profile_T_particles, profile_n_continuum,
+        profile_T_continuum;
       std::array<std::vector<double>, 3> band_n, band_u, band_T, band_failing;
       std::vector<double> band_rows;
       for (std::size_t ri = 0; ri < sol.records.size(); ++ri)
@@ -370,8 +387,8 @@ namespace granscale::app
           auto it = later.lower_bound(t - time_tolerance(t));
           if (it == later.end() || std::abs(it->first - t) > time_tolerance(t) || r.grid.empty())
             continue;
-          const WindowFields p = window_fields(grid, *kernel, window_files(later, t, half), particles, file,
-                                               compare_entry);
+          const WindowFields p =
+            window_fields(grid, *kernel, window_files(later, t, half), particles, offset, file, compare_entry);
           // the continuum at t (deterministic, it carries no noise to average away; the particles'
           // window mean stands for their state at t, as it did for the initial state)
           const std::vector<double> &mean = r.grid;
@@ -422,17 +439,20 @@ namespace granscale::app
                 }
               // the convection of both, measured alike: the largest rms_x u_y / sqrt(T) over the rows of the
               // hydrodynamic band (a nearly empty row's T is no measure of its thermal speed)
-              auto roll = [&](const std::vector<double> &values) {
+              auto roll = [&](const std::vector<double> &values, std::vector<double> &n_rows,
+                              std::vector<double> &T_rows) {
                 const continuum::LateralProfiles lp =
                   continuum::lateral_profiles(values, unsigned(grid.cells[0]), unsigned(grid.cells[1]), grid.box[1]);
+                n_rows.insert(n_rows.end(), lp.n.begin(), lp.n.end());
+                T_rows.insert(T_rows.end(), lp.T.begin(), lp.T.end());
                 double amplitude = 0;
                 for (std::size_t row = 0; row < lp.rms_uy.size(); ++row)
                   if (coupling::in_band(coupling::KnudsenBand::hydrodynamic, b.knudsen[row]))
                     amplitude = std::max(amplitude, lp.rms_uy[row]);
                 return amplitude;
               };
-              roll_particles.push_back(roll(pg));
-              roll_continuum.push_back(roll(mean));
+              roll_particles.push_back(roll(pg, profile_n_particles, profile_T_particles));
+              roll_continuum.push_back(roll(mean, profile_n_continuum, profile_T_continuum));
             }
         }
       auto parting = [&](const std::vector<double> &rms) {
@@ -448,6 +468,8 @@ namespace granscale::app
       j.set("pairing_width", kernel->width());
       j.set("pairing_grid", std::vector<double>(grid.cells.begin(), grid.cells.begin() + dim));
       j.set("pairing_averaging_window", window);
+      if (walled)
+        j.set("pairing_floor_offset", offset);
       j.set("pairing_window_snapshots", start_snapshots);
       j.set("pairing_floored_cells", floored);
       j.set("pairing_compared_times", int(times.size()));
@@ -511,6 +533,11 @@ namespace granscale::app
                   h5->write("/pairing/rms_temperature_" + band, band_T[k]);
                   h5->write("/pairing/failing_fraction_" + band, band_failing[k]);
                 }
+              const std::size_t rows = band_rows.size();
+              h5->write("/pairing/profile_density_particles", profile_n_particles, times.size(), rows);
+              h5->write("/pairing/profile_density_continuum", profile_n_continuum, times.size(), rows);
+              h5->write("/pairing/profile_temperature_particles", profile_T_particles, times.size(), rows);
+              h5->write("/pairing/profile_temperature_continuum", profile_T_continuum, times.size(), rows);
               h5->write("/pairing/roll_amplitude_particles", roll_particles);
               h5->write("/pairing/roll_amplitude_continuum", roll_continuum);
             }

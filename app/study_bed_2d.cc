@@ -4,6 +4,7 @@
 #include "app/input.h"
 #include "app/input_continuum.h"
 #include "app/parameter_sections.h"
+#include "app/particle_pairing.h"
 #include "app/study.h"
 #include "app/study_common.h"
 #include "app/summary_reader.h"
@@ -12,6 +13,7 @@
 #include "common/json.h"
 #include "continuum/bed_navier_stokes.h"
 #include "coupling/compare.h"
+#include "scenes/field_output.h"
 #include "scenes/summary_keys.h"
 
 #include <deal.II/base/mpi.h>
@@ -23,6 +25,7 @@
 #include <complex>
 #include <functional>
 #include <iostream>
+#include <map>
 
 namespace granscale::app
 {
@@ -42,8 +45,29 @@ namespace granscale::app
       double lateral_slab = 2, cell_size = 3.125, amplitude = 0.01, end_time = 2000, output_interval = 50;
       unsigned int vertical_cells = 32;
       continuum::NavierStokesSettings numerics; ///< degree and tolerances of the 2D runs
+      /// The pairing: the 2D continuum started from the particles' fields of the bed of width
+      /// `pairing_bed` (one of `widths`; 0: none) at each kernel width, from `pairing_starts` times of
+      /// each of `pairing_replicas` particle runs, for `pairing_duration`.
+      double pairing_bed = 0, pairing_duration = 50, pairing_window = 8, pairing_snapshot_interval = 2;
+      std::vector<double> pairing_widths;
+      int pairing_replicas = 2, pairing_starts = 3;
       std::string width_dir(std::size_t p) const { return base.dir + "/width_" + three_digits(int(p)); }
       std::string replica_dir(std::size_t p, int k) const { return width_dir(p) + "/replica_" + three_digits(k); }
+      std::string pairing_particle_dir(int k) const { return base.dir + "/pairing/particles_" + three_digits(k); }
+      std::string pairing_dir(std::size_t w, int k, int start) const
+      {
+        return base.dir + "/pairing/kernel_" + three_digits(int(w)) + "/replica_" + three_digits(k) + "_start_" +
+               three_digits(start);
+      }
+      /// The particle time of a pairing's start: after the transient, a duration apart.
+      double pairing_start(int start) const
+      {
+        return base.particles.transient + pairing_window + start * pairing_duration;
+      }
+      std::size_t pairing_bed_index() const
+      {
+        return std::size_t(std::find(widths.begin(), widths.end(), pairing_bed) - widths.begin());
+      }
     };
 
     Bed2dStudy parse(ParameterHandler &prm, const std::string &file, const std::string &output_dir)
@@ -70,7 +94,31 @@ namespace granscale::app
       st.end_time = check.positive(prm, "Two dimensions/", "Continuum end time");
       st.output_interval = check.positive(prm, "Two dimensions/", "Continuum output interval");
       parse_flow_numerics(prm, EntryCheck{file, "Two dimensions/"}, st.numerics);
+      prm.enter_subsection("Pairing");
+      st.pairing_bed = prm.get_double("Bed width");
+      for (const auto &v : split(prm.get("Kernel widths"), ','))
+        st.pairing_widths.push_back(std::stod(v));
+      st.pairing_replicas = prm.get_integer("Replicas");
+      st.pairing_starts = prm.get_integer("Starts");
+      st.pairing_duration = check.positive(prm, "Two dimensions/Pairing/", "Duration");
+      st.pairing_window = prm.get_double("Averaging window");
+      st.pairing_snapshot_interval = check.positive(prm, "Two dimensions/Pairing/", "Snapshot interval");
       prm.leave_subsection();
+      prm.leave_subsection();
+      if (st.pairing_bed > 0)
+        {
+          if (std::find(st.widths.begin(), st.widths.end(), st.pairing_bed) == st.widths.end())
+            fail("Two dimensions/Pairing/Bed width", "is " + format(st.pairing_bed) +
+                                                       ", which is none of Two dimensions/Widths (0: no pairing)");
+          if (st.pairing_widths.empty())
+            fail("Two dimensions/Pairing/Kernel widths", "is empty");
+          for (double w : st.pairing_widths)
+            if (!(w > 0))
+              fail("Two dimensions/Pairing/Kernel widths", "must be positive");
+          const double ratio = st.pairing_duration / st.pairing_snapshot_interval;
+          if (std::abs(ratio - std::lround(ratio)) > 1e-9 * ratio || ratio > 1e5)
+            fail("Two dimensions/Pairing/Duration", "must be a whole multiple (at most 1e5) of the snapshot interval");
+        }
       if (st.widths.empty())
         fail("Two dimensions/Widths", "is empty");
       const double mass = st.base.particles.n / st.base.particles.width;
@@ -100,6 +148,20 @@ namespace granscale::app
       s.lateral_modes = st.lateral_modes;
       s.lateral_slab = st.lateral_slab;
       return walled_scene_file(s, st.base.acceleration, st.base.inclination, st.replica_dir(p, k));
+    }
+
+    /// A pairing's particle run k: the bed of width pairing_bed with snapshots, long enough for the
+    /// starts, their durations and the last window.
+    std::string pairing_particle_text(const Bed2dStudy &st, int k)
+    {
+      scenes::WalledSceneSettings s = st.base.particles;
+      s.width = st.pairing_bed;
+      s.n = int(std::lround(st.base.particles.n / st.base.particles.width * s.width));
+      s.seed = st.base.particles.seed + 1000 + std::uint64_t(k);
+      s.quiet = true;
+      s.snapshot_interval = st.pairing_snapshot_interval;
+      s.end_time = st.pairing_start(st.pairing_starts - 1) + st.pairing_duration + st.pairing_window;
+      return walled_scene_file(s, st.base.acceleration, st.base.inclination, st.pairing_particle_dir(k));
     }
 
     continuum::BedNavierStokesSettings continuum_settings(const Bed2dStudy &st, std::size_t p)
@@ -172,6 +234,139 @@ namespace granscale::app
             a[std::size_t(s) * modes + m] =
               std::sqrt(2.0) * std::abs(c[std::size_t(s) * modes + m]) / (mass[s] * std::sqrt(energy[s] / mass[s]));
       return a;
+    }
+
+    /// The pairing per kernel width, over its runs (every start of every particle run): the parting
+    /// times in the hydrodynamic band (mean and standard error over the runs that parted, and how many
+    /// did), the rms there at the start and the end, the rolls of both at the end, and the rms against
+    /// time since the start (mean and standard error over the runs) for the report.
+    void analyse_pairing(const Bed2dStudy &st, JsonObject &summary, Hdf5File &out)
+    {
+      JsonObject all;
+      const std::vector<std::string> fields{"density", "velocity", "temperature"};
+      for (std::size_t w = 0; w < st.pairing_widths.size(); ++w)
+        {
+          JsonObject kw;
+          kw.set("kernel_width", st.pairing_widths[w]);
+          std::map<std::string, std::vector<double>> values;
+          std::map<std::string, std::vector<std::vector<double>>> series;
+          std::vector<double> time, rows_y;
+          int runs = 0;
+          for (int k = 0; k < st.pairing_replicas; ++k)
+            for (int start = 0; start < st.pairing_starts; ++start)
+              {
+                const std::string dir = st.pairing_dir(w, k, start);
+                const Summary rs(dir + "/summary.json");
+                ++runs;
+                for (const auto &f : fields)
+                  {
+                    values["parting_time_" + f].push_back(rs.optional_number("parting_time_" + f));
+                    values["initial_rms_" + f].push_back(rs.optional_number("pairing_initial_rms_" + f + "_hydrodynamic"));
+                    values["final_rms_" + f].push_back(rs.optional_number("pairing_final_rms_" + f + "_hydrodynamic"));
+                  }
+                values["final_roll_particles"].push_back(rs.optional_number("pairing_final_roll_amplitude_particles"));
+                values["final_roll_continuum"].push_back(rs.optional_number("pairing_final_roll_amplitude_continuum"));
+                values["final_failing_fraction"].push_back(
+                  rs.optional_number("pairing_final_failing_fraction_hydrodynamic"));
+                const Hdf5Reader h5(dir + "/output.h5");
+                // continuum over particles per row, at the first output after the start and at the last
+                {
+                  const auto tp = h5.read("/pairing/profile_temperature_particles"),
+                             tc = h5.read("/pairing/profile_temperature_continuum"),
+                             np_ = h5.read("/pairing/profile_density_particles"),
+                             nc = h5.read("/pairing/profile_density_continuum"), kn = h5.read("/pairing/knudsen");
+                  rows_y = h5.read("/pairing/y");
+                  const std::size_t rows = rows_y.size(), outputs = tp.size() / rows;
+                  std::vector<double> first(rows), last(rows), dens(rows), hydro(rows);
+                  for (std::size_t j = 0; j < rows; ++j)
+                    {
+                      const std::size_t a = std::min<std::size_t>(1, outputs - 1) * rows + j, z = (outputs - 1) * rows + j;
+                      first[j] = tc[a] / tp[a];
+                      last[j] = tc[z] / tp[z];
+                      dens[j] = nc[z] / np_[z];
+                      hydro[j] = coupling::in_band(coupling::KnudsenBand::hydrodynamic, kn[z]) ? 1.0 : 0.0;
+                    }
+                  series["temperature_ratio_first"].push_back(first);
+                  series["temperature_ratio_final"].push_back(last);
+                  series["density_ratio_final"].push_back(dens);
+                  series["hydrodynamic_rows_final"].push_back(hydro);
+                }
+                std::vector<double> t = h5.read("/pairing/time");
+                for (double &x : t)
+                  x -= rs.number("pairing_start_time");
+                if (time.empty() || t.size() < time.size())
+                  time = t;
+                for (const auto &f : fields)
+                  series[f].push_back(h5.read("/pairing/rms_" + f + "_hydrodynamic"));
+              }
+          kw.set("runs", runs);
+          for (const auto &[key, v] : values)
+            {
+              double mean = 0, var = 0;
+              int count = 0;
+              for (double x : v)
+                if (std::isfinite(x))
+                  {
+                    mean += x;
+                    ++count;
+                  }
+              mean = count ? mean / count : nan;
+              for (double x : v)
+                if (std::isfinite(x))
+                  var += (x - mean) * (x - mean);
+              kw.set(key, mean);
+              kw.set(key + "_error", count >= 3 ? std::sqrt(var / (count - 1) / count) : nan);
+              if (key.rfind("parting_time_", 0) == 0)
+                kw.set(key + "_runs", count); // the runs that parted within the duration
+            }
+          const std::string g = "/pairing/kernel_" + three_digits(int(w));
+          out.write(g + "/time", time);
+          for (const auto &f : fields)
+            {
+              std::vector<std::vector<double>> cut;
+              for (const auto &x : series[f])
+                cut.emplace_back(x.begin(), x.begin() + long(time.size()));
+              std::vector<double> mean, error;
+              mean_and_error(cut, mean, error);
+              out.write(g + "/rms_" + f + "_hydrodynamic", mean);
+              out.write(g + "/rms_" + f + "_hydrodynamic_error", error);
+            }
+          // where the two part: the rows' continuum over particles (the first row is the floor's), and
+          // the bulk's mean ratio over the hydrodynamic rows (in every run) above two kernel widths
+          out.write(g + "/y", rows_y);
+          std::vector<double> hydro_all(rows_y.size(), 1.0);
+          for (const auto &h : series["hydrodynamic_rows_final"])
+            for (std::size_t j = 0; j < h.size(); ++j)
+              hydro_all[j] = std::min(hydro_all[j], h[j]);
+          for (const char *q : {"temperature_ratio_first", "temperature_ratio_final", "density_ratio_final"})
+            {
+              std::vector<double> mean, error;
+              mean_and_error(series[q], mean, error);
+              out.write(g + "/" + q, mean);
+              out.write(g + "/" + q + "_error", error);
+              kw.set(std::string("floor_row_") + q, mean.front());
+              kw.set(std::string("floor_row_") + q + "_error", error.front());
+              double bulk = 0;
+              int count = 0;
+              for (std::size_t j = 0; j < rows_y.size(); ++j)
+                if (hydro_all[j] > 0 && rows_y[j] > 2 * st.pairing_widths[w] && std::isfinite(mean[j]))
+                  {
+                    bulk += mean[j];
+                    ++count;
+                  }
+              kw.set(std::string("bulk_") + q, count ? bulk / count : nan);
+            }
+          out.attribute(g, "kernel_width", st.pairing_widths[w]);
+          all.set("kernel_" + three_digits(int(w)), kw);
+        }
+      JsonObject pairing;
+      pairing.set("bed_width", st.pairing_bed);
+      pairing.set("replicas", st.pairing_replicas);
+      pairing.set("starts", st.pairing_starts);
+      pairing.set("duration", st.pairing_duration);
+      pairing.set("averaging_window", st.pairing_window);
+      pairing.set("per_kernel_width", all);
+      summary.set("pairing", pairing);
     }
 
     void analyse(const Bed2dStudy &st)
@@ -334,6 +529,8 @@ namespace granscale::app
           out.attribute(g, "width", st.widths[p]);
         }
       summary.set("per_width", per_width);
+      if (st.pairing_bed > 0)
+        analyse_pairing(st, summary, out);
       out.attribute("/", "study", std::string("vibrated_bed_2d"));
       out.attribute("/", "description",
                     "per width: the roll amplitude per particle slab (rows) and lateral mode (columns), particles "
@@ -363,6 +560,22 @@ namespace granscale::app
     prm.declare_entry("Continuum end time", "2000", Patterns::Double(0), "End time of the 2D continuum runs.");
     prm.declare_entry("Continuum output interval", "50", Patterns::Double(0), "Their output interval.");
     declare_flow_numerics(prm);
+    prm.enter_subsection("Pairing");
+    prm.declare_entry("Bed width", "0", Patterns::Double(0),
+                      "The bed (one of Widths) whose 2D continuum is started from the particles' fields and paired "
+                      "with them (docs/models.md, \"Paired runs with particles\"); 0: no pairing.");
+    prm.declare_entry("Kernel widths", "2, 4, 8", Patterns::List(Patterns::Double(0), 0),
+                      "Kernel widths w of the pairing (Gaussian), each paired from every start.");
+    prm.declare_entry("Replicas", "2", Patterns::Integer(1, 1000),
+                      "Particle runs of the paired bed (with snapshots), each giving Starts starts.");
+    prm.declare_entry("Starts", "3", Patterns::Integer(1, 1000),
+                      "Start times per particle run: after the transient and an averaging window, a Duration apart.");
+    prm.declare_entry("Duration", "50", Patterns::Double(0), "How long each paired continuum runs (> 0).");
+    prm.declare_entry("Averaging window", "8", Patterns::Double(0),
+                      "The particles' fields are the mean over their snapshots within half this of each time.");
+    prm.declare_entry("Snapshot interval", "2", Patterns::Double(0),
+                      "Between the particles' snapshots, and the continuum's outputs (> 0).");
+    prm.leave_subsection();
     prm.leave_subsection();
   }
 
@@ -387,6 +600,88 @@ namespace granscale::app
                         100 * d("profiles_hydrodynamic.rms_T_1d"));
           out << line;
         }
+      if (!summary.tree.get_child_optional("pairing"))
+        return;
+      for (const auto &[name, w] : summary.tree.get_child("pairing.per_kernel_width"))
+        {
+          const auto d = [&](const std::string &key) { return w.get<double>(key, std::nan("")); };
+          char line[600];
+          std::snprintf(line, sizeof line,
+                        "verdict pairing w = %g: in the hydrodynamic band the continuum parts from the particles after "
+                        "%.3g +- %.2g (n, %g of %g runs), %.3g +- %.2g (u, %g), %.3g +- %.2g (T, %g); rms at the "
+                        "start n / u / T %.2g / %.2g / %.2g; T continuum / particles at the floor row %.3g after "
+                        "one output, %.3g at the end, in the bulk %.3g\n",
+                        d("kernel_width"), d("parting_time_density"), d("parting_time_density_error"),
+                        d("parting_time_density_runs"), d("runs"), d("parting_time_velocity"),
+                        d("parting_time_velocity_error"), d("parting_time_velocity_runs"),
+                        d("parting_time_temperature"), d("parting_time_temperature_error"),
+                        d("parting_time_temperature_runs"), d("initial_rms_density"), d("initial_rms_velocity"),
+                        d("initial_rms_temperature"), d("floor_row_temperature_ratio_first"),
+                        d("floor_row_temperature_ratio_final"), d("bulk_temperature_ratio_final"));
+          out << line;
+        }
+    }
+  } // namespace
+
+  namespace
+  {
+    /// The pairing's particle runs, then the 2D continuum from each start's fields at each kernel
+    /// width (one after the other on all ranks, each a collective solve).
+    void run_pairing(const Bed2dStudy &st, const std::string &file)
+    {
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+      run_replicas(
+        "vibrated_bed_2d (pairing)", 1, st.pairing_replicas, [&](int, int k) { return st.pairing_particle_dir(k); },
+        [&](int, int k) { return pairing_particle_text(st, k); });
+      const Study &b = st.base;
+      const int runs = int(st.pairing_widths.size()) * st.pairing_replicas * st.pairing_starts;
+      RankProgress progress(runs, 0, 1);
+      for (std::size_t w = 0; w < st.pairing_widths.size(); ++w)
+        for (int k = 0; k < st.pairing_replicas; ++k)
+          for (int start = 0; start < st.pairing_starts; ++start)
+            on_all_ranks(
+              [&] {
+                continuum::BedNavierStokesSettings c = continuum_settings(st, st.pairing_bed_index());
+                c.start = continuum::BedStart::particles;
+                c.flow.box[1] = c.bed.height;
+                c.flow.closure = c.bed.closure;
+                c.flow.end_time = st.pairing_duration;
+                c.flow.output_interval = st.pairing_snapshot_interval;
+                c.flow.grid_cells = {{0, 0, 0}};
+                c.write_fields = false;
+                ParameterHandler prm;
+                prm.enter_subsection("Pairing");
+                declare_particle_pairing(prm);
+                const int index = int(std::lround(st.pairing_start(start) / st.pairing_snapshot_interval));
+                prm.set("Snapshot", scenes::snapshot_file(st.pairing_particle_dir(k), index));
+                prm.set("Width", format(st.pairing_widths[w]));
+                prm.set("Averaging window", format(st.pairing_window));
+                const continuum::SolutionAddition addition = prepare_particle_pairing(
+                  prm, EntryCheck{file},
+                  PairedScene{"Two dimensions/Pairing/", true, b.particles.n / b.particles.width, c.bed.gravity},
+                  c.flow);
+                prm.leave_subsection();
+                const std::string dir = st.pairing_dir(w, k, start);
+                JsonObject j;
+                const double t = seconds([&] {
+                  try
+                    {
+                      j = continuum::run_bed_navier_stokes(c, dir, addition);
+                    }
+                  catch (const std::invalid_argument &e)
+                    {
+                      throw InputError(file + ": " + e.what());
+                    }
+                });
+                if (rank == 0)
+                  std::cerr << "study vibrated_bed_2d: pairing at kernel width " << format(st.pairing_widths[w])
+                            << ", particle run " << k + 1 << ", start " << start + 1 << " done in " << std::fixed
+                            << std::setprecision(1) << t << " s (" << std::defaultfloat << j.text("message")
+                            << progress.done(t) << ")\n"
+                            << std::flush;
+                stop_if_interrupted("a pairing run", dir);
+              },
+              "a pairing run");
     }
   } // namespace
 
@@ -424,6 +719,8 @@ namespace granscale::app
           stop_if_interrupted("the continuum at width " + format(st.widths[p]), dir);
         },
         "a 2D continuum run");
+    if (st.pairing_bed > 0)
+      run_pairing(st, file);
     on_all_ranks(
       [&] {
         if (rank != 0)

@@ -569,6 +569,71 @@ def bed_2d_report(directory, summary):
                 ax.legend(fontsize=7)
         figures.append(img(fig, "Laterally averaged profiles: particles (slab coarse-graining at the comparison "
                                 "width), the 2D continuum's last output and the 1D steady solution."))
+    pairing = []
+    if "pairing" in summary:
+        pr = summary["pairing"]
+        rows = []
+        for k in pr["per_kernel_width"].values():
+            def t(f):
+                return (f"{fmt(k['parting_time_' + f], 3)} &plusmn; {fmt(k['parting_time_' + f + '_error'], 2)}"
+                        f" ({k['parting_time_' + f + '_runs']} of {k['runs']})")
+            rows.append(f"<tr><td>{k['kernel_width']:g}</td><td>{t('density')}</td><td>{t('velocity')}</td>"
+                        f"<td>{t('temperature')}</td>"
+                        f"<td>{fmt(k['initial_rms_density'], 2)} / {fmt(k['initial_rms_velocity'], 2)} / "
+                        f"{fmt(k['initial_rms_temperature'], 2)}</td>"
+                        f"<td>{fmt(k['final_rms_density'], 2)} / {fmt(k['final_rms_velocity'], 2)} / "
+                        f"{fmt(k['final_rms_temperature'], 2)}</td>"
+                        f"<td>{fmt(k['final_roll_particles'], 3)} / {fmt(k['final_roll_continuum'], 3)}</td></tr>")
+        table = ("<table><tr><th>kernel width w</th><th>n parts after (runs that parted)</th><th>u parts after</th>"
+                 "<th>T parts after</th><th>rms at the start n / u / T</th><th>rms at the end n / u / T</th>"
+                 "<th>rolls at the end: particles / continuum</th></tr>" + "".join(rows) + "</table>")
+        with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
+            groups = sorted(h5["pairing"]) if "pairing" in h5 else []
+            fig, axes = plt.subplots(1, 3, figsize=(12.6, 3.6), squeeze=False)
+            for ax, (f, label) in zip(axes[0], (("density", "n"), ("velocity", "u"), ("temperature", "T"))):
+                for i, g in enumerate(groups):
+                    d = h5["pairing"][g]
+                    band(ax, d["time"][:], d[f"rms_{f}_hydrodynamic"][:], d[f"rms_{f}_hydrodynamic_error"][:],
+                         f"w = {d.attrs['kernel_width']:g}", colour=f"C{i}")
+                ax.axhline(summary.get("pairing_threshold", 0.1), color="0.5", ls=":", lw=1)
+                ax.set_xlabel("time since the start")
+                ax.set_ylabel(f"rms difference of {label}")
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=7)
+            ratios = plt.subplots(1, 2, figsize=(9.0, 3.6), squeeze=False)
+            for i, g in enumerate(groups):
+                d = h5["pairing"][g]
+                if "y" not in d:
+                    continue
+                y = d["y"][:]
+                axt, axn = ratios[1][0]
+                axt.plot(d["temperature_ratio_first"][:], y, ":", color=f"C{i}",
+                         label=f"w = {d.attrs['kernel_width']:g}, first output")
+                axt.plot(d["temperature_ratio_final"][:], y, "-", color=f"C{i}", label=f"w = {d.attrs['kernel_width']:g}, end")
+                axn.plot(d["density_ratio_final"][:], y, "-", color=f"C{i}", label=f"w = {d.attrs['kernel_width']:g}, end")
+            for ax, label in zip(ratios[1][0], ("T", "n")):
+                ax.axvline(1.0, color="0.5", lw=1)
+                ax.set_ylim(0, 0.4 * summary["height"])
+                ax.set_xlim(0, 2.5)
+                ax.set_xlabel(f"{label}: continuum over particles (lateral means)")
+                ax.set_ylabel("y")
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=7)
+        pairing = [
+            "<h2>Paired with the particles</h2>",
+            f"<p>The 2D continuum of width {pr['bed_width']:g} started from the particles' fields (kernel width w, "
+            f"the mean over their snapshots within {pr['averaging_window'] / 2:g} of the start) at {pr['starts']} "
+            f"times of each of {pr['replicas']} particle runs, and held against their fields at every output for "
+            f"{pr['duration']:g} time units: rms differences in the hydrodynamic band (n over &lt;n&gt;, u over "
+            "sqrt(&lt;T&gt;), T over &lt;T&gt;) and the time each first exceeds 0.1 (mean &plusmn; standard error "
+            "over the runs that parted). The start's rms is the mesh's representation of the particles' fields; "
+            "what grows from it is where the two descriptions part.</p>", table,
+            img(fig, "The rms differences in the hydrodynamic band since the start, mean and standard error over the "
+                     "runs, per kernel width; the dotted line is the parting threshold."),
+            img(ratios[0], "Where the two part: the continuum's lateral means over the particles' per row, mean over "
+                           "the runs, at the first output after the start and at the end (the lowest row is the "
+                           "floor's)."),
+        ]
     parts = [
         "<h1>granscale study: vibrated_bed_2d</h1>",
         f"<p>{summary['replicas']} particle replicas per width, r = {summary['restitution']:g}, "
@@ -580,7 +645,7 @@ def bed_2d_report(directory, summary):
         "fluctuations alike); the deterministic continuum's is its roll field. A roll of the particles where the "
         "continuum's decays is a flow the Navier-Stokes description does not hold.</p>", rolls,
         "<h2>Laterally averaged profiles</h2><p>Relative rms differences against the particles, by the Knudsen "
-        "band of the particle data.</p>", profiles, *figures,
+        "band of the particle data.</p>", profiles, *figures, *pairing,
         "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
     ]
     write_page(directory, "granscale study vibrated_bed_2d", parts)

@@ -791,8 +791,8 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
 // widths, far above their noise (measured 0.136 +- 0.012 and 0.244 +- 0.037), while the deterministic
 // continuum's seeded rolls have decayed below their seed (4e-5 and 8e-4 against 0.01); the 2D
 // continuum's lateral profiles, not yet moved from the 1D start, compare with the particles as the
-// 1D solution does (hydrodynamic band: rms n 0.161 against 0.162); the report is written. Bad input
-// names the entry.
+// 1D solution does (hydrodynamic band: rms n 0.161 against 0.162); the continuum paired with the
+// particles' fields at width 24 (below); the report is written. Bad input names the entry.
 TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
 {
   const std::string base = "set Study = vibrated_bed_2d\nsubsection Particles\n  set Replicas = 3\n"
@@ -800,7 +800,9 @@ TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
                            "  end\n  subsection Coarse graining\n    set Widths = 1\n  end\nend\n"
                            "subsection Continuum\n  set Closures = sonine\nend\n"
                            "subsection Two dimensions\n  set Widths = 12, 24\n  set Vertical cells = 24\n"
-                           "  set Continuum end time = 30\n  set Continuum output interval = 10\nend\n";
+                           "  set Continuum end time = 30\n  set Continuum output interval = 10\n"
+                           "  subsection Pairing\n    set Bed width = 24\n    set Kernel widths = 2, 4\n"
+                           "    set Replicas = 1\n    set Starts = 2\n    set Duration = 10\n  end\nend\n";
   const auto r = run("study " + write_prm("bed2d.prm", base) + " --output " + dir() + "bed2d");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   // a verdict line per width on stdout
@@ -825,10 +827,31 @@ TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
       EXPECT_NEAR(h.get<double>("rms_n_2d"), h.get<double>("rms_n_1d"), 0.01) << key;
       EXPECT_NEAR(h.get<double>("rms_T_2d"), h.get<double>("rms_T_1d"), 0.01) << key;
     }
+  // the pairing: from the particles' fields the two agree at the start to the mesh's representation
+  // (measured 0.3-0.9 % in n, u, T), and part in T within the run, first at the floor, whose row the
+  // continuum heats (measured 1.5 / 1.7 times the particles' T after one output at w = 2 / 4)
+  for (const char *key : {"pairing.per_kernel_width.kernel_000", "pairing.per_kernel_width.kernel_001"})
+    {
+      const auto k = s.get_child(key);
+      EXPECT_EQ(k.get<int>("runs"), 2) << key;
+      for (const char *field : {"density", "velocity", "temperature"})
+        EXPECT_LT(k.get<double>(std::string("initial_rms_") + field), 0.02) << key << " " << field;
+      EXPECT_EQ(k.get<int>("parting_time_temperature_runs"), 2) << key;
+      EXPECT_GT(k.get<double>("floor_row_temperature_ratio_first"), 1.2) << key;
+    }
+  EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex("verdict pairing w = 2: .* parts from the particles after")))
+    << r.stdout_text;
   std::ifstream in(dir() + "bed2d/report.html");
   std::stringstream html;
   html << in.rdbuf();
   EXPECT_NE(html.str().find("Convection rolls"), std::string::npos);
+  EXPECT_NE(html.str().find("Paired with the particles"), std::string::npos);
+  const auto bad_pairing =
+    run("study " + write_prm("bed2d_bad_pairing.prm", replace_once(base, "Bed width = 24", "Bed width = 30")) +
+        " --output " + dir() + "bed2d_bad_pairing");
+  EXPECT_EQ(bad_pairing.exit_code, 2) << bad_pairing.stderr_text;
+  EXPECT_NE(bad_pairing.stderr_text.find("Two dimensions/Pairing/Bed width"), std::string::npos)
+    << bad_pairing.stderr_text;
 
   const auto bad = run("study " + write_prm("bed2d_bad.prm", replace_once(base, "Widths = 12, 24", "Widths = 12.3")) +
                        " --output " + dir() + "bed2d_bad");
