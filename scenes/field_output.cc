@@ -11,6 +11,9 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <mutex>
+#include <set>
+#include <stdexcept>
 #include <utility>
 
 namespace granscale::scenes
@@ -268,6 +271,41 @@ namespace granscale::scenes
     const char *xdmf_tail = "  </Domain>\n</Xdmf>\n";
     const char *series_head = "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     const char *series_tail = "    </Grid>\n";
+
+    /// The series this process has rewritten whole (its first snapshot into each directory).
+    std::set<std::string> series_written;
+    std::mutex series_mutex;
+
+    /// Put `grid` before the closing tags of a series this process has written, in one write; false
+    /// (and nothing written) for a series it has not, or one that does not end in the closing tags.
+    bool append_to_series(const std::string &series, const std::string &grid)
+    {
+      std::lock_guard<std::mutex> lock(series_mutex);
+      if (!series_written.count(std::filesystem::absolute(series).lexically_normal().string()))
+        return false;
+      const std::string tail = std::string(series_tail) + xdmf_tail;
+      std::FILE *f = std::fopen(series.c_str(), "r+b");
+      if (!f)
+        return false;
+      const bool at_end = std::fseek(f, 0, SEEK_END) == 0;
+      const long size = at_end ? std::ftell(f) : -1;
+      std::string end(tail.size(), '\0');
+      const bool closed = size >= long(tail.size()) && std::fseek(f, size - long(tail.size()), SEEK_SET) == 0 &&
+                          std::fread(&end[0], 1, end.size(), f) == end.size() && end == tail &&
+                          std::fseek(f, size - long(tail.size()), SEEK_SET) == 0;
+      if (!closed)
+        {
+          std::fclose(f);
+          return false; // not the series this process wrote: write it whole
+        }
+      const std::string text = grid + tail;
+      bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+      ok = std::fflush(f) == 0 && ok;
+      ok = std::fclose(f) == 0 && ok;
+      if (!ok)
+        throw std::runtime_error("cannot append to " + series);
+      return true;
+    }
   } // namespace
 
   void write_snapshot(const std::string &path, const Snapshot &s)
@@ -298,6 +336,12 @@ namespace granscale::scenes
     write_file_atomically(std::filesystem::path(file).replace_extension(".xdmf").string(),
                           xdmf_head + snapshot_grid(name, s, false) + xdmf_tail);
     const std::string series = std::filesystem::path(file).replace_filename("snapshots.xdmf").string();
+    // after this process's first snapshot into a directory (which rewrites the series, dropping a
+    // restarted run's grids from this one on) the new grid goes in place of the closing tags, in one
+    // write at the end: a series of k snapshots costs O(k), not O(k^2), and a process killed around
+    // the write leaves the old series or the new one
+    if (append_to_series(series, grid))
+      return;
     std::string grids;
     {
       std::ifstream in(series);
@@ -315,6 +359,8 @@ namespace granscale::scenes
     }
     // the collection's grids name their files relative to the series, which lies beside them
     write_file_atomically(series, std::string(xdmf_head) + series_head + grids + grid + series_tail + xdmf_tail);
+    std::lock_guard<std::mutex> lock(series_mutex);
+    series_written.insert(std::filesystem::absolute(series).lexically_normal().string());
   }
 
   Snapshot read_snapshot(const std::string &path)
