@@ -359,7 +359,7 @@ namespace granscale::app
       s.mode = prm.get_integer("Mode");
       s.seed = prm.get_integer("Seed");
       if (s.perturbation == continuum::Perturbation::particles)
-        addition = prepare_particle_pairing(prm, check, PairedScene{"Perturbation/"}, s.flow);
+        addition = prepare_particle_pairing(prm, check, PairedScene::periodic("Perturbation/"), s.flow);
       prm.leave_subsection();
       parse_flow_numerics(prm, check, s.flow);
       prm.enter_subsection("Run");
@@ -583,8 +583,15 @@ namespace granscale::app
         {
           s.flow.box[1] = bed.height;
           s.flow.closure = bed.closure;
-          addition = prepare_particle_pairing(
-            prm, check, PairedScene{"Initial state/", true, bed.mass_per_width, bed.gravity}, s.flow);
+          PairedScene scene = PairedScene::bed("Initial state/", bed.mass_per_width, bed.gravity);
+          const continuum::Steady1dSolution steady = continuum::solve_steady_1d(bed);
+          if (steady.converged)
+            {
+              scene.top_y = steady.y;
+              scene.top_n = steady.n;
+              scene.top_T = steady.T;
+            }
+          addition = prepare_particle_pairing(prm, check, scene, s.flow);
         }
       prm.leave_subsection();
       parse_flow_numerics(prm, check, s.flow);

@@ -325,6 +325,67 @@ namespace granscale::app
     const WindowFields start =
       window_fields(grid, *kernel, start_files, particles, offset, check.file, sec + "Snapshot");
     auto initial = std::make_shared<coupling::GridFlow>(start.mean);
+    // a bed's dilute top: from the first row above the densest whose particles' Kn reaches 1 (a
+    // particle or none per cell) the initial state is the continuum's own 1D steady profile there
+    // (scene.top_*), scaled to the row below in n and in T, at rest and laterally uniform (without a
+    // profile: isothermal and hydrostatic); such rows are no initial state for a continuum (a hot
+    // near-empty cell beside a floored one runs away at once, and in a near vacuum a state off the
+    // closure's own balance does too) and are not in the verdict's band
+    int extended_rows = 0;
+    std::string extension = "none";
+    if (scene.walled)
+      {
+        const RowBands b = row_bands(start.mean, snap.diameter, width);
+        const int rows = grid.cells[1], cols = grid.cells[0];
+        std::vector<double> n_row(rows, 0.0), T_row(rows, 0.0);
+        for (int j = 0; j < rows; ++j)
+          {
+            double mass = 0, heat = 0;
+            for (int i = 0; i < cols; ++i)
+              {
+                mass += start.mean.n[j * cols + i];
+                heat += start.mean.n[j * cols + i] * start.mean.T[j * cols + i];
+              }
+            n_row[j] = mass / cols;
+            T_row[j] = mass > 0 ? heat / mass : 0.0;
+          }
+        const int densest = int(std::max_element(n_row.begin(), n_row.end()) - n_row.begin());
+        int edge = -1;
+        for (int j = densest + 1; j < rows; ++j)
+          if (!(b.knudsen[j] < coupling::kinetic_knudsen_limit))
+            {
+              edge = j;
+              break;
+            }
+        if (edge > 0 && T_row[edge - 1] > 0)
+          {
+            const double y_edge = b.y[edge - 1], n_edge = n_row[edge - 1], T_edge = T_row[edge - 1];
+            const auto at = [&](const std::vector<double> &f, double y) {
+              return coupling::interpolate(scene.top_y, f, std::vector<double>{y}).front();
+            };
+            bool shaped = !scene.top_y.empty();
+            for (int j = edge - 1; shaped && j < rows; ++j)
+              shaped = at(scene.top_n, b.y[j]) > 0 && at(scene.top_T, b.y[j]) > 0; // NaN fails too
+            const double n_scale = shaped ? n_edge / at(scene.top_n, y_edge) : 1.0,
+                         T_scale = shaped ? T_edge / at(scene.top_T, y_edge) : 1.0;
+            for (int j = edge; j < rows; ++j)
+              {
+                const double n = shaped ? n_scale * at(scene.top_n, b.y[j])
+                                        : n_edge * std::exp(-scene.gravity * (b.y[j] - y_edge) / T_edge);
+                const double T = shaped ? T_scale * at(scene.top_T, b.y[j]) : T_edge;
+                for (int i = 0; i < cols; ++i)
+                  {
+                    const std::size_t c = std::size_t(j) * cols + i;
+                    initial->n[c] = n;
+                    initial->T[c] = T;
+                    for (int k = 0; k < dim; ++k)
+                      initial->u[c * dim + k] = 0.0;
+                  }
+                ++extended_rows;
+              }
+            extension = shaped ? "steady_1d" : "isothermal";
+          }
+      }
     // empty cells are lifted to a floor density at the mean temperature, cold ones to a floor
     // temperature, so that ln n and ln T exist
     double mean_n = 0, mean_T = 0;
@@ -335,7 +396,8 @@ namespace granscale::app
       }
     mean_T /= mean_n * grid.size();
     int floored = 0;
-    for (std::size_t c = 0; c < grid.size(); ++c)
+    const std::size_t first_extended = grid.size() - std::size_t(extended_rows) * std::size_t(grid.cells[0]);
+    for (std::size_t c = 0; c < first_extended; ++c)
       if (initial->n[c] < 1e-3 * mean_n)
         {
           initial->n[c] = 1e-3 * mean_n;
@@ -469,7 +531,11 @@ namespace granscale::app
       j.set("pairing_grid", std::vector<double>(grid.cells.begin(), grid.cells.begin() + dim));
       j.set("pairing_averaging_window", window);
       if (walled)
-        j.set("pairing_floor_offset", offset);
+        {
+          j.set("pairing_floor_offset", offset);
+          j.set("pairing_extended_rows", extended_rows);
+      j.set("pairing_extension", extension);
+        }
       j.set("pairing_window_snapshots", start_snapshots);
       j.set("pairing_floored_cells", floored);
       j.set("pairing_compared_times", int(times.size()));

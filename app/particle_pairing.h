@@ -14,6 +14,7 @@
 #include "continuum/navier_stokes.h"
 
 #include <string>
+#include <vector>
 
 namespace dealii
 {
@@ -33,6 +34,25 @@ namespace granscale::app
     bool walled = false;   ///< a bed: walls across the last axis, lateral profiles and Knudsen bands
     double mass_per_width = 0; ///< walled: the bed's N / W, which the snapshot must have
     double gravity = 0;        ///< walled: the bed's g, checked against the particle run's summary
+    /// walled: the shape of the initial state above the particles' dilute top (the continuum's own 1D
+    /// steady profile of the bed, in its coordinates); empty: isothermal and hydrostatic.
+    std::vector<double> top_y, top_n, top_T;
+
+    static PairedScene periodic(const std::string &section)
+    {
+      PairedScene s;
+      s.section = section;
+      return s;
+    }
+    static PairedScene bed(const std::string &section, double mass_per_width, double gravity)
+    {
+      PairedScene s;
+      s.section = section;
+      s.walled = true;
+      s.mass_per_width = mass_per_width;
+      s.gravity = gravity;
+      return s;
+    }
   };
 
   /// Read the pairing's entries (inside their subsection), set flow's initial state and sampling grid

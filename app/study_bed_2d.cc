@@ -236,7 +236,8 @@ namespace granscale::app
       return a;
     }
 
-    /// The pairing per kernel width, over its runs (every start of every particle run): the parting
+    /// The pairing per kernel width, over its runs that completed (every start of every particle run; those
+    /// that stopped are counted in failed_runs): the parting
     /// times in the hydrodynamic band (mean and standard error over the runs that parted, and how many
     /// did), the rms there at the start and the end, the rolls of both at the end, and the rms against
     /// time since the start (mean and standard error over the runs) for the report.
@@ -251,12 +252,18 @@ namespace granscale::app
           std::map<std::string, std::vector<double>> values;
           std::map<std::string, std::vector<std::vector<double>>> series;
           std::vector<double> time, rows_y;
-          int runs = 0;
+          int runs = 0, failed = 0;
           for (int k = 0; k < st.pairing_replicas; ++k)
             for (int start = 0; start < st.pairing_starts; ++start)
               {
                 const std::string dir = st.pairing_dir(w, k, start);
                 const Summary rs(dir + "/summary.json");
+                // a run that stopped (a runaway, the budget) has no parting time: it is counted, not averaged
+                if (!rs.tree.get<bool>("completed", false))
+                  {
+                    ++failed;
+                    continue;
+                  }
                 ++runs;
                 for (const auto &f : fields)
                   {
@@ -300,24 +307,14 @@ namespace granscale::app
                   series[f].push_back(h5.read("/pairing/rms_" + f + "_hydrodynamic"));
               }
           kw.set("runs", runs);
+          kw.set("failed_runs", failed);
           for (const auto &[key, v] : values)
             {
-              double mean = 0, var = 0;
-              int count = 0;
-              for (double x : v)
-                if (std::isfinite(x))
-                  {
-                    mean += x;
-                    ++count;
-                  }
-              mean = count ? mean / count : nan;
-              for (double x : v)
-                if (std::isfinite(x))
-                  var += (x - mean) * (x - mean);
-              kw.set(key, mean);
-              kw.set(key + "_error", count >= 3 ? std::sqrt(var / (count - 1) / count) : nan);
+              const Estimate e = finite_mean_and_error(v);
+              kw.set(key, e.mean);
+              kw.set(key + "_error", e.error);
               if (key.rfind("parting_time_", 0) == 0)
-                kw.set(key + "_runs", count); // the runs that parted within the duration
+                kw.set(key + "_runs", e.count); // the runs that parted within the duration
             }
           const std::string g = "/pairing/kernel_" + three_digits(int(w));
           out.write(g + "/time", time);
@@ -589,36 +586,30 @@ namespace granscale::app
       for (const auto &[name, w] : summary.tree.get_child("per_width"))
         {
           const auto d = [&](const std::string &key) { return w.get<double>(key, std::nan("")); };
-          char line[400];
-          std::snprintf(line, sizeof line,
-                        "verdict width %g: roll %.3g +- %.2g (mode %g) in the particles, %.3g (mode %g) in the 2D "
+          out << printf_string("verdict width %g: roll %.3g +- %.2g (mode %g) in the particles, %.3g (mode %g) in the 2D "
                         "continuum (%s); hydrodynamic band n / T rms %.1f / %.1f %% (2D) against %.1f / %.1f %% (1D)\n",
                         d("width"), d("particle_roll_amplitude"), d("particle_roll_amplitude_error"),
                         d("particle_roll_mode"), d("continuum_roll_amplitude"), d("continuum_roll_mode"),
                         w.get<std::string>("continuum_message", "").c_str(), 100 * d("profiles_hydrodynamic.rms_n_2d"),
                         100 * d("profiles_hydrodynamic.rms_T_2d"), 100 * d("profiles_hydrodynamic.rms_n_1d"),
                         100 * d("profiles_hydrodynamic.rms_T_1d"));
-          out << line;
         }
       if (!summary.tree.get_child_optional("pairing"))
         return;
       for (const auto &[name, w] : summary.tree.get_child("pairing.per_kernel_width"))
         {
           const auto d = [&](const std::string &key) { return w.get<double>(key, std::nan("")); };
-          char line[600];
-          std::snprintf(line, sizeof line,
-                        "verdict pairing w = %g: in the hydrodynamic band the continuum parts from the particles after "
+          out << printf_string("verdict pairing w = %g: in the hydrodynamic band the continuum parts from the particles after "
                         "%.3g +- %.2g (n, %g of %g runs), %.3g +- %.2g (u, %g), %.3g +- %.2g (T, %g); rms at the "
                         "start n / u / T %.2g / %.2g / %.2g; T continuum / particles at the floor row %.3g after "
-                        "one output, %.3g at the end, in the bulk %.3g\n",
+                        "one output, %.3g at the end, in the bulk %.3g; %g runs stopped\n",
                         d("kernel_width"), d("parting_time_density"), d("parting_time_density_error"),
                         d("parting_time_density_runs"), d("runs"), d("parting_time_velocity"),
                         d("parting_time_velocity_error"), d("parting_time_velocity_runs"),
                         d("parting_time_temperature"), d("parting_time_temperature_error"),
                         d("parting_time_temperature_runs"), d("initial_rms_density"), d("initial_rms_velocity"),
                         d("initial_rms_temperature"), d("floor_row_temperature_ratio_first"),
-                        d("floor_row_temperature_ratio_final"), d("bulk_temperature_ratio_final"));
-          out << line;
+                        d("floor_row_temperature_ratio_final"), d("bulk_temperature_ratio_final"), d("failed_runs"));
         }
     }
   } // namespace
@@ -636,6 +627,10 @@ namespace granscale::app
       const Study &b = st.base;
       const int runs = int(st.pairing_widths.size()) * st.pairing_replicas * st.pairing_starts;
       RankProgress progress(runs, 0, 1);
+      // the dilute top's shape (docs/models.md, "Paired runs with particles"): the bed's 1D steady profile
+      continuum::Steady1dSolution top = continuum::solve_steady_1d(continuum_settings(st, st.pairing_bed_index()).bed);
+      if (!top.converged)
+        top.y.clear();
       for (std::size_t w = 0; w < st.pairing_widths.size(); ++w)
         for (int k = 0; k < st.pairing_replicas; ++k)
           for (int start = 0; start < st.pairing_starts; ++start)
@@ -656,10 +651,11 @@ namespace granscale::app
                 prm.set("Snapshot", scenes::snapshot_file(st.pairing_particle_dir(k), index));
                 prm.set("Width", format(st.pairing_widths[w]));
                 prm.set("Averaging window", format(st.pairing_window));
-                const continuum::SolutionAddition addition = prepare_particle_pairing(
-                  prm, EntryCheck{file},
-                  PairedScene{"Two dimensions/Pairing/", true, b.particles.n / b.particles.width, c.bed.gravity},
-                  c.flow);
+                PairedScene scene = PairedScene::bed("Two dimensions/Pairing/", b.particles.n / b.particles.width, c.bed.gravity);
+                scene.top_y = top.y;
+                scene.top_n = top.n;
+                scene.top_T = top.T;
+                const continuum::SolutionAddition addition = prepare_particle_pairing(prm, EntryCheck{file}, scene, c.flow);
                 prm.leave_subsection();
                 const std::string dir = st.pairing_dir(w, k, start);
                 JsonObject j;

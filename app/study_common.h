@@ -16,6 +16,9 @@
 #include <deal.II/base/utilities.h>
 
 #include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iterator>
@@ -32,6 +35,53 @@ namespace granscale::app::study_detail
     std::ostringstream o;
     o << std::setw(3) << std::setfill('0') << k;
     return o.str();
+  }
+
+  /// The mean over the finite values of a set of replicas' figures and its standard error (NaN for
+  /// none; the error NaN below 3 values).
+  struct Estimate
+  {
+    double mean = std::numeric_limits<double>::quiet_NaN(), error = std::numeric_limits<double>::quiet_NaN();
+    int count = 0; ///< the finite values
+  };
+  inline Estimate finite_mean_and_error(const std::vector<double> &x)
+  {
+    Estimate e;
+    double sum = 0;
+    for (double v : x)
+      if (std::isfinite(v))
+        {
+          sum += v;
+          ++e.count;
+        }
+    if (e.count == 0)
+      return e;
+    e.mean = sum / e.count;
+    if (e.count < 3)
+      return e;
+    double var = 0;
+    for (double v : x)
+      if (std::isfinite(v))
+        var += (v - e.mean) * (v - e.mean) / (e.count - 1);
+    e.error = std::sqrt(var / e.count);
+    return e;
+  }
+
+  /// printf's formatting into a string of whatever length it takes (a verdict line quoting a long
+  /// message is not cut).
+  inline std::string printf_string(const char *format, ...) __attribute__((format(printf, 1, 2)));
+  inline std::string printf_string(const char *format, ...)
+  {
+    va_list args, copy;
+    va_start(args, format);
+    va_copy(copy, args);
+    const int size = std::vsnprintf(nullptr, 0, format, copy);
+    va_end(copy);
+    std::string text(size > 0 ? std::size_t(size) : 0, '\0');
+    if (size > 0)
+      std::vsnprintf(&text[0], text.size() + 1, format, args);
+    va_end(args);
+    return text;
   }
 
   /// A study file's bad entry: one line naming the file and the entry (exit code 2).

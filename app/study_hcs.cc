@@ -2,16 +2,20 @@
 #include "app/study_hcs.h"
 
 #include "app/parameter_sections.h"
+#include "app/particle_pairing.h"
 #include "app/prm_text.h"
 #include "app/study.h"
 #include "app/study_common.h"
 #include "app/summary_reader.h"
 #include "app/study_sweep.h"
+#include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
 #include "common/kinetic_theory.h"
 #include "continuum/hcs_dispersion.h"
+#include "continuum/periodic_box.h"
 #include "coupling/mode_rates.h"
+#include "scenes/field_output.h"
 #include "scenes/summary_keys.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -19,7 +23,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <map>
 
 namespace granscale::app
 {
@@ -41,7 +47,22 @@ namespace granscale::app
       int samples_per_lag = 4, replicas = 10;
       std::uint64_t seed = 1;
       double threshold = 3;
+      /// The pairing: the periodic-box continuum started from the particles' fields at each kernel
+      /// width, in boxes of `pairing_boxes` critical sizes at restitution `pairing_restitution` (0: none),
+      /// from `pairing_start` to `pairing_start + pairing_duration` (Enskog collisions per particle at T = 1).
+      double pairing_restitution = 0, pairing_start = 5, pairing_duration = 40;
+      std::vector<double> pairing_boxes, pairing_widths;
+      int pairing_replicas = 3, pairing_outputs = 20;
       int points() const { return int(restitutions.size() * box_sizes.size()); }
+      std::string pairing_particle_dir(std::size_t b, int k) const
+      {
+        return dir + "/pairing/box_" + three_digits(int(b)) + "/particles_" + three_digits(k);
+      }
+      std::string pairing_dir(std::size_t b, std::size_t w, int k) const
+      {
+        return dir + "/pairing/box_" + three_digits(int(b)) + "/kernel_" + three_digits(int(w)) + "/replica_" +
+               three_digits(k);
+      }
       std::string point_dir(int p) const { return dir + "/point_" + three_digits(p); }
       std::string replica_dir(int p, int k) const { return point_dir(p) + "/replica_" + three_digits(k); }
     };
@@ -105,6 +126,17 @@ namespace granscale::app
           st.overrides_text += prm_setting(dealii::Utilities::trim(o.substr(0, eq)), dealii::Utilities::trim(o.substr(eq + 1)));
         }
       prm.leave_subsection();
+      prm.enter_subsection("Pairing");
+      st.pairing_restitution = prm.get_double("Restitution");
+      for (const auto &v : split(prm.get("Box sizes"), ','))
+        st.pairing_boxes.push_back(std::stod(v));
+      for (const auto &v : split(prm.get("Kernel widths"), ','))
+        st.pairing_widths.push_back(std::stod(v));
+      st.pairing_replicas = prm.get_integer("Replicas");
+      st.pairing_start = prm.get_double("Start");
+      st.pairing_duration = prm.get_double("Duration");
+      st.pairing_outputs = prm.get_integer("Outputs");
+      prm.leave_subsection();
       prm.enter_subsection("Analysis");
       st.lag = prm.get_double("Lag");
       st.samples_per_lag = prm.get_integer("Samples per lag");
@@ -131,6 +163,25 @@ namespace granscale::app
         fail("Analysis/Lag", "must be positive");
       if (!(st.threshold > 0))
         fail("Analysis/Threshold", "must be positive");
+      if (st.pairing_restitution != 0)
+        {
+          if (!(st.pairing_restitution > 0 && st.pairing_restitution < 1))
+            fail("Pairing/Restitution", "must lie in (0, 1), or be 0 for no pairing");
+          if (st.dimension != 2)
+            fail("Pairing/Restitution", "pairs disks only (Particles/Dimension = 2): the periodic box's Sonine closure");
+          if (st.pairing_boxes.empty() || st.pairing_widths.empty())
+            fail(st.pairing_boxes.empty() ? "Pairing/Box sizes" : "Pairing/Kernel widths", "is empty");
+          for (double b : st.pairing_boxes)
+            if (!(b > 0) || !(b <= 4))
+              fail("Pairing/Box sizes", "has " + format(b) + "; each must lie in (0, 4] (units of the critical size)");
+          for (double w : st.pairing_widths)
+            if (!(w > 0))
+              fail("Pairing/Kernel widths", "must be positive");
+          if (!(st.pairing_start >= 0))
+            fail("Pairing/Start", "must not be negative");
+          if (!(st.pairing_duration > 0))
+            fail("Pairing/Duration", "must be positive");
+        }
       for (double r : st.restitutions)
         for (double b : st.box_sizes)
           {
@@ -168,31 +219,30 @@ namespace granscale::app
       return text;
     }
 
-    struct Estimate
-    {
-      double mean = nan, error = nan;
-    };
+    /// The pairing's time scale: the mean free time at T = 1 (1 / the Enskog collision frequency).
+    double pairing_time_unit(const HcsStudy &st) { return 1.0 / theory(st, st.pairing_restitution).collision_rate; }
 
-    Estimate mean_and_error(const std::vector<double> &x)
+    /// A pairing's particle run: a cooling gas in a box of `pairing_boxes[b]` critical sizes, sampled
+    /// and with snapshots at the continuum's outputs (snapshots are written at the ends of samples).
+    std::string pairing_particle_text(const HcsStudy &st, std::size_t b, int k)
     {
-      Estimate e;
-      std::vector<double> finite;
-      for (double v : x)
-        if (std::isfinite(v))
-          finite.push_back(v);
-      if (finite.empty())
-        return e;
-      e.mean = 0;
-      for (double v : finite)
-        e.mean += v / finite.size();
-      if (finite.size() < 3)
-        return e;
-      double var = 0;
-      for (double v : finite)
-        var += (v - e.mean) * (v - e.mean) / (finite.size() - 1);
-      e.error = std::sqrt(var / finite.size());
-      return e;
+      const Theory th = theory(st, st.pairing_restitution);
+      const int n = particles_for(st, st.pairing_boxes[b] * th.critical_size);
+      const double unit = pairing_time_unit(st), interval = st.pairing_duration * unit / st.pairing_outputs;
+      std::ostringstream o;
+      o.precision(17);
+      o << "set Scene = homogeneous_cooling\nset Dimension = 2\n"
+        << "subsection Particles\n  set Number of particles = " << n << "\n  set Packing fraction = "
+        << st.packing_fraction << "\n  set Diameter = " << st.diameter << "\n  set Restitution = "
+        << st.pairing_restitution << "\n  set Initial temperature = 1\nend\n"
+        << "subsection Run\n  set End time = " << (st.pairing_start + st.pairing_duration) * unit + 0.5 * interval
+        << "\n  set Transient = 0\n  set Sample interval = " << interval << "\n  set Snapshot interval = " << interval
+        << "\n  set Seed = "
+        << st.seed + 1000 + std::uint64_t(k) << "\n  set Quiet = true\nend\n";
+      return o.str();
     }
+
+    void analyse_pairing(const HcsStudy &st, JsonObject &summary, Hdf5File &h5);
 
     void analyse(const HcsStudy &st)
     {
@@ -231,7 +281,7 @@ namespace granscale::app
                                           in.read("/timeseries/fourier_modes"), st.dimension, n);
                   rates.push_back(coupling::pooled_rate(m.tau, m.series, lag_tau));
                 }
-              const Estimate e = mean_and_error(rates);
+              const Estimate e = finite_mean_and_error(rates);
               const double k = 2 * M_PI / box, theory_rate = continuum::hcs_shear_rate(th.hcs, k);
               k2.push_back(k * k);
               rate.push_back(e.mean);
@@ -322,6 +372,8 @@ namespace granscale::app
       summary.set("agreeing", agree);
       summary.set("restitutions", per_restitution);
       summary.set("points", points);
+      if (st.pairing_restitution > 0)
+        analyse_pairing(st, summary, h5);
       h5.attribute("/", "study", std::string("hcs_instability"));
       h5.attribute("/", "description",
                    "per restitution: the shear mode's rate per unit tau = int sqrt(T) dt measured from the "
@@ -355,6 +407,22 @@ namespace granscale::app
                       "Settings applied to every run, 'Section/Entry = value' separated by ';' (e.g. "
                       "'Particles/Collapse time = 1e-4').");
     prm.leave_subsection();
+    prm.enter_subsection("Pairing");
+    prm.declare_entry("Restitution", "0", Patterns::Double(0, 1),
+                      "The restitution of the paired runs: the periodic-box continuum (Sonine) started from the "
+                      "particles' fields and held against them (docs/models.md, \"Paired runs with particles\"); 0: "
+                      "no pairing.");
+    prm.declare_entry("Box sizes", "0.6, 1.6", Patterns::List(Patterns::Double(0), 0),
+                      "Box sides of the paired runs, in units of the predicted critical size at that restitution.");
+    prm.declare_entry("Kernel widths", "4, 8", Patterns::List(Patterns::Double(0), 0),
+                      "Kernel widths w (Gaussian) of the pairing; the continuum has a Q2 cell per w.");
+    prm.declare_entry("Replicas", "3", Patterns::Integer(1, 1000), "Particle runs per paired box.");
+    prm.declare_entry("Start", "5", Patterns::Double(0),
+                      "When the continuum starts, in mean free times at T = 1 (1 / the Enskog collision frequency).");
+    prm.declare_entry("Duration", "40", Patterns::Double(0), "How long it runs, in the same unit (> 0).");
+    prm.declare_entry("Outputs", "20", Patterns::Integer(1, 100000),
+                      "Compared outputs over the duration (the particles' snapshot interval).");
+    prm.leave_subsection();
     prm.enter_subsection("Analysis");
     prm.declare_entry("Lag", "5", Patterns::Double(0),
                       "The shear rate is fitted to pairs of samples this many Enskog collisions per particle apart "
@@ -375,9 +443,7 @@ namespace granscale::app
       const Summary summary(dir + "/summary.json");
       for (const auto &[name, fit] : summary.tree.get_child("restitutions"))
         {
-          char line[320];
-          std::snprintf(line, sizeof line,
-                        "verdict r = %g: critical box size %.4g +- %.2g from the particles against %.4g: %s "
+          out << printf_string("verdict r = %g: critical box size %.4g +- %.2g from the particles against %.4g: %s "
                         "(cooling term %s, viscous term %s)\n",
                         fit.get<double>("restitution"), fit.get<double>("measured_critical_size", std::nan("")),
                         fit.get<double>("measured_critical_size_error", std::nan("")),
@@ -385,8 +451,191 @@ namespace granscale::app
                         fit.get<std::string>("critical_size_verdict", "not fitted").c_str(),
                         fit.get<std::string>("cooling_term_verdict", "not fitted").c_str(),
                         fit.get<std::string>("viscous_term_verdict", "not fitted").c_str());
-          out << line;
         }
+      if (!summary.tree.get_child_optional("pairing"))
+        return;
+      for (const auto &[bname, box] : summary.tree.get_child("pairing.per_box"))
+        for (const auto &[kname, k] : box.get_child("per_kernel_width"))
+          {
+            const auto d = [&](const std::string &key) { return k.get<double>(key, std::nan("")); };
+            out << printf_string("verdict pairing box %.3g L_c, w = %g: the continuum parts from the particles after %.3g +- "
+                          "%.2g (n, %g of %g runs), %.3g +- %.2g (u, %g), %.3g +- %.2g (T, %g) mean free times; <T> "
+                          "continuum / particles at the end %.4g; %g runs stopped\n",
+                          box.get<double>("box_over_critical_size"), d("kernel_width"), d("parting_time_density"),
+                          d("parting_time_density_error"), d("parting_time_density_runs"), d("replicas"),
+                          d("parting_time_velocity"), d("parting_time_velocity_error"), d("parting_time_velocity_runs"),
+                          d("parting_time_temperature"), d("parting_time_temperature_error"),
+                          d("parting_time_temperature_runs"), d("final_mean_temperature_ratio"), d("failed_runs"));
+          }
+    }
+  } // namespace
+
+  namespace
+  {
+    /// The pairing's particle runs, then the periodic-box continuum from each one's start at each
+    /// kernel width (one after the other on all ranks, each a collective solve).
+    void run_pairing(const HcsStudy &st)
+    {
+      const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+      const int boxes = int(st.pairing_boxes.size());
+      run_replicas(
+        "hcs_instability (pairing)", boxes, st.pairing_replicas,
+        [&](int b, int k) { return st.pairing_particle_dir(std::size_t(b), k); },
+        [&](int b, int k) { return pairing_particle_text(st, std::size_t(b), k); }, true);
+      const double unit = pairing_time_unit(st), interval = st.pairing_duration * unit / st.pairing_outputs;
+      const int start_index = int(std::lround(st.pairing_start * unit / interval));
+      RankProgress progress(boxes * int(st.pairing_widths.size()) * st.pairing_replicas, 0, 1);
+      for (std::size_t b = 0; b < st.pairing_boxes.size(); ++b)
+        for (std::size_t w = 0; w < st.pairing_widths.size(); ++w)
+          for (int k = 0; k < st.pairing_replicas; ++k)
+            on_all_ranks(
+              [&] {
+                const std::string snapshot = scenes::snapshot_file(st.pairing_particle_dir(b, k), start_index);
+                const scenes::Snapshot snap = scenes::read_snapshot(snapshot);
+                continuum::PeriodicBoxSettings c;
+                c.flow.dimension = 2;
+                c.flow.closure.dimension = 2;
+                c.flow.closure.kind = continuum::ClosureKind::sonine;
+                c.flow.closure.radial_distribution = continuum::RadialDistribution::henderson;
+                c.flow.closure.restitution = st.pairing_restitution;
+                c.flow.closure.diameter = st.diameter;
+                c.packing_fraction = st.packing_fraction;
+                c.perturbation = continuum::Perturbation::particles;
+                const unsigned cells = unsigned(std::max(8.0, std::ceil(snap.box[0] / st.pairing_widths[w])));
+                c.flow.box = {{snap.box[0], snap.box[1], 1.0}};
+                c.flow.cells = {{cells, cells, 1}};
+                c.flow.end_time = st.pairing_outputs * interval;
+                c.flow.output_interval = interval;
+                c.write_fields = false;
+                ParameterHandler prm;
+                prm.enter_subsection("Pairing");
+                declare_particle_pairing(prm);
+                prm.set("Snapshot", snapshot);
+                prm.set("Width", format(st.pairing_widths[w]));
+                const continuum::SolutionAddition addition =
+                  prepare_particle_pairing(prm, EntryCheck{st.file}, PairedScene::periodic("Pairing/"), c.flow);
+                prm.leave_subsection();
+                const std::string dir = st.pairing_dir(b, w, k);
+                make_directories(dir);
+                JsonObject j;
+                const double t = seconds([&] {
+                  try
+                    {
+                      j = continuum::run_periodic_box(c, dir, addition);
+                    }
+                  catch (const std::invalid_argument &e)
+                    {
+                      throw InputError(st.file + ": " + e.what());
+                    }
+                });
+                if (rank == 0)
+                  std::cerr << "study hcs_instability: pairing in box " << b + 1 << "/" << boxes << " at kernel width "
+                            << format(st.pairing_widths[w]) << ", replica " << k + 1 << " done in " << std::fixed
+                            << std::setprecision(1) << t << " s (" << std::defaultfloat << j.text("message")
+                            << progress.done(t) << ")\n"
+                            << std::flush;
+                stop_if_interrupted("a pairing run", dir);
+              },
+              "a pairing run");
+    }
+
+    /// Per paired box and kernel width, over the replicas: the parting times (mean free times at T = 1
+    /// since the start; mean and standard error over the replicas that parted, and how many did), the
+    /// rms at the start and the end, the continuum's <T> over the particles' at the end, and the rms
+    /// against time for the report.
+    void analyse_pairing(const HcsStudy &st, JsonObject &summary, Hdf5File &h5)
+    {
+      const double unit = pairing_time_unit(st);
+      const Theory th = theory(st, st.pairing_restitution);
+      JsonObject per_box;
+      for (std::size_t b = 0; b < st.pairing_boxes.size(); ++b)
+        {
+          JsonObject box, kernels;
+          box.set("box_over_critical_size", st.pairing_boxes[b]);
+          double length = nan;
+          for (std::size_t w = 0; w < st.pairing_widths.size(); ++w)
+            {
+              JsonObject kw;
+              kw.set("kernel_width", st.pairing_widths[w]);
+              std::map<std::string, std::vector<double>> values;
+              std::map<std::string, std::vector<std::vector<double>>> series;
+              std::vector<double> time;
+              int runs = 0, failed = 0;
+              for (int k = 0; k < st.pairing_replicas; ++k)
+                {
+                  const std::string dir = st.pairing_dir(b, w, k);
+                  const Summary rs(dir + "/summary.json");
+                  if (!rs.tree.get<bool>("completed", false))
+                    {
+                      ++failed; // a run that stopped has no parting time: counted, not averaged
+                      continue;
+                    }
+                  ++runs;
+                  length = rs.tree.get_child("box").front().second.get_value<double>();
+                  for (const char *f : {"density", "velocity", "temperature"})
+                    {
+                      values[std::string("parting_time_") + f].push_back(rs.optional_number(std::string("parting_time_") + f) /
+                                                                         unit);
+                      values[std::string("initial_rms_") + f].push_back(rs.optional_number(std::string("pairing_initial_rms_") + f));
+                      values[std::string("final_rms_") + f].push_back(rs.optional_number(std::string("pairing_final_rms_") + f));
+                    }
+                  values["final_mean_temperature_ratio"].push_back(
+                    rs.optional_number("pairing_final_mean_temperature_ratio"));
+                  const Hdf5Reader in(dir + "/output.h5");
+                  std::vector<double> t = in.read("/pairing/time");
+                  const double t0 = rs.number("pairing_start_time");
+                  for (double &x : t)
+                    x = (x - t0) / unit;
+                  if (time.empty() || t.size() < time.size())
+                    time = t;
+                  for (const char *f : {"density", "velocity", "temperature"})
+                    series[f].push_back(in.read(std::string("/pairing/rms_") + f));
+                }
+              kw.set("replicas", runs);
+              kw.set("failed_runs", failed);
+              for (const auto &[key, v] : values)
+                {
+                  const Estimate e = finite_mean_and_error(v);
+                  kw.set(key, e.mean);
+                  kw.set(key + "_error", e.error);
+                  if (key.rfind("parting_time_", 0) == 0)
+                    kw.set(key + "_runs", e.count); // the runs that parted within the duration
+                }
+              const std::string g = "/pairing/box_" + three_digits(int(b)) + "/kernel_" + three_digits(int(w));
+              h5.write(g + "/time", time);
+              for (const char *f : {"density", "velocity", "temperature"})
+                {
+                  std::vector<double> mean(time.size(), 0.0), error(time.size(), nan);
+                  const auto &all = series[f];
+                  for (std::size_t i = 0; i < time.size(); ++i)
+                    {
+                      std::vector<double> x;
+                      for (const auto &run : all)
+                        x.push_back(run[i]);
+                      const Estimate e = finite_mean_and_error(x);
+                      mean[i] = e.mean;
+                      error[i] = e.error;
+                    }
+                  h5.write(g + "/rms_" + f, mean);
+                  h5.write(g + "/rms_" + f + "_error", error);
+                }
+              h5.attribute(g, "kernel_width", st.pairing_widths[w]);
+              h5.attribute(g, "box_over_critical_size", st.pairing_boxes[b]);
+              kernels.set("kernel_" + three_digits(int(w)), kw);
+            }
+          box.set("box_length", length);
+          box.set("per_kernel_width", kernels);
+          per_box.set("box_" + three_digits(int(b)), box);
+        }
+      JsonObject pairing;
+      pairing.set("restitution", st.pairing_restitution);
+      pairing.set("critical_size", th.critical_size);
+      pairing.set("time_unit", unit);
+      pairing.set("start", st.pairing_start);
+      pairing.set("duration", st.pairing_duration);
+      pairing.set("replicas", st.pairing_replicas);
+      pairing.set("per_box", per_box);
+      summary.set("pairing", pairing);
     }
   } // namespace
 
@@ -399,6 +648,8 @@ namespace granscale::app
       write_parameters(prm, file, st.dir);
     run_replicas("hcs_instability", st.points(), st.replicas, [&](int p, int k) { return st.replica_dir(p, k); },
                  [&](int p, int k) { return input_text(st, p, k); }, true);
+    if (st.pairing_restitution > 0)
+      run_pairing(st);
     on_all_ranks(
       [&] {
         if (rank != 0)

@@ -583,10 +583,12 @@ def bed_2d_report(directory, summary):
                         f"{fmt(k['initial_rms_temperature'], 2)}</td>"
                         f"<td>{fmt(k['final_rms_density'], 2)} / {fmt(k['final_rms_velocity'], 2)} / "
                         f"{fmt(k['final_rms_temperature'], 2)}</td>"
-                        f"<td>{fmt(k['final_roll_particles'], 3)} / {fmt(k['final_roll_continuum'], 3)}</td></tr>")
+                        f"<td>{fmt(k['final_roll_particles'], 3)} / {fmt(k['final_roll_continuum'], 3)}</td>"
+                        f"<td>{k.get('failed_runs', 0)}</td></tr>")
         table = ("<table><tr><th>kernel width w</th><th>n parts after (runs that parted)</th><th>u parts after</th>"
                  "<th>T parts after</th><th>rms at the start n / u / T</th><th>rms at the end n / u / T</th>"
-                 "<th>rolls at the end: particles / continuum</th></tr>" + "".join(rows) + "</table>")
+                 "<th>rolls at the end: particles / continuum</th><th>runs stopped</th></tr>" + "".join(rows) +
+                 "</table>")
         with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
             groups = sorted(h5["pairing"]) if "pairing" in h5 else []
             fig, axes = plt.subplots(1, 3, figsize=(12.6, 3.6), squeeze=False)
@@ -619,6 +621,8 @@ def bed_2d_report(directory, summary):
                 ax.set_ylabel("y")
                 ax.grid(alpha=0.3)
                 ax.legend(fontsize=7)
+        fig.tight_layout()
+        ratios[0].tight_layout()
         pairing = [
             "<h2>Paired with the particles</h2>",
             f"<p>The 2D continuum of width {pr['bed_width']:g} started from the particles' fields (kernel width w, "
@@ -699,6 +703,55 @@ def hcs_report(directory, summary):
                           "particles (mean and standard error over the replicas), the linear stability of the "
                           "cooling state (solid) and the fit a - b k^2 to the particles (dotted); the critical "
                           "size is where a line crosses zero.")
+    pairing = []
+    if "pairing" in summary:
+        pr = summary["pairing"]
+        rows = []
+        for box in pr["per_box"].values():
+            for k in box["per_kernel_width"].values():
+                def t(f):
+                    return (f"{fmt(k['parting_time_' + f], 3)} &plusmn; {fmt(k['parting_time_' + f + '_error'], 2)}"
+                            f" ({k['parting_time_' + f + '_runs']} of {k['replicas']})")
+                rows.append(f"<tr><td>{box['box_over_critical_size']:g} ({box['box_length']:.3g})</td>"
+                            f"<td>{k['kernel_width']:g}</td><td>{t('density')}</td><td>{t('velocity')}</td>"
+                            f"<td>{t('temperature')}</td>"
+                            f"<td>{fmt(k['initial_rms_density'], 2)} / {fmt(k['initial_rms_velocity'], 2)} / "
+                            f"{fmt(k['initial_rms_temperature'], 2)}</td>"
+                            f"<td>{fmt(k['final_mean_temperature_ratio'], 4)} &plusmn; "
+                            f"{fmt(k['final_mean_temperature_ratio_error'], 2)}</td><td>{k.get('failed_runs', 0)}</td></tr>")
+        table_p = ("<table><tr><th>box / L_c (side)</th><th>kernel width w</th><th>n parts after (runs that parted)"
+                   "</th><th>u parts after</th><th>T parts after</th><th>rms at the start n / u / T</th>"
+                   "<th>&lt;T&gt; continuum / particles at the end</th><th>runs stopped</th></tr>" + "".join(rows) +
+                   "</table>")
+        with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
+            fig, axes = plt.subplots(1, 3, figsize=(12.6, 3.6), squeeze=False)
+            i = 0
+            for bname in sorted(h5["pairing"]):
+                for kname in sorted(h5["pairing"][bname]):
+                    d = h5["pairing"][bname][kname]
+                    label = f"box {d.attrs['box_over_critical_size']:g} L_c, w = {d.attrs['kernel_width']:g}"
+                    for ax, f in zip(axes[0], ("density", "velocity", "temperature")):
+                        band(ax, d["time"][:], d[f"rms_{f}"][:], d[f"rms_{f}_error"][:], label, colour=f"C{i}")
+                    i += 1
+            for ax, label in zip(axes[0], ("n", "u", "T")):
+                ax.axhline(0.1, color="0.5", ls=":", lw=1)
+                ax.set_xlabel("mean free times (at T = 1) since the start")
+                ax.set_ylabel(f"rms difference of {label}")
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=7)
+        fig.tight_layout()
+        pairing = [
+            "<h2>Paired with the particles</h2>",
+            f"<p>At r = {pr['restitution']:g} the periodic-box continuum (Sonine) started from the particles' "
+            f"fields (kernel width w, a Q2 cell per w) after {pr['start']:g} mean free times of cooling and held "
+            f"against their fields for {pr['duration']:g} more, {pr['replicas']} particle runs per box: rms "
+            "differences over the box (n over &lt;n&gt;, u over sqrt(&lt;T&gt;), T over &lt;T&gt;) and the time "
+            "each first exceeds 0.1 (mean &plusmn; standard error over the runs that parted). Below the box's "
+            "critical size the particles' flow is noise the continuum damps; above it both grow the shear mode.</p>",
+            table_p,
+            img(fig, "The rms differences since the start, mean and standard error over the runs; the dotted line is "
+                     "the parting threshold."),
+        ]
     parts = [
         "<h1>granscale study: hcs_instability</h1>",
         f"<p>{summary['replicas']} replicas per box, dimension {summary['dimension']}, packing fraction "
@@ -709,7 +762,7 @@ def hcs_report(directory, summary):
         "<p>The fit of the particles' rates to a - b k^2 separates the cooling term (a, against zeta*/2) "
         "from the viscous term (b, against eta*/n): a failing verdict says which term of the linearised "
         "equations the particles contradict.</p>", table, figure,
-        "<h2>Boxes</h2>", points,
+        "<h2>Boxes</h2>", points, *pairing,
         "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
     ]
     write_page(directory, "granscale study hcs_instability", parts)

@@ -747,12 +747,14 @@ namespace
 // predicted critical size, 12 replicas of 92 and 651 disks): the shear mode decays in the small box and
 // grows in the large one, each by more than five of its standard errors (measured -0.094 +- 0.015 and
 // 0.0215 +- 0.0030); the critical size interpolated between them, 48.9 +- 2.2, lies between the boxes
-// and agrees with the theory's 44.7 within 3 errors; the report is written.
-// Bad input names the entry.
+// and agrees with the theory's 44.7 within 3 errors; the continuum paired with the particles (below);
+// the report is written. Bad input names the entry.
 TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
 {
   const std::string base = "set Study = hcs_instability\nsubsection Particles\n  set Restitutions = 0.8\nend\n"
-                           "subsection Runs\n  set Box sizes = 0.6, 1.6\n  set Replicas = 12\nend\n";
+                           "subsection Runs\n  set Box sizes = 0.6, 1.6\n  set Replicas = 12\nend\n"
+                           "subsection Pairing\n  set Restitution = 0.8\n  set Box sizes = 0.8, 1.6\n"
+                           "  set Kernel widths = 4, 8\n  set Replicas = 3\n  set Duration = 20\n  set Outputs = 10\nend\n";
   const auto r = run("study " + write_prm("hcs.prm", base) + " --output " + dir() + "hcs");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("hcs");
@@ -775,6 +777,25 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
   std::stringstream html;
   html << in.rdbuf();
   EXPECT_NE(html.str().find("Critical box size and the two terms"), std::string::npos);
+  // the pairing: the continuum started from the particles' fields agrees with them at the start to the
+  // mesh's representation (measured 0.3-1.5 %), and parts from them later at the wider kernel, where the
+  // particles' thermal noise weighs less (velocity after 2 / 14 and 2 / 10.7 mean free times at w = 4 / 8)
+  for (const char *box : {"box_000", "box_001"})
+    {
+      const auto k = s.get_child(std::string("pairing.per_box.") + box + ".per_kernel_width");
+      const auto narrow = k.get_child("kernel_000"), wide = k.get_child("kernel_001");
+      for (const auto &w : {narrow, wide})
+        for (const char *field : {"density", "velocity", "temperature"})
+          EXPECT_LT(w.get<double>(std::string("initial_rms_") + field), 0.02) << box << " " << field;
+      EXPECT_GT(wide.get<double>("parting_time_velocity"), narrow.get<double>("parting_time_velocity") + 4) << box;
+    }
+  EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex("verdict pairing box 1.6 L_c, w = 8: the continuum parts")))
+    << r.stdout_text;
+  EXPECT_NE(html.str().find("Paired with the particles"), std::string::npos);
+  const auto bad_pairing = run("study " + write_prm("hcs_bad3.prm", replace_once(base, "Restitution = 0.8", "Restitution = 1")) +
+                               " --output " + dir() + "hcs_bad3");
+  EXPECT_EQ(bad_pairing.exit_code, 2) << bad_pairing.stderr_text;
+  EXPECT_NE(bad_pairing.stderr_text.find("Pairing/Restitution"), std::string::npos) << bad_pairing.stderr_text;
 
   const auto elastic = run("study " + write_prm("hcs_bad1.prm", replace_once(base, "Restitutions = 0.8", "Restitutions = 1")) +
                            " --output " + dir() + "hcs_bad1");
