@@ -1,6 +1,7 @@
 // SIGTERM and SIGINT (what a batch scheduler and Ctrl-C send): the first one asks the run to stop
 // at the end of its current sampling window and to write everything it writes at its end (the
-// checkpoint, output.h5, summary.json with "interrupted": true); a second one kills as before.
+// checkpoint, output.h5, summary.json with "interrupted": true), or, inside a window that has not
+// ended after 2^22 collisions, there without them (scenes::run_window); a second one kills as before.
 // The command line installs the handlers (app/main.cc) and exits with 128 + the signal's number.
 #pragma once
 

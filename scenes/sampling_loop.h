@@ -76,6 +76,50 @@ namespace granscale::scenes
                                   std::to_string(end_time) + " (the end time of a continued run must be later)");
   }
 
+  /// Collisions the engine runs between two looks at a window that has not ended (a signal, a
+  /// collapse): a few seconds of engine time at the speeds of docs/performance.md.
+  inline constexpr std::uint64_t window_watch_collisions = std::uint64_t(1) << 22;
+
+  /// Run the engine to the end of a window of length `window` (its clock starts at 0) or to the
+  /// collision limit, in pieces of window_watch_collisions.  Between pieces: a window whose clock
+  /// has not advanced by 1e-9 of its length over a whole piece is an inelastic collapse (the
+  /// collisions pile up at one instant; without the TC model they never end), thrown as
+  /// std::runtime_error with the figures; a signal inside a window that has not ended after a piece
+  /// stops the run with Interrupted (no checkpoint: a window cut short is no state to continue from;
+  /// the last periodic checkpoint is).  Checked only between pieces, so the engine's event loop is
+  /// as it was.
+  template <class EngineType>
+  particles::StopReason run_window(EngineType &engine, double window, std::uint64_t limit)
+  {
+    while (true)
+      {
+        const std::uint64_t before = engine.counts().collisions;
+        const double clock = engine.clock();
+        const std::uint64_t piece = limit - before > window_watch_collisions ? before + window_watch_collisions : limit;
+        const particles::StopReason reason = engine.run(window, piece);
+        if (reason == particles::StopReason::time_reached || engine.counts().collisions >= limit)
+          return reason;
+        const double advanced = engine.clock() - clock;
+        const auto number = [](double x) {
+          char text[32];
+          std::snprintf(text, sizeof text, "%.6g", x);
+          return std::string(text);
+        };
+        if (!(advanced > 1e-9 * window))
+          throw std::runtime_error("inelastic collapse at t = " + number(engine.time()) + ": " +
+                                   std::to_string(engine.counts().collisions - before) + " collisions in " +
+                                   number(advanced) + " time units, which a window of " + number(window) +
+                                   " cannot get past; give Particles/Collapse time > 0 (the TC model, "
+                                   "docs/models.md) or a larger restitution");
+        if (interrupted())
+          throw Interrupted("signal " + std::to_string(interrupt_signal()) + " inside a sampling window at t = " +
+                            number(engine.time()) + " that had not ended after " +
+                            std::to_string(window_watch_collisions) +
+                            " collisions; no checkpoint of it is written (a periodic one, Run/Checkpoint interval, "
+                            "is from the end of an earlier window)");
+      }
+  }
+
   /// State the loop advances; the runner keeps it (its checkpoints hold it).
   struct SamplingLoopState
   {
@@ -94,7 +138,7 @@ namespace granscale::scenes
         const double window = std::min(loop.sample_interval, loop.end_time - engine.time());
         if (loop.begin_window)
           loop.begin_window(window);
-        const particles::StopReason reason = engine.run(window, limit);
+        const particles::StopReason reason = run_window(engine, window, limit);
         engine.synchronize();
         if (loop.end_window)
           loop.end_window();

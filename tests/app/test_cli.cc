@@ -911,6 +911,52 @@ end
                  "Initial state/Snapshot");
 }
 
+// Disks at packing 0.4 and r = 0.3 without the TC model collapse inelastically: their collisions pile
+// up at one instant and the window never ends (the run used to spin there for ever, deaf to SIGTERM,
+// which is read between windows). The loop looks between pieces of 2^22 collisions: a window whose
+// clock stood still over a piece is a collapse, one line and exit code 1 (measured: at t = 15.2,
+// 1.6 s). A signal inside a long window that is not collapsing stops the run at the next piece with
+// 128 + 15, no checkpoint of the cut window.
+TEST_F(CliTest, AnInelasticCollapseOrASignalInsideAWindowEndsTheRun)
+{
+  const std::string collapse = R"(set Scene = homogeneous_cooling
+subsection Particles
+  set Number of particles = 400
+  set Packing fraction = 0.4
+  set Restitution = 0.3
+  set Collapse time = 0
+end
+subsection Run
+  set End time = 1000
+  set Transient = 0
+  set Quiet = true
+end
+)";
+  const Result r = run("run " + write_prm("collapse.prm", collapse) + " --output " + dir() + "collapse",
+                       "timeout -s KILL 120 ");
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("inelastic collapse at t = "), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("Particles/Collapse time"), std::string::npos) << r.stderr_text;
+  // one window of 1e6 time units (about 4e9 collisions), SIGTERM after 1 s
+  const std::string long_window = R"(set Scene = homogeneous_cooling
+subsection Particles
+  set Number of particles = 2000
+  set Packing fraction = 0.2
+  set Restitution = 1
+end
+subsection Run
+  set End time = 1000000
+  set Transient = 0
+  set Sample interval = 1000000
+  set Quiet = true
+end
+)";
+  const Result s = run("run " + write_prm("long_window.prm", long_window) + " --output " + dir() + "long_window",
+                       "timeout -s KILL 120 timeout --foreground --preserve-status -s TERM 1 ");
+  EXPECT_EQ(s.exit_code, 128 + 15) << s.stderr_text;
+  EXPECT_NE(s.stderr_text.find("inside a sampling window"), std::string::npos) << s.stderr_text;
+}
+
 // SIGTERM stops a periodic-box run at its next output with its checkpoint and summary written (exit code
 // 143); Run/Restart from continues it to the end of the run straight there, to the tolerance.
 TEST_F(CliTest, SigtermStopsThePeriodicBoxAndItsCheckpointContinuesIt)
