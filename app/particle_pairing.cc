@@ -2,6 +2,7 @@
 #include "app/particle_pairing.h"
 
 #include "app/input.h"
+#include "app/study_common.h"
 #include "app/summary_reader.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
@@ -209,6 +210,18 @@ namespace granscale::app
       return b;
     }
   } // namespace
+
+  void set_pairing_estimates(JsonObject &j, const std::map<std::string, std::vector<double>> &values)
+  {
+    for (const auto &[key, v] : values)
+      {
+        const study_detail::Estimate e = study_detail::finite_mean_and_error(v);
+        j.set(key, e.mean);
+        j.set(key + "_error", e.error);
+        if (key.rfind("parting_time_", 0) == 0)
+          j.set(key + "_runs", e.count);
+      }
+  }
 
   continuum::SolutionAddition prepare_particle_pairing(ParameterHandler &prm, const EntryCheck &check,
                                                        const PairedScene &scene, continuum::NavierStokesSettings &flow)

@@ -13,6 +13,7 @@
 #include "app/parameter_sections.h"
 #include "continuum/navier_stokes.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,11 @@ namespace granscale::app
       return s;
     }
   };
+
+  /// A study's pairing figures over its runs (key: the runs' values, NaN where a run has none): per key
+  /// the mean over the finite values, its standard error (`_error`, from 3 values on) and, for the
+  /// parting times, how many runs parted within the duration (`_runs`).
+  void set_pairing_estimates(JsonObject &j, const std::map<std::string, std::vector<double>> &values);
 
   /// Read the pairing's entries (inside their subsection), set flow's initial state and sampling grid
   /// from the particles' fields, and return what adds the comparison to the outputs.  InputError

@@ -308,14 +308,7 @@ namespace granscale::app
               }
           kw.set("runs", runs);
           kw.set("failed_runs", failed);
-          for (const auto &[key, v] : values)
-            {
-              const Estimate e = finite_mean_and_error(v);
-              kw.set(key, e.mean);
-              kw.set(key + "_error", e.error);
-              if (key.rfind("parting_time_", 0) == 0)
-                kw.set(key + "_runs", e.count); // the runs that parted within the duration
-            }
+          set_pairing_estimates(kw, values);
           const std::string g = "/pairing/kernel_" + three_digits(int(w));
           out.write(g + "/time", time);
           for (const auto &f : fields)

@@ -593,14 +593,7 @@ namespace granscale::app
                 }
               kw.set("replicas", runs);
               kw.set("failed_runs", failed);
-              for (const auto &[key, v] : values)
-                {
-                  const Estimate e = finite_mean_and_error(v);
-                  kw.set(key, e.mean);
-                  kw.set(key + "_error", e.error);
-                  if (key.rfind("parting_time_", 0) == 0)
-                    kw.set(key + "_runs", e.count); // the runs that parted within the duration
-                }
+              set_pairing_estimates(kw, values);
               const std::string g = "/pairing/box_" + three_digits(int(b)) + "/kernel_" + three_digits(int(w));
               h5.write(g + "/time", time);
               for (const char *f : {"density", "velocity", "temperature"})
