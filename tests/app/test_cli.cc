@@ -886,6 +886,19 @@ end
   const double parted = summary_number("bedpair", "parting_time_temperature");
   EXPECT_GT(parted, 0.0);
   EXPECT_LE(parted, 20.0);
+  // one snapshot at w = 2: its dilute top (a particle or none per cell) is no start for a continuum;
+  // above the particles' kinetic band's edge the start is the continuum's own 1D profile scaled to the
+  // row below (with the raw fields this run ran away at t = 1e-4, with an isothermal hydrostatic top
+  // at t = 4e-7)
+  const std::string one = bed("set Averaging window = 8", "set Averaging window = 0");
+  const Result single = run("run " + write_prm("bedpair_one.prm", replace(replace(one, "set Width = 4", "set Width = 2"),
+                                                                        "set End time = 20", "set End time = 4")) +
+                            " --output " + dir() + "bedpair_one");
+  ASSERT_EQ(single.exit_code, 0) << single.stderr_text;
+  EXPECT_EQ(summary_number("bedpair_one", "pairing_window_snapshots"), 1.0);
+  EXPECT_GT(summary_number("bedpair_one", "pairing_extended_rows"), 10.0);
+  EXPECT_NE(summary_line("bedpair_one", "pairing_extension").find("steady_1d"), std::string::npos);
+  EXPECT_LT(summary_number("bedpair_one", "pairing_initial_rms_density_hydrodynamic"), 0.02);
   expect_refused("bedpair_width.prm", bed("set Width = 25", "set Width = 30"), "Box/Width");
   expect_refused("bedpair_mass.prm", bed("set Mass per width = 8", "set Mass per width = 9"), "Bed/Mass per width");
   expect_refused("bedpair_r.prm", bed("  set Restitution = 0.9\nend\nsubsection Bed", "  set Restitution = 0.8\nend\nsubsection Bed"),
