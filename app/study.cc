@@ -1312,21 +1312,33 @@ namespace granscale::app
           }
       },
       "a particle replica");
-    on_all_ranks(
+    finish_study(
+      st.dir, "the analysis", report,
       [&] {
-        if (rank != 0)
-          return;
         const double t = seconds([&] { analyse(st); });
         std::cerr << "study " << st.kind << ": continuum solves and comparison in " << std::fixed
                   << std::setprecision(1) << t << " s\n"
                   << std::defaultfloat;
-        print_verdicts(st.dir, std::cout);
+      },
+      print_verdicts);
+    return st.dir;
+  }
+
+  void finish_study(const std::string &dir, const std::string &what, bool report, const std::function<void()> &analyse,
+                    const std::function<void(const std::string &, std::ostream &)> &verdicts)
+  {
+    const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+    on_all_ranks(
+      [&] {
+        if (rank != 0)
+          return;
+        analyse();
+        verdicts(dir, std::cout);
         std::cout << std::flush; // before the report script writes its line
         if (report)
-          write_report(st.dir);
+          write_report(dir);
       },
-      "the analysis");
-    return st.dir;
+      what);
   }
 
   void write_report(const std::string &dir)

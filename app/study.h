@@ -12,6 +12,8 @@
 #pragma once
 
 #include <iosfwd>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,11 @@ namespace granscale::app
   /// Write DIR/report.html from DIR/study.h5 (or a homogeneous run's output) and the index page of
   /// DIR's parent, with the Python found at configure time.  std::runtime_error if it fails.
   void write_report(const std::string &dir);
+  /// A study's last phase, called on every rank: on rank 0 `analyse`, then `verdicts` of DIR on stdout
+  /// (flushed before the report script writes its line) and, when asked, the report; a failure on
+  /// any rank is one on all (`what` names the phase).
+  void finish_study(const std::string &dir, const std::string &what, bool report, const std::function<void()> &analyse,
+                    const std::function<void(const std::string &, std::ostream &)> &verdicts);
   /// One line per continuum run of a profile study in DIR (its summary.json): each quantity's verdict
   /// and rms difference in the hydrodynamic band (Kn < 0.1), or why the run has none.
   void print_verdicts(const std::string &dir, std::ostream &out);

@@ -710,17 +710,7 @@ namespace granscale::app
         "a 2D continuum run");
     if (st.pairing_bed > 0)
       run_pairing(st, file);
-    on_all_ranks(
-      [&] {
-        if (rank != 0)
-          return;
-        analyse(st);
-        print_bed_2d_verdicts(st.base.dir, std::cout);
-        std::cout << std::flush; // before the report script writes its line
-        if (report)
-          write_report(st.base.dir);
-      },
-      "the vibrated_bed_2d analysis");
+    finish_study(st.base.dir, "the vibrated_bed_2d analysis", report, [&] { analyse(st); }, print_bed_2d_verdicts);
     return st.base.dir;
   }
 } // namespace granscale::app

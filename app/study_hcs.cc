@@ -643,17 +643,7 @@ namespace granscale::app
                  [&](int p, int k) { return input_text(st, p, k); }, true);
     if (st.pairing_restitution > 0)
       run_pairing(st);
-    on_all_ranks(
-      [&] {
-        if (rank != 0)
-          return;
-        analyse(st);
-        print_hcs_verdicts(st.dir, std::cout);
-        std::cout << std::flush; // before the report script writes its line
-        if (report)
-          write_report(st.dir);
-      },
-      "the hcs_instability analysis");
+    finish_study(st.dir, "the hcs_instability analysis", report, [&] { analyse(st); }, print_hcs_verdicts);
     return st.dir;
   }
 } // namespace granscale::app

@@ -431,17 +431,7 @@ namespace granscale::app
       write_parameters(prm, file, sw.dir);
     run_replicas("sweep", sw.points(), sw.replicas, [&](int p, int k) { return sw.replica_dir(p, k); },
                  [&](int p, int k) { return input_text(sw, p, k); });
-    on_all_ranks(
-      [&] {
-        if (rank != 0)
-          return;
-        analyse(sw);
-        print_sweep_verdict(sw.dir, std::cout);
-        std::cout << std::flush; // before the report script writes its line
-        if (report)
-          write_report(sw.dir);
-      },
-      "the sweep analysis");
+    finish_study(sw.dir, "the sweep analysis", report, [&] { analyse(sw); }, print_sweep_verdict);
     return sw.dir;
   }
 } // namespace granscale::app

@@ -8,7 +8,6 @@
 #include "continuum/profile_tools.h"
 #include "continuum/scene_names.h"
 
-#include <deal.II/base/mpi.h>
 
 #include <algorithm>
 #include <cmath>
@@ -160,7 +159,6 @@ namespace granscale::continuum
           }
         return f;
       };
-    const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
     direct_outputs(flow, output_dir, s.write_fields);
     const NavierStokesSolution sol = solve_navier_stokes(flow);
 
@@ -304,16 +302,8 @@ namespace granscale::continuum
         j.set("profile_max_relative_difference_n", max_n);
         j.set("profile_max_relative_difference_T", max_T);
       }
-    j.set("residual_evaluations", static_cast<std::uint64_t>(sol.residual_evaluations));
-    j.set("jacobian_setups", static_cast<std::uint64_t>(sol.jacobian_setups));
-    j.set("refused_residuals_dense", static_cast<std::uint64_t>(sol.refused_dense));
-    j.set("refused_residuals_nonfinite", static_cast<std::uint64_t>(sol.refused_nonfinite));
-    j.set("wall_seconds", sol.wall_seconds);
-    std::unique_ptr<Hdf5File> h5_file;
-    if (root && !output_dir.empty())
-      h5_file = std::make_unique<Hdf5File>(output_dir + "/output.h5");
-    if (addition)
-      addition(sol, j, h5_file.get());
+    set_solver_figures(j, sol);
+    const std::unique_ptr<Hdf5File> h5_file = output_after_addition(output_dir, sol, j, addition);
     if (h5_file)
       {
         j.write(output_dir + "/summary.json");

@@ -1,11 +1,14 @@
 // What the Navier-Stokes scenes (periodic_box, vibrated_bed_navier_stokes)
-// write alike: their output directories, and the fields on the grid of the
-// output points at every output, into output.h5's /fields.  No deal.II here.
+// write alike: their output directories, the solver's figures, output.h5 with
+// a caller's addition, and the fields on the grid of the output points at
+// every output, into output.h5's /fields.  No deal.II here.
 #pragma once
 
 #include "common/hdf5_file.h"
+#include "common/json.h"
 #include "continuum/navier_stokes.h"
 
+#include <memory>
 #include <string>
 
 namespace granscale::continuum
@@ -13,6 +16,14 @@ namespace granscale::continuum
   /// The scenes' output directory `dir` (nothing if empty): created by rank 0, the VTU series into
   /// DIR/fields (with `write_fields`) and the checkpoint into DIR/checkpoint.
   void direct_outputs(NavierStokesSettings &flow, const std::string &dir, bool write_fields);
+
+  /// The solver's cost and refused residuals, the summary keys both scenes write alike.
+  void set_solver_figures(JsonObject &j, const NavierStokesSolution &sol);
+
+  /// Rank 0's output.h5 in `dir` (null on the other ranks or without a directory), after
+  /// `addition` (if any; called on every rank) has added to the summary and to the file.
+  std::unique_ptr<Hdf5File> output_after_addition(const std::string &dir, const NavierStokesSolution &sol,
+                                                  JsonObject &j, const SolutionAddition &addition);
 
   /// /fields/{time, number_density, velocity, temperature, cells, box} of the records' grid
   /// samples (rows: outputs; cells with x fastest), with `description` as the group's attribute.

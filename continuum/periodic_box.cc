@@ -8,7 +8,6 @@
 #include "continuum/hcs_dispersion.h"
 #include "continuum/scene_names.h"
 
-#include <deal.II/base/mpi.h>
 
 #include <cmath>
 #include <memory>
@@ -128,7 +127,6 @@ namespace granscale::continuum
             break;
           }
       }
-    const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
     direct_outputs(flow, output_dir, s.write_fields);
     const NavierStokesSolution sol = solve_navier_stokes(flow);
 
@@ -227,16 +225,8 @@ namespace granscale::continuum
       }
     j.set("density_range", std::vector<double>{lo_n, hi_n});
     j.set("temperature_contrast_range", std::vector<double>{lo_T, hi_T});
-    j.set("residual_evaluations", static_cast<std::uint64_t>(sol.residual_evaluations));
-    j.set("jacobian_setups", static_cast<std::uint64_t>(sol.jacobian_setups));
-    j.set("refused_residuals_dense", static_cast<std::uint64_t>(sol.refused_dense));
-    j.set("refused_residuals_nonfinite", static_cast<std::uint64_t>(sol.refused_nonfinite));
-    j.set("wall_seconds", sol.wall_seconds);
-    std::unique_ptr<Hdf5File> h5_file;
-    if (root && !output_dir.empty())
-      h5_file = std::make_unique<Hdf5File>(output_dir + "/output.h5");
-    if (addition)
-      addition(sol, j, h5_file.get());
+    set_solver_figures(j, sol);
+    const std::unique_ptr<Hdf5File> h5_file = output_after_addition(output_dir, sol, j, addition);
     if (h5_file)
       {
         j.write(output_dir + "/summary.json");
