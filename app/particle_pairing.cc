@@ -176,7 +176,7 @@ namespace granscale::app
     /// profile (coupling::knudsen_number, derivatives one kernel width apart), and the cells of each band.
     struct RowBands
     {
-      std::vector<double> y, knudsen;
+      std::vector<double> y, n, T, knudsen; ///< per row: height, <n>_x, <n T>_x / <n>_x, Kn
       std::array<std::vector<bool>, 3> cells; ///< per band of coupling::knudsen_bands, one flag per cell
     };
 
@@ -185,7 +185,8 @@ namespace granscale::app
       const coupling::PointGrid &g = particles.grid;
       const int rows = g.cells[1], cols = g.cells[0];
       RowBands b;
-      std::vector<double> n(rows, 0.0), T(rows, 0.0);
+      b.n.assign(rows, 0.0);
+      b.T.assign(rows, 0.0);
       for (int j = 0; j < rows; ++j)
         {
           b.y.push_back((j + 0.5) * g.spacing(1));
@@ -195,10 +196,10 @@ namespace granscale::app
               mass += particles.n[j * cols + i];
               heat += particles.n[j * cols + i] * particles.T[j * cols + i];
             }
-          n[j] = mass / cols;
-          T[j] = mass > 0 ? heat / mass : 0.0;
+          b.n[j] = mass / cols;
+          b.T[j] = mass > 0 ? heat / mass : 0.0;
         }
-      b.knudsen = coupling::knudsen_number(2, sigma, b.y, n, T, {}, width);
+      b.knudsen = coupling::knudsen_number(2, sigma, b.y, b.n, b.T, {}, width);
       for (std::size_t k = 0; k < 3; ++k)
         {
           b.cells[k].assign(g.size(), false);
@@ -350,18 +351,7 @@ namespace granscale::app
       {
         const RowBands b = row_bands(start.mean, snap.diameter, width);
         const int rows = grid.cells[1], cols = grid.cells[0];
-        std::vector<double> n_row(rows, 0.0), T_row(rows, 0.0);
-        for (int j = 0; j < rows; ++j)
-          {
-            double mass = 0, heat = 0;
-            for (int i = 0; i < cols; ++i)
-              {
-                mass += start.mean.n[j * cols + i];
-                heat += start.mean.n[j * cols + i] * start.mean.T[j * cols + i];
-              }
-            n_row[j] = mass / cols;
-            T_row[j] = mass > 0 ? heat / mass : 0.0;
-          }
+        const std::vector<double> &n_row = b.n, &T_row = b.T;
         const int densest = int(std::max_element(n_row.begin(), n_row.end()) - n_row.begin());
         int edge = -1;
         for (int j = densest + 1; j < rows; ++j)

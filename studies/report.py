@@ -501,6 +501,12 @@ def study_report(directory):
     write_page(directory, "granscale study " + summary["study"], parts)
 
 
+def parting_cell(k, field, runs):
+    """A pairing's parting time of one field: mean, standard error, and how many of the runs parted."""
+    return (f"{fmt(k['parting_time_' + field], 3)} &plusmn; {fmt(k['parting_time_' + field + '_error'], 2)}"
+            f" ({k['parting_time_' + field + '_runs']} of {runs})")
+
+
 def bed_2d_report(directory, summary):
     """The vibrated bed in two dimensions (app/study_bed_2d.h)."""
     params = read_parameters(directory)
@@ -575,8 +581,7 @@ def bed_2d_report(directory, summary):
         rows = []
         for k in pr["per_kernel_width"].values():
             def t(f):
-                return (f"{fmt(k['parting_time_' + f], 3)} &plusmn; {fmt(k['parting_time_' + f + '_error'], 2)}"
-                        f" ({k['parting_time_' + f + '_runs']} of {k['runs']})")
+                return parting_cell(k, f, k['runs'])
             rows.append(f"<tr><td>{k['kernel_width']:g}</td><td>{t('density')}</td><td>{t('velocity')}</td>"
                         f"<td>{t('temperature')}</td>"
                         f"<td>{fmt(k['initial_rms_density'], 2)} / {fmt(k['initial_rms_velocity'], 2)} / "
@@ -710,8 +715,7 @@ def hcs_report(directory, summary):
         for box in pr["per_box"].values():
             for k in box["per_kernel_width"].values():
                 def t(f):
-                    return (f"{fmt(k['parting_time_' + f], 3)} &plusmn; {fmt(k['parting_time_' + f + '_error'], 2)}"
-                            f" ({k['parting_time_' + f + '_runs']} of {k['replicas']})")
+                    return parting_cell(k, f, k['replicas'])
                 rows.append(f"<tr><td>{box['box_over_critical_size']:g} ({box['box_length']:.3g})</td>"
                             f"<td>{k['kernel_width']:g}</td><td>{t('density')}</td><td>{t('velocity')}</td>"
                             f"<td>{t('temperature')}</td>"
