@@ -47,6 +47,12 @@ namespace granscale::app
     prm.declare_entry("Maximum residual evaluations", "200000", Patterns::Integer(100),
                       "Work budget: the integration stops with a message (summary message) once IDA has "
                       "evaluated the residual this many times.");
+    prm.declare_entry("Vacuum Knudsen number", "100", Patterns::Double(0),
+                      "K of the near vacuum's drift toward mechanical equilibrium: mass, momentum and energy advected "
+                      "by u_d = -D (grad(n T) - n g) / (n T), D = L sqrt(T) x^4 / (1 + x^4), x = mean free path / L, "
+                      "L = K times the box length (the distance between the walls, else the largest side). It keeps "
+                      "the density's equation from digging holes where the mean free path exceeds K box lengths, and "
+                      "changes nothing measurable where the continuum can hold (docs/models.md); 0: none.");
     prm.leave_subsection();
   }
 
@@ -57,6 +63,7 @@ namespace granscale::app
     flow.relative_tolerance = check.positive(prm, "Numerics/", "Relative tolerance");
     flow.absolute_tolerance = check.positive(prm, "Numerics/", "Absolute tolerance");
     flow.maximum_residual_evaluations = prm.get_integer("Maximum residual evaluations");
+    flow.vacuum_knudsen = prm.get_double("Vacuum Knudsen number");
     prm.leave_subsection();
   }
 

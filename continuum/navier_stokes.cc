@@ -127,8 +127,24 @@ namespace granscale::continuum
       std::array<double, 3> gravity{};
     };
 
+    /// The near-vacuum mass diffusivity D = L sqrt(T) x^4 / (1 + x^4), x = l / L, l the mean
+    /// free path (1 / (sqrt(2) s_d n chi), s_2 = 2 sigma, s_3 = pi sigma^2) and L the vacuum
+    /// length (NavierStokesSettings::vacuum_knudsen); 0 for L = 0.
     template <int dim, typename S>
-    PointTerms<dim, S> point_terms(const ClosureSettings &cs, const BodyForces &bath,
+    S vacuum_diffusivity(const ClosureSettings &cs, double length, const S &n, const S &T)
+    {
+      using std::sqrt;
+      if (!(length > 0))
+        return S(0.0);
+      const double sigma = cs.diameter, cross = dim == 2 ? 2.0 * sigma : M_PI * sigma * sigma;
+      const S chi = contact_value(cs, n * particle_volume(dim, sigma));
+      const S inverse_x = std::sqrt(2.0) * cross * length * n * chi; // L / l
+      const S y = inverse_x * inverse_x;
+      return length * sqrt(T) / (1.0 + y * y);
+    }
+
+    template <int dim, typename S>
+    PointTerms<dim, S> point_terms(const ClosureSettings &cs, const BodyForces &bath, double vacuum_length,
                                    const std::array<S, (dim + 2) * (dim + 2)> &w)
     {
       using std::exp;
@@ -161,6 +177,12 @@ namespace granscale::continuum
       PointTerms<dim, S> r;
       r.dissipation = 0.5 * d * n * T * t.cooling_rate;
       r.F[0] = n_t;
+      // the near vacuum's drift toward mechanical equilibrium, u_d = -D (grad(n T) - n g) / (n T),
+      // advects mass, momentum and energy alike (docs/models.md)
+      const S diffusivity = vacuum_diffusivity<dim>(cs, vacuum_length, n, T);
+      std::array<S, dim> drift;
+      for (int j = 0; j < dim; ++j)
+        drift[j] = -diffusivity * (w[grad_var<dim>(0, j)] + w[grad_var<dim>(dim + 1, j)] - bath.gravity[j] / T);
       const S E = n * (0.5 * u2 + 0.5 * d * T);
       S E_t = n_t * (0.5 * u2 + 0.5 * d * T) + 0.5 * d * n * T_t;
       for (int i = 0; i < dim; ++i)
@@ -170,6 +192,12 @@ namespace granscale::continuum
           r.G[0][i] = -n * u[i];
           for (int j = 0; j < dim; ++j)
             r.G[1 + i][j] = -(n * u[i] * u[j] + P[i][j]);
+          if (vacuum_length > 0)
+            {
+              r.G[0][i] -= n * drift[i];
+              for (int j = 0; j < dim; ++j)
+                r.G[1 + i][j] -= n * u[i] * drift[j];
+            }
         }
       r.bath_power = S(0.0);
       if (bath.on)
@@ -190,6 +218,8 @@ namespace granscale::continuum
       for (int j = 0; j < dim; ++j)
         {
           S flux = E * u[j] - t.conductivity * grad_T[j] - t.mu * grad_n[j];
+          if (vacuum_length > 0)
+            flux += E * drift[j];
           for (int i = 0; i < dim; ++i)
             flux += P[j][i] * u[i];
           r.G[dim + 1][j] = -flux;
@@ -334,6 +364,7 @@ namespace granscale::continuum
         bath.temperature = s.bath_temperature;
         bath.rate = s.bath ? 1.0 / s.damping_time : 0.0;
         bath.gravity = s.gravity;
+        vacuum_length = s.vacuum_knudsen * (s.walls ? s.box[dim - 1] : *std::max_element(s.box.begin(), s.box.begin() + dim));
         std::vector<std::vector<double>> steps(dim);
         dealii::Point<dim> corner;
         for (int i = 0; i < dim; ++i)
@@ -504,7 +535,7 @@ namespace granscale::continuum
                   {
                     std::array<double, n_vars> w{};
                     set_local_variables<dim>(w, val[q], grad[q], rate[q]);
-                    const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, w);
+                    const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, vacuum_length, w);
                     if (!std::isfinite(f.dissipation) || !std::isfinite(f.F[dim + 1]) || !std::isfinite(f.G[dim + 1][0]))
                       {
                         ++refused_nonfinite;
@@ -526,7 +557,7 @@ namespace granscale::continuum
                 for (int k = 0; k < n_vars; ++k)
                   w[k] = D::variable(0.0, k);
                 set_local_variables<dim>(w, val[q], grad[q], rate[q]);
-                const PointTerms<dim, D> f = point_terms<dim>(settings.closure, bath, w);
+                const PointTerms<dim, D> f = point_terms<dim>(settings.closure, bath, vacuum_length, w);
                 if (!std::isfinite(f.dissipation.v) || !std::isfinite(f.F[dim + 1].v) || !std::isfinite(f.G[dim + 1][0].v))
                   {
                     ++refused_nonfinite;
@@ -720,7 +751,7 @@ namespace granscale::continuum
               {
                 std::array<double, n_vars> w{};
                 set_local_variables<dim>(w, val[q], grad[q], rate[q]);
-                const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, w);
+                const PointTerms<dim, double> f = point_terms<dim>(settings.closure, bath, vacuum_length, w);
                 const double jxw = fv.JxW(q), n = std::exp(val[q][0]), T = std::exp(val[q][dim + 1]);
                 double u2 = 0;
                 for (int i = 0; i < dim; ++i)
@@ -924,6 +955,7 @@ namespace granscale::continuum
 
       const NavierStokesSettings &settings;
       BodyForces bath;
+      double vacuum_length = 0; ///< L of the near vacuum's drift (0: none)
       MPI_Comm comm;
       dealii::parallel::distributed::Triangulation<dim> triangulation;
       dealii::FESystem<dim> fe;

@@ -64,6 +64,13 @@ namespace granscale::continuum
     /// Body force per mass (a bed's gravity is {0, -g} in 2D).
     std::array<double, 3> gravity{};
     unsigned int degree = 2; ///< FE_Q degree of every field
+    /// The near vacuum's drift toward mechanical equilibrium (docs/models.md): mass, momentum and
+    /// energy advected by u_d = -D (grad(n T) - n g) / (n T), D = L sqrt(T) x^4 / (1 + x^4),
+    /// x = l / L, l the mean free path and L this number times the box length (the distance between
+    /// the walls, or the largest side without walls).  It fills the density holes that the Galerkin
+    /// mass equation, which has no diffusion of its own, digs where l exceeds the box many times
+    /// over.  0: none.
+    double vacuum_knudsen = 0;
     /// The Kramers bath of the driven gas as sources (continuous, as homogeneous_0d's): momentum
     /// -n u / tau_b, energy d n (T_b - T) / tau_b - n |u|^2 / tau_b.
     bool bath = false;

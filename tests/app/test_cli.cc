@@ -730,7 +730,7 @@ TEST_F(CliTest, BedNavierStokesRunsOnOneAndTwoRanksAndChecksItsInput)
   const std::string text((std::istreambuf_iterator<char>(shipped)), std::istreambuf_iterator<char>());
   std::string small = replace(text, "set Width = 50", "set Width = 20");
   small = replace(small, "set Cells = 16, 32", "set Cells = 4, 24");
-  small = replace(small, "set End time = 2200", "set End time = 200");
+  small = replace(small, "set End time = 4000", "set End time = 200");
   const std::string prm = write_prm("bed_ns.prm", small);
   const Result one = run("run " + prm + " --output " + dir() + "bed_ns1");
   ASSERT_EQ(one.exit_code, 0) << one.stderr_text;

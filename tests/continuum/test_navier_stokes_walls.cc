@@ -92,6 +92,17 @@ TEST(NavierStokesWalls, ExactJacobianMatchesFiniteDifferences)
                       wall_kind_names.name(top.kind), degree, closure_names.name(kind), error);
           EXPECT_LT(error, 1e-7);
         }
+  // the near vacuum's drift, with L about the mean free path (x ~ 1, where its switch turns)
+  for (unsigned int degree : {1u, 2u})
+    for (ClosureKind kind : {ClosureKind::jenkins_richman, ClosureKind::sonine})
+      {
+        NavierStokesSettings s =
+          test_flows::walled_manufactured_settings(flow(kind, vibrating(WallModel::Kind::vibrating), flat_smooth), 3, degree);
+        s.vacuum_knudsen = 0.25;
+        const double error = navier_stokes_jacobian_error_against_finite_differences(s, 7.0);
+        std::printf("vacuum drift, Q%u, %s: %.2e\n", degree, closure_names.name(kind), error);
+        EXPECT_LT(error, 1e-7);
+      }
 }
 
 // In 3D the slip is a vector: the traction along it (thermal floor, rough flat lid, gravity).
@@ -226,11 +237,13 @@ namespace
   {
     double n = 0, T = 0, u = 0; ///< largest relative differences (u: of the velocity, over sqrt(T))
     double floor = 0, lid = 0;  ///< energy into the gas through the floor, out through the lid, per width
+    std::vector<double> grid;   ///< the last record's fields on the grid
   };
 
   /// The 2D bed or channel on 1 x `cells` cells (graded as the 1D mesh), started laterally uniform at
   /// the 1D steady profile and run for 300 time units: its fields at 240 heights against the profile.
-  BedDifference against_1d(const Steady1dSettings &bed, const Steady1dSolution &steady, unsigned int cells)
+  BedDifference against_1d(const Steady1dSettings &bed, const Steady1dSolution &steady, unsigned int cells,
+                            double vacuum_knudsen = 0)
   {
     NavierStokesSettings s;
     s.dimension = 2;
@@ -250,6 +263,7 @@ namespace
     s.absolute_tolerance = 1e-10;
     s.end_time = 300;
     s.output_interval = 100;
+    s.vacuum_knudsen = vacuum_knudsen;
     const unsigned int m = 240;
     s.grid_cells = {{1, m, 1}};
     const bool channel = !steady.u.empty();
@@ -287,6 +301,7 @@ namespace
       }
     d.floor = last.wall_power[0] / s.box[0];
     d.lid = -last.wall_power[1] / s.box[0];
+    d.grid = last.grid;
     std::printf("2D on %u cells against 1D after t = %.0f: n %.2e T %.2e, |u|/sqrt(T) %.2e; floor input %.6f (1D "
                 "%.6f), lid loss %.3e (1D %.3e); %lu dofs, %.1f s\n",
                 cells, last.time, d.n, d.T, d.u, d.floor, steady.energy_in_bottom, d.lid, steady.energy_out_top,
@@ -326,6 +341,28 @@ TEST(NavierStokesWalls, UniformBedStaysAtTheSteadyProfileOfThe1dSolver)
   EXPECT_LT(floor_fine, 5e-4);
   EXPECT_LT(fine.u, 1e-3);
   EXPECT_NEAR(fine.lid / steady.energy_out_top, 1.0, 1e-2);
+
+  // The near vacuum's drift at the scenes' default (mean free path beyond 100 box heights) moves the bed
+  // 300 times less than the mesh's own error where a continuum can hold (n > 1e-2: y < 21, mean free
+  // paths below 35; measured n 1.0e-5, T 2.4e-6) and by 2.8e-3 of n above, where the 1D profile is
+  // not hydrostatic in p = n T alone.
+  const BedDifference drift = against_1d(bed, steady, 96, 100);
+  double dense_n = 0, dense_T = 0, all_n = 0;
+  for (std::size_t j = 0; 4 * j < fine.grid.size(); ++j)
+    {
+      const double *a = &fine.grid[4 * j], *b = &drift.grid[4 * j];
+      const double dn = std::abs(b[0] / a[0] - 1.0), dT = std::abs(b[3] / a[3] - 1.0);
+      all_n = std::max(all_n, dn);
+      if (a[0] > 1e-2)
+        {
+          dense_n = std::max(dense_n, dn);
+          dense_T = std::max(dense_T, dT);
+        }
+    }
+  std::printf("the vacuum drift: n %.2e, T %.2e where n > 1e-2; n %.2e everywhere\n", dense_n, dense_T, all_n);
+  EXPECT_LT(dense_n, 3e-5);
+  EXPECT_LT(dense_T, 1e-5);
+  EXPECT_LT(all_n, 1e-2);
 }
 
 // The channel of continuum/prm/inclined_channel_1d.prm (bumpy floor, smooth inelastic lid, 20 degrees):
