@@ -86,3 +86,8 @@ add_executable(test_navier_stokes_walls continuum/test_navier_stokes_walls.cc)
 target_link_libraries(test_navier_stokes_walls granscale_continuum granscale_coupling GTest::gtest)
 deal_ii_setup_target(test_navier_stokes_walls)
 gtest_discover_tests(test_navier_stokes_walls DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+add_executable(test_flow_terms continuum/test_flow_terms.cc)
+target_link_libraries(test_flow_terms PRIVATE granscale_closures GTest::gtest_main)
+target_include_directories(test_flow_terms PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_flow_terms DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
