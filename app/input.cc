@@ -165,9 +165,9 @@ namespace granscale::app
                         "Cells per side M^(1/d) for the cluster-mass distribution P(m) and the local temperature "
                         "T_g(m) of every sample (0: off). summary.json: cluster_mass_*, beta.");
       prm.declare_entry("Fourier modes", "false", Patterns::Bool(),
-                        "homogeneous_cooling: record the lowest density and momentum Fourier modes of every sample "
-                        "(output.h5 /timeseries/fourier_modes; 2 d sines and cosines per particle and sample), the "
-                        "input of the hcs_instability study.");
+                        "homogeneous_cooling: record the lowest density, momentum and energy Fourier modes of every "
+                        "sample (output.h5 /timeseries/fourier_modes; 2 d sines and cosines per particle and sample), "
+                        "the input of the hcs_instability study.");
       CorrelationEntries::declare(prm, {"0", "16", "the correlation integral C(R)",
                                         "0: off; keep it well below the box: the cost per sample grows with the "
                                         "pairs within it. summary.json: d2, d2_error",

@@ -72,6 +72,7 @@ namespace granscale::app
     {
       continuum::HcsCoefficients hcs;
       double critical_size = 0; ///< 2 pi / k_perp
+      double heat_critical_size = 0; ///< 2 pi / k_h of the heat mode (NaN if it grows at no k)
       double collision_rate = 0; ///< Enskog collisions per particle per unit tau
     };
 
@@ -88,6 +89,8 @@ namespace granscale::app
       const double n = st.packing_fraction / kinetic_theory::particle_volume(st.dimension, st.diameter);
       t.hcs = continuum::hcs_coefficients(c, n);
       t.critical_size = 2 * M_PI / continuum::hcs_shear_critical_wavenumber(t.hcs);
+      const double kh = continuum::hcs_longitudinal_critical_wavenumber(t.hcs);
+      t.heat_critical_size = kh > 0 ? 2 * M_PI / kh : std::numeric_limits<double>::quiet_NaN();
       t.collision_rate = kinetic_theory::collision_frequency(st.dimension, n, st.packing_fraction, 1.0, st.diameter);
       return t;
     }
@@ -244,6 +247,50 @@ namespace granscale::app
 
     void analyse_pairing(const HcsStudy &st, JsonObject &summary, Hdf5File &h5);
 
+    /// Weighted least squares rate = a - b k^2 over the boxes with a finite rate and a positive
+    /// error (weights 1 / error^2), and the critical size 2 pi / sqrt(a / b) it implies with its
+    /// propagated error; NaN where fewer than two boxes or no positive a / b.
+    struct RateFit
+    {
+      int used = 0;
+      double a = std::numeric_limits<double>::quiet_NaN(), b = a, a_error = a, b_error = a, size = a, size_error = a;
+    };
+
+    RateFit fit_rate(const std::vector<double> &k2, const std::vector<double> &rate, const std::vector<double> &error)
+    {
+      double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      RateFit f;
+      for (std::size_t j = 0; j < k2.size(); ++j)
+        if (std::isfinite(rate[j]) && error[j] > 0)
+          {
+            const double w = 1.0 / (error[j] * error[j]);
+            sw += w;
+            sx += w * k2[j];
+            sy += w * rate[j];
+            sxx += w * k2[j] * k2[j];
+            sxy += w * k2[j] * rate[j];
+            ++f.used;
+          }
+      if (f.used < 2)
+        return f;
+      const double det = sw * sxx - sx * sx;
+      const double slope = (sw * sxy - sx * sy) / det, intercept = (sxx * sy - sx * sxy) / det;
+      const double va = sxx / det, vb = sw / det, cab = sx / det; // cov(intercept, -slope) = sx/det
+      f.a = intercept;
+      f.b = -slope;
+      f.a_error = std::sqrt(va);
+      f.b_error = std::sqrt(vb);
+      const double kc2 = f.a / f.b;
+      const double var_kc2 = va / (f.b * f.b) + f.a * f.a * vb / std::pow(f.b, 4) - 2.0 * f.a * cab / std::pow(f.b, 3);
+      if (kc2 > 0)
+        {
+          f.size = 2 * M_PI / std::sqrt(kc2);
+          if (var_kc2 >= 0)
+            f.size_error = M_PI * std::pow(kc2, -1.5) * std::sqrt(var_kc2);
+        }
+      return f;
+    }
+
     void analyse(const HcsStudy &st)
     {
       JsonObject summary, per_restitution, points;
@@ -262,12 +309,22 @@ namespace granscale::app
           const Theory th = theory(st, r);
           const double lag_tau = st.lag / th.collision_rate;
           std::vector<double> k2, rate, rate_error, predicted, sizes, particles;
+          std::vector<double> heat_rate, heat_rate_error, heat_predicted;
           for (std::size_t j = 0; j < st.box_sizes.size(); ++j)
             {
               const int p = int(i * st.box_sizes.size() + j);
-              std::vector<double> rates;
-              double box = nan;
+              std::vector<double> rates, heat_rates;
+              // the box as run (its side follows from the whole number of particles)
+              double box = Summary(st.replica_dir(p, 0) + "/summary.json").number(scenes::keys::box_length);
               int n = 0;
+              // the heat mode: the longitudinal block's largest rate, where it is real (in smaller boxes
+              // it is one of an oscillating pair), read from the particles through its left eigenvector
+              const double k_box = 2 * M_PI / box;
+              const auto longitudinal = continuum::hcs_longitudinal_rates(th.hcs, k_box);
+              const bool heat_real = longitudinal[0].imag() == 0.0;
+              const double heat_theory = heat_real ? longitudinal[0].real() : nan;
+              const std::array<double, 3> left = heat_real ? continuum::hcs_longitudinal_left_mode(th.hcs, k_box, heat_theory)
+                                                           : std::array<double, 3>{};
               for (int k = 0; k < st.replicas; ++k)
                 {
                   const std::string d = st.replica_dir(p, k);
@@ -280,8 +337,19 @@ namespace granscale::app
                     coupling::shear_modes(in.read("/timeseries/time"), in.read("/timeseries/temperature"),
                                           in.read("/timeseries/fourier_modes"), st.dimension, n);
                   rates.push_back(coupling::pooled_rate(m.tau, m.series, lag_tau));
+                  if (heat_real)
+                    {
+                      const coupling::LongitudinalModes l =
+                        coupling::longitudinal_modes(in.read("/timeseries/time"), in.read("/timeseries/temperature"),
+                                                     in.read("/timeseries/fourier_modes"), st.dimension, n);
+                      heat_rates.push_back(coupling::pooled_rate(l.tau, coupling::projected_modes(l, left), lag_tau));
+                    }
                 }
               const Estimate e = finite_mean_and_error(rates);
+              const Estimate h = heat_real ? finite_mean_and_error(heat_rates) : Estimate{nan, nan};
+              heat_rate.push_back(h.mean);
+              heat_rate_error.push_back(h.error);
+              heat_predicted.push_back(heat_theory);
               const double k = 2 * M_PI / box, theory_rate = continuum::hcs_shear_rate(th.hcs, k);
               k2.push_back(k * k);
               rate.push_back(e.mean);
@@ -300,45 +368,30 @@ namespace granscale::app
               point.set("predicted_rate", theory_rate);
               point.set("z", z);
               point.set("verdict", !std::isfinite(z) ? "not compared" : std::abs(z) <= st.threshold ? "agrees" : "fails");
+              const double heat_z = (h.mean - heat_theory) / h.error;
+              point.set("heat_mode_real", heat_real);
+              point.set("heat_measured_rate", h.mean);
+              point.set("heat_measured_rate_error", h.error);
+              point.set("heat_predicted_rate", heat_theory);
+              point.set("heat_z", heat_z);
+              point.set("heat_verdict", !heat_real ? "no real heat mode"
+                                        : !std::isfinite(heat_z) ? "not compared"
+                                        : std::abs(heat_z) <= st.threshold ? "agrees"
+                                                                           : "fails");
               compared += std::isfinite(z);
               agree += std::isfinite(z) && std::abs(z) <= st.threshold;
               points.set("point_" + three_digits(p), point);
             }
           // weighted least squares rate = a - b k^2: a is the cooling term zeta*/2, b the viscous eta*/n
-          double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-          int used = 0;
-          for (std::size_t j = 0; j < k2.size(); ++j)
-            if (std::isfinite(rate[j]) && rate_error[j] > 0)
-              {
-                const double w = 1.0 / (rate_error[j] * rate_error[j]);
-                sw += w;
-                sx += w * k2[j];
-                sy += w * rate[j];
-                sxx += w * k2[j] * k2[j];
-                sxy += w * k2[j] * rate[j];
-                ++used;
-              }
+          const RateFit shear = fit_rate(k2, rate, rate_error);
+          const double a = shear.a, b = shear.b, size = shear.size, size_error = shear.size_error;
+          const double va = shear.a_error * shear.a_error, vb = shear.b_error * shear.b_error;
           JsonObject fit;
           fit.set("restitution", r);
           fit.set("predicted_critical_size", th.critical_size);
           fit.set("predicted_cooling_term", 0.5 * th.hcs.cooling_rate);
           fit.set("predicted_viscous_term", th.hcs.viscosity / th.hcs.number_density);
-          fit.set("boxes_fitted", used);
-          double a = nan, b = nan, va = nan, vb = nan, cab = nan;
-          if (used >= 2)
-            {
-              const double det = sw * sxx - sx * sx;
-              const double slope = (sw * sxy - sx * sy) / det, intercept = (sxx * sy - sx * sxy) / det;
-              a = intercept;
-              b = -slope;
-              va = sxx / det;
-              vb = sw / det;
-              cab = sx / det; // cov(intercept, -slope) = -cov(intercept, slope) = sx/det
-            }
-          const double kc2 = a / b;
-          const double var_kc2 = va / (b * b) + a * a * vb / (b * b * b * b) - 2.0 * a * cab / (b * b * b);
-          const double size = kc2 > 0 ? 2 * M_PI / std::sqrt(kc2) : nan;
-          const double size_error = kc2 > 0 && var_kc2 >= 0 ? M_PI * std::pow(kc2, -1.5) * std::sqrt(var_kc2) : nan;
+          fit.set("boxes_fitted", shear.used);
           fit.set("cooling_term", a);
           fit.set("cooling_term_error", std::sqrt(va));
           fit.set("viscous_term", b);
@@ -354,6 +407,21 @@ namespace granscale::app
           fit.set("cooling_term_verdict", verdict(a, std::sqrt(va), 0.5 * th.hcs.cooling_rate));
           fit.set("viscous_term_verdict", verdict(b, std::sqrt(vb), th.hcs.viscosity / th.hcs.number_density));
           fit.set("critical_size_verdict", verdict(size, size_error, th.critical_size));
+          // the heat mode's rate near its critical size is close to linear in k^2 as well; the same fit
+          // of the theory's own rates at these boxes (with the particles' weights) is the reference, and
+          // the exact critical size is reported beside it
+          const RateFit heat = fit_rate(k2, heat_rate, heat_rate_error);
+          std::vector<double> heat_weights(k2.size(), nan);
+          for (std::size_t j = 0; j < k2.size(); ++j)
+            if (std::isfinite(heat_rate[j]) && heat_rate_error[j] > 0)
+              heat_weights[j] = heat_rate_error[j];
+          const RateFit heat_theory_fit = fit_rate(k2, heat_predicted, heat_weights);
+          fit.set("heat_boxes_fitted", heat.used);
+          fit.set("heat_predicted_critical_size", th.heat_critical_size);
+          fit.set("heat_predicted_critical_size_of_the_fit", heat_theory_fit.size);
+          fit.set("heat_measured_critical_size", heat.size);
+          fit.set("heat_measured_critical_size_error", heat.size_error);
+          fit.set("heat_critical_size_verdict", verdict(heat.size, heat.size_error, heat_theory_fit.size));
           per_restitution.set("r_" + three_digits(int(i)), fit);
           const std::string g = "/restitution_" + three_digits(int(i));
           h5.write(g + "/k_squared", k2);
@@ -362,8 +430,12 @@ namespace granscale::app
           h5.write(g + "/predicted_rate", predicted);
           h5.write(g + "/box_length", sizes);
           h5.write(g + "/particles", particles);
+          h5.write(g + "/heat_measured_rate", heat_rate);
+          h5.write(g + "/heat_measured_rate_error", heat_rate_error);
+          h5.write(g + "/heat_predicted_rate", heat_predicted);
           h5.attribute(g, "restitution", r);
           h5.attribute(g, "predicted_critical_size", th.critical_size);
+          h5.attribute(g, "heat_predicted_critical_size", th.heat_critical_size);
           h5.attribute(g, "fit_cooling_term", a);
           h5.attribute(g, "fit_viscous_term", b);
         }
@@ -376,8 +448,9 @@ namespace granscale::app
         analyse_pairing(st, summary, h5);
       h5.attribute("/", "study", std::string("hcs_instability"));
       h5.attribute("/", "description",
-                   "per restitution: the shear mode's rate per unit tau = int sqrt(T) dt measured from the "
-                   "particles (mean and standard error over replicas) and predicted, against k^2 = (2 pi/L)^2");
+                   "per restitution: the shear and the heat mode's rates per unit tau = int sqrt(T) dt measured "
+                   "from the particles (mean and standard error over replicas) and predicted, against k^2 = (2 pi/L)^2 "
+                   "(the heat mode NaN where the linear theory has no real heat mode at that k)");
       h5.close();
       summary.write(st.dir + "/summary.json");
     }
@@ -451,6 +524,14 @@ namespace granscale::app
                         fit.get<std::string>("critical_size_verdict", "not fitted").c_str(),
                         fit.get<std::string>("cooling_term_verdict", "not fitted").c_str(),
                         fit.get<std::string>("viscous_term_verdict", "not fitted").c_str());
+          out << printf_string("verdict r = %g: heat mode's critical box size %.4g +- %.2g from the particles (%g boxes) "
+                               "against %.4g from the same fit of the theory's rates (exact %.4g): %s\n",
+                               fit.get<double>("restitution"), fit.get<double>("heat_measured_critical_size", std::nan("")),
+                               fit.get<double>("heat_measured_critical_size_error", std::nan("")),
+                               fit.get<double>("heat_boxes_fitted", 0.0),
+                               fit.get<double>("heat_predicted_critical_size_of_the_fit", std::nan("")),
+                               fit.get<double>("heat_predicted_critical_size", std::nan("")),
+                               fit.get<std::string>("heat_critical_size_verdict", "not fitted").c_str());
         }
       if (!summary.tree.get_child_optional("pairing"))
         return;

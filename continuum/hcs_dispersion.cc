@@ -111,34 +111,57 @@ namespace granscale::continuum
     return r;
   }
 
+  namespace
+  {
+    /// The null vector of the singular 3x3 matrix a: the largest cross product of two of its rows.
+    std::array<double, 3> null_vector(const std::array<std::array<double, 3>, 3> &a)
+    {
+      std::array<double, 3> best{};
+      double best_norm = -1;
+      for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+          {
+            const auto &x = a[i], &y = a[j];
+            const std::array<double, 3> v = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2],
+                                             x[0] * y[1] - x[1] * y[0]};
+            const double norm = std::abs(v[0]) + std::abs(v[1]) + std::abs(v[2]);
+            if (norm > best_norm)
+              {
+                best_norm = norm;
+                best = v;
+              }
+          }
+      double largest = 0;
+      for (double v : best)
+        if (std::abs(v) > std::abs(largest))
+          largest = v;
+      for (double &v : best)
+        v /= largest;
+      return best;
+    }
+  } // namespace
+
   std::array<double, 3> hcs_longitudinal_mode(const HcsCoefficients &c, double k, double rate)
   {
     auto a = hcs_longitudinal_matrix(c, k);
     for (int i = 0; i < 3; ++i)
       a[i][i] -= rate;
-    // the null vector of A - rate I: the largest cross product of two of its rows
-    std::array<double, 3> best{};
-    double best_norm = -1;
+    return null_vector(a);
+  }
+
+  std::array<double, 3> hcs_longitudinal_left_mode(const HcsCoefficients &c, double k, double rate)
+  {
+    const auto a = hcs_longitudinal_matrix(c, k);
+    std::array<std::array<double, 3>, 3> t;
     for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
-        {
-          const auto &x = a[i], &y = a[j];
-          const std::array<double, 3> v = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2],
-                                           x[0] * y[1] - x[1] * y[0]};
-          const double norm = std::abs(v[0]) + std::abs(v[1]) + std::abs(v[2]);
-          if (norm > best_norm)
-            {
-              best_norm = norm;
-              best = v;
-            }
-        }
-    double largest = 0;
-    for (double v : best)
-      if (std::abs(v) > std::abs(largest))
-        largest = v;
-    for (double &v : best)
-      v /= largest;
-    return best;
+      for (int j = 0; j < 3; ++j)
+        t[i][j] = a[j][i] - (i == j ? rate : 0.0);
+    std::array<double, 3> l = null_vector(t);
+    const std::array<double, 3> r = hcs_longitudinal_mode(c, k, rate);
+    const double dot = l[0] * r[0] + l[1] * r[1] + l[2] * r[2];
+    for (double &x : l)
+      x /= dot;
+    return l;
   }
 
   double hcs_shear_critical_wavenumber(const HcsCoefficients &c)

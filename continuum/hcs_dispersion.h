@@ -50,6 +50,11 @@ namespace granscale::continuum
   /// its largest entry has modulus 1.
   std::array<double, 3> hcs_longitudinal_mode(const HcsCoefficients &c, double k, double rate);
 
+  /// The left eigenvector l of a real eigenvalue (l . A = rate l), scaled so that l . r = 1 for the
+  /// eigenvector r of hcs_longitudinal_mode: l . (rho, v, theta) of any state is the amplitude of that
+  /// mode in it (the other two modes' eigenvectors are orthogonal to l).
+  std::array<double, 3> hcs_longitudinal_left_mode(const HcsCoefficients &c, double k, double rate);
+
   /// k_perp = sqrt(n zeta* / (2 eta*)): shear modes with k < k_perp grow (in scaled units).
   double hcs_shear_critical_wavenumber(const HcsCoefficients &c);
 

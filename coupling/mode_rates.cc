@@ -3,27 +3,41 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <stdexcept>
 
 namespace granscale::coupling
 {
+  namespace
+  {
+    /// The rows' shape checked; tau = int sqrt(T) dt (trapezoid) from the first sample.
+    std::vector<double> scaled_time(const char *what, const std::vector<double> &time,
+                                    const std::vector<double> &temperature, const std::vector<double> &modes, int dim)
+    {
+      const std::size_t row = fourier_row_size(dim), samples = time.size();
+      if (temperature.size() != samples || modes.size() != samples * row)
+        throw std::invalid_argument(std::string(what) + ": " + std::to_string(samples) + " samples, " +
+                                    std::to_string(temperature.size()) + " temperatures and " +
+                                    std::to_string(modes.size()) + " mode values (" + std::to_string(row) +
+                                    " per sample expected)");
+      std::vector<double> tau;
+      double t = 0;
+      for (std::size_t i = 0; i < samples; ++i)
+        {
+          if (i > 0)
+            t += 0.5 * (std::sqrt(temperature[i]) + std::sqrt(temperature[i - 1])) * (time[i] - time[i - 1]);
+          tau.push_back(t);
+        }
+      return tau;
+    }
+  } // namespace
+
   ShearModes shear_modes(const std::vector<double> &time, const std::vector<double> &temperature,
                          const std::vector<double> &modes, int dim, int particles)
   {
-    const std::size_t row = 2 * (1 + dim) * dim, samples = time.size();
-    if (temperature.size() != samples || modes.size() != samples * row)
-      throw std::invalid_argument("shear modes: " + std::to_string(samples) + " samples, " +
-                                  std::to_string(temperature.size()) + " temperatures and " +
-                                  std::to_string(modes.size()) + " mode values (" + std::to_string(row) +
-                                  " per sample expected)");
+    const std::size_t row = fourier_row_size(dim), samples = time.size();
     ShearModes s;
-    double tau = 0;
-    for (std::size_t i = 0; i < samples; ++i)
-      {
-        if (i > 0)
-          tau += 0.5 * (std::sqrt(temperature[i]) + std::sqrt(temperature[i - 1])) * (time[i] - time[i - 1]);
-        s.tau.push_back(tau);
-      }
+    s.tau = scaled_time("shear modes", time, temperature, modes, dim);
     for (int a = 0; a < dim; ++a)
       for (int b = 0; b < dim; ++b)
         {
@@ -38,6 +52,46 @@ namespace granscale::coupling
           s.series.push_back(std::move(w));
         }
     return s;
+  }
+
+  LongitudinalModes longitudinal_modes(const std::vector<double> &time, const std::vector<double> &temperature,
+                                       const std::vector<double> &modes, int dim, int particles)
+  {
+    const std::size_t row = fourier_row_size(dim), samples = time.size();
+    LongitudinalModes m;
+    m.tau = scaled_time("longitudinal modes", time, temperature, modes, dim);
+    const std::complex<double> minus_i(0.0, -1.0);
+    for (int a = 0; a < dim; ++a)
+      {
+        std::array<std::vector<std::complex<double>>, 3> x;
+        for (auto &series : x)
+          series.resize(samples);
+        for (std::size_t i = 0; i < samples; ++i)
+          {
+            const double *r = &modes[i * row + a * 2 * (1 + dim)], *e = &modes[i * row + dim * 2 * (1 + dim) + 2 * a];
+            const double T = temperature[i];
+            const std::complex<double> n_k(r[0], r[1]), j(r[2 + 2 * a], r[3 + 2 * a]), e_k(e[0], e[1]);
+            x[0][i] = n_k / double(particles);
+            x[1][i] = minus_i * j / (particles * std::sqrt(T));
+            x[2][i] = e_k / (particles * dim * T) - x[0][i];
+          }
+        m.axes.push_back(std::move(x));
+      }
+    return m;
+  }
+
+  std::vector<std::vector<std::complex<double>>> projected_modes(const LongitudinalModes &m,
+                                                                 const std::array<double, 3> &left)
+  {
+    std::vector<std::vector<std::complex<double>>> out;
+    for (const auto &x : m.axes)
+      {
+        std::vector<std::complex<double>> w(m.tau.size());
+        for (std::size_t i = 0; i < w.size(); ++i)
+          w[i] = left[0] * x[0][i] + left[1] * x[1][i] + left[2] * x[2][i];
+        out.push_back(std::move(w));
+      }
+    return out;
   }
 
   double pooled_rate(const std::vector<double> &tau, const std::vector<std::vector<std::complex<double>>> &series,

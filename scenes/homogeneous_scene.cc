@@ -91,7 +91,7 @@ namespace granscale::scenes
         << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_slabs << ' ' << s.cg_widths.size();
       for (double w : s.cg_widths)
         o << ' ' << w;
-      o << " modes " << s.fourier_modes;
+      o << " modes " << s.fourier_modes << (s.fourier_modes ? " and energy modes" : "");
       return text_hash(o.str());
     }
 
@@ -606,10 +606,10 @@ namespace granscale::scenes
 
       bool records_modes() const { return s_.scene == HomogeneousScene::cooling && s_.fourier_modes; }
 
-      /// The particles' density and momentum modes at the box's lowest wavevectors k_a = 2 pi e_a / L:
-      /// per axis a, Re and Im of sum exp(-i k.x) and of sum v_b exp(-i k.x) for each b (one row per
-      /// sample, 2 (1 + dim) dim values).  The linear modes of the cooling state (docs/models.md) are read
-      /// from these by a study.
+      /// The particles' density, momentum and energy modes at the box's lowest wavevectors
+      /// k_a = 2 pi e_a / L: per axis a, Re and Im of sum exp(-i k.x) and of sum v_b exp(-i k.x) for each
+      /// b, then per axis Re and Im of sum |v|^2 exp(-i k.x) (one row per sample, 2 (2 + dim) dim
+      /// values).  The linear modes of the cooling state (docs/models.md) are read from these by a study.
       void record_fourier_modes()
       {
         std::vector<double> row(fourier_row, 0.0);
@@ -622,11 +622,16 @@ namespace granscale::scenes
                 double *r = &row[a * 2 * (1 + dim)];
                 r[0] += c;
                 r[1] += s;
+                double v2 = 0;
                 for (int b = 0; b < dim; ++b)
                   {
                     r[2 + 2 * b] += v.c[b] * c;
                     r[3 + 2 * b] += v.c[b] * s;
+                    v2 += v.c[b] * v.c[b];
                   }
+                double *e = &row[dim * 2 * (1 + dim) + 2 * a];
+                e[0] += v2 * c;
+                e[1] += v2 * s;
               }
           }
         modes_.insert(modes_.end(), row.begin(), row.end());
@@ -824,7 +829,8 @@ namespace granscale::scenes
             h5.write("/timeseries/fourier_modes", modes_, modes_.size() / fourier_row, fourier_row);
             h5.attribute("/timeseries/fourier_modes", "description",
                      "per sample (rows), for each axis a the lowest wavevector k = 2 pi e_a / L: Re, Im of "
-                     "sum_i exp(-i k.x_i), then Re, Im of sum_i v_ib exp(-i k.x_i) for b = 0 .. dim-1");
+                     "sum_i exp(-i k.x_i), then Re, Im of sum_i v_ib exp(-i k.x_i) for b = 0 .. dim-1; after "
+                     "the dim such blocks, for each axis a Re, Im of sum_i |v_i|^2 exp(-i k.x_i)");
           }
         h5.attribute("/", "scene", std::string(homogeneous_scene_names.name(s_.scene)));
         h5.attribute("/", "dimension", std::int64_t(dim));
@@ -936,7 +942,7 @@ namespace granscale::scenes
       std::unique_ptr<coupling::GridObserver<dim>> grid_;
       std::vector<double> resolution_; ///< per sample and width: p_volume, p_mass, p_kin_mass, p_coll_mass, T_mass, n_mass
       std::vector<double> probes_;     ///< per sample, width and probe: the local pressure tensor (dim x dim)
-      static constexpr int fourier_row = 2 * (1 + dim) * dim;
+      static constexpr int fourier_row = 2 * (2 + dim) * dim;
       std::vector<double> modes_; ///< per sample: record_fourier_modes()
       std::vector<coupling::GridBins> field_blocks_;  ///< Coarse graining/Field output: blocks of windows
       std::unique_ptr<coupling::GridBins> last_window_;

@@ -676,15 +676,29 @@ def hcs_report(directory, summary):
     table = ("<table><tr><th>r</th><th>L_c theory</th><th>L_c particles</th><th>verdict</th>"
              "<th>zeta*/2 theory</th><th>cooling term</th><th>verdict</th><th>eta*/n theory</th>"
              "<th>viscous term</th><th>verdict</th></tr>" + "".join(rows) + "</table>")
+    heat_rows = []
+    for name, f in summary["restitutions"].items():
+        heat_rows.append(
+            f"<tr><td>{f['restitution']:g}</td><td>{fmt(f.get('heat_predicted_critical_size'))}</td>"
+            f"<td>{fmt(f.get('heat_predicted_critical_size_of_the_fit'))}</td>"
+            f"<td>{fmt(f.get('heat_measured_critical_size'))} &plusmn; "
+            f"{fmt(f.get('heat_measured_critical_size_error'), 2)}</td><td>{f.get('heat_boxes_fitted', 0)}</td>"
+            f"<td>{html.escape(f.get('heat_critical_size_verdict', 'not fitted'))}</td></tr>")
+    heat_table = ("<table><tr><th>r</th><th>L_h theory</th><th>L_h, the fit of the theory's rates</th>"
+                  "<th>L_h particles</th><th>boxes</th><th>verdict</th></tr>" + "".join(heat_rows) + "</table>")
     point_rows = []
     for name, p in summary["points"].items():
         point_rows.append(
             f"<tr><td>{p['restitution']:g}</td><td>{fmt(p['box_length'])}</td><td>{p['N']}</td>"
             f"<td>{fmt(p['box_over_critical_size'], 3)}</td><td>{fmt(p['measured_rate'])} &plusmn; "
             f"{fmt(p['measured_rate_error'], 2)}</td><td>{fmt(p['predicted_rate'])}</td>"
-            f"<td>{fmt(p['z'], 2)}</td><td>{html.escape(p['verdict'])}</td></tr>")
-    points = ("<table><tr><th>r</th><th>L</th><th>N</th><th>L / L_c</th><th>rate, particles</th>"
-              "<th>rate, theory</th><th>z</th><th>verdict</th></tr>" + "".join(point_rows) + "</table>")
+            f"<td>{fmt(p['z'], 2)}</td><td>{html.escape(p['verdict'])}</td>"
+            f"<td>{fmt(p.get('heat_measured_rate'))} &plusmn; {fmt(p.get('heat_measured_rate_error'), 2)}</td>"
+            f"<td>{fmt(p.get('heat_predicted_rate'))}</td><td>{fmt(p.get('heat_z'), 2)}</td>"
+            f"<td>{html.escape(p.get('heat_verdict', '-'))}</td></tr>")
+    points = ("<table><tr><th>r</th><th>L</th><th>N</th><th>L / L_c</th><th>shear rate, particles</th>"
+              "<th>theory</th><th>z</th><th>verdict</th><th>heat rate, particles</th><th>theory</th><th>z</th>"
+              "<th>verdict</th></tr>" + "".join(point_rows) + "</table>")
     with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         for i, name in enumerate(sorted(k for k in h5 if k.startswith("restitution_"))):
@@ -708,6 +722,25 @@ def hcs_report(directory, summary):
                           "particles (mean and standard error over the replicas), the linear stability of the "
                           "cooling state (solid) and the fit a - b k^2 to the particles (dotted); the critical "
                           "size is where a line crosses zero.")
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for i, name in enumerate(sorted(k for k in h5 if k.startswith("restitution_"))):
+            g = h5[name]
+            if "heat_measured_rate" not in g:
+                continue
+            c = COLOURS[i % len(COLOURS)]
+            k2 = g["k_squared"][()]
+            r = g.attrs["restitution"]
+            ax.errorbar(k2, g["heat_measured_rate"][()], yerr=g["heat_measured_rate_error"][()], fmt="s", color=c,
+                        label=f"particles, r = {r:g}")
+            ax.plot(k2, g["heat_predicted_rate"][()], "-", color=c, label=f"linear theory, r = {r:g}")
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_xlabel("k^2 = (2 pi / L)^2")
+        ax.set_ylabel("heat mode rate per unit tau")
+        ax.legend(fontsize=7)
+        heat_figure = img(fig, "The heat mode's rate (the longitudinal block's largest, where it is real) against "
+                               "k^2: particles, read through the theory's left eigenvector of the mode from their "
+                               "density, longitudinal momentum and energy modes (mean and standard error over the "
+                               "replicas), and the linear theory at the same boxes (solid).")
     pairing = []
     if "pairing" in summary:
         pr = summary["pairing"]
@@ -766,6 +799,11 @@ def hcs_report(directory, summary):
         "<p>The fit of the particles' rates to a - b k^2 separates the cooling term (a, against zeta*/2) "
         "from the viscous term (b, against eta*/n): a failing verdict says which term of the linearised "
         "equations the particles contradict.</p>", table, figure,
+        "<h2>The heat mode's critical box size</h2>",
+        "<p>The heat mode (density, temperature and longitudinal flow together) is read from the particles by "
+        "projecting their longitudinal modes on the theory's left eigenvector of it, which removes the two "
+        "other longitudinal modes; its rates are fitted to a - b k^2 as the shear mode's, and the crossing is "
+        "held against the same fit of the theory's own rates at the same boxes.</p>", heat_table, heat_figure,
         "<h2>Boxes</h2>", points, *pairing,
         "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
     ]

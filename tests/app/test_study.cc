@@ -777,6 +777,20 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
   std::stringstream html;
   html << in.rdbuf();
   EXPECT_NE(html.str().find("Critical box size and the two terms"), std::string::npos);
+  // the heat mode: no real one at 0.6 L_c (an oscillating pair), real and read from the particles at
+  // 1.6 L_c (measured -0.0120 +- 0.0074 against -0.0109); one box is too few for its critical size
+  EXPECT_FALSE(small.get<bool>("heat_mode_real"));
+  EXPECT_EQ(small.get<std::string>("heat_verdict"), "no real heat mode");
+  EXPECT_TRUE(large.get<bool>("heat_mode_real"));
+  EXPECT_NEAR(large.get<double>("heat_predicted_rate"), -0.0109, 5e-4);
+  EXPECT_GT(large.get<double>("heat_measured_rate_error"), 0.0);
+  EXPECT_EQ(large.get<std::string>("heat_verdict"), "agrees");
+  EXPECT_EQ(fit.get<int>("heat_boxes_fitted"), 1);
+  EXPECT_EQ(fit.get<std::string>("heat_critical_size_verdict"), "not compared");
+  EXPECT_NEAR(fit.get<double>("heat_predicted_critical_size"), 84.10, 0.01);
+  EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex("verdict r = 0.8: heat mode's critical box size")))
+    << r.stdout_text;
+  EXPECT_NE(html.str().find("The heat mode's critical box size"), std::string::npos);
   // the pairing: the continuum started from the particles' fields agrees with them at the start to the
   // mesh's representation (measured 0.3-1.5 %), and parts from them later at the wider kernel, where the
   // particles' thermal noise weighs less (velocity after 2 / 14 and 2 / 10.7 mean free times at w = 4 / 8)

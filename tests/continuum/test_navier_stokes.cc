@@ -101,6 +101,14 @@ TEST(HcsDispersion, RatesAreEigenvaluesOfTheLinearProblem)
                     const auto v = hcs_longitudinal_mode(c, k, l.real());
                     for (int i = 0; i < 3; ++i)
                       EXPECT_NEAR(a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2], l.real() * v[i], 1e-12 * scale);
+                    // the left eigenvector: l . A = rate l, normalised on the mode (l . v = 1)
+                    const auto w = hcs_longitudinal_left_mode(c, k, l.real());
+                    double norm = 0;
+                    for (int j = 0; j < 3; ++j)
+                      norm = std::max(norm, std::abs(w[j]));
+                    for (int j = 0; j < 3; ++j)
+                      EXPECT_NEAR(w[0] * a[0][j] + w[1] * a[1][j] + w[2] * a[2][j], l.real() * w[j], 1e-12 * scale * norm);
+                    EXPECT_NEAR(w[0] * v[0] + w[1] * v[1] + w[2] * v[2], 1.0, 1e-12);
                   }
               }
           }

@@ -314,7 +314,10 @@ TEST(Restart, RodsCheckpointGivesBitwiseIdenticalContinuation) { check_restart<1
 // every momentum component of the lowest modes carries N T on average (equipartition; velocities are
 // independent of the positions), for both axes, transverse and longitudinal alike.  Tolerances: four
 // standard errors of the mean over 10 blocks, for each of the four and for their pool (500 disks at
-// nu = 0.2, 12000 time units; the shear modes decorrelate over about 100).
+// nu = 0.2, 12000 time units; the shear modes decorrelate over about 100).  The energy modes
+// e_k = sum |v|^2 exp(-i k.x) carry the temperature's fluctuation: with Maxwellian velocities independent
+// of the positions, <|e_k|^2> = N <v^4> + <v^2>^2 (N S(k) - N) and <|n_k|^2> = N S(k), so
+// (<|e_k|^2> - 4 T^2 <|n_k|^2>) / (N T^2) = 8 - 4 = 4 in 2D, whatever S(k).
 TEST(FourierModes, ElasticGasMomentumModesCarryNT)
 {
   HomogeneousSceneSettings s = elastic(2, 500, 0.2, 12000);
@@ -325,7 +328,7 @@ TEST(FourierModes, ElasticGasMomentumModesCarryNT)
   run_homogeneous_scene(s, dir);
   Hdf5Reader h5(dir + "/output.h5");
   const std::vector<double> modes = h5.read("/timeseries/fourier_modes"), T = h5.read("/timeseries/temperature");
-  const std::size_t row = 12;
+  const std::size_t row = 16;
   ASSERT_EQ(modes.size(), T.size() * row);
   const int blocks = 10;
   const std::size_t per = T.size() / blocks;
@@ -358,4 +361,18 @@ TEST(FourierModes, ElasticGasMomentumModesCarryNT)
   report("pooled momentum modes / N T", mean, error, 1.0);
   EXPECT_LT(error, 0.05);
   EXPECT_LT(std::abs(mean - 1.0), 4 * error);
+  for (int a = 0; a < 2; ++a)
+    {
+      std::vector<double> means(blocks, 0.0);
+      for (int k = 0; k < blocks; ++k)
+        for (std::size_t i = k * per; i < (k + 1) * per; ++i)
+          {
+            const double *n = &modes[i * row + a * 6], *e = &modes[i * row + 12 + 2 * a];
+            means[k] += ((e[0] * e[0] + e[1] * e[1]) - 4 * T[i] * T[i] * (n[0] * n[0] + n[1] * n[1])) /
+                        (s.n * T[i] * T[i]) / per;
+          }
+      const auto [m, err] = mean_and_error(means);
+      report("energy mode less 4 T^2 density mode / N T^2", m, err, 4.0);
+      EXPECT_LT(std::abs(m - 4.0), 4 * err);
+    }
 }
