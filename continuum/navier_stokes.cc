@@ -88,6 +88,23 @@ namespace granscale::continuum
       std::function<FlowState(const std::array<double, 3> &)> f_;
     };
 
+    /// A source callback's (mass, momentum x, y, z, energy) at point p and time t, per field of the
+    /// weak form (0 = mass, 1..dim = momentum, dim + 1 = energy).
+    template <int dim>
+    std::array<double, dim + 2> per_field(const std::function<std::array<double, 5>(const std::array<double, 3> &, double)> &f,
+                                          const dealii::Point<dim> &p, double t)
+    {
+      std::array<double, 3> x{};
+      for (int i = 0; i < dim; ++i)
+        x[i] = p[i];
+      const auto all = f(x, t);
+      std::array<double, dim + 2> out{};
+      for (int c = 0; c <= dim; ++c)
+        out[c] = all[c];
+      out[dim + 1] = all[4];
+      return out;
+    }
+
     /// LU of the Jacobian by MUMPS through PETSc, factorised once per IDA Jacobian set-up and used
     /// for every Newton step until the next (deal.II 9.4's SparseDirectMUMPS factorises per solve).
     class DirectSolver
@@ -262,7 +279,7 @@ namespace granscale::continuum
           rate(nq, dealii::Vector<double>(components));
         std::vector<std::vector<dealii::Tensor<1, dim>>> grad(nq, std::vector<dealii::Tensor<1, dim>>(components));
         std::vector<dealii::types::global_dof_index> local(nd);
-        std::array<double, 5> source{};
+        std::array<double, components> source{};
         dealii::Vector<double> cell_r(nd);
         dealii::FullMatrix<double> cell_j(nd, nd);
         std::vector<int> comp(nd);
@@ -300,15 +317,7 @@ namespace granscale::continuum
                   }
                 const double jxw = fv.JxW(q);
                 if (sourced)
-                  {
-                    std::array<double, 3> x{};
-                    for (int i = 0; i < dim; ++i)
-                      x[i] = fv.quadrature_point(q)[i];
-                    const auto all = settings.source(x, t);
-                    for (int c = 0; c <= dim; ++c)
-                      source[c] = all[c];
-                    source[dim + 1] = all[4];
-                  }
+                  source = per_field(settings.source, fv.quadrature_point(q), t);
                 if (!alpha)
                   {
                     std::array<double, n_vars> w{};
@@ -416,15 +425,7 @@ namespace granscale::continuum
               {
                 std::array<double, components> b{};
                 if (sourced)
-                  {
-                    std::array<double, 3> x{};
-                    for (int i = 0; i < dim; ++i)
-                      x[i] = ffv.quadrature_point(q)[i];
-                    const auto all = settings.boundary_source(x, t);
-                    for (int c = 0; c <= dim; ++c)
-                      b[c] = all[c];
-                    b[dim + 1] = all[4];
-                  }
+                  b = per_field(settings.boundary_source, ffv.quadrature_point(q), t);
                 std::array<DW, dim + 1> w;
                 w[0] = DW::variable(val[q][0], 0);
                 w[1] = DW::variable(val[q][dim + 1], 1);
