@@ -17,11 +17,18 @@
 #include <string>
 #include <vector>
 
+namespace dealii
+{
+  class ParameterHandler;
+}
+
 namespace granscale::app
 {
   const std::vector<std::string> &study_names();
   /// "vibrated_bed|inclined_channel|..." (the Selection of the Study entry).
   std::string study_name_pattern();
+  /// The entries every study file has: Study and Output directory.
+  void declare_study_header(dealii::ParameterHandler &prm);
 
   /// Print every parameter of a study kind with default, pattern and description.
   void print_study_parameters(const std::string &study, std::ostream &out);
@@ -38,7 +45,4 @@ namespace granscale::app
   /// any rank is one on all (`what` names the phase).
   void finish_study(const std::string &dir, const std::string &what, bool report, const std::function<void()> &analyse,
                     const std::function<void(const std::string &, std::ostream &)> &verdicts);
-  /// One line per continuum run of a profile study in DIR (its summary.json): each quantity's verdict
-  /// and rms difference in the hydrodynamic band (Kn < 0.1), or why the run has none.
-  void print_verdicts(const std::string &dir, std::ostream &out);
 } // namespace granscale::app

@@ -1,7 +1,8 @@
 // The profile studies' set-up (`Study = vibrated_bed | inclined_channel`, and
 // the 2D bed study built on the same sections, app/study_bed_2d.h): the
 // particle scene, the pairing of its walls with the continuum's and the 1D
-// continuum problems, parsed once (app/study.cc).  Only app/ includes this.
+// continuum problems, parsed once (app/study_profiles.cc), and the study's run and analysis
+// (app/study_profile_analysis.cc).  Only app/ includes this.
 #pragma once
 
 #include "common/name_table.h"
@@ -9,6 +10,7 @@
 #include "coupling/profile_pairing.h"
 #include "scenes/walled_scene.h"
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -59,4 +61,16 @@ namespace granscale::app::study_detail
   void declare_study(dealii::ParameterHandler &prm, const std::string &study);
   /// Parse them (InputError naming the entry for bad values).
   Study parse_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir);
+
+  /// Run the profile study of `file` (its entries read into `prm`) into `output_dir` (the file's
+  /// entry if empty): the particle replicas over the MPI ranks, then on rank 0 the analysis, the
+  /// verdict lines and, when asked, the report.  Every rank calls it; returns the output directory.
+  std::string run_profile_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir,
+                                bool report);
+  /// Everything after the particle runs (rank 0): the replicas combined, the continuum solved and
+  /// compared per closure run, the local tests; study.h5 and summary.json (study_profile_analysis.cc).
+  void analyse_profile_study(const Study &st);
+  /// One line per continuum run of a profile study in DIR (its summary.json): each quantity's verdict
+  /// and rms difference in the hydrodynamic band (Kn < 0.1), or why the run has none.
+  void print_profile_verdicts(const std::string &dir, std::ostream &out);
 } // namespace granscale::app::study_detail

@@ -337,25 +337,6 @@ namespace granscale::app
     }
   } // namespace
 
-  void declare_study_header(ParameterHandler &prm)
-  {
-    prm.declare_entry("Study", "vibrated_bed", Patterns::Selection(study_name_pattern()),
-                      "Which study. vibrated_bed: a 2D bed of disks on a driving floor (thermal, the seed's "
-                      "zero-amplitude vibrating wall, or its stochastic wall) under a flat lid or with an open top, "
-                      "against the steady vibrated_bed_1d continuum profiles. inclined_channel: 2D flow down a tilted "
-                      "channel with a bumpy floor and a flat lid, against inclined_channel_1d. sweep: a particle "
-                      "scene over replicas and parameter points against kinetic theory and the 0D continuum. regime_map: a "
-                      "profile study run at several points of its entries, the hydrodynamic band's errors against "
-                      "the scale-separation parameters. hcs_instability: free cooling in boxes across the critical "
-                      "size of the linear stability analysis, the shear mode's growth rate from the particles "
-                      "against the theory and the critical size measured beside the predicted one. vibrated_bed_2d: "
-                      "the vibrated_bed study's bed at several widths, particles against the 2D Navier-Stokes bed of "
-                      "each width (convection rolls) and the laterally averaged profiles against the 1D solution.");
-    prm.declare_entry("Output directory", "output/study", Patterns::Anything(),
-                      "Directory of the study (parameters.prm, the runs, study.h5, summary.json, report.html); "
-                      "overridden by --output.");
-  }
-
   void declare_sweep_study(ParameterHandler &prm)
   {
     declare_study_header(prm);

@@ -15,8 +15,6 @@ namespace dealii
 
 namespace granscale::app
 {
-  /// The entries every study file has: Study and Output directory.
-  void declare_study_header(dealii::ParameterHandler &prm);
   void declare_sweep_study(dealii::ParameterHandler &prm);
   /// Run a parsed sweep study file (every rank calls it); returns the output directory.
   std::string run_sweep_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir,
