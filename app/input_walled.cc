@@ -1,0 +1,589 @@
+// The walled scenes' parameter sections (vibrated_bed, dlk_thermal_wall, inclined_channel): declared
+// once, parsed into scenes::WalledSceneSettings with their checks, and written back as a scene file
+// (walled_scene_file); see input_scenes.h.
+#include "app/input_scenes.h"
+
+#include "app/input.h"
+#include "app/parameter_sections.h"
+#include "app/prm_text.h"
+#include "common/files.h"
+#include "common/kinetic_theory.h"
+#include "particles/initial_state.h"
+#include "scenes/walled_scene.h"
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace granscale::app::input_detail
+{
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+
+  /// The Particles and Run sections the walled scenes share; `defaults`
+  /// holds the scene's default N, r, t_c, end time, transient, profile bin.
+  struct WalledDefaults
+  {
+    const char *n, *restitution, *collapse_time, *end_time, *transient, *bin;
+  };
+
+  void declare_walled_particles(ParameterHandler &prm, const WalledDefaults &d)
+  {
+    prm.enter_subsection("Particles");
+    ParticlesSection::declare(prm, {d.n, d.restitution, d.collapse_time});
+    prm.leave_subsection();
+  }
+
+  void declare_walled_run(ParameterHandler &prm, const WalledDefaults &d)
+  {
+    prm.enter_subsection("Run");
+    RunSection::declare(prm, {d.end_time, d.transient});
+    SamplingEntries::declare(prm, "2");
+    prm.declare_entry("Profile bin", d.bin, Patterns::Double(0),
+                      "Width of the bins of the profiles along the walled axis (> 0).");
+    prm.leave_subsection();
+    declare_slab_coarse_graining(prm);
+    prm.enter_subsection("Statistics");
+    prm.declare_entry("Slab positions", "", Patterns::List(Patterns::Double(0)),
+                      "Heights y of the slabs of the seed's slab-conditioned correlation integral C_dy(y, R), "
+                      "comma separated (empty: off; dimensions 2 and 3). summary.json: slab_d2 per slab; "
+                      "output.h5 /statistics/slab_correlation.");
+    prm.declare_entry("Slab thickness", "2", Patterns::Double(0),
+                      "Thickness dy of each slab (> 0, below half the height): pairs with both points in it.");
+    CorrelationEntries::declare(prm, {"8", "12", "C_dy and of the global C(R)", "at most a third of the periodic width",
+                                      "2 sigma", "the largest radius"});
+    prm.declare_entry("Velocity slab width", "0", Patterns::Double(0),
+                      "Velocity distributions per slab of this width along the walled axis, rescaled by each "
+                      "slab's mean velocity and temperature in every sample, with tail fits (0: off). "
+                      "summary.json: tail_exponent_slabs, tail_*_pooled; output.h5 /statistics/velocity_slabs.");
+    prm.declare_entry("Lateral modes", "0", Patterns::Integer(0, 256),
+                      "Convection rolls: the lateral Fourier modes m = 1..this (k = 2 pi m / width, along the "
+                      "first axis) of the walled velocity component in slabs of Lateral mode slab, their mean "
+                      "power over the production samples beyond the particles' own noise, and the roll "
+                      "amplitude per slab and mode (0: off). summary.json: lateral_roll_*; output.h5 "
+                      "/lateral_modes.");
+    prm.declare_entry("Lateral mode slab", "2", Patterns::Double(0),
+                      "Height of the slabs of Lateral modes along the walled axis (> 0).");
+    prm.declare_entry("Cluster box size", "0", Patterns::Double(0),
+                      "Side of the boxes of the seed's cluster-mass distribution P(m) and local temperature "
+                      "T_g(m) (rounded to a whole number of boxes per axis; 0: off). Boxes form rows across the "
+                      "walls; P(m) is compared with the mixture of the rows' Poisson laws and T_g(m) is also "
+                      "given relative to each row's temperature. summary.json: cluster_mass_*, beta, "
+                      "beta_relative; output.h5 /statistics.");
+    prm.declare_entry("Global correlation", "false", Patterns::Bool(),
+                      "The correlation integral C(R) over the whole domain (walls not periodic) with the radii "
+                      "and fit range above, and its slope d2. summary.json: d2, d2_error; output.h5 "
+                      "/statistics/correlation_*.");
+    prm.leave_subsection();
+  }
+
+  void declare_slab_coarse_graining(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Coarse graining");
+    prm.declare_entry("Widths", "", Patterns::List(Patterns::Double(0)),
+                      "Kernel widths w (standard deviations, > 0) of the streaming coarse-graining across the "
+                      "walled axis, comma separated, e.g. 0.5, 1, 2, 5; empty: off. Flights, collisions and wall "
+                      "hits of the production windows, fields per width in output.h5 /coarse_grained.");
+    prm.declare_entry("Kernel", "gaussian", Patterns::Selection(coupling::kernel_names.pattern()),
+                      "Kernel shape: gaussian (truncated at 3 sigma, renormalised), lucy, heaviside.");
+    prm.declare_entry("Bin", "0", Patterns::Double(0),
+                      "Fine bin of the deposits (>= 0; 0: the smallest width / 5). The resolution is that of a "
+                      "kernel of variance w^2 + bin^2/6.");
+    prm.declare_entry("Blocks", "10", Patterns::Integer(2, 1000),
+                      "Blocks of production windows for the standard errors of the fields (2 to 1000).");
+    prm.declare_entry("Grid cell size", "0", Patterns::Double(0),
+                      "Also coarse-grain on a grid, every direction resolved (dimensions 2 and 3): the cell side "
+                      "(at most the smallest width / 2 for 1 % resolution); 0: off. The grid extends beyond the "
+                      "walls by the widest kernel's reach; output.h5 /fields (mean, block errors, traction).");
+    prm.leave_subsection();
+  }
+
+  void parse_walled_particles(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
+  {
+    prm.enter_subsection("Particles");
+    ParticlesSection::parse(prm, check, s);
+    prm.leave_subsection();
+  }
+
+  void parse_slab_cg(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
+  {
+    prm.enter_subsection("Coarse graining");
+    s.cg_widths = parse_widths(prm, check);
+    s.cg_kernel = coupling::kernel_names.value(prm.get("Kernel"));
+    s.cg_bin = prm.get_double("Bin");
+    s.cg_blocks = prm.get_integer("Blocks");
+    s.cg_grid = prm.get_double("Grid cell size");
+    prm.leave_subsection();
+    if (s.cg_grid > 0 && s.cg_widths.empty())
+      check.fail("Coarse graining/Grid cell size", "needs at least one width in 'Coarse graining/Widths'");
+    if (s.cg_grid > 0 && s.dimension < 2)
+      check.fail("Coarse graining/Grid cell size", "needs dimension 2 or 3 (a 1D scene has its slabs)");
+  }
+
+  /// The walled scenes' counterpart of check_event_budget: Enskog collisions at the mean density
+  /// and the hottest temperature the walls can give (a thermal wall's T_w, a vibrating floor's
+  /// (A w)^2, the initial temperature) over the run; more than 1e12 events is refused up front.
+  void check_walled_event_budget(const Checker &check, const scenes::WalledSceneSettings &s)
+  {
+    using particles::Wall;
+    double hottest = s.initial_temperature;
+    const char *entry = "Particles/Initial temperature";
+    for (const Wall *w : {&s.bottom, &s.top})
+      {
+        const bool floor = w == &s.bottom;
+        if (w->kind == Wall::Kind::thermal && w->temperature > hottest)
+          {
+            hottest = w->temperature;
+            entry = floor ? "Floor/Temperature" : "Lid/Temperature";
+          }
+        const bool moving = w->kind == Wall::Kind::vibrating || w->kind == Wall::Kind::sinusoidal ||
+                            w->kind == Wall::Kind::vibrating_limit;
+        const double v = w->amplitude * w->frequency;
+        if (moving && v * v > hottest)
+          {
+            hottest = v * v;
+            entry = "Floor/Amplitude";
+          }
+      }
+    const double cross = s.dimension > 1 ? std::pow(s.width, s.dimension - 1) : 1.0;
+    const double n = s.n / (cross * (s.height - s.diameter));
+    const double nu = std::min(n * particles::particle_volume(s.dimension, s.diameter), 0.5);
+    const double collisions =
+      0.5 * s.n * kinetic_theory::collision_frequency(s.dimension, n, nu, hottest, s.diameter) * s.end_time;
+    if (!(collisions <= 1e12))
+      check.fail(entry, "gives the gas a temperature scale of " + format(hottest) + ": about " + format(collisions) +
+                          " collisions up to Run/End time = " + format(s.end_time) +
+                          "; at most 1e12 can be simulated");
+  }
+
+  void parse_walled_run(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)
+  {
+    prm.enter_subsection("Run");
+    RunSection::parse(prm, check, s);
+    SamplingEntries::parse(prm, check, s.end_time, s);
+    s.profile_bin = prm.get_double("Profile bin");
+    prm.leave_subsection();
+    check.positive("Run/Profile bin", s.profile_bin);
+    parse_slab_cg(prm, check, s);
+    prm.enter_subsection("Statistics");
+    s.slab_positions = parse_positive_list(prm, "Slab positions", check, "Statistics/");
+    s.slab_thickness = prm.get_double("Slab thickness");
+    CorrelationEntries::parse(prm, s.correlation);
+    s.velocity_slab = prm.get_double("Velocity slab width");
+    s.lateral_modes = prm.get_integer("Lateral modes");
+    s.lateral_slab = prm.get_double("Lateral mode slab");
+    if (s.lateral_modes > 0)
+      check.positive("Statistics/Lateral mode slab", s.lateral_slab);
+    s.cluster_box = prm.get_double("Cluster box size");
+    s.global_correlation = prm.get_bool("Global correlation");
+    prm.leave_subsection();
+    if (s.cluster_box > 0 && s.cluster_box > s.height)
+      check.fail("Statistics/Cluster box size", "= " + format(s.cluster_box) + " exceeds the height " +
+                                                  format(s.height));
+    if (s.cluster_box > 0 && s.dimension > 1 && s.cluster_box > s.width)
+      check.fail("Statistics/Cluster box size", "= " + format(s.cluster_box) + " exceeds the periodic width " +
+                                                  format(s.width));
+    if (s.global_correlation)
+      {
+        if (!(s.correlation.r_min > 0) || !(s.correlation.r_max > s.correlation.r_min))
+          check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' > 0");
+        if (s.dimension > 1 && s.correlation.r_max > s.width / 3.0)
+          check.fail("Statistics/Correlation radius max", "= " + format(s.correlation.r_max) +
+                                                            " exceeds a third of the periodic width " + format(s.width));
+      }
+    if (!s.slab_positions.empty())
+      {
+        if (s.dimension < 2)
+          check.fail("Statistics/Slab positions", "needs dimension 2 or 3");
+        if (!(s.slab_thickness > 0) || !(s.slab_thickness < 0.5 * s.height))
+          check.fail("Statistics/Slab thickness", "= " + format(s.slab_thickness) + " must lie in (0, height/2 = " +
+                                                    format(0.5 * s.height) + ")");
+        for (double y : s.slab_positions)
+          if (!(y > 0 && y < s.height))
+            check.fail("Statistics/Slab positions", "has " + format(y) + ", outside (0, " + format(s.height) + ")");
+        if (!(s.correlation.r_min > 0) || !(s.correlation.r_max > s.correlation.r_min))
+          check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' > 0");
+        if (s.correlation.r_max > s.width / 3.0)
+          check.fail("Statistics/Correlation radius max", "= " + format(s.correlation.r_max) +
+                                                            " exceeds a third of the periodic width " + format(s.width));
+      }
+    check_walled_event_budget(check, s);
+  }
+
+  void declare_channel(ParameterHandler &prm)
+  {
+    const WalledDefaults d{"200", "0.9", "1e-4", "3000", "1000", "1"};
+    declare_walled_particles(prm, d);
+    prm.enter_subsection("Box");
+    prm.declare_entry("Length", "20", Patterns::Double(0),
+                      "Periodic length along the flow; a whole number of bump spacings (bumpy floor).");
+    prm.declare_entry("Height", "30", Patterns::Double(0), "Distance from the floor plane (through the bump centres, for bumps) to the lid.");
+    prm.leave_subsection();
+    prm.enter_subsection("Gravity");
+    prm.declare_entry("Acceleration", "0.1", Patterns::Double(0), "g >= 0.");
+    prm.declare_entry("Inclination", "20", Patterns::Double(0, 90),
+                      "Tilt phi of the channel in degrees: g_x = g sin(phi) along the flow, g_y = -g cos(phi).");
+    prm.leave_subsection();
+    prm.enter_subsection("Floor");
+    prm.declare_entry("Kind", "bumpy", Patterns::Selection("bumpy|flat"),
+                      "bumpy: fixed disks centred on the floor plane (they take up along-flow momentum by "
+                      "their shape); flat: a plane with normal restitution r_w and tangential restitution r_t "
+                      "(v_t' = r_t v_t; with r_t = 1 it cannot hold the flow back; the Bump entries do not apply).");
+    prm.declare_entry("Bump diameter", "1", Patterns::Double(0), "Diameter of the fixed disks (> 0).");
+    prm.declare_entry("Bump spacing", "1", Patterns::Double(0),
+                      "Distance of the fixed disks; small enough that no particle falls between them.");
+    prm.declare_entry("Restitution", "0.8", Patterns::Double(0, 1), "r_w of the bumps or of the flat floor, in (0, 1].");
+    prm.declare_entry("Tangential restitution", "1", Patterns::Double(0, 1),
+                      "Flat floor only: r_t in [0, 1], v_t' = r_t v_t at each hit.");
+    prm.leave_subsection();
+    prm.enter_subsection("Lid");
+    prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of the flat lid, in (0, 1].");
+    prm.declare_entry("Tangential restitution", "1", Patterns::Double(0, 1),
+                      "r_t of the lid in [0, 1], v_t' = r_t v_t at each hit (1: smooth).");
+    prm.leave_subsection();
+    declare_walled_run(prm, d);
+  }
+
+  scenes::WalledSceneSettings parse_channel(ParameterHandler &prm, const std::string &file)
+  {
+    using particles::Wall;
+    Checker check{file};
+    scenes::WalledSceneSettings s;
+    s.scene = scenes::WalledScene::inclined_channel;
+    s.dimension = 2;
+    parse_walled_particles(prm, check, s);
+    prm.enter_subsection("Box");
+    s.width = prm.get_double("Length");
+    s.height = prm.get_double("Height");
+    prm.leave_subsection();
+    prm.enter_subsection("Gravity");
+    const double g = prm.get_double("Acceleration"), phi = prm.get_double("Inclination") * M_PI / 180.0;
+    prm.leave_subsection();
+    s.gravity = g * std::cos(phi);
+    s.gravity_along = g * std::sin(phi);
+    prm.enter_subsection("Floor");
+    const bool bumpy = prm.get("Kind") == "bumpy";
+    const double r_floor = prm.get_double("Restitution");
+    s.bottom = bumpy ? Wall::bumpy(r_floor, prm.get_double("Bump diameter"), prm.get_double("Bump spacing"))
+                     : Wall::flat(r_floor);
+    s.bottom.tangential = prm.get_double("Tangential restitution");
+    prm.leave_subsection();
+    check.positive("Floor/Restitution", s.bottom.restitution);
+    if (bumpy && s.bottom.tangential != 1.0)
+      check.fail("Floor/Tangential restitution", "applies to Floor/Kind = flat only (bumps act along the line of "
+                                                 "centres)");
+    double reach = 0.0; // a flat floor is the plane y = 0
+    if (bumpy)
+      {
+        check.positive("Floor/Bump diameter", s.bottom.bump_diameter);
+        check.positive("Floor/Bump spacing", s.bottom.spacing);
+        if (!particles::bump_spacing_divides(s.bottom, s.width))
+          check.fail("Floor/Bump spacing",
+                     "= " + format(s.bottom.spacing) + " must divide Box/Length = " + format(s.width));
+        reach = particles::bump_reach(s.bottom, s.diameter);
+        const double widest = particles::widest_bump_spacing(s.bottom, s.diameter);
+        if (s.bottom.spacing > widest)
+          check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) +
+                                             " lets particles fall between the bumps; at most " + format(widest));
+      }
+    if (s.width < 3 * s.diameter)
+      check.fail("Box/Length", "= " + format(s.width) + " must be at least 3 diameters");
+    if (s.height <= reach + s.diameter)
+      check.fail("Box/Height", "= " + format(s.height) + " leaves no room above the bumps");
+    const double packing = s.n * particles::particle_volume(2, s.diameter) / (s.width * (s.height - reach - s.diameter));
+    if (packing >= particles::close_packing_fraction(2))
+      check.fail("Particles/Number of particles", "= " + std::to_string(s.n) + " particles do not fit into the channel");
+    prm.enter_subsection("Lid");
+    s.top = Wall::flat(prm.get_double("Restitution"), prm.get_double("Tangential restitution"));
+    prm.leave_subsection();
+    check.positive("Lid/Restitution", s.top.restitution);
+    parse_walled_run(prm, check, s);
+    return s;
+  }
+
+  void declare_walled(ParameterHandler &prm, bool bed)
+  {
+    if (bed)
+      prm.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "Spatial dimension: 2 (disks) or 3 (spheres).");
+    const WalledDefaults d = bed ? WalledDefaults{"500", "0.9", "1e-6", "1000", "200", "1"}
+                                 : WalledDefaults{"20", "0.95", "1e-6", "100000", "5000", "5"};
+    declare_walled_particles(prm, d);
+    prm.enter_subsection("Box");
+    if (bed)
+      prm.declare_entry("Width", "20", Patterns::Double(0),
+                        "Periodic extent of each horizontal axis, at least 3 diameters.");
+    prm.declare_entry(bed ? "Height" : "Length", bed ? "50" : "200", Patterns::Double(0),
+                      bed ? "Distance from the floor to the lid." : "Length L of the segment [0, L].");
+    prm.leave_subsection();
+    if (bed)
+      {
+        prm.enter_subsection("Gravity");
+        prm.declare_entry("Acceleration", "1", Patterns::Double(0), "g >= 0.");
+        prm.declare_entry("Inclination", "90", Patterns::Double(0, 90),
+                          "Angle theta in degrees of the bed's plane to the horizontal: the effective gravity "
+                          "along -y is g sin(theta) (90: upright).");
+        prm.leave_subsection();
+        prm.enter_subsection("Floor");
+        prm.declare_entry("Kind", "vibrating",
+                          Patterns::Selection("thermal|vibrating|vibrating_limit|sinusoidal|stochastic"),
+                          "thermal: flux-weighted Maxwellian at Temperature. vibrating: the seed's zero-amplitude "
+                          "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). vibrating_limit: the A -> 0 limit at "
+                          "fixed A w of the moving floor (random arrival phase, the bounces on the moving floor "
+                          "resolved exactly; the seed's rule is not this limit). sinusoidal: a floor that moves, at "
+                          "height A (1 + sin(w t)), hit at the true contact. stochastic: the seed's stochastic wall, "
+                          "a thermal wall at T_w = (A w)^2 / 2.");
+        prm.declare_entry("Temperature", "1", Patterns::Double(0), "T_w of a thermal floor (> 0).");
+        prm.declare_entry("Amplitude", "0.1", Patterns::Double(0), "A of a vibrating or stochastic floor (> 0).");
+        prm.declare_entry("Frequency", "10", Patterns::Double(0),
+                          "Angular frequency w of a vibrating or stochastic floor (> 0).");
+        prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "r_w of a vibrating floor, in (0, 1].");
+        prm.leave_subsection();
+        prm.enter_subsection("Lid");
+        prm.declare_entry("Kind", "flat", Patterns::Selection("flat|open|thermal"),
+                          "flat: an inelastic lid at Height. open: an open top, modelled by a specular lid at "
+                          "Height that should be out of reach (summary.json counts its hits in lid_hits; choose "
+                          "Height so that they are few). thermal: a thermal wall at Temperature (a gas between "
+                          "two thermal walls).");
+        prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1),
+                          "r_w of a flat lid, in (0, 1].");
+        prm.declare_entry("Temperature", "1", Patterns::Double(0), "T_w of a thermal lid (> 0).");
+        prm.leave_subsection();
+      }
+    else
+      {
+        prm.enter_subsection("Thermal wall");
+        prm.declare_entry("Temperature", "1", Patterns::Double(0),
+                          "T_w of the thermal wall at x = 0 (> 0); the wall at x = L reflects elastically.");
+        prm.declare_entry("Rule", "flux_weighted", Patterns::Selection(particles::thermal_rule_names.pattern()),
+                          "How the wall draws a leaving rod's speed u. flux_weighted: P(u) = (u / T_w) exp(-u^2 / "
+                          "2 T_w), the flux of a Maxwellian at T_w (a thermostat at T_w). gaussian: |xi| "
+                          "sqrt(T_w), xi standard normal, the rule of the Du-Li-Kadanoff paper and the seed "
+                          "(docs/models.md: what each does to the energy concentration).");
+        prm.leave_subsection();
+      }
+    declare_walled_run(prm, d);
+  }
+
+  scenes::WalledSceneSettings parse_walled(ParameterHandler &prm, const std::string &file)
+  {
+    using particles::Wall;
+    Checker check{file};
+    scenes::WalledSceneSettings s;
+    s.scene = scenes::walled_scene_names.value(prm.get("Scene"));
+    const bool bed = s.scene == scenes::WalledScene::vibrated_bed;
+    s.dimension = bed ? static_cast<int>(prm.get_integer("Dimension")) : 1; // the DLK gas is 1D
+    parse_walled_particles(prm, check, s);
+    prm.enter_subsection("Box");
+    if (bed)
+      s.width = prm.get_double("Width");
+    s.height = prm.get_double(bed ? "Height" : "Length");
+    prm.leave_subsection();
+    const std::string height_entry = bed ? "Box/Height" : "Box/Length";
+    if (bed && s.width < 3 * s.diameter)
+      check.fail("Box/Width", "= " + format(s.width) + " must be at least 3 diameters");
+    if (s.height <= s.diameter)
+      check.fail(height_entry, "= " + format(s.height) + " must exceed one diameter");
+    const double free_volume =
+      std::pow(bed ? s.width : 1.0, s.dimension - 1) * (s.height - s.diameter);
+    const double packing = s.n * particles::particle_volume(s.dimension, s.diameter) / free_volume;
+    if (packing >= particles::close_packing_fraction(s.dimension))
+      check.fail("Particles/Number of particles",
+                 "= " + std::to_string(s.n) + " particles do not fit into the box (packing fraction " +
+                   format(packing) + " above close packing)");
+    if (bed)
+      {
+        prm.enter_subsection("Gravity");
+        s.gravity = prm.get_double("Acceleration") * std::sin(prm.get_double("Inclination") * M_PI / 180.0);
+        prm.leave_subsection();
+        prm.enter_subsection("Floor");
+        const std::string kind = prm.get("Kind");
+        const double t_w = prm.get_double("Temperature"), a = prm.get_double("Amplitude"),
+                     w = prm.get_double("Frequency"), r_w = prm.get_double("Restitution");
+        prm.leave_subsection();
+        if (kind == "thermal")
+          {
+            check.positive("Floor/Temperature", t_w);
+            s.bottom = Wall::thermal(t_w);
+          }
+        else
+          {
+            check.positive("Floor/Amplitude", a);
+            check.positive("Floor/Frequency", w);
+            if (kind == "vibrating" || kind == "sinusoidal" || kind == "vibrating_limit")
+              {
+                check.positive("Floor/Restitution", r_w);
+                const Wall::Kind k = kind == "vibrating"   ? Wall::Kind::vibrating
+                                     : kind == "sinusoidal" ? Wall::Kind::sinusoidal
+                                                            : Wall::Kind::vibrating_limit;
+                s.bottom = Wall::vibrating(k, r_w, a, w);
+              }
+            else
+              s.bottom = Wall::thermal(particles::stochastic_wall_temperature(a, w));
+          }
+        prm.enter_subsection("Lid");
+        const std::string lid = prm.get("Kind");
+        const double r_lid = prm.get_double("Restitution"), t_lid = prm.get_double("Temperature");
+        prm.leave_subsection();
+        check.positive("Lid/Restitution", r_lid);
+        if (lid == "thermal")
+          {
+            check.positive("Lid/Temperature", t_lid);
+            s.top = Wall::thermal(t_lid);
+          }
+        else
+          s.top = Wall::flat(lid == "open" ? 1.0 : r_lid);
+      }
+    else
+      {
+        prm.enter_subsection("Thermal wall");
+        const double t_w = prm.get_double("Temperature");
+        const auto rule = particles::thermal_rule_names.value(prm.get("Rule"));
+        prm.leave_subsection();
+        check.positive("Thermal wall/Temperature", t_w);
+        s.bottom = Wall::thermal(t_w, rule);
+        s.top = Wall::flat(1.0);
+      }
+    parse_walled_run(prm, check, s);
+    return s;
+  }
+} // namespace granscale::app::input_detail
+
+namespace granscale::app
+{
+  using dealii::ParameterHandler;
+
+  namespace
+  {
+    /// A number in its shortest form that reads back as the same double.
+    std::string exact(double x) { return shortest_text(x); }
+
+    std::string exact_list(const std::vector<double> &values)
+    {
+      std::string s;
+      for (double v : values)
+        s += (s.empty() ? "" : ", ") + exact(v);
+      return s;
+    }
+
+    /// `set NAME = VALUE` lines of one subsection.
+    std::string section(const std::string &name, const std::vector<std::pair<std::string, std::string>> &entries)
+    {
+      std::string s = "subsection " + name + "\n";
+      for (const auto &[entry, value] : entries)
+        s += "  set " + entry + " = " + value + "\n";
+      return s + "end\n";
+    }
+  } // namespace
+
+  std::string walled_scene_file(const scenes::WalledSceneSettings &s, double acceleration, double inclination_degrees,
+                                const std::string &output_dir)
+  {
+    using particles::Wall;
+    const bool channel = s.scene == scenes::WalledScene::inclined_channel;
+    if (s.scene == scenes::WalledScene::dlk_thermal_wall || s.dimension != 2)
+      throw std::invalid_argument("walled_scene_file: a 2D bed or channel only");
+    const auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
+    std::string text = "# The particle scene of one replica of a study; `granscale run` on this file repeats it.\n";
+    text += "set Scene = " + std::string(scenes::walled_scene_names.name(s.scene)) + "\n";
+    if (!channel)
+      text += "set Dimension = 2\n";
+    text += "set Output directory = " + output_dir + "\n";
+    text += section("Particles", {{"Number of particles", std::to_string(s.n)},
+                                  {"Diameter", exact(s.diameter)},
+                                  {"Restitution", exact(s.restitution)},
+                                  {"Collapse time", exact(s.collapse_time)},
+                                  {"Initial temperature", exact(s.initial_temperature)}});
+    text += section("Box", {{channel ? "Length" : "Width", exact(s.width)}, {"Height", exact(s.height)}});
+    text += section("Gravity", {{"Acceleration", exact(acceleration)}, {"Inclination", exact(inclination_degrees)}});
+    const Wall &f = s.bottom, &l = s.top;
+    if (channel)
+      {
+        if (f.kind != Wall::Kind::bumpy && f.kind != Wall::Kind::flat)
+          throw std::invalid_argument("walled_scene_file: a channel's floor is bumpy or flat");
+        text += section("Floor", {{"Kind", f.kind == Wall::Kind::bumpy ? "bumpy" : "flat"},
+                                  {"Bump diameter", exact(f.bump_diameter)},
+                                  {"Bump spacing", exact(f.spacing)},
+                                  {"Restitution", exact(f.restitution)},
+                                  {"Tangential restitution", exact(f.tangential)}});
+        if (l.kind != Wall::Kind::flat)
+          throw std::invalid_argument("walled_scene_file: a channel's lid is flat");
+        text += section("Lid", {{"Restitution", exact(l.restitution)}, {"Tangential restitution", exact(l.tangential)}});
+      }
+    else
+      {
+        const char *kind = f.kind == Wall::Kind::thermal            ? "thermal"
+                           : f.kind == Wall::Kind::vibrating       ? "vibrating"
+                           : f.kind == Wall::Kind::vibrating_limit ? "vibrating_limit"
+                           : f.kind == Wall::Kind::sinusoidal      ? "sinusoidal"
+                                                                   : nullptr;
+        if (!kind)
+          throw std::invalid_argument("walled_scene_file: a bed's floor is thermal or vibrating");
+        if (f.kind == Wall::Kind::thermal)
+          text += section("Floor", {{"Kind", kind}, {"Temperature", exact(f.temperature)}});
+        else
+          text += section("Floor", {{"Kind", kind},
+                                    {"Amplitude", exact(f.amplitude)},
+                                    {"Frequency", exact(f.frequency)},
+                                    {"Restitution", exact(f.restitution)}});
+        if ((l.kind != Wall::Kind::flat && l.kind != Wall::Kind::thermal) || l.tangential != 1.0)
+          throw std::invalid_argument("walled_scene_file: a bed's lid is flat and smooth, or thermal");
+        if (l.kind == Wall::Kind::thermal)
+          text += section("Lid", {{"Kind", "thermal"}, {"Temperature", exact(l.temperature)}});
+        else
+          text += section("Lid", {{"Kind", "flat"}, {"Restitution", exact(l.restitution)}});
+      }
+    text += section("Run", {{"End time", exact(s.end_time)},
+                            {"Transient", exact(s.transient)},
+                            {"Seed", std::to_string(s.seed)},
+                            {"Quiet", flag(s.quiet)},
+                            {"Checkpoint interval", exact(s.checkpoint_interval)},
+                            {"Keep checkpoint", flag(s.keep_checkpoint)},
+                            {"Sample interval", exact(s.sample_interval)},
+                            {"Maximum collisions", std::to_string(s.max_collisions)},
+                            {"Snapshot interval", exact(s.snapshot_interval)},
+                            {"Event log", flag(s.event_log)},
+                            {"Sort interval", std::to_string(s.sort_interval)},
+                            {"Profile bin", exact(s.profile_bin)}});
+    text += section("Coarse graining", {{"Widths", exact_list(s.cg_widths)},
+                                        {"Kernel", coupling::kernel_names.name(s.cg_kernel)},
+                                        {"Bin", exact(s.cg_bin)},
+                                        {"Blocks", std::to_string(s.cg_blocks)},
+                                        {"Grid cell size", exact(s.cg_grid)}});
+    text += section("Statistics", {{"Slab positions", exact_list(s.slab_positions)},
+                                   {"Slab thickness", exact(s.slab_thickness)},
+                                   {"Correlation radius min", exact(s.correlation.r_min)},
+                                   {"Correlation radius max", exact(s.correlation.r_max)},
+                                   {"Correlation radii", std::to_string(s.correlation.radii)},
+                                   {"Fit min", exact(s.correlation.fit_min)},
+                                   {"Fit max", exact(s.correlation.fit_max)},
+                                   {"Velocity slab width", exact(s.velocity_slab)},
+                                   {"Lateral modes", std::to_string(s.lateral_modes)},
+                                   {"Lateral mode slab", exact(s.lateral_slab)},
+                                   {"Cluster box size", exact(s.cluster_box)},
+                                   {"Global correlation", flag(s.global_correlation)}});
+    return text;
+  }
+
+  void declare_particle_run(ParameterHandler &prm, const char *end_time, const char *transient, const char *bin)
+  {
+    input_detail::declare_walled_run(prm, input_detail::WalledDefaults{"", "", "", end_time, transient, bin});
+  }
+
+  void parse_particle_run(ParameterHandler &prm, const std::string &file, const std::string &prefix,
+                          scenes::WalledSceneSettings &s)
+  {
+    input_detail::parse_walled_run(prm, input_detail::Checker{file, prefix}, s);
+  }
+
+  void declare_slab_coarse_graining_section(ParameterHandler &prm) { input_detail::declare_slab_coarse_graining(prm); }
+
+  void parse_slab_coarse_graining_section(ParameterHandler &prm, const std::string &file,
+                                          scenes::WalledSceneSettings &s)
+  {
+    input_detail::parse_slab_cg(prm, input_detail::Checker{file}, s);
+  }
+} // namespace granscale::app
