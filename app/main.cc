@@ -12,6 +12,7 @@
 #include "common/interrupt.h"
 #include "common/provenance.h"
 
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 
 #include <cstring>
@@ -140,6 +141,9 @@ int main(int argc, char **argv)
 {
   using namespace granscale::app;
   granscale::set_command_line(argc, argv);
+  // a deal.II assertion that fails in a Debug build (a SUNDIALS solver's status among them) throws,
+  // so that the solvers report it as they report any failure, instead of aborting the process
+  dealii::deal_II_exceptions::disable_abort_on_exception();
   if (argc < 2)
     return fail_usage("no command given");
   const std::string command = argv[1];
