@@ -23,9 +23,6 @@
 
 namespace granscale::app
 {
-  using dealii::ParameterHandler;
-  namespace Patterns = dealii::Patterns;
-
   using namespace study_detail;
 
   const std::vector<std::string> &study_names()

@@ -1,6 +1,6 @@
-// Small pieces the two families of studies share (app/study.cc: profiles
-// against the 1D continuum; app/study_sweep.cc: scene sweeps against theory
-// and the 0D continuum).  Only app/ includes this.
+// Small pieces every study kind shares (the profile studies, the sweeps, the
+// regime map, the cooling gas's instability and the 2D bed), and the names
+// their files use (ParameterHandler, Patterns, nan).  Only app/ includes this.
 #pragma once
 
 #include "app/input.h"
@@ -13,6 +13,7 @@
 #include <boost/property_tree/ptree.hpp>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
 #include <chrono>
@@ -30,6 +31,12 @@
 
 namespace granscale::app::study_detail
 {
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+
+  /// A figure a study could not measure.
+  inline const double nan = std::numeric_limits<double>::quiet_NaN();
+
   inline std::string three_digits(int k)
   {
     std::ostringstream o;

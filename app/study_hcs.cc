@@ -29,14 +29,10 @@
 
 namespace granscale::app
 {
-  using dealii::ParameterHandler;
-  namespace Patterns = dealii::Patterns;
   using namespace study_detail;
 
   namespace
   {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-
     struct HcsStudy
     {
       std::string file, dir, overrides_text;

@@ -38,14 +38,10 @@
 
 namespace granscale::app
 {
-  using dealii::ParameterHandler;
-  namespace Patterns = dealii::Patterns;
-
   using namespace study_detail;
 
   namespace
   {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
     using StudyCheck = EntryCheck;
   } // namespace
 

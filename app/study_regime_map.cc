@@ -23,14 +23,10 @@
 
 namespace granscale::app
 {
-  using dealii::ParameterHandler;
-  namespace Patterns = dealii::Patterns;
   using namespace study_detail;
 
   namespace
   {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-
     struct RegimeMap
     {
       std::string file, dir, base_file, base_text;
