@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 namespace granscale
 {
@@ -47,8 +48,11 @@ namespace granscale
   void Hdf5File::write_raw(const std::string &dataset, const void *data, std::int64_t type, int rank,
                            const unsigned long long *dims)
   {
-    hsize_t d[2] = {dims[0], rank > 1 ? dims[1] : 1};
-    const hid_t space = H5Screate_simple(rank, d, nullptr);
+    std::vector<hsize_t> d(dims, dims + rank);
+    hsize_t count = 1;
+    for (hsize_t x : d)
+      count *= x;
+    const hid_t space = H5Screate_simple(rank, d.data(), nullptr);
     const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
     H5Pset_create_intermediate_group(lcpl, 1);
     const hid_t set = H5Dcreate2(file_, dataset.c_str(), type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
@@ -58,7 +62,7 @@ namespace granscale
         H5Sclose(space);
         throw std::runtime_error("cannot create dataset " + dataset + " in " + path_);
       }
-    if (d[0] * d[1] > 0)
+    if (count > 0)
       check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
     H5Dclose(set);
     H5Sclose(space);
@@ -77,6 +81,17 @@ namespace granscale
       throw std::invalid_argument("dataset " + dataset + ": size does not match its shape");
     const unsigned long long dims[2] = {rows, cols};
     write_raw(dataset, values.data(), H5T_NATIVE_DOUBLE, 2, dims);
+  }
+
+  void Hdf5File::write(const std::string &dataset, const std::vector<double> &values, const std::vector<std::size_t> &shape)
+  {
+    std::vector<unsigned long long> dims(shape.begin(), shape.end());
+    std::size_t count = 1;
+    for (std::size_t d : shape)
+      count *= d;
+    if (shape.empty() || count != values.size())
+      throw std::invalid_argument("dataset " + dataset + ": size does not match its shape");
+    write_raw(dataset, values.data(), H5T_NATIVE_DOUBLE, int(dims.size()), dims.data());
   }
 
   void Hdf5File::write(const std::string &dataset, const std::vector<std::int64_t> &values)

@@ -1,5 +1,5 @@
 // A thin RAII wrapper over the HDF5 C API for what granscale writes (and reads back):
-// double and integer datasets of rank 1 or 2 addressed by path (groups are
+// double datasets of any rank and integer datasets of rank 1 or 2 addressed by path (groups are
 // created on the way), and scalar attributes.  Files are written to a
 // temporary name and renamed on close(), so a crashed run never leaves a
 // truncated file under the final name.
@@ -24,6 +24,8 @@ namespace granscale
     void write(const std::string &dataset, const std::vector<double> &values);
     /// 2-D dataset (rows x cols, row major) of doubles.
     void write(const std::string &dataset, const std::vector<double> &values, std::size_t rows, std::size_t cols);
+    /// Dataset of doubles of any rank (`shape`, row major; its product the number of values).
+    void write(const std::string &dataset, const std::vector<double> &values, const std::vector<std::size_t> &shape);
     /// 1-D dataset of 64-bit integers.
     void write(const std::string &dataset, const std::vector<std::int64_t> &values);
     /// 2-D dataset (rows x cols, row major) of 64-bit integers.
@@ -33,6 +35,9 @@ namespace granscale
     void attribute(const std::string &object, const std::string &name, double value);
     void attribute(const std::string &object, const std::string &name, std::int64_t value);
     void attribute(const std::string &object, const std::string &name, const std::string &value);
+
+    /// The file's final name (it is written under a temporary one until close()).
+    const std::string &path() const { return path_; }
 
     /// Flush, close and move the file to its final name.
     void close();

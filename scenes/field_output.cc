@@ -4,6 +4,7 @@
 #include "common/hdf5_file.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -14,6 +15,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace granscale::scenes
@@ -120,6 +122,89 @@ namespace granscale::scenes
       }
   }
 
+  namespace
+  {
+    /// What the XDMF of a file's grid fields describes: the box, and per width the grid's shape
+    /// (slowest axis first) and its fields with their tensor rank.
+    struct GridXdmf
+    {
+      int dim = 2;
+      std::array<double, 3> lower{}, extent{};
+      struct Field
+      {
+        std::string name;
+        int rank = 0; ///< 0 scalar, 1 vector, 2 tensor
+      };
+      struct Width
+      {
+        double width = 0;
+        std::vector<std::size_t> shape;
+        std::vector<Field> fields;
+      };
+      std::vector<Width> widths;
+    };
+
+    std::string number_text(double x)
+    {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", x);
+      return text;
+    }
+
+    /// `<stem>_fields.xdmf` beside `h5_path`: a spatial collection of one co-rectilinear grid per width
+    /// (origin and spacing slowest axis first, as XDMF orders them), every field cell-centred and read
+    /// from the HDF5 file by its relative name.
+    void write_grid_xdmf(const std::string &h5_path, const GridXdmf &g)
+    {
+      const std::filesystem::path path(h5_path);
+      const std::string file = path.filename().string();
+      const std::string out = (path.parent_path() / (path.stem().string() + "_fields.xdmf")).string();
+      const auto dims = [](const std::vector<std::size_t> &shape) {
+        std::string s;
+        for (std::size_t d : shape)
+          s += (s.empty() ? "" : " ") + std::to_string(d);
+        return s;
+      };
+      std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
+                      "    <Grid Name=\"grid fields\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
+      for (std::size_t iw = 0; iw < g.widths.size(); ++iw)
+        {
+          const GridXdmf::Width &w = g.widths[iw];
+          std::vector<std::size_t> nodes = w.shape;
+          for (auto &n : nodes)
+            ++n;
+          std::string origin, spacing;
+          for (int k = g.dim - 1; k >= 0; --k)
+            {
+              const std::size_t cells = w.shape[std::size_t(g.dim - 1 - k)];
+              origin += (origin.empty() ? "" : " ") + number_text(g.lower[k]);
+              spacing += (spacing.empty() ? "" : " ") + number_text(g.extent[k] / double(cells));
+            }
+          x += "      <Grid Name=\"w = " + number_text(w.width) + "\" GridType=\"Uniform\">\n";
+          x += "        <Topology TopologyType=\"" + std::string(g.dim == 3 ? "3DCoRectMesh" : "2DCoRectMesh") +
+               "\" Dimensions=\"" + dims(nodes) + "\"/>\n";
+          x += "        <Geometry GeometryType=\"" + std::string(g.dim == 3 ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY") + "\">\n";
+          x += "          <DataItem Format=\"XML\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" +
+               std::to_string(g.dim) + "\">" + origin + "</DataItem>\n";
+          x += "          <DataItem Format=\"XML\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" +
+               std::to_string(g.dim) + "\">" + spacing + "</DataItem>\n        </Geometry>\n";
+          for (const auto &f : w.fields)
+            {
+              std::vector<std::size_t> shape = w.shape;
+              for (int r = 0; r < f.rank; ++r)
+                shape.push_back(std::size_t(g.dim));
+              const char *type = f.rank == 0 ? "Scalar" : f.rank == 1 ? "Vector" : g.dim == 3 ? "Tensor" : "Matrix";
+              x += "        <Attribute Name=\"" + f.name + "\" AttributeType=\"" + type + "\" Center=\"Cell\">\n";
+              x += "          <DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" + dims(shape) +
+                   "\">" + file + ":/fields/w" + std::to_string(iw) + "/" + f.name + "</DataItem>\n        </Attribute>\n";
+            }
+          x += "      </Grid>\n";
+        }
+      x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+      write_file_atomically(out, x);
+    }
+  } // namespace
+
   void write_grid_fields(Hdf5File &h5, const std::vector<const coupling::GridBins *> &all,
                          const coupling::GridBins *last, coupling::KernelKind kind, const std::vector<double> &widths,
                          double box_length)
@@ -132,8 +217,15 @@ namespace granscale::scenes
     for (const auto *b : blocks)
       total.accumulate(*b);
     h5.write("/fields/widths", widths);
+    GridXdmf grid;
+    grid.dim = dim;
     {
       const coupling::GridGeometry &g = blocks[0]->geometry();
+      for (int k = 0; k < dim; ++k)
+        {
+          grid.lower[k] = g.lower[k];
+          grid.extent[k] = g.box[k];
+        }
       std::vector<double> lower(g.lower.begin(), g.lower.begin() + dim), extent(g.box.begin(), g.box.begin() + dim),
         periodic(dim);
       for (int k = 0; k < dim; ++k)
@@ -159,21 +251,38 @@ namespace granscale::scenes
         std::vector<double> cells(mean.cells.begin(), mean.cells.begin() + dim);
         h5.write(g + "/cells", cells);
         h5.attribute(g, "width", w);
-        const auto field = [&](const std::string &name, std::vector<double> coupling::GridFields::*member) {
-          h5.write(g + "/" + name, mean.*member);
-          h5.write(g + "/" + name + "_error", block_error(fields, weights_of(blocks), member));
-          if (last)
-            h5.write(g + "/last_" + name, final_window.*member);
+        // the grid's shape, slowest axis first (cells are stored with x fastest), then the components
+        std::vector<std::size_t> grid_shape;
+        for (int k = dim - 1; k >= 0; --k)
+          grid_shape.push_back(std::size_t(mean.cells[k]));
+        const auto shape = [&](int rank) {
+          std::vector<std::size_t> s = grid_shape;
+          for (int r = 0; r < rank; ++r)
+            s.push_back(std::size_t(dim));
+          return s;
         };
-        field("density", &coupling::GridFields::density);
-        field("velocity", &coupling::GridFields::velocity);
-        field("temperature", &coupling::GridFields::temperature);
-        field("pressure", &coupling::GridFields::pressure);
-        field("kinetic_stress", &coupling::GridFields::kinetic);
-        field("collisional_stress", &coupling::GridFields::collisional);
+        grid.widths.push_back({w, grid_shape, {}});
+        const auto field = [&](const std::string &name, std::vector<double> coupling::GridFields::*member, int rank) {
+          h5.write(g + "/" + name, mean.*member, shape(rank));
+          h5.write(g + "/" + name + "_error", block_error(fields, weights_of(blocks), member), shape(rank));
+          grid.widths.back().fields.push_back({name, rank});
+          grid.widths.back().fields.push_back({name + "_error", rank});
+          if (last)
+            {
+              h5.write(g + "/last_" + name, final_window.*member, shape(rank));
+              grid.widths.back().fields.push_back({"last_" + name, rank});
+            }
+        };
+        field("density", &coupling::GridFields::density, 0);
+        field("velocity", &coupling::GridFields::velocity, 1);
+        field("temperature", &coupling::GridFields::temperature, 0);
+        field("pressure", &coupling::GridFields::pressure, 0);
+        field("kinetic_stress", &coupling::GridFields::kinetic, 2);
+        field("collisional_stress", &coupling::GridFields::collisional, 2);
         if (!mean.traction.empty())
-          field("traction", &coupling::GridFields::traction);
+          field("traction", &coupling::GridFields::traction, 1);
       }
+    write_grid_xdmf(h5.path(), grid);
   }
 
   void write_event_log(const std::string &path, const coupling::EventLog &log, const EventLogHeader &header)

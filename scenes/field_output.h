@@ -26,7 +26,9 @@ namespace granscale::scenes
                          const std::vector<double> &widths);
 
   /// /fields of grid `blocks` (mean and block error) and of the `last` window (if not null), at every
-  /// width; with walls also the traction.
+  /// width; with walls also the traction.  Each field with its real shape (cells along the last axis
+  /// first, x last; then the vector or tensor components), and beside the file an XDMF
+  /// (`<stem>_fields.xdmf`) that shows every width's fields on its grid in ParaView or VisIt.
   void write_grid_fields(Hdf5File &h5, const std::vector<const coupling::GridBins *> &blocks,
                          const coupling::GridBins *last, coupling::KernelKind kernel, const std::vector<double> &widths,
                          double box_length);

@@ -73,7 +73,7 @@ add_executable(test_study app/test_study.cc)
 target_link_libraries(test_study PRIVATE granscale_hdf5 GTest::gtest_main)
 target_include_directories(test_study PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_study PRIVATE GRANSCALE_BINARY="$<TARGET_FILE:granscale>"
-  GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANSCALE_VERSION="${PROJECT_VERSION}")
+  GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANSCALE_VERSION="${PROJECT_VERSION}" GRANSCALE_PYTHON="${GRANSCALE_PYTHON}")
 add_dependencies(test_study granscale)
 gtest_discover_tests(test_study DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

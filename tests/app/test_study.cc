@@ -21,6 +21,13 @@
 
 namespace
 {
+  /// The independent check of a run's grid-field XDMF (tests/app/check_grid_xdmf.py DIR MASS).
+  const std::string grid_xdmf_check =
+    std::string(GRANSCALE_PYTHON) + " " + GRANSCALE_SOURCE_DIR + "/tests/app/check_grid_xdmf.py ";
+} // namespace
+
+namespace
+{
   class Study : public testing::Test
   {
   protected:
@@ -1267,6 +1274,11 @@ TEST_F(Study, GridFieldsKeepTheMassSumRule)
         }
       const auto e = h5.read(std::string("/fields/") + w + "/density_error");
       EXPECT_TRUE(std::isfinite(e[0]) && e[0] > 0);
+      // its real shape: rows along y, x fastest; vectors and tensors with their components last
+      EXPECT_EQ(h5.shape(std::string("/fields/") + w + "/density"),
+                (std::vector<std::size_t>{std::size_t(cells[1]), std::size_t(cells[0])}));
+      EXPECT_EQ(h5.shape(std::string("/fields/") + w + "/kinetic_stress"),
+                (std::vector<std::size_t>{std::size_t(cells[1]), std::size_t(cells[0]), 2, 2}));
       EXPECT_EQ(h5.read(std::string("/fields/") + w + "/velocity").size(), std::size_t(2 * cells[0] * cells[1]));
       // the collisional stress, kept apart from the kinetic one: its domain average is the global
       // virial of the run at every width
@@ -1278,6 +1290,9 @@ TEST_F(Study, GridFieldsKeepTheMassSumRule)
       EXPECT_NEAR(trace, s.get<double>("pressure_collisional"), 1e-9 * trace) << w;
       EXPECT_EQ(h5.read(std::string("/fields/") + w + "/kinetic_stress").size(), c.size());
     }
+  // beside output.h5 its XDMF, which a viewer reads: every field on its grid, the geometry that
+  // integrates the density to the particles' number
+  EXPECT_EQ(std::system((grid_xdmf_check + dir() + "fields 500").c_str()), 0);
 }
 
 // `granscale cg` on a homogeneous run's event log: the grid fields of the run (Field output) again.
@@ -1643,6 +1658,9 @@ TEST_F(Study, WalledGridFieldsKeepTheSumRulesAndReplay)
                                                       "  set Grid cell size = 0.25\nend\n");
   const auto c = run("cg " + cg + " --output " + dir() + "bed_grid_cg");
   ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
+  // both grids' XDMF: the walled grid extends beyond the walls, and the mass is all inside it
+  EXPECT_EQ(std::system((grid_xdmf_check + dir() + "bed_grid 100").c_str()), 0);
+  EXPECT_EQ(std::system((grid_xdmf_check + dir() + "bed_grid_cg 100").c_str()), 0);
   const granscale::Hdf5Reader b(dir() + "bed_grid_cg/output.h5");
   for (const char *w : {"w0", "w1"})
     for (const char *field : {"density", "velocity", "temperature", "pressure", "traction", "pressure_error"})
