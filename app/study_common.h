@@ -16,6 +16,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
@@ -66,11 +67,15 @@ namespace granscale::app::study_detail
     e.mean = sum / e.count;
     if (e.count < 3)
       return e;
-    double var = 0;
+    double var = 0, spread = 0;
     for (double v : x)
       if (std::isfinite(v))
-        var += (v - e.mean) * (v - e.mean) / (e.count - 1);
-    e.error = std::sqrt(var / e.count);
+        {
+          var += (v - e.mean) * (v - e.mean) / (e.count - 1);
+          spread = std::max(spread, std::abs(v - e.mean));
+        }
+    // values equal to rounding (every run parted at the same output) have no scatter, not 1e-16
+    e.error = spread <= 1e-12 * std::abs(e.mean) ? 0.0 : std::sqrt(var / e.count);
     return e;
   }
 
