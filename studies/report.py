@@ -699,48 +699,46 @@ def hcs_report(directory, summary):
     points = ("<table><tr><th>r</th><th>L</th><th>N</th><th>L / L_c</th><th>shear rate, particles</th>"
               "<th>theory</th><th>z</th><th>verdict</th><th>heat rate, particles</th><th>theory</th><th>z</th>"
               "<th>verdict</th></tr>" + "".join(point_rows) + "</table>")
-    with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
+    def rate_figure(h5, prefix, marker, theory_lines, ylabel, caption):
+        """The particles' rates of one mode against k^2 per restitution, with the theory's lines."""
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         for i, name in enumerate(sorted(k for k in h5 if k.startswith("restitution_"))):
             g = h5[name]
-            c = COLOURS[i % len(COLOURS)]
-            k2 = g["k_squared"][()]
-            r = g.attrs["restitution"]
-            ax.errorbar(k2, g["measured_rate"][()], yerr=g["measured_rate_error"][()], fmt="o", color=c,
-                        label=f"particles, r = {r:g}")
-            grid = np.linspace(0, 1.1 * k2.max(), 50)
-            f = summary["restitutions"][f"r_{int(name[-3:]):03d}"]
-            ax.plot(grid, f["predicted_cooling_term"] - f["predicted_viscous_term"] * grid, "-", color=c,
-                    label=f"linear theory, r = {r:g}")
-            if np.isfinite(f["cooling_term"]) and np.isfinite(f["viscous_term"]):
-                ax.plot(grid, f["cooling_term"] - f["viscous_term"] * grid, ":", color=c)
-        ax.axhline(0, color="k", lw=0.5)
-        ax.set_xlabel("k^2 = (2 pi / L)^2")
-        ax.set_ylabel("shear mode rate per unit tau")
-        ax.legend(fontsize=7)
-        figure = img(fig, "The shear mode's growth rate in scaled units (tau = int sqrt(T) dt) against k^2: "
-                          "particles (mean and standard error over the replicas), the linear stability of the "
-                          "cooling state (solid) and the fit a - b k^2 to the particles (dotted); the critical "
-                          "size is where a line crosses zero.")
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        for i, name in enumerate(sorted(k for k in h5 if k.startswith("restitution_"))):
-            g = h5[name]
-            if "heat_measured_rate" not in g:
+            if prefix + "measured_rate" not in g:
                 continue
             c = COLOURS[i % len(COLOURS)]
             k2 = g["k_squared"][()]
             r = g.attrs["restitution"]
-            ax.errorbar(k2, g["heat_measured_rate"][()], yerr=g["heat_measured_rate_error"][()], fmt="s", color=c,
-                        label=f"particles, r = {r:g}")
-            ax.plot(k2, g["heat_predicted_rate"][()], "-", color=c, label=f"linear theory, r = {r:g}")
+            ax.errorbar(k2, g[prefix + "measured_rate"][()], yerr=g[prefix + "measured_rate_error"][()], fmt=marker,
+                        color=c, label=f"particles, r = {r:g}")
+            theory_lines(ax, g, summary["restitutions"][f"r_{int(name[-3:]):03d}"], k2, c, r)
         ax.axhline(0, color="k", lw=0.5)
         ax.set_xlabel("k^2 = (2 pi / L)^2")
-        ax.set_ylabel("heat mode rate per unit tau")
+        ax.set_ylabel(ylabel)
         ax.legend(fontsize=7)
-        heat_figure = img(fig, "The heat mode's rate (the longitudinal block's largest, where it is real) against "
-                               "k^2: particles, read through the theory's left eigenvector of the mode from their "
-                               "density, longitudinal momentum and energy modes (mean and standard error over the "
-                               "replicas), and the linear theory at the same boxes (solid).")
+        return img(fig, caption)
+
+    def shear_lines(ax, g, f, k2, c, r):
+        grid = np.linspace(0, 1.1 * k2.max(), 50)
+        ax.plot(grid, f["predicted_cooling_term"] - f["predicted_viscous_term"] * grid, "-", color=c,
+                label=f"linear theory, r = {r:g}")
+        if np.isfinite(f["cooling_term"]) and np.isfinite(f["viscous_term"]):
+            ax.plot(grid, f["cooling_term"] - f["viscous_term"] * grid, ":", color=c)
+
+    def heat_lines(ax, g, f, k2, c, r):
+        ax.plot(k2, g["heat_predicted_rate"][()], "-", color=c, label=f"linear theory, r = {r:g}")
+
+    with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
+        figure = rate_figure(h5, "", "o", shear_lines, "shear mode rate per unit tau",
+                             "The shear mode's growth rate in scaled units (tau = int sqrt(T) dt) against k^2: "
+                             "particles (mean and standard error over the replicas), the linear stability of the "
+                             "cooling state (solid) and the fit a - b k^2 to the particles (dotted); the critical "
+                             "size is where a line crosses zero.")
+        heat_figure = rate_figure(h5, "heat_", "s", heat_lines, "heat mode rate per unit tau",
+                                  "The heat mode's rate (the longitudinal block's largest, where it is real) against "
+                                  "k^2: particles, read through the theory's left eigenvector of the mode from their "
+                                  "density, longitudinal momentum and energy modes (mean and standard error over the "
+                                  "replicas), and the linear theory at the same boxes (solid).")
     pairing = []
     if "pairing" in summary:
         pr = summary["pairing"]
