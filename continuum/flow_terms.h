@@ -130,10 +130,13 @@ namespace granscale::continuum::flow_terms
     r.F[0] = n_t;
     // the near vacuum's drift toward mechanical equilibrium, u_d = -D (grad(n T) - n g) / (n T),
     // advects mass, momentum and energy alike (docs/models.md)
-    const S diffusivity = vacuum_diffusivity<dim>(cs, vacuum_length, n, T);
-    std::array<S, dim> drift;
-    for (int j = 0; j < dim; ++j)
-      drift[j] = -diffusivity * (w[grad_var<dim>(0, j)] + w[grad_var<dim>(dim + 1, j)] - bath.gravity[j] / T);
+    std::array<S, dim> drift{};
+    if (vacuum_length > 0)
+      {
+        const S diffusivity = vacuum_diffusivity<dim>(cs, vacuum_length, n, T);
+        for (int j = 0; j < dim; ++j)
+          drift[j] = -diffusivity * (w[grad_var<dim>(0, j)] + w[grad_var<dim>(dim + 1, j)] - bath.gravity[j] / T);
+      }
     const S E = n * (0.5 * u2 + 0.5 * d * T);
     S E_t = n_t * (0.5 * u2 + 0.5 * d * T) + 0.5 * d * n * T_t;
     for (int i = 0; i < dim; ++i)
