@@ -71,6 +71,12 @@ namespace
      false, "", "FILE.prm names the event log and the kernel and widths; 'granscale cg-params' prints its entries."},
     {"cg-params", "cg-params", "every parameter of a 'granscale cg' file", false, false, "", ""},
     {"scenes", "scenes", "list the scenes", false, false, "", ""},
+    {"check", "check FILE.prm [FILE.prm ...]", "read and check scene and study files without running them", false, false,
+     "",
+     "Each file is read as 'run' or 'study' would read it, with the same one-line refusal (exit 2) for a\n"
+     "bad entry or value; a study's every point and replica scene file is checked as well (a sweep's\n"
+     "overrides, a regime map's points), in a scratch directory. Nothing runs and nothing is written to\n"
+     "the files' output directories. A continuum scene's solver settings are checked as it starts."},
   };
 
   const CommandHelp *find_command(const std::string &name)
@@ -203,6 +209,27 @@ int main(int argc, char **argv)
       if (command == "cg-params")
         {
           print_cg_parameters(std::cout);
+          return 0;
+        }
+      if (command == "check")
+        {
+          if (argc < 3)
+            return fail_usage("'check' needs a parameter file");
+          dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+          for (int a = 2; a < argc; ++a)
+            {
+              const std::string file = argv[a];
+              if (is_study_file(file))
+                {
+                  run_study_file(file, "", false, true);
+                  std::cout << file << ": a valid study file\n";
+                }
+              else
+                {
+                  check_parameter_file(file);
+                  std::cout << file << ": a valid scene file\n";
+                }
+            }
           return 0;
         }
       if (command == "report")

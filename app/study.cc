@@ -142,7 +142,22 @@ namespace granscale::app
     print_declared_parameters(prm, "Parameters of study '" + kind + "'", out);
   }
 
-  std::string run_study_file(const std::string &file, const std::string &output_dir, bool report)
+  bool is_study_file(const std::string &file)
+  {
+    ParameterHandler first;
+    first.declare_entry("Study", "", Patterns::Anything(), "");
+    try
+      {
+        first.parse_input(file, "", true);
+      }
+    catch (const dealii::ExceptionBase &)
+      {
+        return false; // read again, with the full declarations, by what the file is taken for
+      }
+    return !first.get("Study").empty();
+  }
+
+  std::string run_study_file(const std::string &file, const std::string &output_dir, bool report, bool check)
   {
     if (!file_exists(file))
       throw InputError(file + ": cannot open the parameter file (no such file)");
@@ -151,14 +166,14 @@ namespace granscale::app
     declare_study_kind(prm, kind);
     read_parameter_file(file, prm, "granscale study-params " + kind);
     if (kind == "sweep")
-      return run_sweep_study(prm, file, output_dir, report);
+      return run_sweep_study(prm, file, output_dir, report, check);
     if (kind == "hcs_instability")
-      return run_hcs_study(prm, file, output_dir, report);
+      return run_hcs_study(prm, file, output_dir, report, check);
     if (kind == "regime_map")
-      return run_regime_map_study(prm, file, output_dir, report);
+      return run_regime_map_study(prm, file, output_dir, report, check);
     if (kind == "vibrated_bed_2d")
-      return run_bed_2d_study(prm, file, output_dir, report);
-    return run_profile_study(prm, file, output_dir, report);
+      return run_bed_2d_study(prm, file, output_dir, report, check);
+    return run_profile_study(prm, file, output_dir, report, check);
   }
 
   void finish_study(const std::string &dir, const std::string &what, bool report, const std::function<void()> &analyse,

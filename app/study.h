@@ -34,8 +34,13 @@ namespace granscale::app
   void print_study_parameters(const std::string &study, std::ostream &out);
 
   /// Run the study of `file` into `output_dir` (the file's entry if empty); every MPI rank calls
-  /// it.  Writes the report unless `report` is false.  Returns the output directory.
-  std::string run_study_file(const std::string &file, const std::string &output_dir, bool report);
+  /// it.  Writes the report unless `report` is false.  Returns the output directory.  With `check`,
+  /// the file and every scene file it would run are read and checked, and nothing runs or is
+  /// written there (`granscale check`).
+  std::string run_study_file(const std::string &file, const std::string &output_dir, bool report, bool check = false);
+
+  /// Whether `file` sets a Study entry (a study file, not a scene file).
+  bool is_study_file(const std::string &file);
 
   /// Write DIR/report.html from DIR/study.h5 (or a homogeneous run's output) and the index page of
   /// DIR's parent, with the Python found at configure time.  std::runtime_error if it fails.

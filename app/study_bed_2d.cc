@@ -671,9 +671,16 @@ namespace granscale::app
   } // namespace
 
   std::string run_bed_2d_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                               bool report)
+                               bool report, bool check)
   {
     const Bed2dStudy st = parse(prm, file, output_dir);
+    if (check)
+      {
+        check_scene_texts(int(st.widths.size()), [&](int p) { return particle_text(st, std::size_t(p), 0); });
+        if (st.pairing_bed > 0)
+          check_scene_texts(1, [&](int) { return pairing_particle_text(st, 0); });
+        return st.base.dir;
+      }
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
     if (rank == 0)
       write_parameters(prm, file, st.base.dir);

@@ -21,5 +21,5 @@ namespace granscale::app
   void declare_bed_2d_section(dealii::ParameterHandler &prm);
   /// Run a parsed vibrated_bed_2d study file (every rank calls it); returns the output directory.
   std::string run_bed_2d_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                               bool report);
+                               bool report, bool check = false);
 } // namespace granscale::app

@@ -21,6 +21,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iterator>
@@ -29,6 +30,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace granscale::app::study_detail
 {
@@ -231,6 +234,40 @@ namespace granscale::app::study_detail
     int mine_, done_ = 0;
     double elapsed_ = 0;
   };
+
+  /// A study checked without running (`granscale check`): each scene file `text(i)`, i < count, is
+  /// written into a scratch directory and read and checked as a run would (InputError naming the
+  /// file and the entry); nothing is written to the study's output directory.
+  template <class Text>
+  void check_scene_texts(int count, Text &&text)
+  {
+    const std::filesystem::path scratch =
+      std::filesystem::temp_directory_path() / ("granscale_check_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(scratch);
+    struct Remove
+    {
+      std::filesystem::path p;
+      ~Remove()
+      {
+        std::error_code ec;
+        std::filesystem::remove_all(p, ec);
+      }
+    } remove{scratch};
+    for (int i = 0; i < count; ++i)
+      {
+        const std::string input = (scratch / ("input_" + std::to_string(i) + ".prm")).string();
+        std::ofstream(input) << text(i);
+        try
+          {
+            check_parameter_file(input);
+          }
+        catch (const InputError &e)
+          {
+            throw InputError(std::string(e.what()) + " (the scene file of point " + std::to_string(i + 1) +
+                             " as the study writes it)");
+          }
+      }
+  }
 
   /// Every (point, replica) run of a study spread round robin over the MPI ranks: the scene file
   /// `input_text(p, k)` is written to `replica_dir(p, k)`/input.prm and run there, a line is printed

@@ -710,9 +710,17 @@ namespace granscale::app
   } // namespace
 
   std::string run_hcs_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                            bool report)
+                            bool report, bool check)
   {
     const HcsStudy st = parse(prm, file, output_dir);
+    if (check)
+      {
+        check_scene_texts(st.points(), [&](int p) { return input_text(st, p, 0); });
+        if (st.pairing_restitution > 0)
+          check_scene_texts(int(st.pairing_boxes.size()),
+                            [&](int b) { return pairing_particle_text(st, std::size_t(b), 0); });
+        return st.dir;
+      }
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
     if (rank == 0)
       write_parameters(prm, file, st.dir);

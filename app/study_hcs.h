@@ -21,5 +21,5 @@ namespace granscale::app
   void declare_hcs_study(dealii::ParameterHandler &prm);
   /// Run a parsed hcs_instability study file (every rank calls it); returns the output directory.
   std::string run_hcs_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                            bool report);
+                            bool report, bool check = false);
 } // namespace granscale::app

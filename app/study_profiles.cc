@@ -340,7 +340,7 @@ namespace granscale::app
       }
   }
   std::string study_detail::run_profile_study(ParameterHandler &prm, const std::string &file,
-                                              const std::string &output_dir, bool report)
+                                              const std::string &output_dir, bool report, bool check)
   {
     Study st;
     try
@@ -350,6 +350,13 @@ namespace granscale::app
     catch (const std::invalid_argument &e)
       {
         throw InputError(file + ": " + e.what());
+      }
+    if (check)
+      {
+        scenes::WalledSceneSettings s = st.particles;
+        s.quiet = true;
+        check_scene_texts(1, [&](int) { return walled_scene_file(s, st.acceleration, st.inclination, st.dir); });
+        return st.dir;
       }
 
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);

@@ -66,7 +66,7 @@ namespace granscale::app::study_detail
   /// entry if empty): the particle replicas over the MPI ranks, then on rank 0 the analysis, the
   /// verdict lines and, when asked, the report.  Every rank calls it; returns the output directory.
   std::string run_profile_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                                bool report);
+                                bool report, bool check = false);
   /// Everything after the particle runs (rank 0): the replicas combined, the continuum solved and
   /// compared per closure run, the local tests; study.h5 and summary.json (study_profile_analysis.cc).
   void analyse_profile_study(const Study &st);

@@ -180,9 +180,28 @@ namespace granscale::app
   }
 
   std::string run_regime_map_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                                   bool report)
+                                   bool report, bool check)
   {
     RegimeMap m = parse_regime_map(prm, file, output_dir);
+    if (check)
+      {
+        // each point is a study file of its own: checked as such, in a scratch directory
+        const std::filesystem::path scratch =
+          std::filesystem::temp_directory_path() / ("granscale_check_map_" + std::to_string(::getpid()));
+        std::filesystem::create_directories(scratch);
+        for (std::size_t p = 0; p < m.points.size(); ++p)
+          {
+            const std::string point_file = (scratch / ("point_" + three_digits(int(p)) + ".prm")).string();
+            std::string text = m.base_text + "\n" + override_marker() + "\n";
+            for (std::size_t e = 0; e < m.entries.size(); ++e)
+              text += prm_setting(m.entries[e], m.points[p][e]);
+            std::ofstream(point_file) << text;
+            run_study_file(point_file, m.point_dir(p), false, true);
+          }
+        std::error_code ec;
+        std::filesystem::remove_all(scratch, ec);
+        return m.dir;
+      }
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
     if (rank == 0)
       {

@@ -20,5 +20,5 @@ namespace granscale::app
   void declare_regime_map_study(dealii::ParameterHandler &prm);
   /// Run a parsed regime-map file (every rank calls it); returns the output directory.
   std::string run_regime_map_study(dealii::ParameterHandler &prm, const std::string &file,
-                                   const std::string &output_dir, bool report);
+                                   const std::string &output_dir, bool report, bool check = false);
 } // namespace granscale::app

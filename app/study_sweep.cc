@@ -400,9 +400,14 @@ namespace granscale::app
   } // namespace
 
   std::string run_sweep_study(ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                              bool report)
+                              bool report, bool check)
   {
     const Sweep sw = parse_sweep(prm, file, output_dir);
+    if (check)
+      {
+        check_scene_texts(sw.points(), [&](int p) { return input_text(sw, p, 0); });
+        return sw.dir;
+      }
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
     if (rank == 0)
       write_parameters(prm, file, sw.dir);

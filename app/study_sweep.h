@@ -18,5 +18,5 @@ namespace granscale::app
   void declare_sweep_study(dealii::ParameterHandler &prm);
   /// Run a parsed sweep study file (every rank calls it); returns the output directory.
   std::string run_sweep_study(dealii::ParameterHandler &prm, const std::string &file, const std::string &output_dir,
-                              bool report);
+                              bool report, bool check = false);
 } // namespace granscale::app

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -319,7 +320,7 @@ TEST_F(CliTest, UsageErrorsExitWithTwo)
 // its usage line, what it does and its options, exit 0, and runs nothing.
 TEST_F(CliTest, EveryCommandHasItsOwnHelp)
 {
-  for (const char *command : {"run", "params", "study", "study-params", "report", "cg", "cg-params", "scenes"})
+  for (const char *command : {"run", "params", "study", "study-params", "report", "cg", "cg-params", "scenes", "check"})
     {
       const Result r = run(std::string(command) + " --help");
       EXPECT_EQ(r.exit_code, 0) << command << ": " << r.stderr_text;
@@ -333,6 +334,52 @@ TEST_F(CliTest, EveryCommandHasItsOwnHelp)
   const Result unknown = run("help frobnicate");
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.stderr_text.find("unknown command 'frobnicate'"), std::string::npos) << unknown.stderr_text;
+}
+
+// `granscale check` reads every shipped scene and study file as run and study would, a study's every
+// point's scene file included (a sweep's overrides, a regime map's points), without running or writing
+// anything; a sweep whose override names no entry is refused with the point and the nearest name.
+TEST_F(CliTest, CheckReadsEveryShippedFileWithoutRunningIt)
+{
+  std::string files;
+  int count = 0;
+  for (const char *folder : {"/studies", "/scenes/prm", "/continuum/prm"})
+    for (const auto &entry : std::filesystem::directory_iterator(std::string(GRANSCALE_SOURCE_DIR) + folder))
+      if (entry.path().extension() == ".prm")
+        {
+          files += " " + entry.path().string();
+          ++count;
+        }
+  ASSERT_GT(count, 40); // 49 today
+  const Result all = run("check" + files);
+  EXPECT_EQ(all.exit_code, 0) << all.stderr_text;
+  int valid = 0;
+  for (std::size_t pos = 0; (pos = all.stdout_text.find(": a valid ", pos)) != std::string::npos; ++pos)
+    ++valid;
+  EXPECT_EQ(valid, count) << all.stdout_text;
+  EXPECT_NE(all.stdout_text.find("seed_bed_stripes.prm: a valid study file"), std::string::npos) << all.stdout_text;
+  EXPECT_NE(all.stdout_text.find("vibrated_bed_2d.prm: a valid scene file"), std::string::npos) << all.stdout_text;
+
+  // a sweep's override that names no entry: refused before anything runs, naming the point
+  const std::string bad = write_prm("bad_sweep.prm", "set Study = sweep\nset Output directory = " + dir() + "never\n"
+                                                     "subsection Scene\n  set Parameter file = " +
+                                                     std::string(GRANSCALE_SOURCE_DIR) +
+                                                     "/scenes/prm/vibrated_bed_2d.prm\n"
+                                                     "  set Overrides = Box/Widht = 50\n"
+                                                     "  set Sweep entry = Particles/Restitution\n"
+                                                     "  set Sweep values = 0.9, 0.8\nend\n"
+                                                     "subsection Comparison\n  set Quantities = temperature:first_point\nend\n");
+  const Result refused = run("check " + bad);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.stderr_text.find("did you mean 'Box/Width'"), std::string::npos) << refused.stderr_text;
+  EXPECT_NE(refused.stderr_text.find("point 1"), std::string::npos) << refused.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(dir() + "never"));
+  // a scene file with a bad value, as run refuses it
+  const std::string scene = write_prm("bad_scene.prm", "set Scene = vibrated_bed\nsubsection Particles\n"
+                                                       "  set Restitution = 1.5\nend\n");
+  const Result bad_scene = run("check " + scene);
+  EXPECT_EQ(bad_scene.exit_code, 2);
+  EXPECT_NE(bad_scene.stderr_text.find("Restitution"), std::string::npos) << bad_scene.stderr_text;
 }
 
 TEST_F(CliTest, ParamsListsEveryDeclaredEntry)
