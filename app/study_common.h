@@ -238,24 +238,32 @@ namespace granscale::app::study_detail
   /// A study checked without running (`granscale check`): each scene file `text(i)`, i < count, is
   /// written into a scratch directory and read and checked as a run would (InputError naming the
   /// file and the entry); nothing is written to the study's output directory.
+  /// A directory of this process under the system's temporary one, removed with what it holds when
+  /// the object goes (`granscale check` writes the files it checks there).
+  struct ScratchDirectory
+  {
+    explicit ScratchDirectory(const std::string &name)
+      : path(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid())))
+    {
+      std::filesystem::create_directories(path);
+    }
+    ~ScratchDirectory()
+    {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+    ScratchDirectory(const ScratchDirectory &) = delete;
+    ScratchDirectory &operator=(const ScratchDirectory &) = delete;
+    std::filesystem::path path;
+  };
+
   template <class Text>
   void check_scene_texts(int count, Text &&text)
   {
-    const std::filesystem::path scratch =
-      std::filesystem::temp_directory_path() / ("granscale_check_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(scratch);
-    struct Remove
-    {
-      std::filesystem::path p;
-      ~Remove()
-      {
-        std::error_code ec;
-        std::filesystem::remove_all(p, ec);
-      }
-    } remove{scratch};
+    const ScratchDirectory scratch("granscale_check");
     for (int i = 0; i < count; ++i)
       {
-        const std::string input = (scratch / ("input_" + std::to_string(i) + ".prm")).string();
+        const std::string input = (scratch.path / ("input_" + std::to_string(i) + ".prm")).string();
         std::ofstream(input) << text(i);
         try
           {

@@ -311,7 +311,7 @@ namespace granscale::app
               const int p = int(i * st.box_sizes.size() + j);
               std::vector<double> rates, heat_rates;
               // the box as run (its side follows from the whole number of particles)
-              double box = Summary(st.replica_dir(p, 0) + "/summary.json").number(scenes::keys::box_length);
+              const double box = Summary(st.replica_dir(p, 0) + "/summary.json").number(scenes::keys::box_length);
               int n = 0;
               // the heat mode: the longitudinal block's largest rate, where it is real (in smaller boxes
               // it is one of an oscillating pair), read from the particles through its left eigenvector
@@ -326,18 +326,15 @@ namespace granscale::app
                   const std::string d = st.replica_dir(p, k);
                   const Summary s(d + "/summary.json");
                   cpu += s.number(scenes::keys::wall_seconds);
-                  box = s.number(scenes::keys::box_length);
                   n = int(s.number(scenes::keys::particles));
                   Hdf5Reader in(d + "/output.h5");
-                  const coupling::ShearModes m =
-                    coupling::shear_modes(in.read("/timeseries/time"), in.read("/timeseries/temperature"),
-                                          in.read("/timeseries/fourier_modes"), st.dimension, n);
+                  const std::vector<double> time = in.read("/timeseries/time"), T = in.read("/timeseries/temperature"),
+                                            rows = in.read("/timeseries/fourier_modes");
+                  const coupling::ShearModes m = coupling::shear_modes(time, T, rows, st.dimension, n);
                   rates.push_back(coupling::pooled_rate(m.tau, m.series, lag_tau));
                   if (heat_real)
                     {
-                      const coupling::LongitudinalModes l =
-                        coupling::longitudinal_modes(in.read("/timeseries/time"), in.read("/timeseries/temperature"),
-                                                     in.read("/timeseries/fourier_modes"), st.dimension, n);
+                      const coupling::LongitudinalModes l = coupling::longitudinal_modes(time, T, rows, st.dimension, n);
                       heat_rates.push_back(coupling::pooled_rate(l.tau, coupling::projected_modes(l, left), lag_tau));
                     }
                 }

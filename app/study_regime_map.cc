@@ -186,20 +186,16 @@ namespace granscale::app
     if (check)
       {
         // each point is a study file of its own: checked as such, in a scratch directory
-        const std::filesystem::path scratch =
-          std::filesystem::temp_directory_path() / ("granscale_check_map_" + std::to_string(::getpid()));
-        std::filesystem::create_directories(scratch);
+        const ScratchDirectory scratch("granscale_check_map");
         for (std::size_t p = 0; p < m.points.size(); ++p)
           {
-            const std::string point_file = (scratch / ("point_" + three_digits(int(p)) + ".prm")).string();
+            const std::string point_file = (scratch.path / ("point_" + three_digits(int(p)) + ".prm")).string();
             std::string text = m.base_text + "\n" + override_marker() + "\n";
             for (std::size_t e = 0; e < m.entries.size(); ++e)
               text += prm_setting(m.entries[e], m.points[p][e]);
             std::ofstream(point_file) << text;
             run_study_file(point_file, m.point_dir(p), false, true);
           }
-        std::error_code ec;
-        std::filesystem::remove_all(scratch, ec);
         return m.dir;
       }
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);

@@ -2,6 +2,7 @@
 
 #include "common/files.h"
 #include "common/hdf5_file.h"
+#include "common/json.h"
 
 #include <algorithm>
 #include <array>
@@ -144,13 +145,6 @@ namespace granscale::scenes
       std::vector<Width> widths;
     };
 
-    std::string number_text(double x)
-    {
-      char text[32];
-      std::snprintf(text, sizeof text, "%.17g", x);
-      return text;
-    }
-
     /// `<stem>_fields.xdmf` beside `h5_path`: a spatial collection of one co-rectilinear grid per width
     /// (origin and spacing slowest axis first, as XDMF orders them), every field cell-centred and read
     /// from the HDF5 file by its relative name.
@@ -177,10 +171,10 @@ namespace granscale::scenes
           for (int k = g.dim - 1; k >= 0; --k)
             {
               const std::size_t cells = w.shape[std::size_t(g.dim - 1 - k)];
-              origin += (origin.empty() ? "" : " ") + number_text(g.lower[k]);
-              spacing += (spacing.empty() ? "" : " ") + number_text(g.extent[k] / double(cells));
+              origin += (origin.empty() ? "" : " ") + shortest_text(g.lower[k]);
+              spacing += (spacing.empty() ? "" : " ") + shortest_text(g.extent[k] / double(cells));
             }
-          x += "      <Grid Name=\"w = " + number_text(w.width) + "\" GridType=\"Uniform\">\n";
+          x += "      <Grid Name=\"w = " + shortest_text(w.width) + "\" GridType=\"Uniform\">\n";
           x += "        <Topology TopologyType=\"" + std::string(g.dim == 3 ? "3DCoRectMesh" : "2DCoRectMesh") +
                "\" Dimensions=\"" + dims(nodes) + "\"/>\n";
           x += "        <Geometry GeometryType=\"" + std::string(g.dim == 3 ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY") + "\">\n";

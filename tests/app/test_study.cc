@@ -789,7 +789,7 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
   EXPECT_FALSE(small.get<bool>("heat_mode_real"));
   EXPECT_EQ(small.get<std::string>("heat_verdict"), "no real heat mode");
   EXPECT_TRUE(large.get<bool>("heat_mode_real"));
-  EXPECT_NEAR(large.get<double>("heat_predicted_rate"), -0.0109, 5e-4);
+  EXPECT_NEAR(large.get<double>("heat_predicted_rate"), -0.010917, 1e-6); // hcs_longitudinal_rates at the box
   EXPECT_GT(large.get<double>("heat_measured_rate_error"), 0.0);
   EXPECT_EQ(large.get<std::string>("heat_verdict"), "agrees");
   EXPECT_EQ(fit.get<int>("heat_boxes_fitted"), 1);
