@@ -52,6 +52,8 @@ namespace granscale::coupling
     int radii = 16;
     double fit_min = 0.0, fit_max = 0.0; ///< d2 fit range (resolved by the scene)
     bool velocity_histogram = true;      ///< pooled component histogram and tail fit
+    /// Whether anything is measured: the boxes or C(R).
+    bool active() const { return boxes[0] > 0 || r_max > 0; }
   };
 
   class SeedStatistics
@@ -75,13 +77,24 @@ namespace granscale::coupling
     template <class F>
     void for_each_vector(F &&f)
     {
-      f(rows_);
-      f(row_totals_.boxes);
-      f(row_totals_.sum_t);
-      f(row_totals_.sum_t_relative);
+      each_vector(*this, f);
+    }
+    template <class F>
+    void for_each_vector(F &&f) const
+    {
+      each_vector(*this, f);
     }
 
   private:
+    template <class Self, class F>
+    static void each_vector(Self &self, F &f)
+    {
+      f(self.rows_);
+      f(self.row_totals_.boxes);
+      f(self.row_totals_.sum_t);
+      f(self.row_totals_.sum_t_relative);
+    }
+
     struct Result;
     Result evaluate_rows(const std::vector<std::size_t> &samples, std::size_t first, std::size_t last) const;
 

@@ -4,6 +4,12 @@
 add_library(granscale_scenes STATIC
   homogeneous_scene.cc
   walled_scene.cc
+  walled_series.cc
+  measurements/lateral_rolls.cc
+  measurements/seed_statistics.cc
+  measurements/slab_correlations.cc
+  measurements/slab_profiles.cc
+  measurements/velocity_slabs.cc
   field_output.cc
   double_well.cc
 )

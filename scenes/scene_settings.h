@@ -4,6 +4,7 @@
 // its scene.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -19,6 +20,10 @@ namespace granscale::scenes
     double checkpoint_interval = 600; ///< wall-clock seconds between checkpoints (0: none during the run)
     bool keep_checkpoint = false;     ///< keep the final checkpoint of a completed run
     std::string restart_from;         ///< checkpoint file to continue from (empty: a fresh start)
+
+    /// Whether what starts at time `t` belongs to the production (the averaged part of the run):
+    /// t at or after the transient, to rounding.
+    bool in_production(double t) const { return t >= transient - 1e-12 * std::max(1.0, transient); }
   };
 
   /// Section Run of the event-driven scenes: the sampling windows, a collision limit, snapshots,

@@ -1,0 +1,34 @@
+// The profiles across the walls of a walled scene: per bin of the walled axis the number density,
+// the mean velocity, the temperature and the kinetic stress, as means over 20 blocks of samples
+// with their block errors (output.h5 /profiles), and the non-Gaussianity per bin and pooled
+// (coupling/slab_moments.h: /profiles/sonine_a2, flatness_x; summary.json slab_sonine_a2).
+#pragma once
+
+#include "scenes/measurements/measurement.h"
+
+#include <vector>
+
+namespace granscale::scenes
+{
+  class SlabProfiles : public Measurement
+  {
+  public:
+    /// Bins of `bin` along `axis` from 0 to `height`; `cross_section`: the area of the other axes.
+    SlabProfiles(int dim, int axis, double height, double bin, double cross_section);
+
+    void add(const ParticleSample &sample) override;
+    void save(BinaryWriter &put) const override;
+    void load(BinaryReader &get) override;
+    void summarize(JsonObject &summary) const override;
+    void write(Hdf5File &h5) const override;
+
+  private:
+    int bin_of(double y) const;
+
+    int dim_, axis_, bins_;
+    double bin_, cross_section_;
+    std::vector<std::vector<double>> samples_; ///< per sample, per bin: count, sum v, sum v v^T
+    std::vector<double> moments_;   ///< per bin: 1, |w|^2, |w|^4, w_0^2, w_0^4
+    std::vector<double> pooled_a2_; ///< per sample: the PooledMoments x, x^2, count
+  };
+} // namespace granscale::scenes

@@ -1,0 +1,40 @@
+// Velocity distributions per slab of a walled scene: per slab of the walled axis the histogram of
+// the components c = (v_k - u_k) / sqrt(2 T), u and T the slab's mean velocity and temperature over
+// the samples so far (this one included), with tail fits per slab and pooled (coupling/statistics.h
+// fit_tails).  The slab's own T of one sample would not do: with m particles a standardised
+// component cannot exceed (m - 1)/sqrt(m), which truncates the tails of thin slabs.
+// summary.json tail_exponent_slabs, tail_*_pooled; output.h5 /statistics/velocity_slabs.
+#pragma once
+
+#include "scenes/measurements/measurement.h"
+
+#include <vector>
+
+namespace granscale::scenes
+{
+  class VelocitySlabs : public Measurement
+  {
+  public:
+    /// Slabs of `width` along `axis` from 0 to `height`.
+    VelocitySlabs(int dim, int axis, double height, double width);
+
+    void add(const ParticleSample &sample) override;
+    void save(BinaryWriter &put) const override;
+    void load(BinaryReader &get) override;
+    void summarize(JsonObject &summary) const override;
+    void write(Hdf5File &h5) const override;
+
+  private:
+    struct Result
+    {
+      std::vector<double> pooled, exponents, centres, histograms;
+      double exponent = 0, rms_gaussian = 0, rms_stretched = 0, rms_exponential = 0;
+    };
+    Result evaluate() const;
+
+    int dim_, axis_, slabs_;
+    double width_;
+    std::vector<std::vector<double>> histograms_; ///< per slab: component histogram
+    std::vector<double> sums_; ///< per slab: count, sum of v, sum of |v|^2
+  };
+} // namespace granscale::scenes
