@@ -7,7 +7,6 @@
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/progress.h"
-#include "common/statistics.h"
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/seed_statistics.h"
@@ -30,7 +29,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <sstream>

@@ -23,6 +23,7 @@ add_executable(test_scenes
   scenes/test_homogeneous.cc
   scenes/test_walled_scenes.cc
   scenes/test_double_well.cc
+  scenes/test_measurements.cc
 )
 target_link_libraries(test_scenes PRIVATE granscale_scenes GTest::gtest_main)
 gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

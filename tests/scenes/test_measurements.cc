@@ -1,0 +1,170 @@
+// Each measurement of scenes/measurements/ keeps all of its state in its checkpoint: a measurement
+// saved after some samples, loaded into a fresh one, and fed the same further samples says and
+// writes exactly what the uninterrupted one says.  And the composition's bookkeeping: the walled
+// profiles count every particle once.
+#include "common/hdf5_file.h"
+#include "common/random.h"
+#include "scenes/measurements/fourier_modes.h"
+#include "scenes/measurements/lateral_rolls.h"
+#include "scenes/measurements/seed_statistics.h"
+#include "scenes/measurements/slab_correlations.h"
+#include "scenes/measurements/slab_profiles.h"
+#include "scenes/measurements/velocity_slabs.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <unistd.h>
+#include <memory>
+#include <sstream>
+
+using namespace granscale;
+using namespace granscale::scenes;
+
+namespace
+{
+  /// A stratified 2D gas: N points in a 20 x 30 box (walls along y), denser and colder low down.
+  ParticleSample stratified_sample(RandomStream &rng, int n = 400)
+  {
+    ParticleSample s;
+    s.points.dim = 2;
+    s.points.box = {{20.0, 30.0, 1.0}};
+    s.points.periodic = {{true, false, true}};
+    for (int i = 0; i < n; ++i)
+      {
+        const double y = 30.0 * std::pow(rng.uniform(), 2.0);
+        s.points.x.push_back(20.0 * rng.uniform());
+        s.points.x.push_back(y);
+        const double t = 0.2 + y / 30.0;
+        s.velocities.push_back(std::sqrt(t) * rng.normal() + 0.1 * std::sin(2 * M_PI * s.points.x[2 * i] / 20.0));
+        s.velocities.push_back(std::sqrt(t) * rng.normal());
+      }
+    return s;
+  }
+
+  std::string summary_text(const Measurement &m)
+  {
+    JsonObject j;
+    m.summarize(j);
+    return j.str();
+  }
+
+  /// The `datasets` `m` writes, read back, each as its values' text to the last bit (NaN as nan).
+  std::map<std::string, std::string> written(const Measurement &m, const std::string &path,
+                                             const std::vector<std::string> &datasets)
+  {
+    {
+      Hdf5File h5(path);
+      m.write(h5);
+      h5.close();
+    }
+    Hdf5Reader in(path);
+    std::map<std::string, std::string> out;
+    for (const auto &name : datasets)
+      {
+        EXPECT_TRUE(in.exists(name)) << name;
+        std::ostringstream text;
+        text.precision(17);
+        if (in.exists(name))
+          for (double v : in.read(name))
+            text << v << ' ';
+        out[name] = text.str();
+      }
+    return out;
+  }
+
+  void expect_checkpoint_complete(const std::function<std::unique_ptr<Measurement>()> &make, const char *what,
+                                  const std::vector<std::string> &datasets)
+  {
+    SCOPED_TRACE(what);
+    RandomStream rng(7, 1);
+    std::vector<ParticleSample> samples;
+    for (int k = 0; k < 24; ++k)
+      samples.push_back(stratified_sample(rng));
+    auto whole = make(), first = make(), second = make();
+    for (int k = 0; k < 12; ++k)
+      {
+        whole->add(samples[k]);
+        first->add(samples[k]);
+      }
+    std::stringstream bytes(std::ios::in | std::ios::out | std::ios::binary);
+    BinaryWriter put{bytes};
+    first->save(put);
+    BinaryReader get{bytes};
+    second->load(get);
+    EXPECT_EQ(bytes.peek(), std::char_traits<char>::eof()) << "load reads what save wrote, no more, no less";
+    for (int k = 12; k < 24; ++k)
+      {
+        whole->add(samples[k]);
+        second->add(samples[k]);
+      }
+    EXPECT_EQ(summary_text(*whole), summary_text(*second));
+    const auto dir = std::filesystem::temp_directory_path() / ("granscale_measurement_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const auto a = written(*whole, (dir / "a.h5").string(), datasets),
+               b = written(*second, (dir / "b.h5").string(), datasets);
+    std::filesystem::remove_all(dir);
+    for (const auto &name : datasets)
+      {
+        EXPECT_FALSE(a.at(name).empty()) << name;
+        EXPECT_TRUE(a.at(name) == b.at(name)) << name << " differs after the checkpoint";
+      }
+  }
+} // namespace
+
+TEST(Measurements, EachKeepsItsWholeStateInTheCheckpoint)
+{
+  CorrelationSettings c{1.0, 6.0, 10, 0.0, 0.0};
+  expect_checkpoint_complete([] { return std::make_unique<SlabProfiles>(2, 1, 30.0, 1.0, 20.0); }, "slab profiles",
+                             {"/profiles/density", "/profiles/density_error", "/profiles/velocity",
+                              "/profiles/temperature", "/profiles/kinetic_stress", "/profiles/sonine_a2"});
+  expect_checkpoint_complete([&] { return std::make_unique<SlabCorrelations>(1, std::vector<double>{3, 10}, 2.0, c, 1.0); },
+                             "slab correlations", {"/statistics/slab_correlation/C", "/statistics/slab_correlation/d2"});
+  expect_checkpoint_complete([] { return std::make_unique<VelocitySlabs>(2, 1, 30.0, 5.0); }, "velocity slabs",
+                             {"/statistics/velocity_slabs/histograms", "/statistics/velocity_slabs/tail_exponent"});
+  expect_checkpoint_complete([] { return std::make_unique<LateralRolls>(2, 3, 20.0, 30.0, 3.0, 0.5); }, "lateral rolls",
+                             {"/lateral_modes/excess_power", "/lateral_modes/series", "/lateral_modes/correlation"});
+  coupling::SeedStatisticsSettings s;
+  s.dim = 2;
+  s.boxes = {{4, 6, 1}};
+  s.row_axis = 1;
+  s.cap = 200;
+  s.r_max = 6.0;
+  s.radii = 10;
+  s.fit_min = 2.0;
+  s.fit_max = 6.0;
+  s.velocity_histogram = false;
+  expect_checkpoint_complete([&] { return std::make_unique<SeedStatisticsMeasurement>(s); }, "seed statistics",
+                             {"/statistics/cluster_mass_histogram", "/statistics/correlation_integral",
+                              "/statistics/temperature_by_mass_relative"});
+  expect_checkpoint_complete([] { return std::make_unique<FourierModes>(2); }, "Fourier modes",
+                             {"/timeseries/fourier_modes"});
+}
+
+TEST(Measurements, SlabProfilesCountEveryParticleOnce)
+{
+  // the profile's density integrated over the height is the number of particles per unit cross
+  // section, sample by sample (no particle lost at the walls or counted twice)
+  RandomStream rng(3, 2);
+  SlabProfiles profiles(2, 1, 30.0, 1.5, 20.0);
+  for (int k = 0; k < 40; ++k)
+    profiles.add(stratified_sample(rng, 400));
+  const auto dir = std::filesystem::temp_directory_path() / ("granscale_profiles_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "p.h5").string();
+  {
+    Hdf5File h5(path);
+    profiles.write(h5);
+    h5.close();
+  }
+  const std::vector<double> n = Hdf5Reader(path).read("/profiles/density");
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(n.size(), 20u);
+  double total = 0;
+  for (double v : n)
+    total += v * 1.5 * 20.0;
+  EXPECT_NEAR(total, 400.0, 1e-9);
+}
