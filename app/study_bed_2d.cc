@@ -203,7 +203,7 @@ namespace granscale::app
     std::vector<double> continuum_rolls(const Hdf5Reader &h5, int modes, double slab, int slabs, double offset)
     {
       const auto cells = h5.read("/fields/cells"), box = h5.read("/fields/box");
-      const auto n = h5.read("/fields/number_density"), u = h5.read("/fields/velocity"),
+      const auto n = h5.read("/fields/density"), u = h5.read("/fields/velocity"),
                  T = h5.read("/fields/temperature");
       const std::size_t cx = std::size_t(cells[0]), cy = std::size_t(cells[1]), per = cx * cy;
       const std::size_t last = n.size() / per - 1;
@@ -413,12 +413,12 @@ namespace granscale::app
           const Summary cs(cdir + "/summary.json");
           const Hdf5Reader ch5(cdir + "/output.h5");
           const std::vector<double> a_c = continuum_rolls(ch5, modes, st.lateral_slab, slabs, offset);
-          std::vector<double> cy = ch5.read("/profiles/y");
+          std::vector<double> cy = ch5.read("/profiles/position");
           for (double &y : cy)
             y += offset;
-          const auto n_c = coupling::interpolate(cy, ch5.read("/profiles/number_density"), profile_y),
+          const auto n_c = coupling::interpolate(cy, ch5.read("/profiles/density"), profile_y),
                      T_c = coupling::interpolate(cy, ch5.read("/profiles/temperature"), profile_y),
-                     n_1 = coupling::interpolate(cy, ch5.read("/profiles/number_density_1d"), profile_y),
+                     n_1 = coupling::interpolate(cy, ch5.read("/profiles/density_1d"), profile_y),
                      T_1 = coupling::interpolate(cy, ch5.read("/profiles/temperature_1d"), profile_y);
           // the rolls where the particles' slabs hold at least a tenth of the fullest one's particles
           // (as lateral_mode_profile): the largest amplitude of either side, its mode and height

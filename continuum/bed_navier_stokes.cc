@@ -308,30 +308,30 @@ namespace granscale::continuum
       {
         j.write(output_dir + "/summary.json");
         Hdf5File &h5 = *h5_file;
-        h5.write("/time_series/time", time);
-        h5.write("/time_series/mass_per_width", mass);
-        h5.write("/time_series/energy_per_width", energy);
-        h5.write("/time_series/energy_rate", energy_rate);
-        h5.write("/time_series/dissipation", dissipation);
-        h5.write("/time_series/gravity_power", gravity_power);
-        h5.write("/time_series/floor_power", floor_power);
-        h5.write("/time_series/lid_power", lid_power);
-        h5.write("/time_series/flow_kinetic_ratio", flow_ratio);
-        h5.write("/time_series/roll_amplitude", roll_amplitude);
-        h5.write("/time_series/roll_mode", roll_mode);
-        h5.write("/time_series/profile_change_rate", change_rate);
-        h5.attribute("/time_series", "description",
+        h5.write("/timeseries/time", time);
+        h5.write("/timeseries/mass_per_width", mass);
+        h5.write("/timeseries/energy_per_width", energy);
+        h5.write("/timeseries/energy_rate", energy_rate);
+        h5.write("/timeseries/dissipation", dissipation);
+        h5.write("/timeseries/gravity_power", gravity_power);
+        h5.write("/timeseries/floor_power", floor_power);
+        h5.write("/timeseries/lid_power", lid_power);
+        h5.write("/timeseries/flow_kinetic_ratio", flow_ratio);
+        h5.write("/timeseries/roll_amplitude", roll_amplitude);
+        h5.write("/timeseries/roll_mode", roll_mode);
+        h5.write("/timeseries/profile_change_rate", change_rate);
+        h5.attribute("/timeseries", "description",
                      "per unit width at every output: powers into the gas (floor, lid, gravity) and the "
                      "dissipation; flow_kinetic_ratio = sum n |u|^2 / 2 over sum n T on the grid; roll_amplitude = "
                      "the largest rms_x u_y / sqrt(T) over the heights; profile_change_rate = the largest relative "
                      "change of the lateral profiles per unit time since the previous output (docs/outputs.md)");
-        h5.write("/profiles/y", last.y);
-        h5.write("/profiles/number_density", last.n);
+        h5.write("/profiles/position", last.y);
+        h5.write("/profiles/density", last.n);
         h5.write("/profiles/temperature", last.T);
         h5.write("/profiles/rms_vertical_velocity", last.rms_uy);
         if (!n1.empty())
           {
-            h5.write("/profiles/number_density_1d", n1);
+            h5.write("/profiles/density_1d", n1);
             h5.write("/profiles/temperature_1d", T1);
           }
         h5.attribute("/profiles", "description",

@@ -59,7 +59,7 @@ namespace granscale::continuum
       }
     const std::size_t outputs = sol.records.size();
     h5.write("/fields/time", time);
-    h5.write("/fields/number_density", n_rows, outputs, cells);
+    h5.write("/fields/density", n_rows, outputs, cells);
     h5.write("/fields/velocity", u_rows, outputs, cells * dim);
     h5.write("/fields/temperature", T_rows, outputs, cells);
     std::vector<double> grid_cells;

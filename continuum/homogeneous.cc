@@ -138,9 +138,9 @@ namespace granscale::continuum
         make_directories(output_dir);
         j.write(output_dir + "/summary.json");
         Hdf5File h5(output_dir + "/output.h5");
-        h5.write("/time_series/time", sol.time);
-        h5.write("/time_series/temperature", sol.temperature);
-        h5.attribute("/time_series", "description", "granular temperature T(t) of the homogeneous gas");
+        h5.write("/timeseries/time", sol.time);
+        h5.write("/timeseries/temperature", sol.temperature);
+        h5.attribute("/timeseries", "description", "granular temperature T(t) of the homogeneous gas");
         h5.close();
       }
     return j;

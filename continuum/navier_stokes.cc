@@ -716,7 +716,7 @@ namespace granscale::continuum
         dealii::DataOut<dim> out;
         out.attach_dof_handler(dof_handler);
         std::vector<std::string> names(components, "velocity");
-        names[0] = "number_density";
+        names[0] = "density";
         names[dim + 1] = "temperature";
         std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation> kinds(
           components, dealii::DataComponentInterpretation::component_is_part_of_vector);

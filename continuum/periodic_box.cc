@@ -231,23 +231,23 @@ namespace granscale::continuum
       {
         j.write(output_dir + "/summary.json");
         Hdf5File &h5 = *h5_file;
-        h5.write("/time_series/time", time);
-        h5.write("/time_series/scaled_time", tau);
-        h5.write("/time_series/mean_temperature", mean_T);
-        h5.write("/time_series/mass", mass);
-        h5.write("/time_series/energy", energy);
-        h5.write("/time_series/energy_rate", energy_rate);
-        h5.write("/time_series/dissipation", dissipation);
-        h5.write("/time_series/bath_power", bath_power);
-        h5.write("/time_series/min_number_density", min_n);
-        h5.write("/time_series/max_number_density", max_n);
-        h5.write("/time_series/min_temperature", min_T);
-        h5.write("/time_series/max_temperature", max_T);
-        h5.write("/time_series/mode_amplitude", amplitude);
+        h5.write("/timeseries/time", time);
+        h5.write("/timeseries/scaled_time", tau);
+        h5.write("/timeseries/mean_temperature", mean_T);
+        h5.write("/timeseries/mass", mass);
+        h5.write("/timeseries/energy", energy);
+        h5.write("/timeseries/energy_rate", energy_rate);
+        h5.write("/timeseries/dissipation", dissipation);
+        h5.write("/timeseries/bath_power", bath_power);
+        h5.write("/timeseries/min_number_density", min_n);
+        h5.write("/timeseries/max_number_density", max_n);
+        h5.write("/timeseries/min_temperature", min_T);
+        h5.write("/timeseries/max_temperature", max_T);
+        h5.write("/timeseries/mode_amplitude", amplitude);
         write_grid_fields(h5, s.flow, sol,
                           "n, u (d per cell), T at the cell centres of a periodic grid (x fastest) at every output "
                           "(rows): the continuum's fields as points");
-        h5.attribute("/time_series", "description",
+        h5.attribute("/timeseries", "description",
                      "integrals over the box at every output: scaled_time tau = int sqrt(<T>) dt; "
                      "mode_amplitude: the seeded mode's relative amplitude (docs/outputs.md)");
         h5.close();

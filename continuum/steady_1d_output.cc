@@ -13,6 +13,27 @@ namespace granscale::continuum
 {
   namespace
   {
+    /// The profiles as written (profiles.h5 and profiles.vtu alike), the names those of the
+    /// particles' profiles.
+    struct ProfileField
+    {
+      const char *name;
+      const std::vector<double> *values;
+      const char *description;
+    };
+    std::vector<ProfileField> profile_fields(const Steady1dSolution &s)
+    {
+      return {{"density", &s.n, "number density n"},
+              {"solid_fraction", &s.nu, "solid fraction nu"},
+              {"temperature", &s.T, "granular temperature T"},
+              {"velocity", &s.u, "flow velocity u along x (0 for a bed)"},
+              {"pressure", &s.p, "pressure p"},
+              {"heat_flux", &s.q, "upward heat flux q = -kappa T' - mu n'"},
+              {"viscosity", &s.eta, "shear viscosity eta"},
+              {"conductivity", &s.kappa, "thermal conductivity kappa"},
+              {"heat_flux_coefficient", &s.mu, "coefficient mu of the density gradient in the heat flux"}};
+    }
+
     void write_vtu(const std::string &path, const Steady1dSolution &s)
     {
       std::ostringstream o;
@@ -39,12 +60,8 @@ namespace granscale::continuum
           o << x << "\n";
         o << "</DataArray>\n";
       };
-      field("n", s.n);
-      field("solid_fraction", s.nu);
-      field("T", s.T);
-      field("u", s.u);
-      field("p", s.p);
-      field("q", s.q);
+      for (const ProfileField &f : profile_fields(s))
+        field(f.name, *f.values);
       o << "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
       write_file_atomically(path, o.str());
     }
@@ -122,20 +139,15 @@ namespace granscale::continuum
         if (sol.converged)
           {
             Hdf5File h5(output_dir + "/profiles.h5");
-            h5.write("/profiles/y", sol.y);
-            h5.write("/profiles/n", sol.n);
-            h5.write("/profiles/solid_fraction", sol.nu);
-            h5.write("/profiles/T", sol.T);
-            h5.write("/profiles/u", sol.u);
-            h5.write("/profiles/p", sol.p);
-            h5.write("/profiles/q", sol.q);
-            h5.write("/profiles/eta", sol.eta);
-            h5.write("/profiles/kappa", sol.kappa);
-            h5.write("/profiles/mu", sol.mu);
+            h5.write("/profiles/position", sol.y);
+            for (const ProfileField &f : profile_fields(sol))
+              {
+                h5.write(std::string("/profiles/") + f.name, *f.values);
+                h5.attribute(std::string("/profiles/") + f.name, "description", f.description);
+              }
             h5.attribute("/profiles", "description",
-                         "steady continuum profiles against height y: number density n, solid fraction, "
-                         "granular temperature T, flow velocity u, pressure p, upward heat flux q, "
-                         "viscosity eta, conductivity kappa, heat-flux coefficient mu");
+                         "steady continuum profiles against the height y (position), the names those of the "
+                         "particles' profiles (docs/outputs.md)");
             h5.close();
             write_vtu(output_dir + "/profiles.vtu", sol);
           }

@@ -723,7 +723,7 @@ TEST_F(Study, PeriodicBoxWritesItsFieldsOnAGrid)
   const auto r = run("run " + write_prm("box_grid.prm", prm) + " --output " + dir() + "box_grid");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const granscale::Hdf5Reader h5(dir() + "box_grid/output.h5");
-  const auto n = h5.read("/fields/number_density"), u = h5.read("/fields/velocity"), T = h5.read("/fields/temperature");
+  const auto n = h5.read("/fields/density"), u = h5.read("/fields/velocity"), T = h5.read("/fields/temperature");
   const auto times = h5.read("/fields/time");
   ASSERT_EQ(times.size(), 21u);
   ASSERT_EQ(n.size(), 21u * 144);
