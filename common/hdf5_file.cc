@@ -1,10 +1,13 @@
 #include "common/hdf5_file.h"
 
+#include "common/units.h"
+
 #include "common/provenance.h"
 
 #include <hdf5.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -66,6 +69,12 @@ namespace granscale
       check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
     H5Dclose(set);
     H5Sclose(space);
+    if (const char *units = dataset_units(dataset))
+      attribute(dataset, "units", std::string(units));
+    else if (std::getenv("GRANSCALE_STRICT_UNITS"))
+      // the test suite's check that every dataset it makes granscale write has its units
+      // (tests/CMakeLists.txt sets the variable for every test)
+      throw std::logic_error("dataset " + dataset + " has no units in common/units.cc");
   }
 
   void Hdf5File::write(const std::string &dataset, const std::vector<double> &values)

@@ -15,6 +15,7 @@ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DGRANSCALE_SANITIZE=ON -DGRANSC
 cmake --build "$dir" -j "${GRANSCALE_BUILD_JOBS:-2}" --target "${targets[@]}"
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export GRANSCALE_STRICT_UNITS=1 # every dataset written has its units (common/units.h)
 for t in "${targets[@]}"; do
   for shard in 0 1; do
     GTEST_TOTAL_SHARDS=2 GTEST_SHARD_INDEX=$shard "$dir/tests/$t" --gtest_brief=1 \
