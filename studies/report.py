@@ -89,9 +89,10 @@ def profile_figures(h5, summary, channel):
     p = h5["particles"]
     y = p["y"][:]
     hi = compared_top(h5)
-    quantities = [("density", "n"), ("temperature", "T"), ("pressure", "p (kinetic + collisional)")]
+    quantities = [("density", "n sigma^d"), ("temperature", "T / epsilon"),
+                  ("pressure", "p sigma^d / epsilon (kinetic + collisional)")]
     if channel:
-        quantities.append(("velocity", "u_x"))
+        quantities.append(("velocity", "u_x tau / sigma"))
     fig, axes = plt.subplots(1, len(quantities), figsize=(4.2 * len(quantities), 4.0))
     for ax, (q, label) in zip(axes, quantities):
         band(ax, y, p[q][:], p[q + "_error"][:], "particles (w = %g)" % summary["comparison_width"])
@@ -176,8 +177,8 @@ def temperature_density_figure(h5):
                       color=COLOURS[k % len(COLOURS)], lw=0.8, label=name)
     if used.any():
         ax.set_xlim(n[used].min() / 3, n[used].max() * 1.5)
-    ax.set_xlabel("n")
-    ax.set_ylabel("T")
+    ax.set_xlabel("n sigma^d")
+    ax.set_ylabel("T / epsilon")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     return img(fig, "Local temperature against local density (the comparison width), the bed's T_g(n): "
@@ -219,11 +220,11 @@ def resolution_figure(h5, summary):
             c = COLOURS[k % len(COLOURS)]
             axes[0].plot(w, g["resolution"]["pressure"][:], color=c, lw=1.0, label=name + " (smoothed)")
             axes[0].axhline(g.attrs["pressure_at_reference"], color=c, ls=":", lw=0.8)
-    axes[0].set_ylabel("p at y_ref")
+    axes[0].set_ylabel("p sigma^d / epsilon at y_ref")
     axes[1].errorbar(w, r["density"][:], r["density_error"][:], fmt="ko-", ms=4)
-    axes[1].set_ylabel("n at y_ref")
+    axes[1].set_ylabel("n sigma^d at y_ref")
     axes[2].errorbar(w, r["temperature"][:], r["temperature_error"][:], fmt="ko-", ms=4)
-    axes[2].set_ylabel("T at y_ref")
+    axes[2].set_ylabel("T / epsilon at y_ref")
     for ax in axes:
         ax.set_xscale("log")
         ax.set_xlabel("coarse-graining width w / sigma")
@@ -547,7 +548,7 @@ def bed_2d_report(directory, summary):
                 ax.errorbar(a[:, m], y, xerr=e[:, m], fmt="o", ms=3, color=f"C{m}", label=f"particles, m = {m + 1}")
                 ax.plot(c[:, m], y, "-", color=f"C{m}", label=f"2D continuum, m = {m + 1}")
             ax.set_xlabel("roll amplitude (rms u_y / sqrt T)")
-            ax.set_ylabel("y")
+            ax.set_ylabel("y / sigma")
             ax.set_ylim(0, 0.6 * summary["height"])
             # the scale of the lower part of the bed, not of the few particles high above it
             low = y < 0.4 * summary["height"]
@@ -562,13 +563,13 @@ def bed_2d_report(directory, summary):
         fig, axes = plt.subplots(2, len(groups), figsize=(4.2 * len(groups), 6.4), squeeze=False)
         for i, g in enumerate(groups):
             y = h5[g]["y"][:]
-            for row, (q, label) in enumerate((("density", "n"), ("temperature", "T"))):
+            for row, (q, label) in enumerate((("density", "n sigma^d"), ("temperature", "T / epsilon"))):
                 ax = axes[row][i]
                 band(ax, y, h5[g]["particle_" + q][:], h5[g]["particle_" + q + "_error"][:], "particles")
                 ax.plot(y, h5[g]["continuum_2d_" + q][:], "r-", lw=1, label="2D continuum, lateral mean")
                 ax.plot(y, h5[g]["continuum_1d_" + q][:], "b--", lw=1, label="1D continuum")
                 ax.set_xlim(0, 0.7 * summary["height"])
-                ax.set_xlabel("y")
+                ax.set_xlabel("y / sigma")
                 ax.set_ylabel(label)
                 ax.set_title(f"width {h5[g].attrs['width']:g}", fontsize=9)
                 ax.grid(alpha=0.3)
@@ -603,7 +604,7 @@ def bed_2d_report(directory, summary):
                     band(ax, d["time"][:], d[f"rms_{f}_hydrodynamic"][:], d[f"rms_{f}_hydrodynamic_error"][:],
                          f"w = {d.attrs['kernel_width']:g}", colour=f"C{i}")
                 ax.axhline(summary.get("pairing_threshold", 0.1), color="0.5", ls=":", lw=1)
-                ax.set_xlabel("time since the start")
+                ax.set_xlabel("time since the start / tau")
                 ax.set_ylabel(f"rms difference of {label}")
                 ax.grid(alpha=0.3)
                 ax.legend(fontsize=7)
@@ -623,7 +624,7 @@ def bed_2d_report(directory, summary):
                 ax.set_ylim(0, 0.4 * summary["height"])
                 ax.set_xlim(0, 2.5)
                 ax.set_xlabel(f"{label}: continuum over particles (lateral means)")
-                ax.set_ylabel("y")
+                ax.set_ylabel("y / sigma")
                 ax.grid(alpha=0.3)
                 ax.legend(fontsize=7)
         fig.tight_layout()
@@ -713,7 +714,7 @@ def hcs_report(directory, summary):
                         color=c, label=f"particles, r = {r:g}")
             theory_lines(ax, g, summary["restitutions"][f"r_{int(name[-3:]):03d}"], k2, c, r)
         ax.axhline(0, color="k", lw=0.5)
-        ax.set_xlabel("k^2 = (2 pi / L)^2")
+        ax.set_xlabel("k^2 sigma^2, k = 2 pi / L")
         ax.set_ylabel(ylabel)
         ax.legend(fontsize=7)
         return img(fig, caption)
@@ -909,8 +910,8 @@ def sweep_figures(h5, summary):
                     label=label + " particles")
             ax.plot(grp[k]["continuum"]["time"][:], grp[k]["continuum"]["temperature"][:], color=c, ls="--",
                     lw=1.0, label="0D continuum")
-        ax.set_xlabel("t")
-        ax.set_ylabel("T")
+        ax.set_xlabel("t / tau")
+        ax.set_ylabel("T / epsilon")
         ax.set_yscale("log")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
