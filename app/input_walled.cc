@@ -229,7 +229,8 @@ namespace granscale::app::input_detail
                       "Tilt phi of the channel in degrees: g_x = g sin(phi) along the flow, g_y = -g cos(phi).");
     prm.leave_subsection();
     prm.enter_subsection("Floor");
-    prm.declare_entry("Kind", "bumpy", Patterns::Selection("bumpy|flat"),
+    prm.declare_entry("Kind", "bumpy",
+                      Patterns::Selection(particles::wall_kind_names.pattern({particles::Wall::Kind::bumpy, particles::Wall::Kind::flat})),
                       "bumpy: fixed disks centred on the floor plane (they take up along-flow momentum by "
                       "their shape); flat: a plane with normal restitution r_w and tangential restitution r_t "
                       "(v_t' = r_t v_t; with r_t = 1 it cannot hold the flow back; the Bump entries do not apply).");
@@ -266,7 +267,7 @@ namespace granscale::app::input_detail
     s.gravity = g * std::cos(phi);
     s.gravity_along = g * std::sin(phi);
     prm.enter_subsection("Floor");
-    const bool bumpy = prm.get("Kind") == "bumpy";
+    const bool bumpy = particles::wall_kind_names.value(prm.get("Kind")) == Wall::Kind::bumpy;
     const double r_floor = prm.get_double("Restitution");
     s.bottom = bumpy ? Wall::bumpy(r_floor, prm.get_double("Bump diameter"), prm.get_double("Bump spacing"))
                      : Wall::flat(r_floor);
@@ -329,7 +330,11 @@ namespace granscale::app::input_detail
         prm.leave_subsection();
         prm.enter_subsection("Floor");
         prm.declare_entry("Kind", "vibrating",
-                          Patterns::Selection("thermal|vibrating|vibrating_limit|sinusoidal|stochastic"),
+                          Patterns::Selection(particles::wall_kind_names.pattern(
+                                                {particles::Wall::Kind::thermal, particles::Wall::Kind::vibrating,
+                                                 particles::Wall::Kind::vibrating_limit,
+                                                 particles::Wall::Kind::sinusoidal}) +
+                                              "|stochastic"),
                           "thermal: flux-weighted Maxwellian at Temperature. vibrating: the seed's zero-amplitude "
                           "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). vibrating_limit: the A -> 0 limit at "
                           "fixed A w of the moving floor (random arrival phase, the bounces on the moving floor "
@@ -404,7 +409,13 @@ namespace granscale::app::input_detail
         const double t_w = prm.get_double("Temperature"), a = prm.get_double("Amplitude"),
                      w = prm.get_double("Frequency"), r_w = prm.get_double("Restitution");
         prm.leave_subsection();
-        if (kind == "thermal")
+        if (kind == "stochastic")
+          {
+            check.positive("Floor/Amplitude", a);
+            check.positive("Floor/Frequency", w);
+            s.bottom = Wall::thermal(particles::stochastic_wall_temperature(a, w));
+          }
+        else if (const Wall::Kind k = particles::wall_kind_names.value(kind); k == Wall::Kind::thermal)
           {
             check.positive("Floor/Temperature", t_w);
             s.bottom = Wall::thermal(t_w);
@@ -413,16 +424,8 @@ namespace granscale::app::input_detail
           {
             check.positive("Floor/Amplitude", a);
             check.positive("Floor/Frequency", w);
-            if (kind == "vibrating" || kind == "sinusoidal" || kind == "vibrating_limit")
-              {
-                check.positive("Floor/Restitution", r_w);
-                const Wall::Kind k = kind == "vibrating"   ? Wall::Kind::vibrating
-                                     : kind == "sinusoidal" ? Wall::Kind::sinusoidal
-                                                            : Wall::Kind::vibrating_limit;
-                s.bottom = Wall::vibrating(k, r_w, a, w);
-              }
-            else
-              s.bottom = Wall::thermal(particles::stochastic_wall_temperature(a, w));
+            check.positive("Floor/Restitution", r_w);
+            s.bottom = Wall::vibrating(k, r_w, a, w);
           }
         prm.enter_subsection("Lid");
         const std::string lid = prm.get("Kind");
@@ -504,7 +507,7 @@ namespace granscale::app
       {
         if (f.kind != Wall::Kind::bumpy && f.kind != Wall::Kind::flat)
           throw std::invalid_argument("walled_scene_file: a channel's floor is bumpy or flat");
-        text += section("Floor", {{"Kind", f.kind == Wall::Kind::bumpy ? "bumpy" : "flat"},
+        text += section("Floor", {{"Kind", particles::wall_kind_names.name(f.kind)},
                                   {"Bump diameter", exact(f.bump_diameter)},
                                   {"Bump spacing", exact(f.spacing)},
                                   {"Restitution", exact(f.restitution)},
@@ -515,13 +518,9 @@ namespace granscale::app
       }
     else
       {
-        const char *kind = f.kind == Wall::Kind::thermal            ? "thermal"
-                           : f.kind == Wall::Kind::vibrating       ? "vibrating"
-                           : f.kind == Wall::Kind::vibrating_limit ? "vibrating_limit"
-                           : f.kind == Wall::Kind::sinusoidal      ? "sinusoidal"
-                                                                   : nullptr;
-        if (!kind)
+        if (f.kind == Wall::Kind::flat || f.kind == Wall::Kind::bumpy)
           throw std::invalid_argument("walled_scene_file: a bed's floor is thermal or vibrating");
+        const char *kind = particles::wall_kind_names.name(f.kind);
         if (f.kind == Wall::Kind::thermal)
           text += section("Floor", {{"Kind", kind}, {"Temperature", exact(f.temperature)}});
         else

@@ -256,9 +256,8 @@ namespace granscale::continuum
           }
       }
 
-      /// F(t, y, y') of IDA (constrained rows zero); with `alpha`, also dF/dy + alpha dF/dy'.
-      /// False where a field is not finite or n leaves the closure's range (IDA then cuts the step).
-      bool assemble(double t, const Vector &y, const Vector &y_dot, Vector &res, const double *alpha)
+      /// y and y' with their constraints applied, into the ghosted vectors the assembly reads.
+      void ghost(const Vector &y, const Vector &y_dot)
       {
         scratch = y;
         constraints.distribute(scratch);
@@ -266,6 +265,13 @@ namespace granscale::continuum
         scratch = y_dot;
         constraints.distribute(scratch);
         ghosted_y_dot = scratch;
+      }
+
+      /// F(t, y, y') of IDA (constrained rows zero); with `alpha`, also dF/dy + alpha dF/dy'.
+      /// False where a field is not finite or n leaves the closure's range (IDA then cuts the step).
+      bool assemble(double t, const Vector &y, const Vector &y_dot, Vector &res, const double *alpha)
+      {
+        ghost(y, y_dot);
         res = 0;
         if (alpha)
           jacobian = 0;
@@ -498,12 +504,7 @@ namespace granscale::continuum
       /// The integrals and Fourier coefficients of a state.
       NavierStokesRecord record(double t, const Vector &y, const Vector &y_dot)
       {
-        scratch = y;
-        constraints.distribute(scratch);
-        ghosted_y = scratch;
-        scratch = y_dot;
-        constraints.distribute(scratch);
-        ghosted_y_dot = scratch;
+        ghost(y, y_dot);
         const unsigned int nq = quadrature.size();
         dealii::FEValues<dim> fv(fe, quadrature,
                                  dealii::update_values | dealii::update_gradients | dealii::update_quadrature_points |

@@ -95,6 +95,16 @@ namespace granscale::particles
     }
   };
 
+  /// The engine's wall kinds by their names in the scene files (which add `stochastic`, a thermal
+  /// wall at (A w)^2 / 2, and `open`, a specular lid).
+  inline const NameTable<Wall::Kind, 6> wall_kind_names{"particle wall kind",
+                                                        {{{Wall::Kind::flat, "flat"},
+                                                          {Wall::Kind::thermal, "thermal"},
+                                                          {Wall::Kind::vibrating, "vibrating"},
+                                                          {Wall::Kind::sinusoidal, "sinusoidal"},
+                                                          {Wall::Kind::bumpy, "bumpy"},
+                                                          {Wall::Kind::vibrating_limit, "vibrating_limit"}}}};
+
   inline const NameTable<Wall::ThermalRule, 2> thermal_rule_names{
     "thermal-wall rule", {{{Wall::ThermalRule::flux_weighted, "flux_weighted"}, {Wall::ThermalRule::gaussian, "gaussian"}}}};
 

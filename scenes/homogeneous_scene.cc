@@ -234,22 +234,7 @@ namespace granscale::scenes
       }
 
       /// The particles at the present (the box periodic along every axis).
-      ParticleSample particles_now() const
-      {
-        ParticleSample p;
-        p.points.dim = dim;
-        for (int k = 0; k < dim; ++k)
-          p.points.box[k] = box_[k];
-        p.points.x.reserve(std::size_t(s_.n) * dim);
-        p.velocities.reserve(std::size_t(s_.n) * dim);
-        for (int i = 0; i < s_.n; ++i)
-          {
-            const Vec<dim> x = engine_.position(i), u = engine_.velocity(i);
-            p.points.x.insert(p.points.x.end(), x.c, x.c + dim);
-            p.velocities.insert(p.velocities.end(), u.c, u.c + dim);
-          }
-        return p;
-      }
+      ParticleSample particles_now() const { return particle_sample<dim>(engine_, s_.n, box_.c, -1); }
 
       /// The window that just ended: its row of the series, and a sample of the seed's statistics
       /// and of the Fourier modes where they are on.

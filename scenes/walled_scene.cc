@@ -445,25 +445,8 @@ namespace granscale::scenes
                                snapshot_of<dim>(engine_, s_.n, s_.diameter, box_.c, axis));
       }
 
-      /// The present positions, walls along the walled axis (not periodic there).
       /// The particles at the present, walls along the walled axis (not periodic there).
-      ParticleSample particles_now() const
-      {
-        ParticleSample p;
-        p.points.dim = dim;
-        for (int k = 0; k < dim; ++k)
-          p.points.box[k] = box_[k];
-        p.points.periodic[axis] = false;
-        p.points.x.reserve(std::size_t(s_.n) * dim);
-        p.velocities.reserve(std::size_t(s_.n) * dim);
-        for (int i = 0; i < s_.n; ++i)
-          {
-            const Vec<dim> x = engine_.position(i), v = engine_.velocity(i);
-            p.points.x.insert(p.points.x.end(), x.c, x.c + dim);
-            p.velocities.insert(p.velocities.end(), v.c, v.c + dim);
-          }
-        return p;
-      }
+      ParticleSample particles_now() const { return particle_sample<dim>(engine_, s_.n, box_.c, axis); }
 
 
       JsonObject make_summary(double wall)

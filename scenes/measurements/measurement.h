@@ -33,6 +33,31 @@ namespace granscale::scenes
     double velocity(std::size_t i, int axis) const { return velocities[i * points.dim + axis]; }
   };
 
+  /// The particles of `engine` (its position(i) and velocity(i), dim components each) at its present
+  /// time, in a box of sides `box`, periodic along every axis but `wall_axis` (-1: none).
+  template <int dim, class Engine>
+  ParticleSample particle_sample(const Engine &engine, int n, const double *box, int wall_axis)
+  {
+    ParticleSample p;
+    p.points.dim = dim;
+    for (int k = 0; k < dim; ++k)
+      p.points.box[k] = box[k];
+    if (wall_axis >= 0)
+      p.points.periodic[wall_axis] = false;
+    p.points.x.reserve(std::size_t(n) * dim);
+    p.velocities.reserve(std::size_t(n) * dim);
+    for (int i = 0; i < n; ++i)
+      {
+        const auto x = engine.position(i), v = engine.velocity(i);
+        for (int k = 0; k < dim; ++k)
+          {
+            p.points.x.push_back(x[k]);
+            p.velocities.push_back(v[k]);
+          }
+      }
+    return p;
+  }
+
   class Measurement
   {
   public:
