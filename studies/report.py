@@ -829,6 +829,13 @@ def sweep_table(summary):
             "<th>z</th><th>verdict</th></tr>" + "".join(rows) + "</table>")
 
 
+def in_words(name):
+    """A parameter entry or a summary key as words for an axis or a title: 'Particles/Restitution' ->
+    'restitution', 'haff_slope' -> 'haff slope'."""
+    last = str(name).split("/")[-1]
+    return (last.lower() if "/" in str(name) else last).replace("_", " ")
+
+
 def sweep_figures(h5, summary):
     parts = []
     points = list(summary["points"].values())
@@ -846,18 +853,18 @@ def sweep_figures(h5, summary):
             r = np.array([np.nan if p["quantities"][q]["reference"] is None else p["quantities"][q]["reference"]
                           for p in points], dtype=float)
             ax.errorbar(x, v, e, fmt="ko", ms=4, label="particles")
-            ax.plot(x, r, "r^--", ms=5, lw=0.8, label=str(points[0]["quantities"][q]["reference_key"]))
-            ax.set_xlabel(summary["sweep_entry"])
+            ax.plot(x, r, "r^--", ms=5, lw=0.8, label=in_words(points[0]["quantities"][q]["reference_key"]))
+            ax.set_xlabel(in_words(summary["sweep_entry"]))
             if words:
                 ax.set_xticks(x)
                 ax.set_xticklabels(summary["sweep_values"], fontsize=8)
-            ax.set_title(q, fontsize=9)
+            ax.set_title(in_words(q), fontsize=9)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
         for ax in list(axes.flat)[len(quantities):]:
             ax.axis("off")
-        parts.append(img(fig, "Each quantity against the swept entry (error bars: one standard error over the "
-                              "replicas) and its reference."))
+        parts.append(img(fig, f"Each quantity against the swept entry {summary['sweep_entry']} (error bars: one "
+                              "standard error over the replicas) and its reference."))
     grp = h5.get("points")
     if grp is not None and any("resolution" in grp[k] for k in grp):
         fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
@@ -866,7 +873,7 @@ def sweep_figures(h5, summary):
                 continue
             r = grp[k]["resolution"]
             w = r["widths"][:]
-            label = f"{summary['sweep_entry']} = {point_value(points[i])}" if "value" in points[i] else k
+            label = f"{in_words(summary['sweep_entry'])} = {point_value(points[i])}" if "value" in points[i] else k
             for ax, field in zip(axes, ["pressure_mass", "temperature_mass", "density_mass"]):
                 ax.errorbar(w, r[field][:], r[field + "_error"][:], fmt="o-", ms=3,
                             color=COLOURS[i % len(COLOURS)], label=label)
@@ -886,7 +893,7 @@ def sweep_figures(h5, summary):
                 continue
             wp = grp[k]["work_precision"]
             c = COLOURS[i % len(COLOURS)]
-            label = f"{summary['sweep_entry']} = {point_value(points[i])}" if "value" in points[i] else k
+            label = f"{in_words(summary['sweep_entry'])} = {point_value(points[i])}" if "value" in points[i] else k
             ax.loglog(wp["particle_seconds"][:], wp["particle_error"][:], "o-", color=c, ms=4,
                       label=label + ": particles (1, 2, ... replicas)")
             ax.loglog(wp["continuum_seconds"][:], np.maximum(wp["continuum_error"][:], 1e-16), "s--", color=c,
@@ -905,7 +912,7 @@ def sweep_figures(h5, summary):
             if "continuum" not in grp[k]:
                 continue
             c = COLOURS[i % len(COLOURS)]
-            label = f"{summary['sweep_entry']} = {point_value(points[i])}" if "value" in points[i] else k
+            label = f"{in_words(summary['sweep_entry'])} = {point_value(points[i])}" if "value" in points[i] else k
             ax.plot(grp[k]["timeseries"]["time"][:], grp[k]["timeseries"]["temperature"][:], color=c, lw=1.0,
                     label=label + " particles")
             ax.plot(grp[k]["continuum"]["time"][:], grp[k]["continuum"]["temperature"][:], color=c, ls="--",
