@@ -9,6 +9,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake libdeal.ii-dev petsc-dev libsundials-dev libeigen3-dev libhdf5-dev
           libgtest-dev libbenchmark-dev python3-numpy python3-h5py python3-matplotlib python3-meshio ccache)
+# what only the tests need (scripts/test.sh: chromium, to render the reports)
+packages+=(${GRANSCALE_TEST_PACKAGES:-})
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -69,12 +69,15 @@ target_link_libraries(test_wall_laws PRIVATE granscale_closures granscale_partic
 target_include_directories(test_wall_laws PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_wall_laws DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT GRANSCALE_STRICT_UNITS=1)
 
-# Paired studies end to end (the granscale executable, MPI, the report script).
+# Paired studies end to end (the granscale executable, MPI, the report script); the reports are
+# rendered in headless Chromium (scripts/test.sh installs it) and screenshotted into the build.
+find_program(GRANSCALE_CHROMIUM NAMES chromium chromium-browser)
 add_executable(test_study app/test_study.cc)
 target_link_libraries(test_study PRIVATE granscale_hdf5 GTest::gtest_main)
 target_include_directories(test_study PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_study PRIVATE GRANSCALE_BINARY="$<TARGET_FILE:granscale>"
-  GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANSCALE_VERSION="${PROJECT_VERSION}" GRANSCALE_PYTHON="${GRANSCALE_PYTHON}")
+  GRANSCALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANSCALE_VERSION="${PROJECT_VERSION}" GRANSCALE_PYTHON="${GRANSCALE_PYTHON}"
+  GRANSCALE_CHROMIUM="${GRANSCALE_CHROMIUM}" GRANSCALE_SCREENSHOTS="${CMAKE_BINARY_DIR}/report_screenshots")
 add_dependencies(test_study granscale)
 gtest_discover_tests(test_study DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT GRANSCALE_STRICT_UNITS=1)
 

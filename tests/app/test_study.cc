@@ -24,6 +24,21 @@ namespace
   /// The independent check of a run's grid-field XDMF (tests/app/check_grid_xdmf.py DIR MASS).
   const std::string grid_xdmf_check =
     std::string(GRANSCALE_PYTHON) + " " + GRANSCALE_SOURCE_DIR + "/tests/app/check_grid_xdmf.py ";
+
+  /// The report at REPORT renders in headless Chromium with every figure decoded and no script or
+  /// console error (tests/app/check_report.py); its screenshot stays in the build directory
+  /// (report_screenshots/NAME.png).
+  void expect_report_renders(const std::string &report, const std::string &name)
+  {
+    const std::string chromium = GRANSCALE_CHROMIUM;
+    ASSERT_TRUE(!chromium.empty() && chromium.find("NOTFOUND") == std::string::npos)
+      << "no chromium to render the reports with (scripts/test.sh installs Debian's chromium)";
+    std::filesystem::create_directories(GRANSCALE_SCREENSHOTS);
+    const std::string command = std::string(GRANSCALE_PYTHON) + " " + GRANSCALE_SOURCE_DIR +
+                                "/tests/app/check_report.py " + chromium + " " + report + " " +
+                                GRANSCALE_SCREENSHOTS + "/" + name + ".png";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  }
 } // namespace
 
 namespace
@@ -383,7 +398,9 @@ TEST_F(Study, MeasuredFloorFluxIsFedToTheContinuum)
   EXPECT_NE(html.str().find("Verdicts"), std::string::npos);
   // and says where its data come from: the commit in summary.json's provenance
   EXPECT_NE(html.str().find("(commit <code>" + s.get<std::string>("provenance.commit") + "</code>"), std::string::npos);
-  EXPECT_TRUE(std::ifstream(dir() + "index.html").good());  // each replica keeps its own scene file, from which it runs again alone
+  EXPECT_TRUE(std::ifstream(dir() + "index.html").good());
+  expect_report_renders(dir() + "bed/report.html", "vibrated_bed");
+  // each replica keeps its own scene file, from which it runs again alone
   expect_replica_repeats("bed", 1);
 }
 
@@ -415,6 +432,7 @@ TEST_F(Study, ChannelMiniatureRunsAndBalancesTheWallShear)
       EXPECT_NEAR(m.get<double>("walls.wall_shear_traction"), 10 * 0.1 * std::sin(20 * M_PI / 180), 1e-8);
     }
   EXPECT_TRUE(std::ifstream(dir() + "ch/report.html").good());
+  expect_report_renders(dir() + "ch/report.html", "inclined_channel");
   expect_replica_repeats("ch", 0);
 }
 
@@ -585,6 +603,7 @@ TEST_F(Study, SweepEquationOfStateAgreesWithEnskogAtModerateDensity)
       EXPECT_EQ(quantity(s, p, "sonine_a2").get<std::string>("verdict"), "agrees") << p; // elastic: Maxwellian
     }
   EXPECT_TRUE(std::ifstream(dir() + "eos/report.html").good());
+  expect_report_renders(dir() + "eos/report.html", "equation_of_state_sweep");
 }
 
 TEST_F(Study, SweepDrivenElasticGasIsAtTheBathTemperature)
@@ -607,6 +626,7 @@ TEST_F(Study, SweepDrivenElasticGasIsAtTheBathTemperature)
   // the inelastic point is held against the elastic one
   EXPECT_EQ(quantity(s, 1, "d2").get<std::string>("reference_key"), "first_point");
   EXPECT_NEAR(quantity(s, 1, "d2").get<double>("reference"), quantity(s, 0, "d2").get<double>("value"), 1e-12);
+  expect_report_renders(dir() + "driven/report.html", "homogeneous_driven_sweep");
   std::ifstream in(dir() + "driven/report.html");
   std::stringstream html;
   html << in.rdbuf();
@@ -780,6 +800,7 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
                                                           "from the particles against 44.7: agrees")))
     << r.stdout_text;
   EXPECT_NE(r.stderr_text.find("study hcs_instability: point 2/2"), std::string::npos) << r.stderr_text;
+  expect_report_renders(dir() + "hcs/report.html", "hcs_instability");
   std::ifstream in(dir() + "hcs/report.html");
   std::stringstream html;
   html << in.rdbuf();
@@ -883,6 +904,7 @@ TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
     }
   EXPECT_TRUE(std::regex_search(r.stdout_text, std::regex("verdict pairing w = 2: .* parts from the particles after")))
     << r.stdout_text;
+  expect_report_renders(dir() + "bed2d/report.html", "vibrated_bed_2d");
   std::ifstream in(dir() + "bed2d/report.html");
   std::stringstream html;
   html << in.rdbuf();
