@@ -441,7 +441,8 @@ def provenance_footer(directory):
     if not p:
         return "<footer><p>Provenance: not recorded in summary.json.</p></footer>"
     return ("<footer><hr><p>Data from granscale {} (commit <code>{}</code>, {} build), run {}: <code>{}</code>. "
-            "Units: sigma = m = k_B = 1 (docs/outputs.md).</p></footer>").format(
+            "Reduced units: lengths in sigma, masses in m, energies and temperatures in epsilon (k_B = 1), times "
+            "in tau = sigma sqrt(m / epsilon) (docs/outputs.md, Units).</p></footer>").format(
         *(html.escape(str(p.get(k, "?"))) for k in ("version", "commit", "build_type", "date", "command_line")))
 
 

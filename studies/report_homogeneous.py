@@ -126,7 +126,8 @@ block averaging. Definitions: <code>docs/outputs.md</code>.</p>
 <footer><hr><p>Data from granscale {html.escape(str(prov.get('version', '?')))} (commit
 <code>{html.escape(str(prov.get('commit', '?')))}</code>, {html.escape(str(prov.get('build_type', '?')))} build),
 run {html.escape(str(prov.get('date', '?')))}: <code>{html.escape(str(prov.get('command_line', '?')))}</code>.
-Units: sigma = m = k_B = 1 (docs/outputs.md).</p></footer>
+Reduced units: lengths in sigma, masses in m, energies and temperatures in epsilon (k_B = 1), times in tau =
+sigma sqrt(m / epsilon) (docs/outputs.md, Units).</p></footer>
 </body></html>
 """
     with open(f"{run_dir}/report.html", "w") as f:
