@@ -107,17 +107,13 @@ namespace granscale::scenes
   void WalledSeries::save(BinaryWriter &put) const
   {
     put(lid_hits_);
-    for (const auto *v : {&time_, &window_, &temperature_, &collisions_, &injected_, &dissipated_, &floor_energy_,
-                          &lid_energy_, &floor_impulse_, &lid_impulse_, &leftmost_fraction_, &flow_, &shear_})
-      put(*v);
+    each_series(*this, put);
   }
 
   void WalledSeries::load(BinaryReader &get)
   {
     get(lid_hits_);
-    for (auto *v : {&time_, &window_, &temperature_, &collisions_, &injected_, &dissipated_, &floor_energy_,
-                    &lid_energy_, &floor_impulse_, &lid_impulse_, &leftmost_fraction_, &flow_, &shear_})
-      get(*v);
+    each_series(*this, get);
   }
 
   void WalledSeries::summarize(JsonObject &j) const

@@ -55,6 +55,16 @@ namespace granscale::scenes
     void write(Hdf5File &h5) const;
 
   private:
+    /// Every series, in one order for writing and reading.
+    template <class Self, class F>
+    static void each_series(Self &self, F &f)
+    {
+      for (auto *v : {&self.time_, &self.window_, &self.temperature_, &self.collisions_, &self.injected_,
+                      &self.dissipated_, &self.floor_energy_, &self.lid_energy_, &self.floor_impulse_,
+                      &self.lid_impulse_, &self.leftmost_fraction_, &self.flow_, &self.shear_})
+        f(*v);
+    }
+
     WalledSceneSettings s_;
     double cross_section_;
     std::uint64_t lid_hits_ = 0; ///< over the production
