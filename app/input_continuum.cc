@@ -67,8 +67,10 @@ namespace granscale::app
                           {continuum::SonineA2::cooling, continuum::SonineA2::white_noise, continuum::SonineA2::zero})),
                         "sonine only: the a2 in the coefficients, van Noije-Ernst of the cooling state, under "
                         "white noise, or zero.");
-      prm.declare_entry("Heat flux mu", "true", Patterns::Bool(),
-                        "sonine only: include the -mu grad n heat flux (dilute-form coefficient, docs/models.md).");
+      prm.declare_entry("Heat flux mu", "dilute", Patterns::Selection(continuum::heat_flux_mu_names.pattern()),
+                        "sonine only: the -mu grad n heat flux (docs/models.md): none (Fourier only), dilute (the "
+                        "kinetic coefficient with the Enskog chi in its rates), dense (Garzo-Dufty's Enskog mu: "
+                        "chi's density slope and the collisional transfer).");
       prm.declare_entry("Restitution", "0.9", Patterns::Double(0, 1), "Normal restitution alpha, in (0, 1].");
       prm.declare_entry("Diameter", "1", Patterns::Double(0), "Particle diameter sigma (> 0); the mass is 1.");
       prm.leave_subsection();
@@ -85,7 +87,7 @@ namespace granscale::app
                                                             : continuum::RadialDistribution::carnahan_starling)
                                           : continuum::radial_distribution_names.value(g);
       c.a2 = continuum::sonine_a2_names.value(prm.get("Sonine a2"));
-      c.heat_flux_mu = prm.get_bool("Heat flux mu");
+      c.heat_flux_mu = continuum::heat_flux_mu_names.value(prm.get("Heat flux mu"));
       c.restitution = check.positive(prm, "Closure/", "Restitution");
       c.diameter = check.positive(prm, "Closure/", "Diameter");
       prm.leave_subsection();

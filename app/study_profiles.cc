@@ -38,6 +38,38 @@
 
 namespace granscale::app
 {
+  namespace
+  {
+    /// The closures a profile study solves with: a closure of continuum/closures.h and its mu term.
+    struct StudyClosure
+    {
+      const char *name;
+      continuum::ClosureKind kind;
+      continuum::HeatFluxMu mu;
+    };
+    constexpr std::array<StudyClosure, 4> study_closures{
+      {{"jenkins_richman", continuum::ClosureKind::jenkins_richman, continuum::HeatFluxMu::none},
+       {"sonine", continuum::ClosureKind::sonine, continuum::HeatFluxMu::dilute},
+       {"sonine_no_mu", continuum::ClosureKind::sonine, continuum::HeatFluxMu::none},
+       {"sonine_dense_mu", continuum::ClosureKind::sonine, continuum::HeatFluxMu::dense}}};
+
+    std::string study_closure_pattern()
+    {
+      std::string pattern;
+      for (const StudyClosure &c : study_closures)
+        pattern += (pattern.empty() ? "" : "|") + std::string(c.name);
+      return pattern;
+    }
+
+    const StudyClosure &study_closure(const std::string &name)
+    {
+      for (const StudyClosure &c : study_closures)
+        if (name == c.name)
+          return c;
+      throw std::invalid_argument("no study closure '" + name + "'"); // the entry's pattern admits only these
+    }
+  } // namespace
+
   using namespace study_detail;
 
   namespace
@@ -97,10 +129,10 @@ namespace granscale::app
 
       prm.enter_subsection("Continuum");
       prm.declare_entry("Closures", "jenkins_richman, sonine",
-                        Patterns::List(Patterns::Selection(continuum::closure_names.pattern() + "|sonine_no_mu"), 1),
+                        Patterns::List(Patterns::Selection(study_closure_pattern()), 1),
                         "Closures to solve with, comma separated: jenkins_richman (Enskog, Fourier heat flux), "
-                        "sonine (first-Sonine with a2 and the mu grad n heat flux), sonine_no_mu (the same "
-                        "without the mu term).");
+                        "sonine (first-Sonine with a2 and the dilute-form mu grad n heat flux), sonine_no_mu (the "
+                        "same without the mu term), sonine_dense_mu (the same with Garzo-Dufty's dense mu).");
       prm.declare_entry("Radial distribution", "henderson", Patterns::Selection(continuum::radial_distribution_names.pattern(
                           {continuum::RadialDistribution::henderson, continuum::RadialDistribution::torquato})),
                         "Contact value chi(nu) of every closure.");
@@ -286,8 +318,8 @@ namespace granscale::app
             run.name = name + (d == BoundaryData::model ? "" : "_" + std::string(boundary_data_names.name(d)));
             run.data = d;
             run.settings = c;
-            run.settings.closure.kind = continuum::closure_names.value(name == "sonine_no_mu" ? "sonine" : name);
-            run.settings.closure.heat_flux_mu = name != "sonine_no_mu";
+            run.settings.closure.kind = study_closure(name).kind;
+            run.settings.closure.heat_flux_mu = study_closure(name).mu;
             st.closures.push_back(run);
           }
 

@@ -45,6 +45,14 @@ namespace granscale::continuum
     measured     ///< ClosureSettings::measured_a2 (a study feeds the particles' pooled a2: a diagnostic)
   };
 
+  /// The -mu grad n heat flux of the Sonine closure.
+  enum class HeatFluxMu
+  {
+    none,   ///< Fourier only
+    dilute, ///< the kinetic (dilute-form) mu* with the Enskog chi in zeta*, nu_kappa*, kappa_k*
+    dense   ///< the dense Enskog mu of Garzo and Dufty in d dimensions: density slope of chi, collisional transfer
+  };
+
   struct ClosureSettings
   {
     ClosureKind kind = ClosureKind::jenkins_richman;
@@ -53,8 +61,8 @@ namespace granscale::continuum
     int dimension = 2;
     double restitution = 0.9;
     double diameter = 1.0;
-    /// Sonine closure: include the mu grad n heat flux (false: Fourier only).
-    bool heat_flux_mu = true;
+    /// Sonine closure: the mu grad n heat flux.
+    HeatFluxMu heat_flux_mu = HeatFluxMu::dilute;
     /// The a2 of SonineA2::measured.
     double measured_a2 = std::numeric_limits<double>::quiet_NaN();
   };
@@ -66,6 +74,9 @@ namespace granscale::continuum
     {{{RadialDistribution::henderson, "henderson"},
       {RadialDistribution::carnahan_starling, "carnahan_starling"},
       {RadialDistribution::torquato, "torquato"}}}};
+  inline const NameTable<HeatFluxMu, 3> heat_flux_mu_names{
+    "heat flux mu",
+    {{{HeatFluxMu::none, "none"}, {HeatFluxMu::dilute, "dilute"}, {HeatFluxMu::dense, "dense"}}}};
   inline const NameTable<SonineA2, 4> sonine_a2_names{"a2 model",
                                                       {{{SonineA2::cooling, "cooling"},
                                                         {SonineA2::white_noise, "white_noise"},
@@ -122,6 +133,60 @@ namespace granscale::continuum
           }
       }
     return S(std::numeric_limits<double>::quiet_NaN());
+  }
+
+  /// d ln chi / d ln nu of contact_value (what the dense mu needs); NaN where chi is.
+  template <typename S>
+  S contact_value_log_slope(const ClosureSettings &s, const S &nu)
+  {
+    if (!(value(nu) >= 0.0) || !(value(nu) < maximum_solid_fraction(s)))
+      return S(std::numeric_limits<double>::quiet_NaN());
+    // chi = (1 - b nu)/(1 - nu)^k: henderson b = 7/16, k = 2; carnahan_starling b = 1/2, k = 3.
+    auto plain = [&](const S &x) {
+      const double b = s.dimension == 2 ? 7.0 / 16.0 : 0.5, k = s.dimension == 2 ? 2.0 : 3.0;
+      return -b * x / (1.0 - b * x) + k * x / (1.0 - x);
+    };
+    switch (s.radial_distribution)
+      {
+        case RadialDistribution::henderson:
+          return -(7.0 / 16.0) * nu / (1.0 - (7.0 / 16.0) * nu) + 2.0 * nu / (1.0 - nu);
+        case RadialDistribution::carnahan_starling:
+          return -0.5 * nu / (1.0 - 0.5 * nu) + 3.0 * nu / (1.0 - nu);
+        case RadialDistribution::torquato:
+          if (value(nu) <= freezing_fraction(s.dimension))
+            return plain(nu);
+          return nu / (random_close_packing(s.dimension) - nu);
+      }
+    return S(std::numeric_limits<double>::quiet_NaN());
+  }
+
+  /// The reduced heat-flux coefficient mu* = n mu / (T kappa0) of the first-Sonine Enskog theory
+  /// in d dimensions, from the reduced rates the closure already has (zeta*, nu_kappa*, and the
+  /// kinetic conductivity kappa_k*; chi included in each).  dilute: the kinetic part with phi
+  /// d ln chi / d phi = 0 and no collisional part,
+  ///   mu* = 2 [zeta* kappa_k* + ((d - 1)/d) a2] / (2 nu_kappa* - 3 zeta*);
+  /// dense: Garzo and Dufty's Enskog result (docs/models.md, "Closures"),
+  ///   mu_k* = 2 / (2 nu_kappa* - 3 zeta*) { (1 + s_chi) zeta* kappa_k* + ((d - 1)/d) a2
+  ///           + 3 2^(d-2) (d - 1)/(d (d + 2)) phi chi (1 + s_chi/2)(1 + alpha)
+  ///             [alpha (alpha - 1) + (a2/6)(10 + 2 d - 3 alpha + 3 alpha^2)] },
+  ///   mu* = mu_k* [1 + 3 2^(d-2)/(d + 2) phi chi (1 + alpha)],   s_chi = d ln chi / d ln phi.
+  template <typename S>
+  S heat_flux_mu_star(HeatFluxMu kind, int d, double alpha, double a2, const S &phi, const S &chi,
+                      const S &s_chi, const S &zeta_star, const S &nu_kappa_star, const S &kappa_k_star)
+  {
+    const double dd = d;
+    const S denominator = 2.0 * nu_kappa_star - 3.0 * zeta_star;
+    if (kind == HeatFluxMu::none)
+      return S(0.0);
+    if (kind == HeatFluxMu::dilute)
+      return 2.0 * (zeta_star * kappa_k_star + ((dd - 1.0) / dd) * a2) / denominator;
+    const double c = 3.0 * std::pow(2.0, d - 2) / (dd + 2.0);
+    const S kinetic = 2.0 *
+                      ((1.0 + s_chi) * zeta_star * kappa_k_star + ((dd - 1.0) / dd) * a2 +
+                       c * ((dd - 1.0) / dd) * phi * chi * (1.0 + 0.5 * s_chi) * (1.0 + alpha) *
+                         (alpha * (alpha - 1.0) + (a2 / 6.0) * (10.0 + 2.0 * dd - 3.0 * alpha + 3.0 * alpha * alpha))) /
+                      denominator;
+    return kinetic * (1.0 + c * phi * chi * (1.0 + alpha));
   }
 
   /// The a2 that enters the closure.
@@ -221,19 +286,12 @@ namespace granscale::continuum
                       (nu_kappa - 2.0 * zeta_star);
     t.conductivity =
       kappa0 * (kappa_k * (1.0 + 0.75 * (1.0 + a) * nu * chi) + (2.0 / M_PI) * (1.0 + a) * nu * nu * chi * (1.0 + 7.0 * a2 / 16.0));
-    if (s.heat_flux_mu && a < 1.0)
-      {
-        // mu* = n mu / (T kappa0) = 2 [zeta* kappa_k* + ((d - 1)/d) a2] / (2 nu_kappa* - 3 zeta*):
-        // the density-gradient source's heat-flux moment is a2/(1 + 2 a2) times the temperature-
-        // gradient one, whose projection is ((d - 1)/d)(1 + 2 a2) (docs/models.md; the d = 3 case is
-        // Garzo-Dufty's 2 [zeta* kappa* + c*/3], c* = 2 a2).  The kinetic (dilute-form) coefficient
-        // with the Enskog chi in zeta*, nu_kappa*, kappa_k*; the collisional-transfer part of the
-        // dense mu is not included.
-        const S mu_star = 2.0 * (zeta_star * kappa_k + 0.5 * a2) / (2.0 * nu_kappa - 3.0 * zeta_star);
-        t.mu = mu_star * T * kappa0 / n;
-      }
-    else
-      t.mu = S(0.0);
+    // mu* from the same reduced rates (docs/models.md: the a2 term from the Chapman-Enskog
+    // sources' heat-flux moments, the d = 3 case Garzo-Dufty's 2 [zeta* kappa* + c*/3], c* = 2 a2).
+    t.mu = a < 1.0 ? heat_flux_mu_star(s.heat_flux_mu, 2, a, a2, nu, chi, contact_value_log_slope(s, nu), zeta_star,
+                                       nu_kappa, kappa_k) *
+                       T * kappa0 / n
+                   : S(0.0);
     return t;
   }
 } // namespace granscale::continuum

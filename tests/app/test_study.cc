@@ -384,7 +384,8 @@ TEST_F(Study, MeasuredFloorFluxIsFedToTheContinuum)
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("bed");
   const double measured = s.get<double>("particle_walls.floor_energy_flux.value");
-  for (const char *closure : {"jenkins_richman_measured", "sonine_measured", "sonine_no_mu_measured"})
+  for (const char *closure :
+       {"jenkins_richman_measured", "sonine_measured", "sonine_no_mu_measured", "sonine_dense_mu_measured"})
     {
       const auto m = s.get_child(std::string("continuum.") + closure);
       ASSERT_TRUE(m.get<bool>("converged")) << closure;

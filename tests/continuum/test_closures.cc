@@ -269,11 +269,141 @@ TEST(Closures, SonineCoefficientsPositive)
   for (double a : {0.99, 0.9, 0.7, 0.5})
     for (double nu : {1e-4, 0.1, 0.3, 0.5, 0.65})
       {
-        const Transport<double> t = transport(disks(ClosureKind::sonine, a), density(nu), 1.0);
+        ClosureSettings s = disks(ClosureKind::sonine, a);
+        const Transport<double> t = transport(s, density(nu), 1.0);
         EXPECT_GT(t.viscosity, 0) << a << " " << nu;
         EXPECT_GT(t.conductivity, 0) << a << " " << nu;
         EXPECT_GE(t.mu, 0) << a << " " << nu;
+        s.heat_flux_mu = HeatFluxMu::dense;
+        const double dense = transport(s, density(nu), 1.0).mu;
+        EXPECT_GE(dense, 0) << a << " " << nu;
       }
+}
+
+// chi's density slope, d ln chi / d ln nu, against a central difference of chi itself.
+TEST(Closures, ContactValueLogSlopeIsChisOwn)
+{
+  for (const auto &[dim, g] : {std::pair{2, RadialDistribution::henderson}, std::pair{2, RadialDistribution::torquato},
+                               std::pair{3, RadialDistribution::carnahan_starling},
+                               std::pair{3, RadialDistribution::torquato}})
+    {
+      ClosureSettings s;
+      s.dimension = dim;
+      s.radial_distribution = g;
+      for (double nu : {1e-3, 0.1, 0.3, 0.45, 0.6, 0.75})
+        {
+          if (!(nu < maximum_solid_fraction(s) - 0.01) || std::abs(nu - freezing_fraction(dim)) < 1e-3)
+            continue;
+          const double h = 1e-6 * nu;
+          const double fd = nu * (std::log(contact_value(s, nu + h)) - std::log(contact_value(s, nu - h))) / (2 * h);
+          EXPECT_NEAR(contact_value_log_slope(s, nu), fd, 1e-7 * (1 + std::abs(fd)))
+            << radial_distribution_names.name(g) << " d = " << dim << " nu = " << nu;
+        }
+    }
+}
+
+namespace
+{
+  // A reduced state (zeta*, nu_kappa*, kappa_k*) of the first-Sonine Enskog gas in d = 3, Garzo-
+  // Dufty's forms with c* = 2 a2: only an input to the mu* checks below, which hold for any such
+  // rates.
+  struct Rates3
+  {
+    double zeta, nu_kappa, kappa_k;
+  };
+  Rates3 rates_3d(double alpha, double a2, double phi, double chi)
+  {
+    const double c = 2 * a2, p_star = 1 + 2 * (1 + alpha) * phi * chi;
+    Rates3 r;
+    r.zeta = (5.0 / 12.0) * chi * (1 - alpha * alpha) * (1 + 3 * c / 32);
+    r.nu_kappa = (chi / 3) * (1 + alpha) * (1 + (33.0 / 16) * (1 - alpha) + (19 - 3 * alpha) * c / 1024);
+    r.kappa_k = (2.0 / 3) * (1 + 0.5 * (1 + p_star) * c + 0.6 * phi * chi * (1 + alpha) * (1 + alpha) * (2 * alpha - 1)) /
+                (r.nu_kappa - 2 * r.zeta);
+    return r;
+  }
+} // namespace
+
+// The dense mu at d = 3 against Garzo, Tenneti, Subramaniam and Hrenya (J. Fluid Mech. 712, 129,
+// 2012), eqs. (7.20)-(7.22) without the gas (gamma = 0, no drag terms), written here in their
+// dimensional form: with eta0 = 5 sqrt(m T / pi)/(16 sigma^2), kappa0 = 15 eta0/(4 m), nu0 = n T/eta0,
+// zeta = nu0 zeta*, nu_kappa = nu0 nu_kappa*, kappa_k = kappa0 kappa_k*,
+//   mu_k = kappa0 nu0 T/n / (nu_kappa - 3 zeta/2) [kappa_k zeta (1 + phi chi'/chi)/(kappa0 nu0) + 2 a2/3
+//          + (4/5) phi chi (1 + alpha)(1 + phi chi'/(2 chi))(alpha (alpha - 1) + (a2/6)(16 - 3 alpha + 3 alpha^2))],
+//   mu = mu_k [1 + (6/5) phi chi (1 + alpha)].
+TEST(Closures, DenseMuInThreeDimensionsIsTheEnskogResult)
+{
+  ClosureSettings s;
+  s.dimension = 3;
+  s.radial_distribution = RadialDistribution::carnahan_starling;
+  const double sigma = 1.0, m = 1.0, T = 1.7;
+  for (double alpha : {0.99, 0.9, 0.7, 0.5})
+    for (double a2 : {-0.03, 0.0, 0.3})
+      for (double phi : {0.01, 0.1, 0.25, 0.4, 0.5})
+        {
+          const double chi = contact_value(s, phi), dchi = contact_value_log_slope(s, phi) * chi / phi;
+          const Rates3 r = rates_3d(alpha, a2, phi, chi);
+          const double n = 6 * phi / (M_PI * sigma * sigma * sigma);
+          const double eta0 = 5 * std::sqrt(m * T / M_PI) / (16 * sigma * sigma), kappa0 = 15 * eta0 / (4 * m);
+          const double nu0 = n * T / eta0;
+          const double zeta = nu0 * r.zeta, nu_kappa = nu0 * r.nu_kappa, kappa_k = kappa0 * r.kappa_k;
+          const double mu_k =
+            kappa0 * nu0 * T / n / (nu_kappa - 1.5 * zeta) *
+            (kappa_k * zeta * (1 + phi * dchi / chi) / (kappa0 * nu0) + 2 * a2 / 3 +
+             0.8 * phi * chi * (1 + alpha) * (1 + 0.5 * phi * dchi / chi) *
+               (alpha * (alpha - 1) + (a2 / 6) * (16 - 3 * alpha + 3 * alpha * alpha)));
+          const double mu = mu_k * (1 + 1.2 * phi * chi * (1 + alpha));
+          const double mu_star = heat_flux_mu_star(HeatFluxMu::dense, 3, alpha, a2, phi, chi,
+                                                   contact_value_log_slope(s, phi), r.zeta, r.nu_kappa, r.kappa_k);
+          EXPECT_NEAR(mu_star * T * kappa0 / n, mu, 1e-12 * std::abs(mu))
+            << "alpha " << alpha << " a2 " << a2 << " phi " << phi;
+        }
+}
+
+// The dense mu of disks, d = 2 written out: mu_k* = 2/(2 nu_kappa* - 3 zeta*) [(1 + s) zeta* kappa_k*
+// + a2/2 + (3/8) nu chi (1 + s/2)(1 + alpha)(alpha (alpha - 1) + (a2/6)(14 - 3 alpha + 3 alpha^2))],
+// mu* = mu_k* [1 + (3/4) nu chi (1 + alpha)], s = d ln chi/d ln nu; through the closure itself.  Its
+// dilute limit is the dilute mu, and at nu = 1e-8 the two agree to 1e-7.
+TEST(Closures, DenseMuOfDisksAndItsDiluteLimit)
+{
+  for (double alpha : {0.99, 0.9, 0.7, 0.5})
+    for (SonineA2 a2_model : {SonineA2::cooling, SonineA2::zero})
+      for (double nu : {1e-8, 1e-3, 0.1, 0.3, 0.45, 0.6})
+        {
+          ClosureSettings s = disks(ClosureKind::sonine, alpha);
+          s.a2 = a2_model;
+          const double a2 = sonine_a2(s), n = density(nu), T = 2.3;
+          const double chi = contact_value(s, nu);
+          const double slope = nu * (-7.0 / 16 / (1 - 7 * nu / 16) + 2 / (1 - nu)); // Henderson's
+          const double zeta = 0.5 * chi * (1 - alpha * alpha) * (1 + 3 * a2 / 16);
+          const double nu_kappa =
+            0.5 * chi * (1 + alpha) * (0.5 + (15.0 / 8) * (1 - alpha) + (14 - 6 * alpha) * a2 / 512);
+          const double p_star = 1 + (1 + alpha) * nu * chi;
+          const double kappa_k = 0.5 *
+                                 (1 + (1 + p_star) * a2 +
+                                  (3.0 / 8) * (1 + alpha) * (1 + alpha) * nu * chi * (2 * alpha - 1 + (1 + alpha) * a2)) /
+                                 (nu_kappa - 2 * zeta);
+          const double mu_k = 2 / (2 * nu_kappa - 3 * zeta) *
+                              ((1 + slope) * zeta * kappa_k + a2 / 2 +
+                               (3.0 / 8) * nu * chi * (1 + slope / 2) * (1 + alpha) *
+                                 (alpha * (alpha - 1) + (a2 / 6) * (14 - 3 * alpha + 3 * alpha * alpha)));
+          const double mu_star = mu_k * (1 + 0.75 * nu * chi * (1 + alpha));
+          const double kappa0 = 2 * std::sqrt(T / M_PI);
+          s.heat_flux_mu = HeatFluxMu::dense;
+          const Transport<double> dense = transport(s, n, T);
+          EXPECT_NEAR(dense.mu * n / (T * kappa0), mu_star, 1e-12 * std::abs(mu_star)) << alpha << " " << nu;
+          s.heat_flux_mu = HeatFluxMu::dilute;
+          const Transport<double> dilute = transport(s, n, T);
+          if (nu == 1e-8)
+            {
+              EXPECT_NEAR(dense.mu / dilute.mu, 1.0, 1e-7) << alpha;
+            }
+          // everything but mu is the same closure
+          EXPECT_EQ(dense.conductivity, dilute.conductivity);
+          EXPECT_EQ(dense.viscosity, dilute.viscosity);
+          EXPECT_EQ(dense.pressure, dilute.pressure);
+          s.heat_flux_mu = HeatFluxMu::none;
+          EXPECT_EQ(transport(s, n, T).mu, 0.0);
+        }
 }
 
 // Wall laws: elastic limits and the energy bookkeeping of the bumpy wall.

@@ -159,8 +159,10 @@ TEST(SteadyOneD, OpenBedTemperatureMinimumComesFromTheMuTerm)
   s.height = 400;
   s.bottom.restitution = 1;
   s.top.restitution = 1;
-  for (const auto &[kind, mu] : {std::pair{ClosureKind::sonine, true}, std::pair{ClosureKind::sonine, false},
-                                 std::pair{ClosureKind::jenkins_richman, false}})
+  for (const auto &[kind, mu] : {std::pair{ClosureKind::sonine, HeatFluxMu::dilute},
+                                 std::pair{ClosureKind::sonine, HeatFluxMu::dense},
+                                 std::pair{ClosureKind::sonine, HeatFluxMu::none},
+                                 std::pair{ClosureKind::jenkins_richman, HeatFluxMu::none}})
     {
       s.closure.kind = kind;
       s.closure.heat_flux_mu = mu;
@@ -179,9 +181,9 @@ TEST(SteadyOneD, OpenBedTemperatureMinimumComesFromTheMuTerm)
         highest_above = std::max(highest_above, r.T[i]);
       std::printf("[ measured ] open bed r = 0.95, %s%s: T(0) = %.4f, lowest T %.4f at y = %.1f (compared to y = %.1f), "
                   "rise above it x%.4f\n",
-                  closure_names.name(kind), mu ? " with mu" : "", r.T.front(), r.T[lowest], r.y[lowest], r.y[last],
+                  closure_names.name(kind), mu == HeatFluxMu::none ? "" : (std::string(" with the ") + heat_flux_mu_names.name(mu) + " mu").c_str(), r.T.front(), r.T[lowest], r.y[lowest], r.y[last],
                   highest_above / r.T[lowest]);
-      if (mu)
+      if (mu != HeatFluxMu::none)
         {
           EXPECT_GT(lowest, 0u);
           EXPECT_LT(lowest, last);
