@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <array>
+#include <vector>
 
 using namespace granscale;
 using namespace granscale::continuum;
@@ -404,6 +406,190 @@ TEST(Closures, DenseMuOfDisksAndItsDiluteLimit)
           s.heat_flux_mu = HeatFluxMu::none;
           EXPECT_EQ(transport(s, n, T).mu, 0.0);
         }
+}
+
+namespace
+{
+  /// Gauss-Legendre nodes and weights on [a, b] (Newton on P_n).
+  void gauss_legendre(int n, double a, double b, std::vector<double> &x, std::vector<double> &w)
+  {
+    x.assign(n, 0.0);
+    w.assign(n, 0.0);
+    for (int i = 0; i < n; ++i)
+      {
+        double z = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 0;
+        for (int it = 0; it < 100; ++it)
+          {
+            double p0 = 1, p1 = z;
+            for (int k = 2; k <= n; ++k)
+              {
+                const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+              }
+            dp = n * (z * p1 - p0) / (z * z - 1);
+            const double dz = p1 / dp;
+            z -= dz;
+            if (std::abs(dz) < 1e-16)
+              break;
+          }
+        x[i] = 0.5 * (a + b) + 0.5 * (b - a) * z;
+        w[i] = (b - a) / ((1 - z * z) * dp * dp);
+      }
+  }
+
+  /// Nodes and weights for the integral of f(x) exp(-x^2/(2 s^2)) dx (Gauss-Hermite, Newton on the
+  /// orthonormal Hermite functions).
+  void gauss_hermite(int n, double s, std::vector<double> &x, std::vector<double> &w)
+  {
+    x.assign(n, 0.0);
+    w.assign(n, 0.0);
+    double z = 0;
+    for (int i = 0; i < n; ++i)
+      {
+        if (i == 0)
+          z = std::sqrt(2.0 * n + 1) - 1.85575 * std::pow(2.0 * n + 1, -1.0 / 6);
+        else if (i == 1)
+          z -= 1.14 * std::pow(double(n), 0.426) / z;
+        else if (i == 2)
+          z = 1.86 * z - 0.86 * x[0];
+        else if (i == 3)
+          z = 1.91 * z - 0.91 * x[1];
+        else
+          z = 2 * z - x[i - 2];
+        double dp = 0;
+        for (int it = 0; it < 200; ++it)
+          {
+            double p1 = std::pow(M_PI, -0.25), p0 = 0;
+            for (int k = 1; k <= n; ++k)
+              {
+                const double p2 = z * std::sqrt(2.0 / k) * p1 - std::sqrt((k - 1.0) / k) * p0;
+                p0 = p1;
+                p1 = p2;
+              }
+            dp = std::sqrt(2.0 * n) * p0;
+            const double dz = p1 / dp;
+            z -= dz;
+            if (std::abs(dz) < 1e-15)
+              break;
+          }
+        x[i] = z;
+        w[i] = 2 / (dp * dp);
+      }
+    // exp(-z^2) with z = x/(sqrt(2) s)
+    for (int i = 0; i < n; ++i)
+      {
+        x[i] *= std::sqrt(2.0) * s;
+        w[i] *= std::sqrt(2.0) * s;
+      }
+  }
+
+  /// The first-Sonine collision moments of the engine's collision rule (particles/engine.cc,
+  /// Engine::collide: dv_1 = -(1 + alpha)/2 (g.n) n = -dv_2 for g.n < 0), by quadrature of the
+  /// Boltzmann collision integral: velocities in units of sqrt(2 T/m), f = phi (1 + a2 S2(c^2)),
+  /// S2(x) = x^2/2 - (d + 2) x/2 + d (d + 2)/8.  mu_p = -int c^p I(f, f) = m[p][0] + a2 m[p][1] to
+  /// first order in a2 (p = 2, 4), up to one common factor.  The centre of mass C is Gaussian
+  /// (variance 1/4 per component), the relative velocity g = r e_1 by isotropy (r^(d-1) e^(-r^2/2)),
+  /// n over the half sphere g.n < 0.
+  std::array<std::array<double, 2>, 2> sonine_collision_moments(int d, double alpha)
+  {
+    std::vector<double> xc, wc, xr, wr, xp, wp, xb, wb;
+    gauss_hermite(6, 0.5, xc, wc);
+    gauss_legendre(60, 0.0, 12.0, xr, wr);
+    gauss_legendre(16, 0.0, 0.5 * M_PI, xp, wp);
+    gauss_legendre(16, 0.0, 2 * M_PI, xb, wb);
+    struct Normal
+    {
+      double n[3], w;
+    };
+    std::vector<Normal> normals;
+    if (d == 2)
+      for (std::size_t i = 0; i < xp.size(); ++i)
+        for (double sign : {-1.0, 1.0})
+          normals.push_back({{-std::cos(xp[i]), sign * std::sin(xp[i]), 0}, wp[i]});
+    else
+      for (std::size_t i = 0; i < xp.size(); ++i)
+        for (std::size_t j = 0; j < xb.size(); ++j)
+          normals.push_back({{-std::cos(xp[i]), std::sin(xp[i]) * std::cos(xb[j]), std::sin(xp[i]) * std::sin(xb[j])},
+                             wp[i] * wb[j] * std::sin(xp[i])});
+    auto S2 = [d](double x) { return x * x / 2 - (d + 2) * x / 2.0 + d * (d + 2) / 8.0; };
+    std::array<std::array<double, 2>, 2> m{};
+    const int nc = int(xc.size());
+    const int cells = d == 2 ? nc * nc : nc * nc * nc;
+    for (std::size_t ir = 0; ir < xr.size(); ++ir)
+      {
+        const double r = xr[ir], wr_ = wr[ir] * std::pow(r, d - 1) * std::exp(-r * r / 2);
+        for (int ic = 0; ic < cells; ++ic)
+          {
+            const int idx[3] = {ic % nc, (ic / nc) % nc, ic / (nc * nc)};
+            double C[3] = {0, 0, 0}, wC = 1;
+            for (int k = 0; k < d; ++k)
+              {
+                C[k] = xc[idx[k]];
+                wC *= wc[idx[k]];
+              }
+            double c1[3], c2[3];
+            for (int k = 0; k < 3; ++k)
+              {
+                c1[k] = C[k] + (k == 0 ? r / 2 : 0.0);
+                c2[k] = C[k] - (k == 0 ? r / 2 : 0.0);
+              }
+            auto sq = [](const double *v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
+            const double x1 = sq(c1), x2 = sq(c2), sonine = S2(x1) + S2(x2);
+            for (const Normal &nv : normals)
+              {
+                const double gn = r * nv.n[0]; // < 0: approaching
+                const double f = wC * wr_ * nv.w * (-gn);
+                double y1[3], y2[3];
+                for (int k = 0; k < 3; ++k)
+                  {
+                    const double dv = -0.5 * (1 + alpha) * gn * nv.n[k];
+                    y1[k] = c1[k] + dv;
+                    y2[k] = c2[k] - dv;
+                  }
+                const double z1 = sq(y1), z2 = sq(y2);
+                const double d2 = z1 + z2 - x1 - x2, d4 = z1 * z1 + z2 * z2 - x1 * x1 - x2 * x2;
+                m[0][0] -= f * d2;
+                m[0][1] -= f * d2 * sonine;
+                m[1][0] -= f * d4;
+                m[1][1] -= f * d4 * sonine;
+              }
+          }
+      }
+    return m;
+  }
+} // namespace
+
+// The a2 the Sonine closures take, and the (1 + 3 a2/16) of their cooling rate, pinned to the
+// engine's own collision rule: the first-Sonine solution of the moment equations with the collision
+// integral of Engine::collide's rule computed by quadrature (not van Noije and Ernst's closed form).
+// Cooling state: mu_4 = (d + 2)(1 + a2) mu_2 (the scaled distribution stationary); white noise:
+// mu_4 = (d + 2) mu_2 (the noise's input to <c^4> is (d + 2) times its input to <c^2> at <c^2> = d/2);
+// both to first order in a2.
+TEST(Closures, SonineA2IsTheFirstSonineSolutionOfTheCollisionRule)
+{
+  for (int d : {2, 3})
+    for (double alpha : {0.99, 0.9, 0.7, 0.5, 0.3})
+      {
+        const auto m = sonine_collision_moments(d, alpha);
+        const double m20 = m[0][0], m21 = m[0][1], m40 = m[1][0], m41 = m[1][1];
+        const double cooling = (m40 - (d + 2) * m20) / ((d + 2) * (m20 + m21) - m41);
+        const double white_noise = (m40 - (d + 2) * m20) / ((d + 2) * m21 - m41);
+        EXPECT_NEAR(kinetic_theory::sonine_a2_cooling(d, alpha), cooling, 1e-11) << "d = " << d << " alpha " << alpha;
+        EXPECT_NEAR(kinetic_theory::sonine_a2_white_noise(d, alpha), white_noise, 1e-11)
+          << "d = " << d << " alpha " << alpha;
+        // the cooling rate's a2 factor: zeta(a2)/zeta(0) = 1 + a2 m21/m20
+        ClosureSettings s = disks(ClosureKind::sonine, alpha);
+        s.dimension = d;
+        s.radial_distribution = d == 2 ? RadialDistribution::henderson : RadialDistribution::carnahan_starling;
+        s.a2 = SonineA2::measured;
+        s.measured_a2 = 0.2;
+        double p, zeta, zeta0;
+        pressure_and_cooling(s, 0.3, 1.0, p, zeta);
+        s.measured_a2 = 0.0;
+        pressure_and_cooling(s, 0.3, 1.0, p, zeta0);
+        EXPECT_NEAR(zeta / zeta0, 1 + 0.2 * m21 / m20, 1e-12) << "d = " << d << " alpha " << alpha;
+      }
 }
 
 // Wall laws: elastic limits and the energy bookkeeping of the bumpy wall.

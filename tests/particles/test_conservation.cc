@@ -69,7 +69,9 @@ namespace
       }
     EXPECT_GE(engine.counts().collisions, collisions);
     if constexpr (dim > 1)
-      EXPECT_EQ(guard.count, engine.counts().collisions);
+      {
+        EXPECT_EQ(guard.count, engine.counts().collisions);
+      }
     EXPECT_LT(std::abs(engine.kinetic_energy() - e0) / e0, 1e-10);
     const Vec<dim> p = engine.momentum();
     EXPECT_LT(std::sqrt(norm_square(p)) / p_scale, 1e-10);
