@@ -302,11 +302,9 @@ namespace granscale::continuum
         j.set("profile_max_relative_difference_n", max_n);
         j.set("profile_max_relative_difference_T", max_T);
       }
-    set_solver_figures(j, sol);
-    const std::unique_ptr<Hdf5File> h5_file = output_after_addition(output_dir, sol, j, addition);
+    const std::unique_ptr<Hdf5File> h5_file = write_summary_and_open_output(output_dir, sol, j, addition);
     if (h5_file)
       {
-        j.write(output_dir + "/summary.json");
         Hdf5File &h5 = *h5_file;
         h5.write("/timeseries/time", time);
         h5.write("/timeseries/mass_per_width", mass);

@@ -18,23 +18,21 @@ namespace granscale::continuum
       make_directories(dir);
   }
 
-  void set_solver_figures(JsonObject &j, const NavierStokesSolution &sol)
+  std::unique_ptr<Hdf5File> write_summary_and_open_output(const std::string &dir, const NavierStokesSolution &sol,
+                                                          JsonObject &j, const SolutionAddition &addition)
   {
     j.set("residual_evaluations", static_cast<std::uint64_t>(sol.residual_evaluations));
     j.set("jacobian_setups", static_cast<std::uint64_t>(sol.jacobian_setups));
     j.set("refused_residuals_dense", static_cast<std::uint64_t>(sol.refused_dense));
     j.set("refused_residuals_nonfinite", static_cast<std::uint64_t>(sol.refused_nonfinite));
     j.set("wall_seconds", sol.wall_seconds);
-  }
-
-  std::unique_ptr<Hdf5File> output_after_addition(const std::string &dir, const NavierStokesSolution &sol,
-                                                  JsonObject &j, const SolutionAddition &addition)
-  {
     std::unique_ptr<Hdf5File> h5;
     if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0 && !dir.empty())
       h5 = std::make_unique<Hdf5File>(dir + "/output.h5");
     if (addition)
       addition(sol, j, h5.get());
+    if (h5)
+      j.write(dir + "/summary.json");
     return h5;
   }
 

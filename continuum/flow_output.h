@@ -17,13 +17,12 @@ namespace granscale::continuum
   /// DIR/fields (with `write_fields`) and the checkpoint into DIR/checkpoint.
   void direct_outputs(NavierStokesSettings &flow, const std::string &dir, bool write_fields);
 
-  /// The solver's cost and refused residuals, the summary keys both scenes write alike.
-  void set_solver_figures(JsonObject &j, const NavierStokesSolution &sol);
-
-  /// Rank 0's output.h5 in `dir` (null on the other ranks or without a directory), after
-  /// `addition` (if any; called on every rank) has added to the summary and to the file.
-  std::unique_ptr<Hdf5File> output_after_addition(const std::string &dir, const NavierStokesSolution &sol,
-                                                  JsonObject &j, const SolutionAddition &addition);
+  /// The scenes' common end: the solver's cost and refused residuals into the summary, then
+  /// `addition` (if any; called on every rank) adds to the summary and to rank 0's output.h5 in
+  /// `dir`, then rank 0 writes DIR/summary.json. Returns that output.h5 for the scene's own
+  /// datasets (null on the other ranks or without a directory).
+  std::unique_ptr<Hdf5File> write_summary_and_open_output(const std::string &dir, const NavierStokesSolution &sol,
+                                                          JsonObject &j, const SolutionAddition &addition);
 
   /// /fields/{time, number_density, velocity, temperature, cells, box} of the records' grid
   /// samples (rows: outputs; cells with x fastest), with `description` as the group's attribute.

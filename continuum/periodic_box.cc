@@ -225,11 +225,9 @@ namespace granscale::continuum
       }
     j.set("density_range", std::vector<double>{lo_n, hi_n});
     j.set("temperature_contrast_range", std::vector<double>{lo_T, hi_T});
-    set_solver_figures(j, sol);
-    const std::unique_ptr<Hdf5File> h5_file = output_after_addition(output_dir, sol, j, addition);
+    const std::unique_ptr<Hdf5File> h5_file = write_summary_and_open_output(output_dir, sol, j, addition);
     if (h5_file)
       {
-        j.write(output_dir + "/summary.json");
         Hdf5File &h5 = *h5_file;
         h5.write("/timeseries/time", time);
         h5.write("/timeseries/scaled_time", tau);
