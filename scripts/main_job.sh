@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: set up (install, build), run the default paired study (the
 # vibrated bed of studies/vibrated_bed.prm: particle replicas against the
-# continuum with three closures) and write its report.
+# continuum with four closures) and write its report.
 # GRANSCALE_RANKS=K runs the replicas on K MPI ranks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
