@@ -68,6 +68,11 @@ namespace granscale::app::input_detail
                       "/lateral_modes.");
     prm.declare_entry("Lateral mode slab", "2", Patterns::Double(0),
                       "Height of the slabs of Lateral modes along the walled axis (> 0).");
+    prm.declare_entry("Intermittency cell", "0", Patterns::Double(0),
+                      "The seed's intermittent state: in square cells of about this side (a whole number across "
+                      "each periodic axis), whether the denser cells of a height fall and the sparser rise, and "
+                      "how the centre of mass fluctuates (0: off). summary.json: intermittency_*; output.h5 "
+                      "/intermittency.");
     prm.declare_entry("Cluster box size", "0", Patterns::Double(0),
                       "Side of the boxes of the seed's cluster-mass distribution P(m) and local temperature "
                       "T_g(m) (rounded to a whole number of boxes per axis; 0: off). Boxes form rows across the "
@@ -178,6 +183,13 @@ namespace granscale::app::input_detail
     s.lateral_slab = prm.get_double("Lateral mode slab");
     if (s.lateral_modes > 0)
       check.positive("Statistics/Lateral mode slab", s.lateral_slab);
+    s.intermittency_cell = prm.get_double("Intermittency cell");
+    if (s.intermittency_cell > 0 && !(s.intermittency_cell <= s.height))
+      check.fail("Statistics/Intermittency cell", "= " + format(s.intermittency_cell) + " exceeds the height " +
+                                                    format(s.height));
+    if (s.intermittency_cell > 0 && s.dimension > 1 && !(s.intermittency_cell <= s.width))
+      check.fail("Statistics/Intermittency cell", "= " + format(s.intermittency_cell) +
+                                                    " exceeds the periodic width " + format(s.width));
     s.cluster_box = prm.get_double("Cluster box size");
     s.global_correlation = prm.get_bool("Global correlation");
     prm.leave_subsection();

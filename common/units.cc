@@ -26,6 +26,11 @@ namespace granscale
       {"/events/wall_hits", "by column, docs/outputs.md (events.h5): times tau, positions sigma, impulses m sigma/tau"},
       {"/events/windows", "by column, docs/outputs.md (events.h5): times tau, row indices 1"},
       {"/particles/dissipation", "epsilon sigma^-d/tau"},
+      {"/intermittency/cell_velocity", "sigma/tau"},
+      {"/intermittency/density_velocity_correlation", "1"},
+      {"/intermittency/occupancy", "1 (particles per occupied cell)"},
+      {"/intermittency/occupied_fraction", "1"},
+      {"/intermittency/centre_of_mass", "sigma"},
     };
 
     // by the last component of the path

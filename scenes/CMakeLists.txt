@@ -7,6 +7,7 @@ add_library(granscale_scenes STATIC
   homogeneous_scene.cc
   homogeneous_series.cc
   measurements/fourier_modes.cc
+  measurements/intermittency.cc
   measurements/lateral_rolls.cc
   measurements/seed_statistics.cc
   measurements/slab_correlations.cc

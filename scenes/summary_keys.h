@@ -36,4 +36,12 @@ namespace granscale::scenes::keys
   inline constexpr const char *lateral_roll_height = "lateral_roll_height";
   /// the time at which the roll mode's time correlation over the whole bed falls below 1/e
   inline constexpr const char *lateral_roll_correlation_time = "lateral_roll_correlation_time";
+  // the walled scenes with Statistics/Intermittency cell (scenes/measurements/intermittency.h)
+  inline constexpr const char *intermittency_cell = "intermittency_cell";
+  inline constexpr const char *intermittency_density_velocity_correlation = "intermittency_density_velocity_correlation";
+  inline constexpr const char *intermittency_cell_velocity = "intermittency_cell_velocity";
+  inline constexpr const char *intermittency_centre_of_mass_rms = "intermittency_centre_of_mass_rms";
+  inline constexpr const char *intermittency_centre_of_mass_skewness = "intermittency_centre_of_mass_skewness";
+  inline constexpr const char *intermittency_increment_skewness = "intermittency_increment_skewness";
+  inline constexpr const char *intermittency_increment_flatness = "intermittency_increment_flatness";
 } // namespace granscale::scenes::keys

@@ -16,6 +16,7 @@
 #include "scenes/checkpoint.h"
 #include "scenes/statistics_file.h"
 #include "scenes/field_output.h"
+#include "scenes/measurements/intermittency.h"
 #include "scenes/measurements/lateral_rolls.h"
 #include "scenes/measurements/seed_statistics.h"
 #include "scenes/measurements/slab_correlations.h"
@@ -68,6 +69,9 @@ namespace granscale::scenes
         const coupling::SeedStatisticsSettings statistics = statistics_settings();
         if (statistics.active())
           measurements_.push_back(std::make_unique<SeedStatisticsMeasurement>(statistics));
+        if (s.intermittency_cell > 0)
+          measurements_.push_back(std::make_unique<Intermittency>(dim, axis, &box_[0], s.height,
+                                                                  s.intermittency_cell, s.sample_interval));
       }
 
       JsonObject run(const std::string &dir)
@@ -270,6 +274,8 @@ namespace granscale::scenes
           o << " y" << y;
         if (s.lateral_modes > 0) // only then: checkpoints of runs without keep their hash
           o << " lateral " << s.lateral_modes << ' ' << s.lateral_slab;
+        if (s.intermittency_cell > 0) // as above
+          o << " intermittency " << s.intermittency_cell;
         for (const Wall &w : {s.bottom, s.top})
           if (w.kind == Wall::Kind::thermal && w.thermal_rule != Wall::ThermalRule::flux_weighted)
             o << " thermal rule " << thermal_rule_names.name(w.thermal_rule); // as above: only when set

@@ -73,6 +73,9 @@ namespace granscale::scenes
     /// the particles' own noise (coupling/lateral_modes.h; 0: off).
     int lateral_modes = 0;
     double lateral_slab = 2.0;
+    /// The intermittent state (scenes/measurements/intermittency.h): cells of about this side
+    /// (0: off).
+    double intermittency_cell = 0.0;
     /// The seed's cluster statistics: P(m) and T_g(m) over boxes of about this side (a whole
     /// number per axis) in rows across the walls, against the mixture of the rows' Poisson laws
     /// (0: off).

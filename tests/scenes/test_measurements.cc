@@ -5,6 +5,7 @@
 #include "common/hdf5_file.h"
 #include "common/random.h"
 #include "scenes/measurements/fourier_modes.h"
+#include "scenes/measurements/intermittency.h"
 #include "scenes/measurements/lateral_rolls.h"
 #include "scenes/measurements/seed_statistics.h"
 #include "scenes/measurements/slab_correlations.h"
@@ -142,6 +143,111 @@ TEST(Measurements, EachKeepsItsWholeStateInTheCheckpoint)
                               "/statistics/temperature_by_mass_relative"});
   expect_checkpoint_complete([] { return std::make_unique<FourierModes>(2); }, "Fourier modes",
                              {"/timeseries/fourier_modes"});
+  const double box[2] = {20.0, 30.0};
+  expect_checkpoint_complete([&] { return std::make_unique<Intermittency>(2, 1, box, 30.0, 2.5, 0.5); },
+                             "intermittency",
+                             {"/intermittency/cell_velocity", "/intermittency/density_velocity_correlation",
+                              "/intermittency/occupancy", "/intermittency/centre_of_mass"});
+}
+
+namespace
+{
+  /// A 2D gas in a 20 x 30 box, uniform and with independent Gaussian velocities (as in
+  /// equilibrium), or with `clustered` of its particles in clumps of 16 within a diameter that
+  /// fall at 0.5 while the rest rise to keep the momentum zero; all shifted up by `lift`.
+  ParticleSample gas(RandomStream &rng, int n, int clustered, double lift)
+  {
+    ParticleSample s;
+    s.points.dim = 2;
+    s.points.box = {{20.0, 30.0, 1.0}};
+    s.points.periodic = {{true, false, true}};
+    double cx = 0, cy = 0;
+    for (int i = 0; i < n; ++i)
+      {
+        double x, y, v;
+        if (i < clustered)
+          {
+            if (i % 16 == 0)
+              {
+                cx = 20.0 * rng.uniform();
+                cy = 1.0 + 27.0 * rng.uniform();
+              }
+            x = cx + rng.uniform() - 0.5;
+            y = cy + rng.uniform() - 0.5;
+            v = -0.5;
+          }
+        else
+          {
+            x = 20.0 * rng.uniform();
+            y = 1.0 + 28.0 * rng.uniform();
+            v = 0.5 * clustered / double(n - clustered);
+          }
+        s.points.x.push_back(x - 20.0 * std::floor(x / 20.0));
+        s.points.x.push_back(std::min(29.9, y + lift));
+        s.velocities.push_back(rng.normal());
+        s.velocities.push_back(v + rng.normal());
+      }
+    return s;
+  }
+
+  struct IntermittencyResult
+  {
+    double correlation, cell_velocity, flatness, cell_samples;
+  };
+
+  IntermittencyResult measure(Intermittency &m)
+  {
+    JsonObject j;
+    m.summarize(j);
+    const auto dir = std::filesystem::temp_directory_path() / ("granscale_intermittency_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "i.h5").string();
+    {
+      Hdf5File h5(path);
+      m.write(h5);
+      h5.close();
+    }
+    Hdf5Reader in(path);
+    const std::vector<double> occupied = in.read("/intermittency/occupied_fraction");
+    const double samples = double(in.read("/intermittency/centre_of_mass").size());
+    std::filesystem::remove_all(dir);
+    double cells = 0;
+    for (double f : occupied)
+      cells += f * samples * 8; // 8 cells of 2.5 across the width of 20
+    return {j.number("intermittency_density_velocity_correlation"), j.number("intermittency_cell_velocity"),
+            j.number("intermittency_increment_flatness"), cells};
+  }
+} // namespace
+
+// The intermittency measurement sees what it is for and nothing where there is nothing: a gas whose
+// positions and velocities are independent has a within-row density-velocity correlation within 4
+// of its standard errors (1/sqrt(cell samples)) of 0 and centre-of-mass increments of flatness
+// within 4 errors (sqrt(96/samples)) of the Gaussian 3; clumps that fall while the rest rises give a
+// strongly negative correlation and a positive mean cell velocity; a bed that now and then jumps as
+// a whole gives increments far from Gaussian.
+TEST(Measurements, IntermittencySeesCoherentFallAndBurstsAndNothingWithoutThem)
+{
+  const double box[2] = {20.0, 30.0};
+  RandomStream rng(11, 3);
+  Intermittency independent(2, 1, box, 30.0, 2.5, 1.0), falling(2, 1, box, 30.0, 2.5, 1.0),
+    bursts(2, 1, box, 30.0, 2.5, 1.0);
+  const int samples = 400;
+  for (int k = 0; k < samples; ++k)
+    {
+      independent.add(gas(rng, 400, 0, 0.0));
+      falling.add(gas(rng, 400, 160, 0.0));
+      bursts.add(gas(rng, 400, 0, k % 50 == 0 ? 5.0 : 0.0));
+    }
+  const IntermittencyResult a = measure(independent), b = measure(falling), c = measure(bursts);
+  std::printf("[ measured ] independent: correlation %.4f (error %.4f), cell velocity %.4f, flatness %.3f (error "
+              "%.3f); falling clumps: %.4f, %.4f; bursts: flatness %.2f\n",
+              a.correlation, 1 / std::sqrt(a.cell_samples), a.cell_velocity, a.flatness, std::sqrt(96.0 / samples),
+              b.correlation, b.cell_velocity, c.flatness);
+  EXPECT_LT(std::abs(a.correlation), 4 / std::sqrt(a.cell_samples));
+  EXPECT_LT(std::abs(a.flatness - 3), 4 * std::sqrt(96.0 / samples));
+  EXPECT_LT(b.correlation, -0.2);
+  EXPECT_GT(b.cell_velocity, 0.05);
+  EXPECT_GT(c.flatness, 10.0);
 }
 
 TEST(Measurements, SlabProfilesCountEveryParticleOnce)

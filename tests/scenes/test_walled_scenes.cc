@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <utility>
+#include <vector>
 
 using namespace granscale;
 using namespace granscale::particles;
@@ -396,4 +397,72 @@ TEST(WalledProfiles, EquilibriumGasIsMaxwellianPerSlab)
   std::printf("[ measured ] elastic gas between walls at T = 1: slab a2 = %.4f +- %.4f\n", a2, error);
   EXPECT_LT(error, 0.02);
   EXPECT_NEAR(a2, 0.0, 4 * error);
+}
+
+// The intermittency measurement on the engine's own equilibrium: an elastic bed on a thermal floor
+// under an elastic lid has positions independent of velocities, so the within-row correlation of a
+// cell's count with its mean vertical velocity, the mean velocity over the occupied cells and the
+// centre of mass's excess flatness vanish; each within 4 standard errors of 6 replicas (measured:
+// 0.00006 +- 0.00028, -0.00025 +- 0.00030, 3.004 +- 0.049).  The same bed, inelastic, on the seed's
+// vibrating floor at g = 1 has dense cells rising (one run: 0.0083; studies/seed_bed_intermittency.prm,
+// 3 replicas twice as long: 0.0120 +- 0.0008), beyond 4 times the scatter of one equilibrium run:
+// the measurement is not blind on a real bed.
+TEST(VibratedBed, IntermittencyVanishesInEquilibriumAndNotOnAVibratingFloor)
+{
+  auto settings = [](int seed) {
+    WalledSceneSettings s;
+    s.scene = WalledScene::vibrated_bed;
+    s.dimension = 2;
+    s.n = 200;
+    s.width = 25;
+    s.height = 60;
+    s.restitution = 1.0;
+    s.gravity = 0.1;
+    s.bottom = Wall::thermal(1.0);
+    s.top = Wall::flat(1.0);
+    s.end_time = 2500;
+    s.transient = 300;
+    s.sample_interval = 1;
+    s.intermittency_cell = 2;
+    s.seed = seed;
+    s.quiet = true;
+    return s;
+  };
+  auto mean_and_error = [](const std::vector<double> &x) {
+    double m = 0, v = 0;
+    for (double a : x)
+      m += a;
+    m /= double(x.size());
+    for (double a : x)
+      v += (a - m) * (a - m);
+    return std::pair{m, std::sqrt(v / (double(x.size()) - 1) / double(x.size()))};
+  };
+  std::vector<double> correlation, velocity, flatness;
+  for (int seed = 1; seed <= 6; ++seed)
+    {
+      const JsonObject j = run_walled_scene(settings(seed), scratch("intermittency"));
+      correlation.push_back(j.number("intermittency_density_velocity_correlation"));
+      velocity.push_back(j.number("intermittency_cell_velocity"));
+      flatness.push_back(j.number("intermittency_increment_flatness"));
+    }
+  const auto [c, dc] = mean_and_error(correlation);
+  const auto [u, du] = mean_and_error(velocity);
+  const auto [f, df] = mean_and_error(flatness);
+  std::printf("[ measured ] elastic bed in equilibrium: correlation %.5f +- %.5f, cell velocity %.5f +- %.5f, "
+              "increment flatness %.3f +- %.3f\n",
+              c, dc, u, du, f, df);
+  EXPECT_LT(std::abs(c), 4 * dc);
+  EXPECT_LT(std::abs(u), 4 * du);
+  EXPECT_LT(std::abs(f - 3), 4 * df);
+
+  WalledSceneSettings driven = settings(1);
+  driven.restitution = 0.9;
+  driven.gravity = 1.0;
+  driven.bottom = Wall{Wall::Kind::vibrating, 0.9, 1.0, 0.1, 20.0};
+  driven.end_time = 1500;
+  driven.sample_interval = 0.25;
+  const JsonObject j = run_walled_scene(driven, scratch("intermittency_driven"));
+  const double driven_correlation = j.number("intermittency_density_velocity_correlation");
+  std::printf("[ measured ] the vibrating floor at g = 1: correlation %.5f\n", driven_correlation);
+  EXPECT_GT(driven_correlation, 4 * dc * std::sqrt(double(correlation.size())));
 }
