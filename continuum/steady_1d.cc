@@ -613,7 +613,11 @@ namespace granscale::continuum
       while (result.converged && lambda < 1.0)
         {
           const double next = std::min(1.0, lambda + step);
-          const Steady1dSettings t = at(next);
+          // a step from a converged neighbour converges in a few iterations or not at all: 20 at most,
+          // then the step is halved (the shipped studies' summaries, regime maps included, are unchanged;
+          // the stress matrix's cases that fail do so in 47 s instead of 64)
+          Steady1dSettings t = at(next);
+          t.max_newton_iterations = std::min(t.max_newton_iterations, 20);
           dealii::Vector<double> trial = U;
           if (by_mass)
             for (unsigned int i = 0; i < trial.size(); ++i)

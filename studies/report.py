@@ -816,25 +816,84 @@ def point_value(point):
     return f"{v:g}" if isinstance(v, (int, float)) else str(v)
 
 
+def point_label(summary, name, point):
+    """A sweep point in words: 'restitution = 0.9' (the entry's full name is in the caption)."""
+    return f"{in_words(summary['sweep_entry'])} = {point_value(point)}" if "value" in point else name
+
+
+def relative_difference(d):
+    """(measured - reference) / |reference|, or None where there is no reference or it is 0."""
+    if d.get("reference") is None or d.get("value") is None or d["reference"] == 0:
+        return None
+    if abs(d["reference"]) < 3 * (d.get("reference_error") or 0):
+        return None  # a reference within three of its errors of zero: no scale to be relative to
+    return (d["value"] - d["reference"]) / abs(d["reference"])
+
+
 def sweep_table(summary):
     rows = []
     for name, point in summary["points"].items():
-        label = f"{summary['sweep_entry']} = {point_value(point)}" if "value" in point else name
+        label = point_label(summary, name, point)
         for q, d in point["quantities"].items():
-            cls = "pass" if d["verdict"] == "agrees" else "fail"
-            rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(q)}</td>"
+            cls = {"agrees": "pass", "fails": "fail"}.get(d["verdict"], "none")
+            rel = relative_difference(d)
+            rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(in_words(q))}</td>"
                         f"<td>{fmt(d['value'], 5)} ± {fmt(d['error'], 2)}</td>"
-                        f"<td>{fmt(d['reference'], 5)} ({html.escape(str(d['reference_key']))})</td>"
+                        f"<td>{fmt(d['reference'], 5)} ({html.escape(in_words(d['reference_key']))})</td>"
+                        f"<td>{'n/a' if rel is None else f'{100 * rel:+.3g} %'}</td>"
                         f"<td>{fmt(d['z'], 3)}</td><td class={cls}>{d['verdict']}</td></tr>")
-    return ("<table><tr><th>point</th><th>quantity</th><th>measured ± standard error</th><th>reference</th>"
-            "<th>z</th><th>verdict</th></tr>" + "".join(rows) + "</table>")
+    return (f"<p>Points: {html.escape(summary['sweep_entry'])} = the value shown. Relative difference: "
+            "(measured - reference) / |reference|.</p>"
+            "<table><tr><th>point</th><th>quantity</th><th>measured ± standard error</th><th>reference</th>"
+            "<th>relative difference</th><th>z</th><th>verdict</th></tr>" + "".join(rows) + "</table>")
+
+
+def sweep_verdict_words(summary):
+    """The sweep's verdict in words, one sentence per compared quantity: where it agrees with its
+    reference, where it fails and by how much at the worst point."""
+    points = list(summary["points"].items())
+    if not points:
+        return ""
+    sentences = []
+    for q in points[0][1]["quantities"]:
+        agree, fail = [], []
+        worst = None
+        for name, point in points:
+            d = point["quantities"][q]
+            if d["verdict"] == "agrees":
+                agree.append(point_value(point) if "value" in point else name)
+            elif d["verdict"] == "fails":
+                fail.append(point_label(summary, name, point))
+                if d.get("z") is not None and (worst is None or abs(d["z"]) > abs(worst[1]["z"])):
+                    worst = (point_label(summary, name, point), d)
+        if not agree and not fail:
+            continue
+        reference = in_words(points[0][1]["quantities"][q]["reference_key"])
+        text = f"<b>{html.escape(in_words(q))}</b> against {html.escape(reference)}: "
+        if not fail:
+            text += f"agrees at every compared point ({len(agree)})."
+        else:
+            text += (f"agrees at {len(agree)} of {len(agree) + len(fail)} compared points"
+                     + (f" ({html.escape(in_words(summary['sweep_entry']))} = {html.escape(', '.join(agree))})"
+                        if agree and len(agree) <= 4 else "")
+                     + f"; fails at {len(fail)}")
+            if worst is not None:
+                rel = relative_difference(worst[1])
+                text += (f", most at {html.escape(worst[0])} (z = {fmt(worst[1]['z'], 3)}"
+                         + ("" if rel is None else f", {100 * rel:+.3g} %") + ")")
+            text += "."
+        sentences.append(f"<li>{text}</li>")
+    return "<ul>" + "".join(sentences) + "</ul>" if sentences else ""
 
 
 def in_words(name):
     """A parameter entry or a summary key as words for an axis or a title: 'Particles/Restitution' ->
-    'restitution', 'haff_slope' -> 'haff slope'."""
-    last = str(name).split("/")[-1]
-    return (last.lower() if "/" in str(name) else last).replace("_", " ")
+    'restitution', 'Floor/Kind' -> 'floor kind', 'haff_slope' -> 'haff slope'."""
+    parts = str(name).split("/")
+    last = parts[-1]
+    if len(parts) > 1 and parts[-2].lower() in ("floor", "lid", "thermal wall"):
+        return f"{parts[-2].lower()} {last.lower()}"  # 'Floor/Kind' -> 'floor kind': whose kind
+    return (last.lower() if len(parts) > 1 else last).replace("_", " ")
 
 
 def sweep_figures(h5, summary):
@@ -864,6 +923,7 @@ def sweep_figures(h5, summary):
             ax.legend(fontsize=7)
         for ax in list(axes.flat)[len(quantities):]:
             ax.axis("off")
+        fig.tight_layout()  # each row's x label clear of the titles below it
         parts.append(img(fig, f"Each quantity against the swept entry {summary['sweep_entry']} (error bars: one "
                               "standard error over the replicas) and its reference."))
     grp = h5.get("points")
@@ -874,7 +934,7 @@ def sweep_figures(h5, summary):
                 continue
             r = grp[k]["resolution"]
             w = r["widths"][:]
-            label = f"{in_words(summary['sweep_entry'])} = {point_value(points[i])}" if "value" in points[i] else k
+            label = point_label(summary, k, points[i])
             for ax, field in zip(axes, ["pressure_mass", "temperature_mass", "density_mass"]):
                 ax.errorbar(w, r[field][:], r[field + "_error"][:], fmt="o-", ms=3,
                             color=COLOURS[i % len(COLOURS)], label=label)
@@ -894,7 +954,7 @@ def sweep_figures(h5, summary):
                 continue
             wp = grp[k]["work_precision"]
             c = COLOURS[i % len(COLOURS)]
-            label = f"{in_words(summary['sweep_entry'])} = {point_value(points[i])}" if "value" in points[i] else k
+            label = point_label(summary, k, points[i])
             ax.loglog(wp["particle_seconds"][:], wp["particle_error"][:], "o-", color=c, ms=4,
                       label=label + ": particles (1, 2, ... replicas)")
             ax.loglog(wp["continuum_seconds"][:], np.maximum(wp["continuum_error"][:], 1e-16), "s--", color=c,
@@ -913,7 +973,7 @@ def sweep_figures(h5, summary):
             if "continuum" not in grp[k]:
                 continue
             c = COLOURS[i % len(COLOURS)]
-            label = f"{in_words(summary['sweep_entry'])} = {point_value(points[i])}" if "value" in points[i] else k
+            label = point_label(summary, k, points[i])
             ax.plot(grp[k]["timeseries"]["time"][:], grp[k]["timeseries"]["temperature"][:], color=c, lw=1.0,
                     label=label + " particles")
             ax.plot(grp[k]["continuum"]["time"][:], grp[k]["continuum"]["temperature"][:], color=c, ls="--",
@@ -936,6 +996,7 @@ def sweep_report(directory, summary):
             f"<p>{summary['replicas']} replicas per point, {summary['agreeing']} of {summary['compared']} "
             f"comparisons agree within {summary['threshold']:g} standard errors; "
             f"{summary['particle_wall_seconds']:.3g} CPU s of particle runs.</p>",
+            sweep_verdict_words(summary),
             "<h2>Verdicts</h2>", sweep_table(summary), "<h2>Figures</h2>", sweep_figures(h5, summary),
             "<h2>Parameters</h2><pre>" + html.escape(params) + "</pre>",
         ]

@@ -122,7 +122,8 @@ block averaging. Definitions: <code>docs/outputs.md</code>.</p>
 <h2>Headline figures against kinetic theory</h2>
 <table><tr><th>quantity</th><th>measured</th><th>reference</th><th>difference</th><th>reference is</th></tr>
 {''.join(rows)}</table>
-<h2>Time series</h2><img src="data:image/png;base64,{png}" alt="time series">
+<h2>Time series</h2><figure><img src="data:image/png;base64,{png}"><figcaption>Temperature, pressure and
+a<sub>2</sub> against time (the transient shaded); output.h5 /timeseries.</figcaption></figure>
 <footer><hr><p>Data from granscale {html.escape(str(prov.get('version', '?')))} (commit
 <code>{html.escape(str(prov.get('commit', '?')))}</code>, {html.escape(str(prov.get('build_type', '?')))} build),
 run {html.escape(str(prov.get('date', '?')))}: <code>{html.escape(str(prov.get('command_line', '?')))}</code>.

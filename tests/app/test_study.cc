@@ -607,6 +607,21 @@ TEST_F(Study, SweepEquationOfStateAgreesWithEnskogAtModerateDensity)
   expect_report_renders(dir() + "eos/report.html", "equation_of_state_sweep");
 }
 
+// `granscale report` on a homogeneous scene's run directory writes its short report, which renders
+// with its figure embedded.
+TEST_F(Study, ReportOfAHomogeneousRunRenders)
+{
+  const std::string prm = write_prm("driven_run.prm", "set Scene = homogeneous_driven\nset Dimension = 2\n"
+                                                      "subsection Particles\n  set Number of particles = 500\n"
+                                                      "  set Packing fraction = 0.05\n  set Restitution = 0.8\nend\n"
+                                                      "subsection Run\n  set End time = 60\n  set Transient = 10\nend\n");
+  const auto r = run("run " + prm + " --output " + dir() + "driven_run");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto report = run("report " + dir() + "driven_run");
+  ASSERT_EQ(report.exit_code, 0) << report.stderr_text;
+  expect_report_renders(dir() + "driven_run/report.html", "homogeneous_run");
+}
+
 TEST_F(Study, SweepDrivenElasticGasIsAtTheBathTemperature)
 {
   const auto r = run("study " +
@@ -633,6 +648,12 @@ TEST_F(Study, SweepDrivenElasticGasIsAtTheBathTemperature)
   html << in.rdbuf();
   EXPECT_NE(html.str().find("scale-dependence"), std::string::npos); // the p(w) figure is there
   EXPECT_NE(html.str().find("(commit <code>" + s.get<std::string>("provenance.commit") + "</code>"), std::string::npos);
+  // it opens with its verdict in words, a sentence per quantity, before the table, which gives the
+  // relative difference beside z
+  const std::size_t words = html.str().find("<b>granular temperature</b> against continuum temperature: ");
+  EXPECT_NE(words, std::string::npos);
+  EXPECT_LT(words, html.str().find("<h2>Verdicts</h2>"));
+  EXPECT_NE(html.str().find("<th>relative difference</th>"), std::string::npos);
 }
 
 TEST_F(Study, SweepCoolingDlkAndDoubleWellMiniaturesRun)
