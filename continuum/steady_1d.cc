@@ -614,8 +614,8 @@ namespace granscale::continuum
         {
           const double next = std::min(1.0, lambda + step);
           // a step from a converged neighbour converges in a few iterations or not at all: 20 at most,
-          // then the step is halved (the shipped studies' summaries, regime maps included, are unchanged;
-          // the stress matrix's cases that fail do so in 47 s instead of 64)
+          // then the step is halved (the shipped profile studies and the bed's and the channel's regime
+          // maps give the same summaries; the stress matrix's failing cases fail in 47 s instead of 64)
           Steady1dSettings t = at(next);
           t.max_newton_iterations = std::min(t.max_newton_iterations, 20);
           dealii::Vector<double> trial = U;
