@@ -6,25 +6,14 @@ Reads RUN_DIR/summary.json and RUN_DIR/output.h5 (docs/outputs.md) and writes
 RUN_DIR/report.html with the headline figures, their kinetic-theory
 references and time-series plots (PNG embedded, so the file stands alone).
 """
-import base64
 import html
-import io
 import json
 import sys
 
 import h5py
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-
-def figure_png(fig):
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return base64.b64encode(buffer.getvalue()).decode("ascii")
+from report_page import figure_png  # first: it sets matplotlib's off-screen backend
+import matplotlib.pyplot as plt
+import numpy as np
 
 
 def value(summary, key, digits=5):
@@ -102,7 +91,7 @@ def main(run_dir):
     for ax in axes:
         ax.axvspan(t[0] - ts["window"][0], s["transient"], color="0.9", zorder=-1)
     fig.subplots_adjust(wspace=0.35)
-    png = figure_png(fig)
+    png = figure_png(fig, dpi=110)
 
     figures = [
         ("scene", "scene"), ("dimension", "dimension"), ("N", "N"), ("packing fraction", "packing_fraction"),
