@@ -220,11 +220,12 @@ namespace
 } // namespace
 
 // The intermittency measurement sees what it is for and nothing where there is nothing: a gas whose
-// positions and velocities are independent has a within-row density-velocity correlation within 4
-// of its standard errors (1/sqrt(cell samples)) of 0 and centre-of-mass increments of flatness
-// within 4 errors (sqrt(96/samples)) of the Gaussian 3; clumps that fall while the rest rises give a
-// strongly negative correlation and a positive mean cell velocity; a bed that now and then jumps as
-// a whole gives increments far from Gaussian.
+// positions and velocities are independent has a within-row density-velocity correlation and a mean
+// cell velocity within 4 of their standard errors (1/sqrt(cell samples)) of 0 and centre-of-mass
+// increments of flatness within 4 errors (sqrt(96/samples)) of the Gaussian 3; clumps that fall while
+// the rest rises give a correlation and a cell velocity beyond 20 of those errors (measured -0.286
+// and 0.218 against errors of 0.005), and a bed that now and then jumps as a whole a flatness beyond
+// 20 of its errors (measured 16.2 against 3 +- 0.49).
 TEST(Measurements, IntermittencySeesCoherentFallAndBurstsAndNothingWithoutThem)
 {
   const double box[2] = {20.0, 30.0};
@@ -243,11 +244,15 @@ TEST(Measurements, IntermittencySeesCoherentFallAndBurstsAndNothingWithoutThem)
               "%.3f); falling clumps: %.4f, %.4f; bursts: flatness %.2f\n",
               a.correlation, 1 / std::sqrt(a.cell_samples), a.cell_velocity, a.flatness, std::sqrt(96.0 / samples),
               b.correlation, b.cell_velocity, c.flatness);
-  EXPECT_LT(std::abs(a.correlation), 4 / std::sqrt(a.cell_samples));
-  EXPECT_LT(std::abs(a.flatness - 3), 4 * std::sqrt(96.0 / samples));
-  EXPECT_LT(b.correlation, -0.2);
-  EXPECT_GT(b.cell_velocity, 0.05);
-  EXPECT_GT(c.flatness, 10.0);
+  // the null within 4 of its errors; what is there beyond 20 of them (the velocity noise per
+  // particle is 1, so a cell velocity's error is at most 1/sqrt(cell samples))
+  const double correlation_error = 1 / std::sqrt(a.cell_samples), flatness_error = std::sqrt(96.0 / samples);
+  EXPECT_LT(std::abs(a.correlation), 4 * correlation_error);
+  EXPECT_LT(std::abs(a.cell_velocity), 4 * correlation_error);
+  EXPECT_LT(std::abs(a.flatness - 3), 4 * flatness_error);
+  EXPECT_LT(b.correlation, -20 * correlation_error);
+  EXPECT_GT(b.cell_velocity, 20 * correlation_error);
+  EXPECT_GT(c.flatness, 3 + 20 * flatness_error);
 }
 
 TEST(Measurements, SlabProfilesCountEveryParticleOnce)
