@@ -69,6 +69,27 @@ namespace granscale
     return e;
   }
 
+  /// Mean of independent values (replicas, independent blocks) and its standard error from their
+  /// scatter, sqrt(var / n) with the unbiased variance; the error NaN below two values.
+  inline Estimate mean_of_independent(const std::vector<double> &x)
+  {
+    Estimate e;
+    const std::size_t n = x.size();
+    if (n == 0)
+      return e;
+    double m = 0, v = 0;
+    for (double a : x)
+      m += a / n;
+    e.mean = m;
+    e.blocks = int(n);
+    if (n < 2)
+      return e;
+    for (double a : x)
+      v += (a - m) * (a - m);
+    e.error = std::sqrt(v / (n - 1) / n);
+    return e;
+  }
+
   /// Least-squares line y = a + b x; returns slope b and its standard error
   /// from the residuals (NaN with fewer than 3 points).
   inline Estimate fit_slope(const std::vector<double> &x, const std::vector<double> &y)

@@ -141,20 +141,18 @@ namespace granscale::continuum
   {
     if (!(value(nu) >= 0.0) || !(value(nu) < maximum_solid_fraction(s)))
       return S(std::numeric_limits<double>::quiet_NaN());
-    // chi = (1 - b nu)/(1 - nu)^k: henderson b = 7/16, k = 2; carnahan_starling b = 1/2, k = 3.
-    auto plain = [&](const S &x) {
-      const double b = s.dimension == 2 ? 7.0 / 16.0 : 0.5, k = s.dimension == 2 ? 2.0 : 3.0;
-      return -b * x / (1.0 - b * x) + k * x / (1.0 - x);
-    };
+    // chi = (1 - b nu)/(1 - nu)^k: henderson b = 7/16, k = 2; carnahan_starling b = 1/2, k = 3
+    auto slope = [&](double b, double k) { return -b * nu / (1.0 - b * nu) + k * nu / (1.0 - nu); };
+    const bool disks = s.dimension == 2;
     switch (s.radial_distribution)
       {
         case RadialDistribution::henderson:
-          return -(7.0 / 16.0) * nu / (1.0 - (7.0 / 16.0) * nu) + 2.0 * nu / (1.0 - nu);
+          return slope(7.0 / 16.0, 2.0);
         case RadialDistribution::carnahan_starling:
-          return -0.5 * nu / (1.0 - 0.5 * nu) + 3.0 * nu / (1.0 - nu);
+          return slope(0.5, 3.0);
         case RadialDistribution::torquato:
           if (value(nu) <= freezing_fraction(s.dimension))
-            return plain(nu);
+            return disks ? slope(7.0 / 16.0, 2.0) : slope(0.5, 3.0);
           return nu / (random_close_packing(s.dimension) - nu);
       }
     return S(std::numeric_limits<double>::quiet_NaN());

@@ -7,6 +7,8 @@
 //   velocity tails:  component histogram (component_histogram_bins)
 #include "coupling/seed_statistics.h"
 
+#include "common/statistics.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -163,16 +165,7 @@ namespace granscale::coupling
         alpha_b.push_back(r.power_law.alpha);
         cutoff_b.push_back(r.power_law.cutoff);
       }
-    auto spread = [](const std::vector<double> &x) {
-      if (x.size() < 2)
-        return std::nan("");
-      double m = 0, v = 0;
-      for (double a : x)
-        m += a / x.size();
-      for (double a : x)
-        v += (a - m) * (a - m);
-      return std::sqrt(v / (x.size() - 1) / x.size());
-    };
+    auto spread = [](const std::vector<double> &x) { return mean_of_independent(x).error; };
     const bool rows = boxes_on() && row_totals_.rows > 1;
     if (boxes_on())
       {

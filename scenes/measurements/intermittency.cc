@@ -53,15 +53,13 @@ namespace granscale::scenes
         {
           box_[k] = box[k];
           columns_[k] = std::max(1, int(std::lround(box[k] / cell)));
+          per_row_ *= columns_[k];
         }
   }
 
   void Intermittency::add(const ParticleSample &sample)
   {
-    int per_row = 1;
-    for (int k = 0; k < dim_; ++k)
-      if (k != axis_)
-        per_row *= columns_[k];
+    const int per_row = per_row_;
     std::vector<int> count(std::size_t(rows_) * per_row, 0);
     std::vector<double> velocity(count.size(), 0.0);
     double height_sum = 0;
@@ -158,10 +156,7 @@ namespace granscale::scenes
   {
     if (centre_of_mass_.empty())
       return;
-    int per_row = 1;
-    for (int k = 0; k < dim_; ++k)
-      if (k != axis_)
-        per_row *= columns_[k];
+    const int per_row = per_row_;
     std::vector<double> y, velocity, correlation_row, occupancy, occupied;
     for (int r = 0; r < rows_; ++r)
       {

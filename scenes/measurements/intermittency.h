@@ -47,7 +47,7 @@ namespace granscale::scenes
     /// The within-row correlation of N and u in `row` (all rows pooled: -1).
     double correlation(int row) const;
 
-    int dim_, axis_, rows_;
+    int dim_, axis_, rows_, per_row_ = 1; ///< rows along the walled axis, cells in each
     std::array<int, 3> columns_{1, 1, 1};
     std::array<double, 3> box_{1, 1, 1};
     double cell_, sample_interval_;

@@ -2,6 +2,7 @@
 // kinetic-theory.md sections 2-4).  Every tolerance is either the issue's
 // stated bound or three standard errors measured in the same run; the
 // measured numbers are printed so that docs/validation.md can quote them.
+#include "common/statistics.h"
 #include "common/hdf5_file.h"
 #include "common/kinetic_theory.h"
 #include "particles/engine.h"
@@ -332,13 +333,9 @@ TEST(FourierModes, ElasticGasMomentumModesCarryNT)
   ASSERT_EQ(modes.size(), T.size() * row);
   const int blocks = 10;
   const std::size_t per = T.size() / blocks;
-  auto mean_and_error = [&](const std::vector<double> &means) {
-    double mean = 0, var = 0;
-    for (double m : means)
-      mean += m / blocks;
-    for (double m : means)
-      var += (m - mean) * (m - mean) / (blocks - 1);
-    return std::make_pair(mean, std::sqrt(var / blocks));
+  auto mean_and_error = [](const std::vector<double> &means) {
+    const Estimate e = mean_of_independent(means);
+    return std::make_pair(e.mean, e.error);
   };
   std::vector<double> pooled(blocks, 0.0);
   for (int a = 0; a < 2; ++a)

@@ -1,5 +1,6 @@
 // The walled scenes: energy and momentum balance of a driven bed, and the
 // Du-Li-Kadanoff energy concentration.
+#include "common/statistics.h"
 #include "scenes/walled_scene.h"
 
 #include <gtest/gtest.h>
@@ -429,13 +430,8 @@ TEST(VibratedBed, IntermittencyVanishesInEquilibriumAndNotOnAVibratingFloor)
     return s;
   };
   auto mean_and_error = [](const std::vector<double> &x) {
-    double m = 0, v = 0;
-    for (double a : x)
-      m += a;
-    m /= double(x.size());
-    for (double a : x)
-      v += (a - m) * (a - m);
-    return std::pair{m, std::sqrt(v / (double(x.size()) - 1) / double(x.size()))};
+    const Estimate e = mean_of_independent(x);
+    return std::pair{e.mean, e.error};
   };
   std::vector<double> correlation, velocity, flatness;
   for (int seed = 1; seed <= 6; ++seed)
