@@ -396,20 +396,28 @@ namespace granscale::particles
     EventObserver<dim> *observer_ = nullptr;
   };
 
-  extern template class Engine<1, NoForcing, WalledBox<1>>;
-  extern template class Engine<2, NoForcing, WalledBox<2>>;
-  extern template class Engine<3, NoForcing, WalledBox<3>>;
-  extern template class Engine<1, NoForcing>;
-  extern template class Engine<2, NoForcing>;
-  extern template class Engine<3, NoForcing>;
-  extern template class Engine<1, KramersBath<1>>;
-  extern template class Engine<2, KramersBath<2>>;
-  extern template class Engine<3, KramersBath<3>>;
-  extern template class Engine<1, NoForcing, WalledBox<1>, true>;
-  extern template class Engine<2, NoForcing, WalledBox<2>, true>;
-  extern template class Engine<3, NoForcing, WalledBox<3>, true>;
-  extern template class Engine<2, NoForcing, PeriodicBox<2>, true>;
-  extern template class Engine<3, NoForcing, PeriodicBox<3>, true>;
-  extern template class Engine<2, KramersBath<2>, PeriodicBox<2>, true>;
-  extern template class Engine<3, KramersBath<3>, PeriodicBox<3>, true>;
+  /// The engines the library compiles, X(dim, Forcing, Geometry, Observed) each: declared here,
+  /// instantiated by engine.cc (the class) and engine_state.cc (its members off the event loop).
+  /// A scene that needs another engine adds it here.
+#define GRANSCALE_ENGINES(X) \
+  X(1, NoForcing, WalledBox<1>, false) \
+  X(2, NoForcing, WalledBox<2>, false) \
+  X(3, NoForcing, WalledBox<3>, false) \
+  X(1, NoForcing, PeriodicBox<1>, false) \
+  X(2, NoForcing, PeriodicBox<2>, false) \
+  X(3, NoForcing, PeriodicBox<3>, false) \
+  X(1, KramersBath<1>, PeriodicBox<1>, false) \
+  X(2, KramersBath<2>, PeriodicBox<2>, false) \
+  X(3, KramersBath<3>, PeriodicBox<3>, false) \
+  X(1, NoForcing, WalledBox<1>, true) \
+  X(2, NoForcing, WalledBox<2>, true) \
+  X(3, NoForcing, WalledBox<3>, true) \
+  X(2, NoForcing, PeriodicBox<2>, true) \
+  X(3, NoForcing, PeriodicBox<3>, true) \
+  X(2, KramersBath<2>, PeriodicBox<2>, true) \
+  X(3, KramersBath<3>, PeriodicBox<3>, true)
+
+#define GRANSCALE_DECLARE_ENGINE(d, F, G, O) extern template class Engine<d, F, G, O>;
+  GRANSCALE_ENGINES(GRANSCALE_DECLARE_ENGINE)
+#undef GRANSCALE_DECLARE_ENGINE
 } // namespace granscale::particles
