@@ -321,7 +321,7 @@ namespace granscale::app
           rms("all", [](double) { return true; });
           for (const auto band : coupling::knudsen_bands)
             rms(coupling::name(band), [band](double kn) { return coupling::in_band(band, kn); });
-          const std::string message = cs.tree.get<std::string>("message", "");
+          const std::string message = cs.word("message");
           w.set("continuum_completed", message == "completed");
           w.set("continuum_message", message);
           w.set("continuum_final_time", cs.number("final_time"));
@@ -406,22 +406,22 @@ namespace granscale::app
     void print_bed_2d_verdicts(const std::string &dir, std::ostream &out)
     {
       const Summary summary(dir + "/summary.json");
-      for (const auto &[name, w] : summary.tree.get_child("per_width"))
+      for (const Summary &w : summary.children("per_width"))
         {
-          const auto d = [&](const std::string &key) { return w.get<double>(key, std::nan("")); };
+          const auto d = [&](const std::string &key) { return w.number(key); };
           out << printf_string("verdict width %g: roll %.3g +- %.2g (mode %g) in the particles, %.3g (mode %g) in the 2D "
                         "continuum (%s); hydrodynamic band n / T rms %.1f / %.1f %% (2D) against %.1f / %.1f %% (1D)\n",
                         d("width"), d("particle_roll_amplitude"), d("particle_roll_amplitude_error"),
                         d("particle_roll_mode"), d("continuum_roll_amplitude"), d("continuum_roll_mode"),
-                        w.get<std::string>("continuum_message", "").c_str(), 100 * d("profiles_hydrodynamic.rms_n_2d"),
+                        w.word("continuum_message").c_str(), 100 * d("profiles_hydrodynamic.rms_n_2d"),
                         100 * d("profiles_hydrodynamic.rms_T_2d"), 100 * d("profiles_hydrodynamic.rms_n_1d"),
                         100 * d("profiles_hydrodynamic.rms_T_1d"));
         }
-      if (!summary.tree.get_child_optional("pairing"))
+      if (!summary.has("pairing"))
         return;
-      for (const auto &[name, w] : summary.tree.get_child("pairing.per_kernel_width"))
+      for (const Summary &w : summary.children("pairing.per_kernel_width"))
         {
-          const auto d = [&](const std::string &key) { return w.get<double>(key, std::nan("")); };
+          const auto d = [&](const std::string &key) { return w.number(key); };
           out << printf_string("verdict pairing w = %g: in the hydrodynamic band the continuum parts from the particles after "
                         "%.3g +- %.2g (n, %g of %g runs), %.3g +- %.2g (u, %g), %.3g +- %.2g (T, %g); rms at the "
                         "start n / u / T %.2g / %.2g / %.2g; T continuum / particles at the floor row %.3g after "

@@ -451,35 +451,31 @@ namespace granscale::app
     void print_hcs_verdicts(const std::string &dir, std::ostream &out)
     {
       const Summary summary(dir + "/summary.json");
-      for (const auto &[name, fit] : summary.tree.get_child("restitutions"))
+      for (const Summary &fit : summary.children("restitutions"))
         {
+          const auto d = [&](const std::string &key) { return fit.number(key); };
           out << printf_string("verdict r = %g: critical box size %.4g +- %.2g from the particles against %.4g: %s "
-                        "(cooling term %s, viscous term %s)\n",
-                        fit.get<double>("restitution"), fit.get<double>("measured_critical_size", std::nan("")),
-                        fit.get<double>("measured_critical_size_error", std::nan("")),
-                        fit.get<double>("predicted_critical_size"),
-                        fit.get<std::string>("critical_size_verdict", "not fitted").c_str(),
-                        fit.get<std::string>("cooling_term_verdict", "not fitted").c_str(),
-                        fit.get<std::string>("viscous_term_verdict", "not fitted").c_str());
+                               "(cooling term %s, viscous term %s)\n",
+                               d("restitution"), d("measured_critical_size"), d("measured_critical_size_error"),
+                               d("predicted_critical_size"), fit.word("critical_size_verdict").c_str(),
+                               fit.word("cooling_term_verdict").c_str(), fit.word("viscous_term_verdict").c_str());
           out << printf_string("verdict r = %g: heat mode's critical box size %.4g +- %.2g from the particles (%g boxes) "
                                "against %.4g from the same fit of the theory's rates (exact %.4g): %s\n",
-                               fit.get<double>("restitution"), fit.get<double>("heat_measured_critical_size", std::nan("")),
-                               fit.get<double>("heat_measured_critical_size_error", std::nan("")),
-                               fit.get<double>("heat_boxes_fitted", 0.0),
-                               fit.get<double>("heat_predicted_critical_size_of_the_fit", std::nan("")),
-                               fit.get<double>("heat_predicted_critical_size", std::nan("")),
-                               fit.get<std::string>("heat_critical_size_verdict", "not fitted").c_str());
+                               d("restitution"), d("heat_measured_critical_size"),
+                               d("heat_measured_critical_size_error"), d("heat_boxes_fitted"),
+                               d("heat_predicted_critical_size_of_the_fit"), d("heat_predicted_critical_size"),
+                               fit.word("heat_critical_size_verdict").c_str());
         }
-      if (!summary.tree.get_child_optional("pairing"))
+      if (!summary.has("pairing"))
         return;
-      for (const auto &[bname, box] : summary.tree.get_child("pairing.per_box"))
-        for (const auto &[kname, k] : box.get_child("per_kernel_width"))
+      for (const Summary &box : summary.children("pairing.per_box"))
+        for (const Summary &k : box.children("per_kernel_width"))
           {
-            const auto d = [&](const std::string &key) { return k.get<double>(key, std::nan("")); };
+            const auto d = [&](const std::string &key) { return k.number(key); };
             out << printf_string("verdict pairing box %.3g L_c, w = %g: the continuum parts from the particles after %.3g +- "
                           "%.2g (n, %g of %g runs), %.3g +- %.2g (u, %g), %.3g +- %.2g (T, %g) mean free times; <T> "
                           "continuum / particles at the end %.4g; %g runs stopped\n",
-                          box.get<double>("box_over_critical_size"), d("kernel_width"), d("parting_time_density"),
+                          box.number("box_over_critical_size"), d("kernel_width"), d("parting_time_density"),
                           d("parting_time_density_error"), d("parting_time_density_runs"), d("replicas"),
                           d("parting_time_velocity"), d("parting_time_velocity_error"), d("parting_time_velocity_runs"),
                           d("parting_time_temperature"), d("parting_time_temperature_error"),

@@ -341,31 +341,25 @@ namespace granscale::app
   void study_detail::print_profile_verdicts(const std::string &dir, std::ostream &out)
   {
     const Summary summary(dir + "/summary.json");
-    const auto runs = summary.tree.get_child_optional("continuum");
-    if (!runs)
+    if (!summary.has("continuum"))
       return;
-    for (const auto &[name, run] : *runs)
+    for (const Summary &run : summary.children("continuum"))
       {
-        out << "verdict " << name << ": ";
-        if (run.get<std::string>("converged", "false") != "true")
+        out << "verdict " << run.name << ": ";
+        if (run.word("converged") != "true")
           {
-            out << run.get<std::string>("message", "not solved") << "\n";
+            out << run.word("message") << "\n";
             continue;
           }
-        const auto quantities = run.get_child_optional("quantities");
         std::string line, points;
-        if (quantities)
-          for (const auto &[q, d] : *quantities)
-            {
-              const auto band = d.get_child_optional("bands.hydrodynamic");
-              if (!band)
-                continue;
-              const std::string rms = band->get<std::string>("rms_relative_difference", "null");
-              char figure[64];
-              std::snprintf(figure, sizeof figure, "%.1f %%", rms == "null" ? std::nan("") : 100 * std::stod(rms));
-              line += (line.empty() ? "" : ", ") + q + " " + band->get<std::string>("verdict", "?") + " (" + figure + ")";
-              points = band->get<std::string>("compared_points", "?");
-            }
+        for (const Summary &d : run.children("quantities"))
+          {
+            const double rms = d.number("bands.hydrodynamic.rms_relative_difference");
+            char figure[64];
+            std::snprintf(figure, sizeof figure, "%.1f %%", 100 * rms);
+            line += (line.empty() ? "" : ", ") + d.name + " " + d.word("bands.hydrodynamic.verdict") + " (" + figure + ")";
+            points = d.word("bands.hydrodynamic.compared_points");
+          }
         out << (line.empty() ? std::string("nothing compared") : line + " in the hydrodynamic band (" + points +
                                                                         " points, Kn < 0.1)")
             << "\n";

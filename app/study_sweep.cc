@@ -378,10 +378,10 @@ namespace granscale::app
       const Summary summary(dir + "/summary.json");
       int agree = 0, compared = 0;
       std::string failing;
-      for (const auto &[name, point] : summary.tree.get_child("points"))
-        for (const auto &[q, d] : point.get_child("quantities"))
+      for (const Summary &point : summary.children("points"))
+        for (const Summary &d : point.children("quantities"))
           {
-            const std::string verdict = d.get<std::string>("verdict", "");
+            const std::string verdict = d.word("verdict");
             if (verdict != "agrees" && verdict != "fails")
               continue; // a point compared with itself (first_point)
             ++compared;
@@ -390,8 +390,8 @@ namespace granscale::app
             else
               {
                 char z[32];
-                std::snprintf(z, sizeof z, "%.3g", d.get<double>("z", std::nan("")));
-                failing += (failing.empty() ? "" : ", ") + name + " " + q + " z = " + z;
+                std::snprintf(z, sizeof z, "%.3g", d.number("z"));
+                failing += (failing.empty() ? "" : ", ") + point.name + " " + d.name + " z = " + z;
               }
           }
       out << "verdict: " << agree << " of " << compared << " comparisons agree within the threshold"

@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace granscale::app::study_detail
 {
@@ -21,10 +22,39 @@ namespace granscale::app::study_detail
   {
     boost::property_tree::ptree tree;
     std::string path;
+    std::string name; ///< a part's key in its parent (children), else empty
     explicit Summary(const std::string &file = "") : path(file)
     {
       if (!path.empty())
         boost::property_tree::read_json(path, tree);
+    }
+    /// A part of a summary already read (`where` names it in errors, e.g. "FILE: per_width.0").
+    Summary(const boost::property_tree::ptree &part, const std::string &where) : tree(part), path(where) {}
+    /// Each element of the object or array at `key`, as a Summary named after it; a key that is not
+    /// there is an error.
+    std::vector<Summary> children(const std::string &key) const
+    {
+      const auto child = tree.get_child_optional(key);
+      if (!child)
+        throw std::runtime_error(where() + " has no key '" + key + "'");
+      std::vector<Summary> out;
+      std::size_t i = 0;
+      for (const auto &[name, part] : *child)
+        {
+          out.emplace_back(part, where() + ": " + key + "." + (name.empty() ? std::to_string(i) : name));
+          out.back().name = name.empty() ? std::to_string(i) : name;
+          ++i;
+        }
+      return out;
+    }
+    bool has(const std::string &key) const { return tree.get_child_optional(key) || text(key); }
+    /// The string at `key`; a key that is not there is an error.
+    std::string word(const std::string &key) const
+    {
+      const auto v = text(key);
+      if (!v)
+        throw std::runtime_error(where() + " has no key '" + key + "'");
+      return *v;
     }
     /// The number at `key`, NaN if there is none (for keys a summary may leave out, such as the
     /// error of a quantity that has none).
@@ -38,7 +68,7 @@ namespace granscale::app::study_detail
     {
       const auto v = text(key);
       if (!v)
-        throw std::runtime_error((path.empty() ? std::string("summary") : path) + " has no key '" + key + "'");
+        throw std::runtime_error(where() + " has no key '" + key + "'");
       if (*v == "null")
         return std::numeric_limits<double>::quiet_NaN();
       try
@@ -52,6 +82,7 @@ namespace granscale::app::study_detail
     }
 
   private:
+    std::string where() const { return path.empty() ? std::string("summary") : path; }
     /// The text at `key`, or at element i of an array for `name[i]` / `name[i]_error`.
     boost::optional<std::string> text(const std::string &key) const
     {

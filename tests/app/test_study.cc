@@ -517,6 +517,24 @@ TEST_F(Study, SummaryReaderTakesKeysNullsAndArrayElements)
   EXPECT_THROW(s.number("slab_d2[3]"), std::runtime_error); // beyond the array
   EXPECT_TRUE(std::isnan(s.optional_number("T[0]_error")));
   EXPECT_THROW(s.number("walls[0]"), std::runtime_error); // an object is not an array
+  // the parts a verdict line reads: each child named, its missing keys errors naming the file and part
+  const auto walls = s.children("walls");
+  ASSERT_EQ(walls.size(), 1u);
+  EXPECT_EQ(walls[0].name, "floor");
+  EXPECT_EQ(s.children("slab_d2")[2].name, "2");
+  EXPECT_TRUE(s.has("walls") && s.has("walls.floor") && s.has("slab_d2[0]") && !s.has("pairing"));
+  EXPECT_THROW(s.children("pairing"), std::runtime_error);
+  const granscale::app::study_detail::Summary part(walls[0].tree, "part");
+  EXPECT_THROW(part.word("verdict"), std::runtime_error);
+  try
+    {
+      s.children("slab_d2")[1].number("z");
+      ADD_FAILURE() << "a missing key read as a number";
+    }
+  catch (const std::runtime_error &e)
+    {
+      EXPECT_NE(std::string(e.what()).find(path + ": slab_d2.1 has no key 'z'"), std::string::npos) << e.what();
+    }
 }
 
 TEST_F(Study, BadStudyFilesNameTheEntry)
