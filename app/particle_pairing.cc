@@ -7,9 +7,8 @@
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
-#include "continuum/bed_navier_stokes.h"
 #include "coupling/compare.h"
-#include "coupling/point_fields.h"
+#include "coupling/flow_pairing.h"
 #include "scenes/field_output.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -88,23 +87,14 @@ namespace granscale::app
       return out;
     }
 
-    /// The particles' fields over a window of snapshots, with the standard error of each cell's value
-    /// from the spread of the snapshots' own fields (NaN for fewer than two).
-    struct WindowFields
+    /// The particles' fields over the snapshot files of a window (their centres shifted down by
+    /// `offset` along the last axis); InputError naming `entry` for a file of another particle number.
+    coupling::WindowFields window_fields(const coupling::PointGrid &grid, const coupling::Kernel &kernel,
+                                         const std::vector<std::string> &files, std::size_t particles, double offset,
+                                         const std::string &file, const std::string &entry)
     {
-      coupling::GridFlow mean;
-      std::vector<double> error; ///< cells x (d + 2): n, u, T
-      int snapshots = 0;
-    };
-
-    WindowFields window_fields(const coupling::PointGrid &grid, const coupling::Kernel &kernel,
-                               const std::vector<std::string> &files, std::size_t particles, double offset,
-                               const std::string &file, const std::string &entry)
-    {
-      const int d = grid.dim, comps = d + 2;
-      const std::size_t cells = grid.size();
-      coupling::PointFieldSums sums(grid, kernel);
-      std::vector<double> s1(cells * comps, 0.0), s2(cells * comps, 0.0);
+      const int d = grid.dim;
+      coupling::WindowFieldSums sums(grid, kernel);
       for (const auto &path : files)
         {
           scenes::Snapshot p = scenes::read_snapshot(path);
@@ -115,100 +105,8 @@ namespace granscale::app
             for (std::size_t i = 0; i < particles; ++i)
               p.x[i * d + d - 1] -= offset;
           sums.add(p.x, p.v);
-          const coupling::GridFlow one = coupling::particle_fields(grid, p.x, p.v, kernel);
-          for (std::size_t c = 0; c < cells; ++c)
-            for (int q = 0; q < comps; ++q)
-              {
-                const double f = q == 0 ? one.n[c] : q <= d ? one.u[c * d + q - 1] : one.T[c];
-                s1[c * comps + q] += f;
-                s2[c * comps + q] += f * f;
-              }
         }
-      WindowFields w;
-      w.mean = sums.fields();
-      w.snapshots = sums.snapshots();
-      const double k = w.snapshots;
-      w.error.assign(cells * comps, std::numeric_limits<double>::quiet_NaN());
-      if (w.snapshots >= 2)
-        for (std::size_t i = 0; i < w.error.size(); ++i)
-          {
-            const double mean = s1[i] / k, var = std::max(0.0, (s2[i] / k - mean * mean) * k / (k - 1.0));
-            w.error[i] = std::sqrt(var / k);
-          }
-      return w;
-    }
-
-    /// A flow as the records' grid layout: cells x (n, u_0 .. u_(d-1), T).
-    std::vector<double> packed(const coupling::GridFlow &f)
-    {
-      const int d = f.grid.dim;
-      std::vector<double> out(f.n.size() * (d + 2));
-      for (std::size_t c = 0; c < f.n.size(); ++c)
-        {
-          out[c * (d + 2)] = f.n[c];
-          for (int k = 0; k < d; ++k)
-            out[c * (d + 2) + 1 + k] = f.u[c * d + k];
-          out[c * (d + 2) + 1 + d] = f.T[c];
-        }
-      return out;
-    }
-
-    coupling::GridFlow unpacked(const coupling::PointGrid &grid, const std::vector<double> &values)
-    {
-      const int d = grid.dim;
-      const std::size_t cells = grid.size();
-      coupling::GridFlow f;
-      f.grid = grid;
-      f.n.resize(cells);
-      f.u.resize(cells * d);
-      f.T.resize(cells);
-      for (std::size_t c = 0; c < cells; ++c)
-        {
-          f.n[c] = values[c * (d + 2)];
-          for (int k = 0; k < d; ++k)
-            f.u[c * d + k] = values[c * (d + 2) + 1 + k];
-          f.T[c] = values[c * (d + 2) + 1 + d];
-        }
-      return f;
-    }
-
-    /// Per row of a walled grid (the last axis): the particles' Knudsen number from their lateral
-    /// profile (coupling::knudsen_number, derivatives one kernel width apart), and the cells of each band.
-    struct RowBands
-    {
-      std::vector<double> y, n, T, knudsen; ///< per row: height, <n>_x, <n T>_x / <n>_x, Kn
-      std::array<std::vector<bool>, 3> cells; ///< per band of coupling::knudsen_bands, one flag per cell
-    };
-
-    RowBands row_bands(const coupling::GridFlow &particles, double sigma, double width)
-    {
-      const coupling::PointGrid &g = particles.grid;
-      const int rows = g.cells[1], cols = g.cells[0];
-      RowBands b;
-      b.n.assign(rows, 0.0);
-      b.T.assign(rows, 0.0);
-      for (int j = 0; j < rows; ++j)
-        {
-          b.y.push_back((j + 0.5) * g.spacing(1));
-          double mass = 0, heat = 0;
-          for (int i = 0; i < cols; ++i)
-            {
-              mass += particles.n[j * cols + i];
-              heat += particles.n[j * cols + i] * particles.T[j * cols + i];
-            }
-          b.n[j] = mass / cols;
-          b.T[j] = mass > 0 ? heat / mass : 0.0;
-        }
-      b.knudsen = coupling::knudsen_number(2, sigma, b.y, b.n, b.T, {}, width);
-      for (std::size_t k = 0; k < 3; ++k)
-        {
-          b.cells[k].assign(g.size(), false);
-          for (int j = 0; j < rows; ++j)
-            if (coupling::in_band(coupling::knudsen_bands[k], b.knudsen[j]))
-              for (int i = 0; i < cols; ++i)
-                b.cells[k][j * cols + i] = true;
-        }
-      return b;
+      return sums.fields();
     }
   } // namespace
 
@@ -336,83 +234,17 @@ namespace granscale::app
     std::vector<std::string> start_files = window_files(run_snapshots, snap.time, half);
     if (start_files.empty())
       start_files.push_back(path);
-    const WindowFields start =
+    const coupling::WindowFields start =
       window_fields(grid, *kernel, start_files, particles, offset, check.file, sec + "Snapshot");
     auto initial = std::make_shared<coupling::GridFlow>(start.mean);
-    // a bed's dilute top: from the first row above the densest whose particles' Kn reaches 1 (a
-    // particle or none per cell) the initial state is the continuum's own 1D steady profile there
-    // (scene.top_*), scaled to the row below in n and in T, at rest and laterally uniform (without a
-    // profile: isothermal and hydrostatic); such rows are no initial state for a continuum (a hot
-    // near-empty cell beside a floored one runs away at once, and in a near vacuum a state off the
-    // closure's own balance does too) and are not in the verdict's band
-    int extended_rows = 0;
-    std::string extension = "none";
+    // a bed's dilute top, from the continuum's own 1D steady profile there (scene.top_*)
+    coupling::TopExtension extension;
     if (scene.walled)
-      {
-        const RowBands b = row_bands(start.mean, snap.diameter, width);
-        const int rows = grid.cells[1], cols = grid.cells[0];
-        const std::vector<double> &n_row = b.n, &T_row = b.T;
-        const int densest = int(std::max_element(n_row.begin(), n_row.end()) - n_row.begin());
-        int edge = -1;
-        for (int j = densest + 1; j < rows; ++j)
-          if (!(b.knudsen[j] < coupling::kinetic_knudsen_limit))
-            {
-              edge = j;
-              break;
-            }
-        if (edge > 0 && T_row[edge - 1] > 0)
-          {
-            const double y_edge = b.y[edge - 1], n_edge = n_row[edge - 1], T_edge = T_row[edge - 1];
-            const auto at = [&](const std::vector<double> &f, double y) {
-              return coupling::interpolate(scene.top_y, f, std::vector<double>{y}).front();
-            };
-            bool shaped = !scene.top_y.empty();
-            for (int j = edge - 1; shaped && j < rows; ++j)
-              shaped = at(scene.top_n, b.y[j]) > 0 && at(scene.top_T, b.y[j]) > 0; // NaN fails too
-            const double n_scale = shaped ? n_edge / at(scene.top_n, y_edge) : 1.0,
-                         T_scale = shaped ? T_edge / at(scene.top_T, y_edge) : 1.0;
-            for (int j = edge; j < rows; ++j)
-              {
-                const double n = shaped ? n_scale * at(scene.top_n, b.y[j])
-                                        : n_edge * std::exp(-scene.gravity * (b.y[j] - y_edge) / T_edge);
-                const double T = shaped ? T_scale * at(scene.top_T, b.y[j]) : T_edge;
-                for (int i = 0; i < cols; ++i)
-                  {
-                    const std::size_t c = std::size_t(j) * cols + i;
-                    initial->n[c] = n;
-                    initial->T[c] = T;
-                    for (int k = 0; k < dim; ++k)
-                      initial->u[c * dim + k] = 0.0;
-                  }
-                ++extended_rows;
-              }
-            extension = shaped ? "steady_1d" : "isothermal";
-          }
-      }
-    // empty cells are lifted to a floor density at the mean temperature, cold ones to a floor
-    // temperature, so that ln n and ln T exist
-    double mean_n = 0, mean_T = 0;
-    for (std::size_t c = 0; c < grid.size(); ++c)
-      {
-        mean_n += initial->n[c] / grid.size();
-        mean_T += initial->n[c] * initial->T[c];
-      }
-    mean_T /= mean_n * grid.size();
-    int floored = 0;
-    const std::size_t first_extended = grid.size() - std::size_t(extended_rows) * std::size_t(grid.cells[0]);
-    for (std::size_t c = 0; c < first_extended; ++c)
-      if (initial->n[c] < 1e-3 * mean_n)
-        {
-          initial->n[c] = 1e-3 * mean_n;
-          initial->T[c] = mean_T;
-          ++floored;
-        }
-      else if (initial->T[c] < 1e-3 * mean_T)
-        {
-          initial->T[c] = 1e-3 * mean_T;
-          ++floored;
-        }
-    auto fields = std::make_shared<std::vector<double>>(packed(*initial));
+      extension = coupling::extend_dilute_top(*initial, coupling::row_bands(start.mean, snap.diameter, width),
+                                              {scene.top_y, scene.top_n, scene.top_T, scene.gravity});
+    const int floored = coupling::lift_empty_cells(
+      *initial, grid.size() - std::size_t(extension.rows) * std::size_t(grid.cells[0]));
+    auto fields = std::make_shared<std::vector<double>>(coupling::packed(*initial));
     flow.initial_state = [grid, fields, dim](const std::array<double, 3> &x) {
       continuum::FlowState f;
       f.n = coupling::interpolate(grid, *fields, 2 + dim, 0, x);
@@ -438,13 +270,7 @@ namespace granscale::app
         {
           throw InputError(file + ": entry '" + compare_entry + "': " + e.what());
         }
-      const int comps = dim + 2;
-      const std::size_t n_cells = grid.size();
-      std::vector<double> times, rms_n, rms_u, rms_T, temperature_ratio, record_index, particle_grid, z_grid, knudsen,
-        roll_particles, roll_continuum, profile_n_particles, profile_T_particles, profile_n_continuum,
-        profile_T_continuum;
-      std::array<std::vector<double>, 3> band_n, band_u, band_T, band_failing;
-      std::vector<double> band_rows;
+      coupling::FlowPairingSeries series(grid, sigma, width);
       for (std::size_t ri = 0; ri < sol.records.size(); ++ri)
         {
           const auto &r = sol.records[ri];
@@ -452,80 +278,12 @@ namespace granscale::app
           auto it = later.lower_bound(t - time_tolerance(t));
           if (it == later.end() || std::abs(it->first - t) > time_tolerance(t) || r.grid.empty())
             continue;
-          const WindowFields p =
-            window_fields(grid, *kernel, window_files(later, t, half), particles, offset, file, compare_entry);
-          // the continuum at t (deterministic, it carries no noise to average away; the particles'
-          // window mean stands for their state at t, as it did for the initial state)
-          const std::vector<double> &mean = r.grid;
-          const coupling::GridFlow continuum = unpacked(grid, mean);
-          const coupling::FlowDifference d = coupling::rms_difference(continuum, p.mean);
-          double mass = 0, heat = 0;
-          for (std::size_t c = 0; c < n_cells; ++c)
-            {
-              mass += p.mean.n[c];
-              heat += p.mean.n[c] * p.mean.T[c];
-            }
-          temperature_ratio.push_back(r.mean_temperature / (heat / mass));
-          times.push_back(t);
-          record_index.push_back(double(ri));
-          rms_n.push_back(d.n);
-          rms_u.push_back(d.u);
-          rms_T.push_back(d.T);
-          const std::vector<double> pg = packed(p.mean);
-          particle_grid.insert(particle_grid.end(), pg.begin(), pg.end());
-          for (std::size_t i = 0; i < pg.size(); ++i)
-            z_grid.push_back((mean[i] - pg[i]) / p.error[i]);
-          if (walled)
-            {
-              const RowBands b = row_bands(p.mean, sigma, width);
-              knudsen.insert(knudsen.end(), b.knudsen.begin(), b.knudsen.end());
-              band_rows = b.y;
-              for (std::size_t k = 0; k < 3; ++k)
-                {
-                  const coupling::FlowDifference db = coupling::rms_difference(continuum, p.mean, b.cells[k]);
-                  band_n[k].push_back(db.n);
-                  band_u[k].push_back(db.u);
-                  band_T[k].push_back(db.T);
-                  // cells of the band where some field's |z| > 3 (NaN without errors)
-                  int failing = 0, counted = 0;
-                  for (std::size_t c = 0; c < n_cells; ++c)
-                    if (b.cells[k][c] && std::isfinite(p.error[c * comps]))
-                      {
-                        ++counted;
-                        for (int q = 0; q < comps; ++q)
-                          if (std::abs((mean[c * comps + q] - pg[c * comps + q]) / p.error[c * comps + q]) > 3)
-                            {
-                              ++failing;
-                              break;
-                            }
-                      }
-                  band_failing[k].push_back(counted > 0 ? double(failing) / counted
-                                                        : std::numeric_limits<double>::quiet_NaN());
-                }
-              // the convection of both, measured alike: the largest rms_x u_y / sqrt(T) over the rows of the
-              // hydrodynamic band (a nearly empty row's T is no measure of its thermal speed)
-              auto roll = [&](const std::vector<double> &values, std::vector<double> &n_rows,
-                              std::vector<double> &T_rows) {
-                const continuum::LateralProfiles lp =
-                  continuum::lateral_profiles(values, unsigned(grid.cells[0]), unsigned(grid.cells[1]), grid.box[1]);
-                n_rows.insert(n_rows.end(), lp.n.begin(), lp.n.end());
-                T_rows.insert(T_rows.end(), lp.T.begin(), lp.T.end());
-                double amplitude = 0;
-                for (std::size_t row = 0; row < lp.rms_uy.size(); ++row)
-                  if (coupling::in_band(coupling::KnudsenBand::hydrodynamic, b.knudsen[row]))
-                    amplitude = std::max(amplitude, lp.rms_uy[row]);
-                return amplitude;
-              };
-              roll_particles.push_back(roll(pg, profile_n_particles, profile_T_particles));
-              roll_continuum.push_back(roll(mean, profile_n_continuum, profile_T_continuum));
-            }
+          series.add(t, ri, r.grid, r.mean_temperature,
+                     window_fields(grid, *kernel, window_files(later, t, half), particles, offset, file, compare_entry));
         }
-      auto parting = [&](const std::vector<double> &rms) {
-        for (std::size_t i = 0; i < rms.size(); ++i)
-          if (rms[i] > threshold)
-            return times[i] - t0;
-        return std::numeric_limits<double>::quiet_NaN();
-      };
+      const auto parting = [&](const std::vector<double> &rms) { return series.parting_time(rms, threshold, t0); };
+      const int comps = dim + 2;
+      const std::size_t n_cells = grid.size();
       const std::size_t hydro = 0; // coupling::knudsen_bands[0]
       j.set("pairing_snapshot", path);
       j.set("pairing_start_time", t0);
@@ -536,82 +294,82 @@ namespace granscale::app
       if (walled)
         {
           j.set("pairing_floor_offset", offset);
-          j.set("pairing_extended_rows", extended_rows);
-      j.set("pairing_extension", extension);
+          j.set("pairing_extended_rows", extension.rows);
+          j.set("pairing_extension", extension.kind);
         }
       j.set("pairing_window_snapshots", start_snapshots);
       j.set("pairing_floored_cells", floored);
-      j.set("pairing_compared_times", int(times.size()));
+      j.set("pairing_compared_times", int(series.times.size()));
       j.set("pairing_threshold", threshold);
-      j.set("parting_time_density", parting(walled ? band_n[hydro] : rms_n));
-      j.set("parting_time_velocity", parting(walled ? band_u[hydro] : rms_u));
-      j.set("parting_time_temperature", parting(walled ? band_T[hydro] : rms_T));
+      j.set("parting_time_density", parting(walled ? series.band_n[hydro] : series.rms_n));
+      j.set("parting_time_velocity", parting(walled ? series.band_u[hydro] : series.rms_u));
+      j.set("parting_time_temperature", parting(walled ? series.band_T[hydro] : series.rms_T));
       if (walled)
         {
-          j.set("parting_time_density_all_cells", parting(rms_n));
-          j.set("parting_time_velocity_all_cells", parting(rms_u));
-          j.set("parting_time_temperature_all_cells", parting(rms_T));
+          j.set("parting_time_density_all_cells", parting(series.rms_n));
+          j.set("parting_time_velocity_all_cells", parting(series.rms_u));
+          j.set("parting_time_temperature_all_cells", parting(series.rms_T));
         }
-      if (!times.empty())
+      if (!series.times.empty())
         {
-          j.set("pairing_initial_rms_density", rms_n.front());
-          j.set("pairing_initial_rms_velocity", rms_u.front());
-          j.set("pairing_initial_rms_temperature", rms_T.front());
-          j.set("pairing_final_rms_density", rms_n.back());
-          j.set("pairing_final_rms_velocity", rms_u.back());
-          j.set("pairing_final_rms_temperature", rms_T.back());
-          j.set("pairing_final_mean_temperature_ratio", temperature_ratio.back());
+          j.set("pairing_initial_rms_density", series.rms_n.front());
+          j.set("pairing_initial_rms_velocity", series.rms_u.front());
+          j.set("pairing_initial_rms_temperature", series.rms_T.front());
+          j.set("pairing_final_rms_density", series.rms_n.back());
+          j.set("pairing_final_rms_velocity", series.rms_u.back());
+          j.set("pairing_final_rms_temperature", series.rms_T.back());
+          j.set("pairing_final_mean_temperature_ratio", series.temperature_ratio.back());
           if (walled)
             {
               for (std::size_t k = 0; k < 3; ++k)
                 {
                   const std::string band = coupling::name(coupling::knudsen_bands[k]);
-                  j.set("pairing_initial_rms_density_" + band, band_n[k].front());
-                  j.set("pairing_initial_rms_velocity_" + band, band_u[k].front());
-                  j.set("pairing_initial_rms_temperature_" + band, band_T[k].front());
-                  j.set("pairing_final_rms_density_" + band, band_n[k].back());
-                  j.set("pairing_final_rms_velocity_" + band, band_u[k].back());
-                  j.set("pairing_final_rms_temperature_" + band, band_T[k].back());
-                  j.set("pairing_final_failing_fraction_" + band, band_failing[k].back());
+                  j.set("pairing_initial_rms_density_" + band, series.band_n[k].front());
+                  j.set("pairing_initial_rms_velocity_" + band, series.band_u[k].front());
+                  j.set("pairing_initial_rms_temperature_" + band, series.band_T[k].front());
+                  j.set("pairing_final_rms_density_" + band, series.band_n[k].back());
+                  j.set("pairing_final_rms_velocity_" + band, series.band_u[k].back());
+                  j.set("pairing_final_rms_temperature_" + band, series.band_T[k].back());
+                  j.set("pairing_final_failing_fraction_" + band, series.band_failing[k].back());
                 }
-              j.set("pairing_initial_roll_amplitude_particles", roll_particles.front());
-              j.set("pairing_initial_roll_amplitude_continuum", roll_continuum.front());
-              j.set("pairing_final_roll_amplitude_particles", roll_particles.back());
-              j.set("pairing_final_roll_amplitude_continuum", roll_continuum.back());
+              j.set("pairing_initial_roll_amplitude_particles", series.roll_particles.front());
+              j.set("pairing_initial_roll_amplitude_continuum", series.roll_continuum.front());
+              j.set("pairing_final_roll_amplitude_particles", series.roll_particles.back());
+              j.set("pairing_final_roll_amplitude_continuum", series.roll_continuum.back());
             }
         }
       if (h5)
         {
-          h5->write("/pairing/time", times);
-          h5->write("/pairing/record_index", record_index);
-          h5->write("/pairing/rms_density", rms_n);
-          h5->write("/pairing/rms_velocity", rms_u);
-          h5->write("/pairing/rms_temperature", rms_T);
-          h5->write("/pairing/mean_temperature_ratio", temperature_ratio);
-          h5->write("/pairing/particle_grid", particle_grid, times.size(), n_cells * comps);
-          h5->write("/pairing/z", z_grid, times.size(), n_cells * comps);
+          h5->write("/pairing/time", series.times);
+          h5->write("/pairing/record_index", series.record_index);
+          h5->write("/pairing/rms_density", series.rms_n);
+          h5->write("/pairing/rms_velocity", series.rms_u);
+          h5->write("/pairing/rms_temperature", series.rms_T);
+          h5->write("/pairing/mean_temperature_ratio", series.temperature_ratio);
+          h5->write("/pairing/particle_grid", series.particle_grid, series.times.size(), n_cells * comps);
+          h5->write("/pairing/z", series.z_grid, series.times.size(), n_cells * comps);
           if (walled)
             {
-              h5->write("/pairing/y", band_rows);
-              h5->write("/pairing/knudsen", knudsen, times.size(), band_rows.size());
+              h5->write("/pairing/y", series.band_rows);
+              h5->write("/pairing/knudsen", series.knudsen, series.times.size(), series.band_rows.size());
               for (std::size_t k = 0; k < 3; ++k)
                 {
                   const std::string band = coupling::name(coupling::knudsen_bands[k]);
-                  h5->write("/pairing/rms_density_" + band, band_n[k]);
-                  h5->write("/pairing/rms_velocity_" + band, band_u[k]);
-                  h5->write("/pairing/rms_temperature_" + band, band_T[k]);
-                  h5->write("/pairing/failing_fraction_" + band, band_failing[k]);
+                  h5->write("/pairing/rms_density_" + band, series.band_n[k]);
+                  h5->write("/pairing/rms_velocity_" + band, series.band_u[k]);
+                  h5->write("/pairing/rms_temperature_" + band, series.band_T[k]);
+                  h5->write("/pairing/failing_fraction_" + band, series.band_failing[k]);
                 }
-              const std::size_t rows = band_rows.size();
-              h5->write("/pairing/profile_density_particles", profile_n_particles, times.size(), rows);
-              h5->write("/pairing/profile_density_continuum", profile_n_continuum, times.size(), rows);
-              h5->write("/pairing/profile_temperature_particles", profile_T_particles, times.size(), rows);
-              h5->write("/pairing/profile_temperature_continuum", profile_T_continuum, times.size(), rows);
-              h5->write("/pairing/roll_amplitude_particles", roll_particles);
-              h5->write("/pairing/roll_amplitude_continuum", roll_continuum);
+              const std::size_t rows = series.band_rows.size();
+              h5->write("/pairing/profile_density_particles", series.profile_n_particles, series.times.size(), rows);
+              h5->write("/pairing/profile_density_continuum", series.profile_n_continuum, series.times.size(), rows);
+              h5->write("/pairing/profile_temperature_particles", series.profile_T_particles, series.times.size(), rows);
+              h5->write("/pairing/profile_temperature_continuum", series.profile_T_continuum, series.times.size(), rows);
+              h5->write("/pairing/roll_amplitude_particles", series.roll_particles);
+              h5->write("/pairing/roll_amplitude_continuum", series.roll_continuum);
             }
           h5->attribute("/pairing", "description",
-                        "the continuum against the particles' fields at the same times (particle time), theirs the "
+                        "the continuum against the particles' fields at the same series.times (particle time), theirs the "
                         "mean over the averaging window around each: rms differences of n over <n>, of u over sqrt(<T>), of T "
                         "over <T> (all cells; a bed also per Knudsen band of the particles' rows); particle_grid: "
                         "the particles' n, u, T per cell (x fastest) at each time; z: (continuum - particles) over "

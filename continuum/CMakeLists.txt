@@ -1,6 +1,6 @@
 # The continuum side.  The closures are plain C++ (templates, no deal.II) so
 # that their tests build fast; the solvers use deal.II and SUNDIALS.
-add_library(granscale_closures STATIC closures.cc wall_laws.cc profile_tools.cc hcs_dispersion.cc)
+add_library(granscale_closures STATIC closures.cc wall_laws.cc profile_tools.cc hcs_dispersion.cc lateral_profiles.cc)
 target_include_directories(granscale_closures PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granscale_closures PUBLIC granscale_common)
 

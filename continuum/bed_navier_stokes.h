@@ -10,6 +10,7 @@
 
 #include "common/json.h"
 #include "common/name_table.h"
+#include "continuum/lateral_profiles.h"
 #include "continuum/navier_stokes.h"
 #include "continuum/steady_1d.h"
 
@@ -49,19 +50,6 @@ namespace granscale::continuum
     double steady_tolerance = 1e-5;
     bool write_fields = true;
   };
-
-  /// Laterally averaged fields of a walled 2D grid sample (NavierStokesRecord::grid on
-  /// cells_x x cells_y cells): per row of cells n = <n>_x, T = <n T>_x / <n>_x, and the convection:
-  /// rms_uy = sqrt(<u_y^2>_x) / sqrt(T); roll amplitude = the largest rms_uy, at the height of
-  /// roll_height, whose lateral Fourier index of u_y with the most power is roll_mode (0 without flow).
-  struct LateralProfiles
-  {
-    std::vector<double> y, n, T, rms_uy;
-    double roll_amplitude = 0, roll_height = 0;
-    unsigned int roll_mode = 0;
-  };
-  LateralProfiles lateral_profiles(const std::vector<double> &grid, unsigned int cells_x, unsigned int cells_y,
-                                   double height);
 
   /// Solve and write summary.json, output.h5 and fields/ into output_dir (rank 0 writes; every rank
   /// solves); `addition` (a pairing with particles) adds to both before they are written.  Throws

@@ -55,7 +55,7 @@ gtest_discover_tests(test_transient DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 
 
 # Coarse-graining and the studies' arithmetic (no deal.II).
 add_executable(test_coupling coupling/test_slab_fields.cc coupling/test_statistics.cc coupling/test_compare.cc
-  coupling/test_profile_pairing.cc coupling/test_mode_rates.cc coupling/test_point_fields.cc
+  coupling/test_profile_pairing.cc coupling/test_mode_rates.cc coupling/test_point_fields.cc coupling/test_flow_pairing.cc
   coupling/test_lateral_modes.cc)
 target_link_libraries(test_coupling PRIVATE granscale_coupling granscale_particles GTest::gtest_main)
 gtest_discover_tests(test_coupling DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT GRANSCALE_STRICT_UNITS=1)
