@@ -201,13 +201,51 @@ QUANTITY_LABELS = {"density": "n", "temperature": "T", "pressure": "p", "pressur
                    "shear_stress": "shear stress"}
 
 
+def regime_verdict_words(summary, closures, quantities):
+    """The map's verdict in words: which closure comes closest in the hydrodynamic band at how many
+    points (the lowest mean rms over the quantities), and for it how each quantity's error runs from
+    the most to the least separated point (sqrt(1 - r^2) lowest first)."""
+    named = list(summary["points"].items())
+
+    def rms(p, c, q):
+        d = p["closures"][c].get(q)
+        return d["rms_relative_difference"] if d and d["compared_points"] > 0 else None
+
+    wins = {c: 0 for c in closures}
+    for _, p in named:
+        means = {c: np.mean(v) for c in closures
+                 if (v := [x for q in quantities if (x := rms(p, c, q)) is not None])}
+        if means:
+            wins[min(means, key=means.get)] += 1
+    compared = sum(wins.values())
+    if compared == 0:
+        return "<p><b>Verdict:</b> no closure could be compared in the hydrodynamic band (local Kn &lt; 0.1) at any point.</p>"
+    best = max(closures, key=lambda c: wins[c])
+    text = (f"<b>Verdict:</b> in the hydrodynamic band (local Kn &lt; 0.1) {html.escape(best)} comes closest at "
+            f"{wins[best]} of {compared} compared points")
+    others = [f"{html.escape(c)} at {wins[c]}" for c in closures if c != best and wins[c] > 0]
+    text += (" (" + ", ".join(others) + ")" if others else "") + "."
+    ordered = sorted(named, key=lambda item: item[1]["sqrt_one_minus_r2"])
+    runs = []
+    for q in quantities:
+        values = [(p["sqrt_one_minus_r2"], x) for _, p in ordered if (x := rms(p, best, q)) is not None]
+        if len(values) >= 2:
+            runs.append(f"{QUANTITY_LABELS.get(q, q)} from {100 * values[0][1]:.1f} % at sqrt(1 - r^2) = "
+                        f"{values[0][0]:.2g} to {100 * values[-1][1]:.1f} % at {values[-1][0]:.2g}")
+        elif values:
+            runs.append(f"{QUANTITY_LABELS.get(q, q)} {100 * values[0][1]:.1f} % at sqrt(1 - r^2) = {values[0][0]:.2g}")
+    if runs:
+        text += f" Its rms relative difference: {'; '.join(runs)}."
+    return f"<p>{text}</p>"
+
+
 def regime_report(directory, summary):
     points = list(summary["points"].values())
     closures = list(points[0]["closures"])
     quantities = [q for q in ["density", "temperature", "pressure_yy", "velocity"]
                   if any(q in p["closures"][c] for p in points for c in closures)]
-    fig, axes = plt.subplots(len(REGIME_AXES), len(quantities), figsize=(4.2 * len(quantities), 3.4 * len(REGIME_AXES)),
-                             squeeze=False)
+    fig, axes = plt.subplots(len(REGIME_AXES), len(quantities), figsize=(3.9 * len(quantities), 3.3 * len(REGIME_AXES)),
+                             squeeze=False, layout="constrained")  # each y label clear of its left neighbour
     for row, (key, label) in enumerate(REGIME_AXES):
         for col, q in enumerate(quantities):
             ax = axes[row][col]
@@ -226,7 +264,7 @@ def regime_report(directory, summary):
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlabel(label)
-            ax.set_ylabel(f"rms difference of {QUANTITY_LABELS.get(q, q)}, Kn < 0.1 (%)")
+            ax.set_ylabel(f"rms difference of {QUANTITY_LABELS.get(q, q)} (%), Kn < 0.1")
             ax.grid(alpha=0.3, which="both")
     axes[0][0].legend(fontsize=7)
     rows = []
@@ -245,6 +283,7 @@ def regime_report(directory, summary):
              f"<th>heat flux / Fourier ({html.escape(closures[0])})</th>"
              + "".join(f"<th>{html.escape(c)}, Kn &lt; 0.1</th>" for c in closures) + "</tr>" + "".join(rows) + "</table>")
     parts = [f"<h1>granscale regime map: {html.escape(os.path.basename(summary['study_file']))}</h1>",
+             regime_verdict_words(summary, closures, quantities),
              f"<p>{len(points)} points of {html.escape(summary['sweep_entries'])}; each point is a whole paired study "
              "(linked). The error of a closure in the hydrodynamic band (local Kn &lt; 0.1) against the "
              "scale-separation parameters; error bars: the rms relative error of the particle data (the "

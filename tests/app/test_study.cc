@@ -1778,8 +1778,18 @@ end
             point.get<bool>("particle_temperature_minimum.interior"));
   EXPECT_DOUBLE_EQ(p1.get<double>("closures.jenkins_richman.temperature_minimum.y"),
                    point.get<double>("continuum.jenkins_richman.temperature_minimum.y"));
-  EXPECT_TRUE(std::filesystem::exists(dir() + "map/report.html"));
   EXPECT_TRUE(std::filesystem::exists(dir() + "map/point_001/report.html"));
+  // the map's report opens with its verdict in words (the closest closure, and how its errors run
+  // with the scale separation), before its figure, and renders
+  std::ifstream in(dir() + "map/report.html");
+  std::stringstream html;
+  html << in.rdbuf();
+  const std::size_t verdict =
+    html.str().find("<b>Verdict:</b> in the hydrodynamic band (local Kn &lt; 0.1) jenkins_richman comes closest at 2 of 2");
+  EXPECT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.str().find("<figure"));
+  EXPECT_NE(html.str().find("Its rms relative difference: n from "), std::string::npos);
+  expect_report_renders(dir() + "map/report.html", "regime_map");
   const std::string bad = write_prm("bad_map.prm", R"(set Study = regime_map
 subsection Regime map
   set Study file = vibrated_bed.prm
