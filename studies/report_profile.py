@@ -250,6 +250,36 @@ def verdict_table(summary):
             + "".join(rows) + "</table>")
 
 
+def glance_table(summary):
+    """One row per closure, one column per quantity: the rms relative difference in the hydrodynamic
+    band with its error, shaded by that band's verdict (the whole table follows it, folded)."""
+    quantities = []
+    for m in summary["continuum"].values():
+        for q in m.get("quantities", {}):
+            if q not in quantities:
+                quantities.append(q)
+    rows = []
+    for name, m in summary["continuum"].items():
+        if not m.get("converged"):
+            rows.append(f"<tr><td>{html.escape(name)}</td><td colspan={len(quantities)} class=fail>did not converge: "
+                        f"{html.escape(m.get('message', ''))}</td></tr>")
+            continue
+        cells = []
+        for q in quantities:
+            d = m["quantities"].get(q, {}).get("bands", {}).get("hydrodynamic")
+            if d is None or d["compared_points"] == 0:
+                cells.append("<td>-</td>")
+                continue
+            cls = "pass" if d["verdict"] == "agrees" else "fail"
+            cells.append(f"<td class={cls}>{100 * d['rms_relative_difference']:.1f} ± "
+                         f"{100 * d['rms_relative_error']:.1f} %</td>")
+        rows.append(f"<tr><td>{html.escape(name)}</td>" + "".join(cells) + "</tr>")
+    return ("<p>At a glance: the rms relative difference continuum - particles over the points with local Kn "
+            "&lt; 0.1, with its error; green where the closure agrees there within the errors.</p>"
+            "<table><tr><th>closure</th>" + "".join(f"<th>{html.escape(q)}</th>" for q in quantities) + "</tr>"
+            + "".join(rows) + "</table>")
+
+
 def closest_in_hydrodynamic_band(summary, layer_edges=False):
     """(closure, mean rms over its quantities in the Kn < 0.1 band, quantities) of the closest closure:
     among the runs posed between the walls (the headline), or among the bulk runs between the layer edges."""
@@ -381,9 +411,11 @@ def profile_report(directory, summary):
             f"comparison at the {html.escape(summary['kernel'])} width w = {summary['comparison_width']:g}; "
             f"a point fails beyond {summary['threshold']:g} standard errors.</p>",
             f"<p><b>{html.escape(verdict_sentence(summary))}</b></p>",
-            "<h2>Verdicts</h2>",
+            "<h2>Verdicts</h2>", glance_table(summary),
+            "<details><summary>Every band and every failing region</summary>"
             "<p>The verdict of a quantity is that of the points whose local Knudsen number (particle data, "
-            "docs/models.md) is below 0.1; the other bands are shown beside it.</p>", verdict_table(summary),
+            "docs/models.md) is below 0.1; the other bands are shown beside it.</p>" + verdict_table(summary)
+            + "</details>",
             "<h2>Profiles</h2>", profile_figures(h5, summary, channel), z_figure(h5, summary, channel),
             knudsen_figure(h5), temperature_density_figure(h5),
             "<h3>Temperature minimum</h3>",

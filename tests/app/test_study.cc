@@ -397,6 +397,11 @@ TEST_F(Study, MeasuredFloorFluxIsFedToTheContinuum)
   html << in.rdbuf();
   EXPECT_NE(html.str().find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(html.str().find("Verdicts"), std::string::npos);
+  // the verdicts at a glance (a closure per row, its hydrodynamic-band rms per quantity) come first;
+  // the table of every band and failing region follows, folded
+  const std::size_t glance = html.str().find("<th>closure</th><th>density</th><th>temperature</th>");
+  EXPECT_NE(glance, std::string::npos);
+  EXPECT_LT(glance, html.str().find("<details><summary>Every band and every failing region</summary>"));
   // and says where its data come from: the commit in summary.json's provenance
   EXPECT_NE(html.str().find("(commit <code>" + s.get<std::string>("provenance.commit") + "</code>"), std::string::npos);
   EXPECT_TRUE(std::ifstream(dir() + "index.html").good());
