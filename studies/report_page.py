@@ -43,8 +43,11 @@ def text(value):
 
 
 def band(ax, y, mean, error, label, colour="k"):
-    ok = np.isfinite(mean) & np.isfinite(error)
-    ax.plot(y[ok], mean[ok], color=colour, lw=1.2, label=label)
+    """The mean as a line wherever it is finite, and its error band where the error is too (a mean
+    without an error, e.g. from fewer than three runs, is still drawn)."""
+    shown = np.isfinite(mean)
+    ax.plot(y[shown], mean[shown], color=colour, lw=1.2, label=label)
+    ok = shown & np.isfinite(error)
     ax.fill_between(y[ok], (mean - error)[ok], (mean + error)[ok], color=colour, alpha=0.25, lw=0)
 
 

@@ -15,6 +15,59 @@ def parting_cell(k, field, runs):
             f" ({k['parting_time_' + field + '_runs']} of {runs})")
 
 
+def parting_words(per_width, label):
+    """'n after 4.67 ± 0.67' for the field that parts first (the lowest mean parting time), or 'none parts'."""
+    first = None
+    for f, short in (("density", "n"), ("velocity", "u"), ("temperature", "T")):
+        t = per_width.get(f"parting_time_{f}")
+        if t is not None and (first is None or t < first[1]):
+            first = (short, t, per_width.get(f"parting_time_{f}_error"))
+    if first is None:
+        return f"{label}: none of n, u, T parts within the duration"
+    return f"{label}: {first[0]} parts first, after {fmt(first[1], 3)} &plusmn; {fmt(first[2], 2)}"
+
+
+def hcs_verdict_words(summary):
+    """The instability study's verdict in words: per restitution the critical box size and the two
+    terms against the theory, and where the paired continuum parts from the particles first."""
+    items = []
+    for f in summary["restitutions"].values():
+        measured, predicted = f["measured_critical_size"], f["predicted_critical_size"]
+        rel = (f" ({100 * (measured - predicted) / predicted:+.3g} %)"
+               if measured is not None and predicted else "")
+        items.append(f"<li>r = {f['restitution']:g}: the shear mode's critical box size from the particles, "
+                     f"{fmt(measured)} &plusmn; {fmt(f['measured_critical_size_error'], 2)}, against the linear "
+                     f"theory's {fmt(predicted)}{rel}: <b>{html.escape(f['critical_size_verdict'])}</b>; the cooling "
+                     f"term {html.escape(f['cooling_term_verdict'])}, the viscous term "
+                     f"{html.escape(f['viscous_term_verdict'])}; the heat mode's critical size "
+                     f"{html.escape(f['heat_critical_size_verdict'])}.</li>")
+    if "pairing" in summary:
+        for box in summary["pairing"]["per_box"].values():
+            parts = [parting_words(k, f"w = {k['kernel_width']:g}") for k in box["per_kernel_width"].values()]
+            items.append(f"<li>Paired at a box of {box['box_over_critical_size']:g} L_c (mean free times since the "
+                         f"start): {'; '.join(parts)}.</li>")
+    return "<p><b>Verdict:</b></p><ul>" + "".join(items) + "</ul>"
+
+
+def bed_2d_verdict_words(summary):
+    """The 2D bed's verdict in words: per width the rolls of both and the hydrodynamic band's profile
+    errors of the 2D continuum against the 1D one, and where the paired continuum parts first."""
+    items = []
+    for w in summary["per_width"].values():
+        d = w["profiles_hydrodynamic"]
+        items.append(f"<li>width {w['width']:g}: rolls {fmt(w['particle_roll_amplitude'], 3)} &plusmn; "
+                     f"{fmt(w['particle_roll_amplitude_error'], 2)} in the particles, "
+                     f"{fmt(w['continuum_roll_amplitude'], 3)} in the 2D continuum; in the hydrodynamic band "
+                     f"(Kn &lt; 0.1, {d['points']} points) n / T rms {100 * (d['rms_n_2d'] or float('nan')):.1f} / "
+                     f"{100 * (d['rms_T_2d'] or float('nan')):.1f} % (2D) against "
+                     f"{100 * (d['rms_n_1d'] or float('nan')):.1f} / {100 * (d['rms_T_1d'] or float('nan')):.1f} % (1D).</li>")
+    if "pairing" in summary:
+        parts = [parting_words(k, f"w = {k['kernel_width']:g}") for k in summary["pairing"]["per_kernel_width"].values()]
+        items.append(f"<li>Paired at width {summary['pairing']['bed_width']:g} (time since the start, hydrodynamic "
+                     f"band): {'; '.join(parts)}.</li>")
+    return "<p><b>Verdict:</b></p><ul>" + "".join(items) + "</ul>"
+
+
 def bed_2d_report(directory, summary):
     """The vibrated bed in two dimensions (app/study_bed_2d.h)."""
     params = read_parameters(directory)
@@ -47,7 +100,8 @@ def bed_2d_report(directory, summary):
     figures = []
     with h5py.File(os.path.join(directory, "study.h5"), "r") as h5:
         groups = sorted(k for k in h5 if k.startswith("width_"))
-        fig, axes = plt.subplots(1, len(groups), figsize=(4.2 * len(groups), 3.6), squeeze=False)
+        fig, axes = plt.subplots(1, len(groups), figsize=(4.2 * len(groups) + 1.6, 3.6), squeeze=False,
+                                 layout="constrained")
         for ax, g in zip(axes[0], groups):
             y = h5[g]["slab_y"][:]
             a, e, c = h5[g]["particle_rolls"][:], h5[g]["particle_rolls_error"][:], h5[g]["continuum_rolls"][:]
@@ -63,11 +117,12 @@ def bed_2d_report(directory, summary):
             ax.set_xlim(0, 1.3 * top if np.isfinite(top) and top > 0 else 1.0)
             ax.set_title(f"width {h5[g].attrs['width']:g}", fontsize=9)
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
+        axes[0][-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))  # beside the data, not on it
         figures.append(img(fig, "The rolls per height and lateral mode: particles (excess power of the lateral "
                                 "modes of the vertical momentum over their own noise, mean and standard error over "
                                 "the replicas) and the 2D continuum's last output, measured alike."))
-        fig, axes = plt.subplots(2, len(groups), figsize=(4.2 * len(groups), 6.4), squeeze=False)
+        fig, axes = plt.subplots(2, len(groups), figsize=(4.2 * len(groups), 6.4), squeeze=False,
+                                 layout="constrained")  # the upper row's x labels clear of the lower titles
         for i, g in enumerate(groups):
             y = h5[g]["y"][:]
             for row, (q, label) in enumerate((("density", "n sigma^d"), ("temperature", "T / epsilon"))):
@@ -152,7 +207,7 @@ def bed_2d_report(directory, summary):
                            "floor's)."),
         ]
     parts = [
-        "<h1>granscale study: vibrated_bed_2d</h1>",
+        "<h1>granscale study: vibrated_bed_2d</h1>", bed_2d_verdict_words(summary),
         f"<p>{summary['replicas']} particle replicas per width, r = {summary['restitution']:g}, "
         f"{summary['mass_per_width']:g} disks per unit width, height {summary['height']:g}; 2D continuum with the "
         f"{html.escape(summary['closure'])} closure from the 1D steady profile; rolls in slabs of "
@@ -296,7 +351,7 @@ def hcs_report(directory, summary):
                      "the parting threshold."),
         ]
     parts = [
-        "<h1>granscale study: hcs_instability</h1>",
+        "<h1>granscale study: hcs_instability</h1>", hcs_verdict_words(summary),
         f"<p>{summary['replicas']} replicas per box, dimension {summary['dimension']}, packing fraction "
         f"{summary['packing_fraction']:g}, theory: {html.escape(summary['closure'])} closure; "
         f"{summary['agreeing']} of {summary['compared']} box rates agree within {summary['threshold']:g} standard "

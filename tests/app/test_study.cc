@@ -850,6 +850,11 @@ TEST_F(Study, HcsInstabilityMiniatureFindsTheCriticalSizeBetweenItsBoxes)
   std::stringstream html;
   html << in.rdbuf();
   EXPECT_NE(html.str().find("Critical box size and the two terms"), std::string::npos);
+  // it opens with its verdict in words: the critical size and its terms, and where the pairing parts
+  const std::size_t verdict = html.str().find("<p><b>Verdict:</b></p><ul><li>r = 0.8: the shear mode's critical box size");
+  EXPECT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.str().find("<h2>"));
+  EXPECT_NE(html.str().find("<li>Paired at a box of 1.6 L_c (mean free times since the start): w = 4: "), std::string::npos);
   // the heat mode: no real one at 0.6 L_c (an oscillating pair), real and read from the particles at
   // 1.6 L_c (measured -0.0120 +- 0.0074 against -0.0109); one box is too few for its critical size
   EXPECT_FALSE(small.get<bool>("heat_mode_real"));
@@ -955,6 +960,13 @@ TEST_F(Study, BedIn2dMiniatureMeasuresRollsOfParticlesAndContinuum)
   html << in.rdbuf();
   EXPECT_NE(html.str().find("Convection rolls"), std::string::npos);
   EXPECT_NE(html.str().find("Paired with the particles"), std::string::npos);
+  // it opens with its verdict in words: per width the rolls and the band's errors, then the pairing
+  const std::size_t verdict = html.str().find("<p><b>Verdict:</b></p><ul><li>width ");
+  EXPECT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.str().find("<h2>"));
+  EXPECT_NE(html.str().find("in the hydrodynamic band (Kn &lt; 0.1, "), std::string::npos);
+  EXPECT_NE(html.str().find("<li>Paired at width 24 (time since the start, hydrodynamic band): w = 2: "),
+            std::string::npos);
   const auto bad_pairing =
     run("study " + write_prm("bed2d_bad_pairing.prm", replace_once(base, "Bed width = 24", "Bed width = 30")) +
         " --output " + dir() + "bed2d_bad_pairing");
