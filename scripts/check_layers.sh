@@ -7,30 +7,23 @@
 set -u
 cd "${1:-$(dirname "$0")/..}" || exit 2
 
-# bottom to top
-layers=(common particles continuum coupling scenes app)
-rank() {
-  local i
-  for i in "${!layers[@]}"; do
-    [[ ${layers[$i]} == "$1" ]] && { echo "$i"; return; }
-  done
-  echo -1
-}
-
+# bottom to top; one pass over every include (awk, not a process per line)
+layers="common particles continuum coupling scenes app"
 status=0
-for folder in "${layers[@]}"; do
-  own=$(rank "$folder")
-  while IFS= read -r line; do
-    file=${line%%:*}
-    target=$(sed -n 's/^[^"]*#include "\([^/"]*\)\/.*/\1/p' <<<"${line#*:}")
-    [[ -z $target ]] && continue
-    other=$(rank "$target")
-    if (( other > own )); then
-      echo "layers: $file includes $target/ (above $folder/): ${line#*:}"
-      status=1
-    fi
-  done < <(grep -rn --include='*.h' --include='*.cc' '#include "' "$folder")
-done
+upward=$(grep -rn --include='*.h' --include='*.cc' '#include "' $layers | awk -v layers="$layers" '
+  BEGIN { n = split(layers, names, " "); for (i = 1; i <= n; ++i) rank[names[i]] = i }
+  {
+    colon = index($0, ":"); file = substr($0, 1, colon - 1); rest = substr($0, colon + 1)
+    split(file, path, "/"); own = rank[path[1]]
+    if (match(rest, /#include "[^\/"]*\//) == 0) next
+    target = substr(rest, RSTART + 10, RLENGTH - 11)
+    if ((target in rank) && rank[target] > own)
+      printf "layers: %s includes %s/ (above %s/): %s\n", file, target, path[1], rest
+  }')
+if [[ -n $upward ]]; then
+  echo "$upward"
+  status=1
+fi
 
 # deal.II stays in continuum/*.cc and app/
 while IFS= read -r line; do

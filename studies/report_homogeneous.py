@@ -11,7 +11,7 @@ import json
 import sys
 
 import h5py
-from report_page import figure_png  # first: it sets matplotlib's off-screen backend
+from report_page import figure_png, write_page  # first: it sets matplotlib's off-screen backend
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -32,7 +32,6 @@ def value(summary, key, digits=5):
 def main(run_dir):
     with open(f"{run_dir}/summary.json") as f:
         s = json.load(f)
-    prov = s.get("provenance", {})
     with h5py.File(f"{run_dir}/output.h5", "r") as f:
         ts = {k: f["timeseries"][k][()] for k in f["timeseries"].keys()}
 
@@ -99,29 +98,18 @@ def main(run_dir):
         ("simulated time", "simulated_time"), ("wall seconds", "wall_seconds"),
         ("collisions per second", "collisions_per_second")]
     run_rows = "".join(f"<tr><td>{a}</td><td>{value(s, b)}</td></tr>" for a, b in figures)
-    page = f"""<!DOCTYPE html>
-<html><head><meta charset="utf-8"><title>granscale: {html.escape(s['scene'])}</title>
-<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}} table{{border-collapse:collapse}}
-td,th{{border:1px solid #bbb;padding:3px 8px}} th{{background:#eee}}</style></head><body>
-<h1>granscale run: {html.escape(s['scene'])}, {s['dimension']}D</h1>
-<p>Run directory <code>{html.escape(run_dir)}</code>. Averages over the production samples
-(after the transient t &lt; {s['transient']}, shaded in the plots); errors are standard errors from
-block averaging. Definitions: <code>docs/outputs.md</code>.</p>
-<h2>Run</h2><table>{run_rows}</table>
-<h2>Headline figures against kinetic theory</h2>
-<table><tr><th>quantity</th><th>measured</th><th>reference</th><th>difference</th><th>reference is</th></tr>
-{''.join(rows)}</table>
-<h2>Time series</h2><figure><img src="data:image/png;base64,{png}"><figcaption>Temperature, pressure and
-a<sub>2</sub> against time (the transient shaded); output.h5 /timeseries.</figcaption></figure>
-<footer><hr><p>Data from granscale {html.escape(str(prov.get('version', '?')))} (commit
-<code>{html.escape(str(prov.get('commit', '?')))}</code>, {html.escape(str(prov.get('build_type', '?')))} build),
-run {html.escape(str(prov.get('date', '?')))}: <code>{html.escape(str(prov.get('command_line', '?')))}</code>.
-Reduced units: lengths in sigma, masses in m, energies and temperatures in epsilon (k_B = 1), times in tau =
-sigma sqrt(m / epsilon) (docs/outputs.md, Units).</p></footer>
-</body></html>
-"""
-    with open(f"{run_dir}/report.html", "w") as f:
-        f.write(page)
+    parts = [
+        f"<h1>granscale run: {html.escape(s['scene'])}, {s['dimension']}D</h1>",
+        f"<p>Run directory <code>{html.escape(run_dir)}</code>. Averages over the production samples (after the "
+        f"transient t &lt; {s['transient']}, shaded in the plots); errors are standard errors from block averaging. "
+        "Definitions: <code>docs/outputs.md</code>.</p>",
+        f"<h2>Run</h2><table>{run_rows}</table>",
+        "<h2>Headline figures against kinetic theory</h2><table><tr><th>quantity</th><th>measured</th>"
+        f"<th>reference</th><th>difference</th><th>reference is</th></tr>{''.join(rows)}</table>",
+        f'<h2>Time series</h2><figure><img src="data:image/png;base64,{png}"><figcaption>Temperature, pressure and '
+        "a<sub>2</sub> against time (the transient shaded); output.h5 /timeseries.</figcaption></figure>",
+    ]
+    write_page(run_dir, f"granscale: {s['scene']}", parts)
 
 
 if __name__ == "__main__":

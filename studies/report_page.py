@@ -53,7 +53,7 @@ def band(ax, y, mean, error, label, colour="k"):
 
 STYLE = """<style>body{font-family:sans-serif;max-width:1300px;margin:auto;padding:1em}
 table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}td,th{border:1px solid #bbb;padding:3px 7px;
-text-align:left}th{background:#eee}.pass{background:#d9f2d9}.fail{background:#f7d4d4}figure{margin:1em 0}
+text-align:left}th{background:#eee}.pass{background:#d9f2d9}.fail{background:#f7d4d4}figure{margin:1em 0}figure img{max-width:100%;height:auto}
 figcaption{font-size:0.85em;color:#444;max-width:1000px}pre{background:#f6f6f6;padding:0.5em;font-size:0.8em;
 max-height:25em;overflow:auto}</style>"""
 

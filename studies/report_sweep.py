@@ -118,7 +118,7 @@ def sweep_figures(h5, summary):
                               "standard error over the replicas) and its reference."))
     grp = h5.get("points")
     if grp is not None and any("resolution" in grp[k] for k in grp):
-        fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+        fig, axes = plt.subplots(1, 3, figsize=(13, 3.6), layout="constrained")  # labels clear of the neighbours
         for i, k in enumerate(grp):
             if "resolution" not in grp[k]:
                 continue

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,7 +29,7 @@ namespace
 
   /// A scratch directory of this process: ctest runs the tests of this file
   /// in parallel processes, which must not share files.
-  std::string dir() { return testing::TempDir() + "granscale_cli_" + std::to_string(getpid()) + "/"; }
+  std::string dir() { return granscale_test::scratch_root(); }
 
   /// Run `prefix` granscale `arguments` (prefix: e.g. an mpirun command line).
   Result run(const std::string &arguments, const std::string &prefix = "")

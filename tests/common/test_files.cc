@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch.h"
+
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,7 +25,7 @@ namespace
 {
   std::string scratch(const std::string &name)
   {
-    const std::string dir = testing::TempDir() + "granscale_files_" + std::to_string(getpid()) + "/" + name;
+    const std::string dir = granscale_test::scratch_root() + "files/" + name;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

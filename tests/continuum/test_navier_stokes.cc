@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -336,7 +338,7 @@ TEST(NavierStokes2d, OneAndTwoRanksAgreeToTheTolerance)
   const ssize_t len = readlink("/proc/self/exe", self, sizeof(self) - 1);
   ASSERT_GT(len, 0);
   self[len] = 0;
-  const std::string path = ::testing::TempDir() + "ns_two_ranks_" + std::to_string(getpid()) + ".txt";
+  const std::string path = granscale_test::scratch_root() + "ns_two_ranks.txt";
   // a clean environment: this process is an MPI singleton, and mpirun refuses its variables
   const char *user_path = std::getenv("PATH");
   const std::string command = "env -i PATH='" + std::string(user_path ? user_path : "/usr/bin:/bin") +
@@ -537,7 +539,7 @@ TEST(NavierStokes2d, KramersBathMatchesTheHomogeneousProblem)
 // of another mesh is refused.
 TEST(NavierStokes2d, RestartFromACheckpointContinuesTheRun)
 {
-  const std::string dir = ::testing::TempDir() + "ns_checkpoint_" + std::to_string(getpid());
+  const std::string dir = granscale_test::scratch_root() + "ns_checkpoint";
   NavierStokesSettings straight = perturbed_box(1e-8);
   straight.end_time = 24;
   straight.output_interval = 4;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch.h"
+
 #include "common/binary_io.h"
 
 #include <cmath>
@@ -131,7 +133,7 @@ TEST(DoubleWell, SameWellPairNearTheBottomIsTheHarmonicPair)
 // rods, is refused.
 TEST(DoubleWell, RestartMatchesTheUninterruptedRun)
 {
-  const std::string base = testing::TempDir() + "granscale_double_well_" + std::to_string(getpid());
+  const std::string base = granscale_test::scratch_root() + "double_well";
   DoubleWellSettings s;
   s.quiet = true;
   s.end_time = 6000;

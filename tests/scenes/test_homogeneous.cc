@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch.h"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -28,7 +30,7 @@ namespace
   /// Output directory of one run; the pid keeps parallel ctest processes apart.
   std::string scratch(const std::string &name)
   {
-    return testing::TempDir() + "granscale_" + std::to_string(getpid()) + "_" + name;
+    return granscale_test::scratch_root() + name;
   }
 
   HomogeneousSceneSettings elastic(int dim, int n, double nu, double end_time)

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scratch.h"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -21,7 +23,7 @@ namespace
   /// Output directory of one run; the pid keeps parallel ctest processes apart.
   std::string scratch(const std::string &name)
   {
-    return testing::TempDir() + "granscale_" + std::to_string(getpid()) + "_" + name;
+    return granscale_test::scratch_root() + name;
   }
 
   WalledSceneSettings bed(Wall floor)
