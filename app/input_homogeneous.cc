@@ -94,14 +94,13 @@ namespace granscale::app::input_detail
   }
 
 
-  /// A run that would take more events than any machine can do (more than 1e12: days at the
-  /// engine's 1e6-1e7 events per second) is refused before it starts, with the estimate, instead of
-  /// seeming to hang: Enskog collisions at the hottest temperature the gas is given, the bath's
+  /// A run that would take more events than any machine can do (more than scenes::event_budget) is
+  /// refused before it starts, with the estimate, instead of seeming to hang: Enskog collisions at the hottest temperature the gas is given, the bath's
   /// kicks, and the melting's collisions and the kicks during it (at the bath's temperature once it
   /// has acted for a damping time).
   void check_event_budget(const Checker &check, const scenes::HomogeneousSceneSettings &s)
   {
-    constexpr double budget = 1e12;
+    constexpr double budget = scenes::event_budget;
     const double volume = s.n * particles::particle_volume(s.dimension, s.diameter) / s.packing_fraction;
     const double n = s.n / volume;
     const auto omega = [&](double T) {
@@ -116,7 +115,7 @@ namespace granscale::app::input_detail
       check.fail("Run/End time", "= " + format(s.end_time) + " asks for about " + format(collisions + kicks) +
                                    " events (" + format(collisions) + " collisions at T = " + format(hottest) +
                                    (driven ? ", " + format(kicks) + " bath kicks every " + format(kick) : "") +
-                                   "); at most 1e12 can be simulated");
+                                   "); at most " + format(budget) + " can be simulated");
     if (s.melting_collisions > 0 && s.n > 1)
       {
         // the bath heats (or cools) the melting gas to T_b within a damping time
@@ -126,7 +125,7 @@ namespace granscale::app::input_detail
           check.fail("Particles/Melting collisions per particle",
                      "= " + format(s.melting_collisions) + ": melting this gas takes about " + format(events) +
                        " events (its mean free time at T = " + format(hottest) + " is " + format(1.0 / omega(hottest)) +
-                       "); at most 1e12 can be simulated: set it to 0 for a gas that collides this rarely");
+                       "); at most " + format(budget) + " can be simulated: set it to 0 for a gas that collides this rarely");
       }
   }
 

@@ -131,7 +131,8 @@ namespace granscale::app::input_detail
 
   /// The walled scenes' counterpart of check_event_budget: Enskog collisions at the mean density
   /// and the hottest temperature the walls can give (a thermal wall's T_w, a vibrating floor's
-  /// (A w)^2, the initial temperature) over the run; more than 1e12 events is refused up front.
+  /// (A w)^2, the initial temperature) over the run; more than scenes::event_budget events is
+  /// refused up front.
   void check_walled_event_budget(const Checker &check, const scenes::WalledSceneSettings &s)
   {
     using particles::Wall;
@@ -159,10 +160,10 @@ namespace granscale::app::input_detail
     const double nu = std::min(n * particles::particle_volume(s.dimension, s.diameter), 0.5);
     const double collisions =
       0.5 * s.n * kinetic_theory::collision_frequency(s.dimension, n, nu, hottest, s.diameter) * s.end_time;
-    if (!(collisions <= 1e12))
+    if (!(collisions <= scenes::event_budget))
       check.fail(entry, "gives the gas a temperature scale of " + format(hottest) + ": about " + format(collisions) +
                           " collisions up to Run/End time = " + format(s.end_time) +
-                          "; at most 1e12 can be simulated");
+                          "; at most " + format(scenes::event_budget) + " can be simulated");
   }
 
   void parse_walled_run(ParameterHandler &prm, const Checker &check, scenes::WalledSceneSettings &s)

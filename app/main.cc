@@ -290,6 +290,15 @@ int main(int argc, char **argv)
               MPI_Initialized(&mpi_started);
               if (!mpi_started || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
                 std::cout << "results in " << dir << "/summary.json\n";
+              if (!granscale::stop_reason().empty() && !granscale::interrupted())
+                {
+                  std::cerr << "granscale: stopped at the end of a sampling window, with its outputs (summary.json "
+                               "\"stopped\"): "
+                            << granscale::stop_reason() << "; its checkpoint is " << granscale::checkpoint_path(dir)
+                            << " (a shorter Run/End time, or a larger Particles/Collapse time for a collapsing "
+                               "gas, finishes within the budget)\n";
+                  return 1;
+                }
               if (granscale::interrupted())
                 {
                   std::cerr << "granscale: interrupted by signal " << granscale::interrupt_signal();

@@ -204,6 +204,8 @@ namespace granscale::app::study_detail
   /// its outputs, marked interrupted), before the next run or the analysis.
   inline void stop_if_interrupted(const std::string &done, const std::string &dir)
   {
+    if (!stop_reason().empty())
+      throw std::runtime_error(done + " stopped itself (its outputs are in " + dir + "): " + stop_reason());
     if (interrupted())
       throw Interrupted("signal " + std::to_string(interrupt_signal()) + " after " + done + "; its outputs and the " +
                         "runs before it are in " + dir + " (a study starts afresh when run again)");

@@ -5,6 +5,7 @@
 namespace
 {
   volatile std::sig_atomic_t caught = 0;
+  std::string own_reason;
 } // namespace
 
 extern "C" void granscale_on_interrupt(int signal) { caught = signal; }
@@ -22,4 +23,12 @@ namespace granscale
   }
 
   int interrupt_signal() { return caught; }
+
+  void request_stop(const std::string &reason)
+  {
+    if (own_reason.empty())
+      own_reason = reason;
+  }
+
+  const std::string &stop_reason() { return own_reason; }
 } // namespace granscale

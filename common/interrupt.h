@@ -8,6 +8,7 @@
 #include "common/json.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace granscale
 {
@@ -19,8 +20,23 @@ namespace granscale
 
   inline bool interrupted() { return interrupt_signal() != 0; }
 
-  /// The summary key that says whether a run stopped early on a signal (docs/outputs.md).
-  inline void set_interrupted(JsonObject &summary) { summary.set("interrupted", interrupted()); }
+  /// A run that stops itself ends as on a signal, at the end of its sampling window with all its
+  /// outputs, and says why: the work watchdog (scenes/sampling_loop.h) when the measured collision
+  /// rate projects beyond what can be simulated.  The command line prints the reason and exits with 1.
+  void request_stop(const std::string &reason);
+  /// Why the run stopped itself; empty if it did not.
+  const std::string &stop_reason();
+  /// A signal came or the run stopped itself: end at the end of this window, outputs written.
+  inline bool stop_requested() { return interrupted() || !stop_reason().empty(); }
+
+  /// The summary keys that say whether a run stopped early (docs/outputs.md): `interrupted`, on a
+  /// signal, and `stopped`, the reason of a run that stopped itself (only then).
+  inline void set_interrupted(JsonObject &summary)
+  {
+    summary.set("interrupted", interrupted());
+    if (!stop_reason().empty())
+      summary.set("stopped", stop_reason());
+  }
 
   /// Thrown where work that cannot be written half-done (a study's next replica, its continuum
   /// solves) is skipped after a signal; the command line turns it into its exit code.

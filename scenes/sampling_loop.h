@@ -53,14 +53,14 @@ namespace granscale::scenes
   }
 
   /// The end of a run: the final checkpoint is written when asked (`Run/Keep checkpoint`) or when a
-  /// signal ended the run early (it is how the run continues); otherwise the run is complete and a
+  /// signal or the watchdog ended the run early (it is how the run continues); otherwise the run is complete and a
   /// periodic checkpoint it left is removed.
   template <class Write>
   void final_checkpoint(bool keep, const std::string &dir, Write &&write)
   {
     if (dir.empty())
       return; // a run without an output directory writes no files
-    if (keep || interrupted())
+    if (keep || stop_requested())
       write();
     else
       std::remove(checkpoint_path(dir).c_str());
@@ -120,6 +120,31 @@ namespace granscale::scenes
       }
   }
 
+  /// The work watchdog: after a window of length `window` in which the engine did `window_events`
+  /// collisions and kicks, the events up to `end_time` at that window's rate, added to the `done`
+  /// ones; beyond scenes::event_budget (and below a collision limit `limit` that would end the run
+  /// first) it asks the run to stop (request_stop) with the figures, so that a run whose rate
+  /// outgrows the estimate it was admitted with (a bed far denser than its box's mean density, a gas
+  /// clustering) ends with its outputs within a window instead of running for days.
+  inline void watch_work(double time, double end_time, double window, double window_events, double done,
+                         std::uint64_t limit)
+  {
+    if (!(window > 0) || window_events <= 0 || double(limit) <= event_budget)
+      return;
+    const double projected = done + window_events / window * std::max(0.0, end_time - time);
+    if (projected > event_budget)
+      {
+        char text[400];
+        std::snprintf(text, sizeof text,
+                      "the work watchdog: at t = %.6g the gas did %.3g collisions and kicks per time unit, so "
+                      "that Run/End time = %.6g would take about %.3g events, beyond the %.3g that can be "
+                      "simulated; the estimate the run was admitted with assumed fewer (a denser or hotter gas "
+                      "than its mean density and temperature scale say)",
+                      time, window_events / window, end_time, projected, event_budget);
+        request_stop(text);
+      }
+  }
+
   /// State the loop advances; the runner keeps it (its checkpoints hold it).
   struct SamplingLoopState
   {
@@ -138,7 +163,10 @@ namespace granscale::scenes
         const double window = std::min(loop.sample_interval, loop.end_time - engine.time());
         if (loop.begin_window)
           loop.begin_window(window);
+        const auto events = [&engine] { return double(engine.counts().collisions + engine.counts().kicks); };
+        const double events_before = events();
         const particles::StopReason reason = run_window(engine, window, limit);
+        watch_work(engine.time(), loop.end_time, window, events() - events_before, events(), limit);
         engine.synchronize();
         if (loop.end_window)
           loop.end_window();
@@ -151,8 +179,9 @@ namespace granscale::scenes
             loop.write_snapshot();
             state.next_snapshot += loop.snapshot_interval;
           }
-        // a SIGTERM or SIGINT ends the run here, after a whole window (common/interrupt.h)
-        done = reason == particles::StopReason::collision_limit || engine.time() >= loop.end_time * (1 - 1e-12) || interrupted();
+        // a SIGTERM or SIGINT, or the watchdog, ends the run here, after a whole window (common/interrupt.h)
+        done = reason == particles::StopReason::collision_limit || engine.time() >= loop.end_time * (1 - 1e-12) ||
+               stop_requested();
         const auto now = std::chrono::steady_clock::now();
         if (loop.checkpoint_interval > 0 &&
             std::chrono::duration<double>(now - last_checkpoint).count() >= loop.checkpoint_interval)

@@ -10,6 +10,11 @@
 
 namespace granscale::scenes
 {
+  /// The most events (collisions and bath kicks) a particle run may take, days at the engine's 1e6-1e7
+  /// events per second: a run estimated beyond it is refused before it starts (app/input_*.cc), and
+  /// one whose measured rate projects beyond it is stopped by the work watchdog (sampling_loop.h).
+  inline constexpr double event_budget = 1e12;
+
   /// Section Run: how long, which random stream, checkpoints and restarts.
   struct RunSettings
   {

@@ -971,6 +971,57 @@ end
                  "Initial state/Snapshot");
 }
 
+// The work watchdog: a bed at g = 1 packs into a layer far denser than its box's mean density, so
+// the estimate it is admitted with (Enskog at the mean density, the floor's (A w)^2: 9.6e10 events up
+// to t = 2e9) is 20 times short of what it does (measured 1.07e3 collisions per time unit, 2.1e12 up
+// to the end). The first window's rate projects beyond the 1e12 that can be simulated: the run
+// stops at its end with its outputs and checkpoint, summary.json says why ("stopped"), exit 1, and
+// the checkpoint continues the run to a reachable end time. A run that stays within its estimate
+// (the same bed to t = 1200) is not stopped.
+TEST_F(CliTest, TheWorkWatchdogStopsARunWhoseRateOutgrowsItsEstimate)
+{
+  const std::string bed = R"(set Scene = vibrated_bed
+set Dimension = 2
+subsection Particles
+  set Number of particles = 200
+  set Restitution = 0.9
+end
+subsection Box
+  set Width = 25
+  set Height = 60
+end
+subsection Gravity
+  set Acceleration = 1
+end
+subsection Floor
+  set Kind = vibrating
+  set Amplitude = 0.1
+  set Frequency = 20
+  set Restitution = 0.9
+end
+subsection Run
+  set End time = 2e9
+  set Transient = 0
+  set Sample interval = 400
+  set Quiet = true
+end
+)";
+  const Result r = run("run " + write_prm("watched.prm", bed) + " --output " + dir() + "watched", "timeout -s KILL 60 ");
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("the work watchdog: at t = 400 the gas did "), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("beyond the 1e+12 that can be simulated"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(summary_line("watched", "stopped").find("the work watchdog"), std::string::npos);
+  EXPECT_NE(summary_line("watched", "interrupted").find("false"), std::string::npos);
+  EXPECT_EQ(summary_number("watched", "simulated_time"), 400.0);
+  ASSERT_TRUE(std::ifstream(dir() + "watched/checkpoint.bin").good());
+  const std::string more = replace(bed, "set End time = 2e9", "set End time = 1200\n  set Restart from = " + dir() +
+                                                                 "watched/checkpoint.bin");
+  const Result continued = run("run " + write_prm("continued.prm", more) + " --output " + dir() + "continued");
+  ASSERT_EQ(continued.exit_code, 0) << continued.stderr_text;
+  EXPECT_EQ(summary_number("continued", "simulated_time"), 1200.0);
+  EXPECT_EQ(summary_line("continued", "stopped"), "missing stopped");
+}
+
 // Disks at packing 0.4 and r = 0.3 without the TC model collapse inelastically: their collisions pile
 // up at one instant and the window never ends (the run used to spin there for ever, deaf to SIGTERM,
 // which is read between windows). The loop looks between pieces of 2^22 collisions: a window whose
