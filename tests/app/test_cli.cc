@@ -972,8 +972,8 @@ end
 }
 
 // The work watchdog: a bed at g = 1 packs into a layer far denser than its box's mean density, so
-// the estimate it is admitted with (Enskog at the mean density, the floor's (A w)^2: 9.6e10 events up
-// to t = 2e9) is 20 times short of what it does (measured 1.07e3 collisions per time unit, 2.1e12 up
+// the estimate it is admitted with (Enskog at the mean density, the floor's (A w)^2: 2.3e11 events up
+// to t = 2e9) is 9 times short of what it does (measured 1.07e3 collisions per time unit, 2.1e12 up
 // to the end). The first window's rate projects beyond the 1e12 that can be simulated: the run
 // stops at its end with its outputs and checkpoint, summary.json says why ("stopped"), exit 1, and
 // the checkpoint continues the run to a reachable end time. A run that stays within its estimate
