@@ -482,11 +482,12 @@ namespace granscale::app
             h5.write("/transient/temperature_bottom", r.temperature_bottom);
             h5.write("/transient/max_speed", r.max_speed);
             h5.write("/transient/mass", r.mass);
-            h5.write("/transient/final/y", r.y);
-            h5.write("/transient/final/n", r.n);
-            h5.write("/transient/final/T", r.T);
-            h5.write("/transient/final/u", r.u);
-            h5.write("/transient/final/v", r.v);
+            // the final state named as every profile file names its fields (/profiles/position, ...)
+            h5.write("/transient/final/position", r.y);
+            h5.write("/transient/final/density", r.n);
+            h5.write("/transient/final/temperature", r.T);
+            h5.write("/transient/final/velocity", r.u);
+            h5.write("/transient/final/vertical_velocity", r.v);
             h5.close();
             summary.write(dir + "/summary.json");
           }

@@ -224,12 +224,17 @@ def band_cell(d):
             f"{fmt(d['max_abs_z'], 3)})</td>")
 
 
+def not_converged_row(name, m, columns):
+    """A table row for a continuum run that did not converge: its name and its message."""
+    return (f"<tr><td>{html.escape(name)}</td><td colspan={columns} class=fail>did not converge: "
+            f"{html.escape(m.get('message', ''))}</td></tr>")
+
+
 def verdict_table(summary):
     rows = []
     for name, m in summary["continuum"].items():
         if not m.get("converged"):
-            rows.append(f"<tr><td>{html.escape(name)}</td><td colspan=8 class=fail>did not converge: "
-                        f"{html.escape(m.get('message', ''))}</td></tr>")
+            rows.append(not_converged_row(name, m, 8))
             continue
         for q, d in m["quantities"].items():
             regions = ", ".join(
@@ -261,8 +266,7 @@ def glance_table(summary):
     rows = []
     for name, m in summary["continuum"].items():
         if not m.get("converged"):
-            rows.append(f"<tr><td>{html.escape(name)}</td><td colspan={len(quantities)} class=fail>did not converge: "
-                        f"{html.escape(m.get('message', ''))}</td></tr>")
+            rows.append(not_converged_row(name, m, len(quantities)))
             continue
         cells = []
         for q in quantities:

@@ -1456,6 +1456,11 @@ TEST_F(Study, ContinuumSceneRunsTheTransientCrossCheck)
   EXPECT_LT(s.get<double>("transient_final_max_speed"), 1e-3);
   const granscale::Hdf5Reader h5(dir() + "transient/transient.h5");
   EXPECT_GT(h5.read("/transient/time").size(), 10u);
+  // the final state named as the profile files name theirs, one value per mesh node
+  const std::size_t nodes = h5.read("/transient/final/position").size();
+  EXPECT_GT(nodes, 10u);
+  for (const char *field : {"density", "temperature", "velocity", "vertical_velocity"})
+    EXPECT_EQ(h5.read(std::string("/transient/final/") + field).size(), nodes) << field;
 }
 
 // Walled scenes restart from their checkpoints: a run to t = 300 continued to 600 ends where the
