@@ -123,14 +123,15 @@ namespace granscale::scenes
   /// The work watchdog: after a window of length `window` in which the engine did `window_events`
   /// collisions and kicks, the events up to `end_time` at that window's rate, added to the `done`
   /// ones; beyond scenes::event_budget (and below a collision limit `limit` that would end the run
-  /// first) it asks the run to stop (request_stop) with the figures, so that a run whose rate
-  /// outgrows the estimate it was admitted with (a bed far denser than its box's mean density, a gas
-  /// clustering) ends with its outputs within a window instead of running for days.
-  inline void watch_work(double time, double end_time, double window, double window_events, double done,
-                         std::uint64_t limit)
+  /// first) the reason to stop, with the figures (empty: go on).  The loop then asks the run to stop
+  /// (request_stop), so that a run whose rate outgrows the estimate it was admitted with (a bed far
+  /// denser than its box's mean density, a gas clustering) ends with its outputs within a window
+  /// instead of running for days.
+  inline std::string watch_work(double time, double end_time, double window, double window_events, double done,
+                                std::uint64_t limit)
   {
     if (!(window > 0) || window_events <= 0 || double(limit) <= event_budget)
-      return;
+      return {};
     const double projected = done + window_events / window * std::max(0.0, end_time - time);
     if (projected > event_budget)
       {
@@ -141,8 +142,9 @@ namespace granscale::scenes
                       "simulated; the estimate the run was admitted with assumed fewer (a denser or hotter gas "
                       "than its mean density and temperature scale say)",
                       time, window_events / window, end_time, projected, event_budget);
-        request_stop(text);
+        return text;
       }
+    return {};
   }
 
   /// State the loop advances; the runner keeps it (its checkpoints hold it).
@@ -166,7 +168,10 @@ namespace granscale::scenes
         const auto events = [&engine] { return double(engine.counts().collisions + engine.counts().kicks); };
         const double events_before = events();
         const particles::StopReason reason = run_window(engine, window, limit);
-        watch_work(engine.time(), loop.end_time, window, events() - events_before, events(), limit);
+        if (const std::string why =
+              watch_work(engine.time(), loop.end_time, window, events() - events_before, events(), limit);
+            !why.empty())
+          request_stop(why);
         engine.synchronize();
         if (loop.end_window)
           loop.end_window();

@@ -379,24 +379,21 @@ TEST(FourierModes, ElasticGasMomentumModesCarryNT)
 
 // The work watchdog's rule (scenes::watch_work): the events done plus the window's rate times the
 // time left, against scenes::event_budget. Below it, with a collision limit that ends the run first,
-// or after a window without events, the run goes on; beyond it, it is asked to stop with the
-// projection in its reason. (Each test is a process of its own: the stop request is the process's.)
+// or after a window without events, the run goes on (no reason); beyond it, the reason to stop holds
+// the projection.
 TEST(WorkWatchdog, StopsWhenTheWindowsRateProjectsBeyondTheBudget)
 {
   using granscale::scenes::event_budget;
   using granscale::scenes::watch_work;
   constexpr std::uint64_t no_limit = std::numeric_limits<std::uint64_t>::max();
   // 1e3 events per time unit: 1e5 done + 1e3 x (1e9 - 1e3 - 100), just inside the budget
-  watch_work(100, 1e9 - 1e3, 100, 1e5, 1e5, no_limit);
-  EXPECT_EQ(granscale::stop_reason(), "");
-  watch_work(100, 1e10, 100, 1e5, 1e5, std::uint64_t(event_budget)); // the limit ends it first
-  watch_work(100, 1e10, 100, 0, 1e5, no_limit);                      // nothing happened
-  EXPECT_EQ(granscale::stop_reason(), "");
-  EXPECT_FALSE(granscale::stop_requested());
-  watch_work(100, 2e9 + 100, 100, 1e5, 1e5, no_limit); // 1e5 + 1e3 x 2e9 = 2e12
-  EXPECT_TRUE(granscale::stop_requested());
-  EXPECT_NE(granscale::stop_reason().find("the work watchdog: at t = 100 the gas did 1e+03 collisions and kicks per "
-                                          "time unit, so that Run/End time = 2e+09 would take about 2e+12 events"),
+  EXPECT_EQ(watch_work(100, 1e9 - 1e3, 100, 1e5, 1e5, no_limit), "");
+  EXPECT_EQ(watch_work(100, 1e10, 100, 1e5, 1e5, std::uint64_t(event_budget)), ""); // the limit ends it first
+  EXPECT_EQ(watch_work(100, 1e10, 100, 0, 1e5, no_limit), "");                      // nothing happened
+  const std::string why = watch_work(100, 2e9 + 100, 100, 1e5, 1e5, no_limit); // 1e5 + 1e3 x 2e9 = 2e12
+  EXPECT_NE(why.find("the work watchdog: at t = 100 the gas did 1e+03 collisions and kicks per time unit, so that "
+                     "Run/End time = 2e+09 would take about 2e+12 events"),
             std::string::npos)
-    << granscale::stop_reason();
+    << why;
+  EXPECT_FALSE(granscale::stop_requested()); // the rule only says why; the loop asks the run to stop
 }
