@@ -1,6 +1,6 @@
 // The walled scenes' parameter sections (vibrated_bed, dlk_thermal_wall, inclined_channel): declared
-// once, parsed into scenes::WalledSceneSettings with their checks, and written back as a scene file
-// (walled_scene_file); see input_scenes.h.
+// once and parsed into scenes::WalledSceneSettings with their checks; see input_scenes.h.  Written
+// back as a scene file: walled_scene_file.cc.
 #include "app/input_scenes.h"
 
 #include "app/input.h"
@@ -471,114 +471,6 @@ namespace granscale::app::input_detail
 namespace granscale::app
 {
   using dealii::ParameterHandler;
-
-  namespace
-  {
-    /// A number in its shortest form that reads back as the same double.
-    std::string exact(double x) { return shortest_text(x); }
-
-    std::string exact_list(const std::vector<double> &values)
-    {
-      std::string s;
-      for (double v : values)
-        s += (s.empty() ? "" : ", ") + exact(v);
-      return s;
-    }
-
-    /// `set NAME = VALUE` lines of one subsection.
-    std::string section(const std::string &name, const std::vector<std::pair<std::string, std::string>> &entries)
-    {
-      std::string s = "subsection " + name + "\n";
-      for (const auto &[entry, value] : entries)
-        s += "  set " + entry + " = " + value + "\n";
-      return s + "end\n";
-    }
-  } // namespace
-
-  std::string walled_scene_file(const scenes::WalledSceneSettings &s, double acceleration, double inclination_degrees,
-                                const std::string &output_dir)
-  {
-    using particles::Wall;
-    const bool channel = s.scene == scenes::WalledScene::inclined_channel;
-    if (s.scene == scenes::WalledScene::dlk_thermal_wall || s.dimension != 2)
-      throw std::invalid_argument("walled_scene_file: a 2D bed or channel only");
-    const auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
-    std::string text = "# The particle scene of one replica of a study; `granscale run` on this file repeats it.\n";
-    text += "set Scene = " + std::string(scenes::walled_scene_names.name(s.scene)) + "\n";
-    if (!channel)
-      text += "set Dimension = 2\n";
-    text += "set Output directory = " + output_dir + "\n";
-    text += section("Particles", {{"Number of particles", std::to_string(s.n)},
-                                  {"Diameter", exact(s.diameter)},
-                                  {"Restitution", exact(s.restitution)},
-                                  {"Collapse time", exact(s.collapse_time)},
-                                  {"Initial temperature", exact(s.initial_temperature)}});
-    text += section("Box", {{channel ? "Length" : "Width", exact(s.width)}, {"Height", exact(s.height)}});
-    text += section("Gravity", {{"Acceleration", exact(acceleration)}, {"Inclination", exact(inclination_degrees)}});
-    const Wall &f = s.bottom, &l = s.top;
-    if (channel)
-      {
-        if (f.kind != Wall::Kind::bumpy && f.kind != Wall::Kind::flat)
-          throw std::invalid_argument("walled_scene_file: a channel's floor is bumpy or flat");
-        text += section("Floor", {{"Kind", particles::wall_kind_names.name(f.kind)},
-                                  {"Bump diameter", exact(f.bump_diameter)},
-                                  {"Bump spacing", exact(f.spacing)},
-                                  {"Restitution", exact(f.restitution)},
-                                  {"Tangential restitution", exact(f.tangential)}});
-        if (l.kind != Wall::Kind::flat)
-          throw std::invalid_argument("walled_scene_file: a channel's lid is flat");
-        text += section("Lid", {{"Restitution", exact(l.restitution)}, {"Tangential restitution", exact(l.tangential)}});
-      }
-    else
-      {
-        if (f.kind == Wall::Kind::flat || f.kind == Wall::Kind::bumpy)
-          throw std::invalid_argument("walled_scene_file: a bed's floor is thermal or vibrating");
-        const char *kind = particles::wall_kind_names.name(f.kind);
-        if (f.kind == Wall::Kind::thermal)
-          text += section("Floor", {{"Kind", kind}, {"Temperature", exact(f.temperature)}});
-        else
-          text += section("Floor", {{"Kind", kind},
-                                    {"Amplitude", exact(f.amplitude)},
-                                    {"Frequency", exact(f.frequency)},
-                                    {"Restitution", exact(f.restitution)}});
-        if ((l.kind != Wall::Kind::flat && l.kind != Wall::Kind::thermal) || l.tangential != 1.0)
-          throw std::invalid_argument("walled_scene_file: a bed's lid is flat and smooth, or thermal");
-        if (l.kind == Wall::Kind::thermal)
-          text += section("Lid", {{"Kind", "thermal"}, {"Temperature", exact(l.temperature)}});
-        else
-          text += section("Lid", {{"Kind", "flat"}, {"Restitution", exact(l.restitution)}});
-      }
-    text += section("Run", {{"End time", exact(s.end_time)},
-                            {"Transient", exact(s.transient)},
-                            {"Seed", std::to_string(s.seed)},
-                            {"Quiet", flag(s.quiet)},
-                            {"Checkpoint interval", exact(s.checkpoint_interval)},
-                            {"Keep checkpoint", flag(s.keep_checkpoint)},
-                            {"Sample interval", exact(s.sample_interval)},
-                            {"Maximum collisions", std::to_string(s.max_collisions)},
-                            {"Snapshot interval", exact(s.snapshot_interval)},
-                            {"Event log", flag(s.event_log)},
-                            {"Sort interval", std::to_string(s.sort_interval)},
-                            {"Profile bin", exact(s.profile_bin)}});
-    text += section("Coarse graining", {{"Widths", exact_list(s.cg_widths)},
-                                        {"Kernel", coupling::kernel_names.name(s.cg_kernel)},
-                                        {"Bin", exact(s.cg_bin)},
-                                        {"Blocks", std::to_string(s.cg_blocks)},
-                                        {"Grid cell size", exact(s.cg_grid)}});
-    text += section("Statistics", {{"Slab positions", exact_list(s.slab_positions)},
-                                   {"Slab thickness", exact(s.slab_thickness)},
-                                   {"Correlation radius min", exact(s.correlation.r_min)},
-                                   {"Correlation radius max", exact(s.correlation.r_max)},
-                                   {"Correlation radii", std::to_string(s.correlation.radii)},
-                                   {"Fit min", exact(s.correlation.fit_min)},
-                                   {"Fit max", exact(s.correlation.fit_max)},
-                                   {"Velocity slab width", exact(s.velocity_slab)},
-                                   {"Lateral modes", std::to_string(s.lateral_modes)},
-                                   {"Lateral mode slab", exact(s.lateral_slab)},
-                                   {"Cluster box size", exact(s.cluster_box)},
-                                   {"Global correlation", flag(s.global_correlation)}});
-    return text;
-  }
 
   void declare_particle_run(ParameterHandler &prm, const char *end_time, const char *transient, const char *bin)
   {

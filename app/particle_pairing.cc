@@ -15,8 +15,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <filesystem>
-#include <limits>
 #include <map>
 #include <memory>
 
