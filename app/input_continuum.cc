@@ -379,32 +379,10 @@ namespace granscale::app
     try
       {
         const continuum::ContinuumScene which = continuum::continuum_scene_names.value(scene);
-        if (which == continuum::ContinuumScene::periodic_box)
+        if (which == continuum::ContinuumScene::periodic_box ||
+            which == continuum::ContinuumScene::vibrated_bed_navier_stokes)
           {
-            continuum::SolutionAddition addition;
-            const continuum::PeriodicBoxSettings s = parse_periodic_box(prm, check, addition);
-            start_mpi();
-            if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-              before_run();
-            const JsonObject summary = continuum::run_periodic_box(s, dir, addition);
-            if (interrupted())
-              return; // the command line reports the signal and the checkpoint
-            if (summary.text("message") != "completed")
-              throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
-            return;
-          }
-        if (which == continuum::ContinuumScene::vibrated_bed_navier_stokes)
-          {
-            continuum::SolutionAddition addition;
-            const continuum::BedNavierStokesSettings s = parse_bed_navier_stokes(prm, file, addition);
-            start_mpi();
-            if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-              before_run();
-            const JsonObject summary = continuum::run_bed_navier_stokes(s, dir, addition);
-            if (interrupted())
-              return;
-            if (summary.text("message") != "completed")
-              throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
+            run_navier_stokes_scene(prm, which, file, dir, before_run);
             return;
           }
         if (which == continuum::ContinuumScene::homogeneous_0d)

@@ -9,7 +9,11 @@
 #include "continuum/bed_navier_stokes.h"
 #include "continuum/closures.h"
 #include "continuum/periodic_box.h"
+#include "continuum/scene_names.h"
 #include "continuum/steady_1d.h"
+
+#include <functional>
+#include <string>
 
 namespace dealii
 {
@@ -50,4 +54,9 @@ namespace granscale::app::continuum_input
   /// MPI (and PETSc) of a plain run, started by the periodic box (the other scenes need no MPI);
   /// stop_mpi (app/input_continuum.h) ends it.
   void start_mpi();
+  /// Read, run and check a Navier-Stokes scene (`which`: periodic_box or vibrated_bed_navier_stokes):
+  /// MPI started, `before_run` on rank 0, an integration that did not complete an error naming its
+  /// message (summary.json written), a signal left to the command line to report.
+  void run_navier_stokes_scene(dealii::ParameterHandler &prm, continuum::ContinuumScene which, const std::string &file,
+                               const std::string &dir, const std::function<void()> &before_run);
 } // namespace granscale::app::continuum_input

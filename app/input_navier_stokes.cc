@@ -314,6 +314,31 @@ namespace granscale::app
       prm.leave_subsection();
       return s;
     }
+
+    void run_navier_stokes_scene(ParameterHandler &prm, continuum::ContinuumScene which, const std::string &file,
+                                 const std::string &dir, const std::function<void()> &before_run)
+    {
+      continuum::SolutionAddition addition;
+      std::function<JsonObject()> solve;
+      if (which == continuum::ContinuumScene::periodic_box)
+        {
+          const continuum::PeriodicBoxSettings s = parse_periodic_box(prm, Check{file}, addition);
+          solve = [s, &dir, &addition] { return continuum::run_periodic_box(s, dir, addition); };
+        }
+      else
+        {
+          const continuum::BedNavierStokesSettings s = parse_bed_navier_stokes(prm, file, addition);
+          solve = [s, &dir, &addition] { return continuum::run_bed_navier_stokes(s, dir, addition); };
+        }
+      start_mpi();
+      if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+        before_run();
+      const JsonObject summary = solve();
+      if (interrupted())
+        return; // the command line reports the signal and the checkpoint
+      if (summary.text("message") != "completed")
+        throw std::runtime_error("the integration stopped: " + summary.text("message") + " (summary.json written)");
+    }
   } // namespace continuum_input
 
   void stop_mpi() { continuum_input::run_mpi.reset(); }
