@@ -15,8 +15,6 @@
 #include "continuum/scene_names.h"
 #include "continuum/steady_1d.h"
 #include "continuum/transient_1d.h"
-#include "coupling/compare.h"
-#include "common/hdf5_file.h"
 #include "common/files.h"
 #include "common/interrupt.h"
 
@@ -434,40 +432,7 @@ namespace granscale::app
           {
             ts.problem = s;
             const continuum::Transient1dSolution r = continuum::solve_transient_1d(ts);
-            summary.set("transient_completed", r.completed);
-            summary.set("transient_message", r.message);
-            summary.set("transient_steps", std::int64_t(r.steps));
-            summary.set("transient_residual_evaluations", std::int64_t(r.residual_evaluations));
-            summary.set("transient_lowest_rate_ratio", r.lowest_rate_ratio);
-            summary.set("transient_wall_seconds", r.wall_seconds);
-            if (!r.times.empty())
-              {
-                summary.set("transient_final_time", r.times.back());
-                summary.set("transient_final_max_speed", r.max_speed.back());
-                summary.set("transient_temperature_bottom", r.temperature_bottom.back());
-              }
-            if (r.completed && sol.converged && !r.y.empty())
-              {
-                // largest relative difference of T between the relaxed and the steady state
-                const std::vector<double> steady = coupling::interpolate(sol.y, sol.T, r.y);
-                double worst = 0;
-                for (std::size_t i = 0; i < r.y.size(); ++i)
-                  worst = std::max(worst, std::abs(r.T[i] / steady[i] - 1.0));
-                summary.set("transient_steady_max_relative_difference_T", worst);
-              }
-            Hdf5File h5(dir + "/transient.h5");
-            h5.write("/transient/time", r.times);
-            h5.write("/transient/temperature_bottom", r.temperature_bottom);
-            h5.write("/transient/max_speed", r.max_speed);
-            h5.write("/transient/mass", r.mass);
-            // the final state named as every profile file names its fields (/profiles/position, ...)
-            h5.write("/transient/final/position", r.y);
-            h5.write("/transient/final/density", r.n);
-            h5.write("/transient/final/temperature", r.T);
-            h5.write("/transient/final/velocity", r.u);
-            h5.write("/transient/final/vertical_velocity", r.v);
-            h5.close();
-            summary.write(dir + "/summary.json");
+            continuum::write_transient_1d(r, sol, summary, dir);
           }
         if (summary.text("message") != "converged")
           throw std::runtime_error("the steady solver did not converge: " + summary.text("message") +

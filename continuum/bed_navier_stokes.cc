@@ -19,17 +19,7 @@ namespace granscale::continuum
 {
   namespace
   {
-    /// Linear interpolation of f(x) (x increasing), constant beyond the ends.
-    double interpolate_linear(const std::vector<double> &x, const std::vector<double> &f, double at)
-    {
-      if (at <= x.front())
-        return f.front();
-      if (at >= x.back())
-        return f.back();
-      const std::size_t i = std::upper_bound(x.begin(), x.end(), at) - x.begin();
-      const double w = (at - x[i - 1]) / (x[i] - x[i - 1]);
-      return (1.0 - w) * f[i - 1] + w * f[i];
-    }
+    using detail::interpolate_linear;
 
     struct SeedMode
     {

@@ -5,12 +5,25 @@
 
 #include "continuum/steady_1d.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace granscale::continuum::detail
 {
   constexpr int dim = 2; // the 1D problems are for disks
+
+  /// Linear interpolation of f(x) (x increasing), constant beyond the ends.
+  inline double interpolate_linear(const std::vector<double> &x, const std::vector<double> &f, double at)
+  {
+    if (at <= x.front())
+      return f.front();
+    if (at >= x.back())
+      return f.back();
+    const std::size_t i = std::upper_bound(x.begin(), x.end(), at) - x.begin();
+    const double w = (at - x[i - 1]) / (x[i] - x[i - 1]);
+    return (1.0 - w) * f[i - 1] + w * f[i];
+  }
 
   struct Gravity
   {

@@ -1,6 +1,7 @@
 // Transient 1D granular hydrodynamics with deal.II and IDA; see transient_1d.h.
 #include "continuum/transient_1d.h"
 
+#include "common/hdf5_file.h"
 #include "continuum/ida_loop.h"
 
 #include "continuum/line_mesh.h"
@@ -471,5 +472,43 @@ namespace granscale::continuum
     out.residual_evaluations = calls;
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
+  }
+
+  void write_transient_1d(const Transient1dSolution &r, const Steady1dSolution &steady, JsonObject &summary,
+                          const std::string &output_dir)
+  {
+    summary.set("transient_completed", r.completed);
+    summary.set("transient_message", r.message);
+    summary.set("transient_steps", std::int64_t(r.steps));
+    summary.set("transient_residual_evaluations", std::int64_t(r.residual_evaluations));
+    summary.set("transient_lowest_rate_ratio", r.lowest_rate_ratio);
+    summary.set("transient_wall_seconds", r.wall_seconds);
+    if (!r.times.empty())
+      {
+        summary.set("transient_final_time", r.times.back());
+        summary.set("transient_final_max_speed", r.max_speed.back());
+        summary.set("transient_temperature_bottom", r.temperature_bottom.back());
+      }
+    if (r.completed && steady.converged && !r.y.empty())
+      {
+        // largest relative difference of T between the relaxed and the steady state
+        double worst = 0;
+        for (std::size_t i = 0; i < r.y.size(); ++i)
+          worst = std::max(worst, std::abs(r.T[i] / detail::interpolate_linear(steady.y, steady.T, r.y[i]) - 1.0));
+        summary.set("transient_steady_max_relative_difference_T", worst);
+      }
+    Hdf5File h5(output_dir + "/transient.h5");
+    h5.write("/transient/time", r.times);
+    h5.write("/transient/temperature_bottom", r.temperature_bottom);
+    h5.write("/transient/max_speed", r.max_speed);
+    h5.write("/transient/mass", r.mass);
+    // the final state named as every profile file names its fields (/profiles/position, ...)
+    h5.write("/transient/final/position", r.y);
+    h5.write("/transient/final/density", r.n);
+    h5.write("/transient/final/temperature", r.T);
+    h5.write("/transient/final/velocity", r.u);
+    h5.write("/transient/final/vertical_velocity", r.v);
+    h5.close();
+    summary.write(output_dir + "/summary.json");
   }
 } // namespace granscale::continuum

@@ -58,6 +58,12 @@ namespace granscale::continuum
   /// throws std::invalid_argument for impossible settings.
   Transient1dSolution solve_transient_1d(const Transient1dSettings &s);
 
+  /// The transient's figures added to a steady run's `summary` (the transient_* keys, with the
+  /// largest |T / T_steady - 1| over the nodes when both ended well), its series and final state in
+  /// output_dir/transient.h5, and summary.json written again (docs/outputs.md).
+  void write_transient_1d(const Transient1dSolution &r, const Steady1dSolution &steady, JsonObject &summary,
+                          const std::string &output_dir);
+
   /// Largest column-relative difference between IDA's Jacobian dF/dy + alpha dF/dy' and
   /// central differences, at a smooth test state (a test of the Jacobian).
   double transient_jacobian_error_against_finite_differences(const Transient1dSettings &s, double alpha);
