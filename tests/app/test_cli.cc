@@ -870,6 +870,20 @@ end
   expect_refused("pair_none.prm", box("4", "0.9", L, dir() + "nowhere.h5"), "Perturbation/Snapshot");
 }
 
+namespace
+{
+  /// The seed's bed of 200 disks on its vibrating floor (width 25, height 60, r = r_w = 0.9, A = 0.1,
+  /// w = 20) at gravity `acceleration`, with `run` as the entries of its Run section (quiet).
+  std::string seed_bed_of_200_disks(const std::string &acceleration, const std::string &run)
+  {
+    return "set Scene = vibrated_bed\nset Dimension = 2\nsubsection Particles\n  set Number of particles = 200\n"
+           "  set Restitution = 0.9\nend\nsubsection Box\n  set Width = 25\n  set Height = 60\nend\n"
+           "subsection Gravity\n  set Acceleration = " + acceleration + "\nend\nsubsection Floor\n"
+           "  set Kind = vibrating\n  set Amplitude = 0.1\n  set Frequency = 20\n  set Restitution = 0.9\nend\n"
+           "subsection Run\n" + run + "  set Quiet = true\nend\n";
+  }
+} // namespace
+
 // The 2D bed started from a walled particle bed's fields (Initial state/Kind = particles, the mean over
 // a window of 5 snapshots at w = 4): at the start the two agree in the hydrodynamic band to the mesh's
 // representation of the fields (measured 0.3-0.4 %), and so do their rolls; within 20 time units the
@@ -877,32 +891,8 @@ end
 // A snapshot or a run that does not fit the bed is refused, naming the entry.
 TEST_F(CliTest, BedPairedWithParticlesStartsFromTheirFieldsAndPartsInTime)
 {
-  const std::string particles = R"(set Scene = vibrated_bed
-set Dimension = 2
-subsection Particles
-  set Number of particles = 200
-  set Restitution = 0.9
-end
-subsection Box
-  set Width = 25
-  set Height = 60
-end
-subsection Gravity
-  set Acceleration = 0.1
-end
-subsection Floor
-  set Kind = vibrating
-  set Amplitude = 0.1
-  set Frequency = 20
-  set Restitution = 0.9
-end
-subsection Run
-  set End time = 340
-  set Transient = 300
-  set Snapshot interval = 2
-  set Quiet = true
-end
-)";
+  const std::string particles = seed_bed_of_200_disks("0.1", "  set End time = 340\n  set Transient = 300\n"
+                                                              "  set Snapshot interval = 2\n");
   ASSERT_EQ(run("run " + write_prm("bedpair_particles.prm", particles) + " --output " + dir() + "bedpair_p").exit_code, 0);
   const std::string snapshot = dir() + "bedpair_p/snapshot_000150.h5";
   auto bed = [&](const std::string &change_from, const std::string &change_to) {
@@ -980,32 +970,8 @@ end
 // (the same bed to t = 1200) is not stopped.
 TEST_F(CliTest, TheWorkWatchdogStopsARunWhoseRateOutgrowsItsEstimate)
 {
-  const std::string bed = R"(set Scene = vibrated_bed
-set Dimension = 2
-subsection Particles
-  set Number of particles = 200
-  set Restitution = 0.9
-end
-subsection Box
-  set Width = 25
-  set Height = 60
-end
-subsection Gravity
-  set Acceleration = 1
-end
-subsection Floor
-  set Kind = vibrating
-  set Amplitude = 0.1
-  set Frequency = 20
-  set Restitution = 0.9
-end
-subsection Run
-  set End time = 2e9
-  set Transient = 0
-  set Sample interval = 400
-  set Quiet = true
-end
-)";
+  const std::string bed =
+    seed_bed_of_200_disks("1", "  set End time = 2e9\n  set Transient = 0\n  set Sample interval = 400\n");
   const Result r = run("run " + write_prm("watched.prm", bed) + " --output " + dir() + "watched", "timeout -s KILL 60 ");
   EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
   EXPECT_NE(r.stderr_text.find("the work watchdog: at t = 400 the gas did "), std::string::npos) << r.stderr_text;
