@@ -53,8 +53,8 @@ namespace granscale::scenes
   }
 
   /// The end of a run: the final checkpoint is written when asked (`Run/Keep checkpoint`) or when a
-  /// signal or the watchdog ended the run early (it is how the run continues); otherwise the run is complete and a
-  /// periodic checkpoint it left is removed.
+  /// signal or the watchdog ended the run early (it is how the run continues); otherwise the run is
+  /// complete and a periodic checkpoint it left is removed.
   template <class Write>
   void final_checkpoint(bool keep, const std::string &dir, Write &&write)
   {

@@ -38,6 +38,11 @@ def fmt(x, digits=4):
     return html.escape(str(x))
 
 
+def percent(x, digits=1):
+    """A relative figure as per cent ('16.1'), or 'n/a' where there is none (JSON null)."""
+    return "n/a" if x is None else f"{100 * x:.{digits}f}"
+
+
 def text(value):
     return value.decode() if isinstance(value, bytes) else str(value)
 

@@ -4,7 +4,7 @@ import html
 import os
 
 import h5py
-from report_page import COLOURS, band, fmt, img, read_parameters, write_page  # first: it sets matplotlib's off-screen backend
+from report_page import COLOURS, band, fmt, img, percent, read_parameters, write_page  # first: it sets matplotlib's off-screen backend
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -58,9 +58,9 @@ def bed_2d_verdict_words(summary):
         items.append(f"<li>width {w['width']:g}: rolls {fmt(w['particle_roll_amplitude'], 3)} &plusmn; "
                      f"{fmt(w['particle_roll_amplitude_error'], 2)} in the particles, "
                      f"{fmt(w['continuum_roll_amplitude'], 3)} in the 2D continuum; in the hydrodynamic band "
-                     f"(Kn &lt; 0.1, {d['points']} points) n / T rms {100 * (d['rms_n_2d'] or float('nan')):.1f} / "
-                     f"{100 * (d['rms_T_2d'] or float('nan')):.1f} % (2D) against "
-                     f"{100 * (d['rms_n_1d'] or float('nan')):.1f} / {100 * (d['rms_T_1d'] or float('nan')):.1f} % (1D).</li>")
+                     f"(Kn &lt; 0.1, {d['points']} points) n / T rms {percent(d['rms_n_2d'])} / "
+                     f"{percent(d['rms_T_2d'])} % (2D) against {percent(d['rms_n_1d'])} / {percent(d['rms_T_1d'])} % "
+                     "(1D).</li>")
     if "pairing" in summary:
         parts = [parting_words(k, f"w = {k['kernel_width']:g}") for k in summary["pairing"]["per_kernel_width"].values()]
         items.append(f"<li>Paired at width {summary['pairing']['bed_width']:g} (time since the start, hydrodynamic "

@@ -213,8 +213,11 @@ def regime_verdict_words(summary, closures, quantities):
 
     wins = {c: 0 for c in closures}
     for _, p in named:
-        means = {c: np.mean(v) for c in closures
-                 if (v := [x for q in quantities if (x := rms(p, c, q)) is not None])}
+        means = {}
+        for c in closures:
+            values = [rms(p, c, q) for q in quantities if rms(p, c, q) is not None]
+            if values:
+                means[c] = np.mean(values)
         if means:
             wins[min(means, key=means.get)] += 1
     compared = sum(wins.values())
@@ -228,7 +231,7 @@ def regime_verdict_words(summary, closures, quantities):
     ordered = sorted(named, key=lambda item: item[1]["sqrt_one_minus_r2"])
     runs = []
     for q in quantities:
-        values = [(p["sqrt_one_minus_r2"], x) for _, p in ordered if (x := rms(p, best, q)) is not None]
+        values = [(p["sqrt_one_minus_r2"], rms(p, best, q)) for _, p in ordered if rms(p, best, q) is not None]
         if len(values) >= 2:
             runs.append(f"{QUANTITY_LABELS.get(q, q)} from {100 * values[0][1]:.1f} % at sqrt(1 - r^2) = "
                         f"{values[0][0]:.2g} to {100 * values[-1][1]:.1f} % at {values[-1][0]:.2g}")

@@ -13,10 +13,13 @@
 
 namespace granscale_test
 {
-  /// This process's scratch directory, with its trailing slash (created if need be).
+  /// Where this process's scratch directory is, with its trailing slash.
+  inline std::string scratch_path() { return testing::TempDir() + "granscale_test_" + std::to_string(getpid()) + "/"; }
+
+  /// This process's scratch directory (created if need be).
   inline std::string scratch_root()
   {
-    const std::string root = testing::TempDir() + "granscale_test_" + std::to_string(getpid()) + "/";
+    const std::string root = scratch_path();
     std::filesystem::create_directories(root);
     return root;
   }
@@ -26,7 +29,7 @@ namespace granscale_test
   public:
     void TearDown() override
     {
-      const std::string root = testing::TempDir() + "granscale_test_" + std::to_string(getpid()) + "/";
+      const std::string root = scratch_path();
       if (!std::filesystem::exists(root))
         return;
       if (testing::UnitTest::GetInstance()->Passed())
