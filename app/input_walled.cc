@@ -135,23 +135,20 @@ namespace granscale::app::input_detail
   /// refused up front.
   void check_walled_event_budget(const Checker &check, const scenes::WalledSceneSettings &s)
   {
-    using particles::Wall;
     double hottest = s.initial_temperature;
     const char *entry = "Particles/Initial temperature";
-    for (const Wall *w : {&s.bottom, &s.top})
+    for (const particles::Wall *w : {&s.bottom, &s.top})
       {
         const bool floor = w == &s.bottom;
-        if (w->kind == Wall::Kind::thermal && w->temperature > hottest)
+        if (const auto *thermal = std::get_if<particles::ThermalWall>(w); thermal && thermal->temperature > hottest)
           {
-            hottest = w->temperature;
+            hottest = thermal->temperature;
             entry = floor ? "Floor/Temperature" : "Lid/Temperature";
           }
-        const bool moving = w->kind == Wall::Kind::vibrating || w->kind == Wall::Kind::sinusoidal ||
-                            w->kind == Wall::Kind::vibrating_limit;
-        const double v = w->amplitude * w->frequency;
-        if (moving && v * v > hottest)
+        if (const particles::FloorMotion *motion = particles::floor_motion(*w);
+            motion && motion->speed() * motion->speed() > hottest)
           {
-            hottest = v * v;
+            hottest = motion->speed() * motion->speed();
             entry = "Floor/Amplitude";
           }
       }
@@ -243,7 +240,8 @@ namespace granscale::app::input_detail
     prm.leave_subsection();
     prm.enter_subsection("Floor");
     prm.declare_entry("Kind", "bumpy",
-                      Patterns::Selection(particles::wall_kind_names.pattern({particles::Wall::Kind::bumpy, particles::Wall::Kind::flat})),
+                      Patterns::Selection(particles::wall_kind_names.pattern(
+                        {particles::wall_kind<particles::BumpyFloor>, particles::wall_kind<particles::FlatWall>})),
                       "bumpy: fixed disks centred on the floor plane (they take up along-flow momentum by "
                       "their shape); flat: a plane with normal restitution r_w and tangential restitution r_t "
                       "(v_t' = r_t v_t; with r_t = 1 it cannot hold the flow back; the Bump entries do not apply).");
@@ -264,7 +262,6 @@ namespace granscale::app::input_detail
 
   scenes::WalledSceneSettings parse_channel(ParameterHandler &prm, const std::string &file)
   {
-    using particles::Wall;
     Checker check{file};
     scenes::WalledSceneSettings s;
     s.scene = scenes::WalledScene::inclined_channel;
@@ -280,30 +277,30 @@ namespace granscale::app::input_detail
     s.gravity = g * std::cos(phi);
     s.gravity_along = g * std::sin(phi);
     prm.enter_subsection("Floor");
-    const bool bumpy = particles::wall_kind_names.value(prm.get("Kind")) == Wall::Kind::bumpy;
-    const double r_floor = prm.get_double("Restitution");
-    s.bottom = bumpy ? Wall::bumpy(r_floor, prm.get_double("Bump diameter"), prm.get_double("Bump spacing"))
-                     : Wall::flat(r_floor);
-    s.bottom.tangential = prm.get_double("Tangential restitution");
+    const bool bumpy = particles::wall_kind_names.value(prm.get("Kind")) == particles::wall_kind<particles::BumpyFloor>;
+    const double r_floor = prm.get_double("Restitution"), r_t = prm.get_double("Tangential restitution");
+    const particles::BumpyFloor bumps(r_floor, prm.get_double("Bump diameter"), prm.get_double("Bump spacing"));
     prm.leave_subsection();
-    check.positive("Floor/Restitution", s.bottom.restitution);
-    if (bumpy && s.bottom.tangential != 1.0)
+    check.positive("Floor/Restitution", r_floor);
+    if (bumpy && r_t != 1.0)
       check.fail("Floor/Tangential restitution", "applies to Floor/Kind = flat only (bumps act along the line of "
                                                  "centres)");
     double reach = 0.0; // a flat floor is the plane y = 0
     if (bumpy)
       {
-        check.positive("Floor/Bump diameter", s.bottom.bump_diameter);
-        check.positive("Floor/Bump spacing", s.bottom.spacing);
-        if (!particles::bump_spacing_divides(s.bottom, s.width))
-          check.fail("Floor/Bump spacing",
-                     "= " + format(s.bottom.spacing) + " must divide Box/Length = " + format(s.width));
-        reach = particles::bump_reach(s.bottom, s.diameter);
-        const double widest = particles::widest_bump_spacing(s.bottom, s.diameter);
-        if (s.bottom.spacing > widest)
-          check.fail("Floor/Bump spacing", "= " + format(s.bottom.spacing) +
+        s.bottom = bumps;
+        check.positive("Floor/Bump diameter", bumps.bump_diameter);
+        check.positive("Floor/Bump spacing", bumps.spacing);
+        if (!bumps.spacing_divides(s.width))
+          check.fail("Floor/Bump spacing", "= " + format(bumps.spacing) + " must divide Box/Length = " + format(s.width));
+        reach = bumps.reach(s.diameter);
+        const double widest = bumps.widest_spacing(s.diameter);
+        if (bumps.spacing > widest)
+          check.fail("Floor/Bump spacing", "= " + format(bumps.spacing) +
                                              " lets particles fall between the bumps; at most " + format(widest));
       }
+    else
+      s.bottom = particles::FlatWall(r_floor, r_t);
     if (s.width < 3 * s.diameter)
       check.fail("Box/Length", "= " + format(s.width) + " must be at least 3 diameters");
     if (s.height <= reach + s.diameter)
@@ -312,9 +309,10 @@ namespace granscale::app::input_detail
     if (packing >= particles::close_packing_fraction(2))
       check.fail("Particles/Number of particles", "= " + std::to_string(s.n) + " particles do not fit into the channel");
     prm.enter_subsection("Lid");
-    s.top = Wall::flat(prm.get_double("Restitution"), prm.get_double("Tangential restitution"));
+    const double r_lid = prm.get_double("Restitution");
+    s.top = particles::FlatWall(r_lid, prm.get_double("Tangential restitution"));
     prm.leave_subsection();
-    check.positive("Lid/Restitution", s.top.restitution);
+    check.positive("Lid/Restitution", r_lid);
     parse_walled_run(prm, check, s);
     return s;
   }
@@ -344,9 +342,10 @@ namespace granscale::app::input_detail
         prm.enter_subsection("Floor");
         prm.declare_entry("Kind", "vibrating",
                           Patterns::Selection(particles::wall_kind_names.pattern(
-                                                {particles::Wall::Kind::thermal, particles::Wall::Kind::vibrating,
-                                                 particles::Wall::Kind::vibrating_limit,
-                                                 particles::Wall::Kind::sinusoidal}) +
+                                                {particles::wall_kind<particles::ThermalWall>,
+                                                 particles::wall_kind<particles::VibratingWall>,
+                                                 particles::wall_kind<particles::VibratingLimitFloor>,
+                                                 particles::wall_kind<particles::SinusoidalFloor>}) +
                                               "|stochastic"),
                           "thermal: flux-weighted Maxwellian at Temperature. vibrating: the seed's zero-amplitude "
                           "wall v_n' = -r_w v_n + (1 + r_w) A w cos(w t). vibrating_limit: the A -> 0 limit at "
@@ -388,7 +387,6 @@ namespace granscale::app::input_detail
 
   scenes::WalledSceneSettings parse_walled(ParameterHandler &prm, const std::string &file)
   {
-    using particles::Wall;
     Checker check{file};
     scenes::WalledSceneSettings s;
     s.scene = scenes::walled_scene_names.value(prm.get("Scene"));
@@ -426,19 +424,19 @@ namespace granscale::app::input_detail
           {
             check.positive("Floor/Amplitude", a);
             check.positive("Floor/Frequency", w);
-            s.bottom = Wall::thermal(particles::stochastic_wall_temperature(a, w));
+            s.bottom = particles::ThermalWall(particles::stochastic_wall_temperature(a, w));
           }
-        else if (const Wall::Kind k = particles::wall_kind_names.value(kind); k == Wall::Kind::thermal)
+        else if (s.bottom = particles::wall_named(kind); std::holds_alternative<particles::ThermalWall>(s.bottom))
           {
             check.positive("Floor/Temperature", t_w);
-            s.bottom = Wall::thermal(t_w);
+            s.bottom = particles::ThermalWall(t_w);
           }
         else
           {
             check.positive("Floor/Amplitude", a);
             check.positive("Floor/Frequency", w);
             check.positive("Floor/Restitution", r_w);
-            s.bottom = Wall::vibrating(k, r_w, a, w);
+            *particles::floor_motion(s.bottom) = particles::FloorMotion(r_w, a, w); // the kind's motion
           }
         prm.enter_subsection("Lid");
         const std::string lid = prm.get("Kind");
@@ -448,10 +446,10 @@ namespace granscale::app::input_detail
         if (lid == "thermal")
           {
             check.positive("Lid/Temperature", t_lid);
-            s.top = Wall::thermal(t_lid);
+            s.top = particles::ThermalWall(t_lid);
           }
         else
-          s.top = Wall::flat(lid == "open" ? 1.0 : r_lid);
+          s.top = particles::FlatWall(lid == "open" ? 1.0 : r_lid);
       }
     else
       {
@@ -460,8 +458,8 @@ namespace granscale::app::input_detail
         const auto rule = particles::thermal_rule_names.value(prm.get("Rule"));
         prm.leave_subsection();
         check.positive("Thermal wall/Temperature", t_w);
-        s.bottom = Wall::thermal(t_w, rule);
-        s.top = Wall::flat(1.0);
+        s.bottom = particles::ThermalWall(t_w, rule);
+        s.top = particles::FlatWall(1.0);
       }
     parse_walled_run(prm, check, s);
     return s;

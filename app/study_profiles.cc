@@ -225,16 +225,16 @@ namespace granscale::app
       const std::string width_entry = st.channel ? "Length" : "Width";
       p.width = check.positive(prm, "Particles/", width_entry);
       p.collapse_time = prm.get_double("Collapse time");
-      if (!st.channel &&
-          (p.bottom.kind == particles::Wall::Kind::vibrating || p.bottom.kind == particles::Wall::Kind::vibrating_limit))
+      if (const particles::FloorMotion *floor = particles::floor_motion(p.bottom); floor && !st.channel)
         {
+          const particles::FloorMotion m = *floor;
           const std::string motion = prm.get("Floor motion");
           if (motion == "finite_amplitude")
-            p.bottom.kind = particles::Wall::Kind::sinusoidal;
+            p.bottom = particles::SinusoidalFloor(m.restitution, m.amplitude, m.frequency);
           else if (motion == "amplitude_limit")
-            p.bottom.kind = particles::Wall::Kind::vibrating_limit;
+            p.bottom = particles::VibratingLimitFloor(m.restitution, m.amplitude, m.frequency);
           else if (motion == "zero_amplitude")
-            p.bottom.kind = particles::Wall::Kind::vibrating;
+            p.bottom = particles::VibratingWall(m.restitution, m.amplitude, m.frequency);
         }
       p.initial_temperature = check.positive(prm, "Particles/", "Initial temperature");
       st.replicas = prm.get_integer("Replicas");
@@ -254,10 +254,11 @@ namespace granscale::app
       // where the continuum's [0, H] lies in particle coordinates: the region the centres reach
       if (st.channel && c.bottom.kind == continuum::WallModel::Kind::bumpy)
         {
-          if (!particles::bump_spacing_divides(p.bottom, p.width))
+          const auto &bumps = std::get<particles::BumpyFloor>(p.bottom);
+          if (!bumps.spacing_divides(p.width))
             check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) + " must divide Particles/Length = " +
                                                   format(p.width));
-          const double widest = particles::widest_bump_spacing(p.bottom, sigma);
+          const double widest = bumps.widest_spacing(sigma);
           if (c.bottom.bump_spacing > widest)
             check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) +
                                                   " lets particles fall between the bumps; at most " + format(widest));

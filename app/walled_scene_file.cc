@@ -39,7 +39,6 @@ namespace granscale::app
   std::string walled_scene_file(const scenes::WalledSceneSettings &s, double acceleration, double inclination_degrees,
                                 const std::string &output_dir)
   {
-    using particles::Wall;
     const bool channel = s.scene == scenes::WalledScene::inclined_channel;
     if (s.scene == scenes::WalledScene::dlk_thermal_wall || s.dimension != 2)
       throw std::invalid_argument("walled_scene_file: a 2D bed or channel only");
@@ -56,38 +55,43 @@ namespace granscale::app
                                   {"Initial temperature", exact(s.initial_temperature)}});
     text += section("Box", {{channel ? "Length" : "Width", exact(s.width)}, {"Height", exact(s.height)}});
     text += section("Gravity", {{"Acceleration", exact(acceleration)}, {"Inclination", exact(inclination_degrees)}});
-    const Wall &f = s.bottom, &l = s.top;
+    using namespace particles;
+    const auto *flat_lid = std::get_if<FlatWall>(&s.top);
+    const auto *thermal_lid = std::get_if<ThermalWall>(&s.top);
     if (channel)
       {
-        if (f.kind != Wall::Kind::bumpy && f.kind != Wall::Kind::flat)
+        const auto *bumps = std::get_if<BumpyFloor>(&s.bottom);
+        const auto *flat = std::get_if<FlatWall>(&s.bottom);
+        if (bumps == nullptr && flat == nullptr)
           throw std::invalid_argument("walled_scene_file: a channel's floor is bumpy or flat");
-        text += section("Floor", {{"Kind", particles::wall_kind_names.name(f.kind)},
-                                  {"Bump diameter", exact(f.bump_diameter)},
-                                  {"Bump spacing", exact(f.spacing)},
-                                  {"Restitution", exact(f.restitution)},
-                                  {"Tangential restitution", exact(f.tangential)}});
-        if (l.kind != Wall::Kind::flat)
+        const BumpyFloor entries = bumps ? *bumps : BumpyFloor(flat->restitution, 1.0, 1.0);
+        text += section("Floor", {{"Kind", wall_name(s.bottom)},
+                                  {"Bump diameter", exact(entries.bump_diameter)},
+                                  {"Bump spacing", exact(entries.spacing)},
+                                  {"Restitution", exact(entries.restitution)},
+                                  {"Tangential restitution", exact(flat ? flat->tangential : 1.0)}});
+        if (flat_lid == nullptr)
           throw std::invalid_argument("walled_scene_file: a channel's lid is flat");
-        text += section("Lid", {{"Restitution", exact(l.restitution)}, {"Tangential restitution", exact(l.tangential)}});
+        text += section("Lid", {{"Restitution", exact(flat_lid->restitution)},
+                                {"Tangential restitution", exact(flat_lid->tangential)}});
       }
     else
       {
-        if (f.kind == Wall::Kind::flat || f.kind == Wall::Kind::bumpy)
+        if (const auto *thermal = std::get_if<ThermalWall>(&s.bottom))
+          text += section("Floor", {{"Kind", "thermal"}, {"Temperature", exact(thermal->temperature)}});
+        else if (const FloorMotion *motion = floor_motion(s.bottom))
+          text += section("Floor", {{"Kind", wall_name(s.bottom)},
+                                    {"Amplitude", exact(motion->amplitude)},
+                                    {"Frequency", exact(motion->frequency)},
+                                    {"Restitution", exact(motion->restitution)}});
+        else
           throw std::invalid_argument("walled_scene_file: a bed's floor is thermal or vibrating");
-        const char *kind = particles::wall_kind_names.name(f.kind);
-        if (f.kind == Wall::Kind::thermal)
-          text += section("Floor", {{"Kind", kind}, {"Temperature", exact(f.temperature)}});
+        if (thermal_lid != nullptr)
+          text += section("Lid", {{"Kind", "thermal"}, {"Temperature", exact(thermal_lid->temperature)}});
+        else if (flat_lid != nullptr && flat_lid->tangential == 1.0)
+          text += section("Lid", {{"Kind", "flat"}, {"Restitution", exact(flat_lid->restitution)}});
         else
-          text += section("Floor", {{"Kind", kind},
-                                    {"Amplitude", exact(f.amplitude)},
-                                    {"Frequency", exact(f.frequency)},
-                                    {"Restitution", exact(f.restitution)}});
-        if ((l.kind != Wall::Kind::flat && l.kind != Wall::Kind::thermal) || l.tangential != 1.0)
           throw std::invalid_argument("walled_scene_file: a bed's lid is flat and smooth, or thermal");
-        if (l.kind == Wall::Kind::thermal)
-          text += section("Lid", {{"Kind", "thermal"}, {"Temperature", exact(l.temperature)}});
-        else
-          text += section("Lid", {{"Kind", "flat"}, {"Restitution", exact(l.restitution)}});
       }
     text += section("Run", {{"End time", exact(s.end_time)},
                             {"Transient", exact(s.transient)},

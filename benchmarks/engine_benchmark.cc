@@ -165,8 +165,11 @@ static void BM_VibratedBed(benchmark::State &state)
   geometry.gravity = Vec<2>{{0.0, -0.1}};
   geometry.is_periodic[1] = false;
   const bool moving = state.range(0) == 1;
-  geometry.lower[1] = Wall::vibrating(moving ? Wall::Kind::sinusoidal : Wall::Kind::vibrating, 0.9, 0.1, 20.0);
-  geometry.upper[1] = Wall::flat(0.9);
+  if (moving)
+    geometry.lower[1] = SinusoidalFloor(0.9, 0.1, 20.0);
+  else
+    geometry.lower[1] = VibratingWall(0.9, 0.1, 20.0);
+  geometry.upper[1] = FlatWall(0.9);
   Engine<2, NoForcing, WalledBox<2>> engine(engine_settings(n, 1.0, 0.9, 1e-4), box, NoForcing(), geometry);
   settle(engine, box, 0.75, 1.3, 100.0); // start above the moving floor's highest point, 2A + sigma/2
   time_walled(state, engine, 5.0);
@@ -186,8 +189,8 @@ static void BM_InclinedChannel(benchmark::State &state)
   WalledBox<2> geometry;
   geometry.gravity = Vec<2>{{g * std::sin(phi), -g * std::cos(phi)}};
   geometry.is_periodic[1] = false;
-  geometry.lower[1] = Wall::bumpy(0.8, 1.0, 1.0);
-  geometry.upper[1] = Wall::flat(0.9);
+  geometry.lower[1] = BumpyFloor(0.8, 1.0, 1.0);
+  geometry.upper[1] = FlatWall(0.9);
   Engine<2, NoForcing, WalledBox<2>> engine(engine_settings(n, 1.0, 0.9, 1e-4), box, NoForcing(), geometry);
   settle(engine, box, 1.0, 2.0, 20.0); // start above the bumps
   time_walled(state, engine, 0.2);

@@ -24,7 +24,7 @@ namespace granscale::coupling
     p.kernel = kernel;
     if (channel && bottom.kind == K::bumpy)
       {
-        const double reach = particles::bump_reach(particle_wall(bottom), diameter);
+        const double reach = std::get<particles::BumpyFloor>(particle_wall(bottom)).reach(diameter);
         const double beta_max = std::asin(std::min(1.0, bottom.bump_spacing / (diameter + bottom.bump_diameter)));
         p.y_floor = reach * std::sin(beta_max) / beta_max;
         p.floor_bond = 0.5 * diameter * std::sin(beta_max) / beta_max;

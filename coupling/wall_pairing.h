@@ -16,24 +16,24 @@ namespace granscale::coupling
   /// study may replace either by a floor that really moves, `Particles/Floor motion`).
   inline particles::Wall particle_wall(const continuum::WallModel &m)
   {
-    using particles::Wall;
+    using namespace particles;
     using K = continuum::WallModel::Kind;
     switch (m.kind)
       {
         case K::thermal:
         case K::stochastic:
-          return Wall::thermal(continuum::wall_temperature(m));
+          return ThermalWall(continuum::wall_temperature(m));
         case K::vibrating:
-          return Wall::vibrating(Wall::Kind::vibrating, m.restitution, m.amplitude, m.frequency);
+          return VibratingWall(m.restitution, m.amplitude, m.frequency);
         case K::vibrating_limit:
-          return Wall::vibrating(Wall::Kind::vibrating_limit, m.restitution, m.amplitude, m.frequency);
+          return VibratingLimitFloor(m.restitution, m.amplitude, m.frequency);
         case K::flat:
-          return Wall::flat(m.restitution, m.tangential);
+          return FlatWall(m.restitution, m.tangential);
         case K::open:
-          return Wall::flat(1.0);
+          return FlatWall(1.0);
         case K::bumpy:
-          return Wall::bumpy(m.restitution, m.bump_diameter, m.bump_spacing);
+          return BumpyFloor(m.restitution, m.bump_diameter, m.bump_spacing);
       }
-    return Wall::flat(1.0);
+    return FlatWall(1.0);
   }
 } // namespace granscale::coupling

@@ -430,17 +430,7 @@ namespace granscale::particles
         e.time = std::numeric_limits<double>::infinity();
         e.kind = EventKind::none;
       }
-    auto consider = [&](double dt, EventKind kind, int code, int partner = -1) {
-      const double t = now_ + std::max(dt, 0.0);
-      if (t < e.time)
-        {
-          e.time = t;
-          e.kind = kind;
-          e.axis = static_cast<std::uint8_t>(code);
-          if (kind != EventKind::collision)
-            e.partner = partner; // a wall event keeps the bump it will hit (-1: the plane)
-        }
-    };
+    auto consider = [&](double dt, EventKind kind, int code) { consider_event(e, dt, kind, code, -1); };
     for (int k = 0; k < dim; ++k)
       {
         const double vk = vi[k];
@@ -467,9 +457,16 @@ namespace granscale::particles
                 at_upper = i == settings_.n - 1;
               }
             const bool crossings = !(ordered && walled);
+            // the walls' own contact searches: gap, vn, an are the distance to the resting face's
+            // contact plane and the normal velocity and acceleration
+            const auto contacts = [&](const Wall &wall, double gap, double vn, double an, int code) {
+              wall_contacts(wall,
+                            Approach<dim>{gap, vn, an, xi, vi, geometry_.gravity, k, 0.5 * settings_.diameter,
+                                          time(), coord[0] * cell_size_[0], (coord[0] + 1) * cell_size_[0]},
+                            code, e);
+            };
             if (walled && at_upper)
-              consider(time_to_plane(box_[k] - 0.5 * settings_.diameter - xi[k], -vk, -ak), EventKind::wall,
-                       2 * k + 1);
+              contacts(geometry_.upper[k], box_[k] - 0.5 * settings_.diameter - xi[k], -vk, -ak, 2 * k + 1);
             else if (crossings)
               consider(time_to_plane(upper - xi[k], -vk, -ak), EventKind::cell_crossing, 2 * k + 1);
             if (!(walled && at_lower))
@@ -478,37 +475,24 @@ namespace granscale::particles
                   consider(time_to_plane(xi[k] - lower, vk, ak), EventKind::cell_crossing, 2 * k);
               }
             else
-              {
-                const Wall &floor = geometry_.lower[k];
-                if (floor.kind == Wall::Kind::bumpy)
-                  {
-                    // the plane through the bump centres' contact level is a safety net only
-                    consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
-                    const double R = bump_reach(floor, settings_.diameter), gap = floor.spacing;
-                    const double lo = coord[0] * cell_size_[0] - R, hi = (coord[0] + 1) * cell_size_[0] + R;
-                    for (int m = static_cast<int>(std::ceil(lo / gap)); m * gap <= hi; ++m)
-                      {
-                        Vec<dim> d = xi;
-                        d[0] -= m * gap;
-                        bool settled = true;
-                        const double dt = time_to_fixed_disk(d, vi, geometry_.gravity, R, e.time - now_, settled);
-                        consider(dt, EventKind::wall, 2 * k, m);
-                      }
-                  }
-                else if (floor.kind != Wall::Kind::sinusoidal)
-                  consider(time_to_plane(xi[k] - 0.5 * settings_.diameter, vk, ak), EventKind::wall, 2 * k);
-                else
-                  {
-                    bool settled = true;
-                    const double dt = time_to_sinusoidal_floor(xi[k], vk, ak, 0.5 * settings_.diameter, floor,
-                                                               time(), e.time - now_, settled);
-                    consider(dt, EventKind::wall, 2 * k);
-                  }
-              }
+              contacts(geometry_.lower[k], xi[k] - 0.5 * settings_.diameter, vk, ak, 2 * k);
           }
       }
     // (a forcing's kicks are not in the calendar: run() takes them from the forcing's wheel)
     records_[i].event = e;
+  }
+
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  void Engine<dim, Forcing, Geometry, Observed>::wall_contacts(const Wall &wall, const Approach<dim> &a, int code,
+                                                               Event &e) const
+  {
+    visit_wall(
+      [&](const auto &kind) {
+        kind.contacts(
+          a, [&](double dt, int bump) { consider_event(e, dt, EventKind::wall, code, bump); },
+          [&] { return e.time - now_; });
+      },
+      wall);
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -702,60 +686,71 @@ namespace granscale::particles
       }
   }
 
-  // A particle meets a wall.  The TC model applies to walls as to pairs.
-  // Resting-particle rule: under gravity towards the wall, a particle that
-  // would leave with a normal speed below v_rest = sqrt(2 |g_n| h_rest),
-  // h_rest = `rest_height` sigma, leaves with v_rest instead, so that a particle
-  // coming to rest on a floor (inelastic collapse against the wall) cannot
-  // stall the event loop; the energy this adds (at most m |g_n| h_rest per
-  // application) is booked as injected, and the applications are counted.
+  // A particle meets a wall: the wall's kind decides where the contact is and the bounce
+  // (particles/walls.h); the TC model applies to walls as to pairs.  Resting-particle rule: under
+  // gravity towards the wall, a particle that would leave with a normal speed below
+  // v_rest = sqrt(2 |g_n| h_rest), h_rest = `rest_height` sigma, leaves with v_rest instead, so that a
+  // particle coming to rest on a floor (inelastic collapse against the wall) cannot stall the event
+  // loop; the energy this adds (at most m |g_n| h_rest per application) is booked as injected, and the
+  // applications are counted.
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::hit_wall(int i, int axis_code, int bump)
   {
     if constexpr (Geometry::has_walls)
       {
-        advance(i);
         const int k = axis_code / 2;
-        const bool upper = axis_code % 2;
-        const int inward = upper ? -1 : 1;
-        const Wall &wall = upper ? geometry_.upper[k] : geometry_.lower[k];
-        Particle<dim> &p = particles_[i];
-        if (wall.kind == Wall::Kind::bumpy && bump != -1)
-          {
-            hit_bump(i, axis_code, bump);
-            return;
-          }
-        double wall_position = upper ? box_[k] : 0.0, wall_velocity = 0.0;
-        if (wall.kind == Wall::Kind::sinusoidal)
-          {
-            wall_position = floor_height(wall, time());
-            wall_velocity = floor_velocity(wall, time());
-            // a check scheduled where the root search did not settle: no contact yet
-            const double gap = p.x[k] - 0.5 * settings_.diameter - wall_position;
-            if (gap > 1e-9 * settings_.diameter || p.v[k] - wall_velocity >= 0.0)
-              return;
-          }
-        p.x[k] = wall_position + inward * 0.5 * settings_.diameter; // no round-off drift
-        bool elastic = false;
-        if (settings_.collapse_time > 0.0)
-          {
-            elastic = now_ - records_[i].last_collision < settings_.collapse_time;
-            records_[i].last_collision = now_;
-          }
-        const Vec<dim> v = p.v;
-        Vec<dim> w = geometry_.bounce(wall, k, inward, v, ids_[i], wall_hits_[i]++, elastic, time());
-        const double pull = -inward * geometry_.gravity[k]; // > 0: gravity presses on this wall
-        if (pull > 0.0)
-          {
-            const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
-            if (inward * (w[k] - wall_velocity) < v_rest)
-              {
-                w[k] = wall_velocity + inward * v_rest;
-                ++counts_.resting;
-              }
-          }
-        book_wall_hit(i, axis_code, v, w, wall.kind != Wall::Kind::flat);
+        visit_wall([&](const auto &wall) { hit_wall_of(wall, i, axis_code, bump); },
+                   axis_code % 2 ? geometry_.upper[k] : geometry_.lower[k]);
       }
+  }
+
+  template <int dim, class Forcing, class Geometry, bool Observed>
+  template <class Kind>
+  void Engine<dim, Forcing, Geometry, Observed>::hit_wall_of(const Kind &wall, int i, int axis_code, int bump)
+  {
+    static_assert(!Kind::moves || Kind::floor_only, "a moving face is a floor's");
+    advance(i);
+    if constexpr (Kind::has_bumps)
+      if (bump != -1)
+        {
+          hit_bump(wall, i, axis_code, bump);
+          return;
+        }
+    const int k = axis_code / 2;
+    const bool upper = axis_code % 2;
+    const int inward = upper ? -1 : 1;
+    Particle<dim> &p = particles_[i];
+    double wall_position = upper ? box_[k] : 0.0, wall_velocity = 0.0;
+    if constexpr (Kind::moves)
+      {
+        wall_position = wall.height(time());
+        wall_velocity = wall.velocity(time());
+        // a check scheduled where the root search did not settle: no contact yet
+        const double gap = p.x[k] - 0.5 * settings_.diameter - wall_position;
+        if (gap > 1e-9 * settings_.diameter || p.v[k] - wall_velocity >= 0.0)
+          return;
+      }
+    p.x[k] = wall_position + inward * 0.5 * settings_.diameter; // no round-off drift
+    bool elastic = false;
+    if (settings_.collapse_time > 0.0)
+      {
+        elastic = now_ - records_[i].last_collision < settings_.collapse_time;
+        records_[i].last_collision = now_;
+      }
+    const Vec<dim> v = p.v;
+    Vec<dim> w = plane_bounce<dim>(wall, k, inward, v, WallDraw{geometry_.seed, ids_[i], wall_hits_[i]++}, elastic,
+                                   time());
+    const double pull = -inward * geometry_.gravity[k]; // > 0: gravity presses on this wall
+    if (pull > 0.0)
+      {
+        const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
+        if (inward * (w[k] - wall_velocity) < v_rest)
+          {
+            w[k] = wall_velocity + inward * v_rest;
+            ++counts_.resting;
+          }
+      }
+    book_wall_hit(i, axis_code, v, w, Kind::driving);
   }
 
   // Energy, impulse and count of a wall hit, then the new velocity.  Energy a
@@ -789,16 +784,15 @@ namespace granscale::particles
   // resting-particle rule as for plane walls.  A check scheduled where the
   // contact search did not settle finds no contact and changes nothing.
   template <int dim, class Forcing, class Geometry, bool Observed>
-  void Engine<dim, Forcing, Geometry, Observed>::hit_bump(int i, int axis_code, int bump)
+  template <class Kind>
+  void Engine<dim, Forcing, Geometry, Observed>::hit_bump(const Kind &wall, int i, int axis_code, int bump)
   {
     if constexpr (Geometry::has_walls)
       {
-        const int k = axis_code / 2;
-        const Wall &wall = geometry_.lower[k];
         Particle<dim> &p = particles_[i];
-        const double R = bump_reach(wall, settings_.diameter);
+        const double R = wall.reach(settings_.diameter);
         Vec<dim> d = p.x;
-        d[0] -= bump * wall.spacing;
+        d[0] -= wall.bump_offset(bump);
         const double distance = std::sqrt(norm_square(d));
         const Vec<dim> normal = (1.0 / distance) * d;
         const Vec<dim> v = p.v;
@@ -806,14 +800,14 @@ namespace granscale::particles
         if (distance > R * (1.0 + 1e-9) || vn >= 0.0)
           return;
         p.x = axpy(d, R / distance - 1.0, d); // exactly at contact
-        p.x[0] += bump * wall.spacing;
+        p.x[0] += wall.bump_offset(bump);
         bool elastic = false;
         if (settings_.collapse_time > 0.0)
           {
             elastic = now_ - records_[i].last_collision < settings_.collapse_time;
             records_[i].last_collision = now_;
           }
-        Vec<dim> w = bump_bounce(wall, normal, v, elastic);
+        Vec<dim> w = wall.bump_bounce(normal, v, elastic);
         const double pull = -dot(geometry_.gravity, normal);
         if (pull > 0.0)
           {

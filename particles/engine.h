@@ -288,6 +288,22 @@ namespace granscale::particles
     std::string check_invariants_positions(double tolerance) const;
     void predict_after_crossing(int i, int axis_code);
     void finish_prediction(int i, const Vec<dim> &xi, const Vec<dim> &vi, const Candidate &best);
+    /// Event e becomes the event `kind` (`code`, `partner`) dt from now if that is earlier.
+    void consider_event(Event &e, double dt, EventKind kind, int code, int partner) const
+    {
+      const double t = now_ + std::max(dt, 0.0);
+      if (t < e.time)
+        {
+          e.time = t;
+          e.kind = kind;
+          e.axis = static_cast<std::uint8_t>(code);
+          if (kind != EventKind::collision)
+            e.partner = partner; // a wall event keeps the bump it will hit (-1: the plane)
+        }
+    }
+    /// The contacts of particle a with `wall` (its kind's search, particles/walls.h) into e.  Out of
+    /// line, so that a prediction away from the walls carries none of the kinds' code.
+    [[gnu::noinline]] void wall_contacts(const Wall &wall, const Approach<dim> &a, int code, Event &e) const;
     template <bool wraps>
     void scan_cells(int i, const Vec<dim> &xi, const Vec<dim> &vi, const int *cells, const Vec<dim> *shifts,
                     int n_cells, Candidates &best);
@@ -313,7 +329,11 @@ namespace granscale::particles
     void cross_cell(int i, int axis_code);
     void kick(int i);
     void hit_wall(int i, int axis_code, int bump);
-    void hit_bump(int i, int axis_code, int bump);
+    /// A hit of the plane face of a wall of kind `Kind` (or, for bump >= 0, of bump `bump` of it).
+    template <class Kind>
+    void hit_wall_of(const Kind &wall, int i, int axis_code, int bump);
+    template <class Kind>
+    void hit_bump(const Kind &wall, int i, int axis_code, int bump);
     void book_wall_hit(int i, int axis_code, const Vec<dim> &v, const Vec<dim> &w, bool driving);
     void advance(int i);
     void flush_kinetic_integral();

@@ -68,14 +68,10 @@ namespace granscale::particles
                   if (!problem.empty())
                     throw std::invalid_argument(problem);
                 }
-              const Wall &floor = geometry_.lower[k];
-              if (floor.kind == Wall::Kind::bumpy)
-                wanted_k = std::max(wanted, bump_reach(floor, settings.diameter));
-              if (floor.kind == Wall::Kind::sinusoidal)
-                {
-                  // the floor sweeps [0, 2A]: its contacts must all lie in the bottom cell
-                  wanted_k = std::max(wanted, 2.0 * floor.amplitude + settings.diameter);
-                }
+              // a floor that reaches into the box or moves wants all its contacts in the bottom cell
+              wanted_k = std::max(
+                wanted, std::visit([&](const auto &floor) { return floor.cell_height(settings.diameter); },
+                                   geometry_.lower[k]));
             }
         n_cells_[k] = std::max(periodic ? 3 : 1, static_cast<int>(std::floor(box[k] / wanted_k)));
         if constexpr (ordered)
@@ -421,8 +417,7 @@ namespace granscale::particles
               const double slack = tolerance * box_[k] + 1e-12;
               double floor = 0.0;
               if constexpr (Geometry::has_walls)
-                if (geometry_.lower[k].kind == Wall::Kind::sinusoidal)
-                  floor = floor_height(geometry_.lower[k], time());
+                floor = std::visit([&](const auto &wall) { return wall.height(time()); }, geometry_.lower[k]);
               if (xi[k] < floor + 0.5 * settings_.diameter - slack ||
                   xi[k] > box_[k] - 0.5 * settings_.diameter + slack)
                 {

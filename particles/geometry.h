@@ -4,8 +4,8 @@
 // engine compiled with it contains no wall or gravity code (`if constexpr`
 // on the flags below).  `WalledBox` adds a constant gravity vector
 // (parabolic flights) and, per direction, either periodic images or a pair of
-// walls at the box faces, each of a kind from `Wall` (particles/walls.h, the home of
-// the wall rules).
+// walls at the box faces, each a `Wall` (particles/walls.h: a variant of the wall
+// kinds, each kind the home of its rules).
 #pragma once
 
 #include "common/vec.h"
@@ -34,7 +34,7 @@ namespace granscale::particles
     Vec<dim> gravity = Vec<dim>::zero();
     bool is_periodic[dim];
     Wall lower[dim], upper[dim]; ///< walls at x_k = 0 and x_k = L_k where not periodic
-    std::uint64_t seed = 0;      ///< for thermal walls
+    std::uint64_t seed = 0;      ///< what the walls' random draws start from (WallDraw)
 
     WalledBox()
     {
@@ -42,13 +42,6 @@ namespace granscale::particles
         is_periodic[k] = true;
     }
     bool periodic(int k) const { return is_periodic[k]; }
-
-    /// New velocity of particle `id` (its `hits`-th wall hit) at `wall` on axis k (walls.h, plane_bounce).
-    Vec<dim> bounce(const Wall &wall, int k, int inward, const Vec<dim> &v, std::uint64_t id, std::uint64_t hits,
-                    bool elastic, double time) const
-    {
-      return plane_bounce(wall, k, inward, v, seed, id, hits, elastic, time);
-    }
   };
 
 } // namespace granscale::particles

@@ -259,15 +259,14 @@ namespace granscale::scenes
       {
         std::ostringstream o;
         o.precision(17);
-        o << "walled checkpoint v4 " << walled_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
+        o << "walled checkpoint v5 " << walled_scene_names.name(s.scene) << ' ' << s.dimension << ' ' << s.n << ' ' << s.width << ' ' << s.height
           << ' ' << s.diameter << ' ' << s.restitution << ' ' << s.collapse_time << ' ' << s.gravity << ' '
           << s.gravity_along << ' ' << s.initial_temperature << ' ' << s.transient << ' ' << s.sample_interval << ' '
           << s.profile_bin << ' ' << s.seed << ' ' << coupling::kernel_names.name(s.cg_kernel) << ' ' << s.cg_bin << ' ' << s.cg_blocks << ' '
           << s.event_log << ' ' << s.slab_thickness << ' ' << s.correlation.r_min << ' ' << s.correlation.r_max << ' ' << s.correlation.radii
           << ' ' << s.velocity_slab << ' ' << s.cluster_box << ' ' << s.global_correlation << ' ' << s.cg_grid;
         for (const Wall &w : {s.bottom, s.top})
-          o << ' ' << int(w.kind) << ' ' << w.restitution << ' ' << w.temperature << ' ' << w.amplitude << ' '
-            << w.frequency << ' ' << w.spacing << ' ' << w.bump_diameter << ' ' << w.tangential;
+          o << ' ' << wall_text(w);
         for (double w : s.cg_widths)
           o << " w" << w;
         for (double y : s.slab_positions)
@@ -276,9 +275,6 @@ namespace granscale::scenes
           o << " lateral " << s.lateral_modes << ' ' << s.lateral_slab;
         if (s.intermittency_cell > 0) // as above
           o << " intermittency " << s.intermittency_cell;
-        for (const Wall &w : {s.bottom, s.top})
-          if (w.kind == Wall::Kind::thermal && w.thermal_rule != Wall::ThermalRule::flux_weighted)
-            o << " thermal rule " << thermal_rule_names.name(w.thermal_rule); // as above: only when set
         return text_hash(o.str());
       }
 
@@ -346,10 +342,9 @@ namespace granscale::scenes
         // place in a periodic box shrunk by sigma along the walled axis (no
         // pair closer than sigma in it is closer in the real box), lifted by sigma/2
         RandomStream rng(s_.seed, 0x1417ULL);
-        // a sinusoidal floor sweeps [0, 2A]: start everybody above it
-        double floor_top = s_.bottom.kind == Wall::Kind::sinusoidal ? 2.0 * s_.bottom.amplitude : 0.0;
-        if (s_.bottom.kind == Wall::Kind::bumpy)
-          floor_top = 0.5 * s_.bottom.bump_diameter; // above the bumps' tops
+        // start everybody above the floor's highest point (a sinusoidal floor sweeps [0, 2A], bumps
+        // reach half their diameter above the face)
+        const double floor_top = std::visit([](const auto &floor) { return floor.top(); }, s_.bottom);
         Vec<dim> inner = box_;
         inner[axis] -= s_.diameter + floor_top;
         std::vector<Vec<dim>> x;

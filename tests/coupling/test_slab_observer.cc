@@ -30,8 +30,8 @@ namespace
       WalledBox<2> g;
       g.gravity[1] = -0.2;
       g.is_periodic[1] = false;
-      g.lower[1] = Wall::thermal(1.0);
-      g.upper[1] = Wall::flat(1.0);
+      g.lower[1] = ThermalWall(1.0);
+      g.upper[1] = FlatWall(1.0);
       g.seed = 5;
       return g;
     }

@@ -97,9 +97,9 @@ namespace
   /// y = 0 every `spacing`, contact at R): launched where it crosses y = R at a uniform point of one
   /// spacing, followed through the engine's contact search and bounce without gravity until it
   /// crosses y = R upwards.
-  Vec<2> meet_bumps(const Wall &wall, double sigma, const Vec<2> &v0, double x0)
+  Vec<2> meet_bumps(const particles::BumpyFloor &wall, double sigma, const Vec<2> &v0, double x0)
   {
-    const double R = particles::bump_reach(wall, sigma), s = wall.spacing;
+    const double R = wall.reach(sigma), s = wall.spacing;
     Vec<2> x{{x0, R}}, v = v0;
     const Vec<2> no_gravity = Vec<2>::zero();
     for (int bounce = 0; bounce < 100000; ++bounce)
@@ -126,7 +126,7 @@ namespace
         Vec<2> normal = x;
         normal[0] -= hit * s;
         normal = (1.0 / std::sqrt(norm_square(normal))) * normal;
-        v = particles::bump_bounce(wall, normal, v, false);
+        v = wall.bump_bounce(normal, v, false);
       }
     ADD_FAILURE() << "a particle did not leave the bumps";
     return v;
@@ -153,7 +153,7 @@ TEST(WallLawsAgainstTheEngine, BumpyFloor)
             model.restitution = r;
             model.bump_diameter = g.diameter;
             model.bump_spacing = g.spacing;
-            const Wall wall = coupling::particle_wall(model);
+            const auto wall = std::get<particles::BumpyFloor>(coupling::particle_wall(model));
             RandomStream place(7, 0x5151ULL);
             const Measured m = monte_carlo(T, slip, 200000, 11, [&](const Vec<2> &v, int) {
               return meet_bumps(wall, 1.0, v, g.spacing * place.uniform());
@@ -181,7 +181,7 @@ TEST(WallLawsAgainstTheEngine, FlatWall)
           const Wall wall = coupling::particle_wall(model);
           const double T = 1.7;
           const Measured m = monte_carlo(T, slip, 400000, 12, [&](const Vec<2> &v, int k) {
-            return particles::plane_bounce(wall, 1, +1, v, 0, k, 0, false, 0.0);
+            return particles::plane_bounce(wall, 1, +1, v, particles::WallDraw{0, std::uint64_t(k), 0}, false, 0.0);
           });
           expect_law_matches("flat r_w = " + std::to_string(r) + " r_t = " + std::to_string(rt), model, T, slip, m);
         }
@@ -200,7 +200,7 @@ TEST(WallLawsAgainstTheEngine, ThermalAndStochasticWalls)
         model.temperature = t_w;
         const Wall wall = coupling::particle_wall(model);
         const Measured m = monte_carlo(T, slip, 400000, 13, [&](const Vec<2> &v, int k) {
-          return particles::plane_bounce(wall, 1, +1, v, 99, k, 0, false, 0.0);
+          return particles::plane_bounce(wall, 1, +1, v, particles::WallDraw{99, std::uint64_t(k), 0}, false, 0.0);
         });
         expect_law_matches("thermal T_w = " + std::to_string(t_w), model, T, slip, m);
       }
@@ -210,10 +210,10 @@ TEST(WallLawsAgainstTheEngine, ThermalAndStochasticWalls)
   stochastic.amplitude = A;
   stochastic.frequency = w;
   const Wall wall = coupling::particle_wall(stochastic);
-  EXPECT_EQ(wall.kind, Wall::Kind::thermal);
-  EXPECT_NEAR(wall.temperature, 0.72, 1e-12);
+  ASSERT_TRUE(std::holds_alternative<particles::ThermalWall>(wall));
+  EXPECT_NEAR(std::get<particles::ThermalWall>(wall).temperature, 0.72, 1e-12);
   const Measured m = monte_carlo(2.0, 0.0, 400000, 14, [&](const Vec<2> &v, int k) {
-    return particles::plane_bounce(wall, 1, +1, v, 5, k, 0, false, 0.0);
+    return particles::plane_bounce(wall, 1, +1, v, particles::WallDraw{5, std::uint64_t(k), 0}, false, 0.0);
   });
   expect_law_matches("stochastic A w = 1.2", stochastic, 2.0, 0.0, m);
 }
@@ -230,7 +230,7 @@ TEST(WallLawsAgainstTheEngine, VibratingFloor)
         const Wall wall = coupling::particle_wall(model);
         RandomStream phase(3, 0x1234ULL);
         const Measured m = monte_carlo(T, 0.0, 400000, 15, [&](const Vec<2> &v, int k) {
-          return particles::plane_bounce(wall, 1, +1, v, 0, k, 0, false, 2.0 * M_PI * phase.uniform() / w);
+          return particles::plane_bounce(wall, 1, +1, v, particles::WallDraw{0, std::uint64_t(k), 0}, false, 2.0 * M_PI * phase.uniform() / w);
         });
         expect_law_matches("vibrating r_w = " + std::to_string(r) + " A w / sqrt(T) = " + std::to_string(V_over_c),
                            model, T, 0.0, m);
@@ -249,9 +249,9 @@ TEST(WallLawsAgainstTheEngine, VibratingLimitFloor)
         const double w = 20.0, A = 0.1, V = A * w, T = theta * V * V;
         const WallModel model = vibrating_model(WallModel::Kind::vibrating_limit, r, A, w);
         const Wall wall = coupling::particle_wall(model);
-        ASSERT_EQ(wall.kind, Wall::Kind::vibrating_limit);
+        ASSERT_TRUE(std::holds_alternative<particles::VibratingLimitFloor>(wall));
         const Measured m = monte_carlo(T, 0.0, 100000, 21, [&](const Vec<2> &v, int k) {
-          return particles::plane_bounce(wall, 1, +1, v, 9, std::uint64_t(k), 0, false, 0.0);
+          return particles::plane_bounce(wall, 1, +1, v, particles::WallDraw{9, std::uint64_t(k), 0}, false, 0.0);
         });
         std::printf("[ measured ] zero-amplitude law at the same state: %.5f per hit\n",
                     continuum::vibrating_wall_energy_per_hit(T, r, V));

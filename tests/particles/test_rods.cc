@@ -232,8 +232,8 @@ namespace
         WalledBox<1> walls;
         walls.is_periodic[0] = false;
         walls.gravity[0] = -c.g;
-        walls.lower[0].restitution = c.r_floor;
-        walls.upper[0].restitution = c.r_top;
+        walls.lower[0] = FlatWall(c.r_floor);
+        walls.upper[0] = FlatWall(c.r_top);
         Engine<1, NoForcing, WalledBox<1>> engine(settings, Vec<1>{{length}}, NoForcing(), walls);
         engine.set_state(xs, v);
         compare(engine, reference, 2000);

@@ -1,6 +1,7 @@
 // Walls and gravity (WalledBox): elastic equilibrium in a gravitational field
-// between a thermal floor and a specular ceiling, and the event loop's
-// robustness when particles come to rest on an inelastic floor.
+// between a thermal floor and a specular ceiling, the event loop's robustness
+// when particles come to rest on an inelastic floor, the wall kinds' rules, and
+// what each kind carries as a type (its name, checks and set-up text).
 #include "common/kinetic_theory.h"
 #include "common/statistics.h"
 #include "particles/engine.h"
@@ -11,6 +12,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
+#include <string>
+#include <variant>
 #include <vector>
 
 using namespace granscale;
@@ -70,8 +74,8 @@ TEST(Walls, ElasticEquilibriumUnderGravity)
   const double g = 0.1, t_wall = 1.0;
   const Vec<2> box{{30.0, 80.0}};
   RandomStream rng(4);
-  Wall floor{Wall::Kind::thermal, 1.0, t_wall};
-  Wall ceiling{Wall::Kind::flat, 1.0, 1.0};
+  const Wall floor = ThermalWall(t_wall);
+  const Wall ceiling = FlatWall(1.0);
   EngineSettings settings;
   settings.n = n;
   Engine<2, NoForcing, WalledBox<2>> engine(settings, box, NoForcing(), bed(g, floor, ceiling));
@@ -144,7 +148,7 @@ TEST(Walls, ParticleComingToRestOnAFloorDoesNotStall)
   EngineSettings settings;
   settings.n = 1;
   Engine<2, NoForcing, WalledBox<2>> engine(settings, Vec<2>{{4.0, 10.0}}, NoForcing(),
-                                           bed(1.0, Wall::flat(0.5), Wall::flat(1.0)));
+                                           bed(1.0, FlatWall(0.5), FlatWall(1.0)));
   engine.set_state({Vec<2>{{2.0, 5.0}}}, {Vec<2>{{0.3, 0.0}}});
   engine.run(100.0, 1000000);
   engine.synchronize();
@@ -165,24 +169,25 @@ TEST(Walls, ParticleComingToRestOnAFloorDoesNotStall)
 // elastic bounce leaves the tangential velocity alone.
 TEST(Walls, FlatWallWithTangentialRestitution)
 {
-  WalledBox<3> g;
-  g.is_periodic[2] = false;
-  Wall wall = Wall::flat(0.8, 0.5);
+  FlatWall wall(0.8, 0.5);
+  const auto bounce = [&](int inward, const Vec<3> &v, bool elastic) {
+    return plane_bounce<3>(Wall(wall), 2, inward, v, WallDraw{}, elastic, 0.0);
+  };
   const Vec<3> v{{1.0, -2.0, -3.0}};
-  const Vec<3> w = g.bounce(wall, 2, +1, v, 0, 0, false, 0.0);
+  const Vec<3> w = bounce(+1, v, false);
   EXPECT_DOUBLE_EQ(w[0], 0.5);
   EXPECT_DOUBLE_EQ(w[1], -1.0);
   EXPECT_DOUBLE_EQ(w[2], 2.4);
   const Vec<3> up{{1.0, -2.0, 3.0}};
-  const Vec<3> wu = g.bounce(wall, 2, -1, up, 0, 0, false, 0.0);
+  const Vec<3> wu = bounce(-1, up, false);
   EXPECT_DOUBLE_EQ(wu[0], 0.5);
   EXPECT_DOUBLE_EQ(wu[2], -2.4);
-  const Vec<3> we = g.bounce(wall, 2, +1, v, 0, 0, true, 0.0);
+  const Vec<3> we = bounce(+1, v, true);
   EXPECT_DOUBLE_EQ(we[0], 1.0);
   EXPECT_DOUBLE_EQ(we[1], -2.0);
   EXPECT_DOUBLE_EQ(we[2], 3.0);
   wall.tangential = 1.0;
-  const Vec<3> ws = g.bounce(wall, 2, +1, v, 0, 0, false, 0.0);
+  const Vec<3> ws = bounce(+1, v, false);
   EXPECT_DOUBLE_EQ(ws[0], 1.0);
   EXPECT_DOUBLE_EQ(ws[2], 2.4);
 }
@@ -195,20 +200,20 @@ TEST(Walls, ThermalWallRules)
 {
   const double t = 2.0;
   const int draws = 200000;
-  for (const auto rule : {Wall::ThermalRule::flux_weighted, Wall::ThermalRule::gaussian})
+  for (const auto rule : {ThermalRule::flux_weighted, ThermalRule::gaussian})
     {
-      const Wall wall = Wall::thermal(t, rule);
+      const Wall wall = ThermalWall(t, rule);
       double u1 = 0, u2 = 0, u4 = 0, tangential = 0;
       for (int k = 0; k < draws; ++k)
         {
-          const Vec<2> w = plane_bounce<2>(wall, 1, +1, Vec<2>{{0.3, -1.0}}, 7, 3, k, false, 0.0);
+          const Vec<2> w = plane_bounce<2>(wall, 1, +1, Vec<2>{{0.3, -1.0}}, WallDraw{7, 3, std::uint64_t(k)}, false, 0.0);
           ASSERT_GT(w[1], 0.0);
           u1 += w[1] / draws;
           u2 += w[1] * w[1] / draws;
           u4 += std::pow(w[1], 4) / draws;
           tangential += w[0] * w[0] / draws;
         }
-      const bool flux = rule == Wall::ThermalRule::flux_weighted;
+      const bool flux = rule == ThermalRule::flux_weighted;
       const double mean = flux ? std::sqrt(M_PI * t / 2) : std::sqrt(2 * t / M_PI), square = flux ? 2 * t : t;
       std::printf("[ measured ] %s wall at T = %g: <u> %.4f (%.4f), <u^2> %.4f (%.4f), <v_t^2> %.4f\n",
                   thermal_rule_names.name(rule), t, u1, mean, u2, square, tangential);
@@ -216,5 +221,67 @@ TEST(Walls, ThermalWallRules)
       EXPECT_NEAR(u2, square, 5 * std::sqrt((u4 - u2 * u2) / draws));
       EXPECT_NEAR(tangential, t, 5 * t * std::sqrt(2.0 / draws));
     }
-  EXPECT_EQ(thermal_rule_names.value("gaussian"), Wall::ThermalRule::gaussian);
+  EXPECT_EQ(thermal_rule_names.value("gaussian"), ThermalRule::gaussian);
+}
+
+// The wall kinds are types held in one variant: the scene files' names, the default wall of each name,
+// the checks and the set-up text all come from the types, so that a new kind cannot be half
+// registered.  Every name maps to its own kind and back; an unknown name lists the kinds; each kind's
+// checks reject what it cannot be; the text carries every parameter exactly.
+TEST(Walls, EachKindCarriesItsNameChecksAndText)
+{
+  for (std::size_t i = 0; i < std::variant_size_v<Wall>; ++i)
+    {
+      const char *name = wall_kind_names.name(i);
+      const Wall w = wall_named(name);
+      EXPECT_EQ(w.index(), i) << name;
+      EXPECT_STREQ(wall_name(w), name);
+    }
+  EXPECT_EQ(wall_kind_names.pattern(), "flat|thermal|vibrating|sinusoidal|bumpy|vibrating_limit");
+  try
+    {
+      wall_named("wobbly");
+      ADD_FAILURE() << "an unknown kind was accepted";
+    }
+  catch (const std::invalid_argument &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("allowed: flat|thermal|"), std::string::npos) << e.what();
+    }
+  EXPECT_EQ(wall_kind<BumpyFloor>, 4u);
+  EXPECT_EQ(floor_motion(Wall(FlatWall(0.9))), nullptr);
+  ASSERT_NE(floor_motion(Wall(SinusoidalFloor(0.9, 0.1, 20.0))), nullptr);
+  EXPECT_DOUBLE_EQ(floor_motion(Wall(SinusoidalFloor(0.9, 0.1, 20.0)))->speed(), 2.0);
+
+  // the checks: floors only below, bumps only across a periodic axis whose length they divide, and
+  // close enough that a unit disk cannot fall between them (widest spacing 2 sqrt(1 - 1/4) = 1.732)
+  EXPECT_EQ(wall_problem(SinusoidalFloor(0.9, 0.1, 20.0), false, 2, 1, 1.0, 20.0, true),
+            "a sinusoidal wall can only be a lower wall");
+  EXPECT_EQ(wall_problem(SinusoidalFloor(0.9, 0.1, 20.0), true, 2, 1, 1.0, 20.0, true), "");
+  EXPECT_EQ(wall_problem(VibratingWall(0.9, 0.1, 20.0), false, 2, 1, 1.0, 20.0, true), "");
+  EXPECT_EQ(wall_problem(BumpyFloor(0.8, 1.0, 1.0), true, 2, 1, 1.0, 20.0, false),
+            "a bumpy wall needs a periodic axis 0 along it");
+  EXPECT_EQ(wall_problem(BumpyFloor(0.8, 1.0, 1.5), true, 2, 1, 1.0, 20.0, true),
+            "the bump spacing must divide the box side along the wall");
+  EXPECT_EQ(wall_problem(BumpyFloor(0.8, 1.0, 1.6), true, 2, 1, 1.0, 16.0, true), "");
+  EXPECT_EQ(wall_problem(BumpyFloor(0.8, 1.0, 2.0), true, 2, 1, 1.0, 20.0, true),
+            "the bumps are too far apart: particles would fall between them");
+  EXPECT_NEAR(BumpyFloor(0.8, 1.0, 1.0).widest_spacing(1.0), std::sqrt(3.0), 1e-15);
+
+  EXPECT_EQ(wall_text(FlatWall(0.9)), "flat restitution=0.90000000000000002 tangential restitution=1");
+  EXPECT_EQ(wall_text(ThermalWall(2.0, ThermalRule::gaussian)), "thermal temperature=2 gaussian rule=1");
+  EXPECT_EQ(wall_text(BumpyFloor(0.5, 1.0, 0.75)), "bumpy restitution=0.5 bump diameter=1 bump spacing=0.75");
+}
+
+// The plane through a bumpy floor's bump centres is a safety net the checks keep out of reach; should
+// a particle reach it, it reflects as a flat wall of the bumps' r_w, v' = (v_x, -r_w v_y), and gives
+// the same velocity for every draw (it is not a thermal wall).
+TEST(Walls, BumpyFloorsSafetyNetReflectsAsAFlatWall)
+{
+  const Wall bumps = BumpyFloor(0.8, 1.0, 1.0);
+  for (std::uint64_t hits = 0; hits < 3; ++hits)
+    {
+      const Vec<2> w = plane_bounce<2>(bumps, 1, +1, Vec<2>{{0.3, -2.0}}, WallDraw{5, 7, hits}, false, 0.0);
+      EXPECT_EQ(w[0], 0.3);
+      EXPECT_DOUBLE_EQ(w[1], 1.6);
+    }
 }

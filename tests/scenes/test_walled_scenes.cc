@@ -38,7 +38,7 @@ namespace
     s.collapse_time = 1e-4;
     s.gravity = 0.1;
     s.bottom = floor;
-    s.top = Wall::flat(0.9);
+    s.top = FlatWall(0.9);
     s.end_time = 1500;
     s.transient = 300;
     s.sample_interval = 2;
@@ -55,8 +55,8 @@ namespace
 TEST(VibratedBed, EnergyAndMomentumBalance)
 {
   const double a = 0.1, w = 10.0;
-  const Wall vibrating{Wall::Kind::vibrating, 0.9, 1.0, a, w};
-  const Wall stochastic{Wall::Kind::thermal, 1.0, 0.5 * (a * w) * (a * w), 0.0, 0.0};
+  const Wall vibrating = VibratingWall(0.9, a, w);
+  const Wall stochastic = ThermalWall(0.5 * (a * w) * (a * w));
   for (const Wall &floor : {vibrating, stochastic})
     {
       const JsonObject j = run_walled_scene(bed(floor), scratch("bed"));
@@ -66,7 +66,7 @@ TEST(VibratedBed, EnergyAndMomentumBalance)
       const double weight = j.number("weight");
       std::printf("[ measured ] %s floor: power in %.5g +- %.2g, out %.5g +- %.2g; wall force %.5g +- %.2g, "
                   "weight %.5g; T %.4g; steady %g\n",
-                  floor.kind == Wall::Kind::vibrating ? "vibrating" : "stochastic", in, din, out, dout, force,
+                  std::holds_alternative<VibratingWall>(floor) ? "vibrating" : "stochastic", in, din, out, dout, force,
                   dforce, weight, j.number("granular_temperature"), j.number("steady"));
       ASSERT_TRUE(std::isfinite(din) && std::isfinite(dout));
       EXPECT_GT(in, 0.0);
@@ -96,11 +96,11 @@ TEST(VibratedBed, FiniteAmplitudeFloorAsAmplitudeVanishes)
   {
     double power, power_error, temperature, temperature_error;
   };
-  auto replicate = [&](Wall::Kind kind, double a) {
+  auto replicate = [&](auto kind, double a) {
     double p = 0, p2 = 0, t = 0, t2 = 0;
     for (int r = 0; r < replicas; ++r)
       {
-        WalledSceneSettings s = bed(Wall::vibrating(kind, 0.9, a, aw / a));
+        WalledSceneSettings s = bed(decltype(kind)(0.9, a, aw / a));
         s.end_time = 1200;
         s.seed = 1 + r;
         const JsonObject j = run_walled_scene(s, scratch("bed_amplitude"));
@@ -119,10 +119,10 @@ TEST(VibratedBed, FiniteAmplitudeFloorAsAmplitudeVanishes)
     };
     return Mean{p / replicas, se(p, p2), t / replicas, se(t, t2)};
   };
-  const Mean zero = replicate(Wall::Kind::vibrating, 0.01);
-  const Mean limit = replicate(Wall::Kind::vibrating_limit, 0.01);
-  const Mean coarse = replicate(Wall::Kind::sinusoidal, 0.03);
-  const Mean fine = replicate(Wall::Kind::sinusoidal, 0.003);
+  const Mean zero = replicate(VibratingWall(), 0.01);
+  const Mean limit = replicate(VibratingLimitFloor(), 0.01);
+  const Mean coarse = replicate(SinusoidalFloor(), 0.03);
+  const Mean fine = replicate(SinusoidalFloor(), 0.003);
   for (const auto &[name, m] : {std::pair<const char *, Mean>{"seed's zero-amplitude rule, A w = 1", zero},
                                 {"the A -> 0 limit rule (vibrating_limit), A w = 1", limit},
                                 {"moving floor A = 0.03, w = 33.3", coarse},
@@ -183,7 +183,7 @@ namespace
     s.restitution = restitution;
     s.collapse_time = 1e-6;
     s.bottom = thermal;
-    s.top = Wall::flat(1.0);
+    s.top = FlatWall(1.0);
     s.end_time = 100000;
     s.transient = 5000;
     s.sample_interval = 2;
@@ -206,7 +206,7 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
   double previous = 0.0, previous_error = 0.0;
   for (const double q : {0.0, 0.5, 1.0, 2.0, 4.0, 8.0}) // N (1 - r)
     {
-      const JsonObject j = run_walled_scene(dlk_settings(n, 1.0 - q / n, Wall::thermal(1.0)), scratch("dlk"));
+      const JsonObject j = run_walled_scene(dlk_settings(n, 1.0 - q / n, ThermalWall(1.0)), scratch("dlk"));
       const double f = j.number("leftmost_energy_fraction"), df = j.number("leftmost_energy_fraction_error");
       std::printf("[ measured ] DLK N = %d, N(1-r) = %g: leftmost energy fraction %.4g +- %.2g (%g collisions)\n", n,
                   q, f, df, j.number("collisions"));
@@ -252,16 +252,16 @@ TEST(DuLiKadanoff, EnergyConcentratesNextToTheThermalWall)
 // = 2) the energy concentrates on the rod next to the wall under either rule (0.91 and 0.95).
 TEST(DuLiKadanoff, GaussianWallOfThePaperAgainstTheFluxWeightedOne)
 {
-  for (const auto rule : {Wall::ThermalRule::flux_weighted, Wall::ThermalRule::gaussian})
+  for (const auto rule : {ThermalRule::flux_weighted, ThermalRule::gaussian})
     for (const double r : {1.0, 0.9})
       {
         const int n = 20;
-        const JsonObject j = run_walled_scene(dlk_settings(n, r, Wall::thermal(1.0, rule)), scratch("dlk_rule"));
+        const JsonObject j = run_walled_scene(dlk_settings(n, r, ThermalWall(1.0, rule)), scratch("dlk_rule"));
         const double t = j.number("granular_temperature"), dt = j.number("granular_temperature_error");
         const double f = j.number("leftmost_energy_fraction"), df = j.number("leftmost_energy_fraction_error");
         std::printf("[ measured ] DLK %s wall, r = %g: T %.4g +- %.2g, leftmost energy fraction %.4g +- %.2g\n",
                     particles::thermal_rule_names.name(rule), r, t, dt, f, df);
-        const bool flux = rule == Wall::ThermalRule::flux_weighted;
+        const bool flux = rule == ThermalRule::flux_weighted;
         if (r == 1.0 && flux)
           {
             EXPECT_LT(std::abs(t - 1.0), 3 * dt);
@@ -295,7 +295,7 @@ namespace
     s.gravity = g * std::cos(phi);
     s.gravity_along = g * std::sin(phi);
     s.bottom = floor;
-    s.top = Wall::flat(0.9);
+    s.top = FlatWall(0.9);
     s.profile_bin = 1;
     s.quiet = true;
     return s;
@@ -327,9 +327,7 @@ namespace
 // the power gravity does on the flow, N g sin(phi) <u>, is dissipated.
 TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
 {
-  Wall bumps{Wall::Kind::bumpy, 0.8, 1.0, 0.0, 0.0};
-  bumps.spacing = 1.0;
-  bumps.bump_diameter = 1.0;
+  const BumpyFloor bumps(0.8, 1.0, 1.0);
   WalledSceneSettings s = channel(0.1, bumps);
   s.end_time = 5000;
   s.transient = 2000; // the flow velocity levels off at about t = 2000 (13.0 from 0)
@@ -345,8 +343,7 @@ TEST(InclinedChannel, ReachesSteadyFlowWithBalances)
 // 1000-2500.
 TEST(InclinedChannel, FlatFloorWithTangentialRestitutionReachesSteadyFlow)
 {
-  Wall floor{Wall::Kind::flat, 0.8, 1.0, 0.0, 0.0};
-  floor.tangential = 0.5;
+  const FlatWall floor(0.8, 0.5);
   WalledSceneSettings s = channel(1.0, floor);
   s.end_time = 2500;
   s.transient = 1000;
@@ -358,7 +355,7 @@ TEST(InclinedChannel, FlatFloorWithTangentialRestitutionReachesSteadyFlow)
 // the same energy and momentum balances as in 2D.
 TEST(VibratedBed, ThreeDimensionalBedBalances)
 {
-  WalledSceneSettings s = bed(Wall::thermal(0.5));
+  WalledSceneSettings s = bed(ThermalWall(0.5));
   s.dimension = 3;
   s.width = 8;
   s.height = 40;
@@ -388,8 +385,8 @@ TEST(WalledProfiles, EquilibriumGasIsMaxwellianPerSlab)
   s.height = 40;
   s.restitution = 1.0;
   s.gravity = 0.0;
-  s.bottom = Wall::thermal(1.0);
-  s.top = Wall::flat(1.0);
+  s.bottom = ThermalWall(1.0);
+  s.top = FlatWall(1.0);
   s.end_time = 1500;
   s.transient = 300;
   s.sample_interval = 2;
@@ -421,8 +418,8 @@ TEST(VibratedBed, IntermittencyVanishesInEquilibriumAndNotOnAVibratingFloor)
     s.height = 60;
     s.restitution = 1.0;
     s.gravity = 0.1;
-    s.bottom = Wall::thermal(1.0);
-    s.top = Wall::flat(1.0);
+    s.bottom = ThermalWall(1.0);
+    s.top = FlatWall(1.0);
     s.end_time = 2500;
     s.transient = 300;
     s.sample_interval = 1;
@@ -456,7 +453,7 @@ TEST(VibratedBed, IntermittencyVanishesInEquilibriumAndNotOnAVibratingFloor)
   WalledSceneSettings driven = settings(1);
   driven.restitution = 0.9;
   driven.gravity = 1.0;
-  driven.bottom = Wall{Wall::Kind::vibrating, 0.9, 1.0, 0.1, 20.0};
+  driven.bottom = VibratingWall(0.9, 0.1, 20.0);
   driven.end_time = 1500;
   driven.sample_interval = 0.25;
   const JsonObject j = run_walled_scene(driven, scratch("intermittency_driven"));
