@@ -320,14 +320,9 @@ namespace granscale::continuum::steady_1d_detail
       }
     // Bracket in ln T, then bisect.
     double lo = std::log(1e-6), hi = std::log(1e6);
-    double scale = 1.0;
-    if (s.bottom.kind == WallModel::Kind::thermal)
-      scale = s.bottom.temperature;
-    else if (s.bottom.kind == WallModel::Kind::vibrating || s.bottom.kind == WallModel::Kind::vibrating_limit ||
-             s.bottom.kind == WallModel::Kind::stochastic)
-      scale = std::pow(s.bottom.amplitude * s.bottom.frequency, 2);
-    else if (channel)
-      scale = s.gravity * s.height;
+    double scale = wall_temperature_scale(s.bottom);
+    if (!std::isfinite(scale))
+      scale = channel ? s.gravity * s.height : 1.0;
     lo += std::log(scale);
     hi += std::log(scale);
     double b_lo = budget(std::exp(lo));

@@ -269,6 +269,26 @@ namespace granscale::continuum
                                                  : w.temperature;
   }
 
+  /// The temperature scale a wall gives the gas: T_w of a thermal wall, (A w)^2 of a driving floor
+  /// (vibrating, vibrating_limit, stochastic); NaN for a wall that gives none (flat, bumpy, open).
+  inline double wall_temperature_scale(const WallModel &w)
+  {
+    switch (w.kind)
+      {
+        case WallModel::Kind::thermal:
+          return w.temperature;
+        case WallModel::Kind::vibrating:
+        case WallModel::Kind::vibrating_limit:
+        case WallModel::Kind::stochastic:
+          return std::pow(w.amplitude * w.frequency, 2);
+        case WallModel::Kind::flat:
+        case WallModel::Kind::open:
+        case WallModel::Kind::bumpy:
+          break;
+      }
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+
   template <typename S>
   WallFluxes<S> prescribed(const WallModel &w, WallFluxes<S> f, const S &slip);
 
