@@ -62,6 +62,11 @@ namespace granscale::app::input_detail
     prm.declare_entry("Cluster cells", "0", Patterns::Integer(0, 10000),
                       "Cells per side M^(1/d) for the cluster-mass distribution P(m) and the local temperature "
                       "T_g(m) of every sample (0: off). summary.json: cluster_mass_*, beta.");
+    prm.declare_entry("Cluster boxes", "space", Patterns::Selection(coupling::cluster_box_names.pattern()),
+                      "Where the boxes of P(m) and T_g(m) lie. space: equal parts of the box. free_length "
+                      "(Dimension = 1): equal parts of the free line, the rods' lengths removed (hard rods map "
+                      "exactly onto point particles on a line of length L - N sigma; the seed's 1D gas is one of "
+                      "points). summary.json: cluster_boxes_in.");
     prm.declare_entry("Fourier modes", "false", Patterns::Bool(),
                       "homogeneous_cooling: record the lowest density, momentum and energy Fourier modes of every "
                       "sample (output.h5 /timeseries/fourier_modes; 2 d sines and cosines per particle and sample), "
@@ -166,9 +171,12 @@ namespace granscale::app::input_detail
       check.fail("Coarse graining/Slab fields", "needs at least one width in 'Coarse graining/Widths'");
     prm.enter_subsection("Statistics");
     s.cluster_cells = prm.get_integer("Cluster cells");
+    s.cluster_boxes = coupling::cluster_box_names.value(prm.get("Cluster boxes"));
     s.fourier_modes = prm.get_bool("Fourier modes");
     CorrelationEntries::parse(prm, s.correlation);
     prm.leave_subsection();
+    if (s.cluster_boxes == coupling::ClusterBoxes::free_length && s.dimension != 1)
+      check.fail("Statistics/Cluster boxes", "= free_length is for rods on a line (Dimension = 1); allowed here: space");
     if (s.correlation.r_max > 0 && !(s.correlation.r_max > s.correlation.r_min))
       check.fail("Statistics/Correlation radius max", "must exceed 'Correlation radius min' (" +
                                                         format(s.correlation.r_min) + ")");

@@ -42,10 +42,43 @@ namespace granscale::coupling
            (s_.velocity_histogram ? std::size_t(component_histogram_bins) : 0);
   }
 
-  void SeedStatistics::add(const PointSet &p, const std::vector<double> &v)
+  void map_rods_to_free_line(const PointSet &p, const std::vector<double> &v, double sigma, PointSet &free,
+                             std::vector<double> &free_v)
+  {
+    if (p.dim != 1 || !p.periodic[0])
+      throw std::invalid_argument("free-length boxes are for a periodic line of rods");
+    const std::size_t n = p.size();
+    const double length = p.box[0] - double(n) * sigma;
+    if (!(length > 0))
+      throw std::invalid_argument("free-length boxes: the rods fill the line");
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i)
+      order[i] = i;
+    const auto wrapped = [&](std::size_t i) { return p.x[i] - p.box[0] * std::floor(p.x[i] / p.box[0]); };
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return wrapped(a) < wrapped(b); });
+    free = p;
+    free.box[0] = length;
+    free_v.resize(n);
+    const double origin = n > 0 ? wrapped(order[0]) : 0.0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        const double y = wrapped(order[k]) - origin - double(k) * sigma; // the gaps to its left, summed
+        free.x[k] = std::clamp(y, 0.0, std::nextafter(length, 0.0));   // round-off at contact
+        free_v[k] = v[order[k]];
+      }
+  }
+
+  void SeedStatistics::add(const PointSet &points, const std::vector<double> &velocities)
   {
     std::vector<double> row;
     row.reserve(row_);
+    PointSet free;
+    std::vector<double> free_v;
+    const bool on_free_line = boxes_on() && s_.cluster_boxes == ClusterBoxes::free_length;
+    if (on_free_line)
+      map_rods_to_free_line(points, velocities, s_.rod_length, free, free_v);
+    const PointSet &p = on_free_line ? free : points;
+    const std::vector<double> &v = on_free_line ? free_v : velocities;
     if (boxes_on())
       {
         BoxStatistics b;
@@ -75,14 +108,14 @@ namespace granscale::coupling
     if (correlation_on())
       {
         CorrelationIntegral c = make_correlation_integral(s_.r_min, s_.r_max, s_.radii);
-        add_pairs(p, c);
+        add_pairs(points, c); // in space, whatever the boxes
         row.insert(row.end(), c.pairs.begin(), c.pairs.end());
         row.push_back(c.normalisation);
       }
     if (s_.velocity_histogram)
       {
         std::vector<double> h;
-        add_component_histogram(v, p.dim, h);
+        add_component_histogram(velocities, points.dim, h);
         h.resize(component_histogram_bins, 0.0);
         row.insert(row.end(), h.begin(), h.end());
       }
@@ -172,6 +205,7 @@ namespace granscale::coupling
         if (!rows)
           j.set("cluster_cells_per_side", s_.boxes[0]);
         j.set("cluster_boxes", std::vector<double>(s_.boxes.begin(), s_.boxes.begin() + s_.dim));
+        j.set("cluster_boxes_in", std::string(cluster_box_names.name(s_.cluster_boxes)));
         j.set("cluster_mass_mean", all.clusters.mean);
         j.set("cluster_mass_variance", all.clusters.variance);
         j.set("cluster_mass_chi2_poisson", all.clusters.chi2);

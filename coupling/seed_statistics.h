@@ -13,6 +13,7 @@
 #pragma once
 
 #include "common/json.h"
+#include "common/name_table.h"
 #include "coupling/statistics.h"
 
 #include <array>
@@ -42,8 +43,28 @@ namespace granscale::coupling
     }
   };
 
+  /// Where the boxes of P(m) and T_g(m) lie.  `space`: equal lengths, areas or volumes of the box.
+  /// `free_length` (1D only): equal lengths of the free line, the rods' own lengths removed.  Hard
+  /// rods of length sigma map exactly onto point particles on a line of length L - N sigma (each
+  /// rod's position less sigma times its rank; the collisions are the same); these boxes are the
+  /// point gas's, in which a box's occupation is not bounded by its length over sigma.
+  enum class ClusterBoxes
+  {
+    space,
+    free_length
+  };
+  inline const NameTable<ClusterBoxes, 2> cluster_box_names{
+    "cluster boxes", {{{ClusterBoxes::space, "space"}, {ClusterBoxes::free_length, "free_length"}}}};
+
+  /// The rods of `p` (1D, periodic, length `sigma`) and their velocities `v` on the free line:
+  /// sorted, each less sigma times its rank from the leftmost, on a line of length L - N sigma.
+  void map_rods_to_free_line(const PointSet &p, const std::vector<double> &v, double sigma, PointSet &free,
+                             std::vector<double> &free_v);
+
   struct SeedStatisticsSettings
   {
+    ClusterBoxes cluster_boxes = ClusterBoxes::space;
+    double rod_length = 1.0; ///< sigma, for free_length boxes
     int dim = 2;
     std::array<int, 3> boxes{{0, 0, 0}}; ///< boxes per axis for P(m) and T_g(m); boxes[0] = 0: off
     int row_axis = -1;                   ///< rows of boxes across this axis (-1: one row)

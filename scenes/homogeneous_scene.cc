@@ -54,6 +54,8 @@ namespace granscale::scenes
       for (double w : s.cg_widths)
         o << ' ' << w;
       o << " modes " << s.fourier_modes << (s.fourier_modes ? " and energy modes" : "");
+      if (s.cluster_boxes != coupling::ClusterBoxes::space) // only then: other checkpoints keep their hash
+        o << " cluster boxes " << coupling::cluster_box_names.name(s.cluster_boxes);
       return text_hash(o.str());
     }
 
@@ -222,6 +224,10 @@ namespace granscale::scenes
             c.boxes = {{s_.cluster_cells, dim > 1 ? s_.cluster_cells : 1, dim > 2 ? s_.cluster_cells : 1}};
             const double mean = double(s_.n) / std::pow(double(s_.cluster_cells), dim);
             c.cap = int(std::ceil(6 * mean + 20));
+            c.cluster_boxes = s_.cluster_boxes;
+            c.rod_length = s_.diameter;
+            if (s_.cluster_boxes == coupling::ClusterBoxes::free_length)
+              c.cap = std::max(c.cap, s_.n); // a box of the free line holds up to every rod
           }
         c.r_min = s_.correlation.r_min;
         c.r_max = s_.correlation.r_max;

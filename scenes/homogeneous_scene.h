@@ -9,6 +9,7 @@
 #include "common/json.h"
 #include "common/name_table.h"
 #include "coupling/kernel.h"
+#include "coupling/seed_statistics.h"
 #include "scenes/scene_settings.h"
 
 #include <cstdint>
@@ -55,6 +56,7 @@ namespace granscale::scenes
 
     // The seed's statistics of every sample (coupling/statistics.h); 0 cells / 0 radii: off.
     int cluster_cells = 0;            ///< cells per side for P(m) and T_g(m)
+    coupling::ClusterBoxes cluster_boxes = coupling::ClusterBoxes::space; ///< where those boxes lie
     bool fourier_modes = false;       ///< cooling: record the lowest density and momentum modes per sample
     /// C(R) over the periodic box; fit range of d2 0 .. 0: [4 sigma, r_max / 2]
     CorrelationSettings correlation;

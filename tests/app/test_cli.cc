@@ -287,6 +287,9 @@ TEST_F(CliTest, HomogeneousStatistics)
   expect_refused("res_bad.prm", replace(res, "1, 2, 4", "1, 200"), "half the box");
   expect_refused("stats_bad.prm", replace(stats, "set Correlation radius max = 6",
                                                                      "set Correlation radius max = 0.5"), "Statistics/Correlation radius max");
+  // boxes of the free line are for rods (the scene here is 2D)
+  expect_refused("stats_free.prm", replace(stats, "set Cluster cells = 5", "set Cluster cells = 5\n  set Cluster boxes = free_length"),
+                 "Statistics/Cluster boxes");
 }
 
 TEST_F(CliTest, UsageErrorsExitWithTwo)

@@ -435,6 +435,71 @@ TEST(Statistics, RelativeTemperatureRemovesTheStratification)
   EXPECT_NEAR(j.number("cluster_mass_mean"), 20000.0 / 625.0, 1e-9);
 }
 
+// Hard rods of length sigma on a periodic line map exactly onto points on the free line of length
+// L - N sigma (each rod less sigma times its rank from the leftmost): twelve rods placed from known
+// free positions y, shifted round the ring (so that rank 4 is the leftmost) and listed out of order,
+// come back at y - y_4 on the free ring, in order, with their own velocities; the free-length boxes
+// count the point gas's occupations (3, 2, 6, 1), where boxes in space hold 3 each; a line the rods
+// fill, or a plane, is refused.
+TEST(Statistics, RodsOnTheFreeLineAreThePointGasTheyMapOnto)
+{
+  const std::vector<double> y = {0.0, 0.5, 0.5, 1.2, 3.0, 3.1, 3.2, 5.3, 6.3, 7.1, 7.5, 7.9};
+  const double sigma = 1.0, length = 20.0, shift = 13.7;
+  const std::size_t n = y.size();
+  const std::vector<std::size_t> listed = {5, 11, 0, 7, 2, 9, 1, 4, 10, 3, 8, 6}; // rank of the k-th listed rod
+  PointSet rods;
+  rods.dim = 1;
+  rods.box[0] = length;
+  std::vector<double> v(n);
+  for (std::size_t k = 0; k < n; ++k)
+    {
+      const std::size_t rank = listed[k];
+      rods.x.push_back(std::fmod(y[rank] + double(rank) * sigma + shift, length));
+      v[k] = 0.1 * double(rank) - 0.3;
+    }
+  PointSet free;
+  std::vector<double> free_v;
+  map_rods_to_free_line(rods, v, sigma, free, free_v);
+  const double free_length = length - double(n) * sigma;
+  EXPECT_DOUBLE_EQ(free.box[0], free_length);
+  for (std::size_t k = 0; k < n; ++k)
+    {
+      const std::size_t rank = (k + 4) % n;
+      EXPECT_NEAR(free.x[k], std::fmod(y[rank] - y[4] + free_length, free_length), 1e-12) << k;
+      EXPECT_DOUBLE_EQ(free_v[k], 0.1 * double(rank) - 0.3) << k;
+    }
+
+  const auto histogram = [&](ClusterBoxes where) {
+    SeedStatisticsSettings settings;
+    settings.dim = 1;
+    settings.boxes = {{4, 1, 1}};
+    settings.cap = 12;
+    settings.velocity_histogram = false;
+    settings.cluster_boxes = where;
+    settings.rod_length = sigma;
+    SeedStatistics statistics(settings);
+    statistics.add(rods, v);
+    JsonObject j;
+    Datasets out;
+    statistics.evaluate({0}, j, &out);
+    EXPECT_EQ(j.text("cluster_boxes_in"), cluster_box_names.name(where));
+    for (const auto &a : out.arrays)
+      if (a.name == "/statistics/cluster_mass_histogram")
+        return std::vector<double>(a.values.begin(), a.values.begin() + 7);
+    ADD_FAILURE() << "no histogram";
+    return std::vector<double>();
+  };
+  EXPECT_EQ(histogram(ClusterBoxes::free_length), (std::vector<double>{0, 1, 1, 1, 0, 0, 1}));
+  EXPECT_EQ(histogram(ClusterBoxes::space), (std::vector<double>{0, 0, 0, 4, 0, 0, 0}));
+
+  PointSet full = rods;
+  full.box[0] = double(n) * sigma;
+  EXPECT_THROW(map_rods_to_free_line(full, v, sigma, free, free_v), std::invalid_argument);
+  PointSet plane = rods;
+  plane.dim = 2;
+  EXPECT_THROW(map_rods_to_free_line(plane, v, sigma, free, free_v), std::invalid_argument);
+}
+
 // The pair counts with walls along one axis (no images across them) agree with brute force.
 TEST(Statistics, PairCountsWithWallsMatchBruteForce)
 {
