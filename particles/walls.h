@@ -17,7 +17,6 @@
 #include "common/vec.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
