@@ -48,6 +48,10 @@ namespace granscale::app
                         "Side of the boxes of P(m) and T_g(m) (a whole number of boxes per axis; 0: off). With walls "
                         "the boxes form rows across them, as in the walled scenes. summary.json: cluster_mass_*, "
                         "beta (beta_relative with walls).");
+      prm.declare_entry("Cluster boxes", "space", Patterns::Selection(coupling::cluster_box_names.pattern()),
+                        "Where those boxes lie, as in the homogeneous scenes: space; or free_length, rods on a "
+                        "periodic line only, the same number of boxes laid on the free line of length L - N sigma "
+                        "(the point gas the rods map onto). summary.json: cluster_boxes_in.");
       prm.declare_entry("Correlation radius min", "1", Patterns::Double(0), "Smallest R of C(R) (> 0).");
       prm.declare_entry("Correlation radius max", "0", Patterns::Double(0),
                         "Largest R of C(R), log-spaced radii (0: off); at most a third of each periodic side. "
@@ -213,6 +217,8 @@ namespace granscale::app
       const double box_size = prm.get_double("Cluster box size");
       coupling::SeedStatisticsSettings c;
       c.dim = dim;
+      c.cluster_boxes = coupling::cluster_box_names.value(prm.get("Cluster boxes"));
+      c.rod_length = first.diameter;
       c.r_min = prm.get_double("Correlation radius min");
       c.r_max = prm.get_double("Correlation radius max");
       c.radii = prm.get_integer("Correlation radii");
@@ -234,6 +240,13 @@ namespace granscale::app
           c.row_axis = walled_axis;
           const double packing = dim == 1 ? 1.0 : dim == 2 ? 2.0 / std::sqrt(3.0) : std::sqrt(2.0);
           c.cap = int(std::ceil(volume * packing));
+          if (c.cluster_boxes == coupling::ClusterBoxes::free_length)
+            {
+              if (dim != 1 || walls)
+                throw InputError(file + ": entry 'Statistics/Cluster boxes' = free_length is for rods on a periodic "
+                                        "line; allowed here: space");
+              c.cap = int(first.x.size()); // a box of the free line holds up to every rod
+            }
         }
       if (c.r_max > 0)
         {

@@ -1550,7 +1550,8 @@ namespace
 
 // `granscale cg` on the snapshots of a run (Run/Snapshot interval = the sample interval, First time =
 // the first production sample) gives the statistics the run gathered while streaming: P(m), T_g(m),
-// d2 and the tails of a homogeneous gas; P(m) in rows, beta_relative and the global d2 of a bed.
+// d2 and the tails of a homogeneous gas; P(m) in rows, beta_relative and the global d2 of a bed;
+// P(m) and T_g(m) of driven rods in boxes of the free line (refused for disks).
 TEST_F(Study, CgOnSnapshotsRepeatsTheSceneStatistics)
 {
   {
@@ -1561,18 +1562,46 @@ TEST_F(Study, CgOnSnapshotsRepeatsTheSceneStatistics)
     const auto r = run("run " + prm + " --output " + dir() + "hom_snap");
     ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
     const double box = granscale::Hdf5Reader(dir() + "hom_snap/snapshot_000000.h5").attribute("/", "box_length");
-    const std::string cg =
-      write_prm("hom_snap_cg.prm", "set Snapshots = " + dir() + "hom_snap\nset First time = 6\n"
-                                   "subsection Statistics\n  set Cluster box size = " + std::to_string(box / 4) +
-                                   "\n  set Correlation radius max = 16\n  set Correlation radii = 12\nend\n");
+    const std::string cg_text = "set Snapshots = " + dir() + "hom_snap\nset First time = 6\n"
+                                "subsection Statistics\n  set Cluster box size = " + std::to_string(box / 4) +
+                                "\n  set Correlation radius max = 16\n  set Correlation radii = 12\n";
+    const std::string cg = write_prm("hom_snap_cg.prm", cg_text + "end\n");
     const auto c = run("cg " + cg + " --output " + dir() + "hom_snap_cg");
     ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
     const auto a = summary("hom_snap"), b = summary("hom_snap_cg");
     EXPECT_EQ(b.get<int>("snapshots"), 35);
+    // boxes on the free line are for rods: refused for these disks with the entry named
+    const auto disks_on_a_line =
+      run("cg " + write_prm("hom_snap_free.prm", cg_text + "  set Cluster boxes = free_length\nend\n") + " --output " +
+          dir() + "hom_snap_free");
+    EXPECT_EQ(disks_on_a_line.exit_code, 2);
+    EXPECT_NE(disks_on_a_line.stderr_text.find("Statistics/Cluster boxes"), std::string::npos)
+      << disks_on_a_line.stderr_text;
     expect_same_statistics(a, b,
                            {"cluster_mass_mean", "cluster_mass_variance", "cluster_mass_chi2_poisson",
                             "cluster_mass_alpha", "cluster_mass_cutoff", "beta", "beta_error", "d2", "d2_error",
                             "tail_exponent", "tail_rms_gaussian"});
+  }
+  {
+    // rods of the seed's 1D gas, P(m) and T_g(m) on the free line in both
+    const std::string scene = "set Scene = homogeneous_driven\nset Dimension = 1\nsubsection Particles\n"
+                              "  set Number of particles = 100\n  set Packing fraction = 0.75\n"
+                              "  set Restitution = 0.7\n  set Collapse time = 1e-3\nend\n"
+                              "subsection Bath\n  set Damping time = 5\nend\n"
+                              "subsection Run\n  set End time = 40\n  set Transient = 5\n  set Quiet = true\n"
+                              "  set Sample interval = 1\n  set Snapshot interval = 1\nend\n"
+                              "subsection Statistics\n  set Cluster cells = 5\n  set Cluster boxes = free_length\nend\n";
+    const auto r = run("run " + write_prm("rods_snap.prm", scene) + " --output " + dir() + "rods_snap");
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const double box = granscale::Hdf5Reader(dir() + "rods_snap/snapshot_000000.h5").attribute("/", "box_length");
+    const std::string cg = "set Snapshots = " + dir() + "rods_snap\nset First time = 6\nsubsection Statistics\n"
+                           "  set Cluster box size = " + std::to_string(box / 5) + "\n  set Cluster boxes = free_length\n"
+                           "  set Velocity tails = false\nend\n";
+    const auto c = run("cg " + write_prm("rods_snap_cg.prm", cg) + " --output " + dir() + "rods_snap_cg");
+    ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
+    const auto a = summary("rods_snap"), b = summary("rods_snap_cg");
+    EXPECT_EQ(b.get<std::string>("cluster_boxes_in"), "free_length");
+    expect_same_statistics(a, b, {"cluster_mass_mean", "cluster_mass_variance", "beta", "beta_error"});
   }
   {
     const std::string prm = write_prm("bed_snap.prm", R"(set Scene = vibrated_bed
