@@ -291,13 +291,8 @@ namespace granscale::app::input_detail
         s.bottom = bumps;
         check.positive("Floor/Bump diameter", bumps.bump_diameter);
         check.positive("Floor/Bump spacing", bumps.spacing);
-        if (!bumps.spacing_divides(s.width))
-          check.fail("Floor/Bump spacing", "= " + format(bumps.spacing) + " must divide Box/Length = " + format(s.width));
+        check_bump_spacing(check, bumps, s.width, s.diameter, "Floor/Bump spacing", "Box/Length");
         reach = bumps.reach(s.diameter);
-        const double widest = bumps.widest_spacing(s.diameter);
-        if (bumps.spacing > widest)
-          check.fail("Floor/Bump spacing", "= " + format(bumps.spacing) +
-                                             " lets particles fall between the bumps; at most " + format(widest));
       }
     else
       s.bottom = particles::FlatWall(r_floor, r_t);
@@ -426,7 +421,7 @@ namespace granscale::app::input_detail
             check.positive("Floor/Frequency", w);
             s.bottom = particles::ThermalWall(particles::stochastic_wall_temperature(a, w));
           }
-        else if (s.bottom = particles::wall_named(kind); std::holds_alternative<particles::ThermalWall>(s.bottom))
+        else if (kind == particles::ThermalWall::name)
           {
             check.positive("Floor/Temperature", t_w);
             s.bottom = particles::ThermalWall(t_w);
@@ -436,7 +431,8 @@ namespace granscale::app::input_detail
             check.positive("Floor/Amplitude", a);
             check.positive("Floor/Frequency", w);
             check.positive("Floor/Restitution", r_w);
-            *particles::floor_motion(s.bottom) = particles::FloorMotion(r_w, a, w); // the kind's motion
+            s.bottom = particles::wall_named(kind); // one of the driving floors (the entry's pattern)
+            *particles::floor_motion(s.bottom) = particles::FloorMotion(r_w, a, w);
           }
         prm.enter_subsection("Lid");
         const std::string lid = prm.get("Kind");

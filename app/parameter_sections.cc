@@ -43,6 +43,17 @@ namespace granscale::app
     }
   } // namespace
 
+  void check_bump_spacing(const EntryCheck &check, const particles::BumpyFloor &bumps, double length,
+                          double diameter, const std::string &spacing_entry, const std::string &length_entry)
+  {
+    if (!bumps.spacing_divides(length))
+      check.fail(spacing_entry, "= " + format(bumps.spacing) + " must divide " + length_entry + " = " + format(length));
+    const double widest = bumps.widest_spacing(diameter);
+    if (bumps.spacing > widest)
+      check.fail(spacing_entry,
+                 "= " + format(bumps.spacing) + " lets particles fall between the bumps; at most " + format(widest));
+  }
+
   void ParticlesSection::declare(ParameterHandler &prm, const Defaults &d)
   {
     prm.declare_entry("Number of particles", d.n, Patterns::Integer(1), "N, at least 1.");

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "app/input.h"
+#include "particles/walls.h"
 
 #include <iosfwd>
 #include <sstream>
@@ -43,6 +44,12 @@ namespace granscale::app
     /// Read `entry` of the current subsection (named `section` + entry in messages); must be positive.
     double positive(dealii::ParameterHandler &prm, const std::string &section, const std::string &entry) const;
   };
+
+  /// The bumpy floor's spacing rules (particles::BumpyFloor: a whole number of bumps along the floor's
+  /// `length`, none so far apart that a particle of `diameter` falls between two), failing on
+  /// `spacing_entry` with the length's entry named.
+  void check_bump_spacing(const EntryCheck &check, const particles::BumpyFloor &bumps, double length,
+                          double diameter, const std::string &spacing_entry, const std::string &length_entry);
 
   /// A number as it stands in a message: the shortest form that the stream gives.
   inline std::string format(double x)

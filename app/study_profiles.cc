@@ -254,14 +254,8 @@ namespace granscale::app
       // where the continuum's [0, H] lies in particle coordinates: the region the centres reach
       if (st.channel && c.bottom.kind == continuum::WallModel::Kind::bumpy)
         {
-          const auto &bumps = std::get<particles::BumpyFloor>(p.bottom);
-          if (!bumps.spacing_divides(p.width))
-            check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) + " must divide Particles/Length = " +
-                                                  format(p.width));
-          const double widest = bumps.widest_spacing(sigma);
-          if (c.bottom.bump_spacing > widest)
-            check.fail("Physics/Bumps/Spacing", "= " + format(c.bottom.bump_spacing) +
-                                                  " lets particles fall between the bumps; at most " + format(widest));
+          check_bump_spacing(check, std::get<particles::BumpyFloor>(p.bottom), p.width, sigma, "Physics/Bumps/Spacing",
+                             "Particles/Length");
         }
       st.pairing = coupling::profile_pairing(st.channel, c.bottom, c.top, sigma, height, p.gravity_along,
                                              p.cg_kernel);

@@ -52,17 +52,20 @@ namespace granscale::coupling
     if (!(length > 0))
       throw std::invalid_argument("free-length boxes: the rods fill the line");
     std::vector<std::size_t> order(n);
+    std::vector<double> ring(n); // each rod's place on [0, L)
     for (std::size_t i = 0; i < n; ++i)
-      order[i] = i;
-    const auto wrapped = [&](std::size_t i) { return p.x[i] - p.box[0] * std::floor(p.x[i] / p.box[0]); };
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return wrapped(a) < wrapped(b); });
+      {
+        order[i] = i;
+        ring[i] = p.x[i] - p.box[0] * std::floor(p.x[i] / p.box[0]);
+      }
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ring[a] < ring[b]; });
     free = p;
     free.box[0] = length;
     free_v.resize(n);
-    const double origin = n > 0 ? wrapped(order[0]) : 0.0;
+    const double origin = n > 0 ? ring[order[0]] : 0.0;
     for (std::size_t k = 0; k < n; ++k)
       {
-        const double y = wrapped(order[k]) - origin - double(k) * sigma; // the gaps to its left, summed
+        const double y = ring[order[k]] - origin - double(k) * sigma; // the gaps to its left, summed
         free.x[k] = std::clamp(y, 0.0, std::nextafter(length, 0.0));   // round-off at contact
         free_v[k] = v[order[k]];
       }

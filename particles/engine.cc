@@ -486,13 +486,14 @@ namespace granscale::particles
   void Engine<dim, Forcing, Geometry, Observed>::wall_contacts(const Wall &wall, const Approach<dim> &a, int code,
                                                                Event &e) const
   {
-    visit_wall(
-      [&](const auto &kind) {
-        kind.contacts(
-          a, [&](double dt, int bump) { consider_event(e, dt, EventKind::wall, code, bump); },
-          [&] { return e.time - now_; });
-      },
-      wall);
+    if constexpr (Geometry::has_walls) // the periodic engines compile none of the kinds
+      visit_wall(
+        [&](const auto &kind) {
+          kind.contacts(
+            a, [&](double dt, int bump) { consider_event(e, dt, EventKind::wall, code, bump); },
+            [&] { return e.time - now_; });
+        },
+        wall);
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>
@@ -787,41 +788,38 @@ namespace granscale::particles
   template <class Kind>
   void Engine<dim, Forcing, Geometry, Observed>::hit_bump(const Kind &wall, int i, int axis_code, int bump)
   {
-    if constexpr (Geometry::has_walls)
+    Particle<dim> &p = particles_[i];
+    const double R = wall.reach(settings_.diameter);
+    Vec<dim> d = p.x;
+    d[0] -= wall.bump_offset(bump);
+    const double distance = std::sqrt(norm_square(d));
+    const Vec<dim> normal = (1.0 / distance) * d;
+    const Vec<dim> v = p.v;
+    const double vn = dot(v, normal);
+    if (distance > R * (1.0 + 1e-9) || vn >= 0.0)
+      return;
+    p.x = axpy(d, R / distance - 1.0, d); // exactly at contact
+    p.x[0] += wall.bump_offset(bump);
+    bool elastic = false;
+    if (settings_.collapse_time > 0.0)
       {
-        Particle<dim> &p = particles_[i];
-        const double R = wall.reach(settings_.diameter);
-        Vec<dim> d = p.x;
-        d[0] -= wall.bump_offset(bump);
-        const double distance = std::sqrt(norm_square(d));
-        const Vec<dim> normal = (1.0 / distance) * d;
-        const Vec<dim> v = p.v;
-        const double vn = dot(v, normal);
-        if (distance > R * (1.0 + 1e-9) || vn >= 0.0)
-          return;
-        p.x = axpy(d, R / distance - 1.0, d); // exactly at contact
-        p.x[0] += wall.bump_offset(bump);
-        bool elastic = false;
-        if (settings_.collapse_time > 0.0)
-          {
-            elastic = now_ - records_[i].last_collision < settings_.collapse_time;
-            records_[i].last_collision = now_;
-          }
-        Vec<dim> w = wall.bump_bounce(normal, v, elastic);
-        const double pull = -dot(geometry_.gravity, normal);
-        if (pull > 0.0)
-          {
-            const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
-            const double wn = dot(w, normal);
-            if (wn < v_rest)
-              {
-                w = axpy(w, v_rest - wn, normal);
-                ++counts_.resting;
-              }
-          }
-        ++wall_hits_[i];
-        book_wall_hit(i, axis_code, v, w, false);
+        elastic = now_ - records_[i].last_collision < settings_.collapse_time;
+        records_[i].last_collision = now_;
       }
+    Vec<dim> w = wall.bump_bounce(normal, v, elastic);
+    const double pull = -dot(geometry_.gravity, normal);
+    if (pull > 0.0)
+      {
+        const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
+        const double wn = dot(w, normal);
+        if (wn < v_rest)
+          {
+            w = axpy(w, v_rest - wn, normal);
+            ++counts_.resting;
+          }
+      }
+    ++wall_hits_[i];
+    book_wall_hit(i, axis_code, v, w, Kind::driving);
   }
 
   template <int dim, class Forcing, class Geometry, bool Observed>

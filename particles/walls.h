@@ -11,6 +11,7 @@
 // (`bump_offset`, `reach`, `bump_bounce`).
 #pragma once
 
+#include "common/json.h"
 #include "common/kinetic_theory.h"
 #include "common/name_table.h"
 #include "common/random.h"
@@ -19,7 +20,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -563,17 +563,15 @@ namespace granscale::particles
 
   inline FloorMotion *floor_motion(Wall &wall) { return const_cast<FloorMotion *>(floor_motion(std::as_const(wall))); }
 
-  /// The kind's name and its data, exactly ("flat restitution=0.9 tangential restitution=1").
+  /// The kind's name and its data, each number in its shortest exact text ("flat restitution=0.9
+  /// tangential restitution=1").
   inline std::string wall_text(const Wall &wall)
   {
     return std::visit(
       [](const auto &kind) {
         std::string text = kind.name;
-        kind.each_parameter([&](const char *what, double x) {
-          char number[32];
-          std::snprintf(number, sizeof number, "%.17g", x);
-          text += std::string(" ") + what + "=" + number;
-        });
+        kind.each_parameter(
+          [&](const char *what, double x) { text += std::string(" ") + what + "=" + shortest_text(x); });
         return text;
       },
       wall);

@@ -267,7 +267,7 @@ TEST(Walls, EachKindCarriesItsNameChecksAndText)
             "the bumps are too far apart: particles would fall between them");
   EXPECT_NEAR(BumpyFloor(0.8, 1.0, 1.0).widest_spacing(1.0), std::sqrt(3.0), 1e-15);
 
-  EXPECT_EQ(wall_text(FlatWall(0.9)), "flat restitution=0.90000000000000002 tangential restitution=1");
+  EXPECT_EQ(wall_text(FlatWall(0.9)), "flat restitution=0.9 tangential restitution=1");
   EXPECT_EQ(wall_text(ThermalWall(2.0, ThermalRule::gaussian)), "thermal temperature=2 gaussian rule=1");
   EXPECT_EQ(wall_text(BumpyFloor(0.5, 1.0, 0.75)), "bumpy restitution=0.5 bump diameter=1 bump spacing=0.75");
 }
