@@ -208,6 +208,11 @@ namespace granscale::continuum
       if (!result.converged)
         result.message = "continuation in " + parameter_name(p) + " could not start (" + result.message + ")";
       double lambda = 0, step = 0.1;
+      // accepted steps in a row each shorter than a tenth of the first: a continuation creeping
+      // toward a limit it does not pass (the stress matrix's failing cases crept 11-35 such steps; no
+      // continuation that reached its target, in the suite or the shipped studies, made two in a row)
+      int creeping = 0;
+      constexpr int creeping_limit = 4;
       while (result.converged && lambda < 1.0)
         {
           const double next = std::min(1.0, lambda + step);
@@ -226,10 +231,18 @@ namespace granscale::continuum
           if (rn.converged)
             {
               U = trial;
+              creeping = next - lambda < 0.01 ? creeping + 1 : 0;
               lambda = next;
               ++steps;
               step = std::min(0.5, step * 1.5);
               result = rn;
+              if (creeping >= creeping_limit && lambda < 1.0)
+                {
+                  result.converged = false;
+                  result.message = "continuation in " + parameter_name(p) + " stalled at " +
+                                   std::to_string(value(lambda)) + " (" + std::to_string(creeping_limit) +
+                                   " steps in a row each below 0.01 of the way)";
+                }
             }
           else
             {
