@@ -52,6 +52,10 @@ namespace granscale::app
                         "Where those boxes lie, as in the homogeneous scenes: space; or free_length, rods on a "
                         "periodic line only, the same number of boxes laid on the free line of length L - N sigma "
                         "(the point gas the rods map onto). summary.json: cluster_boxes_in.");
+      prm.declare_entry("Local tails from", "0", Patterns::Integer(0, 1000000),
+                        "With Cluster box size: also fit the velocity tails inside the boxes holding at least this "
+                        "many particles (>= 4; 0: off), as in the homogeneous scenes. summary.json: "
+                        "tail_exponent_local, tail_exponent_local_null, tail_local_fraction.");
       prm.declare_entry("Correlation radius min", "1", Patterns::Double(0), "Smallest R of C(R) (> 0).");
       prm.declare_entry("Correlation radius max", "0", Patterns::Double(0),
                         "Largest R of C(R), log-spaced radii (0: off); at most a third of each periodic side. "
@@ -224,7 +228,14 @@ namespace granscale::app
       c.radii = prm.get_integer("Correlation radii");
       const double fit_min = prm.get_double("Fit min"), fit_max = prm.get_double("Fit max");
       c.velocity_histogram = prm.get_bool("Velocity tails");
+      c.local_tails_from = prm.get_integer("Local tails from");
       prm.leave_subsection();
+      if (c.local_tails_from > 0 && c.local_tails_from < 4)
+        throw InputError(file + ": entry 'Statistics/Local tails from' must be 0 (off) or at least 4 (a box's other "
+                                "particles give its scale)");
+      if (c.local_tails_from > 0 && !(box_size > 0 && c.velocity_histogram))
+        throw InputError(file + ": entry 'Statistics/Local tails from' needs 'Statistics/Cluster box size' > 0 and "
+                                "'Statistics/Velocity tails' = true");
       if (box_size > 0)
         {
           double volume = 1.0;

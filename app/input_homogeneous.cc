@@ -67,6 +67,12 @@ namespace granscale::app::input_detail
                       "(Dimension = 1): equal parts of the free line, the rods' lengths removed (hard rods map "
                       "exactly onto point particles on a line of length L - N sigma; the seed's 1D gas is one of "
                       "points). summary.json: cluster_boxes_in.");
+    prm.declare_entry("Local tails from", "0", Patterns::Integer(0, 1000000),
+                      "With Cluster cells: also fit the velocity tails inside the boxes holding at least this "
+                      "many particles (>= 4; 0: off), each component standardised by the mean velocity and "
+                      "temperature of its box's other particles, against the same estimator on Gaussian "
+                      "velocities in the same boxes (Student t laws). summary.json: tail_exponent_local, "
+                      "tail_exponent_local_null, tail_local_fraction.");
     prm.declare_entry("Fourier modes", "false", Patterns::Bool(),
                       "homogeneous_cooling: record the lowest density, momentum and energy Fourier modes of every "
                       "sample (output.h5 /timeseries/fourier_modes; 2 d sines and cosines per particle and sample), "
@@ -172,9 +178,14 @@ namespace granscale::app::input_detail
     prm.enter_subsection("Statistics");
     s.cluster_cells = prm.get_integer("Cluster cells");
     s.cluster_boxes = coupling::cluster_box_names.value(prm.get("Cluster boxes"));
+    s.local_tails_from = prm.get_integer("Local tails from");
     s.fourier_modes = prm.get_bool("Fourier modes");
     CorrelationEntries::parse(prm, s.correlation);
     prm.leave_subsection();
+    if (s.local_tails_from > 0 && s.local_tails_from < 4)
+      check.fail("Statistics/Local tails from", "must be 0 (off) or at least 4 (a box's other particles give its scale)");
+    if (s.local_tails_from > 0 && s.cluster_cells == 0)
+      check.fail("Statistics/Local tails from", "needs the boxes of 'Statistics/Cluster cells' (> 0)");
     if (s.cluster_boxes == coupling::ClusterBoxes::free_length && s.dimension != 1)
       check.fail("Statistics/Cluster boxes", "= free_length is for rods on a line (Dimension = 1); allowed here: space");
     if (s.correlation.r_max > 0 && !(s.correlation.r_max > s.correlation.r_min))

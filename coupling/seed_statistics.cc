@@ -5,6 +5,7 @@
 //                    (cap + 1) | boxes dropped (above the cap) | particles per row of boxes (rows)
 //   correlation on:  ordered pairs within each radius (radii) | N (N - 1)
 //   velocity tails:  component histogram (component_histogram_bins)
+//   local tails:     the components standardised in their boxes (component_histogram_bins)
 #include "coupling/seed_statistics.h"
 
 #include "common/statistics.h"
@@ -23,8 +24,8 @@ namespace granscale::coupling
     double beta = std::nan(""), beta_relative = std::nan(""), dropped = 0;
     CorrelationIntegral correlation;
     std::array<double, 2> d2{{std::nan(""), std::nan("")}};
-    std::vector<double> components;
-    TailFit tails;
+    std::vector<double> components, local_components, local_null;
+    TailFit tails, local_tails, local_tails_null;
   };
 
   SeedStatistics::SeedStatistics(const SeedStatisticsSettings &settings)
@@ -36,10 +37,13 @@ namespace granscale::coupling
           throw std::invalid_argument("seed statistics: the occupation cap must be >= 1");
         row_totals_.reset(s_.boxes, s_.row_axis, s_.cap, s_.dim);
       }
+    if (s_.local_tails_from > 0 && s_.local_tails_from < 4)
+      throw std::invalid_argument("seed statistics: local tails need boxes of at least 4 particles");
     if (correlation_on() && !(s_.r_min > 0 && s_.r_max > s_.r_min && s_.radii >= 2))
       throw std::invalid_argument("seed statistics: need 0 < r_min < r_max and at least two radii");
     row_ = (boxes_on() ? 3 * std::size_t(s_.cap + 1) + 1 + std::size_t(row_totals_.rows) : 0) + (correlation_on() ? std::size_t(s_.radii) + 1 : 0) +
-           (s_.velocity_histogram ? std::size_t(component_histogram_bins) : 0);
+           (s_.velocity_histogram ? std::size_t(component_histogram_bins) : 0) +
+           (s_.local_tails() ? std::size_t(component_histogram_bins) : 0);
   }
 
   void map_rods_to_free_line(const PointSet &p, const std::vector<double> &v, double sigma, PointSet &free,
@@ -122,6 +126,12 @@ namespace granscale::coupling
         h.resize(component_histogram_bins, 0.0);
         row.insert(row.end(), h.begin(), h.end());
       }
+    if (s_.local_tails())
+      {
+        std::vector<double> h;
+        add_local_component_histogram(p, v, s_.boxes, s_.local_tails_from, s_.cap, h);
+        row.insert(row.end(), h.begin(), h.end());
+      }
     rows_.insert(rows_.end(), row.begin(), row.end());
   }
 
@@ -177,6 +187,14 @@ namespace granscale::coupling
       {
         r.components.assign(total.begin() + at, total.begin() + at + component_histogram_bins);
         r.tails = fit_tails(r.components, 1.0, 4.0);
+        at += std::size_t(component_histogram_bins);
+      }
+    if (s_.local_tails())
+      {
+        r.local_components.assign(total.begin() + at, total.begin() + at + component_histogram_bins);
+        r.local_tails = fit_tails(r.local_components, 1.0, 4.0);
+        r.local_null = local_component_null(r.clusters.histogram, s_.dim, s_.local_tails_from);
+        r.local_tails_null = fit_tails(r.local_null, 1.0, 4.0);
       }
     return r;
   }
@@ -191,7 +209,7 @@ namespace granscale::coupling
     const Result all = evaluate_rows(k, 0, k.size());
     // block errors (10 blocks of the samples)
     const int blocks = std::min<int>(10, int(k.size()));
-    std::vector<double> d2_b, beta_b, relative_b, alpha_b, cutoff_b;
+    std::vector<double> d2_b, beta_b, relative_b, alpha_b, cutoff_b, local_b;
     for (int b = 0; b < blocks && blocks >= 2; ++b)
       {
         const Result r = evaluate_rows(k, b * k.size() / blocks, (b + 1) * k.size() / blocks);
@@ -200,6 +218,7 @@ namespace granscale::coupling
         relative_b.push_back(r.beta_relative);
         alpha_b.push_back(r.power_law.alpha);
         cutoff_b.push_back(r.power_law.cutoff);
+        local_b.push_back(r.local_tails.points >= 4 ? r.local_tails.exponent : std::nan(""));
       }
     auto spread = [](const std::vector<double> &x) { return mean_of_independent(x).error; };
     const bool rows = boxes_on() && row_totals_.rows > 1;
@@ -240,6 +259,22 @@ namespace granscale::coupling
         j.set("tail_rms_stretched", all.tails.residual_stretched);
         j.set("tail_rms_exponential", all.tails.residual_exponential);
       }
+    if (s_.local_tails())
+      {
+        double inside = 0, components = 0;
+        for (std::size_t m = 0; m < all.clusters.histogram.size(); ++m)
+          {
+            components += all.clusters.histogram[m] * m * s_.dim;
+            if (int(m) >= s_.local_tails_from)
+              inside += all.clusters.histogram[m] * m * s_.dim;
+          }
+        j.set("tail_local_from", s_.local_tails_from);
+        j.set("tail_local_fraction", components > 0 ? inside / components : std::nan(""));
+        j.set("tail_exponent_local", all.local_tails.points >= 4 ? all.local_tails.exponent : std::nan(""));
+        j.set("tail_exponent_local_error", spread(local_b));
+        j.set("tail_exponent_local_null",
+              all.local_tails_null.points >= 4 ? all.local_tails_null.exponent : std::nan(""));
+      }
     if (correlation_on())
       {
         j.set("d2", all.d2[0]);
@@ -275,6 +310,11 @@ namespace granscale::coupling
       }
     if (s_.velocity_histogram)
       h5->add("/statistics/velocity_component_histogram", all.components);
+    if (s_.local_tails())
+      {
+        h5->add("/statistics/velocity_component_histogram_local", all.local_components);
+        h5->add("/statistics/velocity_component_histogram_local_null", all.local_null);
+      }
     h5->text_attributes.emplace_back("/statistics/description",
                   "the seed's statistics over the production samples: P(m) over boxes (histogram of box "
                   "occupations, and its Poisson reference: a mixture of the rows' Poisson laws where boxes are "

@@ -73,6 +73,10 @@ namespace granscale::coupling
     int radii = 16;
     double fit_min = 0.0, fit_max = 0.0; ///< d2 fit range (resolved by the scene)
     bool velocity_histogram = true;      ///< pooled component histogram and tail fit
+    /// With the boxes and the histogram on: the tails standardised inside each box holding at least
+    /// this many particles (add_local_component_histogram) and their Gaussian reference; 0: off.
+    int local_tails_from = 0;
+    bool local_tails() const { return boxes[0] > 0 && velocity_histogram && local_tails_from > 0; }
     /// Whether anything is measured: the boxes or C(R).
     bool active() const { return boxes[0] > 0 || r_max > 0; }
   };

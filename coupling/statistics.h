@@ -155,6 +155,20 @@ namespace granscale::coupling
   /// Fit the tails |c| in [c_min, c_max] (bins with >= 10 counts, both signs pooled).
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max);
 
+  /// The components standardised inside their own box of a `cells` grid by the box's other
+  /// particles, added to `counts` (the bins of add_component_histogram): c = (v_i - u) / sqrt(2 T
+  /// (1 + 1/(m - 1))), u and T (unbiased, about u) of the other m - 1 particles of a box of m, for
+  /// the boxes with m_min <= m <= m_max (m_min >= 4).  Leaving the particle out keeps its own speed
+  /// out of its scale, so the tails are not bounded by the box's size; with Gaussian velocities in a
+  /// box of m, sqrt(2) c is Student t with d (m - 2) degrees of freedom (local_component_null).
+  void add_local_component_histogram(const PointSet &points, const std::vector<double> &v,
+                                     const std::array<int, 3> &cells, int m_min, int m_max,
+                                     std::vector<double> &counts);
+  /// The expected counts of that histogram for Gaussian velocities (any temperature and mean flow per
+  /// box) in `boxes[m]` boxes holding m particles (m_min <= m < boxes.size()): per box d m components
+  /// of the Student t law above, integrated over each bin.
+  std::vector<double> local_component_null(const std::vector<double> &boxes, int dim, int m_min);
+
   // ------------------------------------------------------------------ intermittency
 
   /// Flatness <(X - <X>)^4> / <(X - <X>)^2>^2 of the series averaged over m consecutive samples, for

@@ -66,6 +66,93 @@ namespace granscale::coupling
         }
   }
 
+  void add_local_component_histogram(const PointSet &p, const std::vector<double> &v,
+                                     const std::array<int, 3> &cells, int m_min, int m_max,
+                                     std::vector<double> &counts)
+  {
+    if (m_min < 4)
+      throw std::invalid_argument("local velocity tails: boxes of at least 4 particles");
+    counts.resize(component_histogram_bins, 0.0);
+    const int d = p.dim;
+    int n_boxes = 1;
+    for (int k = 0; k < d; ++k)
+      n_boxes *= cells[k];
+    std::vector<int> box(p.size());
+    std::vector<double> cnt(n_boxes, 0), s1(std::size_t(n_boxes) * d, 0), s2(n_boxes, 0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const int b = box[i] = box_of(p, i, cells);
+        cnt[b] += 1;
+        for (int k = 0; k < d; ++k)
+          {
+            s1[std::size_t(b) * d + k] += v[i * d + k];
+            s2[b] += v[i * d + k] * v[i * d + k];
+          }
+      }
+    const double width = 2 * component_histogram_limit / component_histogram_bins;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const int b = box[i];
+        const double m = cnt[b];
+        if (m < m_min || m > m_max)
+          continue;
+        const double others = m - 1;
+        double u[3] = {0, 0, 0}, vi2 = 0, u2 = 0;
+        for (int k = 0; k < d; ++k)
+          {
+            u[k] = (s1[std::size_t(b) * d + k] - v[i * d + k]) / others;
+            vi2 += v[i * d + k] * v[i * d + k];
+            u2 += u[k] * u[k];
+          }
+        const double t = (s2[b] - vi2 - others * u2) / (d * (others - 1));
+        if (!(t > 0))
+          continue;
+        const double scale = 1.0 / std::sqrt(2 * t * (1 + 1 / others));
+        for (int k = 0; k < d; ++k)
+          {
+            const int bin = int(std::floor(((v[i * d + k] - u[k]) * scale + component_histogram_limit) / width));
+            if (bin >= 0 && bin < component_histogram_bins)
+              counts[bin] += 1.0;
+          }
+      }
+  }
+
+  std::vector<double> local_component_null(const std::vector<double> &boxes, int dim, int m_min)
+  {
+    std::vector<double> expected(component_histogram_bins, 0.0);
+    const int half = component_histogram_bins / 2;
+    const double width = 2 * component_histogram_limit / component_histogram_bins;
+    std::vector<double> bin_probability(half);
+    for (int m = std::max(m_min, 4); m < int(boxes.size()); ++m)
+      {
+        if (!(boxes[m] > 0))
+          continue;
+        // Student t of nu = d (m - 2) degrees of freedom in t = sqrt(2) c, each bin by Simpson's rule
+        const double nu = dim * (m - 2.0);
+        const double norm = std::exp(std::lgamma((nu + 1) / 2) - std::lgamma(nu / 2)) / std::sqrt(nu * M_PI);
+        const auto density = [&](double c) {
+          const double t = std::sqrt(2.0) * c;
+          return std::sqrt(2.0) * norm * std::pow(1 + t * t / nu, -(nu + 1) / 2);
+        };
+        constexpr int sub = 16;
+        for (int b = 0; b < half; ++b)
+          {
+            const double a = b * width, h = width / sub;
+            double sum = density(a) + density(a + width);
+            for (int q = 1; q < sub; ++q)
+              sum += (q % 2 ? 4 : 2) * density(a + q * h);
+            bin_probability[b] = sum * h / 3;
+          }
+        const double components = boxes[m] * m * dim;
+        for (int b = 0; b < half; ++b)
+          {
+            expected[half + b] += components * bin_probability[b];
+            expected[half - 1 - b] += components * bin_probability[b];
+          }
+      }
+    return expected;
+  }
+
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max)
   {
     const double width = 2 * component_histogram_limit / component_histogram_bins;

@@ -56,6 +56,8 @@ namespace granscale::scenes
       o << " modes " << s.fourier_modes << (s.fourier_modes ? " and energy modes" : "");
       if (s.cluster_boxes != coupling::ClusterBoxes::space) // only then: other checkpoints keep their hash
         o << " cluster boxes " << coupling::cluster_box_names.name(s.cluster_boxes);
+      if (s.local_tails_from > 0)
+        o << " local tails from " << s.local_tails_from;
       return text_hash(o.str());
     }
 
@@ -225,6 +227,7 @@ namespace granscale::scenes
             const double mean = double(s_.n) / std::pow(double(s_.cluster_cells), dim);
             c.cap = int(std::ceil(6 * mean + 20));
             c.cluster_boxes = s_.cluster_boxes;
+            c.local_tails_from = s_.local_tails_from;
             c.rod_length = s_.diameter;
             if (s_.cluster_boxes == coupling::ClusterBoxes::free_length)
               c.cap = std::max(c.cap, s_.n); // a box of the free line holds up to every rod

@@ -290,6 +290,10 @@ TEST_F(CliTest, HomogeneousStatistics)
   // boxes of the free line are for rods (the scene here is 2D)
   expect_refused("stats_free.prm", replace(stats, "set Cluster cells = 5", "set Cluster cells = 5\n  set Cluster boxes = free_length"),
                  "Statistics/Cluster boxes");
+  expect_refused("stats_local.prm", replace(stats, "set Cluster cells = 5", "set Cluster cells = 5\n  set Local tails from = 2"),
+                 "Statistics/Local tails from");
+  expect_refused("stats_local_boxes.prm", replace(stats, "set Cluster cells = 5", "set Local tails from = 10"),
+                 "Statistics/Local tails from");
 }
 
 TEST_F(CliTest, UsageErrorsExitWithTwo)

@@ -1558,14 +1558,14 @@ TEST_F(Study, CgOnSnapshotsRepeatsTheSceneStatistics)
     const std::string prm = write_prm(
       "hom_snap.prm", driven_disks(300, "0.8", "40", "  set Sample interval = 1\n  set Snapshot interval = 1\n", "") +
                         "subsection Statistics\n  set Cluster cells = 4\n  set Correlation radius max = 16\n"
-                        "  set Correlation radii = 12\nend\n");
+                        "  set Correlation radii = 12\n  set Local tails from = 20\nend\n");
     const auto r = run("run " + prm + " --output " + dir() + "hom_snap");
     ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
     const double box = granscale::Hdf5Reader(dir() + "hom_snap/snapshot_000000.h5").attribute("/", "box_length");
     const std::string cg_text = "set Snapshots = " + dir() + "hom_snap\nset First time = 6\n"
                                 "subsection Statistics\n  set Cluster box size = " + std::to_string(box / 4) +
                                 "\n  set Correlation radius max = 16\n  set Correlation radii = 12\n";
-    const std::string cg = write_prm("hom_snap_cg.prm", cg_text + "end\n");
+    const std::string cg = write_prm("hom_snap_cg.prm", cg_text + "  set Local tails from = 20\nend\n");
     const auto c = run("cg " + cg + " --output " + dir() + "hom_snap_cg");
     ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
     const auto a = summary("hom_snap"), b = summary("hom_snap_cg");
@@ -1577,10 +1577,18 @@ TEST_F(Study, CgOnSnapshotsRepeatsTheSceneStatistics)
     EXPECT_EQ(disks_on_a_line.exit_code, 2);
     EXPECT_NE(disks_on_a_line.stderr_text.find("Statistics/Cluster boxes"), std::string::npos)
       << disks_on_a_line.stderr_text;
+    // the local tails need boxes of at least 4 particles
+    const auto too_few = run("cg " + write_prm("hom_snap_few.prm", cg_text + "  set Local tails from = 3\nend\n") +
+                             " --output " + dir() + "hom_snap_few");
+    EXPECT_EQ(too_few.exit_code, 2);
+    EXPECT_NE(too_few.stderr_text.find("Statistics/Local tails from"), std::string::npos) << too_few.stderr_text;
     expect_same_statistics(a, b,
                            {"cluster_mass_mean", "cluster_mass_variance", "cluster_mass_chi2_poisson",
                             "cluster_mass_alpha", "cluster_mass_cutoff", "beta", "beta_error", "d2", "d2_error",
-                            "tail_exponent", "tail_rms_gaussian"});
+                            "tail_exponent", "tail_rms_gaussian", "tail_exponent_local", "tail_exponent_local_error",
+                            "tail_exponent_local_null", "tail_local_fraction"});
+    EXPECT_GT(a.get<double>("tail_local_fraction"), 0.1);
+    EXPECT_LT(a.get<double>("tail_local_fraction"), 0.9);
   }
   {
     // rods of the seed's 1D gas, P(m) and T_g(m) on the free line in both

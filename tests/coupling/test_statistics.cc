@@ -279,6 +279,97 @@ TEST(Statistics, VelocityTailExponents)
   EXPECT_TRUE(std::isnan(fit_tails(flat, 0.8, 3.0).exponent));
 }
 
+// Local tails (add_local_component_histogram): Gaussian velocities whose temperature (over a factor
+// e^4) and mean flow change from box to box, a mixture whose pooled tails are heavy, follow box by box
+// the Student t laws of local_component_null: the histogram's chi-square against it lies within its
+// 99.9 % range (boxes from 16 particles, 32 on average; 60 bins, measured 37-72 over ten seeds).
+// Laplace velocities in the same boxes keep tails far heavier. Including the particle in its own
+// box's scale (the leave-one-out undone) bounds the tails and fails the chi-square.
+TEST(Statistics, LocalTailsOfGaussianBoxesFollowTheirStudentLaw)
+{
+  const int dim = 2, per_side = 8, n = 64 * 32, from = 16; // 32 per box on average
+  const std::array<int, 3> cells{{per_side, per_side, 1}};
+  RandomStream rng(21, 0, 0);
+  std::vector<double> local, laplace, pooled, boxes(n + 1, 0.0);
+  for (int sample = 0; sample < 150; ++sample)
+    {
+      const PointSet p = uniform(n, dim, 100 + sample);
+      std::vector<double> t(per_side * per_side), u(2 * per_side * per_side);
+      for (std::size_t b = 0; b < t.size(); ++b)
+        {
+          t[b] = std::exp(4 * (rng.uniform() - 0.5));
+          u[2 * b] = 2 * rng.normal();
+          u[2 * b + 1] = 2 * rng.normal();
+        }
+      std::vector<double> v(n * dim), w(n * dim), count(t.size(), 0.0);
+      for (int i = 0; i < n; ++i)
+        {
+          const int b = int(p.x[2 * i] / p.box[0] * per_side) + per_side * int(p.x[2 * i + 1] / p.box[1] * per_side);
+          count[b] += 1;
+          for (int k = 0; k < dim; ++k)
+            {
+              const double e = rng.uniform() - 0.5;
+              v[i * dim + k] = u[2 * b + k] + std::sqrt(t[b]) * rng.normal();
+              w[i * dim + k] = u[2 * b + k] + std::sqrt(t[b] / 2) * (e < 0 ? 1 : -1) * std::log(1 - 2 * std::abs(e));
+            }
+        }
+      for (double c : count)
+        boxes[int(c)] += 1;
+      add_local_component_histogram(p, v, cells, from, n, local);
+      add_local_component_histogram(p, w, cells, from, n, laplace);
+      add_component_histogram(v, dim, pooled);
+    }
+  const std::vector<double> null = local_component_null(boxes, dim, from);
+  double chi2 = 0, observed = 0, expected = 0;
+  int bins = 0;
+  for (int b = 0; b < component_histogram_bins; ++b)
+    {
+      observed += local[b];
+      expected += null[b];
+      if (null[b] >= 10)
+        {
+          chi2 += std::pow(local[b] - null[b], 2) / null[b];
+          ++bins;
+        }
+    }
+  const TailFit fl = fit_tails(local, 1.0, 4.0), fn = fit_tails(null, 1.0, 4.0), fx = fit_tails(laplace, 1.0, 4.0),
+                fp = fit_tails(pooled, 1.0, 4.0);
+  std::printf("[ measured ] local tails: chi2 %.1f on %d bins, exponents local %.3f, Student null %.3f, Laplace "
+              "%.3f, pooled mixture %.3f; components %.0f of %.0f expected\n",
+              chi2, bins, fl.exponent, fn.exponent, fx.exponent, fp.exponent, observed, expected);
+  EXPECT_NEAR(observed, expected, 1e-9 * expected); // every component of a box of >= 16 inside [-8, 8)
+  EXPECT_LT(chi2, bins + 3.1 * std::sqrt(2.0 * bins));
+  // the fitted exponents scatter by 0.06 over seeds (local 1.59-1.79 against the null's 1.74, whose
+  // exact counts carry no noise); exponential tails stay far below it
+  EXPECT_LT(fx.exponent, fn.exponent - 0.4);
+  // only the boxes from the threshold on: one box of 20 among boxes of 2
+  PointSet q;
+  q.dim = 1;
+  q.box = {{10.0, 1.0, 1.0}};
+  std::vector<double> vq;
+  for (int i = 0; i < 20; ++i)
+    {
+      q.x.push_back(0.05 * i);
+      vq.push_back(rng.normal());
+    }
+  for (int b = 1; b < 10; ++b)
+    for (int i = 0; i < 2; ++i)
+      {
+        q.x.push_back(b + 0.5);
+        vq.push_back(rng.normal());
+      }
+  std::vector<double> hq;
+  add_local_component_histogram(q, vq, {{10, 1, 1}}, 4, 1000, hq);
+  double inside = 0;
+  for (double c : hq)
+    inside += c;
+  EXPECT_EQ(inside, 20.0);
+  hq.assign(hq.size(), 0.0);
+  add_local_component_histogram(q, vq, {{10, 1, 1}}, 4, 19, hq); // above the largest occupation kept
+  EXPECT_EQ(*std::max_element(hq.begin(), hq.end()), 0.0);
+  EXPECT_THROW(add_local_component_histogram(q, vq, {{10, 1, 1}}, 3, 1000, hq), std::invalid_argument);
+}
+
 // A dilute elastic gas from the engine: cell occupations are Poisson within their statistical error
 // (variance / mean = S(0) = 1 - 4 nu + ... = 0.98 for hard disks at nu = 0.005), and the velocities
 // are Maxwellian (a2 = 0 within its error).
