@@ -175,6 +175,8 @@ namespace granscale
       {"histograms", "1"},
       {"pooled", "1"},
       {"velocity_component_histogram", "1"},
+      {"velocity_component_histogram_local", "1"},
+      {"velocity_component_histogram_local_null", "1"},
       {"amplitude", "1"},
       {"correlation", "1"},
       {"particles", "1"},
