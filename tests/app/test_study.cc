@@ -1391,8 +1391,10 @@ TEST_F(Study, CgOnAHomogeneousEventLogRepeatsTheGridFields)
 }
 
 // Velocity distributions per slab (Statistics/Velocity slab width): in an elastic bed in equilibrium
-// every slab is Maxwellian at its own temperature, so the pooled, locally rescaled tails are Gaussian
-// (exponent 2 within the 0.15 the synthetic-data test of fit_tails allows at similar counts).
+// every slab is Maxwellian at its own temperature, so the pooled, locally rescaled tails are Gaussian:
+// exponent 2 within 0.33, four times the spread over seeds 1-10 (1.955 with a spread of 0.082; four
+// times the run gave 1.986 with 0.065, so the spread is mostly the fit's, not the counts'), well apart
+// from the 0.3-1.4 of the inelastic beds.
 TEST_F(Study, SlabVelocityTailsOfAnElasticBedAreGaussian)
 {
   const std::string prm = write_prm("tails.prm", R"(set Scene = vibrated_bed
@@ -1431,7 +1433,7 @@ end
   std::printf("[ measured ] elastic bed, pooled slab tails: alpha = %.3f, rms %.4f / %.4f / %.4f\n", alpha,
               s.get<double>("tail_rms_gaussian_pooled"), s.get<double>("tail_rms_stretched_pooled"),
               s.get<double>("tail_rms_exponential_pooled"));
-  EXPECT_NEAR(alpha, 2.0, 0.15);
+  EXPECT_NEAR(alpha, 2.0, 0.33);
   EXPECT_LT(s.get<double>("tail_rms_gaussian_pooled"), s.get<double>("tail_rms_exponential_pooled"));
   EXPECT_EQ(s.get_child("tail_exponent_slabs").size(), 6u);
 }

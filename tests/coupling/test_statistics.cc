@@ -110,7 +110,9 @@ TEST(Statistics, PowerLawFitErrorsAndGoodnessUnderPoissonNoise)
   EXPECT_GT(wrong.chi2 / wrong.dof, 100.0) << "a Poisson occupation fitted as a power law";
 }
 
-// d2 = d within 0.05 for uniform random points in 2D and 3D, at N = 1e5 (2D), with the O(N) cell search.
+// d2 = d for uniform random points in 2D and 3D, at N = 1e5 (2D), with the O(N) cell search.  Over
+// seeds 1-10: 2.0000 with a spread of 0.0007 (2D), 2.9955 with 0.0126 (3D, N = 5e4): within the bias
+// and four spreads, 0.004 and 0.055.
 TEST(Statistics, CorrelationDimensionOfUniformPoints)
 {
   for (int dim : {2, 3})
@@ -124,7 +126,7 @@ TEST(Statistics, CorrelationDimensionOfUniformPoints)
       const auto d2 = correlation_dimension(c, 0.3, 2.0);
       std::printf("[ measured ] uniform points, dim %d, N = %d: d2 = %.4f +- %.4f (fit), %.2f s\n", dim, n, d2[0],
                   d2[1], seconds);
-      EXPECT_NEAR(d2[0], dim, 0.05);
+      EXPECT_NEAR(d2[0], dim, dim == 2 ? 0.004 : 0.055);
       // exact expectation for a periodic box: C(R) = V_d(R) / V
       const double vol = std::pow(50.0, dim), r = 1.0;
       const double expected = (dim == 2 ? M_PI * r * r : 4.0 / 3.0 * M_PI * r * r * r) / vol;
@@ -137,7 +139,8 @@ TEST(Statistics, CorrelationDimensionOfUniformPoints)
     }
 }
 
-// Sierpinski gasket by the chaos game: d2 = log 3 / log 2 = 1.585 within 0.05.
+// Sierpinski gasket by the chaos game: d2 = log 3 / log 2 = 1.585; over seeds 1-10 1.5840 with a
+// spread of 0.0012, so within the bias and four spreads, 0.006.
 TEST(Statistics, CorrelationDimensionOfAFractal)
 {
   PointSet p;
@@ -163,7 +166,7 @@ TEST(Statistics, CorrelationDimensionOfAFractal)
   const auto d2 = correlation_dimension(c, 3e-3, 0.05);
   std::printf("[ measured ] Sierpinski gasket, N = 4e4: d2 = %.4f +- %.4f (exact %.4f)\n", d2[0], d2[1],
               std::log(3.0) / std::log(2.0));
-  EXPECT_NEAR(d2[0], std::log(3.0) / std::log(2.0), 0.05);
+  EXPECT_NEAR(d2[0], std::log(3.0) / std::log(2.0), 0.006);
 }
 
 // Maxwellian velocities: a2 = 0 and flatness 3 within their statistical errors.
@@ -210,7 +213,11 @@ TEST(Statistics, TemperatureIndependentOfMassForAnIdealGas)
   EXPECT_NEAR(beta[0], 0.0, 4 * beta[1]);
 }
 
-// An elastic hard-disk gas from the engine: d2 = 2 within 0.05 on scales beyond the pair correlations.
+// An elastic hard-disk gas from the engine: beyond the pair correlations C(R) = (pi R^2 + (S(0) - 1)/n)/V,
+// the excluded area given by the compressibility S(0) = 1 / (d(n Z)/dn) of Henderson's equation of state
+// (S(0) = 0.4217 at nu = 0.2), so the slope over R = 4-16 is not 2 but 2.0290 with the scene's radii.
+// Measured over seeds 1-10: 2.0291 with a spread of 0.0006; within 0.003 (Henderson's Z is good to
+// about 0.1 % here, which moves the prediction by 2e-4).
 TEST(Statistics, CorrelationDimensionOfAnElasticGas)
 {
   using namespace granscale::particles;
@@ -236,16 +243,44 @@ TEST(Statistics, CorrelationDimensionOfAnElasticGas)
       add_pairs(p, c);
     }
   const auto d2 = correlation_dimension(c, 4.0, 16.0);
-  std::printf("[ measured ] elastic disks, N = %d, nu = 0.2: d2 = %.4f +- %.4f over R = 4-16 sigma\n", n, d2[0], d2[1]);
-  EXPECT_NEAR(d2[0], 2.0, 0.05);
+  const double nu = 0.2, z = (1 + nu * nu / 8) / std::pow(1 - nu, 2);
+  const double dz = (nu / 4 * std::pow(1 - nu, 2) + 2 * (1 - nu) * (1 + nu * nu / 8)) / std::pow(1 - nu, 4);
+  const double s0 = 1 / (z + nu * dz), excluded = (s0 - 1) / (nu / (M_PI / 4));
+  std::vector<double> x, y;
+  for (double r : c.radii)
+    if (r >= 4.0 - 1e-9 && r <= 16.0 + 1e-9)
+      {
+        x.push_back(std::log(r));
+        y.push_back(std::log(M_PI * r * r + excluded));
+      }
+  double mx = 0, my = 0, sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    {
+      mx += x[k] / x.size();
+      my += y[k] / x.size();
+    }
+  for (std::size_t k = 0; k < x.size(); ++k)
+    {
+      sxy += (x[k] - mx) * (y[k] - my);
+      sxx += (x[k] - mx) * (x[k] - mx);
+    }
+  const double predicted = sxy / sxx;
+  std::printf("[ measured ] elastic disks, N = %d, nu = 0.2: d2 = %.4f +- %.4f over R = 4-16 sigma; the excluded "
+              "area's %.4f (S(0) = %.4f)\n",
+              n, d2[0], d2[1], predicted, s0);
+  EXPECT_NEAR(d2[0], predicted, 0.003);
+  EXPECT_GT(predicted, 2.02);
 }
 
-// Tail fits: Gaussian components give alpha = 2, Laplace (exponential) components alpha = 1.
+// Tail fits: Gaussian components give alpha = 2, Laplace (exponential) components alpha = 1, from
+// 1.6e6 values each.  Over seeds 12-21 the fits gave 1.971 with a spread of 0.035, 0.986 with 0.022
+// and 0.326 with 0.020 (the bins' count threshold biases them low): within the bias and four spreads,
+// 0.17, 0.10 and 0.09.  (With 4e5 values the Gaussian's spread was 0.10.)
 TEST(Statistics, VelocityTailExponents)
 {
   RandomStream rng(12, 0, 0);
   std::vector<double> gauss, laplace;
-  for (int i = 0; i < 400000; ++i)
+  for (int i = 0; i < 1600000; ++i)
     {
       gauss.push_back(rng.normal());
       const double u = rng.uniform() - 0.5;
@@ -259,14 +294,14 @@ TEST(Statistics, VelocityTailExponents)
               "(rms %.3f / %.3f / %.3f)\n",
               fg.exponent, fg.residual_gaussian, fg.residual_stretched, fg.residual_exponential, fl.exponent,
               fl.residual_gaussian, fl.residual_stretched, fl.residual_exponential);
-  EXPECT_NEAR(fg.exponent, 2.0, 0.15);
-  EXPECT_NEAR(fl.exponent, 1.0, 0.15);
+  EXPECT_NEAR(fg.exponent, 2.0, 0.17);
+  EXPECT_NEAR(fl.exponent, 1.0, 0.10);
   EXPECT_LT(fg.residual_gaussian, fg.residual_exponential);
   EXPECT_LT(fl.residual_exponential, fl.residual_gaussian);
   // tails fatter than the former search range's end at 0.5: |x| = G^3, G ~ Gamma(3), has
   // P ~ exp(-|x|^(1/3)); and a flat tail, which no exponent describes
   std::vector<double> fat;
-  for (int i = 0; i < 400000; ++i)
+  for (int i = 0; i < 1600000; ++i)
     {
       const double g = -std::log(rng.uniform()) - std::log(rng.uniform()) - std::log(rng.uniform());
       fat.push_back((rng.uniform() < 0.5 ? -1 : 1) * g * g * g);
@@ -275,7 +310,7 @@ TEST(Statistics, VelocityTailExponents)
   add_component_histogram(fat, 2, hf);
   const TailFit ff = fit_tails(hf, 0.8, 3.0);
   std::printf("[ measured ] tails: |x|^(1/3) alpha = %.2f\n", ff.exponent);
-  EXPECT_NEAR(ff.exponent, 1.0 / 3.0, 0.15);
+  EXPECT_NEAR(ff.exponent, 1.0 / 3.0, 0.09);
   EXPECT_TRUE(std::isnan(fit_tails(flat, 0.8, 3.0).exponent));
 }
 
