@@ -132,7 +132,14 @@ TEST(CollisionFrequency, DiluteGasAgainstEnskog)
 // at r = 0.7, but it grows from thermal noise by less than a factor 2 over
 // the window tau in [1, 5] measured here (the first collision per particle
 // is left out while a2 develops from the Maxwellian start).  24 independent
-// runs give the slope to about 0.5 %.
+// runs give the slope to about 0.3 %.  At r = 0.9 it is the Sonine slope
+// within four errors (measured +0.38 % +- 0.27 %).  At r = 0.7 it is not: the
+// gas dissipates less per collision than the molecular-chaos Sonine state,
+// by 1.6 % +- 0.26 % over tau 1-5 and more later (3.6 % over tau 5-10, 6.3 %
+// over 10-15; in a box below the shear mode's L_c, N = 300: 1.3, 1.7 and
+// 3.2 %), so that check asks for the sign of the departure (less dissipation,
+// as precollisional velocity correlations give) and its size in this window
+// below 3 %: a bound on an effect, not an error bar.
 TEST(HaffLaw, DiluteDisksSlopePerCollision)
 {
   const int n = 2000, runs = 24;
@@ -169,13 +176,22 @@ TEST(HaffLaw, DiluteDisksSlopePerCollision)
       std::snprintf(label, sizeof label, "Haff slope r=%g", r);
       report(label, mean, error, theory);
       EXPECT_LT(error / std::abs(theory), 0.01) << "the test is too noisy to mean anything";
-      EXPECT_LT(std::abs(mean / theory - 1), 0.03) << label;
+      if (r == 0.9)
+        EXPECT_LT(std::abs(mean - theory), 4 * error) << label;
+      else
+        {
+          EXPECT_GT(mean, theory) << label; // both negative: less cooling per collision
+          EXPECT_LT(std::abs(mean / theory - 1), 0.03) << label;
+        }
     }
 }
 
 // Kramers bath, dilute 2D gas: T_g / T_b against the energy balance (the
-// discrete-kick form, Maxwellian cooling rate), within 3 %; at r = 1 the
-// bath temperature exactly, within the statistical error.
+// discrete-kick form, Maxwellian cooling rate) within four of the run's own
+// errors (measured at r = 0.8: -0.28 % +- 0.31 %; the Maxwellian cooling
+// rate leaves out (1 + 3 a2/16) with the white-noise a2 of -0.013, a cooling
+// rate 0.25 % lower, well inside the 1.2 %); at r = 1 the bath temperature
+// exactly, within three.
 TEST(KramersBath, SteadyTemperatureAgainstEnergyBalance)
 {
   for (const double r : {0.8, 1.0})
@@ -199,7 +215,7 @@ TEST(KramersBath, SteadyTemperatureAgainstEnergyBalance)
       std::snprintf(label, sizeof label, "T_g/T_b r=%g", r);
       report(label, ratio, error, theory);
       ASSERT_TRUE(std::isfinite(error));
-      EXPECT_LT(std::abs(ratio / theory - 1), 0.03) << label;
+      EXPECT_LT(std::abs(ratio - theory), 4 * error) << label;
       if (r == 1.0)
         {
           EXPECT_DOUBLE_EQ(theory, 1.0);
