@@ -230,9 +230,8 @@ namespace granscale::app
       c.velocity_histogram = prm.get_bool("Velocity tails");
       c.local_tails_from = prm.get_integer("Local tails from");
       prm.leave_subsection();
-      if (c.local_tails_from > 0 && c.local_tails_from < 4)
-        throw InputError(file + ": entry 'Statistics/Local tails from' must be 0 (off) or at least 4 (a box's other "
-                                "particles give its scale)");
+      if (const std::string problem = coupling::local_tails_problem(c.local_tails_from); !problem.empty())
+        throw InputError(file + ": entry 'Statistics/Local tails from' " + problem);
       if (c.local_tails_from > 0 && !(box_size > 0 && c.velocity_histogram))
         throw InputError(file + ": entry 'Statistics/Local tails from' needs 'Statistics/Cluster box size' > 0 and "
                                 "'Statistics/Velocity tails' = true");

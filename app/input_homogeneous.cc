@@ -182,8 +182,8 @@ namespace granscale::app::input_detail
     s.fourier_modes = prm.get_bool("Fourier modes");
     CorrelationEntries::parse(prm, s.correlation);
     prm.leave_subsection();
-    if (s.local_tails_from > 0 && s.local_tails_from < 4)
-      check.fail("Statistics/Local tails from", "must be 0 (off) or at least 4 (a box's other particles give its scale)");
+    if (const std::string problem = coupling::local_tails_problem(s.local_tails_from); !problem.empty())
+      check.fail("Statistics/Local tails from", problem);
     if (s.local_tails_from > 0 && s.cluster_cells == 0)
       check.fail("Statistics/Local tails from", "needs the boxes of 'Statistics/Cluster cells' (> 0)");
     if (s.cluster_boxes == coupling::ClusterBoxes::free_length && s.dimension != 1)

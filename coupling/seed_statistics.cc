@@ -37,8 +37,8 @@ namespace granscale::coupling
           throw std::invalid_argument("seed statistics: the occupation cap must be >= 1");
         row_totals_.reset(s_.boxes, s_.row_axis, s_.cap, s_.dim);
       }
-    if (s_.local_tails_from > 0 && s_.local_tails_from < 4)
-      throw std::invalid_argument("seed statistics: local tails need boxes of at least 4 particles");
+    if (const std::string problem = local_tails_problem(s_.local_tails_from); !problem.empty())
+      throw std::invalid_argument("seed statistics: the local tails' threshold " + problem);
     if (correlation_on() && !(s_.r_min > 0 && s_.r_max > s_.r_min && s_.radii >= 2))
       throw std::invalid_argument("seed statistics: need 0 < r_min < r_max and at least two radii");
     row_ = (boxes_on() ? 3 * std::size_t(s_.cap + 1) + 1 + std::size_t(row_totals_.rows) : 0) + (correlation_on() ? std::size_t(s_.radii) + 1 : 0) +

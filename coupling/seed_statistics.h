@@ -80,6 +80,11 @@ namespace granscale::coupling
     /// Whether anything is measured: the boxes or C(R).
     bool active() const { return boxes[0] > 0 || r_max > 0; }
   };
+  /// What is wrong with a threshold of the local tails ("" if nothing): 0 (off) or at least 4.
+  inline std::string local_tails_problem(int from)
+  {
+    return from == 0 || from >= 4 ? "" : "must be 0 (off) or at least 4 (a box's other particles give its scale)";
+  }
 
   class SeedStatistics
   {

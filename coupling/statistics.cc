@@ -174,17 +174,8 @@ namespace granscale::coupling
       }
     const int rows = out.rows, width = out.cap + 1;
     auto row_of_box = [&](int b) { return out.axis >= 0 ? (b / stride) % out.cells[out.axis] : 0; };
-    std::vector<double> cnt(n_boxes, 0), s1(std::size_t(n_boxes) * d, 0), s2(n_boxes, 0);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      {
-        const int b = box_of(p, i, out.cells);
-        cnt[b] += 1;
-        for (int k = 0; k < d; ++k)
-          {
-            s1[std::size_t(b) * d + k] += v[i * d + k];
-            s2[b] += v[i * d + k] * v[i * d + k];
-          }
-      }
+    const BoxSums sums = box_sums(p, v, out.cells);
+    const std::vector<double> &cnt = sums.count, &s1 = sums.s1, &s2 = sums.s2;
     // the rows' own temperatures in this snapshot (unbiased, about the row's mean velocity)
     std::vector<double> rn(rows, 0), r1(std::size_t(rows) * d, 0), r2(rows, 0), row_t(rows, 0);
     for (int b = 0; b < n_boxes; ++b)

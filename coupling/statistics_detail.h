@@ -43,6 +43,38 @@ namespace granscale::coupling::statistics_detail
     return r;
   }
 
+  /// Per box of a `cells` grid: the particles, their velocity sums per axis and their summed v^2,
+  /// and (if `box` is given) each particle's box.
+  struct BoxSums
+  {
+    std::vector<double> count, s1, s2; ///< boxes; boxes x d; boxes
+  };
+  inline BoxSums box_sums(const PointSet &p, const std::vector<double> &v, const std::array<int, 3> &cells,
+                          std::vector<int> *box = nullptr)
+  {
+    const int d = p.dim;
+    int n_boxes = 1;
+    for (int k = 0; k < d; ++k)
+      n_boxes *= cells[k];
+    BoxSums b{std::vector<double>(n_boxes, 0.0), std::vector<double>(std::size_t(n_boxes) * d, 0.0),
+              std::vector<double>(n_boxes, 0.0)};
+    if (box)
+      box->resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const int q = box_of(p, i, cells);
+        if (box)
+          (*box)[i] = q;
+        b.count[q] += 1;
+        for (int k = 0; k < d; ++k)
+          {
+            b.s1[std::size_t(q) * d + k] += v[i * d + k];
+            b.s2[q] += v[i * d + k] * v[i * d + k];
+          }
+      }
+    return b;
+  }
+
   /// Least squares slope and its standard error (common/statistics.h).
   inline std::array<double, 2> line_fit(const std::vector<double> &x, const std::vector<double> &y)
   {

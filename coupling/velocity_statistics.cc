@@ -74,21 +74,9 @@ namespace granscale::coupling
       throw std::invalid_argument("local velocity tails: boxes of at least 4 particles");
     counts.resize(component_histogram_bins, 0.0);
     const int d = p.dim;
-    int n_boxes = 1;
-    for (int k = 0; k < d; ++k)
-      n_boxes *= cells[k];
-    std::vector<int> box(p.size());
-    std::vector<double> cnt(n_boxes, 0), s1(std::size_t(n_boxes) * d, 0), s2(n_boxes, 0);
-    for (std::size_t i = 0; i < p.size(); ++i)
-      {
-        const int b = box[i] = box_of(p, i, cells);
-        cnt[b] += 1;
-        for (int k = 0; k < d; ++k)
-          {
-            s1[std::size_t(b) * d + k] += v[i * d + k];
-            s2[b] += v[i * d + k] * v[i * d + k];
-          }
-      }
+    std::vector<int> box;
+    const BoxSums sums = box_sums(p, v, cells, &box);
+    const std::vector<double> &cnt = sums.count, &s1 = sums.s1, &s2 = sums.s2;
     const double width = 2 * component_histogram_limit / component_histogram_bins;
     for (std::size_t i = 0; i < p.size(); ++i)
       {

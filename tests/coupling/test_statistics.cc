@@ -246,25 +246,12 @@ TEST(Statistics, CorrelationDimensionOfAnElasticGas)
   const double nu = 0.2, z = (1 + nu * nu / 8) / std::pow(1 - nu, 2);
   const double dz = (nu / 4 * std::pow(1 - nu, 2) + 2 * (1 - nu) * (1 + nu * nu / 8)) / std::pow(1 - nu, 4);
   const double s0 = 1 / (z + nu * dz), excluded = (s0 - 1) / (nu / (M_PI / 4));
-  std::vector<double> x, y;
-  for (double r : c.radii)
-    if (r >= 4.0 - 1e-9 && r <= 16.0 + 1e-9)
-      {
-        x.push_back(std::log(r));
-        y.push_back(std::log(M_PI * r * r + excluded));
-      }
-  double mx = 0, my = 0, sxy = 0, sxx = 0;
-  for (std::size_t k = 0; k < x.size(); ++k)
-    {
-      mx += x[k] / x.size();
-      my += y[k] / x.size();
-    }
-  for (std::size_t k = 0; k < x.size(); ++k)
-    {
-      sxy += (x[k] - mx) * (y[k] - my);
-      sxx += (x[k] - mx) * (x[k] - mx);
-    }
-  const double predicted = sxy / sxx;
+  // the same fit over the same radii, of that C(R) (up to its constant factor)
+  CorrelationIntegral law = make_correlation_integral(1.0, 16.0, 17);
+  for (std::size_t k = 0; k < law.radii.size(); ++k)
+    law.pairs[k] = M_PI * law.radii[k] * law.radii[k] + excluded;
+  law.normalisation = 1.0;
+  const double predicted = correlation_dimension(law, 4.0, 16.0)[0];
   std::printf("[ measured ] elastic disks, N = %d, nu = 0.2: d2 = %.4f +- %.4f over R = 4-16 sigma; the excluded "
               "area's %.4f (S(0) = %.4f)\n",
               n, d2[0], d2[1], predicted, s0);
