@@ -586,7 +586,9 @@ TEST_F(CliTest, RestartWithTheTcModelMatchesUninterruptedRun)
   const std::string tc =
     replace(replace(replace(good, "set Packing fraction = 0.1", "set Packing fraction = 0.3"), "set Restitution = 0.9",
                     "set Restitution = 0.5\n  set Collapse time = 0.05"),
-            "set Quiet = true", "set Quiet = true\n  set Keep checkpoint = true");
+            "set Quiet = true", "set Quiet = true\n  set Keep checkpoint = true") +
+    // the seed's statistics with the local tails ride in the checkpoint too
+    "subsection Statistics\n  set Cluster cells = 2\n  set Local tails from = 20\nend\n";
   const std::string full = write_prm("tc_full.prm", replace(tc, "set End time = 20", "set End time = 40"));
   ASSERT_EQ(run("run " + full + " --output " + dir() + "tc_full").exit_code, 0);
   ASSERT_EQ(run("run " + write_prm("tc_half.prm", tc) + " --output " + dir() + "tc_half").exit_code, 0);
@@ -595,8 +597,10 @@ TEST_F(CliTest, RestartWithTheTcModelMatchesUninterruptedRun)
                                      "set Quiet = true\n  set Restart from = " + dir() + "tc_half/checkpoint.bin"));
   const Result r = run("run " + rest + " --output " + dir() + "tc_rest");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  for (const char *name : {"collisions", "events", "granular_temperature", "pressure", "energy_dissipated"})
+  for (const char *name : {"collisions", "events", "granular_temperature", "pressure", "energy_dissipated", "beta",
+                           "tail_exponent", "tail_exponent_local", "tail_exponent_local_null", "tail_local_fraction"})
     EXPECT_EQ(summary_line("tc_full", name), summary_line("tc_rest", name)) << name;
+  EXPECT_EQ(summary_line("tc_full", "tail_exponent_local").find("null"), std::string::npos);
 }
 
 // A dilute gas (200 disks at packing 1e-6): placing it costs memory in proportion to N, not to the
