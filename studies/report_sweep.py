@@ -97,6 +97,8 @@ def sweep_figures(h5, summary):
         words = not all(isinstance(v, (int, float)) for v in summary["sweep_values"])
         # words (a Selection entry's values) are categories: one tick each, in the sweep's order
         x = np.arange(len(points)) if words else np.array(summary["sweep_values"])
+        # values over two decades or more (a damping time from 0.05 to 1000) on a log axis
+        decades = not words and np.all(x > 0) and x.max() >= 100 * x.min()
         for ax, q in zip(axes.flat, quantities):
             v = np.array([p["quantities"][q]["value"] for p in points], dtype=float)
             e = np.array([p["quantities"][q]["error"] for p in points], dtype=float)
@@ -105,6 +107,8 @@ def sweep_figures(h5, summary):
             ax.errorbar(x, v, e, fmt="ko", ms=4, label="particles")
             ax.plot(x, r, "r^--", ms=5, lw=0.8, label=in_words(points[0]["quantities"][q]["reference_key"]))
             ax.set_xlabel(in_words(summary["sweep_entry"]))
+            if decades:
+                ax.set_xscale("log")
             if words:
                 ax.set_xticks(x)
                 ax.set_xticklabels(summary["sweep_values"], fontsize=8)
