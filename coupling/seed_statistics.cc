@@ -24,8 +24,8 @@ namespace granscale::coupling
     double beta = std::nan(""), beta_relative = std::nan(""), dropped = 0;
     CorrelationIntegral correlation;
     std::array<double, 2> d2{{std::nan(""), std::nan("")}};
-    std::vector<double> components, local_components, local_null;
-    TailFit tails, local_tails, local_tails_null;
+    std::vector<double> components, local_components;
+    TailFit tails, local_tails;
   };
 
   SeedStatistics::SeedStatistics(const SeedStatisticsSettings &settings)
@@ -193,8 +193,6 @@ namespace granscale::coupling
       {
         r.local_components.assign(total.begin() + at, total.begin() + at + component_histogram_bins);
         r.local_tails = fit_tails(r.local_components, 1.0, 4.0);
-        r.local_null = local_component_null(r.clusters.histogram, s_.dim, s_.local_tails_from);
-        r.local_tails_null = fit_tails(r.local_null, 1.0, 4.0);
       }
     return r;
   }
@@ -259,6 +257,10 @@ namespace granscale::coupling
         j.set("tail_rms_stretched", all.tails.residual_stretched);
         j.set("tail_rms_exponential", all.tails.residual_exponential);
       }
+    // the local tails' Gaussian reference, from the samples' box occupations (not needed per block)
+    const std::vector<double> local_null =
+      s_.local_tails() ? local_component_null(all.clusters.histogram, s_.dim, s_.local_tails_from) : std::vector<double>();
+    const TailFit local_tails_null = s_.local_tails() ? fit_tails(local_null, 1.0, 4.0) : TailFit();
     if (s_.local_tails())
       {
         double inside = 0, components = 0;
@@ -273,7 +275,7 @@ namespace granscale::coupling
         j.set("tail_exponent_local", all.local_tails.points >= 4 ? all.local_tails.exponent : std::nan(""));
         j.set("tail_exponent_local_error", spread(local_b));
         j.set("tail_exponent_local_null",
-              all.local_tails_null.points >= 4 ? all.local_tails_null.exponent : std::nan(""));
+              local_tails_null.points >= 4 ? local_tails_null.exponent : std::nan(""));
       }
     if (correlation_on())
       {
@@ -313,7 +315,7 @@ namespace granscale::coupling
     if (s_.local_tails())
       {
         h5->add("/statistics/velocity_component_histogram_local", all.local_components);
-        h5->add("/statistics/velocity_component_histogram_local_null", all.local_null);
+        h5->add("/statistics/velocity_component_histogram_local_null", local_null);
       }
     h5->text_attributes.emplace_back("/statistics/description",
                   "the seed's statistics over the production samples: P(m) over boxes (histogram of box "

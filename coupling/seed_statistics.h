@@ -80,10 +80,14 @@ namespace granscale::coupling
     /// Whether anything is measured: the boxes or C(R).
     bool active() const { return boxes[0] > 0 || r_max > 0; }
   };
-  /// What is wrong with a threshold of the local tails ("" if nothing): 0 (off) or at least 4.
+  /// What is wrong with a threshold of the local tails ("" if nothing): 0 (off) or at least
+  /// local_tails_smallest_box.
   inline std::string local_tails_problem(int from)
   {
-    return from == 0 || from >= 4 ? "" : "must be 0 (off) or at least 4 (a box's other particles give its scale)";
+    return from == 0 || from >= local_tails_smallest_box
+             ? ""
+             : "must be 0 (off) or at least " + std::to_string(local_tails_smallest_box) +
+                 " (a box's other particles give its scale)";
   }
 
   class SeedStatistics

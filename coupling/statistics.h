@@ -161,6 +161,7 @@ namespace granscale::coupling
   /// the boxes with m_min <= m <= m_max (m_min >= 4).  Leaving the particle out keeps its own speed
   /// out of its scale, so the tails are not bounded by the box's size; with Gaussian velocities in a
   /// box of m, sqrt(2) c is Student t with d (m - 2) degrees of freedom (local_component_null).
+  constexpr int local_tails_smallest_box = 4; ///< a box's other particles give its scale from 3 on
   void add_local_component_histogram(const PointSet &points, const std::vector<double> &v,
                                      const std::array<int, 3> &cells, int m_min, int m_max,
                                      std::vector<double> &counts);

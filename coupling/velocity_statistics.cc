@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace granscale::coupling
 {
@@ -70,8 +71,9 @@ namespace granscale::coupling
                                      const std::array<int, 3> &cells, int m_min, int m_max,
                                      std::vector<double> &counts)
   {
-    if (m_min < 4)
-      throw std::invalid_argument("local velocity tails: boxes of at least 4 particles");
+    if (m_min < local_tails_smallest_box)
+      throw std::invalid_argument("local velocity tails: boxes of at least " +
+                                  std::to_string(local_tails_smallest_box) + " particles");
     counts.resize(component_histogram_bins, 0.0);
     const int d = p.dim;
     std::vector<int> box;
@@ -111,7 +113,7 @@ namespace granscale::coupling
     const int half = component_histogram_bins / 2;
     const double width = 2 * component_histogram_limit / component_histogram_bins;
     std::vector<double> bin_probability(half);
-    for (int m = std::max(m_min, 4); m < int(boxes.size()); ++m)
+    for (int m = std::max(m_min, local_tails_smallest_box); m < int(boxes.size()); ++m)
       {
         if (!(boxes[m] > 0))
           continue;
