@@ -68,6 +68,7 @@ namespace granscale::app
                         "with walls, as the scenes).");
       prm.declare_entry("Velocity tails", "true", Patterns::Bool(),
                         "The pooled velocity-component histogram and its tail fit. summary.json: tail_*.");
+      TailRangeEntry::declare(prm);
       prm.leave_subsection();
       prm.enter_subsection("Grid");
       prm.declare_entry("Cells", "0", Patterns::Integer(0, 4096),
@@ -229,6 +230,7 @@ namespace granscale::app
       const double fit_min = prm.get_double("Fit min"), fit_max = prm.get_double("Fit max");
       c.velocity_histogram = prm.get_bool("Velocity tails");
       c.local_tails_from = prm.get_integer("Local tails from");
+      TailRangeEntry::parse(prm, {file, "Statistics/"}, c.tail_range);
       prm.leave_subsection();
       if (const std::string problem = coupling::local_tails_problem(c.local_tails_from); !problem.empty())
         throw InputError(file + ": entry 'Statistics/Local tails from' " + problem);

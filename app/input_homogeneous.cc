@@ -73,6 +73,7 @@ namespace granscale::app::input_detail
                       "temperature of its box's other particles, against the same estimator on Gaussian "
                       "velocities in the same boxes (Student t laws). summary.json: tail_exponent_local, "
                       "tail_exponent_local_null, tail_local_fraction.");
+    TailRangeEntry::declare(prm);
     prm.declare_entry("Fourier modes", "false", Patterns::Bool(),
                       "homogeneous_cooling: record the lowest density, momentum and energy Fourier modes of every "
                       "sample (output.h5 /timeseries/fourier_modes; 2 d sines and cosines per particle and sample), "
@@ -179,6 +180,7 @@ namespace granscale::app::input_detail
     s.cluster_cells = prm.get_integer("Cluster cells");
     s.cluster_boxes = coupling::cluster_box_names.value(prm.get("Cluster boxes"));
     s.local_tails_from = prm.get_integer("Local tails from");
+    TailRangeEntry::parse(prm, {file, "Statistics/"}, s.tail_range);
     s.fourier_modes = prm.get_bool("Fourier modes");
     CorrelationEntries::parse(prm, s.correlation);
     prm.leave_subsection();

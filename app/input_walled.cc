@@ -60,6 +60,7 @@ namespace granscale::app::input_detail
                       "Velocity distributions per slab of this width along the walled axis, rescaled by each "
                       "slab's mean velocity and temperature in every sample, with tail fits (0: off). "
                       "summary.json: tail_exponent_slabs, tail_*_pooled; output.h5 /statistics/velocity_slabs.");
+    TailRangeEntry::declare(prm);
     prm.declare_entry("Lateral modes", "0", Patterns::Integer(0, 256),
                       "Convection rolls: the lateral Fourier modes m = 1..this (k = 2 pi m / width, along the "
                       "first axis) of the walled velocity component in slabs of Lateral mode slab, their mean "
@@ -177,6 +178,7 @@ namespace granscale::app::input_detail
     s.slab_thickness = prm.get_double("Slab thickness");
     CorrelationEntries::parse(prm, s.correlation);
     s.velocity_slab = prm.get_double("Velocity slab width");
+    TailRangeEntry::parse(prm, {check.file, "Statistics/"}, s.tail_range);
     s.lateral_modes = prm.get_integer("Lateral modes");
     s.lateral_slab = prm.get_double("Lateral mode slab");
     if (s.lateral_modes > 0)

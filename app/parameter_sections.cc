@@ -168,6 +168,26 @@ namespace granscale::app
                       std::string("Largest R of the d2 fit (0: ") + d.fit_max + ").");
   }
 
+  void TailRangeEntry::declare(ParameterHandler &prm)
+  {
+    prm.declare_entry("Tail fit range", "1, 4", Patterns::List(Patterns::Double(0), 2, 2),
+                      "The range c_min, c_max of |c| (a velocity component over sqrt(2 T)) over which the tail "
+                      "exponent alpha of P(c) ~ exp(-b |c|^alpha) is fitted (Poisson maximum likelihood on the "
+                      "histogram's bins of 0.1, both signs pooled): 0 <= c_min < c_max <= 8, at least 0.4 apart. "
+                      "The asymptotic tails of the kinetic theories lie beyond |c| of about 2.5.");
+  }
+
+  void TailRangeEntry::parse(ParameterHandler &prm, const EntryCheck &check, coupling::TailRange &range)
+  {
+    const auto items = dealii::Utilities::split_string_list(prm.get("Tail fit range"));
+    range.min = std::stod(items[0]);
+    range.max = std::stod(items[1]);
+    if (!(range.max <= coupling::component_histogram_limit) || !(range.max - range.min >= 0.4 - 1e-12))
+      check.fail("Tail fit range", "= " + prm.get("Tail fit range") + ": needs c_min < c_max <= " +
+                                     format(coupling::component_histogram_limit) +
+                                     " and at least 0.4 apart (four bins of 0.1)");
+  }
+
   void CorrelationEntries::parse(ParameterHandler &prm, scenes::CorrelationSettings &s)
   {
     s.r_min = prm.get_double("Correlation radius min");

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "app/input.h"
+#include "coupling/statistics.h"
 #include "particles/walls.h"
 
 #include <iosfwd>
@@ -109,6 +110,14 @@ namespace granscale::app
     };
     static void declare(dealii::ParameterHandler &prm, const Defaults &defaults);
     static void parse(dealii::ParameterHandler &prm, scenes::CorrelationSettings &s);
+  };
+
+  /// The range of |c| of the velocity tails' fits (inside the current subsection, Statistics):
+  /// `Tail fit range`, two numbers 0 <= min < max <= 8 at least 0.4 apart (four bins).
+  struct TailRangeEntry
+  {
+    static void declare(dealii::ParameterHandler &prm);
+    static void parse(dealii::ParameterHandler &prm, const EntryCheck &check, coupling::TailRange &range);
   };
 
   /// The walled scenes' `Run` and `Coarse graining` subsections, inside the current subsection.

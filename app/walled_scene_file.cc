@@ -118,6 +118,7 @@ namespace granscale::app
                                    {"Fit min", exact(s.correlation.fit_min)},
                                    {"Fit max", exact(s.correlation.fit_max)},
                                    {"Velocity slab width", exact(s.velocity_slab)},
+                                   {"Tail fit range", exact(s.tail_range.min) + ", " + exact(s.tail_range.max)},
                                    {"Lateral modes", std::to_string(s.lateral_modes)},
                                    {"Lateral mode slab", exact(s.lateral_slab)},
                                    {"Cluster box size", exact(s.cluster_box)},

@@ -186,15 +186,26 @@ namespace granscale::coupling
     if (s_.velocity_histogram)
       {
         r.components.assign(total.begin() + at, total.begin() + at + component_histogram_bins);
-        r.tails = fit_tails(r.components, 1.0, 4.0);
+        r.tails = fit_tails(r.components, s_.tail_range);
         at += std::size_t(component_histogram_bins);
       }
     if (s_.local_tails())
       {
         r.local_components.assign(total.begin() + at, total.begin() + at + component_histogram_bins);
-        r.local_tails = fit_tails(r.local_components, 1.0, 4.0);
+        r.local_tails = fit_tails(r.local_components, s_.tail_range);
       }
     return r;
+  }
+
+  void set_tail_fit(JsonObject &j, const std::string &suffix, const TailFit &fit)
+  {
+    j.set("tail_exponent" + suffix, fit.exponent);
+    j.set("tail_exponent" + suffix + "_fit_error", fit.exponent_error);
+    j.set("tail_fit_chi2" + suffix, fit.chi2);
+    j.set("tail_fit_dof" + suffix, fit.dof);
+    j.set("tail_chi2_gaussian" + suffix, fit.chi2_gaussian);
+    j.set("tail_chi2_stretched" + suffix, fit.chi2_stretched);
+    j.set("tail_chi2_exponential" + suffix, fit.chi2_exponential);
   }
 
   void SeedStatistics::evaluate(const std::vector<std::size_t> &k, JsonObject &j, Datasets *h5) const
@@ -216,7 +227,7 @@ namespace granscale::coupling
         relative_b.push_back(r.beta_relative);
         alpha_b.push_back(r.power_law.alpha);
         cutoff_b.push_back(r.power_law.cutoff);
-        local_b.push_back(r.local_tails.points >= 4 ? r.local_tails.exponent : std::nan(""));
+        local_b.push_back(r.local_tails.exponent);
       }
     auto spread = [](const std::vector<double> &x) { return mean_of_independent(x).error; };
     const bool rows = boxes_on() && row_totals_.rows > 1;
@@ -252,15 +263,14 @@ namespace granscale::coupling
       }
     if (s_.velocity_histogram)
       {
-        j.set("tail_exponent", all.tails.points >= 4 ? all.tails.exponent : std::nan(""));
-        j.set("tail_rms_gaussian", all.tails.residual_gaussian);
-        j.set("tail_rms_stretched", all.tails.residual_stretched);
-        j.set("tail_rms_exponential", all.tails.residual_exponential);
+        set_tail_fit(j, "", all.tails);
+        j.set("tail_fit_min", s_.tail_range.min);
+        j.set("tail_fit_max", s_.tail_range.max);
       }
     // the local tails' Gaussian reference, from the samples' box occupations (not needed per block)
     const std::vector<double> local_null =
       s_.local_tails() ? local_component_null(all.clusters.histogram, s_.dim, s_.local_tails_from) : std::vector<double>();
-    const TailFit local_tails_null = s_.local_tails() ? fit_tails(local_null, 1.0, 4.0) : TailFit();
+    const TailFit local_tails_null = s_.local_tails() ? fit_tails(local_null, s_.tail_range) : TailFit();
     if (s_.local_tails())
       {
         double inside = 0, components = 0;
@@ -272,10 +282,10 @@ namespace granscale::coupling
           }
         j.set("tail_local_from", s_.local_tails_from);
         j.set("tail_local_fraction", components > 0 ? inside / components : std::nan(""));
-        j.set("tail_exponent_local", all.local_tails.points >= 4 ? all.local_tails.exponent : std::nan(""));
+        j.set("tail_exponent_local", all.local_tails.exponent);
         j.set("tail_exponent_local_error", spread(local_b));
-        j.set("tail_exponent_local_null",
-              local_tails_null.points >= 4 ? local_tails_null.exponent : std::nan(""));
+        j.set("tail_exponent_local_fit_error", all.local_tails.exponent_error);
+        j.set("tail_exponent_local_null", local_tails_null.exponent);
       }
     if (correlation_on())
       {

@@ -73,6 +73,7 @@ namespace granscale::coupling
     int radii = 16;
     double fit_min = 0.0, fit_max = 0.0; ///< d2 fit range (resolved by the scene)
     bool velocity_histogram = true;      ///< pooled component histogram and tail fit
+    TailRange tail_range;                ///< |c| range of the tail fits
     /// With the boxes and the histogram on: the tails standardised inside each box holding at least
     /// this many particles (add_local_component_histogram) and their Gaussian reference; 0: off.
     int local_tails_from = 0;
@@ -89,6 +90,12 @@ namespace granscale::coupling
              : "must be 0 (off) or at least " + std::to_string(local_tails_smallest_box) +
                  " (a box's other particles give its scale)";
   }
+
+  /// A tail fit's summary keys, `suffix` after each name: tail_exponent (null where no exponent
+  /// describes the tail), tail_exponent_fit_error, tail_fit_chi2, tail_fit_dof and the deviance per
+  /// degree of freedom with the exponent held at 2, 3/2 and 1, tail_chi2_{gaussian, stretched,
+  /// exponential}.
+  void set_tail_fit(JsonObject &j, const std::string &suffix, const TailFit &fit);
 
   class SeedStatistics
   {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -146,14 +147,32 @@ namespace granscale::coupling
 
   struct TailFit
   {
-    /// alpha of the best fit log P = a - b |c|^alpha over alpha in [0.1, 4] (steps of 0.01); NaN where the
-    /// best lies at an end of that range (no exponent in it describes the tail: a flat or rising one)
-    double exponent = 0;
-    double residual_gaussian = 0, residual_stretched = 0, residual_exponential = 0; ///< rms for alpha = 2, 3/2, 1
-    int points = 0;
+    /// alpha of the Poisson maximum-likelihood fit of the counts to exp(a - b |c|^alpha) over alpha in
+    /// [0.1, 4] (a grid of 0.01, refined by a parabola); NaN where the best lies at an end of that
+    /// range (no exponent in it describes the tail: a flat or rising one)
+    double exponent = std::nan("");
+    /// one standard error of alpha from the deviance profile (where it has risen by max(1, chi2 /
+    /// dof)); NaN with the exponent or where the profile never rises that far
+    double exponent_error = std::nan("");
+    double chi2 = std::nan(""); ///< the best fit's Poisson deviance (a chi-square for large counts)
+    int dof = 0;                ///< bins in the range - 3
+    /// deviance per degree of freedom (bins - 2) of the best fit with alpha held at 2, 3/2, 1
+    double chi2_gaussian = std::nan(""), chi2_stretched = std::nan(""), chi2_exponential = std::nan("");
+    int points = 0;    ///< bins in the range with counts
+    double counts = 0; ///< counts in the range
   };
-  /// Fit the tails |c| in [c_min, c_max] (bins with >= 10 counts, both signs pooled).
+  /// Fit the tails |c| in [c_min, c_max] (both signs pooled; every bin, empty ones too, enters with
+  /// its Poisson likelihood, so the estimate does not depend on how many samples fill the far bins).
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max);
+  /// The range of |c| that the scenes' tail fits cover (Statistics/Tail fit range).
+  struct TailRange
+  {
+    double min = 1.0, max = 4.0;
+  };
+  inline TailFit fit_tails(const std::vector<double> &counts, const TailRange &range)
+  {
+    return fit_tails(counts, range.min, range.max);
+  }
 
   /// The components standardised inside their own box of a `cells` grid by the box's other
   /// particles, added to `counts` (the bins of add_component_histogram): c = (v_i - u) / sqrt(2 T

@@ -143,57 +143,157 @@ namespace granscale::coupling
     return expected;
   }
 
+  namespace
+  {
+    /// Poisson maximum likelihood of counts n_i with means exp(a - b x_i): Newton on the concave
+    /// log-likelihood (x centred on its weighted mean for conditioning), from the weighted least
+    /// squares of log(n + 1/2).  Returns the deviance 2 sum [n ln(n / mu) - (n - mu)].
+    double poisson_line_deviance(const std::vector<double> &x, const std::vector<double> &n)
+    {
+      const std::size_t k = x.size();
+      double sw = 0, sx = 0;
+      for (std::size_t i = 0; i < k; ++i)
+        {
+          sw += n[i] + 0.5;
+          sx += (n[i] + 0.5) * x[i];
+        }
+      const double xm = sx / sw;
+      // start: weighted least squares of log(n + 1/2) on (1, -(x - xm))
+      double swx = 0, swxx = 0, swy = 0, swxy = 0;
+      for (std::size_t i = 0; i < k; ++i)
+        {
+          const double w = n[i] + 0.5, u = x[i] - xm, y = std::log(n[i] + 0.5);
+          swx += w * u;
+          swxx += w * u * u;
+          swy += w * y;
+          swxy += w * u * y;
+        }
+      double a = swy / sw, b = swxx > 0 ? -(swxy - swx * swy / sw) / swxx : 0.0;
+      auto log_likelihood = [&](double aa, double bb) {
+        double l = 0;
+        for (std::size_t i = 0; i < k; ++i)
+          {
+            const double eta = aa - bb * (x[i] - xm);
+            l += n[i] * eta - std::exp(eta);
+          }
+        return l;
+      };
+      double l = log_likelihood(a, b);
+      for (int it = 0; it < 100; ++it)
+        {
+          double g0 = 0, g1 = 0, j00 = 0, j01 = 0, j11 = 0;
+          for (std::size_t i = 0; i < k; ++i)
+            {
+              const double u = x[i] - xm, mu = std::exp(a - b * u);
+              g0 += n[i] - mu;
+              g1 -= u * (n[i] - mu);
+              j00 += mu;
+              j01 -= mu * u;
+              j11 += mu * u * u;
+            }
+          const double det = j00 * j11 - j01 * j01;
+          if (!(det > 0))
+            break;
+          double da = (j11 * g0 - j01 * g1) / det, db = (j00 * g1 - j01 * g0) / det;
+          double next = log_likelihood(a + da, b + db);
+          for (int half = 0; half < 40 && !(next >= l); ++half)
+            {
+              da /= 2;
+              db /= 2;
+              next = log_likelihood(a + da, b + db);
+            }
+          if (!(next >= l))
+            break;
+          a += da;
+          b += db;
+          const bool done = next - l < 1e-12 * (1 + std::abs(l));
+          l = next;
+          if (done)
+            break;
+        }
+      double deviance = 0;
+      for (std::size_t i = 0; i < k; ++i)
+        {
+          const double mu = std::exp(a - b * (x[i] - xm));
+          deviance += 2 * ((n[i] > 0 ? n[i] * std::log(n[i] / mu) : 0.0) - (n[i] - mu));
+        }
+      return deviance;
+    }
+  } // namespace
+
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max)
   {
     const double width = 2 * component_histogram_limit / component_histogram_bins;
-    std::vector<double> c, logp;
+    std::vector<double> c, n;
     const int half = component_histogram_bins / 2;
+    TailFit fit;
     for (int b = half; b < component_histogram_bins && b < int(counts.size()); ++b)
       {
         const double centre = (b - half + 0.5) * width;
         const double pooled = counts[b] + counts[component_histogram_bins - 1 - b];
-        if (centre >= c_min && centre <= c_max && pooled >= 10)
+        if (centre >= c_min && centre <= c_max)
           {
             c.push_back(centre);
-            logp.push_back(std::log(pooled));
+            n.push_back(pooled);
+            fit.counts += pooled;
+            if (pooled > 0)
+              ++fit.points;
           }
       }
-    TailFit fit;
-    fit.points = int(c.size());
-    if (c.size() < 4)
+    if (fit.points < 4)
       return fit;
-    auto rms = [&](double alpha) {
-      std::vector<double> x;
-      for (double ci : c)
-        x.push_back(std::pow(ci, alpha));
-      const auto line = line_fit(x, logp);
-      double mx = 0, my = 0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        {
-          mx += x[i] / x.size();
-          my += logp[i] / x.size();
-        }
-      double r = 0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        r += std::pow(logp[i] - (my + line[0] * (x[i] - mx)), 2);
-      return std::sqrt(r / x.size());
+    auto deviance = [&](double alpha) {
+      std::vector<double> x(c.size());
+      for (std::size_t i = 0; i < c.size(); ++i)
+        x[i] = std::pow(c[i], alpha);
+      return poisson_line_deviance(x, n);
     };
-    fit.residual_gaussian = rms(2.0);
-    fit.residual_stretched = rms(1.5);
-    fit.residual_exponential = rms(1.0);
-    double best = 1e300;
-    int best_step = 0;
+    fit.dof = int(c.size()) - 3;
+    const double fixed_dof = double(c.size()) - 2;
+    fit.chi2_gaussian = deviance(2.0) / fixed_dof;
+    fit.chi2_stretched = deviance(1.5) / fixed_dof;
+    fit.chi2_exponential = deviance(1.0) / fixed_dof;
     constexpr int steps = 390; // alpha = 0.1 + 0.01 k, k = 0 .. steps
+    std::vector<double> profile(steps + 1);
+    int best = 0;
     for (int k = 0; k <= steps; ++k)
       {
-        const double alpha = 0.1 + 0.01 * k, r = rms(alpha);
-        if (r < best)
-          {
-            best = r;
-            best_step = k;
-          }
+        profile[k] = deviance(0.1 + 0.01 * k);
+        if (profile[k] < profile[best])
+          best = k;
       }
-    fit.exponent = best_step == 0 || best_step == steps ? std::nan("") : 0.1 + 0.01 * best_step;
+    if (best == 0 || best == steps)
+      {
+        fit.chi2 = profile[best];
+        fit.exponent = std::nan("");
+        return fit;
+      }
+    // the parabola through the best grid point and its neighbours
+    const double curvature = profile[best + 1] - 2 * profile[best] + profile[best - 1];
+    double alpha = 0.1 + 0.01 * best;
+    if (curvature > 0)
+      alpha -= 0.01 * (profile[best + 1] - profile[best - 1]) / (2 * curvature);
+    fit.exponent = alpha;
+    fit.chi2 = std::min(deviance(alpha), profile[best]);
+    // the exponents where the deviance has risen by max(1, chi2 / dof): one standard error,
+    // scaled up where the counts scatter more than Poisson's (correlated samples)
+    const double rise = std::max(1.0, fit.dof > 0 ? fit.chi2 / fit.dof : 1.0), level = fit.chi2 + rise;
+    auto crossing = [&](int direction) {
+      for (int k = best; k + direction >= 0 && k + direction <= steps; k += direction)
+        if (profile[k + direction] >= level)
+          {
+            const double f = (level - profile[k]) / (profile[k + direction] - profile[k]);
+            return 0.1 + 0.01 * (k + direction * std::clamp(f, 0.0, 1.0));
+          }
+      return std::nan("");
+    };
+    const double lo = crossing(-1), hi = crossing(+1);
+    if (std::isfinite(lo) && std::isfinite(hi))
+      fit.exponent_error = (hi - lo) / 2;
+    else if (std::isfinite(lo))
+      fit.exponent_error = alpha - lo;
+    else if (std::isfinite(hi))
+      fit.exponent_error = hi - alpha;
     return fit;
   }
 

@@ -228,6 +228,7 @@ namespace granscale::scenes
             c.cap = int(std::ceil(6 * mean + 20));
             c.cluster_boxes = s_.cluster_boxes;
             c.local_tails_from = s_.local_tails_from;
+            c.tail_range = s_.tail_range;
             c.rod_length = s_.diameter;
             if (s_.cluster_boxes == coupling::ClusterBoxes::free_length)
               c.cap = std::max(c.cap, s_.n); // a box of the free line holds up to every rod

@@ -58,6 +58,7 @@ namespace granscale::scenes
     int cluster_cells = 0;            ///< cells per side for P(m) and T_g(m)
     coupling::ClusterBoxes cluster_boxes = coupling::ClusterBoxes::space; ///< where those boxes lie
     int local_tails_from = 0;         ///< the velocity tails inside boxes of at least this many (0: off)
+    coupling::TailRange tail_range;   ///< |c| range of the tail fits
     bool fourier_modes = false;       ///< cooling: record the lowest density and momentum modes per sample
     /// C(R) over the periodic box; fit range of d2 0 .. 0: [4 sigma, r_max / 2]
     CorrelationSettings correlation;

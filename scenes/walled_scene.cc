@@ -62,7 +62,7 @@ namespace granscale::scenes
           measurements_.push_back(
             std::make_unique<SlabCorrelations>(axis, s.slab_positions, s.slab_thickness, s.correlation, s.diameter));
         if (s.velocity_slab > 0)
-          measurements_.push_back(std::make_unique<VelocitySlabs>(dim, axis, s.height, s.velocity_slab));
+          measurements_.push_back(std::make_unique<VelocitySlabs>(dim, axis, s.height, s.velocity_slab, s.tail_range));
         if (s.lateral_modes > 0)
           measurements_.push_back(std::make_unique<LateralRolls>(dim, s.lateral_modes, s.width, s.height,
                                                                  s.lateral_slab, s.sample_interval));

@@ -13,6 +13,7 @@
 #include "common/json.h"
 #include "common/name_table.h"
 #include "coupling/kernel.h"
+#include "coupling/statistics.h"
 #include "particles/geometry.h"
 #include "scenes/scene_settings.h"
 
@@ -68,6 +69,7 @@ namespace granscale::scenes
     /// Velocity distributions per slab of this width along the walled axis, each sample's components
     /// rescaled by the slab's own mean velocity and temperature, with tail fits (0: off).
     double velocity_slab = 0.0;
+    coupling::TailRange tail_range; ///< |c| range of the slabs' tail fits
     /// Convection rolls: the lateral Fourier modes m = 1..lateral_modes of the walled velocity in
     /// slabs of lateral_slab along the walled axis, their power over the production samples beyond
     /// the particles' own noise (coupling/lateral_modes.h; 0: off).

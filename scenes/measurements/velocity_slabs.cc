@@ -1,6 +1,7 @@
 #include "scenes/measurements/velocity_slabs.h"
 
 #include "common/hdf5_file.h"
+#include "coupling/seed_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,11 +14,12 @@ namespace granscale::scenes
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   }
 
-  VelocitySlabs::VelocitySlabs(int dim, int axis, double height, double width)
+  VelocitySlabs::VelocitySlabs(int dim, int axis, double height, double width, const coupling::TailRange &range)
     : dim_(dim)
     , axis_(axis)
     , slabs_(std::max(1, int(std::ceil(height / width))))
     , width_(width)
+    , range_(range)
   {}
 
   void VelocitySlabs::add(const ParticleSample &sample)
@@ -94,16 +96,13 @@ namespace granscale::scenes
         const auto &hk = histograms_[k];
         for (std::size_t b = 0; b < hk.size(); ++b)
           r.pooled[b] += hk[b];
-        const auto fit = coupling::fit_tails(hk, 1.0, 4.0);
-        r.exponents.push_back(fit.points >= 4 ? fit.exponent : nan);
+        const auto fit = coupling::fit_tails(hk, range_);
+        r.exponents.push_back(fit.exponent);
+        r.exponent_errors.push_back(fit.exponent_error);
         r.centres.push_back((k + 0.5) * width_);
         r.histograms.insert(r.histograms.end(), hk.begin(), hk.end());
       }
-    const auto all = coupling::fit_tails(r.pooled, 1.0, 4.0);
-    r.exponent = all.points >= 4 ? all.exponent : nan;
-    r.rms_gaussian = all.residual_gaussian;
-    r.rms_stretched = all.residual_stretched;
-    r.rms_exponential = all.residual_exponential;
+    r.all = coupling::fit_tails(r.pooled, range_);
     return r;
   }
 
@@ -113,10 +112,10 @@ namespace granscale::scenes
       return;
     const Result r = evaluate();
     j.set("tail_exponent_slabs", r.exponents);
-    j.set("tail_exponent_pooled", r.exponent);
-    j.set("tail_rms_gaussian_pooled", r.rms_gaussian);
-    j.set("tail_rms_stretched_pooled", r.rms_stretched);
-    j.set("tail_rms_exponential_pooled", r.rms_exponential);
+    j.set("tail_exponent_slabs_fit_error", r.exponent_errors);
+    coupling::set_tail_fit(j, "_pooled", r.all);
+    j.set("tail_fit_min", range_.min);
+    j.set("tail_fit_max", range_.max);
   }
 
   void VelocitySlabs::write(Hdf5File &h5) const

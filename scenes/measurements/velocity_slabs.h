@@ -3,9 +3,10 @@
 // the samples so far (this one included), with tail fits per slab and pooled (coupling/statistics.h
 // fit_tails).  The slab's own T of one sample would not do: with m particles a standardised
 // component cannot exceed (m - 1)/sqrt(m), which truncates the tails of thin slabs.
-// summary.json tail_exponent_slabs, tail_*_pooled; output.h5 /statistics/velocity_slabs.
+// summary.json tail_exponent_slabs(_fit_error), tail_*_pooled; output.h5 /statistics/velocity_slabs.
 #pragma once
 
+#include "coupling/statistics.h"
 #include "scenes/measurements/measurement.h"
 
 #include <vector>
@@ -15,8 +16,8 @@ namespace granscale::scenes
   class VelocitySlabs : public Measurement
   {
   public:
-    /// Slabs of `width` along `axis` from 0 to `height`.
-    VelocitySlabs(int dim, int axis, double height, double width);
+    /// Slabs of `width` along `axis` from 0 to `height`, tails fitted over |c| in `range`.
+    VelocitySlabs(int dim, int axis, double height, double width, const coupling::TailRange &range);
 
     void add(const ParticleSample &sample) override;
     void save(BinaryWriter &put) const override;
@@ -27,13 +28,14 @@ namespace granscale::scenes
   private:
     struct Result
     {
-      std::vector<double> pooled, exponents, centres, histograms;
-      double exponent = 0, rms_gaussian = 0, rms_stretched = 0, rms_exponential = 0;
+      std::vector<double> pooled, exponents, exponent_errors, centres, histograms;
+      coupling::TailFit all; ///< of the pooled histogram
     };
     Result evaluate() const;
 
     int dim_, axis_, slabs_;
     double width_;
+    coupling::TailRange range_;
     std::vector<std::vector<double>> histograms_; ///< per slab: component histogram
     std::vector<double> sums_; ///< per slab: count, sum of v, sum of |v|^2
   };

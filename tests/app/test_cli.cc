@@ -294,6 +294,20 @@ TEST_F(CliTest, HomogeneousStatistics)
                  "Statistics/Local tails from");
   expect_refused("stats_local_boxes.prm", replace(stats, "set Cluster cells = 5", "set Local tails from = 10"),
                  "Statistics/Local tails from");
+  // the tail fit's range: read, reported, and refused when it holds fewer than four bins or leaves the histogram
+  ASSERT_EQ(run("run " + write_prm("stats_far.prm", replace(stats, "set Cluster cells = 5",
+                                                            "set Cluster cells = 5\n  set Tail fit range = 0.5, 2.5")) +
+                " --output " + dir() + "stats_far")
+              .exit_code,
+            0);
+  EXPECT_NE(summary_line("stats_far", "tail_fit_min").find("0.5"), std::string::npos);
+  EXPECT_NE(summary_line("stats_far", "tail_fit_max").find("2.5"), std::string::npos);
+  EXPECT_EQ(summary_line("stats_far", "tail_exponent").find("null"), std::string::npos)
+    << summary_line("stats_far", "tail_exponent");
+  for (const char *range : {"3, 3.2", "4, 9", "2, 1"})
+    expect_refused("stats_range.prm",
+                   replace(stats, "set Cluster cells = 5", std::string("set Cluster cells = 5\n  set Tail fit range = ") + range),
+                   "Statistics/Tail fit range");
 }
 
 TEST_F(CliTest, UsageErrorsExitWithTwo)

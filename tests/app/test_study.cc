@@ -1392,8 +1392,8 @@ TEST_F(Study, CgOnAHomogeneousEventLogRepeatsTheGridFields)
 
 // Velocity distributions per slab (Statistics/Velocity slab width): in an elastic bed in equilibrium
 // every slab is Maxwellian at its own temperature, so the pooled, locally rescaled tails are Gaussian:
-// exponent 2 within 0.33, four times the spread over seeds 1-10 (1.955 with a spread of 0.082; four
-// times the run gave 1.986 with 0.065, so the spread is mostly the fit's, not the counts'), well apart
+// exponent 2 within 0.13, the bias and four times the spread over seeds 1-10 (2.006 with a spread of
+// 0.031; the fit's own error, 0.017 on average, is smaller: the samples are correlated), well apart
 // from the 0.3-1.4 of the inelastic beds.
 TEST_F(Study, SlabVelocityTailsOfAnElasticBedAreGaussian)
 {
@@ -1430,11 +1430,12 @@ end
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("tails");
   const double alpha = s.get<double>("tail_exponent_pooled");
-  std::printf("[ measured ] elastic bed, pooled slab tails: alpha = %.3f, rms %.4f / %.4f / %.4f\n", alpha,
-              s.get<double>("tail_rms_gaussian_pooled"), s.get<double>("tail_rms_stretched_pooled"),
-              s.get<double>("tail_rms_exponential_pooled"));
-  EXPECT_NEAR(alpha, 2.0, 0.33);
-  EXPECT_LT(s.get<double>("tail_rms_gaussian_pooled"), s.get<double>("tail_rms_exponential_pooled"));
+  std::printf("[ measured ] elastic bed, pooled slab tails: alpha = %.3f +- %.3f, deviance per dof held at 2 / 3/2 / 1: "
+              "%.2f / %.2f / %.2f\n",
+              alpha, s.get<double>("tail_exponent_pooled_fit_error"), s.get<double>("tail_chi2_gaussian_pooled"),
+              s.get<double>("tail_chi2_stretched_pooled"), s.get<double>("tail_chi2_exponential_pooled"));
+  EXPECT_NEAR(alpha, 2.0, 0.13);
+  EXPECT_LT(s.get<double>("tail_chi2_gaussian_pooled"), s.get<double>("tail_chi2_exponential_pooled"));
   EXPECT_EQ(s.get_child("tail_exponent_slabs").size(), 6u);
 }
 
@@ -1587,7 +1588,7 @@ TEST_F(Study, CgOnSnapshotsRepeatsTheSceneStatistics)
     expect_same_statistics(a, b,
                            {"cluster_mass_mean", "cluster_mass_variance", "cluster_mass_chi2_poisson",
                             "cluster_mass_alpha", "cluster_mass_cutoff", "beta", "beta_error", "d2", "d2_error",
-                            "tail_exponent", "tail_rms_gaussian", "tail_exponent_local", "tail_exponent_local_error",
+                            "tail_exponent", "tail_exponent_fit_error", "tail_chi2_gaussian", "tail_exponent_local", "tail_exponent_local_error",
                             "tail_exponent_local_null", "tail_local_fraction"});
     EXPECT_GT(a.get<double>("tail_local_fraction"), 0.1);
     EXPECT_LT(a.get<double>("tail_local_fraction"), 0.9);

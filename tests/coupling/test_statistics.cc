@@ -259,46 +259,110 @@ TEST(Statistics, CorrelationDimensionOfAnElasticGas)
   EXPECT_GT(predicted, 2.02);
 }
 
-// Tail fits: Gaussian components give alpha = 2, Laplace (exponential) components alpha = 1, from
-// 1.6e6 values each.  Over seeds 12-21 the fits gave 1.971 with a spread of 0.035, 0.986 with 0.022
-// and 0.326 with 0.020 (the bins' count threshold biases them low): within the bias and four spreads,
-// 0.17, 0.10 and 0.09.  (With 4e5 values the Gaussian's spread was 0.10.)
+namespace
+{
+  /// 'n' components of each exact law of the tail fits: 0 Gaussian (alpha 2), 1 Laplace (alpha 1),
+  /// 2 |x| = G^3 with G ~ Gamma(3), whose density is exp(-|x|^(1/3)) / 6 (alpha 1/3)
+  std::vector<double> tail_law_sample(int law, int n, granscale::RandomStream &rng)
+  {
+    std::vector<double> x;
+    x.reserve(std::size_t(n));
+    for (int i = 0; i < n; ++i)
+      if (law == 0)
+        x.push_back(rng.normal());
+      else if (law == 1)
+        {
+          const double u = rng.uniform() - 0.5;
+          x.push_back((u < 0 ? 1 : -1) * std::log(1 - 2 * std::abs(u)));
+        }
+      else
+        {
+          const double g = -std::log(rng.uniform()) - std::log(rng.uniform()) - std::log(rng.uniform());
+          x.push_back((rng.uniform() < 0.5 ? -1 : 1) * g * g * g);
+        }
+    return x;
+  }
+  constexpr double tail_law_exponent[3] = {2.0, 1.0, 1.0 / 3.0};
+} // namespace
+
+// Tail fits on the exact laws exp(-b |c|^alpha), alpha = 2, 1, 1/3, from 1.6e6 values each: each
+// exponent within four of its own fit errors, the law held at the true exponent fits (deviance per
+// degree of freedom near 1) and the others do not; a flat tail has no exponent.
 TEST(Statistics, VelocityTailExponents)
 {
   RandomStream rng(12, 0, 0);
-  std::vector<double> gauss, laplace;
-  for (int i = 0; i < 1600000; ++i)
+  for (int law = 0; law < 3; ++law)
     {
-      gauss.push_back(rng.normal());
-      const double u = rng.uniform() - 0.5;
-      laplace.push_back((u < 0 ? 1 : -1) * std::log(1 - 2 * std::abs(u)));
+      std::vector<double> h;
+      add_component_histogram(tail_law_sample(law, 1600000, rng), 2, h);
+      const TailFit f = fit_tails(h, 0.8, 3.0);
+      std::printf("[ measured ] tails of the law of exponent %.3f: alpha = %.4f +- %.4f, deviance %.1f on %d dof; "
+                  "per dof held at 2 / 3/2 / 1: %.2f / %.2f / %.2f\n",
+                  tail_law_exponent[law], f.exponent, f.exponent_error, f.chi2, f.dof, f.chi2_gaussian,
+                  f.chi2_stretched, f.chi2_exponential);
+      EXPECT_NEAR(f.exponent, tail_law_exponent[law], 4 * f.exponent_error) << law;
+      EXPECT_GT(f.exponent_error, 0.0) << law;
+      EXPECT_LT(f.chi2 / f.dof, 2.0) << law;
     }
   std::vector<double> hg, hl;
-  add_component_histogram(gauss, 2, hg);
-  add_component_histogram(laplace, 2, hl);
+  add_component_histogram(tail_law_sample(0, 1600000, rng), 2, hg);
+  add_component_histogram(tail_law_sample(1, 1600000, rng), 2, hl);
   const TailFit fg = fit_tails(hg, 0.8, 3.0), fl = fit_tails(hl, 0.8, 3.0);
-  std::printf("[ measured ] tails: Gaussian alpha = %.2f (rms %.3f / %.3f / %.3f for 2, 3/2, 1), Laplace alpha = %.2f "
-              "(rms %.3f / %.3f / %.3f)\n",
-              fg.exponent, fg.residual_gaussian, fg.residual_stretched, fg.residual_exponential, fl.exponent,
-              fl.residual_gaussian, fl.residual_stretched, fl.residual_exponential);
-  EXPECT_NEAR(fg.exponent, 2.0, 0.17);
-  EXPECT_NEAR(fl.exponent, 1.0, 0.10);
-  EXPECT_LT(fg.residual_gaussian, fg.residual_exponential);
-  EXPECT_LT(fl.residual_exponential, fl.residual_gaussian);
-  // tails fatter than the former search range's end at 0.5: |x| = G^3, G ~ Gamma(3), has
-  // P ~ exp(-|x|^(1/3)); and a flat tail, which no exponent describes
-  std::vector<double> fat;
-  for (int i = 0; i < 1600000; ++i)
-    {
-      const double g = -std::log(rng.uniform()) - std::log(rng.uniform()) - std::log(rng.uniform());
-      fat.push_back((rng.uniform() < 0.5 ? -1 : 1) * g * g * g);
-    }
-  std::vector<double> hf, flat(component_histogram_bins, 100.0);
-  add_component_histogram(fat, 2, hf);
-  const TailFit ff = fit_tails(hf, 0.8, 3.0);
-  std::printf("[ measured ] tails: |x|^(1/3) alpha = %.2f\n", ff.exponent);
-  EXPECT_NEAR(ff.exponent, 1.0 / 3.0, 0.09);
+  EXPECT_LT(fg.chi2_gaussian, 2.0);
+  EXPECT_GT(fg.chi2_exponential, 100 * fg.chi2_gaussian);
+  EXPECT_LT(fl.chi2_exponential, 2.0);
+  EXPECT_GT(fl.chi2_gaussian, 100 * fl.chi2_exponential);
+  const std::vector<double> flat(component_histogram_bins, 100.0);
   EXPECT_TRUE(std::isnan(fit_tails(flat, 0.8, 3.0).exponent));
+  EXPECT_TRUE(std::isnan(fit_tails(std::vector<double>(component_histogram_bins, 0.0), 0.8, 3.0).exponent));
+}
+
+// The fit errors are standard errors: over 10 seeds x the three laws, 4e5 values each, the
+// deviations from the true exponents in units of their own errors.
+TEST(Statistics, TailExponentErrorsAreStandardErrors)
+{
+  double sum_z2 = 0;
+  int fits = 0;
+  for (int seed = 30; seed < 40; ++seed)
+    {
+      RandomStream rng(seed, 0, 0);
+      for (int law = 0; law < 3; ++law)
+        {
+          std::vector<double> h;
+          add_component_histogram(tail_law_sample(law, 400000, rng), 2, h);
+          const TailFit f = fit_tails(h, 1.0, 4.0);
+          const double z = (f.exponent - tail_law_exponent[law]) / f.exponent_error;
+          sum_z2 += z * z;
+          ++fits;
+        }
+    }
+  const double rms = std::sqrt(sum_z2 / fits);
+  std::printf("[ measured ] tail exponents over %d fits: rms deviation %.3f of their errors\n", fits, rms);
+  EXPECT_GT(rms, 0.6);
+  EXPECT_LT(rms, 1.45);
+}
+
+// What the fit estimates does not depend on how many samples fill the far bins: on a law that is
+// not of the form exp(-b |c|^alpha) (two Gaussians of temperatures 1 and 4, half each: its exponent
+// falls with |c|), 1e5 and 3.2e6 values give the same exponent within their errors.
+TEST(Statistics, TailExponentOfAMixtureDoesNotDependOnTheSampleSize)
+{
+  RandomStream rng(7, 0, 0);
+  std::vector<TailFit> fits;
+  for (int n : {100000, 3200000})
+    {
+      std::vector<double> x;
+      for (int i = 0; i < n; ++i)
+        x.push_back(rng.normal() * (i % 2 ? 2.0 : 1.0));
+      std::vector<double> h;
+      add_component_histogram(x, 2, h);
+      fits.push_back(fit_tails(h, 1.0, 4.0));
+      std::printf("[ measured ] mixture of two temperatures, %d values: alpha = %.4f +- %.4f (deviance %.1f on %d dof)\n",
+                  n, fits.back().exponent, fits.back().exponent_error, fits.back().chi2, fits.back().dof);
+    }
+  const double both = std::hypot(fits[0].exponent_error, fits[1].exponent_error);
+  EXPECT_NEAR(fits[0].exponent, fits[1].exponent, 4 * both);
+  EXPECT_LT(fits[1].exponent, 1.9); // heavier than one Gaussian
 }
 
 // Local tails (add_local_component_histogram): Gaussian velocities whose temperature (over a factor

@@ -124,7 +124,7 @@ TEST(Measurements, EachKeepsItsWholeStateInTheCheckpoint)
                               "/profiles/temperature", "/profiles/kinetic_stress", "/profiles/sonine_a2"});
   expect_checkpoint_complete([&] { return std::make_unique<SlabCorrelations>(1, std::vector<double>{3, 10}, 2.0, c, 1.0); },
                              "slab correlations", {"/statistics/slab_correlation/C", "/statistics/slab_correlation/d2"});
-  expect_checkpoint_complete([] { return std::make_unique<VelocitySlabs>(2, 1, 30.0, 5.0); }, "velocity slabs",
+  expect_checkpoint_complete([] { return std::make_unique<VelocitySlabs>(2, 1, 30.0, 5.0, coupling::TailRange{}); }, "velocity slabs",
                              {"/statistics/velocity_slabs/histograms", "/statistics/velocity_slabs/tail_exponent"});
   expect_checkpoint_complete([] { return std::make_unique<LateralRolls>(2, 3, 20.0, 30.0, 3.0, 0.5); }, "lateral rolls",
                              {"/lateral_modes/excess_power", "/lateral_modes/series", "/lateral_modes/correlation"});
