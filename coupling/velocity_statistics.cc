@@ -271,10 +271,17 @@ namespace granscale::coupling
     // the parabola through the best grid point and its neighbours
     const double curvature = profile[best + 1] - 2 * profile[best] + profile[best - 1];
     double alpha = 0.1 + 0.01 * best;
+    fit.chi2 = profile[best];
     if (curvature > 0)
-      alpha -= 0.01 * (profile[best + 1] - profile[best - 1]) / (2 * curvature);
+      {
+        const double refined = alpha - 0.01 * (profile[best + 1] - profile[best - 1]) / (2 * curvature);
+        if (const double d = deviance(refined); d <= fit.chi2)
+          {
+            alpha = refined;
+            fit.chi2 = d;
+          }
+      }
     fit.exponent = alpha;
-    fit.chi2 = std::min(deviance(alpha), profile[best]);
     // the exponents where the deviance has risen by max(1, chi2 / dof): one standard error,
     // scaled up where the counts scatter more than Poisson's (correlated samples)
     const double rise = std::max(1.0, fit.dof > 0 ? fit.chi2 / fit.dof : 1.0), level = fit.chi2 + rise;
