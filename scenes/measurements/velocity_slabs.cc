@@ -99,6 +99,8 @@ namespace granscale::scenes
         const auto fit = coupling::fit_tails(hk, range_);
         r.exponents.push_back(fit.exponent);
         r.exponent_errors.push_back(fit.exponent_error);
+        r.chi2.push_back(fit.chi2);
+        r.dof.push_back(fit.dof);
         r.centres.push_back((k + 0.5) * width_);
         r.histograms.insert(r.histograms.end(), hk.begin(), hk.end());
       }
@@ -113,6 +115,8 @@ namespace granscale::scenes
     const Result r = evaluate();
     j.set("tail_exponent_slabs", r.exponents);
     j.set("tail_exponent_slabs_fit_error", r.exponent_errors);
+    j.set("tail_fit_chi2_slabs", r.chi2);
+    j.set("tail_fit_dof_slabs", r.dof);
     coupling::set_tail_fit(j, "_pooled", r.all);
     j.set("tail_fit_min", range_.min);
     j.set("tail_fit_max", range_.max);

@@ -28,7 +28,7 @@ namespace granscale::scenes
   private:
     struct Result
     {
-      std::vector<double> pooled, exponents, exponent_errors, centres, histograms;
+      std::vector<double> pooled, exponents, exponent_errors, chi2, dof, centres, histograms;
       coupling::TailFit all; ///< of the pooled histogram
     };
     Result evaluate() const;

@@ -1435,8 +1435,13 @@ end
               alpha, s.get<double>("tail_exponent_pooled_fit_error"), s.get<double>("tail_chi2_gaussian_pooled"),
               s.get<double>("tail_chi2_stretched_pooled"), s.get<double>("tail_chi2_exponential_pooled"));
   EXPECT_NEAR(alpha, 2.0, 0.13);
-  EXPECT_LT(s.get<double>("tail_chi2_gaussian_pooled"), s.get<double>("tail_chi2_exponential_pooled"));
+  // the Gaussian law describes the tails (its deviance per dof over seeds 1-10: 1.2-3.2, mean 1.9,
+  // spread 0.8; the samples are correlated) and the exponential one does not (224-271)
+  EXPECT_LT(s.get<double>("tail_chi2_gaussian_pooled"), 5.0);
+  EXPECT_GT(s.get<double>("tail_chi2_exponential_pooled"), 20 * s.get<double>("tail_chi2_gaussian_pooled"));
   EXPECT_EQ(s.get_child("tail_exponent_slabs").size(), 6u);
+  EXPECT_EQ(s.get_child("tail_fit_chi2_slabs").size(), 6u);
+  EXPECT_EQ(s.get_child("tail_fit_dof_slabs").size(), 6u);
 }
 
 // The transient cross-check of a continuum scene (Transient/Run = true): the bed relaxes from rest to

@@ -425,8 +425,8 @@ TEST(Statistics, LocalTailsOfGaussianBoxesFollowTheirStudentLaw)
               chi2, bins, fl.exponent, fn.exponent, fx.exponent, fp.exponent, observed, expected);
   EXPECT_NEAR(observed, expected, 1e-9 * expected); // every component of a box of >= 16 inside [-8, 8)
   EXPECT_LT(chi2, bins + 3.1 * std::sqrt(2.0 * bins));
-  // the fitted exponents scatter by 0.06 over seeds (local 1.59-1.79 against the null's 1.74, whose
-  // exact counts carry no noise); exponential tails stay far below it
+  // over seeds 21-30 the local exponent lies at 1.77-1.84 against the null's 1.809 (exact counts, no
+  // noise) and the Laplace boxes' at 0.91-0.96 (0.75-1.10 over |c| = 2.5-6): far below it
   EXPECT_LT(fx.exponent, fn.exponent - 0.4);
   // only the boxes from the threshold on: one box of 20 among boxes of 2
   PointSet q;
