@@ -210,7 +210,11 @@ namespace granscale::app
       h5.write(g + "smoothed/pressure", mp.pressure);
       h5.write(g + "smoothed/pressure_yy", mp.pressure_yy);
       h5.write(g + "smoothed/knudsen", mp.knudsen);
-      m.set("temperature_minimum", minimum_json(coupling::profile_minimum(f.y, mp.temperature, {}, use), mp.knudsen));
+      const coupling::ProfileMinimum minimum = coupling::profile_minimum(f.y, mp.temperature, {}, use);
+      m.set("temperature_minimum",
+            minimum_json(minimum, mp.knudsen,
+                         coupling::density_power_law_above(minimum, mp.density, mp.temperature, {}, {}, use),
+                         std::numeric_limits<double>::quiet_NaN()));
       std::vector<std::pair<std::string, std::pair<const coupling::Series *, const std::vector<double> *>>> q = {
         {"density", {&f.density, &mp.density}},
         {"temperature", {&f.temperature, &mp.temperature}},

@@ -73,7 +73,8 @@ namespace granscale::app::profile_analysis
   JsonObject estimate(double mean, double error);
   JsonObject estimate(const std::pair<double, double> &e);
   /// A temperature minimum as summary.json writes it.
-  JsonObject minimum_json(const coupling::ProfileMinimum &m, const std::vector<double> &knudsen);
+  JsonObject minimum_json(const coupling::ProfileMinimum &m, const std::vector<double> &knudsen,
+                          const coupling::DensityPowerLaw &above, double replica_error);
   /// NAME and NAME_error of a series.
   void write_series(Hdf5File &h5, const std::string &name, const coupling::Series &s);
   /// The particle side of the comparison at the comparison width.

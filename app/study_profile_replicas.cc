@@ -11,6 +11,7 @@
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
+#include "common/statistics.h"
 #include "continuum/steady_1d.h"
 #include "coupling/profile_pairing.h"
 #include "coupling/wall_pairing.h"
@@ -176,8 +177,10 @@ namespace granscale::app::profile_analysis
   JsonObject estimate(const std::pair<double, double> &e) { return estimate(e.first, e.second); }
 
   /// A profile's temperature minimum over the compared points: where, how low, the local Knudsen
-  /// number there and the rise above it (docs/outputs.md, "temperature_minimum").
-  JsonObject minimum_json(const coupling::ProfileMinimum &m, const std::vector<double> &knudsen)
+  /// number there and the rise above it, and T ~ n^(-beta) above it with the fit's error and, for
+  /// the particles, the replicas' (docs/outputs.md, "temperature_minimum").
+  JsonObject minimum_json(const coupling::ProfileMinimum &m, const std::vector<double> &knudsen,
+                          const coupling::DensityPowerLaw &above, double replica_error)
   {
     JsonObject j;
     j.set("interior", m.interior);
@@ -187,6 +190,13 @@ namespace granscale::app::profile_analysis
     j.set("knudsen", m.index < knudsen.size() ? knudsen[m.index] : std::numeric_limits<double>::quiet_NaN());
     j.set("rise", m.rise);
     j.set("rise_z", m.rise_z);
+    j.set("beta_above", above.beta);
+    j.set("beta_above_error", replica_error);
+    j.set("beta_above_fit_error", above.error);
+    j.set("beta_above_chi2", above.chi2);
+    j.set("beta_above_dof", above.dof);
+    j.set("beta_above_points", above.points);
+    j.set("density_span_above", above.density_span);
     return j;
   }
 
@@ -457,9 +467,18 @@ namespace granscale::app::profile_analysis
     wl.set("bottom_edge", cmp.layers.bottom_edge);
     wl.set("top_edge", cmp.layers.top_edge);
     summary.set("particle_wall_layers", wl);
+    const coupling::ProfileMinimum minimum =
+      coupling::profile_minimum(f.y, f.temperature.mean, f.temperature.error, cmp.use);
+    // beta above the minimum per replica, over the same points: the profile's points are correlated
+    // over the kernel's width, so the replicas' scatter is the error, not the fit's
+    std::vector<double> replica_beta;
+    for (const auto &l : c.local)
+      replica_beta.push_back(coupling::density_power_law_above(minimum, l.density, l.temperature, {}, {}, cmp.use).beta);
     summary.set("particle_temperature_minimum",
-                minimum_json(coupling::profile_minimum(f.y, f.temperature.mean, f.temperature.error, cmp.use),
-                             cmp.knudsen));
+                minimum_json(minimum, cmp.knudsen,
+                             coupling::density_power_law_above(minimum, f.density.mean, f.temperature.mean,
+                                                               f.density.error, f.temperature.error, cmp.use),
+                             replica_beta.size() >= 3 ? mean_of_independent(replica_beta).error : nan));
     summary.set("particle_sonine_a2", estimate(replica_scalar(c, scenes::keys::slab_sonine_a2)));
     summary.set("local_tests", local_tests(st, c, cmp, h5));
   }

@@ -99,7 +99,9 @@ namespace granscale::app
     {
       JsonObject j;
       j.set("interior", s.tree.get<bool>(key + ".interior"));
-      for (const char *field : {"y", "temperature", "temperature_error", "knudsen", "rise", "rise_z"})
+      for (const char *field : {"y", "temperature", "temperature_error", "knudsen", "rise", "rise_z", "beta_above",
+                                "beta_above_error", "beta_above_fit_error", "beta_above_chi2", "beta_above_dof", "beta_above_points",
+                                "density_span_above"})
         j.set(field, s.number(key + "." + field));
       return j;
     }

@@ -341,6 +341,80 @@ namespace granscale::coupling
     return m;
   }
 
+  DensityPowerLaw density_power_law_above(const ProfileMinimum &minimum, const std::vector<double> &n,
+                                          const std::vector<double> &T, const std::vector<double> &n_error,
+                                          const std::vector<double> &T_error, const std::vector<bool> &use)
+  {
+    if (n.size() != T.size() || (!use.empty() && use.size() != n.size()) ||
+        (!n_error.empty() && n_error.size() != n.size()) || (!T_error.empty() && T_error.size() != n.size()))
+      throw std::invalid_argument("density_power_law_above: profiles differ in length");
+    DensityPowerLaw law;
+    if (!minimum.interior)
+      return law;
+    std::vector<double> x, y, sx, sy;
+    const bool errors = !n_error.empty() && !T_error.empty();
+    for (std::size_t i = minimum.index + 1; i < n.size(); ++i)
+      if ((use.empty() || use[i]) && n[i] > 0 && T[i] > 0 && std::isfinite(n[i]) && std::isfinite(T[i]))
+        {
+          x.push_back(std::log(n[i]));
+          y.push_back(std::log(T[i]));
+          sx.push_back(errors ? n_error[i] / n[i] : 0.0);
+          sy.push_back(errors ? T_error[i] / T[i] : 0.0);
+        }
+    const std::size_t k = x.size();
+    if (k < 3)
+      return law;
+    law.points = int(k);
+    law.dof = int(k) - 2;
+    law.density_span = std::exp(*std::max_element(x.begin(), x.end()) - *std::min_element(x.begin(), x.end()));
+    // ln T = a + s ln n, s = -beta
+    double slope = 0, intercept = 0, slope_variance = 0, chi2 = 0;
+    for (int pass = 0; pass < (errors ? 20 : 1); ++pass)
+      {
+        std::vector<double> w(k, 1.0);
+        if (errors)
+          for (std::size_t i = 0; i < k; ++i)
+            {
+              const double v = sy[i] * sy[i] + slope * slope * sx[i] * sx[i];
+              w[i] = v > 0 ? 1.0 / v : 0.0;
+            }
+        double sw = 0, swx = 0, swy = 0;
+        for (std::size_t i = 0; i < k; ++i)
+          {
+            sw += w[i];
+            swx += w[i] * x[i];
+            swy += w[i] * y[i];
+          }
+        if (!(sw > 0))
+          return law;
+        const double mx = swx / sw, my = swy / sw;
+        double sxx = 0, sxy = 0;
+        for (std::size_t i = 0; i < k; ++i)
+          {
+            sxx += w[i] * (x[i] - mx) * (x[i] - mx);
+            sxy += w[i] * (x[i] - mx) * (y[i] - my);
+          }
+        if (!(sxx > 0))
+          return law;
+        const double next = sxy / sxx;
+        intercept = my - next * mx;
+        chi2 = 0;
+        for (std::size_t i = 0; i < k; ++i)
+          chi2 += w[i] * std::pow(y[i] - intercept - next * x[i], 2);
+        slope_variance = errors ? 1.0 / sxx : chi2 / law.dof / sxx;
+        const bool done = std::abs(next - slope) < 1e-12 * (1 + std::abs(slope));
+        slope = next;
+        if (done)
+          break;
+      }
+    if (errors && chi2 > law.dof)
+      slope_variance *= chi2 / law.dof;
+    law.beta = -slope;
+    law.error = std::sqrt(slope_variance);
+    law.chi2 = errors ? chi2 : std::numeric_limits<double>::quiet_NaN();
+    return law;
+  }
+
   double rms_relative_difference(const std::vector<double> &a, const std::vector<double> &reference,
                                  const std::vector<bool> &use)
   {

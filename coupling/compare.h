@@ -9,6 +9,7 @@
 
 #include "coupling/kernel.h"
 
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -128,6 +129,22 @@ namespace granscale::coupling
   };
   ProfileMinimum profile_minimum(const std::vector<double> &y, const std::vector<double> &f,
                                  const std::vector<double> &error = {}, const std::vector<bool> &use = {});
+
+  /// The seed's T ~ n^(-beta) along a profile above its temperature minimum: a line fitted to ln T
+  /// against ln n over the points above `minimum` (where `use` holds and n, T are positive). With
+  /// errors, weighted least squares with each point's variance (dT/T)^2 + beta^2 (dn/n)^2 (beta
+  /// iterated) and the error scaled by sqrt(chi2 / dof) where that exceeds 1; without, the ordinary
+  /// fit and its residual scatter.  `density_span`: the largest n over the smallest among the
+  /// points.  NaN (and 0 points) with fewer than 3 points or no interior minimum.
+  struct DensityPowerLaw
+  {
+    double beta = std::numeric_limits<double>::quiet_NaN(), error = std::numeric_limits<double>::quiet_NaN();
+    double chi2 = std::numeric_limits<double>::quiet_NaN(), density_span = std::numeric_limits<double>::quiet_NaN();
+    int dof = 0, points = 0;
+  };
+  DensityPowerLaw density_power_law_above(const ProfileMinimum &minimum, const std::vector<double> &n,
+                                          const std::vector<double> &T, const std::vector<double> &n_error = {},
+                                          const std::vector<double> &T_error = {}, const std::vector<bool> &use = {});
 
   /// The verdict of a profile comparison: "not compared", "agrees" (at most `failing_fraction`
   /// of its points beyond the threshold) or "fails".

@@ -296,6 +296,59 @@ TEST(Compare, ProfileMinimumAndTheRiseAboveIt)
   EXPECT_THROW(profile_minimum(y, {1.0, 2.0}), std::invalid_argument);
 }
 
+// T ~ n^(-beta) above a temperature minimum: exact on a noiseless power law (the points below the
+// minimum, which follow another law, left out); on noisy ones (1 % in T and 2 % in n, 30 points
+// above the minimum) the error is a standard error: over 400 draws the deviations from beta = 0.15
+// are 1 error in rms and chi2 averages its degrees of freedom.
+TEST(Compare, DensityPowerLawAboveTheTemperatureMinimum)
+{
+  std::vector<double> y, n, T;
+  for (int i = 0; i < 34; ++i)
+    {
+      y.push_back(i);
+      n.push_back(i < 4 ? 1.0 + i : 4.0 * std::exp(-0.3 * (i - 3)));
+      T.push_back(i < 4 ? 3.0 - 0.6 * i : 1.2 * std::pow(n.back() / 4.0, -0.15));
+    }
+  T[3] = 1.1; // the minimum, just below the law's first point
+  const auto m = profile_minimum(y, T);
+  ASSERT_TRUE(m.interior);
+  ASSERT_EQ(m.index, 3u);
+  const auto exact = density_power_law_above(m, n, T);
+  EXPECT_NEAR(exact.beta, 0.15, 1e-12);
+  EXPECT_EQ(exact.points, 30);
+  EXPECT_NEAR(exact.density_span, std::exp(0.3 * 29), 1e-6 * std::exp(0.3 * 29));
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  double z2 = 0, chi2 = 0;
+  const int draws = 400;
+  for (int d = 0; d < draws; ++d)
+    {
+      std::vector<double> nn = n, tt = T, en(n.size()), et(n.size());
+      for (std::size_t i = 4; i < n.size(); ++i)
+        {
+          en[i] = 0.02 * n[i];
+          et[i] = 0.01 * T[i];
+          nn[i] = n[i] + en[i] * normal(rng);
+          tt[i] = T[i] + et[i] * normal(rng);
+        }
+      const auto law = density_power_law_above(m, nn, tt, en, et);
+      z2 += std::pow((law.beta - 0.15) / law.error, 2);
+      chi2 += law.chi2 / law.dof;
+    }
+  std::printf("[ measured ] T ~ n^-beta above the minimum, %d draws: rms deviation %.3f errors, chi2 / dof %.3f\n",
+              draws, std::sqrt(z2 / draws), chi2 / draws);
+  EXPECT_NEAR(std::sqrt(z2 / draws), 1.0, 0.12);
+  EXPECT_NEAR(chi2 / draws, 1.0, 0.05);
+  // no interior minimum, or too few points above it: no law
+  ProfileMinimum end = m;
+  end.interior = false;
+  EXPECT_TRUE(std::isnan(density_power_law_above(end, n, T).beta));
+  ProfileMinimum high = m;
+  high.index = 31;
+  EXPECT_EQ(density_power_law_above(high, n, T).points, 0);
+  EXPECT_THROW(density_power_law_above(m, n, {1.0}), std::invalid_argument);
+}
+
 // The wall layers: anisotropic points near each end of the compared range, significant and above
 // the level; an isotropic point between the wall and an anisotropic one does not end a layer (the
 // lid's last point), a noisy or small anisotropy in the middle third does not cut the range.
