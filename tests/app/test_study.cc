@@ -1802,6 +1802,72 @@ TEST_F(Study, WalledGridFieldsKeepTheSumRulesAndReplay)
   EXPECT_NE(bad.stderr_text.find("Grid cell size"), std::string::npos) << bad.stderr_text;
 }
 
+// The open dilute bed (studies/open_bed.prm at r = 0.9, g = 0.1): the particles' temperature has an
+// interior minimum and above it rises as a power of the falling density, T ~ n^(-beta) with a small
+// positive beta (0.074 +- 0.002 from 4 replicas of 5000 time units; here 4 of 2000: 0.090 +- 0.010),
+// the replicas' error several times the fit's own (the profile's points are correlated); the Sonine
+// closure with the mu term has the minimum too and a steeper rise above it (0.15), Jenkins-Richman
+// none.
+TEST_F(Study, OpenBedTemperatureRisesAsAPowerOfTheDensityAboveItsMinimum)
+{
+  const std::string prm = write_prm("open_bed.prm", R"(set Study = vibrated_bed
+subsection Physics
+  set Restitution = 0.9
+  set Mass per width = 4
+  set Height = 200
+  set Acceleration = 0.1
+  subsection Floor
+    set Kind = vibrating
+    set Amplitude = 0.1
+    set Frequency = 20
+    set Restitution = 1
+  end
+  subsection Lid
+    set Kind = flat
+    set Restitution = 1
+  end
+end
+subsection Particles
+  set Width = 50
+  set Replicas = 4
+  subsection Run
+    set End time = 2000
+    set Transient = 500
+    set Quiet = true
+  end
+  subsection Coarse graining
+    set Widths = 1
+    set Blocks = 10
+  end
+end
+subsection Continuum
+  set Closures = jenkins_richman, sonine
+end
+subsection Comparison
+  set Width = 1
+end
+)");
+  const auto r = run("study " + prm + " --output " + dir() + "open_bed --no-report");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto s = summary("open_bed");
+  const auto m = s.get_child("particle_temperature_minimum");
+  std::printf("[ measured ] open bed: T minimum at y = %.1f, rise %.3f; above it beta = %.4f +- %.4f (fit's %.4f), n "
+              "falls %.1f times; Sonine beta %.4f\n",
+              m.get<double>("y"), m.get<double>("rise"), m.get<double>("beta_above"), m.get<double>("beta_above_error"),
+              m.get<double>("beta_above_fit_error"), m.get<double>("density_span_above"),
+              s.get<double>("continuum.sonine.temperature_minimum.beta_above"));
+  ASSERT_TRUE(m.get<bool>("interior"));
+  EXPECT_GT(m.get<double>("beta_above"), 5 * m.get<double>("beta_above_error"));
+  EXPECT_LT(m.get<double>("beta_above"), 0.2);
+  EXPECT_GT(m.get<double>("beta_above_error"), 2 * m.get<double>("beta_above_fit_error"));
+  EXPECT_GT(m.get<double>("density_span_above"), 10.0);
+  EXPECT_GT(m.get<int>("beta_above_points"), 100);
+  EXPECT_TRUE(s.get<bool>("continuum.sonine.temperature_minimum.interior"));
+  EXPECT_GT(s.get<double>("continuum.sonine.temperature_minimum.beta_above"), m.get<double>("beta_above"));
+  EXPECT_FALSE(s.get<bool>("continuum.jenkins_richman.temperature_minimum.interior"));
+  EXPECT_EQ(s.get<int>("continuum.jenkins_richman.temperature_minimum.beta_above_points"), 0);
+}
+
 // A regime map of the shipped bed in miniature: two restitutions, each a whole paired study in its
 // own directory; the map holds the hydrodynamic band's figures of every closure per point, the
 // scale-separation parameters, and a report; a point with the wrong number of values is refused.
