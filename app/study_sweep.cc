@@ -9,6 +9,7 @@
 #include "common/files.h"
 #include "common/hdf5_file.h"
 #include "common/json.h"
+#include "common/statistics.h"
 #include "continuum/homogeneous.h"
 #include "coupling/compare.h"
 #include "scenes/homogeneous_scene.h"
@@ -304,7 +305,7 @@ namespace granscale::app
                       reference = sum / reps.size();
                     }
                 }
-              const double z = (s.mean[0] - reference) / std::hypot(s.error[0], reference_error);
+              const double z = z_score(s.mean[0], s.error[0], reference, reference_error);
               JsonObject j;
               j.set("value", s.mean[0]);
               j.set("error", s.error[0]);

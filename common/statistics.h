@@ -125,4 +125,17 @@ namespace granscale
     e.blocks = static_cast<int>(n);
     return e;
   }
+
+  /// The standard score of `value` against `reference`, their errors combined in quadrature; NaN where
+  /// either is not finite or neither error exceeds round-off (1e-12 of the larger magnitude): a
+  /// difference over no error is no verdict (replicas that agree to the last digits, a deterministic
+  /// quantity).
+  inline double z_score(double value, double error, double reference, double reference_error)
+  {
+    const double combined = std::hypot(error, reference_error);
+    const double scale = std::max(std::abs(value), std::abs(reference));
+    if (!std::isfinite(value) || !std::isfinite(reference) || !(combined > 1e-12 * scale) || !(combined > 0))
+      return std::numeric_limits<double>::quiet_NaN();
+    return (value - reference) / combined;
+  }
 } // namespace granscale
