@@ -271,6 +271,8 @@ namespace granscale::scenes
           o << " w" << w;
         for (double y : s.slab_positions)
           o << " y" << y;
+        if (s.velocity_slab > 0) // the slabs' histograms per direction (only then: others keep their hash)
+          o << " velocity slabs per direction";
         if (s.lateral_modes > 0) // only then: checkpoints of runs without keep their hash
           o << " lateral " << s.lateral_modes << ' ' << s.lateral_slab;
         if (s.intermittency_cell > 0) // as above

@@ -1391,10 +1391,10 @@ TEST_F(Study, CgOnAHomogeneousEventLogRepeatsTheGridFields)
 }
 
 // Velocity distributions per slab (Statistics/Velocity slab width): in an elastic bed in equilibrium
-// every slab is Maxwellian at its own temperature, so the pooled, locally rescaled tails are Gaussian:
-// exponent 2 within 0.13, the bias and four times the spread over seeds 1-10 (2.006 with a spread of
-// 0.031; the fit's own error, 0.017 on average, is smaller: the samples are correlated), well apart
-// from the 0.3-1.4 of the inelastic beds.
+// every slab is Maxwellian at its own temperature, so the pooled, locally rescaled tails are Gaussian
+// across the walled axis and along it: exponent 2 within the bias and four times the spread over
+// seeds 1-10 (horizontal 2.013 with a spread of 0.044, vertical 1.998 with 0.032; the fit's own error,
+// 0.02, is smaller: the samples are correlated), well apart from the 0.3-1.6 of the inelastic beds.
 TEST_F(Study, SlabVelocityTailsOfAnElasticBedAreGaussian)
 {
   const std::string prm = write_prm("tails.prm", R"(set Scene = vibrated_bed
@@ -1429,19 +1429,29 @@ end
   const auto r = run("run " + prm + " --output " + dir() + "tails");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("tails");
-  const double alpha = s.get<double>("tail_exponent_pooled");
-  std::printf("[ measured ] elastic bed, pooled slab tails: alpha = %.3f +- %.3f, deviance per dof held at 2 / 3/2 / 1: "
-              "%.2f / %.2f / %.2f\n",
-              alpha, s.get<double>("tail_exponent_pooled_fit_error"), s.get<double>("tail_chi2_gaussian_pooled"),
-              s.get<double>("tail_chi2_stretched_pooled"), s.get<double>("tail_chi2_exponential_pooled"));
-  EXPECT_NEAR(alpha, 2.0, 0.13);
-  // the Gaussian law describes the tails (its deviance per dof over seeds 1-10: 1.2-3.2, mean 1.9,
-  // spread 0.8; the samples are correlated) and the exponential one does not (224-271)
-  EXPECT_LT(s.get<double>("tail_chi2_gaussian_pooled"), 5.0);
-  EXPECT_GT(s.get<double>("tail_chi2_exponential_pooled"), 20 * s.get<double>("tail_chi2_gaussian_pooled"));
-  EXPECT_EQ(s.get_child("tail_exponent_slabs").size(), 6u);
-  EXPECT_EQ(s.get_child("tail_fit_chi2_slabs").size(), 6u);
-  EXPECT_EQ(s.get_child("tail_fit_dof_slabs").size(), 6u);
+  // the Gaussian law describes both (its deviance per dof over seeds 1-10: mean 1.96 and 1.52, spreads
+  // 0.55 and 0.48; the samples are correlated) and the exponential one does not (110-138)
+  const struct
+  {
+    const char *suffix;
+    double tolerance, gaussian_misfit;
+  } directions[] = {{"", 0.19, 4.2}, {"_vertical", 0.13, 3.4}};
+  for (const auto &d : directions)
+    {
+      const std::string sfx = d.suffix;
+      const double alpha = s.get<double>("tail_exponent_pooled" + sfx);
+      std::printf("[ measured ] elastic bed, pooled slab tails%s: alpha = %.3f +- %.3f, deviance per dof held at 2 / "
+                  "3/2 / 1: %.2f / %.2f / %.2f\n",
+                  d.suffix, alpha, s.get<double>("tail_exponent_pooled" + sfx + "_fit_error"),
+                  s.get<double>("tail_chi2_gaussian_pooled" + sfx), s.get<double>("tail_chi2_stretched_pooled" + sfx),
+                  s.get<double>("tail_chi2_exponential_pooled" + sfx));
+      EXPECT_NEAR(alpha, 2.0, d.tolerance) << sfx;
+      EXPECT_LT(s.get<double>("tail_chi2_gaussian_pooled" + sfx), d.gaussian_misfit) << sfx;
+      EXPECT_GT(s.get<double>("tail_chi2_exponential_pooled" + sfx), 20 * s.get<double>("tail_chi2_gaussian_pooled" + sfx))
+        << sfx;
+      for (const char *key : {"tail_exponent_slabs", "tail_fit_chi2_slabs", "tail_fit_dof_slabs"})
+        EXPECT_EQ(s.get_child(key + sfx).size(), 6u) << key << sfx;
+    }
 }
 
 // The transient cross-check of a continuum scene (Transient/Run = true): the bed relaxes from rest to

@@ -4,6 +4,7 @@
 // profiles count every particle once.
 #include "common/hdf5_file.h"
 #include "common/random.h"
+#include "coupling/statistics.h"
 #include "scenes/measurements/fourier_modes.h"
 #include "scenes/measurements/intermittency.h"
 #include "scenes/measurements/lateral_rolls.h"
@@ -253,6 +254,52 @@ TEST(Measurements, IntermittencySeesCoherentFallAndBurstsAndNothingWithoutThem)
   EXPECT_LT(b.correlation, -20 * correlation_error);
   EXPECT_GT(b.cell_velocity, 20 * correlation_error);
   EXPECT_GT(c.flatness, 3 + 20 * flatness_error);
+}
+
+// Velocity slabs rescale each component by its own temperature: a Maxwellian slab whose walled
+// component is four times hotter (as next to a vibrating floor) has Gaussian tails across the walls
+// and along them, where one temperature for both components makes a mixture of two widths with
+// heavy tails.
+TEST(Measurements, VelocitySlabsRescaleEachComponentByItsOwnTemperature)
+{
+  RandomStream rng(3, 0, 0);
+  VelocitySlabs slabs(2, 1, 30.0, 30.0, coupling::TailRange{});
+  std::vector<double> one_temperature;
+  for (int sample = 0; sample < 500; ++sample)
+    {
+      ParticleSample s;
+      s.points.dim = 2;
+      s.points.box = {{20.0, 30.0, 1.0}};
+      s.points.periodic = {{true, false, true}};
+      for (int i = 0; i < 400; ++i)
+        {
+          s.points.x.push_back(20.0 * rng.uniform());
+          s.points.x.push_back(30.0 * rng.uniform());
+          s.velocities.push_back(rng.normal());
+          s.velocities.push_back(2.0 * rng.normal());
+        }
+      slabs.add(s);
+      coupling::add_component_histogram(s.velocities, 2, one_temperature);
+    }
+  const auto dir = std::filesystem::temp_directory_path() / ("granscale_velocity_slabs_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "v.h5").string();
+  {
+    Hdf5File h5(path);
+    slabs.write(h5);
+    h5.close();
+  }
+  Hdf5Reader in(path);
+  const auto across = coupling::fit_tails(in.read("/statistics/velocity_slabs/pooled"), 1.0, 4.0);
+  const auto along = coupling::fit_tails(in.read("/statistics/velocity_slabs/pooled_vertical"), 1.0, 4.0);
+  const auto mixed = coupling::fit_tails(one_temperature, 1.0, 4.0);
+  std::filesystem::remove_all(dir);
+  std::printf("[ measured ] anisotropic Maxwellian slab: across %.3f +- %.3f, along %.3f +- %.3f; one temperature for "
+              "both: %.3f\n",
+              across.exponent, across.exponent_error, along.exponent, along.exponent_error, mixed.exponent);
+  EXPECT_NEAR(across.exponent, 2.0, 4 * across.exponent_error);
+  EXPECT_NEAR(along.exponent, 2.0, 4 * along.exponent_error);
+  EXPECT_LT(mixed.exponent + 4 * mixed.exponent_error, 2.0);
 }
 
 TEST(Measurements, SlabProfilesCountEveryParticleOnce)
