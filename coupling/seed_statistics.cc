@@ -259,6 +259,36 @@ namespace granscale::coupling
           {
             j.set("beta_relative", all.beta_relative);
             j.set("beta_relative_error", spread(relative_b));
+            // T_g(m) ~ m^(-beta) in each row of boxes (a slab of the walled axis), over m in [2, 3 x the
+            // row's mean occupation], from all the samples' row sums
+            const std::size_t width = std::size_t(s_.cap) + 1;
+            std::vector<double> beta_rows, beta_rows_error, mean_rows;
+            for (int q = 0; q < row_totals_.rows; ++q)
+              {
+                TemperatureByMass t;
+                t.sum_t.assign(row_totals_.sum_t.begin() + q * width, row_totals_.sum_t.begin() + (q + 1) * width);
+                t.count.assign(row_totals_.boxes.begin() + q * width, row_totals_.boxes.begin() + (q + 1) * width);
+                double boxes = 0, particles = 0;
+                for (std::size_t m = 0; m < width; ++m)
+                  {
+                    boxes += t.count[m];
+                    particles += double(m) * t.count[m];
+                  }
+                const double mean = boxes > 0 ? particles / boxes : 0.0;
+                for (std::size_t m = 0; m < 2 && m < width; ++m)
+                  t.count[m] = 0;
+                const int m_hi = std::max(3, int(std::ceil(3 * mean)));
+                int points = 0;
+                for (int m = 2; m <= m_hi && m < int(width); ++m)
+                  points += t.count[std::size_t(m)] > 0;
+                const auto b = points >= 3 ? fit_beta(t, 2, m_hi) : std::array<double, 2>{std::nan(""), std::nan("")};
+                beta_rows.push_back(b[0]);
+                beta_rows_error.push_back(b[1]);
+                mean_rows.push_back(mean);
+              }
+            j.set("beta_rows", beta_rows);
+            j.set("beta_rows_fit_error", beta_rows_error);
+            j.set("cluster_mass_mean_rows", mean_rows);
           }
       }
     if (s_.velocity_histogram)

@@ -610,6 +610,34 @@ TEST(Statistics, RelativeTemperatureRemovesTheStratification)
   EXPECT_GT(beta, 10 * beta_error);
   EXPECT_NEAR(relative, 0.0, 4 * relative_error);
   EXPECT_NEAR(j.number("cluster_mass_mean"), 20000.0 / 625.0, 1e-9);
+  // within each row (a slab of the walled axis) T_g(m) is flat: the stratification lies across the rows
+  const std::string text = j.str();
+  const auto numbers = [&](const std::string &key) {
+    std::vector<double> x;
+    std::istringstream in(text.substr(text.find('[', text.find("\"" + key + "\"")) + 1));
+    double value;
+    char separator = ',';
+    while (separator == ',' && in >> value)
+      {
+        x.push_back(value);
+        in >> separator;
+      }
+    return x;
+  };
+  const auto beta_rows = numbers("beta_rows"), errors = numbers("beta_rows_fit_error");
+  ASSERT_EQ(beta_rows.size(), 25u);
+  ASSERT_EQ(errors.size(), 25u);
+  double z2 = 0;
+  for (std::size_t q = 0; q < beta_rows.size(); ++q)
+    z2 += std::pow(beta_rows[q] / errors[q], 2);
+  const Estimate rows = mean_of_independent(beta_rows);
+  std::printf("[ measured ] per row: beta %.3f ... %.3f, mean %.4f +- %.4f, rms deviation from 0 %.2f fit errors\n",
+              *std::min_element(beta_rows.begin(), beta_rows.end()), *std::max_element(beta_rows.begin(), beta_rows.end()),
+              rows.mean, rows.error, std::sqrt(z2 / beta_rows.size()));
+  // the rows' mean is unbiased (the whole gas's 0.51 is gone); each row's unweighted fit error is
+  // about half its scatter (measured 1.8 in rms), so the rows are judged by their spread
+  EXPECT_NEAR(rows.mean, 0.0, 4 * rows.error);
+  EXPECT_LT(rows.error * 5.0, 0.5 / 4); // the rows' spread (5 times the mean's error) well below 0.51 / 4
 }
 
 // Hard rods of length sigma on a periodic line map exactly onto points on the free line of length
