@@ -78,6 +78,27 @@ namespace
     return out;
   }
 
+  /// The values of `datasets` that `m` writes, from a scratch file of its own.
+  std::map<std::string, std::vector<double>> values_written(const Measurement &m, const std::vector<std::string> &datasets)
+  {
+    const auto dir = std::filesystem::temp_directory_path() / ("granscale_measurement_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "m.h5").string();
+    {
+      Hdf5File h5(path);
+      m.write(h5);
+      h5.close();
+    }
+    std::map<std::string, std::vector<double>> out;
+    {
+      Hdf5Reader in(path);
+      for (const auto &name : datasets)
+        out[name] = in.read(name);
+    }
+    std::filesystem::remove_all(dir);
+    return out;
+  }
+
   void expect_checkpoint_complete(const std::function<std::unique_ptr<Measurement>()> &make, const char *what,
                                   const std::vector<std::string> &datasets)
   {
@@ -200,18 +221,9 @@ namespace
   {
     JsonObject j;
     m.summarize(j);
-    const auto dir = std::filesystem::temp_directory_path() / ("granscale_intermittency_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    const std::string path = (dir / "i.h5").string();
-    {
-      Hdf5File h5(path);
-      m.write(h5);
-      h5.close();
-    }
-    Hdf5Reader in(path);
-    const std::vector<double> occupied = in.read("/intermittency/occupied_fraction");
-    const double samples = double(in.read("/intermittency/centre_of_mass").size());
-    std::filesystem::remove_all(dir);
+    const auto data = values_written(m, {"/intermittency/occupied_fraction", "/intermittency/centre_of_mass"});
+    const std::vector<double> &occupied = data.at("/intermittency/occupied_fraction");
+    const double samples = double(data.at("/intermittency/centre_of_mass").size());
     double cells = 0;
     for (double f : occupied)
       cells += f * samples * 8; // 8 cells of 2.5 across the width of 20
@@ -281,19 +293,11 @@ TEST(Measurements, VelocitySlabsRescaleEachComponentByItsOwnTemperature)
       slabs.add(s);
       coupling::add_component_histogram(s.velocities, 2, one_temperature);
     }
-  const auto dir = std::filesystem::temp_directory_path() / ("granscale_velocity_slabs_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "v.h5").string();
-  {
-    Hdf5File h5(path);
-    slabs.write(h5);
-    h5.close();
-  }
-  Hdf5Reader in(path);
-  const auto across = coupling::fit_tails(in.read("/statistics/velocity_slabs/pooled"), 1.0, 4.0);
-  const auto along = coupling::fit_tails(in.read("/statistics/velocity_slabs/pooled_vertical"), 1.0, 4.0);
+  const auto data =
+    values_written(slabs, {"/statistics/velocity_slabs/pooled", "/statistics/velocity_slabs/pooled_vertical"});
+  const auto across = coupling::fit_tails(data.at("/statistics/velocity_slabs/pooled"), 1.0, 4.0);
+  const auto along = coupling::fit_tails(data.at("/statistics/velocity_slabs/pooled_vertical"), 1.0, 4.0);
   const auto mixed = coupling::fit_tails(one_temperature, 1.0, 4.0);
-  std::filesystem::remove_all(dir);
   std::printf("[ measured ] anisotropic Maxwellian slab: across %.3f +- %.3f, along %.3f +- %.3f; one temperature for "
               "both: %.3f\n",
               across.exponent, across.exponent_error, along.exponent, along.exponent_error, mixed.exponent);
@@ -310,16 +314,7 @@ TEST(Measurements, SlabProfilesCountEveryParticleOnce)
   SlabProfiles profiles(2, 1, 30.0, 1.5, 20.0);
   for (int k = 0; k < 40; ++k)
     profiles.add(stratified_sample(rng, 400));
-  const auto dir = std::filesystem::temp_directory_path() / ("granscale_profiles_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "p.h5").string();
-  {
-    Hdf5File h5(path);
-    profiles.write(h5);
-    h5.close();
-  }
-  const std::vector<double> n = Hdf5Reader(path).read("/profiles/density");
-  std::filesystem::remove_all(dir);
+  const std::vector<double> n = values_written(profiles, {"/profiles/density"}).at("/profiles/density");
   ASSERT_EQ(n.size(), 20u);
   double total = 0;
   for (double v : n)
