@@ -1812,51 +1812,25 @@ TEST_F(Study, WalledGridFieldsKeepTheSumRulesAndReplay)
   EXPECT_NE(bad.stderr_text.find("Grid cell size"), std::string::npos) << bad.stderr_text;
 }
 
-// The open dilute bed (studies/open_bed.prm at r = 0.9, g = 0.1): the particles' temperature has an
-// interior minimum and above it rises as a power of the falling density, T ~ n^(-beta) with a small
-// positive beta (0.074 +- 0.002 from 4 replicas of 5000 time units; here 4 of 2000: 0.090 +- 0.010),
-// the replicas' error several times the fit's own (the profile's points are correlated); the Sonine
-// closure with the mu term has the minimum too and a steeper rise above it (0.15), Jenkins-Richman
-// none.
+// The open dilute bed (studies/open_bed.prm at r = 0.9, as in its regime map, g = 0.1): the
+// particles' temperature has an interior minimum and above it rises as a power of the falling density,
+// T ~ n^(-beta) with a small positive beta (0.074 +- 0.002 from 4 replicas of 5000 time units; here 4
+// of 2000: 0.090 +- 0.010), the replicas' error several times the fit's own (the profile's points are
+// correlated); the Sonine closure with the mu term has the minimum too and a steeper rise above it
+// (0.15), Jenkins-Richman none.
 TEST_F(Study, OpenBedTemperatureRisesAsAPowerOfTheDensityAboveItsMinimum)
 {
-  const std::string prm = write_prm("open_bed.prm", R"(set Study = vibrated_bed
-subsection Physics
-  set Restitution = 0.9
-  set Mass per width = 4
-  set Height = 200
-  set Acceleration = 0.1
-  subsection Floor
-    set Kind = vibrating
-    set Amplitude = 0.1
-    set Frequency = 20
-    set Restitution = 1
-  end
-  subsection Lid
-    set Kind = flat
-    set Restitution = 1
-  end
-end
-subsection Particles
-  set Width = 50
-  set Replicas = 4
-  subsection Run
-    set End time = 2000
-    set Transient = 500
-    set Quiet = true
-  end
-  subsection Coarse graining
-    set Widths = 1
-    set Blocks = 10
-  end
-end
-subsection Continuum
-  set Closures = jenkins_richman, sonine
-end
-subsection Comparison
-  set Width = 1
-end
-)");
+  std::ifstream in(source("studies/open_bed.prm"));
+  std::stringstream shipped;
+  shipped << in.rdbuf();
+  std::string text = shipped.str();
+  text = replace_once(text, "set Restitution = 0.95", "set Restitution = 0.9");
+  text = replace_once(text, "set Height = 400", "set Height = 200");
+  text = replace_once(text, "set End time = 5000", "set End time = 2000");
+  text = replace_once(text, "set Widths = 0.5, 1, 2, 4, 8", "set Widths = 1");
+  text = replace_once(text, "set Closures = jenkins_richman, sonine, sonine_no_mu, sonine_dense_mu",
+                      "set Closures = jenkins_richman, sonine");
+  const std::string prm = write_prm("open_bed.prm", text);
   const auto r = run("study " + prm + " --output " + dir() + "open_bed --no-report");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto s = summary("open_bed");
