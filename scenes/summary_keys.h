@@ -44,4 +44,7 @@ namespace granscale::scenes::keys
   inline constexpr const char *intermittency_centre_of_mass_skewness = "intermittency_centre_of_mass_skewness";
   inline constexpr const char *intermittency_increment_skewness = "intermittency_increment_skewness";
   inline constexpr const char *intermittency_increment_flatness = "intermittency_increment_flatness";
+  inline constexpr const char *intermittency_increment_lags = "intermittency_increment_lags";
+  inline constexpr const char *intermittency_increment_skewness_lags = "intermittency_increment_skewness_lags";
+  inline constexpr const char *intermittency_increment_flatness_lags = "intermittency_increment_flatness_lags";
 } // namespace granscale::scenes::keys

@@ -150,6 +150,24 @@ namespace granscale::scenes
     j.set(keys::intermittency_centre_of_mass_skewness, c[2]);
     j.set(keys::intermittency_increment_skewness, d[2]);
     j.set(keys::intermittency_increment_flatness, d[3]);
+    // the increments X(t + lag) - X(t) over lags of 1, 4, 16, 64 samples: a sudden rise on any of these
+    // time scales shows as skewness and flatness there
+    std::vector<double> lags, skewness, flatness;
+    for (std::size_t lag : {1, 4, 16, 64})
+      {
+        if (lag * 10 > centre_of_mass_.size())
+          break;
+        std::vector<double> x;
+        for (std::size_t i = lag; i < centre_of_mass_.size(); ++i)
+          x.push_back(centre_of_mass_[i] - centre_of_mass_[i - lag]);
+        const std::array<double, 4> m = moments(x);
+        lags.push_back(double(lag));
+        skewness.push_back(m[2]);
+        flatness.push_back(m[3]);
+      }
+    j.set(keys::intermittency_increment_lags, lags);
+    j.set(keys::intermittency_increment_skewness_lags, skewness);
+    j.set(keys::intermittency_increment_flatness_lags, flatness);
   }
 
   void Intermittency::write(Hdf5File &h5) const

@@ -268,6 +268,50 @@ TEST(Measurements, IntermittencySeesCoherentFallAndBurstsAndNothingWithoutThem)
   EXPECT_GT(c.flatness, 3 + 20 * flatness_error);
 }
 
+// The increments over longer lags: a bed that now and then (every 400 samples) rises over 8 samples
+// and falls back shows it at the lag of 16 samples, hardly at one; the independent gas is Gaussian at every lag (flatness
+// within 4 errors, sqrt(96 lag / samples), of 3).
+TEST(Measurements, IntermittencySeesSlowRisesAtTheirLag)
+{
+  const double box[2] = {20.0, 30.0};
+  RandomStream rng(12, 3);
+  Intermittency independent(2, 1, box, 30.0, 2.5, 1.0), rises(2, 1, box, 30.0, 2.5, 1.0);
+  const int samples = 1600;
+  for (int k = 0; k < samples; ++k)
+    {
+      independent.add(gas(rng, 400, 0, 0.0));
+      rises.add(gas(rng, 400, 0, 5.0 * std::max(0.0, 1.0 - std::abs(k % 400 - 8.0) / 8.0)));
+    }
+  const auto lag_values = [](Intermittency &m, const std::string &key) {
+    JsonObject j;
+    m.summarize(j);
+    const std::string text = j.str();
+    std::vector<double> x;
+    std::istringstream in(text.substr(text.find('[', text.find("\"" + key + "\"")) + 1));
+    double value;
+    char separator = ',';
+    while (separator == ',' && in >> value)
+      {
+        x.push_back(value);
+        in >> separator;
+      }
+    return x;
+  };
+  const auto lags = lag_values(independent, "intermittency_increment_lags");
+  const auto a = lag_values(independent, "intermittency_increment_flatness_lags");
+  const auto b = lag_values(rises, "intermittency_increment_flatness_lags");
+  ASSERT_EQ(lags, (std::vector<double>{1, 4, 16, 64}));
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(b.size(), 4u);
+  std::printf("[ measured ] increments' flatness at lags 1, 4, 16, 64: independent %.2f %.2f %.2f %.2f, slow rises "
+              "%.2f %.2f %.2f %.2f\n",
+              a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LT(std::abs(a[k] - 3), 4 * std::sqrt(96.0 * lags[k] / samples)) << lags[k];
+  EXPECT_GT(b[2], 3 + 4 * std::sqrt(96.0 * 16 / samples));
+  EXPECT_GT(b[2], b[0]);
+}
+
 // Velocity slabs rescale each component by its own temperature: a Maxwellian slab whose walled
 // component is four times hotter (as next to a vibrating floor) has Gaussian tails across the walls
 // and along them, where one temperature for both components makes a mixture of two widths with
