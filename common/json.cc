@@ -129,6 +129,15 @@ namespace granscale
     return {};
   }
 
+  std::vector<double> JsonObject::numbers(const std::string &key) const
+  {
+    for (const auto &entry : entries_)
+      if (entry.first == key)
+        if (auto v = std::get_if<std::vector<double>>(&entry.second))
+          return *v;
+    return {};
+  }
+
   void JsonObject::write(const std::string &path) const
   {
     // every file written carries where it comes from, as its last entry

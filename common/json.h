@@ -37,6 +37,8 @@ namespace granscale
     double number(const std::string &key) const;
     /// String value of `key`; empty if absent.
     std::string text(const std::string &key) const;
+    /// Numeric array of `key`; empty if absent or not an array of numbers.
+    std::vector<double> numbers(const std::string &key) const;
     /// Write atomically (temporary file, then rename), with the run's provenance (common/provenance.h)
     /// as the last entry, `provenance`.
     void write(const std::string &path) const;

@@ -611,20 +611,7 @@ TEST(Statistics, RelativeTemperatureRemovesTheStratification)
   EXPECT_NEAR(relative, 0.0, 4 * relative_error);
   EXPECT_NEAR(j.number("cluster_mass_mean"), 20000.0 / 625.0, 1e-9);
   // within each row (a slab of the walled axis) T_g(m) is flat: the stratification lies across the rows
-  const std::string text = j.str();
-  const auto numbers = [&](const std::string &key) {
-    std::vector<double> x;
-    std::istringstream in(text.substr(text.find('[', text.find("\"" + key + "\"")) + 1));
-    double value;
-    char separator = ',';
-    while (separator == ',' && in >> value)
-      {
-        x.push_back(value);
-        in >> separator;
-      }
-    return x;
-  };
-  const auto beta_rows = numbers("beta_rows"), errors = numbers("beta_rows_fit_error");
+  const auto beta_rows = j.numbers("beta_rows"), errors = j.numbers("beta_rows_fit_error");
   ASSERT_EQ(beta_rows.size(), 25u);
   ASSERT_EQ(errors.size(), 25u);
   double z2 = 0;

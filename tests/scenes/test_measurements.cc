@@ -285,17 +285,7 @@ TEST(Measurements, IntermittencySeesSlowRisesAtTheirLag)
   const auto lag_values = [](Intermittency &m, const std::string &key) {
     JsonObject j;
     m.summarize(j);
-    const std::string text = j.str();
-    std::vector<double> x;
-    std::istringstream in(text.substr(text.find('[', text.find("\"" + key + "\"")) + 1));
-    double value;
-    char separator = ',';
-    while (separator == ',' && in >> value)
-      {
-        x.push_back(value);
-        in >> separator;
-      }
-    return x;
+    return j.numbers(key);
   };
   const auto lags = lag_values(independent, "intermittency_increment_lags");
   const auto a = lag_values(independent, "intermittency_increment_flatness_lags");
