@@ -423,6 +423,9 @@ TEST(Statistics, LocalTailsOfGaussianBoxesFollowTheirStudentLaw)
   std::printf("[ measured ] local tails: chi2 %.1f on %d bins, exponents local %.3f, Student null %.3f, Laplace "
               "%.3f, pooled mixture %.3f; components %.0f of %.0f expected\n",
               chi2, bins, fl.exponent, fn.exponent, fx.exponent, fp.exponent, observed, expected);
+  std::printf("[ measured ] the same over |c| = 2.5-6: local %.3f, Student null %.3f, Laplace %.3f\n",
+              fit_tails(local, 2.5, 6.0).exponent, fit_tails(null, 2.5, 6.0).exponent,
+              fit_tails(laplace, 2.5, 6.0).exponent);
   EXPECT_NEAR(observed, expected, 1e-9 * expected); // every component of a box of >= 16 inside [-8, 8)
   EXPECT_LT(chi2, bins + 3.1 * std::sqrt(2.0 * bins));
   // over seeds 21-30 the local exponent lies at 1.77-1.84 against the null's 1.809 (exact counts, no
