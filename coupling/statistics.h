@@ -158,8 +158,7 @@ namespace granscale::coupling
     int dof = 0;                ///< bins in the range - 3
     /// deviance per degree of freedom (bins - 2) of the best fit with alpha held at 2, 3/2, 1
     double chi2_gaussian = std::nan(""), chi2_stretched = std::nan(""), chi2_exponential = std::nan("");
-    int points = 0;    ///< bins in the range with counts
-    double counts = 0; ///< counts in the range
+    int points = 0; ///< bins in the range with counts
   };
   /// Fit the tails |c| in [c_min, c_max] (both signs pooled; every bin, empty ones too, enters with
   /// its Poisson likelihood, so the estimate does not depend on how many samples fill the far bins).

@@ -235,7 +235,6 @@ namespace granscale::coupling
           {
             c.push_back(centre);
             n.push_back(pooled);
-            fit.counts += pooled;
             if (pooled > 0)
               ++fit.points;
           }

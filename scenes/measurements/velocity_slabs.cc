@@ -5,15 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace granscale::scenes
 {
-  namespace
-  {
-    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  }
-
   VelocitySlabs::VelocitySlabs(int dim, int axis, double height, double width, const coupling::TailRange &range)
     : dim_(dim)
     , axis_(axis)
