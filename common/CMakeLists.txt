@@ -10,6 +10,7 @@ add_custom_target(granscale_build_info
   BYPRODUCTS ${GRANSCALE_BUILD_INFO}
   COMMENT "granscale build info")
 add_library(granscale_common STATIC
+  bath_tail.cc
   interrupt.cc
   json.cc
   files.cc

@@ -7,6 +7,8 @@
 // accumulate over snapshots by calling repeatedly.  No deal.II.
 #pragma once
 
+#include "common/bath_tail.h"
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -163,6 +165,10 @@ namespace granscale::coupling
   /// Fit the tails |c| in [c_min, c_max] (both signs pooled; every bin, empty ones too, enters with
   /// its Poisson likelihood, so the estimate does not depend on how many samples fill the far bins).
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max);
+  /// The expected counts of add_component_histogram's bins, up to one factor, under the driven gas's
+  /// stationary tail law (common/bath_tail.h) for the bins with |c| in [c_min, c_max] (0 elsewhere):
+  /// fit_tails of these gives the exponent the law shows over that range.
+  std::vector<double> bath_tail_counts(const kinetic_theory::BathTail &law, double c_min, double c_max);
   /// The range of |c| that the scenes' tail fits cover (Statistics/Tail fit range).
   struct TailRange
   {

@@ -334,4 +334,29 @@ namespace granscale::coupling
       }
     return out;
   }
+
+  std::vector<double> bath_tail_counts(const kinetic_theory::BathTail &law, double c_min, double c_max)
+  {
+    const double width = 2 * component_histogram_limit / component_histogram_bins, scale = std::sqrt(2 * law.temperature);
+    const int half = component_histogram_bins / 2;
+    std::vector<int> bins;
+    std::vector<double> v;
+    for (int b = half; b < component_histogram_bins; ++b)
+      {
+        const double centre = (b - half + 0.5) * width;
+        if (centre >= std::max(c_min, 0.5) && centre <= c_max) // the law is one of the tail (c >= 1/2)
+          {
+            bins.push_back(b);
+            v.push_back(centre * scale);
+          }
+      }
+    std::vector<double> counts(component_histogram_bins, 0.0);
+    if (v.empty())
+      return counts;
+    const std::vector<double> log_p = kinetic_theory::bath_tail_log_density(law, v);
+    const double top = *std::max_element(log_p.begin(), log_p.end());
+    for (std::size_t i = 0; i < bins.size(); ++i)
+      counts[bins[i]] = 1e12 * std::exp(log_p[i] - top); // precise counts: the fit sees the law's shape
+    return counts;
+  }
 } // namespace granscale::coupling

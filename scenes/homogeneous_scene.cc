@@ -3,6 +3,7 @@
 // and when, and writes it down.
 #include "scenes/homogeneous_scene.h"
 
+#include "common/bath_tail.h"
 #include "common/binary_io.h"
 #include "common/files.h"
 #include "common/hdf5_file.h"
@@ -12,6 +13,7 @@
 #include "common/statistics.h"
 #include "continuum/hcs_dispersion.h"
 #include "coupling/seed_statistics.h"
+#include "coupling/statistics.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 #include "scenes/checkpoint.h"
@@ -353,7 +355,30 @@ namespace granscale::scenes
         if constexpr (Observed)
           coarse_graining_->summarize(k, j);
         statistics_.evaluate(k, j, nullptr);
+        if constexpr (Forcing::active)
+          if (statistics_.active())
+            set_bath_tail(j, number_density);
         return j;
+      }
+
+      /// The stationary tail law of the bath (common/bath_tail.h) at the measured T_g with the Enskog
+      /// collision rate: the exponent it shows over the tail fit's range (tail_exponent_bath_balance)
+      /// and where the bath's own Gaussian takes over from its 3/2 law (tail_crossover_bath, in c).
+      void set_bath_tail(JsonObject &j, double number_density) const
+      {
+        const double T = j.number(keys::granular_temperature);
+        if (!(T > 0))
+          return;
+        kinetic_theory::BathTail law;
+        law.dim = dim;
+        law.temperature = T;
+        law.bath_temperature = s_.bath_temperature;
+        law.damping_time = s_.damping_time;
+        law.collision_frequency =
+          kinetic_theory::collision_frequency(dim, number_density, s_.packing_fraction, T, s_.diameter);
+        j.set("tail_crossover_bath", kinetic_theory::bath_tail_crossover(law));
+        const auto counts = coupling::bath_tail_counts(law, s_.tail_range.min, s_.tail_range.max);
+        j.set("tail_exponent_bath_balance", coupling::fit_tails(counts, s_.tail_range).exponent);
       }
 
       void write_output()

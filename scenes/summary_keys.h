@@ -47,4 +47,11 @@ namespace granscale::scenes::keys
   inline constexpr const char *intermittency_increment_lags = "intermittency_increment_lags";
   inline constexpr const char *intermittency_increment_skewness_lags = "intermittency_increment_skewness_lags";
   inline constexpr const char *intermittency_increment_flatness_lags = "intermittency_increment_flatness_lags";
+  inline constexpr const char *intermittency_columns = "intermittency_columns";
+  inline constexpr const char *intermittency_column_increment_skewness_lags = "intermittency_column_increment_skewness_lags";
+  inline constexpr const char *intermittency_column_increment_flatness_lags = "intermittency_column_increment_flatness_lags";
+  inline constexpr const char *intermittency_energy_relative_rms = "intermittency_energy_relative_rms";
+  inline constexpr const char *intermittency_energy_skewness = "intermittency_energy_skewness";
+  inline constexpr const char *intermittency_energy_increment_skewness_lags = "intermittency_energy_increment_skewness_lags";
+  inline constexpr const char *intermittency_energy_increment_flatness_lags = "intermittency_energy_increment_flatness_lags";
 } // namespace granscale::scenes::keys

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # The shared pieces and the name tables of every library (no deal.II).
 add_executable(test_common common/test_name_table.cc common/test_files.cc common/test_units.cc
-                           common/test_statistics_common.cc)
+                           common/test_statistics_common.cc common/test_bath_tail.cc)
 target_link_libraries(test_common PRIVATE granscale_scenes granscale_closures GTest::gtest_main)
 gtest_discover_tests(test_common DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 ENVIRONMENT GRANSCALE_STRICT_UNITS=1)
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace granscale::scenes
 {
@@ -37,6 +38,32 @@ namespace granscale::scenes
         return {mean, 0.0, nan, nan};
       return {mean, std::sqrt(m2), m3 / std::pow(m2, 1.5), m4 / (m2 * m2)};
     }
+
+    /// Skewness and flatness of x(t + lag) - x(t) over the lags of 1, 4, 16, 64 samples for which
+    /// the series has ten times the lag, pooled over `series` interleaved series of `x` (sample-
+    /// major; NaN entries, and increments from or to them, left out).
+    void lag_moments(const std::vector<double> &x, std::size_t series, std::vector<double> &lags,
+                     std::vector<double> &skewness, std::vector<double> &flatness)
+    {
+      const std::size_t samples = series > 0 ? x.size() / series : 0;
+      for (std::size_t lag : {1, 4, 16, 64})
+        {
+          if (lag * 10 > samples)
+            break;
+          std::vector<double> d;
+          for (std::size_t i = lag; i < samples; ++i)
+            for (std::size_t k = 0; k < series; ++k)
+              {
+                const double a = x[i * series + k], b = x[(i - lag) * series + k];
+                if (std::isfinite(a) && std::isfinite(b))
+                  d.push_back(a - b);
+              }
+          const std::array<double, 4> m = moments(d);
+          lags.push_back(double(lag));
+          skewness.push_back(m[2]);
+          flatness.push_back(m[3]);
+        }
+    }
   } // namespace
 
   Intermittency::Intermittency(int dim, int axis, const double *box, double height, double cell,
@@ -61,22 +88,29 @@ namespace granscale::scenes
   {
     const int per_row = per_row_;
     std::vector<int> count(std::size_t(rows_) * per_row, 0);
-    std::vector<double> velocity(count.size(), 0.0);
-    double height_sum = 0;
+    std::vector<double> velocity(count.size(), 0.0), column_sum(std::size_t(per_row), 0.0),
+      column_count(std::size_t(per_row), 0.0);
+    double height_sum = 0, energy = 0;
     for (std::size_t i = 0; i < sample.size(); ++i)
       {
         const double y = sample.position(i, axis_);
         height_sum += y;
-        int index = std::clamp(int(std::floor(y / cell_)), 0, rows_ - 1);
+        int column = 0;
         for (int k = 0; k < dim_; ++k)
-          if (k != axis_)
-            {
-              double x = sample.position(i, k) / box_[k];
-              x -= std::floor(x);
-              index = index * columns_[k] + std::min(columns_[k] - 1, int(x * columns_[k]));
-            }
+          {
+            energy += 0.5 * sample.velocity(i, k) * sample.velocity(i, k);
+            if (k != axis_)
+              {
+                double x = sample.position(i, k) / box_[k];
+                x -= std::floor(x);
+                column = column * columns_[k] + std::min(columns_[k] - 1, int(x * columns_[k]));
+              }
+          }
+        const int index = std::clamp(int(std::floor(y / cell_)), 0, rows_ - 1) * per_row + column;
         ++count[std::size_t(index)];
         velocity[std::size_t(index)] += sample.velocity(i, axis_);
+        column_sum[std::size_t(column)] += y;
+        column_count[std::size_t(column)] += 1;
       }
     for (int r = 0; r < rows_; ++r)
       {
@@ -96,19 +130,32 @@ namespace granscale::scenes
           }
       }
     if (sample.size() > 0)
-      centre_of_mass_.push_back(height_sum / double(sample.size()));
+      {
+        centre_of_mass_.push_back(height_sum / double(sample.size()));
+        energy_.push_back(energy / double(sample.size()));
+        for (int c = 0; c < per_row; ++c)
+          column_heights_.push_back(column_count[std::size_t(c)] > 0
+                                      ? column_sum[std::size_t(c)] / column_count[std::size_t(c)]
+                                      : nan);
+      }
   }
 
   void Intermittency::save(BinaryWriter &put) const
   {
     put(row_sums_);
     put(centre_of_mass_);
+    put(energy_);
+    put(column_heights_);
   }
 
   void Intermittency::load(BinaryReader &get)
   {
     get(row_sums_);
     get(centre_of_mass_);
+    get(energy_);
+    get(column_heights_);
+    if (energy_.size() != centre_of_mass_.size() || column_heights_.size() != centre_of_mass_.size() * std::size_t(per_row_))
+      throw std::runtime_error("intermittency: the checkpoint's series do not fit its samples and columns");
   }
 
   double Intermittency::correlation(int row) const
@@ -153,21 +200,24 @@ namespace granscale::scenes
     // the increments X(t + lag) - X(t) over lags of 1, 4, 16, 64 samples: a sudden rise on any of these
     // time scales shows as skewness and flatness there
     std::vector<double> lags, skewness, flatness;
-    for (std::size_t lag : {1, 4, 16, 64})
-      {
-        if (lag * 10 > centre_of_mass_.size())
-          break;
-        std::vector<double> x;
-        for (std::size_t i = lag; i < centre_of_mass_.size(); ++i)
-          x.push_back(centre_of_mass_[i] - centre_of_mass_[i - lag]);
-        const std::array<double, 4> m = moments(x);
-        lags.push_back(double(lag));
-        skewness.push_back(m[2]);
-        flatness.push_back(m[3]);
-      }
+    lag_moments(centre_of_mass_, 1, lags, skewness, flatness);
     j.set(keys::intermittency_increment_lags, lags);
     j.set(keys::intermittency_increment_skewness_lags, skewness);
     j.set(keys::intermittency_increment_flatness_lags, flatness);
+    // the same for each column's centre of mass (an explosion of part of the bed) and for the
+    // kinetic energy (one seen in the velocities)
+    std::vector<double> unused, column_skewness, column_flatness, energy_skewness, energy_flatness;
+    lag_moments(column_heights_, std::size_t(per_row_), unused, column_skewness, column_flatness);
+    unused.clear();
+    lag_moments(energy_, 1, unused, energy_skewness, energy_flatness);
+    j.set(keys::intermittency_columns, per_row_);
+    j.set(keys::intermittency_column_increment_skewness_lags, column_skewness);
+    j.set(keys::intermittency_column_increment_flatness_lags, column_flatness);
+    const std::array<double, 4> e = moments(energy_);
+    j.set(keys::intermittency_energy_relative_rms, e[0] > 0 ? e[1] / e[0] : nan);
+    j.set(keys::intermittency_energy_skewness, e[2]);
+    j.set(keys::intermittency_energy_increment_skewness_lags, energy_skewness);
+    j.set(keys::intermittency_energy_increment_flatness_lags, energy_flatness);
   }
 
   void Intermittency::write(Hdf5File &h5) const
@@ -192,10 +242,13 @@ namespace granscale::scenes
     h5.write("/intermittency/occupied_fraction", occupied);
     h5.write("/intermittency/centre_of_mass", centre_of_mass_);
     h5.attribute("/intermittency/centre_of_mass", "sample_interval", sample_interval_);
+    h5.write("/intermittency/kinetic_energy", energy_);
+    h5.write("/intermittency/column_centre_of_mass", column_heights_, centre_of_mass_.size(), std::size_t(per_row_));
     h5.attribute("/intermittency", "description",
                  "per row of cells along the walled axis (y: row centres), over the occupied cells and the "
                  "production samples: the mean of a cell's mean walled velocity (cell_velocity), the correlation "
                  "of a cell's particle count with it, the mean count of an occupied cell and the occupied "
-                 "fraction; and the centre of mass along the walled axis per sample (docs/outputs.md)");
+                 "fraction; and per sample the centre of mass along the walled axis, the kinetic energy per particle "
+                 "and each column's centre of mass (NaN: empty; docs/outputs.md)");
   }
 } // namespace granscale::scenes

@@ -4,10 +4,12 @@
 // down and the sparser up (the within-row correlation of a cell's particle count with its mean
 // walled velocity, and the mean of that velocity over the occupied cells, which the particle-
 // weighted mean keeps at zero), and how the bed's centre of mass fluctuates (its rms, skewness and
-// the flatness and skewness of its increments from one sample to the next).  In equilibrium
-// (elastic, thermal walls) positions and velocities are independent: the correlation and the cell
-// velocity vanish and the increments are Gaussian.  summary.json intermittency_*; output.h5
-// /intermittency.
+// the flatness and skewness of its increments from one sample to the next).  Sudden explosions
+// confined to part of the bed, or seen in the velocities rather than the heights, are looked for
+// in the same way in the centre of mass of each column of cells and in the bed's kinetic energy per
+// particle.  In equilibrium (elastic, thermal walls) positions and velocities are independent: the
+// correlation and the cell velocity vanish and the increments are Gaussian.  summary.json
+// intermittency_*; output.h5 /intermittency.
 #pragma once
 
 #include "scenes/measurements/measurement.h"
@@ -53,5 +55,7 @@ namespace granscale::scenes
     double cell_, sample_interval_;
     std::vector<double> row_sums_;       ///< rows_ x sums
     std::vector<double> centre_of_mass_; ///< per sample, along the walled axis
+    std::vector<double> energy_;         ///< per sample: the kinetic energy per particle
+    std::vector<double> column_heights_; ///< per sample, per_row_ columns: their centre of mass (NaN: empty)
   };
 } // namespace granscale::scenes

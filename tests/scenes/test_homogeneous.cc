@@ -2,7 +2,9 @@
 // kinetic-theory.md sections 2-4).  Every tolerance is either the issue's
 // stated bound or three standard errors measured in the same run; the
 // measured numbers are printed so that docs/validation.md can quote them.
+#include "common/bath_tail.h"
 #include "common/statistics.h"
+#include "coupling/statistics.h"
 #include "common/hdf5_file.h"
 #include "common/kinetic_theory.h"
 #include "particles/engine.h"
@@ -238,6 +240,12 @@ TEST(KramersBath, SteadyTemperatureAgainstEnergyBalance)
 // rate orders of magnitude above the Enskog rate at T_b; the bound below is
 // 20 times that rate.  (Without the TC model, 2e6 collisions take 0.5 time
 // units of this gas at nu = 0.05: docs/design.md.)
+//
+// The same run's far velocity tail (|c| = 2.5-6, sampled every 0.25 from t = 150) against the
+// stationary tail law of the bath (common/bath_tail.h): the exponent the law shows over that range
+// at the measured T_g, within the two-sided 99.73 % quantile of Student's t with 7 degrees of
+// freedom (4.53) times the standard error from the scatter of eight blocks of the run; and, by the
+// same margin, neither the Gaussian nor the exponential law the seed names for this regime.
 TEST(InelasticCollapse, SeedDrivenGasRunsTenMillionCollisions)
 {
   const int n = 5000;
@@ -253,10 +261,28 @@ TEST(InelasticCollapse, SeedDrivenGasRunsTenMillionCollisions)
   Engine<2, KramersBath<2>> engine(settings, Vec<2>{{side, side}}, KramersBath<2>(1.0, 100.0, dt_kick, 5));
   engine.set_state(lattice_positions<2>(n, engine.box(), 1.0, rng), maxwellian_velocities<2>(n, 1.0, rng));
   const std::uint64_t chunk = 1000000;
+  const double transient = 150, sample_interval = 0.25;
+  const int blocks = 8;
+  std::vector<std::vector<double>> histograms;
+  std::vector<double> sampled(2 * n);
+  double next_sample = transient, temperature = 0;
+  int samples = 0;
   for (int c = 1; c <= 10; ++c)
     {
       const double t0 = engine.time();
-      engine.run(std::numeric_limits<double>::infinity(), chunk * c);
+      while (engine.run(next_sample - (engine.time() - engine.clock()), chunk * c) == StopReason::time_reached)
+        {
+          for (int i = 0; i < n; ++i)
+            for (int k = 0; k < 2; ++k)
+              sampled[2 * i + k] = engine.velocity(i)[k];
+          // a new block every 1000 samples (250 time units): the last ends with the run
+          if (samples % 1000 == 0 && int(histograms.size()) < blocks)
+            histograms.emplace_back(coupling::component_histogram_bins, 0.0);
+          coupling::add_component_histogram(sampled, 2, histograms.back());
+          temperature += engine.temperature();
+          ++samples;
+          next_sample += sample_interval;
+        }
       engine.synchronize();
       const double rate = 2.0 * chunk / (n * (engine.time() - t0));
       EXPECT_LT(rate, 20 * omega_bath) << "collapse in chunk " << c;
@@ -268,6 +294,35 @@ TEST(InelasticCollapse, SeedDrivenGasRunsTenMillionCollisions)
   EXPECT_EQ(engine.counts().collisions, 10 * chunk);
   std::printf("[ measured ] seed gas: %.4g time units for 1e7 collisions, mean free time %.3g, T_g/T_b %.3g\n",
               engine.time(), n * engine.time() / (2.0 * 10 * chunk), engine.temperature());
+
+  ASSERT_EQ(int(histograms.size()), blocks);
+  const coupling::TailRange far{2.5, 6.0};
+  std::vector<double> pooled(coupling::component_histogram_bins, 0.0), per_block;
+  for (const auto &h : histograms)
+    {
+      for (std::size_t b = 0; b < h.size(); ++b)
+        pooled[b] += h[b];
+      per_block.push_back(coupling::fit_tails(h, far).exponent);
+    }
+  const Estimate spread = mean_of_independent(per_block);
+  const double measured = coupling::fit_tails(pooled, far).exponent;
+  kt::BathTail law;
+  law.dim = 2;
+  law.temperature = temperature / samples;
+  law.damping_time = 100.0;
+  law.collision_frequency = kt::collision_frequency(2, n / (side * side), nu, law.temperature);
+  const double balance = coupling::fit_tails(coupling::bath_tail_counts(law, far.min, far.max), far).exponent;
+  std::printf("[ measured ] seed gas's far tail (|c| = 2.5-6, %d samples): exponent %.3f +- %.3f (blocks", samples,
+              measured, spread.error);
+  for (double b : per_block)
+    std::printf(" %.2f", b);
+  std::printf("), the bath balance %.3f at T_g %.4f, crossover c %.0f\n", balance, law.temperature,
+              kt::bath_tail_crossover(law));
+  ASSERT_TRUE(std::isfinite(measured) && std::isfinite(spread.error));
+  const double margin = 4.53 * spread.error;
+  EXPECT_LT(std::abs(measured - balance), margin);
+  EXPECT_GT(2.0 - measured, margin); // not the Gaussian
+  EXPECT_GT(measured - 1.0, margin); // not the exponential of the cooling state
 }
 
 // A run continued from a checkpoint reaches bitwise the same state as the

@@ -169,15 +169,17 @@ TEST(Measurements, EachKeepsItsWholeStateInTheCheckpoint)
   expect_checkpoint_complete([&] { return std::make_unique<Intermittency>(2, 1, box, 30.0, 2.5, 0.5); },
                              "intermittency",
                              {"/intermittency/cell_velocity", "/intermittency/density_velocity_correlation",
-                              "/intermittency/occupancy", "/intermittency/centre_of_mass"});
+                              "/intermittency/occupancy", "/intermittency/centre_of_mass",
+                              "/intermittency/kinetic_energy", "/intermittency/column_centre_of_mass"});
 }
 
 namespace
 {
   /// A 2D gas in a 20 x 30 box, uniform and with independent Gaussian velocities (as in
   /// equilibrium), or with `clustered` of its particles in clumps of 16 within a diameter that
-  /// fall at 0.5 while the rest rise to keep the momentum zero; all shifted up by `lift`.
-  ParticleSample gas(RandomStream &rng, int n, int clustered, double lift)
+  /// fall at 0.5 while the rest rise to keep the momentum zero; all shifted up by `lift`, those in
+  /// the first column of cells (x < 2.5) by `column_lift` more, and the velocities times `heat`.
+  ParticleSample gas(RandomStream &rng, int n, int clustered, double lift, double column_lift = 0, double heat = 1)
   {
     ParticleSample s;
     s.points.dim = 2;
@@ -204,10 +206,11 @@ namespace
             y = 1.0 + 28.0 * rng.uniform();
             v = 0.5 * clustered / double(n - clustered);
           }
-        s.points.x.push_back(x - 20.0 * std::floor(x / 20.0));
-        s.points.x.push_back(std::min(29.9, y + lift));
-        s.velocities.push_back(rng.normal());
-        s.velocities.push_back(v + rng.normal());
+        x -= 20.0 * std::floor(x / 20.0);
+        s.points.x.push_back(x);
+        s.points.x.push_back(std::min(29.9, y + lift + (x < 2.5 ? column_lift : 0.0)));
+        s.velocities.push_back(heat * rng.normal());
+        s.velocities.push_back(heat * (v + rng.normal()));
       }
     return s;
   }
@@ -300,6 +303,57 @@ TEST(Measurements, IntermittencySeesSlowRisesAtTheirLag)
     EXPECT_LT(std::abs(a[k] - 3), 4 * std::sqrt(96.0 * lags[k] / samples)) << lags[k];
   EXPECT_GT(b[2], 3 + 4 * std::sqrt(96.0 * 16 / samples));
   EXPECT_GT(b[2], b[0]);
+}
+
+// Explosions of part of the bed and bursts of energy: every 50 samples the first of the 8 columns
+// jumps up by 12 (a fortieth of the increments; the whole bed's centre of mass moves by an eighth of
+// that, within its noise), or every velocity triples.  The columns' increments and the energy's
+// show them (flatness beyond 20 errors of 3, the error sqrt(96 lag / increments)); the independent
+// gas has flatness within 4 errors of 3 in both at every lag.
+TEST(Measurements, IntermittencySeesExplosionsOfAColumnAndBurstsOfEnergy)
+{
+  const double box[2] = {20.0, 30.0};
+  RandomStream rng(13, 3);
+  Intermittency independent(2, 1, box, 30.0, 2.5, 1.0), column(2, 1, box, 30.0, 2.5, 1.0),
+    energy(2, 1, box, 30.0, 2.5, 1.0);
+  const int samples = 800;
+  for (int k = 0; k < samples; ++k)
+    {
+      independent.add(gas(rng, 400, 0, 0.0));
+      column.add(gas(rng, 400, 0, 0.0, k % 50 == 0 ? 12.0 : 0.0));
+      energy.add(gas(rng, 400, 0, 0.0, 0.0, k % 50 == 0 ? 3.0 : 1.0));
+    }
+  const auto values = [](Intermittency &m, const std::string &key) {
+    JsonObject j;
+    m.summarize(j);
+    return j.numbers(key);
+  };
+  JsonObject j;
+  independent.summarize(j);
+  ASSERT_EQ(j.number("intermittency_columns"), 8);
+  const auto lags = values(independent, "intermittency_increment_lags");
+  const auto a_column = values(independent, "intermittency_column_increment_flatness_lags");
+  const auto a_energy = values(independent, "intermittency_energy_increment_flatness_lags");
+  const auto b_column = values(column, "intermittency_column_increment_flatness_lags");
+  const auto b_whole = values(column, "intermittency_increment_flatness_lags");
+  const auto c_energy = values(energy, "intermittency_energy_increment_flatness_lags");
+  ASSERT_EQ(lags.size(), 4u);
+  for (const auto *v : {&a_column, &a_energy, &b_column, &b_whole, &c_energy})
+    ASSERT_EQ(v->size(), 4u);
+  std::printf("[ measured ] flatness at lag 1: independent columns %.2f, energy %.2f; a column's explosions: "
+              "columns %.2f, whole bed %.2f; energy bursts %.2f\n",
+              a_column[0], a_energy[0], b_column[0], b_whole[0], c_energy[0]);
+  for (std::size_t k = 0; k < 4; ++k)
+    {
+      EXPECT_LT(std::abs(a_column[k] - 3), 4 * std::sqrt(96.0 * lags[k] / (8 * samples))) << lags[k];
+      EXPECT_LT(std::abs(a_energy[k] - 3), 4 * std::sqrt(96.0 * lags[k] / samples)) << lags[k];
+    }
+  EXPECT_GT(b_column[0], 3 + 20 * std::sqrt(96.0 / (8 * samples)));
+  EXPECT_GT(c_energy[0], 3 + 20 * std::sqrt(96.0 / samples));
+  EXPECT_GT(b_column[0] - 3, 2 * (b_whole[0] - 3)); // the column sees more of it than the whole bed
+  // the energy per particle of 400 Gaussian disks at T = 1 fluctuates by sqrt(1 / 400) of its mean;
+  // an rms from 800 samples has a relative error of 1 / sqrt(1600): 4 of them
+  EXPECT_NEAR(j.number("intermittency_energy_relative_rms") / std::sqrt(1.0 / 400), 1.0, 0.1);
 }
 
 // Velocity slabs rescale each component by its own temperature: a Maxwellian slab whose walled
