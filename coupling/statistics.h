@@ -166,8 +166,9 @@ namespace granscale::coupling
   /// its Poisson likelihood, so the estimate does not depend on how many samples fill the far bins).
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max);
   /// The expected counts of add_component_histogram's bins, up to one factor, under the driven gas's
-  /// stationary tail law (common/bath_tail.h) for the bins with |c| in [c_min, c_max] (0 elsewhere):
-  /// fit_tails of these gives the exponent the law shows over that range.
+  /// stationary tail law (common/bath_tail.h) for the bins with |c| in [c_min, c_max] (0 elsewhere;
+  /// c_min >= 1/2, a law of the tail): fit_tails of these gives the exponent the law shows over that
+  /// range.
   std::vector<double> bath_tail_counts(const kinetic_theory::BathTail &law, double c_min, double c_max);
   /// The range of |c| that the scenes' tail fits cover (Statistics/Tail fit range).
   struct TailRange

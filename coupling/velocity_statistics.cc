@@ -337,6 +337,8 @@ namespace granscale::coupling
 
   std::vector<double> bath_tail_counts(const kinetic_theory::BathTail &law, double c_min, double c_max)
   {
+    if (!(c_min >= 0.5))
+      throw std::invalid_argument("bath tail counts: the law is one of the tail, |c| >= 1/2");
     const double width = 2 * component_histogram_limit / component_histogram_bins, scale = std::sqrt(2 * law.temperature);
     const int half = component_histogram_bins / 2;
     std::vector<int> bins;
@@ -344,7 +346,7 @@ namespace granscale::coupling
     for (int b = half; b < component_histogram_bins; ++b)
       {
         const double centre = (b - half + 0.5) * width;
-        if (centre >= std::max(c_min, 0.5) && centre <= c_max) // the law is one of the tail (c >= 1/2)
+        if (centre >= c_min && centre <= c_max)
           {
             bins.push_back(b);
             v.push_back(centre * scale);

@@ -377,8 +377,13 @@ namespace granscale::scenes
         law.collision_frequency =
           kinetic_theory::collision_frequency(dim, number_density, s_.packing_fraction, T, s_.diameter);
         j.set("tail_crossover_bath", kinetic_theory::bath_tail_crossover(law));
-        const auto counts = coupling::bath_tail_counts(law, s_.tail_range.min, s_.tail_range.max);
-        j.set("tail_exponent_bath_balance", coupling::fit_tails(counts, s_.tail_range).exponent);
+        if (s_.tail_range.min >= 0.5) // a law of the tail: none for a range that reaches into the core
+          {
+            const auto counts = coupling::bath_tail_counts(law, s_.tail_range.min, s_.tail_range.max);
+            j.set("tail_exponent_bath_balance", coupling::fit_tails(counts, s_.tail_range).exponent);
+          }
+        else
+          j.set("tail_exponent_bath_balance", std::numeric_limits<double>::quiet_NaN());
       }
 
       void write_output()

@@ -54,4 +54,7 @@ namespace granscale::scenes::keys
   inline constexpr const char *intermittency_energy_skewness = "intermittency_energy_skewness";
   inline constexpr const char *intermittency_energy_increment_skewness_lags = "intermittency_energy_increment_skewness_lags";
   inline constexpr const char *intermittency_energy_increment_flatness_lags = "intermittency_energy_increment_flatness_lags";
+  inline constexpr const char *intermittency_energy_bursts = "intermittency_energy_bursts";
+  inline constexpr const char *intermittency_energy_participation = "intermittency_energy_participation";
+  inline constexpr const char *intermittency_energy_burst_participation = "intermittency_energy_burst_participation";
 } // namespace granscale::scenes::keys

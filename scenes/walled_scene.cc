@@ -276,7 +276,7 @@ namespace granscale::scenes
         if (s.lateral_modes > 0) // only then: checkpoints of runs without keep their hash
           o << " lateral " << s.lateral_modes << ' ' << s.lateral_slab;
         if (s.intermittency_cell > 0) // as above
-          o << " intermittency " << s.intermittency_cell << " with columns and energy";
+          o << " intermittency " << s.intermittency_cell << " with columns and energy v2";
         return text_hash(o.str());
       }
 

@@ -90,15 +90,16 @@ namespace granscale::scenes
     std::vector<int> count(std::size_t(rows_) * per_row, 0);
     std::vector<double> velocity(count.size(), 0.0), column_sum(std::size_t(per_row), 0.0),
       column_count(std::size_t(per_row), 0.0);
-    double height_sum = 0, energy = 0;
+    double height_sum = 0, energy = 0, energy_squares = 0;
     for (std::size_t i = 0; i < sample.size(); ++i)
       {
         const double y = sample.position(i, axis_);
         height_sum += y;
         int column = 0;
+        double e = 0;
         for (int k = 0; k < dim_; ++k)
           {
-            energy += 0.5 * sample.velocity(i, k) * sample.velocity(i, k);
+            e += 0.5 * sample.velocity(i, k) * sample.velocity(i, k);
             if (k != axis_)
               {
                 double x = sample.position(i, k) / box_[k];
@@ -106,6 +107,8 @@ namespace granscale::scenes
                 column = column * columns_[k] + std::min(columns_[k] - 1, int(x * columns_[k]));
               }
           }
+        energy += e;
+        energy_squares += e * e;
         const int index = std::clamp(int(std::floor(y / cell_)), 0, rows_ - 1) * per_row + column;
         ++count[std::size_t(index)];
         velocity[std::size_t(index)] += sample.velocity(i, axis_);
@@ -133,6 +136,7 @@ namespace granscale::scenes
       {
         centre_of_mass_.push_back(height_sum / double(sample.size()));
         energy_.push_back(energy / double(sample.size()));
+        participation_.push_back(energy_squares > 0 ? energy * energy / (double(sample.size()) * energy_squares) : nan);
         for (int c = 0; c < per_row; ++c)
           column_heights_.push_back(column_count[std::size_t(c)] > 0
                                       ? column_sum[std::size_t(c)] / column_count[std::size_t(c)]
@@ -145,6 +149,7 @@ namespace granscale::scenes
     put(row_sums_);
     put(centre_of_mass_);
     put(energy_);
+    put(participation_);
     put(column_heights_);
   }
 
@@ -153,8 +158,11 @@ namespace granscale::scenes
     get(row_sums_);
     get(centre_of_mass_);
     get(energy_);
+    get(participation_);
     get(column_heights_);
-    if (energy_.size() != centre_of_mass_.size() || column_heights_.size() != centre_of_mass_.size() * std::size_t(per_row_))
+    const std::size_t samples = centre_of_mass_.size();
+    if (energy_.size() != samples || participation_.size() != samples ||
+        column_heights_.size() != samples * std::size_t(per_row_))
       throw std::runtime_error("intermittency: the checkpoint's series do not fit its samples and columns");
   }
 
@@ -218,6 +226,21 @@ namespace granscale::scenes
     j.set(keys::intermittency_energy_skewness, e[2]);
     j.set(keys::intermittency_energy_increment_skewness_lags, energy_skewness);
     j.set(keys::intermittency_energy_increment_flatness_lags, energy_flatness);
+    // bursts: the samples with at least twice the mean energy, and who carries the energy in them
+    double participation = 0, burst_participation = 0;
+    std::size_t bursts = 0;
+    for (std::size_t i = 0; i < energy_.size(); ++i)
+      {
+        participation += participation_[i] / double(energy_.size());
+        if (energy_[i] >= 2 * e[0])
+          {
+            ++bursts;
+            burst_participation += participation_[i];
+          }
+      }
+    j.set(keys::intermittency_energy_bursts, double(bursts) / double(energy_.size()));
+    j.set(keys::intermittency_energy_participation, participation);
+    j.set(keys::intermittency_energy_burst_participation, bursts > 0 ? burst_participation / double(bursts) : nan);
   }
 
   void Intermittency::write(Hdf5File &h5) const
@@ -243,12 +266,13 @@ namespace granscale::scenes
     h5.write("/intermittency/centre_of_mass", centre_of_mass_);
     h5.attribute("/intermittency/centre_of_mass", "sample_interval", sample_interval_);
     h5.write("/intermittency/kinetic_energy", energy_);
+    h5.write("/intermittency/energy_participation", participation_);
     h5.write("/intermittency/column_centre_of_mass", column_heights_, centre_of_mass_.size(), std::size_t(per_row_));
     h5.attribute("/intermittency", "description",
                  "per row of cells along the walled axis (y: row centres), over the occupied cells and the "
                  "production samples: the mean of a cell's mean walled velocity (cell_velocity), the correlation "
                  "of a cell's particle count with it, the mean count of an occupied cell and the occupied "
-                 "fraction; and per sample the centre of mass along the walled axis, the kinetic energy per particle "
-                 "and each column's centre of mass (NaN: empty; docs/outputs.md)");
+                 "fraction; and per sample the centre of mass along the walled axis, the kinetic energy per particle, "
+                 "the share of the particles carrying it and each column's centre of mass (NaN: empty; docs/outputs.md)");
   }
 } // namespace granscale::scenes

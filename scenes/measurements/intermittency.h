@@ -7,7 +7,8 @@
 // the flatness and skewness of its increments from one sample to the next).  Sudden explosions
 // confined to part of the bed, or seen in the velocities rather than the heights, are looked for
 // in the same way in the centre of mass of each column of cells and in the bed's kinetic energy per
-// particle.  In equilibrium (elastic, thermal walls) positions and velocities are independent: the
+// particle, with the share of the particles that carry it (a burst carried by a few particles shot
+// from the floor is no explosion of the bed).  In equilibrium (elastic, thermal walls) positions and velocities are independent: the
 // correlation and the cell velocity vanish and the increments are Gaussian.  summary.json
 // intermittency_*; output.h5 /intermittency.
 #pragma once
@@ -56,6 +57,7 @@ namespace granscale::scenes
     std::vector<double> row_sums_;       ///< rows_ x sums
     std::vector<double> centre_of_mass_; ///< per sample, along the walled axis
     std::vector<double> energy_;         ///< per sample: the kinetic energy per particle
+    std::vector<double> participation_;  ///< per sample: (sum e_i)^2 / (N sum e_i^2), e_i a particle's
     std::vector<double> column_heights_; ///< per sample, per_row_ columns: their centre of mass (NaN: empty)
   };
 } // namespace granscale::scenes

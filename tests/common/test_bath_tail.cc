@@ -143,6 +143,7 @@ TEST(BathTail, RefusesWhatIsNoTail)
 {
   kt::BathTail law;
   EXPECT_THROW(kt::bath_tail_log_density(law, {0.1}), std::invalid_argument);
+  EXPECT_THROW(coupling::bath_tail_counts(law, 0.4, 4.0), std::invalid_argument);
   law.damping_time = 0;
   EXPECT_THROW(kt::bath_tail_crossover(law), std::invalid_argument);
   law.damping_time = 1;

@@ -170,7 +170,8 @@ TEST(Measurements, EachKeepsItsWholeStateInTheCheckpoint)
                              "intermittency",
                              {"/intermittency/cell_velocity", "/intermittency/density_velocity_correlation",
                               "/intermittency/occupancy", "/intermittency/centre_of_mass",
-                              "/intermittency/kinetic_energy", "/intermittency/column_centre_of_mass"});
+                              "/intermittency/kinetic_energy", "/intermittency/energy_participation",
+                              "/intermittency/column_centre_of_mass"});
 }
 
 namespace
@@ -307,21 +308,31 @@ TEST(Measurements, IntermittencySeesSlowRisesAtTheirLag)
 
 // Explosions of part of the bed and bursts of energy: every 50 samples the first of the 8 columns
 // jumps up by 12 (a fortieth of the increments; the whole bed's centre of mass moves by an eighth of
-// that, within its noise), or every velocity triples.  The columns' increments and the energy's
-// show them (flatness beyond 20 errors of 3, the error sqrt(96 lag / increments)); the independent
-// gas has flatness within 4 errors of 3 in both at every lag.
+// that, within its noise), or every velocity triples, or one particle is shot up at 40 (tripling
+// the energy too).  The columns' increments and the energy's show them (flatness beyond 20 errors
+// of 3, the error sqrt(96 lag / increments)); the independent gas has flatness within 4 errors of 3
+// in both at every lag.  Who carries a burst: the participation (sum e)^2 / (N sum e^2) of the
+// particles' energies is 1/2 for Maxwellian disks, in the gas and in its collective bursts, and
+// (1200)^2 / (400 (800 + 800^2)) = 0.0056 in the single shots.
 TEST(Measurements, IntermittencySeesExplosionsOfAColumnAndBurstsOfEnergy)
 {
   const double box[2] = {20.0, 30.0};
   RandomStream rng(13, 3);
   Intermittency independent(2, 1, box, 30.0, 2.5, 1.0), column(2, 1, box, 30.0, 2.5, 1.0),
-    energy(2, 1, box, 30.0, 2.5, 1.0);
+    energy(2, 1, box, 30.0, 2.5, 1.0), shot(2, 1, box, 30.0, 2.5, 1.0);
   const int samples = 800;
   for (int k = 0; k < samples; ++k)
     {
       independent.add(gas(rng, 400, 0, 0.0));
       column.add(gas(rng, 400, 0, 0.0, k % 50 == 0 ? 12.0 : 0.0));
       energy.add(gas(rng, 400, 0, 0.0, 0.0, k % 50 == 0 ? 3.0 : 1.0));
+      ParticleSample s = gas(rng, 400, 0, 0.0);
+      if (k % 50 == 0)
+        {
+          s.velocities[0] = 0;
+          s.velocities[1] = 40;
+        }
+      shot.add(s);
     }
   const auto values = [](Intermittency &m, const std::string &key) {
     JsonObject j;
@@ -351,6 +362,22 @@ TEST(Measurements, IntermittencySeesExplosionsOfAColumnAndBurstsOfEnergy)
   EXPECT_GT(b_column[0], 3 + 20 * std::sqrt(96.0 / (8 * samples)));
   EXPECT_GT(c_energy[0], 3 + 20 * std::sqrt(96.0 / samples));
   EXPECT_GT(b_column[0] - 3, 2 * (b_whole[0] - 3)); // the column sees more of it than the whole bed
+  // the participation: 1/2 within 4 of its errors (one sample's, about sqrt(5 / 400) relative: the
+  // variance 20 <e>^4 of e^2 for an exponential energy, over 400 particles, against <e^2> = 2 <e>^2;
+  // the mean over the samples, the bursts' over 16 of them); a burst of one particle far below
+  JsonObject je, js;
+  energy.summarize(je);
+  shot.summarize(js);
+  const double relative = std::sqrt(5.0 / 400);
+  EXPECT_NEAR(j.number("intermittency_energy_participation"), 0.5, 4 * 0.5 * relative / std::sqrt(samples));
+  EXPECT_EQ(j.number("intermittency_energy_bursts"), 0.0);
+  EXPECT_NEAR(je.number("intermittency_energy_bursts"), 16.0 / samples, 1e-12);
+  EXPECT_NEAR(je.number("intermittency_energy_burst_participation"), 0.5, 4 * 0.5 * relative / std::sqrt(16.0));
+  EXPECT_NEAR(js.number("intermittency_energy_bursts"), 16.0 / samples, 1e-12);
+  EXPECT_LT(js.number("intermittency_energy_burst_participation"), 0.01);
+  std::printf("[ measured ] energy participation: gas %.4f, collective bursts %.4f, single shots %.4f\n",
+              j.number("intermittency_energy_participation"), je.number("intermittency_energy_burst_participation"),
+              js.number("intermittency_energy_burst_participation"));
   // the energy per particle of 400 Gaussian disks at T = 1 fluctuates by sqrt(1 / 400) of its mean;
   // an rms from 800 samples has a relative error of 1 / sqrt(1600): 4 of them
   EXPECT_NEAR(j.number("intermittency_energy_relative_rms") / std::sqrt(1.0 / 400), 1.0, 0.1);
