@@ -31,6 +31,9 @@ namespace granscale
       {"/intermittency/occupancy", "1 (particles per occupied cell)"},
       {"/intermittency/occupied_fraction", "1"},
       {"/intermittency/centre_of_mass", "sigma"},
+      {"/intermittency/column_centre_of_mass", "sigma"},
+      {"/intermittency/kinetic_energy", "epsilon (per particle)"},
+      {"/intermittency/energy_participation", "1"},
     };
 
     // by the last component of the path
