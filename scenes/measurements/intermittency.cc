@@ -163,7 +163,7 @@ namespace granscale::scenes
     const std::size_t samples = centre_of_mass_.size();
     if (energy_.size() != samples || participation_.size() != samples ||
         column_heights_.size() != samples * std::size_t(per_row_))
-      throw std::runtime_error("intermittency: the checkpoint's series do not fit its samples and columns");
+      throw std::runtime_error("checkpoint is corrupt (intermittency series of unequal lengths)");
   }
 
   double Intermittency::correlation(int row) const
