@@ -10,10 +10,11 @@
 // relative speed of two thermal particles).  Its solution decaying at large v has
 // psi -> [v + sqrt(v^2 + 4 T_b tau_b nu)] / (2 T_b): with nu = nu0 v, the stretched exponential
 // exp(-(2/3) sqrt(tau_b nu0 / T_b) v^(3/2)) of van Noije and Ernst (white noise) for v << 4 v*, and
-// the bath's own Gaussian exp(-v^2 / (2 T_b)) for v >> 4 v*, v* = nu0 tau_b T_b.  No exponent below
-// 3/2 appears at any speed, whatever the scale of nu: the exponential tail of the cooling state
-// needs that state's similarity term (an antifriction), which no stationary state under this bath
-// has.  docs/models.md, "The driven gas's velocity tail".
+// the bath's own Gaussian exp(-v^2 / (2 T_b)) for v >> 4 v*, v* = nu0 tau_b T_b.  The exponent
+// of phi, d ln phi / d ln v, stays between 3/2 and 2 at large v, whatever the scale of nu (a fit
+// over a finite range finds a little less, from the prefactors): the exponential tail of the
+// cooling state needs that state's similarity term (an antifriction), which no stationary state
+// under this bath has.  docs/models.md, "The driven gas's velocity tail".
 #pragma once
 
 #include <vector>
