@@ -74,6 +74,8 @@ TEST(BathTail, CollisionRateAgainstQuadrature)
   EXPECT_NEAR(above / below, std::sqrt(300.1 / 299.9), 1e-6);
 }
 
+// (The law's own numerical errors: at most 4e-7 in ln P here, and 4e-7 of the loss in the residual
+// below; the bounds are five times those.)
 TEST(BathTail, WithoutCollisionsItIsTheBathGaussian)
 {
   for (int dim = 1; dim <= 3; ++dim)
@@ -85,7 +87,7 @@ TEST(BathTail, WithoutCollisionsItIsTheBathGaussian)
         v.push_back(c * std::sqrt(2 * law.temperature));
       const auto log_p = kt::bath_tail_log_density(law, v);
       for (std::size_t i = 1; i < v.size(); ++i)
-        EXPECT_NEAR(log_p[i] - log_p[0], -(v[i] * v[i] - v[0] * v[0]) / (2 * law.bath_temperature), 2e-5)
+        EXPECT_NEAR(log_p[i] - log_p[0], -(v[i] * v[i] - v[0] * v[0]) / (2 * law.bath_temperature), 2e-6)
           << "d = " << dim << ", v = " << v[i];
     }
 }
@@ -104,7 +106,7 @@ TEST(BathTail, SolvesTheBalanceOfTheBathWithTheCollisionLoss)
       const double loss = law.damping_time * law.collision_frequency * kt::mean_relative_speed(1, v, law.temperature) /
                           kt::thermal_relative_speed(1, law.temperature);
       const double residual = law.bath_temperature * (psi * psi - dpsi) - v * psi + 1 - loss;
-      EXPECT_LT(std::abs(residual), 1e-4 * loss) << "c = " << c;
+      EXPECT_LT(std::abs(residual), 2e-6 * loss) << "c = " << c;
     }
 }
 
@@ -122,8 +124,8 @@ TEST(BathTail, ItsExponentLiesBetweenThreeHalvesAndTwo)
         const double alpha = coupling::fit_tails(coupling::bath_tail_counts(law, far.min, far.max), far).exponent;
         std::printf("[ measured ] bath tail d = %d, tau_b = %g: crossover c %.3g, exponent over |c| = 2.5-6 %.3f\n",
                     dim, tau, kt::bath_tail_crossover(law), alpha);
-        EXPECT_GT(alpha, 1.40) << dim << " " << tau;
-        EXPECT_LT(alpha, 2.01) << dim << " " << tau;
+        EXPECT_GT(alpha, 1.43) << dim << " " << tau;
+        EXPECT_LT(alpha, 2.0) << dim << " " << tau;
         if (dim == 2)
           {
             EXPECT_LT(alpha, previous) << tau; // toward 3/2 as tau_b grows
@@ -136,7 +138,7 @@ TEST(BathTail, ItsExponentLiesBetweenThreeHalvesAndTwo)
       }
   // far beyond the core, the 3/2 law itself
   const kt::BathTail law = law_of(2, 0.05, 1e4, 1.0);
-  EXPECT_NEAR(coupling::fit_tails(coupling::bath_tail_counts(law, 5.0, 8.0), 5.0, 8.0).exponent, 1.5, 0.05);
+  EXPECT_NEAR(coupling::fit_tails(coupling::bath_tail_counts(law, 5.0, 8.0), 5.0, 8.0).exponent, 1.5, 0.02);
 }
 
 TEST(BathTail, RefusesWhatIsNoTail)
