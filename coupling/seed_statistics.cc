@@ -135,6 +135,16 @@ namespace granscale::coupling
     rows_.insert(rows_.end(), row.begin(), row.end());
   }
 
+  namespace
+  {
+    /// T_g(m) ~ m^(-beta) fitted over m in [2, 3 x the mean occupation] (at least [2, 3]): beta and
+    /// the fit's error (NaN with fewer than three occupations, line_fit).
+    std::array<double, 2> beta_over_occupations(const TemperatureByMass &t, double mean_occupation)
+    {
+      return fit_beta(t, 2, std::max(3, int(std::ceil(3 * mean_occupation))));
+    }
+  } // namespace
+
   SeedStatistics::Result SeedStatistics::evaluate_rows(const std::vector<std::size_t> &samples, std::size_t first,
                                                        std::size_t last) const
   {
@@ -169,9 +179,8 @@ namespace granscale::coupling
           r.temperature.count[m] = 0; // no temperature below two particles
         r.relative.count = r.temperature.count;
         r.dropped = total[3 * width];
-        const int m_hi = std::max(3, int(std::ceil(3 * r.clusters.mean)));
-        r.beta = fit_beta(r.temperature, 2, m_hi)[0];
-        r.beta_relative = fit_beta(r.relative, 2, m_hi)[0];
+        r.beta = beta_over_occupations(r.temperature, r.clusters.mean)[0];
+        r.beta_relative = beta_over_occupations(r.relative, r.clusters.mean)[0];
         at += 3 * width + 1 + std::size_t(row_totals_.rows);
       }
     if (correlation_on())
@@ -275,13 +284,7 @@ namespace granscale::coupling
                     particles += double(m) * t.count[m];
                   }
                 const double mean = boxes > 0 ? particles / boxes : 0.0;
-                for (std::size_t m = 0; m < 2 && m < width; ++m)
-                  t.count[m] = 0;
-                const int m_hi = std::max(3, int(std::ceil(3 * mean)));
-                int points = 0;
-                for (int m = 2; m <= m_hi && m < int(width); ++m)
-                  points += t.count[std::size_t(m)] > 0;
-                const auto b = points >= 3 ? fit_beta(t, 2, m_hi) : std::array<double, 2>{std::nan(""), std::nan("")};
+                const auto b = beta_over_occupations(t, mean);
                 beta_rows.push_back(b[0]);
                 beta_rows_error.push_back(b[1]);
                 mean_rows.push_back(mean);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace granscale::coupling
 {
@@ -221,23 +222,38 @@ namespace granscale::coupling
     }
   } // namespace
 
+  namespace
+  {
+    /// The bins of the positive half of add_component_histogram's whose centres lie in [c_min,
+    /// c_max] (both signs pool into them), with their centres.
+    std::vector<std::pair<int, double>> tail_bins(double c_min, double c_max)
+    {
+      const double width = 2 * component_histogram_limit / component_histogram_bins;
+      const int half = component_histogram_bins / 2;
+      std::vector<std::pair<int, double>> out;
+      for (int b = half; b < component_histogram_bins; ++b)
+        {
+          const double centre = (b - half + 0.5) * width;
+          if (centre >= c_min && centre <= c_max)
+            out.emplace_back(b, centre);
+        }
+      return out;
+    }
+  } // namespace
+
   TailFit fit_tails(const std::vector<double> &counts, double c_min, double c_max)
   {
-    const double width = 2 * component_histogram_limit / component_histogram_bins;
     std::vector<double> c, n;
-    const int half = component_histogram_bins / 2;
     TailFit fit;
-    for (int b = half; b < component_histogram_bins && b < int(counts.size()); ++b)
+    for (const auto &[b, centre] : tail_bins(c_min, c_max))
       {
-        const double centre = (b - half + 0.5) * width;
+        if (b >= int(counts.size()))
+          break;
         const double pooled = counts[b] + counts[component_histogram_bins - 1 - b];
-        if (centre >= c_min && centre <= c_max)
-          {
-            c.push_back(centre);
-            n.push_back(pooled);
-            if (pooled > 0)
-              ++fit.points;
-          }
+        c.push_back(centre);
+        n.push_back(pooled);
+        if (pooled > 0)
+          ++fit.points;
       }
     if (fit.points < 4)
       return fit;
@@ -339,26 +355,18 @@ namespace granscale::coupling
   {
     if (!(c_min >= 0.5))
       throw std::invalid_argument("bath tail counts: the law is one of the tail, |c| >= 1/2");
-    const double width = 2 * component_histogram_limit / component_histogram_bins, scale = std::sqrt(2 * law.temperature);
-    const int half = component_histogram_bins / 2;
-    std::vector<int> bins;
+    const double scale = std::sqrt(2 * law.temperature);
+    const auto bins = tail_bins(c_min, c_max);
     std::vector<double> v;
-    for (int b = half; b < component_histogram_bins; ++b)
-      {
-        const double centre = (b - half + 0.5) * width;
-        if (centre >= c_min && centre <= c_max)
-          {
-            bins.push_back(b);
-            v.push_back(centre * scale);
-          }
-      }
+    for (const auto &bin : bins)
+      v.push_back(bin.second * scale);
     std::vector<double> counts(component_histogram_bins, 0.0);
     if (v.empty())
       return counts;
     const std::vector<double> log_p = kinetic_theory::bath_tail_log_density(law, v);
     const double top = *std::max_element(log_p.begin(), log_p.end());
     for (std::size_t i = 0; i < bins.size(); ++i)
-      counts[bins[i]] = 1e12 * std::exp(log_p[i] - top); // precise counts: the fit sees the law's shape
+      counts[bins[i].first] = 1e12 * std::exp(log_p[i] - top); // precise counts: the fit sees the law's shape
     return counts;
   }
 } // namespace granscale::coupling

@@ -1814,9 +1814,10 @@ TEST_F(Study, WalledGridFieldsKeepTheSumRulesAndReplay)
 
 // The open dilute bed (studies/open_bed.prm at r = 0.9, as in its regime map, g = 0.1): the
 // particles' temperature has an interior minimum and above it rises as a power of the falling density,
-// T ~ n^(-beta) with a small positive beta (0.074 +- 0.002 from 4 replicas of 5000 time units; here 4
-// of 2000: 0.090 +- 0.010), the replicas' error several times the fit's own (the profile's points are
-// correlated); the Sonine closure with the mu term has the minimum too and a steeper rise above it
+// T ~ n^(-beta) with a small positive beta (0.074 +- 0.002 from 4 replicas of 5000 time units,
+// seed_bed_temperature_minimum; here 4 of 2000: 0.090 +- 0.010, within 9.22 of the combined errors,
+// Student's t of 3 degrees of freedom at 99.73 %), the replicas' error several times the fit's own
+// (the profile's points are correlated); the Sonine closure with the mu term has the minimum too and a steeper rise above it
 // (0.15), Jenkins-Richman none.
 TEST_F(Study, OpenBedTemperatureRisesAsAPowerOfTheDensityAboveItsMinimum)
 {
@@ -1842,7 +1843,7 @@ TEST_F(Study, OpenBedTemperatureRisesAsAPowerOfTheDensityAboveItsMinimum)
               s.get<double>("continuum.sonine.temperature_minimum.beta_above"));
   ASSERT_TRUE(m.get<bool>("interior"));
   EXPECT_GT(m.get<double>("beta_above"), 5 * m.get<double>("beta_above_error"));
-  EXPECT_LT(m.get<double>("beta_above"), 0.2);
+  EXPECT_LT(std::abs(m.get<double>("beta_above") - 0.074), 9.22 * std::hypot(m.get<double>("beta_above_error"), 0.002));
   EXPECT_GT(m.get<double>("beta_above_error"), 2 * m.get<double>("beta_above_fit_error"));
   EXPECT_GT(m.get<double>("density_span_above"), 10.0);
   EXPECT_GT(m.get<int>("beta_above_points"), 100);

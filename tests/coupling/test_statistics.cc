@@ -624,10 +624,11 @@ TEST(Statistics, RelativeTemperatureRemovesTheStratification)
   std::printf("[ measured ] per row: beta %.3f ... %.3f, mean %.4f +- %.4f, rms deviation from 0 %.2f fit errors\n",
               *std::min_element(beta_rows.begin(), beta_rows.end()), *std::max_element(beta_rows.begin(), beta_rows.end()),
               rows.mean, rows.error, std::sqrt(z2 / beta_rows.size()));
-  // the rows' mean is unbiased (the whole gas's 0.51 is gone); each row's unweighted fit error is
-  // about half its scatter (measured 1.8 in rms), so the rows are judged by their spread
+  // the rows' mean is unbiased and the whole gas's beta is gone from it, each within 4 of the
+  // errors (each row's unweighted fit error is about half its scatter, measured 1.8 in rms, so the
+  // rows are judged by their spread: the error of their mean)
   EXPECT_NEAR(rows.mean, 0.0, 4 * rows.error);
-  EXPECT_LT(rows.error * 5.0, 0.5 / 4); // the rows' spread (5 times the mean's error) well below 0.51 / 4
+  EXPECT_GT(beta - rows.mean, 4 * std::hypot(beta_error, rows.error));
 }
 
 // Hard rods of length sigma on a periodic line map exactly onto points on the free line of length

@@ -361,7 +361,7 @@ TEST(Measurements, IntermittencySeesExplosionsOfAColumnAndBurstsOfEnergy)
     }
   EXPECT_GT(b_column[0], 3 + 20 * std::sqrt(96.0 / (8 * samples)));
   EXPECT_GT(c_energy[0], 3 + 20 * std::sqrt(96.0 / samples));
-  EXPECT_GT(b_column[0] - 3, 2 * (b_whole[0] - 3)); // the column sees more of it than the whole bed
+  EXPECT_LT(std::abs(b_whole[0] - 3), 4 * std::sqrt(96.0 / samples)); // the whole bed does not see it
   // the participation: 1/2 within 4 of its errors (one sample's, about sqrt(5 / 400) relative: the
   // variance 20 <e>^4 of e^2 for an exponential energy, over 400 particles, against <e^2> = 2 <e>^2;
   // the mean over the samples, the bursts' over 16 of them); a burst of one particle far below
