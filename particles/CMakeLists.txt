@@ -1,6 +1,7 @@
 # The event-driven engine: no deal.II here.
 add_library(granscale_particles STATIC
   engine.cc
+  dsmc.cc
   engine_state.cc
   initial_state.cc
 )

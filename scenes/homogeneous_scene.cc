@@ -14,6 +14,7 @@
 #include "continuum/hcs_dispersion.h"
 #include "coupling/seed_statistics.h"
 #include "coupling/statistics.h"
+#include "particles/dsmc.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 #include "scenes/checkpoint.h"
@@ -34,6 +35,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 
 namespace granscale::scenes
 {
@@ -60,18 +62,46 @@ namespace granscale::scenes
         o << " cluster boxes " << coupling::cluster_box_names.name(s.cluster_boxes);
       if (s.local_tails_from > 0)
         o << " local tails from " << s.local_tails_from;
+      if (s.dynamics == Dynamics::dsmc)
+        o << " dsmc cell " << s.dsmc_cell << " step " << dsmc_time_step(s);
       return text_hash(o.str());
     }
 
-    template <int dim, class Forcing, bool Observed = false>
+    /// The DSMC gas of `s`: the Enskog contact value at its packing fraction, its cells and step.
+    template <int dim, class Forcing>
+    Dsmc<dim, Forcing> make_dsmc(const HomogeneousSceneSettings &s, const Vec<dim> &box, Forcing forcing)
+    {
+      DsmcSettings d;
+      d.time_step = dsmc_time_step(s);
+      d.cell = s.dsmc_cell;
+      d.contact_value = kinetic_theory::contact_value(dim, s.packing_fraction);
+      d.seed = s.seed;
+      return Dsmc<dim, Forcing>(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box,
+                                std::move(forcing), d);
+    }
+
+    /// `EngineT`: the event-driven engine, or the DSMC gas (Dsmc<dim, Forcing>, never observed).
+    template <int dim, class Forcing, bool Observed = false, class EngineT = Engine<dim, Forcing, PeriodicBox<dim>, Observed>>
     class Runner
     {
+      static constexpr bool is_dsmc = std::is_same_v<EngineT, Dsmc<dim, Forcing>>;
+      static_assert(!(is_dsmc && Observed), "the DSMC gas reports no events");
+
+      static EngineT make_engine(const HomogeneousSceneSettings &s, const Vec<dim> &box, Forcing forcing)
+      {
+        if constexpr (is_dsmc)
+          return make_dsmc<dim>(s, box, std::move(forcing));
+        else
+          return EngineT(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box,
+                         std::move(forcing));
+      }
+
     public:
       Runner(const HomogeneousSceneSettings &s, const std::string &dir, Forcing forcing)
         : s_(s)
         , dir_(dir)
         , box_(periodic_cube<dim>(s.n, s.packing_fraction, s.diameter))
-        , engine_(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box_, std::move(forcing))
+        , engine_(make_engine(s, box_, std::move(forcing)))
         , series_(s, dim)
         , statistics_(statistics_settings())
       {
@@ -158,6 +188,24 @@ namespace granscale::scenes
       void initialize()
       {
         RandomStream rng(s_.seed, 0x1417ULL);
+        if constexpr (is_dsmc)
+          {
+            // the kinetic equation's gas has no excluded volume: uniform positions, nothing to melt
+            std::vector<Vec<dim>> x(s_.n);
+            for (auto &xi : x)
+              for (int k = 0; k < dim; ++k)
+                xi[k] = std::min(rng.uniform() * box_[k], std::nextafter(box_[k], 0.0));
+            engine_.set_state(x, maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
+            engine_.restart_clock();
+            engine_.reset_window();
+            loop_.next_snapshot = s_.snapshot_interval > 0 ? 0.0 : nan;
+            if (s_.snapshot_interval > 0)
+              {
+                write_snapshot();
+                loop_.next_snapshot = s_.snapshot_interval;
+              }
+            return;
+          }
         Placement placement = s_.placement;
         if (placement == Placement::automatic)
           placement =
@@ -322,6 +370,12 @@ namespace granscale::scenes
         JsonObject j;
         j.set(keys::scene, homogeneous_scene_names.name(s_.scene));
         j.set(keys::dimension, dim);
+        j.set("dynamics", dynamics_names.name(s_.dynamics));
+        if constexpr (is_dsmc)
+          {
+            j.set("dsmc_time_step", engine_.time_step());
+            j.set("dsmc_cells_per_side", engine_.cells_per_side());
+          }
         j.set(keys::particles, s_.n);
         j.set(keys::packing_fraction, s_.packing_fraction);
         j.set(keys::restitution, s_.restitution);
@@ -453,7 +507,7 @@ namespace granscale::scenes
         events_at_start_ = engine_.counts().events();
       }
 
-      using EngineType = Engine<dim, Forcing, PeriodicBox<dim>, Observed>;
+      using EngineType = EngineT;
       using CoarseGraining = HomogeneousCoarseGraining<dim, EngineType>;
 
       HomogeneousSceneSettings s_;
@@ -472,6 +526,9 @@ namespace granscale::scenes
     JsonObject run_in_dimension(const HomogeneousSceneSettings &s, const std::string &dir)
     {
       const bool observed = !s.cg_widths.empty() || s.event_log; // the engine reports events
+      if (observed && s.dynamics == Dynamics::dsmc)
+        throw std::invalid_argument("the DSMC gas reports no flights or collisions: no coarse-graining or event "
+                                    "log with it");
       if (!s.cg_widths.empty())
         {
           const Vec<dim> box = periodic_cube<dim>(s.n, s.packing_fraction, s.diameter);
@@ -494,6 +551,14 @@ namespace granscale::scenes
           }
       if (observed)
         throw std::invalid_argument("coarse-graining and event logs need dimension 2 or 3");
+      if (s.dynamics == Dynamics::dsmc)
+        {
+          if (s.scene == HomogeneousScene::driven)
+            return Runner<dim, KramersBath<dim>, false, Dsmc<dim, KramersBath<dim>>>(
+                     s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, dsmc_time_step(s), s.seed))
+              .run();
+          return Runner<dim, NoForcing, false, Dsmc<dim, NoForcing>>(s, dir, NoForcing()).run();
+        }
       if (s.scene == HomogeneousScene::driven)
         {
           Runner<dim, KramersBath<dim>> runner(
@@ -515,6 +580,19 @@ namespace granscale::scenes
     const double mean_free_time = 1.0 / omega;
     // the measured splitting error of T_g is about 0.1 dt / sqrt(tau_b t_mft) (docs/performance.md)
     return std::min({0.02 * std::sqrt(s.damping_time * mean_free_time), mean_free_time, 0.25 * s.damping_time});
+  }
+
+  double dsmc_time_step(const HomogeneousSceneSettings &s)
+  {
+    if (s.dsmc_time_step > 0.0)
+      return s.dsmc_time_step;
+    const bool driven = s.scene == HomogeneousScene::driven;
+    const double hottest = driven ? std::max(s.initial_temperature, s.bath_temperature) : s.initial_temperature;
+    const double volume = s.n * particle_volume(s.dimension, s.diameter) / s.packing_fraction;
+    const double omega =
+      kinetic_theory::collision_frequency(s.dimension, s.n / volume, s.packing_fraction, hottest, s.diameter);
+    const double step = 0.02 / omega;
+    return driven ? std::min(step, bath_kick_interval(s)) : step;
   }
 
   JsonObject run_homogeneous_scene(const HomogeneousSceneSettings &s, const std::string &output_dir)

@@ -39,10 +39,23 @@ namespace granscale::scenes
   inline const NameTable<Placement, 3> placement_names{
     "initial placement", {{{Placement::automatic, "auto"}, {Placement::random, "random"}, {Placement::lattice, "lattice"}}}};
 
+  /// How the gas moves: the event-driven engine's exact hard-particle dynamics, or Bird's direct
+  /// simulation Monte Carlo of the same gas's kinetic equation (particles/dsmc.h).
+  enum class Dynamics
+  {
+    event_driven,
+    dsmc
+  };
+  inline const NameTable<Dynamics, 2> dynamics_names{
+    "dynamics", {{{Dynamics::event_driven, "event_driven"}, {Dynamics::dsmc, "dsmc"}}}};
+
   struct HomogeneousSceneSettings : ParticleSettings, RunSettings, SamplingSettings
   {
     HomogeneousScene scene = HomogeneousScene::driven;
     int dimension = 2;
+    Dynamics dynamics = Dynamics::event_driven;
+    double dsmc_cell = 0.0;      ///< side of the cells DSMC partners are drawn from; 0: the whole box
+    double dsmc_time_step = 0.0; ///< 0: the rule of dsmc_time_step()
 
     // particles, besides ParticleSettings
     double packing_fraction = 0.1;
@@ -75,6 +88,11 @@ namespace granscale::scenes
   /// 0.02 sqrt(tau_b t_mft), at most t_mft and tau_b / 4, with t_mft the Enskog mean free time at
   /// T_b (its splitting error: docs/performance.md, "The bath's kick interval").
   double bath_kick_interval(const HomogeneousSceneSettings &settings);
+
+  /// The DSMC time step that `settings` implies: the one set, or 0.02 of the Enskog mean free time
+  /// at the hottest temperature the gas is given (T_b or the initial one), and under a bath at most
+  /// bath_kick_interval (its measured error: docs/models.md, "The DSMC gas").
+  double dsmc_time_step(const HomogeneousSceneSettings &settings);
 
   /// Run the scene and write into `output_dir`: summary.json, output.h5 (time
   /// series), checkpoint.bin and, on request, snapshot_NNNNNN.h5.  Throws

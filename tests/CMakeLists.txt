@@ -15,6 +15,7 @@ add_executable(test_particles
   particles/test_walls.cc
   particles/test_rods.cc
   particles/test_bath.cc
+  particles/test_dsmc.cc
 )
 target_link_libraries(test_particles PRIVATE granscale_particles GTest::gtest_main)
 gtest_discover_tests(test_particles DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT GRANSCALE_STRICT_UNITS=1)

@@ -502,6 +502,37 @@ TEST_F(CliTest, SnapshotsOnRequest)
   EXPECT_EQ(std::system((check + dir() + "snap3 5").c_str()), 0);
 }
 
+TEST_F(CliTest, DsmcRunsRestartsBitForBitAndRefusesWhatItCannotDo)
+{
+  const std::string dsmc = good + "subsection Dynamics\n  set Method = dsmc\nend\n";
+  const std::string full = write_prm("dsmc_full.prm", replace(dsmc, "set End time = 20", "set End time = 40"));
+  ASSERT_EQ(run("run " + full + " --output " + dir() + "dsmc_full").exit_code, 0);
+  EXPECT_NE(summary_line("dsmc_full", "dynamics").find("\"dsmc\""), std::string::npos);
+  EXPECT_EQ(summary_line("dsmc_full", "dsmc_time_step").find("missing"), std::string::npos);
+  const std::string half =
+    write_prm("dsmc_half.prm", replace(dsmc, "set Quiet = true", "set Quiet = true\n  set Keep checkpoint = true"));
+  ASSERT_EQ(run("run " + half + " --output " + dir() + "dsmc_half").exit_code, 0);
+  const std::string rest =
+    write_prm("dsmc_rest.prm", replace(replace(dsmc, "set End time = 20", "set End time = 40"), "set Quiet = true",
+                                       "set Quiet = true\n  set Restart from = " + dir() + "dsmc_half/checkpoint.bin"));
+  const Result r = run("run " + rest + " --output " + dir() + "dsmc_rest");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  for (const char *name : {"collisions", "bath_kicks", "simulated_time", "granular_temperature", "pressure", "sonine_a2"})
+    EXPECT_EQ(summary_line("dsmc_full", name), summary_line("dsmc_rest", name)) << name;
+  // an event-driven checkpoint is not a DSMC gas's
+  const std::string edmd_half =
+    write_prm("edmd_half.prm", replace(good, "set Quiet = true", "set Quiet = true\n  set Keep checkpoint = true"));
+  ASSERT_EQ(run("run " + edmd_half + " --output " + dir() + "edmd_half").exit_code, 0);
+  expect_refused("dsmc_foreign.prm",
+                 replace(replace(dsmc, "set End time = 20", "set End time = 40"), "set Quiet = true",
+                         "set Quiet = true\n  set Restart from = " + dir() + "edmd_half/checkpoint.bin"),
+                 "Run/Restart from");
+  expect_refused("dsmc_cg.prm", dsmc + "subsection Coarse graining\n  set Widths = 1\nend\n", "Dynamics/Method");
+  expect_refused("dsmc_cell.prm", replace(dsmc, "set Method = dsmc", "set Method = dsmc\n  set DSMC cell = 0.01"),
+                 "Dynamics/DSMC cell");
+  expect_refused("dsmc_name.prm", replace(dsmc, "set Method = dsmc", "set Method = monte_carlo"), "Method");
+}
+
 TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
 {
   const std::string full = write_prm("full.prm", replace(good, "set End time = 20", "set End time = 40"));

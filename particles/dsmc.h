@@ -1,0 +1,111 @@
+// Direct simulation Monte Carlo (Bird's no-time-counter scheme) of smooth inelastic hard rods, disks
+// and spheres in a periodic box: the seed's other method, "collisions treated stochastically,
+// assuming molecular chaos between particles at a distance smaller than sigma_B".
+//
+// It solves the kinetic equation the event-driven engine's gas obeys only in the mean: the
+// Enskog-Boltzmann equation of the homogeneous gas (the collision rate of a pair is chi S_d |g| / V,
+// chi the contact value at the packing fraction, S_d = 1, 2 sigma, pi sigma^2 the cross-section),
+// with the Kramers bath as an exact Ornstein-Uhlenbeck step.  Pairs collide without meeting, so
+// there is no excluded volume, no recollision and no inelastic collapse; the positions only stream.
+// Partners are drawn from the whole box (`cell = 0`: the spatially homogeneous equation, whose
+// positions carry no structure at all) or within cells of side `cell` (the seed's inhomogeneous
+// Monte Carlo: the local density sets the local rate, so clusters can form).
+//
+// One time step dt: free flight (the kinetic stress integral at the step's velocities), the bath's
+// Ornstein-Uhlenbeck step for every particle, then in each cell about N_c (N_c - 1) chi S_d g_max dt
+// / (2 V_c) candidate pairs, each accepted with probability |g| / g_max and collided with the
+// normal drawn as an impact parameter would give it (weight |g . n|); the expected number is rounded
+// up or down at random, so that no fraction is carried over.  g_max is twice the cell's
+// largest speed about the mean velocity, a bound, so the acceptance is exact.  The splitting of
+// flight, bath and collisions is first order in dt (docs/models.md, "The DSMC gas").
+//
+// The interface is the part of `Engine`'s that the homogeneous scenes use, so that one runner
+// drives both.  No deal.II here.
+#pragma once
+
+#include "common/random.h"
+#include "common/vec.h"
+#include "particles/engine.h"
+#include "particles/forcing.h"
+
+#include <cstdint>
+#include <iosfwd>
+#include <limits>
+#include <vector>
+
+namespace granscale::particles
+{
+  struct DsmcSettings
+  {
+    double time_step = 0.0; ///< dt > 0
+    double cell = 0.0;      ///< side of the cells partners are drawn from; 0: the whole box
+    double contact_value = 1.0; ///< chi: the Enskog factor of the collision rate
+    std::uint64_t seed = 0;
+  };
+
+  template <int dim, class Forcing = NoForcing>
+  class Dsmc
+  {
+  public:
+    Dsmc(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing, const DsmcSettings &dsmc);
+
+    /// Install positions (inside the box) and velocities.
+    void set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v);
+    /// Steps of dt (the last one shortened) until the clock reaches `t_stop` or the collisions reach
+    /// `collision_limit` (checked after each step).
+    StopReason run(double t_stop, std::uint64_t collision_limit = std::numeric_limits<std::uint64_t>::max());
+    /// Move the time origin to the present.
+    void synchronize();
+    void sort_spatially() {}
+    void reset_window();
+    void restart_clock();
+    const WindowSums<dim> &window() const { return window_; }
+    const EventCounts &counts() const { return counts_; }
+    double time() const { return time_origin_ + now_; }
+    double clock() const { return now_; }
+    int size() const { return settings_.n; }
+    double volume() const;
+    void set_restitution(double r) { settings_.restitution = r; }
+    Forcing &forcing() { return forcing_; }
+    Vec<dim> position(int i) const { return x_[i]; }
+    Vec<dim> velocity(int i) const { return v_[i]; }
+    std::uint64_t id(int i) const { return std::uint64_t(i); }
+    double kinetic_energy() const;
+    Vec<dim> momentum() const;
+    double temperature() const;
+    void set_velocities(const std::vector<Vec<dim>> &v);
+    double bytes_per_particle() const { return 2.0 * sizeof(Vec<dim>) + sizeof(std::int32_t); }
+    /// The cells per side partners are drawn from (1: the whole box).
+    int cells_per_side() const { return cells_; }
+    double time_step() const { return dsmc_.time_step; }
+
+    void save(std::ostream &out) const;
+    /// std::runtime_error for a checkpoint of another set-up or a state no run can reach.
+    void load(std::istream &in);
+
+  private:
+    void step(double dt);
+    void collide_cells(double dt);
+
+    EngineSettings settings_;
+    Vec<dim> box_;
+    Forcing forcing_;
+    DsmcSettings dsmc_;
+    int cells_ = 1;
+    double cross_section_ = 1.0;
+    std::vector<Vec<dim>> x_, v_;
+    std::vector<std::int32_t> order_, start_; ///< particles sorted by cell, and where each cell begins
+    std::vector<std::int32_t> cell_of_, next_; ///< scratch of the sort
+    RandomStream rng_;
+    double now_ = 0.0, time_origin_ = 0.0;
+    WindowSums<dim> window_;
+    EventCounts counts_;
+  };
+
+  extern template class Dsmc<1, NoForcing>;
+  extern template class Dsmc<2, NoForcing>;
+  extern template class Dsmc<3, NoForcing>;
+  extern template class Dsmc<1, KramersBath<1>>;
+  extern template class Dsmc<2, KramersBath<2>>;
+  extern template class Dsmc<3, KramersBath<3>>;
+} // namespace granscale::particles
