@@ -126,6 +126,45 @@ namespace granscale
     return e;
   }
 
+  /// Weighted least-squares slope of y against x, weights w proportional to the inverse variances of
+  /// the y (known up to a common factor): its standard error from the weighted residuals,
+  /// sqrt(sum w r^2 / (n - 2) / sum w (x - <x>_w)^2), NaN below three points.
+  inline Estimate fit_slope_weighted(const std::vector<double> &x, const std::vector<double> &y,
+                                     const std::vector<double> &w)
+  {
+    Estimate e;
+    const std::size_t n = std::min({x.size(), y.size(), w.size()});
+    double sw = 0, sx = 0, sy = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        sw += w[k];
+        sx += w[k] * x[k];
+        sy += w[k] * y[k];
+      }
+    if (n < 2 || !(sw > 0))
+      return e;
+    const double mx = sx / sw, my = sy / sw;
+    double sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        sxx += w[k] * (x[k] - mx) * (x[k] - mx);
+        sxy += w[k] * (x[k] - mx) * (y[k] - my);
+      }
+    e.mean = sxy / sxx;
+    if (n > 2)
+      {
+        double ss = 0;
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            const double r = y[k] - my - e.mean * (x[k] - mx);
+            ss += w[k] * r * r;
+          }
+        e.error = std::sqrt(ss / (n - 2) / sxx);
+      }
+    e.blocks = static_cast<int>(n);
+    return e;
+  }
+
   /// The standard score of `value` against `reference`, their errors combined in quadrature; NaN where
   /// either is not finite or neither error exceeds round-off (1e-12 of the larger magnitude): a
   /// difference over no error is no verdict (replicas that agree to the last digits, a deterministic

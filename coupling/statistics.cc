@@ -297,15 +297,22 @@ namespace granscale::coupling
 
   std::array<double, 2> fit_beta(const TemperatureByMass &t, int m_min, int m_max)
   {
+    // ln T_g(m) is the log of the mean of count_m box temperatures, each from m - 1 degrees of
+    // freedom per component: its variance is about 2 / (d (m - 1) count_m), so each occupation weighs
+    // count_m (m - 1) (an unweighted line let the few boxes at the ends of the range set the slope:
+    // beta -0.08 in a gas without any structure, docs/models.md)
     const auto mean = t.mean();
-    std::vector<double> x, y;
+    std::vector<double> x, y, w;
     for (int m = std::max(2, m_min); m <= m_max && m < int(mean.size()); ++m)
-      if (mean[m] > 0)
+      if (mean[m] > 0 && t.count[m] > 0)
         {
           x.push_back(std::log(double(m)));
           y.push_back(std::log(mean[m]));
+          w.push_back(t.count[m] * (m - 1.0));
         }
-    const auto line = line_fit(x, y);
-    return {-line[0], line[1]};
+    if (x.size() < 3)
+      return {std::nan(""), std::nan("")};
+    const Estimate line = fit_slope_weighted(x, y, w);
+    return {-line.mean, line.error};
   }
 } // namespace granscale::coupling

@@ -205,6 +205,8 @@ namespace granscale::coupling
 
   void add_temperature_by_mass(const PointSet &points, const std::vector<double> &v, int cells_per_side,
                                TemperatureByMass &out);
-  /// Fit T_g ~ m^(-beta) over [m_min, m_max]: returns beta and its standard error from the fit.
+  /// Fit T_g ~ m^(-beta) over [m_min, m_max], each occupation m weighted by its boxes times m - 1
+  /// (the inverse variance of ln T_g(m) for Gaussian velocities): returns beta and its standard error
+  /// from the weighted residuals (NaN below three occupations with boxes).
   std::array<double, 2> fit_beta(const TemperatureByMass &t, int m_min, int m_max);
 } // namespace granscale::coupling

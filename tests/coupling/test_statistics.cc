@@ -213,6 +213,59 @@ TEST(Statistics, TemperatureIndependentOfMassForAnIdealGas)
   EXPECT_NEAR(beta[0], 0.0, 4 * beta[1]);
 }
 
+// The seed's fit range [2, 3 N/M] over Poisson boxes of mean 19.5 (its 2D gas: 5000 particles, 16 x 16
+// boxes) reaches occupations that a few boxes in a run ever hold; velocities with heavy tails (a
+// two-temperature mixture, a2 = 0.36) independent of position have T_g(m) flat, and the weighted fit
+// finds beta = 0 within its scatter over ten runs, where a line through every occupation gave
+// -0.08 on the DSMC gas of the same statistics (docs/models.md, "T_g(m) and beta").
+TEST(Statistics, BetaOfAGasWithoutStructureIsZeroOverTheSeedsRange)
+{
+  std::vector<double> betas, fit_errors, unweighted;
+  for (std::uint64_t run = 1; run <= 10; ++run)
+    {
+      TemperatureByMass t;
+      RandomStream rng(run, 11, 0);
+      for (int sample = 0; sample < 100; ++sample)
+        {
+          const PointSet p = uniform(5000, 2, 1000 * run + sample);
+          std::vector<double> v;
+          for (int i = 0; i < 5000; ++i)
+            {
+              const double width = rng.uniform() < 0.1 ? std::sqrt(2.8) : std::sqrt(0.8);
+              v.push_back(width * rng.normal());
+              v.push_back(width * rng.normal());
+            }
+          add_temperature_by_mass(p, v, 16, t);
+        }
+      const auto fit = fit_beta(t, 2, 59);
+      betas.push_back(fit[0]);
+      fit_errors.push_back(fit[1]);
+      // the line the fit was before: every occupation with boxes weighs the same
+      const auto mean = t.mean();
+      std::vector<double> x, y;
+      for (int m = 2; m <= 59 && m < int(mean.size()); ++m)
+        if (t.count[m] > 0 && mean[m] > 0)
+          {
+            x.push_back(std::log(double(m)));
+            y.push_back(std::log(mean[m]));
+          }
+      unweighted.push_back(-fit_slope(x, y).mean);
+    }
+  const Estimate beta = mean_of_independent(betas), line = mean_of_independent(unweighted);
+  const double spread = beta.error * std::sqrt(10.0), line_spread = line.error * std::sqrt(10.0);
+  const double fit_error = mean_of_independent(fit_errors).mean;
+  std::printf("[ measured ] a gas without structure, mixture velocities: beta = %.4f +- %.4f over 10 runs (spread "
+              "%.4f, the fit's own error %.4f); the unweighted line %.4f +- %.4f (spread %.4f)\n",
+              beta.mean, beta.error, spread, fit_error, line.mean, line.error, line_spread);
+  EXPECT_NEAR(beta.mean, 0.0, 4 * beta.error);
+  // the fit's error is a standard error: the runs scatter by it (the spread of ten values is good to
+  // about 25 %, so within a factor of 2)
+  EXPECT_GT(spread, 0.5 * fit_error);
+  EXPECT_LT(spread, 2.0 * fit_error);
+  // and the weights matter: the unweighted line scatters far more (measured: 14 times)
+  EXPECT_LT(3 * spread, line_spread);
+}
+
 // An elastic hard-disk gas from the engine: beyond the pair correlations C(R) = (pi R^2 + (S(0) - 1)/n)/V,
 // the excluded area given by the compressibility S(0) = 1 / (d(n Z)/dn) of Henderson's equation of state
 // (S(0) = 0.4217 at nu = 0.2), so the slope over R = 4-16 is not 2 but 2.0290 with the scene's radii.
