@@ -468,3 +468,46 @@ TEST(WorkWatchdog, StopsWhenTheWindowsRateProjectsBeyondTheBudget)
     << why;
   EXPECT_FALSE(granscale::stop_requested()); // the rule only says why; the loop asks the run to stop
 }
+
+// The DSMC gas whose partners come from the whole box (Dynamics/DSMC cell = 0) is the spatially
+// homogeneous kinetic equation: its positions stream without any structure, so the seed's statistics
+// must find none in it, through the whole scene (sampling, boxes, C(R), the fits): P(m) Poisson,
+// d2 = d (no excluded area), beta = 0 (the weighted fit; the unweighted line gave -0.03 to -0.09 on
+// this gas at the seed's parameters), each within four of its block errors; and T_g is the energy
+// balance's with the measured a2 (the step error of 25 steps per free time at T_b: 0.4 %, tests/
+// particles/test_dsmc.cc), in a strongly inelastic gas far from the bath (r = 0.1, tau_b = 5).
+TEST(Dsmc, SeedsStatisticsFindNoStructureInTheHomogeneousKineticEquation)
+{
+  HomogeneousSceneSettings s;
+  s.scene = HomogeneousScene::driven;
+  s.dynamics = Dynamics::dsmc;
+  s.dimension = 2;
+  s.n = 2000;
+  s.packing_fraction = 0.3;
+  s.restitution = 0.1;
+  s.bath_temperature = 1.0;
+  s.damping_time = 5.0;
+  s.end_time = 150;
+  s.transient = 30;
+  s.sample_interval = 1;
+  s.cluster_cells = 10;
+  s.correlation.r_max = 16; // d2 fitted over R = 4-8
+  s.quiet = true;
+  const JsonObject j = run_homogeneous_scene(s, scratch("dsmc_null"));
+  const double beta = j.number("beta"), beta_error = j.number("beta_error");
+  const double d2 = j.number("d2"), d2_error = j.number("d2_error");
+  const double mean = j.number("cluster_mass_mean"), variance = j.number("cluster_mass_variance");
+  const double ratio = j.number("temperature_ratio"), ratio_error = j.number("temperature_ratio_error");
+  const double theory = j.number("temperature_ratio_theory_sonine");
+  std::printf("[ measured ] DSMC, whole box: beta %.4f +- %.4f, d2 %.4f +- %.4f, P(m) variance / mean %.3f, T_g / "
+              "T_b %.5f +- %.5f against %.5f\n",
+              beta, beta_error, d2, d2_error, variance / mean, ratio, ratio_error, theory);
+  EXPECT_EQ(j.text("dynamics"), "dsmc");
+  EXPECT_NEAR(beta, 0.0, 4 * beta_error);
+  EXPECT_NEAR(d2, 2.0, 4 * d2_error);
+  // P(m) Poisson: var / mean within 4 sqrt(2 / (M K)) of 1 for M = 100 boxes and K independent
+  // samples, the production time over the time a particle takes to cross a box (its side 7.2 over
+  // the thermal speed sqrt(T_g) = 0.6: K = 10)
+  EXPECT_NEAR(variance / mean, 1.0, 4 * std::sqrt(2.0 / (100 * 10)));
+  EXPECT_NEAR(ratio, theory, 4 * ratio_error + 0.004 * theory);
+}
