@@ -54,25 +54,7 @@ namespace granscale::app::input_detail
                           "(docs/performance.md); > 0: this interval.");
         prm.leave_subsection();
       }
-    prm.enter_subsection("Dynamics");
-    prm.declare_entry("Method", "event_driven", Patterns::Selection(scenes::dynamics_names.pattern()),
-                      "event_driven: the exact dynamics of hard particles (the engine). dsmc: Bird's direct "
-                      "simulation Monte Carlo of the same gas's kinetic equation, the seed's other method: pairs "
-                      "collide at the Enskog rate without meeting (molecular chaos), so there is no excluded "
-                      "volume, no recollision and no inelastic collapse (Particles/Collapse time is not used); "
-                      "the bath is an exact Ornstein-Uhlenbeck step each time step (docs/models.md, \"The DSMC "
-                      "gas\"). Not with coarse graining or an event log.");
-    prm.declare_entry("DSMC cell", "0", Patterns::Double(0),
-                      "dsmc: side of the cells collision partners are drawn from (in the units of the diameter). "
-                      "0: the whole box, the spatially homogeneous kinetic equation, whose positions carry no "
-                      "structure; > 0: partners within cells of this side (the seed's inhomogeneous Monte Carlo, "
-                      "\"molecular chaos between particles at a distance smaller than sigma_B\"), where clusters can "
-                      "form. At most 16 cells per particle.");
-    prm.declare_entry("DSMC time step", "0", Patterns::Double(0),
-                      "dsmc: the time step of flight, bath and collisions (first-order splitting). 0: 0.02 of the "
-                      "Enskog mean free time at the hottest temperature given (T_b or the initial one), and under "
-                      "a bath at most the rule of Bath/Kick interval = 0.");
-    prm.leave_subsection();
+    DynamicsSection::declare(prm);
     prm.enter_subsection("Run");
     RunSection::declare(prm, {"100", "0"});
     SamplingEntries::declare(prm, "1");
@@ -182,11 +164,7 @@ namespace granscale::app::input_detail
         check.positive("Bath/Temperature", s.bath_temperature);
         check.positive("Bath/Damping time", s.damping_time);
       }
-    prm.enter_subsection("Dynamics");
-    s.dynamics = scenes::dynamics_names.value(prm.get("Method"));
-    s.dsmc_cell = prm.get_double("DSMC cell");
-    s.dsmc_time_step = prm.get_double("DSMC time step");
-    prm.leave_subsection();
+    DynamicsSection::parse(prm, check, false, s);
     prm.enter_subsection("Run");
     RunSection::parse(prm, check, s);
     SamplingEntries::parse(prm, check, s.end_time, s);

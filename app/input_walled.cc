@@ -46,6 +46,7 @@ namespace granscale::app::input_detail
     prm.declare_entry("Profile bin", d.bin, Patterns::Double(0),
                       "Width of the bins of the profiles along the walled axis (> 0).");
     prm.leave_subsection();
+    DynamicsSection::declare(prm);
     declare_slab_coarse_graining(prm);
     prm.enter_subsection("Statistics");
     prm.declare_entry("Slab positions", "", Patterns::List(Patterns::Double(0)),
@@ -172,7 +173,17 @@ namespace granscale::app::input_detail
     s.profile_bin = prm.get_double("Profile bin");
     prm.leave_subsection();
     check.positive("Run/Profile bin", s.profile_bin);
+    DynamicsSection::parse(prm, check, true, s);
     parse_slab_cg(prm, check, s);
+    if (s.dynamics == scenes::Dynamics::dsmc)
+      {
+        if (!s.cg_widths.empty())
+          check.fail("Dynamics/Method", "= dsmc reports no flights or collisions to coarse-grain: leave "
+                                        "'Coarse graining/Widths' empty or use event_driven");
+        if (s.event_log)
+          check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
+                                        "event_driven");
+      }
     prm.enter_subsection("Statistics");
     s.slab_positions = parse_positive_list(prm, "Slab positions", check, "Statistics/");
     s.slab_thickness = prm.get_double("Slab thickness");

@@ -80,6 +80,51 @@ namespace granscale::app
     check.positive("Particles/Initial temperature", s.initial_temperature);
   }
 
+  void DynamicsSection::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Dynamics");
+    prm.declare_entry("Method", "event_driven", Patterns::Selection(scenes::dynamics_names.pattern()),
+                      "event_driven: the exact dynamics of hard particles (the engine). dsmc: Bird's direct "
+                      "simulation Monte Carlo of the same gas's kinetic equation, the seed's other method: pairs "
+                      "collide at the kinetic rate without meeting (molecular chaos), so there is no excluded "
+                      "volume, no recollision and no inelastic collapse (Particles/Collapse time is not used); "
+                      "a bath is an exact Ornstein-Uhlenbeck step each time step, walls bounce a flight that meets "
+                      "them by their own rules (docs/models.md, \"The DSMC gas\"). Not with coarse graining, an "
+                      "event log or a bumpy floor.");
+    prm.declare_entry("DSMC cell", "0", Patterns::Double(0),
+                      "dsmc: side of the cells collision partners are drawn from (in the units of the diameter). "
+                      "0 (homogeneous scenes only): the whole box, the spatially homogeneous kinetic equation, "
+                      "whose positions carry no structure; > 0: partners within cells of this side (the seed's "
+                      "inhomogeneous Monte Carlo, \"molecular chaos between particles at a distance smaller than "
+                      "sigma_B\"), where clusters can form; the walled scenes need one. At most 16 cells per "
+                      "particle.");
+    prm.declare_entry("DSMC time step", "0", Patterns::Double(0),
+                      "dsmc: the time step of flight, bath and collisions (first-order splitting). 0 (homogeneous "
+                      "scenes only): 0.02 of the Enskog mean free time at the hottest temperature given (T_b or "
+                      "the initial one), and under a bath at most the rule of Bath/Kick interval = 0; the walled "
+                      "scenes need one.");
+    prm.leave_subsection();
+  }
+
+  void DynamicsSection::parse(ParameterHandler &prm, const EntryCheck &check, bool walled, scenes::DynamicsSettings &s)
+  {
+    prm.enter_subsection("Dynamics");
+    s.dynamics = scenes::dynamics_names.value(prm.get("Method"));
+    s.dsmc_cell = prm.get_double("DSMC cell");
+    s.dsmc_time_step = prm.get_double("DSMC time step");
+    prm.leave_subsection();
+    if (walled && s.dynamics == scenes::Dynamics::dsmc)
+      {
+        if (!(s.dsmc_cell > 0))
+          check.fail("Dynamics/DSMC cell", "= 0 (the whole box) is for the homogeneous scenes; a walled DSMC gas "
+                                           "draws its partners within cells: give their side (> 0)");
+        if (!(s.dsmc_time_step > 0))
+          check.fail("Dynamics/DSMC time step", "= 0 (the rule) is for the homogeneous scenes; a walled DSMC gas "
+                                                "needs its step (> 0), short against a flight across a cell and "
+                                                "against its mean free time");
+      }
+  }
+
   void RunSection::declare(ParameterHandler &prm, const Defaults &d)
   {
     prm.declare_entry("End time", d.end_time, Patterns::Double(0), "Simulated time at which the run stops (> 0).");

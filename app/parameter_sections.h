@@ -23,6 +23,7 @@ namespace granscale::scenes
   struct RunSettings;
   struct SamplingSettings;
   struct CorrelationSettings;
+  struct DynamicsSettings;
 }
 namespace granscale::continuum
 {
@@ -59,6 +60,15 @@ namespace granscale::app
     o << x;
     return o.str();
   }
+
+  /// Section Dynamics of the particle scenes (entered and left here): the engine or the DSMC gas,
+  /// its cells and time step.  `walled`: the walled scenes' description and checks (cells and a
+  /// step required).
+  struct DynamicsSection
+  {
+    static void declare(dealii::ParameterHandler &prm);
+    static void parse(dealii::ParameterHandler &prm, const EntryCheck &check, bool walled, scenes::DynamicsSettings &s);
+  };
 
   /// Section Particles of the event-driven scenes (declared inside the current subsection, which
   /// the caller enters, so that a scene can add its own entries beside these): N, sigma, r, the TC

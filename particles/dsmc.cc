@@ -10,6 +10,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace granscale::particles
 {
@@ -60,13 +61,14 @@ namespace granscale::particles
     }
   } // namespace
 
-  template <int dim, class Forcing>
-  Dsmc<dim, Forcing>::Dsmc(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing,
-                           const DsmcSettings &dsmc)
+  template <int dim, class Forcing, class Geometry>
+  Dsmc<dim, Forcing, Geometry>::Dsmc(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing,
+                                     const DsmcSettings &dsmc, Geometry geometry)
     : settings_(settings)
     , box_(box)
     , forcing_(std::move(forcing))
     , dsmc_(dsmc)
+    , geometry_(std::move(geometry))
     , rng_(dsmc.seed, 0xd5ac0ULL)
   {
     if (settings.n < 2)
@@ -80,12 +82,27 @@ namespace granscale::particles
     if (!(dsmc.cell >= 0) || !(dsmc.contact_value >= 1))
       throw std::invalid_argument("the DSMC cell must not be negative and the contact value at least 1");
     for (int k = 0; k < dim; ++k)
-      if (!(box[k] > 0) || box[k] != box[0])
+      if (!(box[k] > 0) || (!Geometry::has_walls && box[k] != box[0]))
         throw std::invalid_argument("the DSMC box is a cube of positive side");
-    cells_ = dsmc.cell > 0 ? std::max(1, int(std::floor(box[0] / dsmc.cell))) : 1;
+    if constexpr (Geometry::has_walls)
+      {
+        if (!(dsmc.cell > 0))
+          throw std::invalid_argument("a walled DSMC gas draws its partners within cells: give a cell side");
+        for (int k = 0; k < dim; ++k)
+          if (!geometry_.periodic(k))
+            visit_wall(
+              [&](const auto &wall) {
+                if constexpr (std::decay_t<decltype(wall)>::has_bumps)
+                  throw std::invalid_argument("the DSMC gas has no bumpy floor (its bumps are particles)");
+              },
+              geometry_.lower[k]);
+      }
     std::int64_t total = 1;
     for (int k = 0; k < dim; ++k)
-      total *= cells_;
+      {
+        cells_[k] = dsmc.cell > 0 ? std::max(1, int(std::floor(box[k] / dsmc.cell))) : 1;
+        total *= cells_[k];
+      }
     if (total > 16 * std::int64_t(settings.n) + 64)
       throw std::invalid_argument("the DSMC cells (" + std::to_string(total) +
                                   ") outnumber the particles more than 16 times: give a larger cell");
@@ -93,8 +110,8 @@ namespace granscale::particles
     start_.assign(std::size_t(total) + 1, 0);
   }
 
-  template <int dim, class Forcing>
-  double Dsmc<dim, Forcing>::volume() const
+  template <int dim, class Forcing, class Geometry>
+  double Dsmc<dim, Forcing, Geometry>::volume() const
   {
     double v = 1.0;
     for (int k = 0; k < dim; ++k)
@@ -102,8 +119,8 @@ namespace granscale::particles
     return v;
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v)
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v)
   {
     if (int(x.size()) != settings_.n || int(v.size()) != settings_.n)
       throw std::invalid_argument("set_state: expected " + std::to_string(settings_.n) + " positions and velocities");
@@ -114,20 +131,21 @@ namespace granscale::particles
     x_ = x;
     v_ = v;
     order_.assign(settings_.n, 0);
+    wall_hits_.assign(settings_.n, 0);
     if constexpr (Forcing::active)
       forcing_.initialize(settings_.n, now_);
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::set_velocities(const std::vector<Vec<dim>> &v)
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::set_velocities(const std::vector<Vec<dim>> &v)
   {
     if (int(v.size()) != settings_.n)
       throw std::invalid_argument("set_velocities: expected " + std::to_string(settings_.n) + " velocities");
     v_ = v;
   }
 
-  template <int dim, class Forcing>
-  StopReason Dsmc<dim, Forcing>::run(double t_stop, std::uint64_t collision_limit)
+  template <int dim, class Forcing, class Geometry>
+  StopReason Dsmc<dim, Forcing, Geometry>::run(double t_stop, std::uint64_t collision_limit)
   {
     const double dt = dsmc_.time_step;
     while (t_stop - now_ > 1e-12 * dt)
@@ -142,28 +160,39 @@ namespace granscale::particles
     return StopReason::time_reached;
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::step(double dt)
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::step(double dt)
   {
     const int n = settings_.n;
     // free flight at the step's velocities: the kinetic stress integral, then the positions
     const Vec<dim> u = (1.0 / n) * momentum();
     Tensor2<dim> kinetic = Tensor2<dim>::zero();
     double energy = 0.0;
-    for (int i = 0; i < n; ++i)
+    if constexpr (Geometry::has_walls)
       {
-        const Vec<dim> w = v_[i] - u;
-        kinetic.add_outer(1.0, w, w);
-        energy += 0.5 * norm_square(v_[i]);
-        for (int k = 0; k < dim; ++k)
-          {
-            double xk = x_[i][k] + v_[i][k] * dt;
-            xk -= box_[k] * std::floor(xk / box_[k]);
-            x_[i][k] = xk < box_[k] ? xk : 0.0; // round-off can give exactly box_[k]
-          }
+        // the flight integrals of sum v (x) v, as the engine's under gravity
+        for (int i = 0; i < n; ++i)
+          fly_walled(i, dt, kinetic, energy);
+        window_.kinetic_integral.add(1.0, kinetic);
+        window_.energy_integral += energy;
       }
-    window_.kinetic_integral.add(dt, kinetic);
-    window_.energy_integral += energy * dt;
+    else
+      {
+        for (int i = 0; i < n; ++i)
+          {
+            const Vec<dim> w = v_[i] - u;
+            kinetic.add_outer(1.0, w, w);
+            energy += 0.5 * norm_square(v_[i]);
+            for (int k = 0; k < dim; ++k)
+              {
+                double xk = x_[i][k] + v_[i][k] * dt;
+                xk -= box_[k] * std::floor(xk / box_[k]);
+                x_[i][k] = xk < box_[k] ? xk : 0.0; // round-off can give exactly box_[k]
+              }
+          }
+        window_.kinetic_integral.add(dt, kinetic);
+        window_.energy_integral += energy * dt;
+      }
     window_.duration += dt;
     // the bath's exact Ornstein-Uhlenbeck step over dt
     if constexpr (Forcing::active)
@@ -184,8 +213,119 @@ namespace granscale::particles
     collide_cells(dt);
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::collide_cells(double dt)
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::fly_walled(int i, double dt, Tensor2<dim> &kinetic, double &energy)
+  {
+    if constexpr (Geometry::has_walls)
+      {
+        Vec<dim> &x = x_[i], &v = v_[i];
+        const Vec<dim> &g = geometry_.gravity;
+        const double radius = 0.5 * settings_.diameter;
+        // a flight piece of length h: its integrals of v (x) v and |v|^2 / 2, then the state at its end
+        const auto fly = [&](double h) {
+          kinetic.add_outer(h, v, v);
+          kinetic.add_outer(0.5 * h * h, v, g);
+          kinetic.add_outer(0.5 * h * h, g, v);
+          kinetic.add_outer(h * h * h / 3.0, g, g);
+          energy += 0.5 * (norm_square(v) * h + dot(v, g) * h * h + norm_square(g) * h * h * h / 3.0);
+          for (int k = 0; k < dim; ++k)
+            {
+              x[k] += (v[k] + 0.5 * g[k] * h) * h;
+              v[k] += g[k] * h;
+              if (geometry_.periodic(k))
+                {
+                  x[k] -= box_[k] * std::floor(x[k] / box_[k]);
+                  if (!(x[k] < box_[k]))
+                    x[k] = 0.0;
+                }
+            }
+        };
+        double left = dt;
+        for (int hits = 0;; ++hits)
+          {
+            if (hits > 100000)
+              throw std::runtime_error("a DSMC particle hit the walls 1e5 times within one time step of " +
+                                       std::to_string(dt) + ": give a shorter Dynamics/DSMC time step");
+            const double now = time() + (dt - left);
+            double first = std::numeric_limits<double>::infinity();
+            int code = -1;
+            for (int k = 0; k < dim; ++k)
+              if (!geometry_.periodic(k))
+                for (const bool upper : {false, true})
+                  {
+                    const Wall &wall = upper ? geometry_.upper[k] : geometry_.lower[k];
+                    const double gap = upper ? box_[k] - radius - x[k] : x[k] - radius;
+                    const double vn = upper ? -v[k] : v[k], an = upper ? -g[k] : g[k];
+                    visit_wall(
+                      [&](const auto &kind) {
+                        kind.contacts(Approach<dim>{gap, vn, an, x, v, g, k, radius, now, 0.0, box_[0]},
+                                      [&](double t, int bump) {
+                                        if (bump == -1 && t < first)
+                                          {
+                                            first = t;
+                                            code = 2 * k + (upper ? 1 : 0);
+                                          }
+                                      },
+                                      [&] { return left; });
+                      },
+                      wall);
+                  }
+            if (!(first < left))
+              {
+                fly(left);
+                return;
+              }
+            fly(first);
+            left -= first;
+            const int k = code / 2;
+            const bool upper = code % 2;
+            const int inward = upper ? -1 : 1;
+            const double t_hit = time() + (dt - left);
+            visit_wall(
+              [&](const auto &wall) {
+                using Kind = std::decay_t<decltype(wall)>;
+                double wall_position = upper ? box_[k] : 0.0, wall_velocity = 0.0;
+                if constexpr (Kind::moves)
+                  {
+                    wall_position = wall.height(t_hit);
+                    wall_velocity = wall.velocity(t_hit);
+                    // a check where the moving floor's root search did not settle: no contact yet
+                    if (x[k] - radius - wall_position > 1e-9 * settings_.diameter || v[k] - wall_velocity >= 0.0)
+                      return;
+                  }
+                x[k] = wall_position + inward * radius;
+                const Vec<dim> before = v;
+                Vec<dim> w = plane_bounce<dim>(wall, k, inward, v, WallDraw{geometry_.seed, std::uint64_t(i), wall_hits_[i]++},
+                                               false, t_hit);
+                const double pull = -inward * g[k]; // > 0: gravity presses on this wall
+                if (pull > 0.0)
+                  {
+                    const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
+                    if (inward * (w[k] - wall_velocity) < v_rest)
+                      {
+                        w[k] = wall_velocity + inward * v_rest;
+                        ++counts_.resting;
+                      }
+                  }
+                const double de = 0.5 * (norm_square(w) - norm_square(before));
+                if (Kind::driving || de > 0.0)
+                  window_.energy_injected += de;
+                else
+                  window_.energy_dissipated -= de;
+                window_.wall_energy[code] += de;
+                window_.wall_impulse[code] += w[k] - before[k];
+                window_.wall_shear[code] += w[0] - before[0];
+                ++window_.wall_hits[code];
+                ++counts_.wall_hits;
+                v = w;
+              },
+              upper ? geometry_.upper[k] : geometry_.lower[k]);
+          }
+      }
+  }
+
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::collide_cells(double dt)
   {
     const int n = settings_.n;
     const std::size_t total = start_.size() - 1;
@@ -197,7 +337,7 @@ namespace granscale::particles
       {
         std::int64_t c = 0;
         for (int k = dim - 1; k >= 0; --k)
-          c = c * cells_ + std::min(cells_ - 1, int(x_[i][k] / box_[k] * cells_));
+          c = c * cells_[k] + std::clamp(int(x_[i][k] / box_[k] * cells_[k]), 0, cells_[k] - 1);
         cell_of[i] = std::int32_t(c);
         ++start_[c + 1];
       }
@@ -251,21 +391,21 @@ namespace granscale::particles
       }
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::synchronize()
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::synchronize()
   {
     time_origin_ += now_;
     now_ = 0.0;
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::reset_window()
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::reset_window()
   {
     window_ = WindowSums<dim>();
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::restart_clock()
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::restart_clock()
   {
     time_origin_ = 0.0;
     now_ = 0.0;
@@ -275,8 +415,8 @@ namespace granscale::particles
       forcing_.initialize(settings_.n, now_);
   }
 
-  template <int dim, class Forcing>
-  double Dsmc<dim, Forcing>::kinetic_energy() const
+  template <int dim, class Forcing, class Geometry>
+  double Dsmc<dim, Forcing, Geometry>::kinetic_energy() const
   {
     double e = 0.0;
     for (const auto &v : v_)
@@ -284,8 +424,8 @@ namespace granscale::particles
     return e;
   }
 
-  template <int dim, class Forcing>
-  Vec<dim> Dsmc<dim, Forcing>::momentum() const
+  template <int dim, class Forcing, class Geometry>
+  Vec<dim> Dsmc<dim, Forcing, Geometry>::momentum() const
   {
     Vec<dim> m = Vec<dim>::zero();
     for (const auto &v : v_)
@@ -293,15 +433,15 @@ namespace granscale::particles
     return m;
   }
 
-  template <int dim, class Forcing>
-  double Dsmc<dim, Forcing>::temperature() const
+  template <int dim, class Forcing, class Geometry>
+  double Dsmc<dim, Forcing, Geometry>::temperature() const
   {
     const Vec<dim> m = momentum();
     return (2.0 * kinetic_energy() - norm_square(m) / settings_.n) / (dim * settings_.n);
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::save(std::ostream &out) const
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::save(std::ostream &out) const
   {
     BinaryWriter w{out};
     w(dsmc_checkpoint_magic);
@@ -311,6 +451,7 @@ namespace granscale::particles
     w(dsmc_);
     w(x_);
     w(v_);
+    w(wall_hits_);
     w(rng_);
     w(now_);
     w(time_origin_);
@@ -320,8 +461,8 @@ namespace granscale::particles
       throw std::runtime_error("could not write the checkpoint");
   }
 
-  template <int dim, class Forcing>
-  void Dsmc<dim, Forcing>::load(std::istream &in)
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::load(std::istream &in)
   {
     BinaryReader r{in};
     std::uint64_t magic = 0;
@@ -346,12 +487,14 @@ namespace granscale::particles
     settings_ = s;
     r(x_);
     r(v_);
+    r(wall_hits_);
     r(rng_);
     r(now_);
     r(time_origin_);
     r(window_);
     r(counts_);
     bool valid = int(x_.size()) == settings_.n && int(v_.size()) == settings_.n &&
+                 int(wall_hits_.size()) == settings_.n &&
                  std::isfinite(now_) && std::isfinite(time_origin_);
     for (int i = 0; valid && i < settings_.n; ++i)
       for (int k = 0; k < dim; ++k)
@@ -369,4 +512,7 @@ namespace granscale::particles
   template class Dsmc<1, KramersBath<1>>;
   template class Dsmc<2, KramersBath<2>>;
   template class Dsmc<3, KramersBath<3>>;
+  template class Dsmc<1, NoForcing, WalledBox<1>>;
+  template class Dsmc<2, NoForcing, WalledBox<2>>;
+  template class Dsmc<3, NoForcing, WalledBox<3>>;
 } // namespace granscale::particles

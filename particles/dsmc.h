@@ -19,14 +19,21 @@
 // largest speed about the mean velocity, a bound, so the acceptance is exact.  The splitting of
 // flight, bath and collisions is first order in dt (docs/models.md, "The DSMC gas").
 //
-// The interface is the part of `Engine`'s that the homogeneous scenes use, so that one runner
-// drives both.  No deal.II here.
+// In a `WalledBox` (the walled scenes) the flights are parabolas under gravity, and a flight that
+// meets a wall within the step bounces there by the wall kind's own rule (particles/walls.h, the
+// engine's contact searches and bounces; bumpy floors excepted) with the engine's resting-particle
+// rule; partners are then drawn within cells only, and the rate has no Enskog factor (chi = 1, the
+// seed's molecular chaos: a bed's density varies too much for one contact value).
+//
+// The interface is the part of `Engine`'s that the scene runners use, so that one runner drives
+// both.  No deal.II here.
 #pragma once
 
 #include "common/random.h"
 #include "common/vec.h"
 #include "particles/engine.h"
 #include "particles/forcing.h"
+#include "particles/geometry.h"
 
 #include <cstdint>
 #include <iosfwd>
@@ -43,11 +50,14 @@ namespace granscale::particles
     std::uint64_t seed = 0;
   };
 
-  template <int dim, class Forcing = NoForcing>
+  template <int dim, class Forcing = NoForcing, class Geometry = PeriodicBox<dim>>
   class Dsmc
   {
+    static_assert(!(Geometry::has_walls && Forcing::active), "the walled DSMC gas has no bath");
+
   public:
-    Dsmc(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing, const DsmcSettings &dsmc);
+    Dsmc(const EngineSettings &settings, const Vec<dim> &box, Forcing forcing, const DsmcSettings &dsmc,
+         Geometry geometry = Geometry());
 
     /// Install positions (inside the box) and velocities.
     void set_state(const std::vector<Vec<dim>> &x, const std::vector<Vec<dim>> &v);
@@ -75,8 +85,8 @@ namespace granscale::particles
     double temperature() const;
     void set_velocities(const std::vector<Vec<dim>> &v);
     double bytes_per_particle() const { return 2.0 * sizeof(Vec<dim>) + sizeof(std::int32_t); }
-    /// The cells per side partners are drawn from (1: the whole box).
-    int cells_per_side() const { return cells_; }
+    /// The cells along axis 0 partners are drawn from (1: the whole box).
+    int cells_per_side() const { return cells_[0]; }
     double time_step() const { return dsmc_.time_step; }
 
     void save(std::ostream &out) const;
@@ -85,17 +95,21 @@ namespace granscale::particles
 
   private:
     void step(double dt);
+    /// Walled boxes: particle i flies for dt under gravity, bouncing at the walls it meets.
+    void fly_walled(int i, double dt, Tensor2<dim> &kinetic, double &energy);
     void collide_cells(double dt);
 
     EngineSettings settings_;
     Vec<dim> box_;
     Forcing forcing_;
     DsmcSettings dsmc_;
-    int cells_ = 1;
+    Geometry geometry_;
+    int cells_[dim];
     double cross_section_ = 1.0;
     std::vector<Vec<dim>> x_, v_;
     std::vector<std::int32_t> order_, start_; ///< particles sorted by cell, and where each cell begins
     std::vector<std::int32_t> cell_of_, next_; ///< scratch of the sort
+    std::vector<std::uint64_t> wall_hits_;     ///< per particle: its wall hits (the walls' random draws)
     RandomStream rng_;
     double now_ = 0.0, time_origin_ = 0.0;
     WindowSums<dim> window_;
@@ -108,4 +122,7 @@ namespace granscale::particles
   extern template class Dsmc<1, KramersBath<1>>;
   extern template class Dsmc<2, KramersBath<2>>;
   extern template class Dsmc<3, KramersBath<3>>;
+  extern template class Dsmc<1, NoForcing, WalledBox<1>>;
+  extern template class Dsmc<2, NoForcing, WalledBox<2>>;
+  extern template class Dsmc<3, NoForcing, WalledBox<3>>;
 } // namespace granscale::particles

@@ -370,7 +370,7 @@ namespace granscale::scenes
         JsonObject j;
         j.set(keys::scene, homogeneous_scene_names.name(s_.scene));
         j.set(keys::dimension, dim);
-        j.set("dynamics", dynamics_names.name(s_.dynamics));
+        j.set(keys::dynamics, dynamics_names.name(s_.dynamics));
         if constexpr (is_dsmc)
           {
             j.set("dsmc_time_step", engine_.time_step());

@@ -39,23 +39,10 @@ namespace granscale::scenes
   inline const NameTable<Placement, 3> placement_names{
     "initial placement", {{{Placement::automatic, "auto"}, {Placement::random, "random"}, {Placement::lattice, "lattice"}}}};
 
-  /// How the gas moves: the event-driven engine's exact hard-particle dynamics, or Bird's direct
-  /// simulation Monte Carlo of the same gas's kinetic equation (particles/dsmc.h).
-  enum class Dynamics
-  {
-    event_driven,
-    dsmc
-  };
-  inline const NameTable<Dynamics, 2> dynamics_names{
-    "dynamics", {{{Dynamics::event_driven, "event_driven"}, {Dynamics::dsmc, "dsmc"}}}};
-
-  struct HomogeneousSceneSettings : ParticleSettings, RunSettings, SamplingSettings
+  struct HomogeneousSceneSettings : ParticleSettings, RunSettings, SamplingSettings, DynamicsSettings
   {
     HomogeneousScene scene = HomogeneousScene::driven;
     int dimension = 2;
-    Dynamics dynamics = Dynamics::event_driven;
-    double dsmc_cell = 0.0;      ///< side of the cells DSMC partners are drawn from; 0: the whole box
-    double dsmc_time_step = 0.0; ///< 0: the rule of dsmc_time_step()
 
     // particles, besides ParticleSettings
     double packing_fraction = 0.1;

@@ -4,6 +4,8 @@
 // its scene.
 #pragma once
 
+#include "common/name_table.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <string>
@@ -50,6 +52,24 @@ namespace granscale::scenes
     double r_max = 0.0; ///< 0: no correlation integral (homogeneous scenes)
     int radii = 16;
     double fit_min = 0.0, fit_max = 0.0;
+  };
+
+  /// How the gas moves: the event-driven engine's exact hard-particle dynamics, or Bird's direct
+  /// simulation Monte Carlo of the same gas's kinetic equation (particles/dsmc.h).
+  enum class Dynamics
+  {
+    event_driven,
+    dsmc
+  };
+  inline const NameTable<Dynamics, 2> dynamics_names{
+    "dynamics", {{{Dynamics::event_driven, "event_driven"}, {Dynamics::dsmc, "dsmc"}}}};
+
+  /// Section Dynamics of the particle scenes.
+  struct DynamicsSettings
+  {
+    Dynamics dynamics = Dynamics::event_driven;
+    double dsmc_cell = 0.0;      ///< side of the cells DSMC partners are drawn from; 0: the whole box
+    double dsmc_time_step = 0.0; ///< 0: the homogeneous scenes' rule (dsmc_time_step())
   };
 
   /// Section Particles of the event-driven scenes.

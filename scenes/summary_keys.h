@@ -14,6 +14,7 @@ namespace granscale::scenes::keys
   inline constexpr const char *simulated_time = "simulated_time";
   inline constexpr const char *wall_seconds = "wall_seconds";
   inline constexpr const char *granular_temperature = "granular_temperature";
+  inline constexpr const char *dynamics = "dynamics"; ///< event_driven or dsmc (particle scenes)
   // the homogeneous scenes
   inline constexpr const char *packing_fraction = "packing_fraction";
   inline constexpr const char *particles = "N";

@@ -11,6 +11,7 @@
 #include "coupling/grid_observer.h"
 #include "coupling/seed_statistics.h"
 #include "coupling/slab_observer.h"
+#include "particles/dsmc.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 #include "scenes/checkpoint.h"
@@ -34,6 +35,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 namespace granscale::scenes
@@ -43,17 +45,22 @@ namespace granscale::scenes
   {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-    template <int dim, bool Observed>
+    /// `EngineT`: the event-driven engine, or the DSMC gas in the walled box (Dsmc<dim, NoForcing,
+    /// WalledBox<dim>>, never observed).
+    template <int dim, bool Observed, class EngineT = Engine<dim, NoForcing, WalledBox<dim>, Observed>>
     class WalledRunner
     {
+      static constexpr bool is_dsmc = std::is_same_v<EngineT, Dsmc<dim, NoForcing, WalledBox<dim>>>;
+      static_assert(!(is_dsmc && Observed), "the DSMC gas reports no events");
+
     public:
-      using EngineType = Engine<dim, NoForcing, WalledBox<dim>, Observed>;
+      using EngineType = EngineT;
       static constexpr int axis = dim - 1; ///< the walled axis
 
       explicit WalledRunner(const WalledSceneSettings &s)
         : s_(s)
         , box_(make_box(s))
-        , engine_(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box_, NoForcing(), geometry(s))
+        , engine_(make_engine(s, box_))
         , series_(s, cross_section())
       {
         // in the order of their keys in summary.json
@@ -231,6 +238,23 @@ namespace granscale::scenes
           box[k] = k == axis ? s.height : s.width;
         return box;
       }
+      static EngineT make_engine(const WalledSceneSettings &s, const Vec<dim> &box)
+      {
+        const EngineSettings e = particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time);
+        if constexpr (is_dsmc)
+          {
+            // the Boltzmann rate (chi = 1): the seed's molecular chaos, in cells
+            DsmcSettings d;
+            d.time_step = s.dsmc_time_step;
+            d.cell = s.dsmc_cell;
+            d.contact_value = 1.0;
+            d.seed = s.seed;
+            return EngineT(e, box, NoForcing(), d, geometry(s));
+          }
+        else
+          return EngineT(e, box, NoForcing(), geometry(s));
+      }
+
       static WalledBox<dim> geometry(const WalledSceneSettings &s)
       {
         WalledBox<dim> g;
@@ -277,6 +301,8 @@ namespace granscale::scenes
           o << " lateral " << s.lateral_modes << ' ' << s.lateral_slab;
         if (s.intermittency_cell > 0) // as above
           o << " intermittency " << s.intermittency_cell << " with columns and energy v2";
+        if (s.dynamics == Dynamics::dsmc)
+          o << " dsmc cell " << s.dsmc_cell << " step " << s.dsmc_time_step;
         return text_hash(o.str());
       }
 
@@ -458,6 +484,12 @@ namespace granscale::scenes
         JsonObject j;
         j.set(keys::scene, walled_scene_names.name(s_.scene));
         j.set(keys::dimension, dim);
+        j.set(keys::dynamics, dynamics_names.name(s_.dynamics));
+        if constexpr (is_dsmc)
+          {
+            j.set("dsmc_time_step", s_.dsmc_time_step);
+            j.set("dsmc_cell", s_.dsmc_cell);
+          }
         j.set(keys::particles, s_.n);
         j.set(keys::restitution, s_.restitution);
         j.set("N_one_minus_r", s_.n * (1.0 - s_.restitution));
@@ -527,6 +559,21 @@ namespace granscale::scenes
             throw std::invalid_argument("coarse-graining widths must be positive");
         if (s.cg_blocks < 1 || s.cg_bin < 0)
           throw std::invalid_argument("coarse-graining blocks must be >= 1 and the bin >= 0");
+      }
+    if (s.dynamics == Dynamics::dsmc)
+      {
+        if (cg)
+          throw std::invalid_argument("the DSMC gas reports no flights or collisions: no coarse-graining or event "
+                                      "log with it");
+        switch (s.dimension)
+          {
+            case 1:
+              return WalledRunner<1, false, Dsmc<1, NoForcing, WalledBox<1>>>(s).run(output_dir);
+            case 2:
+              return WalledRunner<2, false, Dsmc<2, NoForcing, WalledBox<2>>>(s).run(output_dir);
+            case 3:
+              return WalledRunner<3, false, Dsmc<3, NoForcing, WalledBox<3>>>(s).run(output_dir);
+          }
       }
     switch (s.dimension)
       {

@@ -36,7 +36,7 @@ namespace granscale::scenes
                                                               {WalledScene::vibrated_bed, "vibrated_bed"},
                                                               {WalledScene::inclined_channel, "inclined_channel"}}}};
 
-  struct WalledSceneSettings : ParticleSettings, RunSettings, SamplingSettings
+  struct WalledSceneSettings : ParticleSettings, RunSettings, SamplingSettings, DynamicsSettings
   {
     WalledSceneSettings() { n = 500; }
     WalledScene scene = WalledScene::vibrated_bed;

@@ -1,5 +1,6 @@
 // The walled scenes: energy and momentum balance of a driven bed, and the
 // Du-Li-Kadanoff energy concentration.
+#include "common/hdf5_file.h"
 #include "common/statistics.h"
 #include "scenes/walled_scene.h"
 
@@ -460,4 +461,70 @@ TEST(VibratedBed, IntermittencyVanishesInEquilibriumAndNotOnAVibratingFloor)
   const double driven_correlation = j.number("intermittency_density_velocity_correlation");
   std::printf("[ measured ] the vibrating floor at g = 1: correlation %.5f\n", driven_correlation);
   EXPECT_GT(driven_correlation, 4 * dc * std::sqrt(double(correlation.size())));
+}
+
+// The DSMC gas in the walled box (Dynamics/Method = dsmc): flights under gravity, the walls' own
+// bounces, partners within cells.  An elastic gas on a thermal floor under an elastic lid is the
+// ideal isothermal atmosphere exactly (no excluded volume: n ~ exp(-g y / T_w), where the hard disks
+// need Henderson's equation of state), and carries its weight; the seed's vibrated bed, inelastic,
+// balances the power its floor puts in against what its collisions and lid take out and carries its
+// weight, each within four of its errors.
+TEST(Dsmc, WalledGasIsTheIdealAtmosphereAndItsDrivenBedBalances)
+{
+  WalledSceneSettings s;
+  s.scene = WalledScene::vibrated_bed;
+  s.dynamics = Dynamics::dsmc;
+  s.dsmc_cell = 2;
+  s.dsmc_time_step = 0.01;
+  s.dimension = 2;
+  s.n = 200;
+  s.width = 20;
+  s.height = 60;
+  s.restitution = 1.0;
+  s.gravity = 0.1;
+  s.bottom = ThermalWall(1.0);
+  s.top = FlatWall(1.0);
+  s.end_time = 1000;
+  s.transient = 200;
+  s.sample_interval = 2;
+  s.profile_bin = 2;
+  s.quiet = true;
+  const std::string dir = scratch("dsmc_atmosphere");
+  const JsonObject j = run_walled_scene(s, dir);
+  EXPECT_EQ(j.text("dynamics"), "dsmc");
+  Hdf5Reader h5(dir + "/output.h5");
+  const auto y = h5.read("/profiles/position"), n = h5.read("/profiles/density"), dn = h5.read("/profiles/density_error");
+  const auto t = h5.read("/profiles/temperature"), dt = h5.read("/profiles/temperature_error");
+  std::vector<double> x, ln_n, w;
+  double t_sum = 0, t_weight = 0;
+  for (std::size_t b = 0; b < y.size(); ++b)
+    if (n[b] > 0 && dn[b] > 0 && y[b] > 2 && y[b] < 40) // off the walls' own bins, where counts are ample
+      {
+        x.push_back(y[b]);
+        ln_n.push_back(std::log(n[b]));
+        w.push_back(n[b] * n[b] / (dn[b] * dn[b]));
+        t_sum += t[b] / (dt[b] * dt[b]);
+        t_weight += 1.0 / (dt[b] * dt[b]);
+      }
+  const Estimate slope = fit_slope_weighted(x, ln_n, w);
+  const double t_mean = t_sum / t_weight, t_error = 1.0 / std::sqrt(t_weight);
+  const double force = j.number("wall_force"), dforce = j.number("wall_force_error"), weight = j.number("weight");
+  std::printf("[ measured ] DSMC atmosphere: d ln n / dy = %.5f +- %.5f (-g / T_w = -0.1), T = %.4f +- %.4f, wall "
+              "force %.4f +- %.4f against the weight %.4f\n",
+              slope.mean, slope.error, t_mean, t_error, force, dforce, weight);
+  EXPECT_NEAR(slope.mean, -0.1, 4 * slope.error);
+  EXPECT_NEAR(t_mean, 1.0, 4 * t_error);
+  EXPECT_NEAR(force, weight, 4 * dforce);
+
+  s.restitution = 0.9;
+  s.bottom = VibratingWall(0.9, 0.1, 20);
+  s.top = FlatWall(0.9);
+  const JsonObject b = run_walled_scene(s, scratch("dsmc_bed"));
+  const double in = b.number("power_injected"), din = b.number("power_injected_error");
+  const double out = b.number("power_dissipated"), dout = b.number("power_dissipated_error");
+  std::printf("[ measured ] DSMC bed: power in %.5g +- %.2g, out %.5g +- %.2g; wall force %.5g +- %.2g, weight %.5g\n",
+              in, din, out, dout, b.number("wall_force"), b.number("wall_force_error"), b.number("weight"));
+  EXPECT_GT(in, 0.0);
+  EXPECT_NEAR(in, out, 4 * std::hypot(din, dout));
+  EXPECT_NEAR(b.number("wall_force"), b.number("weight"), 4 * b.number("wall_force_error"));
 }
