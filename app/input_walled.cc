@@ -183,6 +183,9 @@ namespace granscale::app::input_detail
         if (s.event_log)
           check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
                                         "event_driven");
+        if (std::holds_alternative<particles::BumpyFloor>(s.bottom))
+          check.fail("Floor/Kind", "= bumpy: the DSMC gas has no bumpy floor (its bumps are obstacles, not a "
+                                   "rule of molecular chaos); allowed with Dynamics/Method = dsmc: flat");
       }
     prm.enter_subsection("Statistics");
     s.slab_positions = parse_positive_list(prm, "Slab positions", check, "Statistics/");

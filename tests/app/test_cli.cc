@@ -531,6 +531,36 @@ TEST_F(CliTest, DsmcRunsRestartsBitForBitAndRefusesWhatItCannotDo)
   expect_refused("dsmc_cell.prm", replace(dsmc, "set Method = dsmc", "set Method = dsmc\n  set DSMC cell = 0.01"),
                  "Dynamics/DSMC cell");
   expect_refused("dsmc_name.prm", replace(dsmc, "set Method = dsmc", "set Method = monte_carlo"), "Method");
+  // the walled scenes: cells and a step of their own, no bumpy floor
+  const std::string bed = R"(set Scene = vibrated_bed
+set Dimension = 2
+subsection Particles
+  set Number of particles = 50
+end
+subsection Box
+  set Width = 10
+  set Height = 30
+end
+subsection Run
+  set End time = 20
+  set Transient = 5
+  set Quiet = true
+end
+subsection Dynamics
+  set Method = dsmc
+  set DSMC cell = 1
+  set DSMC time step = 0.01
+end
+)";
+  ASSERT_EQ(run("run " + write_prm("dsmc_bed.prm", bed) + " --output " + dir() + "dsmc_bed").exit_code, 0);
+  EXPECT_NE(summary_line("dsmc_bed", "dynamics").find("\"dsmc\""), std::string::npos);
+  expect_refused("dsmc_bed_cell.prm", replace(bed, "set DSMC cell = 1", "set DSMC cell = 0"), "Dynamics/DSMC cell");
+  expect_refused("dsmc_bed_step.prm", replace(bed, "set DSMC time step = 0.01", "set DSMC time step = 0"),
+                 "Dynamics/DSMC time step");
+  const std::string channel =
+    replace(replace(bed, "set Scene = vibrated_bed\nset Dimension = 2\n", "set Scene = inclined_channel\n"),
+            "subsection Box\n  set Width = 10\n  set Height = 30\nend\n", "");
+  expect_refused("dsmc_channel.prm", channel, "Floor/Kind");
 }
 
 TEST_F(CliTest, RestartFromCheckpointMatchesUninterruptedRun)
