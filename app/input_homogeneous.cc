@@ -7,6 +7,7 @@
 #include "app/prm_text.h"
 #include "common/files.h"
 #include "common/kinetic_theory.h"
+#include "particles/dsmc.h"
 #include "particles/initial_state.h"
 #include "scenes/homogeneous_scene.h"
 
@@ -228,9 +229,9 @@ namespace granscale::app::input_detail
         if (s.event_log)
           check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
                                         "event_driven");
-        if (s.dsmc_cell > 0 && std::pow(side / s.dsmc_cell, s.dimension) > 16.0 * s.n + 64)
-          check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than 16 cells per particle in "
-                                           "a box of side " + format(side) + ": give a larger cell (or 0, the whole box)");
+        if (s.dsmc_cell > 0 && std::pow(side / s.dsmc_cell, s.dimension) > particles::dsmc_max_cells(s.n))
+          check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than 16 cells per particle and 1e5 "
+                                           "in a box of side " + format(side) + ": give a larger cell (or 0, the whole box)");
         const double moves = double(s.n) * s.end_time / scenes::dsmc_time_step(s);
         if (!(moves <= scenes::event_budget))
           check.fail("Run/End time", "= " + format(s.end_time) + " asks for about " + format(moves) +

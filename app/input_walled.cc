@@ -8,6 +8,7 @@
 #include "app/prm_text.h"
 #include "common/files.h"
 #include "common/kinetic_theory.h"
+#include "particles/dsmc.h"
 #include "particles/initial_state.h"
 #include "scenes/walled_scene.h"
 
@@ -183,6 +184,10 @@ namespace granscale::app::input_detail
         if (s.event_log)
           check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
                                         "event_driven");
+        const double cells = std::pow(s.width / s.dsmc_cell, s.dimension - 1) * (s.height / s.dsmc_cell);
+        if (cells > particles::dsmc_max_cells(s.n))
+          check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than 16 cells per particle and "
+                                           "1e5 in the box: give a larger cell");
         if (std::holds_alternative<particles::BumpyFloor>(s.bottom))
           check.fail("Floor/Kind", "= bumpy: the DSMC gas has no bumpy floor (its bumps are obstacles, not a "
                                    "rule of molecular chaos); allowed with Dynamics/Method = dsmc: flat");

@@ -97,7 +97,7 @@ namespace granscale::app
                       "whose positions carry no structure; > 0: partners within cells of this side (the seed's "
                       "inhomogeneous Monte Carlo, \"molecular chaos between particles at a distance smaller than "
                       "sigma_B\"), where clusters can form; the walled scenes need one. At most 16 cells per "
-                      "particle.");
+                      "particle and 1e5.");
     prm.declare_entry("DSMC time step", "0", Patterns::Double(0),
                       "dsmc: the time step of flight, bath and collisions (first-order splitting). 0 (homogeneous "
                       "scenes only): 0.02 of the Enskog mean free time at the hottest temperature given (T_b or "

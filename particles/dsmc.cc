@@ -103,9 +103,9 @@ namespace granscale::particles
         cells_[k] = dsmc.cell > 0 ? std::max(1, int(std::floor(box[k] / dsmc.cell))) : 1;
         total *= cells_[k];
       }
-    if (total > 16 * std::int64_t(settings.n) + 64)
-      throw std::invalid_argument("the DSMC cells (" + std::to_string(total) +
-                                  ") outnumber the particles more than 16 times: give a larger cell");
+    if (double(total) > dsmc_max_cells(settings.n))
+      throw std::invalid_argument("the DSMC cells (" + std::to_string(total) + ") exceed 16 per particle and 1e5: "
+                                  "give a larger cell");
     cross_section_ = cross_section(dim, settings.diameter);
     start_.assign(std::size_t(total) + 1, 0);
   }

@@ -50,6 +50,10 @@ namespace granscale::particles
     std::uint64_t seed = 0;
   };
 
+  /// The most cells a DSMC gas of n particles may draw its partners from (a tall walled box is
+  /// mostly empty; the cells' bookkeeping is O(cells) per step).
+  inline double dsmc_max_cells(int n) { return 16.0 * n + 1e5; }
+
   template <int dim, class Forcing = NoForcing, class Geometry = PeriodicBox<dim>>
   class Dsmc
   {
