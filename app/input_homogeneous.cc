@@ -223,12 +223,7 @@ namespace granscale::app::input_detail
       }
     if (s.dynamics == scenes::Dynamics::dsmc)
       {
-        if (!s.cg_widths.empty())
-          check.fail("Dynamics/Method", "= dsmc reports no flights or collisions to coarse-grain: leave "
-                                        "'Coarse graining/Widths' empty or use event_driven");
-        if (s.event_log)
-          check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
-                                        "event_driven");
+        DynamicsSection::check_observers(check, s, !s.cg_widths.empty(), s.event_log);
         if (s.dsmc_cell > 0 && std::pow(side / s.dsmc_cell, s.dimension) > particles::dsmc_max_cells(s.n))
           check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than 16 cells per particle and 1e5 "
                                            "in a box of side " + format(side) + ": give a larger cell (or 0, the whole box)");

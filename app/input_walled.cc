@@ -178,12 +178,7 @@ namespace granscale::app::input_detail
     parse_slab_cg(prm, check, s);
     if (s.dynamics == scenes::Dynamics::dsmc)
       {
-        if (!s.cg_widths.empty())
-          check.fail("Dynamics/Method", "= dsmc reports no flights or collisions to coarse-grain: leave "
-                                        "'Coarse graining/Widths' empty or use event_driven");
-        if (s.event_log)
-          check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
-                                        "event_driven");
+        DynamicsSection::check_observers(check, s, !s.cg_widths.empty(), s.event_log);
         const double cells = std::pow(s.width / s.dsmc_cell, s.dimension - 1) * (s.height / s.dsmc_cell);
         if (cells > particles::dsmc_max_cells(s.n))
           check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than 16 cells per particle and "

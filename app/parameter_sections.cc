@@ -125,6 +125,19 @@ namespace granscale::app
       }
   }
 
+  void DynamicsSection::check_observers(const EntryCheck &check, const scenes::DynamicsSettings &s,
+                                        bool coarse_graining, bool event_log)
+  {
+    if (s.dynamics != scenes::Dynamics::dsmc)
+      return;
+    if (coarse_graining)
+      check.fail("Dynamics/Method", "= dsmc reports no flights or collisions to coarse-grain: leave "
+                                    "'Coarse graining/Widths' empty or use event_driven");
+    if (event_log)
+      check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
+                                    "event_driven");
+  }
+
   void RunSection::declare(ParameterHandler &prm, const Defaults &d)
   {
     prm.declare_entry("End time", d.end_time, Patterns::Double(0), "Simulated time at which the run stops (> 0).");

@@ -298,24 +298,9 @@ namespace granscale::particles
                 Vec<dim> w = plane_bounce<dim>(wall, k, inward, v, WallDraw{geometry_.seed, std::uint64_t(i), wall_hits_[i]++},
                                                false, t_hit);
                 const double pull = -inward * g[k]; // > 0: gravity presses on this wall
-                if (pull > 0.0)
-                  {
-                    const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
-                    if (inward * (w[k] - wall_velocity) < v_rest)
-                      {
-                        w[k] = wall_velocity + inward * v_rest;
-                        ++counts_.resting;
-                      }
-                  }
-                const double de = 0.5 * (norm_square(w) - norm_square(before));
-                if (Kind::driving || de > 0.0)
-                  window_.energy_injected += de;
-                else
-                  window_.energy_dissipated -= de;
-                window_.wall_energy[code] += de;
-                window_.wall_impulse[code] += w[k] - before[k];
-                window_.wall_shear[code] += w[0] - before[0];
-                ++window_.wall_hits[code];
+                if (apply_resting_rule(w[k], inward, wall_velocity, pull, settings_.rest_height, settings_.diameter))
+                  ++counts_.resting;
+                book_wall_sums(window_, code, before, w, Kind::driving);
                 ++counts_.wall_hits;
                 v = w;
               },

@@ -742,37 +742,18 @@ namespace granscale::particles
     Vec<dim> w = plane_bounce<dim>(wall, k, inward, v, WallDraw{geometry_.seed, ids_[i], wall_hits_[i]++}, elastic,
                                    time());
     const double pull = -inward * geometry_.gravity[k]; // > 0: gravity presses on this wall
-    if (pull > 0.0)
-      {
-        const double v_rest = std::sqrt(2.0 * pull * settings_.rest_height * settings_.diameter);
-        if (inward * (w[k] - wall_velocity) < v_rest)
-          {
-            w[k] = wall_velocity + inward * v_rest;
-            ++counts_.resting;
-          }
-      }
+    if (apply_resting_rule(w[k], inward, wall_velocity, pull, settings_.rest_height, settings_.diameter))
+      ++counts_.resting;
     book_wall_hit(i, axis_code, v, w, Kind::driving);
   }
 
-  // Energy, impulse and count of a wall hit, then the new velocity.  Energy a
-  // driving wall (thermal, vibrating, moving) exchanges is booked as injected
-  // (net, either sign); a passive wall (flat, bumpy) only dissipates, except
-  // what the resting-particle rule adds.
+  // A wall hit's books (book_wall_sums, engine.h), its report to the observer, then the new velocity.
   template <int dim, class Forcing, class Geometry, bool Observed>
   void Engine<dim, Forcing, Geometry, Observed>::book_wall_hit(int i, int axis_code, const Vec<dim> &v, const Vec<dim> &w,
                                                      bool driving)
   {
-    const int k = axis_code / 2;
-    const double de = 0.5 * (norm_square(w) - norm_square(v));
     flush_kinetic_integral();
-    if (driving || de > 0.0)
-      window_.energy_injected += de;
-    else
-      window_.energy_dissipated -= de;
-    window_.wall_energy[axis_code] += de;
-    window_.wall_impulse[axis_code] += w[k] - v[k];
-    window_.wall_shear[axis_code] += w[0] - v[0];
-    ++window_.wall_hits[axis_code];
+    book_wall_sums(window_, axis_code, v, w, driving);
     if constexpr (Observed)
       if (observer_ != nullptr)
         observer_->wall_hit(particles_[i].x, axis_code, w - v);

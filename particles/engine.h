@@ -88,6 +88,26 @@ namespace granscale::particles
     std::uint64_t wall_hits[6] = {};
   };
 
+  /// The window's books of a wall hit that took a particle's velocity from v to w at face `axis_code`
+  /// (2k: the lower, 2k + 1: the upper face of axis k): the energy a driving wall (thermal,
+  /// vibrating, moving) exchanges is booked as injected (net, either sign), a passive one's as
+  /// dissipated but for what the resting-particle rule adds; the face's energy, normal impulse,
+  /// shear along axis 0 and hit count.  The engine and the DSMC gas book alike.
+  template <int dim>
+  inline void book_wall_sums(WindowSums<dim> &window, int axis_code, const Vec<dim> &v, const Vec<dim> &w, bool driving)
+  {
+    const int k = axis_code / 2;
+    const double de = 0.5 * (norm_square(w) - norm_square(v));
+    if (driving || de > 0.0)
+      window.energy_injected += de;
+    else
+      window.energy_dissipated -= de;
+    window.wall_energy[axis_code] += de;
+    window.wall_impulse[axis_code] += w[k] - v[k];
+    window.wall_shear[axis_code] += w[0] - v[0];
+    ++window.wall_hits[axis_code];
+  }
+
   struct EventCounts
   {
     std::uint64_t collisions = 0;

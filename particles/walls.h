@@ -592,6 +592,24 @@ namespace granscale::particles
       wall);
   }
 
+  /// The resting-particle rule at a plane face (inward normal `inward` along its axis, the face moving
+  /// at `wall_velocity`, gravity pressing on it with `pull` > 0): a particle that would leave with a
+  /// normal speed below v_rest = sqrt(2 pull h_rest sigma) leaves with v_rest; `w_n` is its normal
+  /// velocity component after the bounce.  Returns whether the rule applied.
+  inline bool apply_resting_rule(double &w_n, int inward, double wall_velocity, double pull, double rest_height,
+                                 double diameter)
+  {
+    if (!(pull > 0.0))
+      return false;
+    const double v_rest = std::sqrt(2.0 * pull * rest_height * diameter);
+    if (inward * (w_n - wall_velocity) < v_rest)
+      {
+        w_n = wall_velocity + inward * v_rest;
+        return true;
+      }
+    return false;
+  }
+
   /// The TC model's bounce at a plane face: elastic and specular, v_n' = -v_n.
   template <int dim>
   Vec<dim> elastic_plane_bounce(int k, const Vec<dim> &v)

@@ -196,16 +196,22 @@ namespace granscale::scenes
               for (int k = 0; k < dim; ++k)
                 xi[k] = std::min(rng.uniform() * box_[k], std::nextafter(box_[k], 0.0));
             engine_.set_state(x, maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
-            engine_.restart_clock();
-            engine_.reset_window();
-            loop_.next_snapshot = s_.snapshot_interval > 0 ? 0.0 : nan;
-            if (s_.snapshot_interval > 0)
-              {
-                write_snapshot();
-                loop_.next_snapshot = s_.snapshot_interval;
-              }
-            return;
           }
+        else
+          place_and_melt(rng);
+        engine_.restart_clock();
+        engine_.reset_window();
+        loop_.next_snapshot = s_.snapshot_interval > 0 ? 0.0 : nan;
+        if (s_.snapshot_interval > 0)
+          {
+            write_snapshot();
+            loop_.next_snapshot = s_.snapshot_interval;
+          }
+      }
+
+      /// The hard particles' start: random or lattice placement, then the elastic melting.
+      void place_and_melt(RandomStream &rng)
+      {
         Placement placement = s_.placement;
         if (placement == Placement::automatic)
           placement =
@@ -224,14 +230,6 @@ namespace granscale::scenes
             engine_.sort_spatially();
             engine_.set_restitution(s_.restitution);
             engine_.set_velocities(maxwellian_velocities<dim>(s_.n, s_.initial_temperature, rng));
-          }
-        engine_.restart_clock();
-        engine_.reset_window();
-        loop_.next_snapshot = s_.snapshot_interval > 0 ? 0.0 : nan;
-        if (s_.snapshot_interval > 0)
-          {
-            write_snapshot();
-            loop_.next_snapshot = s_.snapshot_interval;
           }
       }
 
