@@ -90,40 +90,15 @@ namespace granscale
     return e;
   }
 
+  inline Estimate fit_slope_weighted(const std::vector<double> &x, const std::vector<double> &y,
+                                     const std::vector<double> &w);
+
   /// Least-squares line y = a + b x; returns slope b and its standard error
   /// from the residuals (NaN with fewer than 3 points).
   inline Estimate fit_slope(const std::vector<double> &x, const std::vector<double> &y)
   {
-    Estimate e;
-    const std::size_t n = std::min(x.size(), y.size());
-    if (n < 2)
-      return e;
-    double sx = 0, sy = 0;
-    for (std::size_t k = 0; k < n; ++k)
-      {
-        sx += x[k];
-        sy += y[k];
-      }
-    const double mx = sx / n, my = sy / n;
-    double sxx = 0, sxy = 0;
-    for (std::size_t k = 0; k < n; ++k)
-      {
-        sxx += (x[k] - mx) * (x[k] - mx);
-        sxy += (x[k] - mx) * (y[k] - my);
-      }
-    e.mean = sxy / sxx;
-    if (n > 2)
-      {
-        double ss = 0;
-        for (std::size_t k = 0; k < n; ++k)
-          {
-            const double r = y[k] - my - e.mean * (x[k] - mx);
-            ss += r * r;
-          }
-        e.error = std::sqrt(ss / (n - 2) / sxx);
-      }
-    e.blocks = static_cast<int>(n);
-    return e;
+    // equal weights: sums of 1.0 * terms are the plain sums, to the last bit
+    return fit_slope_weighted(x, y, std::vector<double>(std::min(x.size(), y.size()), 1.0));
   }
 
   /// Weighted least-squares slope of y against x, weights w proportional to the inverse variances of

@@ -132,8 +132,6 @@ namespace granscale::particles
     v_ = v;
     order_.assign(settings_.n, 0);
     wall_hits_.assign(settings_.n, 0);
-    if constexpr (Forcing::active)
-      forcing_.initialize(settings_.n, now_);
   }
 
   template <int dim, class Forcing, class Geometry>
@@ -165,7 +163,6 @@ namespace granscale::particles
   {
     const int n = settings_.n;
     // free flight at the step's velocities: the kinetic stress integral, then the positions
-    const Vec<dim> u = (1.0 / n) * momentum();
     Tensor2<dim> kinetic = Tensor2<dim>::zero();
     double energy = 0.0;
     if constexpr (Geometry::has_walls)
@@ -178,6 +175,7 @@ namespace granscale::particles
       }
     else
       {
+        const Vec<dim> u = (1.0 / n) * momentum();
         for (int i = 0; i < n; ++i)
           {
             const Vec<dim> w = v_[i] - u;
@@ -358,7 +356,7 @@ namespace granscale::particles
             int b = int(rng_.uniform() * (count - 1));
             if (b >= a)
               ++b;
-            const int i = order_[first + std::min(a, count - 1)], j = order_[first + std::min(b, count - 1)];
+            const int i = order_[first + a], j = order_[first + b]; // uniform() < 1: a, b < count
             const Vec<dim> g = v_[i] - v_[j];
             const double speed = std::sqrt(norm_square(g));
             if (!(rng_.uniform() * g_max < speed))
@@ -396,8 +394,6 @@ namespace granscale::particles
     now_ = 0.0;
     counts_ = EventCounts();
     reset_window();
-    if constexpr (Forcing::active)
-      forcing_.initialize(settings_.n, now_);
   }
 
   template <int dim, class Forcing, class Geometry>
@@ -487,8 +483,6 @@ namespace granscale::particles
     if (!valid)
       throw std::runtime_error("corrupt checkpoint: the DSMC gas's state is not one a run can reach");
     order_.assign(settings_.n, 0);
-    if constexpr (Forcing::active)
-      forcing_.initialize(settings_.n, now_);
   }
 
   template class Dsmc<1, NoForcing>;

@@ -80,6 +80,8 @@ namespace granscale::particles
     int size() const { return settings_.n; }
     double volume() const;
     void set_restitution(double r) { settings_.restitution = r; }
+    /// The bath's parameters (its temperature, damping time and, as the step, its interval); its
+    /// kick schedule is the engine's and is not used here.
     Forcing &forcing() { return forcing_; }
     Vec<dim> position(int i) const { return x_[i]; }
     Vec<dim> velocity(int i) const { return v_[i]; }

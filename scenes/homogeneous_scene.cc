@@ -67,19 +67,6 @@ namespace granscale::scenes
       return text_hash(o.str());
     }
 
-    /// The DSMC gas of `s`: the Enskog contact value at its packing fraction, its cells and step.
-    template <int dim, class Forcing>
-    Dsmc<dim, Forcing> make_dsmc(const HomogeneousSceneSettings &s, const Vec<dim> &box, Forcing forcing)
-    {
-      DsmcSettings d;
-      d.time_step = dsmc_time_step(s);
-      d.cell = s.dsmc_cell;
-      d.contact_value = kinetic_theory::contact_value(dim, s.packing_fraction);
-      d.seed = s.seed;
-      return Dsmc<dim, Forcing>(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box,
-                                std::move(forcing), d);
-    }
-
     /// `EngineT`: the event-driven engine, or the DSMC gas (Dsmc<dim, Forcing>, never observed).
     template <int dim, class Forcing, bool Observed = false, class EngineT = Engine<dim, Forcing, PeriodicBox<dim>, Observed>>
     class Runner
@@ -89,11 +76,19 @@ namespace granscale::scenes
 
       static EngineT make_engine(const HomogeneousSceneSettings &s, const Vec<dim> &box, Forcing forcing)
       {
+        const EngineSettings e = particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time);
         if constexpr (is_dsmc)
-          return make_dsmc<dim>(s, box, std::move(forcing));
+          {
+            // the Enskog contact value at the packing fraction, the cells and the step of `s`
+            DsmcSettings d;
+            d.time_step = dsmc_time_step(s);
+            d.cell = s.dsmc_cell;
+            d.contact_value = kinetic_theory::contact_value(dim, s.packing_fraction);
+            d.seed = s.seed;
+            return EngineT(e, box, std::move(forcing), d);
+          }
         else
-          return EngineT(particles::engine_settings(s.n, s.diameter, s.restitution, s.collapse_time), box,
-                         std::move(forcing));
+          return EngineT(e, box, std::move(forcing));
       }
 
     public:
