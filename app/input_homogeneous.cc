@@ -223,10 +223,10 @@ namespace granscale::app::input_detail
       }
     if (s.dynamics == scenes::Dynamics::dsmc)
       {
-        DynamicsSection::check_observers(check, s, !s.cg_widths.empty(), s.event_log);
+        DynamicsSection::check_observers(check, s, false, !s.cg_widths.empty(), s.event_log);
         if (s.dsmc_cell > 0 && std::pow(side / s.dsmc_cell, s.dimension) > particles::dsmc_max_cells(s.n))
-          check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than 16 cells per particle and 1e5 "
-                                           "in a box of side " + format(side) + ": give a larger cell (or 0, the whole box)");
+          check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than " +
+                                           particles::dsmc_max_cells_rule() + " in a box of side " + format(side) + ": give a larger cell (or 0, the whole box)");
         const double moves = double(s.n) * s.end_time / scenes::dsmc_time_step(s);
         if (!(moves <= scenes::event_budget))
           check.fail("Run/End time", "= " + format(s.end_time) + " asks for about " + format(moves) +

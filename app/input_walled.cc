@@ -178,11 +178,11 @@ namespace granscale::app::input_detail
     parse_slab_cg(prm, check, s);
     if (s.dynamics == scenes::Dynamics::dsmc)
       {
-        DynamicsSection::check_observers(check, s, !s.cg_widths.empty(), s.event_log);
+        DynamicsSection::check_observers(check, s, true, !s.cg_widths.empty(), s.event_log);
         const double cells = std::pow(s.width / s.dsmc_cell, s.dimension - 1) * (s.height / s.dsmc_cell);
         if (cells > particles::dsmc_max_cells(s.n))
-          check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than 16 cells per particle and "
-                                           "1e5 in the box: give a larger cell");
+          check.fail("Dynamics/DSMC cell", "= " + format(s.dsmc_cell) + " gives more than " +
+                                           particles::dsmc_max_cells_rule() + " in the box: give a larger cell");
         if (std::holds_alternative<particles::BumpyFloor>(s.bottom))
           check.fail("Floor/Kind", "= bumpy: the DSMC gas has no bumpy floor (its bumps are obstacles, not a "
                                    "rule of molecular chaos); allowed with Dynamics/Method = dsmc: flat");

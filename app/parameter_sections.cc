@@ -2,6 +2,7 @@
 #include "app/parameter_sections.h"
 
 #include "common/files.h"
+#include "particles/dsmc.h"
 #include "scenes/scene_settings.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -89,15 +90,16 @@ namespace granscale::app
                       "collide at the kinetic rate without meeting (molecular chaos), so there is no excluded "
                       "volume, no recollision and no inelastic collapse (Particles/Collapse time is not used); "
                       "a bath is an exact Ornstein-Uhlenbeck step each time step, walls bounce a flight that meets "
-                      "them by their own rules (docs/models.md, \"The DSMC gas\"). Not with coarse graining, an "
-                      "event log or a bumpy floor.");
+                      "them by their own rules (docs/models.md, \"The DSMC gas\"). Coarse-grained as the engine in "
+                      "homogeneous scenes (a collision's momentum on the bond sigma n at the pair's midpoint); not "
+                      "with an event log, a bumpy floor or coarse graining in a walled scene.");
     prm.declare_entry("DSMC cell", "0", Patterns::Double(0),
                       "dsmc: side of the cells collision partners are drawn from (in the units of the diameter). "
                       "0 (homogeneous scenes only): the whole box, the spatially homogeneous kinetic equation, "
                       "whose positions carry no structure; > 0: partners within cells of this side (the seed's "
                       "inhomogeneous Monte Carlo, \"molecular chaos between particles at a distance smaller than "
-                      "sigma_B\"), where clusters can form; the walled scenes need one. At most 16 cells per "
-                      "particle and 1e5.");
+                      "sigma_B\"), where clusters can form; the walled scenes need one. At most " +
+                        particles::dsmc_max_cells_rule() + ".");
     prm.declare_entry("DSMC time step", "0", Patterns::Double(0),
                       "dsmc: the time step of flight, bath and collisions (first-order splitting). 0 (homogeneous "
                       "scenes only): 0.02 of the Enskog mean free time at the hottest temperature given (T_b or "
@@ -126,13 +128,13 @@ namespace granscale::app
   }
 
   void DynamicsSection::check_observers(const EntryCheck &check, const scenes::DynamicsSettings &s,
-                                        bool coarse_graining, bool event_log)
+                                        bool walled, bool coarse_graining, bool event_log)
   {
     if (s.dynamics != scenes::Dynamics::dsmc)
       return;
-    if (coarse_graining)
-      check.fail("Dynamics/Method", "= dsmc reports no flights or collisions to coarse-grain: leave "
-                                    "'Coarse graining/Widths' empty or use event_driven");
+    if (coarse_graining && walled)
+      check.fail("Dynamics/Method", "= dsmc coarse-grains homogeneous scenes only: leave 'Coarse graining/Widths' "
+                                    "empty in a walled scene or use event_driven");
     if (event_log)
       check.fail("Dynamics/Method", "= dsmc reports no events to log: leave 'Run/Event log' false or use "
                                     "event_driven");

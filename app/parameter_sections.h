@@ -68,9 +68,10 @@ namespace granscale::app
   {
     static void declare(dealii::ParameterHandler &prm);
     static void parse(dealii::ParameterHandler &prm, const EntryCheck &check, bool walled, scenes::DynamicsSettings &s);
-    /// The DSMC gas reports no flights or collisions: refuse coarse graining and the event log with it.
-    static void check_observers(const EntryCheck &check, const scenes::DynamicsSettings &s, bool coarse_graining,
-                                bool event_log);
+    /// The DSMC gas has no events to log, and is coarse-grained in homogeneous scenes only: refuse
+    /// the event log, and coarse graining in a walled scene.
+    static void check_observers(const EntryCheck &check, const scenes::DynamicsSettings &s, bool walled,
+                                bool coarse_graining, bool event_log);
   };
 
   /// Section Particles of the event-driven scenes (declared inside the current subsection, which

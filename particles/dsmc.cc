@@ -104,8 +104,8 @@ namespace granscale::particles
         total *= cells_[k];
       }
     if (double(total) > dsmc_max_cells(settings.n))
-      throw std::invalid_argument("the DSMC cells (" + std::to_string(total) + ") exceed 16 per particle and 1e5: "
-                                  "give a larger cell");
+      throw std::invalid_argument("the DSMC cells (" + std::to_string(total) + ") exceed " + dsmc_max_cells_rule() +
+                                  ": give a larger cell");
     cross_section_ = cross_section(dim, settings.diameter);
     start_.assign(std::size_t(total) + 1, 0);
   }
@@ -176,6 +176,9 @@ namespace granscale::particles
     else
       {
         const Vec<dim> u = (1.0 / n) * momentum();
+        if (observer_)
+          for (int i = 0; i < n; ++i)
+            observer_->flight(x_[i], v_[i], Vec<dim>::zero(), dt);
         for (int i = 0; i < n; ++i)
           {
             const Vec<dim> w = v_[i] - u;
@@ -221,6 +224,8 @@ namespace granscale::particles
         const double radius = 0.5 * settings_.diameter;
         // a flight piece of length h: its integrals of v (x) v and |v|^2 / 2, then the state at its end
         const auto fly = [&](double h) {
+          if (observer_)
+            observer_->flight(x, v, g, h);
           kinetic.add_outer(h, v, v);
           kinetic.add_outer(0.5 * h * h, v, g);
           kinetic.add_outer(0.5 * h * h, g, v);
@@ -300,6 +305,8 @@ namespace granscale::particles
                   ++counts_.resting;
                 book_wall_sums(window_, code, before, w, Kind::driving);
                 ++counts_.wall_hits;
+                if (observer_)
+                  observer_->wall_hit(x, code, w - before);
                 v = w;
               },
               upper ? geometry_.upper[k] : geometry_.lower[k]);
@@ -367,11 +374,27 @@ namespace granscale::particles
             v_[i] += dv;
             v_[j] -= dv;
             window_.collisional_virial.add_outer(settings_.diameter, normal, dv);
-            window_.energy_dissipated += 0.25 * (1.0 - r * r) * gn * gn;
+            const double dissipated = 0.25 * (1.0 - r * r) * gn * gn;
+            window_.energy_dissipated += dissipated;
+            if (observer_)
+              report_collision(i, j, normal, dv, dissipated);
             ++window_.collisions;
             ++counts_.collisions;
           }
       }
+  }
+
+  template <int dim, class Forcing, class Geometry>
+  void Dsmc<dim, Forcing, Geometry>::report_collision(int i, int j, const Vec<dim> &normal, const Vec<dim> &dv,
+                                                      double dissipated)
+  {
+    // the bond sigma n centred at the midpoint of i and the minimum image of j
+    Vec<dim> r = x_[i] - x_[j];
+    for (int k = 0; k < dim; ++k)
+      if (geometry_.periodic(k))
+        r[k] -= box_[k] * std::round(r[k] / box_[k]);
+    const Vec<dim> bond = settings_.diameter * normal;
+    observer_->collision(x_[i] - 0.5 * r + 0.5 * bond, bond, dv, dissipated);
   }
 
   template <int dim, class Forcing, class Geometry>

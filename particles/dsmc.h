@@ -25,6 +25,13 @@
 // rule; partners are then drawn within cells only, and the rate has no Enskog factor (chi = 1, the
 // seed's molecular chaos: a bed's density varies too much for one contact value).
 //
+// An observer (particles/observer.h) sees what the engine would report, so that the coarse-graining
+// is the engine's: every particle's flight of each step (the flight pieces between wall hits, and
+// the hits), and every collision with the bond sigma n centred at the pair's midpoint (the minimum
+// image), whose virial is the gas's collisional one.  Those bonds are where this method puts the
+// momentum a collision carries, by choice: the pair is not in contact, and with partners from the
+// whole box (`cell = 0`) the midpoint is anywhere.
+//
 // The interface is the part of `Engine`'s that the scene runners use, so that one runner drives
 // both.  No deal.II here.
 #pragma once
@@ -34,10 +41,12 @@
 #include "particles/engine.h"
 #include "particles/forcing.h"
 #include "particles/geometry.h"
+#include "particles/observer.h"
 
 #include <cstdint>
 #include <iosfwd>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace granscale::particles
@@ -50,9 +59,15 @@ namespace granscale::particles
     std::uint64_t seed = 0;
   };
 
-  /// The most cells a DSMC gas of n particles may draw its partners from (a tall walled box is
-  /// mostly empty; the cells' bookkeeping is O(cells) per step).
-  inline double dsmc_max_cells(int n) { return 16.0 * n + 1e5; }
+  /// The most cells a DSMC gas of n particles may draw its partners from: dsmc_cells_per_particle n +
+  /// 1e5 (a tall walled box is mostly empty; the cells' bookkeeping is O(cells) per step).
+  inline constexpr int dsmc_cells_per_particle = 64;
+  inline double dsmc_max_cells(int n) { return double(dsmc_cells_per_particle) * n + 1e5; }
+  /// The rule dsmc_max_cells states, for messages.
+  inline std::string dsmc_max_cells_rule()
+  {
+    return std::to_string(dsmc_cells_per_particle) + " cells per particle and 1e5";
+  }
 
   template <int dim, class Forcing = NoForcing, class Geometry = PeriodicBox<dim>>
   class Dsmc
@@ -80,6 +95,9 @@ namespace granscale::particles
     int size() const { return settings_.n; }
     double volume() const;
     void set_restitution(double r) { settings_.restitution = r; }
+    /// Report every flight, collision and wall hit from now on to `o` (nullptr: none); not part of
+    /// the checkpoint.
+    void set_observer(EventObserver<dim> *o) { observer_ = o; }
     /// The bath's parameters (its temperature, damping time and, as the step, its interval); its
     /// kick schedule is the engine's and is not used here.
     Forcing &forcing() { return forcing_; }
@@ -104,6 +122,8 @@ namespace granscale::particles
     /// Walled boxes: particle i flies for dt under gravity, bouncing at the walls it meets.
     void fly_walled(int i, double dt, Tensor2<dim> &kinetic, double &energy);
     void collide_cells(double dt);
+    /// The observer's collision of i and j: the bond sigma n at their midpoint.
+    void report_collision(int i, int j, const Vec<dim> &normal, const Vec<dim> &dv, double dissipated);
 
     EngineSettings settings_;
     Vec<dim> box_;
@@ -120,6 +140,7 @@ namespace granscale::particles
     double now_ = 0.0, time_origin_ = 0.0;
     WindowSums<dim> window_;
     EventCounts counts_;
+    EventObserver<dim> *observer_ = nullptr;
   };
 
   extern template class Dsmc<1, NoForcing>;

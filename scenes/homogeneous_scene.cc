@@ -67,12 +67,11 @@ namespace granscale::scenes
       return text_hash(o.str());
     }
 
-    /// `EngineT`: the event-driven engine, or the DSMC gas (Dsmc<dim, Forcing>, never observed).
+    /// `EngineT`: the event-driven engine, or the DSMC gas (Dsmc<dim, Forcing>; observed: coarse-grained).
     template <int dim, class Forcing, bool Observed = false, class EngineT = Engine<dim, Forcing, PeriodicBox<dim>, Observed>>
     class Runner
     {
       static constexpr bool is_dsmc = std::is_same_v<EngineT, Dsmc<dim, Forcing>>;
-      static_assert(!(is_dsmc && Observed), "the DSMC gas reports no events");
 
       static EngineT make_engine(const HomogeneousSceneSettings &s, const Vec<dim> &box, Forcing forcing)
       {
@@ -519,9 +518,9 @@ namespace granscale::scenes
     JsonObject run_in_dimension(const HomogeneousSceneSettings &s, const std::string &dir)
     {
       const bool observed = !s.cg_widths.empty() || s.event_log; // the engine reports events
-      if (observed && s.dynamics == Dynamics::dsmc)
-        throw std::invalid_argument("the DSMC gas reports no flights or collisions: no coarse-graining or event "
-                                    "log with it");
+      const bool dsmc = s.dynamics == Dynamics::dsmc;
+      if (dsmc && s.event_log)
+        throw std::invalid_argument("the DSMC gas has no events to log");
       if (!s.cg_widths.empty())
         {
           const Vec<dim> box = periodic_cube<dim>(s.n, s.packing_fraction, s.diameter);
@@ -536,6 +535,12 @@ namespace granscale::scenes
       if constexpr (dim >= 2)
         if (observed)
           {
+            if (dsmc && s.scene == HomogeneousScene::driven)
+              return Runner<dim, KramersBath<dim>, true, Dsmc<dim, KramersBath<dim>>>(
+                       s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, dsmc_time_step(s), s.seed))
+                .run();
+            if (dsmc)
+              return Runner<dim, NoForcing, true, Dsmc<dim, NoForcing>>(s, dir, NoForcing()).run();
             if (s.scene == HomogeneousScene::driven)
               return Runner<dim, KramersBath<dim>, true>(
                        s, dir, KramersBath<dim>(s.bath_temperature, s.damping_time, bath_kick_interval(s), s.seed))
@@ -544,7 +549,7 @@ namespace granscale::scenes
           }
       if (observed)
         throw std::invalid_argument("coarse-graining and event logs need dimension 2 or 3");
-      if (s.dynamics == Dynamics::dsmc)
+      if (dsmc)
         {
           if (s.scene == HomogeneousScene::driven)
             return Runner<dim, KramersBath<dim>, false, Dsmc<dim, KramersBath<dim>>>(

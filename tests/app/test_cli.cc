@@ -504,7 +504,9 @@ TEST_F(CliTest, SnapshotsOnRequest)
 
 TEST_F(CliTest, DsmcRunsRestartsBitForBitAndRefusesWhatItCannotDo)
 {
-  const std::string dsmc = good + "subsection Dynamics\n  set Method = dsmc\nend\n";
+  // coarse-grained as the engine, its grids in the checkpoint
+  const std::string dsmc = good + "subsection Dynamics\n  set Method = dsmc\nend\n"
+                                  "subsection Coarse graining\n  set Widths = 1, 2\nend\n";
   const std::string full = write_prm("dsmc_full.prm", replace(dsmc, "set End time = 20", "set End time = 40"));
   ASSERT_EQ(run("run " + full + " --output " + dir() + "dsmc_full").exit_code, 0);
   EXPECT_NE(summary_line("dsmc_full", "dynamics").find("\"dsmc\""), std::string::npos);
@@ -517,8 +519,10 @@ TEST_F(CliTest, DsmcRunsRestartsBitForBitAndRefusesWhatItCannotDo)
                                        "set Quiet = true\n  set Restart from = " + dir() + "dsmc_half/checkpoint.bin"));
   const Result r = run("run " + rest + " --output " + dir() + "dsmc_rest");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  for (const char *name : {"collisions", "bath_kicks", "simulated_time", "granular_temperature", "pressure", "sonine_a2"})
+  for (const char *name : {"collisions", "bath_kicks", "simulated_time", "granular_temperature", "pressure", "sonine_a2",
+                           "pressure_mass_smallest_width", "pressure_mass_scale_ratio"})
     EXPECT_EQ(summary_line("dsmc_full", name), summary_line("dsmc_rest", name)) << name;
+  EXPECT_EQ(summary_line("dsmc_full", "pressure_mass_scale_ratio").find("missing"), std::string::npos);
   // an event-driven checkpoint is not a DSMC gas's
   const std::string edmd_half =
     write_prm("edmd_half.prm", replace(good, "set Quiet = true", "set Quiet = true\n  set Keep checkpoint = true"));
@@ -527,7 +531,8 @@ TEST_F(CliTest, DsmcRunsRestartsBitForBitAndRefusesWhatItCannotDo)
                  replace(replace(dsmc, "set End time = 20", "set End time = 40"), "set Quiet = true",
                          "set Quiet = true\n  set Restart from = " + dir() + "edmd_half/checkpoint.bin"),
                  "Run/Restart from");
-  expect_refused("dsmc_cg.prm", dsmc + "subsection Coarse graining\n  set Widths = 1\nend\n", "Dynamics/Method");
+  expect_refused("dsmc_log.prm", replace(dsmc, "set Quiet = true", "set Quiet = true\n  set Event log = true"),
+                 "Dynamics/Method");
   expect_refused("dsmc_cell.prm", replace(dsmc, "set Method = dsmc", "set Method = dsmc\n  set DSMC cell = 0.01"),
                  "Dynamics/DSMC cell");
   expect_refused("dsmc_name.prm", replace(dsmc, "set Method = dsmc", "set Method = monte_carlo"), "Method");
@@ -555,6 +560,7 @@ end
   ASSERT_EQ(run("run " + write_prm("dsmc_bed.prm", bed) + " --output " + dir() + "dsmc_bed").exit_code, 0);
   EXPECT_NE(summary_line("dsmc_bed", "dynamics").find("\"dsmc\""), std::string::npos);
   expect_refused("dsmc_bed_cell.prm", replace(bed, "set DSMC cell = 1", "set DSMC cell = 0"), "Dynamics/DSMC cell");
+  expect_refused("dsmc_bed_cg.prm", bed + "subsection Coarse graining\n  set Widths = 1\nend\n", "Dynamics/Method");
   expect_refused("dsmc_bed_step.prm", replace(bed, "set DSMC time step = 0.01", "set DSMC time step = 0"),
                  "Dynamics/DSMC time step");
   const std::string channel =

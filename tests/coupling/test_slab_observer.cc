@@ -5,6 +5,7 @@
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/slab_observer.h"
+#include "particles/dsmc.h"
 #include "particles/engine.h"
 #include "particles/initial_state.h"
 
@@ -200,6 +201,66 @@ TEST(GridObserver, DomainAveragesEqualTheEngineSums)
                       "(engine %.6f), local pressure from %.3f to %.3f\n",
                       width, f.cells[0], f.cells[1], p, p_engine, pmin, pmax);
       }
+}
+
+// The same for the DSMC gas (particles/dsmc.h, partners within cells of one diameter, r = 0.9): its
+// flights and its collisions' bonds, coarse-grained at every width, give back the mass and the
+// pressure the gas books itself (its collisional virial sigma n (x) dp).
+TEST(GridObserver, DomainAveragesEqualTheDsmcGassSums)
+{
+  const int n = 2000;
+  const Vec<2> box = periodic_cube<2>(n, 0.3);
+  DsmcSettings d;
+  d.time_step = 0.01;
+  d.cell = 1.0;
+  d.contact_value = 1.77;
+  d.seed = 4;
+  Dsmc<2> gas(engine_settings(n, 1.0, 0.9, 0.0), box, NoForcing(), d);
+  RandomStream rng(8, 1, 0);
+  std::vector<Vec<2>> x(n);
+  for (auto &xi : x)
+    xi = Vec<2>{{rng.uniform() * box[0], rng.uniform() * box[1]}};
+  gas.set_state(x, maxwellian_velocities<2>(n, 1.0, rng));
+  gas.run(5.0);
+  gas.synchronize();
+  gas.reset_window();
+  GridGeometry g;
+  g.dim = 2;
+  g.box = {{box[0], box[1], 1.0}};
+  g.cells = {{200, 200, 1}};
+  GridObserver<2> cg(g);
+  gas.set_observer(&cg);
+  const double duration = 10.0;
+  gas.run(duration);
+  gas.synchronize();
+  cg.bins().add_weight(duration);
+  const WindowSums<2> &w = gas.window();
+  ASSERT_GT(w.collisions, 5u * n);
+  const double volume = box[0] * box[1];
+  const double p_gas = (w.kinetic_integral.trace() + w.collisional_virial.trace()) / (2 * volume * duration);
+  const double pc_gas = w.collisional_virial.trace() / (2 * volume * duration);
+  for (KernelKind k : {KernelKind::gaussian, KernelKind::lucy, KernelKind::heaviside})
+    for (double width : {0.5, 2.0, 6.0})
+      {
+        const GridFields f = smooth_grid(cg.bins(), k, width);
+        const double cell = box[0] / f.cells[0] * box[1] / f.cells[1];
+        double mass = 0, p = 0, pc = 0;
+        for (std::size_t c = 0; c < f.density.size(); ++c)
+          {
+            mass += f.density[c] * cell;
+            const double total = f.pressure[c] + 0.5 * f.density[c] *
+                                                   (f.velocity[2 * c] * f.velocity[2 * c] +
+                                                    f.velocity[2 * c + 1] * f.velocity[2 * c + 1]);
+            p += total * cell / volume;
+            pc += 0.5 * (f.collisional[4 * c] + f.collisional[4 * c + 3]) * cell / volume;
+          }
+        EXPECT_NEAR(mass, n, 1e-9 * n) << kernel_names.name(k) << " " << width;
+        EXPECT_NEAR(pc, pc_gas, 1e-9 * pc_gas) << kernel_names.name(k) << " " << width;
+        // the gas's kinetic integral is about the global mean velocity, zero to round-off here
+        EXPECT_NEAR(p, p_gas, 1e-6 * p_gas) << kernel_names.name(k) << " " << width;
+      }
+  std::printf("[ measured ] grid CG of the DSMC gas (cells of 1, r = 0.9): pressure %.6f, collisional %.6f\n", p_gas,
+              pc_gas);
 }
 
 // The per-window scalars of p(w) and the probe tensors from grid_scalars (only mass, momentum and the

@@ -241,3 +241,89 @@ TEST(Dsmc, CheckpointContinuesBitForBit)
   a.save(again);
   EXPECT_THROW(c.load(again), std::runtime_error); // other cells
 }
+
+namespace
+{
+  /// Records what a DSMC gas of two reports: the flights' time, the collisions' virial and each
+  /// bond's centre against the minimum-image midpoint of the two particles.
+  template <int dim>
+  struct Recorder : EventObserver<dim>
+  {
+    const Dsmc<dim> *gas = nullptr;
+    double flight_time = 0.0, worst_centre = 0.0;
+    int flights = 0, collisions = 0, far_pairs = 0;
+    Tensor2<dim> virial = Tensor2<dim>::zero();
+    void flight(const Vec<dim> &, const Vec<dim> &, const Vec<dim> &a, double dt) override
+    {
+      EXPECT_EQ(norm_square(a), 0.0);
+      flight_time += dt;
+      ++flights;
+    }
+    void collision(const Vec<dim> &x_i, const Vec<dim> &r_ij, const Vec<dim> &dp_i, double) override
+    {
+      ++collisions;
+      virial.add_outer(1.0, r_ij, dp_i);
+      EXPECT_NEAR(norm_square(r_ij), 1.0, 1e-12);
+      // the gas of two: the bond's centre is their minimum-image midpoint
+      const Vec<dim> centre = x_i - 0.5 * r_ij;
+      const Vec<dim> a = gas->position(0), b = gas->position(1);
+      Vec<dim> mid;
+      bool across = false;
+      for (int k = 0; k < dim; ++k)
+        {
+          double d = b[k] - a[k];
+          const double L = 10.0;
+          if (std::abs(d) > 0.5 * L)
+            across = true;
+          d -= L * std::round(d / L);
+          mid[k] = a[k] + 0.5 * d;
+          double off = centre[k] - mid[k];
+          off -= L * std::round(off / L);
+          worst_centre = std::max(worst_centre, std::abs(off));
+        }
+      far_pairs += across;
+    }
+    void wall_hit(const Vec<dim> &, int, const Vec<dim> &) override { ADD_FAILURE() << "a wall hit in a periodic box"; }
+  };
+} // namespace
+
+// The observer sees every particle's flight of every step, every collision with the virial the gas
+// books, and each bond centred at the colliding pair's minimum-image midpoint: two disks in a box of
+// 10 drawn from the whole box (cell 0), one of them started across the periodic boundary, so that
+// a bond placed by the plain difference would sit half a box away.  Observing changes nothing.
+TEST(Dsmc, ObserverSeesEveryFlightAndCollisionWithItsBondAtThePairsMidpoint)
+{
+  const Vec<2> box{{10.0, 10.0}};
+  DsmcSettings d;
+  d.time_step = 0.01;
+  d.seed = 3;
+  Dsmc<2> gas(engine_settings(2, 1.0, 1.0, 0.0), box, NoForcing(), d), twin(gas);
+  const std::vector<Vec<2>> x = {Vec<2>{{0.3, 5.0}}, Vec<2>{{9.6, 5.2}}};
+  const std::vector<Vec<2>> v = {Vec<2>{{0.02, 3.0}}, Vec<2>{{-0.02, -3.0}}};
+  gas.set_state(x, v);
+  twin.set_state(x, v);
+  Recorder<2> recorder;
+  recorder.gas = &gas;
+  gas.set_observer(&recorder);
+  gas.run(400.0);
+  twin.run(400.0);
+  std::printf("[ measured ] two DSMC disks: %d collisions, %d of them with the pair across the boundary, the "
+              "bond's centre at most %.2g from the midpoint\n",
+              recorder.collisions, recorder.far_pairs, recorder.worst_centre);
+  // 40000 steps of 0.01, and a sliver step where the summed clock falls short of 400 by round-off
+  EXPECT_GE(recorder.flights, 2 * 40000);
+  EXPECT_LE(recorder.flights, 2 * 40001);
+  EXPECT_NEAR(recorder.flight_time, 2 * 400.0, 1e-9);
+  ASSERT_GT(recorder.far_pairs, 10);
+  EXPECT_LT(recorder.worst_centre, 1e-12);
+  EXPECT_EQ(std::uint64_t(recorder.collisions), gas.window().collisions);
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      EXPECT_NEAR(recorder.virial.c[a][b], gas.window().collisional_virial.c[a][b], 1e-9);
+  for (int i = 0; i < 2; ++i)
+    for (int k = 0; k < 2; ++k)
+      {
+        EXPECT_EQ(gas.position(i)[k], twin.position(i)[k]);
+        EXPECT_EQ(gas.velocity(i)[k], twin.velocity(i)[k]);
+      }
+}
