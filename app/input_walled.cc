@@ -46,6 +46,10 @@ namespace granscale::app::input_detail
     SamplingEntries::declare(prm, "2");
     prm.declare_entry("Profile bin", d.bin, Patterns::Double(0),
                       "Width of the bins of the profiles along the walled axis (> 0).");
+    prm.declare_entry("Profile minimum solid fraction", "1e-3", Patterns::Double(0, 1),
+                      "The profiles' bins whose solid fraction is below this are left out of the temperature "
+                      "minimum's analysis in summary.json (profile_temperature_minimum: where T is lowest and the "
+                      "seed's T ~ n^(-beta) above it): the dilute top of a bed, where few particles pass.");
     prm.leave_subsection();
     DynamicsSection::declare(prm);
     declare_slab_coarse_graining(prm);
@@ -172,6 +176,7 @@ namespace granscale::app::input_detail
     RunSection::parse(prm, check, s);
     SamplingEntries::parse(prm, check, s.end_time, s);
     s.profile_bin = prm.get_double("Profile bin");
+    s.profile_minimum_solid_fraction = prm.get_double("Profile minimum solid fraction");
     prm.leave_subsection();
     check.positive("Run/Profile bin", s.profile_bin);
     DynamicsSection::parse(prm, check, true, s);

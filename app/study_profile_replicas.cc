@@ -180,18 +180,21 @@ namespace granscale::app::profile_analysis
   /// number there and the rise above it, and T ~ n^(-beta) above it with the fit's error and, for
   /// the particles, the replicas' (docs/outputs.md, "temperature_minimum").
   JsonObject minimum_json(const coupling::ProfileMinimum &m, const std::vector<double> &knudsen,
-                          const coupling::DensityPowerLaw &above, double replica_error)
+                          const coupling::DensityPowerLaw &law, double replica_error)
   {
+    // the paired studies analyse an interior minimum only (docs/outputs.md)
+    const coupling::DensityPowerLaw above = m.interior ? law : coupling::DensityPowerLaw();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     JsonObject j;
     j.set("interior", m.interior);
     j.set("y", m.y);
     j.set("temperature", m.value);
     j.set("temperature_error", m.error);
     j.set("knudsen", m.index < knudsen.size() ? knudsen[m.index] : std::numeric_limits<double>::quiet_NaN());
-    j.set("rise", m.rise);
-    j.set("rise_z", m.rise_z);
+    j.set("rise", m.interior ? m.rise : nan);
+    j.set("rise_z", m.interior ? m.rise_z : nan);
     j.set("beta_above", above.beta);
-    j.set("beta_above_error", replica_error);
+    j.set("beta_above_error", m.interior ? replica_error : nan);
     j.set("beta_above_fit_error", above.error);
     j.set("beta_above_chi2", above.chi2);
     j.set("beta_above_dof", above.dof);

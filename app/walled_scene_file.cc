@@ -104,7 +104,8 @@ namespace granscale::app
                             {"Snapshot interval", exact(s.snapshot_interval)},
                             {"Event log", flag(s.event_log)},
                             {"Sort interval", std::to_string(s.sort_interval)},
-                            {"Profile bin", exact(s.profile_bin)}});
+                            {"Profile bin", exact(s.profile_bin)},
+                            {"Profile minimum solid fraction", exact(s.profile_minimum_solid_fraction)}});
     text += section("Coarse graining", {{"Widths", exact_list(s.cg_widths)},
                                         {"Kernel", coupling::kernel_names.name(s.cg_kernel)},
                                         {"Bin", exact(s.cg_bin)},

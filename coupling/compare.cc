@@ -328,8 +328,8 @@ namespace granscale::coupling
     m.value = f[i];
     m.error = error.empty() ? nan : error[i];
     m.interior = lowest > 0 && lowest + 1 < points.size();
-    if (!m.interior)
-      return m;
+    if (lowest + 1 >= points.size())
+      return m; // nothing above it
     std::size_t highest = lowest + 1;
     for (std::size_t k = lowest + 1; k < points.size(); ++k)
       if (f[points[k]] > f[points[highest]])
@@ -349,7 +349,7 @@ namespace granscale::coupling
         (!n_error.empty() && n_error.size() != n.size()) || (!T_error.empty() && T_error.size() != n.size()))
       throw std::invalid_argument("density_power_law_above: profiles differ in length");
     DensityPowerLaw law;
-    if (!minimum.interior)
+    if (minimum.index >= n.size())
       return law;
     std::vector<double> x, y, sx, sy;
     const bool errors = !n_error.empty() && !T_error.empty();

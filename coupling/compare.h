@@ -120,7 +120,8 @@ namespace granscale::coupling
   /// The lowest point of a profile over the points where `use` holds (all if empty) and f is finite.
   /// `interior` when it is neither the first nor the last such point (a temperature minimum with a
   /// rise above it, as in an open vibrated bed); `rise` is the largest value above it divided by
-  /// the minimum, `rise_z` that excess over its standard error (from `error`, NaN without errors).
+  /// the minimum, `rise_z` that excess over its standard error (from `error`, NaN without errors),
+  /// both NaN when the minimum is the last point.
   struct ProfileMinimum
   {
     bool interior = false;
@@ -135,7 +136,8 @@ namespace granscale::coupling
   /// errors, weighted least squares with each point's variance (dT/T)^2 + beta^2 (dn/n)^2 (beta
   /// iterated) and the error scaled by sqrt(chi2 / dof) where that exceeds 1; without, the ordinary
   /// fit and its residual scatter.  `density_span`: the largest n over the smallest among the
-  /// points.  NaN (and 0 points) with fewer than 3 points or no interior minimum.
+  /// points.  NaN (and 0 points) with fewer than 3 points above the minimum (or none found); the
+  /// minimum may be the first point (a profile that rises from its first point).
   struct DensityPowerLaw
   {
     double beta = std::numeric_limits<double>::quiet_NaN(), error = std::numeric_limits<double>::quiet_NaN();

@@ -16,7 +16,7 @@ namespace granscale::particles
 {
   namespace
   {
-    constexpr std::uint64_t dsmc_checkpoint_magic = 0x64736d63'00000001ULL; // "dsmc" v1
+    constexpr std::uint64_t dsmc_checkpoint_magic = 0x64736d63'00000002ULL; // "dsmc" v2
 
     /// The cross-section S_d of the pair rate chi S_d |g| / V: 1 (rods), 2 sigma, pi sigma^2.
     double cross_section(int dim, double sigma)
@@ -132,6 +132,7 @@ namespace granscale::particles
     v_ = v;
     order_.assign(settings_.n, 0);
     wall_hits_.assign(settings_.n, 0);
+    last_partner_.assign(settings_.n, -1);
   }
 
   template <int dim, class Forcing, class Geometry>
@@ -378,6 +379,10 @@ namespace granscale::particles
             window_.energy_dissipated += dissipated;
             if (observer_)
               report_collision(i, j, normal, dv, dissipated);
+            if (last_partner_[i] == j && last_partner_[j] == i)
+              ++repeated_;
+            last_partner_[i] = j;
+            last_partner_[j] = i;
             ++window_.collisions;
             ++counts_.collisions;
           }
@@ -416,6 +421,7 @@ namespace granscale::particles
     time_origin_ = 0.0;
     now_ = 0.0;
     counts_ = EventCounts();
+    repeated_ = 0;
     reset_window();
   }
 
@@ -456,6 +462,8 @@ namespace granscale::particles
     w(x_);
     w(v_);
     w(wall_hits_);
+    w(last_partner_);
+    w(repeated_);
     w(rng_);
     w(now_);
     w(time_origin_);
@@ -492,17 +500,23 @@ namespace granscale::particles
     r(x_);
     r(v_);
     r(wall_hits_);
+    r(last_partner_);
+    r(repeated_);
     r(rng_);
     r(now_);
     r(time_origin_);
     r(window_);
     r(counts_);
     bool valid = int(x_.size()) == settings_.n && int(v_.size()) == settings_.n &&
-                 int(wall_hits_.size()) == settings_.n &&
+                 int(wall_hits_.size()) == settings_.n && int(last_partner_.size()) == settings_.n &&
                  std::isfinite(now_) && std::isfinite(time_origin_);
     for (int i = 0; valid && i < settings_.n; ++i)
-      for (int k = 0; k < dim; ++k)
-        valid = valid && x_[i][k] >= 0 && x_[i][k] < box_[k] && std::isfinite(v_[i][k]);
+      {
+        valid = last_partner_[i] >= -1 && last_partner_[i] < settings_.n && last_partner_[i] != i;
+        for (int k = 0; k < dim; ++k)
+          valid = valid && x_[i][k] >= 0 && x_[i][k] < box_[k] && std::isfinite(v_[i][k]);
+      }
+    valid = valid && repeated_ <= counts_.collisions;
     if (!valid)
       throw std::runtime_error("corrupt checkpoint: the DSMC gas's state is not one a run can reach");
     order_.assign(settings_.n, 0);

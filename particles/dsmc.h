@@ -112,6 +112,10 @@ namespace granscale::particles
     /// The cells along axis 0 partners are drawn from (1: the whole box).
     int cells_per_side() const { return cells_[0]; }
     double time_step() const { return dsmc_.time_step; }
+    /// Collisions since the clock's start of a pair whose previous collisions were with each other:
+    /// a pair that meets again before either met another (the method's own breach of molecular
+    /// chaos where cells hold few particles).
+    std::uint64_t repeated_collisions() const { return repeated_; }
 
     void save(std::ostream &out) const;
     /// std::runtime_error for a checkpoint of another set-up or a state no run can reach.
@@ -136,6 +140,8 @@ namespace granscale::particles
     std::vector<std::int32_t> order_, start_; ///< particles sorted by cell, and where each cell begins
     std::vector<std::int32_t> cell_of_, next_; ///< scratch of the sort
     std::vector<std::uint64_t> wall_hits_;     ///< per particle: its wall hits (the walls' random draws)
+    std::vector<std::int32_t> last_partner_;   ///< per particle: its previous collision's partner (-1: none)
+    std::uint64_t repeated_ = 0;
     RandomStream rng_;
     double now_ = 0.0, time_origin_ = 0.0;
     WindowSums<dim> window_;

@@ -31,6 +31,8 @@ namespace granscale::scenes::keys
   inline constexpr const char *wall_shear_force = "wall_shear_force";
   inline constexpr const char *flow_velocity = "flow_velocity";
   inline constexpr const char *slab_sonine_a2 = "slab_sonine_a2";
+  /// the walled scenes' temperature profile: its minimum and T ~ n^(-beta) above it (an object)
+  inline constexpr const char *profile_temperature_minimum = "profile_temperature_minimum";
   // the walled scenes with Statistics/Lateral modes: the largest roll amplitude, its mode and height
   inline constexpr const char *lateral_roll_amplitude = "lateral_roll_amplitude";
   inline constexpr const char *lateral_roll_mode = "lateral_roll_mode";

@@ -64,7 +64,9 @@ namespace granscale::scenes
         , series_(s, cross_section())
       {
         // in the order of their keys in summary.json
-        measurements_.push_back(std::make_unique<SlabProfiles>(dim, axis, s.height, s.profile_bin, cross_section()));
+        measurements_.push_back(std::make_unique<SlabProfiles>(
+          dim, axis, s.height, s.profile_bin, cross_section(),
+          s.profile_minimum_solid_fraction / particles::particle_volume(dim, s.diameter)));
         if (!s.slab_positions.empty())
           measurements_.push_back(
             std::make_unique<SlabCorrelations>(axis, s.slab_positions, s.slab_thickness, s.correlation, s.diameter));
@@ -489,6 +491,8 @@ namespace granscale::scenes
           {
             j.set("dsmc_time_step", s_.dsmc_time_step);
             j.set("dsmc_cell", s_.dsmc_cell);
+            j.set("dsmc_repeated_collision_fraction",
+                  double(engine_.repeated_collisions()) / std::max<double>(1.0, double(c.collisions)));
           }
         j.set(keys::particles, s_.n);
         j.set(keys::restitution, s_.restitution);

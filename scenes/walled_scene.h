@@ -48,6 +48,8 @@ namespace granscale::scenes
     particles::Wall bottom, top;
 
     double profile_bin = 1.0; ///< bin width of the profiles along the walled axis
+    /// the profiles' bins below this solid fraction are left out of the temperature minimum's analysis
+    double profile_minimum_solid_fraction = 1e-3;
 
     // Streaming coarse-graining across the walled axis (coupling/slab_fields.h), over the
     // production windows; empty widths: off (and the engine runs without an observer).

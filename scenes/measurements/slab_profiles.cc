@@ -3,6 +3,7 @@
 #include "common/hdf5_file.h"
 #include "common/statistics.h"
 #include "common/vec.h"
+#include "coupling/compare.h"
 #include "coupling/slab_moments.h"
 #include "scenes/summary_keys.h"
 
@@ -28,12 +29,14 @@ namespace granscale::scenes
     }
   } // namespace
 
-  SlabProfiles::SlabProfiles(int dim, int axis, double height, double bin, double cross_section)
+  SlabProfiles::SlabProfiles(int dim, int axis, double height, double bin, double cross_section,
+                             double minimum_density)
     : dim_(dim)
     , axis_(axis)
     , bins_(std::max(1, static_cast<int>(std::ceil(height / bin))))
     , bin_(bin)
     , cross_section_(cross_section)
+    , minimum_density_(minimum_density)
   {}
 
   int SlabProfiles::bin_of(double y) const { return std::clamp(static_cast<int>(y / bin_), 0, bins_ - 1); }
@@ -91,9 +94,37 @@ namespace granscale::scenes
     const auto [mean, error] = coupling::pooled_sonine_a2(samples, dim_);
     j.set(keys::slab_sonine_a2, mean);
     j.set("slab_sonine_a2_error", error);
+    // the temperature minimum over the bins dense enough, and T ~ n^(-beta) above it (whether the
+    // minimum is interior or in the first such bin: the seed's "minimum near y = 0")
+    const Profiles p = profiles();
+    std::vector<bool> use(p.y.size());
+    for (std::size_t b = 0; b < use.size(); ++b)
+      use[b] = p.n[b] >= minimum_density_ && std::isfinite(p.t[b]) && std::isfinite(p.dt[b]);
+    const coupling::ProfileMinimum m = coupling::profile_minimum(p.y, p.t, p.dt, use);
+    const coupling::DensityPowerLaw above = coupling::density_power_law_above(m, p.n, p.t, p.dn, p.dt, use);
+    std::size_t first = use.size();
+    for (std::size_t b = 0; b < use.size() && first == use.size(); ++b)
+      if (use[b] && std::isfinite(p.t[b]))
+        first = b;
+    JsonObject t;
+    t.set("bins", int(std::count(use.begin(), use.end(), true)));
+    t.set("interior", m.interior);
+    t.set("at_first_bin", m.index < use.size() && m.index == first);
+    t.set("y", m.y);
+    t.set("temperature", m.value);
+    t.set("temperature_error", m.error);
+    t.set("rise", m.rise);
+    t.set("rise_z", m.rise_z);
+    t.set("beta_above", above.beta);
+    t.set("beta_above_error", above.error);
+    t.set("beta_above_chi2", above.chi2);
+    t.set("beta_above_dof", above.dof);
+    t.set("beta_above_points", above.points);
+    t.set("density_span_above", above.density_span);
+    j.set(keys::profile_temperature_minimum, t);
   }
 
-  void SlabProfiles::write(Hdf5File &h5) const
+  SlabProfiles::Profiles SlabProfiles::profiles() const
   {
     // block averages over 20 blocks of samples
     const int dim = dim_, stride = 1 + dim + dim * dim;
@@ -149,13 +180,21 @@ namespace granscale::scenes
           error.push_back(visited.size() < 2 ? nan : e.error);
         }
     };
-    std::vector<double> y(bins_), n, dn, u, du, t, dt, st, dst;
+    Profiles p;
+    p.y.resize(bins_);
     for (int b = 0; b < bins_; ++b)
-      y[b] = (b + 0.5) * bin_;
-    summarize(n_blocks, n, dn);
-    summarize(u_blocks, u, du);
-    summarize(t_blocks, t, dt);
-    summarize(s_blocks, st, dst);
+      p.y[b] = (b + 0.5) * bin_;
+    summarize(n_blocks, p.n, p.dn);
+    summarize(u_blocks, p.u, p.du);
+    summarize(t_blocks, p.t, p.dt);
+    summarize(s_blocks, p.st, p.dst);
+    return p;
+  }
+
+  void SlabProfiles::write(Hdf5File &h5) const
+  {
+    const int dim = dim_;
+    const auto [y, n, dn, u, du, t, dt, st, dst] = profiles();
     h5.write("/profiles/position", y);
     h5.write("/profiles/density", n);
     h5.write("/profiles/density_error", dn);

@@ -339,10 +339,20 @@ TEST(Compare, DensityPowerLawAboveTheTemperatureMinimum)
               draws, std::sqrt(z2 / draws), chi2 / draws);
   EXPECT_NEAR(std::sqrt(z2 / draws), 1.0, 0.12);
   EXPECT_NEAR(chi2 / draws, 1.0, 0.05);
-  // no interior minimum, or too few points above it: no law
-  ProfileMinimum end = m;
-  end.interior = false;
-  EXPECT_TRUE(std::isnan(density_power_law_above(end, n, T).beta));
+  // the minimum in the first point (a profile rising from the floor): the law over all the points
+  // above it; no minimum found, or too few points above it: no law
+  std::vector<double> n_rising(n.begin() + 3, n.end()), T_rising(T.begin() + 3, T.end()),
+    y_rising(y.begin() + 3, y.end());
+  const auto first = profile_minimum(y_rising, T_rising);
+  ASSERT_FALSE(first.interior);
+  ASSERT_EQ(first.index, 0u);
+  EXPECT_NEAR(first.rise, T_rising.back() / 1.1, 1e-12);
+  const auto from_first = density_power_law_above(first, n_rising, T_rising);
+  EXPECT_NEAR(from_first.beta, 0.15, 1e-12);
+  EXPECT_EQ(from_first.points, 30);
+  ProfileMinimum none = m;
+  none.index = n.size();
+  EXPECT_TRUE(std::isnan(density_power_law_above(none, n, T).beta));
   ProfileMinimum high = m;
   high.index = 31;
   EXPECT_EQ(density_power_law_above(high, n, T).points, 0);

@@ -327,3 +327,25 @@ TEST(Dsmc, ObserverSeesEveryFlightAndCollisionWithItsBondAtThePairsMidpoint)
         EXPECT_EQ(gas.velocity(i)[k], twin.velocity(i)[k]);
       }
 }
+
+// Molecular chaos by the method itself (an elastic gas): with partners from the whole box a pair
+// that has just collided meets again about as often as any two (of order 1 / (2 N) of the
+// collisions), while in
+// cells of a third of a diameter at packing 0.3 (0.03 particles per cell, a mean free path of 0.52)
+// a pair that shares a cell collides again and again before either meets another: most collisions
+// are repeats (measured 0.63 in the seed's gas, `seed_driven_dsmc_sigma_b`).
+TEST(Dsmc, RepeatedCollisionsAreRareWithPartnersFromTheWholeBoxAndTheRuleInSmallCells)
+{
+  const int n = 2000;
+  auto whole = make_gas<2>(n, 0.3, 1.0, 0.0, 25);
+  auto cells = make_gas<2>(n, 0.3, 1.0, 0.3, 25);
+  whole.run(20.0);
+  cells.run(20.0);
+  const double f_whole = double(whole.repeated_collisions()) / whole.counts().collisions;
+  const double f_cells = double(cells.repeated_collisions()) / cells.counts().collisions;
+  std::printf("[ measured ] repeated collisions: whole box %.2e of %llu (1 / (2 N) = %.2e), cells of 0.3: %.3f\n",
+              f_whole, (unsigned long long)whole.counts().collisions, 0.5 / n, f_cells);
+  ASSERT_GT(whole.counts().collisions, 10u * n);
+  EXPECT_LT(f_whole, 2.0 / n);
+  EXPECT_GT(f_cells, 0.5);
+}

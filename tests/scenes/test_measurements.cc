@@ -13,6 +13,8 @@
 #include "scenes/measurements/slab_profiles.h"
 #include "scenes/measurements/velocity_slabs.h"
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -141,7 +143,7 @@ namespace
 TEST(Measurements, EachKeepsItsWholeStateInTheCheckpoint)
 {
   CorrelationSettings c{1.0, 6.0, 10, 0.0, 0.0};
-  expect_checkpoint_complete([] { return std::make_unique<SlabProfiles>(2, 1, 30.0, 1.0, 20.0); }, "slab profiles",
+  expect_checkpoint_complete([] { return std::make_unique<SlabProfiles>(2, 1, 30.0, 1.0, 20.0, 0.0); }, "slab profiles",
                              {"/profiles/density", "/profiles/density_error", "/profiles/velocity",
                               "/profiles/temperature", "/profiles/kinetic_stress", "/profiles/sonine_a2"});
   expect_checkpoint_complete([&] { return std::make_unique<SlabCorrelations>(1, std::vector<double>{3, 10}, 2.0, c, 1.0); },
@@ -426,7 +428,7 @@ TEST(Measurements, SlabProfilesCountEveryParticleOnce)
   // the profile's density integrated over the height is the number of particles per unit cross
   // section, sample by sample (no particle lost at the walls or counted twice)
   RandomStream rng(3, 2);
-  SlabProfiles profiles(2, 1, 30.0, 1.5, 20.0);
+  SlabProfiles profiles(2, 1, 30.0, 1.5, 20.0, 0.0);
   for (int k = 0; k < 40; ++k)
     profiles.add(stratified_sample(rng, 400));
   const std::vector<double> n = values_written(profiles, {"/profiles/density"}).at("/profiles/density");
@@ -435,4 +437,74 @@ TEST(Measurements, SlabProfilesCountEveryParticleOnce)
   for (double v : n)
     total += v * 1.5 * 20.0;
   EXPECT_NEAR(total, 400.0, 1e-9);
+}
+
+namespace
+{
+  /// A 2D gas in a 20 x 100 box (walls along y) with n(y) uniform up to `y0` and exp(-(y - y0) / 20)
+  /// above, T falling linearly from 2 to 0.5 below y0 and T = 0.5 (n / n(y0))^(-beta) above.
+  ParticleSample law_sample(RandomStream &rng, double y0, double beta, int n = 2000)
+  {
+    ParticleSample s;
+    s.points.dim = 2;
+    s.points.box = {{20.0, 100.0, 1.0}};
+    s.points.periodic = {{true, false, true}};
+    const double below = y0 / (y0 + 20.0 * (1.0 - std::exp(-(100.0 - y0) / 20.0))); // the mass below y0
+    for (int i = 0; i < n; ++i)
+      {
+        double y;
+        if (rng.uniform() < below)
+          y = y0 * rng.uniform();
+        else
+          y = y0 - 20.0 * std::log(1.0 - rng.uniform() * (1.0 - std::exp(-(100.0 - y0) / 20.0)));
+        const double t = y < y0 ? 2.0 - 1.5 * y / y0 : 0.5 * std::exp(beta * (y - y0) / 20.0);
+        s.points.x.push_back(20.0 * rng.uniform());
+        s.points.x.push_back(std::min(y, 100.0 - 1e-9));
+        s.velocities.push_back(std::sqrt(t) * rng.normal());
+        s.velocities.push_back(std::sqrt(t) * rng.normal());
+      }
+    return s;
+  }
+} // namespace
+
+// The temperature minimum of the profiles (summary.json profile_temperature_minimum): a gas built
+// with its minimum at y = 20 and T = T_min (n / n_min)^(-0.1) above it gives the minimum in its bin
+// and beta within 4 of its fit's errors; the same law from the floor up (y0 = 0) puts the minimum in
+// the first bin and fits the law above it.  Bins below the density threshold (0.15) are left out.
+TEST(Measurements, SlabProfilesFindTheTemperatureMinimumAndTheSeedsLawAboveIt)
+{
+  for (const double y0 : {20.0, 0.0})
+    {
+      SCOPED_TRACE("y0 = " + std::to_string(y0));
+      RandomStream rng(11, int(y0));
+      SlabProfiles profiles(2, 1, 100.0, 2.5, 20.0, 0.15);
+      // 10 samples per block: the top bins' temperature (about the bin's mean velocity over a block)
+      // is low by 1 / count, about 2 % with 50 particles
+      for (int k = 0; k < 200; ++k)
+        profiles.add(law_sample(rng, y0, 0.1, 4000));
+      JsonObject j;
+      profiles.summarize(j);
+      const boost::property_tree::ptree t = [&] {
+        std::stringstream in(j.str());
+        boost::property_tree::ptree tree;
+        boost::property_tree::read_json(in, tree);
+        return tree.get_child("profile_temperature_minimum");
+      }();
+      const double beta = t.get<double>("beta_above"), error = t.get<double>("beta_above_error");
+      std::printf("[ measured ] profile minimum at y = %.2f (built at %.0f), beta above %.4f +- %.4f (built 0.1) "
+                  "over %d bins, chi2 %.1f on %d\n",
+                  t.get<double>("y"), y0, beta, error, t.get<int>("beta_above_points"), t.get<double>("beta_above_chi2"),
+                  t.get<int>("beta_above_dof"));
+      EXPECT_EQ(t.get<bool>("interior"), y0 > 0);
+      EXPECT_EQ(t.get<bool>("at_first_bin"), y0 == 0);
+      EXPECT_NEAR(t.get<double>("y"), y0 + 1.25, y0 > 0 ? 2.5 : 0.0); // its bin or the one below
+      EXPECT_NEAR(beta, 0.1, 4 * error);
+      EXPECT_LT(error, 0.02);
+      // the bins analysed are those of n >= 0.15 (n falls to about 0.1 and 0.07 at the top)
+      const std::vector<double> n = values_written(profiles, {"/profiles/density"}).at("/profiles/density");
+      const int dense = int(std::count_if(n.begin(), n.end(), [](double v) { return v >= 0.15; }));
+      EXPECT_LT(dense, 38);
+      EXPECT_EQ(t.get<int>("bins"), dense);
+      EXPECT_GT(t.get<double>("rise"), 1.2);
+    }
 }
