@@ -328,12 +328,12 @@ TEST(Dsmc, ObserverSeesEveryFlightAndCollisionWithItsBondAtThePairsMidpoint)
       }
 }
 
-// Molecular chaos by the method itself (an elastic gas): with partners from the whole box a pair
-// that has just collided meets again about as often as any two (of order 1 / (2 N) of the
-// collisions), while in
-// cells of a third of a diameter at packing 0.3 (0.03 particles per cell, a mean free path of 0.52)
-// a pair that shares a cell collides again and again before either meets another: most collisions
-// are repeats (measured 0.63 in the seed's gas, `seed_driven_dsmc_sigma_b`).
+// Molecular chaos by the method itself (an elastic gas): with partners from the whole box the next
+// collision of i or j is with each other for one of the 2 N - 3 pairs that hold them, so 1 / (2 N -
+// 3) of the collisions are repeats (Poisson error); in cells of a third of a diameter at packing 0.3
+// (0.03 particles per cell, a mean free path of 0.52) a pair that shares a cell collides again and
+// again before either meets another: most collisions are repeats (0.86 measured here; 0.63 in the
+// seed's inelastic gas, `seed_driven_dsmc_sigma_b`).
 TEST(Dsmc, RepeatedCollisionsAreRareWithPartnersFromTheWholeBoxAndTheRuleInSmallCells)
 {
   const int n = 2000;
@@ -346,6 +346,7 @@ TEST(Dsmc, RepeatedCollisionsAreRareWithPartnersFromTheWholeBoxAndTheRuleInSmall
   std::printf("[ measured ] repeated collisions: whole box %.2e of %llu (1 / (2 N) = %.2e), cells of 0.3: %.3f\n",
               f_whole, (unsigned long long)whole.counts().collisions, 0.5 / n, f_cells);
   ASSERT_GT(whole.counts().collisions, 10u * n);
-  EXPECT_LT(f_whole, 2.0 / n);
+  const double expected = double(whole.counts().collisions) / (2 * n - 3);
+  EXPECT_NEAR(double(whole.repeated_collisions()), expected, 4 * std::sqrt(expected));
   EXPECT_GT(f_cells, 0.5);
 }
