@@ -409,6 +409,66 @@ TEST(GridWallObserver, ReproducesTheEngineSumsAcrossWalls)
               (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 0.2 * Bed::n);
 }
 
+// The same for the walled DSMC gas (its flights' pieces under gravity between wall hits, the hits as
+// the walls' traction, its collisions' bonds): the grid gives back the gas's own window sums.
+TEST(GridWallObserver, ReproducesTheDsmcGassSumsAcrossWalls)
+{
+  Bed bed;
+  DsmcSettings d;
+  d.time_step = 0.01;
+  d.cell = 1.0;
+  d.seed = 6;
+  Dsmc<2, NoForcing, WalledBox<2>> gas(engine_settings(Bed::n, 1.0, 0.9, 0.0), bed.box, NoForcing(), d,
+                                       bed.geometry());
+  RandomStream rng(3, 0x1417ULL);
+  std::vector<Vec<2>> x(Bed::n);
+  for (auto &xi : x)
+    xi = Vec<2>{{rng.uniform() * bed.box[0], 0.5 + rng.uniform() * (bed.box[1] - 1.0)}};
+  gas.set_state(x, maxwellian_velocities<2>(Bed::n, 1.0, rng));
+  gas.run(100.0);
+  gas.synchronize();
+  gas.reset_window();
+  GridGeometry g;
+  g.dim = 2;
+  g.periodic = {{true, false, true}};
+  g.box = {{20.0, 40.0 + 2 * 8.0, 1.0}};
+  g.lower = {{0.0, -8.0, 0.0}};
+  g.cells = {{40, 112, 1}};
+  GridWallObserver<2> cg(g, 1.0, 1);
+  gas.set_observer(&cg);
+  const double duration = 100.0;
+  gas.run(duration);
+  gas.synchronize();
+  const WindowSums<2> &w = gas.window();
+  ASSERT_GT(gas.counts().wall_hits, 1000u);
+  ASSERT_GT(w.collisions, 10000u);
+  const auto &data = cg.bins().data();
+  const int nc = cg.bins().components();
+  double kin[4] = {}, vir[4] = {}, traction[2] = {}, mass_time = 0;
+  for (std::size_t c = 0; c < cg.bins().size(); ++c)
+    {
+      const double *b = &data[c * nc];
+      mass_time += b[0];
+      for (int k = 0; k < 4; ++k)
+        {
+          kin[k] += b[3 + k];
+          vir[k] += b[7 + k];
+        }
+      traction[0] += b[11];
+      traction[1] += b[12];
+    }
+  EXPECT_NEAR(mass_time, Bed::n * duration, 1e-9 * Bed::n * duration);
+  for (int c = 0; c < 2; ++c)
+    for (int e = 0; e < 2; ++e)
+      EXPECT_NEAR(kin[2 * c + e], w.kinetic_integral.c[c][e], 1e-9 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
+  const double wall_bonds = 0.5 * (w.wall_impulse[2] - w.wall_impulse[3]);
+  EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+  EXPECT_NEAR(vir[0], w.collisional_virial.c[0][0], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+  EXPECT_NEAR(traction[1], w.wall_impulse[2] + w.wall_impulse[3], 1e-9 * std::abs(w.wall_impulse[2]));
+  std::printf("[ measured ] grid across the walls of a DSMC bed: floor + lid force %.4f, weight %.1f\n",
+              (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 0.2 * Bed::n);
+}
+
 // A log the engine wrote passes the checks a log read from a file gets (`check_event_log`); each
 // kind of corruption `granscale cg` must refuse before its replay (which would walk bins forever on
 // a NaN flight, index past a table on a window beyond its rows, or drop hits of an unknown wall) is
