@@ -328,6 +328,7 @@ namespace granscale::coupling
     m.value = f[i];
     m.error = error.empty() ? nan : error[i];
     m.interior = lowest > 0 && lowest + 1 < points.size();
+    m.first = lowest == 0;
     if (lowest + 1 >= points.size())
       return m; // nothing above it
     std::size_t highest = lowest + 1;

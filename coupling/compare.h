@@ -127,6 +127,7 @@ namespace granscale::coupling
     bool interior = false;
     std::size_t index; ///< of the lowest point in y (y.size() when no point is used)
     double y, value, error, rise, rise_z;
+    bool first = false; ///< the lowest is the first point used (a profile rising from there)
   };
   ProfileMinimum profile_minimum(const std::vector<double> &y, const std::vector<double> &f,
                                  const std::vector<double> &error = {}, const std::vector<bool> &use = {});

@@ -102,14 +102,10 @@ namespace granscale::scenes
       use[b] = p.n[b] >= minimum_density_ && std::isfinite(p.t[b]) && std::isfinite(p.dt[b]);
     const coupling::ProfileMinimum m = coupling::profile_minimum(p.y, p.t, p.dt, use);
     const coupling::DensityPowerLaw above = coupling::density_power_law_above(m, p.n, p.t, p.dn, p.dt, use);
-    std::size_t first = use.size();
-    for (std::size_t b = 0; b < use.size() && first == use.size(); ++b)
-      if (use[b] && std::isfinite(p.t[b]))
-        first = b;
     JsonObject t;
     t.set("bins", int(std::count(use.begin(), use.end(), true)));
     t.set("interior", m.interior);
-    t.set("at_first_bin", m.index < use.size() && m.index == first);
+    t.set("at_first_bin", m.first);
     t.set("y", m.y);
     t.set("temperature", m.value);
     t.set("temperature_error", m.error);

@@ -345,6 +345,8 @@ TEST(Compare, DensityPowerLawAboveTheTemperatureMinimum)
     y_rising(y.begin() + 3, y.end());
   const auto first = profile_minimum(y_rising, T_rising);
   ASSERT_FALSE(first.interior);
+  ASSERT_TRUE(first.first);
+  ASSERT_FALSE(m.first);
   ASSERT_EQ(first.index, 0u);
   EXPECT_NEAR(first.rise, T_rising.back() / 1.1, 1e-12);
   const auto from_first = density_power_law_above(first, n_rising, T_rising);

@@ -53,6 +53,63 @@ namespace
       return engine;
     }
   };
+  /// A periodic 2D grid's fields of one width averaged over the box of sides `box`: the mass, the
+  /// pressure with the mean flow's rho u^2 / 2 added back (window sums are about the global mean),
+  /// its collisional part, and the lowest and highest local pressure.
+  struct DomainAverages
+  {
+    double mass = 0, pressure = 0, collisional = 0, lowest = 1e300, highest = 0;
+  };
+  DomainAverages domain_averages(const GridFields &f, const Vec<2> &box)
+  {
+    const double cell = box[0] / f.cells[0] * box[1] / f.cells[1]; // wide kernels come on merged cells
+    const double volume = box[0] * box[1];
+    DomainAverages a;
+    for (std::size_t c = 0; c < f.density.size(); ++c)
+      {
+        a.mass += f.density[c] * cell;
+        const double total = f.pressure[c] + 0.5 * f.density[c] *
+                                               (f.velocity[2 * c] * f.velocity[2 * c] +
+                                                f.velocity[2 * c + 1] * f.velocity[2 * c + 1]);
+        a.pressure += total * cell / volume;
+        a.collisional += 0.5 * (f.collisional[4 * c] + f.collisional[4 * c + 3]) * cell / volume;
+        a.lowest = std::min(a.lowest, f.pressure[c]);
+        a.highest = std::max(a.highest, f.pressure[c]);
+      }
+    return a;
+  }
+
+  /// A 2D bed's grid of 13 components (mass, momentum, kinetic, collisional, traction) summed over
+  /// its cells against the window sums of the dynamics observed for `duration`: the mass times the
+  /// time, the kinetic integral, the collisional virial (less the walls' bonds half a diameter long)
+  /// and the wall impulse.
+  void expect_grid_sums_across_walls(const GridBins &bins, const WindowSums<2> &w, double duration)
+  {
+    const auto &data = bins.data();
+    const int nc = bins.components();
+    ASSERT_EQ(nc, 13);
+    double kin[4] = {}, vir[4] = {}, traction[2] = {}, mass_time = 0;
+    for (std::size_t c = 0; c < bins.size(); ++c)
+      {
+        const double *d = &data[c * nc];
+        mass_time += d[0];
+        for (int k = 0; k < 4; ++k)
+          {
+            kin[k] += d[3 + k];
+            vir[k] += d[7 + k];
+          }
+        traction[0] += d[11];
+        traction[1] += d[12];
+      }
+    EXPECT_NEAR(mass_time, Bed::n * duration, 1e-9 * Bed::n * duration);
+    for (int c = 0; c < 2; ++c)
+      for (int e = 0; e < 2; ++e)
+        EXPECT_NEAR(kin[2 * c + e], w.kinetic_integral.c[c][e], 1e-9 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
+    const double wall_bonds = 0.5 * (w.wall_impulse[2] - w.wall_impulse[3]);
+    EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+    EXPECT_NEAR(vir[0], w.collisional_virial.c[0][0], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
+    EXPECT_NEAR(traction[1], w.wall_impulse[2] + w.wall_impulse[3], 1e-9 * std::abs(w.wall_impulse[2]));
+  }
 } // namespace
 
 TEST(SlabObserver, ReproducesTheEngineSumsAndTheMomentumBalance)
@@ -180,26 +237,14 @@ TEST(GridObserver, DomainAveragesEqualTheEngineSums)
     for (double width : {0.5, 2.0, 6.0})
       {
         const GridFields f = smooth_grid(cg.bins(), k, width);
-        const double cell = box[0] / f.cells[0] * box[1] / f.cells[1]; // wide kernels come on merged cells
-        double mass = 0, p = 0, pmin = 1e300, pmax = 0;
-        for (std::size_t c = 0; c < f.density.size(); ++c)
-          {
-            mass += f.density[c] * cell;
-            // the pressure with the mean flow added back (the engine's integral is about the global mean)
-            const double total = f.pressure[c] + 0.5 * f.density[c] *
-                                                   (f.velocity[2 * c] * f.velocity[2 * c] +
-                                                    f.velocity[2 * c + 1] * f.velocity[2 * c + 1]);
-            p += total * cell / volume;
-            pmin = std::min(pmin, f.pressure[c]);
-            pmax = std::max(pmax, f.pressure[c]);
-          }
-        EXPECT_NEAR(mass, n, 1e-9 * n) << kernel_names.name(k) << " " << width;
+        const DomainAverages a = domain_averages(f, box);
+        EXPECT_NEAR(a.mass, n, 1e-9 * n) << kernel_names.name(k) << " " << width;
         // the engine's kinetic integral is about the global mean velocity, which is zero to round-off here
-        EXPECT_NEAR(p, p_engine, 1e-6 * p_engine) << kernel_names.name(k) << " " << width;
+        EXPECT_NEAR(a.pressure, p_engine, 1e-6 * p_engine) << kernel_names.name(k) << " " << width;
         if (k == KernelKind::gaussian)
           std::printf("[ measured ] grid CG of elastic disks nu = 0.3, w = %g (%d x %d cells): mean pressure %.6f "
                       "(engine %.6f), local pressure from %.3f to %.3f\n",
-                      width, f.cells[0], f.cells[1], p, p_engine, pmin, pmax);
+                      width, f.cells[0], f.cells[1], a.pressure, p_engine, a.lowest, a.highest);
       }
 }
 
@@ -242,22 +287,11 @@ TEST(GridObserver, DomainAveragesEqualTheDsmcGassSums)
   for (KernelKind k : {KernelKind::gaussian, KernelKind::lucy, KernelKind::heaviside})
     for (double width : {0.5, 2.0, 6.0})
       {
-        const GridFields f = smooth_grid(cg.bins(), k, width);
-        const double cell = box[0] / f.cells[0] * box[1] / f.cells[1];
-        double mass = 0, p = 0, pc = 0;
-        for (std::size_t c = 0; c < f.density.size(); ++c)
-          {
-            mass += f.density[c] * cell;
-            const double total = f.pressure[c] + 0.5 * f.density[c] *
-                                                   (f.velocity[2 * c] * f.velocity[2 * c] +
-                                                    f.velocity[2 * c + 1] * f.velocity[2 * c + 1]);
-            p += total * cell / volume;
-            pc += 0.5 * (f.collisional[4 * c] + f.collisional[4 * c + 3]) * cell / volume;
-          }
-        EXPECT_NEAR(mass, n, 1e-9 * n) << kernel_names.name(k) << " " << width;
-        EXPECT_NEAR(pc, pc_gas, 1e-9 * pc_gas) << kernel_names.name(k) << " " << width;
+        const DomainAverages a = domain_averages(smooth_grid(cg.bins(), k, width), box);
+        EXPECT_NEAR(a.mass, n, 1e-9 * n) << kernel_names.name(k) << " " << width;
+        EXPECT_NEAR(a.collisional, pc_gas, 1e-9 * pc_gas) << kernel_names.name(k) << " " << width;
         // the gas's kinetic integral is about the global mean velocity, zero to round-off here
-        EXPECT_NEAR(p, p_gas, 1e-6 * p_gas) << kernel_names.name(k) << " " << width;
+        EXPECT_NEAR(a.pressure, p_gas, 1e-6 * p_gas) << kernel_names.name(k) << " " << width;
       }
   std::printf("[ measured ] grid CG of the DSMC gas (cells of 1, r = 0.9): pressure %.6f, collisional %.6f\n", p_gas,
               pc_gas);
@@ -365,30 +399,7 @@ TEST(GridWallObserver, ReproducesTheEngineSumsAcrossWalls)
   engine.synchronize();
   cg.bins().add_weight(duration);
   const WindowSums<2> &w = engine.window();
-  const auto &data = cg.bins().data();
-  const int nc = cg.bins().components();
-  ASSERT_EQ(nc, 13);
-  double kin[4] = {}, vir[4] = {}, traction[2] = {}, mass_time = 0;
-  for (std::size_t c = 0; c < cg.bins().size(); ++c)
-    {
-      const double *d = &data[c * nc];
-      mass_time += d[0];
-      for (int k = 0; k < 4; ++k)
-        {
-          kin[k] += d[3 + k];
-          vir[k] += d[7 + k];
-        }
-      traction[0] += d[11];
-      traction[1] += d[12];
-    }
-  EXPECT_NEAR(mass_time, Bed::n * duration, 1e-9 * Bed::n * duration);
-  for (int c = 0; c < 2; ++c)
-    for (int e = 0; e < 2; ++e)
-      EXPECT_NEAR(kin[2 * c + e], w.kinetic_integral.c[c][e], 1e-9 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
-  const double wall_bonds = 0.5 * (w.wall_impulse[2] - w.wall_impulse[3]);
-  EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
-  EXPECT_NEAR(vir[0], w.collisional_virial.c[0][0], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
-  EXPECT_NEAR(traction[1], w.wall_impulse[2] + w.wall_impulse[3], 1e-9 * std::abs(w.wall_impulse[2]));
+  expect_grid_sums_across_walls(cg.bins(), w, duration);
   // the fields: mass and wall force kept by every kernel and width (merged cells included)
   for (KernelKind k : {KernelKind::gaussian, KernelKind::lucy, KernelKind::heaviside})
     for (double width : {0.5, 1.0, 2.5})
@@ -442,29 +453,7 @@ TEST(GridWallObserver, ReproducesTheDsmcGassSumsAcrossWalls)
   const WindowSums<2> &w = gas.window();
   ASSERT_GT(gas.counts().wall_hits, 1000u);
   ASSERT_GT(w.collisions, 10000u);
-  const auto &data = cg.bins().data();
-  const int nc = cg.bins().components();
-  double kin[4] = {}, vir[4] = {}, traction[2] = {}, mass_time = 0;
-  for (std::size_t c = 0; c < cg.bins().size(); ++c)
-    {
-      const double *b = &data[c * nc];
-      mass_time += b[0];
-      for (int k = 0; k < 4; ++k)
-        {
-          kin[k] += b[3 + k];
-          vir[k] += b[7 + k];
-        }
-      traction[0] += b[11];
-      traction[1] += b[12];
-    }
-  EXPECT_NEAR(mass_time, Bed::n * duration, 1e-9 * Bed::n * duration);
-  for (int c = 0; c < 2; ++c)
-    for (int e = 0; e < 2; ++e)
-      EXPECT_NEAR(kin[2 * c + e], w.kinetic_integral.c[c][e], 1e-9 * std::abs(w.kinetic_integral.c[0][0])) << c << e;
-  const double wall_bonds = 0.5 * (w.wall_impulse[2] - w.wall_impulse[3]);
-  EXPECT_NEAR(vir[3] - wall_bonds, w.collisional_virial.c[1][1], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
-  EXPECT_NEAR(vir[0], w.collisional_virial.c[0][0], 1e-9 * std::abs(w.collisional_virial.c[1][1]));
-  EXPECT_NEAR(traction[1], w.wall_impulse[2] + w.wall_impulse[3], 1e-9 * std::abs(w.wall_impulse[2]));
+  expect_grid_sums_across_walls(cg.bins(), w, duration);
   std::printf("[ measured ] grid across the walls of a DSMC bed: floor + lid force %.4f, weight %.1f\n",
               (w.wall_impulse[2] + w.wall_impulse[3]) / duration, 0.2 * Bed::n);
 }
