@@ -169,8 +169,12 @@ namespace granscale::particles
     if constexpr (Geometry::has_walls)
       {
         // the flight integrals of sum v (x) v, as the engine's under gravity
-        for (int i = 0; i < n; ++i)
-          fly_walled(i, dt, kinetic, energy);
+        if (observer_)
+          for (int i = 0; i < n; ++i)
+            fly_walled<true>(i, dt, kinetic, energy);
+        else
+          for (int i = 0; i < n; ++i)
+            fly_walled<false>(i, dt, kinetic, energy);
         window_.kinetic_integral.add(1.0, kinetic);
         window_.energy_integral += energy;
       }
@@ -212,10 +216,14 @@ namespace granscale::particles
         window_.energy_injected += injected;
         counts_.kicks += std::uint64_t(n);
       }
-    collide_cells(dt);
+    if (observer_)
+      collide_cells<true>(dt);
+    else
+      collide_cells<false>(dt);
   }
 
   template <int dim, class Forcing, class Geometry>
+  template <bool Report>
   void Dsmc<dim, Forcing, Geometry>::fly_walled(int i, double dt, Tensor2<dim> &kinetic, double &energy)
   {
     if constexpr (Geometry::has_walls)
@@ -225,7 +233,7 @@ namespace granscale::particles
         const double radius = 0.5 * settings_.diameter;
         // a flight piece of length h: its integrals of v (x) v and |v|^2 / 2, then the state at its end
         const auto fly = [&](double h) {
-          if (observer_)
+          if constexpr (Report)
             observer_->flight(x, v, g, h);
           kinetic.add_outer(h, v, v);
           kinetic.add_outer(0.5 * h * h, v, g);
@@ -306,7 +314,7 @@ namespace granscale::particles
                   ++counts_.resting;
                 book_wall_sums(window_, code, before, w, Kind::driving);
                 ++counts_.wall_hits;
-                if (observer_)
+                if constexpr (Report)
                   observer_->wall_hit(x, code, w - before);
                 v = w;
               },
@@ -316,6 +324,7 @@ namespace granscale::particles
   }
 
   template <int dim, class Forcing, class Geometry>
+  template <bool Report>
   void Dsmc<dim, Forcing, Geometry>::collide_cells(double dt)
   {
     const int n = settings_.n;
@@ -332,8 +341,14 @@ namespace granscale::particles
         cell_of[i] = std::int32_t(c);
         ++start_[c + 1];
       }
+    // the cells with a pair or more, in order: the only ones with candidates
+    crowded_.clear();
     for (std::size_t c = 0; c < total; ++c)
-      start_[c + 1] += start_[c];
+      {
+        if (start_[c + 1] >= 2)
+          crowded_.push_back(std::int32_t(c));
+        start_[c + 1] += start_[c];
+      }
     next_.assign(start_.begin(), start_.end() - 1);
     for (int i = 0; i < n; ++i)
       order_[next_[cell_of[i]]++] = i;
@@ -341,11 +356,9 @@ namespace granscale::particles
     const double cell_volume = volume() / double(total);
     const double rate = dsmc_.contact_value * cross_section_ * dt / cell_volume;
     const double r = settings_.restitution;
-    for (std::size_t c = 0; c < total; ++c)
+    for (const std::int32_t c : crowded_)
       {
         const int first = start_[c], count = start_[c + 1] - first;
-        if (count < 2)
-          continue;
         double fastest = 0.0;
         for (int a = first; a < first + count; ++a)
           fastest = std::max(fastest, norm_square(v_[order_[a]] - u));
@@ -377,7 +390,7 @@ namespace granscale::particles
             window_.collisional_virial.add_outer(settings_.diameter, normal, dv);
             const double dissipated = 0.25 * (1.0 - r * r) * gn * gn;
             window_.energy_dissipated += dissipated;
-            if (observer_)
+            if constexpr (Report)
               report_collision(i, j, normal, dv, dissipated);
             if (last_partner_[i] == j && last_partner_[j] == i)
               ++repeated_;

@@ -116,6 +116,11 @@ namespace granscale::particles
     /// a pair that meets again before either met another (the method's own breach of molecular
     /// chaos where cells hold few particles).
     std::uint64_t repeated_collisions() const { return repeated_; }
+    /// repeated_collisions() over the collisions since the clock's start (0 without collisions).
+    double repeated_collision_fraction() const
+    {
+      return counts_.collisions > 0 ? double(repeated_) / double(counts_.collisions) : 0.0;
+    }
 
     void save(std::ostream &out) const;
     /// std::runtime_error for a checkpoint of another set-up or a state no run can reach.
@@ -124,7 +129,10 @@ namespace granscale::particles
   private:
     void step(double dt);
     /// Walled boxes: particle i flies for dt under gravity, bouncing at the walls it meets.
+    /// (`Report`: tell the observer; a run without one keeps the hooks out of its loops.)
+    template <bool Report>
     void fly_walled(int i, double dt, Tensor2<dim> &kinetic, double &energy);
+    template <bool Report>
     void collide_cells(double dt);
     /// The observer's collision of i and j: the bond sigma n at their midpoint.
     void report_collision(int i, int j, const Vec<dim> &normal, const Vec<dim> &dv, double dissipated);
@@ -139,14 +147,15 @@ namespace granscale::particles
     std::vector<Vec<dim>> x_, v_;
     std::vector<std::int32_t> order_, start_; ///< particles sorted by cell, and where each cell begins
     std::vector<std::int32_t> cell_of_, next_; ///< scratch of the sort
+    std::vector<std::int32_t> crowded_;        ///< scratch: the cells holding two particles or more
     std::vector<std::uint64_t> wall_hits_;     ///< per particle: its wall hits (the walls' random draws)
-    std::vector<std::int32_t> last_partner_;   ///< per particle: its previous collision's partner (-1: none)
-    std::uint64_t repeated_ = 0;
     RandomStream rng_;
     double now_ = 0.0, time_origin_ = 0.0;
     WindowSums<dim> window_;
     EventCounts counts_;
     EventObserver<dim> *observer_ = nullptr;
+    std::vector<std::int32_t> last_partner_; ///< per particle: its previous collision's partner (-1: none)
+    std::uint64_t repeated_ = 0;
   };
 
   extern template class Dsmc<1, NoForcing>;

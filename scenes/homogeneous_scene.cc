@@ -367,8 +367,7 @@ namespace granscale::scenes
           {
             j.set("dsmc_time_step", engine_.time_step());
             j.set("dsmc_cells_per_side", engine_.cells_per_side());
-            j.set("dsmc_repeated_collision_fraction",
-                  double(engine_.repeated_collisions()) / std::max<double>(1.0, double(engine_.counts().collisions)));
+            j.set(keys::dsmc_repeated_collision_fraction, engine_.repeated_collision_fraction());
           }
         j.set(keys::particles, s_.n);
         j.set(keys::packing_fraction, s_.packing_fraction);

@@ -15,6 +15,8 @@ namespace granscale::scenes::keys
   inline constexpr const char *wall_seconds = "wall_seconds";
   inline constexpr const char *granular_temperature = "granular_temperature";
   inline constexpr const char *dynamics = "dynamics"; ///< event_driven or dsmc (particle scenes)
+  /// dsmc only: collisions of a pair whose previous collisions were with each other, over all
+  inline constexpr const char *dsmc_repeated_collision_fraction = "dsmc_repeated_collision_fraction";
   // the homogeneous scenes
   inline constexpr const char *packing_fraction = "packing_fraction";
   inline constexpr const char *particles = "N";

@@ -491,8 +491,7 @@ namespace granscale::scenes
           {
             j.set("dsmc_time_step", s_.dsmc_time_step);
             j.set("dsmc_cell", s_.dsmc_cell);
-            j.set("dsmc_repeated_collision_fraction",
-                  double(engine_.repeated_collisions()) / std::max<double>(1.0, double(c.collisions)));
+            j.set(keys::dsmc_repeated_collision_fraction, engine_.repeated_collision_fraction());
           }
         j.set(keys::particles, s_.n);
         j.set(keys::restitution, s_.restitution);

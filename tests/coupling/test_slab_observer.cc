@@ -2,6 +2,7 @@
 // impulses reproduce the engine's own exact window sums (kinetic integral,
 // collisional virial, wall impulse), and the coarse-grained fields satisfy
 // the momentum balance across the bed with the wall traction included.
+#include "common/kinetic_theory.h"
 #include "coupling/event_log.h"
 #include "coupling/grid_observer.h"
 #include "coupling/slab_observer.h"
@@ -36,6 +37,17 @@ namespace
       g.seed = 5;
       return g;
     }
+    /// The grid across the bed's walls: cells of 0.5, extended 8 beyond each wall.
+    static GridGeometry grid()
+    {
+      GridGeometry g;
+      g.dim = 2;
+      g.periodic = {{true, false, true}};
+      g.box = {{20.0, 40.0 + 2 * 8.0, 1.0}};
+      g.lower = {{0.0, -8.0, 0.0}};
+      g.cells = {{40, 112, 1}};
+      return g;
+    }
     /// The bed (r = 0.9) from random positions, run to its steady state (t = 300), synchronised.
     std::unique_ptr<Engine<2, NoForcing, WalledBox<2>, true>> settled_engine()
     {
@@ -53,6 +65,27 @@ namespace
       return engine;
     }
   };
+  /// A periodic 2D grid of cells x cells over `box`.
+  GridGeometry square_grid(const Vec<2> &box, int cells)
+  {
+    GridGeometry g;
+    g.dim = 2;
+    g.box = {{box[0], box[1], 1.0}};
+    g.cells = {{cells, cells, 1}};
+    return g;
+  }
+
+  /// Run a synchronised engine or DSMC gas for `duration` with `cg` observing it, and weigh its bins.
+  template <class Gas, class Observer>
+  void observe(Gas &gas, Observer &cg, double duration)
+  {
+    gas.set_observer(&cg);
+    gas.run(duration);
+    gas.synchronize();
+    gas.set_observer(nullptr);
+    cg.bins().add_weight(duration);
+  }
+
   /// A periodic 2D grid's fields of one width averaged over the box of sides `box`: the mass, the
   /// pressure with the mean flow's rho u^2 / 2 added back (window sums are about the global mean),
   /// its collisional part, and the lowest and highest local pressure.
@@ -220,16 +253,9 @@ TEST(GridObserver, DomainAveragesEqualTheEngineSums)
   engine.run(20.0);
   engine.synchronize();
   engine.reset_window();
-  GridGeometry g;
-  g.dim = 2;
-  g.box = {{box[0], box[1], 1.0}};
-  g.cells = {{200, 200, 1}};
-  GridObserver<2> cg(g);
-  engine.set_observer(&cg);
+  GridObserver<2> cg(square_grid(box, 200));
   const double duration = 30.0;
-  engine.run(duration);
-  engine.synchronize();
-  cg.bins().add_weight(duration);
+  observe(engine, cg, duration);
   const WindowSums<2> &w = engine.window();
   const double volume = box[0] * box[1];
   const double p_engine = (w.kinetic_integral.trace() + w.collisional_virial.trace()) / (2 * volume * duration);
@@ -258,7 +284,7 @@ TEST(GridObserver, DomainAveragesEqualTheDsmcGassSums)
   DsmcSettings d;
   d.time_step = 0.01;
   d.cell = 1.0;
-  d.contact_value = 1.77;
+  d.contact_value = kinetic_theory::contact_value(2, 0.3);
   d.seed = 4;
   Dsmc<2> gas(engine_settings(n, 1.0, 0.9, 0.0), box, NoForcing(), d);
   RandomStream rng(8, 1, 0);
@@ -269,16 +295,9 @@ TEST(GridObserver, DomainAveragesEqualTheDsmcGassSums)
   gas.run(5.0);
   gas.synchronize();
   gas.reset_window();
-  GridGeometry g;
-  g.dim = 2;
-  g.box = {{box[0], box[1], 1.0}};
-  g.cells = {{200, 200, 1}};
-  GridObserver<2> cg(g);
-  gas.set_observer(&cg);
+  GridObserver<2> cg(square_grid(box, 200));
   const double duration = 10.0;
-  gas.run(duration);
-  gas.synchronize();
-  cg.bins().add_weight(duration);
+  observe(gas, cg, duration);
   const WindowSums<2> &w = gas.window();
   ASSERT_GT(w.collisions, 5u * n);
   const double volume = box[0] * box[1];
@@ -386,18 +405,9 @@ TEST(GridWallObserver, ReproducesTheEngineSumsAcrossWalls)
   const auto owner = bed.settled_engine();
   auto &engine = *owner;
   engine.reset_window();
-  GridGeometry g;
-  g.dim = 2;
-  g.periodic = {{true, false, true}};
-  g.box = {{20.0, 40.0 + 2 * 8.0, 1.0}};
-  g.lower = {{0.0, -8.0, 0.0}};
-  g.cells = {{40, 112, 1}}; // cells of 0.5
-  GridWallObserver<2> cg(g, 1.0, 1);
-  engine.set_observer(&cg);
+  GridWallObserver<2> cg(Bed::grid(), 1.0, 1);
   const double duration = 500.0;
-  engine.run(duration);
-  engine.synchronize();
-  cg.bins().add_weight(duration);
+  observe(engine, cg, duration);
   const WindowSums<2> &w = engine.window();
   expect_grid_sums_across_walls(cg.bins(), w, duration);
   // the fields: mass and wall force kept by every kernel and width (merged cells included)
@@ -439,17 +449,9 @@ TEST(GridWallObserver, ReproducesTheDsmcGassSumsAcrossWalls)
   gas.run(100.0);
   gas.synchronize();
   gas.reset_window();
-  GridGeometry g;
-  g.dim = 2;
-  g.periodic = {{true, false, true}};
-  g.box = {{20.0, 40.0 + 2 * 8.0, 1.0}};
-  g.lower = {{0.0, -8.0, 0.0}};
-  g.cells = {{40, 112, 1}};
-  GridWallObserver<2> cg(g, 1.0, 1);
-  gas.set_observer(&cg);
+  GridWallObserver<2> cg(Bed::grid(), 1.0, 1);
   const double duration = 100.0;
-  gas.run(duration);
-  gas.synchronize();
+  observe(gas, cg, duration);
   const WindowSums<2> &w = gas.window();
   ASSERT_GT(gas.counts().wall_hits, 1000u);
   ASSERT_GT(w.collisions, 10000u);

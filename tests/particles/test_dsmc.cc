@@ -341,8 +341,7 @@ TEST(Dsmc, RepeatedCollisionsAreRareWithPartnersFromTheWholeBoxAndTheRuleInSmall
   auto cells = make_gas<2>(n, 0.3, 1.0, 0.3, 25);
   whole.run(20.0);
   cells.run(20.0);
-  const double f_whole = double(whole.repeated_collisions()) / whole.counts().collisions;
-  const double f_cells = double(cells.repeated_collisions()) / cells.counts().collisions;
+  const double f_whole = whole.repeated_collision_fraction(), f_cells = cells.repeated_collision_fraction();
   std::printf("[ measured ] repeated collisions: whole box %.2e of %llu (1 / (2 N) = %.2e), cells of 0.3: %.3f\n",
               f_whole, (unsigned long long)whole.counts().collisions, 0.5 / n, f_cells);
   ASSERT_GT(whole.counts().collisions, 10u * n);
